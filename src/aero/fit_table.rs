@@ -1,0 +1,344 @@
+//! Fit files: an ONERA parameter table in TOML with its provenance.
+//!
+//! ```toml
+//! schema_version = 1
+//! name = "chen1993-table5"
+//!
+//! [provenance]
+//! source = "..."
+//! method = "..."
+//! tool_version = "..."
+//!
+//! [lift]
+//! s1 = 3.142            # Table 2
+//! s2 = 1.571
+//! s3 = 0.0
+//! lambda1 = 0.15
+//! lambda2 = 0.55
+//! slope_per_rad = 6.28
+//! stall_angle_deg = 10.0
+//! post_stall_slope_per_rad = 8.30
+//!
+//! [lift.r_parabolas]    # Appendix B
+//! r3_form = "absolute"  # or "scaled_by_r2" (HARM7d1)
+//! r10 = 0.700
+//! r12 = 0.150
+//! r20 = 0.246
+//! r22 = 0.005
+//! r30 = -0.024
+//! r32 = 0.116
+//!
+//! [moment]
+//! # ... the same keys; its r_parabolas is either a table like the lift's or the string
+//! # "lift": use the lift's r values (Appendix B).
+//! r_parabolas = "lift"
+//! ```
+//!
+//! Angles are in degrees in the file (it is an edge of the library) and radians inside.
+//! Every key is required and unknown keys are refused, so a misspelt key is named.
+
+use super::coefficients::{LinearCoefficients, RParabolas};
+use super::onera::{AirfoilModel, ForceModel, MomentR};
+use super::static_curve::StaticCurve;
+use crate::error::{finite, invalid, Error, Result};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use std::path::Path;
+
+/// The schema version this build reads and writes.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// Where a parameter table came from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Provenance {
+    /// The data or publication the numbers come from.
+    pub source: String,
+    /// How they were obtained ("as published", "least squares", ...).
+    pub method: String,
+    /// Version of the tool that wrote the file.
+    pub tool_version: String,
+    /// Free-form remarks.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub notes: Option<String>,
+    /// Machine-written details of a fit (inputs and checksums, settings, residuals,
+    /// uncertainties).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub details: Option<toml::Table>,
+}
+
+/// One force section of a fit file (`[lift]` or `[moment]`). `R` is the r-parabola
+/// specification: always a table for the lift, a table or `"lift"` for the moment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForceSection<R> {
+    /// `s1` of eq 3.2.
+    pub s1: f64,
+    /// `s2` of eq 3.2.
+    pub s2: f64,
+    /// `s3` of eq 3.2.
+    pub s3: f64,
+    /// `λ1` of eq 3.3.
+    pub lambda1: f64,
+    /// `λ2` of eq 3.3.
+    pub lambda2: f64,
+    /// Linear slope `a0`, per radian.
+    pub slope_per_rad: f64,
+    /// Stall angle `α1`, degrees (the second stall angle is `-α1`).
+    pub stall_angle_deg: f64,
+    /// Post-stall deviation slope `b1`, per radian.
+    pub post_stall_slope_per_rad: f64,
+    /// The r-parabolas.
+    pub r_parabolas: R,
+}
+
+/// The moment's r-coefficients in a fit file: `"lift"` or a parabola table.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MomentRSpec {
+    /// `r_parabolas = "lift"`: the lift's r values (Appendix B).
+    Lift,
+    /// A table of the moment's own parabolas (HARM7d1).
+    Own(RParabolas),
+}
+
+impl Serialize for MomentRSpec {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        match self {
+            MomentRSpec::Lift => s.serialize_str("lift"),
+            MomentRSpec::Own(p) => p.serialize(s),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for MomentRSpec {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = MomentRSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(r#"the string "lift" or a table of r-parabolas"#)
+            }
+            fn visit_str<E: serde::de::Error>(
+                self,
+                v: &str,
+            ) -> std::result::Result<Self::Value, E> {
+                if v == "lift" {
+                    Ok(MomentRSpec::Lift)
+                } else {
+                    Err(E::invalid_value(serde::de::Unexpected::Str(v), &self))
+                }
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> std::result::Result<Self::Value, A::Error> {
+                RParabolas::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(MomentRSpec::Own)
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
+/// A fit file: the ONERA parameters of one airfoil, lift and moment, with provenance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FitTable {
+    /// File format version ([`SCHEMA_VERSION`]).
+    pub schema_version: u32,
+    /// Short name of the table.
+    pub name: String,
+    /// Where the numbers come from.
+    pub provenance: Provenance,
+    /// Lift coefficient section.
+    pub lift: ForceSection<RParabolas>,
+    /// Quarter-chord moment coefficient section.
+    pub moment: ForceSection<MomentRSpec>,
+}
+
+/// The published Table 2 + Table 5 parameter set, as shipped in `fits/chen1993-table5.toml`.
+pub const CHEN1993_TABLE5: &str = include_str!("../../fits/chen1993-table5.toml");
+/// The constants of the HARM7d1 listing, as shipped in `fits/chen1993-harm7d1.toml`.
+pub const CHEN1993_HARM7D1: &str = include_str!("../../fits/chen1993-harm7d1.toml");
+
+impl FitTable {
+    /// Parses and validates a fit file's text; `origin` names it in errors.
+    pub fn from_toml_str(text: &str, origin: &Path) -> Result<Self> {
+        let table: FitTable = toml::from_str(text).map_err(|e| Error::Toml {
+            path: origin.to_path_buf(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        table.validate().map_err(|e| match e {
+            Error::InvalidParameter {
+                name,
+                value,
+                reason,
+            } => Error::Toml {
+                path: origin.to_path_buf(),
+                message: format!("parameter `{name}` = {value}: {reason}"),
+            },
+            other => other,
+        })?;
+        Ok(table)
+    }
+
+    /// Reads and validates a fit file.
+    pub fn from_path(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml_str(&text, path)
+    }
+
+    /// The published Table 5 set (`fits/chen1993-table5.toml`, built into the binary).
+    pub fn chen1993_table5() -> Self {
+        Self::from_toml_str(CHEN1993_TABLE5, Path::new("fits/chen1993-table5.toml"))
+            .expect("the bundled fits/chen1993-table5.toml is valid")
+    }
+
+    /// Serialises the table as TOML.
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string_pretty(self).expect("a fit table always serialises")
+    }
+
+    /// Checks every number: finite, and in the range the model needs.
+    pub fn validate(&self) -> Result<()> {
+        if self.schema_version != SCHEMA_VERSION {
+            return Err(invalid(
+                "schema_version",
+                self.schema_version as f64,
+                &format!("this build reads schema version {SCHEMA_VERSION}"),
+            ));
+        }
+        validate_section("lift", &self.lift)?;
+        validate_r("lift.r_parabolas", &self.lift.r_parabolas)?;
+        validate_section("moment", &self.moment)?;
+        if let MomentRSpec::Own(p) = &self.moment.r_parabolas {
+            validate_r("moment.r_parabolas", p)?;
+        }
+        Ok(())
+    }
+
+    /// The model the table describes.
+    pub fn model(&self) -> AirfoilModel {
+        AirfoilModel {
+            lift: force_model(&self.lift),
+            lift_r: self.lift.r_parabolas,
+            moment: force_model(&self.moment),
+            moment_r: match self.moment.r_parabolas {
+                MomentRSpec::Lift => MomentR::SameAsLift,
+                MomentRSpec::Own(p) => MomentR::Own(p),
+            },
+        }
+    }
+}
+
+fn force_model<R>(s: &ForceSection<R>) -> ForceModel {
+    ForceModel {
+        linear: LinearCoefficients {
+            s1: s.s1,
+            s2: s.s2,
+            s3: s.s3,
+            lambda1: s.lambda1,
+            lambda2: s.lambda2,
+        },
+        static_curve: StaticCurve {
+            slope_per_rad: s.slope_per_rad,
+            stall_angle_rad: s.stall_angle_deg.to_radians(),
+            post_stall_slope_per_rad: s.post_stall_slope_per_rad,
+        },
+    }
+}
+
+fn validate_section<R>(name: &str, s: &ForceSection<R>) -> Result<()> {
+    for (key, v) in [
+        ("s1", s.s1),
+        ("s2", s.s2),
+        ("s3", s.s3),
+        ("lambda1", s.lambda1),
+        ("lambda2", s.lambda2),
+        ("slope_per_rad", s.slope_per_rad),
+        ("stall_angle_deg", s.stall_angle_deg),
+        ("post_stall_slope_per_rad", s.post_stall_slope_per_rad),
+    ] {
+        finite(&format!("{name}.{key}"), v)?;
+    }
+    if s.lambda1 <= 0.0 {
+        return Err(invalid(
+            &format!("{name}.lambda1"),
+            s.lambda1,
+            "the lag pole must be positive",
+        ));
+    }
+    if !(s.stall_angle_deg > 0.0 && s.stall_angle_deg < 90.0) {
+        return Err(invalid(
+            &format!("{name}.stall_angle_deg"),
+            s.stall_angle_deg,
+            "the stall angle must lie in (0, 90) degrees (the curve is symmetric about 0)",
+        ));
+    }
+    if s.post_stall_slope_per_rad < 0.0 {
+        return Err(invalid(
+            &format!("{name}.post_stall_slope_per_rad"),
+            s.post_stall_slope_per_rad,
+            "the deviation slope b1 must not be negative",
+        ));
+    }
+    Ok(())
+}
+
+fn validate_r(name: &str, p: &RParabolas) -> Result<()> {
+    for (key, v) in [
+        ("r10", p.r10),
+        ("r12", p.r12),
+        ("r20", p.r20),
+        ("r22", p.r22),
+        ("r30", p.r30),
+        ("r32", p.r32),
+    ] {
+        finite(&format!("{name}.{key}"), v)?;
+    }
+    if p.r20 == 0.0 {
+        return Err(invalid(
+            &format!("{name}.r20"),
+            p.r20,
+            "r2 = r20² must not vanish at zero deviation (eq 3.4 would lose its stiffness)",
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bundled_tables_parse() {
+        let t5 = FitTable::chen1993_table5();
+        assert_eq!(t5.moment.r_parabolas, MomentRSpec::Lift);
+        let h = FitTable::from_toml_str(CHEN1993_HARM7D1, Path::new("harm7d1")).unwrap();
+        assert!(matches!(h.moment.r_parabolas, MomentRSpec::Own(_)));
+        // Round trip through TOML.
+        let back = FitTable::from_toml_str(&t5.to_toml_string(), Path::new("x")).unwrap();
+        assert_eq!(back, t5);
+    }
+
+    #[test]
+    fn misspelt_and_missing_keys_are_named() {
+        let bad = CHEN1993_TABLE5.replace("r10 =", "r1O =");
+        let e = FitTable::from_toml_str(&bad, Path::new("f.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("r1O") && e.contains("f.toml"), "{e}");
+        let missing = CHEN1993_TABLE5.replace("lambda2 = 0.55\n", "");
+        let e = FitTable::from_toml_str(&missing, Path::new("f.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("lambda2"), "{e}");
+        let nan = CHEN1993_TABLE5.replace("r20 = 0.246", "r20 = nan");
+        let e = FitTable::from_toml_str(&nan, Path::new("f.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("lift.r_parabolas.r20"), "{e}");
+    }
+}

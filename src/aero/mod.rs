@@ -1,0 +1,26 @@
+//! The ONERA dynamic-stall model (thesis sections 3.2-3.3, Appendices A, B and D).
+//!
+//! Radians inside; reduced frequency `k = ω b / U`; time `τ = U t / b`.
+
+mod coefficients;
+mod fit_table;
+mod loops;
+mod motion;
+mod onera;
+mod scalar;
+mod static_curve;
+pub mod theodorsen;
+
+pub use coefficients::{LinearCoefficients, R3Form, RParabolas, RValues};
+pub use fit_table::{
+    FitTable, ForceSection, MomentRSpec, Provenance, CHEN1993_HARM7D1, CHEN1993_TABLE5,
+    SCHEMA_VERSION,
+};
+pub use loops::LoopPoint;
+pub use motion::{AngleOfAttack, HarmonicMotion, PitchOscillation};
+pub use onera::{
+    stall_response_in_alpha_phase, to_motion_phase, AirfoilModel, AirfoilResponse, ForceModel,
+    ForceResponse, MomentR,
+};
+pub use scalar::{constant, Scalar};
+pub use static_curve::{StallDeviation, StaticCurve};

@@ -1,0 +1,229 @@
+//! The static force curve with a single break point and its Fourier integrals.
+//!
+//! Thesis eq 3.6 and 3.32 with the symmetric curve of Appendix D:
+//! `C(α) = a0 α - ΔC(α)`, where the stall deviation is
+//! `ΔC = b1 (α - α1)` above the stall angle `α1`, `ΔC = b1 (α + α1)` below the second stall
+//! angle `-α1`, and zero between them.
+
+use super::scalar::{constant, Scalar};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// Static force curve of one coefficient (lift or moment), thesis eq 3.6, 3.32 and Appendix D.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StaticCurve<T = f64> {
+    /// Slope `a0` of the linear (unstalled) curve, per radian (6.28 for lift, 0 for the
+    /// quarter-chord moment in Table 2).
+    pub slope_per_rad: T,
+    /// Stall angle `α1`, radians; the curve is symmetric, with its second stall angle at `-α1`.
+    pub stall_angle_rad: T,
+    /// Slope `b1` of the stall deviation `ΔC = b1 (α - α1)`, per radian (Table 5: 8.30 lift,
+    /// 0.40 moment).
+    pub post_stall_slope_per_rad: T,
+}
+
+/// Fourier components of the stall deviation `ΔC(α0 + αv sin φ)` in the phase `φ` of the
+/// angle of attack (eq 3.37): `ΔC = mean + s1 sin φ + c2 cos 2φ`. A single-valued function of
+/// `α` has no `cos φ` or `sin 2φ` part.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StallDeviation<T = f64> {
+    /// `ΔC_0`, the cycle mean of the deviation (eq D.6).
+    pub mean: T,
+    /// `ΔC_S1`, coefficient of `sin φ` (eq D.7).
+    pub s1: T,
+    /// `ΔC_C2`, coefficient of `cos 2φ` (eq D.8, with the `cos 3φ1` correction of ERRATA.md).
+    pub c2: T,
+}
+
+impl StaticCurve<f64> {
+    /// The same curve in another scalar type (constants with zero derivative).
+    pub fn to_scalar<T: Scalar>(&self) -> StaticCurve<T> {
+        StaticCurve {
+            slope_per_rad: constant(self.slope_per_rad),
+            stall_angle_rad: constant(self.stall_angle_rad),
+            post_stall_slope_per_rad: constant(self.post_stall_slope_per_rad),
+        }
+    }
+
+    /// The stall deviation `ΔC(α)` at angle `alpha_rad`.
+    pub fn deviation(&self, alpha_rad: f64) -> f64 {
+        let (a1, b1) = (self.stall_angle_rad, self.post_stall_slope_per_rad);
+        if alpha_rad > a1 {
+            b1 * (alpha_rad - a1)
+        } else if alpha_rad < -a1 {
+            b1 * (alpha_rad + a1)
+        } else {
+            0.0
+        }
+    }
+
+    /// The static coefficient `C(α) = a0 α - ΔC(α)` (eq 3.6).
+    pub fn value(&self, alpha_rad: f64) -> f64 {
+        self.slope_per_rad * alpha_rad - self.deviation(alpha_rad)
+    }
+}
+
+/// The limit of integration `φ1` of eqs 3.44-3.45 for a break point at `break_angle`:
+/// `asin δ` with `δ = (α_break - α0) / αv`, clamped to `±π/2` outside `[-1, 1]`.
+/// Written without dividing by `αv` when the amplitude is zero (the static limit), where the
+/// clamp follows the sign of `α_break - α0`.
+fn integration_limit<T: Scalar>(break_angle: T, alpha0: T, alphav: T) -> T {
+    let gap = break_angle - alpha0;
+    if alphav.re() <= 0.0 {
+        return constant(if gap.re() >= 0.0 {
+            FRAC_PI_2
+        } else {
+            -FRAC_PI_2
+        });
+    }
+    let delta = gap / alphav;
+    if delta.re() >= 1.0 {
+        constant(FRAC_PI_2)
+    } else if delta.re() <= -1.0 {
+        constant(-FRAC_PI_2)
+    } else {
+        delta.asin()
+    }
+}
+
+impl<T: Scalar> StaticCurve<T> {
+    /// Closed-form Fourier components of the stall deviation for the motion
+    /// `α = α0 + αv sin φ` (radians), eqs D.6-D.10 with the `cos 3φ1` reading of eq 3.43.
+    ///
+    /// Each bracket is written multiplied through by `αv`, so that `αv = 0` gives the static
+    /// limit (`mean = ΔC(α0)`, no oscillating part) instead of dividing by zero in eq 3.46.
+    /// `alphav_rad` must be non-negative.
+    pub fn deviation_harmonics(&self, alpha0_rad: T, alphav_rad: T) -> StallDeviation<T> {
+        let a1 = self.stall_angle_rad;
+        let b1_pi = self.post_stall_slope_per_rad / PI;
+        let (a0, av) = (alpha0_rad, alphav_rad);
+        // Upper stall angle α1: the stalled arc is φ in (φ1, π - φ1).
+        let p = integration_limit(a1, a0, av);
+        // Second stall angle -α1: the stalled arc is φ in (-π - φ̃1, φ̃1).
+        let pt = integration_limit(-a1, a0, av);
+        let (cp, cpt) = (p.cos(), pt.cos());
+        let mean = b1_pi * ((a1 - a0) * (p - FRAC_PI_2) + av * cp)
+            - b1_pi * ((-a1 - a0) * (pt + FRAC_PI_2) + av * cpt);
+        let s1 = b1_pi * av * (-(p - FRAC_PI_2) - (p * 2.0).sin() * 0.5)
+            - b1_pi * av * (-(pt + FRAC_PI_2) - (pt * 2.0).sin() * 0.5);
+        let c2 = b1_pi * av * (-cp * 0.5 - (p * 3.0).cos() / 6.0)
+            - b1_pi * av * (-cpt * 0.5 - (pt * 3.0).cos() / 6.0);
+        StallDeviation { mean, s1, c2 }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 20-point Gauss-Legendre nodes and weights on [-1, 1] (Abramowitz & Stegun 25.4.30),
+    /// computed here by Newton iteration on P_20 so the oracle has no tabulated constants.
+    fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
+        (1..=n)
+            .map(|i| {
+                let mut x = (PI * (i as f64 - 0.25) / (n as f64 + 0.5)).cos();
+                let mut dp = 0.0;
+                for _ in 0..100 {
+                    let (mut p0, mut p1) = (1.0, x);
+                    for m in 2..=n {
+                        let p2 = ((2 * m - 1) as f64 * x * p1 - (m - 1) as f64 * p0) / m as f64;
+                        p0 = p1;
+                        p1 = p2;
+                    }
+                    dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
+                    let dx = p1 / dp;
+                    x -= dx;
+                    if dx.abs() < 1e-16 {
+                        break;
+                    }
+                }
+                (x, 2.0 / ((1.0 - x * x) * dp * dp))
+            })
+            .collect()
+    }
+
+    /// Fourier components (mean, sin φ, cos 2φ) of `ΔC(α0 + αv sin φ)` by quadrature of
+    /// eqs 3.38-3.40 over the whole period, split at the kinks of the static curve so each
+    /// piece is smooth. The kinks are found by bisection, not by `asin`.
+    fn quadrature(curve: &StaticCurve, a0: f64, av: f64) -> [f64; 3] {
+        let alpha = |phi: f64| a0 + av * phi.sin();
+        let mut cuts = vec![-FRAC_PI_2, FRAC_PI_2, 1.5 * PI];
+        for target in [curve.stall_angle_rad, -curve.stall_angle_rad] {
+            // α(φ) is monotone on [-π/2, π/2] and on [π/2, 3π/2].
+            for (lo, hi) in [(-FRAC_PI_2, FRAC_PI_2), (FRAC_PI_2, 1.5 * PI)] {
+                let (fl, fh) = (alpha(lo) - target, alpha(hi) - target);
+                if fl * fh < 0.0 {
+                    let (mut l, mut h) = (lo, hi);
+                    for _ in 0..200 {
+                        let m = 0.5 * (l + h);
+                        if (alpha(m) - target) * fl > 0.0 {
+                            l = m
+                        } else {
+                            h = m
+                        }
+                    }
+                    cuts.push(0.5 * (l + h));
+                }
+            }
+        }
+        cuts.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        let gl = gauss_legendre(20);
+        let mut acc = [0.0; 3];
+        for w in cuts.windows(2) {
+            let (l, h) = (w[0], w[1]);
+            for &(x, wt) in &gl {
+                let phi = 0.5 * (h - l) * x + 0.5 * (h + l);
+                let d = curve.deviation(alpha(phi)) * wt * 0.5 * (h - l);
+                acc[0] += d / (2.0 * PI);
+                acc[1] += d * phi.sin() / PI;
+                acc[2] += d * (2.0 * phi).cos() / PI;
+            }
+        }
+        acc
+    }
+
+    #[test]
+    fn closed_form_matches_quadrature() {
+        // Oracle: numerical quadrature of eqs 3.38-3.40 (tolerance 1e-10, issue 2).
+        let curve = StaticCurve {
+            slope_per_rad: 6.28,
+            stall_angle_rad: 10f64.to_radians(),
+            post_stall_slope_per_rad: 8.3,
+        };
+        let mut worst: f64 = 0.0;
+        for i in 0..=40 {
+            for j in 0..=30 {
+                // α0 from -30 to 30 deg, αv from 0.01 to 45 deg: unstalled, one stall angle,
+                // both stall angles, and fully stalled oscillations.
+                let a0 = (-30.0 + 1.5 * i as f64).to_radians();
+                let av = (0.01 + 1.5 * j as f64).to_radians();
+                let d = curve.deviation_harmonics(a0, av);
+                let q = quadrature(&curve, a0, av);
+                for (x, y) in [d.mean, d.s1, d.c2].iter().zip(q) {
+                    worst = worst.max((x - y).abs());
+                }
+            }
+        }
+        assert!(
+            worst < 1e-10,
+            "largest closed-form/quadrature gap {worst:e}"
+        );
+    }
+
+    #[test]
+    fn zero_amplitude_is_the_static_limit() {
+        // αv → 0: the mean tends to ΔC(α0) and the oscillating parts vanish (eq 3.32).
+        let curve = StaticCurve {
+            slope_per_rad: 6.28,
+            stall_angle_rad: 0.2,
+            post_stall_slope_per_rad: 8.3,
+        };
+        for a0 in [-0.5, -0.1, 0.0, 0.15, 0.2, 0.35] {
+            let d = curve.deviation_harmonics(a0, 0.0);
+            assert!((d.mean - curve.deviation(a0)).abs() < 1e-14);
+            assert!(d.s1.abs() < 1e-15 && d.c2.abs() < 1e-15);
+            let tiny = curve.deviation_harmonics(a0, 1e-9);
+            assert!((tiny.mean - d.mean).abs() < 1e-8);
+        }
+    }
+}

@@ -1,0 +1,78 @@
+//! The library's error type.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in the library, each naming what is at fault.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A parameter (of a command, a fit file or a wing) has a value the model cannot use.
+    #[error("parameter `{name}` = {value}: {reason}")]
+    InvalidParameter {
+        /// Dotted name of the parameter, as the user wrote it (`lift.stall_angle_deg`, `k`).
+        name: String,
+        /// The offending value.
+        value: f64,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A TOML file could not be parsed or does not have the expected keys.
+    #[error("{}: {message}", path.display())]
+    Toml {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message, with line, column and key.
+        message: String,
+    },
+    /// A CSV or tabular data file has a bad cell or structure.
+    #[error("{}, line {line}{}: {message}", path.display(), column.as_ref().map(|c| format!(", column `{c}`")).unwrap_or_default())]
+    Data {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line number.
+        line: u64,
+        /// Column name, when the problem is in one cell.
+        column: Option<String>,
+        /// What is wrong.
+        message: String,
+    },
+    /// Reading or writing a file failed.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The output file exists and overwriting was not allowed.
+    #[error("{} exists; pass --force to overwrite it", path.display())]
+    WouldOverwrite {
+        /// The file.
+        path: PathBuf,
+    },
+}
+
+/// Result with the library's [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Checks that a named parameter is finite, returning it.
+pub(crate) fn finite(name: &str, value: f64) -> Result<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter {
+            name: name.to_string(),
+            value,
+            reason: "must be a finite number".into(),
+        })
+    }
+}
+
+/// Builds an [`Error::InvalidParameter`].
+pub(crate) fn invalid(name: &str, value: f64, reason: &str) -> Error {
+    Error::InvalidParameter {
+        name: name.to_string(),
+        value,
+        reason: reason.to_string(),
+    }
+}

@@ -1,0 +1,43 @@
+//! # stallfit
+//!
+//! Fit ONERA dynamic-stall models to oscillating-airfoil data and predict stall flutter, after
+//! W. C. Chen, *A Formulation of Nonlinear Limit Cycle Oscillation Problems in Aircraft
+//! Flutter*, MIT 1993 ("the thesis").
+//!
+//! Conventions: radians inside the library, degrees only in names that say so; time
+//! `τ = U t / b`; reduced frequency `k = ω b / U`; a [`signal::HarmonicSet`] is
+//! `c0 + s1 sin kτ + c1 cos kτ + s2 sin 2kτ + c2 cos 2kτ` with the pitch motion
+//! `α = α0 + αv sin kτ` as the phase reference.
+//!
+//! ## Example: one row of the thesis's Table 7
+//!
+//! The published parameters (Tables 2 and 5) predict the lift harmonics of case 1 of Table 6
+//! (α0 = 9.8°, αv = 9.9°, k = 0.104); the thesis prints C0 = 0.632, S1 = 0.688, C1 = 0.316,
+//! S2 = 0.121, C2 = 0.012.
+//!
+//! ```
+//! use stallfit::aero::FitTable;
+//!
+//! let model = FitTable::chen1993_table5().model();
+//! let response = model.pitch_response(9.8f64.to_radians(), 9.9f64.to_radians(), 0.104);
+//! let cl = response.lift.total;
+//! let thesis = [0.632, 0.688, 0.316, 0.121, 0.012];
+//! for (ours, printed) in cl.to_array().iter().zip(thesis) {
+//!     assert!((ours - printed).abs() < 0.0025);
+//! }
+//! // The moment uses the lift's r values and its own deviation slope b1 = 0.40.
+//! assert!(response.moment.total.c0 < 0.0);
+//! ```
+//!
+//! ## Modules
+//!
+//! Dependence runs one way: [`signal`] and [`aero`] know nothing of fitting or flutter;
+//! [`report`] sits on top and the `stallfit` binary only parses arguments and prints.
+#![deny(missing_docs)]
+
+pub mod aero;
+pub mod error;
+pub mod report;
+pub mod signal;
+
+pub use error::{Error, Result};

@@ -1,0 +1,8 @@
+//! Reports: the thesis's tables regenerated, and the writers that print them.
+
+pub mod model;
+pub mod output;
+pub mod reference;
+pub mod tables;
+
+pub use output::{write_atomically, Cell, OutputFormat, Table};

@@ -1,0 +1,221 @@
+//! Tabular output in CSV, JSON or Markdown, and atomic file writes.
+
+use crate::error::{Error, Result};
+use serde::Serialize;
+use std::io::Write;
+use std::path::Path;
+
+/// Output format of a data-producing command (`--format`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub enum OutputFormat {
+    /// Comma-separated values with a header row (the default).
+    #[default]
+    Csv,
+    /// A JSON array of objects keyed by column name.
+    Json,
+    /// A Markdown table.
+    Md,
+}
+
+/// One cell of a [`Table`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum Cell {
+    /// Text.
+    Text(String),
+    /// A number, written in full precision in CSV and JSON and to `digits` decimals in
+    /// Markdown.
+    Number(f64),
+    /// No value (an empty CSV cell, JSON `null`).
+    Empty,
+}
+
+impl From<f64> for Cell {
+    fn from(x: f64) -> Self {
+        Cell::Number(x)
+    }
+}
+
+impl From<&str> for Cell {
+    fn from(s: &str) -> Self {
+        Cell::Text(s.to_string())
+    }
+}
+
+impl From<String> for Cell {
+    fn from(s: String) -> Self {
+        Cell::Text(s)
+    }
+}
+
+impl From<usize> for Cell {
+    fn from(x: usize) -> Self {
+        Cell::Text(x.to_string())
+    }
+}
+
+impl<T: Into<Cell>> From<Option<T>> for Cell {
+    fn from(x: Option<T>) -> Self {
+        x.map_or(Cell::Empty, Into::into)
+    }
+}
+
+/// A table with named columns: what every data-producing command prints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    /// Column names (the CSV header).
+    pub columns: Vec<String>,
+    /// Rows, each as long as `columns`.
+    pub rows: Vec<Vec<Cell>>,
+    /// Decimals shown for numbers in Markdown.
+    pub digits: usize,
+}
+
+impl Table {
+    /// An empty table with the given columns (4 decimals in Markdown).
+    pub fn new(columns: &[&str]) -> Self {
+        Self {
+            columns: columns.iter().map(|c| c.to_string()).collect(),
+            rows: Vec::new(),
+            digits: 4,
+        }
+    }
+
+    /// Appends a row; it must have one cell per column.
+    pub fn push(&mut self, row: Vec<Cell>) {
+        debug_assert_eq!(row.len(), self.columns.len(), "row width");
+        self.rows.push(row);
+    }
+
+    /// The table rendered in `format`.
+    pub fn render(&self, format: OutputFormat) -> String {
+        match format {
+            OutputFormat::Csv => self.to_csv(),
+            OutputFormat::Json => self.to_json(),
+            OutputFormat::Md => self.to_markdown(),
+        }
+    }
+
+    fn to_csv(&self) -> String {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record(&self.columns).expect("write to memory");
+        for row in &self.rows {
+            w.write_record(row.iter().map(|c| match c {
+                Cell::Text(s) => s.clone(),
+                Cell::Number(x) => format!("{x}"),
+                Cell::Empty => String::new(),
+            }))
+            .expect("write to memory");
+        }
+        String::from_utf8(w.into_inner().expect("flush to memory")).expect("CSV of UTF-8 cells")
+    }
+
+    fn to_json(&self) -> String {
+        let rows: Vec<serde_json::Map<String, serde_json::Value>> = self
+            .rows
+            .iter()
+            .map(|row| {
+                self.columns
+                    .iter()
+                    .zip(row)
+                    .map(|(k, c)| {
+                        let v = match c {
+                            Cell::Text(s) => serde_json::Value::String(s.clone()),
+                            Cell::Number(x) => serde_json::Number::from_f64(*x)
+                                .map_or(serde_json::Value::Null, serde_json::Value::Number),
+                            Cell::Empty => serde_json::Value::Null,
+                        };
+                        (k.clone(), v)
+                    })
+                    .collect()
+            })
+            .collect();
+        let mut s = serde_json::to_string_pretty(&rows).expect("JSON of plain values");
+        s.push('\n');
+        s
+    }
+
+    fn to_markdown(&self) -> String {
+        let mut s = format!("| {} |\n", self.columns.join(" | "));
+        s += &format!("|{}\n", "---|".repeat(self.columns.len()));
+        for row in &self.rows {
+            let cells: Vec<String> = row
+                .iter()
+                .map(|c| match c {
+                    Cell::Text(t) => t.clone(),
+                    Cell::Number(x) => format!("{x:.*}", self.digits),
+                    Cell::Empty => String::new(),
+                })
+                .collect();
+            s += &format!("| {} |\n", cells.join(" | "));
+        }
+        s
+    }
+}
+
+/// Writes `contents` to `path` atomically: into a temporary file in the same folder, then
+/// renamed over the target, so an interrupted run leaves no half-written file. Refuses to
+/// replace an existing file unless `force`.
+pub fn write_atomically(path: &Path, contents: &[u8], force: bool) -> Result<()> {
+    let io = |source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    if !force && path.exists() {
+        return Err(Error::WouldOverwrite {
+            path: path.to_path_buf(),
+        });
+    }
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(io)?;
+    tmp.write_all(contents).map_err(io)?;
+    tmp.as_file().sync_all().map_err(io)?;
+    if force {
+        tmp.persist(path).map_err(|e| io(e.error))?;
+    } else {
+        tmp.persist_noclobber(path).map_err(|e| io(e.error))?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> Table {
+        let mut t = Table::new(&["case", "c0", "k"]);
+        t.push(vec!["1".into(), 0.25.into(), Cell::Empty]);
+        t.push(vec!["a,b".into(), (-1.5).into(), 0.1.into()]);
+        t
+    }
+
+    #[test]
+    fn renders_every_format() {
+        let t = sample();
+        assert_eq!(
+            t.render(OutputFormat::Csv),
+            "case,c0,k\n1,0.25,\n\"a,b\",-1.5,0.1\n"
+        );
+        let j: serde_json::Value = serde_json::from_str(&t.render(OutputFormat::Json)).unwrap();
+        assert_eq!(j[1]["case"], "a,b");
+        assert!(j[0]["k"].is_null());
+        let md = t.render(OutputFormat::Md);
+        assert!(md.starts_with("| case | c0 | k |\n|---|---|---|\n| 1 | 0.2500 |  |"));
+    }
+
+    #[test]
+    fn atomic_write_refuses_to_overwrite() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("out.csv");
+        write_atomically(&p, b"one", false).unwrap();
+        let e = write_atomically(&p, b"two", false).unwrap_err();
+        assert!(matches!(e, Error::WouldOverwrite { .. }));
+        assert_eq!(std::fs::read(&p).unwrap(), b"one");
+        write_atomically(&p, b"two", true).unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"two");
+        // Only the target is left behind: no temporary files.
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+}

@@ -1,0 +1,146 @@
+//! Reference values from the thesis, shipped in `data/chen1993/` and built into the binary.
+
+use crate::error::{Error, Result};
+use crate::signal::HarmonicSet;
+use serde::Deserialize;
+use std::path::Path;
+
+/// Text of `data/chen1993/table6.csv` (thesis Table 6).
+pub const TABLE6_CSV: &str = include_str!("../../data/chen1993/table6.csv");
+/// Text of `data/chen1993/table7.csv` (thesis Table 7).
+pub const TABLE7_CSV: &str = include_str!("../../data/chen1993/table7.csv");
+
+/// One oscillation case of Table 6: pure pitch `α = α0 + αv sin kτ`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PitchCase {
+    /// Case number (1-6).
+    pub case: u32,
+    /// Mean angle of attack, degrees.
+    pub alpha0_deg: f64,
+    /// Pitch amplitude, degrees.
+    pub alphav_deg: f64,
+    /// Reduced frequency `k = ω b / U`.
+    pub k: f64,
+}
+
+/// Which kind of row of Table 7 a harmonic set is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Table7Source {
+    /// Fourier analysis of the measured loops (McAlister et al. 1982).
+    Experimental,
+    /// The thesis's analytical ONERA result.
+    Thesis,
+}
+
+/// Force coefficient named in a table row.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Coefficient {
+    /// Lift coefficient C_L.
+    Cl,
+    /// Quarter-chord moment coefficient C_M.
+    Cm,
+}
+
+impl Coefficient {
+    /// The name used in CSV files (`cl`, `cm`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Coefficient::Cl => "cl",
+            Coefficient::Cm => "cm",
+        }
+    }
+}
+
+/// One row of Table 7.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Table7Row {
+    /// Case number of Table 6.
+    pub case: u32,
+    /// C_L or C_M.
+    pub coefficient: Coefficient,
+    /// Experimental or analytical.
+    pub source: Table7Source,
+    /// The printed harmonics.
+    pub harmonics: HarmonicSet,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Table7Record {
+    case: u32,
+    coefficient: Coefficient,
+    source: Table7Source,
+    c0: f64,
+    s1: f64,
+    c1: f64,
+    s2: f64,
+    c2: f64,
+}
+
+/// Parses a CSV text with `#` comment lines into records, naming `path` and the line of a
+/// bad record.
+fn parse_csv<R: serde::de::DeserializeOwned>(text: &str, path: &Path) -> Result<Vec<R>> {
+    let mut reader = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
+    reader
+        .deserialize()
+        .map(|r| {
+            r.map_err(|e| Error::Data {
+                path: path.to_path_buf(),
+                line: e.position().map_or(0, |p| p.line()),
+                column: None,
+                message: e.to_string(),
+            })
+        })
+        .collect()
+}
+
+/// The six cases of Table 6, from `data/chen1993/table6.csv`.
+pub fn table6() -> Vec<PitchCase> {
+    parse_csv(TABLE6_CSV, Path::new("data/chen1993/table6.csv"))
+        .expect("the bundled data/chen1993/table6.csv is valid")
+}
+
+/// The printed rows of Table 7, from `data/chen1993/table7.csv`.
+pub fn table7() -> Vec<Table7Row> {
+    let records: Vec<Table7Record> = parse_csv(TABLE7_CSV, Path::new("data/chen1993/table7.csv"))
+        .expect("the bundled data/chen1993/table7.csv is valid");
+    records
+        .into_iter()
+        .map(|r| Table7Row {
+            case: r.case,
+            coefficient: r.coefficient,
+            source: r.source,
+            harmonics: HarmonicSet {
+                c0: r.c0,
+                s1: r.s1,
+                c1: r.c1,
+                s2: r.s2,
+                c2: r.c2,
+            },
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bundled_tables_are_complete() {
+        // Table 6 has six cases; Table 7 has C_L experimental and analytical rows and C_M
+        // experimental rows for each.
+        assert_eq!(table6().len(), 6);
+        let t7 = table7();
+        assert_eq!(t7.len(), 18);
+        for case in 1..=6 {
+            let n = t7.iter().filter(|r| r.case == case).count();
+            assert_eq!(n, 3, "case {case}");
+        }
+    }
+}

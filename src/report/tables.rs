@@ -1,0 +1,163 @@
+//! The thesis's tables regenerated: Table 5 (parameters), Table 6 (cases), Table 7
+//! (harmonics of the 2-D loop model against experiment).
+
+use super::output::{Cell, Table};
+use super::reference::{table6, table7, Coefficient, PitchCase, Table7Source};
+use crate::aero::{FitTable, MomentRSpec, RParabolas};
+use crate::signal::HarmonicSet;
+
+/// Table 6: the oscillation cases (`case,alpha0_deg,alphav_deg,k`).
+pub fn table6_table() -> Table {
+    let mut t = Table::new(&["case", "alpha0_deg", "alphav_deg", "k"]);
+    t.digits = 3;
+    for c in table6() {
+        t.push(vec![
+            (c.case as usize).into(),
+            c.alpha0_deg.into(),
+            c.alphav_deg.into(),
+            c.k.into(),
+        ]);
+    }
+    t
+}
+
+/// The published Table 5 values, by parameter name (r-parabolas, stall angle, b1).
+fn published_table5(section: &str, parameter: &str) -> Option<f64> {
+    Some(match (section, parameter) {
+        ("lift", "r10") => 0.700,
+        ("lift", "r12") => 0.150,
+        ("lift", "r20") => 0.246,
+        ("lift", "r22") => 0.005,
+        ("lift", "r30") => -0.024,
+        ("lift", "r32") => 0.116,
+        ("lift", "stall_angle_deg") => 10.0,
+        ("lift", "post_stall_slope_per_rad") => 8.30,
+        ("moment", "post_stall_slope_per_rad") => 0.40,
+        _ => return None,
+    })
+}
+
+/// Table 5 layout for a fit: `section,parameter,value,table5`, where `table5` is the
+/// published value (thesis Table 5) where the thesis prints one.
+pub fn table5_table(fit: &FitTable) -> Table {
+    let mut t = Table::new(&["section", "parameter", "value", "table5"]);
+    t.digits = 4;
+    let mut push = |section: &str, parameter: &str, value: Cell| {
+        t.push(vec![
+            section.into(),
+            parameter.into(),
+            value,
+            published_table5(section, parameter).into(),
+        ]);
+    };
+    let r_rows = |p: &RParabolas| {
+        [
+            ("r10", p.r10),
+            ("r12", p.r12),
+            ("r20", p.r20),
+            ("r22", p.r22),
+            ("r30", p.r30),
+            ("r32", p.r32),
+        ]
+    };
+    for (section, a1, b1, a0, r) in [
+        (
+            "lift",
+            fit.lift.stall_angle_deg,
+            fit.lift.post_stall_slope_per_rad,
+            fit.lift.slope_per_rad,
+            Some(fit.lift.r_parabolas),
+        ),
+        (
+            "moment",
+            fit.moment.stall_angle_deg,
+            fit.moment.post_stall_slope_per_rad,
+            fit.moment.slope_per_rad,
+            match fit.moment.r_parabolas {
+                MomentRSpec::Lift => None,
+                MomentRSpec::Own(p) => Some(p),
+            },
+        ),
+    ] {
+        push(section, "slope_per_rad", a0.into());
+        push(section, "stall_angle_deg", a1.into());
+        push(section, "post_stall_slope_per_rad", b1.into());
+        match r {
+            Some(p) => {
+                let form = match p.r3_form {
+                    crate::aero::R3Form::Absolute => "absolute",
+                    crate::aero::R3Form::ScaledByR2 => "scaled_by_r2",
+                };
+                push(section, "r3_form", form.into());
+                for (name, v) in r_rows(&p) {
+                    push(section, name, v.into());
+                }
+            }
+            None => push(section, "r_parabolas", "lift".into()),
+        }
+    }
+    t
+}
+
+/// Which rows a Table 7 row came from, as printed in the `source` column.
+fn source_name(s: Table7Source) -> &'static str {
+    match s {
+        Table7Source::Experimental => "experimental",
+        Table7Source::Thesis => "thesis",
+    }
+}
+
+/// One Table 7 row of the model: the C_L and C_M harmonics of `fit` for a case.
+pub fn model_harmonics(fit: &FitTable, case: &PitchCase) -> (HarmonicSet, HarmonicSet) {
+    let r = fit.model().pitch_response(
+        case.alpha0_deg.to_radians(),
+        case.alphav_deg.to_radians(),
+        case.k,
+    );
+    (r.lift.total, r.moment.total)
+}
+
+/// Table 7 for `fit`: for each Table 6 case, the experimental C_L and C_M rows, the thesis's
+/// analytical C_L row and this model's C_L and C_M rows
+/// (`case,coefficient,alpha0_deg,alphav_deg,k,source,c0,s1,c1,s2,c2`).
+pub fn table7_table(fit: &FitTable) -> Table {
+    let mut t = Table::new(&[
+        "case",
+        "coefficient",
+        "alpha0_deg",
+        "alphav_deg",
+        "k",
+        "source",
+        "c0",
+        "s1",
+        "c1",
+        "s2",
+        "c2",
+    ]);
+    t.digits = 3;
+    let printed = table7();
+    for case in table6() {
+        let (cl, cm) = model_harmonics(fit, &case);
+        for (coefficient, model) in [(Coefficient::Cl, cl), (Coefficient::Cm, cm)] {
+            let mut rows: Vec<(&str, HarmonicSet)> = printed
+                .iter()
+                .filter(|r| r.case == case.case && r.coefficient == coefficient)
+                .map(|r| (source_name(r.source), r.harmonics))
+                .collect();
+            rows.push(("model", model));
+            for (source, h) in rows {
+                let mut row: Vec<Cell> = vec![
+                    (case.case as usize).into(),
+                    coefficient.name().into(),
+                    case.alpha0_deg.into(),
+                    case.alphav_deg.into(),
+                    case.k.into(),
+                    source.into(),
+                ];
+                row.extend(h.to_array().map(Cell::from));
+                t.push(row);
+            }
+        }
+    }
+    t
+}
