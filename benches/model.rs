@@ -1,1 +1,28 @@
-fn main() {}
+//! The six-case Table 7 evaluation of the 2-D ONERA model (issue 2: target under 10 µs for all
+//! six cases, lift and moment, on the project's 2-core machine).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use stallfit::aero::FitTable;
+use stallfit::report::reference::table6;
+use std::hint::black_box;
+
+fn table7_six_cases(c: &mut Criterion) {
+    let model = FitTable::chen1993_table5().model();
+    let cases: Vec<(f64, f64, f64)> = table6()
+        .iter()
+        .map(|c| (c.alpha0_deg.to_radians(), c.alphav_deg.to_radians(), c.k))
+        .collect();
+    c.bench_function("table7_six_cases_lift_and_moment", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for &(a0, av, k) in black_box(&cases) {
+                let r = model.pitch_response(a0, av, k);
+                acc += r.lift.total.c0 + r.moment.total.s1;
+            }
+            acc
+        })
+    });
+}
+
+criterion_group!(benches, table7_six_cases);
+criterion_main!(benches);

@@ -1,0 +1,170 @@
+//! The `stallfit` binary run for real, in a temporary folder.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn stallfit(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_stallfit"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+const TABLE5: &str = include_str!("../fits/chen1993-table5.toml");
+
+#[test]
+fn tables_7_has_the_contract_columns_and_every_row() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(&["tables", "7"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let mut lines = text.lines();
+    // Columns from DESIGN.md, "The command line".
+    assert_eq!(
+        lines.next().unwrap(),
+        "case,coefficient,alpha0_deg,alphav_deg,k,source,c0,s1,c1,s2,c2"
+    );
+    // Six cases: C_L experimental, thesis, model; C_M experimental, model.
+    assert_eq!(lines.count(), 30);
+    for format in ["json", "md"] {
+        let o = stallfit(&["tables", "7", "--format", format], dir.path());
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+}
+
+#[test]
+fn model_prints_both_coefficients_and_loops() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "model",
+        "--alpha0-deg",
+        "9.8",
+        "--alphav-deg",
+        "9.9",
+        "--k",
+        "0.104",
+    ];
+    let o = stallfit(&args, dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "coefficient,c0,s1,c1,s2,c2");
+    assert!(lines[1].starts_with("cl,") && lines[2].starts_with("cm,"));
+    // Case 1 of Table 7, analytical C0 = 0.632 (thesis Appendix B).
+    let c0: f64 = lines[1].split(',').nth(1).unwrap().parse().unwrap();
+    assert!((c0 - 0.632).abs() < 0.0025, "{c0}");
+
+    let mut with_loop = args.to_vec();
+    with_loop.extend(["--loop", "24"]);
+    let o = stallfit(&with_loop, dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.starts_with("phase_deg,alpha_deg,cl,cm\n"));
+    assert_eq!(text.lines().count(), 25);
+    // The first point is at phase 0, where α = α0 = 9.8°.
+    let first: Vec<f64> = text
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert!(first[0].abs() < 1e-12 && (first[1] - 9.8).abs() < 1e-9);
+}
+
+#[test]
+fn bad_numbers_are_refused_and_nothing_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    for (alpha0, alphav, k, named) in [
+        ("9.8", "9.9", "0", "`k`"),
+        ("9.8", "9.9", "-0.1", "`k`"),
+        ("9.8", "-1", "0.1", "`alphav_deg`"),
+        ("nan", "9.9", "0.1", "`alpha0_deg`"),
+        ("9.8", "inf", "0.1", "`alphav_deg`"),
+    ] {
+        let o = stallfit(
+            &[
+                "model",
+                "--alpha0-deg",
+                alpha0,
+                "--alphav-deg",
+                alphav,
+                "--k",
+                k,
+                "--out",
+                "out.csv",
+            ],
+            dir.path(),
+        );
+        assert!(!o.status.success());
+        assert!(stderr(&o).contains(named), "{}", stderr(&o));
+        assert!(!dir.path().join("out.csv").exists());
+    }
+}
+
+#[test]
+fn a_broken_fit_file_is_named_with_its_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        (TABLE5.replace("r12 =", "r21 ="), "r21"),
+        (TABLE5.replace("s3 = 0.0\n", ""), "s3"),
+        (
+            TABLE5.replace("stall_angle_deg = 10.0", "stall_angle_deg = -5"),
+            "lift.stall_angle_deg",
+        ),
+        (
+            TABLE5.replace("r_parabolas = \"lift\"", "r_parabolas = \"lfit\""),
+            "lfit",
+        ),
+    ];
+    for (i, (text, named)) in cases.iter().enumerate() {
+        let name = format!("bad{i}.toml");
+        std::fs::write(dir.path().join(&name), text).unwrap();
+        let o = stallfit(
+            &["tables", "7", "--fit", &name, "--out", "t7.csv"],
+            dir.path(),
+        );
+        assert!(!o.status.success(), "case {i} accepted");
+        let e = stderr(&o);
+        assert!(e.contains(named) && e.contains(&name), "case {i}: {e}");
+        assert!(!dir.path().join("t7.csv").exists());
+    }
+}
+
+#[test]
+fn out_never_overwrites_without_force() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(&["tables", "6", "--out", "t6.csv"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let first = std::fs::read_to_string(dir.path().join("t6.csv")).unwrap();
+    assert!(first.starts_with("case,alpha0_deg,alphav_deg,k\n1,9.8,9.9,0.104\n"));
+    let o = stallfit(
+        &["tables", "6", "--out", "t6.csv", "--format", "md"],
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("--force"));
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("t6.csv")).unwrap(),
+        first
+    );
+    let o = stallfit(
+        &[
+            "tables", "6", "--out", "t6.csv", "--format", "md", "--force",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success());
+    assert!(std::fs::read_to_string(dir.path().join("t6.csv"))
+        .unwrap()
+        .starts_with("| case |"));
+}
