@@ -1,7 +1,11 @@
-//! Signals: the harmonic representation of periodic loops.
+//! Signals: loop ingest and Fourier harmonic extraction (the first stage of the pipeline).
 //!
-//! Loop ingest and harmonic extraction from measured data build on [`HarmonicSet`].
+//! Phases are radians; a harmonic set is referenced to the pitch motion
+//! `α = α0 + αv sin φ` (DESIGN.md).
 
+pub mod fourier;
 mod harmonic_set;
+pub mod ingest;
 
+pub use fourier::FourierSeries;
 pub use harmonic_set::HarmonicSet;
