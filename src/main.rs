@@ -2,8 +2,9 @@
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use stallfit::aero::{FitTable, PitchOscillation};
+use stallfit::aero::{synthesize, FitTable, PitchOscillation, SynthLayout, SynthSettings};
 use stallfit::report::{self, write_atomically, OutputFormat, Table};
+use stallfit::signal::extract::{extract_harmonics, ExtractionSettings};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -39,8 +40,88 @@ struct Output {
     force: bool,
 }
 
+#[derive(Clone, Copy, ValueEnum)]
+enum Layout {
+    /// phase_deg, alpha_deg, cl, cm
+    Phase,
+    /// time_s, alpha_deg, cl, cm (needs --semichord-m and --speed-mps)
+    Time,
+    /// alpha_deg, cl, cm for one cycle in traversal order
+    Traced,
+}
+
 #[derive(Subcommand)]
 enum Command {
+    /// Fourier harmonics (mean, sine and cosine) of measured loops, referenced to the pitch.
+    Harmonics {
+        /// Loop files (CSV with a header: phase_deg or time_s or neither, alpha_deg, cl, cm...).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Mean angle of the motion, degrees (else from the alpha column).
+        #[arg(long, allow_hyphen_values = true)]
+        alpha0_deg: Option<f64>,
+        /// Amplitude of the motion, degrees (else from the alpha column).
+        #[arg(long, allow_hyphen_values = true)]
+        alphav_deg: Option<f64>,
+        /// Coefficient columns to analyse, comma-separated (default: all of cl, cm, cn, cd, cc, ct).
+        #[arg(long, value_delimiter = ',')]
+        column: Vec<String>,
+        /// Number of harmonics.
+        #[arg(long, default_value_t = 2)]
+        harmonics: usize,
+        /// Reduced frequency of the records, when known.
+        #[arg(long)]
+        k: Option<f64>,
+        /// Semi-chord b in metres (with --speed-mps: k from a time history's frequency).
+        #[arg(long)]
+        semichord_m: Option<f64>,
+        /// Flow speed U in m/s.
+        #[arg(long)]
+        speed_mps: Option<f64>,
+        #[command(flatten)]
+        output: Output,
+    },
+    /// Synthetic loops from a fit file (phase or time history, or a traced loop).
+    Synth {
+        /// Fit file (TOML); the published Table 5 set when omitted.
+        #[arg(long)]
+        fit: Option<PathBuf>,
+        /// Mean angle of attack, degrees.
+        #[arg(long, allow_hyphen_values = true)]
+        alpha0_deg: f64,
+        /// Pitch amplitude, degrees.
+        #[arg(long, allow_hyphen_values = true)]
+        alphav_deg: f64,
+        /// Reduced frequency.
+        #[arg(long, allow_hyphen_values = true)]
+        k: f64,
+        /// Number of cycles.
+        #[arg(long, default_value_t = 3)]
+        cycles: usize,
+        /// Samples per cycle.
+        #[arg(long, default_value_t = 64)]
+        samples_per_cycle: usize,
+        /// Standard deviation of Gaussian noise on cl and cm.
+        #[arg(long, default_value_t = 0.0)]
+        noise: f64,
+        /// Random jitter of the sample phases, as a fraction of the step (0 = uniform).
+        #[arg(long, default_value_t = 0.0)]
+        jitter: f64,
+        /// Seed of the random numbers.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Layout of the record.
+        #[arg(long, value_enum, default_value = "phase")]
+        layout: Layout,
+        /// Semi-chord b in metres (time layout).
+        #[arg(long)]
+        semichord_m: Option<f64>,
+        /// Flow speed U in m/s (time layout).
+        #[arg(long)]
+        speed_mps: Option<f64>,
+        #[command(flatten)]
+        output: Output,
+    },
     /// C_L and C_M harmonics (or a reconstructed loop) of the 2-D ONERA model in pure pitch.
     Model {
         /// Fit file (TOML); the published Table 5 set when omitted.
@@ -114,6 +195,76 @@ fn run(cli: Cli) -> Result<()> {
                 None => report::model::model_harmonics_table(&fit, &osc),
             };
             emit(&table, &output)
+        }
+        Command::Harmonics {
+            files,
+            alpha0_deg,
+            alphav_deg,
+            column,
+            harmonics,
+            k,
+            semichord_m,
+            speed_mps,
+            output,
+        } => {
+            if let Some(k) = k {
+                if !(k.is_finite() && k > 0.0) {
+                    bail!("parameter `k` = {k}: the reduced frequency must be positive");
+                }
+            }
+            let settings = ExtractionSettings {
+                harmonics,
+                coefficients: column,
+                alpha0_rad: alpha0_deg.map(f64::to_radians),
+                alphav_rad: alphav_deg.map(f64::to_radians),
+                semichord_m,
+                speed_mps,
+                ..Default::default()
+            };
+            let results = files
+                .iter()
+                .map(|f| extract_harmonics(f, &settings))
+                .collect::<Result<Vec<_>, _>>()?;
+            emit(&report::harmonics::harmonics_table(&results, k), &output)
+        }
+        Command::Synth {
+            fit,
+            alpha0_deg,
+            alphav_deg,
+            k,
+            cycles,
+            samples_per_cycle,
+            noise,
+            jitter,
+            seed,
+            layout,
+            semichord_m,
+            speed_mps,
+            output,
+        } => {
+            let fit = load_fit(fit.as_deref())?;
+            let osc = PitchOscillation::from_degrees(alpha0_deg, alphav_deg, k)?;
+            let layout = match layout {
+                Layout::Phase => SynthLayout::Phase,
+                Layout::Traced => SynthLayout::Traced,
+                Layout::Time => match (semichord_m, speed_mps) {
+                    (Some(semichord_m), Some(speed_mps)) => SynthLayout::Time {
+                        semichord_m,
+                        speed_mps,
+                    },
+                    _ => bail!("--layout time needs --semichord-m and --speed-mps"),
+                },
+            };
+            let settings = SynthSettings {
+                layout,
+                cycles,
+                samples_per_cycle,
+                noise,
+                jitter,
+                seed,
+            };
+            let samples = synthesize(&fit.model(), &osc, &settings)?;
+            emit(&report::model::synth_table(&samples, layout), &output)
         }
         Command::Tables {
             number,

@@ -9,6 +9,7 @@ mod motion;
 mod onera;
 mod scalar;
 mod static_curve;
+mod synth;
 pub mod theodorsen;
 
 pub use coefficients::{LinearCoefficients, R3Form, RParabolas, RValues};
@@ -24,3 +25,4 @@ pub use onera::{
 };
 pub use scalar::{constant, Scalar};
 pub use static_curve::{StallDeviation, StaticCurve};
+pub use synth::{synthesize, SynthLayout, SynthSample, SynthSettings};

@@ -3,6 +3,7 @@
 //! Phases are radians; a harmonic set is referenced to the pitch motion
 //! `α = α0 + αv sin φ` (DESIGN.md).
 
+pub mod extract;
 pub mod fourier;
 mod harmonic_set;
 pub mod ingest;

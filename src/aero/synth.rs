@@ -1,0 +1,145 @@
+//! Synthetic loops from a model: the bundled examples and the round-trip tests' data.
+
+use super::motion::PitchOscillation;
+use super::onera::AirfoilModel;
+use crate::error::{invalid, Result};
+use rand::SeedableRng;
+use rand_distr::{Distribution, Normal, Uniform};
+use std::f64::consts::{FRAC_PI_2, TAU};
+
+/// How synthetic samples are laid out.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SynthLayout {
+    /// A phase history (`phase_deg`).
+    Phase,
+    /// A time history (`time_s`), for a semi-chord `b` (m) and flow speed `U` (m/s):
+    /// `t = phase / ω` with `ω = k U / b`.
+    Time {
+        /// Semi-chord `b`, metres.
+        semichord_m: f64,
+        /// Flow speed `U`, m/s.
+        speed_mps: f64,
+    },
+    /// A traced loop: one cycle in traversal order from the minimum angle, no abscissa.
+    Traced,
+}
+
+/// Settings of a synthetic record.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SynthSettings {
+    /// Layout of the record.
+    pub layout: SynthLayout,
+    /// Number of cycles (1 for traced loops).
+    pub cycles: usize,
+    /// Samples per cycle.
+    pub samples_per_cycle: usize,
+    /// Standard deviation of the Gaussian noise added to each coefficient.
+    pub noise: f64,
+    /// Random jitter of the sample phases, as a fraction of the sample step (0: uniform).
+    pub jitter: f64,
+    /// Seed of the random numbers (noise and jitter).
+    pub seed: u64,
+}
+
+impl Default for SynthSettings {
+    fn default() -> Self {
+        Self {
+            layout: SynthLayout::Phase,
+            cycles: 3,
+            samples_per_cycle: 64,
+            noise: 0.0,
+            jitter: 0.0,
+            seed: 1,
+        }
+    }
+}
+
+/// One synthetic sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SynthSample {
+    /// Phase `kτ` of the pitch motion, radians (starting at -π/2, the minimum angle).
+    pub phase_rad: f64,
+    /// Time, seconds, for the time layout.
+    pub time_s: Option<f64>,
+    /// Angle of attack, radians.
+    pub alpha_rad: f64,
+    /// Lift coefficient (with noise).
+    pub cl: f64,
+    /// Quarter-chord moment coefficient (with noise).
+    pub cm: f64,
+}
+
+/// Samples the model's loop for `osc` as `settings` asks.
+pub fn synthesize(
+    model: &AirfoilModel,
+    osc: &PitchOscillation,
+    settings: &SynthSettings,
+) -> Result<Vec<SynthSample>> {
+    if settings.samples_per_cycle < 4 {
+        return Err(invalid(
+            "samples_per_cycle",
+            settings.samples_per_cycle as f64,
+            "at least 4 samples per cycle",
+        ));
+    }
+    if settings.cycles == 0 {
+        return Err(invalid("cycles", 0.0, "at least one cycle"));
+    }
+    if !(settings.noise >= 0.0 && settings.noise.is_finite()) {
+        return Err(invalid(
+            "noise",
+            settings.noise,
+            "must be a non-negative number",
+        ));
+    }
+    if !(0.0..1.0).contains(&settings.jitter) {
+        return Err(invalid("jitter", settings.jitter, "must lie in [0, 1)"));
+    }
+    let omega = match settings.layout {
+        SynthLayout::Time {
+            semichord_m,
+            speed_mps,
+        } => {
+            for (n, v) in [("semichord_m", semichord_m), ("speed_mps", speed_mps)] {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(invalid(n, v, "must be a positive number"));
+                }
+            }
+            Some(osc.reduced_frequency * speed_mps / semichord_m)
+        }
+        _ => None,
+    };
+    let cycles = if settings.layout == SynthLayout::Traced {
+        1
+    } else {
+        settings.cycles
+    };
+    let r = model.pitch_response(osc.alpha0_rad, osc.alphav_rad, osc.reduced_frequency);
+    let mut rng = rand::rngs::StdRng::seed_from_u64(settings.seed);
+    let noise = Normal::new(0.0, settings.noise.max(f64::MIN_POSITIVE)).expect("valid normal");
+    let jitter = Uniform::new(-0.5, 0.5).expect("valid range");
+    let n = settings.samples_per_cycle;
+    let step = TAU / n as f64;
+    let mut out = Vec::with_capacity(cycles * n);
+    for j in 0..cycles * n {
+        let u = if settings.jitter > 0.0 {
+            jitter.sample(&mut rng)
+        } else {
+            0.0
+        };
+        let phase = -FRAC_PI_2 + step * (j as f64 + settings.jitter * u);
+        let (e1, e2) = if settings.noise > 0.0 {
+            (noise.sample(&mut rng), noise.sample(&mut rng))
+        } else {
+            (0.0, 0.0)
+        };
+        out.push(SynthSample {
+            phase_rad: phase,
+            time_s: omega.map(|w| (phase + FRAC_PI_2) / w),
+            alpha_rad: r.alpha.at_phase(phase),
+            cl: r.lift.total.evaluate(phase) + e1,
+            cm: r.moment.total.evaluate(phase) + e2,
+        });
+    }
+    Ok(out)
+}
