@@ -161,7 +161,7 @@ pub fn fit_cycle(
         let basis = if j == 0 {
             1.0
         } else {
-            let h = ((j + 1) / 2) as f64;
+            let h = j.div_ceil(2) as f64;
             if j % 2 == 1 {
                 (h * phases[i]).sin()
             } else {
@@ -182,7 +182,8 @@ pub fn fit_cycle(
         dmin = dmin.min(d);
         dmax = dmax.max(d);
     }
-    if !(dmin > 1e-7 * dmax) {
+    // Written so that a NaN pivot also counts as rank deficient.
+    if dmin.is_nan() || dmin <= 1e-7 * dmax {
         return None;
     }
     let x = a.qr().solve_lstsq(&b);
