@@ -21,6 +21,7 @@ pub enum SynthLayout {
         speed_mps: f64,
     },
     /// A traced loop: one cycle in traversal order from the minimum angle, no abscissa.
+    /// Jitter leaves the two turning points in place, as a tracing of a loop's ends would.
     Traced,
 }
 
@@ -122,7 +123,10 @@ pub fn synthesize(
     let step = TAU / n as f64;
     let mut out = Vec::with_capacity(cycles * n);
     for j in 0..cycles * n {
-        let u = if settings.jitter > 0.0 {
+        // A traced loop always has its two turning points (where α alone cannot tell the
+        // upstroke from the downstroke); the points between them are jittered.
+        let turning = settings.layout == SynthLayout::Traced && (j == 0 || 2 * j == n);
+        let u = if settings.jitter > 0.0 && !turning {
             jitter.sample(&mut rng)
         } else {
             0.0

@@ -59,6 +59,17 @@ impl<T: Into<Cell>> From<Option<T>> for Cell {
     }
 }
 
+/// Shortest text that reads back as the same `f64`, in exponent form for very small or
+/// very large magnitudes.
+fn full_precision(x: f64) -> String {
+    let a = x.abs();
+    if a != 0.0 && !(1e-4..1e15).contains(&a) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 /// A table with named columns: what every data-producing command prints.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
@@ -101,7 +112,7 @@ impl Table {
         for row in &self.rows {
             w.write_record(row.iter().map(|c| match c {
                 Cell::Text(s) => s.clone(),
-                Cell::Number(x) => format!("{x}"),
+                Cell::Number(x) => full_precision(*x),
                 Cell::Empty => String::new(),
             }))
             .expect("write to memory");

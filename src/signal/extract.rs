@@ -493,6 +493,7 @@ fn time_history(
     let mut prev: Option<(f64, f64)> = None;
     let mut crossings: Vec<f64> = Vec::new();
     let mut periods = (f64::INFINITY, 0.0f64);
+    let mut period_sum = 0.0;
     let mut dropped_head = false;
     while reader.next_sample(&mut sample)? {
         if sample.alpha < mid - band {
@@ -502,8 +503,15 @@ fn time_history(
             if let Some((t0, a0)) = prev {
                 let tc = t0 + (mid - a0) / (sample.alpha - a0) * (sample.abscissa - t0);
                 if let Some(&start) = crossings.last() {
-                    let period = tc - start;
+                    let period = refine_period(
+                        &buf.abscissa,
+                        &buf.alpha,
+                        start,
+                        tc - start,
+                        settings.harmonics,
+                    );
                     periods = (periods.0.min(period), periods.1.max(period));
+                    period_sum += period;
                     let phases: Vec<f64> = buf
                         .abscissa
                         .iter()
@@ -549,7 +557,7 @@ fn time_history(
         ));
     }
     let cycles = acc.cycles();
-    let frequency = cycles as f64 / (crossings[crossings.len() - 1] - crossings[0]);
+    let frequency = cycles as f64 / period_sum;
     let k = match (settings.semichord_m, settings.speed_mps) {
         (Some(b), Some(u)) => Some(TAU * frequency * b / u),
         _ => None,
@@ -567,6 +575,60 @@ fn time_history(
         partial_cycles_dropped: dropped_head as usize + dropped_tail as usize,
         coefficients,
     })
+}
+
+/// Refines the period of one cycle of a time history by Gauss-Newton on the fit of α:
+/// α(t) ≈ Fourier series in `φ = 2π (t - start) / T`, with the series' coefficients and `T`
+/// as unknowns (the crossing times only start it). The phase offset left is removed later by
+/// turning the harmonics so that α is a pure sine. Returns `period0` if the fit fails.
+fn refine_period(times: &[f64], alpha: &[f64], start: f64, period0: f64, harmonics: usize) -> f64 {
+    use faer::prelude::*;
+    use faer::Mat;
+    let n = times.len();
+    let m = 1 + 2 * harmonics;
+    if n <= m + 1 {
+        return period0;
+    }
+    let mut period = period0;
+    for _ in 0..8 {
+        let phases: Vec<f64> = times.iter().map(|t| TAU * (t - start) / period).collect();
+        let Some(fit) = fit_cycle(&phases, alpha, &vec![1.0; n], harmonics) else {
+            return period0;
+        };
+        let a = &fit.series;
+        // Columns: the Fourier basis, then d(series)/dT = Σ m (s_m cos mφ - c_m sin mφ) (-φ/T).
+        let design = Mat::<f64>::from_fn(n, m + 1, |i, j| {
+            let phi = phases[i];
+            if j == 0 {
+                1.0
+            } else if j <= 2 * harmonics {
+                let h = j.div_ceil(2) as f64;
+                if j % 2 == 1 {
+                    (h * phi).sin()
+                } else {
+                    (h * phi).cos()
+                }
+            } else {
+                let mut d = 0.0;
+                for (k, (s, c)) in a.sin.iter().zip(&a.cos).enumerate() {
+                    let h = (k + 1) as f64;
+                    d += h * (s * (h * phi).cos() - c * (h * phi).sin());
+                }
+                -d * phi / period
+            }
+        });
+        let residual = Mat::<f64>::from_fn(n, 1, |i, _| alpha[i] - a.evaluate(phases[i]));
+        let step = design.qr().solve_lstsq(&residual);
+        let dt = step[(m, 0)];
+        if !dt.is_finite() || dt.abs() > 0.05 * period {
+            return period0;
+        }
+        period += dt;
+        if dt.abs() < 1e-14 * period {
+            break;
+        }
+    }
+    period
 }
 
 fn traced_loop(mut reader: LoopReader, settings: &ExtractionSettings) -> Result<LoopHarmonics> {
