@@ -168,3 +168,103 @@ fn out_never_overwrites_without_force() {
         .unwrap()
         .starts_with("| case |"));
 }
+
+#[test]
+fn synth_then_harmonics_round_trips_through_the_binary() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(
+        &[
+            "synth",
+            "--alpha0-deg",
+            "14.9",
+            "--alphav-deg",
+            "9.9",
+            "--k",
+            "0.153",
+            "--layout",
+            "time",
+            "--semichord-m",
+            "0.305",
+            "--speed-mps",
+            "12",
+            "--cycles",
+            "4",
+            "--out",
+            "loop.csv",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = stallfit(
+        &[
+            "harmonics",
+            "loop.csv",
+            "--semichord-m",
+            "0.305",
+            "--speed-mps",
+            "12",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(lines[0].starts_with("file,coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2"));
+    let cells: Vec<&str> = lines[1].split(',').collect();
+    assert_eq!(cells[1], "cl");
+    // Case 5 of Table 6 (α0 14.9°, αv 9.9°, k 0.153); thesis Table 7 analytical
+    // C_L: 0.764 0.620 0.468 0.051 0.009 (within the 0.0025 of the model's reproduction).
+    let num = |i: usize| cells[i].parse::<f64>().unwrap();
+    assert!(
+        (num(2) - 14.9).abs() < 1e-9
+            && (num(3) - 9.9).abs() < 1e-9
+            && (num(4) - 0.153).abs() < 1e-9
+    );
+    for (i, thesis) in [0.764, 0.620, 0.468, 0.051, 0.009].iter().enumerate() {
+        assert!(
+            (num(5 + i) - thesis).abs() < 0.0025,
+            "coefficient {i}: {}",
+            num(5 + i)
+        );
+    }
+}
+
+#[test]
+fn harmonics_refuses_a_bad_file_and_names_it() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("bad.csv"), "phase_deg,cl\n0,1\n10,zz\n").unwrap();
+    let o = stallfit(&["harmonics", "bad.csv", "--out", "h.csv"], dir.path());
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(
+        e.contains("bad.csv") && e.contains("line 3") && e.contains("`cl`"),
+        "{e}"
+    );
+    assert!(!dir.path().join("h.csv").exists());
+}
+
+#[test]
+fn bundled_synthetic_examples_are_what_synth_makes() {
+    // data/synthetic/case1_phase_exact.csv is `stallfit synth` output (data/synthetic/make.sh):
+    // regenerating it gives the same bytes.
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(
+        &[
+            "synth",
+            "--alpha0-deg",
+            "9.8",
+            "--alphav-deg",
+            "9.9",
+            "--k",
+            "0.104",
+            "--cycles",
+            "3",
+            "--samples-per-cycle",
+            "64",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success());
+    let bundled = include_str!("../data/synthetic/case1_phase_exact.csv");
+    assert_eq!(stdout(&o), bundled);
+}

@@ -15,7 +15,9 @@
 //! (standard error of the mean) is the uncertainty, or the least-squares standard error when
 //! there is one cycle. Memory is one cycle, except for traced loops (one loop).
 
-use super::fourier::{fit_cycle, phase_weights, CycleFit, FourierSeries, UniformCycleFft};
+use super::fourier::{
+    fit_cycle, phase_weights, CycleDesign, CycleFit, FourierSeries, UniformCycleFft,
+};
 use super::ingest::{Abscissa, LoopReader, Sample};
 use crate::error::{Error, Result};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
@@ -157,12 +159,62 @@ struct CycleResult {
     fits: Vec<CycleFit>,
 }
 
+/// Running mean and scatter of one signal's cycle fits (Welford's update), so that memory
+/// does not grow with the number of cycles.
+#[derive(Default)]
+struct RunningSeries {
+    cycles: usize,
+    mean: Vec<f64>,
+    m2: Vec<f64>,
+    /// Least-squares standard errors of the first cycle (used when there is only one).
+    first_standard_error: Vec<f64>,
+    weighted_ssr: f64,
+    samples: usize,
+}
+
+impl RunningSeries {
+    fn add(&mut self, fit: &CycleFit) {
+        let x = fit.series.to_vec();
+        if self.cycles == 0 {
+            self.mean = vec![0.0; x.len()];
+            self.m2 = vec![0.0; x.len()];
+            self.first_standard_error = fit.standard_error.clone();
+        }
+        self.cycles += 1;
+        let n = self.cycles as f64;
+        for ((m, m2), xi) in self.mean.iter_mut().zip(&mut self.m2).zip(&x) {
+            let d = xi - *m;
+            *m += d / n;
+            *m2 += d * (xi - *m);
+        }
+        self.weighted_ssr += fit.rms_residual.powi(2) * fit.samples as f64;
+        self.samples += fit.samples;
+    }
+
+    fn series(&self) -> FourierSeries {
+        FourierSeries::from_slice(&self.mean)
+    }
+
+    /// Standard error of the mean over cycles, or the least-squares one for a single cycle.
+    fn standard_error(&self) -> Vec<f64> {
+        let n = self.cycles;
+        if n >= 2 {
+            self.m2
+                .iter()
+                .map(|m2| (m2 / (n - 1) as f64 / n as f64).sqrt())
+                .collect()
+        } else {
+            self.first_standard_error.clone()
+        }
+    }
+}
+
 /// Accumulates cycle results into averages and scatter.
 struct Accumulator {
     names: Vec<String>,
     harmonics: usize,
-    alpha: Vec<FourierSeries>,
-    fits: Vec<Vec<CycleFit>>,
+    alpha: RunningSeries,
+    fits: Vec<RunningSeries>,
     fft: Option<(usize, UniformCycleFft)>,
 }
 
@@ -172,8 +224,8 @@ impl Accumulator {
         Self {
             names,
             harmonics,
-            alpha: Vec::new(),
-            fits: vec![Vec::new(); n],
+            alpha: RunningSeries::default(),
+            fits: (0..n).map(|_| RunningSeries::default()).collect(),
             fft: None,
         }
     }
@@ -208,15 +260,16 @@ impl Accumulator {
                 .all(|(j, p)| (p - phases[0] - step * j as f64).abs() < 1e-9)
         };
         let weights = phase_weights(phases);
+        let design = CycleDesign::new(phases, &weights, h).ok_or_else(|| {
+            data_error(
+                path,
+                line,
+                "the cycle's phases do not determine the harmonics (too few distinct phases)"
+                    .into(),
+            )
+        })?;
         let mut one = |values: &[f64]| -> Result<CycleFit> {
-            let ls = fit_cycle(phases, values, &weights, h).ok_or_else(|| {
-                data_error(
-                    path,
-                    line,
-                    "the cycle's phases do not determine the harmonics (too few distinct phases)"
-                        .into(),
-                )
-            })?;
+            let ls = design.fit(values);
             if !grid {
                 return Ok(ls);
             }
@@ -246,68 +299,34 @@ impl Accumulator {
 
     fn add(&mut self, r: CycleResult) {
         if let Some(a) = r.alpha {
-            self.alpha.push(a);
+            self.alpha.add(&CycleFit {
+                series: a,
+                rms_residual: 0.0,
+                standard_error: Vec::new(),
+                samples: 0,
+            });
         }
-        for (store, f) in self.fits.iter_mut().zip(r.fits) {
-            store.push(f);
+        for (store, f) in self.fits.iter_mut().zip(&r.fits) {
+            store.add(f);
         }
     }
 
     fn cycles(&self) -> usize {
-        self.fits.first().map_or(0, Vec::len)
+        self.fits.first().map_or(0, |f| f.cycles)
     }
 
     /// Averages: (α series, coefficient harmonics).
     fn finish(self) -> (Option<FourierSeries>, Vec<CoefficientHarmonics>) {
-        let mean_series = |list: &[FourierSeries]| -> FourierSeries {
-            let m = list[0].to_vec().len();
-            let mut acc = vec![0.0; m];
-            for s in list {
-                for (a, x) in acc.iter_mut().zip(s.to_vec()) {
-                    *a += x;
-                }
-            }
-            acc.iter_mut().for_each(|a| *a /= list.len() as f64);
-            FourierSeries::from_slice(&acc)
-        };
-        let alpha = (!self.alpha.is_empty()).then(|| mean_series(&self.alpha));
+        let alpha = (self.alpha.cycles > 0).then(|| self.alpha.series());
         let coefficients = self
             .names
             .into_iter()
             .zip(self.fits)
-            .map(|(name, fits)| {
-                let series_list: Vec<FourierSeries> =
-                    fits.iter().map(|f| f.series.clone()).collect();
-                let series = mean_series(&series_list);
-                let n = fits.len();
-                let standard_error = if n >= 2 {
-                    let mean = series.to_vec();
-                    (0..mean.len())
-                        .map(|j| {
-                            let var = series_list
-                                .iter()
-                                .map(|s| (s.to_vec()[j] - mean[j]).powi(2))
-                                .sum::<f64>()
-                                / (n - 1) as f64;
-                            (var / n as f64).sqrt()
-                        })
-                        .collect()
-                } else {
-                    fits[0].standard_error.clone()
-                };
-                let total: usize = fits.iter().map(|f| f.samples).sum();
-                let rms_residual = (fits
-                    .iter()
-                    .map(|f| f.rms_residual.powi(2) * f.samples as f64)
-                    .sum::<f64>()
-                    / total as f64)
-                    .sqrt();
-                CoefficientHarmonics {
-                    name,
-                    series,
-                    standard_error,
-                    rms_residual,
-                }
+            .map(|(name, run)| CoefficientHarmonics {
+                name,
+                series: run.series(),
+                standard_error: run.standard_error(),
+                rms_residual: (run.weighted_ssr / run.samples.max(1) as f64).sqrt(),
             })
             .collect();
         (alpha, coefficients)
@@ -459,7 +478,7 @@ fn time_history(
     let (mut amin, mut amax) = (f64::INFINITY, f64::NEG_INFINITY);
     let mut last_t = f64::NEG_INFINITY;
     let mut count = 0usize;
-    while reader.next_sample(&mut sample)? {
+    while reader.next_motion(&mut sample)? {
         if sample.abscissa <= last_t {
             return Err(data_error(
                 path,

@@ -142,6 +142,106 @@ pub fn phase_weights(phases: &[f64]) -> Vec<f64> {
     w
 }
 
+/// The Fourier basis `1, sin φ, cos φ, ..., sin Hφ, cos Hφ` at one phase, by the angle-addition
+/// recurrence (one `sin_cos` per phase).
+fn basis_row(phi: f64, harmonics: usize, out: &mut [f64]) {
+    let (s1, c1) = phi.sin_cos();
+    out[0] = 1.0;
+    let (mut s, mut c) = (s1, c1);
+    for m in 0..harmonics {
+        out[1 + 2 * m] = s;
+        out[2 + 2 * m] = c;
+        (s, c) = (s * c1 + c * s1, c * c1 - s * s1);
+    }
+}
+
+/// The weighted least-squares problem of one cycle, factored once and solved for any number
+/// of signals sampled at the same phases.
+pub struct CycleDesign {
+    /// Design matrix scaled by the square roots of the weights (n × (2H+1)).
+    a: Mat<f64>,
+    qr: faer::linalg::solvers::Qr<f64>,
+    /// Diagonal of `(Aᵀ W A)⁻¹`.
+    inverse_diagonal: Vec<f64>,
+    sqrt_w: Vec<f64>,
+    weights: Vec<f64>,
+    harmonics: usize,
+}
+
+impl CycleDesign {
+    /// Builds and factors the problem; `None` when there are no more samples than
+    /// coefficients or the phases do not determine them (rank deficient).
+    pub fn new(phases: &[f64], weights: &[f64], harmonics: usize) -> Option<Self> {
+        let n = phases.len();
+        let m = 1 + 2 * harmonics;
+        if n <= m || weights.len() != n {
+            return None;
+        }
+        let sqrt_w: Vec<f64> = weights.iter().map(|w| w.sqrt()).collect();
+        let mut a = Mat::<f64>::zeros(n, m);
+        let mut row = vec![0.0; m];
+        for i in 0..n {
+            basis_row(phases[i], harmonics, &mut row);
+            for j in 0..m {
+                a[(i, j)] = sqrt_w[i] * row[j];
+            }
+        }
+        let normal = a.transpose() * &a;
+        let llt = normal.llt(faer::Side::Lower).ok()?;
+        // Rank check: a well-posed fit has a normal matrix whose Cholesky factor has no tiny
+        // pivot relative to the largest.
+        let l = llt.L();
+        let (mut dmin, mut dmax) = (f64::INFINITY, 0.0f64);
+        for j in 0..m {
+            let d = l[(j, j)].abs();
+            dmin = dmin.min(d);
+            dmax = dmax.max(d);
+        }
+        // Written so that a NaN pivot also counts as rank deficient.
+        if dmin.is_nan() || dmin <= 1e-7 * dmax {
+            return None;
+        }
+        let inv = llt.solve(Mat::<f64>::identity(m, m));
+        let inverse_diagonal = (0..m).map(|j| inv[(j, j)]).collect();
+        let qr = a.qr();
+        Some(Self {
+            a,
+            qr,
+            inverse_diagonal,
+            sqrt_w,
+            weights: weights.to_vec(),
+            harmonics,
+        })
+    }
+
+    /// Fits one signal sampled at the design's phases.
+    pub fn fit(&self, values: &[f64]) -> CycleFit {
+        let n = self.sqrt_w.len();
+        let m = 1 + 2 * self.harmonics;
+        let b = Mat::<f64>::from_fn(n, 1, |i, _| self.sqrt_w[i] * values[i]);
+        let x = self.qr.solve_lstsq(&b);
+        let coeffs: Vec<f64> = (0..m).map(|j| x[(j, 0)]).collect();
+        let fitted = &self.a * &x;
+        let mut ssr = 0.0;
+        for i in 0..n {
+            let r = b[(i, 0)] - fitted[(i, 0)];
+            ssr += r * r;
+        }
+        let wsum: f64 = self.weights.iter().sum();
+        let sigma2 = ssr / (n - m) as f64;
+        CycleFit {
+            series: FourierSeries::from_slice(&coeffs),
+            rms_residual: (ssr / wsum).sqrt(),
+            standard_error: self
+                .inverse_diagonal
+                .iter()
+                .map(|d| (sigma2 * d).max(0.0).sqrt())
+                .collect(),
+            samples: n,
+        }
+    }
+}
+
 /// Weighted least-squares Fourier fit of `values` at `phases` (radians, any order) with
 /// `harmonics` harmonics. Needs more samples than coefficients; returns `None` when the
 /// design is rank deficient (too few distinct phases).
@@ -151,62 +251,10 @@ pub fn fit_cycle(
     weights: &[f64],
     harmonics: usize,
 ) -> Option<CycleFit> {
-    let n = phases.len();
-    let m = 1 + 2 * harmonics;
-    if n <= m || values.len() != n || weights.len() != n {
+    if values.len() != phases.len() {
         return None;
     }
-    let sw: Vec<f64> = weights.iter().map(|w| w.sqrt()).collect();
-    let a = Mat::<f64>::from_fn(n, m, |i, j| {
-        let basis = if j == 0 {
-            1.0
-        } else {
-            let h = j.div_ceil(2) as f64;
-            if j % 2 == 1 {
-                (h * phases[i]).sin()
-            } else {
-                (h * phases[i]).cos()
-            }
-        };
-        sw[i] * basis
-    });
-    let b = Mat::<f64>::from_fn(n, 1, |i, _| sw[i] * values[i]);
-    let normal = a.transpose() * &a;
-    let llt = normal.llt(faer::Side::Lower).ok()?;
-    // Rank check: a well-posed fit has a normal matrix whose Cholesky factor has no tiny
-    // pivot relative to the largest.
-    let l = llt.L();
-    let (mut dmin, mut dmax) = (f64::INFINITY, 0.0f64);
-    for j in 0..m {
-        let d = l[(j, j)].abs();
-        dmin = dmin.min(d);
-        dmax = dmax.max(d);
-    }
-    // Written so that a NaN pivot also counts as rank deficient.
-    if dmin.is_nan() || dmin <= 1e-7 * dmax {
-        return None;
-    }
-    let x = a.qr().solve_lstsq(&b);
-    let coeffs: Vec<f64> = (0..m).map(|j| x[(j, 0)]).collect();
-    let series = FourierSeries::from_slice(&coeffs);
-    let mut ssr = 0.0;
-    let mut wsum = 0.0;
-    for i in 0..n {
-        let r = values[i] - series.evaluate(phases[i]);
-        ssr += weights[i] * r * r;
-        wsum += weights[i];
-    }
-    let sigma2 = ssr / (n - m) as f64;
-    let inv = llt.solve(Mat::<f64>::identity(m, m));
-    let standard_error = (0..m)
-        .map(|j| (sigma2 * inv[(j, j)]).max(0.0).sqrt())
-        .collect();
-    Some(CycleFit {
-        series,
-        rms_residual: (ssr / wsum).sqrt(),
-        standard_error,
-        samples: n,
-    })
+    CycleDesign::new(phases, weights, harmonics).map(|d| d.fit(values))
 }
 
 /// FFT of samples at the uniform phases `phase0 + 2π j / n` over exactly one cycle.

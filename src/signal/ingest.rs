@@ -230,6 +230,16 @@ impl LoopReader {
 
     /// Reads the next row into `out`; `false` at the end of the file.
     pub fn next_sample(&mut self, out: &mut Sample) -> Result<bool> {
+        self.read(out, true)
+    }
+
+    /// Reads the next row's abscissa and angle of attack only (`out.values` is left empty):
+    /// the cheap first pass over a time history.
+    pub fn next_motion(&mut self, out: &mut Sample) -> Result<bool> {
+        self.read(out, false)
+    }
+
+    fn read(&mut self, out: &mut Sample, with_values: bool) -> Result<bool> {
         let more = self
             .reader
             .read_byte_record(&mut self.record)
@@ -251,6 +261,9 @@ impl LoopReader {
             None => f64::NAN,
         };
         out.values.clear();
+        if !with_values {
+            return Ok(true);
+        }
         for k in 0..self.columns.coefficients.len() {
             let i = self.columns.coefficients[k].1;
             let v = self.cell(i, line)?;
