@@ -37,7 +37,9 @@
 
 pub mod aero;
 pub mod error;
+pub mod numeric;
 pub mod report;
 pub mod signal;
+pub mod structure;
 
 pub use error::{Error, Result};

@@ -116,32 +116,6 @@ impl<T: Scalar> StaticCurve<T> {
 mod tests {
     use super::*;
 
-    /// 20-point Gauss-Legendre nodes and weights on [-1, 1] (Abramowitz & Stegun 25.4.30),
-    /// computed here by Newton iteration on P_20 so the oracle has no tabulated constants.
-    fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
-        (1..=n)
-            .map(|i| {
-                let mut x = (PI * (i as f64 - 0.25) / (n as f64 + 0.5)).cos();
-                let mut dp = 0.0;
-                for _ in 0..100 {
-                    let (mut p0, mut p1) = (1.0, x);
-                    for m in 2..=n {
-                        let p2 = ((2 * m - 1) as f64 * x * p1 - (m - 1) as f64 * p0) / m as f64;
-                        p0 = p1;
-                        p1 = p2;
-                    }
-                    dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-                    let dx = p1 / dp;
-                    x -= dx;
-                    if dx.abs() < 1e-16 {
-                        break;
-                    }
-                }
-                (x, 2.0 / ((1.0 - x * x) * dp * dp))
-            })
-            .collect()
-    }
-
     /// Fourier components (mean, sin φ, cos 2φ) of `ΔC(α0 + αv sin φ)` by quadrature of
     /// eqs 3.38-3.40 over the whole period, split at the kinks of the static curve so each
     /// piece is smooth. The kinks are found by bisection, not by `asin`.
@@ -167,7 +141,7 @@ mod tests {
             }
         }
         cuts.sort_by(|a, b| a.partial_cmp(b).unwrap());
-        let gl = gauss_legendre(20);
+        let gl = crate::numeric::gauss_legendre(20);
         let mut acc = [0.0; 3];
         for w in cuts.windows(2) {
             let (l, h) = (w[0], w[1]);

@@ -5,6 +5,58 @@
 //! motion `p = i k` and `C(ik) = F(k) + i G(k)`.
 
 use super::scalar::Scalar;
+use num_complex::Complex64;
+use serde::{Deserialize, Serialize};
+
+/// Which Theodorsen function a linear analysis uses.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TheodorsenModel {
+    /// `C(p) = (λ2 p + λ1) / (p + λ1)`, the thesis's choice (λ1 = 0.15, λ2 = 0.55).
+    SingleLag {
+        /// Pole `λ1`.
+        lambda1: f64,
+        /// High-frequency value `λ2`.
+        lambda2: f64,
+    },
+    /// `C(k) = H1(k) / (H1(k) + i H0(k))` with Hankel functions of the second kind.
+    Exact,
+}
+
+impl TheodorsenModel {
+    /// The thesis's single-lag approximation, λ1 = 0.15, λ2 = 0.55 (eq 2.19).
+    pub const THESIS_SINGLE_LAG: TheodorsenModel = TheodorsenModel::SingleLag {
+        lambda1: 0.15,
+        lambda2: 0.55,
+    };
+
+    /// `C(ik)` at reduced frequency `k > 0`.
+    pub fn at(&self, k: f64) -> Complex64 {
+        match *self {
+            TheodorsenModel::SingleLag { lambda1, lambda2 } => {
+                let (f, g) = single_lag(k, lambda1, lambda2);
+                Complex64::new(f, g)
+            }
+            TheodorsenModel::Exact => exact(k),
+        }
+    }
+
+    /// Short name: `single-lag` or `exact`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            TheodorsenModel::SingleLag { .. } => "single-lag",
+            TheodorsenModel::Exact => "exact",
+        }
+    }
+}
+
+/// The exact Theodorsen function `C(k) = H1⁽²⁾(k) / (H1⁽²⁾(k) + i H0⁽²⁾(k))`, with
+/// `Hn⁽²⁾ = Jn - i Yn` (Bessel functions from `puruspe`), for `k > 0`.
+pub fn exact(k: f64) -> Complex64 {
+    let h0 = Complex64::new(puruspe::Jn(0, k), -puruspe::Yn(0, k));
+    let h1 = Complex64::new(puruspe::Jn(1, k), -puruspe::Yn(1, k));
+    h1 / (h1 + Complex64::i() * h0)
+}
 
 /// Real and imaginary parts `(F(k), G(k))` of the single-lag Theodorsen approximation
 /// `C(ik) = (λ2 i k + λ1) / (i k + λ1)` at reduced frequency `k` (eqs 3.25-3.26):
@@ -46,6 +98,29 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn exact_function_matches_the_tabulated_values() {
+        // Theodorsen function as tabulated by Bisplinghoff, Ashley & Halfman,
+        // Aeroelasticity (1955), Table 5-1 (four decimals): k, F, G.
+        let table = [
+            (0.1, 0.8319, -0.1723),
+            (0.2, 0.7276, -0.1886),
+            (0.3, 0.6650, -0.1793),
+            (0.5, 0.5979, -0.1507),
+            (1.0, 0.5394, -0.1003),
+        ];
+        for (k, f, g) in table {
+            let c = exact(k);
+            assert!(
+                (c.re - f).abs() < 1e-4 && (c.im - g).abs() < 1e-4,
+                "C({k}) = {c}"
+            );
+        }
+        // C → 1 as k → 0 and → 1/2 as k → ∞.
+        assert!((exact(1e-4).re - 1.0).abs() < 2e-3);
+        assert!((exact(200.0).re - 0.5).abs() < 1e-3);
     }
 
     #[test]
