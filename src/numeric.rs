@@ -91,7 +91,7 @@ pub fn find_root(f: impl Fn(f64) -> f64, lo: f64, hi: f64, tol: f64) -> Result<f
     if f_hi == 0.0 {
         return Ok(hi);
     }
-    if !(f_lo * f_hi < 0.0) {
+    if f_lo.is_nan() || f_hi.is_nan() || f_lo * f_hi > 0.0 {
         return Err(RootError::NotBracketed { lo, hi, f_lo, f_hi });
     }
     let result = Executor::new(Scalar1D(f), BrentRoot::new(lo, hi, tol))
