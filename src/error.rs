@@ -44,6 +44,24 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+    /// A search found nothing in the range it was given.
+    #[error("{what}: nothing found {range}")]
+    NotFound {
+        /// What was searched for ("linear flutter (U-g, single-lag)").
+        what: String,
+        /// The range searched, in words ("below 60 m/s").
+        range: String,
+    },
+    /// An iterative solver stopped without converging.
+    #[error("{what} did not converge: residual {residual:e} after {iterations} iterations")]
+    NotConverged {
+        /// Which solve.
+        what: String,
+        /// Iterations run.
+        iterations: u64,
+        /// Residual norm at the last iterate.
+        residual: f64,
+    },
     /// The output file exists and overwriting was not allowed.
     #[error("{} exists; pass --force to overwrite it", path.display())]
     WouldOverwrite {

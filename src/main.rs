@@ -2,9 +2,12 @@
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use stallfit::aero::theodorsen::TheodorsenModel;
 use stallfit::aero::{synthesize, FitTable, PitchOscillation, SynthLayout, SynthSettings};
+use stallfit::flutter::{linear_flutter_table, LinearSettings, SectionModel};
 use stallfit::report::{self, write_atomically, OutputFormat, Table};
 use stallfit::signal::extract::{extract_harmonics, ExtractionSettings};
+use stallfit::structure::Wing;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -50,8 +53,60 @@ enum Layout {
     Traced,
 }
 
+#[derive(Clone, Copy, ValueEnum)]
+enum Theodorsen {
+    /// C(p) = (0.55 p + 0.15) / (p + 0.15), as the thesis used
+    SingleLag,
+    /// C(k) = H1(k) / (H1(k) + i H0(k))
+    Exact,
+}
+
+impl Theodorsen {
+    fn model(self) -> TheodorsenModel {
+        match self {
+            Theodorsen::SingleLag => TheodorsenModel::THESIS_SINGLE_LAG,
+            Theodorsen::Exact => TheodorsenModel::Exact,
+        }
+    }
+}
+
+#[derive(Subcommand)]
+enum FlutterCommand {
+    /// Linear flutter and divergence: Padé state space and U-g (Table 1 layout).
+    Linear {
+        /// Wing file (TOML); the thesis wing of Table 4 when omitted.
+        #[arg(long)]
+        wing: Option<PathBuf>,
+        /// Theodorsen function of the U-g rows (the Padé row is single-lag by construction).
+        #[arg(long, value_enum, default_value = "single-lag")]
+        theodorsen: Theodorsen,
+        /// Highest speed searched, m/s.
+        #[arg(long, default_value_t = 60.0)]
+        max_speed_mps: f64,
+        #[command(flatten)]
+        output: Output,
+    },
+}
+
 #[derive(Subcommand)]
 enum Command {
+    /// Flutter analyses of a wing.
+    Flutter {
+        #[command(subcommand)]
+        analysis: FlutterCommand,
+    },
+    /// Write the thesis's figures as SVG (Figures 7-9: root locus and U-g).
+    Figures {
+        /// Output folder (created if missing).
+        #[arg(long, default_value = "figures")]
+        out: PathBuf,
+        /// Wing file (TOML); the thesis wing of Table 4 when omitted.
+        #[arg(long)]
+        wing: Option<PathBuf>,
+        /// Replace existing figure files.
+        #[arg(long)]
+        force: bool,
+    },
     /// Fourier harmonics (mean, sine and cosine) of measured loops, referenced to the pitch.
     Harmonics {
         /// Loop files (CSV with a header: phase_deg or time_s or neither, alpha_deg, cl, cm...).
@@ -145,11 +200,14 @@ enum Command {
     /// Regenerate a table of the thesis: 5 (parameters), 6 (cases), 7 (harmonics).
     Tables {
         /// Table number.
-        #[arg(value_parser = ["5", "6", "7"])]
+        #[arg(value_parser = ["1", "3", "5", "6", "7"])]
         number: String,
         /// Fit file (TOML) for Tables 5 and 7; the published Table 5 set when omitted.
         #[arg(long)]
         fit: Option<PathBuf>,
+        /// Wing file (TOML) for Table 1; the thesis wing of Table 4 when omitted.
+        #[arg(long)]
+        wing: Option<PathBuf>,
         #[command(flatten)]
         output: Output,
     },
@@ -159,6 +217,13 @@ fn load_fit(path: Option<&Path>) -> Result<FitTable> {
     Ok(match path {
         Some(p) => FitTable::from_path(p)?,
         None => FitTable::chen1993_table5(),
+    })
+}
+
+fn load_wing(path: Option<&Path>) -> Result<Wing> {
+    Ok(match path {
+        Some(p) => Wing::from_path(p)?,
+        None => Wing::chen1993(),
     })
 }
 
@@ -266,13 +331,70 @@ fn run(cli: Cli) -> Result<()> {
             let samples = synthesize(&fit.model(), &osc, &settings)?;
             emit(&report::model::synth_table(&samples, layout), &output)
         }
+        Command::Flutter {
+            analysis:
+                FlutterCommand::Linear {
+                    wing,
+                    theodorsen,
+                    max_speed_mps,
+                    output,
+                },
+        } => {
+            let wing = load_wing(wing.as_deref())?;
+            let settings = LinearSettings {
+                max_speed_mps,
+                ..Default::default()
+            };
+            let rows = linear_flutter_table(&wing, theodorsen.model(), &settings)?;
+            emit(&report::tables::table1_table(&rows), &output)
+        }
+        Command::Figures { out, wing, force } => {
+            let wing = load_wing(wing.as_deref())?;
+            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+            let single = TheodorsenModel::THESIS_SINGLE_LAG;
+            let figures = [
+                (
+                    "fig07_pade_root_locus.svg",
+                    report::figures::figure7_root_locus(&wing, 30.0)?,
+                ),
+                (
+                    "fig08_ug_typical.svg",
+                    report::figures::figure_ug(&wing, SectionModel::Typical, single, 30.0)?,
+                ),
+                (
+                    "fig09_ug_spanwise.svg",
+                    report::figures::figure_ug(&wing, SectionModel::Spanwise, single, 30.0)?,
+                ),
+            ];
+            for (name, svg) in figures {
+                let path = out.join(name);
+                write_atomically(&path, svg.as_bytes(), force)
+                    .with_context(|| format!("writing {}", path.display()))?;
+                eprintln!("wrote {}", path.display());
+            }
+            Ok(())
+        }
         Command::Tables {
             number,
             fit,
+            wing,
             output,
         } => {
             let fit = load_fit(fit.as_deref())?;
             let table = match number.as_str() {
+                "1" => {
+                    let wing = load_wing(wing.as_deref())?;
+                    let settings = LinearSettings::default();
+                    let mut rows =
+                        linear_flutter_table(&wing, TheodorsenModel::THESIS_SINGLE_LAG, &settings)?;
+                    rows.extend(linear_flutter_table(
+                        &wing,
+                        TheodorsenModel::Exact,
+                        &settings,
+                    )?);
+                    report::tables::table1_table(&rows)
+                }
+                "3" => report::tables::table3_table(),
                 "5" => report::tables::table5_table(&fit),
                 "6" => report::tables::table6_table(),
                 _ => report::tables::table7_table(&fit),

@@ -268,3 +268,65 @@ fn bundled_synthetic_examples_are_what_synth_makes() {
     let bundled = include_str!("../data/synthetic/case1_phase_exact.csv");
     assert_eq!(stdout(&o), bundled);
 }
+
+#[test]
+fn flutter_linear_and_tables_1_3_follow_the_contract() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(&["flutter", "linear"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    // DESIGN.md columns first.
+    assert!(text.starts_with(
+        "method,theodorsen,k,flutter_speed_mps,flutter_frequency_hz,divergence_speed_mps"
+    ));
+    assert_eq!(text.lines().count(), 4);
+    let o = stallfit(&["flutter", "linear", "--theodorsen", "exact"], dir.path());
+    assert!(o.status.success());
+    assert!(stdout(&o).contains("ug-spanwise,exact"));
+    let o = stallfit(&["tables", "3"], dir.path());
+    assert!(o.status.success());
+    assert!(stdout(&o).starts_with("integral,value,table3\nI1,"));
+    let o = stallfit(&["tables", "1", "--format", "md"], dir.path());
+    assert!(o.status.success());
+    assert_eq!(stdout(&o).lines().count(), 7);
+}
+
+#[test]
+fn a_non_physical_wing_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let wing = include_str!("../data/wings/chen1993.toml")
+        .replace("mass_per_length_kg_m = 0.283", "mass_per_length_kg_m = -1");
+    std::fs::write(dir.path().join("w.toml"), wing).unwrap();
+    let o = stallfit(&["flutter", "linear", "--wing", "w.toml"], dir.path());
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(
+        e.contains("mass_per_length_kg_m") && e.contains("w.toml"),
+        "{e}"
+    );
+    let o = stallfit(&["flutter", "linear", "--max-speed-mps", "10"], dir.path());
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("below 10 m/s"), "{}", stderr(&o));
+}
+
+#[test]
+fn figures_are_written_as_svg() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(&["figures", "--out", "figs"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    for name in [
+        "fig07_pade_root_locus.svg",
+        "fig08_ug_typical.svg",
+        "fig09_ug_spanwise.svg",
+    ] {
+        let svg = std::fs::read_to_string(dir.path().join("figs").join(name)).unwrap();
+        assert!(svg.starts_with("<svg") && svg.contains("</svg>"), "{name}");
+        assert!(
+            svg.contains("(m/s)") || svg.contains("(1/s)"),
+            "{name} has unit labels"
+        );
+    }
+    // A second run without --force refuses to replace them.
+    let o = stallfit(&["figures", "--out", "figs"], dir.path());
+    assert!(!o.status.success());
+}

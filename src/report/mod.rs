@@ -1,5 +1,6 @@
 //! Reports: the thesis's tables regenerated, and the writers that print them.
 
+pub mod figures;
 pub mod harmonics;
 pub mod model;
 pub mod output;

@@ -144,3 +144,28 @@ mod tests {
         }
     }
 }
+
+/// Text of `data/chen1993/table1.csv` (thesis Table 1).
+pub const TABLE1_CSV: &str = include_str!("../../data/chen1993/table1.csv");
+
+/// One printed row of Table 1.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Table1Row {
+    /// `pade`, `ug-typical`, `ug-spanwise` or `hbm`.
+    pub method: String,
+    /// Reduced frequency at flutter.
+    pub k: f64,
+    /// Flutter speed, m/s.
+    pub flutter_speed_mps: f64,
+    /// Flutter frequency, Hz.
+    pub flutter_frequency_hz: f64,
+    /// Divergence speed, m/s.
+    pub divergence_speed_mps: f64,
+}
+
+/// The printed rows of Table 1, from `data/chen1993/table1.csv`.
+pub fn table1() -> Vec<Table1Row> {
+    parse_csv(TABLE1_CSV, Path::new("data/chen1993/table1.csv"))
+        .expect("the bundled data/chen1993/table1.csv is valid")
+}

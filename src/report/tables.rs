@@ -161,3 +161,58 @@ pub fn table7_table(fit: &FitTable) -> Table {
     }
     t
 }
+
+/// Table 1 layout for linear results (`method,theodorsen,k,flutter_speed_mps,
+/// flutter_frequency_hz,divergence_speed_mps`), followed by the printed Table 1 values of the
+/// same method (`table1_*` columns, empty where the thesis has no such row).
+pub fn table1_table(rows: &[crate::flutter::LinearFlutterResult]) -> Table {
+    let mut t = Table::new(&[
+        "method",
+        "theodorsen",
+        "k",
+        "flutter_speed_mps",
+        "flutter_frequency_hz",
+        "divergence_speed_mps",
+        "table1_k",
+        "table1_flutter_speed_mps",
+        "table1_flutter_frequency_hz",
+        "table1_divergence_speed_mps",
+    ]);
+    t.digits = 3;
+    let printed = super::reference::table1();
+    for r in rows {
+        let p = printed
+            .iter()
+            .find(|p| p.method == r.method && r.theodorsen == "single-lag");
+        t.push(vec![
+            r.method.clone().into(),
+            r.theodorsen.clone().into(),
+            r.flutter.reduced_frequency.into(),
+            r.flutter.speed_mps.into(),
+            r.flutter.frequency_hz.into(),
+            r.divergence_speed_mps.into(),
+            p.map(|p| p.k).into(),
+            p.map(|p| p.flutter_speed_mps).into(),
+            p.map(|p| p.flutter_frequency_hz).into(),
+            p.map(|p| p.divergence_speed_mps).into(),
+        ]);
+    }
+    t
+}
+
+/// Table 3: the modal integrals from the mode shapes (`integral,value,table3`).
+pub fn table3_table() -> Table {
+    let i = crate::structure::ModalIntegrals::cantilever();
+    let mut t = Table::new(&["integral", "value", "table3"]);
+    t.digits = 4;
+    for (name, v, printed) in [
+        ("I1", i.i1, 1.0000),
+        ("I2", i.i2, 0.6779),
+        ("I3", i.i3, 0.5000),
+        ("I4", i.i4, 0.7830),
+        ("I5", i.i5, 0.6366),
+    ] {
+        t.push(vec![name.into(), v.into(), printed.into()]);
+    }
+    t
+}

@@ -1,0 +1,10 @@
+//! Flutter analyses of the wing: linear flutter and divergence.
+
+pub mod linear;
+pub mod section;
+
+pub use linear::{
+    divergence_speed, linear_flutter_table, pade_eigenvalues, pade_flutter, ug_flutter, ug_sweep,
+    FlutterPoint, LinearFlutterResult, LinearSettings, UgBranch, UgPoint,
+};
+pub use section::{AeroelasticSection, SectionModel};
