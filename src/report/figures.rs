@@ -123,7 +123,7 @@ pub fn render_panels(panels: &[Panel], width: u32, panel_height: u32) -> Result<
             }
             chart
                 .configure_series_labels()
-                .position(panel.legend)
+                .position(panel.legend.clone())
                 .background_style(WHITE.mix(0.8))
                 .border_style(BLACK)
                 .draw()
