@@ -65,7 +65,7 @@ pub struct LinearSettings {
     pub k_range: (f64, f64),
     /// Points of the U-g sweep, logarithmically spaced (600).
     pub k_points: usize,
-    /// Speed step of the Padé scan before root refinement, m/s (0.25).
+    /// Speed step of the Padé scan before root refinement, m/s (1).
     pub speed_step_mps: f64,
 }
 
@@ -75,7 +75,7 @@ impl Default for LinearSettings {
             max_speed_mps: 60.0,
             k_range: (2.0, 0.01),
             k_points: 600,
-            speed_step_mps: 0.25,
+            speed_step_mps: 1.0,
         }
     }
 }
