@@ -37,6 +37,7 @@
 
 pub mod aero;
 pub mod error;
+pub mod fit;
 pub mod flutter;
 pub mod numeric;
 pub mod report;

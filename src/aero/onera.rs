@@ -110,6 +110,48 @@ impl<T: Scalar> ForceModel<T> {
     }
 }
 
+impl<T: Scalar> ForceModel<T> {
+    /// The force's response to `motion` given the deviation harmonics of its static curve and
+    /// the r values to use: linear part plus stall part turned to the phase `kτ`.
+    pub fn respond(
+        &self,
+        motion: &HarmonicMotion<T>,
+        k: T,
+        deviation: StallDeviation<T>,
+        r: RValues<T>,
+    ) -> ForceResponse<T> {
+        let (cos_xi, sin_xi) = motion.angle_of_attack(k).phase();
+        let linear = self.linear_response(motion, k);
+        let stall_phi = stall_response_in_alpha_phase(&deviation, &r, k);
+        let stall = to_motion_phase(&stall_phi, cos_xi, sin_xi);
+        ForceResponse {
+            total: linear + stall,
+            linear,
+            stall,
+            stall_in_alpha_phase: stall_phi,
+            deviation,
+            r,
+        }
+    }
+
+    /// Response to pure pitch `α = α0 + αv sin kτ` with the force's own r-parabolas evaluated
+    /// at its own mean deviation: the model one coefficient is fitted with.
+    pub fn pitch_response_own_r(
+        &self,
+        parabolas: &RParabolas<T>,
+        alpha0_rad: T,
+        alphav_rad: T,
+        k: T,
+    ) -> ForceResponse<T> {
+        let motion = HarmonicMotion::pure_pitch(alpha0_rad, alphav_rad);
+        let deviation = self
+            .static_curve
+            .deviation_harmonics(alpha0_rad, alphav_rad);
+        let r = parabolas.evaluate(deviation.mean);
+        self.respond(&motion, k, deviation, r)
+    }
+}
+
 /// Stall part `C_Z2` in the phase `φ` of the angle of attack (eqs 3.47-3.62): the forced
 /// response of `C̈ + r1 Ċ + r2 C = -r2 ΔC - r3 ΔĊ` to the deviation harmonics.
 ///
@@ -162,22 +204,6 @@ impl<T: Scalar> AirfoilModel<T> {
     pub fn response(&self, motion: &HarmonicMotion<T>, k: T) -> AirfoilResponse<T> {
         let alpha = motion.angle_of_attack(k);
         let (a0, av) = (alpha.mean_rad, alpha.amplitude_rad());
-        let (cos_xi, sin_xi) = alpha.phase();
-
-        let force = |model: &ForceModel<T>, deviation: StallDeviation<T>, r: RValues<T>| {
-            let linear = model.linear_response(motion, k);
-            let stall_phi = stall_response_in_alpha_phase(&deviation, &r, k);
-            let stall = to_motion_phase(&stall_phi, cos_xi, sin_xi);
-            ForceResponse {
-                total: linear + stall,
-                linear,
-                stall,
-                stall_in_alpha_phase: stall_phi,
-                deviation,
-                r,
-            }
-        };
-
         let lift_dev = self.lift.static_curve.deviation_harmonics(a0, av);
         let lift_r = self.lift_r.evaluate(lift_dev.mean);
         let moment_dev = self.moment.static_curve.deviation_harmonics(a0, av);
@@ -187,8 +213,8 @@ impl<T: Scalar> AirfoilModel<T> {
         };
         AirfoilResponse {
             alpha,
-            lift: force(&self.lift, lift_dev, lift_r),
-            moment: force(&self.moment, moment_dev, moment_r),
+            lift: self.lift.respond(motion, k, lift_dev, lift_r),
+            moment: self.moment.respond(motion, k, moment_dev, moment_r),
         }
     }
 
