@@ -1,4 +1,7 @@
 //! Fitting the ONERA model: static curve (convex QP per break point, clarabel) and the
 //! r-parabolas (bounded nonlinear least squares, Levenberg-Marquardt on argmin).
 
+pub mod cases;
+pub mod dynamic;
 pub mod lm;
+pub mod static_fit;

@@ -1,0 +1,172 @@
+//! The fit's input: harmonic sets of oscillation cases, read from a harmonics CSV file.
+
+use crate::error::{Error, Result};
+use crate::signal::HarmonicSet;
+use std::path::Path;
+
+/// One measured case: pure pitch `α = α0 + αv sin kτ` and the harmonics of one coefficient.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FitCase {
+    /// Label (the `case` column, else the `file` column, else the line number).
+    pub label: String,
+    /// `cl` or `cm`.
+    pub coefficient: String,
+    /// Mean angle, radians.
+    pub alpha0_rad: f64,
+    /// Amplitude, radians.
+    pub alphav_rad: f64,
+    /// Reduced frequency.
+    pub reduced_frequency: f64,
+    /// Measured harmonics.
+    pub harmonics: HarmonicSet,
+    /// Line of the file it came from.
+    pub line: u64,
+}
+
+fn data_error(path: &Path, line: u64, column: Option<&str>, message: String) -> Error {
+    Error::Data {
+        path: path.to_path_buf(),
+        line,
+        column: column.map(str::to_string),
+        message,
+    }
+}
+
+/// Reads fit cases from CSV text with the columns of `stallfit harmonics`
+/// (`coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2`, plus optional `case` and `file`).
+/// Refuses missing cells, non-finite numbers, `k <= 0`, amplitudes `<= 0`, and two rows of
+/// the same coefficient at the same (α0, αv, k) with different harmonics.
+pub fn read_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
+    let mut reader = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .from_reader(text.as_bytes());
+    let headers: Vec<String> = reader
+        .headers()
+        .map_err(|e| data_error(path, 1, None, format!("cannot read the header: {e}")))?
+        .iter()
+        .map(|h| h.to_ascii_lowercase())
+        .collect();
+    let col = |name: &str| headers.iter().position(|h| h == name);
+    let required = [
+        "coefficient",
+        "alpha0_deg",
+        "alphav_deg",
+        "k",
+        "c0",
+        "s1",
+        "c1",
+        "s2",
+        "c2",
+    ];
+    let mut idx = Vec::new();
+    for name in required {
+        idx.push(col(name).ok_or_else(|| {
+            data_error(
+                path,
+                1,
+                Some(name),
+                format!("missing column (the header has: {})", headers.join(", ")),
+            )
+        })?);
+    }
+    let label_col = col("case").or_else(|| col("file"));
+    let mut cases: Vec<FitCase> = Vec::new();
+    for rec in reader.records() {
+        let rec = rec.map_err(|e| {
+            data_error(
+                path,
+                e.position().map_or(0, |p| p.line()),
+                None,
+                e.to_string(),
+            )
+        })?;
+        let line = rec.position().map_or(0, |p| p.line());
+        let cell = |i: usize| -> Result<f64> {
+            let name = required[i];
+            let text = rec.get(idx[i]).unwrap_or("");
+            if text.is_empty() {
+                return Err(data_error(
+                    path,
+                    line,
+                    Some(name),
+                    "empty cell: every case needs all of α0, αv, k and the five harmonics".into(),
+                ));
+            }
+            let x: f64 = text.parse().map_err(|_| {
+                data_error(path, line, Some(name), format!("`{text}` is not a number"))
+            })?;
+            if !x.is_finite() {
+                return Err(data_error(
+                    path,
+                    line,
+                    Some(name),
+                    format!("`{text}` is not a finite number"),
+                ));
+            }
+            Ok(x)
+        };
+        let coefficient = rec.get(idx[0]).unwrap_or("").to_ascii_lowercase();
+        if coefficient.is_empty() {
+            return Err(data_error(
+                path,
+                line,
+                Some("coefficient"),
+                "empty cell".into(),
+            ));
+        }
+        let (a0, av, k) = (cell(1)?, cell(2)?, cell(3)?);
+        if k <= 0.0 {
+            return Err(data_error(
+                path,
+                line,
+                Some("k"),
+                format!("k = {k}: the reduced frequency must be positive"),
+            ));
+        }
+        if av <= 0.0 {
+            return Err(data_error(
+                path,
+                line,
+                Some("alphav_deg"),
+                format!("αv = {av}: the amplitude must be positive"),
+            ));
+        }
+        let h = HarmonicSet::from_array([cell(4)?, cell(5)?, cell(6)?, cell(7)?, cell(8)?]);
+        let label = label_col
+            .and_then(|c| rec.get(c))
+            .filter(|s| !s.is_empty())
+            .map_or_else(|| format!("line {line}"), str::to_string);
+        let case = FitCase {
+            label,
+            coefficient,
+            alpha0_rad: a0.to_radians(),
+            alphav_rad: av.to_radians(),
+            reduced_frequency: k,
+            harmonics: h,
+            line,
+        };
+        if let Some(other) = cases.iter().find(|c| {
+            c.coefficient == case.coefficient
+                && (c.alpha0_rad - case.alpha0_rad).abs() < 1e-12
+                && (c.alphav_rad - case.alphav_rad).abs() < 1e-12
+                && (c.reduced_frequency - case.reduced_frequency).abs() < 1e-12
+        }) {
+            if other.harmonics.max_abs_diff(&case.harmonics) > 1e-12 {
+                return Err(data_error(
+                    path,
+                    line,
+                    None,
+                    format!("inconsistent cases: line {} has the same coefficient, α0, αv and k with different harmonics", other.line),
+                ));
+            }
+            continue;
+        }
+        cases.push(case);
+    }
+    if cases.is_empty() {
+        return Err(data_error(path, 1, None, "no cases".into()));
+    }
+    Ok(cases)
+}

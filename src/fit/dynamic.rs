@@ -1,0 +1,526 @@
+//! The dynamic fit: the static curve and r-parabolas of one coefficient to the harmonics of
+//! several oscillation cases, by bounded weighted least squares (Appendix B).
+//!
+//! Parameters (order of [`PARAMETER_NAMES`]): `a0` (per rad), `alpha1` (rad inside, degrees in
+//! reports), `b1` (per rad), `r10, r12, r20, r22, r30, r32`. The residuals are
+//! `w_j (model_j - data_j)` for the five harmonics `j` of every case, plus, for regularised
+//! parameters, `sqrt(λ) (p - p_prior) / scale`. The Jacobian is exact: the model is
+//! evaluated with a dual number seeded in each free parameter (forward mode, one pass per
+//! column).
+
+use super::cases::FitCase;
+use super::lm::LevenbergMarquardt;
+use crate::aero::{ForceModel, LinearCoefficients, R3Form, RParabolas, Scalar, StaticCurve};
+use crate::error::{invalid, Error, Result};
+use crate::signal::HarmonicSet;
+use argmin::core::{Executor, Jacobian, Operator, State};
+use faer::Mat;
+use num_dual::Dual64;
+use rand::{RngExt, SeedableRng};
+use serde::Serialize;
+
+/// Names of the fit parameters, in the order of the parameter vector.
+pub const PARAMETER_NAMES: [&str; 9] = [
+    "a0", "alpha1", "b1", "r10", "r12", "r20", "r22", "r30", "r32",
+];
+
+/// Index of a parameter by name.
+pub fn parameter_index(name: &str) -> Option<usize> {
+    PARAMETER_NAMES.iter().position(|n| *n == name)
+}
+
+/// Settings of the dynamic fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DynamicFitSettings {
+    /// Indices of the free parameters (default: alpha1, b1 and the six r's).
+    pub free: Vec<usize>,
+    /// Weight of each harmonic (c0, s1, c1, s2, c2); 1 by default.
+    pub harmonic_weights: [f64; 5],
+    /// Regularisation toward the prior: (parameter index, λ). Each adds the residual
+    /// `sqrt(λ) (p - p_prior) / max(|p_prior|, 0.01)`.
+    pub regularization: Vec<(usize, f64)>,
+    /// Lower bounds of the nine parameters.
+    pub lower: [f64; 9],
+    /// Upper bounds of the nine parameters.
+    pub upper: [f64; 9],
+    /// Number of starts: the prior, then seeded random perturbations of it (8).
+    pub starts: usize,
+    /// Seed of the perturbed starts.
+    pub seed: u64,
+    /// Iteration limit of each start (200).
+    pub max_iters: u64,
+}
+
+impl Default for DynamicFitSettings {
+    fn default() -> Self {
+        let d = 1f64.to_radians();
+        Self {
+            free: (1..9).collect(),
+            harmonic_weights: [1.0; 5],
+            regularization: Vec::new(),
+            lower: [0.01, 0.5 * d, 0.0, 0.0, -20.0, 1e-3, -20.0, -50.0, -50.0],
+            upper: [20.0, 40.0 * d, 100.0, 20.0, 20.0, 20.0, 20.0, 50.0, 50.0],
+            starts: 8,
+            seed: 1,
+            max_iters: 200,
+        }
+    }
+}
+
+impl DynamicFitSettings {
+    /// Checks the settings, naming what is wrong.
+    pub fn validate(&self) -> Result<()> {
+        if self.free.is_empty() {
+            return Err(invalid("free", 0.0, "at least one parameter must be free"));
+        }
+        for &i in &self.free {
+            if i >= 9 {
+                return Err(invalid("free", i as f64, "parameter index out of range"));
+            }
+        }
+        for (j, w) in self.harmonic_weights.iter().enumerate() {
+            if !(w.is_finite() && *w >= 0.0) {
+                return Err(invalid(
+                    &format!("weights[{}]", HarmonicSet::NAMES[j]),
+                    *w,
+                    "weights must be non-negative",
+                ));
+            }
+        }
+        for &(i, l) in &self.regularization {
+            if i >= 9 || !(l.is_finite() && l >= 0.0) {
+                return Err(invalid(
+                    "regularization",
+                    l,
+                    "needs a parameter index and λ >= 0",
+                ));
+            }
+        }
+        for i in 0..9 {
+            if !(self.lower[i] <= self.upper[i]) {
+                return Err(invalid(
+                    &format!("bounds.{}", PARAMETER_NAMES[i]),
+                    self.lower[i],
+                    "lower bound above upper bound",
+                ));
+            }
+        }
+        if self.starts == 0 {
+            return Err(invalid("starts", 0.0, "at least one start"));
+        }
+        Ok(())
+    }
+}
+
+/// The parameters of one coefficient as a vector in the order of [`PARAMETER_NAMES`].
+pub fn parameter_vector(curve: &StaticCurve, r: &RParabolas) -> [f64; 9] {
+    [
+        curve.slope_per_rad,
+        curve.stall_angle_rad,
+        curve.post_stall_slope_per_rad,
+        r.r10,
+        r.r12,
+        r.r20,
+        r.r22,
+        r.r30,
+        r.r32,
+    ]
+}
+
+/// The least-squares problem: cases, fixed linear coefficients and the parameter layout.
+pub struct DynamicFitProblem<'a> {
+    cases: &'a [FitCase],
+    linear: LinearCoefficients,
+    r3_form: R3Form,
+    prior: [f64; 9],
+    settings: &'a DynamicFitSettings,
+}
+
+impl<'a> DynamicFitProblem<'a> {
+    /// A problem for `cases` (all of one coefficient) around the prior parameters.
+    pub fn new(
+        cases: &'a [FitCase],
+        linear: LinearCoefficients,
+        r3_form: R3Form,
+        prior: [f64; 9],
+        settings: &'a DynamicFitSettings,
+    ) -> Self {
+        Self {
+            cases,
+            linear,
+            r3_form,
+            prior,
+            settings,
+        }
+    }
+
+    /// Number of data residuals (5 per case).
+    pub fn data_rows(&self) -> usize {
+        5 * self.cases.len()
+    }
+
+    fn full<T: Scalar>(&self, free_values: &[T]) -> [T; 9] {
+        let mut p: [T; 9] = self.prior.map(T::from);
+        for (k, &i) in self.settings.free.iter().enumerate() {
+            p[i] = free_values[k];
+        }
+        p
+    }
+
+    /// The model's harmonics for every case at the full parameter vector `p`.
+    pub fn model_harmonics<T: Scalar>(&self, p: &[T; 9]) -> Vec<HarmonicSet<T>> {
+        let linear = LinearCoefficients {
+            s1: T::from(self.linear.s1),
+            s2: T::from(self.linear.s2),
+            s3: T::from(self.linear.s3),
+            lambda1: T::from(self.linear.lambda1),
+            lambda2: T::from(self.linear.lambda2),
+        };
+        let model = ForceModel {
+            linear,
+            static_curve: StaticCurve {
+                slope_per_rad: p[0],
+                stall_angle_rad: p[1],
+                post_stall_slope_per_rad: p[2],
+            },
+        };
+        let r = RParabolas {
+            r3_form: self.r3_form,
+            r10: p[3],
+            r12: p[4],
+            r20: p[5],
+            r22: p[6],
+            r30: p[7],
+            r32: p[8],
+        };
+        self.cases
+            .iter()
+            .map(|c| {
+                model
+                    .pitch_response_own_r(
+                        &r,
+                        T::from(c.alpha0_rad),
+                        T::from(c.alphav_rad),
+                        T::from(c.reduced_frequency),
+                    )
+                    .total
+            })
+            .collect()
+    }
+
+    fn residuals_of<T: Scalar>(&self, free_values: &[T]) -> Vec<T> {
+        let p = self.full(free_values);
+        let w = self.settings.harmonic_weights;
+        let mut out = Vec::with_capacity(self.data_rows() + self.settings.regularization.len());
+        for (c, m) in self.cases.iter().zip(self.model_harmonics(&p)) {
+            let model = m.to_array();
+            let data = c.harmonics.to_array();
+            for j in 0..5 {
+                out.push((model[j] - data[j]) * w[j]);
+            }
+        }
+        for &(i, lambda) in &self.settings.regularization {
+            let scale = self.prior[i].abs().max(0.01);
+            out.push((p[i] - self.prior[i]) * (lambda.sqrt() / scale));
+        }
+        out
+    }
+}
+
+impl Operator for DynamicFitProblem<'_> {
+    type Param = Vec<f64>;
+    type Output = Vec<f64>;
+    fn apply(&self, p: &Vec<f64>) -> std::result::Result<Vec<f64>, argmin::core::Error> {
+        Ok(self.residuals_of(p))
+    }
+}
+
+impl Jacobian for DynamicFitProblem<'_> {
+    type Param = Vec<f64>;
+    type Jacobian = Vec<Vec<f64>>;
+    fn jacobian(&self, p: &Vec<f64>) -> std::result::Result<Vec<Vec<f64>>, argmin::core::Error> {
+        let n = p.len();
+        let mut rows: Vec<Vec<f64>> = Vec::new();
+        for col in 0..n {
+            let x: Vec<Dual64> = p
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| {
+                    if i == col {
+                        Dual64::from(v).derivative()
+                    } else {
+                        Dual64::from(v)
+                    }
+                })
+                .collect();
+            let r = self.residuals_of(&x);
+            if rows.is_empty() {
+                rows = vec![vec![0.0; n]; r.len()];
+            }
+            for (row, d) in rows.iter_mut().zip(&r) {
+                row[col] = d.eps;
+            }
+        }
+        Ok(rows)
+    }
+}
+
+/// A fitted parameter with its uncertainty.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FittedParameter {
+    /// Name (see [`PARAMETER_NAMES`]); `alpha1` is reported in degrees.
+    pub name: String,
+    /// Value (degrees for `alpha1`).
+    pub value: f64,
+    /// Whether it was free in the fit.
+    pub free: bool,
+    /// Standard error from the Jacobian at the optimum (same units; NaN when fixed or when
+    /// the data do not determine it).
+    pub standard_error: f64,
+    /// `standard_error / |value|`.
+    pub relative_standard_error: f64,
+    /// False when the data leave the parameter poorly determined (relative standard error
+    /// above 0.5): treat its value as a guess, fix it, or regularise it.
+    pub identified: bool,
+}
+
+/// The residual of one case before and after the fit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CaseResidual {
+    /// Case label.
+    pub label: String,
+    /// Model minus data at the prior parameters.
+    pub before: HarmonicSet,
+    /// Model minus data at the fitted parameters.
+    pub after: HarmonicSet,
+}
+
+/// The outcome of a dynamic fit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DynamicFit {
+    /// `cl` or `cm`.
+    pub coefficient: String,
+    /// All nine parameters (fixed ones at their prior values).
+    pub parameters: Vec<FittedParameter>,
+    /// Correlation matrix of the free parameters (order of `settings.free`).
+    pub correlation: Vec<Vec<f64>>,
+    /// Condition number of the column-scaled Jacobian at the optimum.
+    pub condition_number: f64,
+    /// rms of the (weighted) harmonic residuals at the prior.
+    pub rms_before: f64,
+    /// rms of the (weighted) harmonic residuals at the optimum.
+    pub rms_after: f64,
+    /// Per case, per harmonic residuals.
+    pub residuals: Vec<CaseResidual>,
+    /// argmin's stopping reason for the best start.
+    pub stopping_reason: String,
+    /// Iterations of the best start.
+    pub iterations: u64,
+    /// Starts tried, and how many reached the best cost (within 1e-9 relative).
+    pub starts: (usize, usize),
+    /// The fitted parameter vector (radians for `alpha1`).
+    pub vector: [f64; 9],
+}
+
+/// Fits one coefficient's parameters to its cases, starting from `prior`.
+pub fn fit_dynamic(
+    cases: &[FitCase],
+    linear: LinearCoefficients,
+    r3_form: R3Form,
+    prior: [f64; 9],
+    settings: &DynamicFitSettings,
+) -> Result<DynamicFit> {
+    settings.validate()?;
+    let coefficient = cases
+        .first()
+        .map(|c| c.coefficient.clone())
+        .unwrap_or_default();
+    if cases.iter().any(|c| c.coefficient != coefficient) {
+        return Err(invalid(
+            "cases",
+            0.0,
+            "a dynamic fit takes the cases of one coefficient",
+        ));
+    }
+    let nfree = settings.free.len();
+    if 5 * cases.len() + settings.regularization.len() < nfree {
+        return Err(invalid(
+            "free",
+            nfree as f64,
+            &format!(
+                "{} cases give {} harmonics, fewer than the {nfree} free parameters",
+                cases.len(),
+                5 * cases.len()
+            ),
+        ));
+    }
+    let problem = DynamicFitProblem::new(cases, linear, r3_form, prior, settings);
+    let lower: Vec<f64> = settings.free.iter().map(|&i| settings.lower[i]).collect();
+    let upper: Vec<f64> = settings.free.iter().map(|&i| settings.upper[i]).collect();
+    let start0: Vec<f64> = settings.free.iter().map(|&i| prior[i]).collect();
+    if let Some(k) = (0..nfree).find(|&k| start0[k] < lower[k] || start0[k] > upper[k]) {
+        let i = settings.free[k];
+        return Err(invalid(
+            &format!("bounds.{}", PARAMETER_NAMES[i]),
+            start0[k],
+            &format!(
+                "the start lies outside the bounds [{}, {}]",
+                lower[k], upper[k]
+            ),
+        ));
+    }
+    let mut rng = rand::rngs::StdRng::seed_from_u64(settings.seed);
+    let mut best: Option<(f64, Vec<f64>, String, u64)> = None;
+    let mut costs = Vec::new();
+    for s in 0..settings.starts {
+        let start: Vec<f64> = if s == 0 {
+            start0.clone()
+        } else {
+            start0
+                .iter()
+                .enumerate()
+                .map(|(k, &v)| {
+                    let u: f64 = rng.random_range(-1.0..1.0);
+                    let w: f64 = rng.random_range(-1.0..1.0);
+                    (v * (1.0 + 0.3 * u) + 0.02 * w).clamp(lower[k], upper[k])
+                })
+                .collect()
+        };
+        let solver = LevenbergMarquardt::new(lower.clone(), upper.clone())
+            .map_err(|e| invalid("bounds", f64::NAN, &e.to_string()))?;
+        let problem = DynamicFitProblem::new(cases, linear, r3_form, prior, settings);
+        let result = match Executor::new(problem, solver)
+            .configure(|st| st.param(start).max_iters(settings.max_iters))
+            .run()
+        {
+            Ok(r) => r,
+            Err(_) => continue,
+        };
+        let state = result.state();
+        let (Some(p), cost) = (state.get_best_param().cloned(), state.get_best_cost()) else {
+            continue;
+        };
+        if !cost.is_finite() {
+            continue;
+        }
+        costs.push(cost);
+        let reason = state.get_termination_status().to_string();
+        if best.as_ref().is_none_or(|b| cost < b.0) {
+            best = Some((cost, p, reason, state.get_iter()));
+        }
+    }
+    let (best_cost, p, reason, iterations) = best.ok_or_else(|| Error::NotConverged {
+        what: format!("dynamic fit of {coefficient}"),
+        iterations: settings.max_iters,
+        residual: f64::NAN,
+    })?;
+    let agreeing = costs
+        .iter()
+        .filter(|c| (*c - best_cost).abs() <= 1e-9 * best_cost.max(1e-300) + 1e-300)
+        .count();
+    let full = problem.full(&p);
+
+    // Statistics at the optimum.
+    let rows = problem
+        .jacobian(&p)
+        .map_err(|e| invalid("jacobian", f64::NAN, &e.to_string()))?;
+    let r = problem.residuals_of(&p);
+    let m_data = problem.data_rows();
+    let ssr_data: f64 = r[..m_data].iter().map(|x| x * x).sum();
+    let dof = m_data as f64 - nfree as f64;
+    let sigma2 = if dof > 0.0 { ssr_data / dof } else { f64::NAN };
+    let m = rows.len();
+    let j = Mat::<f64>::from_fn(m, nfree, |i, k| rows[i][k]);
+    let norms: Vec<f64> = (0..nfree)
+        .map(|k| {
+            (0..m)
+                .map(|i| j[(i, k)].powi(2))
+                .sum::<f64>()
+                .sqrt()
+                .max(1e-300)
+        })
+        .collect();
+    let js = Mat::<f64>::from_fn(m, nfree, |i, k| j[(i, k)] / norms[k]);
+    let svd = js
+        .thin_svd()
+        .map_err(|e| invalid("jacobian", f64::NAN, &format!("SVD failed: {e:?}")))?;
+    let sv: Vec<f64> = (0..nfree).map(|k| svd.S()[k]).collect();
+    let smax = sv.iter().copied().fold(0.0, f64::max);
+    let smin = sv.iter().copied().fold(f64::INFINITY, f64::min);
+    let condition_number = smax / smin;
+    // Covariance of the scaled parameters V Σ⁻² Vᵀ, unscaled by the column norms.
+    let v = svd.V();
+    let mut cov = vec![vec![0.0; nfree]; nfree];
+    for a in 0..nfree {
+        for b in 0..nfree {
+            let mut s = 0.0;
+            for k in 0..nfree {
+                s += v[(a, k)] * v[(b, k)] / (sv[k] * sv[k]).max(1e-300);
+            }
+            cov[a][b] = sigma2 * s / (norms[a] * norms[b]);
+        }
+    }
+    let correlation: Vec<Vec<f64>> = (0..nfree)
+        .map(|a| {
+            (0..nfree)
+                .map(|b| cov[a][b] / (cov[a][a] * cov[b][b]).sqrt())
+                .collect()
+        })
+        .collect();
+    let parameters = (0..9)
+        .map(|i| {
+            let k = settings.free.iter().position(|&f| f == i);
+            let deg = if i == 1 { 1f64.to_degrees() } else { 1.0 };
+            let value = full[i] * deg;
+            let se = k.map_or(f64::NAN, |k| cov[k][k].max(0.0).sqrt() * deg);
+            let rel = se / value.abs();
+            FittedParameter {
+                name: PARAMETER_NAMES[i].to_string(),
+                value,
+                free: k.is_some(),
+                standard_error: se,
+                relative_standard_error: rel,
+                identified: k.is_none() || (rel.is_finite() && rel <= 0.5),
+            }
+        })
+        .collect();
+    let before_model = problem.model_harmonics(&prior);
+    let after_model = problem.model_harmonics(&full);
+    let w = settings.harmonic_weights;
+    let weighted_rms = |models: &[HarmonicSet]| {
+        let mut s = 0.0;
+        for (c, mdl) in cases.iter().zip(models) {
+            for (j, (a, b)) in mdl
+                .to_array()
+                .iter()
+                .zip(c.harmonics.to_array())
+                .enumerate()
+            {
+                s += ((a - b) * w[j]).powi(2);
+            }
+        }
+        (s / m_data as f64).sqrt()
+    };
+    let residuals = cases
+        .iter()
+        .zip(before_model.iter().zip(&after_model))
+        .map(|(c, (b, a))| CaseResidual {
+            label: c.label.clone(),
+            before: *b - c.harmonics,
+            after: *a - c.harmonics,
+        })
+        .collect();
+    Ok(DynamicFit {
+        coefficient,
+        parameters,
+        correlation,
+        condition_number,
+        rms_before: weighted_rms(&before_model),
+        rms_after: weighted_rms(&after_model),
+        residuals,
+        stopping_reason: reason,
+        iterations,
+        starts: (costs.len(), agreeing),
+        vector: full,
+    })
+}
