@@ -4,6 +4,10 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use stallfit::aero::theodorsen::TheodorsenModel;
 use stallfit::aero::{synthesize, FitTable, PitchOscillation, SynthLayout, SynthSettings};
+use stallfit::fit::cases::read_fit_cases;
+use stallfit::fit::dynamic::{parameter_index, DynamicFitSettings, PARAMETER_NAMES};
+use stallfit::fit::refit::{refit, InputFile};
+use stallfit::fit::static_fit::read_polar;
 use stallfit::flutter::{linear_flutter_table, LinearSettings, SectionModel};
 use stallfit::report::{self, write_atomically, OutputFormat, Table};
 use stallfit::signal::extract::{extract_harmonics, ExtractionSettings};
@@ -135,6 +139,50 @@ enum Command {
         speed_mps: Option<f64>,
         #[command(flatten)]
         output: Output,
+    },
+    /// Fit the ONERA model to harmonics (and a static polar) and write a fit file.
+    Fit {
+        /// Harmonics CSV (the output of `stallfit harmonics`, with an optional `case` column).
+        #[arg(long)]
+        harmonics: PathBuf,
+        /// Static polar CSV (alpha_deg with cl and/or cm) for the static curve.
+        #[arg(long = "static")]
+        polar: Option<PathBuf>,
+        /// Free parameters, comma-separated subset of a0,alpha1,b1,r10,r12,r20,r22,r30,r32.
+        #[arg(
+            long,
+            value_delimiter = ',',
+            default_value = "alpha1,b1,r10,r12,r20,r22,r30,r32"
+        )]
+        free: Vec<String>,
+        /// Prior fit file: linear coefficients, start and regularisation target (Table 5 set
+        /// when omitted).
+        #[arg(long)]
+        prior: Option<PathBuf>,
+        /// Weights of the harmonics c0,s1,c1,s2,c2.
+        #[arg(long, value_delimiter = ',', num_args = 5)]
+        weights: Option<Vec<f64>>,
+        /// Regularise toward the prior: NAME=LAMBDA pairs, comma-separated (e.g. r12=1,r22=1).
+        #[arg(long, value_delimiter = ',')]
+        regularize: Vec<String>,
+        /// Number of starts.
+        #[arg(long, default_value_t = 8)]
+        starts: usize,
+        /// Seed of the perturbed starts.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Name written into the fit file (default: the output file's stem).
+        #[arg(long)]
+        name: Option<String>,
+        /// The fit file to write.
+        #[arg(long)]
+        out: PathBuf,
+        /// Replace an existing fit file.
+        #[arg(long)]
+        force: bool,
+        /// Format of the summary printed on standard output.
+        #[arg(long, value_enum, default_value = "csv")]
+        format: Format,
     },
     /// Synthetic loops from a fit file (phase or time history, or a traced loop).
     Synth {
@@ -291,6 +339,82 @@ fn run(cli: Cli) -> Result<()> {
                 .map(|f| extract_harmonics(f, &settings))
                 .collect::<Result<Vec<_>, _>>()?;
             emit(&report::harmonics::harmonics_table(&results, k), &output)
+        }
+        Command::Fit {
+            harmonics,
+            polar,
+            free,
+            prior,
+            weights,
+            regularize,
+            starts,
+            seed,
+            name,
+            out,
+            force,
+            format,
+        } => {
+            let prior = load_fit(prior.as_deref())?;
+            let bytes = std::fs::read(&harmonics)
+                .with_context(|| format!("reading {}", harmonics.display()))?;
+            let text = String::from_utf8_lossy(&bytes);
+            let cases = read_fit_cases(&text, &harmonics)?;
+            let mut inputs = vec![InputFile::new(&harmonics.display().to_string(), &bytes)];
+            let polar = match &polar {
+                Some(p) => {
+                    let b = std::fs::read(p).with_context(|| format!("reading {}", p.display()))?;
+                    inputs.push(InputFile::new(&p.display().to_string(), &b));
+                    Some(read_polar(p)?)
+                }
+                None => None,
+            };
+            let mut settings = DynamicFitSettings {
+                starts,
+                seed,
+                ..Default::default()
+            };
+            settings.free = free
+                .iter()
+                .map(|n| {
+                    parameter_index(n.trim()).with_context(|| {
+                        format!(
+                            "--free: unknown parameter `{n}` (known: {})",
+                            PARAMETER_NAMES.join(", ")
+                        )
+                    })
+                })
+                .collect::<Result<_>>()?;
+            if let Some(w) = weights {
+                settings.harmonic_weights = [w[0], w[1], w[2], w[3], w[4]];
+            }
+            for item in &regularize {
+                let (n, l) = item
+                    .split_once('=')
+                    .with_context(|| format!("--regularize: `{item}` is not NAME=LAMBDA"))?;
+                let i = parameter_index(n.trim())
+                    .with_context(|| format!("--regularize: unknown parameter `{n}`"))?;
+                let l: f64 = l
+                    .trim()
+                    .parse()
+                    .with_context(|| format!("--regularize: `{l}` is not a number"))?;
+                settings.regularization.push((i, l));
+            }
+            let name = name.unwrap_or_else(|| {
+                out.file_stem()
+                    .map_or("refit".into(), |s| s.to_string_lossy().into_owned())
+            });
+            let result = refit(&prior, &cases, polar.as_ref(), &settings, &name, &inputs)?;
+            write_atomically(&out, result.table.to_toml_string().as_bytes(), force)
+                .with_context(|| format!("writing {}", out.display()))?;
+            eprintln!("wrote {}", out.display());
+            emit(
+                &report::fit::fit_summary_table(&result),
+                &Output {
+                    format,
+                    out: None,
+                    force: false,
+                },
+            )
         }
         Command::Synth {
             fit,

@@ -96,10 +96,11 @@ impl DynamicFitSettings {
                 ));
             }
         }
-        for i in 0..9 {
-            if !(self.lower[i] <= self.upper[i]) {
+        for (i, name) in PARAMETER_NAMES.iter().enumerate() {
+            // NaN bounds count as inverted.
+            if self.lower[i].is_nan() || self.upper[i].is_nan() || self.lower[i] > self.upper[i] {
                 return Err(invalid(
-                    &format!("bounds.{}", PARAMETER_NAMES[i]),
+                    &format!("bounds.{name}"),
                     self.lower[i],
                     "lower bound above upper bound",
                 ));

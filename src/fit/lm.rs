@@ -45,7 +45,11 @@ impl LevenbergMarquardt {
             }
             .into());
         }
-        if lower.iter().zip(&upper).any(|(l, u)| !(l <= u)) {
+        if lower
+            .iter()
+            .zip(&upper)
+            .any(|(l, u)| l.is_nan() || u.is_nan() || l > u)
+        {
             return Err(argmin::core::ArgminError::InvalidParameter {
                 text: "LevenbergMarquardt: every lower bound must be at most its upper bound"
                     .into(),

@@ -4,4 +4,5 @@
 pub mod cases;
 pub mod dynamic;
 pub mod lm;
+pub mod refit;
 pub mod static_fit;

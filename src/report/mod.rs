@@ -1,6 +1,7 @@
 //! Reports: the thesis's tables regenerated, and the writers that print them.
 
 pub mod figures;
+pub mod fit;
 pub mod harmonics;
 pub mod model;
 pub mod output;

@@ -1,0 +1,326 @@
+//! The whole fit of an airfoil: static curve from a polar (optional), then the dynamic fit of
+//! each coefficient present in the harmonics, assembled into a fit file with provenance.
+
+use super::cases::FitCase;
+use super::dynamic::{
+    fit_dynamic, parameter_vector, DynamicFit, DynamicFitSettings, PARAMETER_NAMES,
+};
+use super::static_fit::{fit_static_curve, Polar, StaticFit};
+use crate::aero::{FitTable, MomentRSpec, Provenance, R3Form, RParabolas, StaticCurve};
+use crate::error::{invalid, Result};
+use sha2::{Digest, Sha256};
+
+/// An input file named in the provenance, with its SHA-256.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputFile {
+    /// Path as given.
+    pub path: String,
+    /// Hex SHA-256 of its bytes.
+    pub sha256: String,
+}
+
+impl InputFile {
+    /// Names `path` and hashes `bytes`.
+    pub fn new(path: &str, bytes: &[u8]) -> Self {
+        let digest = Sha256::digest(bytes);
+        Self {
+            path: path.to_string(),
+            sha256: digest.iter().map(|b| format!("{b:02x}")).collect(),
+        }
+    }
+}
+
+/// Everything a refit produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Refit {
+    /// The new fit file.
+    pub table: FitTable,
+    /// Static fit of the lift curve, when a polar was given.
+    pub static_lift: Option<StaticFit>,
+    /// Static fit of the moment curve (at the lift's stall angle), when the polar has cm.
+    pub static_moment: Option<StaticFit>,
+    /// Dynamic fit of the lift, when the harmonics have cl rows.
+    pub lift: Option<DynamicFit>,
+    /// Dynamic fit of the moment, when the harmonics have cm rows.
+    pub moment: Option<DynamicFit>,
+}
+
+fn curve_of<R>(s: &crate::aero::ForceSection<R>) -> StaticCurve {
+    StaticCurve {
+        slope_per_rad: s.slope_per_rad,
+        stall_angle_rad: s.stall_angle_deg.to_radians(),
+        post_stall_slope_per_rad: s.post_stall_slope_per_rad,
+    }
+}
+
+fn r_from(v: &[f64; 9], form: R3Form) -> RParabolas {
+    RParabolas {
+        r3_form: form,
+        r10: v[3],
+        r12: v[4],
+        r20: v[5],
+        r22: v[6],
+        r30: v[7],
+        r32: v[8],
+    }
+}
+
+fn fit_details(f: &DynamicFit, settings: &DynamicFitSettings) -> toml::Table {
+    let mut t = toml::Table::new();
+    let mut params = toml::Table::new();
+    for p in &f.parameters {
+        let mut e = toml::Table::new();
+        e.insert("value".into(), p.value.into());
+        e.insert("free".into(), p.free.into());
+        if p.free {
+            e.insert("standard_error".into(), p.standard_error.into());
+            e.insert(
+                "relative_standard_error".into(),
+                p.relative_standard_error.into(),
+            );
+            e.insert("identified".into(), p.identified.into());
+        }
+        params.insert(p.name.clone(), e.into());
+    }
+    t.insert("parameters".into(), params.into());
+    t.insert("condition_number".into(), f.condition_number.into());
+    t.insert("rms_residual_before".into(), f.rms_before.into());
+    t.insert("rms_residual_after".into(), f.rms_after.into());
+    t.insert("stopping_reason".into(), f.stopping_reason.clone().into());
+    t.insert("iterations".into(), (f.iterations as i64).into());
+    t.insert("starts_run".into(), (f.starts.0 as i64).into());
+    t.insert("starts_reaching_best".into(), (f.starts.1 as i64).into());
+    let free: Vec<toml::Value> = settings
+        .free
+        .iter()
+        .map(|&i| PARAMETER_NAMES[i].into())
+        .collect();
+    t.insert("correlation_order".into(), free.into());
+    let corr: Vec<toml::Value> = f
+        .correlation
+        .iter()
+        .map(|row| toml::Value::Array(row.iter().map(|x| (*x).into()).collect()))
+        .collect();
+    t.insert("correlation".into(), corr.into());
+    let mut res = toml::Table::new();
+    for c in &f.residuals {
+        let mut e = toml::Table::new();
+        e.insert(
+            "before".into(),
+            c.before
+                .to_array()
+                .iter()
+                .map(|x| toml::Value::from(*x))
+                .collect::<Vec<_>>()
+                .into(),
+        );
+        e.insert(
+            "after".into(),
+            c.after
+                .to_array()
+                .iter()
+                .map(|x| toml::Value::from(*x))
+                .collect::<Vec<_>>()
+                .into(),
+        );
+        res.insert(c.label.clone(), e.into());
+    }
+    t.insert("residuals_c0_s1_c1_s2_c2".into(), res.into());
+    t
+}
+
+/// Refits `prior` to the cases (and the polar, if given). The lift's free parameters are
+/// `settings.free`; when a polar is given, its static fit fixes `a0, alpha1, b1` unless they
+/// are listed as free. The moment is fitted with its own r-parabolas (the HARM7d1 form of the
+/// fit file) at the lift's stall angle (ERRATA.md), `alpha1` never free for it.
+pub fn refit(
+    prior: &FitTable,
+    cases: &[FitCase],
+    polar: Option<&Polar>,
+    settings: &DynamicFitSettings,
+    name: &str,
+    inputs: &[InputFile],
+) -> Result<Refit> {
+    let mut table = prior.clone();
+    let (mut static_lift, mut static_moment) = (None, None);
+    if let Some(polar) = polar {
+        let col = |n: &str| {
+            polar
+                .coefficients
+                .iter()
+                .find(|(c, _)| c == n)
+                .map(|(_, v)| v)
+        };
+        if let Some(cl) = col("cl") {
+            let f = fit_static_curve(&polar.alpha_rad, cl, None, Some(0.01))?;
+            table.lift.slope_per_rad = f.curve.slope_per_rad;
+            table.lift.stall_angle_deg = f.curve.stall_angle_rad.to_degrees();
+            table.lift.post_stall_slope_per_rad = f.curve.post_stall_slope_per_rad;
+            static_lift = Some(f);
+        }
+        if let Some(cm) = col("cm") {
+            let f = fit_static_curve(
+                &polar.alpha_rad,
+                cm,
+                Some(table.lift.stall_angle_deg.to_radians()),
+                None,
+            )?;
+            table.moment.slope_per_rad = f.curve.slope_per_rad;
+            table.moment.post_stall_slope_per_rad = f.curve.post_stall_slope_per_rad;
+            static_moment = Some(f);
+        }
+    }
+    let of = |c: &str| -> Vec<FitCase> {
+        cases
+            .iter()
+            .filter(|x| x.coefficient == c)
+            .cloned()
+            .collect()
+    };
+    let (cl_cases, cm_cases) = (of("cl"), of("cm"));
+    if let Some(other) = cases
+        .iter()
+        .find(|c| c.coefficient != "cl" && c.coefficient != "cm")
+    {
+        return Err(invalid(
+            "coefficient",
+            other.line as f64,
+            &format!(
+                "`{}` (line {}): the fit knows cl and cm",
+                other.coefficient, other.line
+            ),
+        ));
+    }
+    let mut lift_settings = settings.clone();
+    if static_lift.is_some() && !settings.free.iter().any(|&i| i < 3) {
+        lift_settings.free.retain(|&i| i >= 3);
+    }
+    let lift = if cl_cases.is_empty() {
+        None
+    } else {
+        let prior_v = parameter_vector(&curve_of(&table.lift), &table.lift.r_parabolas);
+        let f = fit_dynamic(
+            &cl_cases,
+            prior.model().lift.linear,
+            table.lift.r_parabolas.r3_form,
+            prior_v,
+            &lift_settings,
+        )?;
+        table.lift.slope_per_rad = f.vector[0];
+        table.lift.stall_angle_deg = f.vector[1].to_degrees();
+        table.lift.post_stall_slope_per_rad = f.vector[2];
+        table.lift.r_parabolas = r_from(&f.vector, table.lift.r_parabolas.r3_form);
+        Some(f)
+    };
+    // The moment keeps the lift's stall angle.
+    table.moment.stall_angle_deg = table.lift.stall_angle_deg;
+    let moment = if cm_cases.is_empty() {
+        None
+    } else {
+        let r_start = match table.moment.r_parabolas {
+            MomentRSpec::Lift => table.lift.r_parabolas,
+            MomentRSpec::Own(p) => p,
+        };
+        let prior_v = parameter_vector(&curve_of(&table.moment), &r_start);
+        let mut ms = settings.clone();
+        ms.free.retain(|&i| i != 1);
+        if static_moment.is_some() && !settings.free.iter().any(|&i| i == 0 || i == 2) {
+            ms.free.retain(|&i| i >= 3);
+        }
+        // The moment's slope may be of either sign and small.
+        ms.lower[0] = -20.0;
+        let f = fit_dynamic(
+            &cm_cases,
+            prior.model().moment.linear,
+            r_start.r3_form,
+            prior_v,
+            &ms,
+        )?;
+        table.moment.slope_per_rad = f.vector[0];
+        table.moment.post_stall_slope_per_rad = f.vector[2];
+        table.moment.r_parabolas = MomentRSpec::Own(r_from(&f.vector, r_start.r3_form));
+        Some(f)
+    };
+    let mut details = toml::Table::new();
+    let files: Vec<toml::Value> = inputs
+        .iter()
+        .map(|i| {
+            let mut t = toml::Table::new();
+            t.insert("path".into(), i.path.clone().into());
+            t.insert("sha256".into(), i.sha256.clone().into());
+            t.into()
+        })
+        .collect();
+    details.insert("inputs".into(), files.into());
+    let mut set = toml::Table::new();
+    set.insert(
+        "free".into(),
+        settings
+            .free
+            .iter()
+            .map(|&i| toml::Value::from(PARAMETER_NAMES[i]))
+            .collect::<Vec<_>>()
+            .into(),
+    );
+    set.insert(
+        "harmonic_weights".into(),
+        settings
+            .harmonic_weights
+            .iter()
+            .map(|w| toml::Value::from(*w))
+            .collect::<Vec<_>>()
+            .into(),
+    );
+    set.insert(
+        "regularization".into(),
+        settings
+            .regularization
+            .iter()
+            .map(|(i, l)| toml::Value::from(format!("{}={l}", PARAMETER_NAMES[*i])))
+            .collect::<Vec<_>>()
+            .into(),
+    );
+    set.insert("starts".into(), (settings.starts as i64).into());
+    set.insert("seed".into(), (settings.seed as i64).into());
+    set.insert("prior".into(), prior.name.clone().into());
+    details.insert("settings".into(), set.into());
+    if let Some(f) = &static_lift {
+        let mut t = toml::Table::new();
+        t.insert("points".into(), (f.points as i64).into());
+        t.insert("rms_residual".into(), f.rms_residual.into());
+        t.insert(
+            "standard_errors_a0_alpha1deg_b1".into(),
+            f.standard_errors
+                .iter()
+                .map(|x| toml::Value::from(*x))
+                .collect::<Vec<_>>()
+                .into(),
+        );
+        details.insert("static_lift".into(), t.into());
+    }
+    if let Some(f) = &lift {
+        details.insert("lift".into(), fit_details(f, &lift_settings).into());
+    }
+    if let Some(f) = &moment {
+        details.insert("moment".into(), fit_details(f, settings).into());
+    }
+    table.name = name.to_string();
+    table.provenance = Provenance {
+        source: inputs.iter().map(|i| i.path.as_str()).collect::<Vec<_>>().join(", "),
+        method: "least squares: static curve by clarabel QP with golden-section break point (when a polar is given); r-parabolas by bounded Levenberg-Marquardt (argmin) with exact dual-number Jacobians and several starts".into(),
+        tool_version: format!("stallfit {}", env!("CARGO_PKG_VERSION")),
+        notes: Some(format!(
+            "Prior: {}. Parameters flagged identified = false have relative standard errors above 0.5: the data do not determine them.",
+            prior.name
+        )),
+        details: Some(details),
+    };
+    table.validate()?;
+    Ok(Refit {
+        table,
+        static_lift,
+        static_moment,
+        lift,
+        moment,
+    })
+}

@@ -1,0 +1,56 @@
+//! The `fit` command's summary: every parameter with its uncertainty, per coefficient.
+
+use super::output::{Cell, Table};
+use crate::fit::refit::Refit;
+
+/// `coefficient,parameter,value,standard_error,relative_standard_error,free,identified`,
+/// then the rms residuals before and after and the stopping reason as rows with parameter
+/// `rms_before`, `rms_after`, `condition_number`.
+pub fn fit_summary_table(r: &Refit) -> Table {
+    let mut t = Table::new(&[
+        "coefficient",
+        "parameter",
+        "value",
+        "standard_error",
+        "relative_standard_error",
+        "free",
+        "identified",
+    ]);
+    for f in [&r.lift, &r.moment].into_iter().flatten() {
+        for p in &f.parameters {
+            t.push(vec![
+                f.coefficient.clone().into(),
+                p.name.clone().into(),
+                p.value.into(),
+                if p.free {
+                    p.standard_error.into()
+                } else {
+                    Cell::Empty
+                },
+                if p.free {
+                    p.relative_standard_error.into()
+                } else {
+                    Cell::Empty
+                },
+                p.free.to_string().into(),
+                p.identified.to_string().into(),
+            ]);
+        }
+        for (name, v) in [
+            ("rms_before", f.rms_before),
+            ("rms_after", f.rms_after),
+            ("condition_number", f.condition_number),
+        ] {
+            t.push(vec![
+                f.coefficient.clone().into(),
+                name.into(),
+                v.into(),
+                Cell::Empty,
+                Cell::Empty,
+                Cell::Empty,
+                Cell::Empty,
+            ]);
+        }
+    }
+    t
+}
