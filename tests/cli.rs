@@ -330,3 +330,45 @@ fn figures_are_written_as_svg() {
     let o = stallfit(&["figures", "--out", "figs"], dir.path());
     assert!(!o.status.success());
 }
+
+#[test]
+fn fit_writes_a_fit_file_that_the_other_commands_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let h = include_str!("../data/chen1993/table7_experimental.csv");
+    std::fs::write(dir.path().join("h.csv"), h).unwrap();
+    let o = stallfit(
+        &["fit", "--harmonics", "h.csv", "--out", "f.toml"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary = stdout(&o);
+    assert!(summary.starts_with("coefficient,parameter,value,standard_error"));
+    assert!(summary.contains("cl,r12,") && summary.contains("cm,b1,"));
+    let text = std::fs::read_to_string(dir.path().join("f.toml")).unwrap();
+    assert!(text.contains("sha256") && text.contains("identified"));
+    // The refitted model feeds Tables 5 and 7.
+    for t in ["5", "7"] {
+        let o = stallfit(&["tables", t, "--fit", "f.toml"], dir.path());
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    // Never overwrites without --force; unknown parameters are named.
+    let o = stallfit(
+        &["fit", "--harmonics", "h.csv", "--out", "f.toml"],
+        dir.path(),
+    );
+    assert!(!o.status.success() && stderr(&o).contains("--force"));
+    let o = stallfit(
+        &[
+            "fit",
+            "--harmonics",
+            "h.csv",
+            "--free",
+            "r10,r99",
+            "--out",
+            "g.toml",
+        ],
+        dir.path(),
+    );
+    assert!(!o.status.success() && stderr(&o).contains("r99"));
+    assert!(!dir.path().join("g.toml").exists());
+}

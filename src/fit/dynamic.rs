@@ -17,6 +17,7 @@ use argmin::core::{Executor, Jacobian, Operator, State};
 use faer::Mat;
 use num_dual::Dual64;
 use rand::{RngExt, SeedableRng};
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// Names of the fit parameters, in the order of the parameter vector.
@@ -370,13 +371,14 @@ pub fn fit_dynamic(
             ),
         ));
     }
+    // The starts: the prior, then seeded perturbations of it; run in parallel (rayon), the
+    // best chosen by cost and then by start index, so the result does not depend on threads.
     let mut rng = rand::rngs::StdRng::seed_from_u64(settings.seed);
-    let mut best: Option<(f64, Vec<f64>, String, u64)> = None;
-    let mut costs = Vec::new();
-    for s in 0..settings.starts {
-        let start: Vec<f64> = if s == 0 {
-            start0.clone()
-        } else {
+    let starts: Vec<Vec<f64>> = (0..settings.starts)
+        .map(|s| {
+            if s == 0 {
+                return start0.clone();
+            }
             start0
                 .iter()
                 .enumerate()
@@ -386,30 +388,41 @@ pub fn fit_dynamic(
                     (v * (1.0 + 0.3 * u) + 0.02 * w).clamp(lower[k], upper[k])
                 })
                 .collect()
-        };
-        let solver = LevenbergMarquardt::new(lower.clone(), upper.clone())
-            .map_err(|e| invalid("bounds", f64::NAN, &e.to_string()))?;
-        let problem = DynamicFitProblem::new(cases, linear, r3_form, prior, settings);
-        let result = match Executor::new(problem, solver)
-            .configure(|st| st.param(start).max_iters(settings.max_iters))
-            .run()
-        {
-            Ok(r) => r,
-            Err(_) => continue,
-        };
-        let state = result.state();
-        let (Some(p), cost) = (state.get_best_param().cloned(), state.get_best_cost()) else {
-            continue;
-        };
-        if !cost.is_finite() {
-            continue;
-        }
-        costs.push(cost);
-        let reason = state.get_termination_status().to_string();
-        if best.as_ref().is_none_or(|b| cost < b.0) {
-            best = Some((cost, p, reason, state.get_iter()));
-        }
-    }
+        })
+        .collect();
+    let runs: Vec<Option<(f64, Vec<f64>, String, u64)>> = starts
+        .into_par_iter()
+        .map(|start| {
+            let solver = LevenbergMarquardt::new(lower.clone(), upper.clone()).ok()?;
+            let problem = DynamicFitProblem::new(cases, linear, r3_form, prior, settings);
+            let result = Executor::new(problem, solver)
+                .configure(|st| st.param(start).max_iters(settings.max_iters))
+                .run()
+                .ok()?;
+            let state = result.state();
+            let p = state.get_best_param().cloned()?;
+            let cost = state.get_best_cost();
+            cost.is_finite().then(|| {
+                (
+                    cost,
+                    p,
+                    state.get_termination_status().to_string(),
+                    state.get_iter(),
+                )
+            })
+        })
+        .collect();
+    let costs: Vec<f64> = runs.iter().flatten().map(|r| r.0).collect();
+    let best =
+        runs.into_iter()
+            .flatten()
+            .fold(
+                None,
+                |best: Option<(f64, Vec<f64>, String, u64)>, r| match best {
+                    Some(b) if b.0 <= r.0 => Some(b),
+                    _ => Some(r),
+                },
+            );
     let (best_cost, p, reason, iterations) = best.ok_or_else(|| Error::NotConverged {
         what: format!("dynamic fit of {coefficient}"),
         iterations: settings.max_iters,

@@ -196,7 +196,7 @@ pub fn fit_static_curve(
                 c,
                 min_slope,
             };
-            let grid = 120;
+            let grid = 60;
             let (mut best, mut best_cost) = (lo, f64::INFINITY);
             for g in 0..=grid {
                 let a1 = lo + (hi - lo) * g as f64 / grid as f64;
