@@ -324,6 +324,9 @@ pub struct DynamicFit {
     pub vector: [f64; 9],
 }
 
+/// One start's result: cost, parameters, stopping reason, iterations.
+type StartOutcome = (f64, Vec<f64>, String, u64);
+
 /// Fits one coefficient's parameters to its cases, starting from `prior`.
 pub fn fit_dynamic(
     cases: &[FitCase],
@@ -390,7 +393,7 @@ pub fn fit_dynamic(
                 .collect()
         })
         .collect();
-    let runs: Vec<Option<(f64, Vec<f64>, String, u64)>> = starts
+    let runs: Vec<Option<StartOutcome>> = starts
         .into_par_iter()
         .map(|start| {
             let solver = LevenbergMarquardt::new(lower.clone(), upper.clone()).ok()?;
