@@ -76,6 +76,23 @@ impl Theodorsen {
 
 #[derive(Subcommand)]
 enum FlutterCommand {
+    /// Static aeroelastic equilibrium: mean angle at the stall station against speed.
+    Statics {
+        /// Wing file (TOML); the thesis wing of Table 4 when omitted.
+        #[arg(long)]
+        wing: Option<PathBuf>,
+        /// Fit file (TOML); the published Table 5 set when omitted.
+        #[arg(long)]
+        fit: Option<PathBuf>,
+        /// Root angle of attack, degrees.
+        #[arg(long, allow_hyphen_values = true)]
+        root_angle_deg: f64,
+        /// Speeds A:B:STEP in m/s.
+        #[arg(long, default_value = "1:30:0.5")]
+        speeds_mps: String,
+        #[command(flatten)]
+        output: Output,
+    },
     /// Linear flutter and divergence: Padé state space and U-g (Table 1 layout).
     Linear {
         /// Wing file (TOML); the thesis wing of Table 4 when omitted.
@@ -268,6 +285,33 @@ fn load_fit(path: Option<&Path>) -> Result<FitTable> {
     })
 }
 
+/// Parses `A:B:STEP` into the values A, A + STEP, ... up to B.
+fn parse_range(text: &str, flag: &str) -> Result<Vec<f64>> {
+    let parts: Vec<&str> = text.split(':').collect();
+    if parts.len() != 3 {
+        bail!("{flag}: `{text}` is not A:B:STEP");
+    }
+    let num = |s: &str| -> Result<f64> {
+        let x: f64 = s
+            .trim()
+            .parse()
+            .with_context(|| format!("{flag}: `{s}` is not a number"))?;
+        if !x.is_finite() {
+            bail!("{flag}: `{s}` is not finite");
+        }
+        Ok(x)
+    };
+    let (a, b, step) = (num(parts[0])?, num(parts[1])?, num(parts[2])?);
+    if step <= 0.0 || b < a {
+        bail!("{flag}: `{text}` needs A <= B and STEP > 0");
+    }
+    let n = ((b - a) / step + 1e-9).floor() as usize + 1;
+    if n > 1_000_000 {
+        bail!("{flag}: `{text}` asks for {n} points");
+    }
+    Ok((0..n).map(|i| a + step * i as f64).collect())
+}
+
 fn load_wing(path: Option<&Path>) -> Result<Wing> {
     Ok(match path {
         Some(p) => Wing::from_path(p)?,
@@ -457,6 +501,27 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Flutter {
             analysis:
+                FlutterCommand::Statics {
+                    wing,
+                    fit,
+                    root_angle_deg,
+                    speeds_mps,
+                    output,
+                },
+        } => {
+            let wing = load_wing(wing.as_deref())?;
+            let fit = load_fit(fit.as_deref())?;
+            let speeds = parse_range(&speeds_mps, "--speeds-mps")?;
+            let points = stallfit::flutter::branches::statics(
+                &wing,
+                fit.model(),
+                root_angle_deg.to_radians(),
+                &speeds,
+            )?;
+            emit(&report::tables::statics_table(&points), &output)
+        }
+        Command::Flutter {
+            analysis:
                 FlutterCommand::Linear {
                     wing,
                     theodorsen,
@@ -511,6 +576,12 @@ fn run(cli: Cli) -> Result<()> {
                     let settings = LinearSettings::default();
                     let mut rows =
                         linear_flutter_table(&wing, TheodorsenModel::THESIS_SINGLE_LAG, &settings)?;
+                    // The HBM row: eqs 3.144-3.149 with no stall at θR = 0, with the fit's
+                    // linear coefficients.
+                    rows.push(stallfit::flutter::harmonic_balance::hbm_table1_row(
+                        &wing,
+                        fit.model(),
+                    )?);
                     rows.extend(linear_flutter_table(
                         &wing,
                         TheodorsenModel::Exact,

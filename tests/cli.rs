@@ -288,7 +288,8 @@ fn flutter_linear_and_tables_1_3_follow_the_contract() {
     assert!(stdout(&o).starts_with("integral,value,table3\nI1,"));
     let o = stallfit(&["tables", "1", "--format", "md"], dir.path());
     assert!(o.status.success());
-    assert_eq!(stdout(&o).lines().count(), 7);
+    // Header, separator, Padé, U-g typical, U-g spanwise, HBM and the two exact rows.
+    assert_eq!(stdout(&o).lines().count(), 8);
 }
 
 #[test]

@@ -64,8 +64,16 @@ impl<T: Scalar> HarmonicMotion<T> {
 
 impl<T: Scalar> AngleOfAttack<T> {
     /// Amplitude `αv = sqrt(αs² + αc²)` (eq 3.34), radians.
+    ///
+    /// At zero amplitude the value is 0 with a zero derivative part: `sqrt` has no derivative
+    /// at 0, and a NaN there would poison the Jacobians of static problems (where nothing
+    /// oscillates and the amplitude is not varied).
     pub fn amplitude_rad(&self) -> T {
-        (self.sin_rad * self.sin_rad + self.cos_rad * self.cos_rad).sqrt()
+        let a2 = self.sin_rad * self.sin_rad + self.cos_rad * self.cos_rad;
+        if a2.re() <= 0.0 {
+            return constant(0.0);
+        }
+        a2.sqrt()
     }
 
     /// `(cos ξ, sin ξ) = (αs / αv, αc / αv)` (eqs 3.65-3.66): the phase of the angle of

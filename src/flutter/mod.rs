@@ -1,5 +1,8 @@
-//! Flutter analyses of the wing: linear flutter and divergence.
+//! Flutter analyses of the wing: linear flutter and divergence, and the harmonic-balance
+//! equations of stall flutter.
 
+pub mod branches;
+pub mod harmonic_balance;
 pub mod linear;
 pub mod section;
 

@@ -216,3 +216,17 @@ pub fn table3_table() -> Table {
     }
     t
 }
+
+/// Static equilibria (`speed_mps,mean_angle_deg,q1o,q2o`).
+pub fn statics_table(points: &[crate::flutter::branches::StaticPoint]) -> Table {
+    let mut t = Table::new(&["speed_mps", "mean_angle_deg", "q1o", "q2o"]);
+    for p in points {
+        t.push(vec![
+            p.speed_mps.into(),
+            p.mean_angle_deg.into(),
+            p.q1o.into(),
+            p.q2o.into(),
+        ]);
+    }
+    t
+}

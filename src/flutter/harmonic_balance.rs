@@ -1,0 +1,378 @@
+//! The harmonic-balance flutter equations of the cantilevered wing (thesis eqs 3.144-3.149,
+//! Appendix E), with the structural cubic stiffness of Appendix F (eqs F.7-F.9).
+//!
+//! Unknowns (Appendix E): `x = (q1o, q2o, q1s, q1c, kα, k)` at a given torsion amplitude
+//! `q2s` with `q2c = 0`; the `q̃i = qi / b` are modal amplitudes over the semi-chord, `kα =
+//! ωα b / U` and `k = ω b / U`. Only the mean and first harmonic of the air loads enter
+//! (ERRATA.md); the stall is evaluated with the mode values at the stall station, and its
+//! terms are weighted by `I4` (lift) and `I5` (moment transferred to mid-chord,
+//! `C_T = C_M + C_L / 4`). The linear air loads are the ONERA linear part (eqs 3.20-3.31)
+//! of the modal motions, weighted by `I1, I2` (lift) and `I2, I3` (transferred moment).
+
+use crate::aero::{AirfoilModel, HarmonicMotion, MomentR, Scalar};
+use crate::error::{invalid, Error, Result};
+use crate::structure::Wing;
+use num_dual::Dual64;
+use serde::Serialize;
+use std::f64::consts::{PI, TAU};
+
+/// The constants of the flutter equations for one wing, airfoil model and root angle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FlutterModel {
+    /// The airfoil's ONERA model.
+    pub aero: AirfoilModel,
+    /// Root angle of attack `θR`, radians.
+    pub root_angle_rad: f64,
+    /// Mass ratio `μ`.
+    pub mu: f64,
+    /// Radius of gyration over semi-chord `rα`.
+    pub r_alpha: f64,
+    /// Frequency ratio `Ω = ωh / ωα`.
+    pub omega_ratio: f64,
+    /// Torsion frequency `ωα`, rad/s.
+    pub omega_alpha: f64,
+    /// Semi-chord, m.
+    pub semichord: f64,
+    /// Modal integrals `I1..I5`.
+    pub integrals: [f64; 5],
+    /// Mode values `(φh, φα)` at the stall station.
+    pub modes_at_stall: (f64, f64),
+    /// Cubic torsion stiffness `C_N` (Appendix F).
+    pub cubic_torsion: f64,
+    /// Whether the stall (nonlinear) terms are included.
+    pub stall: bool,
+}
+
+/// A point of a harmonic-balance solution.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct HarmonicBalancePoint {
+    /// `q̃1o, q̃2o, q̃1s, q̃1c, kα, k`.
+    pub x: [f64; 6],
+    /// Torsion amplitude `q̃2s` (the given parameter; `q̃2c = 0`).
+    pub q2s: f64,
+    /// Flow speed `U = ωα b / kα`, m/s.
+    pub speed_mps: f64,
+    /// Frequency `ω = k U / b`, Hz.
+    pub frequency_hz: f64,
+    /// Mean angle of attack at the stall station, degrees.
+    pub mean_angle_deg: f64,
+    /// Amplitude of the angle of attack at the stall station, degrees.
+    pub amplitude_deg: f64,
+    /// Euclidean norm of the residual of eqs 3.144-3.149 at the point.
+    pub residual: f64,
+    /// Newton iterations used.
+    pub iterations: usize,
+}
+
+impl FlutterModel {
+    /// The equations for `wing` with the airfoil `aero` at root angle `root_angle_rad`.
+    pub fn new(wing: &Wing, aero: AirfoilModel, root_angle_rad: f64) -> Result<Self> {
+        wing.validate()?;
+        crate::error::finite("root_angle", root_angle_rad)?;
+        let i = wing.modal_integrals();
+        Ok(Self {
+            aero,
+            root_angle_rad,
+            mu: wing.mass_ratio(),
+            r_alpha: wing.radius_of_gyration(),
+            omega_ratio: wing.frequency_ratio(),
+            omega_alpha: wing.torsion_frequency_rad_s(),
+            semichord: wing.semichord_m(),
+            integrals: [i.i1, i.i2, i.i3, i.i4, i.i5],
+            modes_at_stall: wing.modes_at_stall_station(),
+            cubic_torsion: wing.cubic_torsion_stiffness,
+            stall: true,
+        })
+    }
+
+    /// Residuals of eqs 3.144-3.149 (left minus right side), with the cubic-stiffness terms
+    /// F.7-F.9, at `x = (q1o, q2o, q1s, q1c, kα, k)` and torsion amplitude `q2s`, `q2c = 0`.
+    pub fn residual<T: Scalar>(&self, x: &[T; 6], q2s: T) -> [T; 6] {
+        let c = |v: f64| T::from(v);
+        let [q1o, q2o, q1s, q1c, ka, k] = *x;
+        let q2c = c(0.0);
+        let [i1, i2, i3, i4, i5] = self.integrals.map(c);
+        let (ph, pa) = (c(self.modes_at_stall.0), c(self.modes_at_stall.1));
+        let aero = self.aero.to_scalar::<T>();
+        let theta_r = c(self.root_angle_rad);
+        let zero = c(0.0);
+        // Linear air loads of unit modal motions (φ = 1): bending moves the quarter chord by
+        // b q1; torsion pitches by q2/2 and moves the quarter chord by b q2/4 (eqs 3.110-3.111).
+        let bending = HarmonicMotion {
+            theta0_rad: zero,
+            theta_s_rad: zero,
+            theta_c_rad: zero,
+            h0_over_b: zero,
+            hs_over_b: q1s,
+            hc_over_b: q1c,
+        };
+        let torsion = HarmonicMotion {
+            theta0_rad: zero,
+            theta_s_rad: q2s * 0.5,
+            theta_c_rad: q2c * 0.5,
+            h0_over_b: zero,
+            hs_over_b: q2s * 0.25,
+            hc_over_b: q2c * 0.25,
+        };
+        let lb = aero.lift.linear_response(&bending, k);
+        let lt = aero.lift.linear_response(&torsion, k);
+        let mb = aero.moment.linear_response(&bending, k);
+        let mt = aero.moment.linear_response(&torsion, k);
+        // Transferred moment C_T = C_M + C_L / 4 (eqs 3.136-3.143).
+        let tb_s = mb.s1 + lb.s1 * 0.25;
+        let tb_c = mb.c1 + lb.c1 * 0.25;
+        let tt_s = mt.s1 + lt.s1 * 0.25;
+        let tt_c = mt.c1 + lt.c1 * 0.25;
+        let a0l = aero.lift.static_curve.slope_per_rad;
+        let a0t = aero.moment.static_curve.slope_per_rad + a0l * 0.25;
+
+        // Stall at the stall station (eqs 3.129-3.131).
+        let alpha0 = theta_r + pa * q2o * 0.5;
+        let alpha_s = pa * (q2s * 0.5 + k * q2c * 0.25) + ph * k * q1c;
+        let alpha_c = pa * (q2c * 0.5 - k * q2s * 0.25) - ph * k * q1s;
+        let (mut bl0, mut bls, mut blc, mut bt0, mut bts, mut btc) =
+            (zero, zero, zero, zero, zero, zero);
+        if self.stall {
+            let motion = HarmonicMotion {
+                theta0_rad: alpha0,
+                theta_s_rad: alpha_s,
+                theta_c_rad: alpha_c,
+                h0_over_b: zero,
+                hs_over_b: zero,
+                hc_over_b: zero,
+            };
+            let av = motion.angle_of_attack(k).amplitude_rad();
+            let ld = aero.lift.static_curve.deviation_harmonics(alpha0, av);
+            let lr = aero.lift_r.evaluate(ld.mean);
+            let md = aero.moment.static_curve.deviation_harmonics(alpha0, av);
+            let mr = match &aero.moment_r {
+                MomentR::SameAsLift => lr,
+                MomentR::Own(p) => p.evaluate(md.mean),
+            };
+            // The stall parts turned to the phase kτ (eqs 3.69-3.71) are the bracketed terms
+            // of eqs 3.146-3.149.
+            let ls = crate::aero::stall_response_in_alpha_phase(&ld, &lr, k);
+            let ms = crate::aero::stall_response_in_alpha_phase(&md, &mr, k);
+            let (cx, sx) = motion.angle_of_attack(k).phase();
+            let lsk = crate::aero::to_motion_phase(&ls, cx, sx);
+            let msk = crate::aero::to_motion_phase(&ms, cx, sx);
+            bl0 = lsk.c0;
+            bls = lsk.s1;
+            blc = lsk.c1;
+            bt0 = msk.c0 + lsk.c0 * 0.25;
+            bts = msk.s1 + lsk.s1 * 0.25;
+            btc = msk.c1 + lsk.c1 * 0.25;
+        }
+        let mu = c(self.mu);
+        let om2 = c(self.omega_ratio * self.omega_ratio);
+        let ra2 = c(self.r_alpha * self.r_alpha);
+        let pi = c(PI);
+        let ka2 = ka * ka;
+        let k2 = k * k;
+        let mb_mass = mu * pi * i1;
+        let mt_mass = mu * pi * 0.25 * ra2 * i3;
+        // Appendix F: -μ (π/16) rα² I3 kα² C_N (...) q2.
+        let cn = mt_mass * ka2 * (self.cubic_torsion * 0.25);
+        let amp2 = q2s * q2s + q2c * q2c;
+        [
+            mb_mass * om2 * ka2 * q1o - (i4 * a0l * theta_r + i2 * a0l * 0.5 * q2o + i4 * bl0),
+            mt_mass * ka2 * q2o - (i5 * a0t * theta_r + i3 * a0t * 0.5 * q2o + i5 * bt0)
+                + cn * (q2o * q2o + amp2 * 1.5) * q2o,
+            mb_mass * (om2 * ka2 - k2) * q1s - (i1 * lb.s1 + i2 * lt.s1 + i4 * bls),
+            mb_mass * (om2 * ka2 - k2) * q1c - (i1 * lb.c1 + i2 * lt.c1 + i4 * blc),
+            mt_mass * (ka2 - k2) * q2s - (i2 * tb_s + i3 * tt_s + i5 * bts)
+                + cn * (q2o * q2o * 3.0 + amp2 * 0.75) * q2s,
+            mt_mass * (ka2 - k2) * q2c - (i2 * tb_c + i3 * tt_c + i5 * btc)
+                + cn * (q2o * q2o * 3.0 + amp2 * 0.75) * q2c,
+        ]
+    }
+
+    /// The exact Jacobian `∂F/∂x` by forward-mode dual numbers (one pass per column).
+    pub fn jacobian(&self, x: &[f64; 6], q2s: f64) -> [[f64; 6]; 6] {
+        let mut j = [[0.0; 6]; 6];
+        for col in 0..6 {
+            let xd: [Dual64; 6] = std::array::from_fn(|i| {
+                if i == col {
+                    Dual64::from(x[i]).derivative()
+                } else {
+                    Dual64::from(x[i])
+                }
+            });
+            let f = self.residual(&xd, Dual64::from(q2s));
+            for (jrow, frow) in j.iter_mut().zip(&f) {
+                jrow[col] = frow.eps;
+            }
+        }
+        j
+    }
+
+    /// Solves eqs 3.144-3.149 at amplitude `q2s` by damped Newton from `start`: converged when
+    /// the residual norm is below `tol` and the last step below `1e3 tol` relative.
+    pub fn solve(
+        &self,
+        start: [f64; 6],
+        q2s: f64,
+        tol: f64,
+        max_iters: usize,
+    ) -> Result<HarmonicBalancePoint> {
+        let norm = |f: &[f64; 6]| f.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let mut x = start;
+        let mut f = self.residual(&x, q2s);
+        let mut fn0 = norm(&f);
+        for it in 0..max_iters {
+            if fn0 < tol && it > 0 {
+                return Ok(self.point(x, q2s, fn0, it));
+            }
+            let j = self.jacobian(&x, q2s);
+            let jm = faer::Mat::<f64>::from_fn(6, 6, |r, c| j[r][c]);
+            let rhs = faer::Mat::<f64>::from_fn(6, 1, |r, _| -f[r]);
+            let lu = jm.partial_piv_lu();
+            let dx = {
+                use faer::prelude::*;
+                lu.solve(&rhs)
+            };
+            if (0..6).any(|i| !dx[(i, 0)].is_finite()) {
+                return Err(Error::NotConverged {
+                    what: format!("harmonic balance at q2s = {q2s} (singular Jacobian)"),
+                    iterations: it as u64,
+                    residual: fn0,
+                });
+            }
+            // Backtracking on the residual norm.
+            let mut t = 1.0;
+            let mut accepted = false;
+            for _ in 0..30 {
+                let trial: [f64; 6] = std::array::from_fn(|i| x[i] + t * dx[(i, 0)]);
+                if trial[4] > 0.0 && trial[5] > 0.0 {
+                    let ft = self.residual(&trial, q2s);
+                    let n = norm(&ft);
+                    if n.is_finite() && n < fn0 * (1.0 - 1e-4 * t) {
+                        x = trial;
+                        f = ft;
+                        fn0 = n;
+                        accepted = true;
+                        break;
+                    }
+                }
+                t *= 0.5;
+            }
+            if !accepted {
+                if fn0 < tol {
+                    return Ok(self.point(x, q2s, fn0, it));
+                }
+                return Err(Error::NotConverged {
+                    what: format!(
+                        "harmonic balance at q2s = {q2s} (no descent along the Newton step)"
+                    ),
+                    iterations: it as u64,
+                    residual: fn0,
+                });
+            }
+        }
+        if fn0 < tol {
+            return Ok(self.point(x, q2s, fn0, max_iters));
+        }
+        Err(Error::NotConverged {
+            what: format!("harmonic balance at q2s = {q2s}"),
+            iterations: max_iters as u64,
+            residual: fn0,
+        })
+    }
+
+    fn point(
+        &self,
+        x: [f64; 6],
+        q2s: f64,
+        residual: f64,
+        iterations: usize,
+    ) -> HarmonicBalancePoint {
+        let speed = self.omega_alpha * self.semichord / x[4];
+        let (ph, pa) = self.modes_at_stall;
+        let k = x[5];
+        let a_s = pa * 0.5 * q2s + ph * k * x[3];
+        let a_c = -pa * 0.25 * k * q2s - ph * k * x[2];
+        HarmonicBalancePoint {
+            x,
+            q2s,
+            speed_mps: speed,
+            frequency_hz: k * speed / self.semichord / TAU,
+            mean_angle_deg: (self.root_angle_rad + 0.5 * pa * x[1]).to_degrees(),
+            amplitude_deg: a_s.hypot(a_c).to_degrees(),
+            residual,
+            iterations,
+        }
+    }
+}
+
+/// Linear flutter from the harmonic-balance equations with no stall and `θR = 0` (the HBM
+/// row of Table 1), Newton from the U-g spanwise solution.
+pub fn linear_hbm_flutter(wing: &Wing, aero: AirfoilModel) -> Result<HarmonicBalancePoint> {
+    let mut model = FlutterModel::new(wing, aero, 0.0)?;
+    model.stall = false;
+    let section = super::AeroelasticSection::of_wing(wing, super::SectionModel::Spanwise);
+    let seed = super::ug_flutter(
+        &section,
+        crate::aero::theodorsen::TheodorsenModel::THESIS_SINGLE_LAG,
+        &super::LinearSettings::default(),
+    )?;
+    let ka = model.omega_alpha * model.semichord / seed.speed_mps;
+    let start = [0.0, 0.0, 0.0, 0.0, ka, seed.reduced_frequency];
+    model.solve(start, 1e-3, 1e-13, 50).map_err(|e| match e {
+        Error::NotConverged {
+            what,
+            iterations,
+            residual,
+        } => Error::NotConverged {
+            what: format!("linear harmonic-balance flutter ({what})"),
+            iterations,
+            residual,
+        },
+        other => other,
+    })
+}
+
+/// Validates a torsion amplitude.
+pub fn check_amplitude(q2s: f64) -> Result<()> {
+    if !(q2s.is_finite() && q2s > 0.0) {
+        return Err(invalid(
+            "q2s",
+            q2s,
+            "the torsion amplitude must be positive",
+        ));
+    }
+    Ok(())
+}
+
+/// Static divergence of the harmonic-balance equations without stall: eq 3.145 with no
+/// oscillation loses its stiffness when `μ (π/4) rα² I3 kα² = I3 a0T / 2`, so
+/// `U_D = ωα b / kα` with `kα² = 2 a0T / (μ π rα²)`, `a0T = a0M + a0L / 4`.
+pub fn hbm_divergence_speed(model: &FlutterModel) -> Result<f64> {
+    let a0t = model.aero.moment.static_curve.slope_per_rad
+        + 0.25 * model.aero.lift.static_curve.slope_per_rad;
+    if a0t <= 0.0 {
+        return Err(Error::NotFound {
+            what: "harmonic-balance divergence".into(),
+            range: format!(
+                "at any speed (the transferred moment slope a0T = {a0t} is not positive)"
+            ),
+        });
+    }
+    let ka = (2.0 * a0t / (model.mu * PI * model.r_alpha * model.r_alpha)).sqrt();
+    Ok(model.omega_alpha * model.semichord / ka)
+}
+
+/// The HBM row of Table 1: linear harmonic-balance flutter and divergence (`θR = 0`, no stall).
+pub fn hbm_table1_row(wing: &Wing, aero: AirfoilModel) -> Result<super::LinearFlutterResult> {
+    let p = linear_hbm_flutter(wing, aero)?;
+    let model = FlutterModel::new(wing, aero, 0.0)?;
+    Ok(super::LinearFlutterResult {
+        method: "hbm".into(),
+        theodorsen: "single-lag".into(),
+        flutter: super::FlutterPoint {
+            speed_mps: p.speed_mps,
+            frequency_hz: p.frequency_hz,
+            reduced_frequency: p.x[5],
+        },
+        divergence_speed_mps: hbm_divergence_speed(&model)?,
+    })
+}

@@ -1,0 +1,90 @@
+//! The harmonic-balance flutter equations (eqs 3.144-3.149): the HBM row of Table 1, the
+//! exact Jacobian, and the static equilibria.
+
+use stallfit::aero::FitTable;
+use stallfit::flutter::branches::statics;
+use stallfit::flutter::harmonic_balance::{hbm_divergence_speed, hbm_table1_row, FlutterModel};
+use stallfit::structure::Wing;
+
+#[test]
+fn theta_r_zero_reproduces_the_hbm_row_of_table1() {
+    // Table 1 HBM: 21.70 m/s, 12.95 Hz, k 0.263 (ERRATA.md: 0.262 with ω_α = 154.6 rad/s;
+    // ω_α is derived from Table 4 here, 154.7 rad/s). Divergence printed 20.86; careful
+    // implementations give 20.81 (ERRATA.md). Tolerances 0.05 m/s and 0.05 Hz.
+    let r = hbm_table1_row(&Wing::chen1993(), FitTable::chen1993_table5().model()).unwrap();
+    assert!((r.flutter.speed_mps - 21.70).abs() < 0.05, "{r:?}");
+    assert!((r.flutter.frequency_hz - 12.95).abs() < 0.05, "{r:?}");
+    assert!(
+        (r.flutter.reduced_frequency - 0.2625).abs() < 0.0015,
+        "{r:?}"
+    );
+    assert!((r.divergence_speed_mps - 20.81).abs() < 0.05, "{r:?}");
+}
+
+#[test]
+fn the_exact_jacobian_matches_central_differences() {
+    // At stalled points (root angles 5-15 deg, amplitudes up to several degrees) the
+    // dual-number Jacobian equals central differences (h = 1e-7) to 1e-6 relative.
+    let wing = Wing::chen1993();
+    for (tr, x, q2s) in [
+        (5.0, [0.3, 0.2, -0.01, 0.004, 0.5, 0.3], 0.05),
+        (10.0, [0.8, 0.35, 0.02, -0.01, 0.55, 0.35], 0.2),
+        (15.0, [1.2, 0.3, -0.03, 0.02, 0.45, 0.4], 0.4),
+    ] {
+        let m = FlutterModel::new(
+            &wing,
+            FitTable::chen1993_table5().model(),
+            f64::to_radians(tr),
+        )
+        .unwrap();
+        let j = m.jacobian(&x, q2s);
+        for col in 0..6 {
+            let h = 1e-7 * (1.0 + x[col].abs());
+            let (mut up, mut dn) = (x, x);
+            up[col] += h;
+            dn[col] -= h;
+            let (fu, fd) = (m.residual(&up, q2s), m.residual(&dn, q2s));
+            for row in 0..6 {
+                let fdiff = (fu[row] - fd[row]) / (2.0 * h);
+                assert!(
+                    (j[row][col] - fdiff).abs() < 1e-6 * (1.0 + fdiff.abs()),
+                    "θR {tr}: d F{row} / d x{col}: {} vs {fdiff}",
+                    j[row][col]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn unstalled_statics_match_the_closed_form_and_stall_limits_divergence() {
+    // Below stall eq 3.145 is linear: q2o = I5 a0T θR / (μ (π/4) rα² I3 kα² - I3 a0T / 2)
+    // (the bending equation 3.144 does not feed back into it); checked at 8 m/s, θR = 1°.
+    let wing = Wing::chen1993();
+    let aero = FitTable::chen1993_table5().model();
+    let m = FlutterModel::new(&wing, aero, 1f64.to_radians()).unwrap();
+    let [_, _, i3, _, i5] = m.integrals;
+    let a0t = 0.25 * 6.28;
+    let u = 8.0;
+    let ka = m.omega_alpha * m.semichord / u;
+    let closed = i5 * a0t * 1f64.to_radians()
+        / (m.mu * std::f64::consts::FRAC_PI_4 * m.r_alpha.powi(2) * i3 * ka * ka - 0.5 * i3 * a0t);
+    let p = statics(&wing, aero, 1f64.to_radians(), &[2.0, 4.0, 6.0, u]).unwrap();
+    assert!(
+        (p[3].q2o - closed).abs() < 1e-10 * closed.abs(),
+        "{} vs {closed}",
+        p[3].q2o
+    );
+    // Followed from low speed past the linear divergence speed (20.8 m/s), the equilibrium
+    // goes into stall and stays finite: stall limits static divergence (Figure 10, solid
+    // lines), and the mean angle grows with speed.
+    let ud = hbm_divergence_speed(&m).unwrap();
+    let speeds: Vec<f64> = (1..=60).map(|i| 0.5 * i as f64).collect();
+    let path = statics(&wing, aero, 1f64.to_radians(), &speeds).unwrap();
+    assert!(speeds.last().unwrap() > &ud);
+    for w in path.windows(2) {
+        assert!(w[1].mean_angle_deg > w[0].mean_angle_deg);
+    }
+    let at_30 = path.last().unwrap().mean_angle_deg;
+    assert!(at_30 > 10.0 && at_30 < 20.0, "{at_30}");
+}
