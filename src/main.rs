@@ -76,6 +76,43 @@ impl Theodorsen {
 
 #[derive(Subcommand)]
 enum FlutterCommand {
+    /// Limit-cycle branch (harmonic balance + Newton, continuation in amplitude).
+    Lco {
+        /// Wing file (TOML); the thesis wing of Table 4 when omitted.
+        #[arg(long)]
+        wing: Option<PathBuf>,
+        /// Fit file (TOML); the published Table 5 set when omitted.
+        #[arg(long)]
+        fit: Option<PathBuf>,
+        /// Root angle of attack, degrees.
+        #[arg(long, allow_hyphen_values = true)]
+        root_angle_deg: f64,
+        /// Largest stall-station amplitude, degrees.
+        #[arg(long, default_value_t = 16.0)]
+        max_amplitude_deg: f64,
+        /// Amplitude step, degrees.
+        #[arg(long, default_value_t = 0.5)]
+        step_deg: f64,
+        #[command(flatten)]
+        output: Output,
+    },
+    /// Flutter boundary against root angle at a small amplitude.
+    Boundary {
+        /// Wing file (TOML); the thesis wing of Table 4 when omitted.
+        #[arg(long)]
+        wing: Option<PathBuf>,
+        /// Fit file (TOML); the published Table 5 set when omitted.
+        #[arg(long)]
+        fit: Option<PathBuf>,
+        /// Root angles A:B:STEP in degrees.
+        #[arg(long, default_value = "0:15:1")]
+        root_angles_deg: String,
+        /// Stall-station amplitude that defines the boundary, degrees.
+        #[arg(long, default_value_t = 1.0)]
+        amplitude_deg: f64,
+        #[command(flatten)]
+        output: Output,
+    },
     /// Static aeroelastic equilibrium: mean angle at the stall station against speed.
     Statics {
         /// Wing file (TOML); the thesis wing of Table 4 when omitted.
@@ -498,6 +535,64 @@ fn run(cli: Cli) -> Result<()> {
             };
             let samples = synthesize(&fit.model(), &osc, &settings)?;
             emit(&report::model::synth_table(&samples, layout), &output)
+        }
+        Command::Flutter {
+            analysis:
+                FlutterCommand::Lco {
+                    wing,
+                    fit,
+                    root_angle_deg,
+                    max_amplitude_deg,
+                    step_deg,
+                    output,
+                },
+        } => {
+            let wing = load_wing(wing.as_deref())?;
+            let fit = load_fit(fit.as_deref())?;
+            let points = stallfit::flutter::branches::limit_cycle_branch(
+                &wing,
+                fit.model(),
+                root_angle_deg.to_radians(),
+                max_amplitude_deg,
+                step_deg,
+                &Default::default(),
+            )?;
+            emit(&report::tables::lco_table(&points), &output)
+        }
+        Command::Flutter {
+            analysis:
+                FlutterCommand::Boundary {
+                    wing,
+                    fit,
+                    root_angles_deg,
+                    amplitude_deg,
+                    output,
+                },
+        } => {
+            let wing = load_wing(wing.as_deref())?;
+            let fit = load_fit(fit.as_deref())?;
+            let angles: Vec<f64> = parse_range(&root_angles_deg, "--root-angles-deg")?
+                .into_iter()
+                .map(f64::to_radians)
+                .collect();
+            let results = stallfit::flutter::branches::flutter_boundary(
+                &wing,
+                fit.model(),
+                &angles,
+                amplitude_deg,
+                &Default::default(),
+            );
+            let mut points = Vec::new();
+            for (r, p) in results {
+                match p {
+                    Ok(p) => points.push((r, p)),
+                    Err(e) => eprintln!("root angle {:.2} deg: {e}", r.to_degrees()),
+                }
+            }
+            if points.is_empty() {
+                bail!("no boundary point was found");
+            }
+            emit(&report::tables::boundary_table(&points), &output)
         }
         Command::Flutter {
             analysis:

@@ -30,6 +30,21 @@ pub fn statics(
     root_angle_rad: f64,
     speeds: &[f64],
 ) -> Result<Vec<StaticPoint>> {
+    let (points, lost) = static_path(wing, aero, root_angle_rad, speeds)?;
+    match lost {
+        Some(e) => Err(e),
+        None => Ok(points),
+    }
+}
+
+/// The static path as far as it goes: the equilibria found and, when the equilibrium was
+/// lost at some speed, the error saying where.
+pub fn static_path(
+    wing: &Wing,
+    aero: AirfoilModel,
+    root_angle_rad: f64,
+    speeds: &[f64],
+) -> Result<(Vec<StaticPoint>, Option<Error>)> {
     let model = FlutterModel::new(wing, aero, root_angle_rad)?;
     let mut q = [0.0f64; 2];
     let mut out = Vec::new();
@@ -77,7 +92,7 @@ pub fn statics(
             }
         }
         if !ok {
-            return Err(Error::NotFound {
+            let lost = Error::NotFound {
                 what: format!("static equilibrium at {u} m/s"),
                 range: format!(
                     "continuing from {} (static divergence or loss of the equilibrium)",
@@ -87,7 +102,8 @@ pub fn statics(
                             p.speed_mps
                         ))
                 ),
-            });
+            };
+            return Ok((out, Some(lost)));
         }
         out.push(StaticPoint {
             speed_mps: u,
@@ -96,5 +112,189 @@ pub fn statics(
             q2o: q[1],
         });
     }
+    Ok((out, None))
+}
+
+/// A limit-cycle point with its branch family.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LimitCyclePoint {
+    /// The converged harmonic-balance solution (its residual is in it).
+    pub point: super::harmonic_balance::HarmonicBalancePoint,
+    /// `torsion` when the torsion amplitude dominates the bending amplitude
+    /// (`q̃2s > |q̃1|`), else `bending` (the ~3 Hz family of ERRATA.md).
+    pub family: &'static str,
+}
+
+fn family(p: &super::harmonic_balance::HarmonicBalancePoint) -> &'static str {
+    if p.q2s.abs() >= p.x[2].hypot(p.x[3]) {
+        "torsion"
+    } else {
+        "bending"
+    }
+}
+
+/// The static twist `q̃2o` at speed `u`, interpolated on a static path.
+fn static_q2o(path: &[StaticPoint], u: f64) -> Option<f64> {
+    let i = path
+        .windows(2)
+        .position(|w| w[0].speed_mps <= u && u <= w[1].speed_mps)?;
+    let (a, b) = (path[i], path[i + 1]);
+    let t = (u - a.speed_mps) / (b.speed_mps - a.speed_mps);
+    Some(a.q2o + t * (b.q2o - a.q2o))
+}
+
+/// Settings of the limit-cycle searches.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BranchSettings {
+    /// Highest speed of the static path and of the seeds, m/s (40).
+    pub max_speed_mps: f64,
+    /// Residual norm a point must reach (1e-10; every reported point is below it).
+    pub tolerance: f64,
+}
+
+impl Default for BranchSettings {
+    fn default() -> Self {
+        Self {
+            max_speed_mps: 40.0,
+            tolerance: 1e-10,
+        }
+    }
+}
+
+/// The torsion-type limit cycle of stall-station amplitude `amplitude_deg` at the lowest
+/// speed whose mean deflection lies on the static equilibrium reached from low speed: Newton
+/// from seeds along the static path (mean deflections from the statics, the oscillating part
+/// from the linear flutter mode), then the amplitude set by rescaling `q̃2s`.
+pub fn flutter_onset(
+    wing: &Wing,
+    aero: AirfoilModel,
+    root_angle_rad: f64,
+    amplitude_deg: f64,
+    settings: &BranchSettings,
+) -> Result<LimitCyclePoint> {
+    use super::harmonic_balance::linear_hbm_flutter;
+    if !(amplitude_deg.is_finite() && amplitude_deg > 0.0) {
+        return Err(invalid("amplitude_deg", amplitude_deg, "must be positive"));
+    }
+    let model = FlutterModel::new(wing, aero, root_angle_rad)?;
+    let lin = linear_hbm_flutter(wing, aero)?;
+    let speeds: Vec<f64> = (1..=(settings.max_speed_mps * 2.0) as usize)
+        .map(|i| 0.5 * i as f64)
+        .collect();
+    // The static path as far as it exists (it may end where the equilibrium is lost).
+    let path = static_path(wing, aero, root_angle_rad, &speeds)?.0;
+    let mut q2s = amplitude_deg.to_radians() / (0.5 * model.modes_at_stall.1);
+    let mode = [lin.x[2] / lin.q2s, lin.x[3] / lin.q2s];
+    let mut best: Option<super::harmonic_balance::HarmonicBalancePoint> = None;
+    for s in path.iter().step_by(2) {
+        let ka = model.omega_alpha * model.semichord / s.speed_mps;
+        let x0 = [s.q1o, s.q2o, mode[0] * q2s, mode[1] * q2s, ka, lin.x[5]];
+        let Ok(p) = model.solve(x0, q2s, settings.tolerance, 60) else {
+            continue;
+        };
+        let on_static = static_q2o(&path, p.speed_mps)
+            .is_some_and(|q| (p.x[1] - q).abs() <= 0.05 * q.abs() + 0.01);
+        if family(&p) == "torsion"
+            && on_static
+            && best.is_none_or(|b| p.speed_mps < b.speed_mps - 1e-9)
+        {
+            best = Some(p);
+        }
+    }
+    let mut p = best.ok_or_else(|| Error::NotFound {
+        what: format!(
+            "torsion limit cycle of {amplitude_deg} deg at root angle {:.2} deg",
+            root_angle_rad.to_degrees()
+        ),
+        range: format!(
+            "below {} m/s on the static equilibrium from low speed",
+            settings.max_speed_mps
+        ),
+    })?;
+    // Set the stall-station amplitude: it is nearly proportional to q2s.
+    for _ in 0..8 {
+        if (p.amplitude_deg - amplitude_deg).abs() < 1e-9 * amplitude_deg {
+            break;
+        }
+        q2s *= amplitude_deg / p.amplitude_deg;
+        p = model.solve(p.x, q2s, settings.tolerance, 60)?;
+    }
+    Ok(LimitCyclePoint {
+        point: p,
+        family: family(&p),
+    })
+}
+
+/// The limit-cycle branch at a root angle: from the onset at `step_deg` amplitude up to
+/// `max_amplitude_deg`, continued in `q̃2s` with a secant predictor. Stops with an error that
+/// names the last good point when a step fails.
+pub fn limit_cycle_branch(
+    wing: &Wing,
+    aero: AirfoilModel,
+    root_angle_rad: f64,
+    max_amplitude_deg: f64,
+    step_deg: f64,
+    settings: &BranchSettings,
+) -> Result<Vec<LimitCyclePoint>> {
+    if !(step_deg > 0.0 && max_amplitude_deg >= step_deg) {
+        return Err(invalid(
+            "max_amplitude_deg",
+            max_amplitude_deg,
+            "must be at least the amplitude step",
+        ));
+    }
+    let model = FlutterModel::new(wing, aero, root_angle_rad)?;
+    let first = flutter_onset(wing, aero, root_angle_rad, step_deg, settings)?;
+    let per_deg = first.point.q2s / first.point.amplitude_deg;
+    let n = (max_amplitude_deg / step_deg).round() as usize;
+    let mut out = vec![first];
+    for i in 2..=n {
+        let cur = out[out.len() - 1].point;
+        let q2s = (i as f64 * step_deg) * per_deg;
+        let guess: [f64; 6] = if out.len() >= 2 {
+            let prev = out[out.len() - 2].point;
+            std::array::from_fn(|j| {
+                cur.x[j] + (cur.x[j] - prev.x[j]) * (q2s - cur.q2s) / (cur.q2s - prev.q2s)
+            })
+        } else {
+            cur.x
+        };
+        let next = model.solve(guess, q2s, settings.tolerance, 60).or_else(|_| model.solve(cur.x, q2s, settings.tolerance, 100)).map_err(|e| {
+            let (iterations, residual) = match &e {
+                Error::NotConverged { iterations, residual, .. } => (*iterations, *residual),
+                _ => (0, f64::NAN),
+            };
+            Error::NotConverged {
+                what: format!(
+                    "limit-cycle branch at root angle {:.2} deg beyond {:.2} deg amplitude (last good point {:.3} m/s, {:.3} Hz)",
+                    root_angle_rad.to_degrees(),
+                    cur.amplitude_deg,
+                    cur.speed_mps,
+                    cur.frequency_hz
+                ),
+                iterations,
+                residual,
+            }
+        })?;
+        out.push(LimitCyclePoint {
+            point: next,
+            family: family(&next),
+        });
+    }
     Ok(out)
+}
+
+/// The flutter boundary: the onset at `amplitude_deg` for each root angle (in parallel).
+pub fn flutter_boundary(
+    wing: &Wing,
+    aero: AirfoilModel,
+    root_angles_rad: &[f64],
+    amplitude_deg: f64,
+    settings: &BranchSettings,
+) -> Vec<(f64, Result<LimitCyclePoint>)> {
+    use rayon::prelude::*;
+    root_angles_rad
+        .par_iter()
+        .map(|&r| (r, flutter_onset(wing, aero, r, amplitude_deg, settings)))
+        .collect()
 }

@@ -230,3 +230,65 @@ pub fn statics_table(points: &[crate::flutter::branches::StaticPoint]) -> Table 
     }
     t
 }
+
+/// A limit-cycle branch (`branch,amplitude_deg,speed_mps,frequency_hz,mean_angle_deg,k,
+/// k_alpha,q1o,q2o,q1s,q1c,q2s,q2c,residual`).
+pub fn lco_table(points: &[crate::flutter::branches::LimitCyclePoint]) -> Table {
+    let mut t = Table::new(&[
+        "branch",
+        "amplitude_deg",
+        "speed_mps",
+        "frequency_hz",
+        "mean_angle_deg",
+        "k",
+        "k_alpha",
+        "q1o",
+        "q2o",
+        "q1s",
+        "q1c",
+        "q2s",
+        "q2c",
+        "residual",
+    ]);
+    for lp in points {
+        let p = &lp.point;
+        t.push(vec![
+            lp.family.into(),
+            p.amplitude_deg.into(),
+            p.speed_mps.into(),
+            p.frequency_hz.into(),
+            p.mean_angle_deg.into(),
+            p.x[5].into(),
+            p.x[4].into(),
+            p.x[0].into(),
+            p.x[1].into(),
+            p.x[2].into(),
+            p.x[3].into(),
+            p.q2s.into(),
+            0.0.into(),
+            p.residual.into(),
+        ]);
+    }
+    t
+}
+
+/// The flutter boundary (`root_angle_deg,branch,speed_mps,frequency_hz,mean_angle_deg`).
+pub fn boundary_table(points: &[(f64, crate::flutter::branches::LimitCyclePoint)]) -> Table {
+    let mut t = Table::new(&[
+        "root_angle_deg",
+        "branch",
+        "speed_mps",
+        "frequency_hz",
+        "mean_angle_deg",
+    ]);
+    for (r, lp) in points {
+        t.push(vec![
+            r.to_degrees().into(),
+            lp.family.into(),
+            lp.point.speed_mps.into(),
+            lp.point.frequency_hz.into(),
+            lp.point.mean_angle_deg.into(),
+        ]);
+    }
+    t
+}

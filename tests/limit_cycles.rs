@@ -1,0 +1,116 @@
+//! Stall-flutter limit cycles with the Table 5 parameters against the trends of the thesis's
+//! Chapter 4 (Figures 11-12) and ERRATA.md.
+
+use stallfit::aero::FitTable;
+use stallfit::flutter::branches::{
+    flutter_boundary, flutter_onset, limit_cycle_branch, BranchSettings,
+};
+use stallfit::structure::Wing;
+
+fn setup() -> (Wing, stallfit::aero::AirfoilModel, BranchSettings) {
+    (
+        Wing::chen1993(),
+        FitTable::chen1993_table5().model(),
+        BranchSettings::default(),
+    )
+}
+
+#[test]
+fn zero_root_angle_onset_is_the_linear_hbm_flutter_point() {
+    // θR = 0 at 1 deg amplitude stays below stall: Table 1's HBM row, 21.70 m/s, 12.95 Hz.
+    let (w, a, s) = setup();
+    let p = flutter_onset(&w, a, 0.0, 1.0, &s).unwrap();
+    assert!(
+        (p.point.speed_mps - 21.70).abs() < 0.05 && (p.point.frequency_hz - 12.95).abs() < 0.05,
+        "{p:?}"
+    );
+    assert_eq!(p.family, "torsion");
+}
+
+#[test]
+fn the_boundary_falls_in_speed_and_rises_toward_the_torsion_frequency() {
+    // Chapter 4 / Figure 12: as the root angle grows from 1 to 15 deg the boundary speed
+    // falls and its frequency rises toward the 24.6 Hz torsion frequency (Table 4:
+    // ω_α = 154.6 rad/s), every point a torsion-type cycle on the static equilibrium.
+    let (w, a, s) = setup();
+    let angles: Vec<f64> = (1..=15)
+        .step_by(2)
+        .map(|d| (d as f64).to_radians())
+        .collect();
+    let pts: Vec<_> = flutter_boundary(&w, a, &angles, 1.0, &s)
+        .into_iter()
+        .map(|(_, p)| p.unwrap())
+        .collect();
+    for w in pts.windows(2) {
+        assert!(w[1].point.speed_mps < w[0].point.speed_mps, "speed {w:?}");
+        assert!(
+            w[1].point.frequency_hz > w[0].point.frequency_hz,
+            "frequency {w:?}"
+        );
+    }
+    let last = pts.last().unwrap().point;
+    assert!(
+        last.frequency_hz < 24.7 && last.frequency_hz > 20.0,
+        "{last:?}"
+    );
+    for p in &pts {
+        assert_eq!(p.family, "torsion");
+        assert!(p.point.residual < 1e-9);
+        assert!((p.point.amplitude_deg - 1.0).abs() < 1e-6);
+    }
+}
+
+#[test]
+fn at_one_degree_root_angle_the_branch_turns_back_near_12_degrees() {
+    // Chapter 4 / Figure 11: "for the θR = 1° case, the velocity began to decrease at around
+    // an oscillation amplitude of 12°" (the oscillation reaches the negative stall angle).
+    let (w, a, s) = setup();
+    let b = limit_cycle_branch(&w, a, 1f64.to_radians(), 16.0, 0.5, &s).unwrap();
+    let top = b
+        .iter()
+        .max_by(|x, y| x.point.speed_mps.total_cmp(&y.point.speed_mps))
+        .unwrap();
+    assert!(
+        (10.5..13.5).contains(&top.point.amplitude_deg),
+        "speed peaks at {:?}",
+        top.point
+    );
+    assert!(b.last().unwrap().point.speed_mps < top.point.speed_mps - 0.5);
+    assert!(b
+        .iter()
+        .all(|p| p.point.residual < 1e-9 && p.family == "torsion"));
+}
+
+#[test]
+fn deep_in_stall_the_speed_is_nearly_constant_at_small_amplitude() {
+    // Chapter 4 / Figure 11: at θR = 10° and 15° "at low oscillation amplitude, the velocity
+    // is constant up to a point": the oscillation stays inside the stalled range. Within 1 %
+    // from 1 to 3 deg amplitude; then the speed rises with amplitude.
+    let (w, a, s) = setup();
+    for tr in [10.0f64, 15.0] {
+        let b = limit_cycle_branch(&w, a, tr.to_radians(), 12.0, 1.0, &s).unwrap();
+        let u1 = b[0].point.speed_mps;
+        let u3 = b[2].point.speed_mps;
+        assert!((u3 - u1).abs() < 0.01 * u1, "θR {tr}: {u1} -> {u3}");
+        assert!(b.last().unwrap().point.speed_mps > u1 + 0.1, "θR {tr}");
+    }
+}
+
+#[test]
+fn cubic_torsion_stiffening_raises_the_limit_cycle_speed() {
+    // Appendix F: a hardening torsion spring (C_N of the order of 20) stiffens the wing at
+    // finite amplitude, so the same limit-cycle amplitude needs a higher speed.
+    let (w, a, s) = setup();
+    let mut stiff = w.clone();
+    stiff.cubic_torsion_stiffness = 20.0;
+    let soft = limit_cycle_branch(&w, a, 5f64.to_radians(), 6.0, 2.0, &s).unwrap();
+    let hard = limit_cycle_branch(&stiff, a, 5f64.to_radians(), 6.0, 2.0, &s).unwrap();
+    let (us, uh) = (soft.last().unwrap().point, hard.last().unwrap().point);
+    assert!((us.amplitude_deg - uh.amplitude_deg).abs() < 0.5);
+    assert!(
+        uh.speed_mps > us.speed_mps,
+        "C_N = 20: {} m/s against {} m/s",
+        uh.speed_mps,
+        us.speed_mps
+    );
+}
