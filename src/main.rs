@@ -153,7 +153,8 @@ enum Command {
         #[command(subcommand)]
         analysis: FlutterCommand,
     },
-    /// Write the thesis's figures as SVG (Figures 7-9: root locus and U-g).
+    /// Write the thesis's figures as SVG (7-9: root locus and U-g; 10-12: statics, limit
+    /// cycles, flutter boundary).
     Figures {
         /// Output folder (created if missing).
         #[arg(long, default_value = "figures")]
@@ -161,6 +162,9 @@ enum Command {
         /// Wing file (TOML); the thesis wing of Table 4 when omitted.
         #[arg(long)]
         wing: Option<PathBuf>,
+        /// Fit file (TOML) for Figures 10-12; the published Table 5 set when omitted.
+        #[arg(long)]
+        fit: Option<PathBuf>,
         /// Replace existing figure files.
         #[arg(long)]
         force: bool,
@@ -632,8 +636,14 @@ fn run(cli: Cli) -> Result<()> {
             let rows = linear_flutter_table(&wing, theodorsen.model(), &settings)?;
             emit(&report::tables::table1_table(&rows), &output)
         }
-        Command::Figures { out, wing, force } => {
+        Command::Figures {
+            out,
+            wing,
+            fit,
+            force,
+        } => {
             let wing = load_wing(wing.as_deref())?;
+            let fit = load_fit(fit.as_deref())?;
             std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
             let single = TheodorsenModel::THESIS_SINGLE_LAG;
             let figures = [
@@ -650,6 +660,11 @@ fn run(cli: Cli) -> Result<()> {
                     report::figures::figure_ug(&wing, SectionModel::Spanwise, single, 30.0)?,
                 ),
             ];
+            let mut figures: Vec<(String, String)> = figures
+                .into_iter()
+                .map(|(n, s)| (n.to_string(), s))
+                .collect();
+            figures.extend(report::figures::figures_10_to_12(&wing, fit.model())?);
             for (name, svg) in figures {
                 let path = out.join(name);
                 write_atomically(&path, svg.as_bytes(), force)

@@ -226,3 +226,132 @@ pub fn figure_ug(
         420,
     )
 }
+
+/// Figures 10-12 for a wing and airfoil: static position and average angle against speed,
+/// limit-cycle amplitude against speed and frequency, and the flutter boundary, for the root
+/// angles 1, 5, 10 and 15 deg. Returns `(file name, SVG)` pairs.
+pub fn figures_10_to_12(
+    wing: &Wing,
+    aero: crate::aero::AirfoilModel,
+) -> Result<Vec<(String, String)>> {
+    use crate::flutter::branches::{
+        flutter_boundary, limit_cycle_branch, static_path, BranchSettings,
+    };
+    let settings = BranchSettings::default();
+    let roots = [1.0f64, 5.0, 10.0, 15.0];
+    let speeds: Vec<f64> = (1..=60).map(|i| 0.5 * i as f64).collect();
+    let (mut fig10, mut amp_u, mut amp_f) = (Vec::new(), Vec::new(), Vec::new());
+    for r in roots {
+        let (path, _) = static_path(wing, aero, r.to_radians(), &speeds)?;
+        fig10.push(Series {
+            name: format!("static, θR = {r}°"),
+            points: path
+                .iter()
+                .map(|p| (p.speed_mps, p.mean_angle_deg))
+                .collect(),
+            markers: false,
+        });
+        if let Ok(branch) = limit_cycle_branch(wing, aero, r.to_radians(), 16.0, 0.5, &settings) {
+            fig10.push(Series {
+                name: format!("limit cycle mean, θR = {r}°"),
+                points: branch
+                    .iter()
+                    .map(|p| (p.point.speed_mps, p.point.mean_angle_deg))
+                    .collect(),
+                markers: true,
+            });
+            amp_u.push(Series {
+                name: format!("θR = {r}°"),
+                points: branch
+                    .iter()
+                    .map(|p| (p.point.speed_mps, p.point.amplitude_deg))
+                    .collect(),
+                markers: false,
+            });
+            amp_f.push(Series {
+                name: format!("θR = {r}°"),
+                points: branch
+                    .iter()
+                    .map(|p| (p.point.frequency_hz, p.point.amplitude_deg))
+                    .collect(),
+                markers: false,
+            });
+        }
+    }
+    let angles: Vec<f64> = (0..=60).map(|i| (0.25 * i as f64).to_radians()).collect();
+    let boundary: Vec<(f64, crate::flutter::branches::LimitCyclePoint)> =
+        flutter_boundary(wing, aero, &angles, 1.0, &settings)
+            .into_iter()
+            .filter_map(|(r, p)| p.ok().map(|p| (r, p)))
+            .collect();
+    let fig10_svg = render_panels(
+        &[Panel {
+            title: "Figure 10. Static position and average angle at the stall station".into(),
+            x_label: "speed U (m/s)".into(),
+            y_label: "angle of attack (deg)".into(),
+            series: fig10,
+            legend: SeriesLabelPosition::UpperLeft,
+        }],
+        900,
+        600,
+    )?;
+    let fig11_svg = render_panels(
+        &[
+            Panel {
+                title: "Figure 11. Limit-cycle amplitude against speed".into(),
+                x_label: "speed U (m/s)".into(),
+                y_label: "amplitude at the stall station (deg)".into(),
+                series: amp_u,
+                legend: SeriesLabelPosition::UpperLeft,
+            },
+            Panel {
+                title: "Figure 11. Limit-cycle amplitude against frequency".into(),
+                x_label: "frequency (Hz)".into(),
+                y_label: "amplitude at the stall station (deg)".into(),
+                series: amp_f,
+                legend: SeriesLabelPosition::UpperLeft,
+            },
+        ],
+        900,
+        450,
+    )?;
+    let fig12_svg = render_panels(
+        &[
+            Panel {
+                title: "Figure 12. Flutter boundary (1° amplitude)".into(),
+                x_label: "root angle of attack (deg)".into(),
+                y_label: "flutter speed (m/s)".into(),
+                series: vec![Series {
+                    name: "torsion-type limit cycles".into(),
+                    points: boundary
+                        .iter()
+                        .map(|(r, p)| (r.to_degrees(), p.point.speed_mps))
+                        .collect(),
+                    markers: false,
+                }],
+                legend: SeriesLabelPosition::UpperRight,
+            },
+            Panel {
+                title: "Figure 12. Flutter frequency".into(),
+                x_label: "root angle of attack (deg)".into(),
+                y_label: "frequency (Hz)".into(),
+                series: vec![Series {
+                    name: "torsion-type limit cycles".into(),
+                    points: boundary
+                        .iter()
+                        .map(|(r, p)| (r.to_degrees(), p.point.frequency_hz))
+                        .collect(),
+                    markers: false,
+                }],
+                legend: SeriesLabelPosition::LowerRight,
+            },
+        ],
+        900,
+        420,
+    )?;
+    Ok(vec![
+        ("fig10_static_and_average_angle.svg".into(), fig10_svg),
+        ("fig11_limit_cycles.svg".into(), fig11_svg),
+        ("fig12_flutter_boundary.svg".into(), fig12_svg),
+    ])
+}
