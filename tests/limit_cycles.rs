@@ -114,3 +114,58 @@ fn cubic_torsion_stiffening_raises_the_limit_cycle_speed() {
         us.speed_mps
     );
 }
+
+#[test]
+fn every_shipped_fit_file_runs_through_the_flutter_solver() {
+    // The published Table 5 set and the refit of Table 7 give torsion-type boundary points at
+    // 5 deg root angle with converged residuals. The HARM7d1 set (with the listing's own
+    // wing) gives its linear flutter point and its static path; its limit cycles are not
+    // found by the static-path seeding at 5 deg (ERRATA.md: with those constants the boundary
+    // does not show the Chapter 4 trends), and the search says so instead of guessing.
+    let s = BranchSettings::default();
+    for fit in [
+        FitTable::chen1993_table5(),
+        FitTable::from_toml_str(
+            include_str!("../fits/naca0012-chen1993-refit.toml"),
+            std::path::Path::new("r"),
+        )
+        .unwrap(),
+    ] {
+        let p = flutter_onset(&Wing::chen1993(), fit.model(), 5f64.to_radians(), 1.0, &s)
+            .unwrap_or_else(|e| panic!("{}: {e}", fit.name));
+        assert!(
+            p.point.residual < 1e-9 && p.family == "torsion",
+            "{}: {p:?}",
+            fit.name
+        );
+        assert!(
+            p.point.speed_mps > 5.0 && p.point.speed_mps < 40.0,
+            "{}: {p:?}",
+            fit.name
+        );
+    }
+    let harm_wing = Wing::from_toml_str(
+        include_str!("../data/wings/chen1993-harm7d1.toml"),
+        std::path::Path::new("harm7d1"),
+    )
+    .unwrap();
+    let harm = FitTable::from_toml_str(stallfit::aero::CHEN1993_HARM7D1, std::path::Path::new("h"))
+        .unwrap()
+        .model();
+    let lin = stallfit::flutter::harmonic_balance::linear_hbm_flutter(&harm_wing, harm).unwrap();
+    assert!(
+        lin.residual < 1e-9 && lin.speed_mps > 15.0 && lin.speed_mps < 30.0,
+        "{lin:?}"
+    );
+    let speeds: Vec<f64> = (1..=40).map(|i| i as f64).collect();
+    assert_eq!(
+        stallfit::flutter::branches::statics(&harm_wing, harm, 5f64.to_radians(), &speeds)
+            .unwrap()
+            .len(),
+        40
+    );
+    let e = flutter_onset(&harm_wing, harm, 5f64.to_radians(), 1.0, &s)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("nothing found below 40 m/s"), "{e}");
+}
