@@ -1,0 +1,41 @@
+//! The harmonic-balance flutter solver (issue 5 targets on the project's 2-core machine: one
+//! Newton solve under 5 µs, a 120-point branch under 1 ms, the boundary for 61 root angles
+//! under 100 ms).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use stallfit::aero::FitTable;
+use stallfit::flutter::branches::{
+    flutter_boundary, flutter_onset, limit_cycle_branch, BranchSettings,
+};
+use stallfit::flutter::harmonic_balance::FlutterModel;
+use stallfit::structure::Wing;
+
+fn nonlinear(c: &mut Criterion) {
+    let wing = Wing::chen1993();
+    let aero = FitTable::chen1993_table5().model();
+    let s = BranchSettings::default();
+    let tr = 5f64.to_radians();
+    let onset = flutter_onset(&wing, aero, tr, 1.0, &s).unwrap();
+    let model = FlutterModel::new(&wing, aero, tr).unwrap();
+    // A Newton solve from a start 1 % off the solution.
+    let start = onset.point.x.map(|v| v * 1.01);
+    c.bench_function("newton_solve_theta_r_5deg", |b| {
+        b.iter(|| model.solve(start, onset.point.q2s, 1e-10, 30).unwrap())
+    });
+    c.bench_function("residual_and_dual_jacobian", |b| {
+        b.iter(|| model.jacobian(&onset.point.x, onset.point.q2s))
+    });
+    let mut group = c.benchmark_group("branches");
+    group.sample_size(10);
+    group.bench_function("branch_120_points_theta_r_5deg", |b| {
+        b.iter(|| limit_cycle_branch(&wing, aero, tr, 12.0, 0.1, &s).unwrap())
+    });
+    let angles: Vec<f64> = (0..=60).map(|i| (0.25 * i as f64).to_radians()).collect();
+    group.bench_function("boundary_61_root_angles", |b| {
+        b.iter(|| flutter_boundary(&wing, aero, &angles, 1.0, &s))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, nonlinear);
+criterion_main!(benches);
