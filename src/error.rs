@@ -94,3 +94,38 @@ pub(crate) fn invalid(name: &str, value: f64, reason: &str) -> Error {
         reason: reason.to_string(),
     }
 }
+
+/// Builds an [`Error::Data`] for `path`, `line` and an optional column.
+pub(crate) fn data_error(
+    path: &std::path::Path,
+    line: u64,
+    column: Option<&str>,
+    message: String,
+) -> Error {
+    Error::Data {
+        path: path.to_path_buf(),
+        line,
+        column: column.map(str::to_string),
+        message,
+    }
+}
+
+/// Reads a text file, naming it in the error.
+pub(crate) fn read_text(path: &std::path::Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Parses TOML text into `T`, naming `origin` in the error (the parser's message carries the
+/// line, column and key).
+pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(
+    text: &str,
+    origin: &std::path::Path,
+) -> Result<T> {
+    toml::from_str(text).map_err(|e| Error::Toml {
+        path: origin.to_path_buf(),
+        message: e.to_string().trim_end().to_string(),
+    })
+}

@@ -163,10 +163,7 @@ pub const CHEN1993_HARM7D1: &str = include_str!("../../fits/chen1993-harm7d1.tom
 impl FitTable {
     /// Parses and validates a fit file's text; `origin` names it in errors.
     pub fn from_toml_str(text: &str, origin: &Path) -> Result<Self> {
-        let table: FitTable = toml::from_str(text).map_err(|e| Error::Toml {
-            path: origin.to_path_buf(),
-            message: e.to_string().trim_end().to_string(),
-        })?;
+        let table: FitTable = crate::error::parse_toml(text, origin)?;
         table.validate().map_err(|e| match e {
             Error::InvalidParameter {
                 name,
@@ -183,11 +180,7 @@ impl FitTable {
 
     /// Reads and validates a fit file.
     pub fn from_path(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Self::from_toml_str(&text, path)
+        Self::from_toml_str(&crate::error::read_text(path)?, path)
     }
 
     /// The published Table 5 set (`fits/chen1993-table5.toml`, built into the binary).

@@ -1,6 +1,6 @@
 //! The fit's input: harmonic sets of oscillation cases, read from a harmonics CSV file.
 
-use crate::error::{Error, Result};
+use crate::error::{data_error, Result};
 use crate::signal::HarmonicSet;
 use std::path::Path;
 
@@ -21,15 +21,6 @@ pub struct FitCase {
     pub harmonics: HarmonicSet,
     /// Line of the file it came from.
     pub line: u64,
-}
-
-fn data_error(path: &Path, line: u64, column: Option<&str>, message: String) -> Error {
-    Error::Data {
-        path: path.to_path_buf(),
-        line,
-        column: column.map(str::to_string),
-        message,
-    }
 }
 
 /// Reads fit cases from CSV text with the columns of `stallfit harmonics`

@@ -93,12 +93,7 @@ pub struct LoopHarmonics {
 }
 
 fn data_error(path: &Path, line: u64, message: String) -> Error {
-    Error::Data {
-        path: path.to_path_buf(),
-        line,
-        column: None,
-        message,
-    }
+    crate::error::data_error(path, line, None, message)
 }
 
 /// Largest backward step of phase (radians) taken as tracing noise: a thousandth of a cycle.

@@ -8,7 +8,7 @@
 //!
 //! Records are streamed: nothing here holds more than one row.
 
-use crate::error::{Error, Result};
+use crate::error::{data_error, Error, Result};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
@@ -66,15 +66,6 @@ pub struct LoopReader {
     columns: LoopColumns,
     headers: Vec<String>,
     record: csv::ByteRecord,
-}
-
-fn data_error(path: &Path, line: u64, column: Option<&str>, message: String) -> Error {
-    Error::Data {
-        path: path.to_path_buf(),
-        line,
-        column: column.map(str::to_string),
-        message,
-    }
 }
 
 impl LoopReader {

@@ -56,10 +56,7 @@ pub const CHEN1993_WING: &str = include_str!("../../data/wings/chen1993.toml");
 impl Wing {
     /// Parses and validates a wing file's text; `origin` names it in errors.
     pub fn from_toml_str(text: &str, origin: &Path) -> Result<Self> {
-        let wing: Wing = toml::from_str(text).map_err(|e| Error::Toml {
-            path: origin.to_path_buf(),
-            message: e.to_string().trim_end().to_string(),
-        })?;
+        let wing: Wing = crate::error::parse_toml(text, origin)?;
         wing.validate().map_err(|e| Error::Toml {
             path: origin.to_path_buf(),
             message: e.to_string(),
@@ -69,11 +66,7 @@ impl Wing {
 
     /// Reads and validates a wing file.
     pub fn from_path(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Self::from_toml_str(&text, path)
+        Self::from_toml_str(&crate::error::read_text(path)?, path)
     }
 
     /// The thesis wing of Table 4 (`data/wings/chen1993.toml`, built in).
