@@ -185,22 +185,28 @@ pub fn flutter_onset(
     let path = static_path(wing, aero, root_angle_rad, &speeds)?.0;
     let mut q2s = amplitude_deg.to_radians() / (0.5 * model.modes_at_stall.1);
     let mode = [lin.x[2] / lin.q2s, lin.x[3] / lin.q2s];
-    let mut best: Option<super::harmonic_balance::HarmonicBalancePoint> = None;
-    for s in path.iter().step_by(2) {
-        let ka = model.omega_alpha * model.semichord / s.speed_mps;
-        let x0 = [s.q1o, s.q2o, mode[0] * q2s, mode[1] * q2s, ka, lin.x[5]];
-        let Ok(p) = model.solve(x0, q2s, settings.tolerance, 60) else {
-            continue;
-        };
-        let on_static = static_q2o(&path, p.speed_mps)
-            .is_some_and(|q| (p.x[1] - q).abs() <= 0.05 * q.abs() + 0.01);
-        if family(&p) == "torsion"
-            && on_static
-            && best.is_none_or(|b| p.speed_mps < b.speed_mps - 1e-9)
-        {
-            best = Some(p);
-        }
-    }
+    // Newton from every other point of the static path, in parallel; the valid solution of
+    // lowest speed wins (ties by seed order, so the result does not depend on threads).
+    use rayon::prelude::*;
+    let seeds: Vec<&StaticPoint> = path.iter().step_by(2).collect();
+    let found: Vec<Option<super::harmonic_balance::HarmonicBalancePoint>> = seeds
+        .par_iter()
+        .map(|s| {
+            let ka = model.omega_alpha * model.semichord / s.speed_mps;
+            let x0 = [s.q1o, s.q2o, mode[0] * q2s, mode[1] * q2s, ka, lin.x[5]];
+            let p = model.solve(x0, q2s, settings.tolerance, 60).ok()?;
+            let on_static = static_q2o(&path, p.speed_mps)
+                .is_some_and(|q| (p.x[1] - q).abs() <= 0.05 * q.abs() + 0.01);
+            (family(&p) == "torsion" && on_static).then_some(p)
+        })
+        .collect();
+    let best = found.into_iter().flatten().fold(
+        None,
+        |best: Option<super::harmonic_balance::HarmonicBalancePoint>, p| match best {
+            Some(b) if b.speed_mps <= p.speed_mps + 1e-9 => Some(b),
+            _ => Some(p),
+        },
+    );
     let mut p = best.ok_or_else(|| Error::NotFound {
         what: format!(
             "torsion limit cycle of {amplitude_deg} deg at root angle {:.2} deg",
