@@ -169,3 +169,55 @@ fn every_shipped_fit_file_runs_through_the_flutter_solver() {
         .to_string();
     assert!(e.contains("nothing found below 40 m/s"), "{e}");
 }
+
+#[test]
+fn arclength_continuation_follows_the_same_branch_through_the_speed_maximum() {
+    // Oracle: the branch continued in amplitude. Each arclength point, re-solved by Newton at
+    // its own amplitude from the nearest point of the amplitude-continued branch, is the same
+    // solution (speed within 1e-8 m/s); the path passes the θR = 1 deg speed maximum near
+    // 12 deg (thesis Chapter 4).
+    use stallfit::flutter::branches::arclength_branch;
+    use stallfit::flutter::harmonic_balance::FlutterModel;
+    let (w, a, s) = setup();
+    let tr = 1f64.to_radians();
+    let natural = limit_cycle_branch(&w, a, tr, 16.0, 0.25, &s).unwrap();
+    let model = FlutterModel::new(&w, a, tr).unwrap();
+    let arc = arclength_branch(
+        &model,
+        &natural[0].point,
+        &natural[1].point,
+        0.01,
+        400,
+        15.0,
+        1e-10,
+    )
+    .unwrap();
+    assert!(arc.last().unwrap().point.amplitude_deg > 15.0);
+    for p in &arc {
+        assert!(p.point.residual < 1e-9);
+        let near = natural
+            .iter()
+            .min_by(|x, y| {
+                (x.point.q2s - p.point.q2s)
+                    .abs()
+                    .total_cmp(&(y.point.q2s - p.point.q2s).abs())
+            })
+            .unwrap();
+        let again = model.solve(near.point.x, p.point.q2s, 1e-11, 60).unwrap();
+        assert!(
+            (again.speed_mps - p.point.speed_mps).abs() < 1e-8,
+            "at {} deg",
+            p.point.amplitude_deg
+        );
+    }
+    let top = arc
+        .iter()
+        .max_by(|x, y| x.point.speed_mps.total_cmp(&y.point.speed_mps))
+        .unwrap();
+    assert!(
+        (10.5..13.5).contains(&top.point.amplitude_deg),
+        "{:?}",
+        top.point
+    );
+    assert!(arc.last().unwrap().point.speed_mps < top.point.speed_mps - 0.5);
+}

@@ -304,3 +304,114 @@ pub fn flutter_boundary(
         .map(|&r| (r, flutter_onset(wing, aero, r, amplitude_deg, settings)))
         .collect()
 }
+
+/// `∂F/∂q̃2s` of eqs 3.144-3.149 by a dual seed on the amplitude.
+fn amplitude_derivative(model: &FlutterModel, x: &[f64; 6], q2s: f64) -> [f64; 6] {
+    use num_dual::Dual64;
+    let xd = x.map(Dual64::from);
+    model
+        .residual(&xd, Dual64::from(q2s).derivative())
+        .map(|f| f.eps)
+}
+
+/// Pseudo-arclength continuation of a branch in `y = (x, q̃2s)` from two converged points:
+/// secant predictor of length `ds` in `y`, corrector Newton on `F(y) = 0` together with
+/// `t · (y - y_pred) = 0` (`t` the unit secant). Unlike continuation in the amplitude, it
+/// passes folds where the amplitude turns back. Runs `steps` steps or until the stall-station
+/// amplitude exceeds `max_amplitude_deg`; stops with an error naming the last good point.
+pub fn arclength_branch(
+    model: &FlutterModel,
+    first: &super::harmonic_balance::HarmonicBalancePoint,
+    second: &super::harmonic_balance::HarmonicBalancePoint,
+    ds: f64,
+    steps: usize,
+    max_amplitude_deg: f64,
+    tolerance: f64,
+) -> Result<Vec<LimitCyclePoint>> {
+    use faer::prelude::*;
+    let pack = |p: &super::harmonic_balance::HarmonicBalancePoint| -> [f64; 7] {
+        [p.x[0], p.x[1], p.x[2], p.x[3], p.x[4], p.x[5], p.q2s]
+    };
+    let mut prev = pack(first);
+    let mut cur = pack(second);
+    let mut out = vec![
+        LimitCyclePoint {
+            point: *first,
+            family: family(first),
+        },
+        LimitCyclePoint {
+            point: *second,
+            family: family(second),
+        },
+    ];
+    for _ in 0..steps {
+        let mut t: [f64; 7] = std::array::from_fn(|i| cur[i] - prev[i]);
+        let n = t.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if n == 0.0 {
+            return Err(invalid(
+                "arclength",
+                0.0,
+                "the two starting points coincide",
+            ));
+        }
+        t.iter_mut().for_each(|v| *v /= n);
+        let pred: [f64; 7] = std::array::from_fn(|i| cur[i] + ds * t[i]);
+        let mut y = pred;
+        let mut converged = false;
+        let mut res = f64::INFINITY;
+        for _ in 0..30 {
+            let x: [f64; 6] = std::array::from_fn(|i| y[i]);
+            let f = model.residual(&x, y[6]);
+            res = f.iter().map(|v| v * v).sum::<f64>().sqrt();
+            let g7: f64 = (0..7).map(|i| t[i] * (y[i] - pred[i])).sum();
+            if res < tolerance && g7.abs() < 1e-12 {
+                converged = true;
+                break;
+            }
+            let jx = model.jacobian(&x, y[6]);
+            let jq = amplitude_derivative(model, &x, y[6]);
+            let a = faer::Mat::<f64>::from_fn(7, 7, |r, c| {
+                if r < 6 {
+                    if c < 6 {
+                        jx[r][c]
+                    } else {
+                        jq[r]
+                    }
+                } else {
+                    t[c]
+                }
+            });
+            let b = faer::Mat::<f64>::from_fn(7, 1, |r, _| if r < 6 { -f[r] } else { -g7 });
+            let d = a.partial_piv_lu().solve(&b);
+            if (0..7).any(|i| !d[(i, 0)].is_finite()) {
+                break;
+            }
+            for i in 0..7 {
+                y[i] += d[(i, 0)];
+            }
+        }
+        let last = out[out.len() - 1].point;
+        if !converged || y[4] <= 0.0 || y[5] <= 0.0 {
+            return Err(Error::NotConverged {
+                what: format!(
+                    "arclength continuation beyond {:.3} deg amplitude at {:.3} m/s",
+                    last.amplitude_deg, last.speed_mps
+                ),
+                iterations: 30,
+                residual: res,
+            });
+        }
+        let x: [f64; 6] = std::array::from_fn(|i| y[i]);
+        let p = model.solve(x, y[6], tolerance, 5)?;
+        out.push(LimitCyclePoint {
+            point: p,
+            family: family(&p),
+        });
+        if p.amplitude_deg > max_amplitude_deg {
+            break;
+        }
+        prev = cur;
+        cur = y;
+    }
+    Ok(out)
+}
