@@ -200,17 +200,39 @@ pub fn to_motion_phase<T: Scalar>(set: &HarmonicSet<T>, cos_xi: T, sin_xi: T) ->
 }
 
 impl<T: Scalar> AirfoilModel<T> {
-    /// Harmonic response of lift and moment to `motion` at reduced frequency `k > 0`.
-    pub fn response(&self, motion: &HarmonicMotion<T>, k: T) -> AirfoilResponse<T> {
-        let alpha = motion.angle_of_attack(k);
-        let (a0, av) = (alpha.mean_rad, alpha.amplitude_rad());
-        let lift_dev = self.lift.static_curve.deviation_harmonics(a0, av);
+    /// The stall deviation harmonics and r values of lift and moment for an angle of attack
+    /// `α0 + αv sin φ`: the moment takes the lift's r values or its own parabolas at its own
+    /// mean deviation (Appendix B, ERRATA.md).
+    #[allow(clippy::type_complexity)]
+    pub fn stall_inputs(
+        &self,
+        alpha0_rad: T,
+        alphav_rad: T,
+    ) -> (
+        (StallDeviation<T>, RValues<T>),
+        (StallDeviation<T>, RValues<T>),
+    ) {
+        let lift_dev = self
+            .lift
+            .static_curve
+            .deviation_harmonics(alpha0_rad, alphav_rad);
         let lift_r = self.lift_r.evaluate(lift_dev.mean);
-        let moment_dev = self.moment.static_curve.deviation_harmonics(a0, av);
+        let moment_dev = self
+            .moment
+            .static_curve
+            .deviation_harmonics(alpha0_rad, alphav_rad);
         let moment_r = match &self.moment_r {
             MomentR::SameAsLift => lift_r,
             MomentR::Own(p) => p.evaluate(moment_dev.mean),
         };
+        ((lift_dev, lift_r), (moment_dev, moment_r))
+    }
+
+    /// Harmonic response of lift and moment to `motion` at reduced frequency `k > 0`.
+    pub fn response(&self, motion: &HarmonicMotion<T>, k: T) -> AirfoilResponse<T> {
+        let alpha = motion.angle_of_attack(k);
+        let ((lift_dev, lift_r), (moment_dev, moment_r)) =
+            self.stall_inputs(alpha.mean_rad, alpha.amplitude_rad());
         AirfoilResponse {
             alpha,
             lift: self.lift.respond(motion, k, lift_dev, lift_r),

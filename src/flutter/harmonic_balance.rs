@@ -9,8 +9,8 @@
 //! `C_T = C_M + C_L / 4`). The linear air loads are the ONERA linear part (eqs 3.20-3.31)
 //! of the modal motions, weighted by `I1, I2` (lift) and `I2, I3` (transferred moment).
 
-use crate::aero::{AirfoilModel, HarmonicMotion, MomentR, Scalar};
-use crate::error::{invalid, Error, Result};
+use crate::aero::{AirfoilModel, HarmonicMotion, Scalar};
+use crate::error::{Error, Result};
 use crate::structure::Wing;
 use num_dual::Dual64;
 use serde::Serialize;
@@ -142,13 +142,7 @@ impl FlutterModel {
                 hc_over_b: zero,
             };
             let av = motion.angle_of_attack(k).amplitude_rad();
-            let ld = aero.lift.static_curve.deviation_harmonics(alpha0, av);
-            let lr = aero.lift_r.evaluate(ld.mean);
-            let md = aero.moment.static_curve.deviation_harmonics(alpha0, av);
-            let mr = match &aero.moment_r {
-                MomentR::SameAsLift => lr,
-                MomentR::Own(p) => p.evaluate(md.mean),
-            };
+            let ((ld, lr), (md, mr)) = aero.stall_inputs(alpha0, av);
             // The stall parts turned to the phase kτ (eqs 3.69-3.71) are the bracketed terms
             // of eqs 3.146-3.149.
             let ls = crate::aero::stall_response_in_alpha_phase(&ld, &lr, k);
@@ -329,18 +323,6 @@ pub fn linear_hbm_flutter(wing: &Wing, aero: AirfoilModel) -> Result<HarmonicBal
         },
         other => other,
     })
-}
-
-/// Validates a torsion amplitude.
-pub fn check_amplitude(q2s: f64) -> Result<()> {
-    if !(q2s.is_finite() && q2s > 0.0) {
-        return Err(invalid(
-            "q2s",
-            q2s,
-            "the torsion amplitude must be positive",
-        ));
-    }
-    Ok(())
 }
 
 /// Static divergence of the harmonic-balance equations without stall: eq 3.145 with no
