@@ -1,4 +1,7 @@
-//! Small numerical building blocks shared by the modules: quadrature and bracketed roots.
+//! Small numerical building blocks shared by the modules: quadrature, bracketed roots and an
+//! adaptive Runge-Kutta integrator.
+
+pub mod dopri;
 
 use argmin::core::{CostFunction, Executor, State, TerminationReason, TerminationStatus};
 use argmin::solver::brent::BrentRoot;

@@ -1,0 +1,494 @@
+//! The Dormand-Prince 5(4) explicit Runge-Kutta method with error control and dense output.
+//!
+//! The method, its embedded error estimate, the step-size controller (PI control with
+//! `β = 0.04`) and the fourth-order continuous extension follow Hairer, Nørsett & Wanner,
+//! *Solving Ordinary Differential Equations I*, 2nd ed., section II.5 and II.6 (the `DOPRI5`
+//! code). The common crates (`ode_solvers`, `differential-equations`) carry their state in
+//! `nalgebra` vectors; this one works on `[f64; N]` so that the crate keeps one
+//! linear-algebra library (faer) and the state stays on the stack.
+//!
+//! [`integrate`] hands every accepted step to an observer, which can sample the dense output
+//! anywhere inside it and stop the integration: memory does not grow with the length of
+//! the run.
+
+use crate::error::{Error, Result};
+use std::ops::ControlFlow;
+
+/// A system of first-order ODEs `dy/dt = f(t, y)` with `N` states.
+pub trait OdeSystem<const N: usize> {
+    /// Writes `f(t, y)` into `dydt`.
+    fn rhs(&self, t: f64, y: &[f64; N], dydt: &mut [f64; N]);
+}
+
+/// Settings of the integrator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DormandPrince {
+    /// Relative tolerance on each state.
+    pub rtol: f64,
+    /// Absolute tolerance on each state.
+    pub atol: f64,
+    /// Largest step allowed (in the time unit of the system).
+    pub max_step: f64,
+    /// First step to try; `None` picks one from the derivatives (Hairer's `HINIT`).
+    pub initial_step: Option<f64>,
+    /// Attempted steps after which the integration stops with an error.
+    pub max_steps: usize,
+}
+
+impl Default for DormandPrince {
+    fn default() -> Self {
+        Self {
+            rtol: 1e-8,
+            atol: 1e-10,
+            max_step: f64::INFINITY,
+            initial_step: None,
+            max_steps: 1_000_000,
+        }
+    }
+}
+
+/// Counts of one integration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct IntegrationStats {
+    /// Accepted steps.
+    pub accepted: usize,
+    /// Rejected steps.
+    pub rejected: usize,
+    /// Evaluations of the right-hand side.
+    pub evaluations: usize,
+}
+
+/// How an integration ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IntegrationEnd<const N: usize> {
+    /// Time reached (the end time, or where the observer stopped).
+    pub t: f64,
+    /// State at that time.
+    pub y: [f64; N],
+    /// Whether the observer asked to stop before the end time.
+    pub stopped_early: bool,
+    /// Step counts.
+    pub stats: IntegrationStats,
+}
+
+/// One accepted step `[t0, t1]` with its continuous extension (order 4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AcceptedStep<const N: usize> {
+    /// Start of the step.
+    pub t0: f64,
+    /// End of the step.
+    pub t1: f64,
+    /// State at `t0`.
+    pub y0: [f64; N],
+    /// State at `t1`.
+    pub y1: [f64; N],
+    dense: [[f64; N]; 3],
+}
+
+impl<const N: usize> AcceptedStep<N> {
+    /// The dense-output state at `t` in `[t0, t1]` (Hairer's `CONTD5`).
+    pub fn state_at(&self, t: f64) -> [f64; N] {
+        let h = self.t1 - self.t0;
+        let theta = if h > 0.0 { (t - self.t0) / h } else { 1.0 };
+        let theta1 = 1.0 - theta;
+        let [bspl, rest, d5] = &self.dense;
+        std::array::from_fn(|i| {
+            let diff = self.y1[i] - self.y0[i];
+            self.y0[i] + theta * (diff + theta1 * (bspl[i] + theta * (rest[i] + theta1 * d5[i])))
+        })
+    }
+}
+
+// Butcher tableau of Dormand & Prince (1980), as in DOPRI5.
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+// Error coefficients: fifth- minus fourth-order weights.
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+// Continuous extension (Shampine's fourth-order interpolant, as in DOPRI5).
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+fn combine<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
+    std::array::from_fn(|i| y[i] + h * terms.iter().map(|(a, k)| a * k[i]).sum::<f64>())
+}
+
+impl DormandPrince {
+    fn validate(&self) -> Result<()> {
+        let positive = |name: &str, v: f64| {
+            if v > 0.0 {
+                Ok(())
+            } else {
+                Err(crate::error::invalid(name, v, "must be positive"))
+            }
+        };
+        positive("rtol", self.rtol)?;
+        positive("atol", self.atol)?;
+        positive("max_step", self.max_step)?;
+        if let Some(h) = self.initial_step {
+            positive("initial_step", h)?;
+        }
+        Ok(())
+    }
+
+    fn error_norm<const N: usize>(&self, y0: &[f64; N], y1: &[f64; N], err: &[f64; N]) -> f64 {
+        let sum: f64 = (0..N)
+            .map(|i| {
+                let sc = self.atol + self.rtol * y0[i].abs().max(y1[i].abs());
+                (err[i] / sc).powi(2)
+            })
+            .sum();
+        (sum / N as f64).sqrt()
+    }
+
+    /// Hairer's starting step: `h = 0.01 ‖y‖ / ‖f‖`, checked by one Euler step.
+    fn initial_step<const N: usize>(
+        &self,
+        system: &impl OdeSystem<N>,
+        t0: f64,
+        y0: &[f64; N],
+        f0: &[f64; N],
+        span: f64,
+    ) -> f64 {
+        let norm = |v: &[f64; N]| {
+            let s: f64 = (0..N)
+                .map(|i| (v[i] / (self.atol + self.rtol * y0[i].abs())).powi(2))
+                .sum();
+            (s / N as f64).sqrt()
+        };
+        let (dnf, dny) = (norm(f0), norm(y0));
+        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+            1e-6
+        } else {
+            0.01 * dny / dnf
+        };
+        h = h.min(self.max_step).min(span);
+        let y1 = combine(y0, h, &[(1.0, f0)]);
+        let mut f1 = [0.0; N];
+        system.rhs(t0 + h, &y1, &mut f1);
+        let df: [f64; N] = std::array::from_fn(|i| f1[i] - f0[i]);
+        let der2 = norm(&df) / h;
+        let der12 = der2.max(dnf);
+        let h1 = if der12 <= 1e-15 {
+            (h * 1e-3).max(1e-6)
+        } else {
+            (0.01 / der12).powf(0.2)
+        };
+        (100.0 * h).min(h1).min(self.max_step).min(span)
+    }
+}
+
+/// Integrates `system` from `(t0, y0)` to `t_end > t0`, calling `observer` after every
+/// accepted step; the observer stops the run early by returning `ControlFlow::Break`.
+///
+/// Errors: invalid settings or times, a non-finite state, a step size that underflows, or
+/// more than `settings.max_steps` attempted steps (reported as not converged, with the time
+/// reached as the residual).
+pub fn integrate<const N: usize>(
+    system: &impl OdeSystem<N>,
+    settings: &DormandPrince,
+    t0: f64,
+    y0: [f64; N],
+    t_end: f64,
+    mut observer: impl FnMut(&AcceptedStep<N>) -> ControlFlow<()>,
+) -> Result<IntegrationEnd<N>> {
+    settings.validate()?;
+    crate::error::finite("t0", t0)?;
+    crate::error::finite("t_end", t_end)?;
+    if t_end <= t0 {
+        return Err(crate::error::invalid(
+            "t_end",
+            t_end,
+            "must be after the start time",
+        ));
+    }
+    if let Some(i) = y0.iter().position(|v| !v.is_finite()) {
+        return Err(crate::error::invalid(
+            &format!("initial state [{i}]"),
+            y0[i],
+            "must be finite",
+        ));
+    }
+    const SAFETY: f64 = 0.9;
+    const BETA: f64 = 0.04;
+    const EXPO1: f64 = 0.2 - BETA * 0.75;
+    const FAC_MIN: f64 = 0.2; // largest decrease 1/5
+    const FAC_MAX: f64 = 10.0; // largest increase 10
+
+    let mut stats = IntegrationStats::default();
+    let (mut t, mut y) = (t0, y0);
+    let mut k1 = [0.0; N];
+    system.rhs(t, &y, &mut k1);
+    stats.evaluations += 1;
+    let mut h = settings
+        .initial_step
+        .unwrap_or_else(|| settings.initial_step(system, t, &y, &k1, t_end - t0));
+    stats.evaluations += 1;
+    let mut fac_old: f64 = 1e-4;
+    let mut last_rejected = false;
+    let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) =
+        ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
+    loop {
+        if stats.accepted + stats.rejected >= settings.max_steps {
+            return Err(Error::NotConverged {
+                what: format!(
+                    "Dormand-Prince integration to t = {t_end} (stopped at t = {t}, reported as the residual)"
+                ),
+                iterations: (stats.accepted + stats.rejected) as u64,
+                residual: t,
+            });
+        }
+        h = h.min(settings.max_step);
+        let last = t + 1.01 * h >= t_end;
+        if last {
+            h = t_end - t;
+        }
+        if h.abs() <= 10.0 * f64::EPSILON * t.abs().max(1.0) {
+            return Err(Error::NotConverged {
+                what: format!("Dormand-Prince integration: step size underflow at t = {t}"),
+                iterations: (stats.accepted + stats.rejected) as u64,
+                residual: h,
+            });
+        }
+        system.rhs(t + C2 * h, &combine(&y, h, &[(A21, &k1)]), &mut k2);
+        system.rhs(
+            t + C3 * h,
+            &combine(&y, h, &[(A31, &k1), (A32, &k2)]),
+            &mut k3,
+        );
+        system.rhs(
+            t + C4 * h,
+            &combine(&y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]),
+            &mut k4,
+        );
+        system.rhs(
+            t + C5 * h,
+            &combine(&y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
+            &mut k5,
+        );
+        let y6 = combine(
+            &y,
+            h,
+            &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
+        );
+        system.rhs(t + h, &y6, &mut k6);
+        let y_new = combine(
+            &y,
+            h,
+            &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
+        );
+        system.rhs(t + h, &y_new, &mut k7);
+        stats.evaluations += 6;
+        let err: [f64; N] = std::array::from_fn(|i| {
+            h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i])
+        });
+        let err_norm = settings.error_norm(&y, &y_new, &err);
+        if !err_norm.is_finite() {
+            if y_new.iter().all(|v| v.is_finite()) {
+                // An overflowing error estimate: retry with a much smaller step.
+                h *= FAC_MIN;
+                stats.rejected += 1;
+                last_rejected = true;
+                continue;
+            }
+            return Err(Error::NotConverged {
+                what: format!("Dormand-Prince integration: the state is not finite at t = {t}"),
+                iterations: (stats.accepted + stats.rejected) as u64,
+                residual: f64::NAN,
+            });
+        }
+        let fac11 = err_norm.powf(EXPO1);
+        if err_norm <= 1.0 {
+            let fac = (fac11 / fac_old.powf(BETA) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+            fac_old = err_norm.max(1e-4);
+            let dense = {
+                let bspl: [f64; N] = std::array::from_fn(|i| h * k1[i] - (y_new[i] - y[i]));
+                let rest: [f64; N] =
+                    std::array::from_fn(|i| (y_new[i] - y[i]) - h * k7[i] - bspl[i]);
+                let d5: [f64; N] = std::array::from_fn(|i| {
+                    h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i])
+                });
+                [bspl, rest, d5]
+            };
+            let t_new = if last { t_end } else { t + h };
+            let step = AcceptedStep {
+                t0: t,
+                t1: t_new,
+                y0: y,
+                y1: y_new,
+                dense,
+            };
+            stats.accepted += 1;
+            t = t_new;
+            y = y_new;
+            k1 = k7;
+            let flow = observer(&step);
+            if flow.is_break() || last {
+                return Ok(IntegrationEnd {
+                    t,
+                    y,
+                    stopped_early: flow.is_break() && !last,
+                    stats,
+                });
+            }
+            let mut h_new = h / fac;
+            if last_rejected {
+                h_new = h_new.min(h);
+            }
+            last_rejected = false;
+            h = h_new;
+        } else {
+            h /= (fac11 / SAFETY).min(1.0 / FAC_MIN);
+            stats.rejected += 1;
+            last_rejected = true;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Oscillator {
+        omega: f64,
+        zeta: f64,
+    }
+
+    impl OdeSystem<2> for Oscillator {
+        fn rhs(&self, _t: f64, y: &[f64; 2], d: &mut [f64; 2]) {
+            d[0] = y[1];
+            d[1] = -2.0 * self.zeta * self.omega * y[1] - self.omega * self.omega * y[0];
+        }
+    }
+
+    /// x(t) of the damped oscillator started at x = 1, x' = 0 (closed form).
+    fn exact(o: &Oscillator, t: f64) -> f64 {
+        let wd = o.omega * (1.0 - o.zeta * o.zeta).sqrt();
+        let s = o.zeta * o.omega;
+        (-s * t).exp() * ((wd * t).cos() + s / wd * (wd * t).sin())
+    }
+
+    #[test]
+    fn damped_oscillator_matches_closed_form_at_steps_and_in_between() {
+        let o = Oscillator {
+            omega: 2.0,
+            zeta: 0.05,
+        };
+        let settings = DormandPrince {
+            rtol: 1e-10,
+            atol: 1e-12,
+            ..Default::default()
+        };
+        let mut worst: f64 = 0.0;
+        let end = integrate(&o, &settings, 0.0, [1.0, 0.0], 30.0, |step| {
+            for j in 0..=4 {
+                let t = step.t0 + (step.t1 - step.t0) * j as f64 / 4.0;
+                worst = worst.max((step.state_at(t)[0] - exact(&o, t)).abs());
+            }
+            ControlFlow::Continue(())
+        })
+        .unwrap();
+        assert!((end.t - 30.0).abs() < 1e-12);
+        assert!((end.y[0] - exact(&o, 30.0)).abs() < 1e-8);
+        // The continuous extension is of order 4: within 1e-7 at this tolerance.
+        assert!(worst < 1e-7, "dense output error {worst}");
+    }
+
+    #[test]
+    fn global_error_follows_the_tolerance() {
+        // Tightening rtol by 1e3 must reduce the error by at least ~1e2 (order 5 method
+        // with tolerance proportionality; Hairer et al. II.4).
+        let o = Oscillator {
+            omega: 1.0,
+            zeta: 0.0,
+        };
+        let run = |rtol: f64| {
+            let s = DormandPrince {
+                rtol,
+                atol: rtol * 1e-2,
+                ..Default::default()
+            };
+            let end = integrate(&o, &s, 0.0, [1.0, 0.0], 20.0, |_| ControlFlow::Continue(()))
+                .unwrap();
+            ((end.y[0] - 20f64.cos()).abs(), end.stats)
+        };
+        let (e1, s1) = run(1e-5);
+        let (e2, s2) = run(1e-8);
+        assert!(e2 < e1 / 100.0, "errors {e1} {e2}");
+        assert!(e2 < 1e-6);
+        assert!(s2.accepted > s1.accepted);
+    }
+
+    #[test]
+    fn exponential_growth_and_early_stop() {
+        struct Growth;
+        impl OdeSystem<1> for Growth {
+            fn rhs(&self, _t: f64, y: &[f64; 1], d: &mut [f64; 1]) {
+                d[0] = y[0];
+            }
+        }
+        let end = integrate(&Growth, &DormandPrince::default(), 0.0, [1.0], 5.0, |s| {
+            if s.y1[0] > 10.0 {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        })
+        .unwrap();
+        assert!(end.stopped_early);
+        assert!((end.y[0] - end.t.exp()).abs() < 1e-6 * end.y[0]);
+        assert!(end.t < 5.0 && end.y[0] > 10.0);
+    }
+
+    #[test]
+    fn bad_settings_and_step_budget_are_errors() {
+        let o = Oscillator {
+            omega: 1.0,
+            zeta: 0.0,
+        };
+        let bad = DormandPrince {
+            rtol: 0.0,
+            ..Default::default()
+        };
+        assert!(integrate(&o, &bad, 0.0, [1.0, 0.0], 1.0, |_| ControlFlow::Continue(())).is_err());
+        let short = DormandPrince {
+            max_steps: 5,
+            ..Default::default()
+        };
+        let e = integrate(&o, &short, 0.0, [1.0, 0.0], 1000.0, |_| {
+            ControlFlow::Continue(())
+        })
+        .unwrap_err();
+        assert!(e.to_string().contains("did not converge"), "{e}");
+    }
+}
