@@ -57,6 +57,15 @@ impl StaticCurve<f64> {
         }
     }
 
+    /// The slope `dΔC/dα` at `alpha_rad`: `b1` beyond the stall angles, 0 between them.
+    pub fn deviation_slope(&self, alpha_rad: f64) -> f64 {
+        if alpha_rad.abs() > self.stall_angle_rad {
+            self.post_stall_slope_per_rad
+        } else {
+            0.0
+        }
+    }
+
     /// The static coefficient `C(α) = a0 α - ΔC(α)` (eq 3.6).
     pub fn value(&self, alpha_rad: f64) -> f64 {
         self.slope_per_rad * alpha_rad - self.deviation(alpha_rad)

@@ -11,6 +11,7 @@
 
 use crate::aero::{AirfoilModel, HarmonicMotion, Scalar};
 use crate::error::{Error, Result};
+use crate::signal::HarmonicSet;
 use crate::structure::Wing;
 use num_dual::Dual64;
 use serde::Serialize;
@@ -64,6 +65,19 @@ pub struct HarmonicBalancePoint {
     pub iterations: usize,
 }
 
+/// The stall loads at the stall station for one harmonic motion there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StallLoads<T = f64> {
+    /// `C_L2` in the phase `kτ`.
+    pub lift: HarmonicSet<T>,
+    /// `C_M2` (quarter chord) in the phase `kτ`.
+    pub moment: HarmonicSet<T>,
+    /// Cycle-mean lift deviation `ΔC_L0`.
+    pub lift_mean_deviation: T,
+    /// Cycle-mean moment deviation `ΔC_M0`.
+    pub moment_mean_deviation: T,
+}
+
 impl FlutterModel {
     /// The equations for `wing` with the airfoil `aero` at root angle `root_angle_rad`.
     pub fn new(wing: &Wing, aero: AirfoilModel, root_angle_rad: f64) -> Result<Self> {
@@ -83,6 +97,33 @@ impl FlutterModel {
             cubic_torsion: wing.cubic_torsion_stiffness,
             stall: true,
         })
+    }
+
+    /// The stall parts `C_L2`, `C_M2` at the stall station for the angle of attack
+    /// `α0 + αs sin kτ + αc cos kτ` there (eqs 3.129-3.131), turned to the phase `kτ`
+    /// (eqs 3.69-3.73), with the mean deviations the r-parabolas were evaluated at.
+    pub fn stall_loads<T: Scalar>(&self, alpha0: T, alpha_s: T, alpha_c: T, k: T) -> StallLoads<T> {
+        let zero = T::from(0.0);
+        let aero = self.aero.to_scalar::<T>();
+        let motion = HarmonicMotion {
+            theta0_rad: alpha0,
+            theta_s_rad: alpha_s,
+            theta_c_rad: alpha_c,
+            h0_over_b: zero,
+            hs_over_b: zero,
+            hc_over_b: zero,
+        };
+        let alpha = motion.angle_of_attack(k);
+        let ((ld, lr), (md, mr)) = aero.stall_inputs(alpha0, alpha.amplitude_rad());
+        let ls = crate::aero::stall_response_in_alpha_phase(&ld, &lr, k);
+        let ms = crate::aero::stall_response_in_alpha_phase(&md, &mr, k);
+        let (cx, sx) = alpha.phase();
+        StallLoads {
+            lift: crate::aero::to_motion_phase(&ls, cx, sx),
+            moment: crate::aero::to_motion_phase(&ms, cx, sx),
+            lift_mean_deviation: ld.mean,
+            moment_mean_deviation: md.mean,
+        }
     }
 
     /// Residuals of eqs 3.144-3.149 (left minus right side), with the cubic-stiffness terms
@@ -133,29 +174,14 @@ impl FlutterModel {
         let (mut bl0, mut bls, mut blc, mut bt0, mut bts, mut btc) =
             (zero, zero, zero, zero, zero, zero);
         if self.stall {
-            let motion = HarmonicMotion {
-                theta0_rad: alpha0,
-                theta_s_rad: alpha_s,
-                theta_c_rad: alpha_c,
-                h0_over_b: zero,
-                hs_over_b: zero,
-                hc_over_b: zero,
-            };
-            let av = motion.angle_of_attack(k).amplitude_rad();
-            let ((ld, lr), (md, mr)) = aero.stall_inputs(alpha0, av);
-            // The stall parts turned to the phase kτ (eqs 3.69-3.71) are the bracketed terms
-            // of eqs 3.146-3.149.
-            let ls = crate::aero::stall_response_in_alpha_phase(&ld, &lr, k);
-            let ms = crate::aero::stall_response_in_alpha_phase(&md, &mr, k);
-            let (cx, sx) = motion.angle_of_attack(k).phase();
-            let lsk = crate::aero::to_motion_phase(&ls, cx, sx);
-            let msk = crate::aero::to_motion_phase(&ms, cx, sx);
-            bl0 = lsk.c0;
-            bls = lsk.s1;
-            blc = lsk.c1;
-            bt0 = msk.c0 + lsk.c0 * 0.25;
-            bts = msk.s1 + lsk.s1 * 0.25;
-            btc = msk.c1 + lsk.c1 * 0.25;
+            let StallLoads { lift, moment, .. } = self.stall_loads(alpha0, alpha_s, alpha_c, k);
+            // The bracketed terms of eqs 3.146-3.149; the moment transferred to mid-chord.
+            bl0 = lift.c0;
+            bls = lift.s1;
+            blc = lift.c1;
+            bt0 = moment.c0 + lift.c0 * 0.25;
+            bts = moment.s1 + lift.s1 * 0.25;
+            btc = moment.c1 + lift.c1 * 0.25;
         }
         let mu = c(self.mu);
         let om2 = c(self.omega_ratio * self.omega_ratio);

@@ -5,6 +5,8 @@ pub mod branches;
 pub mod harmonic_balance;
 pub mod linear;
 pub mod section;
+pub mod simulate;
+pub mod time_domain;
 
 pub use linear::{
     divergence_speed, linear_flutter_table, pade_eigenvalues, pade_flutter, ug_flutter, ug_sweep,

@@ -336,7 +336,12 @@ pub fn integrate<const N: usize>(
                 let rest: [f64; N] =
                     std::array::from_fn(|i| (y_new[i] - y[i]) - h * k7[i] - bspl[i]);
                 let d5: [f64; N] = std::array::from_fn(|i| {
-                    h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i])
+                    h * (D1 * k1[i]
+                        + D3 * k3[i]
+                        + D4 * k4[i]
+                        + D5 * k5[i]
+                        + D6 * k6[i]
+                        + D7 * k7[i])
                 });
                 [bspl, rest, d5]
             };
@@ -438,8 +443,8 @@ mod tests {
                 atol: rtol * 1e-2,
                 ..Default::default()
             };
-            let end = integrate(&o, &s, 0.0, [1.0, 0.0], 20.0, |_| ControlFlow::Continue(()))
-                .unwrap();
+            let end =
+                integrate(&o, &s, 0.0, [1.0, 0.0], 20.0, |_| ControlFlow::Continue(())).unwrap();
             ((end.y[0] - 20f64.cos()).abs(), end.stats)
         };
         let (e1, s1) = run(1e-5);
@@ -480,7 +485,15 @@ mod tests {
             rtol: 0.0,
             ..Default::default()
         };
-        assert!(integrate(&o, &bad, 0.0, [1.0, 0.0], 1.0, |_| ControlFlow::Continue(())).is_err());
+        assert!(integrate(
+            &o,
+            &bad,
+            0.0,
+            [1.0, 0.0],
+            1.0,
+            |_| ControlFlow::Continue(())
+        )
+        .is_err());
         let short = DormandPrince {
             max_steps: 5,
             ..Default::default()
