@@ -373,3 +373,87 @@ fn fit_writes_a_fit_file_that_the_other_commands_read() {
     assert!(!o.status.success() && stderr(&o).contains("r99"));
     assert!(!dir.path().join("g.toml").exists());
 }
+
+#[test]
+fn simulate_follows_the_contract_and_streams_its_history() {
+    // DESIGN.md: `amplitude_deg,frequency_hz,mean_angle_deg,settled` first, plus `r_mode`
+    // (issue 6). At θR = 10 deg and 15.4 m/s the Table 5 set has a stable torsion cycle of
+    // about 9 deg (the harmonic balance gives 8.95 deg near 19.68 Hz at 15.39 m/s), so the
+    // run must settle there.
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "simulate",
+        "--root-angle-deg",
+        "10",
+        "--speed-mps",
+        "15.4",
+        "--history",
+        "h.csv",
+        "--figure",
+        "h.svg",
+    ];
+    let o = stallfit(&args, dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    assert!(
+        header.starts_with("amplitude_deg,frequency_hz,mean_angle_deg,settled,r_mode,"),
+        "{header}"
+    );
+    let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let amplitude: f64 = row[0].parse().unwrap();
+    let frequency: f64 = row[1].parse().unwrap();
+    assert!((amplitude - 8.95).abs() < 0.02 * 8.95, "{text}");
+    assert!((frequency - 19.68).abs() < 0.005 * 19.68, "{text}");
+    assert_eq!((row[3], row[4]), ("settled", "frozen"));
+    let history = std::fs::read_to_string(dir.path().join("h.csv")).unwrap();
+    assert!(history.starts_with("tau,time_s,q1,q2,q1_rate,q2_rate,alpha_deg,cl2,cm2\n"));
+    assert!(history.lines().count() > 1000);
+    assert!(std::fs::read_to_string(dir.path().join("h.svg"))
+        .unwrap()
+        .starts_with("<svg"));
+    // A second run refuses to replace the history without --force and leaves it whole.
+    let again = stallfit(&args, dir.path());
+    assert!(!again.status.success());
+    assert!(stderr(&again).contains("h.csv"), "{}", stderr(&again));
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("h.csv")).unwrap(),
+        history
+    );
+    // Instantaneous r is labelled as such; a bad r mode is refused by name.
+    let o = stallfit(
+        &[
+            "simulate",
+            "--root-angle-deg",
+            "10",
+            "--speed-mps",
+            "15.4",
+            "--r-mode",
+            "instantaneous",
+            "--cycles",
+            "50",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o)
+        .lines()
+        .nth(1)
+        .unwrap()
+        .contains(",instantaneous,"));
+    let o = stallfit(
+        &[
+            "simulate",
+            "--root-angle-deg",
+            "10",
+            "--speed-mps",
+            "15.4",
+            "--r-mode",
+            "mean",
+        ],
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("r-mode"), "{}", stderr(&o));
+}

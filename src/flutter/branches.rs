@@ -415,3 +415,53 @@ pub fn arclength_branch(
     }
     Ok(out)
 }
+
+/// The torsion-type limit cycle at exactly `speed_mps`: the first stretch of the branch
+/// (from the onset, amplitude steps of 0.5 deg up to `max_amplitude_deg`) whose speeds
+/// bracket `speed_mps`, refined in `q̃2s` by Brent's method.
+pub fn limit_cycle_at_speed(
+    wing: &Wing,
+    aero: AirfoilModel,
+    root_angle_rad: f64,
+    speed_mps: f64,
+    max_amplitude_deg: f64,
+    settings: &BranchSettings,
+) -> Result<LimitCyclePoint> {
+    crate::error::finite("speed_mps", speed_mps)?;
+    let branch = limit_cycle_branch(wing, aero, root_angle_rad, max_amplitude_deg, 0.5, settings)?;
+    let model = FlutterModel::new(wing, aero, root_angle_rad)?;
+    let not_found = || {
+        Error::NotFound {
+        what: format!(
+            "torsion limit cycle at {speed_mps} m/s, root angle {:.2} deg",
+            root_angle_rad.to_degrees()
+        ),
+        range: format!(
+            "on the branch up to {max_amplitude_deg} deg amplitude (its speeds run from {:.3} to {:.3} m/s)",
+            branch.first().map_or(f64::NAN, |p| p.point.speed_mps),
+            branch.last().map_or(f64::NAN, |p| p.point.speed_mps)
+        ),
+    }
+    };
+    let pair = branch
+        .windows(2)
+        .find(|w| (w[0].point.speed_mps - speed_mps) * (w[1].point.speed_mps - speed_mps) <= 0.0)
+        .ok_or_else(not_found)?;
+    let (a, b) = (pair[0].point, pair[1].point);
+    let guess = |q2s: f64| -> [f64; 6] {
+        let t = (q2s - a.q2s) / (b.q2s - a.q2s);
+        std::array::from_fn(|j| a.x[j] + t * (b.x[j] - a.x[j]))
+    };
+    let gap = |q2s: f64| {
+        model
+            .solve(guess(q2s), q2s, settings.tolerance, 60)
+            .map_or(f64::NAN, |p| p.speed_mps - speed_mps)
+    };
+    let q2s = crate::numeric::find_root(gap, a.q2s, b.q2s, 1e-12 * a.q2s.abs().max(1e-12))
+        .map_err(|_| not_found())?;
+    let p = model.solve(guess(q2s), q2s, settings.tolerance, 60)?;
+    Ok(LimitCyclePoint {
+        point: p,
+        family: family(&p),
+    })
+}

@@ -6,6 +6,7 @@ pub mod harmonics;
 pub mod model;
 pub mod output;
 pub mod reference;
+pub mod simulation;
 pub mod tables;
 
-pub use output::{write_atomically, Cell, OutputFormat, Table};
+pub use output::{write_atomically, AtomicFile, Cell, OutputFormat, Table};

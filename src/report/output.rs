@@ -163,42 +163,85 @@ impl Table {
     }
 }
 
-/// Writes `contents` to `path` atomically: into a temporary file in the same folder, then
-/// renamed over the target, so an interrupted run leaves no half-written file. Refuses to
-/// replace an existing file unless `force`.
-pub fn write_atomically(path: &Path, contents: &[u8], force: bool) -> Result<()> {
-    let io = |source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    if !force && path.exists() {
-        return Err(Error::WouldOverwrite {
+/// An output file written through a temporary file in the same folder and renamed into
+/// place by [`AtomicFile::commit`]: an interrupted run leaves no half-written file. Dropping
+/// it without committing removes the temporary file.
+pub struct AtomicFile {
+    path: std::path::PathBuf,
+    tmp: std::io::BufWriter<tempfile::NamedTempFile>,
+    force: bool,
+}
+
+impl AtomicFile {
+    /// Starts writing `path`; refuses an existing file unless `force`.
+    pub fn create(path: &Path, force: bool) -> Result<Self> {
+        if !force && path.exists() {
+            return Err(Error::WouldOverwrite {
+                path: path.to_path_buf(),
+            });
+        }
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        let tmp = tempfile::NamedTempFile::new_in(dir).map_err(|source| Error::Io {
             path: path.to_path_buf(),
-        });
+            source,
+        })?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            tmp: std::io::BufWriter::new(tmp),
+            force,
+        })
     }
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(io)?;
-    tmp.write_all(contents).map_err(io)?;
-    // A temporary file is private (0600); the output gets the usual mode, or keeps the mode
-    // of the file it replaces.
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        let mode = std::fs::metadata(path).map_or(0o644, |m| m.permissions().mode() & 0o7777);
-        tmp.as_file()
-            .set_permissions(std::fs::Permissions::from_mode(mode))
-            .map_err(io)?;
+
+    /// Where the file goes.
+    pub fn path(&self) -> &Path {
+        &self.path
     }
-    tmp.as_file().sync_all().map_err(io)?;
-    if force {
-        tmp.persist(path).map_err(|e| io(e.error))?;
-    } else {
-        tmp.persist_noclobber(path).map_err(|e| io(e.error))?;
+
+    /// Appends bytes.
+    pub fn write(&mut self, bytes: &[u8]) -> Result<()> {
+        self.tmp.write_all(bytes).map_err(|source| Error::Io {
+            path: self.path.clone(),
+            source,
+        })
     }
-    Ok(())
+
+    /// Flushes, syncs and renames the file into place.
+    pub fn commit(self) -> Result<()> {
+        let path = self.path;
+        let io = |source| Error::Io {
+            path: path.clone(),
+            source,
+        };
+        let tmp = self.tmp.into_inner().map_err(|e| io(e.into_error()))?;
+        // A temporary file is private (0600); the output gets the usual mode, or keeps the
+        // mode of the file it replaces.
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let mode = std::fs::metadata(&path).map_or(0o644, |m| m.permissions().mode() & 0o7777);
+            tmp.as_file()
+                .set_permissions(std::fs::Permissions::from_mode(mode))
+                .map_err(io)?;
+        }
+        tmp.as_file().sync_all().map_err(io)?;
+        if self.force {
+            tmp.persist(&path).map_err(|e| io(e.error))?;
+        } else {
+            tmp.persist_noclobber(&path).map_err(|e| io(e.error))?;
+        }
+        Ok(())
+    }
+}
+
+/// Writes `contents` to `path` atomically (see [`AtomicFile`]). Refuses to replace an
+/// existing file unless `force`.
+pub fn write_atomically(path: &Path, contents: &[u8], force: bool) -> Result<()> {
+    let mut f = AtomicFile::create(path, force)?;
+    f.write(contents)?;
+    f.commit()
 }
 
 #[cfg(test)]
