@@ -40,6 +40,7 @@ pub mod error;
 pub mod fit;
 pub mod flutter;
 pub mod numeric;
+pub mod pipeline;
 pub mod report;
 pub mod signal;
 pub mod structure;

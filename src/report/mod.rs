@@ -2,6 +2,7 @@
 
 pub mod figures;
 pub mod fit;
+pub mod fit_figures;
 pub mod harmonics;
 pub mod model;
 pub mod output;

@@ -1,0 +1,220 @@
+//! The pipeline's list of loops: which file holds which oscillation.
+//!
+//! A manifest is a CSV file with one row per loop file:
+//!
+//! ```text
+//! case,file,alpha0_deg,alphav_deg,k
+//! 1,table6_case1.csv,9.8,9.9,0.104
+//! ```
+//!
+//! `file` is relative to the manifest's folder (or absolute). Rows of the same `case` may
+//! name several files (McAlister's frames keep C_L and C_M in separate files); they must
+//! agree on the motion. `k` may be left empty for a time history when the optional columns
+//! `semichord_m` and `speed_mps` are given. Lines starting with `#` are comments.
+
+use crate::error::{data_error, Result};
+use std::path::{Path, PathBuf};
+
+/// One loop file and the oscillation it was measured at.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoopSpec {
+    /// Case label (cases group files).
+    pub case: String,
+    /// The loop file.
+    pub file: PathBuf,
+    /// Mean angle of the pitch motion, degrees.
+    pub alpha0_deg: f64,
+    /// Amplitude of the pitch motion, degrees.
+    pub alphav_deg: f64,
+    /// Reduced frequency `k = ω b / U`, when given.
+    pub reduced_frequency: Option<f64>,
+    /// Semi-chord, m (for a time history without `k`).
+    pub semichord_m: Option<f64>,
+    /// Flow speed, m/s (for a time history without `k`).
+    pub speed_mps: Option<f64>,
+    /// Line of the manifest the row is on.
+    pub line: u64,
+}
+
+/// Reads a manifest's text; `path` names it in errors and anchors relative file names.
+pub fn parse_manifest(text: &str, path: &Path) -> Result<Vec<LoopSpec>> {
+    let mut reader = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .from_reader(text.as_bytes());
+    let headers: Vec<String> = reader
+        .headers()
+        .map_err(|e| data_error(path, 1, None, format!("cannot read the header: {e}")))?
+        .iter()
+        .map(|h| h.to_ascii_lowercase())
+        .collect();
+    let col = |name: &str| headers.iter().position(|h| h == name);
+    let need = |name: &str| {
+        col(name).ok_or_else(|| {
+            data_error(
+                path,
+                1,
+                Some(name),
+                format!(
+                    "missing column (a manifest needs case,file,alpha0_deg,alphav_deg,k; the header has: {})",
+                    headers.join(", ")
+                ),
+            )
+        })
+    };
+    let (c_case, c_file, c_a0, c_av) = (
+        need("case")?,
+        need("file")?,
+        need("alpha0_deg")?,
+        need("alphav_deg")?,
+    );
+    let (c_k, c_b, c_u) = (col("k"), col("semichord_m"), col("speed_mps"));
+    let base = path.parent().unwrap_or(Path::new("."));
+    let mut out: Vec<LoopSpec> = Vec::new();
+    for rec in reader.records() {
+        let rec = rec.map_err(|e| {
+            data_error(
+                path,
+                e.position().map_or(0, |p| p.line()),
+                None,
+                e.to_string(),
+            )
+        })?;
+        let line = rec.position().map_or(0, |p| p.line());
+        let text = |i: usize| rec.get(i).unwrap_or("");
+        let number = |i: Option<usize>, name: &str| -> Result<Option<f64>> {
+            let Some(i) = i else { return Ok(None) };
+            let t = text(i);
+            if t.is_empty() {
+                return Ok(None);
+            }
+            let x: f64 = t.parse().map_err(|_| {
+                data_error(path, line, Some(name), format!("`{t}` is not a number"))
+            })?;
+            if !x.is_finite() {
+                return Err(data_error(
+                    path,
+                    line,
+                    Some(name),
+                    format!("`{t}` is not finite"),
+                ));
+            }
+            Ok(Some(x))
+        };
+        let required = |i: usize, name: &str| -> Result<f64> {
+            number(Some(i), name)?
+                .ok_or_else(|| data_error(path, line, Some(name), "empty cell".into()))
+        };
+        let case = text(c_case).to_string();
+        if case.is_empty() {
+            return Err(data_error(path, line, Some("case"), "empty cell".into()));
+        }
+        let file = text(c_file);
+        if file.is_empty() {
+            return Err(data_error(path, line, Some("file"), "empty cell".into()));
+        }
+        let spec = LoopSpec {
+            case,
+            file: base.join(file),
+            alpha0_deg: required(c_a0, "alpha0_deg")?,
+            alphav_deg: required(c_av, "alphav_deg")?,
+            reduced_frequency: number(c_k, "k")?,
+            semichord_m: number(c_b, "semichord_m")?,
+            speed_mps: number(c_u, "speed_mps")?,
+            line,
+        };
+        if spec.alphav_deg <= 0.0 {
+            return Err(data_error(
+                path,
+                line,
+                Some("alphav_deg"),
+                format!("{}: the amplitude must be positive", spec.alphav_deg),
+            ));
+        }
+        match spec.reduced_frequency {
+            Some(k) if k <= 0.0 => {
+                return Err(data_error(
+                    path,
+                    line,
+                    Some("k"),
+                    format!("{k}: the reduced frequency must be positive"),
+                ))
+            }
+            None if spec.semichord_m.is_none() || spec.speed_mps.is_none() => {
+                return Err(data_error(
+                    path,
+                    line,
+                    Some("k"),
+                    "empty: give k, or semichord_m and speed_mps for a time history".into(),
+                ))
+            }
+            _ => {}
+        }
+        if let Some(other) = out.iter().find(|o| {
+            o.case == spec.case
+                && (o.alpha0_deg != spec.alpha0_deg
+                    || o.alphav_deg != spec.alphav_deg
+                    || o.reduced_frequency != spec.reduced_frequency)
+        }) {
+            return Err(data_error(
+                path,
+                line,
+                Some("case"),
+                format!(
+                    "case `{}` has another motion on line {} (rows of one case must agree)",
+                    spec.case, other.line
+                ),
+            ));
+        }
+        out.push(spec);
+    }
+    if out.is_empty() {
+        return Err(data_error(path, 1, None, "no loops listed".into()));
+    }
+    Ok(out)
+}
+
+/// Reads the manifest at `path`.
+pub fn read_manifest(path: &Path) -> Result<Vec<LoopSpec>> {
+    let text = crate::error::read_text(path)?;
+    parse_manifest(&text, path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_resolve_against_the_manifest_folder_and_bad_rows_are_named() {
+        let p = Path::new("/data/loops/cases.csv");
+        let specs = parse_manifest(
+            "# two files of one case\ncase,file,alpha0_deg,alphav_deg,k\n8019,cl.csv,10,9.9,0.104\n8019,/abs/cm.csv,10,9.9,0.104\n",
+            p,
+        )
+        .unwrap();
+        assert_eq!(specs.len(), 2);
+        assert_eq!(specs[0].file, Path::new("/data/loops/cl.csv"));
+        assert_eq!(specs[1].file, Path::new("/abs/cm.csv"));
+        let bad = [
+            ("case,file,alpha0_deg,alphav_deg\n1,a.csv,1,2\n", "`k`"),
+            (
+                "case,file,alpha0_deg,alphav_deg,k\n1,a.csv,1,x,0.1\n",
+                "alphav_deg",
+            ),
+            (
+                "case,file,alpha0_deg,alphav_deg,k\n1,a.csv,1,2,-0.1\n",
+                "`k`",
+            ),
+            (
+                "case,file,alpha0_deg,alphav_deg,k\n1,a.csv,1,2,0.1\n1,b.csv,1,3,0.1\n",
+                "line 3",
+            ),
+            ("case,alpha0_deg,alphav_deg,k\n", "`file`"),
+        ];
+        for (text, what) in bad {
+            let e = parse_manifest(text, p).unwrap_err().to_string();
+            assert!(e.contains("cases.csv") && e.contains(what), "{e}");
+        }
+    }
+}

@@ -1,0 +1,583 @@
+//! One run from measured loops to a flutter boundary: harmonics of every loop, the ONERA fit,
+//! linear flutter, limit-cycle branches and the boundary with the fitted model, and a report
+//! folder with tables, figures and an `index.md` that states the provenance.
+//!
+//! The report is written into a fresh folder beside the target and renamed into place at the
+//! end: an interrupted run leaves the previous report (or nothing) behind, never half a
+//! report.
+
+pub mod manifest;
+
+use crate::aero::{FitTable, PitchOscillation};
+use crate::error::{Error, Result};
+use crate::fit::cases::FitCase;
+use crate::fit::dynamic::DynamicFitSettings;
+use crate::fit::refit::{refit, InputFile, Refit};
+use crate::fit::static_fit::read_polar;
+use crate::flutter::branches::{flutter_boundary, limit_cycle_branch, BranchSettings};
+use crate::flutter::{linear_flutter_table, LinearFlutterResult, LinearSettings};
+use crate::report::fit_figures::{fit_loop_figure, fit_residual_figure, MeasuredLoop};
+use crate::report::{self, write_atomically, OutputFormat, Table};
+use crate::signal::extract::{extract_harmonics, ExtractionSettings};
+use crate::signal::ingest::{Abscissa, LoopReader, Sample};
+use crate::structure::Wing;
+pub use manifest::{parse_manifest, read_manifest, LoopSpec};
+use std::path::{Path, PathBuf};
+
+/// The manifest of the bundled synthetic loops (`data/synthetic/cases.csv`: the six Table 6
+/// cases synthesized from `fits/chen1993-table5.toml`).
+pub fn bundled_manifest() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("data/synthetic/cases.csv")
+}
+
+/// What the pipeline runs with.
+#[derive(Debug, Clone)]
+pub struct PipelineSettings {
+    /// The fit file the fit starts from (linear coefficients and the prior of the
+    /// parameters): the published Table 5 set by default.
+    pub prior: FitTable,
+    /// Where the prior came from (for the provenance).
+    pub prior_source: String,
+    /// The wing.
+    pub wing: Wing,
+    /// Where the wing came from.
+    pub wing_source: String,
+    /// A static polar for the static curve, if any.
+    pub polar: Option<PathBuf>,
+    /// Settings of the dynamic fit.
+    pub fit: DynamicFitSettings,
+    /// Name of the fitted fit file.
+    pub fit_name: String,
+    /// Root angles of the limit-cycle branches, degrees (1, 5, 10, 15).
+    pub branch_root_angles_deg: Vec<f64>,
+    /// Largest amplitude of the branches, degrees (16).
+    pub max_amplitude_deg: f64,
+    /// Root angles of the boundary, degrees (0 to 15 by 1).
+    pub boundary_root_angles_deg: Vec<f64>,
+    /// Stall-station amplitude that defines the boundary, degrees (1).
+    pub boundary_amplitude_deg: f64,
+}
+
+impl Default for PipelineSettings {
+    fn default() -> Self {
+        Self {
+            prior: FitTable::chen1993_table5(),
+            prior_source: "fits/chen1993-table5.toml (built in)".into(),
+            wing: Wing::chen1993(),
+            wing_source: "data/wings/chen1993.toml (built in)".into(),
+            polar: None,
+            fit: DynamicFitSettings::default(),
+            fit_name: "pipeline-fit".into(),
+            branch_root_angles_deg: vec![1.0, 5.0, 10.0, 15.0],
+            max_amplitude_deg: 16.0,
+            boundary_root_angles_deg: (0..=15).map(f64::from).collect(),
+            boundary_amplitude_deg: 1.0,
+        }
+    }
+}
+
+/// What a pipeline run produced.
+#[derive(Debug, Clone)]
+pub struct PipelineReport {
+    /// The harmonics of every loop, as fit cases.
+    pub cases: Vec<FitCase>,
+    /// The fit.
+    pub refit: Refit,
+    /// Linear flutter and divergence (Padé, U-g typical and spanwise, HBM with the fit).
+    pub linear: Vec<LinearFlutterResult>,
+    /// Limit-cycle branches by root angle (radians) and their points.
+    pub branches: Vec<(f64, Vec<crate::flutter::branches::LimitCyclePoint>)>,
+    /// The boundary points found, by root angle (radians).
+    pub boundary: Vec<(f64, crate::flutter::branches::LimitCyclePoint)>,
+    /// What could not be computed, in words (a branch or boundary point not found).
+    pub notes: Vec<String>,
+    /// Files of the report folder, relative to it.
+    pub files: Vec<String>,
+}
+
+/// Harmonics of every loop of the manifests, as fit cases, with the input files hashed.
+fn harmonics_of(specs: &[LoopSpec]) -> Result<(Vec<FitCase>, Vec<InputFile>)> {
+    let mut cases = Vec::new();
+    let mut inputs = Vec::new();
+    for spec in specs {
+        let settings = ExtractionSettings {
+            alpha0_rad: Some(spec.alpha0_deg.to_radians()),
+            alphav_rad: Some(spec.alphav_deg.to_radians()),
+            semichord_m: spec.semichord_m,
+            speed_mps: spec.speed_mps,
+            ..ExtractionSettings::default()
+        };
+        let h = extract_harmonics(&spec.file, &settings)?;
+        let k = spec
+            .reduced_frequency
+            .or(h.reduced_frequency)
+            .ok_or_else(|| Error::Data {
+                path: spec.file.clone(),
+                line: 1,
+                column: Some("k".into()),
+                message: "no reduced frequency: give k in the manifest".into(),
+            })?;
+        let osc = PitchOscillation::from_degrees(spec.alpha0_deg, spec.alphav_deg, k)?;
+        let bytes = std::fs::read(&spec.file).map_err(|source| Error::Io {
+            path: spec.file.clone(),
+            source,
+        })?;
+        inputs.push(InputFile::new(&spec.file.display().to_string(), &bytes));
+        for c in h
+            .coefficients
+            .iter()
+            .filter(|c| c.name == "cl" || c.name == "cm")
+        {
+            cases.push(FitCase {
+                label: spec.case.clone(),
+                coefficient: c.name.clone(),
+                alpha0_rad: osc.alpha0_rad,
+                alphav_rad: osc.alphav_rad,
+                reduced_frequency: osc.reduced_frequency,
+                harmonics: c.series.to_harmonic_set(),
+                line: spec.line,
+            });
+        }
+    }
+    Ok((cases, inputs))
+}
+
+/// The measured points of every case against α (a phase history without an α column takes
+/// `α0 + αv sin φ`; time histories without α are left out), thinned to at most 2000 points.
+fn measured_loops(specs: &[LoopSpec], cases: &[FitCase]) -> Result<Vec<MeasuredLoop>> {
+    let mut out: Vec<MeasuredLoop> = Vec::new();
+    for spec in specs {
+        let k = cases
+            .iter()
+            .find(|c| c.label == spec.case)
+            .map_or(f64::NAN, |c| c.reduced_frequency);
+        let i = match out.iter().position(|m| m.case == spec.case) {
+            Some(i) => i,
+            None => {
+                out.push(MeasuredLoop {
+                    case: spec.case.clone(),
+                    alpha0_deg: spec.alpha0_deg,
+                    alphav_deg: spec.alphav_deg,
+                    reduced_frequency: k,
+                    ..MeasuredLoop::default()
+                });
+                out.len() - 1
+            }
+        };
+        let mut reader = LoopReader::open(&spec.file, &[])?;
+        let kind = reader.columns().abscissa;
+        let names: Vec<String> = reader
+            .columns()
+            .coefficients
+            .iter()
+            .map(|(n, _)| n.clone())
+            .collect();
+        let mut s = Sample::default();
+        let mut points: Vec<(f64, Vec<f64>)> = Vec::new();
+        while reader.next_sample(&mut s)? {
+            let alpha = if s.alpha.is_finite() {
+                s.alpha.to_degrees()
+            } else if kind == Abscissa::Phase {
+                spec.alpha0_deg + spec.alphav_deg * s.abscissa.sin()
+            } else {
+                continue;
+            };
+            points.push((alpha, s.values.clone()));
+        }
+        let every = points.len().div_ceil(2000).max(1);
+        for (alpha, values) in points.iter().step_by(every) {
+            for (name, v) in names.iter().zip(values) {
+                match name.as_str() {
+                    "cl" => out[i].cl.push((*alpha, *v)),
+                    "cm" => out[i].cm.push((*alpha, *v)),
+                    _ => {}
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The fit cases as the fit command reads them back (`case,coefficient,alpha0_deg,...`).
+fn cases_table(cases: &[FitCase]) -> Table {
+    let mut t = Table::new(&[
+        "case",
+        "coefficient",
+        "alpha0_deg",
+        "alphav_deg",
+        "k",
+        "c0",
+        "s1",
+        "c1",
+        "s2",
+        "c2",
+    ]);
+    for c in cases {
+        let mut row = vec![
+            c.label.clone().into(),
+            c.coefficient.clone().into(),
+            c.alpha0_rad.to_degrees().into(),
+            c.alphav_rad.to_degrees().into(),
+            c.reduced_frequency.into(),
+        ];
+        row.extend(c.harmonics.to_array().map(Into::into));
+        t.push(row);
+    }
+    t
+}
+
+/// Prepends a `root_angle_deg` column to a table of one root angle.
+fn with_root_angle(root_deg: f64, t: Table) -> Table {
+    let mut columns = vec!["root_angle_deg".to_string()];
+    columns.extend(t.columns);
+    let rows = t
+        .rows
+        .into_iter()
+        .map(|r| {
+            let mut row = vec![root_deg.into()];
+            row.extend(r);
+            row
+        })
+        .collect();
+    Table { columns, rows, ..t }
+}
+
+/// A report folder being written: files go into a staging folder beside the target.
+struct Staging {
+    dir: tempfile::TempDir,
+    files: Vec<String>,
+}
+
+impl Staging {
+    fn write(&mut self, name: &str, contents: &[u8]) -> Result<()> {
+        let path = self.dir.path().join(name);
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent).map_err(|source| Error::Io {
+                path: parent.to_path_buf(),
+                source,
+            })?;
+        }
+        write_atomically(&path, contents, false)?;
+        self.files.push(name.to_string());
+        Ok(())
+    }
+
+    fn table(&mut self, stem: &str, t: &Table) -> Result<()> {
+        self.write(
+            &format!("{stem}.csv"),
+            t.render(OutputFormat::Csv).as_bytes(),
+        )?;
+        self.write(&format!("{stem}.md"), t.render(OutputFormat::Md).as_bytes())
+    }
+
+    /// Moves the staging folder to `target`, replacing an earlier report when `force`.
+    fn finish(self, target: &Path, force: bool) -> Result<Vec<String>> {
+        let io = |path: &Path, source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        };
+        let staged = self.dir.keep();
+        let result = (|| {
+            // Files are written 0600 by the temporary folder's creation mode: open it up.
+            #[cfg(unix)]
+            {
+                use std::os::unix::fs::PermissionsExt;
+                std::fs::set_permissions(&staged, std::fs::Permissions::from_mode(0o755))
+                    .map_err(|e| io(&staged, e))?;
+            }
+            if target.exists() {
+                if !force {
+                    return Err(Error::WouldOverwrite {
+                        path: target.to_path_buf(),
+                    });
+                }
+                let parent = staged.parent().unwrap_or(Path::new("."));
+                let old = tempfile::Builder::new()
+                    .prefix(".stallfit-old-")
+                    .tempdir_in(parent)
+                    .map_err(|e| io(parent, e))?
+                    .keep();
+                std::fs::remove_dir(&old).map_err(|e| io(&old, e))?;
+                std::fs::rename(target, &old).map_err(|e| io(target, e))?;
+                std::fs::rename(&staged, target).map_err(|e| io(target, e))?;
+                std::fs::remove_dir_all(&old).map_err(|e| io(&old, e))?;
+            } else {
+                std::fs::rename(&staged, target).map_err(|e| io(target, e))?;
+            }
+            Ok(())
+        })();
+        if result.is_err() && staged.exists() {
+            let _ = std::fs::remove_dir_all(&staged);
+        }
+        result.map(|_| self.files)
+    }
+}
+
+/// Runs the pipeline on the loops of `manifests` and writes the report folder `out_dir`
+/// (an existing folder is replaced only with `force`). `progress` hears of every stage.
+pub fn run(
+    manifests: &[PathBuf],
+    settings: &PipelineSettings,
+    out_dir: &Path,
+    force: bool,
+    progress: &mut dyn FnMut(&str),
+) -> Result<PipelineReport> {
+    if out_dir.exists() && !force {
+        return Err(Error::WouldOverwrite {
+            path: out_dir.to_path_buf(),
+        });
+    }
+    let parent = match out_dir.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&parent).map_err(|source| Error::Io {
+        path: parent.clone(),
+        source,
+    })?;
+    let mut stage = Staging {
+        dir: tempfile::Builder::new()
+            .prefix(".stallfit-report-")
+            .tempdir_in(&parent)
+            .map_err(|source| Error::Io {
+                path: parent.clone(),
+                source,
+            })?,
+        files: Vec::new(),
+    };
+
+    progress("reading the loops and extracting their harmonics");
+    let mut specs = Vec::new();
+    let mut inputs = Vec::new();
+    for m in manifests {
+        specs.extend(read_manifest(m)?);
+        inputs.push(InputFile::new(
+            &m.display().to_string(),
+            crate::error::read_text(m)?.as_bytes(),
+        ));
+    }
+    let (cases, loop_inputs) = harmonics_of(&specs)?;
+    inputs.extend(loop_inputs);
+    stage.table("harmonics", &cases_table(&cases))?;
+
+    progress("fitting the ONERA model");
+    let polar = match &settings.polar {
+        Some(p) => {
+            let bytes = std::fs::read(p).map_err(|source| Error::Io {
+                path: p.clone(),
+                source,
+            })?;
+            inputs.push(InputFile::new(&p.display().to_string(), &bytes));
+            Some(read_polar(p)?)
+        }
+        None => None,
+    };
+    let fitted = refit(
+        &settings.prior,
+        &cases,
+        polar.as_ref(),
+        &settings.fit,
+        &settings.fit_name,
+        &inputs,
+    )?;
+    let model = fitted.table.model();
+    let prior_model = settings.prior.model();
+    stage.write("fit.toml", fitted.table.to_toml_string().as_bytes())?;
+    stage.table("fit_summary", &report::fit::fit_summary_table(&fitted))?;
+
+    progress("drawing the fit against the measurements");
+    for m in measured_loops(&specs, &cases)? {
+        let svg = fit_loop_figure(&m, &model, &prior_model, &settings.prior.name)?;
+        stage.write(
+            &format!("figures/fit_loop_case_{}.svg", m.case),
+            svg.as_bytes(),
+        )?;
+    }
+    stage.write(
+        "figures/fit_residuals.svg",
+        fit_residual_figure(&cases, &model)?.as_bytes(),
+    )?;
+
+    progress("linear flutter and divergence");
+    let wing = &settings.wing;
+    let single = crate::aero::theodorsen::TheodorsenModel::THESIS_SINGLE_LAG;
+    let mut linear = linear_flutter_table(wing, single, &LinearSettings::default())?;
+    linear.push(crate::flutter::harmonic_balance::hbm_table1_row(
+        wing, model,
+    )?);
+    stage.table("linear_flutter", &report::tables::table1_table(&linear))?;
+    stage.write(
+        "figures/ug_spanwise.svg",
+        report::figures::figure_ug(wing, crate::flutter::SectionModel::Spanwise, single, 30.0)?
+            .as_bytes(),
+    )?;
+
+    progress("limit-cycle branches");
+    let branch_settings = BranchSettings::default();
+    let mut notes = Vec::new();
+    let mut branches = Vec::new();
+    let mut lco = None::<Table>;
+    {
+        use rayon::prelude::*;
+        let found: Vec<_> = settings
+            .branch_root_angles_deg
+            .par_iter()
+            .map(|&d| {
+                (
+                    d,
+                    limit_cycle_branch(
+                        wing,
+                        model,
+                        d.to_radians(),
+                        settings.max_amplitude_deg,
+                        0.5,
+                        &branch_settings,
+                    ),
+                )
+            })
+            .collect();
+        for (d, b) in found {
+            match b {
+                Ok(points) => {
+                    let t = with_root_angle(d, report::tables::lco_table(&points));
+                    match &mut lco {
+                        Some(all) => all.rows.extend(t.rows),
+                        None => lco = Some(t),
+                    }
+                    branches.push((d.to_radians(), points));
+                }
+                Err(e) => notes.push(format!("branch at root angle {d} deg: {e}")),
+            }
+        }
+    }
+    if let Some(t) = &lco {
+        stage.table("limit_cycles", t)?;
+    }
+
+    progress("flutter boundary");
+    let angles: Vec<f64> = settings
+        .boundary_root_angles_deg
+        .iter()
+        .map(|d| d.to_radians())
+        .collect();
+    let mut boundary = Vec::new();
+    for (r, p) in flutter_boundary(
+        wing,
+        model,
+        &angles,
+        settings.boundary_amplitude_deg,
+        &branch_settings,
+    ) {
+        match p {
+            Ok(p) => boundary.push((r, p)),
+            Err(e) => notes.push(format!("boundary at {:.2} deg: {e}", r.to_degrees())),
+        }
+    }
+    stage.table("boundary", &report::tables::boundary_table(&boundary))?;
+    for (name, svg) in report::figures::figures_10_to_12(wing, model)? {
+        stage.write(&format!("figures/{name}"), svg.as_bytes())?;
+    }
+
+    progress("writing the index");
+    let mut report = PipelineReport {
+        cases,
+        refit: fitted,
+        linear,
+        branches,
+        boundary,
+        notes,
+        files: Vec::new(),
+    };
+    let index = index_markdown(&report, settings, &inputs, &stage.files);
+    stage.write("index.md", index.as_bytes())?;
+    report.files = stage.finish(out_dir, force)?;
+    Ok(report)
+}
+
+/// The report's `index.md`: provenance, the main numbers, links to every file.
+fn index_markdown(
+    r: &PipelineReport,
+    settings: &PipelineSettings,
+    inputs: &[InputFile],
+    files: &[String],
+) -> String {
+    let mut s = String::new();
+    s += "# stallfit pipeline report\n\n";
+    s += &format!(
+        "Made by stallfit {} from {} loop file(s) of {} case(s).\n\n",
+        env!("CARGO_PKG_VERSION"),
+        inputs.len().saturating_sub(1),
+        {
+            let mut labels: Vec<&str> = r.cases.iter().map(|c| c.label.as_str()).collect();
+            labels.dedup();
+            labels.len()
+        }
+    );
+    s += "## Provenance\n\n";
+    s += &format!("- prior fit file: {}\n", settings.prior_source);
+    s += &format!(
+        "- wing: {} ({})\n",
+        settings.wing.name, settings.wing_source
+    );
+    s += &format!(
+        "- fit: {} starts, seed {}, free parameters {:?}\n",
+        settings.fit.starts,
+        settings.fit.seed,
+        settings
+            .fit
+            .free
+            .iter()
+            .map(|&i| crate::fit::dynamic::PARAMETER_NAMES[i])
+            .collect::<Vec<_>>()
+    );
+    s += "- inputs (SHA-256):\n";
+    for i in inputs {
+        s += &format!("  - `{}` {}\n", i.path, i.sha256);
+    }
+    s += "\n## Fit\n\n";
+    s += "[fit.toml](fit.toml) is the fitted fit file; every command takes it with `--fit`.\n\n";
+    s += &report::fit::fit_summary_table(&r.refit).render(OutputFormat::Md);
+    s += "\nMeasured and fitted loops: ";
+    let loops: Vec<String> = files
+        .iter()
+        .filter(|f| f.starts_with("figures/fit_loop_case_"))
+        .map(|f| format!("[{}]({f})", f.trim_start_matches("figures/")))
+        .collect();
+    s += &loops.join(", ");
+    s += "; harmonics fitted against measured: [fit_residuals.svg](figures/fit_residuals.svg).\n";
+    s += "\n## Linear flutter\n\n";
+    s += &report::tables::table1_table(&r.linear).render(OutputFormat::Md);
+    s += "\nU-g diagram: [ug_spanwise.svg](figures/ug_spanwise.svg).\n";
+    s += "\n## Stall flutter with the fitted model\n\n";
+    s += &format!(
+        "Flutter boundary at {} deg amplitude ([boundary.csv](boundary.csv)):\n\n",
+        settings.boundary_amplitude_deg
+    );
+    s += &report::tables::boundary_table(&r.boundary).render(OutputFormat::Md);
+    s += "\nLimit-cycle branches at root angles ";
+    s += &settings
+        .branch_root_angles_deg
+        .iter()
+        .map(|d| format!("{d}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    s += " deg: [limit_cycles.csv](limit_cycles.csv). Figures: ";
+    let figs: Vec<String> = files
+        .iter()
+        .filter(|f| f.starts_with("figures/fig1"))
+        .map(|f| format!("[{}]({f})", f.trim_start_matches("figures/")))
+        .collect();
+    s += &figs.join(", ");
+    s += ".\n";
+    if !r.notes.is_empty() {
+        s += "\n## Not computed\n\n";
+        for n in &r.notes {
+            s += &format!("- {n}\n");
+        }
+    }
+    s += "\n## Files\n\n";
+    for f in files {
+        s += &format!("- [{f}]({f})\n");
+    }
+    s
+}

@@ -1,0 +1,130 @@
+//! Figures of a fit: measured loops against the fitted ONERA loops (the thesis's Figures
+//! 13-15) and the fitted against the measured harmonics of every case.
+
+use super::figures::{render_panels, Panel, Series};
+use crate::aero::AirfoilModel;
+use crate::error::Result;
+use crate::fit::cases::FitCase;
+use plotters::prelude::SeriesLabelPosition;
+
+/// The measured points of one case: `(α in degrees, coefficient)` for C_L and C_M.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MeasuredLoop {
+    /// Case label.
+    pub case: String,
+    /// Mean angle, degrees.
+    pub alpha0_deg: f64,
+    /// Amplitude, degrees.
+    pub alphav_deg: f64,
+    /// Reduced frequency.
+    pub reduced_frequency: f64,
+    /// Lift points.
+    pub cl: Vec<(f64, f64)>,
+    /// Moment points.
+    pub cm: Vec<(f64, f64)>,
+}
+
+/// C_L and C_M against α for one case: the measured points, the fitted model's loop and the
+/// prior's (the starting fit file's) loop.
+pub fn fit_loop_figure(
+    measured: &MeasuredLoop,
+    fitted: &AirfoilModel,
+    prior: &AirfoilModel,
+    prior_name: &str,
+) -> Result<String> {
+    let loop_of = |m: &AirfoilModel| {
+        let mut pts = m
+            .pitch_response(
+                measured.alpha0_deg.to_radians(),
+                measured.alphav_deg.to_radians(),
+                measured.reduced_frequency,
+            )
+            .loop_points(181);
+        pts.push(pts[0]);
+        pts
+    };
+    let (fit_loop, prior_loop) = (loop_of(fitted), loop_of(prior));
+    let panel =
+        |name: &str, points: &[(f64, f64)], pick: fn(&crate::aero::LoopPoint) -> f64| Panel {
+            title: format!(
+                "case {}: {name}, alpha = {} + {} sin(k tau) deg, k = {}",
+                measured.case, measured.alpha0_deg, measured.alphav_deg, measured.reduced_frequency
+            ),
+            x_label: "angle of attack (deg)".into(),
+            y_label: name.into(),
+            series: vec![
+                Series {
+                    name: "measured".into(),
+                    points: points.to_vec(),
+                    markers: true,
+                },
+                Series {
+                    name: "fitted ONERA model".into(),
+                    points: fit_loop.iter().map(|p| (p.alpha_deg, pick(p))).collect(),
+                    markers: false,
+                },
+                Series {
+                    name: format!("prior ({prior_name})"),
+                    points: prior_loop.iter().map(|p| (p.alpha_deg, pick(p))).collect(),
+                    markers: false,
+                },
+            ],
+            legend: SeriesLabelPosition::UpperLeft,
+        };
+    render_panels(
+        &[
+            panel("C_L", &measured.cl, |p| p.cl),
+            panel("C_M (quarter chord)", &measured.cm, |p| p.cm),
+        ],
+        900,
+        420,
+    )
+}
+
+/// The fitted against the measured harmonics `c0, s1, c1, s2, c2` of every case, one panel
+/// per coefficient, with the line of perfect agreement.
+pub fn fit_residual_figure(cases: &[FitCase], fitted: &AirfoilModel) -> Result<String> {
+    let mut panels = Vec::new();
+    for (coefficient, title) in [("cl", "C_L"), ("cm", "C_M")] {
+        let mut points = Vec::new();
+        for c in cases.iter().filter(|c| c.coefficient == coefficient) {
+            let r = fitted.pitch_response(c.alpha0_rad, c.alphav_rad, c.reduced_frequency);
+            let model = if coefficient == "cl" {
+                r.lift.total
+            } else {
+                r.moment.total
+            };
+            for (m, f) in c.harmonics.to_array().iter().zip(model.to_array()) {
+                points.push((*m, f));
+            }
+        }
+        if points.is_empty() {
+            continue;
+        }
+        let (lo, hi) = points
+            .iter()
+            .flat_map(|p| [p.0, p.1])
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
+        panels.push(Panel {
+            title: format!("{title} harmonics c0, s1, c1, s2, c2 of every case"),
+            x_label: "measured".into(),
+            y_label: "fitted model".into(),
+            series: vec![
+                Series {
+                    name: "harmonics".into(),
+                    points,
+                    markers: true,
+                },
+                Series {
+                    name: "agreement".into(),
+                    points: vec![(lo, lo), (hi, hi)],
+                    markers: false,
+                },
+            ],
+            legend: SeriesLabelPosition::UpperLeft,
+        });
+    }
+    render_panels(&panels, 700, 420)
+}
