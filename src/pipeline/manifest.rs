@@ -151,11 +151,17 @@ pub fn parse_manifest(text: &str, path: &Path) -> Result<Vec<LoopSpec>> {
             }
             _ => {}
         }
+        let differs = |a: f64, b: f64| (a - b).abs() > 1e-9 * a.abs().max(1.0);
+        let k_differs = |a: Option<f64>, b: Option<f64>| match (a, b) {
+            (Some(a), Some(b)) => differs(a, b),
+            (None, None) => false,
+            _ => true,
+        };
         if let Some(other) = out.iter().find(|o| {
             o.case == spec.case
-                && (o.alpha0_deg != spec.alpha0_deg
-                    || o.alphav_deg != spec.alphav_deg
-                    || o.reduced_frequency != spec.reduced_frequency)
+                && (differs(o.alpha0_deg, spec.alpha0_deg)
+                    || differs(o.alphav_deg, spec.alphav_deg)
+                    || k_differs(o.reduced_frequency, spec.reduced_frequency))
         }) {
             return Err(data_error(
                 path,
