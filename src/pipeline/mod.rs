@@ -42,7 +42,8 @@ pub struct PipelineSettings {
     pub wing: Wing,
     /// Where the wing came from.
     pub wing_source: String,
-    /// A static polar for the static curve, if any.
+    /// A static polar for the static curve (`a0, α1, b1` then stay fixed in the dynamic
+    /// fit, which fits the r-parabolas), if any.
     pub polar: Option<PathBuf>,
     /// Settings of the dynamic fit.
     pub fit: DynamicFitSettings,
@@ -372,11 +373,16 @@ pub fn run(
         }
         None => None,
     };
+    // With a polar the static curve is the polar's; the loops fit the r-parabolas.
+    let mut fit_settings = settings.fit.clone();
+    if polar.is_some() {
+        fit_settings.free.retain(|&i| i >= 3);
+    }
     let fitted = refit(
         &settings.prior,
         &cases,
         polar.as_ref(),
-        &settings.fit,
+        &fit_settings,
         &settings.fit_name,
         &inputs,
     )?;
@@ -488,7 +494,7 @@ pub fn run(
         notes,
         files: Vec::new(),
     };
-    let index = index_markdown(&report, settings, &inputs, &stage.files);
+    let index = index_markdown(&report, settings, &fit_settings, &inputs, &stage.files);
     stage.write("index.md", index.as_bytes())?;
     report.files = stage.finish(out_dir, force)?;
     Ok(report)
@@ -498,6 +504,7 @@ pub fn run(
 fn index_markdown(
     r: &PipelineReport,
     settings: &PipelineSettings,
+    fit: &DynamicFitSettings,
     inputs: &[InputFile],
     files: &[String],
 ) -> String {
@@ -521,11 +528,9 @@ fn index_markdown(
     );
     s += &format!(
         "- fit: {} starts, seed {}, free parameters {:?}\n",
-        settings.fit.starts,
-        settings.fit.seed,
-        settings
-            .fit
-            .free
+        fit.starts,
+        fit.seed,
+        fit.free
             .iter()
             .map(|&i| crate::fit::dynamic::PARAMETER_NAMES[i])
             .collect::<Vec<_>>()
