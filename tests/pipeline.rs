@@ -164,7 +164,7 @@ fn an_existing_report_is_kept_unless_forced_and_a_bad_manifest_writes_nothing() 
     .unwrap();
     let fresh = dir.path().join("fresh");
     let e = run(
-        &[manifest.clone()],
+        std::slice::from_ref(&manifest),
         &settings,
         &fresh,
         false,
