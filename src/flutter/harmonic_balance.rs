@@ -103,27 +103,7 @@ impl FlutterModel {
     /// `α0 + αs sin kτ + αc cos kτ` there (eqs 3.129-3.131), turned to the phase `kτ`
     /// (eqs 3.69-3.73), with the mean deviations the r-parabolas were evaluated at.
     pub fn stall_loads<T: Scalar>(&self, alpha0: T, alpha_s: T, alpha_c: T, k: T) -> StallLoads<T> {
-        let zero = T::from(0.0);
-        let aero = self.aero.to_scalar::<T>();
-        let motion = HarmonicMotion {
-            theta0_rad: alpha0,
-            theta_s_rad: alpha_s,
-            theta_c_rad: alpha_c,
-            h0_over_b: zero,
-            hs_over_b: zero,
-            hc_over_b: zero,
-        };
-        let alpha = motion.angle_of_attack(k);
-        let ((ld, lr), (md, mr)) = aero.stall_inputs(alpha0, alpha.amplitude_rad());
-        let ls = crate::aero::stall_response_in_alpha_phase(&ld, &lr, k);
-        let ms = crate::aero::stall_response_in_alpha_phase(&md, &mr, k);
-        let (cx, sx) = alpha.phase();
-        StallLoads {
-            lift: crate::aero::to_motion_phase(&ls, cx, sx),
-            moment: crate::aero::to_motion_phase(&ms, cx, sx),
-            lift_mean_deviation: ld.mean,
-            moment_mean_deviation: md.mean,
-        }
+        stall_loads_of(&self.aero.to_scalar::<T>(), alpha0, alpha_s, alpha_c, k)
     }
 
     /// Residuals of eqs 3.144-3.149 (left minus right side), with the cubic-stiffness terms
@@ -174,7 +154,8 @@ impl FlutterModel {
         let (mut bl0, mut bls, mut blc, mut bt0, mut bts, mut btc) =
             (zero, zero, zero, zero, zero, zero);
         if self.stall {
-            let StallLoads { lift, moment, .. } = self.stall_loads(alpha0, alpha_s, alpha_c, k);
+            let StallLoads { lift, moment, .. } =
+                stall_loads_of(&aero, alpha0, alpha_s, alpha_c, k);
             // The bracketed terms of eqs 3.146-3.149; the moment transferred to mid-chord.
             bl0 = lift.c0;
             bls = lift.s1;
@@ -239,19 +220,28 @@ impl FlutterModel {
         let mut x = start;
         let mut f = self.residual(&x, q2s);
         let mut fn0 = norm(&f);
+        // Newton with the Jacobian kept while it still contracts the residual fast (a
+        // chord step costs one residual; a fresh dual Jacobian costs six).
+        let mut lu: Option<faer::linalg::solvers::PartialPivLu<f64>> = None;
         for it in 0..max_iters {
             if fn0 < tol && it > 0 {
                 return Ok(self.point(x, q2s, fn0, it));
             }
-            let j = self.jacobian(&x, q2s);
-            let jm = faer::Mat::<f64>::from_fn(6, 6, |r, c| j[r][c]);
+            let fresh = lu.is_none();
+            let factors = lu.get_or_insert_with(|| {
+                let j = self.jacobian(&x, q2s);
+                faer::Mat::<f64>::from_fn(6, 6, |r, c| j[r][c]).partial_piv_lu()
+            });
             let rhs = faer::Mat::<f64>::from_fn(6, 1, |r, _| -f[r]);
-            let lu = jm.partial_piv_lu();
             let dx = {
                 use faer::prelude::*;
-                lu.solve(&rhs)
+                factors.solve(&rhs)
             };
             if (0..6).any(|i| !dx[(i, 0)].is_finite()) {
+                if !fresh {
+                    lu = None;
+                    continue;
+                }
                 return Err(Error::NotConverged {
                     what: format!("harmonic balance at q2s = {q2s} (singular Jacobian)"),
                     iterations: it as u64,
@@ -261,6 +251,7 @@ impl FlutterModel {
             // Backtracking on the residual norm.
             let mut t = 1.0;
             let mut accepted = false;
+            let before = fn0;
             for _ in 0..30 {
                 let trial: [f64; 6] = std::array::from_fn(|i| x[i] + t * dx[(i, 0)]);
                 if trial[4] > 0.0 && trial[5] > 0.0 {
@@ -275,10 +266,21 @@ impl FlutterModel {
                     }
                 }
                 t *= 0.5;
+                if !fresh && t < 0.2 {
+                    // An old Jacobian that needs damping: refresh it instead.
+                    break;
+                }
+            }
+            if accepted && fn0 > 0.25 * before {
+                lu = None;
             }
             if !accepted {
                 if fn0 < tol {
                     return Ok(self.point(x, q2s, fn0, it));
+                }
+                if !fresh {
+                    lu = None;
+                    continue;
                 }
                 return Err(Error::NotConverged {
                     what: format!(
@@ -383,4 +385,34 @@ pub fn hbm_table1_row(wing: &Wing, aero: AirfoilModel) -> Result<super::LinearFl
         },
         divergence_speed_mps: hbm_divergence_speed(&model)?,
     })
+}
+
+/// [`FlutterModel::stall_loads`] for a model already in the scalar type `T`.
+fn stall_loads_of<T: Scalar>(
+    aero: &AirfoilModel<T>,
+    alpha0: T,
+    alpha_s: T,
+    alpha_c: T,
+    k: T,
+) -> StallLoads<T> {
+    let zero = T::from(0.0);
+    let motion = HarmonicMotion {
+        theta0_rad: alpha0,
+        theta_s_rad: alpha_s,
+        theta_c_rad: alpha_c,
+        h0_over_b: zero,
+        hs_over_b: zero,
+        hc_over_b: zero,
+    };
+    let alpha = motion.angle_of_attack(k);
+    let ((ld, lr), (md, mr)) = aero.stall_inputs(alpha0, alpha.amplitude_rad());
+    let ls = crate::aero::stall_response_in_alpha_phase(&ld, &lr, k);
+    let ms = crate::aero::stall_response_in_alpha_phase(&md, &mr, k);
+    let (cx, sx) = alpha.phase();
+    StallLoads {
+        lift: crate::aero::to_motion_phase(&ls, cx, sx),
+        moment: crate::aero::to_motion_phase(&ms, cx, sx),
+        lift_mean_deviation: ld.mean,
+        moment_mean_deviation: md.mean,
+    }
 }
