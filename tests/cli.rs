@@ -457,3 +457,32 @@ fn simulate_follows_the_contract_and_streams_its_history() {
     assert!(!o.status.success());
     assert!(stderr(&o).contains("r-mode"), "{}", stderr(&o));
 }
+
+#[test]
+fn pipeline_runs_on_the_bundled_loops_and_keeps_an_earlier_report() {
+    // The README's main command: no loops means the bundled synthetic Table 6 loops, whose
+    // refit must give the published flutter speed at 0 deg (Table 1 HBM row: 21.70 m/s).
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(&["pipeline", "--out-dir", "report"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("report/index.md"), "{out}");
+    let hbm = out
+        .lines()
+        .find(|l| l.starts_with("linear flutter (hbm)"))
+        .unwrap();
+    let speed: f64 = hbm.split_whitespace().nth(3).unwrap().parse().unwrap();
+    assert!((speed - 21.70).abs() < 0.05, "{hbm}");
+    // Progress goes to stderr, stage by stage.
+    assert!(stderr(&o).contains("[7/7]"), "{}", stderr(&o));
+    assert!(dir
+        .path()
+        .join("report/figures/fit_loop_case_6.svg")
+        .exists());
+    // A second run keeps the report unless --force.
+    let again = stallfit(&["pipeline", "--out-dir", "report"], dir.path());
+    assert!(!again.status.success());
+    assert!(stderr(&again).contains("report"), "{}", stderr(&again));
+    let forced = stallfit(&["pipeline", "--out-dir", "report", "--force"], dir.path());
+    assert!(forced.status.success(), "{}", stderr(&forced));
+}
