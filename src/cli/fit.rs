@@ -1,0 +1,136 @@
+//! `stallfit fit`.
+
+use super::io::*;
+use anyhow::{Context, Result};
+use clap::Args;
+use stallfit::fit::cases::read_fit_cases;
+use stallfit::fit::dynamic::{parameter_index, DynamicFitSettings, PARAMETER_NAMES};
+use stallfit::fit::refit::{refit, InputFile};
+use stallfit::fit::static_fit::read_polar;
+use stallfit::report::{self, write_atomically};
+use std::path::PathBuf;
+
+/// Arguments of `stallfit fit`.
+#[derive(Args)]
+pub struct FitArgs {
+    /// Harmonics CSV (the output of `stallfit harmonics`, with an optional `case` column).
+    #[arg(long)]
+    pub harmonics: PathBuf,
+    /// Static polar CSV (alpha_deg with cl and/or cm) for the static curve.
+    #[arg(long = "static")]
+    pub polar: Option<PathBuf>,
+    /// Free parameters, comma-separated subset of a0,alpha1,b1,r10,r12,r20,r22,r30,r32.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "alpha1,b1,r10,r12,r20,r22,r30,r32"
+    )]
+    pub free: Vec<String>,
+    /// Prior fit file: linear coefficients, start and regularisation target (Table 5 set
+    /// when omitted).
+    #[arg(long)]
+    pub prior: Option<PathBuf>,
+    /// Weights of the harmonics c0,s1,c1,s2,c2.
+    #[arg(long, value_delimiter = ',', num_args = 5)]
+    pub weights: Option<Vec<f64>>,
+    /// Regularise toward the prior: NAME=LAMBDA pairs, comma-separated (e.g. r12=1,r22=1).
+    #[arg(long, value_delimiter = ',')]
+    pub regularize: Vec<String>,
+    /// Number of starts.
+    #[arg(long, default_value_t = 8)]
+    pub starts: usize,
+    /// Seed of the perturbed starts.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Name written into the fit file (default: the output file's stem).
+    #[arg(long)]
+    pub name: Option<String>,
+    /// The fit file to write.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Replace an existing fit file.
+    #[arg(long)]
+    pub force: bool,
+    /// Format of the summary printed on standard output.
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: Format,
+}
+
+/// Runs `stallfit fit`.
+pub fn run(args: FitArgs) -> Result<()> {
+    let FitArgs {
+        harmonics,
+        polar,
+        free,
+        prior,
+        weights,
+        regularize,
+        starts,
+        seed,
+        name,
+        out,
+        force,
+        format,
+    } = args;
+    let prior = load_fit(prior.as_deref())?;
+    let bytes =
+        std::fs::read(&harmonics).with_context(|| format!("reading {}", harmonics.display()))?;
+    let text = String::from_utf8_lossy(&bytes);
+    let cases = read_fit_cases(&text, &harmonics)?;
+    let mut inputs = vec![InputFile::new(&harmonics.display().to_string(), &bytes)];
+    let polar = match &polar {
+        Some(p) => {
+            let b = std::fs::read(p).with_context(|| format!("reading {}", p.display()))?;
+            inputs.push(InputFile::new(&p.display().to_string(), &b));
+            Some(read_polar(p)?)
+        }
+        None => None,
+    };
+    let mut settings = DynamicFitSettings {
+        starts,
+        seed,
+        ..Default::default()
+    };
+    settings.free = free
+        .iter()
+        .map(|n| {
+            parameter_index(n.trim()).with_context(|| {
+                format!(
+                    "--free: unknown parameter `{n}` (known: {})",
+                    PARAMETER_NAMES.join(", ")
+                )
+            })
+        })
+        .collect::<Result<_>>()?;
+    if let Some(w) = weights {
+        settings.harmonic_weights = [w[0], w[1], w[2], w[3], w[4]];
+    }
+    for item in &regularize {
+        let (n, l) = item
+            .split_once('=')
+            .with_context(|| format!("--regularize: `{item}` is not NAME=LAMBDA"))?;
+        let i = parameter_index(n.trim())
+            .with_context(|| format!("--regularize: unknown parameter `{n}`"))?;
+        let l: f64 = l
+            .trim()
+            .parse()
+            .with_context(|| format!("--regularize: `{l}` is not a number"))?;
+        settings.regularization.push((i, l));
+    }
+    let name = name.unwrap_or_else(|| {
+        out.file_stem()
+            .map_or("refit".into(), |s| s.to_string_lossy().into_owned())
+    });
+    let result = refit(&prior, &cases, polar.as_ref(), &settings, &name, &inputs)?;
+    write_atomically(&out, result.table.to_toml_string().as_bytes(), force)
+        .with_context(|| format!("writing {}", out.display()))?;
+    eprintln!("wrote {}", out.display());
+    emit(
+        &report::fit::fit_summary_table(&result),
+        &Output {
+            format,
+            out: None,
+            force: false,
+        },
+    )
+}

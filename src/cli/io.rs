@@ -1,0 +1,115 @@
+//! Arguments and helpers shared by the commands: output options, wing and fit loading.
+
+use anyhow::{bail, Context, Result};
+use clap::{Args, ValueEnum};
+use stallfit::aero::FitTable;
+use stallfit::report::{write_atomically, OutputFormat, Table};
+use stallfit::structure::Wing;
+use std::path::{Path, PathBuf};
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum Format {
+    Csv,
+    Json,
+    Md,
+}
+
+#[derive(Args)]
+pub struct Output {
+    /// Output format.
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: Format,
+    /// Write to this file (atomically) instead of standard output.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Allow `--out` to replace an existing file.
+    #[arg(long)]
+    pub force: bool,
+}
+
+#[derive(Args)]
+pub struct WingAndFit {
+    /// Wing file (TOML); the thesis wing of Table 4 when omitted.
+    #[arg(long)]
+    pub wing: Option<PathBuf>,
+    /// Fit file (TOML); the published Table 5 set when omitted.
+    #[arg(long)]
+    pub fit: Option<PathBuf>,
+}
+
+impl WingAndFit {
+    pub fn load(&self) -> Result<(Wing, FitTable)> {
+        Ok((
+            load_wing(self.wing.as_deref())?,
+            load_fit(self.fit.as_deref())?,
+        ))
+    }
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum RModeArg {
+    Frozen,
+    Instantaneous,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum StartArg {
+    Rest,
+    Balance,
+}
+
+pub fn load_fit(path: Option<&Path>) -> Result<FitTable> {
+    Ok(match path {
+        Some(p) => FitTable::from_path(p)?,
+        None => FitTable::chen1993_table5(),
+    })
+}
+
+/// Parses `A:B:STEP` into the values A, A + STEP, ... up to B.
+pub fn parse_range(text: &str, flag: &str) -> Result<Vec<f64>> {
+    let parts: Vec<&str> = text.split(':').collect();
+    if parts.len() != 3 {
+        bail!("{flag}: `{text}` is not A:B:STEP");
+    }
+    let num = |s: &str| -> Result<f64> {
+        let x: f64 = s
+            .trim()
+            .parse()
+            .with_context(|| format!("{flag}: `{s}` is not a number"))?;
+        if !x.is_finite() {
+            bail!("{flag}: `{s}` is not finite");
+        }
+        Ok(x)
+    };
+    let (a, b, step) = (num(parts[0])?, num(parts[1])?, num(parts[2])?);
+    if step <= 0.0 || b < a {
+        bail!("{flag}: `{text}` needs A <= B and STEP > 0");
+    }
+    let n = ((b - a) / step + 1e-9).floor() as usize + 1;
+    if n > 1_000_000 {
+        bail!("{flag}: `{text}` asks for {n} points");
+    }
+    Ok((0..n).map(|i| a + step * i as f64).collect())
+}
+
+pub fn load_wing(path: Option<&Path>) -> Result<Wing> {
+    Ok(match path {
+        Some(p) => Wing::from_path(p)?,
+        None => Wing::chen1993(),
+    })
+}
+
+pub fn emit(table: &Table, output: &Output) -> Result<()> {
+    let format = match output.format {
+        Format::Csv => OutputFormat::Csv,
+        Format::Json => OutputFormat::Json,
+        Format::Md => OutputFormat::Md,
+    };
+    let text = table.render(format);
+    match &output.out {
+        Some(path) => write_atomically(path, text.as_bytes(), output.force)
+            .with_context(|| format!("writing {}", path.display()))?,
+        None => print!("{text}"),
+    }
+    Ok(())
+}

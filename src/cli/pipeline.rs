@@ -1,0 +1,115 @@
+//! `stallfit pipeline`.
+
+use anyhow::Result;
+use clap::Args;
+use stallfit::aero::FitTable;
+use stallfit::structure::Wing;
+use std::path::PathBuf;
+
+/// Arguments of `stallfit pipeline`.
+#[derive(Args)]
+pub struct PipelineArgs {
+    /// Manifests (CSV: case,file,alpha0_deg,alphav_deg,k) of the loops to fit.
+    pub loops: Vec<PathBuf>,
+    /// Static polar (CSV with alpha_deg and cl/cm) for the static curve.
+    #[arg(long = "static")]
+    pub polar: Option<PathBuf>,
+    /// Wing file (TOML); the thesis wing of Table 4 when omitted.
+    #[arg(long)]
+    pub wing: Option<PathBuf>,
+    /// Fit file to start from (linear coefficients and prior); Table 5 when omitted.
+    #[arg(long)]
+    pub prior: Option<PathBuf>,
+    /// The report folder.
+    #[arg(long)]
+    pub out_dir: PathBuf,
+    /// Replace an existing report folder.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Runs `stallfit pipeline`.
+pub fn run(args: PipelineArgs) -> Result<()> {
+    let PipelineArgs {
+        loops,
+        polar,
+        wing,
+        prior,
+        out_dir,
+        force,
+    } = args;
+    use stallfit::pipeline::{bundled_manifest, run, PipelineSettings};
+    let started = std::time::Instant::now();
+    let loops = if loops.is_empty() {
+        vec![bundled_manifest()]
+    } else {
+        loops
+    };
+    let mut settings = PipelineSettings {
+        polar,
+        ..PipelineSettings::default()
+    };
+    if let Some(p) = &wing {
+        settings.wing = Wing::from_path(p)?;
+        settings.wing_source = p.display().to_string();
+    }
+    if let Some(p) = &prior {
+        settings.prior = FitTable::from_path(p)?;
+        settings.prior_source = p.display().to_string();
+    }
+    let total = 7;
+    let mut stage = 0;
+    let mut progress = |what: &str| {
+        stage += 1;
+        eprintln!("[{stage}/{total}] {what}");
+    };
+    let report = run(&loops, &settings, &out_dir, force, &mut progress)?;
+    let fit = report.refit.table.model();
+    let cases = {
+        let mut l: Vec<&str> = report.cases.iter().map(|c| c.label.as_str()).collect();
+        l.dedup();
+        l.len()
+    };
+    println!("report: {}", out_dir.join("index.md").display());
+    println!(
+        "fit: {} cases; lift stall angle {:.2} deg, post-stall slope {:.3} /rad",
+        cases,
+        fit.lift.static_curve.stall_angle_rad.to_degrees(),
+        fit.lift.static_curve.post_stall_slope_per_rad
+    );
+    for f in [&report.refit.lift, &report.refit.moment]
+        .into_iter()
+        .flatten()
+    {
+        println!(
+            "  {}: rms residual {:.4} -> {:.4}",
+            f.coefficient, f.rms_before, f.rms_after
+        );
+    }
+    for l in &report.linear {
+        println!(
+            "linear flutter ({}): {:.2} m/s, {:.2} Hz; divergence {:.2} m/s",
+            l.method, l.flutter.speed_mps, l.flutter.frequency_hz, l.divergence_speed_mps
+        );
+    }
+    if let (Some(first), Some(last)) = (report.boundary.first(), report.boundary.last()) {
+        println!(
+            "stall-flutter boundary: {:.2} m/s {:.2} Hz at {:.0} deg ... {:.2} m/s {:.2} Hz at {:.0} deg",
+            first.1.point.speed_mps,
+            first.1.point.frequency_hz,
+            first.0.to_degrees(),
+            last.1.point.speed_mps,
+            last.1.point.frequency_hz,
+            last.0.to_degrees()
+        );
+    }
+    for n in &report.notes {
+        println!("not computed: {n}");
+    }
+    println!(
+        "{} files in {:.2} s",
+        report.files.len(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}

@@ -1,0 +1,124 @@
+//! `stallfit simulate`.
+
+use super::io::*;
+use anyhow::Result;
+use clap::Args;
+use stallfit::report::{self, write_atomically};
+use std::path::PathBuf;
+
+/// Arguments of `stallfit simulate`.
+#[derive(Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub model: WingAndFit,
+    /// Root angle of attack, degrees.
+    #[arg(long, allow_hyphen_values = true)]
+    pub root_angle_deg: f64,
+    /// Flow speed, m/s.
+    #[arg(long)]
+    pub speed_mps: f64,
+    /// Length of the run at most, in torsion periods (stops earlier once settled).
+    #[arg(long, default_value_t = 400.0)]
+    pub cycles: f64,
+    /// Where the r-coefficients are evaluated: at the cycle-mean deviation (the model
+    /// the harmonic balance solves) or at the instantaneous deviation.
+    #[arg(long, value_enum, default_value = "frozen")]
+    pub r_mode: RModeArg,
+    /// Start at rest on the static equilibrium (disturbed), or on the harmonic-balance
+    /// limit cycle at this speed.
+    #[arg(long, value_enum, default_value = "rest")]
+    pub start: StartArg,
+    /// Disturbance of the stall-station angle for `--start rest`, degrees.
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    pub disturbance_deg: f64,
+    /// Write the time history (CSV) to this file.
+    #[arg(long)]
+    pub history: Option<PathBuf>,
+    /// Write the history and phase portrait (SVG) to this file.
+    #[arg(long)]
+    pub figure: Option<PathBuf>,
+    #[command(flatten)]
+    pub output: Output,
+}
+
+/// Runs `stallfit simulate`.
+pub fn run(args: SimulateArgs) -> Result<()> {
+    let SimulateArgs {
+        model,
+        root_angle_deg,
+        speed_mps,
+        cycles,
+        r_mode,
+        start,
+        disturbance_deg,
+        history,
+        figure,
+        output,
+    } = args;
+    use stallfit::flutter::simulate::{simulate_wing, SimulationSettings, Start};
+    use stallfit::flutter::time_domain::RMode;
+    let (wing, fit) = model.load()?;
+    let root = root_angle_deg.to_radians();
+    let start = match start {
+        StartArg::Rest => Start::Rest { disturbance_deg },
+        StartArg::Balance => Start::Balance(
+            stallfit::flutter::branches::limit_cycle_at_speed(
+                &wing,
+                fit.model(),
+                root,
+                speed_mps,
+                20.0,
+                &Default::default(),
+            )?
+            .point,
+        ),
+    };
+    let settings = SimulationSettings {
+        r_mode: match r_mode {
+            RModeArg::Frozen => RMode::Frozen,
+            RModeArg::Instantaneous => RMode::Instantaneous,
+        },
+        max_cycles: cycles,
+        ..SimulationSettings::default()
+    };
+    let mut writer = history
+        .as_deref()
+        .map(|p| report::simulation::HistoryWriter::create(p, output.force))
+        .transpose()?;
+    let mut kept = Vec::new();
+    let keep = figure.is_some();
+    let mut sink = |h: &stallfit::flutter::simulate::HistorySample| {
+        if let Some(w) = writer.as_mut() {
+            w.push(h);
+        }
+        if keep {
+            kept.push(*h);
+        }
+    };
+    let wants_history = history.is_some() || keep;
+    let result = simulate_wing(
+        &wing,
+        fit.model(),
+        root,
+        speed_mps,
+        start,
+        &settings,
+        if wants_history { Some(&mut sink) } else { None },
+    )?;
+    if let Some(w) = writer {
+        w.finish()?;
+    }
+    if let Some(path) = &figure {
+        let svg = report::simulation::simulation_figure(&kept, &result)?;
+        write_atomically(path, svg.as_bytes(), output.force)?;
+    }
+    eprintln!(
+        "{}: {} after {:.3} s ({} cycles, {} steps)",
+        result.start,
+        result.settlement.name(),
+        result.time_end_s,
+        result.cycles,
+        result.stats.accepted
+    );
+    emit(&report::simulation::simulation_table(&[result]), &output)
+}
