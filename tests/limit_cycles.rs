@@ -221,3 +221,33 @@ fn arclength_continuation_follows_the_same_branch_through_the_speed_maximum() {
     );
     assert!(arc.last().unwrap().point.speed_mps < top.point.speed_mps - 0.5);
 }
+
+#[test]
+fn a_fold_in_amplitude_is_passed_by_arclength_continuation() {
+    // With the shipped refit of the Table 7 experimental harmonics the θR = 1 deg branch
+    // folds in q2s near 13.7 deg (continuation in amplitude alone stopped at 13.36 deg);
+    // `limit_cycle_branch` must switch to pseudo-arclength there and reach 20 deg, every
+    // point a solution of eqs 3.144-3.149 (residual below 1e-9, issue 5).
+    let wing = Wing::chen1993();
+    let fit = FitTable::from_path(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fits/naca0012-chen1993-refit.toml"),
+    )
+    .unwrap();
+    let branch = limit_cycle_branch(
+        &wing,
+        fit.model(),
+        1f64.to_radians(),
+        20.0,
+        0.5,
+        &BranchSettings::default(),
+    )
+    .unwrap();
+    let last = branch.last().unwrap().point;
+    assert!(last.amplitude_deg >= 20.0, "{last:?}");
+    assert!(branch.iter().all(|p| p.point.residual < 1e-9));
+    let q2s: Vec<f64> = branch.iter().map(|p| p.point.q2s).collect();
+    assert!(
+        q2s.windows(2).any(|w| w[1] < w[0]),
+        "no fold in q2s: {q2s:?}"
+    );
+}

@@ -265,23 +265,61 @@ pub fn limit_cycle_branch(
         } else {
             cur.x
         };
-        let next = model.solve(guess, q2s, settings.tolerance, 60).or_else(|_| model.solve(cur.x, q2s, settings.tolerance, 100)).map_err(|e| {
-            let (iterations, residual) = match &e {
-                Error::NotConverged { iterations, residual, .. } => (*iterations, *residual),
-                _ => (0, f64::NAN),
-            };
-            Error::NotConverged {
-                what: format!(
-                    "limit-cycle branch at root angle {:.2} deg beyond {:.2} deg amplitude (last good point {:.3} m/s, {:.3} Hz)",
-                    root_angle_rad.to_degrees(),
-                    cur.amplitude_deg,
-                    cur.speed_mps,
-                    cur.frequency_hz
-                ),
-                iterations,
-                residual,
+        let next = match model
+            .solve(guess, q2s, settings.tolerance, 60)
+            .or_else(|_| model.solve(cur.x, q2s, settings.tolerance, 100))
+        {
+            Ok(p) => p,
+            Err(e) => {
+                // The amplitude may turn back at a fold: continue by pseudo-arclength from
+                // the last two points, up to the amplitude asked for.
+                if out.len() >= 2 {
+                    let prev = out[out.len() - 2].point;
+                    let pack = |p: &super::harmonic_balance::HarmonicBalancePoint| {
+                        let mut y = p.x.to_vec();
+                        y.push(p.q2s);
+                        y
+                    };
+                    let ds = pack(&cur)
+                        .iter()
+                        .zip(pack(&prev))
+                        .map(|(a, b)| (a - b) * (a - b))
+                        .sum::<f64>()
+                        .sqrt();
+                    if let Ok(arc) = arclength_branch(
+                        &model,
+                        &prev,
+                        &cur,
+                        ds,
+                        4 * (n + 1 - i),
+                        max_amplitude_deg,
+                        settings.tolerance,
+                    ) {
+                        out.extend(arc.into_iter().skip(2));
+                        return Ok(out);
+                    }
+                }
+                let (iterations, residual) = match &e {
+                    Error::NotConverged {
+                        iterations,
+                        residual,
+                        ..
+                    } => (*iterations, *residual),
+                    _ => (0, f64::NAN),
+                };
+                return Err(Error::NotConverged {
+                    what: format!(
+                        "limit-cycle branch at root angle {:.2} deg beyond {:.2} deg amplitude, in amplitude and by arclength (last good point {:.3} m/s, {:.3} Hz)",
+                        root_angle_rad.to_degrees(),
+                        cur.amplitude_deg,
+                        cur.speed_mps,
+                        cur.frequency_hz
+                    ),
+                    iterations,
+                    residual,
+                });
             }
-        })?;
+        };
         out.push(LimitCyclePoint {
             point: next,
             family: family(&next),
@@ -318,7 +356,9 @@ fn amplitude_derivative(model: &FlutterModel, x: &[f64; 6], q2s: f64) -> [f64; 6
 /// secant predictor of length `ds` in `y`, corrector Newton on `F(y) = 0` together with
 /// `t · (y - y_pred) = 0` (`t` the unit secant). Unlike continuation in the amplitude, it
 /// passes folds where the amplitude turns back. Runs `steps` steps or until the stall-station
-/// amplitude exceeds `max_amplitude_deg`; stops with an error naming the last good point.
+/// amplitude exceeds `max_amplitude_deg` or the branch returns to zero amplitude (the static
+/// equilibrium); shortens its step up to six times at sharp turns, then stops with an error
+/// naming the last good point.
 pub fn arclength_branch(
     model: &FlutterModel,
     first: &super::harmonic_balance::HarmonicBalancePoint,
@@ -344,7 +384,11 @@ pub fn arclength_branch(
             family: family(second),
         },
     ];
-    for _ in 0..steps {
+    let ds_max = ds;
+    let mut ds = ds;
+    let mut halvings = 0;
+    let mut taken = 0;
+    while taken < steps {
         let mut t: [f64; 7] = std::array::from_fn(|i| cur[i] - prev[i]);
         let n = t.iter().map(|v| v * v).sum::<f64>().sqrt();
         if n == 0.0 {
@@ -392,14 +436,30 @@ pub fn arclength_branch(
         }
         let last = out[out.len() - 1].point;
         if !converged || y[4] <= 0.0 || y[5] <= 0.0 {
+            // A sharp turn: shorten the step, up to six times, before giving up.
+            if halvings < 6 {
+                ds *= 0.5;
+                halvings += 1;
+                continue;
+            }
             return Err(Error::NotConverged {
                 what: format!(
-                    "arclength continuation beyond {:.3} deg amplitude at {:.3} m/s",
+                    "arclength continuation beyond {:.3} deg amplitude at {:.3} m/s (step {ds:.2e})",
                     last.amplitude_deg, last.speed_mps
                 ),
                 iterations: 30,
                 residual: res,
             });
+        }
+        taken += 1;
+        if halvings > 0 {
+            halvings -= 1;
+            ds = (ds * 2.0).min(ds_max);
+        }
+        if y[6] <= 1e-6 * out[0].point.q2s.abs() {
+            // The branch has come back to the static equilibrium (zero amplitude): beyond
+            // it lies the trivial solution, on which k is arbitrary.
+            break;
         }
         let x: [f64; 6] = std::array::from_fn(|i| y[i]);
         let p = model.solve(x, y[6], tolerance, 5)?;
