@@ -223,10 +223,11 @@ fn arclength_continuation_follows_the_same_branch_through_the_speed_maximum() {
 }
 
 #[test]
-fn a_fold_in_amplitude_is_passed_by_arclength_continuation() {
-    // With the shipped refit of the Table 7 experimental harmonics the θR = 1 deg branch
-    // folds in q2s near 13.7 deg (continuation in amplitude alone stopped at 13.36 deg);
-    // `limit_cycle_branch` must switch to pseudo-arclength there and reach 20 deg, every
+fn a_sharp_turn_is_passed_by_arclength_continuation() {
+    // With the shipped refit of the Table 7 experimental harmonics the θR = 1 deg branch turns
+    // sharply near 13.5 deg (the speed falls from 21 to 18 m/s within half a degree) and
+    // continuation in the amplitude stops there; `limit_cycle_branch` must switch to
+    // pseudo-arclength (its points leave the 0.5-deg amplitude grid) and reach 20 deg, every
     // point a solution of eqs 3.144-3.149 (residual below 1e-9, issue 5).
     let wing = Wing::chen1993();
     let fit = FitTable::from_path(
@@ -245,9 +246,18 @@ fn a_fold_in_amplitude_is_passed_by_arclength_continuation() {
     let last = branch.last().unwrap().point;
     assert!(last.amplitude_deg >= 20.0, "{last:?}");
     assert!(branch.iter().all(|p| p.point.residual < 1e-9));
-    let q2s: Vec<f64> = branch.iter().map(|p| p.point.q2s).collect();
-    assert!(
-        q2s.windows(2).any(|w| w[1] < w[0]),
-        "no fold in q2s: {q2s:?}"
-    );
+    let off_grid = branch
+        .iter()
+        .filter(|p| {
+            ((p.point.amplitude_deg / 0.5).round() * 0.5 - p.point.amplitude_deg).abs() > 1e-6
+        })
+        .count();
+    assert!(off_grid >= 2, "no arclength points in {branch:?}");
+    // The amplitude-grid points are exactly on the grid (αv as the given parameter).
+    assert!(branch
+        .iter()
+        .take(20)
+        .all(
+            |p| ((p.point.amplitude_deg / 0.5).round() * 0.5 - p.point.amplitude_deg).abs() < 1e-9
+        ));
 }

@@ -183,7 +183,7 @@ pub fn flutter_onset(
         .collect();
     // The static path as far as it exists (it may end where the equilibrium is lost).
     let path = static_path(wing, aero, root_angle_rad, &speeds)?.0;
-    let mut q2s = amplitude_deg.to_radians() / (0.5 * model.modes_at_stall.1);
+    let q2s = amplitude_deg.to_radians() / (0.5 * model.modes_at_stall.1);
     let mode = [lin.x[2] / lin.q2s, lin.x[3] / lin.q2s];
     // Newton from every other point of the static path, in parallel; the valid solution of
     // lowest speed wins (ties by seed order, so the result does not depend on threads).
@@ -217,13 +217,15 @@ pub fn flutter_onset(
             settings.max_speed_mps
         ),
     })?;
-    // Set the stall-station amplitude: it is nearly proportional to q2s.
-    for _ in 0..8 {
-        if (p.amplitude_deg - amplitude_deg).abs() < 1e-9 * amplitude_deg {
-            break;
-        }
-        q2s *= amplitude_deg / p.amplitude_deg;
-        p = model.solve(p.x, q2s, settings.tolerance, 60)?;
+    // Set the stall-station amplitude exactly (αv as the given parameter).
+    if (p.amplitude_deg - amplitude_deg).abs() > 1e-9 * amplitude_deg {
+        p = model.solve_at_amplitude(
+            p.x,
+            p.q2s,
+            amplitude_deg.to_radians(),
+            settings.tolerance,
+            40,
+        )?;
     }
     Ok(LimitCyclePoint {
         point: p,
@@ -256,17 +258,29 @@ pub fn limit_cycle_branch(
     let mut out = vec![first];
     for i in 2..=n {
         let cur = out[out.len() - 1].point;
-        let q2s = (i as f64 * step_deg) * per_deg;
-        let guess: [f64; 6] = if out.len() >= 2 {
+        // The next point at the stall-station amplitude i × step (αv given), from a secant
+        // predictor in the amplitude; failing that, in q2s near the same amplitude.
+        let target = i as f64 * step_deg;
+        let q2s = target * per_deg;
+        let (guess, q2s_guess): ([f64; 6], f64) = if out.len() >= 2 {
             let prev = out[out.len() - 2].point;
-            std::array::from_fn(|j| {
-                cur.x[j] + (cur.x[j] - prev.x[j]) * (q2s - cur.q2s) / (cur.q2s - prev.q2s)
-            })
+            let t = (target - cur.amplitude_deg) / (cur.amplitude_deg - prev.amplitude_deg);
+            (
+                std::array::from_fn(|j| cur.x[j] + (cur.x[j] - prev.x[j]) * t),
+                cur.q2s + (cur.q2s - prev.q2s) * t,
+            )
         } else {
-            cur.x
+            (cur.x, q2s)
         };
         let next = match model
-            .solve(guess, q2s, settings.tolerance, 60)
+            .solve_at_amplitude(
+                guess,
+                q2s_guess,
+                target.to_radians(),
+                settings.tolerance,
+                30,
+            )
+            .or_else(|_| model.solve(guess, q2s, settings.tolerance, 60))
             .or_else(|_| model.solve(cur.x, q2s, settings.tolerance, 100))
         {
             Ok(p) => p,
@@ -344,13 +358,6 @@ pub fn flutter_boundary(
 }
 
 /// `∂F/∂q̃2s` of eqs 3.144-3.149 by a dual seed on the amplitude.
-fn amplitude_derivative(model: &FlutterModel, x: &[f64; 6], q2s: f64) -> [f64; 6] {
-    use num_dual::Dual64;
-    let xd = x.map(Dual64::from);
-    model
-        .residual(&xd, Dual64::from(q2s).derivative())
-        .map(|f| f.eps)
-}
 
 /// Pseudo-arclength continuation of a branch in `y = (x, q̃2s)` from two converged points:
 /// secant predictor of length `ds` in `y`, corrector Newton on `F(y) = 0` together with
@@ -413,7 +420,7 @@ pub fn arclength_branch(
                 break;
             }
             let jx = model.jacobian(&x, y[6]);
-            let jq = amplitude_derivative(model, &x, y[6]);
+            let jq = model.q2s_derivative(&x, y[6]);
             let a = faer::Mat::<f64>::from_fn(7, 7, |r, c| {
                 if r < 6 {
                     if c < 6 {

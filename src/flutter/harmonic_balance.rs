@@ -207,6 +207,123 @@ impl FlutterModel {
         j
     }
 
+    /// `∂F/∂q̃2s`: the residual's derivative with respect to the torsion amplitude.
+    pub fn q2s_derivative(&self, x: &[f64; 6], q2s: f64) -> [f64; 6] {
+        let xd = x.map(Dual64::from);
+        self.residual(&xd, Dual64::from(q2s).derivative())
+            .map(|f| f.eps)
+    }
+
+    /// The stall-station angle amplitude `αv` (radians) of `(x, q̃2s)` and its gradient with
+    /// respect to `(x, q̃2s)` (eqs 3.129-3.131).
+    fn amplitude_with_gradient(&self, x: &[f64; 6], q2s: f64) -> (f64, [f64; 7]) {
+        let (ph, pa) = self.modes_at_stall;
+        let [_, _, q1s, q1c, _, k] = *x;
+        let a_s = 0.5 * pa * q2s + ph * k * q1c;
+        let a_c = -0.25 * pa * k * q2s - ph * k * q1s;
+        let amp = a_s.hypot(a_c);
+        if amp <= 0.0 {
+            return (0.0, [0.0; 7]);
+        }
+        let (ds, dc) = (a_s / amp, a_c / amp);
+        (
+            amp,
+            [
+                0.0,
+                0.0,
+                -dc * ph * k,
+                ds * ph * k,
+                0.0,
+                ds * ph * q1c + dc * (-0.25 * pa * q2s - ph * q1s),
+                ds * 0.5 * pa - dc * 0.25 * pa * k,
+            ],
+        )
+    }
+
+    /// Solves eqs 3.144-3.149 with the stall-station amplitude `αv = amplitude_rad` given
+    /// instead of `q̃2s` (issue 5's second parameterisation): Newton on the seven unknowns
+    /// `(x, q̃2s)` with the amplitude equation added, from `(start, q2s_start)`.
+    pub fn solve_at_amplitude(
+        &self,
+        start: [f64; 6],
+        q2s_start: f64,
+        amplitude_rad: f64,
+        tol: f64,
+        max_iters: usize,
+    ) -> Result<HarmonicBalancePoint> {
+        use faer::prelude::*;
+        if !(amplitude_rad.is_finite() && amplitude_rad > 0.0) {
+            return Err(crate::error::invalid(
+                "amplitude",
+                amplitude_rad,
+                "must be positive",
+            ));
+        }
+        let mut y: [f64; 7] = std::array::from_fn(|i| if i < 6 { start[i] } else { q2s_start });
+        let split = |y: &[f64; 7]| -> ([f64; 6], f64) { (std::array::from_fn(|i| y[i]), y[6]) };
+        let eval = |y: &[f64; 7]| -> ([f64; 7], f64) {
+            let (x, q2s) = split(y);
+            let f = self.residual(&x, q2s);
+            let (amp, _) = self.amplitude_with_gradient(&x, q2s);
+            let g: [f64; 7] =
+                std::array::from_fn(|i| if i < 6 { f[i] } else { amp - amplitude_rad });
+            let n = g.iter().map(|v| v * v).sum::<f64>().sqrt();
+            (g, n)
+        };
+        let (mut g, mut norm) = eval(&y);
+        for it in 0..max_iters {
+            if norm < tol && it > 0 {
+                let (x, q2s) = split(&y);
+                return self.solve(x, q2s, tol, 5);
+            }
+            let (x, q2s) = split(&y);
+            let jx = self.jacobian(&x, q2s);
+            let jq = self.q2s_derivative(&x, q2s);
+            let (_, ga) = self.amplitude_with_gradient(&x, q2s);
+            let a = faer::Mat::<f64>::from_fn(7, 7, |r, c| match (r, c) {
+                (6, c) => ga[c],
+                (r, 6) => jq[r],
+                (r, c) => jx[r][c],
+            });
+            let b = faer::Mat::<f64>::from_fn(7, 1, |r, _| -g[r]);
+            let d = a.partial_piv_lu().solve(&b);
+            if (0..7).any(|i| !d[(i, 0)].is_finite()) {
+                break;
+            }
+            let mut t = 1.0;
+            let mut accepted = false;
+            for _ in 0..30 {
+                let trial: [f64; 7] = std::array::from_fn(|i| y[i] + t * d[(i, 0)]);
+                if trial[4] > 0.0 && trial[5] > 0.0 {
+                    let (gt, nt) = eval(&trial);
+                    if nt.is_finite() && nt < norm * (1.0 - 1e-4 * t) {
+                        y = trial;
+                        g = gt;
+                        norm = nt;
+                        accepted = true;
+                        break;
+                    }
+                }
+                t *= 0.5;
+            }
+            if !accepted {
+                break;
+            }
+        }
+        if norm < tol {
+            let (x, q2s) = split(&y);
+            return self.solve(x, q2s, tol, 5);
+        }
+        Err(Error::NotConverged {
+            what: format!(
+                "harmonic balance at stall-station amplitude {:.4} deg",
+                amplitude_rad.to_degrees()
+            ),
+            iterations: max_iters as u64,
+            residual: norm,
+        })
+    }
+
     /// Solves eqs 3.144-3.149 at amplitude `q2s` by damped Newton from `start`: converged when
     /// the residual norm is below `tol` and the last step below `1e3 tol` relative.
     pub fn solve(
