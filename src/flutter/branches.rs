@@ -357,8 +357,6 @@ pub fn flutter_boundary(
         .collect()
 }
 
-/// `∂F/∂q̃2s` of eqs 3.144-3.149 by a dual seed on the amplitude.
-
 /// Pseudo-arclength continuation of a branch in `y = (x, q̃2s)` from two converged points:
 /// secant predictor of length `ds` in `y`, corrector Newton on `F(y) = 0` together with
 /// `t · (y - y_pred) = 0` (`t` the unit secant). Unlike continuation in the amplitude, it
