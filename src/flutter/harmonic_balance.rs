@@ -40,6 +40,8 @@ pub struct FlutterModel {
     pub modes_at_stall: (f64, f64),
     /// Cubic torsion stiffness `C_N` (Appendix F).
     pub cubic_torsion: f64,
+    /// A general torsion nonlinearity `F_N` (Appendix F, eqs F.10-F.16), if any.
+    pub torsion_nonlinearity: crate::structure::NonlinearityHandle,
     /// Whether the stall (nonlinear) terms are included.
     pub stall: bool,
 }
@@ -95,6 +97,7 @@ impl FlutterModel {
             integrals: [i.i1, i.i2, i.i3, i.i4, i.i5],
             modes_at_stall: wing.modes_at_stall_station(),
             cubic_torsion: wing.cubic_torsion_stiffness,
+            torsion_nonlinearity: wing.torsion_nonlinearity.clone(),
             stall: true,
         })
     }
@@ -175,16 +178,28 @@ impl FlutterModel {
         // Appendix F: -μ (π/16) rα² I3 kα² C_N (...) q2.
         let cn = mt_mass * ka2 * (self.cubic_torsion * 0.25);
         let amp2 = q2s * q2s + q2c * q2c;
+        // A general nonlinearity through its Fourier coefficients (eqs F.10-F.16).
+        let (fn0, fns, fnc) = match self.torsion_nonlinearity.get() {
+            Some(n) => {
+                let [b0, bs, bc] = torsion_nonlinearity_harmonics(n, q2o, q2s, q2c, k);
+                let scale = mt_mass * ka2;
+                (scale * b0, scale * bs, scale * bc)
+            }
+            None => (zero, zero, zero),
+        };
         [
             mb_mass * om2 * ka2 * q1o - (i4 * a0l * theta_r + i2 * a0l * 0.5 * q2o + i4 * bl0),
             mt_mass * ka2 * q2o - (i5 * a0t * theta_r + i3 * a0t * 0.5 * q2o + i5 * bt0)
-                + cn * (q2o * q2o + amp2 * 1.5) * q2o,
+                + cn * (q2o * q2o + amp2 * 1.5) * q2o
+                + fn0,
             mb_mass * (om2 * ka2 - k2) * q1s - (i1 * lb.s1 + i2 * lt.s1 + i4 * bls),
             mb_mass * (om2 * ka2 - k2) * q1c - (i1 * lb.c1 + i2 * lt.c1 + i4 * blc),
             mt_mass * (ka2 - k2) * q2s - (i2 * tb_s + i3 * tt_s + i5 * bts)
-                + cn * (q2o * q2o * 3.0 + amp2 * 0.75) * q2s,
+                + cn * (q2o * q2o * 3.0 + amp2 * 0.75) * q2s
+                + fns,
             mt_mass * (ka2 - k2) * q2c - (i2 * tb_c + i3 * tt_c + i5 * btc)
-                + cn * (q2o * q2o * 3.0 + amp2 * 0.75) * q2c,
+                + cn * (q2o * q2o * 3.0 + amp2 * 0.75) * q2c
+                + fnc,
         ]
     }
 
@@ -532,4 +547,34 @@ fn stall_loads_of<T: Scalar>(
         lift_mean_deviation: ld.mean,
         moment_mean_deviation: md.mean,
     }
+}
+
+/// Mean, sine and cosine coefficients of `F_N(q̃2(τ), q̃2'(τ))` over one cycle of
+/// `q̃2 = q2o + q2s sin kτ + q2c cos kτ` (eqs F.12-F.14 written in the phase `kτ`, F.16), by
+/// the trapezoidal rule on 64 points (spectrally accurate for a smooth periodic integrand).
+/// Each sample is the first-order Taylor expansion of `F_N` about the sample's value, so that
+/// dual numbers carry the exact derivative.
+fn torsion_nonlinearity_harmonics<T: Scalar>(
+    n: &dyn crate::structure::TorsionNonlinearity,
+    q2o: T,
+    q2s: T,
+    q2c: T,
+    k: T,
+) -> [T; 3] {
+    const POINTS: usize = 64;
+    let (mut b0, mut bs, mut bc) = (T::from(0.0), T::from(0.0), T::from(0.0));
+    for j in 0..POINTS {
+        let phi = TAU * j as f64 / POINTS as f64;
+        let (s, c) = phi.sin_cos();
+        let q2 = q2o + q2s * s + q2c * c;
+        let rate = k * (q2s * c - q2c * s);
+        let (q, r) = (q2.re(), rate.re());
+        let (gq, gr) = n.gradient(q, r);
+        let f = T::from(n.value(q, r)) + (q2 - T::from(q)) * gq + (rate - T::from(r)) * gr;
+        b0 += f;
+        bs += f * s;
+        bc += f * c;
+    }
+    let m = 1.0 / POINTS as f64;
+    [b0 * m, bs * (2.0 * m), bc * (2.0 * m)]
 }

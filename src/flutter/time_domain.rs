@@ -1,5 +1,6 @@
 //! The ONERA equations (3.1-3.4) coupled to the modal equations of the cantilevered wing
-//! (3.103-3.104, with the cubic torsion stiffness of Appendix F) as a first-order system in
+//! (3.103-3.104, with the cubic torsion stiffness of Appendix F and any general torsion
+//! nonlinearity `F_N` of the wing) as a first-order system in
 //! the time `τ = U t / b`: the model the harmonic balance solves, without its one-harmonic
 //! assumption.
 //!
@@ -375,7 +376,10 @@ impl OdeSystem<STATES> for TimeDomainModel {
         };
         let f1 = lb + i4 * (a0l * eq.root_angle_rad + cl2)
             - self.bending_mass * eq.omega_ratio.powi(2) * ka2 * q1;
-        let cubic = self.torsion_mass * ka2 * 0.25 * eq.cubic_torsion * q2 * q2 * q2;
+        let mut cubic = self.torsion_mass * ka2 * 0.25 * eq.cubic_torsion * q2 * q2 * q2;
+        if let Some(n) = eq.torsion_nonlinearity.get() {
+            cubic += self.torsion_mass * ka2 * n.value(q2, q2r);
+        }
         let f2 = mt + 0.25 * lt + i5 * (a0t * eq.root_angle_rad + cm2 + 0.25 * cl2)
             - self.torsion_mass * ka2 * q2
             - cubic;

@@ -48,6 +48,10 @@ pub struct Wing {
     /// Free-form remarks.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub notes: Option<String>,
+    /// A general torsion nonlinearity `F_N` (Appendix F, eqs F.10-F.16), set in code; not
+    /// read from or written to the wing file.
+    #[serde(skip)]
+    pub torsion_nonlinearity: super::NonlinearityHandle,
 }
 
 /// The thesis wing (Table 4), as shipped in `data/wings/chen1993.toml`.
