@@ -289,3 +289,35 @@ fn a_balance_point_at_another_speed_is_refused() {
     .unwrap_err();
     assert!(e.to_string().contains("speed_mps"), "{e}");
 }
+
+#[test]
+fn an_irregular_motion_is_reported_as_not_periodic() {
+    // With the author's HARM7d1 constants and wing at θR = 5 deg the harmonic balance finds
+    // no torsion cycle on the static path (tests/limit_cycles.rs); in time, a 1 deg
+    // disturbance at 20 m/s leads to an irregular motion between about 1 and 27 deg whose
+    // periods scatter by more than a factor of two. It must not be called settled,
+    // growing or decaying.
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let wing = Wing::from_path(&root.join("data/wings/chen1993-harm7d1.toml")).unwrap();
+    let aero = FitTable::from_path(&root.join("fits/chen1993-harm7d1.toml"))
+        .unwrap()
+        .model();
+    let settings = SimulationSettings {
+        max_cycles: 300.0,
+        ..SimulationSettings::default()
+    };
+    let r = simulate_wing(
+        &wing,
+        aero,
+        5f64.to_radians(),
+        20.0,
+        Start::Rest {
+            disturbance_deg: 1.0,
+        },
+        &settings,
+        None,
+    )
+    .unwrap();
+    assert_eq!(r.settlement, Settlement::NotPeriodic, "{r:?}");
+    assert!(r.period_spread > 0.5, "{r:?}");
+}

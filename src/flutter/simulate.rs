@@ -411,6 +411,9 @@ pub fn simulate(
         (Some(a), Some(b)) if a > 0.0 => b / a,
         _ => f64::NAN,
     };
+    // A trend counts only when the cycles are regular (periods within 5 %): an irregular
+    // motion whose last few amplitudes happen to fall is not decaying.
+    let regular = per_spread < 0.05;
     let settlement = if blew_up {
         Settlement::Growing
     } else if n >= 3
@@ -419,12 +422,14 @@ pub fn simulate(
     {
         Settlement::Settled
     } else if n >= 3
+        && regular
         && judged
             .windows(2)
             .all(|w| w[1].amplitude_rad > w[0].amplitude_rad)
     {
         Settlement::Growing
     } else if n >= 3
+        && regular
         && judged
             .windows(2)
             .all(|w| w[1].amplitude_rad < w[0].amplitude_rad)
@@ -432,7 +437,7 @@ pub fn simulate(
         || range_ratio < 0.1
     {
         Settlement::Decaying
-    } else if range_ratio > 10.0 {
+    } else if n < 3 && range_ratio > 10.0 {
         Settlement::Growing
     } else {
         Settlement::NotPeriodic
