@@ -188,13 +188,13 @@ pub fn flutter_onset(
     // Newton from every other point of the static path, in parallel; the valid solution of
     // lowest speed wins (ties by seed order, so the result does not depend on threads).
     use rayon::prelude::*;
-    let seeds: Vec<&StaticPoint> = path.iter().step_by(2).collect();
+    let seeds: Vec<&StaticPoint> = path.iter().step_by(4).collect();
     let found: Vec<Option<super::harmonic_balance::HarmonicBalancePoint>> = seeds
         .par_iter()
         .map(|s| {
             let ka = model.omega_alpha * model.semichord / s.speed_mps;
             let x0 = [s.q1o, s.q2o, mode[0] * q2s, mode[1] * q2s, ka, lin.x[5]];
-            let p = model.solve(x0, q2s, settings.tolerance, 60).ok()?;
+            let p = model.solve(x0, q2s, settings.tolerance, 20).ok()?;
             let on_static = static_q2o(&path, p.speed_mps)
                 .is_some_and(|q| (p.x[1] - q).abs() <= 0.05 * q.abs() + 0.01);
             (family(&p) == "torsion" && on_static).then_some(p)

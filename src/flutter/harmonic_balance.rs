@@ -286,25 +286,41 @@ impl FlutterModel {
             (g, n)
         };
         let (mut g, mut norm) = eval(&y);
+        let finish = |y: &[f64; 7], it: usize| {
+            let (x, q2s) = split(y);
+            let r = self.residual(&x, q2s);
+            let n = r.iter().map(|v| v * v).sum::<f64>().sqrt();
+            Ok(self.point(x, q2s, n, it))
+        };
+        // Newton keeping its Jacobian while the residual contracts fourfold per step.
+        let mut lu: Option<faer::linalg::solvers::PartialPivLu<f64>> = None;
         for it in 0..max_iters {
             if norm < tol && it > 0 {
-                let (x, q2s) = split(&y);
-                return self.solve(x, q2s, tol, 5);
+                return finish(&y, it);
             }
-            let (x, q2s) = split(&y);
-            let jx = self.jacobian(&x, q2s);
-            let jq = self.q2s_derivative(&x, q2s);
-            let (_, ga) = self.amplitude_with_gradient(&x, q2s);
-            let a = faer::Mat::<f64>::from_fn(7, 7, |r, c| match (r, c) {
-                (6, c) => ga[c],
-                (r, 6) => jq[r],
-                (r, c) => jx[r][c],
+            let fresh = lu.is_none();
+            let factors = lu.get_or_insert_with(|| {
+                let (x, q2s) = split(&y);
+                let jx = self.jacobian(&x, q2s);
+                let jq = self.q2s_derivative(&x, q2s);
+                let (_, ga) = self.amplitude_with_gradient(&x, q2s);
+                faer::Mat::<f64>::from_fn(7, 7, |r, c| match (r, c) {
+                    (6, c) => ga[c],
+                    (r, 6) => jq[r],
+                    (r, c) => jx[r][c],
+                })
+                .partial_piv_lu()
             });
             let b = faer::Mat::<f64>::from_fn(7, 1, |r, _| -g[r]);
-            let d = a.partial_piv_lu().solve(&b);
+            let d = factors.solve(&b);
             if (0..7).any(|i| !d[(i, 0)].is_finite()) {
-                break;
+                if fresh {
+                    break;
+                }
+                lu = None;
+                continue;
             }
+            let before = norm;
             let mut t = 1.0;
             let mut accepted = false;
             for _ in 0..30 {
@@ -320,14 +336,23 @@ impl FlutterModel {
                     }
                 }
                 t *= 0.5;
+                if !fresh && t < 0.2 {
+                    break;
+                }
             }
             if !accepted {
-                break;
+                if fresh {
+                    break;
+                }
+                lu = None;
+                continue;
+            }
+            if norm > 0.25 * before {
+                lu = None;
             }
         }
         if norm < tol {
-            let (x, q2s) = split(&y);
-            return self.solve(x, q2s, tol, 5);
+            return finish(&y, max_iters);
         }
         Err(Error::NotConverged {
             what: format!(
