@@ -373,7 +373,6 @@ pub fn arclength_branch(
     max_amplitude_deg: f64,
     tolerance: f64,
 ) -> Result<Vec<LimitCyclePoint>> {
-    use faer::prelude::*;
     let pack = |p: &super::harmonic_balance::HarmonicBalancePoint| -> [f64; 7] {
         [p.x[0], p.x[1], p.x[2], p.x[3], p.x[4], p.x[5], p.q2s]
     };
@@ -419,24 +418,22 @@ pub fn arclength_branch(
             }
             let jx = model.jacobian(&x, y[6]);
             let jq = model.q2s_derivative(&x, y[6]);
-            let a = faer::Mat::<f64>::from_fn(7, 7, |r, c| {
-                if r < 6 {
-                    if c < 6 {
-                        jx[r][c]
-                    } else {
-                        jq[r]
-                    }
-                } else {
-                    t[c]
-                }
+            let a: [[f64; 7]; 7] = std::array::from_fn(|r| {
+                std::array::from_fn(|c| match (r, c) {
+                    (6, c) => t[c],
+                    (r, 6) => jq[r],
+                    (r, c) => jx[r][c],
+                })
             });
-            let b = faer::Mat::<f64>::from_fn(7, 1, |r, _| if r < 6 { -f[r] } else { -g7 });
-            let d = a.partial_piv_lu().solve(&b);
-            if (0..7).any(|i| !d[(i, 0)].is_finite()) {
+            let b: [f64; 7] = std::array::from_fn(|r| if r < 6 { -f[r] } else { -g7 });
+            let Some(d) = crate::numeric::small_lu::SmallLu::new(a).map(|lu| lu.solve(b)) else {
+                break;
+            };
+            if d.iter().any(|v| !v.is_finite()) {
                 break;
             }
             for i in 0..7 {
-                y[i] += d[(i, 0)];
+                y[i] += d[i];
             }
         }
         let last = out[out.len() - 1].point;

@@ -11,6 +11,7 @@
 
 use crate::aero::{AirfoilModel, HarmonicMotion, Scalar};
 use crate::error::{Error, Result};
+use crate::numeric::small_lu::SmallLu;
 use crate::signal::HarmonicSet;
 use crate::structure::Wing;
 use num_dual::Dual64;
@@ -266,7 +267,6 @@ impl FlutterModel {
         tol: f64,
         max_iters: usize,
     ) -> Result<HarmonicBalancePoint> {
-        use faer::prelude::*;
         if !(amplitude_rad.is_finite() && amplitude_rad > 0.0) {
             return Err(crate::error::invalid(
                 "amplitude",
@@ -293,7 +293,7 @@ impl FlutterModel {
             Ok(self.point(x, q2s, n, it))
         };
         // Newton keeping its Jacobian while the residual contracts fourfold per step.
-        let mut lu: Option<faer::linalg::solvers::PartialPivLu<f64>> = None;
+        let mut lu: Option<Option<SmallLu<7>>> = None;
         for it in 0..max_iters {
             if norm < tol && it > 0 {
                 return finish(&y, it);
@@ -304,16 +304,18 @@ impl FlutterModel {
                 let jx = self.jacobian(&x, q2s);
                 let jq = self.q2s_derivative(&x, q2s);
                 let (_, ga) = self.amplitude_with_gradient(&x, q2s);
-                faer::Mat::<f64>::from_fn(7, 7, |r, c| match (r, c) {
-                    (6, c) => ga[c],
-                    (r, 6) => jq[r],
-                    (r, c) => jx[r][c],
-                })
-                .partial_piv_lu()
+                SmallLu::new(std::array::from_fn(|r| {
+                    std::array::from_fn(|c| match (r, c) {
+                        (6, c) => ga[c],
+                        (r, 6) => jq[r],
+                        (r, c) => jx[r][c],
+                    })
+                }))
             });
-            let b = faer::Mat::<f64>::from_fn(7, 1, |r, _| -g[r]);
-            let d = factors.solve(&b);
-            if (0..7).any(|i| !d[(i, 0)].is_finite()) {
+            let d = factors
+                .as_ref()
+                .map_or([f64::NAN; 7], |lu| lu.solve(g.map(|v| -v)));
+            if d.iter().any(|v| !v.is_finite()) {
                 if fresh {
                     break;
                 }
@@ -324,7 +326,7 @@ impl FlutterModel {
             let mut t = 1.0;
             let mut accepted = false;
             for _ in 0..30 {
-                let trial: [f64; 7] = std::array::from_fn(|i| y[i] + t * d[(i, 0)]);
+                let trial: [f64; 7] = std::array::from_fn(|i| y[i] + t * d[i]);
                 if trial[4] > 0.0 && trial[5] > 0.0 {
                     let (gt, nt) = eval(&trial);
                     if nt.is_finite() && nt < norm * (1.0 - 1e-4 * t) {
@@ -379,22 +381,17 @@ impl FlutterModel {
         let mut fn0 = norm(&f);
         // Newton with the Jacobian kept while it still contracts the residual fast (a
         // chord step costs one residual; a fresh dual Jacobian costs six).
-        let mut lu: Option<faer::linalg::solvers::PartialPivLu<f64>> = None;
+        let mut lu: Option<Option<SmallLu<6>>> = None;
         for it in 0..max_iters {
             if fn0 < tol && it > 0 {
                 return Ok(self.point(x, q2s, fn0, it));
             }
             let fresh = lu.is_none();
-            let factors = lu.get_or_insert_with(|| {
-                let j = self.jacobian(&x, q2s);
-                faer::Mat::<f64>::from_fn(6, 6, |r, c| j[r][c]).partial_piv_lu()
-            });
-            let rhs = faer::Mat::<f64>::from_fn(6, 1, |r, _| -f[r]);
-            let dx = {
-                use faer::prelude::*;
-                factors.solve(&rhs)
-            };
-            if (0..6).any(|i| !dx[(i, 0)].is_finite()) {
+            let factors = lu.get_or_insert_with(|| SmallLu::new(self.jacobian(&x, q2s)));
+            let dx = factors
+                .as_ref()
+                .map_or([f64::NAN; 6], |lu| lu.solve(f.map(|v| -v)));
+            if dx.iter().any(|v| !v.is_finite()) {
                 if !fresh {
                     lu = None;
                     continue;
@@ -410,7 +407,7 @@ impl FlutterModel {
             let mut accepted = false;
             let before = fn0;
             for _ in 0..30 {
-                let trial: [f64; 6] = std::array::from_fn(|i| x[i] + t * dx[(i, 0)]);
+                let trial: [f64; 6] = std::array::from_fn(|i| x[i] + t * dx[i]);
                 if trial[4] > 0.0 && trial[5] > 0.0 {
                     let ft = self.residual(&trial, q2s);
                     let n = norm(&ft);

@@ -2,6 +2,7 @@
 //! adaptive Runge-Kutta integrator.
 
 pub mod dopri;
+pub mod small_lu;
 
 use argmin::core::{CostFunction, Executor, State, TerminationReason, TerminationStatus};
 use argmin::solver::brent::BrentRoot;

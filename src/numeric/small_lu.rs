@@ -1,0 +1,77 @@
+//! LU factorisation and solves of small dense systems on the stack, through faer's in-place
+//! partial-pivoting LU: the Newton steps of the harmonic balance solve 6×6 and 7×7 systems
+//! millions of times, and the owned `Mat` API would allocate four times per step.
+
+use faer::dyn_stack::MemStack;
+use faer::linalg::lu::partial_pivoting::{factor, solve};
+use faer::{MatMut, MatRef, Par};
+use std::mem::MaybeUninit;
+
+/// The LU factors of an `N × N` matrix (row-major, on the stack) with its row permutation.
+#[derive(Debug, Clone, Copy)]
+pub struct SmallLu<const N: usize> {
+    factors: [[f64; N]; N],
+    perm: [usize; N],
+    perm_inv: [usize; N],
+}
+
+/// Scratch big enough for the permutations of a system of up to 16 unknowns.
+const SCRATCH: usize = 1024;
+
+impl<const N: usize> SmallLu<N> {
+    /// Factors `a` (rows of the matrix). Returns `None` when a pivot is zero or not finite.
+    pub fn new(a: [[f64; N]; N]) -> Option<Self> {
+        let mut lu = Self {
+            factors: a,
+            perm: [0; N],
+            perm_inv: [0; N],
+        };
+        let mut buf = [MaybeUninit::<u8>::uninit(); SCRATCH];
+        let stack = MemStack::new(&mut buf);
+        let m = MatMut::from_row_major_slice_mut(lu.factors.as_flattened_mut(), N, N);
+        factor::lu_in_place(
+            m,
+            &mut lu.perm,
+            &mut lu.perm_inv,
+            Par::Seq,
+            stack,
+            Default::default(),
+        );
+        let ok = (0..N).all(|i| {
+            let p = lu.factors[i][i];
+            p.is_finite() && p != 0.0
+        });
+        ok.then_some(lu)
+    }
+
+    /// Solves `A x = b`.
+    pub fn solve(&self, b: [f64; N]) -> [f64; N] {
+        let mut x = b;
+        let mut buf = [MaybeUninit::<u8>::uninit(); SCRATCH];
+        let stack = MemStack::new(&mut buf);
+        let f = MatRef::from_row_major_slice(self.factors.as_flattened(), N, N);
+        // The permutation arrays come from `lu_in_place`, so they are valid.
+        let perm = faer::perm::PermRef::new_checked(&self.perm, &self.perm_inv, N);
+        let rhs = MatMut::from_column_major_slice_mut(&mut x, N, 1);
+        solve::solve_in_place(f, f, perm, rhs, Par::Seq, stack);
+        x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solves_a_system_that_needs_pivoting() {
+        // A zero leading pivot forces a row exchange; the solution is known exactly.
+        let a = [[0.0, 2.0, 1.0], [1.0, 1.0, 0.0], [3.0, 0.0, 1.0]];
+        let x = [1.0, -2.0, 3.0];
+        let b: [f64; 3] = std::array::from_fn(|i| (0..3).map(|j| a[i][j] * x[j]).sum());
+        let got = SmallLu::new(a).unwrap().solve(b);
+        for (g, e) in got.iter().zip(x) {
+            assert!((g - e).abs() < 1e-14, "{got:?}");
+        }
+        assert!(SmallLu::new([[1.0, 2.0], [2.0, 4.0]]).is_none());
+    }
+}
