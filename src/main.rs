@@ -113,17 +113,19 @@ fn run(cli: Cli) -> Result<()> {
                     root_angle_deg,
                     max_amplitude_deg,
                     step_deg,
+                    family,
                     output,
                 },
         } => {
             let wing = load_wing(wing.as_deref())?;
             let fit = load_fit(fit.as_deref())?;
-            let points = stallfit::flutter::branches::limit_cycle_branch(
+            let points = stallfit::flutter::branches::limit_cycle_branch_of(
                 &wing,
                 fit.model(),
                 root_angle_deg.to_radians(),
                 max_amplitude_deg,
                 step_deg,
+                family.family(),
                 &Default::default(),
             )?;
             emit(&report::tables::lco_table(&points), &output)
@@ -135,6 +137,7 @@ fn run(cli: Cli) -> Result<()> {
                     fit,
                     root_angles_deg,
                     amplitude_deg,
+                    family,
                     output,
                 },
         } => {
@@ -144,18 +147,21 @@ fn run(cli: Cli) -> Result<()> {
                 .into_iter()
                 .map(f64::to_radians)
                 .collect();
-            let results = stallfit::flutter::branches::flutter_boundary(
-                &wing,
-                fit.model(),
-                &angles,
-                amplitude_deg,
-                &Default::default(),
-            );
             let mut points = Vec::new();
-            for (r, p) in results {
-                match p {
-                    Ok(p) => points.push((r, p)),
-                    Err(e) => eprintln!("root angle {:.2} deg: {e}", r.to_degrees()),
+            for family in family.families() {
+                let results = stallfit::flutter::branches::flutter_boundary_of(
+                    &wing,
+                    fit.model(),
+                    &angles,
+                    amplitude_deg,
+                    family,
+                    &Default::default(),
+                );
+                for (r, p) in results {
+                    match p {
+                        Ok(p) => points.push((r, p)),
+                        Err(e) => eprintln!("root angle {:.2} deg: {e}", r.to_degrees()),
+                    }
                 }
             }
             if points.is_empty() {

@@ -261,3 +261,37 @@ fn a_sharp_turn_is_passed_by_arclength_continuation() {
             |p| ((p.point.amplitude_deg / 0.5).round() * 0.5 - p.point.amplitude_deg).abs() < 1e-9
         ));
 }
+
+#[test]
+fn the_bending_family_lives_in_deep_stall_near_3_hz() {
+    // ERRATA.md: besides the torsion-dominated cycles, eqs 3.144-3.149 have bending-type
+    // roots near 3 Hz that come from the negative plunge damping of deep stall (b1 = 8.3 >
+    // a0L = 6.28 in Table 5). So a bending-type onset must (a) oscillate below the
+    // 4.3 Hz bending frequency (Table 4: ω_h = 27.02 rad/s) and near 3 Hz, (b) sit on a
+    // static equilibrium whose stall-station angle is beyond the 10 deg stall angle, and
+    // (c) not exist at θR = 0, where the static equilibrium stays below stall.
+    use stallfit::flutter::branches::{flutter_onset_of, statics, BranchFamily};
+    let (w, a, s) = setup();
+    for root_deg in [2.0f64, 10.0, 15.0] {
+        let root = root_deg.to_radians();
+        let p = flutter_onset_of(&w, a, root, 1.0, BranchFamily::Bending, &s).unwrap();
+        assert_eq!(p.family, "bending");
+        assert!(p.point.residual < 1e-9);
+        assert!(
+            (2.5..4.3).contains(&p.point.frequency_hz),
+            "θR = {root_deg}: {} Hz",
+            p.point.frequency_hz
+        );
+        // The static equilibrium reached from low speed, at the onset speed.
+        let mut speeds: Vec<f64> = (1..)
+            .map(|i| 0.5 * i as f64)
+            .take_while(|&u| u < p.point.speed_mps)
+            .collect();
+        speeds.push(p.point.speed_mps);
+        let st = *statics(&w, a, root, &speeds).unwrap().last().unwrap();
+        assert!(st.mean_angle_deg > 10.0, "θR = {root_deg}: {st:?}");
+        assert!((p.point.mean_angle_deg - st.mean_angle_deg).abs() < 0.5);
+    }
+    let none = flutter_onset_of(&w, a, 0.0, 1.0, BranchFamily::Bending, &s).unwrap_err();
+    assert!(none.to_string().contains("bending limit cycle"), "{none}");
+}

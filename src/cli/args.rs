@@ -64,6 +64,9 @@ pub enum FlutterCommand {
         /// Amplitude step, degrees.
         #[arg(long, default_value_t = 0.5)]
         step_deg: f64,
+        /// Solution family to follow: torsion-dominated, or bending-type (near 3 Hz).
+        #[arg(long, value_enum, default_value = "torsion")]
+        family: FamilyArg,
         #[command(flatten)]
         output: Output,
     },
@@ -81,6 +84,9 @@ pub enum FlutterCommand {
         /// Stall-station amplitude that defines the boundary, degrees.
         #[arg(long, default_value_t = 1.0)]
         amplitude_deg: f64,
+        /// Solution families: torsion, bending or both (one row per family and angle).
+        #[arg(long, value_enum, default_value = "torsion")]
+        family: BoundaryFamilyArg,
         #[command(flatten)]
         output: Output,
     },
@@ -254,4 +260,39 @@ pub enum Command {
         #[command(flatten)]
         output: Output,
     },
+}
+
+/// A solution family of the harmonic balance.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum FamilyArg {
+    Torsion,
+    Bending,
+}
+
+impl FamilyArg {
+    pub fn family(self) -> stallfit::flutter::branches::BranchFamily {
+        match self {
+            FamilyArg::Torsion => stallfit::flutter::branches::BranchFamily::Torsion,
+            FamilyArg::Bending => stallfit::flutter::branches::BranchFamily::Bending,
+        }
+    }
+}
+
+/// The families of a boundary.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum BoundaryFamilyArg {
+    Torsion,
+    Bending,
+    Both,
+}
+
+impl BoundaryFamilyArg {
+    pub fn families(self) -> Vec<stallfit::flutter::branches::BranchFamily> {
+        use stallfit::flutter::branches::BranchFamily::{Bending, Torsion};
+        match self {
+            BoundaryFamilyArg::Torsion => vec![Torsion],
+            BoundaryFamilyArg::Bending => vec![Bending],
+            BoundaryFamilyArg::Both => vec![Torsion, Bending],
+        }
+    }
 }

@@ -92,16 +92,21 @@ pub fn run(args: PipelineArgs) -> Result<()> {
             l.method, l.flutter.speed_mps, l.flutter.frequency_hz, l.divergence_speed_mps
         );
     }
-    if let (Some(first), Some(last)) = (report.boundary.first(), report.boundary.last()) {
-        println!(
-            "stall-flutter boundary: {:.2} m/s {:.2} Hz at {:.0} deg ... {:.2} m/s {:.2} Hz at {:.0} deg",
-            first.1.point.speed_mps,
-            first.1.point.frequency_hz,
-            first.0.to_degrees(),
-            last.1.point.speed_mps,
-            last.1.point.frequency_hz,
-            last.0.to_degrees()
-        );
+    for (name, boundary) in [
+        ("torsion", &report.boundary),
+        ("bending", &report.bending_boundary),
+    ] {
+        if let (Some(first), Some(last)) = (boundary.first(), boundary.last()) {
+            println!(
+                "stall-flutter boundary ({name}): {:.2} m/s {:.2} Hz at {:.0} deg ... {:.2} m/s {:.2} Hz at {:.0} deg",
+                first.1.point.speed_mps,
+                first.1.point.frequency_hz,
+                first.0.to_degrees(),
+                last.1.point.speed_mps,
+                last.1.point.frequency_hz,
+                last.0.to_degrees()
+            );
+        }
     }
     for n in &report.notes {
         println!("not computed: {n}");

@@ -14,7 +14,9 @@ use crate::fit::cases::FitCase;
 use crate::fit::dynamic::DynamicFitSettings;
 use crate::fit::refit::{refit, InputFile, Refit};
 use crate::fit::static_fit::read_polar;
-use crate::flutter::branches::{flutter_boundary, limit_cycle_branch, BranchSettings};
+use crate::flutter::branches::{
+    flutter_boundary_of, limit_cycle_branch, BranchFamily, BranchSettings,
+};
 use crate::flutter::{linear_flutter_table, LinearFlutterResult, LinearSettings};
 use crate::report::fit_figures::{fit_loop_figure, fit_residual_figure, MeasuredLoop};
 use crate::report::{self, write_atomically, OutputFormat, Table};
@@ -88,8 +90,10 @@ pub struct PipelineReport {
     pub linear: Vec<LinearFlutterResult>,
     /// Limit-cycle branches by root angle (radians) and their points.
     pub branches: Vec<(f64, Vec<crate::flutter::branches::LimitCyclePoint>)>,
-    /// The boundary points found, by root angle (radians).
+    /// The boundary points of the torsion family found, by root angle (radians).
     pub boundary: Vec<(f64, crate::flutter::branches::LimitCyclePoint)>,
+    /// The boundary points of the bending family (near 3 Hz) found, by root angle.
+    pub bending_boundary: Vec<(f64, crate::flutter::branches::LimitCyclePoint)>,
     /// What could not be computed, in words (a branch or boundary point not found).
     pub notes: Vec<String>,
     /// Files of the report folder, relative to it.
@@ -466,20 +470,31 @@ pub fn run(
         .iter()
         .map(|d| d.to_radians())
         .collect();
-    let mut boundary = Vec::new();
-    for (r, p) in flutter_boundary(
-        wing,
-        model,
-        &angles,
-        settings.boundary_amplitude_deg,
-        &branch_settings,
-    ) {
-        match p {
-            Ok(p) => boundary.push((r, p)),
-            Err(e) => notes.push(format!("boundary at {:.2} deg: {e}", r.to_degrees())),
+    let boundary_of = |family: BranchFamily, notes: &mut Vec<String>| {
+        let mut found = Vec::new();
+        for (r, p) in flutter_boundary_of(
+            wing,
+            model,
+            &angles,
+            settings.boundary_amplitude_deg,
+            family,
+            &branch_settings,
+        ) {
+            match p {
+                Ok(p) => found.push((r, p)),
+                Err(e) => notes.push(format!(
+                    "{} boundary at {:.2} deg: {e}",
+                    family.name(),
+                    r.to_degrees()
+                )),
+            }
         }
-    }
-    stage.table("boundary", &report::tables::boundary_table(&boundary))?;
+        found
+    };
+    let boundary = boundary_of(BranchFamily::Torsion, &mut notes);
+    let bending_boundary = boundary_of(BranchFamily::Bending, &mut notes);
+    let both: Vec<_> = boundary.iter().chain(&bending_boundary).copied().collect();
+    stage.table("boundary", &report::tables::boundary_table(&both))?;
     for (name, svg) in report::figures::figures_10_to_12(wing, model)? {
         stage.write(&format!("figures/{name}"), svg.as_bytes())?;
     }
@@ -491,6 +506,7 @@ pub fn run(
         linear,
         branches,
         boundary,
+        bending_boundary,
         notes,
         files: Vec::new(),
     };
@@ -555,10 +571,16 @@ fn index_markdown(
     s += "\nU-g diagram: [ug_spanwise.svg](figures/ug_spanwise.svg).\n";
     s += "\n## Stall flutter with the fitted model\n\n";
     s += &format!(
-        "Flutter boundary at {} deg amplitude ([boundary.csv](boundary.csv)):\n\n",
+        "Flutter boundary at {} deg amplitude, per solution family (torsion-dominated, and the bending type near 3 Hz that deep stall makes possible; [boundary.csv](boundary.csv)):\n\n",
         settings.boundary_amplitude_deg
     );
-    s += &report::tables::boundary_table(&r.boundary).render(OutputFormat::Md);
+    let both: Vec<_> = r
+        .boundary
+        .iter()
+        .chain(&r.bending_boundary)
+        .copied()
+        .collect();
+    s += &report::tables::boundary_table(&both).render(OutputFormat::Md);
     s += "\nLimit-cycle branches at root angles ";
     s += &settings
         .branch_root_angles_deg

@@ -234,9 +234,7 @@ pub fn figures_10_to_12(
     wing: &Wing,
     aero: crate::aero::AirfoilModel,
 ) -> Result<Vec<(String, String)>> {
-    use crate::flutter::branches::{
-        flutter_boundary, limit_cycle_branch, static_path, BranchSettings,
-    };
+    use crate::flutter::branches::{limit_cycle_branch, static_path, BranchSettings};
     let settings = BranchSettings::default();
     let roots = [1.0f64, 5.0, 10.0, 15.0];
     let speeds: Vec<f64> = (1..=60).map(|i| 0.5 * i as f64).collect();
@@ -279,11 +277,34 @@ pub fn figures_10_to_12(
         }
     }
     let angles: Vec<f64> = (0..=60).map(|i| (0.25 * i as f64).to_radians()).collect();
-    let boundary: Vec<(f64, crate::flutter::branches::LimitCyclePoint)> =
-        flutter_boundary(wing, aero, &angles, 1.0, &settings)
+    let boundary_of = |family| -> Vec<(f64, crate::flutter::branches::LimitCyclePoint)> {
+        crate::flutter::branches::flutter_boundary_of(wing, aero, &angles, 1.0, family, &settings)
             .into_iter()
             .filter_map(|(r, p)| p.ok().map(|p| (r, p)))
-            .collect();
+            .collect()
+    };
+    use crate::flutter::branches::BranchFamily;
+    let families = [
+        (
+            "torsion-type limit cycles",
+            boundary_of(BranchFamily::Torsion),
+        ),
+        (
+            "bending-type limit cycles (~3 Hz)",
+            boundary_of(BranchFamily::Bending),
+        ),
+    ];
+    let series_of = |pick: fn(&crate::flutter::branches::LimitCyclePoint) -> f64| -> Vec<Series> {
+        families
+            .iter()
+            .filter(|(_, b)| !b.is_empty())
+            .map(|(name, b)| Series {
+                name: (*name).into(),
+                points: b.iter().map(|(r, p)| (r.to_degrees(), pick(p))).collect(),
+                markers: false,
+            })
+            .collect()
+    };
     let fig10_svg = render_panels(
         &[Panel {
             title: "Figure 10. Static position and average angle at the stall station".into(),
@@ -318,32 +339,18 @@ pub fn figures_10_to_12(
     let fig12_svg = render_panels(
         &[
             Panel {
-                title: "Figure 12. Flutter boundary (1° amplitude)".into(),
+                title: "Figure 12. Flutter boundary (1° amplitude), per solution family".into(),
                 x_label: "root angle of attack (deg)".into(),
                 y_label: "flutter speed (m/s)".into(),
-                series: vec![Series {
-                    name: "torsion-type limit cycles".into(),
-                    points: boundary
-                        .iter()
-                        .map(|(r, p)| (r.to_degrees(), p.point.speed_mps))
-                        .collect(),
-                    markers: false,
-                }],
+                series: series_of(|p| p.point.speed_mps),
                 legend: SeriesLabelPosition::UpperRight,
             },
             Panel {
                 title: "Figure 12. Flutter frequency".into(),
                 x_label: "root angle of attack (deg)".into(),
                 y_label: "frequency (Hz)".into(),
-                series: vec![Series {
-                    name: "torsion-type limit cycles".into(),
-                    points: boundary
-                        .iter()
-                        .map(|(r, p)| (r.to_degrees(), p.point.frequency_hz))
-                        .collect(),
-                    markers: false,
-                }],
-                legend: SeriesLabelPosition::LowerRight,
+                series: series_of(|p| p.point.frequency_hz),
+                legend: SeriesLabelPosition::MiddleRight,
             },
         ],
         900,
