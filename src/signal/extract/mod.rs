@@ -1,0 +1,387 @@
+//! Fourier harmonics of measured loops, referenced to the pitch motion.
+//!
+//! Three kinds of file (see [`super::ingest`]):
+//! - **phase histories** (`phase_deg`): the phase is given; the record is cut into cycles of
+//!   2π from its first sample and streamed cycle by cycle;
+//! - **time histories** (`time_s` with `alpha_deg`): a first pass finds the range of α, a
+//!   second cuts cycles at the upward crossings of its mid value (with hysteresis against noise),
+//!   sets the phase linearly in time within each cycle and turns each cycle's harmonics so that
+//!   α is a pure sine, `α = α0 + αv sin φ`;
+//! - **traced loops** (`alpha_deg` in traversal order, no abscissa): the phase is recovered from
+//!   `α = α0 + αv sin φ`, `φ = asin(δ)` on the upstroke and `π - asin(δ)` on the downstroke.
+//!
+//! Cycles with a uniform phase grid go through the FFT; others through a weighted
+//! least-squares fit. Results are averaged over whole cycles; the cycle-to-cycle scatter
+//! (standard error of the mean) is the uncertainty, or the least-squares standard error when
+//! there is one cycle. Memory is one cycle, except for traced loops (one loop).
+
+use super::fourier::{
+    fit_cycle, phase_weights, CycleDesign, CycleFit, FourierSeries, UniformCycleFft,
+};
+use super::ingest::{Abscissa, LoopReader, Sample};
+use crate::error::{Error, Result};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::path::{Path, PathBuf};
+
+mod phase;
+mod time;
+mod traced;
+
+/// Settings of the harmonic extraction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExtractionSettings {
+    /// Number of harmonics fitted (2 by default: the thesis's set).
+    pub harmonics: usize,
+    /// Coefficient columns to analyse; all known ones when empty.
+    pub coefficients: Vec<String>,
+    /// Mean angle of the motion, radians, when known (overrides the data's).
+    pub alpha0_rad: Option<f64>,
+    /// Amplitude of the motion, radians, when known (overrides the data's).
+    pub alphav_rad: Option<f64>,
+    /// Semi-chord `b`, metres, to turn a measured frequency into `k = ω b / U`.
+    pub semichord_m: Option<f64>,
+    /// Flow speed `U`, m/s.
+    pub speed_mps: Option<f64>,
+    /// Smallest share of a cycle a stretch of phase history must cover to count (0.9).
+    pub min_cycle_coverage: f64,
+}
+
+impl Default for ExtractionSettings {
+    fn default() -> Self {
+        Self {
+            harmonics: 2,
+            coefficients: Vec::new(),
+            alpha0_rad: None,
+            alphav_rad: None,
+            semichord_m: None,
+            speed_mps: None,
+            min_cycle_coverage: 0.9,
+        }
+    }
+}
+
+/// The harmonics of one coefficient of one file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CoefficientHarmonics {
+    /// Column name (`cl`, `cm`, ...).
+    pub name: String,
+    /// Fourier series, averaged over the cycles.
+    pub series: FourierSeries,
+    /// Standard error of each coefficient (order `a0, s1, c1, ...`).
+    pub standard_error: Vec<f64>,
+    /// rms of the data minus the fitted series, pooled over the cycles.
+    pub rms_residual: f64,
+}
+
+/// The result of analysing one loop file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoopHarmonics {
+    /// The file.
+    pub path: PathBuf,
+    /// Kind of file.
+    pub kind: Abscissa,
+    /// Mean angle `α0`, radians (from the data or the settings).
+    pub alpha0_rad: Option<f64>,
+    /// Amplitude `αv`, radians (from the data or the settings).
+    pub alphav_rad: Option<f64>,
+    /// Oscillation frequency, Hz (time histories).
+    pub frequency_hz: Option<f64>,
+    /// Reduced frequency `k = ω b / U` (time histories with semi-chord and speed).
+    pub reduced_frequency: Option<f64>,
+    /// Whole cycles used.
+    pub cycles: usize,
+    /// Stretches of less than a cycle left out.
+    pub partial_cycles_dropped: usize,
+    /// One entry per coefficient column.
+    pub coefficients: Vec<CoefficientHarmonics>,
+}
+
+pub(super) fn data_error(path: &Path, line: u64, message: String) -> Error {
+    crate::error::data_error(path, line, None, message)
+}
+
+/// Largest backward step of phase (radians) taken as tracing noise: a thousandth of a cycle.
+pub(super) const PHASE_NOISE: f64 = TAU * 1e-3;
+
+/// Puts a cycle's samples in phase order (stable; a no-op for ordered records).
+pub(super) fn sort_by_phase(buf: &mut CycleBuffer) {
+    if buf.abscissa.windows(2).all(|w| w[0] <= w[1]) {
+        return;
+    }
+    let mut order: Vec<usize> = (0..buf.len()).collect();
+    order.sort_by(|&a, &b| buf.abscissa[a].total_cmp(&buf.abscissa[b]));
+    let permute = |v: &mut Vec<f64>| *v = order.iter().map(|&i| v[i]).collect();
+    permute(&mut buf.abscissa);
+    permute(&mut buf.alpha);
+    buf.values.iter_mut().for_each(permute);
+}
+
+/// One cycle's samples, in phase order.
+#[derive(Default)]
+pub(super) struct CycleBuffer {
+    pub(super) first_line: u64,
+    pub(super) abscissa: Vec<f64>,
+    pub(super) alpha: Vec<f64>,
+    pub(super) values: Vec<Vec<f64>>,
+}
+
+impl CycleBuffer {
+    pub(super) fn new(channels: usize) -> Self {
+        Self {
+            values: vec![Vec::new(); channels],
+            ..Default::default()
+        }
+    }
+    pub(super) fn push(&mut self, s: &Sample) {
+        if self.abscissa.is_empty() {
+            self.first_line = s.line;
+        }
+        self.abscissa.push(s.abscissa);
+        self.alpha.push(s.alpha);
+        for (v, x) in self.values.iter_mut().zip(&s.values) {
+            v.push(*x);
+        }
+    }
+    pub(super) fn len(&self) -> usize {
+        self.abscissa.len()
+    }
+    pub(super) fn clear(&mut self) {
+        self.abscissa.clear();
+        self.alpha.clear();
+        self.values.iter_mut().for_each(Vec::clear);
+    }
+}
+
+/// Fits of one cycle: α (when present) and every coefficient.
+pub(super) struct CycleResult {
+    pub(super) alpha: Option<FourierSeries>,
+    pub(super) fits: Vec<CycleFit>,
+}
+
+/// Running mean and scatter of one signal's cycle fits (Welford's update), so that memory
+/// does not grow with the number of cycles.
+#[derive(Default)]
+pub(super) struct RunningSeries {
+    pub(super) cycles: usize,
+    pub(super) mean: Vec<f64>,
+    m2: Vec<f64>,
+    /// Least-squares standard errors of the first cycle (used when there is only one).
+    pub(super) first_standard_error: Vec<f64>,
+    pub(super) weighted_ssr: f64,
+    pub(super) samples: usize,
+}
+
+impl RunningSeries {
+    pub(super) fn add(&mut self, fit: &CycleFit) {
+        let x = fit.series.to_vec();
+        if self.cycles == 0 {
+            self.mean = vec![0.0; x.len()];
+            self.m2 = vec![0.0; x.len()];
+            self.first_standard_error = fit.standard_error.clone();
+        }
+        self.cycles += 1;
+        let n = self.cycles as f64;
+        for ((m, m2), xi) in self.mean.iter_mut().zip(&mut self.m2).zip(&x) {
+            let d = xi - *m;
+            *m += d / n;
+            *m2 += d * (xi - *m);
+        }
+        self.weighted_ssr += fit.rms_residual.powi(2) * fit.samples as f64;
+        self.samples += fit.samples;
+    }
+
+    pub(super) fn series(&self) -> FourierSeries {
+        FourierSeries::from_slice(&self.mean)
+    }
+
+    /// Standard error of the mean over cycles, or the least-squares one for a single cycle.
+    pub(super) fn standard_error(&self) -> Vec<f64> {
+        let n = self.cycles;
+        if n >= 2 {
+            self.m2
+                .iter()
+                .map(|m2| (m2 / (n - 1) as f64 / n as f64).sqrt())
+                .collect()
+        } else {
+            self.first_standard_error.clone()
+        }
+    }
+}
+
+/// Accumulates cycle results into averages and scatter.
+pub(super) struct Accumulator {
+    pub(super) names: Vec<String>,
+    pub(super) harmonics: usize,
+    pub(super) alpha: RunningSeries,
+    pub(super) fits: Vec<RunningSeries>,
+    pub(super) fft: Option<(usize, UniformCycleFft)>,
+}
+
+impl Accumulator {
+    pub(super) fn new(names: Vec<String>, harmonics: usize) -> Self {
+        let n = names.len();
+        Self {
+            names,
+            harmonics,
+            alpha: RunningSeries::default(),
+            fits: (0..n).map(|_| RunningSeries::default()).collect(),
+            fft: None,
+        }
+    }
+
+    /// Fits one cycle given its phases (radians, increasing). `uniform` allows the FFT path
+    /// when the phases lie on a uniform grid over the cycle.
+    pub(super) fn fit(
+        &mut self,
+        path: &Path,
+        line: u64,
+        phases: &[f64],
+        buf: &CycleBuffer,
+        uniform: bool,
+    ) -> Result<CycleResult> {
+        let h = self.harmonics;
+        let n = phases.len();
+        if n <= 1 + 2 * h {
+            return Err(data_error(
+                path,
+                line,
+                format!(
+                    "a cycle has {n} points, too few for {} Fourier coefficients",
+                    1 + 2 * h
+                ),
+            ));
+        }
+        let grid = uniform && {
+            let step = TAU / n as f64;
+            phases
+                .iter()
+                .enumerate()
+                .all(|(j, p)| (p - phases[0] - step * j as f64).abs() < 1e-9)
+        };
+        let weights = phase_weights(phases);
+        let design = CycleDesign::new(phases, &weights, h).ok_or_else(|| {
+            data_error(
+                path,
+                line,
+                "the cycle's phases do not determine the harmonics (too few distinct phases)"
+                    .into(),
+            )
+        })?;
+        let mut one = |values: &[f64]| -> Result<CycleFit> {
+            let ls = design.fit(values);
+            if !grid {
+                return Ok(ls);
+            }
+            // Uniform grid: the FFT gives the coefficients; keep the residual statistics.
+            let fft = match &mut self.fft {
+                Some((len, f)) if *len == n => f,
+                slot => {
+                    *slot = Some((n, UniformCycleFft::new(n)));
+                    &mut slot.as_mut().expect("just set").1
+                }
+            };
+            let series = fft.series(values, phases[0], h);
+            Ok(CycleFit { series, ..ls })
+        };
+        let alpha = if buf.alpha.iter().all(|a| a.is_finite()) {
+            Some(one(&buf.alpha)?.series)
+        } else {
+            None
+        };
+        let fits = buf
+            .values
+            .iter()
+            .map(|v| one(v))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(CycleResult { alpha, fits })
+    }
+
+    pub(super) fn add(&mut self, r: CycleResult) {
+        if let Some(a) = r.alpha {
+            self.alpha.add(&CycleFit {
+                series: a,
+                rms_residual: 0.0,
+                standard_error: Vec::new(),
+                samples: 0,
+            });
+        }
+        for (store, f) in self.fits.iter_mut().zip(&r.fits) {
+            store.add(f);
+        }
+    }
+
+    pub(super) fn cycles(&self) -> usize {
+        self.fits.first().map_or(0, |f| f.cycles)
+    }
+
+    /// Averages: (α series, coefficient harmonics).
+    pub(super) fn finish(self) -> (Option<FourierSeries>, Vec<CoefficientHarmonics>) {
+        let alpha = (self.alpha.cycles > 0).then(|| self.alpha.series());
+        let coefficients = self
+            .names
+            .into_iter()
+            .zip(self.fits)
+            .map(|(name, run)| CoefficientHarmonics {
+                name,
+                series: run.series(),
+                standard_error: run.standard_error(),
+                rms_residual: (run.weighted_ssr / run.samples.max(1) as f64).sqrt(),
+            })
+            .collect();
+        (alpha, coefficients)
+    }
+}
+
+/// Extracts the harmonics of every coefficient column of a loop file.
+pub fn extract_harmonics(path: &Path, settings: &ExtractionSettings) -> Result<LoopHarmonics> {
+    validate(settings)?;
+    let reader = LoopReader::open(path, &settings.coefficients)?;
+    match reader.columns().abscissa {
+        Abscissa::Phase => phase::phase_history(reader, settings),
+        Abscissa::Time => time::time_history(reader, path, settings),
+        Abscissa::Traced => traced::traced_loop(reader, settings),
+    }
+}
+
+pub(super) fn validate(s: &ExtractionSettings) -> Result<()> {
+    use crate::error::invalid;
+    if s.harmonics == 0 {
+        return Err(invalid("harmonics", 0.0, "at least one harmonic is needed"));
+    }
+    for (name, v) in [
+        ("semichord_m", s.semichord_m),
+        ("speed_mps", s.speed_mps),
+        ("alphav", s.alphav_rad),
+    ] {
+        if let Some(v) = v {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(invalid(name, v, "must be a positive number"));
+            }
+        }
+    }
+    if let Some(a) = s.alpha0_rad {
+        crate::error::finite("alpha0", a)?;
+    }
+    Ok(())
+}
+
+pub(super) fn names(reader: &LoopReader) -> Vec<String> {
+    reader
+        .columns()
+        .coefficients
+        .iter()
+        .map(|(n, _)| n.clone())
+        .collect()
+}
+
+/// α0 and αv: the settings' where given, else the measured α series'.
+pub(super) fn motion(
+    settings: &ExtractionSettings,
+    alpha: Option<&FourierSeries>,
+) -> (Option<f64>, Option<f64>) {
+    let a0 = settings.alpha0_rad.or(alpha.map(|a| a.mean));
+    let av = settings
+        .alphav_rad
+        .or(alpha.map(|a| a.sin[0].hypot(a.cos[0])));
+    (a0, av)
+}

@@ -1,0 +1,191 @@
+//! Time histories: cycles cut at upward crossings of α's mid value, period refined.
+
+use super::*;
+
+pub(super) fn time_history(
+    mut reader: LoopReader,
+    path: &Path,
+    settings: &ExtractionSettings,
+) -> Result<LoopHarmonics> {
+    // Pass 1: the range of α, and time must increase.
+    let mut sample = Sample::default();
+    let (mut amin, mut amax) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut last_t = f64::NEG_INFINITY;
+    let mut count = 0usize;
+    while reader.next_motion(&mut sample)? {
+        if sample.abscissa <= last_t {
+            return Err(data_error(
+                path,
+                sample.line,
+                format!(
+                    "time does not increase ({} s after {} s)",
+                    sample.abscissa, last_t
+                ),
+            ));
+        }
+        last_t = sample.abscissa;
+        amin = amin.min(sample.alpha);
+        amax = amax.max(sample.alpha);
+        count += 1;
+    }
+    if count == 0 {
+        return Err(data_error(path, 1, "the file has no data rows".into()));
+    }
+    if amax - amin < 1e-9 {
+        return Err(data_error(path, 0, format!("alpha is constant ({:.6} deg): there is no pitch oscillation to reference the phase to", amin.to_degrees())));
+    }
+    let mid = 0.5 * (amax + amin);
+    let band = 0.25 * (amax - amin);
+
+    // Pass 2: cycles between upward crossings of the mid value.
+    let mut reader = LoopReader::open(path, &settings.coefficients)?;
+    let channels = reader.columns().coefficients.len();
+    let mut acc = Accumulator::new(names(&reader), settings.harmonics);
+    let mut buf = CycleBuffer::new(channels);
+    let mut armed = false;
+    let mut prev: Option<(f64, f64)> = None;
+    let mut crossings: Vec<f64> = Vec::new();
+    let mut periods = (f64::INFINITY, 0.0f64);
+    let mut period_sum = 0.0;
+    let mut dropped_head = false;
+    while reader.next_sample(&mut sample)? {
+        if sample.alpha < mid - band {
+            armed = true;
+        }
+        if armed && sample.alpha >= mid {
+            if let Some((t0, a0)) = prev {
+                let tc = t0 + (mid - a0) / (sample.alpha - a0) * (sample.abscissa - t0);
+                if let Some(&start) = crossings.last() {
+                    let period = refine_period(
+                        &buf.abscissa,
+                        &buf.alpha,
+                        start,
+                        tc - start,
+                        settings.harmonics,
+                    );
+                    periods = (periods.0.min(period), periods.1.max(period));
+                    period_sum += period;
+                    let phases: Vec<f64> = buf
+                        .abscissa
+                        .iter()
+                        .map(|t| TAU * (t - start) / period)
+                        .collect();
+                    let mut r = acc.fit(path, buf.first_line, &phases, &buf, false)?;
+                    // Re-reference to α = α0 + αv sin φ: φ_new = φ + ξ.
+                    if let Some(a) = &r.alpha {
+                        let xi = a.cos[0].atan2(a.sin[0]);
+                        r.alpha = Some(a.shifted(-xi));
+                        for f in &mut r.fits {
+                            f.series = f.series.shifted(-xi);
+                        }
+                    }
+                    acc.add(r);
+                } else {
+                    dropped_head = !buf.abscissa.is_empty();
+                }
+                buf.clear();
+                crossings.push(tc);
+            }
+            armed = false;
+        }
+        prev = Some((sample.abscissa, sample.alpha));
+        buf.push(&sample);
+    }
+    let dropped_tail = !buf.abscissa.is_empty();
+    if acc.cycles() == 0 {
+        return Err(data_error(
+            path,
+            0,
+            format!("not periodic: alpha crosses its mid value upward {} time(s); a whole cycle needs two", crossings.len()),
+        ));
+    }
+    if periods.1 > 1.05 * periods.0 {
+        return Err(data_error(
+            path,
+            0,
+            format!(
+                "not periodic: cycle periods range from {:.6} s to {:.6} s",
+                periods.0, periods.1
+            ),
+        ));
+    }
+    let cycles = acc.cycles();
+    let frequency = cycles as f64 / period_sum;
+    let k = match (settings.semichord_m, settings.speed_mps) {
+        (Some(b), Some(u)) => Some(TAU * frequency * b / u),
+        _ => None,
+    };
+    let (alpha, coefficients) = acc.finish();
+    let (alpha0_rad, alphav_rad) = motion(settings, alpha.as_ref());
+    Ok(LoopHarmonics {
+        path: path.to_path_buf(),
+        kind: Abscissa::Time,
+        alpha0_rad,
+        alphav_rad,
+        frequency_hz: Some(frequency),
+        reduced_frequency: k,
+        cycles,
+        partial_cycles_dropped: dropped_head as usize + dropped_tail as usize,
+        coefficients,
+    })
+}
+
+/// Refines the period of one cycle of a time history by Gauss-Newton on the fit of α:
+/// α(t) ≈ Fourier series in `φ = 2π (t - start) / T`, with the series' coefficients and `T`
+/// as unknowns (the crossing times only start it). The phase offset left is removed later by
+/// turning the harmonics so that α is a pure sine. Returns `period0` if the fit fails.
+pub(super) fn refine_period(
+    times: &[f64],
+    alpha: &[f64],
+    start: f64,
+    period0: f64,
+    harmonics: usize,
+) -> f64 {
+    use faer::prelude::*;
+    use faer::Mat;
+    let n = times.len();
+    let m = 1 + 2 * harmonics;
+    if n <= m + 1 {
+        return period0;
+    }
+    let mut period = period0;
+    for _ in 0..8 {
+        let phases: Vec<f64> = times.iter().map(|t| TAU * (t - start) / period).collect();
+        let Some(fit) = fit_cycle(&phases, alpha, &vec![1.0; n], harmonics) else {
+            return period0;
+        };
+        let a = &fit.series;
+        // Columns: the Fourier basis, then d(series)/dT = Σ m (s_m cos mφ - c_m sin mφ) (-φ/T).
+        let design = Mat::<f64>::from_fn(n, m + 1, |i, j| {
+            let phi = phases[i];
+            if j == 0 {
+                1.0
+            } else if j <= 2 * harmonics {
+                let h = j.div_ceil(2) as f64;
+                if j % 2 == 1 {
+                    (h * phi).sin()
+                } else {
+                    (h * phi).cos()
+                }
+            } else {
+                let mut d = 0.0;
+                for (k, (s, c)) in a.sin.iter().zip(&a.cos).enumerate() {
+                    let h = (k + 1) as f64;
+                    d += h * (s * (h * phi).cos() - c * (h * phi).sin());
+                }
+                -d * phi / period
+            }
+        });
+        let residual = Mat::<f64>::from_fn(n, 1, |i, _| alpha[i] - a.evaluate(phases[i]));
+        let step = design.qr().solve_lstsq(&residual);
+        let dt = step[(m, 0)];
+        if !dt.is_finite() || dt.abs() > 0.05 * period {
+            return period0;
+        }
+        period += dt;
+        if dt.abs() < 1e-14 * period {
+            break;
+        }
+    }
+    period
+}
