@@ -1,0 +1,316 @@
+//! Following a branch: continuation in the stall-station amplitude, pseudo-arclength
+//! through folds, and the cycle at a given speed.
+
+use super::*;
+use crate::aero::AirfoilModel;
+use crate::error::{invalid, Error, Result};
+use crate::flutter::harmonic_balance::FlutterModel;
+use crate::structure::Wing;
+
+/// The torsion-type limit-cycle branch at a root angle (see [`limit_cycle_branch_of`]).
+pub fn limit_cycle_branch(
+    wing: &Wing,
+    aero: AirfoilModel,
+    root_angle_rad: f64,
+    max_amplitude_deg: f64,
+    step_deg: f64,
+    settings: &BranchSettings,
+) -> Result<Vec<LimitCyclePoint>> {
+    limit_cycle_branch_of(
+        wing,
+        aero,
+        root_angle_rad,
+        max_amplitude_deg,
+        step_deg,
+        BranchFamily::Torsion,
+        settings,
+    )
+}
+
+/// The limit-cycle branch of a family at a root angle: from the onset at `step_deg` amplitude up to
+/// `max_amplitude_deg`, continued in `q̃2s` with a secant predictor. Stops with an error that
+/// names the last good point when a step fails.
+pub fn limit_cycle_branch_of(
+    wing: &Wing,
+    aero: AirfoilModel,
+    root_angle_rad: f64,
+    max_amplitude_deg: f64,
+    step_deg: f64,
+    family_wanted: BranchFamily,
+    settings: &BranchSettings,
+) -> Result<Vec<LimitCyclePoint>> {
+    if !(step_deg > 0.0 && max_amplitude_deg >= step_deg) {
+        return Err(invalid(
+            "max_amplitude_deg",
+            max_amplitude_deg,
+            "must be at least the amplitude step",
+        ));
+    }
+    let model = FlutterModel::new(wing, aero, root_angle_rad)?;
+    let first = flutter_onset_of(
+        wing,
+        aero,
+        root_angle_rad,
+        step_deg,
+        family_wanted,
+        settings,
+    )?;
+    let per_deg = first.point.q2s / first.point.amplitude_deg;
+    let n = (max_amplitude_deg / step_deg).round() as usize;
+    let mut out = vec![first];
+    for i in 2..=n {
+        let cur = out[out.len() - 1].point;
+        // The next point at the stall-station amplitude i × step (αv given), from a secant
+        // predictor in the amplitude; failing that, in q2s near the same amplitude.
+        let target = i as f64 * step_deg;
+        let q2s = target * per_deg;
+        let (guess, q2s_guess): ([f64; 6], f64) = if out.len() >= 2 {
+            let prev = out[out.len() - 2].point;
+            let t = (target - cur.amplitude_deg) / (cur.amplitude_deg - prev.amplitude_deg);
+            (
+                std::array::from_fn(|j| cur.x[j] + (cur.x[j] - prev.x[j]) * t),
+                cur.q2s + (cur.q2s - prev.q2s) * t,
+            )
+        } else {
+            (cur.x, q2s)
+        };
+        let next = match model
+            .solve_at_amplitude(
+                guess,
+                q2s_guess,
+                target.to_radians(),
+                settings.tolerance,
+                30,
+            )
+            .or_else(|_| model.solve(guess, q2s, settings.tolerance, 60))
+            .or_else(|_| model.solve(cur.x, q2s, settings.tolerance, 100))
+        {
+            Ok(p) => p,
+            Err(e) => {
+                // The amplitude may turn back at a fold: continue by pseudo-arclength from
+                // the last two points, up to the amplitude asked for.
+                if out.len() >= 2 {
+                    let prev = out[out.len() - 2].point;
+                    let pack = |p: &crate::flutter::harmonic_balance::HarmonicBalancePoint| {
+                        let mut y = p.x.to_vec();
+                        y.push(p.q2s);
+                        y
+                    };
+                    let ds = pack(&cur)
+                        .iter()
+                        .zip(pack(&prev))
+                        .map(|(a, b)| (a - b) * (a - b))
+                        .sum::<f64>()
+                        .sqrt();
+                    if let Ok(arc) = arclength_branch(
+                        &model,
+                        &prev,
+                        &cur,
+                        ds,
+                        4 * (n + 1 - i),
+                        max_amplitude_deg,
+                        settings.tolerance,
+                    ) {
+                        out.extend(arc.into_iter().skip(2));
+                        return Ok(out);
+                    }
+                }
+                let (iterations, residual) = match &e {
+                    Error::NotConverged {
+                        iterations,
+                        residual,
+                        ..
+                    } => (*iterations, *residual),
+                    _ => (0, f64::NAN),
+                };
+                return Err(Error::NotConverged {
+                    what: format!(
+                        "limit-cycle branch at root angle {:.2} deg beyond {:.2} deg amplitude, in amplitude and by arclength (last good point {:.3} m/s, {:.3} Hz)",
+                        root_angle_rad.to_degrees(),
+                        cur.amplitude_deg,
+                        cur.speed_mps,
+                        cur.frequency_hz
+                    ),
+                    iterations,
+                    residual,
+                });
+            }
+        };
+        out.push(LimitCyclePoint {
+            point: next,
+            family: family(&next),
+        });
+    }
+    Ok(out)
+}
+
+/// Pseudo-arclength continuation of a branch in `y = (x, q̃2s)` from two converged points:
+/// secant predictor of length `ds` in `y`, corrector Newton on `F(y) = 0` together with
+/// `t · (y - y_pred) = 0` (`t` the unit secant). Unlike continuation in the amplitude, it
+/// passes folds where the amplitude turns back. Runs `steps` steps or until the stall-station
+/// amplitude exceeds `max_amplitude_deg` or the branch returns to zero amplitude (the static
+/// equilibrium); shortens its step up to six times at sharp turns, then stops with an error
+/// naming the last good point.
+pub fn arclength_branch(
+    model: &FlutterModel,
+    first: &crate::flutter::harmonic_balance::HarmonicBalancePoint,
+    second: &crate::flutter::harmonic_balance::HarmonicBalancePoint,
+    ds: f64,
+    steps: usize,
+    max_amplitude_deg: f64,
+    tolerance: f64,
+) -> Result<Vec<LimitCyclePoint>> {
+    let pack = |p: &crate::flutter::harmonic_balance::HarmonicBalancePoint| -> [f64; 7] {
+        [p.x[0], p.x[1], p.x[2], p.x[3], p.x[4], p.x[5], p.q2s]
+    };
+    let mut prev = pack(first);
+    let mut cur = pack(second);
+    let mut out = vec![
+        LimitCyclePoint {
+            point: *first,
+            family: family(first),
+        },
+        LimitCyclePoint {
+            point: *second,
+            family: family(second),
+        },
+    ];
+    let ds_max = ds;
+    let mut ds = ds;
+    let mut halvings = 0;
+    let mut taken = 0;
+    while taken < steps {
+        let mut t: [f64; 7] = std::array::from_fn(|i| cur[i] - prev[i]);
+        let n = t.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if n == 0.0 {
+            return Err(invalid(
+                "arclength",
+                0.0,
+                "the two starting points coincide",
+            ));
+        }
+        t.iter_mut().for_each(|v| *v /= n);
+        let pred: [f64; 7] = std::array::from_fn(|i| cur[i] + ds * t[i]);
+        let mut y = pred;
+        let mut converged = false;
+        let mut res = f64::INFINITY;
+        for _ in 0..30 {
+            let x: [f64; 6] = std::array::from_fn(|i| y[i]);
+            let f = model.residual(&x, y[6]);
+            res = f.iter().map(|v| v * v).sum::<f64>().sqrt();
+            let g7: f64 = (0..7).map(|i| t[i] * (y[i] - pred[i])).sum();
+            if res < tolerance && g7.abs() < 1e-12 {
+                converged = true;
+                break;
+            }
+            let jx = model.jacobian(&x, y[6]);
+            let jq = model.q2s_derivative(&x, y[6]);
+            let a: [[f64; 7]; 7] = std::array::from_fn(|r| {
+                std::array::from_fn(|c| match (r, c) {
+                    (6, c) => t[c],
+                    (r, 6) => jq[r],
+                    (r, c) => jx[r][c],
+                })
+            });
+            let b: [f64; 7] = std::array::from_fn(|r| if r < 6 { -f[r] } else { -g7 });
+            let Some(d) = crate::numeric::small_lu::SmallLu::new(a).map(|lu| lu.solve(b)) else {
+                break;
+            };
+            if d.iter().any(|v| !v.is_finite()) {
+                break;
+            }
+            for i in 0..7 {
+                y[i] += d[i];
+            }
+        }
+        let last = out[out.len() - 1].point;
+        if !converged || y[4] <= 0.0 || y[5] <= 0.0 {
+            // A sharp turn: shorten the step, up to six times, before giving up.
+            if halvings < 6 {
+                ds *= 0.5;
+                halvings += 1;
+                continue;
+            }
+            return Err(Error::NotConverged {
+                what: format!(
+                    "arclength continuation beyond {:.3} deg amplitude at {:.3} m/s (step {ds:.2e})",
+                    last.amplitude_deg, last.speed_mps
+                ),
+                iterations: 30,
+                residual: res,
+            });
+        }
+        taken += 1;
+        if halvings > 0 {
+            halvings -= 1;
+            ds = (ds * 2.0).min(ds_max);
+        }
+        if y[6] <= 1e-6 * out[0].point.q2s.abs() {
+            // The branch has come back to the static equilibrium (zero amplitude): beyond
+            // it lies the trivial solution, on which k is arbitrary.
+            break;
+        }
+        let x: [f64; 6] = std::array::from_fn(|i| y[i]);
+        let p = model.solve(x, y[6], tolerance, 5)?;
+        out.push(LimitCyclePoint {
+            point: p,
+            family: family(&p),
+        });
+        if p.amplitude_deg > max_amplitude_deg {
+            break;
+        }
+        prev = cur;
+        cur = y;
+    }
+    Ok(out)
+}
+
+/// The torsion-type limit cycle at exactly `speed_mps`: the first stretch of the branch
+/// (from the onset, amplitude steps of 0.5 deg up to `max_amplitude_deg`) whose speeds
+/// bracket `speed_mps`, refined in `q̃2s` by Brent's method.
+pub fn limit_cycle_at_speed(
+    wing: &Wing,
+    aero: AirfoilModel,
+    root_angle_rad: f64,
+    speed_mps: f64,
+    max_amplitude_deg: f64,
+    settings: &BranchSettings,
+) -> Result<LimitCyclePoint> {
+    crate::error::finite("speed_mps", speed_mps)?;
+    let branch = limit_cycle_branch(wing, aero, root_angle_rad, max_amplitude_deg, 0.5, settings)?;
+    let model = FlutterModel::new(wing, aero, root_angle_rad)?;
+    let not_found = || {
+        Error::NotFound {
+        what: format!(
+            "torsion limit cycle at {speed_mps} m/s, root angle {:.2} deg",
+            root_angle_rad.to_degrees()
+        ),
+        range: format!(
+            "on the branch up to {max_amplitude_deg} deg amplitude (its speeds run from {:.3} to {:.3} m/s)",
+            branch.first().map_or(f64::NAN, |p| p.point.speed_mps),
+            branch.last().map_or(f64::NAN, |p| p.point.speed_mps)
+        ),
+    }
+    };
+    let pair = branch
+        .windows(2)
+        .find(|w| (w[0].point.speed_mps - speed_mps) * (w[1].point.speed_mps - speed_mps) <= 0.0)
+        .ok_or_else(not_found)?;
+    let (a, b) = (pair[0].point, pair[1].point);
+    let guess = |q2s: f64| -> [f64; 6] {
+        let t = (q2s - a.q2s) / (b.q2s - a.q2s);
+        std::array::from_fn(|j| a.x[j] + t * (b.x[j] - a.x[j]))
+    };
+    let gap = |q2s: f64| {
+        model
+            .solve(guess(q2s), q2s, settings.tolerance, 60)
+            .map_or(f64::NAN, |p| p.speed_mps - speed_mps)
+    };
+    let q2s = crate::numeric::find_root(gap, a.q2s, b.q2s, 1e-12 * a.q2s.abs().max(1e-12))
+        .map_err(|_| not_found())?;
+    let p = model.solve(guess(q2s), q2s, settings.tolerance, 60)?;
+    Ok(LimitCyclePoint {
+        point: p,
+        family: family(&p),
+    })
+}

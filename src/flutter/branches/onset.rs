@@ -1,0 +1,217 @@
+//! The onset of each solution family on the static path, and the boundary against root angle.
+
+use super::*;
+use crate::aero::AirfoilModel;
+use crate::error::{invalid, Error, Result};
+use crate::flutter::harmonic_balance::FlutterModel;
+use crate::structure::Wing;
+
+/// The two families of solutions of eqs 3.144-3.149 (ERRATA.md): torsion-dominated limit
+/// cycles (10-25 Hz for the thesis wing) and bending-type ones near 3 Hz, which come from the
+/// negative plunge damping of deep stall (`b1 > a0L`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BranchFamily {
+    /// Torsion amplitude `q̃2s` above the bending amplitude `|q̃1|`.
+    Torsion,
+    /// Bending amplitude above the torsion amplitude.
+    Bending,
+}
+
+impl BranchFamily {
+    /// `torsion` or `bending` (the `branch` column of the tables).
+    pub fn name(&self) -> &'static str {
+        match self {
+            BranchFamily::Torsion => "torsion",
+            BranchFamily::Bending => "bending",
+        }
+    }
+
+    /// Parses `torsion` or `bending`.
+    pub fn parse(text: &str) -> Result<Self> {
+        match text {
+            "torsion" => Ok(BranchFamily::Torsion),
+            "bending" => Ok(BranchFamily::Bending),
+            other => Err(invalid(
+                &format!("family `{other}`"),
+                f64::NAN,
+                "expected `torsion` or `bending`",
+            )),
+        }
+    }
+}
+
+/// The torsion-type limit cycle of stall-station amplitude `amplitude_deg` at the lowest
+/// speed whose mean deflection lies on the static equilibrium reached from low speed (see
+/// [`flutter_onset_of`]).
+pub fn flutter_onset(
+    wing: &Wing,
+    aero: AirfoilModel,
+    root_angle_rad: f64,
+    amplitude_deg: f64,
+    settings: &BranchSettings,
+) -> Result<LimitCyclePoint> {
+    flutter_onset_of(
+        wing,
+        aero,
+        root_angle_rad,
+        amplitude_deg,
+        BranchFamily::Torsion,
+        settings,
+    )
+}
+
+/// The limit cycle of the given family and stall-station amplitude `amplitude_deg` at the
+/// lowest speed whose mean deflection lies on the static equilibrium reached from low speed:
+/// Newton from seeds along the static path (mean deflections from the statics; for the
+/// torsion family the oscillating part from the linear flutter mode, for the bending family
+/// bending-dominated motions near the bending frequency), then the amplitude set exactly.
+pub fn flutter_onset_of(
+    wing: &Wing,
+    aero: AirfoilModel,
+    root_angle_rad: f64,
+    amplitude_deg: f64,
+    wanted: BranchFamily,
+    settings: &BranchSettings,
+) -> Result<LimitCyclePoint> {
+    use crate::flutter::harmonic_balance::linear_hbm_flutter;
+    if !(amplitude_deg.is_finite() && amplitude_deg > 0.0) {
+        return Err(invalid("amplitude_deg", amplitude_deg, "must be positive"));
+    }
+    let model = FlutterModel::new(wing, aero, root_angle_rad)?;
+    let speeds: Vec<f64> = (1..=(settings.max_speed_mps * 2.0) as usize)
+        .map(|i| 0.5 * i as f64)
+        .collect();
+    // The static path as far as it exists (it may end where the equilibrium is lost).
+    let path = static_path(wing, aero, root_angle_rad, &speeds)?.0;
+    let q2s = amplitude_deg.to_radians() / (0.5 * model.modes_at_stall.1);
+    let b = model.semichord;
+    // Oscillating parts of the seeds at a static point of speed U: (q1s, q1c, k).
+    let shapes: Vec<(f64, f64, f64)> = match wanted {
+        BranchFamily::Torsion => {
+            let lin = linear_hbm_flutter(wing, aero)?;
+            let mode = (lin.x[2] / lin.q2s, lin.x[3] / lin.q2s);
+            vec![(mode.0, mode.1, lin.x[5])]
+        }
+        BranchFamily::Bending => {
+            // k is set per speed from the bending frequency below (marked by a negative k).
+            let mut v = Vec::new();
+            for q1 in [2.0, 8.0, -2.0, -8.0] {
+                for kf in [0.7, 1.0, 1.3] {
+                    v.push((q1, q1, -kf));
+                }
+            }
+            v
+        }
+    };
+    let q2s_seed = match wanted {
+        BranchFamily::Torsion => q2s,
+        BranchFamily::Bending => 0.3 * q2s,
+    };
+    let wh = wing.bending_frequency_rad_s();
+    // Newton from every fourth point of the static path, in parallel; the valid solution of
+    // lowest speed wins (ties by seed order, so the result does not depend on threads).
+    use rayon::prelude::*;
+    let seeds: Vec<&StaticPoint> = path.iter().step_by(4).collect();
+    let found: Vec<Option<crate::flutter::harmonic_balance::HarmonicBalancePoint>> = seeds
+        .par_iter()
+        .map(|s| {
+            let ka = model.omega_alpha * b / s.speed_mps;
+            shapes.iter().find_map(|&(m1, m2, k)| {
+                let k = if k < 0.0 {
+                    -k * wh * b / s.speed_mps
+                } else {
+                    k
+                };
+                let x0 = [s.q1o, s.q2o, m1 * q2s_seed, m2 * q2s_seed, ka, k];
+                let p = model.solve(x0, q2s_seed, settings.tolerance, 20).ok()?;
+                let on_static = static_q2o(&path, p.speed_mps)
+                    .is_some_and(|q| (p.x[1] - q).abs() <= 0.05 * q.abs() + 0.01);
+                (family(&p) == wanted.name() && on_static).then_some(p)
+            })
+        })
+        .collect();
+    let best = found.into_iter().flatten().fold(
+        None,
+        |best: Option<crate::flutter::harmonic_balance::HarmonicBalancePoint>, p| match best {
+            Some(b) if b.speed_mps <= p.speed_mps + 1e-9 => Some(b),
+            _ => Some(p),
+        },
+    );
+    let mut p = best.ok_or_else(|| Error::NotFound {
+        what: format!(
+            "{} limit cycle of {amplitude_deg} deg at root angle {:.2} deg",
+            wanted.name(),
+            root_angle_rad.to_degrees()
+        ),
+        range: format!(
+            "below {} m/s on the static equilibrium from low speed",
+            settings.max_speed_mps
+        ),
+    })?;
+    // Set the stall-station amplitude exactly (αv as the given parameter), in steps when the
+    // seed's amplitude is far below it.
+    for frac in [0.5, 0.75] {
+        if p.amplitude_deg < 0.9 * frac * amplitude_deg {
+            p = model.solve_at_amplitude(
+                p.x,
+                p.q2s,
+                (frac * amplitude_deg).to_radians(),
+                settings.tolerance,
+                40,
+            )?;
+        }
+    }
+    if (p.amplitude_deg - amplitude_deg).abs() > 1e-9 * amplitude_deg {
+        p = model.solve_at_amplitude(
+            p.x,
+            p.q2s,
+            amplitude_deg.to_radians(),
+            settings.tolerance,
+            40,
+        )?;
+    }
+    Ok(LimitCyclePoint {
+        point: p,
+        family: family(&p),
+    })
+}
+
+/// The flutter boundary of the torsion family (see [`flutter_boundary_of`]).
+pub fn flutter_boundary(
+    wing: &Wing,
+    aero: AirfoilModel,
+    root_angles_rad: &[f64],
+    amplitude_deg: f64,
+    settings: &BranchSettings,
+) -> Vec<(f64, Result<LimitCyclePoint>)> {
+    flutter_boundary_of(
+        wing,
+        aero,
+        root_angles_rad,
+        amplitude_deg,
+        BranchFamily::Torsion,
+        settings,
+    )
+}
+
+/// The flutter boundary of a family: its onset at `amplitude_deg` for each root angle (in
+/// parallel).
+pub fn flutter_boundary_of(
+    wing: &Wing,
+    aero: AirfoilModel,
+    root_angles_rad: &[f64],
+    amplitude_deg: f64,
+    family: BranchFamily,
+    settings: &BranchSettings,
+) -> Vec<(f64, Result<LimitCyclePoint>)> {
+    use rayon::prelude::*;
+    root_angles_rad
+        .par_iter()
+        .map(|&r| {
+            (
+                r,
+                flutter_onset_of(wing, aero, r, amplitude_deg, family, settings),
+            )
+        })
+        .collect()
+}
