@@ -6,7 +6,9 @@
 //! end: an interrupted run leaves the previous report (or nothing) behind, never half a
 //! report.
 
+mod index;
 pub mod manifest;
+mod staging;
 
 use crate::aero::{FitTable, PitchOscillation};
 use crate::error::{Error, Result};
@@ -19,11 +21,12 @@ use crate::flutter::branches::{
 };
 use crate::flutter::{linear_flutter_table, LinearFlutterResult, LinearSettings};
 use crate::report::fit_figures::{fit_loop_figure, fit_residual_figure, MeasuredLoop};
-use crate::report::{self, write_atomically, OutputFormat, Table};
+use crate::report::{self, Table};
 use crate::signal::extract::{extract_harmonics, ExtractionSettings};
 use crate::signal::ingest::{Abscissa, LoopReader, Sample};
 use crate::structure::Wing;
 pub use manifest::{parse_manifest, read_manifest, LoopSpec};
+use staging::Staging;
 use std::path::{Path, PathBuf};
 
 /// The manifest of the bundled synthetic loops (`data/synthetic/cases.csv`: the six Table 6
@@ -247,77 +250,6 @@ fn with_root_angle(root_deg: f64, t: Table) -> Table {
     Table { columns, rows, ..t }
 }
 
-/// A report folder being written: files go into a staging folder beside the target.
-struct Staging {
-    dir: tempfile::TempDir,
-    files: Vec<String>,
-}
-
-impl Staging {
-    fn write(&mut self, name: &str, contents: &[u8]) -> Result<()> {
-        let path = self.dir.path().join(name);
-        if let Some(parent) = path.parent() {
-            std::fs::create_dir_all(parent).map_err(|source| Error::Io {
-                path: parent.to_path_buf(),
-                source,
-            })?;
-        }
-        write_atomically(&path, contents, false)?;
-        self.files.push(name.to_string());
-        Ok(())
-    }
-
-    fn table(&mut self, stem: &str, t: &Table) -> Result<()> {
-        self.write(
-            &format!("{stem}.csv"),
-            t.render(OutputFormat::Csv).as_bytes(),
-        )?;
-        self.write(&format!("{stem}.md"), t.render(OutputFormat::Md).as_bytes())
-    }
-
-    /// Moves the staging folder to `target`, replacing an earlier report when `force`.
-    fn finish(self, target: &Path, force: bool) -> Result<Vec<String>> {
-        let io = |path: &Path, source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        };
-        let staged = self.dir.keep();
-        let result = (|| {
-            // Files are written 0600 by the temporary folder's creation mode: open it up.
-            #[cfg(unix)]
-            {
-                use std::os::unix::fs::PermissionsExt;
-                std::fs::set_permissions(&staged, std::fs::Permissions::from_mode(0o755))
-                    .map_err(|e| io(&staged, e))?;
-            }
-            if target.exists() {
-                if !force {
-                    return Err(Error::WouldOverwrite {
-                        path: target.to_path_buf(),
-                    });
-                }
-                let parent = staged.parent().unwrap_or(Path::new("."));
-                let old = tempfile::Builder::new()
-                    .prefix(".stallfit-old-")
-                    .tempdir_in(parent)
-                    .map_err(|e| io(parent, e))?
-                    .keep();
-                std::fs::remove_dir(&old).map_err(|e| io(&old, e))?;
-                std::fs::rename(target, &old).map_err(|e| io(target, e))?;
-                std::fs::rename(&staged, target).map_err(|e| io(target, e))?;
-                std::fs::remove_dir_all(&old).map_err(|e| io(&old, e))?;
-            } else {
-                std::fs::rename(&staged, target).map_err(|e| io(target, e))?;
-            }
-            Ok(())
-        })();
-        if result.is_err() && staged.exists() {
-            let _ = std::fs::remove_dir_all(&staged);
-        }
-        result.map(|_| self.files)
-    }
-}
-
 /// Runs the pipeline on the loops of `manifests` and writes the report folder `out_dir`
 /// (an existing folder is replaced only with `force`). `progress` hears of every stage.
 pub fn run(
@@ -510,101 +442,8 @@ pub fn run(
         notes,
         files: Vec::new(),
     };
-    let index = index_markdown(&report, settings, &fit_settings, &inputs, &stage.files);
+    let index = index::index_markdown(&report, settings, &fit_settings, &inputs, &stage.files);
     stage.write("index.md", index.as_bytes())?;
     report.files = stage.finish(out_dir, force)?;
     Ok(report)
-}
-
-/// The report's `index.md`: provenance, the main numbers, links to every file.
-fn index_markdown(
-    r: &PipelineReport,
-    settings: &PipelineSettings,
-    fit: &DynamicFitSettings,
-    inputs: &[InputFile],
-    files: &[String],
-) -> String {
-    let mut s = String::new();
-    s += "# stallfit pipeline report\n\n";
-    s += &format!(
-        "Made by stallfit {} from {} loop file(s) of {} case(s).\n\n",
-        env!("CARGO_PKG_VERSION"),
-        inputs.len().saturating_sub(1),
-        {
-            let mut labels: Vec<&str> = r.cases.iter().map(|c| c.label.as_str()).collect();
-            labels.dedup();
-            labels.len()
-        }
-    );
-    s += "## Provenance\n\n";
-    s += &format!("- prior fit file: {}\n", settings.prior_source);
-    s += &format!(
-        "- wing: {} ({})\n",
-        settings.wing.name, settings.wing_source
-    );
-    s += &format!(
-        "- fit: {} starts, seed {}, free parameters {:?}\n",
-        fit.starts,
-        fit.seed,
-        fit.free
-            .iter()
-            .map(|&i| crate::fit::dynamic::PARAMETER_NAMES[i])
-            .collect::<Vec<_>>()
-    );
-    s += "- inputs (SHA-256):\n";
-    for i in inputs {
-        s += &format!("  - `{}` {}\n", i.path, i.sha256);
-    }
-    s += "\n## Fit\n\n";
-    s += "[fit.toml](fit.toml) is the fitted fit file; every command takes it with `--fit`.\n\n";
-    s += &report::fit::fit_summary_table(&r.refit).render(OutputFormat::Md);
-    s += "\nMeasured and fitted loops: ";
-    let loops: Vec<String> = files
-        .iter()
-        .filter(|f| f.starts_with("figures/fit_loop_case_"))
-        .map(|f| format!("[{}]({f})", f.trim_start_matches("figures/")))
-        .collect();
-    s += &loops.join(", ");
-    s += "; harmonics fitted against measured: [fit_residuals.svg](figures/fit_residuals.svg).\n";
-    s += "\n## Linear flutter\n\n";
-    s += &report::tables::table1_table(&r.linear).render(OutputFormat::Md);
-    s += "\nU-g diagram: [ug_spanwise.svg](figures/ug_spanwise.svg).\n";
-    s += "\n## Stall flutter with the fitted model\n\n";
-    s += &format!(
-        "Flutter boundary at {} deg amplitude, per solution family (torsion-dominated, and the bending type near 3 Hz that deep stall makes possible; [boundary.csv](boundary.csv)):\n\n",
-        settings.boundary_amplitude_deg
-    );
-    let both: Vec<_> = r
-        .boundary
-        .iter()
-        .chain(&r.bending_boundary)
-        .copied()
-        .collect();
-    s += &report::tables::boundary_table(&both).render(OutputFormat::Md);
-    s += "\nLimit-cycle branches at root angles ";
-    s += &settings
-        .branch_root_angles_deg
-        .iter()
-        .map(|d| format!("{d}"))
-        .collect::<Vec<_>>()
-        .join(", ");
-    s += " deg: [limit_cycles.csv](limit_cycles.csv). Figures: ";
-    let figs: Vec<String> = files
-        .iter()
-        .filter(|f| f.starts_with("figures/fig1"))
-        .map(|f| format!("[{}]({f})", f.trim_start_matches("figures/")))
-        .collect();
-    s += &figs.join(", ");
-    s += ".\n";
-    if !r.notes.is_empty() {
-        s += "\n## Not computed\n\n";
-        for n in &r.notes {
-            s += &format!("- {n}\n");
-        }
-    }
-    s += "\n## Files\n\n";
-    for f in files {
-        s += &format!("- [{f}]({f})\n");
-    }
-    s
 }

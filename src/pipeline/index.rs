@@ -1,0 +1,99 @@
+//! The report's index.md.
+
+use super::{PipelineReport, PipelineSettings};
+use crate::fit::dynamic::DynamicFitSettings;
+use crate::fit::refit::InputFile;
+use crate::report::{self, OutputFormat};
+
+/// The report's `index.md`: provenance, the main numbers, links to every file.
+pub(super) fn index_markdown(
+    r: &PipelineReport,
+    settings: &PipelineSettings,
+    fit: &DynamicFitSettings,
+    inputs: &[InputFile],
+    files: &[String],
+) -> String {
+    let mut s = String::new();
+    s += "# stallfit pipeline report\n\n";
+    s += &format!(
+        "Made by stallfit {} from {} loop file(s) of {} case(s).\n\n",
+        env!("CARGO_PKG_VERSION"),
+        inputs.len().saturating_sub(1),
+        {
+            let mut labels: Vec<&str> = r.cases.iter().map(|c| c.label.as_str()).collect();
+            labels.dedup();
+            labels.len()
+        }
+    );
+    s += "## Provenance\n\n";
+    s += &format!("- prior fit file: {}\n", settings.prior_source);
+    s += &format!(
+        "- wing: {} ({})\n",
+        settings.wing.name, settings.wing_source
+    );
+    s += &format!(
+        "- fit: {} starts, seed {}, free parameters {:?}\n",
+        fit.starts,
+        fit.seed,
+        fit.free
+            .iter()
+            .map(|&i| crate::fit::dynamic::PARAMETER_NAMES[i])
+            .collect::<Vec<_>>()
+    );
+    s += "- inputs (SHA-256):\n";
+    for i in inputs {
+        s += &format!("  - `{}` {}\n", i.path, i.sha256);
+    }
+    s += "\n## Fit\n\n";
+    s += "[fit.toml](fit.toml) is the fitted fit file; every command takes it with `--fit`.\n\n";
+    s += &report::fit::fit_summary_table(&r.refit).render(OutputFormat::Md);
+    s += "\nMeasured and fitted loops: ";
+    let loops: Vec<String> = files
+        .iter()
+        .filter(|f| f.starts_with("figures/fit_loop_case_"))
+        .map(|f| format!("[{}]({f})", f.trim_start_matches("figures/")))
+        .collect();
+    s += &loops.join(", ");
+    s += "; harmonics fitted against measured: [fit_residuals.svg](figures/fit_residuals.svg).\n";
+    s += "\n## Linear flutter\n\n";
+    s += &report::tables::table1_table(&r.linear).render(OutputFormat::Md);
+    s += "\nU-g diagram: [ug_spanwise.svg](figures/ug_spanwise.svg).\n";
+    s += "\n## Stall flutter with the fitted model\n\n";
+    s += &format!(
+        "Flutter boundary at {} deg amplitude, per solution family (torsion-dominated, and the bending type near 3 Hz that deep stall makes possible; [boundary.csv](boundary.csv)):\n\n",
+        settings.boundary_amplitude_deg
+    );
+    let both: Vec<_> = r
+        .boundary
+        .iter()
+        .chain(&r.bending_boundary)
+        .copied()
+        .collect();
+    s += &report::tables::boundary_table(&both).render(OutputFormat::Md);
+    s += "\nLimit-cycle branches at root angles ";
+    s += &settings
+        .branch_root_angles_deg
+        .iter()
+        .map(|d| format!("{d}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    s += " deg: [limit_cycles.csv](limit_cycles.csv). Figures: ";
+    let figs: Vec<String> = files
+        .iter()
+        .filter(|f| f.starts_with("figures/fig1"))
+        .map(|f| format!("[{}]({f})", f.trim_start_matches("figures/")))
+        .collect();
+    s += &figs.join(", ");
+    s += ".\n";
+    if !r.notes.is_empty() {
+        s += "\n## Not computed\n\n";
+        for n in &r.notes {
+            s += &format!("- {n}\n");
+        }
+    }
+    s += "\n## Files\n\n";
+    for f in files {
+        s += &format!("- [{f}]({f})\n");
+    }
+    s
+}
