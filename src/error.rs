@@ -129,3 +129,23 @@ pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(
         message: e.to_string().trim_end().to_string(),
     })
 }
+
+/// A CSV reader over `text` (comments `#`, cells trimmed, rows of any length) and its header
+/// in lower case, naming `path` when the header cannot be read.
+pub(crate) fn csv_with_header<'a>(
+    text: &'a str,
+    path: &std::path::Path,
+) -> Result<(csv::Reader<&'a [u8]>, Vec<String>)> {
+    let mut reader = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .from_reader(text.as_bytes());
+    let headers = reader
+        .headers()
+        .map_err(|e| data_error(path, 1, None, format!("cannot read the header: {e}")))?
+        .iter()
+        .map(|h| h.to_ascii_lowercase())
+        .collect();
+    Ok((reader, headers))
+}

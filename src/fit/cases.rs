@@ -28,17 +28,7 @@ pub struct FitCase {
 /// Refuses missing cells, non-finite numbers, `k <= 0`, amplitudes `<= 0`, and two rows of
 /// the same coefficient at the same (α0, αv, k) with different harmonics.
 pub fn read_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
-    let mut reader = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .trim(csv::Trim::All)
-        .flexible(true)
-        .from_reader(text.as_bytes());
-    let headers: Vec<String> = reader
-        .headers()
-        .map_err(|e| data_error(path, 1, None, format!("cannot read the header: {e}")))?
-        .iter()
-        .map(|h| h.to_ascii_lowercase())
-        .collect();
+    let (mut reader, headers) = crate::error::csv_with_header(text, path)?;
     let col = |name: &str| headers.iter().position(|h| h == name);
     let required = [
         "coefficient",

@@ -40,12 +40,7 @@ pub fn read_polar(path: &Path) -> Result<Polar> {
             message: "a polar needs an alpha_deg (or alpha_rad) column".into(),
         });
     }
-    let names: Vec<String> = reader
-        .columns()
-        .coefficients
-        .iter()
-        .map(|(n, _)| n.clone())
-        .collect();
+    let names = reader.columns().coefficient_names();
     let mut alpha = Vec::new();
     let mut values = vec![Vec::new(); names.len()];
     let mut s = Sample::default();

@@ -38,17 +38,7 @@ pub struct LoopSpec {
 
 /// Reads a manifest's text; `path` names it in errors and anchors relative file names.
 pub fn parse_manifest(text: &str, path: &Path) -> Result<Vec<LoopSpec>> {
-    let mut reader = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .trim(csv::Trim::All)
-        .flexible(true)
-        .from_reader(text.as_bytes());
-    let headers: Vec<String> = reader
-        .headers()
-        .map_err(|e| data_error(path, 1, None, format!("cannot read the header: {e}")))?
-        .iter()
-        .map(|h| h.to_ascii_lowercase())
-        .collect();
+    let (mut reader, headers) = crate::error::csv_with_header(text, path)?;
     let col = |name: &str| headers.iter().position(|h| h == name);
     let need = |name: &str| {
         col(name).ok_or_else(|| {

@@ -174,12 +174,7 @@ fn measured_loops(specs: &[LoopSpec], cases: &[FitCase]) -> Result<Vec<MeasuredL
         };
         let mut reader = LoopReader::open(&spec.file, &[])?;
         let kind = reader.columns().abscissa;
-        let names: Vec<String> = reader
-            .columns()
-            .coefficients
-            .iter()
-            .map(|(n, _)| n.clone())
-            .collect();
+        let names = reader.columns().coefficient_names();
         let mut s = Sample::default();
         let mut points: Vec<(f64, Vec<f64>)> = Vec::new();
         while reader.next_sample(&mut s)? {

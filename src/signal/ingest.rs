@@ -40,6 +40,11 @@ pub struct LoopColumns {
 }
 
 impl LoopColumns {
+    /// Names of the coefficient columns, in file order.
+    pub fn coefficient_names(&self) -> Vec<String> {
+        self.coefficients.iter().map(|(n, _)| n.clone()).collect()
+    }
+
     /// Whether the file has an angle-of-attack column.
     pub fn has_alpha(&self) -> bool {
         self.alpha_col.is_some()

@@ -366,12 +366,7 @@ pub(super) fn validate(s: &ExtractionSettings) -> Result<()> {
 }
 
 pub(super) fn names(reader: &LoopReader) -> Vec<String> {
-    reader
-        .columns()
-        .coefficients
-        .iter()
-        .map(|(n, _)| n.clone())
-        .collect()
+    reader.columns().coefficient_names()
 }
 
 /// α0 and αv: the settings' where given, else the measured α series'.
