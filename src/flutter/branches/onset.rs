@@ -108,35 +108,39 @@ pub fn flutter_onset_of(
         BranchFamily::Bending => 0.3 * q2s,
     };
     let wh = wing.bending_frequency_rad_s();
-    // Newton from every fourth point of the static path, in parallel; the valid solution of
-    // lowest speed wins (ties by seed order, so the result does not depend on threads).
+    // Newton from every fourth point of the static path (every 2 m/s).
     use rayon::prelude::*;
     let seeds: Vec<&StaticPoint> = path.iter().step_by(4).collect();
-    let found: Vec<Option<crate::flutter::harmonic_balance::HarmonicBalancePoint>> = seeds
-        .par_iter()
-        .map(|s| {
-            let ka = model.omega_alpha * b / s.speed_mps;
-            shapes.iter().find_map(|&(m1, m2, k)| {
-                let k = if k < 0.0 {
-                    -k * wh * b / s.speed_mps
-                } else {
-                    k
-                };
-                let x0 = [s.q1o, s.q2o, m1 * q2s_seed, m2 * q2s_seed, ka, k];
-                let p = model.solve(x0, q2s_seed, settings.tolerance, 20).ok()?;
-                let on_static = static_q2o(&path, p.speed_mps)
-                    .is_some_and(|q| (p.x[1] - q).abs() <= 0.05 * q.abs() + 0.01);
-                (family(&p) == wanted.name() && on_static).then_some(p)
-            })
+    let solve_seed = |s: &&StaticPoint| {
+        let ka = model.omega_alpha * b / s.speed_mps;
+        shapes.iter().find_map(|&(m1, m2, k)| {
+            let k = if k < 0.0 {
+                -k * wh * b / s.speed_mps
+            } else {
+                k
+            };
+            let x0 = [s.q1o, s.q2o, m1 * q2s_seed, m2 * q2s_seed, ka, k];
+            let p = model.solve(x0, q2s_seed, settings.tolerance, 20).ok()?;
+            let on_static = static_q2o(&path, p.speed_mps)
+                .is_some_and(|q| (p.x[1] - q).abs() <= 0.05 * q.abs() + 0.01);
+            (family(&p) == wanted.name() && on_static).then_some(p)
         })
-        .collect();
-    let best = found.into_iter().flatten().fold(
-        None,
-        |best: Option<crate::flutter::harmonic_balance::HarmonicBalancePoint>, p| match best {
-            Some(b) if b.speed_mps <= p.speed_mps + 1e-9 => Some(b),
-            _ => Some(p),
-        },
-    );
+    };
+    // Seeds in increasing speed, a few at a time in parallel; once a valid cycle is found,
+    // seeds more than 4 m/s above it are not tried (a seed converges to a cycle near its
+    // own speed). The lowest-speed cycle wins, ties by seed order.
+    let mut best: Option<crate::flutter::harmonic_balance::HarmonicBalancePoint> = None;
+    for chunk in seeds.chunks(4) {
+        if best.is_some_and(|p| chunk[0].speed_mps > p.speed_mps + 4.0) {
+            break;
+        }
+        let found: Vec<_> = chunk.par_iter().map(solve_seed).collect();
+        for p in found.into_iter().flatten() {
+            if best.is_none_or(|b| p.speed_mps < b.speed_mps - 1e-9) {
+                best = Some(p);
+            }
+        }
+    }
     let mut p = best.ok_or_else(|| Error::NotFound {
         what: format!(
             "{} limit cycle of {amplitude_deg} deg at root angle {:.2} deg",
