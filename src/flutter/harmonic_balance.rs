@@ -206,8 +206,19 @@ impl FlutterModel {
 
     /// The exact Jacobian `∂F/∂x` by forward-mode dual numbers (one pass per column).
     pub fn jacobian(&self, x: &[f64; 6], q2s: f64) -> [[f64; 6]; 6] {
-        let mut j = [[0.0; 6]; 6];
-        for col in 0..6 {
+        self.jacobian_columns(x, q2s, [0, 1, 2, 3, 4, 5])
+    }
+
+    /// The columns `cols` of the Jacobian `∂F/∂x` (one dual pass each): the static problem
+    /// needs only the mean deflections' two.
+    pub fn jacobian_columns<const C: usize>(
+        &self,
+        x: &[f64; 6],
+        q2s: f64,
+        cols: [usize; C],
+    ) -> [[f64; C]; 6] {
+        let mut j = [[0.0; C]; 6];
+        for (c, &col) in cols.iter().enumerate() {
             let xd: [Dual64; 6] = std::array::from_fn(|i| {
                 if i == col {
                     Dual64::from(x[i]).derivative()
@@ -217,7 +228,7 @@ impl FlutterModel {
             });
             let f = self.residual(&xd, Dual64::from(q2s));
             for (jrow, frow) in j.iter_mut().zip(&f) {
-                jrow[col] = frow.eps;
+                jrow[c] = frow.eps;
             }
         }
         j

@@ -44,14 +44,18 @@ impl ModalIntegrals {
     /// The integrals of the cantilever modes by composite Gauss-Legendre quadrature over
     /// `[0, 1]` (exact to rounding for these smooth integrands).
     pub fn cantilever() -> Self {
-        let q = |f: &dyn Fn(f64) -> f64| integrate(f, 0.0, 1.0, 8);
-        Self {
-            i1: q(&|x| bending_mode(x).powi(2)),
-            i2: q(&|x| bending_mode(x) * torsion_mode(x)),
-            i3: q(&|x| torsion_mode(x).powi(2)),
-            i4: q(&bending_mode),
-            i5: q(&torsion_mode),
-        }
+        // Constants of the mode shapes: computed once (every flutter model asks for them).
+        static INTEGRALS: std::sync::OnceLock<ModalIntegrals> = std::sync::OnceLock::new();
+        *INTEGRALS.get_or_init(|| {
+            let q = |f: &dyn Fn(f64) -> f64| integrate(f, 0.0, 1.0, 8);
+            Self {
+                i1: q(&|x| bending_mode(x).powi(2)),
+                i2: q(&|x| bending_mode(x) * torsion_mode(x)),
+                i3: q(&|x| torsion_mode(x).powi(2)),
+                i4: q(&bending_mode),
+                i5: q(&torsion_mode),
+            }
+        })
     }
 }
 

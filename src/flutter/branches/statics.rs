@@ -65,7 +65,7 @@ pub fn static_path(
                 ok = true;
                 break;
             }
-            let j = model.jacobian(&[q[0], q[1], 0.0, 0.0, ka, 1.0], 0.0);
+            let j = model.jacobian_columns(&[q[0], q[1], 0.0, 0.0, ka, 1.0], 0.0, [0, 1]);
             let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
             if det.abs() < 1e-300 || !det.is_finite() {
                 break;
