@@ -31,8 +31,13 @@
 //!
 //! ## Modules
 //!
-//! Dependence runs one way: [`signal`] and [`aero`] know nothing of fitting or flutter;
-//! [`report`] sits on top and the `stallfit` binary only parses arguments and prints.
+//! Dependence runs one way: [`signal`] (loop files, harmonics) and [`aero`] (the ONERA model)
+//! know nothing of fitting or flutter; [`fit`] fits the model to harmonics; [`structure`]
+//! holds the wing and its modes; [`flutter`] has linear flutter, the harmonic balance with its
+//! branches and boundary, and the time-domain simulation; [`report`] writes tables and
+//! figures; [`pipeline`] joins every stage from loops to a report folder; the `stallfit` binary
+//! only parses arguments and prints. [`numeric`] holds the shared numerical pieces
+//! (quadrature, roots, the Dormand-Prince integrator, small stack LU solves).
 #![deny(missing_docs)]
 
 pub mod aero;

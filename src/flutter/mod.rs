@@ -1,5 +1,6 @@
-//! Flutter analyses of the wing: linear flutter and divergence, and the harmonic-balance
-//! equations of stall flutter.
+//! Flutter analyses of the wing: linear flutter and divergence, the harmonic-balance
+//! equations of stall flutter with their branches and boundary, and the time-domain
+//! simulation that checks them.
 
 pub mod branches;
 pub mod harmonic_balance;
