@@ -278,6 +278,21 @@ impl FlutterModel {
         tol: f64,
         max_iters: usize,
     ) -> Result<HarmonicBalancePoint> {
+        self.solve_at_amplitude_warm(start, q2s_start, amplitude_rad, tol, max_iters, &mut None)
+    }
+
+    /// [`FlutterModel::solve_at_amplitude`] starting from the factored Jacobian `warm` of a
+    /// nearby solution (a continuation's previous point), refreshed only when it stops
+    /// contracting; on return `warm` holds the factorization last used.
+    pub fn solve_at_amplitude_warm(
+        &self,
+        start: [f64; 6],
+        q2s_start: f64,
+        amplitude_rad: f64,
+        tol: f64,
+        max_iters: usize,
+        warm: &mut Option<SmallLu<7>>,
+    ) -> Result<HarmonicBalancePoint> {
         if !(amplitude_rad.is_finite() && amplitude_rad > 0.0) {
             return Err(crate::error::invalid(
                 "amplitude",
@@ -304,9 +319,10 @@ impl FlutterModel {
             Ok(self.point(x, q2s, n, it))
         };
         // Newton keeping its Jacobian while the residual contracts fourfold per step.
-        let mut lu: Option<Option<SmallLu<7>>> = None;
+        let mut lu: Option<Option<SmallLu<7>>> = warm.take().map(Some);
         for it in 0..max_iters {
             if norm < tol && it > 0 {
+                *warm = lu.flatten();
                 return finish(&y, it);
             }
             let fresh = lu.is_none();
@@ -365,6 +381,7 @@ impl FlutterModel {
             }
         }
         if norm < tol {
+            *warm = lu.flatten();
             return finish(&y, max_iters);
         }
         Err(Error::NotConverged {

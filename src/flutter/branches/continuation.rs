@@ -58,6 +58,8 @@ pub fn limit_cycle_branch_of(
     let per_deg = first.point.q2s / first.point.amplitude_deg;
     let n = (max_amplitude_deg / step_deg).round() as usize;
     let mut out = vec![first];
+    // The factored Jacobian of the previous point starts the next solve.
+    let mut warm = None;
     for i in 2..=n {
         let cur = out[out.len() - 1].point;
         // The next point at the stall-station amplitude i × step (αv given), from a secant
@@ -75,12 +77,13 @@ pub fn limit_cycle_branch_of(
             (cur.x, q2s)
         };
         let next = match model
-            .solve_at_amplitude(
+            .solve_at_amplitude_warm(
                 guess,
                 q2s_guess,
                 target.to_radians(),
                 settings.tolerance,
                 30,
+                &mut warm,
             )
             .or_else(|_| model.solve(guess, q2s, settings.tolerance, 60))
             .or_else(|_| model.solve(cur.x, q2s, settings.tolerance, 100))
