@@ -11,6 +11,7 @@
 
 use crate::aero::{AirfoilModel, HarmonicMotion, Scalar};
 use crate::error::{Error, Result};
+use crate::numeric::newton::{chord_newton, NewtonFailure};
 use crate::numeric::small_lu::SmallLu;
 use crate::signal::HarmonicSet;
 use crate::structure::Wing;
@@ -300,98 +301,44 @@ impl FlutterModel {
                 "must be positive",
             ));
         }
-        let mut y: [f64; 7] = std::array::from_fn(|i| if i < 6 { start[i] } else { q2s_start });
+        let y0: [f64; 7] = std::array::from_fn(|i| if i < 6 { start[i] } else { q2s_start });
         let split = |y: &[f64; 7]| -> ([f64; 6], f64) { (std::array::from_fn(|i| y[i]), y[6]) };
-        let eval = |y: &[f64; 7]| -> ([f64; 7], f64) {
+        let residual = |y: &[f64; 7]| -> [f64; 7] {
             let (x, q2s) = split(y);
             let f = self.residual(&x, q2s);
             let (amp, _) = self.amplitude_with_gradient(&x, q2s);
-            let g: [f64; 7] =
-                std::array::from_fn(|i| if i < 6 { f[i] } else { amp - amplitude_rad });
-            let n = g.iter().map(|v| v * v).sum::<f64>().sqrt();
-            (g, n)
+            std::array::from_fn(|i| if i < 6 { f[i] } else { amp - amplitude_rad })
         };
-        let (mut g, mut norm) = eval(&y);
-        let finish = |y: &[f64; 7], it: usize| {
+        let jacobian = |y: &[f64; 7]| -> [[f64; 7]; 7] {
             let (x, q2s) = split(y);
-            let r = self.residual(&x, q2s);
-            let n = r.iter().map(|v| v * v).sum::<f64>().sqrt();
-            Ok(self.point(x, q2s, n, it))
+            let jx = self.jacobian(&x, q2s);
+            let jq = self.q2s_derivative(&x, q2s);
+            let (_, ga) = self.amplitude_with_gradient(&x, q2s);
+            std::array::from_fn(|r| {
+                std::array::from_fn(|c| match (r, c) {
+                    (6, c) => ga[c],
+                    (r, 6) => jq[r],
+                    (r, c) => jx[r][c],
+                })
+            })
         };
-        // Newton keeping its Jacobian while the residual contracts fourfold per step.
-        let mut lu: Option<Option<SmallLu<7>>> = warm.take().map(Some);
-        for it in 0..max_iters {
-            if norm < tol && it > 0 {
-                *warm = lu.flatten();
-                return finish(&y, it);
+        let admissible = |y: &[f64; 7]| y[4] > 0.0 && y[5] > 0.0;
+        match chord_newton(y0, residual, jacobian, admissible, tol, max_iters, warm) {
+            Ok(end) => {
+                let (x, q2s) = split(&end.y);
+                let r = self.residual(&x, q2s);
+                let n = r.iter().map(|v| v * v).sum::<f64>().sqrt();
+                Ok(self.point(x, q2s, n, end.iterations))
             }
-            let fresh = lu.is_none();
-            let factors = lu.get_or_insert_with(|| {
-                let (x, q2s) = split(&y);
-                let jx = self.jacobian(&x, q2s);
-                let jq = self.q2s_derivative(&x, q2s);
-                let (_, ga) = self.amplitude_with_gradient(&x, q2s);
-                SmallLu::new(std::array::from_fn(|r| {
-                    std::array::from_fn(|c| match (r, c) {
-                        (6, c) => ga[c],
-                        (r, 6) => jq[r],
-                        (r, c) => jx[r][c],
-                    })
-                }))
-            });
-            let d = factors
-                .as_ref()
-                .map_or([f64::NAN; 7], |lu| lu.solve(g.map(|v| -v)));
-            if d.iter().any(|v| !v.is_finite()) {
-                if fresh {
-                    break;
-                }
-                lu = None;
-                continue;
-            }
-            let before = norm;
-            let mut t = 1.0;
-            let mut accepted = false;
-            for _ in 0..30 {
-                let trial: [f64; 7] = std::array::from_fn(|i| y[i] + t * d[i]);
-                if trial[4] > 0.0 && trial[5] > 0.0 {
-                    let (gt, nt) = eval(&trial);
-                    if nt.is_finite() && nt < norm * (1.0 - 1e-4 * t) {
-                        y = trial;
-                        g = gt;
-                        norm = nt;
-                        accepted = true;
-                        break;
-                    }
-                }
-                t *= 0.5;
-                if !fresh && t < 0.2 {
-                    break;
-                }
-            }
-            if !accepted {
-                if fresh {
-                    break;
-                }
-                lu = None;
-                continue;
-            }
-            if norm > 0.25 * before {
-                lu = None;
-            }
+            Err((_, end)) => Err(Error::NotConverged {
+                what: format!(
+                    "harmonic balance at stall-station amplitude {:.4} deg",
+                    amplitude_rad.to_degrees()
+                ),
+                iterations: end.iterations as u64,
+                residual: end.norm,
+            }),
         }
-        if norm < tol {
-            *warm = lu.flatten();
-            return finish(&y, max_iters);
-        }
-        Err(Error::NotConverged {
-            what: format!(
-                "harmonic balance at stall-station amplitude {:.4} deg",
-                amplitude_rad.to_degrees()
-            ),
-            iterations: max_iters as u64,
-            residual: norm,
-        })
     }
 
     /// Solves eqs 3.144-3.149 at amplitude `q2s` by damped Newton from `start`: converged when
@@ -403,84 +350,31 @@ impl FlutterModel {
         tol: f64,
         max_iters: usize,
     ) -> Result<HarmonicBalancePoint> {
-        let norm = |f: &[f64; 6]| f.iter().map(|v| v * v).sum::<f64>().sqrt();
-        let mut x = start;
-        let mut f = self.residual(&x, q2s);
-        let mut fn0 = norm(&f);
-        // Newton with the Jacobian kept while it still contracts the residual fast (a
-        // chord step costs one residual; a fresh dual Jacobian costs six).
-        let mut lu: Option<Option<SmallLu<6>>> = None;
-        for it in 0..max_iters {
-            if fn0 < tol && it > 0 {
-                return Ok(self.point(x, q2s, fn0, it));
-            }
-            let fresh = lu.is_none();
-            let factors = lu.get_or_insert_with(|| SmallLu::new(self.jacobian(&x, q2s)));
-            let dx = factors
-                .as_ref()
-                .map_or([f64::NAN; 6], |lu| lu.solve(f.map(|v| -v)));
-            if dx.iter().any(|v| !v.is_finite()) {
-                if !fresh {
-                    lu = None;
-                    continue;
-                }
-                return Err(Error::NotConverged {
-                    what: format!("harmonic balance at q2s = {q2s} (singular Jacobian)"),
-                    iterations: it as u64,
-                    residual: fn0,
-                });
-            }
-            // Backtracking on the residual norm.
-            let mut t = 1.0;
-            let mut accepted = false;
-            let before = fn0;
-            for _ in 0..30 {
-                let trial: [f64; 6] = std::array::from_fn(|i| x[i] + t * dx[i]);
-                if trial[4] > 0.0 && trial[5] > 0.0 {
-                    let ft = self.residual(&trial, q2s);
-                    let n = norm(&ft);
-                    if n.is_finite() && n < fn0 * (1.0 - 1e-4 * t) {
-                        x = trial;
-                        f = ft;
-                        fn0 = n;
-                        accepted = true;
-                        break;
+        let admissible = |x: &[f64; 6]| x[4] > 0.0 && x[5] > 0.0;
+        match chord_newton(
+            start,
+            |x| self.residual(x, q2s),
+            |x| self.jacobian(x, q2s),
+            admissible,
+            tol,
+            max_iters,
+            &mut None,
+        ) {
+            Ok(end) => Ok(self.point(end.y, q2s, end.norm, end.iterations)),
+            Err((why, end)) => Err(Error::NotConverged {
+                what: match why {
+                    NewtonFailure::Singular => {
+                        format!("harmonic balance at q2s = {q2s} (singular Jacobian)")
                     }
-                }
-                t *= 0.5;
-                if !fresh && t < 0.2 {
-                    // An old Jacobian that needs damping: refresh it instead.
-                    break;
-                }
-            }
-            if accepted && fn0 > 0.25 * before {
-                lu = None;
-            }
-            if !accepted {
-                if fn0 < tol {
-                    return Ok(self.point(x, q2s, fn0, it));
-                }
-                if !fresh {
-                    lu = None;
-                    continue;
-                }
-                return Err(Error::NotConverged {
-                    what: format!(
+                    NewtonFailure::NoDescent => format!(
                         "harmonic balance at q2s = {q2s} (no descent along the Newton step)"
                     ),
-                    iterations: it as u64,
-                    residual: fn0,
-                });
-            }
+                    NewtonFailure::Budget => format!("harmonic balance at q2s = {q2s}"),
+                },
+                iterations: end.iterations as u64,
+                residual: end.norm,
+            }),
         }
-        if fn0 < tol {
-            return Ok(self.point(x, q2s, fn0, max_iters));
-        }
-        Err(Error::NotConverged {
-            what: format!("harmonic balance at q2s = {q2s}"),
-            iterations: max_iters as u64,
-            residual: fn0,
-        })
     }
 
     fn point(

@@ -2,6 +2,7 @@
 //! adaptive Runge-Kutta integrator.
 
 pub mod dopri;
+pub mod newton;
 pub mod small_lu;
 
 use argmin::core::{CostFunction, Executor, State, TerminationReason, TerminationStatus};
