@@ -149,3 +149,49 @@ pub(crate) fn csv_with_header<'a>(
         .collect();
     Ok((reader, headers))
 }
+
+/// The record of a CSV row and its line, the row's read error naming `path` and the line.
+pub(crate) fn csv_record(
+    rec: std::result::Result<csv::StringRecord, csv::Error>,
+    path: &std::path::Path,
+) -> Result<(u64, csv::StringRecord)> {
+    let rec = rec.map_err(|e| {
+        data_error(
+            path,
+            e.position().map_or(0, |p| p.line()),
+            None,
+            e.to_string(),
+        )
+    })?;
+    Ok((rec.position().map_or(0, |p| p.line()), rec))
+}
+
+/// A numeric cell: `None` when empty, an error naming the file, line and column when it is
+/// not a finite number.
+pub(crate) fn csv_number(
+    text: &str,
+    path: &std::path::Path,
+    line: u64,
+    column: &str,
+) -> Result<Option<f64>> {
+    if text.is_empty() {
+        return Ok(None);
+    }
+    let x: f64 = text.parse().map_err(|_| {
+        data_error(
+            path,
+            line,
+            Some(column),
+            format!("`{text}` is not a number"),
+        )
+    })?;
+    if !x.is_finite() {
+        return Err(data_error(
+            path,
+            line,
+            Some(column),
+            format!("`{text}` is not a finite number"),
+        ));
+    }
+    Ok(Some(x))
+}

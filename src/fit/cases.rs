@@ -55,38 +55,18 @@ pub fn read_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
     let label_col = col("case").or_else(|| col("file"));
     let mut cases: Vec<FitCase> = Vec::new();
     for rec in reader.records() {
-        let rec = rec.map_err(|e| {
-            data_error(
-                path,
-                e.position().map_or(0, |p| p.line()),
-                None,
-                e.to_string(),
-            )
-        })?;
-        let line = rec.position().map_or(0, |p| p.line());
+        let (line, rec) = crate::error::csv_record(rec, path)?;
         let cell = |i: usize| -> Result<f64> {
             let name = required[i];
             let text = rec.get(idx[i]).unwrap_or("");
-            if text.is_empty() {
-                return Err(data_error(
+            crate::error::csv_number(text, path, line, name)?.ok_or_else(|| {
+                data_error(
                     path,
                     line,
                     Some(name),
                     "empty cell: every case needs all of α0, αv, k and the five harmonics".into(),
-                ));
-            }
-            let x: f64 = text.parse().map_err(|_| {
-                data_error(path, line, Some(name), format!("`{text}` is not a number"))
-            })?;
-            if !x.is_finite() {
-                return Err(data_error(
-                    path,
-                    line,
-                    Some(name),
-                    format!("`{text}` is not a finite number"),
-                ));
-            }
-            Ok(x)
+                )
+            })
         };
         let coefficient = rec.get(idx[0]).unwrap_or("").to_ascii_lowercase();
         if coefficient.is_empty() {

@@ -63,34 +63,13 @@ pub fn parse_manifest(text: &str, path: &Path) -> Result<Vec<LoopSpec>> {
     let base = path.parent().unwrap_or(Path::new("."));
     let mut out: Vec<LoopSpec> = Vec::new();
     for rec in reader.records() {
-        let rec = rec.map_err(|e| {
-            data_error(
-                path,
-                e.position().map_or(0, |p| p.line()),
-                None,
-                e.to_string(),
-            )
-        })?;
-        let line = rec.position().map_or(0, |p| p.line());
+        let (line, rec) = crate::error::csv_record(rec, path)?;
         let text = |i: usize| rec.get(i).unwrap_or("");
         let number = |i: Option<usize>, name: &str| -> Result<Option<f64>> {
-            let Some(i) = i else { return Ok(None) };
-            let t = text(i);
-            if t.is_empty() {
-                return Ok(None);
+            match i {
+                Some(i) => crate::error::csv_number(text(i), path, line, name),
+                None => Ok(None),
             }
-            let x: f64 = t.parse().map_err(|_| {
-                data_error(path, line, Some(name), format!("`{t}` is not a number"))
-            })?;
-            if !x.is_finite() {
-                return Err(data_error(
-                    path,
-                    line,
-                    Some(name),
-                    format!("`{t}` is not finite"),
-                ));
-            }
-            Ok(Some(x))
         };
         let required = |i: usize, name: &str| -> Result<f64> {
             number(Some(i), name)?
