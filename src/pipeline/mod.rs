@@ -201,34 +201,6 @@ fn measured_loops(specs: &[LoopSpec], cases: &[FitCase]) -> Result<Vec<MeasuredL
     Ok(out)
 }
 
-/// The fit cases as the fit command reads them back (`case,coefficient,alpha0_deg,...`).
-fn cases_table(cases: &[FitCase]) -> Table {
-    let mut t = Table::new(&[
-        "case",
-        "coefficient",
-        "alpha0_deg",
-        "alphav_deg",
-        "k",
-        "c0",
-        "s1",
-        "c1",
-        "s2",
-        "c2",
-    ]);
-    for c in cases {
-        let mut row = vec![
-            c.label.clone().into(),
-            c.coefficient.clone().into(),
-            c.alpha0_rad.to_degrees().into(),
-            c.alphav_rad.to_degrees().into(),
-            c.reduced_frequency.into(),
-        ];
-        row.extend(c.harmonics.to_array().map(Into::into));
-        t.push(row);
-    }
-    t
-}
-
 /// Prepends a `root_angle_deg` column to a table of one root angle.
 fn with_root_angle(root_deg: f64, t: Table) -> Table {
     let mut columns = vec!["root_angle_deg".to_string()];
@@ -290,7 +262,7 @@ pub fn run(
     }
     let (cases, loop_inputs) = harmonics_of(&specs)?;
     inputs.extend(loop_inputs);
-    stage.table("harmonics", &cases_table(&cases))?;
+    stage.table("harmonics", &report::fit::fit_cases_table(&cases))?;
 
     progress("fitting the ONERA model");
     let polar = match &settings.polar {

@@ -54,3 +54,31 @@ pub fn fit_summary_table(r: &Refit) -> Table {
     }
     t
 }
+
+/// The fit cases as the fit command reads them back (`case,coefficient,alpha0_deg,...`).
+pub fn fit_cases_table(cases: &[crate::fit::cases::FitCase]) -> Table {
+    let mut t = Table::new(&[
+        "case",
+        "coefficient",
+        "alpha0_deg",
+        "alphav_deg",
+        "k",
+        "c0",
+        "s1",
+        "c1",
+        "s2",
+        "c2",
+    ]);
+    for c in cases {
+        let mut row = vec![
+            c.label.clone().into(),
+            c.coefficient.clone().into(),
+            c.alpha0_rad.to_degrees().into(),
+            c.alphav_rad.to_degrees().into(),
+            c.reduced_frequency.into(),
+        ];
+        row.extend(c.harmonics.to_array().map(Into::into));
+        t.push(row);
+    }
+    t
+}
