@@ -321,3 +321,55 @@ fn an_irregular_motion_is_reported_as_not_periodic() {
     assert_eq!(r.settlement, Settlement::NotPeriodic, "{r:?}");
     assert!(r.period_spread > 0.5, "{r:?}");
 }
+
+#[test]
+fn a_low_speed_torsion_onset_of_the_harm7d1_set_is_confirmed_in_time() {
+    // With the HARM7d1 constants at θR = 15 deg the stall feeds the torsion mode already at
+    // walking speed: the harmonic balance's first sign change of the required damping along
+    // the static path puts the 1-deg onset near 1.9 m/s, near the 24.6 Hz torsion frequency.
+    // The time domain, an independent solution of the same model, must agree: a 0.3 deg
+    // disturbance decays at 1.5 m/s and grows at 2.5 m/s, at a frequency within 5 % of the
+    // harmonic balance's.
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let aero = FitTable::from_path(&root.join("fits/chen1993-harm7d1.toml"))
+        .unwrap()
+        .model();
+    let wing = Wing::chen1993();
+    let tr = 15f64.to_radians();
+    let onset = stallfit::flutter::branches::flutter_onset(
+        &wing,
+        aero,
+        tr,
+        1.0,
+        &BranchSettings::default(),
+    )
+    .unwrap();
+    assert!(
+        onset.point.speed_mps > 1.5 && onset.point.speed_mps < 2.5,
+        "{onset:?}"
+    );
+    let settings = SimulationSettings {
+        max_cycles: 300.0,
+        ..SimulationSettings::default()
+    };
+    let run = |speed: f64| {
+        simulate_wing(
+            &wing,
+            aero,
+            tr,
+            speed,
+            Start::Rest {
+                disturbance_deg: 0.3,
+            },
+            &settings,
+            None,
+        )
+        .unwrap()
+    };
+    let below = run(1.5);
+    assert_eq!(below.settlement, Settlement::Decaying, "{below:?}");
+    let above = run(2.5);
+    assert_eq!(above.settlement, Settlement::Growing, "{above:?}");
+    let df = (above.frequency_hz - onset.point.frequency_hz).abs() / onset.point.frequency_hz;
+    assert!(df < 0.05, "{above:?} vs {onset:?}");
+}

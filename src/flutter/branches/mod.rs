@@ -3,12 +3,14 @@
 //! by pseudo-arclength, and the flutter boundary against root angle.
 
 mod continuation;
+mod damping;
 mod onset;
 mod statics;
 
 pub use continuation::{
     arclength_branch, limit_cycle_at_speed, limit_cycle_branch, limit_cycle_branch_of,
 };
+pub use damping::{damped_cycle, damping_path, DampedCycle};
 pub use onset::{
     flutter_boundary, flutter_boundary_of, flutter_onset, flutter_onset_of, BranchFamily,
 };

@@ -1,9 +1,10 @@
 //! The onset of each solution family on the static path, and the boundary against root angle.
 
+use super::damping::damping_path;
 use super::*;
 use crate::aero::AirfoilModel;
 use crate::error::{invalid, Error, Result};
-use crate::flutter::harmonic_balance::FlutterModel;
+use crate::flutter::harmonic_balance::{linear_hbm_flutter, FlutterModel, HarmonicBalancePoint};
 use crate::structure::Wing;
 
 /// The two families of solutions of eqs 3.144-3.149 (ERRATA.md): torsion-dominated limit
@@ -61,10 +62,11 @@ pub fn flutter_onset(
 }
 
 /// The limit cycle of the given family and stall-station amplitude `amplitude_deg` at the
-/// lowest speed whose mean deflection lies on the static equilibrium reached from low speed:
-/// Newton from seeds along the static path (mean deflections from the statics; for the
-/// torsion family the oscillating part from the linear flutter mode, for the bending family
-/// bending-dominated motions near the bending frequency), then the amplitude set exactly.
+/// lowest speed whose mean deflection lies on the static equilibrium reached from low speed.
+/// For the torsion family, the first speed where the cycle's required structural damping
+/// changes sign along the static path ([`damping_path`]), then Newton there; failing that
+/// (and for the bending family), Newton from seeds along the static path (see
+/// `onset_by_seeds`). Finally the stall-station amplitude is set exactly.
 pub fn flutter_onset_of(
     wing: &Wing,
     aero: AirfoilModel,
@@ -73,7 +75,6 @@ pub fn flutter_onset_of(
     wanted: BranchFamily,
     settings: &BranchSettings,
 ) -> Result<LimitCyclePoint> {
-    use crate::flutter::harmonic_balance::linear_hbm_flutter;
     if !(amplitude_deg.is_finite() && amplitude_deg > 0.0) {
         return Err(invalid("amplitude_deg", amplitude_deg, "must be positive"));
     }
@@ -84,63 +85,21 @@ pub fn flutter_onset_of(
     // The static path as far as it exists (it may end where the equilibrium is lost).
     let path = static_path(wing, aero, root_angle_rad, &speeds)?.0;
     let q2s = amplitude_deg.to_radians() / (0.5 * model.modes_at_stall.1);
-    let b = model.semichord;
-    // Oscillating parts of the seeds at a static point of speed U: (q1s, q1c, k).
-    let shapes: Vec<(f64, f64, f64)> = match wanted {
-        BranchFamily::Torsion => {
-            let lin = linear_hbm_flutter(wing, aero)?;
-            let mode = (lin.x[2] / lin.q2s, lin.x[3] / lin.q2s);
-            vec![(mode.0, mode.1, lin.x[5])]
-        }
-        BranchFamily::Bending => {
-            // k is set per speed from the bending frequency below (marked by a negative k).
-            let mut v = Vec::new();
-            for q1 in [2.0, 8.0, -2.0, -8.0] {
-                for kf in [0.7, 1.0, 1.3] {
-                    v.push((q1, q1, -kf));
-                }
-            }
-            v
-        }
+    let valid = |p: &HarmonicBalancePoint| {
+        let on_static = static_q2o(&path, p.speed_mps)
+            .is_some_and(|q| (p.x[1] - q).abs() <= 0.05 * q.abs() + 0.01);
+        family(p) == wanted.name() && on_static
     };
-    let q2s_seed = match wanted {
-        BranchFamily::Torsion => q2s,
-        BranchFamily::Bending => 0.3 * q2s,
+    // The torsion family: the first speed on the static path where the cycle stops needing
+    // damping, then Newton from there; the seeds below when that finds nothing valid.
+    let by_damping = match wanted {
+        BranchFamily::Torsion => onset_by_damping(&model, &path, q2s, settings).filter(valid),
+        BranchFamily::Bending => None,
     };
-    let wh = wing.bending_frequency_rad_s();
-    // Newton from every fourth point of the static path (every 2 m/s).
-    use rayon::prelude::*;
-    let seeds: Vec<&StaticPoint> = path.iter().step_by(4).collect();
-    let solve_seed = |s: &&StaticPoint| {
-        let ka = model.omega_alpha * b / s.speed_mps;
-        shapes.iter().find_map(|&(m1, m2, k)| {
-            let k = if k < 0.0 {
-                -k * wh * b / s.speed_mps
-            } else {
-                k
-            };
-            let x0 = [s.q1o, s.q2o, m1 * q2s_seed, m2 * q2s_seed, ka, k];
-            let p = model.solve(x0, q2s_seed, settings.tolerance, 20).ok()?;
-            let on_static = static_q2o(&path, p.speed_mps)
-                .is_some_and(|q| (p.x[1] - q).abs() <= 0.05 * q.abs() + 0.01);
-            (family(&p) == wanted.name() && on_static).then_some(p)
-        })
+    let best = match by_damping {
+        Some(p) => Some(p),
+        None => onset_by_seeds(wing, &model, &path, q2s, wanted, &valid, settings)?,
     };
-    // Seeds in increasing speed, a few at a time in parallel; once a valid cycle is found,
-    // seeds more than 4 m/s above it are not tried (a seed converges to a cycle near its
-    // own speed). The lowest-speed cycle wins, ties by seed order.
-    let mut best: Option<crate::flutter::harmonic_balance::HarmonicBalancePoint> = None;
-    for chunk in seeds.chunks(4) {
-        if best.is_some_and(|p| chunk[0].speed_mps > p.speed_mps + 4.0) {
-            break;
-        }
-        let found: Vec<_> = chunk.par_iter().map(solve_seed).collect();
-        for p in found.into_iter().flatten() {
-            if best.is_none_or(|b| p.speed_mps < b.speed_mps - 1e-9) {
-                best = Some(p);
-            }
-        }
-    }
     let mut p = best.ok_or_else(|| Error::NotFound {
         what: format!(
             "{} limit cycle of {amplitude_deg} deg at root angle {:.2} deg",
@@ -178,6 +137,103 @@ pub fn flutter_onset_of(
         point: p,
         family: family(&p),
     })
+}
+
+/// The torsion cycle at the first change of sign of the required damping along the static
+/// path (speeds every 2 m/s): Newton with `kα` free from the state interpolated to the zero
+/// of `g`, else from either end of the bracket. `None` when the path finds no sign change or
+/// Newton fails.
+fn onset_by_damping(
+    model: &FlutterModel,
+    path: &[StaticPoint],
+    q2s: f64,
+    settings: &BranchSettings,
+) -> Option<HarmonicBalancePoint> {
+    let speeds: Vec<f64> = path.iter().step_by(4).map(|p| p.speed_mps).collect();
+    let cycles = damping_path(model, q2s, &speeds).ok()?;
+    let [lo, hi] = *cycles.last_chunk::<2>()?;
+    if lo.damping().signum() == hi.damping().signum() {
+        return None;
+    }
+    let t = lo.damping() / (lo.damping() - hi.damping());
+    let (xl, xh) = (lo.unknowns(model), hi.unknowns(model));
+    let speed = lo.speed_mps + t * (hi.speed_mps - lo.speed_mps);
+    let mut x: [f64; 6] = std::array::from_fn(|i| xl[i] + t * (xh[i] - xl[i]));
+    x[4] = model.omega_alpha * model.semichord / speed;
+    [x, xl, xh]
+        .into_iter()
+        .find_map(|x0| model.solve(x0, q2s, settings.tolerance, 20).ok())
+}
+
+/// The cycle of the family at the lowest speed found by Newton from seeds along the static
+/// path (mean deflections from the statics; for the torsion family the oscillating part
+/// from the linear flutter mode, for the bending family bending-dominated motions near the
+/// bending frequency).
+fn onset_by_seeds(
+    wing: &Wing,
+    model: &FlutterModel,
+    path: &[StaticPoint],
+    q2s: f64,
+    wanted: BranchFamily,
+    valid: &(dyn Fn(&HarmonicBalancePoint) -> bool + Sync),
+    settings: &BranchSettings,
+) -> Result<Option<HarmonicBalancePoint>> {
+    let b = model.semichord;
+    // Oscillating parts of the seeds at a static point of speed U: (q1s, q1c, k).
+    let shapes: Vec<(f64, f64, f64)> = match wanted {
+        BranchFamily::Torsion => {
+            let lin = linear_hbm_flutter(wing, model.aero)?;
+            let mode = (lin.x[2] / lin.q2s, lin.x[3] / lin.q2s);
+            vec![(mode.0, mode.1, lin.x[5])]
+        }
+        BranchFamily::Bending => {
+            // k is set per speed from the bending frequency below (marked by a negative k).
+            let mut v = Vec::new();
+            for q1 in [2.0, 8.0, -2.0, -8.0] {
+                for kf in [0.7, 1.0, 1.3] {
+                    v.push((q1, q1, -kf));
+                }
+            }
+            v
+        }
+    };
+    let q2s_seed = match wanted {
+        BranchFamily::Torsion => q2s,
+        BranchFamily::Bending => 0.3 * q2s,
+    };
+    let wh = wing.bending_frequency_rad_s();
+    // Newton from every fourth point of the static path (every 2 m/s).
+    use rayon::prelude::*;
+    let seeds: Vec<&StaticPoint> = path.iter().step_by(4).collect();
+    let solve_seed = |s: &&StaticPoint| {
+        let ka = model.omega_alpha * b / s.speed_mps;
+        shapes.iter().find_map(|&(m1, m2, k)| {
+            let k = if k < 0.0 {
+                -k * wh * b / s.speed_mps
+            } else {
+                k
+            };
+            let x0 = [s.q1o, s.q2o, m1 * q2s_seed, m2 * q2s_seed, ka, k];
+            let p = model.solve(x0, q2s_seed, settings.tolerance, 20).ok()?;
+            valid(&p).then_some(p)
+        })
+    };
+    // Seeds in increasing speed, a few at a time in parallel; once a valid cycle is found,
+    // seeds more than 4 m/s above it are not tried (a seed converges to a cycle near its
+    // own speed). The lowest-speed cycle wins, ties by seed order.
+    let mut best: Option<HarmonicBalancePoint> = None;
+    for chunk in seeds.chunks(4) {
+        if best.is_some_and(|p| chunk[0].speed_mps > p.speed_mps + 4.0) {
+            break;
+        }
+        let found: Vec<_> = chunk.par_iter().map(solve_seed).collect();
+        for p in found.into_iter().flatten() {
+            if best.is_none_or(|b| p.speed_mps < b.speed_mps - 1e-9) {
+                best = Some(p);
+            }
+        }
+    }
+    Ok(best)
 }
 
 /// The flutter boundary of the torsion family (see [`flutter_boundary_of`]).
