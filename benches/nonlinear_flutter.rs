@@ -5,7 +5,8 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use stallfit::aero::FitTable;
 use stallfit::flutter::branches::{
-    flutter_boundary, flutter_onset, limit_cycle_branch, BranchSettings,
+    flutter_boundary, flutter_onset, limit_cycle_branch, root_angle_branch, BranchFamily,
+    BranchSettings,
 };
 use stallfit::flutter::harmonic_balance::FlutterModel;
 use stallfit::structure::Wing;
@@ -33,6 +34,25 @@ fn nonlinear(c: &mut Criterion) {
     let angles: Vec<f64> = (0..=60).map(|i| (0.25 * i as f64).to_radians()).collect();
     group.bench_function("boundary_61_root_angles", |b| {
         b.iter(|| flutter_boundary(&wing, aero, &angles, 1.0, &s))
+    });
+    // The same cycle followed from 1 to 15 deg in steps of 0.25 deg (57 angles) by
+    // pseudo-arclength continuation in root angle, onset at 1 deg included.
+    group.bench_function("root_angle_continuation_57_angles", |b| {
+        b.iter(|| {
+            root_angle_branch(
+                &wing,
+                aero,
+                1.0,
+                stallfit::flutter::branches::RootAngleGrid {
+                    from_rad: 1f64.to_radians(),
+                    to_rad: 15f64.to_radians(),
+                    step_rad: 0.25f64.to_radians(),
+                },
+                BranchFamily::Torsion,
+                &s,
+            )
+            .unwrap()
+        })
     });
     group.finish();
 }

@@ -138,6 +138,7 @@ fn run(cli: Cli) -> Result<()> {
                     root_angles_deg,
                     amplitude_deg,
                     family,
+                    continuation,
                     output,
                 },
         } => {
@@ -148,6 +149,33 @@ fn run(cli: Cli) -> Result<()> {
                 .map(f64::to_radians)
                 .collect();
             let mut points = Vec::new();
+            if continuation {
+                let (from, to) = (angles[0], angles[angles.len() - 1]);
+                let step = if angles.len() > 1 {
+                    angles[1] - angles[0]
+                } else {
+                    1f64.to_radians()
+                };
+                for family in family.families() {
+                    let (branch, end) = stallfit::flutter::branches::root_angle_branch(
+                        &wing,
+                        fit.model(),
+                        amplitude_deg,
+                        stallfit::flutter::branches::RootAngleGrid {
+                            from_rad: from,
+                            to_rad: to,
+                            step_rad: step,
+                        },
+                        family,
+                        &Default::default(),
+                    )?;
+                    if let Some(e) = end {
+                        eprintln!("{} family: {e}", family.name());
+                    }
+                    points.extend(branch.into_iter().map(|p| (p.root_angle_rad, p.cycle)));
+                }
+                return emit(&report::tables::boundary_table(&points), &output);
+            }
             for family in family.families() {
                 let results = stallfit::flutter::branches::flutter_boundary_of(
                     &wing,

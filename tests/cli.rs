@@ -486,3 +486,37 @@ fn pipeline_runs_on_the_bundled_loops_and_keeps_an_earlier_report() {
     let forced = stallfit(&["pipeline", "--out-dir", "report", "--force"], dir.path());
     assert!(forced.status.success(), "{}", stderr(&forced));
 }
+
+#[test]
+fn boundary_by_search_and_by_continuation_agree_through_the_binary() {
+    // The contract columns, and the same cycles at 1, 8 and 15 deg whether each angle is
+    // searched on its own or the 1-deg cycle is followed in root angle (within 1e-6).
+    let dir = tempfile::tempdir().unwrap();
+    let rows = |extra: &[&str]| -> Vec<Vec<String>> {
+        let mut args = vec!["flutter", "boundary", "--root-angles-deg", "1:15:7"];
+        args.extend_from_slice(extra);
+        let o = stallfit(&args, dir.path());
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = stdout(&o);
+        let mut lines = text.lines();
+        assert_eq!(
+            lines.next().unwrap(),
+            "root_angle_deg,branch,speed_mps,frequency_hz,mean_angle_deg"
+        );
+        lines
+            .map(|l| l.split(',').map(str::to_string).collect())
+            .collect()
+    };
+    let search = rows(&[]);
+    let followed = rows(&["--continuation"]);
+    assert_eq!(search.len(), 3);
+    assert_eq!(followed.len(), 3);
+    for (a, b) in search.iter().zip(&followed) {
+        assert_eq!(a[1], "torsion");
+        assert_eq!(a[1], b[1]);
+        for c in [0, 2, 3, 4] {
+            let (x, y): (f64, f64) = (a[c].parse().unwrap(), b[c].parse().unwrap());
+            assert!((x - y).abs() <= 1e-6 * x.abs().max(1.0), "{a:?} {b:?}");
+        }
+    }
+}

@@ -295,3 +295,95 @@ fn the_bending_family_lives_in_deep_stall_near_3_hz() {
     let none = flutter_onset_of(&w, a, 0.0, 1.0, BranchFamily::Bending, &s).unwrap_err();
     assert!(none.to_string().contains("bending limit cycle"), "{none}");
 }
+
+#[test]
+fn continuation_in_root_angle_meets_the_boundary_on_its_grid() {
+    // Pseudo-arclength continuation in root angle from the 1-deg onset at θR = 1 deg must
+    // land, at every grid angle up to 15 deg, on the cycle the per-angle onset search finds
+    // there (two independent routes to the same solution of eqs 3.144-3.149: within 1e-6
+    // relative), with the Chapter 4 trend (speed falls, frequency rises) along the way.
+    let (w, a, s) = setup();
+    let (branch, end) = stallfit::flutter::branches::root_angle_branch(
+        &w,
+        a,
+        1.0,
+        stallfit::flutter::branches::RootAngleGrid {
+            from_rad: 1f64.to_radians(),
+            to_rad: 15f64.to_radians(),
+            step_rad: 1f64.to_radians(),
+        },
+        stallfit::flutter::branches::BranchFamily::Torsion,
+        &s,
+    )
+    .unwrap();
+    assert!(end.is_none(), "{end:?}");
+    assert_eq!(branch.len(), 15);
+    for (i, p) in branch.iter().enumerate() {
+        let theta = (1.0 + i as f64).to_radians();
+        assert!((p.root_angle_rad - theta).abs() < 1e-12);
+        let q = p.cycle.point;
+        assert!(
+            q.residual < 1e-9 && (q.amplitude_deg - 1.0).abs() < 1e-6,
+            "{q:?}"
+        );
+        let onset = flutter_onset(&w, a, theta, 1.0, &s).unwrap().point;
+        assert!(
+            (q.speed_mps - onset.speed_mps).abs() < 1e-6 * onset.speed_mps
+                && (q.frequency_hz - onset.frequency_hz).abs() < 1e-6 * onset.frequency_hz,
+            "{} deg: {q:?} vs {onset:?}",
+            i + 1
+        );
+    }
+    for p in branch.windows(2) {
+        assert!(p[1].cycle.point.speed_mps < p[0].cycle.point.speed_mps);
+        assert!(p[1].cycle.point.frequency_hz > p[0].cycle.point.frequency_hz);
+    }
+}
+
+#[test]
+fn continuation_in_root_angle_passes_a_turning_point() {
+    // With the HARM7d1 constants the 1-deg torsion cycle followed from θR = 1 deg reaches a
+    // largest root angle between 4 and 5 deg and turns back at higher speed: the grid angle
+    // 4 deg is met twice, by two distinct converged cycles of the same amplitude, the second
+    // faster (from there on the speed grows along the branch).
+    let (w, _, s) = setup();
+    let harm = FitTable::from_toml_str(stallfit::aero::CHEN1993_HARM7D1, std::path::Path::new("h"))
+        .unwrap()
+        .model();
+    let (branch, _) = stallfit::flutter::branches::root_angle_branch(
+        &w,
+        harm,
+        1.0,
+        stallfit::flutter::branches::RootAngleGrid {
+            from_rad: 1f64.to_radians(),
+            to_rad: 10f64.to_radians(),
+            step_rad: 1f64.to_radians(),
+        },
+        stallfit::flutter::branches::BranchFamily::Torsion,
+        &s,
+    )
+    .unwrap();
+    let degs: Vec<f64> = branch
+        .iter()
+        .map(|p| p.root_angle_rad.to_degrees())
+        .collect();
+    let at4: Vec<_> = branch
+        .iter()
+        .filter(|p| (p.root_angle_rad.to_degrees() - 4.0).abs() < 1e-9)
+        .map(|p| p.cycle.point)
+        .collect();
+    assert_eq!(at4.len(), 2, "{degs:?}");
+    assert!(degs.iter().all(|&d| d < 5.0), "{degs:?}");
+    assert!(at4[1].speed_mps > at4[0].speed_mps + 1.0, "{at4:?}");
+    for p in &branch {
+        assert!(p.cycle.point.residual < 1e-9);
+        assert!((p.cycle.point.amplitude_deg - 1.0).abs() < 1e-6);
+    }
+    let turn = degs.iter().position(|&d| (d - 4.0).abs() < 1e-9).unwrap();
+    for p in branch[turn..].windows(2) {
+        assert!(
+            p[1].cycle.point.speed_mps > p[0].cycle.point.speed_mps,
+            "{degs:?}"
+        );
+    }
+}

@@ -87,6 +87,11 @@ pub enum FlutterCommand {
         /// Solution families: torsion, bending or both (one row per family and angle).
         #[arg(long, value_enum, default_value = "torsion")]
         family: BoundaryFamilyArg,
+        /// Follow each family's cycle from its onset at the first angle by pseudo-arclength
+        /// continuation in root angle, through turning points (an angle passed twice gets two
+        /// rows), instead of searching for the lowest-speed cycle at every angle.
+        #[arg(long)]
+        continuation: bool,
         #[command(flatten)]
         output: Output,
     },

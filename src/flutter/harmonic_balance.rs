@@ -114,13 +114,18 @@ impl FlutterModel {
     /// Residuals of eqs 3.144-3.149 (left minus right side), with the cubic-stiffness terms
     /// F.7-F.9, at `x = (q1o, q2o, q1s, q1c, kα, k)` and torsion amplitude `q2s`, `q2c = 0`.
     pub fn residual<T: Scalar>(&self, x: &[T; 6], q2s: T) -> [T; 6] {
+        self.residual_at_root_angle(x, q2s, T::from(self.root_angle_rad))
+    }
+
+    /// [`FlutterModel::residual`] with the root angle `θR` (radians) given in place of the
+    /// model's own: the form continuation in root angle differentiates.
+    pub fn residual_at_root_angle<T: Scalar>(&self, x: &[T; 6], q2s: T, theta_r: T) -> [T; 6] {
         let c = |v: f64| T::from(v);
         let [q1o, q2o, q1s, q1c, ka, k] = *x;
         let q2c = c(0.0);
         let [i1, i2, i3, i4, i5] = self.integrals.map(c);
         let (ph, pa) = (c(self.modes_at_stall.0), c(self.modes_at_stall.1));
         let aero = self.aero.to_scalar::<T>();
-        let theta_r = c(self.root_angle_rad);
         let zero = c(0.0);
         // Linear air loads of unit modal motions (φ = 1): bending moves the quarter chord by
         // b q1; torsion pitches by q2/2 and moves the quarter chord by b q2/4 (eqs 3.110-3.111).
@@ -235,6 +240,17 @@ impl FlutterModel {
         j
     }
 
+    /// `∂F/∂θR`: the residual's derivative with respect to the root angle (radians).
+    pub fn root_angle_derivative(&self, x: &[f64; 6], q2s: f64) -> [f64; 6] {
+        let xd = x.map(Dual64::from);
+        self.residual_at_root_angle(
+            &xd,
+            Dual64::from(q2s),
+            Dual64::from(self.root_angle_rad).derivative(),
+        )
+        .map(|f| f.eps)
+    }
+
     /// `∂F/∂q̃2s`: the residual's derivative with respect to the torsion amplitude.
     pub fn q2s_derivative(&self, x: &[f64; 6], q2s: f64) -> [f64; 6] {
         let xd = x.map(Dual64::from);
@@ -244,7 +260,7 @@ impl FlutterModel {
 
     /// The stall-station angle amplitude `αv` (radians) of `(x, q̃2s)` and its gradient with
     /// respect to `(x, q̃2s)` (eqs 3.129-3.131).
-    fn amplitude_with_gradient(&self, x: &[f64; 6], q2s: f64) -> (f64, [f64; 7]) {
+    pub(crate) fn amplitude_with_gradient(&self, x: &[f64; 6], q2s: f64) -> (f64, [f64; 7]) {
         let (ph, pa) = self.modes_at_stall;
         let [_, _, q1s, q1c, _, k] = *x;
         let a_s = 0.5 * pa * q2s + ph * k * q1c;

@@ -5,6 +5,7 @@
 mod continuation;
 mod damping;
 mod onset;
+mod root_angle;
 mod statics;
 
 pub use continuation::{
@@ -14,6 +15,7 @@ pub use damping::{damped_cycle, damping_path, DampedCycle};
 pub use onset::{
     flutter_boundary, flutter_boundary_of, flutter_onset, flutter_onset_of, BranchFamily,
 };
+pub use root_angle::{root_angle_branch, RootAngleGrid, RootAnglePoint};
 pub use statics::{static_path, statics, StaticPoint};
 
 use serde::Serialize;

@@ -1,0 +1,269 @@
+//! Following a limit cycle of fixed stall-station amplitude in root angle: pseudo-arclength
+//! continuation in `(x, q̃2s, θR)`, through turning points in the root angle.
+
+use super::*;
+use crate::aero::AirfoilModel;
+use crate::error::{invalid, Error, Result};
+use crate::flutter::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
+use crate::numeric::newton::chord_newton;
+use crate::structure::Wing;
+
+/// A point of a branch followed in root angle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RootAnglePoint {
+    /// Root angle of attack `θR`, radians.
+    pub root_angle_rad: f64,
+    /// The limit cycle there (its stall-station amplitude is the branch's).
+    pub cycle: LimitCyclePoint,
+}
+
+/// Root angles from `from_rad` towards `to_rad` on the grid `from_rad + i step_rad` (radians).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RootAngleGrid {
+    /// First root angle, radians.
+    pub from_rad: f64,
+    /// Last root angle, radians (below `from_rad` to go down).
+    pub to_rad: f64,
+    /// Grid step, radians (positive).
+    pub step_rad: f64,
+}
+
+/// The limit cycle of stall-station amplitude `amplitude_deg` followed in root angle from
+/// its onset at `from_rad` (see [`flutter_onset_of`]) towards `to_rad`, reported on the grid
+/// `from_rad + i step_rad` (a grid angle the branch passes twice, across a turning point,
+/// gets two points). One plain step in the root angle, then pseudo-arclength continuation in
+/// `z = (q̃1o, q̃2o, q̃1s, q̃1c, kα, k, q̃2s, θR)` on eqs 3.144-3.149 with the amplitude
+/// equation: secant predictor, corrector Newton with the exact Jacobian (`∂F/∂θR` by dual
+/// numbers), each step at most one grid step in the root angle and halved up to six times at
+/// sharp turns; the grid points are solved exactly (αv given) from the secant between the
+/// continuation points around them.
+///
+/// Stops when the branch passes `to_rad`, turns back past `from_rad`, leaves the speeds up
+/// to `settings.max_speed_mps`, or after `64 |to - from| / step` steps. Unlike
+/// [`flutter_boundary_of`], which searches for the lowest-speed cycle at every root angle,
+/// this keeps to one branch: where a lower branch appears, the two part. Returns the points
+/// and, when a step failed, the error that ended the branch (naming the last good point).
+pub fn root_angle_branch(
+    wing: &Wing,
+    aero: AirfoilModel,
+    amplitude_deg: f64,
+    grid: RootAngleGrid,
+    wanted: BranchFamily,
+    settings: &BranchSettings,
+) -> Result<(Vec<RootAnglePoint>, Option<Error>)> {
+    let RootAngleGrid {
+        from_rad,
+        to_rad,
+        step_rad,
+    } = grid;
+    if !(step_rad.is_finite() && step_rad > 0.0) {
+        return Err(invalid("root angle step", step_rad, "must be positive"));
+    }
+    crate::error::finite("root angle", to_rad)?;
+    let direction = (to_rad - from_rad).signum();
+    let onset = flutter_onset_of(wing, aero, from_rad, amplitude_deg, wanted, settings)?;
+    let mut out = vec![RootAnglePoint {
+        root_angle_rad: from_rad,
+        cycle: onset,
+    }];
+    if (to_rad - from_rad).abs() < 1e-15 {
+        return Ok((out, None));
+    }
+    let amplitude_rad = amplitude_deg.to_radians();
+    let base = FlutterModel::new(wing, aero, from_rad)?;
+    let at = |theta: f64| {
+        let mut m = base.clone();
+        m.root_angle_rad = theta;
+        m
+    };
+    let exact_at = |theta: f64, x: [f64; 6], q2s: f64| {
+        at(theta)
+            .solve_at_amplitude(x, q2s, amplitude_rad, settings.tolerance, 40)
+            .map(|p| RootAnglePoint {
+                root_angle_rad: theta,
+                cycle: labelled(p),
+            })
+    };
+    // The second point: the next grid angle, by a plain step (a shorter one if need be).
+    let mut step = direction * step_rad;
+    let second = loop {
+        let p = onset.point;
+        match exact_at(from_rad + step, p.x, p.q2s) {
+            Ok(q) => break q,
+            Err(e) if step.abs() < step_rad / 32.0 => {
+                let end = continuation_error(&out, e);
+                return Ok((out, Some(end)));
+            }
+            Err(_) => step *= 0.5,
+        }
+    };
+    let pack = |q: &RootAnglePoint| -> [f64; 8] {
+        let p = q.cycle.point;
+        std::array::from_fn(|i| match i {
+            0..=5 => p.x[i],
+            6 => p.q2s,
+            _ => q.root_angle_rad,
+        })
+    };
+    let grid_angle = |i: i64| from_rad + direction * step_rad * i as f64;
+    let mut prev = pack(&out[0]);
+    let mut cur = pack(&second);
+    if (second.root_angle_rad - grid_angle(1)).abs() < 1e-12 {
+        out.push(second);
+    }
+    let ds_max = 4.0 * norm(&std::array::from_fn::<f64, 8, _>(|i| cur[i] - prev[i]));
+    let mut ds = ds_max / 4.0;
+    let mut halvings = 0;
+    let budget = (64.0 * (to_rad - from_rad).abs() / step_rad).ceil() as usize + 8;
+    let speed_of = |z: &[f64; 8]| base.omega_alpha * base.semichord / z[4];
+    for _ in 0..budget {
+        let along = (cur[7] - from_rad) * direction;
+        if along >= (to_rad - from_rad).abs() - 1e-12
+            || along < -step_rad
+            || speed_of(&cur) > settings.max_speed_mps
+        {
+            break;
+        }
+        let d: [f64; 8] = std::array::from_fn(|i| cur[i] - prev[i]);
+        let n = norm(&d);
+        let t: [f64; 8] = d.map(|v| v / n);
+        // At most one grid step in the root angle per step.
+        let ds_here = ds.min(step_rad / t[7].abs().max(1e-300));
+        let pred: [f64; 8] = std::array::from_fn(|i| cur[i] + ds_here * t[i]);
+        let z = match arclength_corrector(&at, pred, &t, amplitude_rad, settings.tolerance) {
+            Ok(z) => z,
+            Err(e) if halvings >= 6 => {
+                let end = continuation_error(&out, e);
+                return Ok((out, Some(end)));
+            }
+            Err(_) => {
+                halvings += 1;
+                ds = ds_here * 0.5;
+                continue;
+            }
+        };
+        // The grid angles this step crossed, in the order met.
+        let (a, b) = (
+            (cur[7] - from_rad) * direction,
+            (z[7] - from_rad) * direction,
+        );
+        let i_of = |s: f64| s / step_rad;
+        let mut crossed: Vec<i64> = if b > a {
+            ((i_of(a).floor() as i64 + 1)..=(i_of(b).floor() as i64)).collect()
+        } else {
+            ((i_of(b).ceil() as i64)..=(i_of(a).ceil() as i64 - 1))
+                .rev()
+                .collect()
+        };
+        crossed.retain(|&i| i >= 0 && grid_angle(i) * direction <= to_rad * direction + 1e-12);
+        for i in crossed {
+            let theta = grid_angle(i);
+            let w = (theta - cur[7]) / (z[7] - cur[7]);
+            let y: [f64; 8] = std::array::from_fn(|j| cur[j] + w * (z[j] - cur[j]));
+            match exact_at(theta, std::array::from_fn(|j| y[j]), y[6]) {
+                Ok(q) => out.push(q),
+                Err(e) => {
+                    let end = continuation_error(&out, e);
+                    return Ok((out, Some(end)));
+                }
+            }
+        }
+        prev = cur;
+        cur = z;
+        if halvings > 0 {
+            halvings -= 1;
+        }
+        ds = (2.0 * ds_here).min(ds_max);
+    }
+    Ok((out, None))
+}
+
+fn norm<const N: usize>(v: &[f64; N]) -> f64 {
+    v.iter().map(|a| a * a).sum::<f64>().sqrt()
+}
+
+fn labelled(point: HarmonicBalancePoint) -> LimitCyclePoint {
+    LimitCyclePoint {
+        point,
+        family: family(&point),
+    }
+}
+
+/// Newton on `F(x, q̃2s; θR) = 0`, `αv(x, q̃2s) = amplitude`, `t · (z - pred) = 0` from `pred`.
+fn arclength_corrector(
+    at: &impl Fn(f64) -> FlutterModel,
+    pred: [f64; 8],
+    t: &[f64; 8],
+    amplitude_rad: f64,
+    tol: f64,
+) -> Result<[f64; 8]> {
+    let split =
+        |z: &[f64; 8]| -> ([f64; 6], f64, f64) { (std::array::from_fn(|i| z[i]), z[6], z[7]) };
+    let residual = |z: &[f64; 8]| -> [f64; 8] {
+        let (x, q2s, theta) = split(z);
+        let m = at(theta);
+        let f = m.residual(&x, q2s);
+        let (amp, _) = m.amplitude_with_gradient(&x, q2s);
+        let along: f64 = (0..8).map(|i| t[i] * (z[i] - pred[i])).sum();
+        std::array::from_fn(|i| match i {
+            0..=5 => f[i],
+            6 => amp - amplitude_rad,
+            _ => along,
+        })
+    };
+    let jacobian = |z: &[f64; 8]| -> [[f64; 8]; 8] {
+        let (x, q2s, theta) = split(z);
+        let m = at(theta);
+        let jx = m.jacobian(&x, q2s);
+        let jq = m.q2s_derivative(&x, q2s);
+        let jt = m.root_angle_derivative(&x, q2s);
+        let (_, ga) = m.amplitude_with_gradient(&x, q2s);
+        std::array::from_fn(|r| {
+            std::array::from_fn(|c| match (r, c) {
+                (7, c) => t[c],
+                (6, 7) => 0.0,
+                (6, c) => ga[c],
+                (r, 6) => jq[r],
+                (r, 7) => jt[r],
+                (r, c) => jx[r][c],
+            })
+        })
+    };
+    chord_newton(
+        pred,
+        residual,
+        jacobian,
+        |z| z[4] > 0.0 && z[5] > 0.0,
+        tol,
+        30,
+        &mut None,
+    )
+    .map(|end| end.y)
+    .map_err(|(_, end)| Error::NotConverged {
+        what: "arclength step in root angle".into(),
+        iterations: end.iterations as u64,
+        residual: end.norm,
+    })
+}
+
+fn continuation_error(out: &[RootAnglePoint], e: Error) -> Error {
+    let last = out[out.len() - 1];
+    let (iterations, residual) = match e {
+        Error::NotConverged {
+            iterations,
+            residual,
+            ..
+        } => (iterations, residual),
+        _ => (0, f64::NAN),
+    };
+    Error::NotConverged {
+        what: format!(
+            "continuation in root angle beyond {:.3} deg (last good point {:.3} m/s, {:.3} Hz)",
+            last.root_angle_rad.to_degrees(),
+            last.cycle.point.speed_mps,
+            last.cycle.point.frequency_hz
+        ),
+        iterations,
+        residual,
+    }
+}
