@@ -24,7 +24,8 @@ fn theta_r_zero_reproduces_the_hbm_row_of_table1() {
 #[test]
 fn the_exact_jacobian_matches_central_differences() {
     // At stalled points (root angles 5-15 deg, amplitudes up to several degrees) the
-    // dual-number Jacobian equals central differences (h = 1e-7) to 1e-6 relative.
+    // dual-number Jacobian, and its root-angle column, equal central differences (h = 1e-7)
+    // to 1e-6 relative.
     let wing = Wing::chen1993();
     for (tr, x, q2s) in [
         (5.0, [0.3, 0.2, -0.01, 0.004, 0.5, 0.3], 0.05),
@@ -52,6 +53,21 @@ fn the_exact_jacobian_matches_central_differences() {
                     j[row][col]
                 );
             }
+        }
+        // The root-angle column that continuation in θR uses.
+        let jt = m.root_angle_derivative(&x, q2s);
+        let h = 1e-7;
+        let (mut up, mut dn) = (m.clone(), m.clone());
+        up.root_angle_rad += h;
+        dn.root_angle_rad -= h;
+        let (fu, fd) = (up.residual(&x, q2s), dn.residual(&x, q2s));
+        for row in 0..6 {
+            let fdiff = (fu[row] - fd[row]) / (2.0 * h);
+            assert!(
+                (jt[row] - fdiff).abs() < 1e-6 * (1.0 + fdiff.abs()),
+                "θR {tr}: d F{row} / d θR: {} vs {fdiff}",
+                jt[row]
+            );
         }
     }
 }
