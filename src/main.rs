@@ -176,22 +176,29 @@ fn run(cli: Cli) -> Result<()> {
                 }
                 return emit(&report::tables::boundary_table(&points), &output);
             }
-            for family in family.families() {
-                let results = stallfit::flutter::branches::flutter_boundary_of(
+            let families = family.families();
+            let bar =
+                cli::progress::Progress::new((angles.len() * families.len()) as u64, "root angles");
+            for family in families {
+                let results = stallfit::flutter::branches::flutter_boundary_observed(
                     &wing,
                     fit.model(),
                     &angles,
                     amplitude_deg,
                     family,
                     &Default::default(),
+                    &|_, _| bar.tick(),
                 );
                 for (r, p) in results {
                     match p {
                         Ok(p) => points.push((r, p)),
-                        Err(e) => eprintln!("root angle {:.2} deg: {e}", r.to_degrees()),
+                        Err(e) => {
+                            bar.println(&format!("root angle {:.2} deg: {e}", r.to_degrees()))
+                        }
                     }
                 }
             }
+            bar.finish();
             if points.is_empty() {
                 bail!("no boundary point was found");
             }

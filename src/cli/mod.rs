@@ -4,4 +4,5 @@ pub mod args;
 pub mod fit;
 pub mod io;
 pub mod pipeline;
+pub mod progress;
 pub mod simulate;

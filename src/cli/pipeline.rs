@@ -57,13 +57,11 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         settings.prior = FitTable::from_path(p)?;
         settings.prior_source = p.display().to_string();
     }
-    let total = 7;
-    let mut stage = 0;
-    let mut progress = |what: &str| {
-        stage += 1;
-        eprintln!("[{stage}/{total}] {what}");
-    };
-    let report = run(&loops, &settings, &out_dir, force, &mut progress)?;
+    let bar = super::progress::Progress::new(7, "pipeline stages");
+    let mut progress = |what: &str| bar.stage(what);
+    let report = run(&loops, &settings, &out_dir, force, &mut progress);
+    bar.finish();
+    let report = report?;
     let fit = report.refit.table.model();
     let cases = {
         let mut l: Vec<&str> = report.cases.iter().map(|c| c.label.as_str()).collect();

@@ -264,14 +264,35 @@ pub fn flutter_boundary_of(
     family: BranchFamily,
     settings: &BranchSettings,
 ) -> Vec<(f64, Result<LimitCyclePoint>)> {
+    flutter_boundary_observed(
+        wing,
+        aero,
+        root_angles_rad,
+        amplitude_deg,
+        family,
+        settings,
+        &|_, _| {},
+    )
+}
+
+/// [`flutter_boundary_of`] telling `on_angle` of each root angle (radians) as its search
+/// ends, in whatever order the parallel searches finish: the hook for a progress display.
+pub fn flutter_boundary_observed(
+    wing: &Wing,
+    aero: AirfoilModel,
+    root_angles_rad: &[f64],
+    amplitude_deg: f64,
+    family: BranchFamily,
+    settings: &BranchSettings,
+    on_angle: &(dyn Fn(f64, &Result<LimitCyclePoint>) + Sync),
+) -> Vec<(f64, Result<LimitCyclePoint>)> {
     use rayon::prelude::*;
     root_angles_rad
         .par_iter()
         .map(|&r| {
-            (
-                r,
-                flutter_onset_of(wing, aero, r, amplitude_deg, family, settings),
-            )
+            let p = flutter_onset_of(wing, aero, r, amplitude_deg, family, settings);
+            on_angle(r, &p);
+            (r, p)
         })
         .collect()
 }
