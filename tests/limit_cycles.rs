@@ -120,8 +120,9 @@ fn every_shipped_fit_file_runs_through_the_flutter_solver() {
     // The published Table 5 set and the refit of Table 7 give torsion-type boundary points at
     // 5 deg root angle with converged residuals. The HARM7d1 set (with the listing's own
     // wing) gives its linear flutter point and its static path; its limit cycles are not
-    // found on the static path at 5 deg (neither by the damping march nor by the seeds) (ERRATA.md: with those constants the boundary
-    // does not show the Chapter 4 trends), and the search says so instead of guessing.
+    // found on the static path at 5 deg, neither by the damping march nor by the seeds
+    // (ERRATA.md: with those constants the boundary does not show the Chapter 4 trends),
+    // and the search says so instead of guessing.
     let s = BranchSettings::default();
     for fit in [
         FitTable::chen1993_table5(),
