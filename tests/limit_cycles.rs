@@ -388,3 +388,22 @@ fn continuation_in_root_angle_passes_a_turning_point() {
         );
     }
 }
+
+#[test]
+fn a_search_cut_short_by_divergence_says_where_the_static_path_ends() {
+    // At θR = 0.25 deg the static twist runs away near the HBM divergence speed (Table 1:
+    // 20.86 m/s) before the 1-deg cycle appears (near the 21.70 m/s flutter speed): the
+    // search must say that the static equilibrium ends there, at a speed within 0.5 m/s
+    // below the divergence speed.
+    let (w, a, s) = setup();
+    let e = flutter_onset(&w, a, 0.25f64.to_radians(), 1.0, &s)
+        .unwrap_err()
+        .to_string();
+    let at = e
+        .split("ends at ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|v| v.parse::<f64>().ok())
+        .unwrap_or_else(|| panic!("{e}"));
+    assert!(at < 20.86 && at > 20.36, "{e}");
+}

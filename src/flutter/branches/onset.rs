@@ -83,7 +83,7 @@ pub fn flutter_onset_of(
         .map(|i| 0.5 * i as f64)
         .collect();
     // The static path as far as it exists (it may end where the equilibrium is lost).
-    let path = static_path(wing, aero, root_angle_rad, &speeds)?.0;
+    let (path, lost) = static_path(wing, aero, root_angle_rad, &speeds)?;
     let q2s = amplitude_deg.to_radians() / (0.5 * model.modes_at_stall.1);
     let valid = |p: &HarmonicBalancePoint| {
         let on_static = static_q2o(&path, p.speed_mps)
@@ -106,10 +106,16 @@ pub fn flutter_onset_of(
             wanted.name(),
             root_angle_rad.to_degrees()
         ),
-        range: format!(
-            "below {} m/s on the static equilibrium from low speed",
-            settings.max_speed_mps
-        ),
+        range: match (&lost, path.last()) {
+            (Some(_), Some(last)) => format!(
+                "on the static equilibrium from low speed, which ends at {:.1} m/s (static divergence or loss of the equilibrium)",
+                last.speed_mps
+            ),
+            _ => format!(
+                "below {} m/s on the static equilibrium from low speed",
+                settings.max_speed_mps
+            ),
+        },
     })?;
     // Set the stall-station amplitude exactly (αv as the given parameter), in steps when the
     // seed's amplitude is far below it.
