@@ -29,8 +29,10 @@ pub struct NewtonEnd<const N: usize> {
 /// the factored Jacobian kept while the norm falls at least fourfold per step and refreshed
 /// otherwise (a stale one is never damped below 0.2); trial points must be `admissible`.
 /// `warm` may hold a nearby solution's factorization to start from and holds the last one
-/// used on success. Converged when the norm is below `tol` after at least one step (or when
-/// a fresh Jacobian can do no better and the norm is already below `tol`).
+/// used on success. Converged when the norm is below `tol` and the last step moved no
+/// component by more than `1e3 tol` relative (`|Δy_i| <= 1e3 tol (1 + |y_i|)`), after at
+/// least one step (or when a fresh Jacobian can do no better and the norm is already below
+/// `tol`).
 pub fn chord_newton<const N: usize>(
     y0: [f64; N],
     residual: impl Fn(&[f64; N]) -> [f64; N],
@@ -50,8 +52,10 @@ pub fn chord_newton<const N: usize>(
         norm,
         iterations,
     };
+    let step_tol = 1e3 * tol;
+    let mut last_step_small = false;
     for it in 0..max_iters {
-        if norm < tol && it > 0 {
+        if norm < tol && it > 0 && last_step_small {
             *warm = lu.flatten();
             return Ok(end(y, norm, it));
         }
@@ -76,6 +80,8 @@ pub fn chord_newton<const N: usize>(
                 let ft = residual(&trial);
                 let n = norm_of(&ft);
                 if n.is_finite() && n < norm * (1.0 - 1e-4 * t) {
+                    last_step_small = (0..N)
+                        .all(|i| (trial[i] - y[i]).abs() <= step_tol * (1.0 + trial[i].abs()));
                     y = trial;
                     f = ft;
                     norm = n;
@@ -100,7 +106,7 @@ pub fn chord_newton<const N: usize>(
             lu = None;
         }
     }
-    if norm < tol {
+    if norm < tol && last_step_small {
         *warm = lu.flatten();
         return Ok(end(y, norm, max_iters));
     }
@@ -116,5 +122,51 @@ fn stop<const N: usize>(
         Ok(end)
     } else {
         Err((why, end))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A residual that is already below the tolerance far from its root (a badly scaled
+    /// equation, `1e-12 (y - 1)`), started from a wrong kept Jacobian that halves the step:
+    /// the residual test alone would stop at `y = 0.5`; the step test must carry Newton on
+    /// to the root `y = 1`.
+    #[test]
+    fn a_small_residual_with_a_large_step_is_not_converged() {
+        let mut warm = SmallLu::new([[2e-12]]);
+        let end = chord_newton(
+            [0.0],
+            |y| [1e-12 * (y[0] - 1.0)],
+            |_| [[1e-12]],
+            |_| true,
+            1e-10,
+            20,
+            &mut warm,
+        )
+        .unwrap();
+        assert!((end.y[0] - 1.0).abs() < 1e-6, "{end:?}");
+    }
+
+    /// Plain Newton on a smooth system converges to the known root with a step below the
+    /// test's threshold.
+    #[test]
+    fn converges_to_the_root_of_a_smooth_system() {
+        // x^2 + y^2 = 2, x = y: root (1, 1).
+        let end = chord_newton(
+            [2.0, 0.5],
+            |v| [v[0] * v[0] + v[1] * v[1] - 2.0, v[0] - v[1]],
+            |v| [[2.0 * v[0], 2.0 * v[1]], [1.0, -1.0]],
+            |_| true,
+            1e-12,
+            50,
+            &mut None,
+        )
+        .unwrap();
+        assert!(
+            (end.y[0] - 1.0).abs() < 1e-9 && (end.y[1] - 1.0).abs() < 1e-9,
+            "{end:?}"
+        );
     }
 }
