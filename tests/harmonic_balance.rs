@@ -1,5 +1,6 @@
 //! The harmonic-balance flutter equations (eqs 3.144-3.149): the HBM row of Table 1, the
-//! exact Jacobian, and the static equilibria.
+//! exact Jacobian (at chosen points and as a property over the branches' region), and the
+//! static equilibria.
 
 use stallfit::aero::FitTable;
 use stallfit::flutter::branches::statics;
@@ -103,4 +104,63 @@ fn unstalled_statics_match_the_closed_form_and_stall_limits_divergence() {
     }
     let at_30 = path.last().unwrap().mean_angle_deg;
     assert!(at_30 > 10.0 && at_30 < 20.0, "{at_30}");
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 96, ..Default::default() })]
+
+    /// Over the region the branches live in (root angles 0-15 deg, mean and oscillating
+    /// deflections through and beyond stall, reduced frequencies 0.2-0.8), every column of
+    /// the dual-number Jacobian, the q̃2s and the root-angle derivatives equal central
+    /// differences (h = 1e-7 relative) to 1e-5 relative.
+    #[test]
+    fn the_exact_jacobian_matches_central_differences_everywhere(
+        tr_deg in 0.0f64..15.0,
+        q1o in -0.5f64..1.5,
+        q2o in 0.0f64..0.5,
+        q1s in -0.05f64..0.05,
+        q1c in -0.05f64..0.05,
+        ka in 0.3f64..0.8,
+        k in 0.2f64..0.8,
+        q2s in 0.01f64..0.4,
+    ) {
+        let m = FlutterModel::new(
+            &Wing::chen1993(),
+            FitTable::chen1993_table5().model(),
+            tr_deg.to_radians(),
+        )
+        .unwrap();
+        let x = [q1o, q2o, q1s, q1c, ka, k];
+        let j = m.jacobian(&x, q2s);
+        let jq = m.q2s_derivative(&x, q2s);
+        let jt = m.root_angle_derivative(&x, q2s);
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-5 * (1.0 + b.abs());
+        for col in 0..8 {
+            let h = 1e-7 * (1.0 + if col < 6 { x[col].abs() } else if col == 6 { q2s } else { 0.0 });
+            let at = |s: f64| {
+                let mut xs = x;
+                let mut mq = q2s;
+                let mut ms = m.clone();
+                match col {
+                    0..=5 => xs[col] += s,
+                    6 => mq += s,
+                    _ => ms.root_angle_rad += s,
+                }
+                ms.residual(&xs, mq)
+            };
+            let (fu, fd) = (at(h), at(-h));
+            for row in 0..6 {
+                let fdiff = (fu[row] - fd[row]) / (2.0 * h);
+                let exact = match col {
+                    0..=5 => j[row][col],
+                    6 => jq[row],
+                    _ => jt[row],
+                };
+                proptest::prop_assert!(
+                    close(exact, fdiff),
+                    "θR {tr_deg}: d F{row} / d column {col}: {exact} vs {fdiff}"
+                );
+            }
+        }
+    }
 }
