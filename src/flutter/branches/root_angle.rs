@@ -155,7 +155,12 @@ pub fn root_angle_branch(
                 .rev()
                 .collect()
         };
-        crossed.retain(|&i| i >= 0 && grid_angle(i) * direction <= to_rad * direction + 1e-12);
+        // (Not the grid angle the step started on: it was reported when reached.)
+        crossed.retain(|&i| {
+            i >= 0
+                && grid_angle(i) * direction <= to_rad * direction + 1e-12
+                && (grid_angle(i) - cur[7]).abs() > 1e-12
+        });
         for i in crossed {
             let theta = grid_angle(i);
             let w = (theta - cur[7]) / (z[7] - cur[7]);
