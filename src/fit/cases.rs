@@ -23,6 +23,19 @@ pub struct FitCase {
     pub line: u64,
 }
 
+/// The columns a fit case needs, in the order the fit-case table writes them after `case`.
+pub const FIT_CASE_COLUMNS: [&str; 9] = [
+    "coefficient",
+    "alpha0_deg",
+    "alphav_deg",
+    "k",
+    "c0",
+    "s1",
+    "c1",
+    "s2",
+    "c2",
+];
+
 /// Reads fit cases from CSV text with the columns of `stallfit harmonics`
 /// (`coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2`, plus optional `case` and `file`).
 /// Refuses missing cells, non-finite numbers, `k <= 0`, amplitudes `<= 0`, and two rows of
@@ -30,17 +43,7 @@ pub struct FitCase {
 pub fn read_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
     let (mut reader, headers) = crate::error::csv_with_header(text, path)?;
     let col = |name: &str| headers.iter().position(|h| h == name);
-    let required = [
-        "coefficient",
-        "alpha0_deg",
-        "alphav_deg",
-        "k",
-        "c0",
-        "s1",
-        "c1",
-        "s2",
-        "c2",
-    ];
+    let required = FIT_CASE_COLUMNS;
     let mut idx = Vec::new();
     for name in required {
         idx.push(col(name).ok_or_else(|| {

@@ -57,18 +57,9 @@ pub fn fit_summary_table(r: &Refit) -> Table {
 
 /// The fit cases as the fit command reads them back (`case,coefficient,alpha0_deg,...`).
 pub fn fit_cases_table(cases: &[crate::fit::cases::FitCase]) -> Table {
-    let mut t = Table::new(&[
-        "case",
-        "coefficient",
-        "alpha0_deg",
-        "alphav_deg",
-        "k",
-        "c0",
-        "s1",
-        "c1",
-        "s2",
-        "c2",
-    ]);
+    let mut columns = vec!["case"];
+    columns.extend(crate::fit::cases::FIT_CASE_COLUMNS);
+    let mut t = Table::new(&columns);
     for c in cases {
         let mut row = vec![
             c.label.clone().into(),
