@@ -284,6 +284,30 @@ impl FlutterModel {
         )
     }
 
+    /// Eqs 3.144-3.149 and the amplitude equation `αv(x, q̃2s) - amplitude_rad` at
+    /// `y = (x, q̃2s)`: the system of the stall-station amplitude as the given parameter.
+    pub(crate) fn amplitude_residual(&self, y: &[f64; 7], amplitude_rad: f64) -> [f64; 7] {
+        let x: [f64; 6] = std::array::from_fn(|i| y[i]);
+        let f = self.residual(&x, y[6]);
+        let (amp, _) = self.amplitude_with_gradient(&x, y[6]);
+        std::array::from_fn(|i| if i < 6 { f[i] } else { amp - amplitude_rad })
+    }
+
+    /// The exact Jacobian of [`FlutterModel::amplitude_residual`] with respect to `y`.
+    pub(crate) fn amplitude_jacobian(&self, y: &[f64; 7]) -> [[f64; 7]; 7] {
+        let x: [f64; 6] = std::array::from_fn(|i| y[i]);
+        let jx = self.jacobian(&x, y[6]);
+        let jq = self.q2s_derivative(&x, y[6]);
+        let (_, ga) = self.amplitude_with_gradient(&x, y[6]);
+        std::array::from_fn(|r| {
+            std::array::from_fn(|c| match (r, c) {
+                (6, c) => ga[c],
+                (r, 6) => jq[r],
+                (r, c) => jx[r][c],
+            })
+        })
+    }
+
     /// Solves eqs 3.144-3.149 with the stall-station amplitude `αv = amplitude_rad` given
     /// instead of `q̃2s` (issue 5's second parameterisation): Newton on the seven unknowns
     /// `(x, q̃2s)` with the amplitude equation added, from `(start, q2s_start)`.
@@ -319,25 +343,8 @@ impl FlutterModel {
         }
         let y0: [f64; 7] = std::array::from_fn(|i| if i < 6 { start[i] } else { q2s_start });
         let split = |y: &[f64; 7]| -> ([f64; 6], f64) { (std::array::from_fn(|i| y[i]), y[6]) };
-        let residual = |y: &[f64; 7]| -> [f64; 7] {
-            let (x, q2s) = split(y);
-            let f = self.residual(&x, q2s);
-            let (amp, _) = self.amplitude_with_gradient(&x, q2s);
-            std::array::from_fn(|i| if i < 6 { f[i] } else { amp - amplitude_rad })
-        };
-        let jacobian = |y: &[f64; 7]| -> [[f64; 7]; 7] {
-            let (x, q2s) = split(y);
-            let jx = self.jacobian(&x, q2s);
-            let jq = self.q2s_derivative(&x, q2s);
-            let (_, ga) = self.amplitude_with_gradient(&x, q2s);
-            std::array::from_fn(|r| {
-                std::array::from_fn(|c| match (r, c) {
-                    (6, c) => ga[c],
-                    (r, 6) => jq[r],
-                    (r, c) => jx[r][c],
-                })
-            })
-        };
+        let residual = |y: &[f64; 7]| self.amplitude_residual(y, amplitude_rad);
+        let jacobian = |y: &[f64; 7]| self.amplitude_jacobian(y);
         let admissible = |y: &[f64; 7]| y[4] > 0.0 && y[5] > 0.0;
         match chord_newton(y0, residual, jacobian, admissible, tol, max_iters, warm) {
             Ok(end) => {
@@ -401,17 +408,16 @@ impl FlutterModel {
         iterations: usize,
     ) -> HarmonicBalancePoint {
         let speed = self.omega_alpha * self.semichord / x[4];
-        let (ph, pa) = self.modes_at_stall;
+        let pa = self.modes_at_stall.1;
         let k = x[5];
-        let a_s = pa * 0.5 * q2s + ph * k * x[3];
-        let a_c = -pa * 0.25 * k * q2s - ph * k * x[2];
+        let (amplitude_rad, _) = self.amplitude_with_gradient(&x, q2s);
         HarmonicBalancePoint {
             x,
             q2s,
             speed_mps: speed,
             frequency_hz: k * speed / self.semichord / TAU,
             mean_angle_deg: (self.root_angle_rad + 0.5 * pa * x[1]).to_degrees(),
-            amplitude_deg: a_s.hypot(a_c).to_degrees(),
+            amplitude_deg: amplitude_rad.to_degrees(),
             residual,
             iterations,
         }

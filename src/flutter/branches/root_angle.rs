@@ -202,35 +202,27 @@ fn arclength_corrector(
     amplitude_rad: f64,
     tol: f64,
 ) -> Result<[f64; 8]> {
-    let split =
-        |z: &[f64; 8]| -> ([f64; 6], f64, f64) { (std::array::from_fn(|i| z[i]), z[6], z[7]) };
+    let split = |z: &[f64; 8]| -> ([f64; 7], f64) { (std::array::from_fn(|i| z[i]), z[7]) };
     let residual = |z: &[f64; 8]| -> [f64; 8] {
-        let (x, q2s, theta) = split(z);
-        let m = at(theta);
-        let f = m.residual(&x, q2s);
-        let (amp, _) = m.amplitude_with_gradient(&x, q2s);
+        let (y, theta) = split(z);
+        let f = at(theta).amplitude_residual(&y, amplitude_rad);
         let along: f64 = (0..8).map(|i| t[i] * (z[i] - pred[i])).sum();
-        std::array::from_fn(|i| match i {
-            0..=5 => f[i],
-            6 => amp - amplitude_rad,
-            _ => along,
-        })
+        std::array::from_fn(|i| if i < 7 { f[i] } else { along })
     };
+    // The amplitude system's Jacobian, the root-angle column (the amplitude equation does not
+    // depend on θR) and the arclength row.
     let jacobian = |z: &[f64; 8]| -> [[f64; 8]; 8] {
-        let (x, q2s, theta) = split(z);
+        let (y, theta) = split(z);
         let m = at(theta);
-        let jx = m.jacobian(&x, q2s);
-        let jq = m.q2s_derivative(&x, q2s);
-        let jt = m.root_angle_derivative(&x, q2s);
-        let (_, ga) = m.amplitude_with_gradient(&x, q2s);
+        let jy = m.amplitude_jacobian(&y);
+        let x: [f64; 6] = std::array::from_fn(|i| y[i]);
+        let jt = m.root_angle_derivative(&x, y[6]);
         std::array::from_fn(|r| {
             std::array::from_fn(|c| match (r, c) {
                 (7, c) => t[c],
                 (6, 7) => 0.0,
-                (6, c) => ga[c],
-                (r, 6) => jq[r],
                 (r, 7) => jt[r],
-                (r, c) => jx[r][c],
+                (r, c) => jy[r][c],
             })
         })
     };
