@@ -48,12 +48,7 @@ pub(super) fn index_markdown(
     s += "[fit.toml](fit.toml) is the fitted fit file; every command takes it with `--fit`.\n\n";
     s += &report::fit::fit_summary_table(&r.refit).render(OutputFormat::Md);
     s += "\nMeasured and fitted loops: ";
-    let loops: Vec<String> = files
-        .iter()
-        .filter(|f| f.starts_with("figures/fit_loop_case_"))
-        .map(|f| format!("[{}]({f})", f.trim_start_matches("figures/")))
-        .collect();
-    s += &loops.join(", ");
+    s += &figure_links(files, "figures/fit_loop_case_");
     s += "; harmonics fitted against measured: [fit_residuals.svg](figures/fit_residuals.svg).\n";
     s += "\n## Linear flutter\n\n";
     s += &report::tables::table1_table(&r.linear).render(OutputFormat::Md);
@@ -78,12 +73,7 @@ pub(super) fn index_markdown(
         .collect::<Vec<_>>()
         .join(", ");
     s += " deg: [limit_cycles.csv](limit_cycles.csv). Figures: ";
-    let figs: Vec<String> = files
-        .iter()
-        .filter(|f| f.starts_with("figures/fig1"))
-        .map(|f| format!("[{}]({f})", f.trim_start_matches("figures/")))
-        .collect();
-    s += &figs.join(", ");
+    s += &figure_links(files, "figures/fig1");
     s += ".\n";
     if !r.notes.is_empty() {
         s += "\n## Not computed\n\n";
@@ -96,4 +86,14 @@ pub(super) fn index_markdown(
         s += &format!("- [{f}]({f})\n");
     }
     s
+}
+
+/// Markdown links to the report's figures whose paths start with `prefix`, comma-separated.
+fn figure_links(files: &[String], prefix: &str) -> String {
+    files
+        .iter()
+        .filter(|f| f.starts_with(prefix))
+        .map(|f| format!("[{}]({f})", f.trim_start_matches("figures/")))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
