@@ -194,38 +194,38 @@ pub fn arclength_branch(
         }
         t.iter_mut().for_each(|v| *v /= n);
         let pred: [f64; 7] = std::array::from_fn(|i| cur[i] + ds * t[i]);
-        let mut y = pred;
-        let mut converged = false;
-        let mut res = f64::INFINITY;
-        for _ in 0..30 {
+        // Corrector: F(y) = 0 with t · (y - pred) = 0, by the project's Newton.
+        let residual = |y: &[f64; 7]| -> [f64; 7] {
             let x: [f64; 6] = std::array::from_fn(|i| y[i]);
             let f = model.residual(&x, y[6]);
-            res = f.iter().map(|v| v * v).sum::<f64>().sqrt();
-            let g7: f64 = (0..7).map(|i| t[i] * (y[i] - pred[i])).sum();
-            if res < tolerance && g7.abs() < 1e-12 {
-                converged = true;
-                break;
-            }
+            let along: f64 = (0..7).map(|i| t[i] * (y[i] - pred[i])).sum();
+            std::array::from_fn(|i| if i < 6 { f[i] } else { along })
+        };
+        let jacobian = |y: &[f64; 7]| -> [[f64; 7]; 7] {
+            let x: [f64; 6] = std::array::from_fn(|i| y[i]);
             let jx = model.jacobian(&x, y[6]);
             let jq = model.q2s_derivative(&x, y[6]);
-            let a: [[f64; 7]; 7] = std::array::from_fn(|r| {
+            std::array::from_fn(|r| {
                 std::array::from_fn(|c| match (r, c) {
                     (6, c) => t[c],
                     (r, 6) => jq[r],
                     (r, c) => jx[r][c],
                 })
-            });
-            let b: [f64; 7] = std::array::from_fn(|r| if r < 6 { -f[r] } else { -g7 });
-            let Some(d) = crate::numeric::small_lu::SmallLu::new(a).map(|lu| lu.solve(b)) else {
-                break;
-            };
-            if d.iter().any(|v| !v.is_finite()) {
-                break;
-            }
-            for i in 0..7 {
-                y[i] += d[i];
-            }
-        }
+            })
+        };
+        let corrected = crate::numeric::newton::chord_newton(
+            pred,
+            residual,
+            jacobian,
+            |y| y[4] > 0.0 && y[5] > 0.0,
+            tolerance,
+            30,
+            &mut None,
+        );
+        let (converged, y, res) = match corrected {
+            Ok(end) => (true, end.y, end.norm),
+            Err((_, end)) => (false, end.y, end.norm),
+        };
         let last = out[out.len() - 1].point;
         if !converged || y[4] <= 0.0 || y[5] <= 0.0 {
             // A sharp turn: shorten the step, up to six times, before giving up.
