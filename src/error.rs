@@ -62,6 +62,15 @@ pub enum Error {
         /// Residual norm at the last iterate.
         residual: f64,
     },
+    /// An output path that stallfit refuses to write whatever the flags: not a regular file or
+    /// a report folder of its own, or one of the command's inputs.
+    #[error("{}: {reason}", path.display())]
+    UnsafeOutput {
+        /// The output path.
+        path: PathBuf,
+        /// Why it is refused.
+        reason: String,
+    },
     /// The output file exists and overwriting was not allowed.
     #[error("{} exists; pass --force to overwrite it", path.display())]
     WouldOverwrite {

@@ -1,11 +1,11 @@
 //! The `stallfit` command line: parses arguments, calls the library, prints.
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use clap::Parser;
 use stallfit::aero::theodorsen::TheodorsenModel;
 use stallfit::aero::{synthesize, PitchOscillation, SynthLayout, SynthSettings};
 use stallfit::flutter::{linear_flutter_table, LinearSettings, SectionModel};
-use stallfit::report::{self, write_atomically};
+use stallfit::report;
 use stallfit::signal::extract::{extract_harmonics, ExtractionSettings};
 use std::process::ExitCode;
 
@@ -23,14 +23,15 @@ fn run(cli: Cli) -> Result<()> {
             loop_points,
             output,
         } => {
-            let fit = load_fit(fit.as_deref())?;
+            let fit_path = fit;
+            let fit = load_fit(fit_path.as_deref())?;
             let osc = PitchOscillation::from_degrees(alpha0_deg, alphav_deg, k)?;
             let table = match loop_points {
                 Some(0) => bail!("--loop must be at least 1"),
                 Some(n) => report::model::model_loop_table(&fit, &osc, n),
                 None => report::model::model_harmonics_table(&fit, &osc),
             };
-            emit(&table, &output)
+            emit(&table, &output, &paths([&fit_path]))
         }
         Command::Harmonics {
             files,
@@ -61,7 +62,12 @@ fn run(cli: Cli) -> Result<()> {
                 .iter()
                 .map(|f| extract_harmonics(f, &settings))
                 .collect::<Result<Vec<_>, _>>()?;
-            emit(&report::harmonics::harmonics_table(&results, k), &output)
+            let inputs: Vec<&std::path::Path> = files.iter().map(|f| f.as_path()).collect();
+            emit(
+                &report::harmonics::harmonics_table(&results, k),
+                &output,
+                &inputs,
+            )
         }
         Command::Fit(args) => cli::fit::run(args),
         Command::Synth {
@@ -79,7 +85,8 @@ fn run(cli: Cli) -> Result<()> {
             speed_mps,
             output,
         } => {
-            let fit = load_fit(fit.as_deref())?;
+            let fit_path = fit;
+            let fit = load_fit(fit_path.as_deref())?;
             let osc = PitchOscillation::from_degrees(alpha0_deg, alphav_deg, k)?;
             let layout = match layout {
                 Layout::Phase => SynthLayout::Phase,
@@ -101,7 +108,11 @@ fn run(cli: Cli) -> Result<()> {
                 seed,
             };
             let samples = synthesize(&fit.model(), &osc, &settings)?;
-            emit(&report::model::synth_table(&samples, layout), &output)
+            emit(
+                &report::model::synth_table(&samples, layout),
+                &output,
+                &paths([&fit_path]),
+            )
         }
         Command::Pipeline(args) => cli::pipeline::run(args),
         Command::Simulate(args) => cli::simulate::run(args),
@@ -117,8 +128,9 @@ fn run(cli: Cli) -> Result<()> {
                     output,
                 },
         } => {
-            let wing = load_wing(wing.as_deref())?;
-            let fit = load_fit(fit.as_deref())?;
+            let (wing_path, fit_path) = (wing, fit);
+            let wing = load_wing(wing_path.as_deref())?;
+            let fit = load_fit(fit_path.as_deref())?;
             let points = stallfit::flutter::branches::limit_cycle_branch_of(
                 &wing,
                 fit.model(),
@@ -128,7 +140,11 @@ fn run(cli: Cli) -> Result<()> {
                 family.family(),
                 &Default::default(),
             )?;
-            emit(&report::tables::lco_table(&points), &output)
+            emit(
+                &report::tables::lco_table(&points),
+                &output,
+                &paths([&wing_path, &fit_path]),
+            )
         }
         Command::Flutter {
             analysis:
@@ -142,8 +158,9 @@ fn run(cli: Cli) -> Result<()> {
                     output,
                 },
         } => {
-            let wing = load_wing(wing.as_deref())?;
-            let fit = load_fit(fit.as_deref())?;
+            let (wing_path, fit_path) = (wing, fit);
+            let wing = load_wing(wing_path.as_deref())?;
+            let fit = load_fit(fit_path.as_deref())?;
             let angles: Vec<f64> = parse_range(&root_angles_deg, "--root-angles-deg")?
                 .into_iter()
                 .map(f64::to_radians)
@@ -174,7 +191,11 @@ fn run(cli: Cli) -> Result<()> {
                     }
                     points.extend(branch.into_iter().map(|p| (p.root_angle_rad, p.cycle)));
                 }
-                return emit(&report::tables::boundary_table(&points), &output);
+                return emit(
+                    &report::tables::boundary_table(&points),
+                    &output,
+                    &paths([&wing_path, &fit_path]),
+                );
             }
             let families = family.families();
             let bar =
@@ -202,7 +223,11 @@ fn run(cli: Cli) -> Result<()> {
             if points.is_empty() {
                 bail!("no boundary point was found");
             }
-            emit(&report::tables::boundary_table(&points), &output)
+            emit(
+                &report::tables::boundary_table(&points),
+                &output,
+                &paths([&wing_path, &fit_path]),
+            )
         }
         Command::Flutter {
             analysis:
@@ -214,8 +239,9 @@ fn run(cli: Cli) -> Result<()> {
                     output,
                 },
         } => {
-            let wing = load_wing(wing.as_deref())?;
-            let fit = load_fit(fit.as_deref())?;
+            let (wing_path, fit_path) = (wing, fit);
+            let wing = load_wing(wing_path.as_deref())?;
+            let fit = load_fit(fit_path.as_deref())?;
             let speeds = parse_range(&speeds_mps, "--speeds-mps")?;
             let points = stallfit::flutter::branches::statics(
                 &wing,
@@ -223,7 +249,11 @@ fn run(cli: Cli) -> Result<()> {
                 root_angle_deg.to_radians(),
                 &speeds,
             )?;
-            emit(&report::tables::statics_table(&points), &output)
+            emit(
+                &report::tables::statics_table(&points),
+                &output,
+                &paths([&wing_path, &fit_path]),
+            )
         }
         Command::Flutter {
             analysis:
@@ -234,13 +264,18 @@ fn run(cli: Cli) -> Result<()> {
                     output,
                 },
         } => {
-            let wing = load_wing(wing.as_deref())?;
+            let wing_path = wing;
+            let wing = load_wing(wing_path.as_deref())?;
             let settings = LinearSettings {
                 max_speed_mps,
                 ..Default::default()
             };
             let rows = linear_flutter_table(&wing, theodorsen.model(), &settings)?;
-            emit(&report::tables::table1_table(&rows), &output)
+            emit(
+                &report::tables::table1_table(&rows),
+                &output,
+                &paths([&wing_path]),
+            )
         }
         Command::Figures {
             out,
@@ -248,9 +283,20 @@ fn run(cli: Cli) -> Result<()> {
             fit,
             force,
         } => {
-            let wing = load_wing(wing.as_deref())?;
-            let fit = load_fit(fit.as_deref())?;
-            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+            let (wing_path, fit_path) = (wing, fit);
+            let wing = load_wing(wing_path.as_deref())?;
+            let fit = load_fit(fit_path.as_deref())?;
+            let inputs: Vec<std::path::PathBuf> = paths([&wing_path, &fit_path])
+                .into_iter()
+                .map(|p| p.to_path_buf())
+                .collect();
+            let mut folder = report::folder::Staging::begin(&out, force, &inputs)?;
+            for p in folder.stale_removed() {
+                eprintln!(
+                    "removed {}, the staging folder of an earlier run that was killed",
+                    p.display()
+                );
+            }
             let single = TheodorsenModel::THESIS_SINGLE_LAG;
             let figures = [
                 (
@@ -271,12 +317,11 @@ fn run(cli: Cli) -> Result<()> {
                 .map(|(n, s)| (n.to_string(), s))
                 .collect();
             figures.extend(report::figures::figures_10_to_12(&wing, fit.model())?);
-            for (name, svg) in figures {
-                let path = out.join(name);
-                write_atomically(&path, svg.as_bytes(), force)
-                    .with_context(|| format!("writing {}", path.display()))?;
-                eprintln!("wrote {}", path.display());
+            for (name, svg) in &figures {
+                folder.write(name, svg.as_bytes())?;
             }
+            let written = folder.finish(&out, force, &inputs)?;
+            eprintln!("wrote {} figures to {}", written.len(), out.display());
             Ok(())
         }
         Command::Tables {
@@ -285,10 +330,11 @@ fn run(cli: Cli) -> Result<()> {
             wing,
             output,
         } => {
-            let fit = load_fit(fit.as_deref())?;
+            let (wing_path, fit_path) = (wing, fit);
+            let fit = load_fit(fit_path.as_deref())?;
             let table = match number.as_str() {
                 "1" => {
-                    let wing = load_wing(wing.as_deref())?;
+                    let wing = load_wing(wing_path.as_deref())?;
                     let settings = LinearSettings::default();
                     let mut rows =
                         linear_flutter_table(&wing, TheodorsenModel::THESIS_SINGLE_LAG, &settings)?;
@@ -310,15 +356,32 @@ fn run(cli: Cli) -> Result<()> {
                 "6" => report::tables::table6_table(),
                 _ => report::tables::table7_table(&fit),
             };
-            emit(&table, &output)
+            emit(&table, &output, &paths([&wing_path, &fit_path]))
         }
     }
 }
 
+/// The paths among optional command inputs.
+fn paths<const N: usize>(given: [&Option<std::path::PathBuf>; N]) -> Vec<&std::path::Path> {
+    given.into_iter().flatten().map(|p| p.as_path()).collect()
+}
+
 fn main() -> ExitCode {
+    // SIGINT, SIGTERM and SIGHUP remove the output folders being staged, then end the run as
+    // the signal would (128 + SIGINT).
+    let _ = ctrlc::set_handler(|| {
+        stallfit::report::folder::remove_active_staging();
+        std::process::exit(130);
+    });
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
+            if e.downcast_ref::<StdoutError>()
+                .is_some_and(StdoutError::is_closed_pipe)
+            {
+                // The reader went away (`| head`): end quietly, as Unix tools do.
+                return ExitCode::SUCCESS;
+            }
             eprintln!("error: {e:#}");
             ExitCode::FAILURE
         }

@@ -185,7 +185,19 @@ fn an_existing_report_is_kept_unless_forced_and_a_bad_manifest_writes_nothing() 
         names.iter().all(|n| !n.starts_with(".stallfit")),
         "{names:?}"
     );
-    // With force the old report is replaced by a whole new one.
+    // With force a folder stallfit did not write is still kept (it has no mark) ...
+    let e = run(
+        &[bundled_manifest()],
+        &settings,
+        &out,
+        true,
+        &mut no_progress,
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("did not write"), "{e}");
+    assert!(out.join("mine.txt").exists());
+    // ... and a report of stallfit's (with the mark) is replaced by a whole new one.
+    std::fs::write(out.join(".stallfit-report"), "written by stallfit").unwrap();
     run(
         &[bundled_manifest()],
         &settings,

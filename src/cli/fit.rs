@@ -7,7 +7,7 @@ use stallfit::fit::cases::read_fit_cases;
 use stallfit::fit::dynamic::{parameter_index, DynamicFitSettings, PARAMETER_NAMES};
 use stallfit::fit::refit::{refit, InputFile};
 use stallfit::fit::static_fit::read_polar;
-use stallfit::report::{self, write_atomically};
+use stallfit::report::{self, check_file_target, write_atomically};
 use std::path::PathBuf;
 
 /// Arguments of `stallfit fit`.
@@ -31,7 +31,7 @@ pub struct FitArgs {
     #[arg(long)]
     pub prior: Option<PathBuf>,
     /// Weights of the harmonics c0,s1,c1,s2,c2.
-    #[arg(long, value_delimiter = ',', num_args = 5)]
+    #[arg(long, value_delimiter = ',', num_args = 1..=5, allow_hyphen_values = true)]
     pub weights: Option<Vec<f64>>,
     /// Regularise toward the prior: NAME=LAMBDA pairs, comma-separated (e.g. r12=1,r22=1).
     #[arg(long, value_delimiter = ',')]
@@ -72,15 +72,27 @@ pub fn run(args: FitArgs) -> Result<()> {
         force,
         format,
     } = args;
-    let prior = load_fit(prior.as_deref())?;
-    let bytes =
-        std::fs::read(&harmonics).with_context(|| format!("reading {}", harmonics.display()))?;
+    {
+        let mut inputs = vec![harmonics.as_path()];
+        inputs.extend(polar.as_deref());
+        inputs.extend(prior.as_deref());
+        check_file_target(&out, force, &inputs)?;
+    }
+    let prior_path = prior;
+    let prior = load_fit(prior_path.as_deref())?;
+    let bytes = std::fs::read(&harmonics).map_err(|source| stallfit::Error::Io {
+        path: harmonics.clone(),
+        source,
+    })?;
     let text = String::from_utf8_lossy(&bytes);
     let cases = read_fit_cases(&text, &harmonics)?;
     let mut inputs = vec![InputFile::new(&harmonics.display().to_string(), &bytes)];
     let polar = match &polar {
         Some(p) => {
-            let b = std::fs::read(p).with_context(|| format!("reading {}", p.display()))?;
+            let b = std::fs::read(p).map_err(|source| stallfit::Error::Io {
+                path: p.clone(),
+                source,
+            })?;
             inputs.push(InputFile::new(&p.display().to_string(), &b));
             Some(read_polar(p)?)
         }
@@ -103,6 +115,12 @@ pub fn run(args: FitArgs) -> Result<()> {
         })
         .collect::<Result<_>>()?;
     if let Some(w) = weights {
+        if w.len() != 5 {
+            anyhow::bail!(
+                "--weights: {} values given; five are needed, of c0,s1,c1,s2,c2 (e.g. 1,1,1,0.5,0.5)",
+                w.len()
+            );
+        }
         settings.harmonic_weights = [w[0], w[1], w[2], w[3], w[4]];
     }
     for item in &regularize {
@@ -122,8 +140,7 @@ pub fn run(args: FitArgs) -> Result<()> {
             .map_or("refit".into(), |s| s.to_string_lossy().into_owned())
     });
     let result = refit(&prior, &cases, polar.as_ref(), &settings, &name, &inputs)?;
-    write_atomically(&out, result.table.to_toml_string().as_bytes(), force)
-        .with_context(|| format!("writing {}", out.display()))?;
+    write_atomically(&out, result.table.to_toml_string().as_bytes(), force)?;
     eprintln!("wrote {}", out.display());
     emit(
         &report::fit::fit_summary_table(&result),
@@ -132,5 +149,6 @@ pub fn run(args: FitArgs) -> Result<()> {
             out: None,
             force: false,
         },
+        &[],
     )
 }

@@ -3,7 +3,7 @@
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use stallfit::aero::FitTable;
-use stallfit::report::{write_atomically, OutputFormat, Table};
+use stallfit::report::{check_file_target, write_atomically, OutputFormat, Table};
 use stallfit::structure::Wing;
 use std::path::{Path, PathBuf};
 
@@ -38,6 +38,15 @@ pub struct WingAndFit {
 }
 
 impl WingAndFit {
+    /// The wing and fit files given (the command's inputs).
+    pub fn paths(&self) -> Vec<&Path> {
+        self.wing
+            .iter()
+            .chain(&self.fit)
+            .map(PathBuf::as_path)
+            .collect()
+    }
+
     pub fn load(&self) -> Result<(Wing, FitTable)> {
         Ok((
             load_wing(self.wing.as_deref())?,
@@ -99,7 +108,35 @@ pub fn load_wing(path: Option<&Path>) -> Result<Wing> {
     })
 }
 
-pub fn emit(table: &Table, output: &Output) -> Result<()> {
+/// Standard output could not be written. A closed pipe (the reader went away, as with
+/// `| head`) ends the program quietly; anything else is an error naming standard output.
+#[derive(Debug, thiserror::Error)]
+#[error("writing standard output: {0}")]
+pub struct StdoutError(#[source] pub std::io::Error);
+
+impl StdoutError {
+    /// Whether the reader of the pipe went away.
+    pub fn is_closed_pipe(&self) -> bool {
+        self.0.kind() == std::io::ErrorKind::BrokenPipe
+    }
+}
+
+/// Wraps a write error of standard output.
+pub fn stdout_error(e: std::io::Error) -> anyhow::Error {
+    StdoutError(e).into()
+}
+
+/// Writes `text` to standard output and flushes it, so that a full disk shows here.
+pub fn print_stdout(text: &str) -> Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes()).map_err(stdout_error)?;
+    out.flush().map_err(stdout_error)
+}
+
+/// Prints `table` in the chosen format to standard output or `--out` (atomically; refused
+/// when `--out` is one of `inputs`, not a regular file, or exists without `--force`).
+pub fn emit(table: &Table, output: &Output, inputs: &[&Path]) -> Result<()> {
     let format = match output.format {
         Format::Csv => OutputFormat::Csv,
         Format::Json => OutputFormat::Json,
@@ -107,9 +144,11 @@ pub fn emit(table: &Table, output: &Output) -> Result<()> {
     };
     let text = table.render(format);
     match &output.out {
-        Some(path) => write_atomically(path, text.as_bytes(), output.force)
-            .with_context(|| format!("writing {}", path.display()))?,
-        None => print!("{text}"),
+        Some(path) => {
+            check_file_target(path, output.force, inputs)?;
+            write_atomically(path, text.as_bytes(), output.force)?
+        }
+        None => print_stdout(&text)?,
     }
     Ok(())
 }

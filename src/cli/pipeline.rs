@@ -38,38 +38,53 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         out_dir,
         force,
     } = args;
-    use stallfit::pipeline::{bundled_manifest, run, PipelineSettings};
+    use stallfit::pipeline::{run, BundledLoops, PipelineSettings};
     let started = std::time::Instant::now();
-    let loops = if loops.is_empty() {
-        vec![bundled_manifest()]
-    } else {
-        loops
-    };
     let mut settings = PipelineSettings {
         polar,
         ..PipelineSettings::default()
     };
+    // With no manifest, the loops built into the binary (unpacked while the run lasts).
+    let bundled = if loops.is_empty() {
+        let b = BundledLoops::unpack()?;
+        settings.relabel = Some((b.folder().to_path_buf(), "data/synthetic".into()));
+        Some(b)
+    } else {
+        None
+    };
+    let loops = match &bundled {
+        Some(b) => vec![b.manifest()],
+        None => loops,
+    };
     if let Some(p) = &wing {
         settings.wing = Wing::from_path(p)?;
         settings.wing_source = p.display().to_string();
+        settings.other_inputs.push(p.clone());
     }
     if let Some(p) = &prior {
         settings.prior = FitTable::from_path(p)?;
         settings.prior_source = p.display().to_string();
+        settings.other_inputs.push(p.clone());
     }
     let bar = super::progress::Progress::new(7, "pipeline stages");
     let mut progress = |what: &str| bar.stage(what);
     let report = run(&loops, &settings, &out_dir, force, &mut progress);
     bar.finish();
     let report = report?;
+    for p in &report.stale_staging_removed {
+        eprintln!(
+            "removed {}, the staging folder of an earlier run that was killed",
+            p.display()
+        );
+    }
     let fit = report.refit.table.model();
     let cases = {
         let mut l: Vec<&str> = report.cases.iter().map(|c| c.label.as_str()).collect();
         l.dedup();
         l.len()
     };
-    println!("report: {}", out_dir.join("index.md").display());
-    println!(
+    outln!("report: {}", out_dir.join("index.md").display());
+    outln!(
         "fit: {} cases; lift stall angle {:.2} deg, post-stall slope {:.3} /rad",
         cases,
         fit.lift.static_curve.stall_angle_rad.to_degrees(),
@@ -79,15 +94,20 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         .into_iter()
         .flatten()
     {
-        println!(
+        outln!(
             "  {}: rms residual {:.4} -> {:.4}",
-            f.coefficient, f.rms_before, f.rms_after
+            f.coefficient,
+            f.rms_before,
+            f.rms_after
         );
     }
     for l in &report.linear {
-        println!(
+        outln!(
             "linear flutter ({}): {:.2} m/s, {:.2} Hz; divergence {:.2} m/s",
-            l.method, l.flutter.speed_mps, l.flutter.frequency_hz, l.divergence_speed_mps
+            l.method,
+            l.flutter.speed_mps,
+            l.flutter.frequency_hz,
+            l.divergence_speed_mps
         );
     }
     for (name, boundary) in [
@@ -95,7 +115,7 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         ("bending", &report.bending_boundary),
     ] {
         if let (Some(first), Some(last)) = (boundary.first(), boundary.last()) {
-            println!(
+            outln!(
                 "stall-flutter boundary ({name}): {:.2} m/s {:.2} Hz at {:.0} deg ... {:.2} m/s {:.2} Hz at {:.0} deg",
                 first.1.point.speed_mps,
                 first.1.point.frequency_hz,
@@ -107,9 +127,9 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         }
     }
     for n in &report.notes {
-        println!("not computed: {n}");
+        outln!("not computed: {n}");
     }
-    println!(
+    outln!(
         "{} files in {:.2} s",
         report.files.len(),
         started.elapsed().as_secs_f64()

@@ -3,7 +3,7 @@
 use super::io::*;
 use anyhow::Result;
 use clap::Args;
-use stallfit::report::{self, write_atomically};
+use stallfit::report::{self, check_file_target, write_atomically};
 use std::path::PathBuf;
 
 /// Arguments of `stallfit simulate`.
@@ -58,6 +58,10 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     use stallfit::flutter::simulate::{simulate_wing, SimulationSettings, Start};
     use stallfit::flutter::time_domain::RMode;
     let (wing, fit) = model.load()?;
+    let inputs = model.paths();
+    for p in [&history, &figure, &output.out].into_iter().flatten() {
+        check_file_target(p, output.force, &inputs)?;
+    }
     let root = root_angle_deg.to_radians();
     let start = match start {
         StartArg::Rest => Start::Rest { disturbance_deg },
@@ -120,5 +124,9 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         result.cycles,
         result.stats.accepted
     );
-    emit(&report::simulation::simulation_table(&[result]), &output)
+    emit(
+        &report::simulation::simulation_table(&[result]),
+        &output,
+        &inputs,
+    )
 }

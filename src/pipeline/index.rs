@@ -11,6 +11,7 @@ pub(super) fn index_markdown(
     settings: &PipelineSettings,
     fit: &DynamicFitSettings,
     inputs: &[InputFile],
+    loop_files: usize,
     files: &[String],
 ) -> String {
     let mut s = String::new();
@@ -18,7 +19,7 @@ pub(super) fn index_markdown(
     s += &format!(
         "Made by stallfit {} from {} loop file(s) of {} case(s).\n\n",
         env!("CARGO_PKG_VERSION"),
-        inputs.len().saturating_sub(1),
+        loop_files,
         {
             let mut labels: Vec<&str> = r.cases.iter().map(|c| c.label.as_str()).collect();
             labels.dedup();

@@ -8,7 +8,6 @@
 
 mod index;
 pub mod manifest;
-mod staging;
 
 use crate::aero::{FitTable, PitchOscillation};
 use crate::error::{Error, Result};
@@ -21,18 +20,83 @@ use crate::flutter::branches::{
 };
 use crate::flutter::{linear_flutter_table, LinearFlutterResult, LinearSettings};
 use crate::report::fit_figures::{fit_loop_figure, fit_residual_figure, MeasuredLoop};
+use crate::report::folder::Staging;
 use crate::report::{self, Table};
 use crate::signal::extract::{extract_harmonics, ExtractionSettings};
 use crate::signal::ingest::{Abscissa, LoopReader, Sample};
 use crate::structure::Wing;
 pub use manifest::{parse_manifest, read_manifest, LoopSpec};
-use staging::Staging;
 use std::path::{Path, PathBuf};
 
-/// The manifest of the bundled synthetic loops (`data/synthetic/cases.csv`: the six Table 6
-/// cases synthesized from `fits/chen1993-table5.toml`).
+/// The manifest of the bundled synthetic loops in the source tree (`data/synthetic/cases.csv`:
+/// the six Table 6 cases synthesized from `fits/chen1993-table5.toml`). An installed binary
+/// does not have the source tree: it uses [`BundledLoops`], the same files built in.
 pub fn bundled_manifest() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("data/synthetic/cases.csv")
+}
+
+/// The bundled loops' files, built into the binary (name, contents).
+const BUNDLED_FILES: [(&str, &str); 7] = [
+    ("cases.csv", include_str!("../../data/synthetic/cases.csv")),
+    (
+        "table6_case1.csv",
+        include_str!("../../data/synthetic/table6_case1.csv"),
+    ),
+    (
+        "table6_case2.csv",
+        include_str!("../../data/synthetic/table6_case2.csv"),
+    ),
+    (
+        "table6_case3.csv",
+        include_str!("../../data/synthetic/table6_case3.csv"),
+    ),
+    (
+        "table6_case4.csv",
+        include_str!("../../data/synthetic/table6_case4.csv"),
+    ),
+    (
+        "table6_case5.csv",
+        include_str!("../../data/synthetic/table6_case5.csv"),
+    ),
+    (
+        "table6_case6.csv",
+        include_str!("../../data/synthetic/table6_case6.csv"),
+    ),
+];
+
+/// The bundled synthetic loops (the six Table 6 cases), built into the binary and written
+/// to a private temporary folder for as long as the value lives, so that the pipeline runs
+/// on them wherever the binary is installed.
+pub struct BundledLoops {
+    dir: tempfile::TempDir,
+}
+
+impl BundledLoops {
+    /// Writes the built-in files to a fresh temporary folder.
+    pub fn unpack() -> Result<Self> {
+        let dir = tempfile::Builder::new()
+            .prefix("stallfit-bundled-")
+            .tempdir()
+            .map_err(|source| Error::Io {
+                path: std::env::temp_dir(),
+                source,
+            })?;
+        for (name, text) in BUNDLED_FILES {
+            let path = dir.path().join(name);
+            std::fs::write(&path, text).map_err(|source| Error::Io { path, source })?;
+        }
+        Ok(Self { dir })
+    }
+
+    /// The manifest of the unpacked loops.
+    pub fn manifest(&self) -> PathBuf {
+        self.dir.path().join("cases.csv")
+    }
+
+    /// The folder the files are unpacked in.
+    pub fn folder(&self) -> &Path {
+        self.dir.path()
+    }
 }
 
 /// What the pipeline runs with.
@@ -62,6 +126,13 @@ pub struct PipelineSettings {
     pub boundary_root_angles_deg: Vec<f64>,
     /// Stall-station amplitude that defines the boundary, degrees (1).
     pub boundary_amplitude_deg: f64,
+    /// Input files beyond the manifests, their loops and the polar (the wing and prior
+    /// files): the report folder may not hold them.
+    pub other_inputs: Vec<PathBuf>,
+    /// A folder of inputs shown under another name in the report: the built-in loops
+    /// unpacked to a temporary folder ([`BundledLoops::folder`]) are
+    /// `data/synthetic/NAME (built in)`.
+    pub relabel: Option<(PathBuf, String)>,
 }
 
 impl Default for PipelineSettings {
@@ -78,6 +149,8 @@ impl Default for PipelineSettings {
             max_amplitude_deg: 16.0,
             boundary_root_angles_deg: (0..=15).map(f64::from).collect(),
             boundary_amplitude_deg: 1.0,
+            other_inputs: Vec::new(),
+            relabel: None,
         }
     }
 }
@@ -101,10 +174,15 @@ pub struct PipelineReport {
     pub notes: Vec<String>,
     /// Files of the report folder, relative to it.
     pub files: Vec<String>,
+    /// Staging folders of killed earlier runs that this run removed.
+    pub stale_staging_removed: Vec<PathBuf>,
 }
 
 /// Harmonics of every loop of the manifests, as fit cases, with the input files hashed.
-fn harmonics_of(specs: &[LoopSpec]) -> Result<(Vec<FitCase>, Vec<InputFile>)> {
+fn harmonics_of(
+    specs: &[LoopSpec],
+    label: &dyn Fn(&Path) -> String,
+) -> Result<(Vec<FitCase>, Vec<InputFile>)> {
     let mut cases = Vec::new();
     let mut inputs = Vec::new();
     for spec in specs {
@@ -130,7 +208,12 @@ fn harmonics_of(specs: &[LoopSpec]) -> Result<(Vec<FitCase>, Vec<InputFile>)> {
             path: spec.file.clone(),
             source,
         })?;
-        inputs.push(InputFile::new(&spec.file.display().to_string(), &bytes));
+        if !inputs
+            .iter()
+            .any(|i: &InputFile| i.path == label(&spec.file))
+        {
+            inputs.push(InputFile::new(&label(&spec.file), &bytes));
+        }
         for c in h
             .coefficients
             .iter()
@@ -226,41 +309,40 @@ pub fn run(
     force: bool,
     progress: &mut dyn FnMut(&str),
 ) -> Result<PipelineReport> {
-    if out_dir.exists() && !force {
-        return Err(Error::WouldOverwrite {
-            path: out_dir.to_path_buf(),
-        });
-    }
-    let parent = match out_dir.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
+    // Every input is known before anything is written: the report folder may replace an
+    // earlier report only, never a folder that holds an input.
+    let label = |p: &Path| match &settings.relabel {
+        Some((dir, name)) => match p.strip_prefix(dir) {
+            Ok(rest) => format!("{name}/{} (built in)", rest.display()),
+            Err(_) => p.display().to_string(),
+        },
+        None => p.display().to_string(),
     };
-    std::fs::create_dir_all(&parent).map_err(|source| Error::Io {
-        path: parent.clone(),
-        source,
-    })?;
-    let mut stage = Staging {
-        dir: tempfile::Builder::new()
-            .prefix(".stallfit-report-")
-            .tempdir_in(&parent)
-            .map_err(|source| Error::Io {
-                path: parent.clone(),
-                source,
-            })?,
-        files: Vec::new(),
-    };
-
-    progress("reading the loops and extracting their harmonics");
+    let mut seen = Vec::new();
     let mut specs = Vec::new();
     let mut inputs = Vec::new();
     for m in manifests {
+        // The same manifest given twice is read once.
+        let id = crate::report::folder::resolved(m);
+        if seen.contains(&id) {
+            continue;
+        }
+        seen.push(id);
         specs.extend(read_manifest(m)?);
         inputs.push(InputFile::new(
-            &m.display().to_string(),
+            &label(m),
             crate::error::read_text(m)?.as_bytes(),
         ));
     }
-    let (cases, loop_inputs) = harmonics_of(&specs)?;
+    let mut input_paths: Vec<PathBuf> = manifests.to_vec();
+    input_paths.extend(specs.iter().map(|s| s.file.clone()));
+    input_paths.extend(settings.polar.iter().cloned());
+    input_paths.extend(settings.other_inputs.iter().cloned());
+    let mut stage = Staging::begin(out_dir, force, &input_paths)?;
+
+    progress("reading the loops and extracting their harmonics");
+    let (cases, loop_inputs) = harmonics_of(&specs, &label)?;
+    let loop_files = loop_inputs.len();
     inputs.extend(loop_inputs);
     stage.table("harmonics", &report::fit::fit_cases_table(&cases))?;
 
@@ -271,7 +353,7 @@ pub fn run(
                 path: p.clone(),
                 source,
             })?;
-            inputs.push(InputFile::new(&p.display().to_string(), &bytes));
+            inputs.push(InputFile::new(&label(p), &bytes));
             Some(read_polar(p)?)
         }
         None => None,
@@ -408,9 +490,18 @@ pub fn run(
         bending_boundary,
         notes,
         files: Vec::new(),
+        stale_staging_removed: Vec::new(),
     };
-    let index = index::index_markdown(&report, settings, &fit_settings, &inputs, &stage.files);
+    let index = index::index_markdown(
+        &report,
+        settings,
+        &fit_settings,
+        &inputs,
+        loop_files,
+        stage.files(),
+    );
     stage.write("index.md", index.as_bytes())?;
-    report.files = stage.finish(out_dir, force)?;
+    report.stale_staging_removed = stage.stale_removed().to_vec();
+    report.files = stage.finish(out_dir, force, &input_paths)?;
     Ok(report)
 }

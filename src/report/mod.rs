@@ -3,6 +3,7 @@
 pub mod figures;
 pub mod fit;
 pub mod fit_figures;
+pub mod folder;
 pub mod harmonics;
 pub mod model;
 pub mod output;
@@ -10,4 +11,4 @@ pub mod reference;
 pub mod simulation;
 pub mod tables;
 
-pub use output::{write_atomically, AtomicFile, Cell, OutputFormat, Table};
+pub use output::{check_file_target, write_atomically, AtomicFile, Cell, OutputFormat, Table};

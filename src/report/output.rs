@@ -173,13 +173,10 @@ pub struct AtomicFile {
 }
 
 impl AtomicFile {
-    /// Starts writing `path`; refuses an existing file unless `force`.
+    /// Starts writing `path`; refuses an existing file unless `force`, and anything that is
+    /// not a regular file whatever `force` says (see [`check_file_target`]).
     pub fn create(path: &Path, force: bool) -> Result<Self> {
-        if !force && path.exists() {
-            return Err(Error::WouldOverwrite {
-                path: path.to_path_buf(),
-            });
-        }
+        check_file_target(path, force, &[])?;
         let dir = match path.parent() {
             Some(d) if !d.as_os_str().is_empty() => d,
             _ => Path::new("."),
@@ -234,6 +231,64 @@ impl AtomicFile {
         }
         Ok(())
     }
+}
+
+/// Whether `a` and `b` name the same existing file (the same resolved path, or on Unix the
+/// same device and inode: a hard link).
+fn same_file(a: &Path, b: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        if let (Ok(x), Ok(y)) = (std::fs::metadata(a), std::fs::metadata(b)) {
+            return x.dev() == y.dev() && x.ino() == y.ino();
+        }
+    }
+    crate::report::folder::resolved(a) == crate::report::folder::resolved(b)
+}
+
+/// Checks that `path` may be written as an output file: a missing path, or (with `force`) a
+/// regular file that is none of `inputs`. Symbolic links, FIFOs, device nodes and folders are
+/// refused whatever `force` says, and so is an output that is one of the command's inputs.
+pub fn check_file_target(path: &Path, force: bool, inputs: &[&Path]) -> Result<()> {
+    let meta = match std::fs::symlink_metadata(path) {
+        Ok(m) => m,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(source) => {
+            return Err(Error::Io {
+                path: path.to_path_buf(),
+                source,
+            })
+        }
+    };
+    let unsafe_output = |reason: &str| Error::UnsafeOutput {
+        path: path.to_path_buf(),
+        reason: reason.to_string(),
+    };
+    let kind = meta.file_type();
+    if kind.is_symlink() {
+        return Err(unsafe_output(
+            "is a symbolic link; stallfit writes only regular files (give the link's target)",
+        ));
+    }
+    if kind.is_dir() {
+        return Err(unsafe_output("is a folder, not a file"));
+    }
+    if !kind.is_file() {
+        return Err(unsafe_output(
+            "is not a regular file (a FIFO, socket or device); stallfit writes only regular files",
+        ));
+    }
+    if inputs.iter().any(|i| same_file(path, i)) {
+        return Err(unsafe_output(
+            "is one of this command's inputs; write the output elsewhere",
+        ));
+    }
+    if !force {
+        return Err(Error::WouldOverwrite {
+            path: path.to_path_buf(),
+        });
+    }
+    Ok(())
 }
 
 /// Writes `contents` to `path` atomically (see [`AtomicFile`]). Refuses to replace an

@@ -1,0 +1,313 @@
+//! Regression tests on the real binary, one per fixed defect (issue "Never destroy a user's
+//! files, never print a wrong number silently"). Each test is named after what it guards.
+
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+
+fn stallfit(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_stallfit"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[allow(dead_code)]
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// Copies the bundled synthetic loops into `dir` (manifest and loop files).
+fn copy_bundled_loops(dir: &Path) {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/synthetic");
+    for e in std::fs::read_dir(src).unwrap() {
+        let e = e.unwrap();
+        let name = e.file_name();
+        if name.to_string_lossy().ends_with(".csv") {
+            std::fs::copy(e.path(), dir.join(name)).unwrap();
+        }
+    }
+}
+
+// --- Data loss and unsafe writes --------------------------------------------------------
+
+#[test]
+fn pipeline_force_never_deletes_a_folder_stallfit_did_not_write() {
+    let dir = tempfile::tempdir().unwrap();
+    let notes = dir.path().join("notes");
+    std::fs::create_dir_all(notes.join(".git")).unwrap();
+    std::fs::write(notes.join("todo.txt"), "mine").unwrap();
+    let o = stallfit(&["pipeline", "--out-dir", "notes", "--force"], dir.path());
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("did not write"), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(notes.join("todo.txt")).unwrap(),
+        "mine"
+    );
+    assert!(notes.join(".git").is_dir());
+    // A plain file is not a report folder either.
+    std::fs::write(dir.path().join("plain"), "x").unwrap();
+    let o = stallfit(&["pipeline", "--out-dir", "plain", "--force"], dir.path());
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("not a folder"), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("plain")).unwrap(),
+        "x"
+    );
+    // Its own report folder it replaces.
+    let o = stallfit(&["pipeline", "--out-dir", "rep"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.path().join("rep/.stallfit-report").is_file());
+    let o = stallfit(&["pipeline", "--out-dir", "rep", "--force"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn pipeline_force_never_replaces_the_folder_holding_its_inputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let loops = dir.path().join("loops");
+    std::fs::create_dir(&loops).unwrap();
+    copy_bundled_loops(&loops);
+    // Even a folder carrying the mark is refused when it holds the manifest and loops.
+    std::fs::write(loops.join(".stallfit-report"), "written by stallfit").unwrap();
+    for target in ["loops", "."] {
+        let o = stallfit(
+            &[
+                "pipeline",
+                "loops/cases.csv",
+                "--out-dir",
+                target,
+                "--force",
+            ],
+            dir.path(),
+        );
+        assert!(!o.status.success(), "{target}");
+        assert!(
+            stderr(&o).contains("an input of this run"),
+            "{}",
+            stderr(&o)
+        );
+        assert!(loops.join("cases.csv").is_file());
+    }
+}
+
+#[test]
+fn figures_force_never_deletes_a_folder_stallfit_did_not_write() {
+    let dir = tempfile::tempdir().unwrap();
+    let mine = dir.path().join("mine");
+    std::fs::create_dir(&mine).unwrap();
+    std::fs::write(mine.join("paper.tex"), "text").unwrap();
+    let o = stallfit(&["figures", "--out", "mine", "--force"], dir.path());
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("did not write"), "{}", stderr(&o));
+    assert!(mine.join("paper.tex").is_file());
+    // A fresh folder is written with the mark, and replaced by a second run with --force.
+    let o = stallfit(&["figures", "--out", "figs"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.path().join("figs/.stallfit-report").is_file());
+    assert!(dir.path().join("figs/fig07_pade_root_locus.svg").is_file());
+    let o = stallfit(&["figures", "--out", "figs"], dir.path());
+    assert!(!o.status.success(), "an existing folder needs --force");
+    let o = stallfit(&["figures", "--out", "figs", "--force"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[cfg(unix)]
+#[test]
+fn out_force_refuses_symlinks_fifos_and_devices() {
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("precious.txt");
+    std::fs::write(&target, "keep").unwrap();
+    std::os::unix::fs::symlink(&target, dir.path().join("link.csv")).unwrap();
+    let fifo = dir.path().join("fifo.csv");
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    let model = [
+        "model",
+        "--alpha0-deg",
+        "9.8",
+        "--alphav-deg",
+        "9.9",
+        "--k",
+        "0.104",
+        "--force",
+        "--out",
+    ];
+    for (out, what) in [
+        ("link.csv", "symbolic link"),
+        ("fifo.csv", "not a regular file"),
+        ("/dev/null", "not a regular file"),
+    ] {
+        let mut args = model.to_vec();
+        args.push(out);
+        let o = stallfit(&args, dir.path());
+        assert!(!o.status.success(), "{out}");
+        assert!(stderr(&o).contains(what), "{out}: {}", stderr(&o));
+    }
+    assert!(std::fs::symlink_metadata(dir.path().join("link.csv"))
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "keep");
+}
+
+#[test]
+fn out_force_never_overwrites_an_input_of_the_command() {
+    let dir = tempfile::tempdir().unwrap();
+    copy_bundled_loops(dir.path());
+    let before = std::fs::read(dir.path().join("table6_case1.csv")).unwrap();
+    let o = stallfit(
+        &[
+            "harmonics",
+            "table6_case1.csv",
+            "--out",
+            "./table6_case1.csv",
+            "--force",
+        ],
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("inputs"), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(dir.path().join("table6_case1.csv")).unwrap(),
+        before
+    );
+    // The fit file written over its own prior is refused too.
+    std::fs::write(
+        dir.path().join("prior.toml"),
+        include_str!("../fits/chen1993-table5.toml"),
+    )
+    .unwrap();
+    let o = stallfit(
+        &[
+            "harmonics",
+            "table6_case1.csv",
+            "table6_case2.csv",
+            "--out",
+            "h.csv",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = stallfit(
+        &[
+            "fit",
+            "--harmonics",
+            "h.csv",
+            "--prior",
+            "prior.toml",
+            "--out",
+            "prior.toml",
+            "--force",
+        ],
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("inputs"), "{}", stderr(&o));
+}
+
+#[cfg(unix)]
+#[test]
+fn an_interrupted_pipeline_leaves_no_staging_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    // SIGTERM while the run is under way: the handler removes the staging folder.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_stallfit"))
+        .args(["pipeline", "--out-dir", "rep"])
+        .current_dir(dir.path())
+        .stderr(Stdio::piped())
+        .stdout(Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait until the staging folder exists.
+    let staged = || {
+        std::fs::read_dir(dir.path()).unwrap().flatten().any(|e| {
+            e.file_name()
+                .to_string_lossy()
+                .starts_with(".stallfit-report-")
+        })
+    };
+    let t0 = std::time::Instant::now();
+    while !staged() && t0.elapsed().as_secs() < 20 {
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    let pid = child.id().to_string();
+    Command::new("kill").args(["-TERM", &pid]).status().unwrap();
+    let status = child.wait().unwrap();
+    if status.success() {
+        // The run finished before the signal arrived: nothing to check on this machine.
+        eprintln!("the pipeline finished before SIGTERM; the handler was not exercised");
+    } else {
+        assert!(!staged(), "a staging folder was left after SIGTERM");
+        assert!(!dir.path().join("rep").exists());
+    }
+
+    // SIGKILL cannot be handled: the next run removes what the killed one left.
+    let stale = dir.path().join(".stallfit-report-dead01");
+    std::fs::create_dir(&stale).unwrap();
+    // A process id that no process has (above the kernel's pid_max of 4194304).
+    std::fs::write(stale.join(".stallfit-staging-pid"), "4194305\n").unwrap();
+    let o = stallfit(&["pipeline", "--out-dir", "rep2"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stale.exists());
+    assert!(stderr(&o).contains("killed"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_stallfit"))
+        .args([
+            "synth",
+            "--alpha0-deg",
+            "9.8",
+            "--alphav-deg",
+            "9.9",
+            "--k",
+            "0.104",
+            "--cycles",
+            "2000",
+        ])
+        .current_dir(dir.path())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Read one line, then close the pipe, as `| head -1` does.
+    {
+        use std::io::BufRead;
+        let out = child.stdout.take().unwrap();
+        let mut first = String::new();
+        std::io::BufReader::new(out).read_line(&mut first).unwrap();
+        assert!(first.starts_with("phase_deg"), "{first}");
+    }
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success(), "exit {:?}: {}", o.status, stderr(&o));
+    assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn a_full_disk_on_stdout_is_an_error_naming_the_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_stallfit"))
+        .args(["tables", "7"])
+        .current_dir(dir.path())
+        .stdout(full)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("standard output") && e.contains("space"), "{e}");
+    assert!(!e.contains("panicked"), "{e}");
+}
