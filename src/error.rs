@@ -139,8 +139,9 @@ pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(
     })
 }
 
-/// A CSV reader over `text` (comments `#`, cells trimmed, rows of any length) and its header
-/// in lower case, naming `path` when the header cannot be read.
+/// A CSV reader over `text` (comments `#`, cells trimmed) and its header in lower case,
+/// naming `path` when the header cannot be read or names a column twice. Rows are checked
+/// against the header's width by [`csv_record`].
 pub(crate) fn csv_with_header<'a>(
     text: &'a str,
     path: &std::path::Path,
@@ -155,24 +156,77 @@ pub(crate) fn csv_with_header<'a>(
         .map_err(|e| data_error(path, 1, None, format!("cannot read the header: {e}")))?
         .iter()
         .map(|h| h.to_ascii_lowercase())
-        .collect();
+        .collect::<Vec<_>>();
+    unique_columns(&headers, path)?;
     Ok((reader, headers))
 }
 
-/// The record of a CSV row and its line, the row's read error naming `path` and the line.
+/// Refuses a header that names a column twice, naming both columns (1-based).
+pub(crate) fn unique_columns(headers: &[String], path: &std::path::Path) -> Result<()> {
+    for (j, h) in headers.iter().enumerate() {
+        if h.is_empty() {
+            continue;
+        }
+        if let Some(i) = headers[..j].iter().position(|g| g == h) {
+            return Err(data_error(
+                path,
+                1,
+                Some(h),
+                format!(
+                    "columns {} and {} are both named `{h}`: which one is meant is not clear",
+                    i + 1,
+                    j + 1
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Refuses a row whose number of cells is not the header's, naming the line. A decimal comma
+/// (`0,25` for 0.25) is the usual cause of extra cells, so the message says so.
+pub(crate) fn row_width(
+    cells: usize,
+    header: usize,
+    path: &std::path::Path,
+    line: u64,
+) -> Result<()> {
+    if cells == header {
+        return Ok(());
+    }
+    Err(data_error(
+        path,
+        line,
+        None,
+        format!(
+            "the row has {cells} cells but the header names {header} columns{}",
+            if cells > header {
+                " (numbers written with a decimal comma?)"
+            } else {
+                ""
+            }
+        ),
+    ))
+}
+
+/// The record of a CSV row and its line, the row's read error naming `path` and the line;
+/// a row of another width than the header's (`width` columns) is refused.
 pub(crate) fn csv_record(
     rec: std::result::Result<csv::StringRecord, csv::Error>,
     path: &std::path::Path,
+    width: usize,
 ) -> Result<(u64, csv::StringRecord)> {
     let rec = rec.map_err(|e| {
         data_error(
             path,
-            e.position().map_or(0, |p| p.line()),
+            e.position().map_or(1, |p| p.line().max(1)),
             None,
             e.to_string(),
         )
     })?;
-    Ok((rec.position().map_or(0, |p| p.line()), rec))
+    let line = rec.position().map_or(1, |p| p.line().max(1));
+    row_width(rec.len(), width, path, line)?;
+    Ok((line, rec))
 }
 
 /// A numeric cell: `None` when empty, an error naming the file, line and column when it is

@@ -361,6 +361,22 @@ fn run(cli: Cli) -> Result<()> {
     }
 }
 
+/// The error and its causes, once each: a cause whose text its parent already shows (the OS
+/// error inside an error that names the file) is not repeated.
+fn error_chain(e: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in e.chain() {
+        let c = cause.to_string();
+        if !text.contains(&c) {
+            if !text.is_empty() {
+                text += ": ";
+            }
+            text += &c;
+        }
+    }
+    text
+}
+
 /// The paths among optional command inputs.
 fn paths<const N: usize>(given: [&Option<std::path::PathBuf>; N]) -> Vec<&std::path::Path> {
     given.into_iter().flatten().map(|p| p.as_path()).collect()
@@ -382,7 +398,7 @@ fn main() -> ExitCode {
                 // The reader went away (`| head`): end quietly, as Unix tools do.
                 return ExitCode::SUCCESS;
             }
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", error_chain(&e));
             ExitCode::FAILURE
         }
     }

@@ -311,3 +311,99 @@ fn a_full_disk_on_stdout_is_an_error_naming_the_output() {
     assert!(e.contains("standard output") && e.contains("space"), "{e}");
     assert!(!e.contains("panicked"), "{e}");
 }
+
+// --- Silent garbage ----------------------------------------------------------------------
+
+#[test]
+fn a_row_wider_or_narrower_than_the_header_is_refused_with_its_line() {
+    let dir = tempfile::tempdir().unwrap();
+    // Written with decimal commas: every row has one cell too many.
+    std::fs::write(
+        dir.path().join("comma.csv"),
+        "phase_deg,cl\n0,0,25\n90,0,50\n180,0,25\n270,0,00\n",
+    )
+    .unwrap();
+    let o = stallfit(&["harmonics", "comma.csv"], dir.path());
+    assert!(!o.status.success(), "{}", stdout(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("comma.csv, line 2") && e.contains("3 cells"),
+        "{e}"
+    );
+    std::fs::write(
+        dir.path().join("short.csv"),
+        "phase_deg,cl,cm\n0,0.1,0.0\n90,0.2\n",
+    )
+    .unwrap();
+    let o = stallfit(&["harmonics", "short.csv"], dir.path());
+    assert!(stderr(&o).contains("short.csv, line 3"), "{}", stderr(&o));
+    // The same rule for manifests.
+    copy_bundled_loops(dir.path());
+    std::fs::write(
+        dir.path().join("m.csv"),
+        "case,file,alpha0_deg,alphav_deg,k\n1,table6_case1.csv,9,8,9.9,0.104\n",
+    )
+    .unwrap();
+    let o = stallfit(&["pipeline", "m.csv", "--out-dir", "r"], dir.path());
+    assert!(stderr(&o).contains("m.csv, line 2"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_duplicated_column_name_is_refused_naming_both_columns() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("dup.csv"),
+        "phase_deg,cl,CL\n0,0.1,0.2\n90,0.2,0.3\n",
+    )
+    .unwrap();
+    let o = stallfit(&["harmonics", "dup.csv"], dir.path());
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("columns 2 and 3"), "{}", stderr(&o));
+}
+
+#[test]
+fn harmonics_that_overflow_are_an_error_not_nan() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut text = String::from("phase_deg,cl\n");
+    for i in 0..16 {
+        let phase = 22.5 * f64::from(i);
+        // Finite cells whose Fourier sums pass f64::MAX (1.8e308).
+        text += &format!("{phase},{}\n", 1.5e308 * phase.to_radians().sin().signum());
+    }
+    std::fs::write(dir.path().join("big.csv"), text).unwrap();
+    let o = stallfit(&["harmonics", "big.csv"], dir.path());
+    assert!(!o.status.success(), "{}", stdout(&o));
+    assert!(stderr(&o).contains("overflow"), "{}", stderr(&o));
+}
+
+// --- Messages ----------------------------------------------------------------------------
+
+#[test]
+fn messages_name_a_real_line_and_the_os_error_once() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, text) in [
+        ("header.csv", "phase_deg,cl\n"),
+        ("traced.csv", "alpha_deg,cl\n"),
+    ] {
+        std::fs::write(dir.path().join(name), text).unwrap();
+        let o = stallfit(&["harmonics", name], dir.path());
+        let e = stderr(&o);
+        assert!(!o.status.success());
+        assert!(e.contains("line 1") && !e.contains("line 0"), "{e}");
+    }
+    let o = stallfit(&["harmonics", "missing.csv"], dir.path());
+    let e = stderr(&o);
+    assert_eq!(e.matches("os error 2").count(), 1, "{e}");
+}
+
+#[test]
+fn negative_numbers_are_values_not_flags() {
+    let dir = tempfile::tempdir().unwrap();
+    copy_bundled_loops(dir.path());
+    let o = stallfit(
+        &["harmonics", "table6_case1.csv", "--k", "-0.1"],
+        dir.path(),
+    );
+    let e = stderr(&o);
+    assert!(e.contains("parameter `k` = -0.1"), "{e}");
+}

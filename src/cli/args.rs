@@ -59,10 +59,10 @@ pub enum FlutterCommand {
         #[arg(long, allow_hyphen_values = true)]
         root_angle_deg: f64,
         /// Largest stall-station amplitude, degrees.
-        #[arg(long, default_value_t = 16.0)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 16.0)]
         max_amplitude_deg: f64,
         /// Amplitude step, degrees.
-        #[arg(long, default_value_t = 0.5)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 0.5)]
         step_deg: f64,
         /// Solution family to follow: torsion-dominated, or bending-type (near 3 Hz).
         #[arg(long, value_enum, default_value = "torsion")]
@@ -82,7 +82,7 @@ pub enum FlutterCommand {
         #[arg(long, default_value = "0:15:1")]
         root_angles_deg: String,
         /// Stall-station amplitude that defines the boundary, degrees.
-        #[arg(long, default_value_t = 1.0)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
         amplitude_deg: f64,
         /// Solution families: torsion, bending or both (one row per family and angle).
         #[arg(long, value_enum, default_value = "torsion")]
@@ -121,7 +121,7 @@ pub enum FlutterCommand {
         #[arg(long, value_enum, default_value = "single-lag")]
         theodorsen: Theodorsen,
         /// Highest speed searched, m/s.
-        #[arg(long, default_value_t = 60.0)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 60.0)]
         max_speed_mps: f64,
         #[command(flatten)]
         output: Output,
@@ -177,13 +177,13 @@ pub enum Command {
         #[arg(long, default_value_t = 2)]
         harmonics: usize,
         /// Reduced frequency of the records, when known.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         k: Option<f64>,
         /// Semi-chord b in metres (with --speed-mps: k from a time history's frequency).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         semichord_m: Option<f64>,
         /// Flow speed U in m/s.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         speed_mps: Option<f64>,
         #[command(flatten)]
         output: Output,
@@ -211,10 +211,10 @@ pub enum Command {
         #[arg(long, default_value_t = 64)]
         samples_per_cycle: usize,
         /// Standard deviation of Gaussian noise on cl and cm.
-        #[arg(long, default_value_t = 0.0)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
         noise: f64,
         /// Random jitter of the sample phases, as a fraction of the step (0 = uniform).
-        #[arg(long, default_value_t = 0.0)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
         jitter: f64,
         /// Seed of the random numbers.
         #[arg(long, default_value_t = 1)]
@@ -223,10 +223,10 @@ pub enum Command {
         #[arg(long, value_enum, default_value = "phase")]
         layout: Layout,
         /// Semi-chord b in metres (time layout).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         semichord_m: Option<f64>,
         /// Flow speed U in m/s (time layout).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         speed_mps: Option<f64>,
         #[command(flatten)]
         output: Output,

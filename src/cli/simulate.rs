@@ -15,10 +15,10 @@ pub struct SimulateArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub root_angle_deg: f64,
     /// Flow speed, m/s.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub speed_mps: f64,
     /// Length of the run at most, in torsion periods (stops earlier once settled).
-    #[arg(long, default_value_t = 400.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 400.0)]
     pub cycles: f64,
     /// Where the r-coefficients are evaluated: at the cycle-mean deviation (the model
     /// the harmonic balance solves) or at the instantaneous deviation.

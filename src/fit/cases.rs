@@ -58,7 +58,7 @@ pub fn read_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
     let label_col = col("case").or_else(|| col("file"));
     let mut cases: Vec<FitCase> = Vec::new();
     for rec in reader.records() {
-        let (line, rec) = crate::error::csv_record(rec, path)?;
+        let (line, rec) = crate::error::csv_record(rec, path, headers.len())?;
         let cell = |i: usize| -> Result<f64> {
             let name = required[i];
             let text = rec.get(idx[i]).unwrap_or("");

@@ -63,7 +63,7 @@ pub fn parse_manifest(text: &str, path: &Path) -> Result<Vec<LoopSpec>> {
     let base = path.parent().unwrap_or(Path::new("."));
     let mut out: Vec<LoopSpec> = Vec::new();
     for rec in reader.records() {
-        let (line, rec) = crate::error::csv_record(rec, path)?;
+        let (line, rec) = crate::error::csv_record(rec, path, headers.len())?;
         let text = |i: usize| rec.get(i).unwrap_or("");
         let number = |i: Option<usize>, name: &str| -> Result<Option<f64>> {
             match i {

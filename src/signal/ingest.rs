@@ -100,6 +100,7 @@ impl LoopReader {
             .iter()
             .map(|h| String::from_utf8_lossy(h).trim().to_ascii_lowercase())
             .collect();
+        crate::error::unique_columns(&headers, path)?;
         let find = |name: &str| headers.iter().position(|h| h == name);
         let abscissa_col;
         let abscissa = if let Some(i) = find("phase_deg") {
@@ -240,13 +241,14 @@ impl LoopReader {
             .reader
             .read_byte_record(&mut self.record)
             .map_err(|e| {
-                let line = e.position().map_or(0, |p| p.line());
+                let line = e.position().map_or(1, |p| p.line().max(1));
                 data_error(&self.path, line, None, e.to_string())
             })?;
         if !more {
             return Ok(false);
         }
-        let line = self.record.position().map_or(0, |p| p.line());
+        let line = self.record.position().map_or(1, |p| p.line().max(1));
+        crate::error::row_width(self.record.len(), self.headers.len(), &self.path, line)?;
         out.line = line;
         out.abscissa = match self.columns.abscissa_col {
             Some((i, f)) => self.cell(i, line)? * f,

@@ -336,11 +336,40 @@ impl Accumulator {
 pub fn extract_harmonics(path: &Path, settings: &ExtractionSettings) -> Result<LoopHarmonics> {
     validate(settings)?;
     let reader = LoopReader::open(path, &settings.coefficients)?;
-    match reader.columns().abscissa {
+    let h = match reader.columns().abscissa {
         Abscissa::Phase => phase::phase_history(reader, settings),
         Abscissa::Time => time::time_history(reader, path, settings),
         Abscissa::Traced => traced::traced_loop(reader, settings),
+    }?;
+    // Finite cells can still sum past the largest double (values near 1e308): say so rather
+    // than print inf or NaN.
+    for c in &h.coefficients {
+        let s = &c.series;
+        let finite = s.mean.is_finite()
+            && s.sin.iter().chain(&s.cos).all(|x| x.is_finite())
+            && c.rms_residual.is_finite()
+            && c.standard_error.iter().all(|x| x.is_finite());
+        if !finite {
+            return Err(crate::error::data_error(
+                path,
+                1,
+                Some(&c.name),
+                "the harmonics overflow: the values are too large to sum in double precision"
+                    .into(),
+            ));
+        }
     }
+    for (name, v) in [("alpha0", h.alpha0_rad), ("alphav", h.alphav_rad)] {
+        if v.is_some_and(|x| !x.is_finite()) {
+            return Err(crate::error::data_error(
+                path,
+                1,
+                Some(name),
+                "the motion's harmonics overflow: the angles are too large".into(),
+            ));
+        }
+    }
+    Ok(h)
 }
 
 pub(super) fn validate(s: &ExtractionSettings) -> Result<()> {

@@ -60,10 +60,13 @@ pub(super) fn phase_history(
         buf.push(&sample);
     }
     close(&mut buf, &mut acc, &mut dropped)?;
+    if first.is_none() {
+        return Err(data_error(&path, 1, "the file has no data rows".into()));
+    }
     if acc.cycles() == 0 {
         return Err(data_error(
             &path,
-            0,
+            sample.line.max(1),
             format!(
                 "no whole cycle: the phase spans {:.1} deg",
                 (last - first.unwrap_or(last)).to_degrees()

@@ -32,7 +32,7 @@ pub(super) fn time_history(
         return Err(data_error(path, 1, "the file has no data rows".into()));
     }
     if amax - amin < 1e-9 {
-        return Err(data_error(path, 0, format!("alpha is constant ({:.6} deg): there is no pitch oscillation to reference the phase to", amin.to_degrees())));
+        return Err(data_error(path, sample.line.max(1), format!("alpha is constant ({:.6} deg): there is no pitch oscillation to reference the phase to", amin.to_degrees())));
     }
     let mid = 0.5 * (amax + amin);
     let band = 0.25 * (amax - amin);
@@ -95,14 +95,14 @@ pub(super) fn time_history(
     if acc.cycles() == 0 {
         return Err(data_error(
             path,
-            0,
+            sample.line.max(1),
             format!("not periodic: alpha crosses its mid value upward {} time(s); a whole cycle needs two", crossings.len()),
         ));
     }
     if periods.1 > 1.05 * periods.0 {
         return Err(data_error(
             path,
-            0,
+            sample.line.max(1),
             format!(
                 "not periodic: cycle periods range from {:.6} s to {:.6} s",
                 periods.0, periods.1

@@ -18,7 +18,7 @@ pub(super) fn traced_loop(
     if n < needed {
         return Err(data_error(
             &path,
-            0,
+            sample.line.max(1),
             format!(
                 "the traced loop has {n} points; {needed} are needed for {} harmonics",
                 settings.harmonics
@@ -46,7 +46,7 @@ pub(super) fn traced_loop(
     if amax - amin < 1e-9 {
         return Err(data_error(
             &path,
-            0,
+            sample.line.max(1),
             "alpha is constant: a traced loop needs the pitch motion".into(),
         ));
     }
@@ -67,7 +67,7 @@ pub(super) fn traced_loop(
     if gap_alpha > 0.15 || gap_value > 0.25 {
         return Err(data_error(
             &path,
-            0,
+            sample.line.max(1),
             format!(
                 "the traced loop does not close: its last point is {:.0} % of the alpha range and {:.0} % of the coefficient range from its first",
                 100.0 * gap_alpha,
