@@ -62,6 +62,11 @@ fn run(cli: Cli) -> Result<()> {
                 .iter()
                 .map(|f| extract_harmonics(f, &settings))
                 .collect::<Result<Vec<_>, _>>()?;
+            if let Some(k) = k {
+                for r in &results {
+                    r.check_reduced_frequency(k)?;
+                }
+            }
             let inputs: Vec<&std::path::Path> = files.iter().map(|f| f.as_path()).collect();
             emit(
                 &report::harmonics::harmonics_table(&results, k),

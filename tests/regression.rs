@@ -407,3 +407,85 @@ fn negative_numbers_are_values_not_flags() {
     let e = stderr(&o);
     assert!(e.contains("parameter `k` = -0.1"), "{e}");
 }
+
+#[test]
+fn a_manifest_motion_that_conflicts_with_the_alpha_column_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    copy_bundled_loops(dir.path());
+    std::fs::copy(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("data/synthetic/case1_phase_exact.csv"),
+        dir.path().join("case1.csv"),
+    )
+    .unwrap();
+    // case1.csv's alpha column is 9.8 +/- 9.9 deg (data/synthetic/make.sh).
+    std::fs::write(
+        dir.path().join("m.csv"),
+        "case,file,alpha0_deg,alphav_deg,k\n1,case1.csv,3,2,0.104\n",
+    )
+    .unwrap();
+    let o = stallfit(&["pipeline", "m.csv", "--out-dir", "r"], dir.path());
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(e.contains("3.000") && e.contains("9.800"), "{e}");
+    assert!(!dir.path().join("r").exists());
+}
+
+#[test]
+fn harmonics_motion_flags_that_conflict_with_the_alpha_column_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/synthetic/case1_phase_exact.csv");
+    let file = file.to_str().unwrap();
+    let o = stallfit(&["harmonics", file, "--alphav-deg", "5"], dir.path());
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(e.contains("5.000") && e.contains("9.900"), "{e}");
+    // Within the stated tolerance (0.5 deg + 5 % of the amplitude) the given motion is used.
+    let o = stallfit(&["harmonics", file, "--alphav-deg", "10.2"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn a_reduced_frequency_that_conflicts_with_a_time_history_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/synthetic/case6_time_noisy.csv");
+    let file = file.to_str().unwrap();
+    // The history was made at k = 0.104 with b = 0.305 m and U = 12 m/s (make.sh).
+    let flow = ["--semichord-m", "0.305", "--speed-mps", "12"];
+    let mut args = vec!["harmonics", file, "--k", "0.5"];
+    args.extend(flow);
+    let o = stallfit(&args, dir.path());
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(e.contains("k = 0.5") && e.contains("0.104"), "{e}");
+    let mut args = vec!["harmonics", file, "--k", "0.104"];
+    args.extend(flow);
+    let o = stallfit(&args, dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn json_counts_are_numbers_and_tables_carry_no_float_noise() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/synthetic/table6_case1.csv");
+    let o = stallfit(
+        &["harmonics", file.to_str().unwrap(), "--format", "json"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let j: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(j[0]["cycles"], serde_json::json!(4));
+    // Root angles 0..15 deg pass through radians and back: the table says 15, not
+    // 14.999999999999998, and 0, not -0.
+    let o = stallfit(
+        &["flutter", "boundary", "--root-angles-deg", "14:15:1"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let angles: Vec<&str> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(angles, ["14", "15"], "{text}");
+}

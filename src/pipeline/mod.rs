@@ -194,6 +194,9 @@ fn harmonics_of(
             ..ExtractionSettings::default()
         };
         let h = extract_harmonics(&spec.file, &settings)?;
+        if let Some(k) = spec.reduced_frequency {
+            h.check_reduced_frequency(k)?;
+        }
         let k = spec
             .reduced_frequency
             .or(h.reduced_frequency)

@@ -25,6 +25,9 @@ pub enum Cell {
     /// A number, written in full precision in CSV and JSON and to `digits` decimals in
     /// Markdown.
     Number(f64),
+    /// A whole number (a count, a case number), written without a decimal point and as a
+    /// JSON number.
+    Integer(i64),
     /// No value (an empty CSV cell, JSON `null`).
     Empty,
 }
@@ -49,7 +52,7 @@ impl From<String> for Cell {
 
 impl From<usize> for Cell {
     fn from(x: usize) -> Self {
-        Cell::Text(x.to_string())
+        Cell::Integer(i64::try_from(x).unwrap_or(i64::MAX))
     }
 }
 
@@ -59,9 +62,20 @@ impl<T: Into<Cell>> From<Option<T>> for Cell {
     }
 }
 
-/// Shortest text that reads back as the same `f64`, in exponent form for very small or
-/// very large magnitudes.
+/// `x` rounded to 15 significant digits, and `-0` as `0`: the last bits of a computed value
+/// (14.999999999999998 for 15, from degrees to radians and back) are arithmetic noise, not
+/// information, and the reader of a table should not see them.
+pub fn without_float_noise(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return if x == 0.0 { 0.0 } else { x };
+    }
+    format!("{x:.14e}").parse().unwrap_or(x)
+}
+
+/// Shortest text of `x` rounded to 15 significant digits (see [`without_float_noise`]), in
+/// exponent form for very small or very large magnitudes.
 fn full_precision(x: f64) -> String {
+    let x = without_float_noise(x);
     let a = x.abs();
     if a != 0.0 && !(1e-4..1e15).contains(&a) {
         format!("{x:e}")
@@ -113,6 +127,7 @@ impl Table {
             w.write_record(row.iter().map(|c| match c {
                 Cell::Text(s) => s.clone(),
                 Cell::Number(x) => full_precision(*x),
+                Cell::Integer(i) => i.to_string(),
                 Cell::Empty => String::new(),
             }))
             .expect("write to memory");
@@ -131,8 +146,11 @@ impl Table {
                     .map(|(k, c)| {
                         let v = match c {
                             Cell::Text(s) => serde_json::Value::String(s.clone()),
-                            Cell::Number(x) => serde_json::Number::from_f64(*x)
-                                .map_or(serde_json::Value::Null, serde_json::Value::Number),
+                            Cell::Number(x) => {
+                                serde_json::Number::from_f64(without_float_noise(*x))
+                                    .map_or(serde_json::Value::Null, serde_json::Value::Number)
+                            }
+                            Cell::Integer(i) => serde_json::Value::Number((*i).into()),
                             Cell::Empty => serde_json::Value::Null,
                         };
                         (k.clone(), v)
@@ -153,7 +171,8 @@ impl Table {
                 .iter()
                 .map(|c| match c {
                     Cell::Text(t) => t.clone(),
-                    Cell::Number(x) => format!("{x:.*}", self.digits),
+                    Cell::Number(x) => format!("{:.*}", self.digits, without_float_noise(*x)),
+                    Cell::Integer(i) => i.to_string(),
                     Cell::Empty => String::new(),
                 })
                 .collect();

@@ -34,9 +34,10 @@ pub struct ExtractionSettings {
     pub harmonics: usize,
     /// Coefficient columns to analyse; all known ones when empty.
     pub coefficients: Vec<String>,
-    /// Mean angle of the motion, radians, when known (overrides the data's).
+    /// Mean angle of the motion, radians, when known: used where the file has no α column,
+    /// checked against it where it has one (see [`MOTION_TOLERANCE_DEG`]).
     pub alpha0_rad: Option<f64>,
-    /// Amplitude of the motion, radians, when known (overrides the data's).
+    /// Amplitude of the motion, radians, when known (used or checked as `alpha0_rad`).
     pub alphav_rad: Option<f64>,
     /// Semi-chord `b`, metres, to turn a measured frequency into `k = ω b / U`.
     pub semichord_m: Option<f64>,
@@ -398,14 +399,84 @@ pub(super) fn names(reader: &LoopReader) -> Vec<String> {
     reader.columns().coefficient_names()
 }
 
-/// α0 and αv: the settings' where given, else the measured α series'.
+/// How far a given mean angle or amplitude may be from the one the file's α column measures:
+/// 0.5 deg plus 5 % of the measured amplitude (traced McAlister frames agree with their
+/// nominal motion to 0.05 deg; a different test case is degrees away).
+pub const MOTION_TOLERANCE_DEG: f64 = 0.5;
+
+/// Share of the measured amplitude added to [`MOTION_TOLERANCE_DEG`].
+pub const MOTION_TOLERANCE_SHARE: f64 = 0.05;
+
+/// How far a given reduced frequency may be from the one a time history measures, relative.
+pub const REDUCED_FREQUENCY_TOLERANCE: f64 = 0.03;
+
+/// Refuses a given mean angle `α0` or amplitude `αv` (radians) that conflicts with the one the
+/// file's α column measures, with both values.
+pub(super) fn check_motion(
+    path: &Path,
+    given: (Option<f64>, Option<f64>),
+    measured: (f64, f64),
+) -> Result<()> {
+    let tolerance = MOTION_TOLERANCE_DEG.to_radians() + MOTION_TOLERANCE_SHARE * measured.1.abs();
+    for (name, g, m) in [
+        ("alpha0_deg", given.0, measured.0),
+        ("alphav_deg", given.1, measured.1),
+    ] {
+        if let Some(g) = g {
+            if (g - m).abs() > tolerance {
+                return Err(crate::error::data_error(
+                    path,
+                    1,
+                    Some(name),
+                    format!(
+                        "the motion given ({name} = {:.3}) conflicts with the file's alpha column, which measures {:.3} \
+                         (the tolerance is {MOTION_TOLERANCE_DEG} deg + {:.0} % of the amplitude): give the file's motion or none",
+                        g.to_degrees(),
+                        m.to_degrees(),
+                        100.0 * MOTION_TOLERANCE_SHARE
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+impl LoopHarmonics {
+    /// Refuses a reduced frequency `k` that conflicts (beyond
+    /// [`REDUCED_FREQUENCY_TOLERANCE`]) with the one this record measures (a time history
+    /// with the semi-chord and speed), naming both.
+    pub fn check_reduced_frequency(&self, k: f64) -> Result<()> {
+        if let Some(measured) = self.reduced_frequency {
+            if (k - measured).abs() > REDUCED_FREQUENCY_TOLERANCE * measured {
+                return Err(crate::error::data_error(
+                    &self.path,
+                    1,
+                    Some("k"),
+                    format!(
+                        "the reduced frequency given (k = {k}) conflicts with the one the time history measures \
+                         with the semi-chord and speed, k = {measured:.5} (the tolerance is {:.0} %)",
+                        100.0 * REDUCED_FREQUENCY_TOLERANCE
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// α0 and αv: the settings' where given (checked against the measured α series when the
+/// file has one), else the measured α series'.
 pub(super) fn motion(
+    path: &Path,
     settings: &ExtractionSettings,
     alpha: Option<&FourierSeries>,
-) -> (Option<f64>, Option<f64>) {
-    let a0 = settings.alpha0_rad.or(alpha.map(|a| a.mean));
-    let av = settings
-        .alphav_rad
-        .or(alpha.map(|a| a.sin[0].hypot(a.cos[0])));
-    (a0, av)
+) -> Result<(Option<f64>, Option<f64>)> {
+    let measured = alpha.map(|a| (a.mean, a.sin[0].hypot(a.cos[0])));
+    if let Some(m) = measured {
+        check_motion(path, (settings.alpha0_rad, settings.alphav_rad), m)?;
+    }
+    let a0 = settings.alpha0_rad.or(measured.map(|m| m.0));
+    let av = settings.alphav_rad.or(measured.map(|m| m.1));
+    Ok((a0, av))
 }

@@ -75,7 +75,7 @@ pub(super) fn phase_history(
     }
     let cycles = acc.cycles();
     let (alpha, coefficients) = acc.finish();
-    let (alpha0_rad, alphav_rad) = motion(settings, alpha.as_ref());
+    let (alpha0_rad, alphav_rad) = motion(&path, settings, alpha.as_ref())?;
     Ok(LoopHarmonics {
         path,
         kind: Abscissa::Phase,

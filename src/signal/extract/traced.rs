@@ -50,8 +50,10 @@ pub(super) fn traced_loop(
             "alpha is constant: a traced loop needs the pitch motion".into(),
         ));
     }
-    let alpha0 = settings.alpha0_rad.unwrap_or(0.5 * (amax + amin));
-    let alphav = settings.alphav_rad.unwrap_or(0.5 * (amax - amin));
+    let measured = (0.5 * (amax + amin), 0.5 * (amax - amin));
+    check_motion(&path, (settings.alpha0_rad, settings.alphav_rad), measured)?;
+    let alpha0 = settings.alpha0_rad.unwrap_or(measured.0);
+    let alphav = settings.alphav_rad.unwrap_or(measured.1);
     // The loop must close: its last point returns near its first.
     let span_alpha = amax - amin;
     let gap_alpha = (buf.alpha[n - 1] - buf.alpha[0]).abs() / span_alpha;
