@@ -116,7 +116,7 @@ pub(super) fn time_history(
         _ => None,
     };
     let (alpha, coefficients) = acc.finish();
-    let (alpha0_rad, alphav_rad) = motion(&path, settings, alpha.as_ref())?;
+    let (alpha0_rad, alphav_rad) = motion(path, settings, alpha.as_ref())?;
     Ok(LoopHarmonics {
         path: path.to_path_buf(),
         kind: Abscissa::Time,
