@@ -489,3 +489,102 @@ fn json_counts_are_numbers_and_tables_carry_no_float_noise() {
         .collect();
     assert_eq!(angles, ["14", "15"], "{text}");
 }
+
+#[test]
+fn the_static_equilibrium_at_a_speed_does_not_depend_on_the_grid() {
+    let dir = tempfile::tempdir().unwrap();
+    let at_30 = |grid: &str| -> f64 {
+        let o = stallfit(
+            &[
+                "flutter",
+                "statics",
+                "--root-angle-deg",
+                "5",
+                "--speeds-mps",
+                grid,
+            ],
+            dir.path(),
+        );
+        assert!(o.status.success(), "{grid}: {}", stderr(&o));
+        let text = stdout(&o);
+        let last = text.lines().last().unwrap().to_string();
+        let cells: Vec<f64> = last.split(',').map(|c| c.parse().unwrap()).collect();
+        assert!((cells[0] - 30.0).abs() < 1e-12, "{last}");
+        cells[1]
+    };
+    // The default grid (0.5 m/s steps), one coarse step, and a grid that starts at 25 m/s all
+    // ask for 30 m/s: the equilibrium reached from wind-off is the same (before the fix:
+    // +16.34, -6.35 and nothing).
+    let reference = at_30("1:30:0.5");
+    for grid in ["1:30:29", "25:30:5", "30:30:1"] {
+        assert!((at_30(grid) - reference).abs() < 1e-9, "{grid}");
+    }
+}
+
+/// The shared McAlister frames 8019, 8021 and 8023 (C_L and C_M phase histories) as a manifest
+/// in `dir`, or `None` (said on stderr) when ../shared/data is absent.
+fn mcalister_manifest(dir: &Path) -> Option<std::path::PathBuf> {
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/mcalister1982");
+    if !data.is_dir() {
+        eprintln!("SKIPPED: {} is absent", data.display());
+        return None;
+    }
+    // Motion from ../shared/data/mcalister1982/frames.csv.
+    let mut text = String::from("case,file,alpha0_deg,alphav_deg,k\n");
+    for (frame, k, av) in [(8019, 0.104, 9.9), (8021, 0.151, 10.0), (8023, 0.253, 9.9)] {
+        for c in ["cl", "cm"] {
+            text += &format!(
+                "{frame},{}/frame_{frame}_{c}_phase.csv,10.0,{av},{k}\n",
+                data.display()
+            );
+        }
+    }
+    let m = dir.join("mcalister.csv");
+    std::fs::write(&m, text).unwrap();
+    Some(m)
+}
+
+#[test]
+fn a_static_divergence_is_labelled_so_not_called_a_limit_cycle() {
+    let dir = tempfile::tempdir().unwrap();
+    let Some(m) = mcalister_manifest(dir.path()) else {
+        return;
+    };
+    let o = stallfit(
+        &["pipeline", m.to_str().unwrap(), "--out-dir", "rep"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary = stdout(&o);
+    assert!(!summary.contains("0.00 Hz"), "{summary}");
+    let o = stallfit(
+        &[
+            "flutter",
+            "boundary",
+            "--family",
+            "bending",
+            "--fit",
+            "rep/fit.toml",
+            "--root-angles-deg",
+            "0:0:1",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let row: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
+    assert_eq!(row[1], "divergence", "{text}");
+    // Its speed is the static divergence speed of the same fit (the HBM row of the report's
+    // linear flutter table, eqs 3.144-3.145 at zero frequency) to 0.05 m/s.
+    let linear = std::fs::read_to_string(dir.path().join("rep/linear_flutter.csv")).unwrap();
+    let hbm: Vec<&str> = linear
+        .lines()
+        .find(|l| l.starts_with("hbm"))
+        .unwrap()
+        .split(',')
+        .collect();
+    let divergence: f64 = hbm[5].parse().unwrap();
+    let speed: f64 = row[2].parse().unwrap();
+    assert!((speed - divergence).abs() < 0.05, "{speed} vs {divergence}");
+    assert_eq!(row[3], "0");
+}

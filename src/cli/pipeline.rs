@@ -114,7 +114,19 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         ("torsion", &report.boundary),
         ("bending", &report.bending_boundary),
     ] {
-        if let (Some(first), Some(last)) = (boundary.first(), boundary.last()) {
+        // Solutions whose frequency collapsed to zero are static divergences, said so.
+        for (r, p) in boundary.iter().filter(|(_, p)| p.family == "divergence") {
+            outln!(
+                "static divergence ({name} family's onset): {:.2} m/s at {:.0} deg",
+                p.point.speed_mps,
+                r.to_degrees()
+            );
+        }
+        let cycles: Vec<_> = boundary
+            .iter()
+            .filter(|(_, p)| p.family != "divergence")
+            .collect();
+        if let (Some(first), Some(last)) = (cycles.first(), cycles.last()) {
             outln!(
                 "stall-flutter boundary ({name}): {:.2} m/s {:.2} Hz at {:.0} deg ... {:.2} m/s {:.2} Hz at {:.0} deg",
                 first.1.point.speed_mps,

@@ -295,15 +295,29 @@ pub fn figures_10_to_12(
         ),
     ];
     let series_of = |pick: fn(&crate::flutter::branches::LimitCyclePoint) -> f64| -> Vec<Series> {
-        families
-            .iter()
-            .filter(|(_, b)| !b.is_empty())
-            .map(|(name, b)| Series {
-                name: (*name).into(),
-                points: b.iter().map(|(r, p)| (r.to_degrees(), pick(p))).collect(),
-                markers: false,
-            })
-            .collect()
+        // Cycles per family; solutions whose frequency collapsed to zero are static
+        // divergences and get a series of their own.
+        let mut out = Vec::new();
+        for (name, b) in &families {
+            for (label, divergence) in [
+                (name.to_string(), false),
+                ("static divergence".to_string(), true),
+            ] {
+                let points: Vec<(f64, f64)> = b
+                    .iter()
+                    .filter(|(_, p)| (p.family == "divergence") == divergence)
+                    .map(|(r, p)| (r.to_degrees(), pick(p)))
+                    .collect();
+                if !points.is_empty() {
+                    out.push(Series {
+                        name: label,
+                        points,
+                        markers: divergence,
+                    });
+                }
+            }
+        }
+        out
     };
     let fig10_svg = render_panels(
         &[Panel {

@@ -286,7 +286,13 @@ pub fn boundary_table(points: &[(f64, crate::flutter::branches::LimitCyclePoint)
             r.to_degrees().into(),
             lp.family.into(),
             lp.point.speed_mps.into(),
-            lp.point.frequency_hz.into(),
+            // A static divergence has no frequency (its solve leaves ~1e-38 Hz).
+            if lp.family == "divergence" {
+                0.0
+            } else {
+                lp.point.frequency_hz
+            }
+            .into(),
             lp.point.mean_angle_deg.into(),
         ]);
     }

@@ -27,12 +27,22 @@ pub struct LimitCyclePoint {
     /// The converged harmonic-balance solution (its residual is in it).
     pub point: crate::flutter::harmonic_balance::HarmonicBalancePoint,
     /// `torsion` when the torsion amplitude dominates the bending amplitude
-    /// (`q̃2s > |q̃1|`), else `bending` (the ~3 Hz family of ERRATA.md).
+    /// (`q̃2s > |q̃1|`), else `bending` (the ~3 Hz family of ERRATA.md); `divergence` when
+    /// the frequency collapsed to zero (below [`DIVERGENCE_FREQUENCY_HZ`]): a static
+    /// divergence, not a limit cycle.
     pub family: &'static str,
 }
 
+/// Below this frequency a harmonic-balance solution is not an oscillation but a static
+/// divergence (its frequency collapsed to zero), Hz. The wing's slowest mode is near 3 Hz.
+pub const DIVERGENCE_FREQUENCY_HZ: f64 = 1e-3;
+
+/// The label of a converged solution: `divergence` when its frequency collapsed below
+/// [`DIVERGENCE_FREQUENCY_HZ`], else its family (`torsion` or `bending`).
 pub(crate) fn family(p: &crate::flutter::harmonic_balance::HarmonicBalancePoint) -> &'static str {
-    if p.q2s.abs() >= p.x[2].hypot(p.x[3]) {
+    if p.frequency_hz.abs() < DIVERGENCE_FREQUENCY_HZ {
+        "divergence"
+    } else if p.q2s.abs() >= p.x[2].hypot(p.x[3]) {
         "torsion"
     } else {
         "bending"

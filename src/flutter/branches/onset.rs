@@ -88,7 +88,11 @@ pub fn flutter_onset_of(
     let valid = |p: &HarmonicBalancePoint| {
         let on_static = static_q2o(&path, p.speed_mps)
             .is_some_and(|q| (p.x[1] - q).abs() <= 0.05 * q.abs() + 0.01);
-        family(p) == wanted.name() && on_static
+        // The bending family's onset may collapse to zero frequency: a static divergence,
+        // kept and labelled as such rather than dropped.
+        let label = family(p);
+        (label == wanted.name() || (wanted == BranchFamily::Bending && label == "divergence"))
+            && on_static
     };
     // The torsion family: the first speed on the static path where the cycle stops needing
     // damping, then Newton from there; the seeds below when that finds nothing valid.

@@ -21,9 +21,14 @@ pub struct StaticPoint {
     pub q2o: f64,
 }
 
-/// Static equilibria from `speeds` (increasing), each started from the previous one: the
-/// equilibrium reached from low speed. Stops with an error naming the last good speed when
-/// Newton fails (static divergence or the loss of the equilibrium).
+/// Step of the march along the static path, m/s: the path is followed from wind-off on the
+/// lattice 0.5, 1.0, 1.5, ... m/s whatever speeds are asked for, so that the equilibrium
+/// reported at a speed does not depend on the grid that asked for it.
+pub const STATIC_PATH_STEP_MPS: f64 = 0.5;
+
+/// Static equilibria at `speeds` (non-decreasing): the equilibrium reached from wind-off.
+/// Stops with an error naming where the path ends when it is lost (static divergence or a
+/// fold of the static path). See [`static_path`].
 pub fn statics(
     wing: &Wing,
     aero: AirfoilModel,
@@ -37,8 +42,57 @@ pub fn statics(
     }
 }
 
-/// The static path as far as it goes: the equilibria found and, when the equilibrium was
-/// lost at some speed, the error saying where.
+/// Newton on the two static equations at speed `u` from `q`; `None` when it does not
+/// converge (residual 1e-13).
+fn static_equilibrium(model: &FlutterModel, u: f64, mut q: [f64; 2]) -> Option<[f64; 2]> {
+    let ka = model.omega_alpha * model.semichord / u;
+    let f = |q: &[f64; 2]| {
+        let r = model.residual(&[q[0], q[1], 0.0, 0.0, ka, 1.0], 0.0);
+        [r[0], r[1]]
+    };
+    let mut r = f(&q);
+    for _ in 0..50 {
+        let n = r[0].hypot(r[1]);
+        if n < 1e-13 {
+            return Some(q);
+        }
+        let j = model.jacobian_columns(&[q[0], q[1], 0.0, 0.0, ka, 1.0], 0.0, [0, 1]);
+        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        if det.abs() < 1e-300 || !det.is_finite() {
+            return None;
+        }
+        let dq = [
+            (-r[0] * j[1][1] + r[1] * j[0][1]) / det,
+            (-r[1] * j[0][0] + r[0] * j[1][0]) / det,
+        ];
+        let mut t = 1.0;
+        let mut stepped = false;
+        for _ in 0..30 {
+            let trial = [q[0] + t * dq[0], q[1] + t * dq[1]];
+            let rt = f(&trial);
+            if rt[0].hypot(rt[1]) < n {
+                q = trial;
+                r = rt;
+                stepped = true;
+                break;
+            }
+            t *= 0.5;
+        }
+        if !stepped {
+            return None;
+        }
+    }
+    None
+}
+
+/// The static path as far as it goes: the equilibria at `speeds` (non-decreasing) and, when
+/// the equilibrium is lost below the last of them, the error saying where.
+///
+/// The path is followed from wind-off (no deflection at zero speed) in steps of
+/// [`STATIC_PATH_STEP_MPS`] on a fixed lattice; a requested speed off the lattice is solved
+/// from the lattice point just below it. Where Newton fails, the end of the path is located
+/// by bisection to 1/1000 of a step and reported: past it the equilibrium reached from
+/// wind-off no longer exists (static divergence, or a fold of the path in speed).
 pub fn static_path(
     wing: &Wing,
     aero: AirfoilModel,
@@ -46,71 +100,79 @@ pub fn static_path(
     speeds: &[f64],
 ) -> Result<(Vec<StaticPoint>, Option<Error>)> {
     let model = FlutterModel::new(wing, aero, root_angle_rad)?;
-    let mut q = [0.0f64; 2];
-    let mut out = Vec::new();
+    let mut previous = 0.0;
     for &u in speeds {
         if !(u.is_finite() && u > 0.0) {
             return Err(invalid("speed_mps", u, "speeds must be positive"));
         }
-        let ka = model.omega_alpha * model.semichord / u;
-        let f = |q: &[f64; 2]| {
-            let r = model.residual(&[q[0], q[1], 0.0, 0.0, ka, 1.0], 0.0);
-            [r[0], r[1]]
-        };
-        let mut r = f(&q);
-        let mut ok = false;
-        for _ in 0..50 {
-            let n = r[0].hypot(r[1]);
-            if n < 1e-13 {
-                ok = true;
-                break;
-            }
-            let j = model.jacobian_columns(&[q[0], q[1], 0.0, 0.0, ka, 1.0], 0.0, [0, 1]);
-            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-            if det.abs() < 1e-300 || !det.is_finite() {
-                break;
-            }
-            let dq = [
-                (-r[0] * j[1][1] + r[1] * j[0][1]) / det,
-                (-r[1] * j[0][0] + r[0] * j[1][0]) / det,
-            ];
-            let mut t = 1.0;
-            let mut stepped = false;
-            for _ in 0..30 {
-                let trial = [q[0] + t * dq[0], q[1] + t * dq[1]];
-                let rt = f(&trial);
-                if rt[0].hypot(rt[1]) < n {
-                    q = trial;
-                    r = rt;
-                    stepped = true;
-                    break;
+        if u < previous {
+            return Err(invalid(
+                "speed_mps",
+                u,
+                "speeds must not decrease along the static path",
+            ));
+        }
+        previous = u;
+    }
+    let point = |u: f64, q: [f64; 2]| StaticPoint {
+        speed_mps: u,
+        mean_angle_deg: (root_angle_rad + 0.5 * model.modes_at_stall.1 * q[1]).to_degrees(),
+        q1o: q[0],
+        q2o: q[1],
+    };
+    // The end of the path between a good speed `a` (state `qa`) and a failing one `b`.
+    let end_between = |mut a: f64, mut qa: [f64; 2], mut b: f64, asked: f64| {
+        while b - a > 1e-3 * STATIC_PATH_STEP_MPS {
+            let m = 0.5 * (a + b);
+            match static_equilibrium(&model, m, qa) {
+                Some(q) => {
+                    a = m;
+                    qa = q;
                 }
-                t *= 0.5;
-            }
-            if !stepped {
-                break;
+                None => b = m,
             }
         }
-        if !ok {
-            let lost = Error::NotFound {
-                what: format!("static equilibrium at {u} m/s"),
-                range: format!(
-                    "continuing from {} (static divergence or loss of the equilibrium)",
-                    out.last()
-                        .map_or("the first speed".to_string(), |p: &StaticPoint| format!(
-                            "{:.3} m/s",
-                            p.speed_mps
-                        ))
-                ),
-            };
-            return Ok((out, Some(lost)));
+        Error::NotFound {
+            what: format!("static equilibrium at {asked} m/s"),
+            range: format!(
+                "on the path from wind-off, which ends between {a:.3} and {b:.3} m/s \
+                 (static divergence or a fold of the static path)"
+            ),
         }
-        out.push(StaticPoint {
-            speed_mps: u,
-            mean_angle_deg: (root_angle_rad + 0.5 * model.modes_at_stall.1 * q[1]).to_degrees(),
-            q1o: q[0],
-            q2o: q[1],
-        });
+    };
+    let mut out = Vec::with_capacity(speeds.len());
+    // Lattice index and state: index 0 is wind-off, no deflection.
+    let mut n = 0usize;
+    let mut q = [0.0f64; 2];
+    for &u in speeds {
+        while (n + 1) as f64 * STATIC_PATH_STEP_MPS <= u * (1.0 + 1e-12) {
+            let (a, b) = (
+                n as f64 * STATIC_PATH_STEP_MPS,
+                (n + 1) as f64 * STATIC_PATH_STEP_MPS,
+            );
+            match static_equilibrium(&model, b, q) {
+                Some(next) => {
+                    q = next;
+                    n += 1;
+                }
+                None => {
+                    let start = if n == 0 { 0.5 * b } else { a };
+                    return Ok((out, Some(end_between(start, q, b, u))));
+                }
+            }
+        }
+        let at_lattice = n as f64 * STATIC_PATH_STEP_MPS;
+        if n > 0 && (u - at_lattice).abs() <= 1e-12 * u {
+            out.push(point(u, q));
+            continue;
+        }
+        match static_equilibrium(&model, u, q) {
+            Some(qu) => out.push(point(u, qu)),
+            None => {
+                let start = if n == 0 { 0.5 * u } else { at_lattice };
+                return Ok((out, Some(end_between(start, q, u, u))));
+            }
+        }
     }
     Ok((out, None))
 }
