@@ -277,7 +277,7 @@ fn run(cli: Cli) -> Result<()> {
             };
             let rows = linear_flutter_table(&wing, theodorsen.model(), &settings)?;
             emit(
-                &report::tables::table1_table(&rows),
+                &report::tables::table1_table(&rows, wing.is_chen1993()),
                 &output,
                 &paths([&wing_path]),
             )
@@ -354,7 +354,7 @@ fn run(cli: Cli) -> Result<()> {
                         TheodorsenModel::Exact,
                         &settings,
                     )?);
-                    report::tables::table1_table(&rows)
+                    report::tables::table1_table(&rows, wing.is_chen1993())
                 }
                 "3" => report::tables::table3_table(),
                 "5" => report::tables::table5_table(&fit),

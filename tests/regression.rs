@@ -588,3 +588,35 @@ fn a_static_divergence_is_labelled_so_not_called_a_limit_cycle() {
     assert!((speed - divergence).abs() < 0.05, "{speed} vs {divergence}");
     assert_eq!(row[3], "0");
 }
+
+#[test]
+fn table1_reference_columns_appear_only_for_the_thesis_wing() {
+    let dir = tempfile::tempdir().unwrap();
+    let thesis = include_str!("../data/wings/chen1993.toml");
+    std::fs::write(dir.path().join("thesis.toml"), thesis).unwrap();
+    // The same file with a stiffer torsion spring is another wing.
+    let stiffer: String = thesis
+        .lines()
+        .map(|l| {
+            if l.trim_start().starts_with("torsional_stiffness_n_rad") {
+                let v: f64 = l.split('=').nth(1).unwrap().trim().parse().unwrap();
+                format!("torsional_stiffness_n_rad = {}", 1.5 * v)
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(dir.path().join("other.toml"), stiffer).unwrap();
+    for (wing, reference) in [("thesis.toml", true), ("other.toml", false)] {
+        for cmd in [vec!["flutter", "linear"], vec!["tables", "1"]] {
+            let mut args = cmd.clone();
+            args.extend(["--wing", wing]);
+            let o = stallfit(&args, dir.path());
+            assert!(o.status.success(), "{}", stderr(&o));
+            let text = stdout(&o);
+            let header = text.lines().next().unwrap();
+            assert_eq!(header.contains("table1_"), reference, "{wing}: {header}");
+        }
+    }
+}

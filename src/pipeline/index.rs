@@ -52,7 +52,8 @@ pub(super) fn index_markdown(
     s += &figure_links(files, "figures/fit_loop_case_");
     s += "; harmonics fitted against measured: [fit_residuals.svg](figures/fit_residuals.svg).\n";
     s += "\n## Linear flutter\n\n";
-    s += &report::tables::table1_table(&r.linear).render(OutputFormat::Md);
+    s += &report::tables::table1_table(&r.linear, settings.wing.is_chen1993())
+        .render(OutputFormat::Md);
     s += "\nU-g diagram: [ug_spanwise.svg](figures/ug_spanwise.svg).\n";
     s += "\n## Stall flutter with the fitted model\n\n";
     s += &format!(

@@ -399,7 +399,10 @@ pub fn run(
     linear.push(crate::flutter::harmonic_balance::hbm_table1_row(
         wing, model,
     )?);
-    stage.table("linear_flutter", &report::tables::table1_table(&linear))?;
+    stage.table(
+        "linear_flutter",
+        &report::tables::table1_table(&linear, wing.is_chen1993()),
+    )?;
     stage.write(
         "figures/ug_spanwise.svg",
         report::figures::figure_ug(wing, crate::flutter::SectionModel::Spanwise, single, 30.0)?

@@ -163,39 +163,51 @@ pub fn table7_table(fit: &FitTable) -> Table {
 }
 
 /// Table 1 layout for linear results (`method,theodorsen,k,flutter_speed_mps,
-/// flutter_frequency_hz,divergence_speed_mps`), followed by the printed Table 1 values of the
-/// same method (`table1_*` columns, empty where the thesis has no such row).
-pub fn table1_table(rows: &[crate::flutter::LinearFlutterResult]) -> Table {
-    let mut t = Table::new(&[
+/// flutter_frequency_hz,divergence_speed_mps`), followed, when the results are for the thesis
+/// wing (`thesis_wing`, see [`crate::structure::Wing::is_chen1993`]), by the printed Table 1
+/// values of the same method (`table1_*` columns, empty where the thesis has no such row).
+/// For another wing the printed values describe something else, and are left out.
+pub fn table1_table(rows: &[crate::flutter::LinearFlutterResult], thesis_wing: bool) -> Table {
+    let mut columns = vec![
         "method",
         "theodorsen",
         "k",
         "flutter_speed_mps",
         "flutter_frequency_hz",
         "divergence_speed_mps",
-        "table1_k",
-        "table1_flutter_speed_mps",
-        "table1_flutter_frequency_hz",
-        "table1_divergence_speed_mps",
-    ]);
+    ];
+    if thesis_wing {
+        columns.extend([
+            "table1_k",
+            "table1_flutter_speed_mps",
+            "table1_flutter_frequency_hz",
+            "table1_divergence_speed_mps",
+        ]);
+    }
+    let mut t = Table::new(&columns);
     t.digits = 3;
     let printed = super::reference::table1();
     for r in rows {
-        let p = printed
-            .iter()
-            .find(|p| p.method == r.method && r.theodorsen == "single-lag");
-        t.push(vec![
+        let mut row: Vec<Cell> = vec![
             r.method.clone().into(),
             r.theodorsen.clone().into(),
             r.flutter.reduced_frequency.into(),
             r.flutter.speed_mps.into(),
             r.flutter.frequency_hz.into(),
             r.divergence_speed_mps.into(),
-            p.map(|p| p.k).into(),
-            p.map(|p| p.flutter_speed_mps).into(),
-            p.map(|p| p.flutter_frequency_hz).into(),
-            p.map(|p| p.divergence_speed_mps).into(),
-        ]);
+        ];
+        if thesis_wing {
+            let p = printed
+                .iter()
+                .find(|p| p.method == r.method && r.theodorsen == "single-lag");
+            row.extend([
+                p.map(|p| p.k).into(),
+                p.map(|p| p.flutter_speed_mps).into(),
+                p.map(|p| p.flutter_frequency_hz).into(),
+                p.map(|p| p.divergence_speed_mps).into(),
+            ]);
+        }
+        t.push(row);
     }
     t
 }

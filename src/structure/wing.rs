@@ -79,6 +79,31 @@ impl Wing {
             .expect("the bundled data/wings/chen1993.toml is valid")
     }
 
+    /// Whether this is the thesis wing of Table 4: the same structure, flow and stall
+    /// station, whatever its name (the printed Table 1 values describe only this wing).
+    pub fn is_chen1993(&self) -> bool {
+        let thesis = Self::chen1993();
+        let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1e-12);
+        let key = |w: &Wing| {
+            [
+                w.span_m,
+                w.chord_m,
+                w.mass_per_length_kg_m,
+                w.torsional_inertia_per_length_kg_m,
+                w.static_moment_per_length_kg,
+                w.bending_stiffness_n_m2,
+                w.torsional_stiffness_n_rad,
+                w.air_density_kg_m3,
+                w.stall_station,
+                w.cubic_torsion_stiffness,
+            ]
+        };
+        key(self).iter().zip(key(&thesis)).all(|(&a, b)| same(a, b))
+            && self.bending_mode_at_stall_station == thesis.bending_mode_at_stall_station
+            && self.torsion_mode_at_stall_station == thesis.torsion_mode_at_stall_station
+            && self.torsion_nonlinearity == thesis.torsion_nonlinearity
+    }
+
     /// Checks that every property is finite and physical, naming the key at fault.
     pub fn validate(&self) -> Result<()> {
         if self.schema_version != 1 {
