@@ -6,7 +6,7 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// A parameter (of a command, a fit file or a wing) has a value the model cannot use.
-    #[error("parameter `{name}` = {value}: {reason}")]
+    #[error("parameter `{name}` = {}: {reason}", crate::numeric::without_float_noise(*value))]
     InvalidParameter {
         /// Dotted name of the parameter, as the user wrote it (`lift.stall_angle_deg`, `k`).
         name: String,

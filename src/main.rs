@@ -166,10 +166,12 @@ fn run(cli: Cli) -> Result<()> {
             let (wing_path, fit_path) = (wing, fit);
             let wing = load_wing(wing_path.as_deref())?;
             let fit = load_fit(fit_path.as_deref())?;
+            // Checked once here, not once per root angle.
+            stallfit::aero::check_amplitude_deg("amplitude_deg", amplitude_deg)?;
             let angles: Vec<f64> = parse_range(&root_angles_deg, "--root-angles-deg")?
                 .into_iter()
-                .map(f64::to_radians)
-                .collect();
+                .map(|d| stallfit::aero::check_angle_deg("root_angles_deg", d).map(f64::to_radians))
+                .collect::<Result<_, _>>()?;
             let mut points = Vec::new();
             if continuation {
                 let (from, to) = (angles[0], angles[angles.len() - 1]);

@@ -620,3 +620,135 @@ fn table1_reference_columns_appear_only_for_the_thesis_wing() {
         }
     }
 }
+
+// --- Consistency -------------------------------------------------------------------------
+
+#[test]
+fn every_command_validates_a_fit_file_the_same_way() {
+    let dir = tempfile::tempdir().unwrap();
+    let table5 = include_str!("../fits/chen1993-table5.toml");
+    // Each edit makes a set no airfoil has: b1 = 1e9, a negative lift slope, r20 < 0.
+    for (from, to, key) in [
+        (
+            "post_stall_slope_per_rad = 8.30",
+            "post_stall_slope_per_rad = 1e9",
+            "lift.post_stall_slope_per_rad",
+        ),
+        (
+            "slope_per_rad = 6.28",
+            "slope_per_rad = -6.28",
+            "lift.slope_per_rad",
+        ),
+        ("r20 = 0.246", "r20 = -0.246", "lift.r_parabolas.r20"),
+    ] {
+        assert!(table5.contains(from));
+        std::fs::write(dir.path().join("bad.toml"), table5.replacen(from, to, 1)).unwrap();
+        let runs: [&[&str]; 4] = [
+            &[
+                "model",
+                "--fit",
+                "bad.toml",
+                "--alpha0-deg",
+                "9.8",
+                "--alphav-deg",
+                "9.9",
+                "--k",
+                "0.104",
+            ],
+            &["tables", "7", "--fit", "bad.toml"],
+            &[
+                "flutter",
+                "statics",
+                "--fit",
+                "bad.toml",
+                "--root-angle-deg",
+                "5",
+            ],
+            &["pipeline", "--prior", "bad.toml", "--out-dir", "r"],
+        ];
+        for args in runs {
+            let o = stallfit(args, dir.path());
+            assert!(!o.status.success(), "{args:?} accepted {key}");
+            let e = stderr(&o);
+            assert!(e.contains("bad.toml") && e.contains(key), "{args:?}: {e}");
+        }
+    }
+}
+
+#[test]
+fn every_command_validates_angles_and_amplitudes_the_same_way() {
+    let dir = tempfile::tempdir().unwrap();
+    let runs: [(&[&str], &str); 6] = [
+        (
+            &[
+                "model",
+                "--alpha0-deg",
+                "95",
+                "--alphav-deg",
+                "5",
+                "--k",
+                "0.1",
+            ],
+            "alpha0_deg",
+        ),
+        (
+            &["flutter", "statics", "--root-angle-deg", "120"],
+            "root_angle_deg",
+        ),
+        (
+            &[
+                "flutter",
+                "lco",
+                "--root-angle-deg",
+                "5",
+                "--max-amplitude-deg",
+                "1000",
+            ],
+            "max_amplitude_deg",
+        ),
+        (
+            &["flutter", "lco", "--root-angle-deg", "5", "--step-deg", "0"],
+            "step_deg",
+        ),
+        (
+            &["flutter", "boundary", "--root-angles-deg", "0:120:60"],
+            "root_angles_deg",
+        ),
+        (
+            &["simulate", "--root-angle-deg", "100", "--speed-mps", "10"],
+            "root_angle_deg",
+        ),
+    ];
+    for (args, name) in runs {
+        let o = stallfit(args, dir.path());
+        assert!(!o.status.success(), "{args:?}");
+        let e = stderr(&o);
+        assert!(e.contains(&format!("`{name}`")), "{args:?}: {e}");
+    }
+    // An amplitude of zero is one error, said once, not once per root angle.
+    let o = stallfit(&["flutter", "boundary", "--amplitude-deg", "0"], dir.path());
+    assert!(!o.status.success());
+    assert_eq!(
+        stderr(&o).matches("amplitude_deg").count(),
+        1,
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn a_manifest_angle_out_of_range_names_the_manifest_line() {
+    let dir = tempfile::tempdir().unwrap();
+    copy_bundled_loops(dir.path());
+    std::fs::write(
+        dir.path().join("m.csv"),
+        "case,file,alpha0_deg,alphav_deg,k\n1,table6_case1.csv,9.8,9.9,0.104\n2,table6_case2.csv,95,9.9,0.151\n",
+    )
+    .unwrap();
+    let o = stallfit(&["pipeline", "m.csv", "--out-dir", "r"], dir.path());
+    let e = stderr(&o);
+    assert!(
+        e.contains("m.csv, line 3") && e.contains("alpha0_deg"),
+        "{e}"
+    );
+}

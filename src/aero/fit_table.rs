@@ -243,6 +243,42 @@ fn force_model<R>(s: &ForceSection<R>) -> ForceModel {
     }
 }
 
+/// The physical range of each ONERA parameter, in the order `a0` (/rad), `alpha1` (rad), `b1`
+/// (/rad), `r10, r12, r20, r22, r30, r32`: what a fit file may hold and the bounds of the
+/// dynamic fit. A lift slope above 20 /rad (three times thin-airfoil theory's 2π) or a
+/// post-stall deviation slope above 100 /rad is no airfoil's; `r20` must be positive (eq 3.4
+/// loses its stiffness at zero); the stall angle lies within 0.5-40 deg. The moment's static
+/// slope (the aerodynamic centre's offset from the quarter chord) may be of either sign and
+/// is bounded by [`MOMENT_SLOPE_LIMIT_PER_RAD`] instead of the first range.
+pub const PARAMETER_RANGES: [(f64, f64); 9] = [
+    (0.01, 20.0),
+    (
+        0.5 * std::f64::consts::PI / 180.0,
+        40.0 * std::f64::consts::PI / 180.0,
+    ),
+    (0.0, 100.0),
+    (0.0, 20.0),
+    (-20.0, 20.0),
+    (1e-3, 20.0),
+    (-20.0, 20.0),
+    (-50.0, 50.0),
+    (-50.0, 50.0),
+];
+
+/// Largest magnitude of the moment's static slope, /rad (the lift slope's range).
+pub const MOMENT_SLOPE_LIMIT_PER_RAD: f64 = 20.0;
+
+fn in_range(name: &str, v: f64, (lo, hi): (f64, f64), unit: &str, why: &str) -> Result<()> {
+    if v < lo || v > hi {
+        return Err(invalid(
+            name,
+            v,
+            &format!("must lie in [{lo}, {hi}]{unit}: {why}"),
+        ));
+    }
+    Ok(())
+}
+
 fn validate_section<R>(name: &str, s: &ForceSection<R>) -> Result<()> {
     for (key, v) in [
         ("s1", s.s1),
@@ -263,21 +299,39 @@ fn validate_section<R>(name: &str, s: &ForceSection<R>) -> Result<()> {
             "the lag pole must be positive",
         ));
     }
-    if !(s.stall_angle_deg > 0.0 && s.stall_angle_deg < 90.0) {
-        return Err(invalid(
-            &format!("{name}.stall_angle_deg"),
-            s.stall_angle_deg,
-            "the stall angle must lie in (0, 90) degrees (the curve is symmetric about 0)",
-        ));
+    let r = PARAMETER_RANGES;
+    if name == "moment" {
+        let l = MOMENT_SLOPE_LIMIT_PER_RAD;
+        in_range(
+            &format!("{name}.slope_per_rad"),
+            s.slope_per_rad,
+            (-l, l),
+            " /rad",
+            "the moment's static slope is the aerodynamic centre's offset times the lift slope",
+        )?;
+    } else {
+        in_range(
+            &format!("{name}.slope_per_rad"),
+            s.slope_per_rad,
+            r[0],
+            " /rad",
+            "a lift slope is positive and near 2π",
+        )?;
     }
-    if s.post_stall_slope_per_rad < 0.0 {
-        return Err(invalid(
-            &format!("{name}.post_stall_slope_per_rad"),
-            s.post_stall_slope_per_rad,
-            "the deviation slope b1 must not be negative",
-        ));
-    }
-    Ok(())
+    in_range(
+        &format!("{name}.stall_angle_deg"),
+        s.stall_angle_deg,
+        (r[1].0.to_degrees(), r[1].1.to_degrees()),
+        " deg",
+        "the stall angle of the symmetric static curve",
+    )?;
+    in_range(
+        &format!("{name}.post_stall_slope_per_rad"),
+        s.post_stall_slope_per_rad,
+        r[2],
+        " /rad",
+        "the deviation slope b1 is not negative and of the order of the lift slope",
+    )
 }
 
 fn validate_r(name: &str, p: &RParabolas) -> Result<()> {
@@ -291,12 +345,26 @@ fn validate_r(name: &str, p: &RParabolas) -> Result<()> {
     ] {
         finite(&format!("{name}.{key}"), v)?;
     }
-    if p.r20 == 0.0 {
-        return Err(invalid(
-            &format!("{name}.r20"),
-            p.r20,
-            "r2 = r20² must not vanish at zero deviation (eq 3.4 would lose its stiffness)",
-        ));
+    let r = PARAMETER_RANGES;
+    for (i, key, v) in [
+        (3, "r10", p.r10),
+        (4, "r12", p.r12),
+        (5, "r20", p.r20),
+        (6, "r22", p.r22),
+        (7, "r30", p.r30),
+        (8, "r32", p.r32),
+    ] {
+        in_range(
+            &format!("{name}.{key}"),
+            v,
+            r[i],
+            "",
+            if key == "r20" {
+                "r2 = r20² must not vanish at zero deviation (eq 3.4 would lose its stiffness)"
+            } else {
+                "the range of the ONERA r-parabolas"
+            },
+        )?;
     }
     Ok(())
 }

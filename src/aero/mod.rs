@@ -15,10 +15,12 @@ pub mod theodorsen;
 pub use coefficients::{LinearCoefficients, R3Form, RParabolas, RValues};
 pub use fit_table::{
     FitTable, ForceSection, MomentRSpec, Provenance, CHEN1993_HARM7D1, CHEN1993_TABLE5,
-    SCHEMA_VERSION,
+    MOMENT_SLOPE_LIMIT_PER_RAD, PARAMETER_RANGES, SCHEMA_VERSION,
 };
 pub use loops::LoopPoint;
-pub use motion::{AngleOfAttack, HarmonicMotion, PitchOscillation};
+pub use motion::{
+    check_amplitude_deg, check_angle_deg, AngleOfAttack, HarmonicMotion, PitchOscillation,
+};
 pub use onera::{
     stall_response_in_alpha_phase, to_motion_phase, AirfoilModel, AirfoilResponse, ForceModel,
     ForceResponse, MomentR,

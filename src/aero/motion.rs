@@ -106,6 +106,37 @@ pub struct PitchOscillation {
     pub reduced_frequency: f64,
 }
 
+/// Checks an angle of attack, root angle or mean angle in degrees: finite and within ±90 deg
+/// (the models are of an airfoil in forward flow), naming the parameter at fault.
+pub fn check_angle_deg(name: &str, value: f64) -> crate::Result<f64> {
+    crate::error::finite(name, value)?;
+    if value.abs() >= 90.0 {
+        return Err(crate::error::invalid(
+            name,
+            value,
+            "angles must lie within ±90 degrees",
+        ));
+    }
+    Ok(value)
+}
+
+/// Checks an oscillation amplitude or amplitude step in degrees: finite, positive and below
+/// 90 deg, naming the parameter at fault.
+pub fn check_amplitude_deg(name: &str, value: f64) -> crate::Result<f64> {
+    crate::error::finite(name, value)?;
+    if value <= 0.0 {
+        return Err(crate::error::invalid(name, value, "must be positive"));
+    }
+    if value >= 90.0 {
+        return Err(crate::error::invalid(
+            name,
+            value,
+            "amplitudes must be below 90 degrees",
+        ));
+    }
+    Ok(value)
+}
+
 impl PitchOscillation {
     /// Validates an oscillation given in degrees, naming the parameter at fault with the
     /// command-line spelling (`alpha0_deg`, `alphav_deg`, `k`).
@@ -121,14 +152,8 @@ impl PitchOscillation {
                 "the amplitude must not be negative (a negative amplitude is a half-period phase shift)",
             ));
         }
-        if alpha0_deg.abs() >= 90.0 || alphav_deg >= 90.0 {
-            let (name, v) = if alpha0_deg.abs() >= 90.0 {
-                ("alpha0_deg", alpha0_deg)
-            } else {
-                ("alphav_deg", alphav_deg)
-            };
-            return Err(invalid(name, v, "angles must lie within ±90 degrees"));
-        }
+        check_angle_deg("alpha0_deg", alpha0_deg)?;
+        check_angle_deg("alphav_deg", alphav_deg)?;
         if k <= 0.0 {
             return Err(invalid(
                 "k",

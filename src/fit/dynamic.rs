@@ -40,7 +40,8 @@ pub struct DynamicFitSettings {
     /// Regularisation toward the prior: (parameter index, λ). Each adds the residual
     /// `sqrt(λ) (p - p_prior) / max(|p_prior|, 0.01)`.
     pub regularization: Vec<(usize, f64)>,
-    /// Lower bounds of the nine parameters.
+    /// Lower bounds of the nine parameters (the physical ranges of a fit file,
+    /// [`crate::aero::PARAMETER_RANGES`], by default).
     pub lower: [f64; 9],
     /// Upper bounds of the nine parameters.
     pub upper: [f64; 9],
@@ -54,13 +55,13 @@ pub struct DynamicFitSettings {
 
 impl Default for DynamicFitSettings {
     fn default() -> Self {
-        let d = 1f64.to_radians();
+        let ranges = crate::aero::PARAMETER_RANGES;
         Self {
             free: (1..9).collect(),
             harmonic_weights: [1.0; 5],
             regularization: Vec::new(),
-            lower: [0.01, 0.5 * d, 0.0, 0.0, -20.0, 1e-3, -20.0, -50.0, -50.0],
-            upper: [20.0, 40.0 * d, 100.0, 20.0, 20.0, 20.0, 20.0, 50.0, 50.0],
+            lower: ranges.map(|r| r.0),
+            upper: ranges.map(|r| r.1),
             starts: 8,
             seed: 1,
             max_iters: 200,

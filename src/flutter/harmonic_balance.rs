@@ -87,6 +87,7 @@ impl FlutterModel {
     pub fn new(wing: &Wing, aero: AirfoilModel, root_angle_rad: f64) -> Result<Self> {
         wing.validate()?;
         crate::error::finite("root_angle", root_angle_rad)?;
+        crate::aero::check_angle_deg("root_angle_deg", root_angle_rad.to_degrees())?;
         let i = wing.modal_integrals();
         Ok(Self {
             aero,

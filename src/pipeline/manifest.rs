@@ -93,6 +93,13 @@ pub fn parse_manifest(text: &str, path: &Path) -> Result<Vec<LoopSpec>> {
             speed_mps: number(c_u, "speed_mps")?,
             line,
         };
+        for (column, v) in [
+            ("alpha0_deg", spec.alpha0_deg),
+            ("alphav_deg", spec.alphav_deg),
+        ] {
+            crate::aero::check_angle_deg(column, v)
+                .map_err(|e| data_error(path, line, Some(column), e.to_string()))?;
+        }
         if spec.alphav_deg <= 0.0 {
             return Err(data_error(
                 path,

@@ -312,6 +312,15 @@ pub fn run(
     force: bool,
     progress: &mut dyn FnMut(&str),
 ) -> Result<PipelineReport> {
+    crate::aero::check_amplitude_deg("boundary_amplitude_deg", settings.boundary_amplitude_deg)?;
+    crate::aero::check_amplitude_deg("max_amplitude_deg", settings.max_amplitude_deg)?;
+    for &d in settings
+        .boundary_root_angles_deg
+        .iter()
+        .chain(&settings.branch_root_angles_deg)
+    {
+        crate::aero::check_angle_deg("root_angle_deg", d)?;
+    }
     // Every input is known before anything is written: the report folder may replace an
     // earlier report only, never a folder that holds an input.
     let label = |p: &Path| match &settings.relabel {

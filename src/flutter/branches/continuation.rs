@@ -39,7 +39,9 @@ pub fn limit_cycle_branch_of(
     family_wanted: BranchFamily,
     settings: &BranchSettings,
 ) -> Result<Vec<LimitCyclePoint>> {
-    if !(step_deg > 0.0 && max_amplitude_deg >= step_deg) {
+    crate::aero::check_amplitude_deg("step_deg", step_deg)?;
+    crate::aero::check_amplitude_deg("max_amplitude_deg", max_amplitude_deg)?;
+    if max_amplitude_deg < step_deg {
         return Err(invalid(
             "max_amplitude_deg",
             max_amplitude_deg,

@@ -75,9 +75,7 @@ pub fn flutter_onset_of(
     wanted: BranchFamily,
     settings: &BranchSettings,
 ) -> Result<LimitCyclePoint> {
-    if !(amplitude_deg.is_finite() && amplitude_deg > 0.0) {
-        return Err(invalid("amplitude_deg", amplitude_deg, "must be positive"));
-    }
+    crate::aero::check_amplitude_deg("amplitude_deg", amplitude_deg)?;
     let model = FlutterModel::new(wing, aero, root_angle_rad)?;
     let speeds: Vec<f64> = (1..=(settings.max_speed_mps * 2.0) as usize)
         .map(|i| 0.5 * i as f64)
