@@ -28,6 +28,10 @@ fn run(cli: Cli) -> Result<()> {
             let osc = PitchOscillation::from_degrees(alpha0_deg, alphav_deg, k)?;
             let table = match loop_points {
                 Some(0) => bail!("--loop must be at least 1"),
+                Some(n) if n > report::model::MAX_LOOP_POINTS => bail!(
+                    "--loop {n}: at most {} points",
+                    report::model::MAX_LOOP_POINTS
+                ),
                 Some(n) => report::model::model_loop_table(&fit, &osc, n),
                 None => report::model::model_harmonics_table(&fit, &osc),
             };
@@ -106,7 +110,7 @@ fn run(cli: Cli) -> Result<()> {
             };
             let settings = SynthSettings {
                 layout,
-                cycles,
+                cycles: cycles.unwrap_or(if layout == SynthLayout::Traced { 1 } else { 3 }),
                 samples_per_cycle,
                 noise,
                 jitter,

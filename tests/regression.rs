@@ -752,3 +752,118 @@ fn a_manifest_angle_out_of_range_names_the_manifest_line() {
         "{e}"
     );
 }
+
+#[test]
+fn synth_traced_refuses_cycles_it_cannot_make() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = [
+        "synth",
+        "--alpha0-deg",
+        "9.8",
+        "--alphav-deg",
+        "9.9",
+        "--k",
+        "0.151",
+        "--layout",
+        "traced",
+    ];
+    let o = stallfit(&base, dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut args = base.to_vec();
+    args.extend(["--cycles", "5"]);
+    let o = stallfit(&args, dir.path());
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("`cycles` = 5"), "{}", stderr(&o));
+}
+
+#[test]
+fn model_loop_has_a_limit() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(
+        &[
+            "model",
+            "--alpha0-deg",
+            "9.8",
+            "--alphav-deg",
+            "9.9",
+            "--k",
+            "0.104",
+            "--loop",
+            "100000000",
+        ],
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("at most"), "{}", stderr(&o));
+}
+
+#[test]
+fn the_pipeline_runs_on_its_built_in_loops_from_anywhere() {
+    // No manifest: the bundled loops come from the binary, not from the source tree, and the
+    // report names them as built in.
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(&["pipeline", "--out-dir", "r"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let index = std::fs::read_to_string(dir.path().join("r/index.md")).unwrap();
+    assert!(
+        index.contains("data/synthetic/table6_case1.csv (built in)"),
+        "{index}"
+    );
+    assert!(!index.contains(env!("CARGO_MANIFEST_DIR")), "{index}");
+    // Six loop files of six cases (data/synthetic/cases.csv); the manifest is no loop file.
+    assert!(
+        index.contains("from 6 loop file(s) of 6 case(s)"),
+        "{index}"
+    );
+}
+
+#[test]
+fn a_manifest_given_twice_counts_its_cases_once() {
+    let dir = tempfile::tempdir().unwrap();
+    copy_bundled_loops(dir.path());
+    let o = stallfit(
+        &["pipeline", "cases.csv", "./cases.csv", "--out-dir", "r"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("fit: 6 cases"), "{}", stdout(&o));
+    let h = std::fs::read_to_string(dir.path().join("r/harmonics.csv")).unwrap();
+    // One cl and one cm row per case.
+    assert_eq!(h.lines().count(), 1 + 12, "{h}");
+}
+
+#[test]
+fn fit_weights_take_the_comma_form() {
+    let dir = tempfile::tempdir().unwrap();
+    copy_bundled_loops(dir.path());
+    let o = stallfit(&["pipeline", "cases.csv", "--out-dir", "r"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    for weights in [vec!["1,1,1,0.5,0.5"], vec!["1", "1", "1", "0.5", "0.5"]] {
+        let mut args = vec![
+            "fit",
+            "--harmonics",
+            "r/harmonics.csv",
+            "--out",
+            "f.toml",
+            "--force",
+            "--weights",
+        ];
+        args.extend(weights.iter().copied());
+        let o = stallfit(&args, dir.path());
+        assert!(o.status.success(), "{weights:?}: {}", stderr(&o));
+    }
+    let o = stallfit(
+        &[
+            "fit",
+            "--harmonics",
+            "r/harmonics.csv",
+            "--out",
+            "g.toml",
+            "--weights",
+            "1,1",
+        ],
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("five are needed"), "{}", stderr(&o));
+}

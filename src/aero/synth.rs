@@ -30,7 +30,7 @@ pub enum SynthLayout {
 pub struct SynthSettings {
     /// Layout of the record.
     pub layout: SynthLayout,
-    /// Number of cycles (1 for traced loops).
+    /// Number of cycles (must be 1 for a traced loop).
     pub cycles: usize,
     /// Samples per cycle.
     pub samples_per_cycle: usize,
@@ -110,11 +110,14 @@ pub fn synthesize(
         }
         _ => None,
     };
-    let cycles = if settings.layout == SynthLayout::Traced {
-        1
-    } else {
-        settings.cycles
-    };
+    if settings.layout == SynthLayout::Traced && settings.cycles != 1 {
+        return Err(invalid(
+            "cycles",
+            settings.cycles as f64,
+            "a traced loop is one cycle in traversal order (as digitised from a plot): ask for 1",
+        ));
+    }
+    let cycles = settings.cycles;
     let r = model.pitch_response(osc.alpha0_rad, osc.alphav_rad, osc.reduced_frequency);
     let mut rng = rand::rngs::StdRng::seed_from_u64(settings.seed);
     let noise = Normal::new(0.0, settings.noise.max(f64::MIN_POSITIVE)).expect("valid normal");

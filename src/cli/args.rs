@@ -204,9 +204,9 @@ pub enum Command {
         /// Reduced frequency.
         #[arg(long, allow_hyphen_values = true)]
         k: f64,
-        /// Number of cycles.
-        #[arg(long, default_value_t = 3)]
-        cycles: usize,
+        /// Number of cycles (3; a traced loop is one).
+        #[arg(long)]
+        cycles: Option<usize>,
         /// Samples per cycle.
         #[arg(long, default_value_t = 64)]
         samples_per_cycle: usize,

@@ -18,6 +18,9 @@ pub fn model_harmonics_table(fit: &FitTable, osc: &PitchOscillation) -> Table {
     t
 }
 
+/// Most points of a reconstructed loop (`model --loop`): a million points draw any loop.
+pub const MAX_LOOP_POINTS: usize = 1_000_000;
+
 /// `n` points of the reconstructed loop over one cycle (`phase_deg,alpha_deg,cl,cm`).
 pub fn model_loop_table(fit: &FitTable, osc: &PitchOscillation, n: usize) -> Table {
     let r = fit
