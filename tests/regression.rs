@@ -867,3 +867,20 @@ fn fit_weights_take_the_comma_form() {
     assert!(!o.status.success());
     assert!(stderr(&o).contains("five are needed"), "{}", stderr(&o));
 }
+
+#[test]
+fn a_manifest_row_naming_a_missing_loop_file_is_named_by_its_line() {
+    let dir = tempfile::tempdir().unwrap();
+    copy_bundled_loops(dir.path());
+    std::fs::write(
+        dir.path().join("m.csv"),
+        "case,file,alpha0_deg,alphav_deg,k\n1,table6_case1.csv,9.8,9.9,0.104\n2,nowhere.csv,9.8,9.9,0.151\n",
+    )
+    .unwrap();
+    let o = stallfit(&["pipeline", "m.csv", "--out-dir", "r"], dir.path());
+    let e = stderr(&o);
+    assert!(
+        e.contains("m.csv, line 3, column `file`") && e.contains("nowhere.csv"),
+        "{e}"
+    );
+}

@@ -32,6 +32,8 @@ pub struct LoopSpec {
     pub semichord_m: Option<f64>,
     /// Flow speed, m/s (for a time history without `k`).
     pub speed_mps: Option<f64>,
+    /// The manifest the row is in.
+    pub manifest: PathBuf,
     /// Line of the manifest the row is on.
     pub line: u64,
 }
@@ -91,6 +93,7 @@ pub fn parse_manifest(text: &str, path: &Path) -> Result<Vec<LoopSpec>> {
             reduced_frequency: number(c_k, "k")?,
             semichord_m: number(c_b, "semichord_m")?,
             speed_mps: number(c_u, "speed_mps")?,
+            manifest: path.to_path_buf(),
             line,
         };
         for (column, v) in [

@@ -193,6 +193,15 @@ fn harmonics_of(
             speed_mps: spec.speed_mps,
             ..ExtractionSettings::default()
         };
+        // A loop file that cannot be opened is named with the manifest row that lists it.
+        if let Err(e) = std::fs::metadata(&spec.file) {
+            return Err(Error::Data {
+                path: spec.manifest.clone(),
+                line: spec.line,
+                column: Some("file".into()),
+                message: format!("{}: {e}", spec.file.display()),
+            });
+        }
         let h = extract_harmonics(&spec.file, &settings)?;
         if let Some(k) = spec.reduced_frequency {
             h.check_reduced_frequency(k)?;
