@@ -325,6 +325,76 @@ pub struct DynamicFit {
     pub vector: [f64; 9],
 }
 
+/// The verdict on one coefficient's fit, with its reasons.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub enum FitVerdict {
+    /// Every free parameter is identified and most starts agree.
+    Good,
+    /// The fit converged but leaves something undetermined (the reasons say what).
+    PoorlyDetermined(Vec<String>),
+    /// The fit produced no usable optimum (the reasons say why).
+    Failed(Vec<String>),
+}
+
+impl FitVerdict {
+    /// `good`, `poorly determined` or `failed`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            FitVerdict::Good => "good",
+            FitVerdict::PoorlyDetermined(_) => "poorly determined",
+            FitVerdict::Failed(_) => "failed",
+        }
+    }
+
+    /// Why it is not good (empty when it is).
+    pub fn reasons(&self) -> &[String] {
+        match self {
+            FitVerdict::Good => &[],
+            FitVerdict::PoorlyDetermined(r) | FitVerdict::Failed(r) => r,
+        }
+    }
+}
+
+impl DynamicFit {
+    /// The verdict: `failed` when the residual is not finite or the fit ended worse than its
+    /// prior; `poorly determined` when a free parameter is not identified (relative standard
+    /// error above 0.5, or none) or fewer than half of the starts reached the best cost (a
+    /// multimodal cost); else `good`.
+    pub fn verdict(&self) -> FitVerdict {
+        if !self.rms_after.is_finite() {
+            return FitVerdict::Failed(vec!["the residual is not finite".into()]);
+        }
+        if self.rms_after > self.rms_before * (1.0 + 1e-9) + 1e-15 {
+            return FitVerdict::Failed(vec![format!(
+                "the fit ended worse than its prior (rms {:.4} -> {:.4})",
+                self.rms_before, self.rms_after
+            )]);
+        }
+        let mut reasons: Vec<String> = self
+            .parameters
+            .iter()
+            .filter(|p| p.free && !p.identified)
+            .map(|p| {
+                format!(
+                    "{} not identified (relative standard error {:.2})",
+                    p.name, p.relative_standard_error
+                )
+            })
+            .collect();
+        let (tried, best) = self.starts;
+        if 2 * best < tried {
+            reasons.push(format!(
+                "only {best} of {tried} starts reached the best cost (the cost has several minima)"
+            ));
+        }
+        if reasons.is_empty() {
+            FitVerdict::Good
+        } else {
+            FitVerdict::PoorlyDetermined(reasons)
+        }
+    }
+}
+
 /// One start's result: cost, parameters, stopping reason, iterations.
 type StartOutcome = (f64, Vec<f64>, String, u64);
 

@@ -1,0 +1,748 @@
+//! Python bindings of stallfit: a thin layer over the `stallfit` crate, which does all the
+//! work. Every function converts Python values to the crate's types, calls the crate, and
+//! converts its tables (the ones the command line prints) to dicts of numpy arrays, one per
+//! column, so that `pandas.DataFrame(result)` works. Errors are `stallfit.StallfitError`
+//! with the command line's message.
+
+use numpy::IntoPyArray;
+use pyo3::exceptions::PyException;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use stallfit::aero::theodorsen::TheodorsenModel;
+use stallfit::aero::{FitTable, PitchOscillation};
+use stallfit::flutter::branches::{BranchFamily, BranchSettings};
+use stallfit::report::{Cell, Table};
+use stallfit::structure::Wing;
+use std::path::PathBuf;
+
+pyo3::create_exception!(
+    _stallfit,
+    StallfitError,
+    PyException,
+    "An error of stallfit: bad input (naming the file, line, column or parameter), or a solver that did not converge (with its residual)."
+);
+
+fn err(e: impl std::fmt::Display) -> PyErr {
+    StallfitError::new_err(e.to_string())
+}
+
+/// A table as a dict of columns: numbers as float64 arrays (NaN for empty cells), whole
+/// numbers as int64 arrays, text as lists of str (None for empty cells).
+fn table_dict<'py>(py: Python<'py>, t: &Table) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (j, name) in t.columns.iter().enumerate() {
+        let cells: Vec<&Cell> = t.rows.iter().map(|r| &r[j]).collect();
+        let integers = !cells.is_empty() && cells.iter().all(|c| matches!(c, Cell::Integer(_)));
+        let numbers = cells
+            .iter()
+            .all(|c| matches!(c, Cell::Number(_) | Cell::Integer(_) | Cell::Empty));
+        if integers {
+            let v: Vec<i64> = cells
+                .iter()
+                .map(|c| match c {
+                    Cell::Integer(i) => *i,
+                    _ => 0,
+                })
+                .collect();
+            d.set_item(name, v.into_pyarray(py))?;
+        } else if numbers && cells.iter().any(|c| !matches!(c, Cell::Empty)) || cells.is_empty() {
+            let v: Vec<f64> = cells
+                .iter()
+                .map(|c| match c {
+                    Cell::Number(x) => *x,
+                    Cell::Integer(i) => *i as f64,
+                    _ => f64::NAN,
+                })
+                .collect();
+            d.set_item(name, v.into_pyarray(py))?;
+        } else {
+            let v: Vec<Option<String>> = cells
+                .iter()
+                .map(|c| match c {
+                    Cell::Text(s) => Some(s.clone()),
+                    Cell::Number(x) => Some(x.to_string()),
+                    Cell::Integer(i) => Some(i.to_string()),
+                    Cell::Empty => None,
+                })
+                .collect();
+            d.set_item(name, PyList::new(py, v)?)?;
+        }
+    }
+    Ok(d)
+}
+
+/// A fitted or published set of ONERA parameters (a fit file), with the fit's report when it
+/// was made by `Fit.refit`.
+#[pyclass(module = "stallfit")]
+#[derive(Clone)]
+struct Fit {
+    table: FitTable,
+    refit: Option<stallfit::fit::refit::Refit>,
+}
+
+fn fit_of(fit: Option<&Bound<'_, PyAny>>) -> PyResult<FitTable> {
+    match fit {
+        None => Ok(FitTable::chen1993_table5()),
+        Some(f) if f.is_none() => Ok(FitTable::chen1993_table5()),
+        Some(f) => {
+            if let Ok(fit) = f.extract::<PyRef<'_, Fit>>() {
+                return Ok(fit.table.clone());
+            }
+            let path: PathBuf = f.extract()?;
+            FitTable::from_path(&path).map_err(err)
+        }
+    }
+}
+
+fn wing_of(wing: Option<PathBuf>) -> PyResult<Wing> {
+    match wing {
+        None => Ok(Wing::chen1993()),
+        Some(p) => Wing::from_path(&p).map_err(err),
+    }
+}
+
+fn family_of(name: &str) -> PyResult<BranchFamily> {
+    match name {
+        "torsion" => Ok(BranchFamily::Torsion),
+        "bending" => Ok(BranchFamily::Bending),
+        other => Err(err(format!(
+            "family `{other}`: expected `torsion` or `bending`"
+        ))),
+    }
+}
+
+/// The columns of a harmonics table (the `harmonics` command's output, or a dict with the
+/// fit-input columns `coefficient, alpha0_deg, alphav_deg, k, c0, s1, c1, s2, c2` and an
+/// optional `case`) as CSV text, for the crate's one reader of fit cases.
+fn cases_csv(cases: &Bound<'_, PyDict>) -> PyResult<String> {
+    let mut columns: Vec<(String, Vec<String>)> = Vec::new();
+    for (k, v) in cases.iter() {
+        let name: String = k.extract()?;
+        let values: Vec<Bound<'_, PyAny>> = v.try_iter()?.collect::<PyResult<_>>()?;
+        let text: Vec<String> = values
+            .iter()
+            .map(|x| {
+                if x.is_none() {
+                    Ok(String::new())
+                } else if let Ok(f) = x.extract::<f64>() {
+                    Ok(format!("{f:?}"))
+                } else {
+                    Ok(x.str()?.to_string())
+                }
+            })
+            .collect::<PyResult<_>>()?;
+        columns.push((name, text));
+    }
+    let rows = columns.first().map_or(0, |c| c.1.len());
+    if let Some((name, _)) = columns.iter().find(|c| c.1.len() != rows) {
+        return Err(err(format!("cases: column `{name}` has another length")));
+    }
+    let mut w = String::new();
+    w += &columns
+        .iter()
+        .map(|c| c.0.as_str())
+        .collect::<Vec<_>>()
+        .join(",");
+    w.push('\n');
+    for i in 0..rows {
+        w += &columns
+            .iter()
+            .map(|c| c.1[i].replace(',', ";"))
+            .collect::<Vec<_>>()
+            .join(",");
+        w.push('\n');
+    }
+    Ok(w)
+}
+
+#[pymethods]
+impl Fit {
+    /// Reads a fit file (TOML), validated as every command validates it.
+    #[staticmethod]
+    fn from_file(path: PathBuf) -> PyResult<Self> {
+        Ok(Self {
+            table: FitTable::from_path(&path).map_err(err)?,
+            refit: None,
+        })
+    }
+
+    /// The published set (thesis Tables 2 and 5).
+    #[staticmethod]
+    fn published() -> Self {
+        Self {
+            table: FitTable::chen1993_table5(),
+            refit: None,
+        }
+    }
+
+    /// Refits the ONERA model to harmonic sets: `cases` is the path of a harmonics CSV (the
+    /// `harmonics` command's output or a pipeline's `harmonics.csv`) or a dict of its columns.
+    /// Starts from `prior` (a Fit or a path; the published set by default); `polar` is a
+    /// static polar CSV; `free` names the free parameters.
+    #[staticmethod]
+    #[pyo3(signature = (cases, prior=None, polar=None, free=None, starts=8, seed=1, name="refit"))]
+    fn refit(
+        cases: &Bound<'_, PyAny>,
+        prior: Option<&Bound<'_, PyAny>>,
+        polar: Option<PathBuf>,
+        free: Option<Vec<String>>,
+        starts: usize,
+        seed: u64,
+        name: &str,
+    ) -> PyResult<Self> {
+        use stallfit::fit::dynamic::{parameter_index, DynamicFitSettings};
+        let (text, origin) = if let Ok(d) = cases.cast::<PyDict>() {
+            (cases_csv(d)?, PathBuf::from("<cases>"))
+        } else {
+            let p: PathBuf = cases.extract()?;
+            (
+                std::fs::read_to_string(&p).map_err(|e| err(format!("{}: {e}", p.display())))?,
+                p,
+            )
+        };
+        let cases = stallfit::fit::cases::read_fit_cases(&text, &origin).map_err(err)?;
+        let prior = fit_of(prior)?;
+        let polar = polar
+            .map(|p| stallfit::fit::static_fit::read_polar(&p))
+            .transpose()
+            .map_err(err)?;
+        let mut settings = DynamicFitSettings {
+            starts,
+            seed,
+            ..DynamicFitSettings::default()
+        };
+        if let Some(free) = free {
+            settings.free = free
+                .iter()
+                .map(|n| {
+                    parameter_index(n).ok_or_else(|| err(format!("free: unknown parameter `{n}`")))
+                })
+                .collect::<PyResult<_>>()?;
+        }
+        let r = stallfit::fit::refit::refit(&prior, &cases, polar.as_ref(), &settings, name, &[])
+            .map_err(err)?;
+        Ok(Self {
+            table: r.table.clone(),
+            refit: Some(r),
+        })
+    }
+
+    /// Writes the fit file (atomically; an existing file only with `force`).
+    #[pyo3(signature = (path, force=false))]
+    fn to_file(&self, path: PathBuf, force: bool) -> PyResult<()> {
+        stallfit::report::write_atomically(&path, self.table.to_toml_string().as_bytes(), force)
+            .map_err(err)
+    }
+
+    /// The fit file's text (TOML).
+    fn to_toml(&self) -> String {
+        self.table.to_toml_string()
+    }
+
+    /// The fit's name.
+    #[getter]
+    fn name(&self) -> String {
+        self.table.name.clone()
+    }
+
+    /// The static curve and r-parabolas per coefficient: `{"cl": {"a0": ..., "alpha1_deg":
+    /// ..., "b1": ..., "r10": ..., ...}, "cm": {...}}`.
+    #[getter]
+    fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let m = self.table.model();
+        let d = PyDict::new(py);
+        let moment_r = match m.moment_r {
+            stallfit::aero::MomentR::SameAsLift => m.lift_r,
+            stallfit::aero::MomentR::Own(r) => r,
+        };
+        for (name, f, r) in [("cl", m.lift, m.lift_r), ("cm", m.moment, moment_r)] {
+            let s = PyDict::new(py);
+            s.set_item("a0", f.static_curve.slope_per_rad)?;
+            s.set_item("alpha1_deg", f.static_curve.stall_angle_rad.to_degrees())?;
+            s.set_item("b1", f.static_curve.post_stall_slope_per_rad)?;
+            for (k, v) in [
+                ("r10", r.r10),
+                ("r12", r.r12),
+                ("r20", r.r20),
+                ("r22", r.r22),
+                ("r30", r.r30),
+                ("r32", r.r32),
+            ] {
+                s.set_item(k, v)?;
+            }
+            d.set_item(name, s)?;
+        }
+        Ok(d)
+    }
+
+    /// Standard errors of the fitted parameters per coefficient (NaN where fixed or not
+    /// determined); empty for a fit not made by `refit`.
+    #[getter]
+    fn standard_errors<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for f in self.dynamic_fits() {
+            let s = PyDict::new(py);
+            for p in &f.parameters {
+                s.set_item(p.name.as_str(), p.standard_error)?;
+            }
+            d.set_item(f.coefficient.as_str(), s)?;
+        }
+        Ok(d)
+    }
+
+    /// rms of the harmonic residuals per coefficient, before and after the fit.
+    #[getter]
+    fn residuals<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for f in self.dynamic_fits() {
+            d.set_item(f.coefficient.as_str(), (f.rms_before, f.rms_after))?;
+        }
+        Ok(d)
+    }
+
+    /// The fit's verdict per coefficient (`good`, `poorly determined` or `failed`, with its
+    /// reasons), as the command line prints it.
+    #[getter]
+    fn verdict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for f in self.dynamic_fits() {
+            let v = f.verdict();
+            d.set_item(f.coefficient.as_str(), (v.name(), v.reasons().to_vec()))?;
+        }
+        Ok(d)
+    }
+
+    /// The fit summary table (one row per parameter) as a dict of columns.
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        match &self.refit {
+            Some(r) => table_dict(py, &stallfit::report::fit::fit_summary_table(r)),
+            None => Ok(PyDict::new(py)),
+        }
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Fit(name={:?})", self.table.name)
+    }
+}
+
+impl Fit {
+    fn dynamic_fits(&self) -> Vec<&stallfit::fit::dynamic::DynamicFit> {
+        self.refit
+            .iter()
+            .flat_map(|r| [r.lift.as_ref(), r.moment.as_ref()])
+            .flatten()
+            .collect()
+    }
+}
+
+/// C_L and C_M harmonics `[c0, s1, c1, s2, c2]` of the 2-D ONERA model in pure pitch
+/// `α = α0 + αv sin kτ` (the published Table 5 set when `fit` is None).
+#[pyfunction]
+#[pyo3(signature = (alpha0_deg, alphav_deg, k, fit=None))]
+fn model<'py>(
+    py: Python<'py>,
+    alpha0_deg: f64,
+    alphav_deg: f64,
+    k: f64,
+    fit: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let table = fit_of(fit)?;
+    let osc = PitchOscillation::from_degrees(alpha0_deg, alphav_deg, k).map_err(err)?;
+    let r = table
+        .model()
+        .pitch_response(osc.alpha0_rad, osc.alphav_rad, osc.reduced_frequency);
+    let d = PyDict::new(py);
+    d.set_item("cl", r.lift.total.to_array().to_vec().into_pyarray(py))?;
+    d.set_item("cm", r.moment.total.to_array().to_vec().into_pyarray(py))?;
+    Ok(d)
+}
+
+/// Writes columns to a temporary CSV file for the crate's one loop reader.
+fn loop_file(columns: &[(String, Vec<f64>)]) -> PyResult<tempfile::NamedTempFile> {
+    use std::io::Write;
+    let n = columns.first().map_or(0, |c| c.1.len());
+    if let Some((name, _)) = columns.iter().find(|c| c.1.len() != n) {
+        return Err(err(format!("`{name}` has another length than the phase")));
+    }
+    let mut f = tempfile::Builder::new()
+        .suffix(".csv")
+        .tempfile()
+        .map_err(err)?;
+    let mut text = columns
+        .iter()
+        .map(|c| c.0.as_str())
+        .collect::<Vec<_>>()
+        .join(",");
+    text.push('\n');
+    for i in 0..n {
+        text += &columns
+            .iter()
+            .map(|c| format!("{:?}", c.1[i]))
+            .collect::<Vec<_>>()
+            .join(",");
+        text.push('\n');
+    }
+    f.write_all(text.as_bytes()).map_err(err)?;
+    f.flush().map_err(err)?;
+    Ok(f)
+}
+
+/// Fourier harmonics `[c0, s1, c1, s2, c2, ...]` of loop data referenced to the pitch phase
+/// `phase_deg` (`α = α0 + αv sin phase`): `values` is one array or a dict of name to array
+/// (e.g. `{"cl": ..., "cm": ...}`); `alpha_deg`, when given, is checked against the phase.
+/// Returns a dict of coefficient name to its harmonics, as `model` does.
+#[pyfunction]
+#[pyo3(signature = (phase_deg, values, alpha_deg=None, harmonics=2))]
+fn harmonics<'py>(
+    py: Python<'py>,
+    phase_deg: Vec<f64>,
+    values: &Bound<'py, PyAny>,
+    alpha_deg: Option<Vec<f64>>,
+    harmonics: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mut columns = vec![("phase_deg".to_string(), phase_deg)];
+    if let Some(a) = alpha_deg {
+        columns.push(("alpha_deg".to_string(), a));
+    }
+    let mut names = Vec::new();
+    if let Ok(d) = values.cast::<PyDict>() {
+        for (k, v) in d.iter() {
+            let name: String = k.extract()?;
+            names.push(name.clone());
+            columns.push((name, v.extract()?));
+        }
+    } else {
+        names.push("value".to_string());
+        columns.push(("value".to_string(), values.extract()?));
+    }
+    let file = loop_file(&columns)?;
+    let settings = stallfit::signal::extract::ExtractionSettings {
+        harmonics,
+        coefficients: names,
+        ..Default::default()
+    };
+    let h = stallfit::signal::extract::extract_harmonics(file.path(), &settings).map_err(err)?;
+    let d = PyDict::new(py);
+    for c in &h.coefficients {
+        let mut v = vec![c.series.mean];
+        for (s, co) in c.series.sin.iter().zip(&c.series.cos) {
+            v.push(*s);
+            v.push(*co);
+        }
+        d.set_item(c.name.as_str(), v.into_pyarray(py))?;
+    }
+    Ok(d)
+}
+
+/// The columns of a loop file (phase or time history, or a traced loop) as float64 arrays,
+/// in library units converted back to the file's names (`phase_deg`/`time_s`, `alpha_deg`,
+/// and the coefficients).
+#[pyfunction]
+fn read_loop<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>> {
+    use stallfit::signal::ingest::{Abscissa, LoopReader, Sample};
+    let mut r = LoopReader::open(&path, &[]).map_err(err)?;
+    let kind = r.columns().abscissa;
+    let names = r.columns().coefficient_names();
+    let has_alpha = r.columns().has_alpha();
+    let (mut x, mut alpha) = (Vec::new(), Vec::new());
+    let mut values: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    let mut s = Sample::default();
+    while r.next_sample(&mut s).map_err(err)? {
+        x.push(s.abscissa);
+        alpha.push(s.alpha.to_degrees());
+        for (v, col) in s.values.iter().zip(values.iter_mut()) {
+            col.push(*v);
+        }
+    }
+    let d = PyDict::new(py);
+    match kind {
+        Abscissa::Phase => d.set_item(
+            "phase_deg",
+            x.iter()
+                .map(|p| p.to_degrees())
+                .collect::<Vec<_>>()
+                .into_pyarray(py),
+        )?,
+        Abscissa::Time => d.set_item("time_s", x.into_pyarray(py))?,
+        Abscissa::Traced => {}
+    }
+    if has_alpha {
+        d.set_item("alpha_deg", alpha.into_pyarray(py))?;
+    }
+    for (n, v) in names.iter().zip(values) {
+        d.set_item(n.as_str(), v.into_pyarray(py))?;
+    }
+    Ok(d)
+}
+
+/// The `harmonics` command's table for loop files (motion, k, harmonics, scatter), as a dict
+/// of columns.
+#[pyfunction]
+#[pyo3(signature = (paths, k=None, harmonics=2))]
+fn harmonics_of_files<'py>(
+    py: Python<'py>,
+    paths: Vec<PathBuf>,
+    k: Option<f64>,
+    harmonics: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let settings = stallfit::signal::extract::ExtractionSettings {
+        harmonics,
+        ..Default::default()
+    };
+    let results = paths
+        .iter()
+        .map(|p| stallfit::signal::extract::extract_harmonics(p, &settings))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(err)?;
+    if let Some(k) = k {
+        for r in &results {
+            r.check_reduced_frequency(k).map_err(err)?;
+        }
+    }
+    table_dict(
+        py,
+        &stallfit::report::harmonics::harmonics_table(&results, k),
+    )
+}
+
+/// Linear flutter and divergence of a wing (Table 1's layout: Padé state space, U-g typical
+/// section and spanwise modes), the thesis wing by default.
+#[pyfunction]
+#[pyo3(signature = (wing=None, theodorsen="single-lag", max_speed_mps=60.0))]
+fn flutter_linear<'py>(
+    py: Python<'py>,
+    wing: Option<PathBuf>,
+    theodorsen: &str,
+    max_speed_mps: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let wing = wing_of(wing)?;
+    let model = match theodorsen {
+        "single-lag" => TheodorsenModel::THESIS_SINGLE_LAG,
+        "exact" => TheodorsenModel::Exact,
+        other => {
+            return Err(err(format!(
+                "theodorsen `{other}`: expected `single-lag` or `exact`"
+            )))
+        }
+    };
+    let settings = stallfit::flutter::LinearSettings {
+        max_speed_mps,
+        ..Default::default()
+    };
+    let rows = stallfit::flutter::linear_flutter_table(&wing, model, &settings).map_err(err)?;
+    table_dict(
+        py,
+        &stallfit::report::tables::table1_table(&rows, wing.is_chen1993()),
+    )
+}
+
+/// Static aeroelastic equilibria against speed at a root angle (the path from wind-off).
+#[pyfunction]
+#[pyo3(signature = (root_angle_deg, speeds_mps, wing=None, fit=None))]
+fn statics<'py>(
+    py: Python<'py>,
+    root_angle_deg: f64,
+    speeds_mps: Vec<f64>,
+    wing: Option<PathBuf>,
+    fit: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let wing = wing_of(wing)?;
+    let fit = fit_of(fit)?;
+    let points = stallfit::flutter::branches::statics(
+        &wing,
+        fit.model(),
+        root_angle_deg.to_radians(),
+        &speeds_mps,
+    )
+    .map_err(err)?;
+    table_dict(py, &stallfit::report::tables::statics_table(&points))
+}
+
+/// The limit-cycle branch of a family at a root angle (harmonic balance, continuation in the
+/// stall-station amplitude), as `flutter lco` prints it.
+#[pyfunction]
+#[pyo3(signature = (root_angle_deg, wing=None, fit=None, max_amplitude_deg=16.0, step_deg=0.5, family="torsion"))]
+fn lco_branch<'py>(
+    py: Python<'py>,
+    root_angle_deg: f64,
+    wing: Option<PathBuf>,
+    fit: Option<&Bound<'py, PyAny>>,
+    max_amplitude_deg: f64,
+    step_deg: f64,
+    family: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let wing = wing_of(wing)?;
+    let fit = fit_of(fit)?;
+    let points = stallfit::flutter::branches::limit_cycle_branch_of(
+        &wing,
+        fit.model(),
+        root_angle_deg.to_radians(),
+        max_amplitude_deg,
+        step_deg,
+        family_of(family)?,
+        &BranchSettings::default(),
+    )
+    .map_err(err)?;
+    table_dict(py, &stallfit::report::tables::lco_table(&points))
+}
+
+/// The flutter boundary against root angle at a stall-station amplitude (`flutter
+/// boundary`): one row per angle where a cycle was found; the angles where none was found are
+/// reported as Python warnings with the reason.
+#[pyfunction]
+#[pyo3(signature = (root_angles_deg, wing=None, fit=None, amplitude_deg=1.0, family="torsion"))]
+fn flutter_boundary<'py>(
+    py: Python<'py>,
+    root_angles_deg: Vec<f64>,
+    wing: Option<PathBuf>,
+    fit: Option<&Bound<'py, PyAny>>,
+    amplitude_deg: f64,
+    family: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let wing = wing_of(wing)?;
+    let fit = fit_of(fit)?;
+    stallfit::aero::check_amplitude_deg("amplitude_deg", amplitude_deg).map_err(err)?;
+    let angles: Vec<f64> = root_angles_deg
+        .iter()
+        .map(|&d| stallfit::aero::check_angle_deg("root_angles_deg", d).map(f64::to_radians))
+        .collect::<Result<_, _>>()
+        .map_err(err)?;
+    let family = family_of(family)?;
+    let found = stallfit::flutter::branches::flutter_boundary_of(
+        &wing,
+        fit.model(),
+        &angles,
+        amplitude_deg,
+        family,
+        &BranchSettings::default(),
+    );
+    let warnings = py.import("warnings")?;
+    let mut points = Vec::new();
+    for (r, p) in found {
+        match p {
+            Ok(p) => points.push((r, p)),
+            Err(e) => {
+                warnings.call_method1(
+                    "warn",
+                    (format!("root angle {:.2} deg: {e}", r.to_degrees()),),
+                )?;
+            }
+        }
+    }
+    table_dict(py, &stallfit::report::tables::boundary_table(&points))
+}
+
+/// Time-domain simulation of the wing at a root angle and speed (`simulate`): the settled
+/// amplitude, frequency and mean angle, and with `history=True` the time history as a dict of
+/// arrays under the key `history`.
+#[pyfunction]
+#[pyo3(signature = (root_angle_deg, speed_mps, wing=None, fit=None, cycles=400.0, start="rest", disturbance_deg=1.0, r_mode="frozen", history=false))]
+#[allow(clippy::too_many_arguments)]
+fn simulate<'py>(
+    py: Python<'py>,
+    root_angle_deg: f64,
+    speed_mps: f64,
+    wing: Option<PathBuf>,
+    fit: Option<&Bound<'py, PyAny>>,
+    cycles: f64,
+    start: &str,
+    disturbance_deg: f64,
+    r_mode: &str,
+    history: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    use stallfit::flutter::simulate::{simulate_wing, HistorySample, SimulationSettings, Start};
+    use stallfit::flutter::time_domain::RMode;
+    let wing = wing_of(wing)?;
+    let fit = fit_of(fit)?;
+    let root = root_angle_deg.to_radians();
+    let start = match start {
+        "rest" => Start::Rest { disturbance_deg },
+        "balance" => Start::Balance(
+            stallfit::flutter::branches::limit_cycle_at_speed(
+                &wing,
+                fit.model(),
+                root,
+                speed_mps,
+                20.0,
+                &BranchSettings::default(),
+            )
+            .map_err(err)?
+            .point,
+        ),
+        other => {
+            return Err(err(format!(
+                "start `{other}`: expected `rest` or `balance`"
+            )))
+        }
+    };
+    let settings = SimulationSettings {
+        r_mode: match r_mode {
+            "frozen" => RMode::Frozen,
+            "instantaneous" => RMode::Instantaneous,
+            other => {
+                return Err(err(format!(
+                    "r_mode `{other}`: expected `frozen` or `instantaneous`"
+                )))
+            }
+        },
+        max_cycles: cycles,
+        ..SimulationSettings::default()
+    };
+    let mut kept: Vec<HistorySample> = Vec::new();
+    let mut sink = |h: &HistorySample| kept.push(*h);
+    let result = simulate_wing(
+        &wing,
+        fit.model(),
+        root,
+        speed_mps,
+        start,
+        &settings,
+        if history { Some(&mut sink) } else { None },
+    )
+    .map_err(err)?;
+    let d = table_dict(
+        py,
+        &stallfit::report::simulation::simulation_table(&[result]),
+    )?;
+    if history {
+        let h = PyDict::new(py);
+        type Pick = fn(&HistorySample) -> f64;
+        let columns: [(&str, Pick); 9] = [
+            ("time_s", |s| s.time_s),
+            ("tau", |s| s.tau),
+            ("q1", |s| s.q1),
+            ("q2", |s| s.q2),
+            ("q1_rate", |s| s.q1_rate),
+            ("q2_rate", |s| s.q2_rate),
+            ("alpha_deg", |s| s.alpha_deg),
+            ("cl2", |s| s.cl2),
+            ("cm2", |s| s.cm2),
+        ];
+        for (name, pick) in columns {
+            h.set_item(
+                name,
+                kept.iter().map(pick).collect::<Vec<_>>().into_pyarray(py),
+            )?;
+        }
+        d.set_item("history", h)?;
+    }
+    Ok(d)
+}
+
+/// The `stallfit` extension module.
+#[pymodule]
+fn _stallfit(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("StallfitError", m.py().get_type::<StallfitError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<Fit>()?;
+    m.add_function(wrap_pyfunction!(model, m)?)?;
+    m.add_function(wrap_pyfunction!(harmonics, m)?)?;
+    m.add_function(wrap_pyfunction!(read_loop, m)?)?;
+    m.add_function(wrap_pyfunction!(harmonics_of_files, m)?)?;
+    m.add_function(wrap_pyfunction!(flutter_linear, m)?)?;
+    m.add_function(wrap_pyfunction!(statics, m)?)?;
+    m.add_function(wrap_pyfunction!(lco_branch, m)?)?;
+    m.add_function(wrap_pyfunction!(flutter_boundary, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    Ok(())
+}
