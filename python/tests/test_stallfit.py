@@ -110,3 +110,17 @@ def test_tables_are_dicts_of_columns():
     assert n >= 2
     assert all(len(v) == n for v in t.values())
     assert t["speed_mps"].dtype == np.float64
+
+
+def test_simulate_settles_on_the_harmonic_balance_cycle():
+    # The time domain checks the harmonic balance (README: 1 % in amplitude at 5-15 deg root
+    # angle): at 10 deg root angle, at the speed of the branch's 9-deg cycle, the wing started
+    # at rest settles at that amplitude (2 %) and frequency (0.5 %).
+    b = stallfit.lco_branch(10.0, max_amplitude_deg=12.0)
+    i = int(np.argmin(np.abs(b["amplitude_deg"] - 9.0)))
+    r = stallfit.simulate(10.0, float(b["speed_mps"][i]), history=True)
+    assert r["settled"] == ["settled"]
+    assert abs(r["amplitude_deg"][0] / b["amplitude_deg"][i] - 1) < 0.02
+    assert abs(r["frequency_hz"][0] / b["frequency_hz"][i] - 1) < 0.005
+    h = r["history"]
+    assert len(h["time_s"]) == len(h["alpha_deg"]) > 100
