@@ -108,6 +108,11 @@ pub fn load_wing(path: Option<&Path>) -> Result<Wing> {
     })
 }
 
+/// The paths among optional command inputs.
+pub fn paths<const N: usize>(given: [&Option<PathBuf>; N]) -> Vec<&Path> {
+    given.into_iter().flatten().map(PathBuf::as_path).collect()
+}
+
 /// Standard output could not be written. A closed pipe (the reader went away, as with
 /// `| head`) ends the program quietly; anything else is an error naming standard output.
 #[derive(Debug, thiserror::Error)]

@@ -10,8 +10,13 @@ macro_rules! outln {
 }
 
 pub mod args;
+pub mod figures;
 pub mod fit;
+pub mod flutter;
+pub mod harmonics;
 pub mod io;
+pub mod model;
 pub mod pipeline;
 pub mod progress;
 pub mod simulate;
+pub mod tables;

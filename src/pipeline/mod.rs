@@ -18,7 +18,7 @@ use crate::fit::static_fit::read_polar;
 use crate::flutter::branches::{
     flutter_boundary_of, limit_cycle_branch, BranchFamily, BranchSettings,
 };
-use crate::flutter::{linear_flutter_table, LinearFlutterResult, LinearSettings};
+use crate::flutter::LinearFlutterResult;
 use crate::report::fit_figures::{fit_loop_figure, fit_residual_figure, MeasuredLoop};
 use crate::report::folder::Staging;
 use crate::report::{self, Table};
@@ -413,10 +413,7 @@ pub fn run(
     progress("linear flutter and divergence");
     let wing = &settings.wing;
     let single = crate::aero::theodorsen::TheodorsenModel::THESIS_SINGLE_LAG;
-    let mut linear = linear_flutter_table(wing, single, &LinearSettings::default())?;
-    linear.push(crate::flutter::harmonic_balance::hbm_table1_row(
-        wing, model,
-    )?);
+    let linear = crate::flutter::table1_rows(wing, model, false)?;
     stage.table(
         "linear_flutter",
         &report::tables::table1_table(&linear, wing.is_chen1993()),

@@ -1,0 +1,276 @@
+//! `stallfit flutter linear|statics|lco|boundary`: flutter analyses of a wing.
+
+use super::io::*;
+use anyhow::{bail, Result};
+use clap::{Args, Subcommand, ValueEnum};
+use stallfit::aero::theodorsen::TheodorsenModel;
+use stallfit::flutter::branches::BranchFamily;
+use stallfit::report;
+
+/// The analyses of `stallfit flutter`.
+#[derive(Subcommand)]
+pub enum FlutterCommand {
+    /// Limit-cycle branch (harmonic balance + Newton, continuation in amplitude).
+    Lco(LcoArgs),
+    /// Flutter boundary against root angle at a small amplitude.
+    Boundary(BoundaryArgs),
+    /// Static aeroelastic equilibrium: mean angle at the stall station against speed.
+    Statics(StaticsArgs),
+    /// Linear flutter and divergence: Padé state space and U-g (Table 1 layout).
+    Linear(LinearArgs),
+}
+
+/// Runs `stallfit flutter ...`.
+pub fn run(command: FlutterCommand) -> Result<()> {
+    match command {
+        FlutterCommand::Lco(a) => lco(a),
+        FlutterCommand::Boundary(a) => boundary(a),
+        FlutterCommand::Statics(a) => statics(a),
+        FlutterCommand::Linear(a) => linear(a),
+    }
+}
+
+/// A solution family of the harmonic balance.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum FamilyArg {
+    Torsion,
+    Bending,
+}
+
+impl FamilyArg {
+    fn family(self) -> BranchFamily {
+        match self {
+            FamilyArg::Torsion => BranchFamily::Torsion,
+            FamilyArg::Bending => BranchFamily::Bending,
+        }
+    }
+}
+
+/// The families of a boundary.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum BoundaryFamilyArg {
+    Torsion,
+    Bending,
+    Both,
+}
+
+impl BoundaryFamilyArg {
+    fn families(self) -> Vec<BranchFamily> {
+        match self {
+            BoundaryFamilyArg::Torsion => vec![BranchFamily::Torsion],
+            BoundaryFamilyArg::Bending => vec![BranchFamily::Bending],
+            BoundaryFamilyArg::Both => vec![BranchFamily::Torsion, BranchFamily::Bending],
+        }
+    }
+}
+
+/// The Theodorsen function of the U-g rows.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum Theodorsen {
+    /// C(p) = (0.55 p + 0.15) / (p + 0.15), as the thesis used
+    SingleLag,
+    /// C(k) = H1(k) / (H1(k) + i H0(k))
+    Exact,
+}
+
+impl Theodorsen {
+    fn model(self) -> TheodorsenModel {
+        match self {
+            Theodorsen::SingleLag => TheodorsenModel::THESIS_SINGLE_LAG,
+            Theodorsen::Exact => TheodorsenModel::Exact,
+        }
+    }
+}
+
+/// Arguments of `stallfit flutter lco`.
+#[derive(Args)]
+pub struct LcoArgs {
+    #[command(flatten)]
+    pub model: WingAndFit,
+    /// Root angle of attack, degrees.
+    #[arg(long, allow_hyphen_values = true)]
+    pub root_angle_deg: f64,
+    /// Largest stall-station amplitude, degrees.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 16.0)]
+    pub max_amplitude_deg: f64,
+    /// Amplitude step, degrees.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.5)]
+    pub step_deg: f64,
+    /// Solution family to follow: torsion-dominated, or bending-type (near 3 Hz).
+    #[arg(long, value_enum, default_value = "torsion")]
+    pub family: FamilyArg,
+    #[command(flatten)]
+    pub output: Output,
+}
+
+fn lco(a: LcoArgs) -> Result<()> {
+    let (wing, fit) = a.model.load()?;
+    let points = stallfit::flutter::branches::limit_cycle_branch_of(
+        &wing,
+        fit.model(),
+        a.root_angle_deg.to_radians(),
+        a.max_amplitude_deg,
+        a.step_deg,
+        a.family.family(),
+        &Default::default(),
+    )?;
+    emit(
+        &report::tables::lco_table(&points),
+        &a.output,
+        &a.model.paths(),
+    )
+}
+
+/// Arguments of `stallfit flutter boundary`.
+#[derive(Args)]
+pub struct BoundaryArgs {
+    #[command(flatten)]
+    pub model: WingAndFit,
+    /// Root angles A:B:STEP in degrees.
+    #[arg(long, allow_hyphen_values = true, default_value = "0:15:1")]
+    pub root_angles_deg: String,
+    /// Stall-station amplitude that defines the boundary, degrees.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
+    pub amplitude_deg: f64,
+    /// Solution families: torsion, bending or both (one row per family and angle).
+    #[arg(long, value_enum, default_value = "torsion")]
+    pub family: BoundaryFamilyArg,
+    /// Follow each family's cycle from its onset at the first angle by pseudo-arclength
+    /// continuation in root angle, through turning points (an angle passed twice gets two
+    /// rows), instead of searching for the lowest-speed cycle at every angle.
+    #[arg(long)]
+    pub continuation: bool,
+    #[command(flatten)]
+    pub output: Output,
+}
+
+fn boundary(a: BoundaryArgs) -> Result<()> {
+    let (wing, fit) = a.model.load()?;
+    // Checked once here, not once per root angle.
+    stallfit::aero::check_amplitude_deg("amplitude_deg", a.amplitude_deg)?;
+    let angles: Vec<f64> = parse_range(&a.root_angles_deg, "--root-angles-deg")?
+        .into_iter()
+        .map(|d| stallfit::aero::check_angle_deg("root_angles_deg", d).map(f64::to_radians))
+        .collect::<Result<_, _>>()?;
+    let mut points = Vec::new();
+    if a.continuation {
+        let (from, to) = (angles[0], angles[angles.len() - 1]);
+        let step = if angles.len() > 1 {
+            angles[1] - angles[0]
+        } else {
+            1f64.to_radians()
+        };
+        for family in a.family.families() {
+            let (branch, end) = stallfit::flutter::branches::root_angle_branch(
+                &wing,
+                fit.model(),
+                a.amplitude_deg,
+                stallfit::flutter::branches::RootAngleGrid {
+                    from_rad: from,
+                    to_rad: to,
+                    step_rad: step,
+                },
+                family,
+                &Default::default(),
+            )?;
+            if let Some(e) = end {
+                eprintln!("{} family: {e}", family.name());
+            }
+            points.extend(branch.into_iter().map(|p| (p.root_angle_rad, p.cycle)));
+        }
+        return emit(
+            &report::tables::boundary_table(&points),
+            &a.output,
+            &a.model.paths(),
+        );
+    }
+    let families = a.family.families();
+    let bar = super::progress::Progress::new((angles.len() * families.len()) as u64, "root angles");
+    for family in families {
+        let results = stallfit::flutter::branches::flutter_boundary_observed(
+            &wing,
+            fit.model(),
+            &angles,
+            a.amplitude_deg,
+            family,
+            &Default::default(),
+            &|_, _| bar.tick(),
+        );
+        for (r, p) in results {
+            match p {
+                Ok(p) => points.push((r, p)),
+                Err(e) => bar.println(&format!("root angle {:.2} deg: {e}", r.to_degrees())),
+            }
+        }
+    }
+    bar.finish();
+    if points.is_empty() {
+        bail!("no boundary point was found");
+    }
+    emit(
+        &report::tables::boundary_table(&points),
+        &a.output,
+        &a.model.paths(),
+    )
+}
+
+/// Arguments of `stallfit flutter statics`.
+#[derive(Args)]
+pub struct StaticsArgs {
+    #[command(flatten)]
+    pub model: WingAndFit,
+    /// Root angle of attack, degrees.
+    #[arg(long, allow_hyphen_values = true)]
+    pub root_angle_deg: f64,
+    /// Speeds A:B:STEP in m/s.
+    #[arg(long, default_value = "1:30:0.5")]
+    pub speeds_mps: String,
+    #[command(flatten)]
+    pub output: Output,
+}
+
+fn statics(a: StaticsArgs) -> Result<()> {
+    let (wing, fit) = a.model.load()?;
+    let speeds = parse_range(&a.speeds_mps, "--speeds-mps")?;
+    let points = stallfit::flutter::branches::statics(
+        &wing,
+        fit.model(),
+        a.root_angle_deg.to_radians(),
+        &speeds,
+    )?;
+    emit(
+        &report::tables::statics_table(&points),
+        &a.output,
+        &a.model.paths(),
+    )
+}
+
+/// Arguments of `stallfit flutter linear`.
+#[derive(Args)]
+pub struct LinearArgs {
+    /// Wing file (TOML); the thesis wing of Table 4 when omitted.
+    #[arg(long)]
+    pub wing: Option<std::path::PathBuf>,
+    /// Theodorsen function of the U-g rows (the Padé row is single-lag by construction).
+    #[arg(long, value_enum, default_value = "single-lag")]
+    pub theodorsen: Theodorsen,
+    /// Highest speed searched, m/s.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 60.0)]
+    pub max_speed_mps: f64,
+    #[command(flatten)]
+    pub output: Output,
+}
+
+fn linear(a: LinearArgs) -> Result<()> {
+    let wing = load_wing(a.wing.as_deref())?;
+    let settings = stallfit::flutter::LinearSettings {
+        max_speed_mps: a.max_speed_mps,
+        ..Default::default()
+    };
+    let rows = stallfit::flutter::linear_flutter_table(&wing, a.theodorsen.model(), &settings)?;
+    emit(
+        &report::tables::table1_table(&rows, wing.is_chen1993()),
+        &a.output,
+        &paths([&a.wing]),
+    )
+}

@@ -1,0 +1,36 @@
+//! `stallfit tables`: the thesis's tables regenerated.
+
+use super::io::*;
+use anyhow::Result;
+use clap::Args;
+use stallfit::report;
+
+/// Arguments of `stallfit tables`.
+#[derive(Args)]
+pub struct TablesArgs {
+    /// Table number.
+    #[arg(value_parser = ["1", "3", "5", "6", "7"])]
+    pub number: String,
+    /// The wing of Table 1 and the fit file of Tables 1 (HBM row), 5 and 7.
+    #[command(flatten)]
+    pub model: WingAndFit,
+    #[command(flatten)]
+    pub output: Output,
+}
+
+/// Runs `stallfit tables`.
+pub fn run(a: TablesArgs) -> Result<()> {
+    let fit = load_fit(a.model.fit.as_deref())?;
+    let table = match a.number.as_str() {
+        "1" => {
+            let wing = load_wing(a.model.wing.as_deref())?;
+            let rows = stallfit::flutter::table1_rows(&wing, fit.model(), true)?;
+            report::tables::table1_table(&rows, wing.is_chen1993())
+        }
+        "3" => report::tables::table3_table(),
+        "5" => report::tables::table5_table(&fit),
+        "6" => report::tables::table6_table(),
+        _ => report::tables::table7_table(&fit),
+    };
+    emit(&table, &a.output, &a.model.paths())
+}
