@@ -3,6 +3,7 @@
 use anyhow::Result;
 use clap::Args;
 use stallfit::aero::FitTable;
+use stallfit::flutter::branches::CycleKind;
 use stallfit::structure::Wing;
 use std::path::PathBuf;
 
@@ -115,7 +116,10 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         ("bending", &report.bending_boundary),
     ] {
         // Solutions whose frequency collapsed to zero are static divergences, said so.
-        for (r, p) in boundary.iter().filter(|(_, p)| p.family == "divergence") {
+        for (r, p) in boundary
+            .iter()
+            .filter(|(_, p)| p.family == CycleKind::Divergence)
+        {
             outln!(
                 "static divergence ({name} family's onset): {:.2} m/s at {:.0} deg",
                 p.point.speed_mps,
@@ -124,7 +128,7 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         }
         let cycles: Vec<_> = boundary
             .iter()
-            .filter(|(_, p)| p.family != "divergence")
+            .filter(|(_, p)| p.family != CycleKind::Divergence)
             .collect();
         if let (Some(first), Some(last)) = (cycles.first(), cycles.last()) {
             outln!(

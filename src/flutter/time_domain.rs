@@ -82,19 +82,6 @@ impl RMode {
             RMode::Instantaneous => "instantaneous",
         }
     }
-
-    /// Parses `frozen` or `instantaneous`.
-    pub fn parse(text: &str) -> Result<Self> {
-        match text {
-            "frozen" => Ok(RMode::Frozen),
-            "instantaneous" => Ok(RMode::Instantaneous),
-            other => Err(invalid(
-                &format!("r_mode `{other}`"),
-                f64::NAN,
-                "expected `frozen` or `instantaneous`",
-            )),
-        }
-    }
 }
 
 /// The weights of one spanwise-weighted linear load: `wb × bending + wt × torsion`.

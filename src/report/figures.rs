@@ -305,7 +305,9 @@ pub fn figures_10_to_12(
             ] {
                 let points: Vec<(f64, f64)> = b
                     .iter()
-                    .filter(|(_, p)| (p.family == "divergence") == divergence)
+                    .filter(|(_, p)| {
+                        (p.family == crate::flutter::branches::CycleKind::Divergence) == divergence
+                    })
                     .map(|(r, p)| (r.to_degrees(), pick(p)))
                     .collect();
                 if !points.is_empty() {

@@ -265,7 +265,7 @@ pub fn lco_table(points: &[crate::flutter::branches::LimitCyclePoint]) -> Table 
     for lp in points {
         let p = &lp.point;
         t.push(vec![
-            lp.family.into(),
+            lp.family.name().into(),
             p.amplitude_deg.into(),
             p.speed_mps.into(),
             p.frequency_hz.into(),
@@ -296,10 +296,10 @@ pub fn boundary_table(points: &[(f64, crate::flutter::branches::LimitCyclePoint)
     for (r, lp) in points {
         t.push(vec![
             r.to_degrees().into(),
-            lp.family.into(),
+            lp.family.name().into(),
             lp.point.speed_mps.into(),
             // A static divergence has no frequency (its solve leaves ~1e-38 Hz).
-            if lp.family == "divergence" {
+            if lp.family == crate::flutter::branches::CycleKind::Divergence {
                 0.0
             } else {
                 lp.point.frequency_hz

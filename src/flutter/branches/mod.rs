@@ -21,31 +21,75 @@ pub use statics::{static_path, statics, StaticPoint};
 
 use serde::Serialize;
 
-/// A limit-cycle point with its branch family.
+/// What a converged harmonic-balance solution is: a limit cycle of one of the two solution
+/// families, or a static divergence.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CycleKind {
+    /// A torsion-dominated limit cycle (`q̃2s > |q̃1|`).
+    Torsion,
+    /// A bending-type limit cycle (the ~3 Hz family of ERRATA.md).
+    Bending,
+    /// A solution whose frequency collapsed to zero (below [`DIVERGENCE_FREQUENCY_HZ`]): a
+    /// static divergence, not a limit cycle.
+    Divergence,
+}
+
+impl CycleKind {
+    /// `torsion`, `bending` or `divergence` (the `branch` column of the tables).
+    pub fn name(self) -> &'static str {
+        match self {
+            CycleKind::Torsion => "torsion",
+            CycleKind::Bending => "bending",
+            CycleKind::Divergence => "divergence",
+        }
+    }
+
+    /// The solution family of a limit cycle; `None` for a divergence.
+    pub fn family(self) -> Option<BranchFamily> {
+        match self {
+            CycleKind::Torsion => Some(BranchFamily::Torsion),
+            CycleKind::Bending => Some(BranchFamily::Bending),
+            CycleKind::Divergence => None,
+        }
+    }
+}
+
+/// A kind compares equal to its name (`p.family == "torsion"`).
+impl PartialEq<&str> for CycleKind {
+    fn eq(&self, other: &&str) -> bool {
+        self.name() == *other
+    }
+}
+
+impl std::fmt::Display for CycleKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A limit-cycle point with what it is.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct LimitCyclePoint {
     /// The converged harmonic-balance solution (its residual is in it).
     pub point: crate::flutter::harmonic_balance::HarmonicBalancePoint,
-    /// `torsion` when the torsion amplitude dominates the bending amplitude
-    /// (`q̃2s > |q̃1|`), else `bending` (the ~3 Hz family of ERRATA.md); `divergence` when
-    /// the frequency collapsed to zero (below [`DIVERGENCE_FREQUENCY_HZ`]): a static
-    /// divergence, not a limit cycle.
-    pub family: &'static str,
+    /// Its family, or a static divergence.
+    pub family: CycleKind,
 }
 
 /// Below this frequency a harmonic-balance solution is not an oscillation but a static
 /// divergence (its frequency collapsed to zero), Hz. The wing's slowest mode is near 3 Hz.
 pub const DIVERGENCE_FREQUENCY_HZ: f64 = 1e-3;
 
-/// The label of a converged solution: `divergence` when its frequency collapsed below
-/// [`DIVERGENCE_FREQUENCY_HZ`], else its family (`torsion` or `bending`).
-pub(crate) fn family(p: &crate::flutter::harmonic_balance::HarmonicBalancePoint) -> &'static str {
+/// What a converged solution is: a divergence when its frequency collapsed below
+/// [`DIVERGENCE_FREQUENCY_HZ`], else its family (torsion when `q̃2s >= |q̃1|`).
+pub(crate) fn family(p: &crate::flutter::harmonic_balance::HarmonicBalancePoint) -> CycleKind {
     if p.frequency_hz.abs() < DIVERGENCE_FREQUENCY_HZ {
-        "divergence"
+        CycleKind::Divergence
     } else if p.q2s.abs() >= p.x[2].hypot(p.x[3]) {
-        "torsion"
+        CycleKind::Torsion
     } else {
-        "bending"
+        CycleKind::Bending
     }
 }
 

@@ -3,7 +3,7 @@
 use super::damping::damping_path;
 use super::*;
 use crate::aero::AirfoilModel;
-use crate::error::{invalid, Error, Result};
+use crate::error::{Error, Result};
 use crate::flutter::harmonic_balance::{linear_hbm_flutter, FlutterModel, HarmonicBalancePoint};
 use crate::structure::Wing;
 
@@ -24,19 +24,6 @@ impl BranchFamily {
         match self {
             BranchFamily::Torsion => "torsion",
             BranchFamily::Bending => "bending",
-        }
-    }
-
-    /// Parses `torsion` or `bending`.
-    pub fn parse(text: &str) -> Result<Self> {
-        match text {
-            "torsion" => Ok(BranchFamily::Torsion),
-            "bending" => Ok(BranchFamily::Bending),
-            other => Err(invalid(
-                &format!("family `{other}`"),
-                f64::NAN,
-                "expected `torsion` or `bending`",
-            )),
         }
     }
 }
@@ -88,8 +75,9 @@ pub fn flutter_onset_of(
             .is_some_and(|q| (p.x[1] - q).abs() <= 0.05 * q.abs() + 0.01);
         // The bending family's onset may collapse to zero frequency: a static divergence,
         // kept and labelled as such rather than dropped.
-        let label = family(p);
-        (label == wanted.name() || (wanted == BranchFamily::Bending && label == "divergence"))
+        let kind = family(p);
+        (kind.family() == Some(wanted)
+            || (wanted == BranchFamily::Bending && kind == CycleKind::Divergence))
             && on_static
     };
     // The torsion family: the first speed on the static path where the cycle stops needing
