@@ -82,12 +82,17 @@ fn bundled_loops_give_back_the_published_fit_and_its_flutter_boundary() {
     let reference = flutter_boundary(
         &Wing::chen1993(),
         truth,
-        &report.boundary.iter().map(|b| b.0).collect::<Vec<_>>(),
+        &report
+            .boundary
+            .iter()
+            .map(|b| b.root_angle_rad)
+            .collect::<Vec<_>>(),
         1.0,
         &BranchSettings::default(),
     );
     assert!(report.boundary.len() >= 15, "{:?}", report.notes);
-    for ((root, ours), (_, published)) in report.boundary.iter().zip(reference) {
+    for (b, (_, published)) in report.boundary.iter().zip(reference) {
+        let (root, ours) = (&b.root_angle_rad, &b.cycle);
         let published = published.unwrap().point;
         let p = ours.point;
         assert!(

@@ -620,7 +620,10 @@ fn flutter_boundary<'py>(
     let mut points = Vec::new();
     for (r, p) in found {
         match p {
-            Ok(p) => points.push((r, p)),
+            Ok(cycle) => points.push(stallfit::flutter::branches::RootAnglePoint {
+                root_angle_rad: r,
+                cycle,
+            }),
             Err(e) => {
                 warnings.call_method1(
                     "warn",

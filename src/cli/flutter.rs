@@ -176,7 +176,7 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
             if let Some(e) = end {
                 eprintln!("{} family: {e}", family.name());
             }
-            points.extend(branch.into_iter().map(|p| (p.root_angle_rad, p.cycle)));
+            points.extend(branch);
         }
         return emit(
             &report::tables::boundary_table(&points),
@@ -198,7 +198,10 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
         );
         for (r, p) in results {
             match p {
-                Ok(p) => points.push((r, p)),
+                Ok(cycle) => points.push(stallfit::flutter::branches::RootAnglePoint {
+                    root_angle_rad: r,
+                    cycle,
+                }),
                 Err(e) => bar.println(&format!("root angle {:.2} deg: {e}", r.to_degrees())),
             }
         }

@@ -116,29 +116,29 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         ("bending", &report.bending_boundary),
     ] {
         // Solutions whose frequency collapsed to zero are static divergences, said so.
-        for (r, p) in boundary
+        for p in boundary
             .iter()
-            .filter(|(_, p)| p.family == CycleKind::Divergence)
+            .filter(|p| p.cycle.family == CycleKind::Divergence)
         {
             outln!(
                 "static divergence ({name} family's onset): {:.2} m/s at {:.0} deg",
-                p.point.speed_mps,
-                r.to_degrees()
+                p.cycle.point.speed_mps,
+                p.root_angle_rad.to_degrees()
             );
         }
         let cycles: Vec<_> = boundary
             .iter()
-            .filter(|(_, p)| p.family != CycleKind::Divergence)
+            .filter(|p| p.cycle.family != CycleKind::Divergence)
             .collect();
         if let (Some(first), Some(last)) = (cycles.first(), cycles.last()) {
             outln!(
                 "stall-flutter boundary ({name}): {:.2} m/s {:.2} Hz at {:.0} deg ... {:.2} m/s {:.2} Hz at {:.0} deg",
-                first.1.point.speed_mps,
-                first.1.point.frequency_hz,
-                first.0.to_degrees(),
-                last.1.point.speed_mps,
-                last.1.point.frequency_hz,
-                last.0.to_degrees()
+                first.cycle.point.speed_mps,
+                first.cycle.point.frequency_hz,
+                first.root_angle_rad.to_degrees(),
+                last.cycle.point.speed_mps,
+                last.cycle.point.frequency_hz,
+                last.root_angle_rad.to_degrees()
             );
         }
     }

@@ -16,7 +16,7 @@ use crate::fit::dynamic::DynamicFitSettings;
 use crate::fit::refit::{refit, InputFile, Refit};
 use crate::fit::static_fit::read_polar;
 use crate::flutter::branches::{
-    flutter_boundary_of, limit_cycle_branch, BranchFamily, BranchSettings,
+    flutter_boundary_of, limit_cycle_branch, BranchFamily, BranchSettings, RootAnglePoint,
 };
 use crate::flutter::LinearFlutterResult;
 use crate::report::fit_figures::{fit_loop_figure, fit_residual_figure, MeasuredLoop};
@@ -167,9 +167,9 @@ pub struct PipelineReport {
     /// Limit-cycle branches by root angle (radians) and their points.
     pub branches: Vec<(f64, Vec<crate::flutter::branches::LimitCyclePoint>)>,
     /// The boundary points of the torsion family found, by root angle (radians).
-    pub boundary: Vec<(f64, crate::flutter::branches::LimitCyclePoint)>,
+    pub boundary: Vec<RootAnglePoint>,
     /// The boundary points of the bending family (near 3 Hz) found, by root angle.
-    pub bending_boundary: Vec<(f64, crate::flutter::branches::LimitCyclePoint)>,
+    pub bending_boundary: Vec<RootAnglePoint>,
     /// What could not be computed, in words (a branch or boundary point not found).
     pub notes: Vec<String>,
     /// Files of the report folder, relative to it.
@@ -483,7 +483,10 @@ pub fn run(
             &branch_settings,
         ) {
             match p {
-                Ok(p) => found.push((r, p)),
+                Ok(cycle) => found.push(RootAnglePoint {
+                    root_angle_rad: r,
+                    cycle,
+                }),
                 Err(e) => notes.push(format!(
                     "{} boundary at {:.2} deg: {e}",
                     family.name(),

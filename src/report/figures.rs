@@ -277,10 +277,16 @@ pub fn figures_10_to_12(
         }
     }
     let angles: Vec<f64> = (0..=60).map(|i| (0.25 * i as f64).to_radians()).collect();
-    let boundary_of = |family| -> Vec<(f64, crate::flutter::branches::LimitCyclePoint)> {
+    let boundary_of = |family| -> Vec<crate::flutter::branches::RootAnglePoint> {
         crate::flutter::branches::flutter_boundary_of(wing, aero, &angles, 1.0, family, &settings)
             .into_iter()
-            .filter_map(|(r, p)| p.ok().map(|p| (r, p)))
+            .filter_map(|(r, p)| {
+                p.ok()
+                    .map(|cycle| crate::flutter::branches::RootAnglePoint {
+                        root_angle_rad: r,
+                        cycle,
+                    })
+            })
             .collect()
     };
     use crate::flutter::branches::BranchFamily;
@@ -305,10 +311,11 @@ pub fn figures_10_to_12(
             ] {
                 let points: Vec<(f64, f64)> = b
                     .iter()
-                    .filter(|(_, p)| {
-                        (p.family == crate::flutter::branches::CycleKind::Divergence) == divergence
+                    .filter(|p| {
+                        (p.cycle.family == crate::flutter::branches::CycleKind::Divergence)
+                            == divergence
                     })
-                    .map(|(r, p)| (r.to_degrees(), pick(p)))
+                    .map(|p| (p.root_angle_rad.to_degrees(), pick(&p.cycle)))
                     .collect();
                 if !points.is_empty() {
                     out.push(Series {

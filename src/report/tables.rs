@@ -285,7 +285,7 @@ pub fn lco_table(points: &[crate::flutter::branches::LimitCyclePoint]) -> Table 
 }
 
 /// The flutter boundary (`root_angle_deg,branch,speed_mps,frequency_hz,mean_angle_deg`).
-pub fn boundary_table(points: &[(f64, crate::flutter::branches::LimitCyclePoint)]) -> Table {
+pub fn boundary_table(points: &[crate::flutter::branches::RootAnglePoint]) -> Table {
     let mut t = Table::new(&[
         "root_angle_deg",
         "branch",
@@ -293,9 +293,10 @@ pub fn boundary_table(points: &[(f64, crate::flutter::branches::LimitCyclePoint)
         "frequency_hz",
         "mean_angle_deg",
     ]);
-    for (r, lp) in points {
+    for p in points {
+        let lp = &p.cycle;
         t.push(vec![
-            r.to_degrees().into(),
+            p.root_angle_rad.to_degrees().into(),
             lp.family.name().into(),
             lp.point.speed_mps.into(),
             // A static divergence has no frequency (its solve leaves ~1e-38 Hz).

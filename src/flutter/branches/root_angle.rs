@@ -8,7 +8,8 @@ use crate::flutter::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
 use crate::numeric::newton::chord_newton;
 use crate::structure::Wing;
 
-/// A point of a branch followed in root angle.
+/// A limit cycle at a root angle: a point of the flutter boundary, or of a branch followed in
+/// root angle.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct RootAnglePoint {
     /// Root angle of attack `θR`, radians.
