@@ -884,3 +884,58 @@ fn a_manifest_row_naming_a_missing_loop_file_is_named_by_its_line() {
         "{e}"
     );
 }
+
+#[test]
+fn the_limit_cycle_onset_does_not_depend_on_the_amplitude_step() {
+    // Issue: with steps of 0.05 deg or less the branch at root angle 1 deg started on another
+    // root (HARM7d1: 34-38 m/s instead of ~21 m/s; Table 5: nothing found). The branch now
+    // starts at 0.5 deg whatever the step: its 0.5-deg cycle is the same for steps 0.01, 0.05,
+    // 0.1 and 0.5 deg within 0.01 m/s, with both the Table 5 and the HARM7d1 constants.
+    let dir = tempfile::tempdir().unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for fit in ["fits/chen1993-table5.toml", "fits/chen1993-harm7d1.toml"] {
+        let fit = root.join(fit);
+        let mut speeds = Vec::new();
+        for step in ["0.01", "0.05", "0.1", "0.5"] {
+            let o = stallfit(
+                &[
+                    "flutter",
+                    "lco",
+                    "--root-angle-deg",
+                    "1",
+                    "--step-deg",
+                    step,
+                    "--max-amplitude-deg",
+                    "2",
+                    "--fit",
+                    fit.to_str().unwrap(),
+                ],
+                dir.path(),
+            );
+            assert!(o.status.success(), "{step}: {}", stderr(&o));
+            let text = stdout(&o);
+            let row = text
+                .lines()
+                .skip(1)
+                .map(|l| l.split(',').collect::<Vec<_>>())
+                .find(|c| (c[1].parse::<f64>().unwrap() - 0.5).abs() < 1e-6)
+                .unwrap_or_else(|| panic!("{step}: no 0.5-deg row in {text}"));
+            assert_eq!(row[0], "torsion");
+            speeds.push(row[2].parse::<f64>().unwrap());
+            // The smallest amplitude is the step: the branch is sampled on its grid.
+            let first: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
+            let a: f64 = first[1].parse().unwrap();
+            assert!(
+                (a - step.parse::<f64>().unwrap()).abs() < 1e-6,
+                "{step}: {a}"
+            );
+        }
+        for s in &speeds {
+            assert!(
+                (s - speeds[3]).abs() < 0.01,
+                "{}: {speeds:?}",
+                fit.display()
+            );
+        }
+    }
+}

@@ -559,7 +559,8 @@ fn statics<'py>(
 }
 
 /// The limit-cycle branch of a family at a root angle (harmonic balance, continuation in the
-/// stall-station amplitude), as `flutter lco` prints it.
+/// stall-station amplitude from its 0.5-deg onset), as `flutter lco` prints it; where the
+/// branch stops short of the amplitudes asked for, a Python warning says why.
 #[pyfunction]
 #[pyo3(signature = (root_angle_deg, wing=None, fit=None, max_amplitude_deg=16.0, step_deg=0.5, family="torsion"))]
 fn lco_branch<'py>(
@@ -573,7 +574,7 @@ fn lco_branch<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let wing = wing_of(wing)?;
     let fit = fit_of(fit)?;
-    let points = stallfit::flutter::branches::limit_cycle_branch_of(
+    let branch = stallfit::flutter::branches::limit_cycle_branch_ended(
         &wing,
         fit.model(),
         root_angle_deg.to_radians(),
@@ -583,7 +584,11 @@ fn lco_branch<'py>(
         &BranchSettings::default(),
     )
     .map_err(err)?;
-    table_dict(py, &stallfit::report::tables::lco_table(&points))
+    if let Some(end) = &branch.end {
+        py.import("warnings")?
+            .call_method1("warn", (end.clone(),))?;
+    }
+    table_dict(py, &stallfit::report::tables::lco_table(&branch.points))
 }
 
 /// The flutter boundary against root angle at a stall-station amplitude (`flutter

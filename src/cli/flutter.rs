@@ -105,7 +105,7 @@ pub struct LcoArgs {
 
 fn lco(a: LcoArgs) -> Result<()> {
     let (wing, fit) = a.model.load()?;
-    let points = stallfit::flutter::branches::limit_cycle_branch_of(
+    let branch = stallfit::flutter::branches::limit_cycle_branch_ended(
         &wing,
         fit.model(),
         a.root_angle_deg.to_radians(),
@@ -114,8 +114,11 @@ fn lco(a: LcoArgs) -> Result<()> {
         a.family.family(),
         &Default::default(),
     )?;
+    if let Some(end) = &branch.end {
+        eprintln!("{end}");
+    }
     emit(
-        &report::tables::lco_table(&points),
+        &report::tables::lco_table(&branch.points),
         &a.output,
         &a.model.paths(),
     )

@@ -16,7 +16,7 @@ use crate::fit::dynamic::DynamicFitSettings;
 use crate::fit::refit::{refit, InputFile, Refit};
 use crate::fit::static_fit::read_polar;
 use crate::flutter::branches::{
-    flutter_boundary_of, limit_cycle_branch, BranchFamily, BranchSettings, RootAnglePoint,
+    flutter_boundary_of, limit_cycle_branch_ended, BranchFamily, BranchSettings, RootAnglePoint,
 };
 use crate::flutter::LinearFlutterResult;
 use crate::report::fit_figures::{fit_loop_figure, fit_residual_figure, MeasuredLoop};
@@ -437,12 +437,13 @@ pub fn run(
             .map(|&d| {
                 (
                     d,
-                    limit_cycle_branch(
+                    limit_cycle_branch_ended(
                         wing,
                         model,
                         d.to_radians(),
                         settings.max_amplitude_deg,
                         0.5,
+                        BranchFamily::Torsion,
                         &branch_settings,
                     ),
                 )
@@ -450,7 +451,11 @@ pub fn run(
             .collect();
         for (d, b) in found {
             match b {
-                Ok(points) => {
+                Ok(branch) => {
+                    if let Some(end) = branch.end {
+                        notes.push(format!("branch at root angle {d} deg: {end}"));
+                    }
+                    let points = branch.points;
                     let t = with_root_angle(d, report::tables::lco_table(&points));
                     match &mut lco {
                         Some(all) => all.rows.extend(t.rows),

@@ -27,9 +27,26 @@ pub fn limit_cycle_branch(
     )
 }
 
-/// The limit-cycle branch of a family at a root angle: from the onset at `step_deg` amplitude up to
-/// `max_amplitude_deg`, continued in `q̃2s` with a secant predictor. Stops with an error that
-/// names the last good point when a step fails.
+/// Stall-station amplitude at which a branch starts, degrees: its onset is found at this
+/// amplitude whatever the step, and the branch is continued from there down to the smallest
+/// and up to the largest amplitude asked for, so that the branch does not depend on the step
+/// that samples it (a branch started at the first step's amplitude could land on another
+/// family of cycles for a small step).
+pub const BRANCH_START_AMPLITUDE_DEG: f64 = 0.5;
+
+/// A limit-cycle branch on an amplitude grid and, when it stops short of the amplitudes asked
+/// for, where and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Branch {
+    /// The cycles, in increasing amplitude (then along the arclength past a fold).
+    pub points: Vec<LimitCyclePoint>,
+    /// Why the branch stops short of the grid asked for, if it does: it ends or folds below
+    /// its starting amplitude, leaves the speed range, or turns into another family.
+    pub end: Option<String>,
+}
+
+/// The limit-cycle branch of a family at a root angle (see [`limit_cycle_branch_ended`]);
+/// where it stops short, the points found.
 pub fn limit_cycle_branch_of(
     wing: &Wing,
     aero: AirfoilModel,
@@ -39,6 +56,97 @@ pub fn limit_cycle_branch_of(
     family_wanted: BranchFamily,
     settings: &BranchSettings,
 ) -> Result<Vec<LimitCyclePoint>> {
+    limit_cycle_branch_ended(
+        wing,
+        aero,
+        root_angle_rad,
+        max_amplitude_deg,
+        step_deg,
+        family_wanted,
+        settings,
+    )
+    .map(|b| b.points)
+}
+
+/// The next cycle of a branch at stall-station amplitude `target_deg` from the last one
+/// (`cur`, with `prev` before it for a secant predictor), αv given; failing that, in `q̃2s`.
+fn next_at_amplitude(
+    model: &FlutterModel,
+    cur: &crate::flutter::harmonic_balance::HarmonicBalancePoint,
+    prev: Option<&crate::flutter::harmonic_balance::HarmonicBalancePoint>,
+    target_deg: f64,
+    per_deg: f64,
+    settings: &BranchSettings,
+    warm: &mut Option<crate::numeric::small_lu::SmallLu<7>>,
+) -> Result<crate::flutter::harmonic_balance::HarmonicBalancePoint> {
+    let q2s = target_deg * per_deg;
+    let (guess, q2s_guess): ([f64; 6], f64) = match prev {
+        Some(prev) => {
+            let t = (target_deg - cur.amplitude_deg) / (cur.amplitude_deg - prev.amplitude_deg);
+            (
+                std::array::from_fn(|j| cur.x[j] + (cur.x[j] - prev.x[j]) * t),
+                cur.q2s + (cur.q2s - prev.q2s) * t,
+            )
+        }
+        None => (cur.x, q2s),
+    };
+    model
+        .solve_at_amplitude_warm(
+            guess,
+            q2s_guess,
+            target_deg.to_radians(),
+            settings.tolerance,
+            30,
+            warm,
+        )
+        .or_else(|_| model.solve(guess, q2s, settings.tolerance, 60))
+        .or_else(|_| model.solve(cur.x, q2s, settings.tolerance, 100))
+}
+
+/// Why a new point ends the branch: above the speed range, or of another family.
+fn out_of_range(
+    p: &LimitCyclePoint,
+    family_wanted: BranchFamily,
+    settings: &BranchSettings,
+) -> Option<String> {
+    if p.point.speed_mps > settings.max_speed_mps {
+        return Some(format!(
+            "the branch leaves the speed range at {:.2} deg amplitude ({:.2} m/s, above {} m/s): stopped there",
+            p.point.amplitude_deg, p.point.speed_mps, settings.max_speed_mps
+        ));
+    }
+    if p.family.family() != Some(family_wanted) {
+        return Some(format!(
+            "the {} branch turns {} at {:.2} deg amplitude ({:.2} m/s, {:.2} Hz): stopped there",
+            family_wanted.name(),
+            match p.family {
+                CycleKind::Divergence => "into a static divergence".to_string(),
+                other => format!("into the {} family", other.name()),
+            },
+            p.point.amplitude_deg,
+            p.point.speed_mps,
+            p.point.frequency_hz
+        ));
+    }
+    None
+}
+
+/// The limit-cycle branch of a family at a root angle on the amplitude grid `step_deg,
+/// 2 step_deg, ...` up to `max_amplitude_deg`: the onset at [`BRANCH_START_AMPLITUDE_DEG`]
+/// (or `max_amplitude_deg` when smaller), continued down the grid below it and up the grid
+/// above it with a secant predictor in the amplitude, and by pseudo-arclength past a fold in
+/// amplitude. The branch stops, saying so in [`Branch::end`], where it ends below its start,
+/// leaves the speed range of `settings`, or turns into another family; an error names the last
+/// good point when a step up fails outright.
+pub fn limit_cycle_branch_ended(
+    wing: &Wing,
+    aero: AirfoilModel,
+    root_angle_rad: f64,
+    max_amplitude_deg: f64,
+    step_deg: f64,
+    family_wanted: BranchFamily,
+    settings: &BranchSettings,
+) -> Result<Branch> {
     crate::aero::check_amplitude_deg("step_deg", step_deg)?;
     crate::aero::check_amplitude_deg("max_amplitude_deg", max_amplitude_deg)?;
     if max_amplitude_deg < step_deg {
@@ -49,53 +157,93 @@ pub fn limit_cycle_branch_of(
         ));
     }
     let model = FlutterModel::new(wing, aero, root_angle_rad)?;
-    let first = flutter_onset_of(
+    let start_deg = BRANCH_START_AMPLITUDE_DEG.min(max_amplitude_deg);
+    let onset = flutter_onset_of(
         wing,
         aero,
         root_angle_rad,
-        step_deg,
+        start_deg,
         family_wanted,
         settings,
     )?;
-    let per_deg = first.point.q2s / first.point.amplitude_deg;
-    let n = (max_amplitude_deg / step_deg).round() as usize;
-    let mut out = vec![first];
-    // The factored Jacobian of the previous point starts the next solve.
-    let mut warm = None;
-    for i in 2..=n {
-        let cur = out[out.len() - 1].point;
-        // The next point at the stall-station amplitude i × step (αv given), from a secant
-        // predictor in the amplitude; failing that, in q2s near the same amplitude.
-        let target = i as f64 * step_deg;
-        let q2s = target * per_deg;
-        let (guess, q2s_guess): ([f64; 6], f64) = if out.len() >= 2 {
-            let prev = out[out.len() - 2].point;
-            let t = (target - cur.amplitude_deg) / (cur.amplitude_deg - prev.amplitude_deg);
-            (
-                std::array::from_fn(|j| cur.x[j] + (cur.x[j] - prev.x[j]) * t),
-                cur.q2s + (cur.q2s - prev.q2s) * t,
-            )
-        } else {
-            (cur.x, q2s)
-        };
-        let next = match model
-            .solve_at_amplitude_warm(
-                guess,
-                q2s_guess,
-                target.to_radians(),
-                settings.tolerance,
-                30,
+    let per_deg = onset.point.q2s / onset.point.amplitude_deg;
+    let n = (max_amplitude_deg / step_deg + 1e-9).floor() as usize;
+    let grid = |i: usize| i as f64 * step_deg;
+    let tol = 1e-9 * step_deg;
+    let start_on_grid = (1..=n).any(|i| (grid(i) - start_deg).abs() <= tol);
+    let mut end = None;
+
+    // Down the grid below the starting amplitude, from the onset.
+    let mut below: Vec<LimitCyclePoint> = Vec::new();
+    {
+        let mut warm = None;
+        let targets = (1..=n).rev().map(grid).filter(|&a| a < start_deg - tol);
+        for target in targets {
+            let (cur, prev) = match below.len() {
+                0 => (onset.point, None),
+                1 => (below[0].point, Some(onset.point)),
+                k => (below[k - 1].point, Some(below[k - 2].point)),
+            };
+            match next_at_amplitude(
+                &model,
+                &cur,
+                prev.as_ref(),
+                target,
+                per_deg,
+                settings,
                 &mut warm,
-            )
-            .or_else(|_| model.solve(guess, q2s, settings.tolerance, 60))
-            .or_else(|_| model.solve(cur.x, q2s, settings.tolerance, 100))
-        {
-            Ok(p) => p,
+            ) {
+                Ok(p) => below.push(LimitCyclePoint {
+                    point: p,
+                    family: family(&p),
+                }),
+                Err(_) => {
+                    end = Some(format!(
+                        "below {:.3} deg amplitude the branch does not continue (it ends or folds there)",
+                        cur.amplitude_deg
+                    ));
+                    break;
+                }
+            }
+        }
+    }
+    let mut out: Vec<LimitCyclePoint> = below.into_iter().rev().collect();
+    if start_on_grid {
+        out.push(onset);
+    }
+    // Up the grid above the starting amplitude. The factored Jacobian of the previous point
+    // starts the next solve.
+    let mut warm = None;
+    let mut up: Vec<LimitCyclePoint> = vec![onset];
+    let targets: Vec<f64> = (1..=n).map(grid).filter(|&a| a > start_deg + tol).collect();
+    for (k, &target) in targets.iter().enumerate() {
+        let cur = up[up.len() - 1].point;
+        let prev = (up.len() >= 2).then(|| up[up.len() - 2].point);
+        match next_at_amplitude(
+            &model,
+            &cur,
+            prev.as_ref(),
+            target,
+            per_deg,
+            settings,
+            &mut warm,
+        ) {
+            Ok(next) => {
+                let p = LimitCyclePoint {
+                    point: next,
+                    family: family(&next),
+                };
+                if let Some(why) = out_of_range(&p, family_wanted, settings) {
+                    end = Some(why);
+                    break;
+                }
+                up.push(p);
+                out.push(p);
+            }
             Err(e) => {
                 // The amplitude may turn back at a fold: continue by pseudo-arclength from
                 // the last two points, up to the amplitude asked for.
-                if out.len() >= 2 {
-                    let prev = out[out.len() - 2].point;
+                if let Some(prev) = prev {
                     let pack = |p: &crate::flutter::harmonic_balance::HarmonicBalancePoint| {
                         let mut y = p.x.to_vec();
                         y.push(p.q2s);
@@ -112,12 +260,18 @@ pub fn limit_cycle_branch_of(
                         &prev,
                         &cur,
                         ds,
-                        4 * (n + 1 - i),
+                        4 * (targets.len() - k),
                         max_amplitude_deg,
                         settings.tolerance,
                     ) {
-                        out.extend(arc.into_iter().skip(2));
-                        return Ok(out);
+                        for p in arc.into_iter().skip(2) {
+                            if let Some(why) = out_of_range(&p, family_wanted, settings) {
+                                end = Some(why);
+                                break;
+                            }
+                            out.push(p);
+                        }
+                        return Ok(Branch { points: out, end });
                     }
                 }
                 let (iterations, residual) = match &e {
@@ -140,13 +294,9 @@ pub fn limit_cycle_branch_of(
                     residual,
                 });
             }
-        };
-        out.push(LimitCyclePoint {
-            point: next,
-            family: family(&next),
-        });
+        }
     }
-    Ok(out)
+    Ok(Branch { points: out, end })
 }
 
 /// Pseudo-arclength continuation of a branch in `y = (x, q̃2s)` from two converged points:

@@ -9,7 +9,8 @@ mod root_angle;
 mod statics;
 
 pub use continuation::{
-    arclength_branch, limit_cycle_at_speed, limit_cycle_branch, limit_cycle_branch_of,
+    arclength_branch, limit_cycle_at_speed, limit_cycle_branch, limit_cycle_branch_ended,
+    limit_cycle_branch_of, Branch, BRANCH_START_AMPLITUDE_DEG,
 };
 pub use damping::{damped_cycle, damping_path, DampedCycle};
 pub use onset::{
