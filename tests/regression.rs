@@ -939,3 +939,74 @@ fn the_limit_cycle_onset_does_not_depend_on_the_amplitude_step() {
         }
     }
 }
+
+#[test]
+fn simulate_detects_a_settled_bending_type_cycle() {
+    // Issue: at root angle 6 deg and 15 m/s the motion settles into a ~3.1 Hz bending-type
+    // cycle (7.9 torsion periods long) that the cycle cutter discarded ("not periodic"). The
+    // independent check is the harmonic balance's bending-family branch at the same root
+    // angle, interpolated to 15 m/s: the simulation must settle at its frequency (1 %) and
+    // mean angle (0.1 deg), and at its amplitude within 6 % (the one-harmonic truncation).
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(
+        &["simulate", "--root-angle-deg", "6", "--speed-mps", "15"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let row: Vec<String> = text
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(String::from)
+        .collect();
+    assert_eq!(row[3], "settled", "{text}");
+    let (amplitude, frequency, mean): (f64, f64, f64) = (
+        row[0].parse().unwrap(),
+        row[1].parse().unwrap(),
+        row[2].parse().unwrap(),
+    );
+    let o = stallfit(
+        &[
+            "flutter",
+            "lco",
+            "--root-angle-deg",
+            "6",
+            "--family",
+            "bending",
+            "--max-amplitude-deg",
+            "3",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let branch: Vec<Vec<f64>> = stdout(&o)
+        .lines()
+        .skip(1)
+        .map(|l| {
+            l.split(',')
+                .skip(1)
+                .take(4)
+                .map(|c| c.parse().unwrap())
+                .collect()
+        })
+        .collect();
+    let w = branch
+        .windows(2)
+        .find(|w| w[0][1] <= 15.0 && 15.0 <= w[1][1])
+        .expect("the bending branch passes 15 m/s");
+    let t = (15.0 - w[0][1]) / (w[1][1] - w[0][1]);
+    let at = |j: usize| w[0][j] + t * (w[1][j] - w[0][j]);
+    assert!(
+        (frequency / at(2) - 1.0).abs() < 0.01,
+        "{frequency} vs {}",
+        at(2)
+    );
+    assert!((mean - at(3)).abs() < 0.1, "{mean} vs {}", at(3));
+    assert!(
+        (amplitude / at(0) - 1.0).abs() < 0.06,
+        "{amplitude} vs {}",
+        at(0)
+    );
+}

@@ -207,13 +207,15 @@ struct CycleMonitor {
     count: usize,
     stale_after: usize,
     window: usize,
+    resets_in_a_row: usize,
+    patient: bool,
     window_range: (f64, f64, usize),
     first_range: Option<f64>,
     last_range: Option<f64>,
 }
 
 impl CycleMonitor {
-    fn new(level: f64, keep: usize, stale_after: usize) -> Self {
+    fn new(level: f64, keep: usize, stale_after: usize, window: usize) -> Self {
         Self {
             level,
             previous: None,
@@ -223,7 +225,9 @@ impl CycleMonitor {
             keep,
             count: 0,
             stale_after,
-            window: stale_after / 6,
+            window,
+            resets_in_a_row: 0,
+            patient: false,
             window_range: (f64::INFINITY, f64::NEG_INFINITY, 0),
             first_range: None,
             last_range: None,
@@ -238,6 +242,7 @@ impl CycleMonitor {
                 if self.started {
                     self.buffer.push((tc, level));
                     if let Some(r) = close_cycle(&self.buffer) {
+                        self.resets_in_a_row = 0;
                         self.records.push_back(r);
                         self.count += 1;
                         if self.records.len() > self.keep {
@@ -253,13 +258,36 @@ impl CycleMonitor {
         }
         // Before the first crossing the buffer collects samples for re-levelling.
         self.buffer.push((tau, alpha));
-        if self.buffer.len() > self.stale_after {
-            // No crossing for a long time: the level is outside the motion; take the mean
-            // seen so far and start again.
-            let n = self.buffer.len() as f64;
+        let len = self.buffer.len();
+        let soft = 6 * self.window;
+        // No upward crossing for six torsion periods: the level is outside the motion (its
+        // mean has drifted), so take the mean seen so far and start again. When that happens
+        // twice in a row with no cycle closed between, the motion is slower than the torsion
+        // mode (a bending-type cycle, some 8 torsion periods long): from then on the cutter
+        // waits, while the motion since the last crossing still spans the level, up to
+        // `stale_after` samples (three wind-off bending periods).
+        let give_up = if !self.patient {
+            len > soft
+        } else if len > soft && (len - soft) % self.window == 0 {
+            // (The first point is the last crossing itself, on the level.)
+            let (lo, hi) = self.buffer[1..]
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                    (lo.min(p.1), hi.max(p.1))
+                });
+            !(lo <= self.level && self.level <= hi) || len > self.stale_after
+        } else {
+            false
+        };
+        if give_up {
+            let n = len as f64;
             self.level = self.buffer.iter().map(|p| p.1).sum::<f64>() / n;
             self.buffer.clear();
             self.started = false;
+            self.resets_in_a_row += 1;
+            if self.resets_in_a_row >= 2 {
+                self.patient = true;
+            }
         }
         self.previous = Some((tau, alpha));
         // Range of the angle over windows of one torsion period: the first and the last.
@@ -336,10 +364,16 @@ pub fn simulate(
     let period = TAU / ka;
     let dt = period / settings.samples_per_period as f64;
     let tau_end = settings.max_cycles * period;
+    // A cycle may be as long as a few periods of the slowest mode: the bending-type cycles
+    // near the wind-off bending frequency are some 8 torsion periods long. The cycle cutter
+    // gives up on a level (and re-levels) only after three wind-off bending periods, at
+    // least six torsion periods, without a crossing.
+    let slowest_periods = (3.0 / model.equations.omega_ratio).max(6.0);
     let mut monitor = CycleMonitor::new(
         model.stall_station_angle(&start),
         settings.judged_cycles.max(4),
-        6 * settings.samples_per_period,
+        (slowest_periods * settings.samples_per_period as f64).ceil() as usize,
+        settings.samples_per_period,
     );
     let max_amp = settings.max_amplitude_deg.to_radians();
     let seconds = model.seconds_per_tau();
