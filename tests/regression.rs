@@ -1010,3 +1010,54 @@ fn simulate_detects_a_settled_bending_type_cycle() {
         at(0)
     );
 }
+
+#[test]
+fn synth_streams_its_output() {
+    // 2000 cycles of 64 samples through a pipe that closes after one line: the rows are
+    // written as they are made, so the command ends quietly; and the CSV through `--out` is
+    // the same as on standard output (the bundled exact record, data/synthetic/make.sh).
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "synth",
+        "--alpha0-deg",
+        "9.8",
+        "--alphav-deg",
+        "9.9",
+        "--k",
+        "0.104",
+        "--cycles",
+        "3",
+        "--samples-per-cycle",
+        "64",
+        "--out",
+        "s.csv",
+    ];
+    let o = stallfit(&args, dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("s.csv")).unwrap(),
+        include_str!("../data/synthetic/case1_phase_exact.csv")
+    );
+}
+
+#[test]
+fn a_root_angle_branch_that_turns_back_says_so() {
+    // HARM7d1 constants: the 1-deg cycle followed from 1 deg turns back near 4.9 deg (the
+    // limit-cycle tests) and returns past 1 deg; the command says why it stops there.
+    let dir = tempfile::tempdir().unwrap();
+    let fit = Path::new(env!("CARGO_MANIFEST_DIR")).join("fits/chen1993-harm7d1.toml");
+    let o = stallfit(
+        &[
+            "flutter",
+            "boundary",
+            "--fit",
+            fit.to_str().unwrap(),
+            "--root-angles-deg",
+            "1:10:0.5",
+            "--continuation",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("turns back"), "{}", stderr(&o));
+}

@@ -27,4 +27,4 @@ pub use onera::{
 };
 pub use scalar::{constant, Scalar};
 pub use static_curve::{StallDeviation, StaticCurve};
-pub use synth::{synthesize, SynthLayout, SynthSample, SynthSettings};
+pub use synth::{synthesize, synthesize_into, SynthLayout, SynthSample, SynthSettings};

@@ -76,6 +76,22 @@ pub fn synthesize(
     osc: &PitchOscillation,
     settings: &SynthSettings,
 ) -> Result<Vec<SynthSample>> {
+    let mut out = Vec::with_capacity(settings.cycles.saturating_mul(settings.samples_per_cycle));
+    synthesize_into(model, osc, settings, &mut |s| {
+        out.push(s);
+        Ok(())
+    })?;
+    Ok(out)
+}
+
+/// Samples the model's loop for `osc` as `settings` asks, handing each sample to `sink` as it
+/// is made (memory flat in the number of samples); a `sink` error stops the run.
+pub fn synthesize_into(
+    model: &AirfoilModel,
+    osc: &PitchOscillation,
+    settings: &SynthSettings,
+    sink: &mut dyn FnMut(SynthSample) -> Result<()>,
+) -> Result<()> {
     if settings.samples_per_cycle < 4 {
         return Err(invalid(
             "samples_per_cycle",
@@ -124,8 +140,7 @@ pub fn synthesize(
     let jitter = Uniform::new(-0.5, 0.5).expect("valid range");
     let n = settings.samples_per_cycle;
     let step = TAU / n as f64;
-    let mut out = Vec::with_capacity(cycles * n);
-    for j in 0..cycles * n {
+    for j in 0..cycles.saturating_mul(n) {
         // A traced loop always has its two turning points (where α alone cannot tell the
         // upstroke from the downstroke); the points between them are jittered.
         let turning = settings.layout == SynthLayout::Traced && (j == 0 || 2 * j == n);
@@ -140,13 +155,13 @@ pub fn synthesize(
         } else {
             (0.0, 0.0)
         };
-        out.push(SynthSample {
+        sink(SynthSample {
             phase_rad: phase,
             time_s: omega.map(|w| (phase + FRAC_PI_2) / w),
             alpha_rad: r.alpha.at_phase(phase),
             cl: r.lift.total.evaluate(phase) + e1,
             cm: r.moment.total.evaluate(phase) + e2,
-        });
+        })?;
     }
-    Ok(out)
+    Ok(())
 }

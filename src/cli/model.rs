@@ -3,8 +3,8 @@
 use super::io::*;
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
-use stallfit::aero::{synthesize, PitchOscillation, SynthLayout, SynthSettings};
-use stallfit::report;
+use stallfit::aero::{synthesize, synthesize_into, PitchOscillation, SynthLayout, SynthSettings};
+use stallfit::report::{self, check_file_target};
 use std::path::PathBuf;
 
 /// Arguments of `stallfit model`.
@@ -124,10 +124,71 @@ pub fn run_synth(args: SynthArgs) -> Result<()> {
         jitter: args.jitter,
         seed: args.seed,
     };
-    let samples = synthesize(&fit.model(), &osc, &settings)?;
-    emit(
-        &report::model::synth_table(&samples, layout),
-        &args.output,
-        &paths([&args.fit]),
-    )
+    let inputs = paths([&args.fit]);
+    if !matches!(args.output.format, Format::Csv) {
+        let samples = synthesize(&fit.model(), &osc, &settings)?;
+        return emit(
+            &report::model::synth_table(&samples, layout),
+            &args.output,
+            &inputs,
+        );
+    }
+    // CSV is streamed, a row at a time: memory stays flat however many cycles are asked for.
+    // A write error stops the synthesis through a placeholder library error and is kept in
+    // `failure`, to be reported as the output's own error (quietly for a closed pipe).
+    let columns = report::model::synth_columns(layout);
+    let mut failure: Option<std::io::Error> = None;
+    let stream = |out: &mut dyn std::io::Write, failure: &mut Option<std::io::Error>| {
+        let mut rows = match report::CsvRows::new(out, columns) {
+            Ok(r) => r,
+            Err(e) => {
+                *failure = Some(e);
+                return Ok(());
+            }
+        };
+        synthesize_into(&fit.model(), &osc, &settings, &mut |s| {
+            rows.push(&report::model::synth_row(&s, layout))
+                .map_err(|e| {
+                    *failure = Some(e);
+                    stallfit::Error::NotFound {
+                        what: "the output".into(),
+                        range: "(a write failed)".into(),
+                    }
+                })
+        })
+        .or_else(|e| if failure.is_some() { Ok(()) } else { Err(e) })?;
+        if let Err(e) = rows.finish() {
+            *failure = Some(e);
+        }
+        Ok::<(), stallfit::Error>(())
+    };
+    match &args.output.out {
+        Some(path) => {
+            check_file_target(path, args.output.force, &inputs)?;
+            let mut file = report::AtomicFile::create(path, args.output.force)?;
+            stream(&mut file, &mut failure)?;
+            if let Some(source) = failure {
+                return Err(stallfit::Error::Io {
+                    path: path.clone(),
+                    source,
+                }
+                .into());
+            }
+            file.commit()?;
+        }
+        None => {
+            let stdout = std::io::stdout();
+            let mut out = std::io::BufWriter::with_capacity(1 << 16, stdout.lock());
+            stream(&mut out, &mut failure)?;
+            if failure.is_none() {
+                if let Err(e) = std::io::Write::flush(&mut out) {
+                    failure = Some(e);
+                }
+            }
+            if let Some(e) = failure {
+                return Err(stdout_error(e));
+            }
+        }
+    }
+    Ok(())
 }

@@ -11,4 +11,6 @@ pub mod reference;
 pub mod simulation;
 pub mod tables;
 
-pub use output::{check_file_target, write_atomically, AtomicFile, Cell, OutputFormat, Table};
+pub use output::{
+    check_file_target, write_atomically, AtomicFile, Cell, CsvRows, OutputFormat, Table,
+};

@@ -38,27 +38,38 @@ pub fn model_loop_table(fit: &FitTable, osc: &PitchOscillation, n: usize) -> Tab
     t
 }
 
-/// A synthetic record as a table: `phase_deg,alpha_deg,cl,cm` (phase layout),
+/// The columns of a synthetic record: `phase_deg,alpha_deg,cl,cm` (phase layout),
 /// `time_s,alpha_deg,cl,cm` (time layout) or `alpha_deg,cl,cm` (traced loop).
+pub fn synth_columns(layout: crate::aero::SynthLayout) -> &'static [&'static str] {
+    use crate::aero::SynthLayout;
+    match layout {
+        SynthLayout::Phase => &["phase_deg", "alpha_deg", "cl", "cm"],
+        SynthLayout::Time { .. } => &["time_s", "alpha_deg", "cl", "cm"],
+        SynthLayout::Traced => &["alpha_deg", "cl", "cm"],
+    }
+}
+
+/// One sample of a synthetic record as a row of [`synth_columns`].
+pub fn synth_row(s: &crate::aero::SynthSample, layout: crate::aero::SynthLayout) -> Vec<Cell> {
+    use crate::aero::SynthLayout;
+    let mut row: Vec<Cell> = match layout {
+        SynthLayout::Phase => vec![s.phase_rad.to_degrees().into()],
+        SynthLayout::Time { .. } => vec![s.time_s.into()],
+        SynthLayout::Traced => vec![],
+    };
+    row.extend([s.alpha_rad.to_degrees().into(), s.cl.into(), s.cm.into()]);
+    row
+}
+
+/// A synthetic record as a table (see [`synth_columns`]).
 pub fn synth_table(
     samples: &[crate::aero::SynthSample],
     layout: crate::aero::SynthLayout,
 ) -> Table {
-    use crate::aero::SynthLayout;
-    let mut t = match layout {
-        SynthLayout::Phase => Table::new(&["phase_deg", "alpha_deg", "cl", "cm"]),
-        SynthLayout::Time { .. } => Table::new(&["time_s", "alpha_deg", "cl", "cm"]),
-        SynthLayout::Traced => Table::new(&["alpha_deg", "cl", "cm"]),
-    };
+    let mut t = Table::new(synth_columns(layout));
     t.digits = 6;
     for s in samples {
-        let mut row: Vec<Cell> = match layout {
-            SynthLayout::Phase => vec![s.phase_rad.to_degrees().into()],
-            SynthLayout::Time { .. } => vec![s.time_s.into()],
-            SynthLayout::Traced => vec![],
-        };
-        row.extend([s.alpha_rad.to_degrees().into(), s.cl.into(), s.cm.into()]);
-        t.push(row);
+        t.push(synth_row(s, layout));
     }
     t
 }

@@ -113,18 +113,12 @@ impl Table {
     }
 
     fn to_csv(&self) -> String {
-        let mut w = csv::Writer::from_writer(Vec::new());
-        w.write_record(&self.columns).expect("write to memory");
+        let columns: Vec<&str> = self.columns.iter().map(String::as_str).collect();
+        let mut w = CsvRows::new(Vec::new(), &columns).expect("write to memory");
         for row in &self.rows {
-            w.write_record(row.iter().map(|c| match c {
-                Cell::Text(s) => s.clone(),
-                Cell::Number(x) => full_precision(*x),
-                Cell::Integer(i) => i.to_string(),
-                Cell::Empty => String::new(),
-            }))
-            .expect("write to memory");
+            w.push(row).expect("write to memory");
         }
-        String::from_utf8(w.into_inner().expect("flush to memory")).expect("CSV of UTF-8 cells")
+        String::from_utf8(w.finish().expect("flush to memory")).expect("CSV of UTF-8 cells")
     }
 
     fn to_json(&self) -> String {
@@ -171,6 +165,56 @@ impl Table {
             s += &format!("| {} |\n", cells.join(" | "));
         }
         s
+    }
+}
+
+/// The text of a cell in CSV.
+fn csv_cell(c: &Cell) -> String {
+    match c {
+        Cell::Text(s) => s.clone(),
+        Cell::Number(x) => full_precision(*x),
+        Cell::Integer(i) => i.to_string(),
+        Cell::Empty => String::new(),
+    }
+}
+
+/// The I/O error inside a CSV writer's error (a closed pipe stays a closed pipe).
+fn io_error(e: csv::Error) -> std::io::Error {
+    match e.into_kind() {
+        csv::ErrorKind::Io(e) => e,
+        other => std::io::Error::other(format!("{other:?}")),
+    }
+}
+
+/// A CSV table written row by row to any writer, with the same header and cell formatting
+/// as [`Table`]'s CSV: for outputs too long to hold in memory (`synth` of 1e7 rows).
+pub struct CsvRows<W: Write> {
+    writer: csv::Writer<W>,
+    width: usize,
+}
+
+impl<W: Write> CsvRows<W> {
+    /// Writes the header row.
+    pub fn new(out: W, columns: &[&str]) -> std::io::Result<Self> {
+        let mut writer = csv::Writer::from_writer(out);
+        writer.write_record(columns).map_err(io_error)?;
+        Ok(Self {
+            writer,
+            width: columns.len(),
+        })
+    }
+
+    /// Writes one row; it must have one cell per column.
+    pub fn push(&mut self, row: &[Cell]) -> std::io::Result<()> {
+        debug_assert_eq!(row.len(), self.width, "row width");
+        self.writer
+            .write_record(row.iter().map(csv_cell))
+            .map_err(io_error)
+    }
+
+    /// Flushes and returns the writer.
+    pub fn finish(self) -> std::io::Result<W> {
+        self.writer.into_inner().map_err(|e| e.into_error())
     }
 }
 
@@ -300,6 +344,17 @@ pub fn check_file_target(path: &Path, force: bool, inputs: &[&Path]) -> Result<(
         });
     }
     Ok(())
+}
+
+/// Writing through [`AtomicFile::write`]; errors name no path (the caller's does).
+impl Write for AtomicFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.tmp.write(buf)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.tmp.flush()
+    }
 }
 
 /// Writes `contents` to `path` atomically (see [`AtomicFile`]). Refuses to replace an

@@ -117,13 +117,39 @@ pub fn root_angle_branch(
     let mut halvings = 0;
     let budget = (64.0 * (to_rad - from_rad).abs() / step_rad).ceil() as usize + 8;
     let speed_of = |z: &[f64; 8]| base.omega_alpha * base.semichord / z[4];
+    // Where the branch stops short of the last angle, why (never silently).
+    let stopped = |why: String| Error::NotFound {
+        what: format!(
+            "the {amplitude_deg}-deg cycle followed in root angle from {:.2} deg",
+            from_rad.to_degrees()
+        ),
+        range: why,
+    };
     for _ in 0..budget {
         let along = (cur[7] - from_rad) * direction;
-        if along >= (to_rad - from_rad).abs() - 1e-12
-            || along < -step_rad
-            || speed_of(&cur) > settings.max_speed_mps
-        {
-            break;
+        if along >= (to_rad - from_rad).abs() - 1e-12 {
+            return Ok((out, None));
+        }
+        if along < -step_rad {
+            let farthest = out
+                .iter()
+                .map(|p| p.root_angle_rad * direction)
+                .fold(f64::NEG_INFINITY, f64::max)
+                * direction;
+            let why = format!(
+                "beyond {:.2} deg: the branch turns back there and returns past the first root angle",
+                farthest.to_degrees()
+            );
+            return Ok((out, Some(stopped(why))));
+        }
+        if speed_of(&cur) > settings.max_speed_mps {
+            let why = format!(
+                "beyond {:.2} deg root angle, where the branch leaves the speed range ({:.1} m/s, above {} m/s)",
+                cur[7].to_degrees(),
+                speed_of(&cur),
+                settings.max_speed_mps
+            );
+            return Ok((out, Some(stopped(why))));
         }
         let d: [f64; 8] = std::array::from_fn(|i| cur[i] - prev[i]);
         let n = norm(&d);
@@ -181,7 +207,15 @@ pub fn root_angle_branch(
         }
         ds = (2.0 * ds_here).min(ds_max);
     }
-    Ok((out, None))
+    let along = (cur[7] - from_rad) * direction;
+    if along >= (to_rad - from_rad).abs() - 1e-12 {
+        return Ok((out, None));
+    }
+    let why = format!(
+        "beyond {:.2} deg root angle: the step budget ({budget} steps) ran out",
+        cur[7].to_degrees()
+    );
+    Ok((out, Some(stopped(why))))
 }
 
 fn norm<const N: usize>(v: &[f64; N]) -> f64 {
