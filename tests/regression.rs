@@ -1013,9 +1013,8 @@ fn simulate_detects_a_settled_bending_type_cycle() {
 
 #[test]
 fn synth_streams_its_output() {
-    // 2000 cycles of 64 samples through a pipe that closes after one line: the rows are
-    // written as they are made, so the command ends quietly; and the CSV through `--out` is
-    // the same as on standard output (the bundled exact record, data/synthetic/make.sh).
+    // The streamed CSV written through `--out` is byte for byte the bundled exact record that
+    // make.sh wrote (data/synthetic/make.sh); the closed-pipe test covers standard output.
     let dir = tempfile::tempdir().unwrap();
     let args = [
         "synth",
