@@ -4,13 +4,11 @@
 //!
 //! Run with `cargo run --release --example refit_and_flutter`.
 
-use stallfit::aero::{FitTable, PitchOscillation};
-use stallfit::fit::cases::FitCase;
+use stallfit::aero::FitTable;
 use stallfit::fit::dynamic::DynamicFitSettings;
 use stallfit::fit::refit::refit;
 use stallfit::flutter::branches::{flutter_boundary_of, BranchFamily, BranchSettings};
-use stallfit::pipeline::{read_manifest, BundledLoops};
-use stallfit::signal::extract::{extract_harmonics, ExtractionSettings};
+use stallfit::pipeline::{fit_cases_of, read_manifest, BundledLoops};
 use stallfit::structure::Wing;
 
 fn main() -> stallfit::Result<()> {
@@ -18,31 +16,7 @@ fn main() -> stallfit::Result<()> {
     let bundled = BundledLoops::unpack()?;
     let mut cases = Vec::new();
     for spec in read_manifest(&bundled.manifest())? {
-        let settings = ExtractionSettings {
-            alpha0_rad: Some(spec.alpha0_deg.to_radians()),
-            alphav_rad: Some(spec.alphav_deg.to_radians()),
-            ..ExtractionSettings::default()
-        };
-        let h = extract_harmonics(&spec.file, &settings)?;
-        let k = spec
-            .reduced_frequency
-            .expect("the bundled manifest gives k");
-        let osc = PitchOscillation::from_degrees(spec.alpha0_deg, spec.alphav_deg, k)?;
-        for c in h
-            .coefficients
-            .iter()
-            .filter(|c| c.name == "cl" || c.name == "cm")
-        {
-            cases.push(FitCase {
-                label: spec.case.clone(),
-                coefficient: c.name.clone(),
-                alpha0_rad: osc.alpha0_rad,
-                alphav_rad: osc.alphav_rad,
-                reduced_frequency: osc.reduced_frequency,
-                harmonics: c.series.to_harmonic_set(),
-                line: spec.line,
-            });
-        }
+        cases.extend(fit_cases_of(&spec)?);
     }
     println!("{} harmonic sets from the bundled loops", cases.len());
 

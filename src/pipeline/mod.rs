@@ -178,68 +178,70 @@ pub struct PipelineReport {
     pub stale_staging_removed: Vec<PathBuf>,
 }
 
+/// The C_L and C_M harmonics of one manifest row's loop file as fit cases: extracted with the
+/// row's motion (checked against the file's alpha column), its `k` (checked against a time
+/// history's measured frequency) or the one the time history gives. A missing loop file is
+/// named by the manifest row that lists it.
+pub fn fit_cases_of(spec: &LoopSpec) -> Result<Vec<FitCase>> {
+    let settings = ExtractionSettings {
+        alpha0_rad: Some(spec.alpha0_deg.to_radians()),
+        alphav_rad: Some(spec.alphav_deg.to_radians()),
+        semichord_m: spec.semichord_m,
+        speed_mps: spec.speed_mps,
+        ..ExtractionSettings::default()
+    };
+    if let Err(e) = std::fs::metadata(&spec.file) {
+        return Err(Error::Data {
+            path: spec.manifest.clone(),
+            line: spec.line,
+            column: Some("file".into()),
+            message: format!("{}: {e}", spec.file.display()),
+        });
+    }
+    let h = extract_harmonics(&spec.file, &settings)?;
+    if let Some(k) = spec.reduced_frequency {
+        h.check_reduced_frequency(k)?;
+    }
+    let k = spec
+        .reduced_frequency
+        .or(h.reduced_frequency)
+        .ok_or_else(|| Error::Data {
+            path: spec.file.clone(),
+            line: 1,
+            column: Some("k".into()),
+            message: "no reduced frequency: give k in the manifest".into(),
+        })?;
+    let osc = PitchOscillation::from_degrees(spec.alpha0_deg, spec.alphav_deg, k)?;
+    Ok(h.coefficients
+        .iter()
+        .filter(|c| c.name == "cl" || c.name == "cm")
+        .map(|c| FitCase {
+            label: spec.case.clone(),
+            coefficient: c.name.clone(),
+            alpha0_rad: osc.alpha0_rad,
+            alphav_rad: osc.alphav_rad,
+            reduced_frequency: osc.reduced_frequency,
+            harmonics: c.series.to_harmonic_set(),
+            line: spec.line,
+        })
+        .collect())
+}
+
 /// Harmonics of every loop of the manifests, as fit cases, with the input files hashed.
 fn harmonics_of(
     specs: &[LoopSpec],
     label: &dyn Fn(&Path) -> String,
 ) -> Result<(Vec<FitCase>, Vec<InputFile>)> {
     let mut cases = Vec::new();
-    let mut inputs = Vec::new();
+    let mut inputs: Vec<InputFile> = Vec::new();
     for spec in specs {
-        let settings = ExtractionSettings {
-            alpha0_rad: Some(spec.alpha0_deg.to_radians()),
-            alphav_rad: Some(spec.alphav_deg.to_radians()),
-            semichord_m: spec.semichord_m,
-            speed_mps: spec.speed_mps,
-            ..ExtractionSettings::default()
-        };
-        // A loop file that cannot be opened is named with the manifest row that lists it.
-        if let Err(e) = std::fs::metadata(&spec.file) {
-            return Err(Error::Data {
-                path: spec.manifest.clone(),
-                line: spec.line,
-                column: Some("file".into()),
-                message: format!("{}: {e}", spec.file.display()),
-            });
-        }
-        let h = extract_harmonics(&spec.file, &settings)?;
-        if let Some(k) = spec.reduced_frequency {
-            h.check_reduced_frequency(k)?;
-        }
-        let k = spec
-            .reduced_frequency
-            .or(h.reduced_frequency)
-            .ok_or_else(|| Error::Data {
-                path: spec.file.clone(),
-                line: 1,
-                column: Some("k".into()),
-                message: "no reduced frequency: give k in the manifest".into(),
-            })?;
-        let osc = PitchOscillation::from_degrees(spec.alpha0_deg, spec.alphav_deg, k)?;
+        cases.extend(fit_cases_of(spec)?);
         let bytes = std::fs::read(&spec.file).map_err(|source| Error::Io {
             path: spec.file.clone(),
             source,
         })?;
-        if !inputs
-            .iter()
-            .any(|i: &InputFile| i.path == label(&spec.file))
-        {
+        if !inputs.iter().any(|i| i.path == label(&spec.file)) {
             inputs.push(InputFile::new(&label(&spec.file), &bytes));
-        }
-        for c in h
-            .coefficients
-            .iter()
-            .filter(|c| c.name == "cl" || c.name == "cm")
-        {
-            cases.push(FitCase {
-                label: spec.case.clone(),
-                coefficient: c.name.clone(),
-                alpha0_rad: osc.alpha0_rad,
-                alphav_rad: osc.alphav_rad,
-                reduced_frequency: osc.reduced_frequency,
-                harmonics: c.series.to_harmonic_set(),
-                line: spec.line,
-            });
         }
     }
     Ok((cases, inputs))
