@@ -24,12 +24,6 @@ fn error_chain(e: &anyhow::Error) -> String {
 }
 
 fn main() -> ExitCode {
-    // SIGINT, SIGTERM and SIGHUP remove the output folders being staged, then end the run as
-    // the signal would (128 + SIGINT).
-    let _ = ctrlc::set_handler(|| {
-        stallfit::report::folder::remove_active_staging();
-        std::process::exit(130);
-    });
     match cli::args::Cli::parse().command.run() {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -108,6 +108,16 @@ pub fn load_wing(path: Option<&Path>) -> Result<Wing> {
     })
 }
 
+/// Makes SIGINT, SIGTERM and SIGHUP remove the output folders being staged, then end the run
+/// as the signal would (128 + SIGINT). Only the commands that stage a folder install it: the
+/// handler's thread costs start-up time that the others need not pay.
+pub fn remove_staging_on_signals() {
+    let _ = ctrlc::set_handler(|| {
+        stallfit::report::folder::remove_active_staging();
+        std::process::exit(130);
+    });
+}
+
 /// The paths among optional command inputs.
 pub fn paths<const N: usize>(given: [&Option<PathBuf>; N]) -> Vec<&Path> {
     given.into_iter().flatten().map(PathBuf::as_path).collect()

@@ -40,6 +40,7 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         force,
     } = args;
     use stallfit::pipeline::{run, BundledLoops, PipelineSettings};
+    super::io::remove_staging_on_signals();
     let started = std::time::Instant::now();
     let mut settings = PipelineSettings {
         polar,
