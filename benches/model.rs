@@ -3,7 +3,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use stallfit::aero::FitTable;
-use stallfit::report::reference::table6;
+use stallfit::reference::table6;
 use std::hint::black_box;
 
 fn table7_six_cases(c: &mut Criterion) {

@@ -46,6 +46,7 @@ pub mod fit;
 pub mod flutter;
 pub mod numeric;
 pub mod pipeline;
+pub mod reference;
 pub mod report;
 pub mod signal;
 pub mod structure;

@@ -190,8 +190,8 @@ fn thesis_cases() -> Vec<FitCase> {
 #[test]
 fn the_fit_input_file_is_table6_joined_with_table7() {
     let cases = thesis_cases();
-    let t6 = stallfit::report::reference::table6();
-    let t7 = stallfit::report::reference::table7();
+    let t6 = stallfit::reference::table6();
+    let t7 = stallfit::reference::table7();
     assert_eq!(cases.len(), 12);
     for c in &cases {
         let n: u32 = c.label.parse().unwrap();
@@ -205,7 +205,7 @@ fn the_fit_input_file_is_table6_joined_with_table7() {
             .find(|r| {
                 r.case == n
                     && r.coefficient.name() == c.coefficient
-                    && r.source == stallfit::report::reference::Table7Source::Experimental
+                    && r.source == stallfit::reference::Table7Source::Experimental
             })
             .unwrap();
         assert!(row.harmonics.max_abs_diff(&c.harmonics) < 1e-12);

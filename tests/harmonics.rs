@@ -227,14 +227,14 @@ fn mcalister_frames_match_table7_experimental_within_the_traced_accuracy() {
     // Table 7 "experimental" rows (thesis Appendix B), cases 1-3 = frames 8019, 8021, 8023.
     // The thesis read 16 points per loop by hand; the traced frames are the measurement here,
     // and the honest distance is 0.05-0.09 in C_L (README of the data) and about 0.02 in C_M.
-    let table7 = stallfit::report::reference::table7();
+    let table7 = stallfit::reference::table7();
     let row = |case: u32, coefficient: &str| {
         table7
             .iter()
             .find(|r| {
                 r.case == case
                     && r.coefficient.name() == coefficient
-                    && r.source == stallfit::report::reference::Table7Source::Experimental
+                    && r.source == stallfit::reference::Table7Source::Experimental
             })
             .unwrap()
             .harmonics

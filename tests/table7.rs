@@ -1,7 +1,7 @@
 //! Table 7 of the thesis regenerated from the published parameters.
 
 use stallfit::aero::FitTable;
-use stallfit::report::reference::{table6, table7, Coefficient, Table7Source};
+use stallfit::reference::{table6, table7, Coefficient, Table7Source};
 use stallfit::report::tables::model_harmonics;
 
 /// The analytical C_L rows of Table 7 (thesis Appendix B, as printed to three decimals) from

@@ -7,7 +7,6 @@ pub mod folder;
 pub mod harmonics;
 pub mod model;
 pub mod output;
-pub mod reference;
 pub mod simulation;
 pub mod tables;
 

@@ -2,8 +2,8 @@
 //! (harmonics of the 2-D loop model against experiment).
 
 use super::output::{Cell, Table};
-use super::reference::{table6, table7, Coefficient, PitchCase, Table7Source};
 use crate::aero::{FitTable, MomentRSpec, RParabolas};
+use crate::reference::{table6, table7, Coefficient, PitchCase, Table7Source};
 use crate::signal::HarmonicSet;
 
 /// Table 6: the oscillation cases (`case,alpha0_deg,alphav_deg,k`).
@@ -21,20 +21,17 @@ pub fn table6_table() -> Table {
     t
 }
 
-/// The published Table 5 values, by parameter name (r-parabolas, stall angle, b1).
-fn published_table5(section: &str, parameter: &str) -> Option<f64> {
-    Some(match (section, parameter) {
-        ("lift", "r10") => 0.700,
-        ("lift", "r12") => 0.150,
-        ("lift", "r20") => 0.246,
-        ("lift", "r22") => 0.005,
-        ("lift", "r30") => -0.024,
-        ("lift", "r32") => 0.116,
-        ("lift", "stall_angle_deg") => 10.0,
-        ("lift", "post_stall_slope_per_rad") => 8.30,
-        ("moment", "post_stall_slope_per_rad") => 0.40,
-        _ => return None,
-    })
+/// The published Table 5 value of a parameter, where the thesis prints one
+/// (`data/chen1993/table5.csv`).
+fn published_table5(
+    printed: &[crate::reference::PrintedValue],
+    section: &str,
+    parameter: &str,
+) -> Option<f64> {
+    printed
+        .iter()
+        .find(|p| p.section.as_deref() == Some(section) && p.parameter == parameter)
+        .map(|p| p.value)
 }
 
 /// Table 5 layout for a fit: `section,parameter,value,table5`, where `table5` is the
@@ -42,12 +39,13 @@ fn published_table5(section: &str, parameter: &str) -> Option<f64> {
 pub fn table5_table(fit: &FitTable) -> Table {
     let mut t = Table::new(&["section", "parameter", "value", "table5"]);
     t.digits = 4;
+    let printed = crate::reference::table5();
     let mut push = |section: &str, parameter: &str, value: Cell| {
         t.push(vec![
             section.into(),
             parameter.into(),
             value,
-            published_table5(section, parameter).into(),
+            published_table5(&printed, section, parameter).into(),
         ]);
     };
     let r_rows = |p: &RParabolas| {
@@ -186,7 +184,7 @@ pub fn table1_table(rows: &[crate::flutter::LinearFlutterResult], thesis_wing: b
     }
     let mut t = Table::new(&columns);
     t.digits = 3;
-    let printed = super::reference::table1();
+    let printed = crate::reference::table1();
     for r in rows {
         let mut row: Vec<Cell> = vec![
             r.method.clone().into(),
@@ -217,14 +215,19 @@ pub fn table3_table() -> Table {
     let i = crate::structure::ModalIntegrals::cantilever();
     let mut t = Table::new(&["integral", "value", "table3"]);
     t.digits = 4;
-    for (name, v, printed) in [
-        ("I1", i.i1, 1.0000),
-        ("I2", i.i2, 0.6779),
-        ("I3", i.i3, 0.5000),
-        ("I4", i.i4, 0.7830),
-        ("I5", i.i5, 0.6366),
+    let printed = crate::reference::table3();
+    for (name, v) in [
+        ("I1", i.i1),
+        ("I2", i.i2),
+        ("I3", i.i3),
+        ("I4", i.i4),
+        ("I5", i.i5),
     ] {
-        t.push(vec![name.into(), v.into(), printed.into()]);
+        let p = printed
+            .iter()
+            .find(|p| p.parameter == name)
+            .map(|p| p.value);
+        t.push(vec![name.into(), v.into(), p.into()]);
     }
     t
 }

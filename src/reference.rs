@@ -1,4 +1,5 @@
-//! Reference values from the thesis, shipped in `data/chen1993/` and built into the binary.
+//! Reference values from the thesis (Tables 1, 3, 5, 6 and 7), shipped in `data/chen1993/`
+//! with their source and built into the binary: facts the tables and tests compare with.
 
 use crate::error::{Error, Result};
 use crate::signal::HarmonicSet;
@@ -6,9 +7,9 @@ use serde::Deserialize;
 use std::path::Path;
 
 /// Text of `data/chen1993/table6.csv` (thesis Table 6).
-pub const TABLE6_CSV: &str = include_str!("../../data/chen1993/table6.csv");
+pub const TABLE6_CSV: &str = include_str!("../data/chen1993/table6.csv");
 /// Text of `data/chen1993/table7.csv` (thesis Table 7).
-pub const TABLE7_CSV: &str = include_str!("../../data/chen1993/table7.csv");
+pub const TABLE7_CSV: &str = include_str!("../data/chen1993/table7.csv");
 
 /// One oscillation case of Table 6: pure pitch `α = α0 + αv sin kτ`.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
@@ -136,6 +137,8 @@ mod tests {
         // Table 6 has six cases; Table 7 has C_L experimental and analytical rows and C_M
         // experimental rows for each.
         assert_eq!(table6().len(), 6);
+        assert_eq!(table3().len(), 5);
+        assert_eq!(table5().len(), 9);
         let t7 = table7();
         assert_eq!(t7.len(), 18);
         for case in 1..=6 {
@@ -145,8 +148,39 @@ mod tests {
     }
 }
 
+/// Text of `data/chen1993/table3.csv` (thesis Table 3).
+pub const TABLE3_CSV: &str = include_str!("../data/chen1993/table3.csv");
+/// Text of `data/chen1993/table5.csv` (thesis Table 5).
+pub const TABLE5_CSV: &str = include_str!("../data/chen1993/table5.csv");
+
+/// One printed value of Table 3 (a modal integral) or Table 5 (a fitting parameter).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PrintedValue {
+    /// Table 5's section (`lift`, `moment`); absent for Table 3.
+    #[serde(default)]
+    pub section: Option<String>,
+    /// `I1`..`I5` (Table 3) or the fit file's parameter name (Table 5).
+    #[serde(alias = "integral")]
+    pub parameter: String,
+    /// The printed value.
+    pub value: f64,
+}
+
+/// The printed modal integrals of Table 3, from `data/chen1993/table3.csv`.
+pub fn table3() -> Vec<PrintedValue> {
+    parse_csv(TABLE3_CSV, Path::new("data/chen1993/table3.csv"))
+        .expect("the bundled data/chen1993/table3.csv is valid")
+}
+
+/// The printed fitting parameters of Table 5, from `data/chen1993/table5.csv`.
+pub fn table5() -> Vec<PrintedValue> {
+    parse_csv(TABLE5_CSV, Path::new("data/chen1993/table5.csv"))
+        .expect("the bundled data/chen1993/table5.csv is valid")
+}
+
 /// Text of `data/chen1993/table1.csv` (thesis Table 1).
-pub const TABLE1_CSV: &str = include_str!("../../data/chen1993/table1.csv");
+pub const TABLE1_CSV: &str = include_str!("../data/chen1993/table1.csv");
 
 /// One printed row of Table 1.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
