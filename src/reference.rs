@@ -2,6 +2,7 @@
 //! with their source and built into the binary: facts the tables and tests compare with.
 
 use crate::error::{Error, Result};
+pub use crate::signal::Coefficient;
 use crate::signal::HarmonicSet;
 use serde::Deserialize;
 use std::path::Path;
@@ -33,26 +34,6 @@ pub enum Table7Source {
     Experimental,
     /// The thesis's analytical ONERA result.
     Thesis,
-}
-
-/// Force coefficient named in a table row.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Coefficient {
-    /// Lift coefficient C_L.
-    Cl,
-    /// Quarter-chord moment coefficient C_M.
-    Cm,
-}
-
-impl Coefficient {
-    /// The name used in CSV files (`cl`, `cm`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Coefficient::Cl => "cl",
-            Coefficient::Cm => "cm",
-        }
-    }
 }
 
 /// One row of Table 7.

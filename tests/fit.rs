@@ -27,7 +27,7 @@ fn synthetic_cases(conditions: &[(f64, f64, f64)]) -> Vec<FitCase> {
             let (a0, av) = (a0.to_radians(), av.to_radians());
             FitCase {
                 label: format!("{}", i + 1),
-                coefficient: "cl".into(),
+                coefficient: stallfit::signal::Coefficient::Cl,
                 alpha0_rad: a0,
                 alphav_rad: av,
                 reduced_frequency: k,

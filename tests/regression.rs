@@ -1060,3 +1060,34 @@ fn a_root_angle_branch_that_turns_back_says_so() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("turns back"), "{}", stderr(&o));
 }
+
+#[test]
+fn a_fit_input_with_coefficients_the_fit_has_no_section_for_says_so() {
+    // Issue: `fit` refused cn rows with a garbled message. A known coefficient the ONERA fit
+    // has no section for is named with its line; an unknown name lists the known ones.
+    let dir = tempfile::tempdir().unwrap();
+    let header = "coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2\n";
+    let row = ",9.8,9.9,0.104,0.63,0.69,0.32,0.12,0.01\n";
+    std::fs::write(dir.path().join("cn.csv"), format!("{header}cl{row}cn{row}")).unwrap();
+    let o = stallfit(
+        &["fit", "--harmonics", "cn.csv", "--out", "f.toml"],
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(
+        e.contains("line 3") && e.contains("`cn` rows cannot be fitted"),
+        "{e}"
+    );
+    std::fs::write(dir.path().join("cx.csv"), format!("{header}cx{row}")).unwrap();
+    let o = stallfit(
+        &["fit", "--harmonics", "cx.csv", "--out", "f.toml"],
+        dir.path(),
+    );
+    let e = stderr(&o);
+    assert!(
+        e.contains("cx.csv, line 2") && e.contains("cl, cm, cn"),
+        "{e}"
+    );
+    assert!(!dir.path().join("f.toml").exists());
+}

@@ -285,7 +285,7 @@ impl Fit {
             for p in &f.parameters {
                 s.set_item(p.name.as_str(), p.standard_error)?;
             }
-            d.set_item(f.coefficient.as_str(), s)?;
+            d.set_item(f.coefficient.name(), s)?;
         }
         Ok(d)
     }
@@ -295,7 +295,7 @@ impl Fit {
     fn residuals<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         for f in self.dynamic_fits() {
-            d.set_item(f.coefficient.as_str(), (f.rms_before, f.rms_after))?;
+            d.set_item(f.coefficient.name(), (f.rms_before, f.rms_after))?;
         }
         Ok(d)
     }
@@ -307,7 +307,7 @@ impl Fit {
         let d = PyDict::new(py);
         for f in self.dynamic_fits() {
             let v = f.verdict();
-            d.set_item(f.coefficient.as_str(), (v.name(), v.reasons().to_vec()))?;
+            d.set_item(f.coefficient.name(), (v.name(), v.reasons().to_vec()))?;
         }
         Ok(d)
     }

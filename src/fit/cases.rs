@@ -10,7 +10,7 @@ pub struct FitCase {
     /// Label (the `case` column, else the `file` column, else the line number).
     pub label: String,
     /// `cl` or `cm`.
-    pub coefficient: String,
+    pub coefficient: crate::signal::Coefficient,
     /// Mean angle, radians.
     pub alpha0_rad: f64,
     /// Amplitude, radians.
@@ -71,8 +71,8 @@ pub fn read_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
                 )
             })
         };
-        let coefficient = rec.get(idx[0]).unwrap_or("").to_ascii_lowercase();
-        if coefficient.is_empty() {
+        let name = rec.get(idx[0]).unwrap_or("");
+        if name.is_empty() {
             return Err(data_error(
                 path,
                 line,
@@ -80,6 +80,17 @@ pub fn read_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
                 "empty cell".into(),
             ));
         }
+        let coefficient = crate::signal::Coefficient::parse(name).ok_or_else(|| {
+            data_error(
+                path,
+                line,
+                Some("coefficient"),
+                format!(
+                    "`{name}` is no coefficient stallfit knows ({})",
+                    crate::signal::ingest::KNOWN_COEFFICIENTS.join(", ")
+                ),
+            )
+        })?;
         let (a0, av, k) = (cell(1)?, cell(2)?, cell(3)?);
         if k <= 0.0 {
             return Err(data_error(

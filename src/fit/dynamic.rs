@@ -302,7 +302,7 @@ pub struct CaseResidual {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DynamicFit {
     /// `cl` or `cm`.
-    pub coefficient: String,
+    pub coefficient: crate::signal::Coefficient,
     /// All nine parameters (fixed ones at their prior values).
     pub parameters: Vec<FittedParameter>,
     /// Correlation matrix of the free parameters (order of `settings.free`).
@@ -407,10 +407,13 @@ pub fn fit_dynamic(
     settings: &DynamicFitSettings,
 ) -> Result<DynamicFit> {
     settings.validate()?;
-    let coefficient = cases
-        .first()
-        .map(|c| c.coefficient.clone())
-        .unwrap_or_default();
+    let Some(coefficient) = cases.first().map(|c| c.coefficient) else {
+        return Err(invalid(
+            "cases",
+            0.0,
+            "a dynamic fit needs at least one case",
+        ));
+    };
     if cases.iter().any(|c| c.coefficient != coefficient) {
         return Err(invalid(
             "cases",

@@ -7,7 +7,8 @@ use super::dynamic::{
 };
 use super::static_fit::{fit_static_curve, Polar, StaticFit};
 use crate::aero::{FitTable, MomentRSpec, Provenance, R3Form, RParabolas, StaticCurve};
-use crate::error::{invalid, Result};
+use crate::error::{Error, Result};
+use crate::signal::Coefficient;
 use sha2::{Digest, Sha256};
 
 /// An input file named in the provenance, with its SHA-256.
@@ -170,26 +171,25 @@ pub fn refit(
             static_moment = Some(f);
         }
     }
-    let of = |c: &str| -> Vec<FitCase> {
+    let of = |c: Coefficient| -> Vec<FitCase> {
         cases
             .iter()
             .filter(|x| x.coefficient == c)
             .cloned()
             .collect()
     };
-    let (cl_cases, cm_cases) = (of("cl"), of("cm"));
-    if let Some(other) = cases
-        .iter()
-        .find(|c| c.coefficient != "cl" && c.coefficient != "cm")
-    {
-        return Err(invalid(
-            "coefficient",
-            other.line as f64,
-            &format!(
-                "`{}` (line {}): the fit knows cl and cm",
-                other.coefficient, other.line
+    let (cl_cases, cm_cases) = (of(Coefficient::Cl), of(Coefficient::Cm));
+    if let Some(other) = cases.iter().find(|c| !c.coefficient.is_fitted()) {
+        return Err(Error::Data {
+            path: "the fit input".into(),
+            line: other.line,
+            column: Some("coefficient".into()),
+            message: format!(
+                "`{}` rows cannot be fitted: the ONERA fit has a lift (cl) and a moment (cm) \
+                 section; leave the {} rows out of the fit input",
+                other.coefficient, other.coefficient
             ),
-        ));
+        });
     }
     let mut lift_settings = settings.clone();
     if static_lift.is_some() && !settings.free.iter().any(|&i| i < 3) {

@@ -214,10 +214,14 @@ pub fn fit_cases_of(spec: &LoopSpec) -> Result<Vec<FitCase>> {
     let osc = PitchOscillation::from_degrees(spec.alpha0_deg, spec.alphav_deg, k)?;
     Ok(h.coefficients
         .iter()
-        .filter(|c| c.name == "cl" || c.name == "cm")
-        .map(|c| FitCase {
+        .filter_map(|c| {
+            crate::signal::Coefficient::parse(&c.name)
+                .filter(|k| k.is_fitted())
+                .map(|k| (k, c))
+        })
+        .map(|(coefficient, c)| FitCase {
             label: spec.case.clone(),
-            coefficient: c.name.clone(),
+            coefficient,
             alpha0_rad: osc.alpha0_rad,
             alphav_rad: osc.alphav_rad,
             reduced_frequency: osc.reduced_frequency,
@@ -287,9 +291,9 @@ fn measured_loops(specs: &[LoopSpec], cases: &[FitCase]) -> Result<Vec<MeasuredL
         let every = points.len().div_ceil(2000).max(1);
         for (alpha, values) in points.iter().step_by(every) {
             for (name, v) in names.iter().zip(values) {
-                match name.as_str() {
-                    "cl" => out[i].cl.push((*alpha, *v)),
-                    "cm" => out[i].cm.push((*alpha, *v)),
+                match crate::signal::Coefficient::parse(name) {
+                    Some(crate::signal::Coefficient::Cl) => out[i].cl.push((*alpha, *v)),
+                    Some(crate::signal::Coefficient::Cm) => out[i].cm.push((*alpha, *v)),
                     _ => {}
                 }
             }

@@ -19,7 +19,7 @@ pub fn fit_summary_table(r: &Refit) -> Table {
     for f in [&r.lift, &r.moment].into_iter().flatten() {
         for p in &f.parameters {
             t.push(vec![
-                f.coefficient.clone().into(),
+                f.coefficient.name().into(),
                 p.name.clone().into(),
                 p.value.into(),
                 if p.free {
@@ -42,7 +42,7 @@ pub fn fit_summary_table(r: &Refit) -> Table {
             ("condition_number", f.condition_number),
         ] {
             t.push(vec![
-                f.coefficient.clone().into(),
+                f.coefficient.name().into(),
                 name.into(),
                 v.into(),
                 Cell::Empty,
@@ -63,7 +63,7 @@ pub fn fit_cases_table(cases: &[crate::fit::cases::FitCase]) -> Table {
     for c in cases {
         let mut row = vec![
             c.label.clone().into(),
-            c.coefficient.clone().into(),
+            c.coefficient.name().into(),
             c.alpha0_rad.to_degrees().into(),
             c.alphav_rad.to_degrees().into(),
             c.reduced_frequency.into(),

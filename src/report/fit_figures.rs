@@ -85,11 +85,12 @@ pub fn fit_loop_figure(
 /// per coefficient, with the line of perfect agreement.
 pub fn fit_residual_figure(cases: &[FitCase], fitted: &AirfoilModel) -> Result<String> {
     let mut panels = Vec::new();
-    for (coefficient, title) in [("cl", "C_L"), ("cm", "C_M")] {
+    use crate::signal::Coefficient;
+    for (coefficient, title) in [(Coefficient::Cl, "C_L"), (Coefficient::Cm, "C_M")] {
         let mut points = Vec::new();
         for c in cases.iter().filter(|c| c.coefficient == coefficient) {
             let r = fitted.pitch_response(c.alpha0_rad, c.alphav_rad, c.reduced_frequency);
-            let model = if coefficient == "cl" {
+            let model = if coefficient == Coefficient::Cl {
                 r.lift.total
             } else {
                 r.moment.total

@@ -12,7 +12,8 @@ use crate::error::{data_error, Error, Result};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
-/// Coefficient column names recognised when none are asked for.
+/// Coefficient column names recognised when none are asked for (the names of
+/// [`super::Coefficient::ALL`], in its order).
 pub const KNOWN_COEFFICIENTS: [&str; 6] = ["cl", "cm", "cn", "cd", "cc", "ct"];
 
 /// What the first column of the motion is.

@@ -3,10 +3,12 @@
 //! Phases are radians; a harmonic set is referenced to the pitch motion
 //! `α = α0 + αv sin φ` (DESIGN.md).
 
+mod coefficient;
 pub mod extract;
 pub mod fourier;
 mod harmonic_set;
 pub mod ingest;
 
+pub use coefficient::Coefficient;
 pub use fourier::FourierSeries;
 pub use harmonic_set::HarmonicSet;
