@@ -124,3 +124,16 @@ def test_simulate_settles_on_the_harmonic_balance_cycle():
     assert abs(r["frequency_hz"][0] / b["frequency_hz"][i] - 1) < 0.005
     h = r["history"]
     assert len(h["time_s"]) == len(h["alpha_deg"]) > 100
+
+
+def test_the_1_deg_boundary_follows_the_chapter_4_trends():
+    # Chapter 4 / Figure 12, as the Rust test asserts: along the 1-deg boundary from 1 to 15 deg
+    # root angle the speed falls and the frequency rises toward the 24.6 Hz torsion frequency
+    # (Table 4: omega_alpha = 154.6 rad/s); every point a torsion cycle of 1 deg amplitude.
+    angles = list(range(1, 16, 2))
+    b = stallfit.flutter_boundary(angles, amplitude_deg=1.0)
+    assert list(b["root_angle_deg"]) == angles
+    assert all(k == "torsion" for k in b["branch"])
+    assert np.all(np.diff(b["speed_mps"]) < 0)
+    assert np.all(np.diff(b["frequency_hz"]) > 0)
+    assert 20.0 < b["frequency_hz"][-1] < 24.7
