@@ -132,7 +132,7 @@ def test_the_1_deg_boundary_follows_the_chapter_4_trends():
     # (Table 4: omega_alpha = 154.6 rad/s); every point a torsion cycle of 1 deg amplitude.
     angles = list(range(1, 16, 2))
     b = stallfit.flutter_boundary(angles, amplitude_deg=1.0)
-    assert list(b["root_angle_deg"]) == angles
+    assert np.allclose(b["root_angle_deg"], angles, atol=1e-9)
     assert all(k == "torsion" for k in b["branch"])
     assert np.all(np.diff(b["speed_mps"]) < 0)
     assert np.all(np.diff(b["frequency_hz"]) > 0)
