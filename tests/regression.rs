@@ -1091,3 +1091,34 @@ fn a_fit_input_with_coefficients_the_fit_has_no_section_for_says_so() {
     );
     assert!(!dir.path().join("f.toml").exists());
 }
+
+#[test]
+fn the_pipeline_states_the_fit_verdict_with_its_reasons() {
+    // The fit's verdict per coefficient is printed on stderr and at the top of index.md, and
+    // each parameter it names as not identified is one the fit summary marks free and not
+    // identified (relative standard error above 0.5).
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(&["pipeline", "--out-dir", "r"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("fit verdict cl: ") && e.contains("fit verdict cm: "),
+        "{e}"
+    );
+    let index = std::fs::read_to_string(dir.path().join("r/index.md")).unwrap();
+    let top = &index[..index.find("## Provenance").unwrap()];
+    assert!(top.contains("- cl: ") && top.contains("- cm: "), "{top}");
+    let summary = std::fs::read_to_string(dir.path().join("r/fit_summary.csv")).unwrap();
+    let mut lines = summary.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    for line in lines {
+        let c: Vec<&str> = line.split(',').collect();
+        let named = top.lines().any(|l| {
+            l.starts_with(&format!("- {}: ", c[col("coefficient")]))
+                && l.contains(&format!("{} not identified", c[col("parameter")]))
+        });
+        let flagged = c[col("free")] == "true" && c[col("identified")] == "false";
+        assert_eq!(named, flagged, "{line}");
+    }
+}

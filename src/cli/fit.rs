@@ -142,6 +142,9 @@ pub fn run(args: FitArgs) -> Result<()> {
     let result = refit(&prior, &cases, polar.as_ref(), &settings, &name, &inputs)?;
     write_atomically(&out, result.table.to_toml_string().as_bytes(), force)?;
     eprintln!("wrote {}", out.display());
+    for line in report::fit::verdict_lines(&result) {
+        eprintln!("verdict {line}");
+    }
     emit(
         &report::fit::fit_summary_table(&result),
         &Output {

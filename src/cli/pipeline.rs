@@ -73,6 +73,9 @@ pub fn run(args: PipelineArgs) -> Result<()> {
     let report = run(&loops, &settings, &out_dir, force, &mut progress);
     bar.finish();
     let report = report?;
+    for line in stallfit::report::fit::verdict_lines(&report.refit) {
+        eprintln!("fit verdict {line}");
+    }
     for p in &report.stale_staging_removed {
         eprintln!(
             "removed {}, the staging folder of an earlier run that was killed",

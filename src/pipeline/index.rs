@@ -26,7 +26,12 @@ pub(super) fn index_markdown(
             labels.len()
         }
     );
-    s += "## Provenance\n\n";
+    s += "Fit verdict (good; poorly determined: a parameter the data leave undetermined, or a \
+          cost with several minima; failed):\n\n";
+    for line in report::fit::verdict_lines(&r.refit) {
+        s += &format!("- {line}\n");
+    }
+    s += "\n## Provenance\n\n";
     s += &format!("- prior fit file: {}\n", settings.prior_source);
     s += &format!(
         "- wing: {} ({})\n",

@@ -55,6 +55,28 @@ pub fn fit_summary_table(r: &Refit) -> Table {
     t
 }
 
+/// The fit's verdict per coefficient in words, one line each (`cl: good`, `cm: poorly
+/// determined: r12 not identified (relative standard error 3.20); ...`).
+pub fn verdict_lines(r: &crate::fit::refit::Refit) -> Vec<String> {
+    [&r.lift, &r.moment]
+        .into_iter()
+        .flatten()
+        .map(|f| {
+            let v = f.verdict();
+            if v.reasons().is_empty() {
+                format!("{}: {}", f.coefficient, v.name())
+            } else {
+                format!(
+                    "{}: {}: {}",
+                    f.coefficient,
+                    v.name(),
+                    v.reasons().join("; ")
+                )
+            }
+        })
+        .collect()
+}
+
 /// The fit cases as the fit command reads them back (`case,coefficient,alpha0_deg,...`).
 pub fn fit_cases_table(cases: &[crate::fit::cases::FitCase]) -> Table {
     let mut columns = vec!["case"];
