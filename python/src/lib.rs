@@ -622,20 +622,12 @@ fn flutter_boundary<'py>(
         &BranchSettings::default(),
     );
     let warnings = py.import("warnings")?;
-    let mut points = Vec::new();
-    for (r, p) in found {
-        match p {
-            Ok(cycle) => points.push(stallfit::flutter::branches::RootAnglePoint {
-                root_angle_rad: r,
-                cycle,
-            }),
-            Err(e) => {
-                warnings.call_method1(
-                    "warn",
-                    (format!("root angle {:.2} deg: {e}", r.to_degrees()),),
-                )?;
-            }
-        }
+    let (points, failed) = stallfit::flutter::branches::split_boundary(found);
+    for (r, e) in failed {
+        warnings.call_method1(
+            "warn",
+            (format!("root angle {:.2} deg: {e}", r.to_degrees()),),
+        )?;
     }
     table_dict(py, &stallfit::report::tables::boundary_table(&points))
 }

@@ -199,14 +199,10 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
             &Default::default(),
             &|_, _| bar.tick(),
         );
-        for (r, p) in results {
-            match p {
-                Ok(cycle) => points.push(stallfit::flutter::branches::RootAnglePoint {
-                    root_angle_rad: r,
-                    cycle,
-                }),
-                Err(e) => bar.println(&format!("root angle {:.2} deg: {e}", r.to_degrees())),
-            }
+        let (found, failed) = stallfit::flutter::branches::split_boundary(results);
+        points.extend(found);
+        for (r, e) in failed {
+            bar.println(&format!("root angle {:.2} deg: {e}", r.to_degrees()));
         }
     }
     bar.finish();

@@ -16,7 +16,8 @@ use crate::fit::dynamic::DynamicFitSettings;
 use crate::fit::refit::{refit, InputFile, Refit};
 use crate::fit::static_fit::read_polar;
 use crate::flutter::branches::{
-    flutter_boundary_of, limit_cycle_branch_ended, BranchFamily, BranchSettings, RootAnglePoint,
+    flutter_boundary_of, limit_cycle_branch_ended, split_boundary, BranchFamily, BranchSettings,
+    RootAnglePoint,
 };
 use crate::flutter::LinearFlutterResult;
 use crate::report::fit_figures::{fit_loop_figure, fit_residual_figure, MeasuredLoop};
@@ -484,26 +485,20 @@ pub fn run(
         .map(|d| d.to_radians())
         .collect();
     let boundary_of = |family: BranchFamily, notes: &mut Vec<String>| {
-        let mut found = Vec::new();
-        for (r, p) in flutter_boundary_of(
+        let (found, failed) = split_boundary(flutter_boundary_of(
             wing,
             model,
             &angles,
             settings.boundary_amplitude_deg,
             family,
             &branch_settings,
-        ) {
-            match p {
-                Ok(cycle) => found.push(RootAnglePoint {
-                    root_angle_rad: r,
-                    cycle,
-                }),
-                Err(e) => notes.push(format!(
-                    "{} boundary at {:.2} deg: {e}",
-                    family.name(),
-                    r.to_degrees()
-                )),
-            }
+        ));
+        for (r, e) in failed {
+            notes.push(format!(
+                "{} boundary at {:.2} deg: {e}",
+                family.name(),
+                r.to_degrees()
+            ));
         }
         found
     };

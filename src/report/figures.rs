@@ -278,16 +278,11 @@ pub fn figures_10_to_12(
     }
     let angles: Vec<f64> = (0..=60).map(|i| (0.25 * i as f64).to_radians()).collect();
     let boundary_of = |family| -> Vec<crate::flutter::branches::RootAnglePoint> {
-        crate::flutter::branches::flutter_boundary_of(wing, aero, &angles, 1.0, family, &settings)
-            .into_iter()
-            .filter_map(|(r, p)| {
-                p.ok()
-                    .map(|cycle| crate::flutter::branches::RootAnglePoint {
-                        root_angle_rad: r,
-                        cycle,
-                    })
-            })
-            .collect()
+        // The figure draws the points found; the angles without an onset are left blank.
+        crate::flutter::branches::split_boundary(crate::flutter::branches::flutter_boundary_of(
+            wing, aero, &angles, 1.0, family, &settings,
+        ))
+        .0
     };
     use crate::flutter::branches::BranchFamily;
     let families = [

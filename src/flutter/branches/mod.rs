@@ -15,7 +15,7 @@ pub use continuation::{
 pub use damping::{damped_cycle, damping_path, DampedCycle};
 pub use onset::{
     flutter_boundary, flutter_boundary_observed, flutter_boundary_of, flutter_onset,
-    flutter_onset_of, BranchFamily,
+    flutter_onset_of, split_boundary, BranchFamily,
 };
 pub use root_angle::{root_angle_branch, RootAngleGrid, RootAnglePoint};
 pub use statics::{static_path, statics, StaticPoint};

@@ -292,3 +292,22 @@ pub fn flutter_boundary_observed(
         })
         .collect()
 }
+
+/// A boundary sweep's results split into its points and the root angles where no onset was
+/// found, each with its error (radians).
+pub fn split_boundary(
+    results: Vec<(f64, Result<LimitCyclePoint>)>,
+) -> (Vec<RootAnglePoint>, Vec<(f64, Error)>) {
+    let mut points = Vec::new();
+    let mut failures = Vec::new();
+    for (r, p) in results {
+        match p {
+            Ok(cycle) => points.push(RootAnglePoint {
+                root_angle_rad: r,
+                cycle,
+            }),
+            Err(e) => failures.push((r, e)),
+        }
+    }
+    (points, failures)
+}
