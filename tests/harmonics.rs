@@ -288,3 +288,60 @@ fn the_harmonics_table_has_the_contract_columns() {
     );
     assert_eq!(t.rows.len(), 2);
 }
+
+/// One period of a record sampled uniformly, its pitch phase at `offset` from the abscissa's
+/// zero: α = 10 + 5 sin φ deg, C_L = 0.5 + 0.3 sin φ + 0.1 cos φ + 0.05 sin 2φ - 0.02 cos 2φ
+/// (the truth), written in delimited form `sep` under `header`.
+fn one_cycle_file(
+    dir: &Path,
+    name: &str,
+    header: &str,
+    sep: &str,
+    abscissa: impl Fn(f64) -> f64,
+) -> PathBuf {
+    let offset = 0.7;
+    let mut text = format!("{header}\n");
+    for j in 0..64 {
+        let theta = std::f64::consts::TAU * j as f64 / 64.0;
+        let phi = theta + offset;
+        let alpha = 10.0 + 5.0 * phi.sin();
+        let cl = 0.5 + 0.3 * phi.sin() + 0.1 * phi.cos() + 0.05 * (2.0 * phi).sin()
+            - 0.02 * (2.0 * phi).cos();
+        text += &format!("{}{sep}{alpha}{sep}{cl}\n", abscissa(theta));
+    }
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn one_phase_averaged_cycle_is_referenced_to_the_pitch_phase() {
+    // A time column spanning exactly one period (0.5 s), and a cycle-angle column in the
+    // databases' header forms with whitespace cells: both read as one cycle, turned to the
+    // pitch phase that α measures, the scatter unknown (no standard errors).
+    let dir = tempfile::tempdir().unwrap();
+    let time = one_cycle_file(dir.path(), "t.csv", "time_s,alpha_deg,cl", ",", |t| {
+        0.5 * t / std::f64::consts::TAU
+    });
+    let angle = one_cycle_file(
+        dir.path(),
+        "a.dat",
+        "% Cycle_angle(rad)  Angle(deg)  Cl",
+        "\t",
+        |t| t,
+    );
+    for path in [time, angle] {
+        let h = extract_harmonics(&path, &ExtractionSettings::default()).unwrap();
+        let c = &h.coefficients[0];
+        let got = c.series.to_vec();
+        for (g, w) in got.iter().zip([0.5, 0.3, 0.1, 0.05, -0.02]) {
+            assert!((g - w).abs() < 1e-12, "{}: {got:?}", path.display());
+        }
+        assert!((h.alpha0_rad.unwrap().to_degrees() - 10.0).abs() < 1e-12);
+        assert!((h.alphav_rad.unwrap().to_degrees() - 5.0).abs() < 1e-12);
+        assert!(c.standard_error.is_empty());
+        assert_eq!(h.cycles, 1);
+    }
+    let h = extract_harmonics(&dir.path().join("t.csv"), &ExtractionSettings::default()).unwrap();
+    assert!((h.frequency_hz.unwrap() - 2.0).abs() < 1e-12);
+}

@@ -1059,6 +1059,30 @@ fn a_root_angle_branch_that_turns_back_says_so() {
     );
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("turns back"), "{}", stderr(&o));
+    // Issue: with the unscaled arclength check, a corrector could land on the fold's other
+    // sheet (35 m/s instead of 20.7 m/s at 2 deg) in a step that looked short, and the branch
+    // turned back at 2 deg; which build did so depended on the last bits of the arithmetic.
+    // The whole branch: up the slow sheet to the fold between 4.5 and 5 deg (grid angle 4.5
+    // met twice), back down the fast sheet to 1 deg (limit-cycle tests: the fold lies between
+    // 4 and 5 deg and the returning sheet is faster).
+    let rows: Vec<(f64, f64)> = String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let c: Vec<&str> = l.split(',').collect();
+            (c[0].parse().unwrap(), c[2].parse().unwrap())
+        })
+        .collect();
+    let slow_at_2 = rows.iter().find(|r| (r.0 - 2.0).abs() < 1e-9).unwrap().1;
+    assert!((slow_at_2 - 20.67).abs() < 0.05, "{rows:?}");
+    assert_eq!(
+        rows.iter().filter(|r| (r.0 - 4.5).abs() < 1e-9).count(),
+        2,
+        "{rows:?}"
+    );
+    let last = rows.last().unwrap();
+    assert!((last.0 - 1.0).abs() < 1e-9 && last.1 > 30.0, "{rows:?}");
+    assert_eq!(rows.len(), 16, "{rows:?}");
 }
 
 #[test]

@@ -6,7 +6,9 @@ use crate::signal::extract::LoopHarmonics;
 /// Harmonics of loop files as a table:
 /// `file,coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2` (DESIGN.md), then `s3,c3,...`
 /// for more harmonics, `cycles`, `rms_residual`, and the standard error of every coefficient
-/// (`c0_se,s1_se,...`). `k` is the given value, else the measured one, else empty.
+/// (`c0_se,s1_se,...`; empty where the scatter is unknown, as for one phase-averaged cycle),
+/// and, when any record says its flow (a database run), `mach,reynolds`. `k` is the given
+/// value, else the measured one (or the run record's), else empty.
 pub fn harmonics_table(results: &[LoopHarmonics], k: Option<f64>) -> Table {
     let harmonics = results
         .iter()
@@ -27,6 +29,13 @@ pub fn harmonics_table(results: &[LoopHarmonics], k: Option<f64>) -> Table {
     columns.push("cycles".into());
     columns.push("rms_residual".into());
     columns.extend(coeff_names.iter().map(|c| format!("{c}_se")));
+    let flow = results
+        .iter()
+        .any(|r| r.flow.mach.is_some() || r.flow.reynolds.is_some());
+    if flow {
+        columns.push("mach".into());
+        columns.push("reynolds".into());
+    }
     let mut t = Table {
         columns,
         rows: Vec::new(),
@@ -50,6 +59,10 @@ pub fn harmonics_table(results: &[LoopHarmonics], k: Option<f64>) -> Table {
             row.push(r.cycles.into());
             row.push(c.rms_residual.into());
             row.extend(pad(c.standard_error.clone()));
+            if flow {
+                row.push(r.flow.mach.into());
+                row.push(r.flow.reynolds.into());
+            }
             t.push(row);
         }
     }

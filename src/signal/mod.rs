@@ -6,6 +6,7 @@
 mod coefficient;
 pub mod extract;
 pub mod fourier;
+pub mod glasgow;
 mod harmonic_set;
 pub mod ingest;
 

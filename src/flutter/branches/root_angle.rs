@@ -157,7 +157,27 @@ pub fn root_angle_branch(
         // At most one grid step in the root angle per step.
         let ds_here = ds.min(step_rad / t[7].abs().max(1e-300));
         let pred: [f64; 8] = std::array::from_fn(|i| cur[i] + ds_here * t[i]);
-        let z = match arclength_corrector(&at, pred, &t, amplitude_rad, settings.tolerance) {
+        // The frequency parameters kα and k are small numbers beside the q̃ amplitudes, so
+        // a corrector can land on another sheet of the branch (across a fold, at another
+        // speed) in a step that looks short in the arclength norm; then the secant turns back
+        // and the branch retraces itself. A correct corrector stays within a few percent of
+        // the predictor's kα and k: beyond [`FREQUENCY_JUMP`] the step is taken again shorter.
+        let corrected = arclength_corrector(&at, pred, &t, amplitude_rad, settings.tolerance)
+            .and_then(|z| {
+                let jump = (4..6)
+                    .map(|i| (z[i] - pred[i]).abs() / pred[i].abs())
+                    .fold(0.0, f64::max);
+                if jump <= FREQUENCY_JUMP {
+                    Ok(z)
+                } else {
+                    Err(Error::NotConverged {
+                        what: "arclength step in root angle (the corrector left the branch)".into(),
+                        iterations: 0,
+                        residual: jump,
+                    })
+                }
+            });
+        let z = match corrected {
             Ok(z) => z,
             Err(e) if halvings >= 6 => {
                 let end = continuation_error(&out, e);
@@ -217,6 +237,11 @@ pub fn root_angle_branch(
     );
     Ok((out, Some(stopped(why))))
 }
+
+/// Largest relative change of kα or k a corrector may make from its predictor (see
+/// [`root_angle_branch`]): a step that lands on the other sheet of a fold changes the speed by
+/// tens of percent.
+const FREQUENCY_JUMP: f64 = 0.05;
 
 fn norm<const N: usize>(v: &[f64; N]) -> f64 {
     v.iter().map(|a| a * a).sum::<f64>().sqrt()

@@ -18,14 +18,17 @@
 use super::fourier::{
     fit_cycle, phase_weights, CycleDesign, CycleFit, FourierSeries, UniformCycleFft,
 };
-use super::ingest::{Abscissa, LoopReader, Sample};
+use super::ingest::{Abscissa, InputFormat, LoopReader, Sample};
 use crate::error::{Error, Result};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::path::{Path, PathBuf};
 
+mod cycle;
 mod phase;
 mod time;
 mod traced;
+
+pub use cycle::SINGLE_CYCLE_RESIDUAL_SHARE;
 
 /// Settings of the harmonic extraction.
 #[derive(Debug, Clone, PartialEq)]
@@ -45,6 +48,8 @@ pub struct ExtractionSettings {
     pub speed_mps: Option<f64>,
     /// Smallest share of a cycle a stretch of phase history must cover to count (0.9).
     pub min_cycle_coverage: f64,
+    /// The reader to use ([`InputFormat::Auto`]: from the file's content).
+    pub input_format: InputFormat,
 }
 
 impl Default for ExtractionSettings {
@@ -57,6 +62,7 @@ impl Default for ExtractionSettings {
             semichord_m: None,
             speed_mps: None,
             min_cycle_coverage: 0.9,
+            input_format: InputFormat::Auto,
         }
     }
 }
@@ -95,6 +101,19 @@ pub struct LoopHarmonics {
     pub partial_cycles_dropped: usize,
     /// One entry per coefficient column.
     pub coefficients: Vec<CoefficientHarmonics>,
+    /// The flow the record was measured in, where the file says (a Glasgow run's record).
+    pub flow: FlowConditions,
+}
+
+/// The flow an oscillation was measured in, each where known.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FlowConditions {
+    /// Free-stream Mach number.
+    pub mach: Option<f64>,
+    /// Reynolds number on the chord.
+    pub reynolds: Option<f64>,
+    /// Free-stream speed, m/s.
+    pub speed_mps: Option<f64>,
 }
 
 pub(super) fn data_error(path: &Path, line: u64, message: String) -> Error {
@@ -336,9 +355,10 @@ impl Accumulator {
 /// Extracts the harmonics of every coefficient column of a loop file.
 pub fn extract_harmonics(path: &Path, settings: &ExtractionSettings) -> Result<LoopHarmonics> {
     validate(settings)?;
-    let reader = LoopReader::open(path, &settings.coefficients)?;
+    let reader = LoopReader::open_as(path, &settings.coefficients, settings.input_format)?;
     let h = match reader.columns().abscissa {
         Abscissa::Phase => phase::phase_history(reader, settings),
+        Abscissa::CycleAngle => cycle::cycle_angle(reader, settings),
         Abscissa::Time => time::time_history(reader, path, settings),
         Abscissa::Traced => traced::traced_loop(reader, settings),
     }?;
@@ -465,6 +485,31 @@ impl LoopHarmonics {
     }
 }
 
+/// Refuses a phase column that is not the pitch phase: where α's first harmonic is shifted
+/// from `sin φ` by more than the motion tolerance allows at its amplitude (a shift `ξ` moves α
+/// by up to `αv ξ`), naming the shift. A phase history's phase is the pitch phase by
+/// definition; a column whose zero is elsewhere is a cycle angle (`cycle_angle_rad`).
+fn check_pitch_phase(path: &Path, alpha: &FourierSeries) -> Result<()> {
+    let amplitude = alpha.sin[0].hypot(alpha.cos[0]);
+    let xi = alpha.cos[0].atan2(alpha.sin[0]);
+    let tolerance = MOTION_TOLERANCE_DEG.to_radians() + MOTION_TOLERANCE_SHARE * amplitude;
+    if amplitude * xi.abs() > tolerance {
+        return Err(crate::error::data_error(
+            path,
+            1,
+            Some("phase"),
+            format!(
+                "the phase column is not the pitch phase: the alpha column's first harmonic is shifted {:.2} deg from it                  (alpha = {:.3} + {:.3} sin(phase + {:.2} deg)); name the column cycle_angle_rad (or cycle_angle_deg)                  to have the harmonics referenced to the pitch motion",
+                xi.to_degrees(),
+                alpha.mean.to_degrees(),
+                amplitude.to_degrees(),
+                xi.to_degrees()
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// α0 and αv: the settings' where given (checked against the measured α series when the
 /// file has one), else the measured α series'.
 pub(super) fn motion(
@@ -473,6 +518,9 @@ pub(super) fn motion(
     alpha: Option<&FourierSeries>,
 ) -> Result<(Option<f64>, Option<f64>)> {
     let measured = alpha.map(|a| (a.mean, a.sin[0].hypot(a.cos[0])));
+    if let Some(a) = alpha {
+        check_pitch_phase(path, a)?;
+    }
     if let Some(m) = measured {
         check_motion(path, (settings.alpha0_rad, settings.alphav_rad), m)?;
     }

@@ -86,5 +86,6 @@ pub(super) fn phase_history(
         cycles,
         partial_cycles_dropped: dropped,
         coefficients,
+        flow: FlowConditions::default(),
     })
 }

@@ -92,6 +92,12 @@ pub(super) fn time_history(
         buf.push(&sample);
     }
     let dropped_tail = !buf.abscissa.is_empty();
+    if acc.cycles() == 0 && crossings.len() <= 1 {
+        // One phase-averaged cycle, sampled uniformly in time over exactly one period.
+        if let Some(h) = single_period(path, settings)? {
+            return Ok(h);
+        }
+    }
     if acc.cycles() == 0 {
         return Err(data_error(
             path,
@@ -127,7 +133,48 @@ pub(super) fn time_history(
         cycles,
         partial_cycles_dropped: dropped_head as usize + dropped_tail as usize,
         coefficients,
+        flow: FlowConditions::default(),
     })
+}
+
+/// A time history of one period, sampled uniformly: the period is `n Δt` (the record ends
+/// one sample before it closes), the cycle angle `2π (t - t0) / T`. `None` when the sampling
+/// is not uniform (within 1 % of the step), so that the caller reports the record as not
+/// periodic.
+fn single_period(path: &Path, settings: &ExtractionSettings) -> Result<Option<LoopHarmonics>> {
+    let mut reader = LoopReader::open_as(path, &settings.coefficients, settings.input_format)?;
+    let mut buf = CycleBuffer::new(reader.columns().coefficients.len());
+    let mut sample = Sample::default();
+    while reader.next_sample(&mut sample)? {
+        buf.push(&sample);
+    }
+    let n = buf.len();
+    if n < 3 {
+        return Ok(None);
+    }
+    let t = &buf.abscissa;
+    let step = (t[n - 1] - t[0]) / (n - 1) as f64;
+    if t.windows(2)
+        .any(|w| ((w[1] - w[0]) - step).abs() > 0.01 * step)
+    {
+        return Ok(None);
+    }
+    let period = step * n as f64;
+    let angles: Vec<f64> = t.iter().map(|x| TAU * (x - t[0]) / period).collect();
+    let mut h = super::cycle::one_cycle(
+        path,
+        &names(&reader),
+        &angles,
+        &buf,
+        settings,
+        Abscissa::Time,
+    )?;
+    h.frequency_hz = Some(1.0 / period);
+    h.reduced_frequency = match (settings.semichord_m, settings.speed_mps) {
+        (Some(b), Some(u)) => Some(TAU * b / (u * period)),
+        _ => None,
+    };
+    Ok(Some(h))
 }
 
 /// Refines the period of one cycle of a time history by Gauss-Newton on the fit of α:

@@ -128,5 +128,6 @@ pub(super) fn traced_loop(
         cycles: 1,
         partial_cycles_dropped: 0,
         coefficients,
+        flow: FlowConditions::default(),
     })
 }
