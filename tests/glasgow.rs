@@ -29,6 +29,7 @@ fn coefficient_files(dir: &Path) -> Vec<PathBuf> {
 
 /// Least squares by the normal equations and Gaussian elimination with partial pivoting:
 /// the coefficients of `1, sin θ, cos θ, ..., sin Hθ, cos Hθ` (unweighted).
+#[allow(clippy::needless_range_loop)] // index arithmetic of the elimination, kept plain
 fn fourier_fit(theta: &[f64], y: &[f64], harmonics: usize) -> Vec<f64> {
     let m = 1 + 2 * harmonics;
     let basis = |t: f64| -> Vec<f64> {
