@@ -33,6 +33,9 @@ fn synthetic_cases(conditions: &[(f64, f64, f64)]) -> Vec<FitCase> {
                 reduced_frequency: k,
                 harmonics: m.lift.pitch_response_own_r(&m.lift_r, a0, av, k).total,
                 line: i as u64 + 2,
+                loop_floor: None,
+                loop_range: None,
+                flow: Default::default(),
             }
         })
         .collect()

@@ -463,6 +463,7 @@ fn read_loop<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>
                 .collect::<Vec<_>>()
                 .into_pyarray(py),
         )?,
+        Abscissa::CycleAngle => d.set_item("cycle_angle_rad", x.into_pyarray(py))?,
         Abscissa::Time => d.set_item("time_s", x.into_pyarray(py))?,
         Abscissa::Traced => {}
     }

@@ -5,12 +5,14 @@ use anyhow::Result;
 use clap::Args;
 use stallfit::report;
 use stallfit::signal::extract::{extract_harmonics, ExtractionSettings};
+use stallfit::signal::ingest::InputFormat;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `stallfit harmonics`.
 #[derive(Args)]
 pub struct HarmonicsArgs {
-    /// Loop files (CSV with a header: phase_deg or time_s or neither, alpha_deg, cl, cm...).
+    /// Loop files: delimited text with a header (phase_deg, cycle_angle_rad, time_s or none;
+    /// alpha_deg; cl, cm, cn...), or Glasgow database runs (RUN_coeffs.dat, RUN.dat beside).
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
     /// Mean angle of the motion, degrees (else from the alpha column).
@@ -34,8 +36,16 @@ pub struct HarmonicsArgs {
     /// Flow speed U in m/s.
     #[arg(long, allow_negative_numbers = true)]
     pub speed_mps: Option<f64>,
+    /// Reader of the files: auto (from the content), delimited, or glasgow.
+    #[arg(long, default_value = "auto", value_parser = parse_input_format)]
+    pub input_format: InputFormat,
     #[command(flatten)]
     pub output: Output,
+}
+
+/// Parses `--input-format`.
+pub fn parse_input_format(s: &str) -> Result<InputFormat, String> {
+    InputFormat::parse(s).ok_or_else(|| format!("`{s}`: expected auto, delimited or glasgow"))
 }
 
 /// Runs `stallfit harmonics`.
@@ -52,6 +62,7 @@ pub fn run(args: HarmonicsArgs) -> Result<()> {
         alphav_rad: args.alphav_deg.map(f64::to_radians),
         semichord_m: args.semichord_m,
         speed_mps: args.speed_mps,
+        input_format: args.input_format,
         ..Default::default()
     };
     let results = args

@@ -21,6 +21,13 @@ pub struct FitCase {
     pub harmonics: HarmonicSet,
     /// Line of the file it came from.
     pub line: u64,
+    /// The measured loop's rms about its own harmonic series (the floor of any model with
+    /// these harmonics), when known.
+    pub loop_floor: Option<f64>,
+    /// The measured loop's range (largest minus smallest sample), when known.
+    pub loop_range: Option<f64>,
+    /// The flow the case was measured in, where known.
+    pub flow: crate::signal::extract::FlowConditions,
 }
 
 /// The columns a fit case needs, in the order the fit-case table writes them after `case`.
@@ -37,7 +44,8 @@ pub const FIT_CASE_COLUMNS: [&str; 9] = [
 ];
 
 /// Reads fit cases from CSV text with the columns of `stallfit harmonics`
-/// (`coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2`, plus optional `case` and `file`).
+/// (`coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2`, plus optional `case` and `file`,
+/// and `rms_residual`, `range`, `mach`, `reynolds` where the table has them).
 /// Refuses missing cells, non-finite numbers, `k <= 0`, amplitudes `<= 0`, and two rows of
 /// the same coefficient at the same (α0, αv, k) with different harmonics.
 pub fn read_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
@@ -56,6 +64,13 @@ pub fn read_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
         })?);
     }
     let label_col = col("case").or_else(|| col("file"));
+    let optional = |name: &str| col(name).map(|i| (i, name.to_string()));
+    let (c_floor, c_range, c_mach, c_re) = (
+        optional("rms_residual"),
+        optional("range"),
+        optional("mach"),
+        optional("reynolds"),
+    );
     let mut cases: Vec<FitCase> = Vec::new();
     for rec in reader.records() {
         let (line, rec) = crate::error::csv_record(rec, path, headers.len())?;
@@ -113,6 +128,14 @@ pub fn read_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
             .and_then(|c| rec.get(c))
             .filter(|s| !s.is_empty())
             .map_or_else(|| format!("line {line}"), str::to_string);
+        let number = |c: &Option<(usize, String)>| -> Result<Option<f64>> {
+            match c {
+                Some((i, name)) => {
+                    crate::error::csv_number(rec.get(*i).unwrap_or(""), path, line, name)
+                }
+                None => Ok(None),
+            }
+        };
         let case = FitCase {
             label,
             coefficient,
@@ -121,6 +144,13 @@ pub fn read_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
             reduced_frequency: k,
             harmonics: h,
             line,
+            loop_floor: number(&c_floor)?,
+            loop_range: number(&c_range)?,
+            flow: crate::signal::extract::FlowConditions {
+                mach: number(&c_mach)?,
+                reynolds: number(&c_re)?,
+                speed_mps: None,
+            },
         };
         if let Some(other) = cases.iter().find(|c| {
             c.coefficient == case.coefficient

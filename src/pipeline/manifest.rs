@@ -10,7 +10,8 @@
 //! `file` is relative to the manifest's folder (or absolute). Rows of the same `case` may
 //! name several files (McAlister's frames keep C_L and C_M in separate files); they must
 //! agree on the motion. `k` may be left empty for a time history when the optional columns
-//! `semichord_m` and `speed_mps` are given. Lines starting with `#` are comments.
+//! `semichord_m` and `speed_mps` are given. The optional columns `mach` and `reynolds` give
+//! the flow of each run. Lines starting with `#` are comments.
 
 use crate::error::{data_error, Result};
 use std::path::{Path, PathBuf};
@@ -32,6 +33,10 @@ pub struct LoopSpec {
     pub semichord_m: Option<f64>,
     /// Flow speed, m/s (for a time history without `k`).
     pub speed_mps: Option<f64>,
+    /// Free-stream Mach number of the run, when given (optional column `mach`).
+    pub mach: Option<f64>,
+    /// Reynolds number of the run, when given (optional column `reynolds`).
+    pub reynolds: Option<f64>,
     /// The manifest the row is in.
     pub manifest: PathBuf,
     /// Line of the manifest the row is on.
@@ -62,6 +67,7 @@ pub fn parse_manifest(text: &str, path: &Path) -> Result<Vec<LoopSpec>> {
         need("alphav_deg")?,
     );
     let (c_k, c_b, c_u) = (col("k"), col("semichord_m"), col("speed_mps"));
+    let (c_mach, c_re) = (col("mach"), col("reynolds"));
     let base = path.parent().unwrap_or(Path::new("."));
     let mut out: Vec<LoopSpec> = Vec::new();
     for rec in reader.records() {
@@ -93,6 +99,8 @@ pub fn parse_manifest(text: &str, path: &Path) -> Result<Vec<LoopSpec>> {
             reduced_frequency: number(c_k, "k")?,
             semichord_m: number(c_b, "semichord_m")?,
             speed_mps: number(c_u, "speed_mps")?,
+            mach: number(c_mach, "mach")?,
+            reynolds: number(c_re, "reynolds")?,
             manifest: path.to_path_buf(),
             line,
         };
@@ -110,6 +118,26 @@ pub fn parse_manifest(text: &str, path: &Path) -> Result<Vec<LoopSpec>> {
                 Some("alphav_deg"),
                 format!("{}: the amplitude must be positive", spec.alphav_deg),
             ));
+        }
+        if let Some(m) = spec.mach {
+            if !(0.0..1.0).contains(&m) {
+                return Err(data_error(
+                    path,
+                    line,
+                    Some("mach"),
+                    format!("{m}: the Mach number must be in [0, 1)"),
+                ));
+            }
+        }
+        if let Some(re) = spec.reynolds {
+            if re <= 0.0 {
+                return Err(data_error(
+                    path,
+                    line,
+                    Some("reynolds"),
+                    format!("{re}: the Reynolds number must be positive"),
+                ));
+            }
         }
         match spec.reduced_frequency {
             Some(k) if k <= 0.0 => {

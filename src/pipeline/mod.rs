@@ -228,6 +228,13 @@ pub fn fit_cases_of(spec: &LoopSpec) -> Result<Vec<FitCase>> {
             reduced_frequency: osc.reduced_frequency,
             harmonics: c.series.to_harmonic_set(),
             line: spec.line,
+            loop_floor: Some(c.rms_residual),
+            loop_range: Some(c.range),
+            flow: crate::signal::extract::FlowConditions {
+                mach: spec.mach.or(h.flow.mach),
+                reynolds: spec.reynolds.or(h.flow.reynolds),
+                speed_mps: h.flow.speed_mps,
+            },
         })
         .collect())
 }

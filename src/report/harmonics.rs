@@ -5,7 +5,8 @@ use crate::signal::extract::LoopHarmonics;
 
 /// Harmonics of loop files as a table:
 /// `file,coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2` (DESIGN.md), then `s3,c3,...`
-/// for more harmonics, `cycles`, `rms_residual`, and the standard error of every coefficient
+/// for more harmonics, `cycles`, `rms_residual` (the loop's rms about its series), `range`
+/// (largest minus smallest sample), and the standard error of every coefficient
 /// (`c0_se,s1_se,...`; empty where the scatter is unknown, as for one phase-averaged cycle),
 /// and, when any record says its flow (a database run), `mach,reynolds`. `k` is the given
 /// value, else the measured one (or the run record's), else empty.
@@ -28,6 +29,7 @@ pub fn harmonics_table(results: &[LoopHarmonics], k: Option<f64>) -> Table {
     columns.extend(coeff_names.iter().cloned());
     columns.push("cycles".into());
     columns.push("rms_residual".into());
+    columns.push("range".into());
     columns.extend(coeff_names.iter().map(|c| format!("{c}_se")));
     let flow = results
         .iter()
@@ -58,6 +60,7 @@ pub fn harmonics_table(results: &[LoopHarmonics], k: Option<f64>) -> Table {
             row.extend(pad(c.series.to_vec()));
             row.push(r.cycles.into());
             row.push(c.rms_residual.into());
+            row.push(c.range.into());
             row.extend(pad(c.standard_error.clone()));
             if flow {
                 row.push(r.flow.mach.into());

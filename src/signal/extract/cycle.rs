@@ -155,6 +155,10 @@ pub(super) fn one_cycle(
                 series: fit.series.shifted(-xi),
                 standard_error: Vec::new(),
                 rms_residual: fit.rms_residual,
+                range: {
+                    let (lo, hi) = extremes(values);
+                    hi - lo
+                },
             }
         })
         .collect();

@@ -76,8 +76,11 @@ pub struct CoefficientHarmonics {
     pub series: FourierSeries,
     /// Standard error of each coefficient (order `a0, s1, c1, ...`).
     pub standard_error: Vec<f64>,
-    /// rms of the data minus the fitted series, pooled over the cycles.
+    /// rms of the data minus the fitted series, pooled over the cycles: the floor any model
+    /// of this many harmonics has on the loop.
     pub rms_residual: f64,
+    /// The loop's range: largest minus smallest sample (over all cycles used).
+    pub range: f64,
 }
 
 /// The result of analysing one loop file.
@@ -176,11 +179,21 @@ impl CycleBuffer {
 pub(super) struct CycleResult {
     pub(super) alpha: Option<FourierSeries>,
     pub(super) fits: Vec<CycleFit>,
+    /// Smallest and largest sample of each coefficient.
+    pub(super) extremes: Vec<(f64, f64)>,
+}
+
+/// Smallest and largest of some samples.
+pub(super) fn extremes(values: &[f64]) -> (f64, f64) {
+    values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(*v), hi.max(*v))
+        })
 }
 
 /// Running mean and scatter of one signal's cycle fits (Welford's update), so that memory
 /// does not grow with the number of cycles.
-#[derive(Default)]
 pub(super) struct RunningSeries {
     pub(super) cycles: usize,
     pub(super) mean: Vec<f64>,
@@ -189,6 +202,22 @@ pub(super) struct RunningSeries {
     pub(super) first_standard_error: Vec<f64>,
     pub(super) weighted_ssr: f64,
     pub(super) samples: usize,
+    /// Smallest and largest sample seen.
+    pub(super) extremes: (f64, f64),
+}
+
+impl Default for RunningSeries {
+    fn default() -> Self {
+        Self {
+            cycles: 0,
+            mean: Vec::new(),
+            m2: Vec::new(),
+            first_standard_error: Vec::new(),
+            weighted_ssr: 0.0,
+            samples: 0,
+            extremes: (f64::INFINITY, f64::NEG_INFINITY),
+        }
+    }
 }
 
 impl RunningSeries {
@@ -313,7 +342,12 @@ impl Accumulator {
             .iter()
             .map(|v| one(v))
             .collect::<Result<Vec<_>>>()?;
-        Ok(CycleResult { alpha, fits })
+        let extremes = buf.values.iter().map(|v| extremes(v)).collect();
+        Ok(CycleResult {
+            alpha,
+            fits,
+            extremes,
+        })
     }
 
     pub(super) fn add(&mut self, r: CycleResult) {
@@ -325,8 +359,9 @@ impl Accumulator {
                 samples: 0,
             });
         }
-        for (store, f) in self.fits.iter_mut().zip(&r.fits) {
+        for ((store, f), (lo, hi)) in self.fits.iter_mut().zip(&r.fits).zip(&r.extremes) {
             store.add(f);
+            store.extremes = (store.extremes.0.min(*lo), store.extremes.1.max(*hi));
         }
     }
 
@@ -346,6 +381,7 @@ impl Accumulator {
                 series: run.series(),
                 standard_error: run.standard_error(),
                 rms_residual: (run.weighted_ssr / run.samples.max(1) as f64).sqrt(),
+                range: run.extremes.1 - run.extremes.0,
             })
             .collect();
         (alpha, coefficients)
