@@ -34,6 +34,9 @@ pub enum Command {
     Figures(super::figures::FiguresArgs),
     /// Fourier harmonics (mean, sine and cosine) of measured loops, referenced to the pitch.
     Harmonics(super::harmonics::HarmonicsArgs),
+    /// The manifest of a set of database runs: measured motion, k, Mach and Reynolds numbers
+    /// of each (Glasgow `*_coeffs.dat` runs, or loop files with an alpha column).
+    Manifest(super::manifest::ManifestArgs),
     /// Fit the ONERA model to harmonics (and a static polar) and write a fit file.
     Fit(super::fit::FitArgs),
     /// Synthetic loops from a fit file (phase or time history, or a traced loop).
@@ -55,6 +58,7 @@ impl Command {
             Command::Figures(a) => super::figures::run(a),
             Command::Harmonics(a) => super::harmonics::run(a),
             Command::Fit(a) => super::fit::run(a),
+            Command::Manifest(a) => super::manifest::run(a),
             Command::Synth(a) => super::model::run_synth(a),
             Command::Model(a) => super::model::run(a),
             Command::Tables(a) => super::tables::run(a),

@@ -15,6 +15,7 @@ pub mod fit;
 pub mod flutter;
 pub mod harmonics;
 pub mod io;
+pub mod manifest;
 pub mod model;
 pub mod pipeline;
 pub mod progress;

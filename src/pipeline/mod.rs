@@ -8,6 +8,7 @@
 
 mod index;
 pub mod manifest;
+pub mod scan;
 
 use crate::aero::{FitTable, PitchOscillation};
 use crate::error::{Error, Result};
