@@ -37,6 +37,9 @@ pub enum Command {
     /// The manifest of a set of database runs: measured motion, k, Mach and Reynolds numbers
     /// of each (Glasgow `*_coeffs.dat` runs, or loop files with an alpha column).
     Manifest(super::manifest::ManifestArgs),
+    /// Prediction error of a fit on cases it never saw: K-fold (or leave-one-case-out) on one
+    /// set, or fit on one set and predict another.
+    Validate(super::validate::ValidateArgs),
     /// Fit the ONERA model to harmonics (and a static polar) and write a fit file.
     Fit(super::fit::FitArgs),
     /// Synthetic loops from a fit file (phase or time history, or a traced loop).
@@ -59,6 +62,7 @@ impl Command {
             Command::Harmonics(a) => super::harmonics::run(a),
             Command::Fit(a) => super::fit::run(a),
             Command::Manifest(a) => super::manifest::run(a),
+            Command::Validate(a) => super::validate::run(a),
             Command::Synth(a) => super::model::run_synth(a),
             Command::Model(a) => super::model::run(a),
             Command::Tables(a) => super::tables::run(a),

@@ -56,6 +56,20 @@ pub struct FitArgs {
     pub format: Format,
 }
 
+/// The parameter indices of a `--free` list.
+pub fn parse_free(free: &[String]) -> Result<Vec<usize>> {
+    free.iter()
+        .map(|n| {
+            parameter_index(n.trim()).with_context(|| {
+                format!(
+                    "--free: unknown parameter `{n}` (known: {})",
+                    PARAMETER_NAMES.join(", ")
+                )
+            })
+        })
+        .collect()
+}
+
 /// Runs `stallfit fit`.
 pub fn run(args: FitArgs) -> Result<()> {
     let FitArgs {
@@ -103,17 +117,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         seed,
         ..Default::default()
     };
-    settings.free = free
-        .iter()
-        .map(|n| {
-            parameter_index(n.trim()).with_context(|| {
-                format!(
-                    "--free: unknown parameter `{n}` (known: {})",
-                    PARAMETER_NAMES.join(", ")
-                )
-            })
-        })
-        .collect::<Result<_>>()?;
+    settings.free = parse_free(&free)?;
     if let Some(w) = weights {
         if w.len() != 5 {
             anyhow::bail!(

@@ -21,3 +21,4 @@ pub mod pipeline;
 pub mod progress;
 pub mod simulate;
 pub mod tables;
+pub mod validate;

@@ -6,3 +6,4 @@ pub mod dynamic;
 pub mod lm;
 pub mod refit;
 pub mod static_fit;
+pub mod validate;

@@ -240,6 +240,35 @@ pub fn fit_cases_of(spec: &LoopSpec) -> Result<Vec<FitCase>> {
         .collect())
 }
 
+/// The fit cases of a file that is either a manifest (a `file` column: its loops are read and
+/// their harmonics extracted) or a harmonics table (a `c0` column, as `stallfit harmonics`
+/// writes it).
+pub fn cases_from_file(path: &Path) -> Result<Vec<FitCase>> {
+    let text = crate::error::read_text(path)?;
+    let (_, headers) = crate::error::csv_with_header(&text, path)?;
+    let has = |n: &str| headers.iter().any(|h| h == n);
+    if has("c0") {
+        crate::fit::cases::read_fit_cases(&text, path)
+    } else if has("file") {
+        let specs = parse_manifest(&text, path)?;
+        let mut cases = Vec::new();
+        for spec in &specs {
+            cases.extend(fit_cases_of(spec)?);
+        }
+        Ok(cases)
+    } else {
+        Err(Error::Data {
+            path: path.to_path_buf(),
+            line: 1,
+            column: None,
+            message: format!(
+                "neither a manifest (a `file` column) nor a harmonics table (a `c0` column); the header has: {}",
+                headers.join(", ")
+            ),
+        })
+    }
+}
+
 /// Harmonics of every loop of the manifests, as fit cases, with the input files hashed.
 fn harmonics_of(
     specs: &[LoopSpec],

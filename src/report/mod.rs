@@ -9,6 +9,7 @@ pub mod model;
 pub mod output;
 pub mod simulation;
 pub mod tables;
+pub mod validation;
 
 pub use output::{
     check_file_target, write_atomically, AtomicFile, Cell, CsvRows, OutputFormat, Table,

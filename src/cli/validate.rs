@@ -1,0 +1,109 @@
+//! `stallfit validate`: how well a fit predicts cases it never saw.
+
+use super::io::*;
+use anyhow::Result;
+use clap::Args;
+use stallfit::fit::dynamic::DynamicFitSettings;
+use stallfit::fit::static_fit::read_polar;
+use stallfit::fit::validate::{validate, Split};
+use stallfit::pipeline::cases_from_file;
+use stallfit::report;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `stallfit validate`.
+#[derive(Args)]
+pub struct ValidateArgs {
+    /// Manifests or harmonics tables of the cases to split into folds (with --folds).
+    pub cases: Vec<PathBuf>,
+    /// Number of folds (the number of cases: leave one case out).
+    #[arg(long, conflicts_with_all = ["train", "test"])]
+    pub folds: Option<usize>,
+    /// Manifest or harmonics table to fit on (with --test).
+    #[arg(long, requires = "test")]
+    pub train: Option<PathBuf>,
+    /// Manifest or harmonics table to predict (with --train).
+    #[arg(long, requires = "train")]
+    pub test: Option<PathBuf>,
+    /// Static polar for the static curve (as `fit --static`).
+    #[arg(long = "static")]
+    pub polar: Option<PathBuf>,
+    /// Prior fit file (Table 5 set when omitted).
+    #[arg(long)]
+    pub prior: Option<PathBuf>,
+    /// Free parameters (as `fit --free`).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "alpha1,b1,r10,r12,r20,r22,r30,r32"
+    )]
+    pub free: Vec<String>,
+    /// Static stall angle the regimes are judged by, degrees (the prior's lift stall angle
+    /// when omitted).
+    #[arg(long)]
+    pub stall_angle_deg: Option<f64>,
+    /// Print the pooled errors (per coefficient and regime) instead of each case's.
+    #[arg(long)]
+    pub pooled: bool,
+    #[command(flatten)]
+    pub output: Output,
+}
+
+/// Runs `stallfit validate`: the per-case (or pooled) table on stdout or `--out`, the pooled
+/// prediction error beside the training residual on stderr.
+pub fn run(args: ValidateArgs) -> Result<()> {
+    let read_all = |files: &[PathBuf]| -> Result<Vec<_>> {
+        let mut cases = Vec::new();
+        for f in files {
+            cases.extend(cases_from_file(f)?);
+        }
+        Ok(cases)
+    };
+    let (cases, split) = match (&args.train, &args.test, args.folds) {
+        (Some(train), Some(test), None) => {
+            if !args.cases.is_empty() {
+                anyhow::bail!("--train and --test take the cases; give no other case files");
+            }
+            (
+                read_all(std::slice::from_ref(train))?,
+                Split::TrainTest {
+                    test: read_all(std::slice::from_ref(test))?,
+                },
+            )
+        }
+        (None, None, Some(k)) => {
+            if args.cases.is_empty() {
+                anyhow::bail!("--folds needs the case files (manifests or harmonics tables)");
+            }
+            (read_all(&args.cases)?, Split::Folds(k))
+        }
+        _ => anyhow::bail!("give either case files with --folds K, or --train A --test B"),
+    };
+    let prior = load_fit(args.prior.as_deref())?;
+    let polar = args.polar.as_deref().map(read_polar).transpose()?;
+    let settings = DynamicFitSettings {
+        free: super::fit::parse_free(&args.free)?,
+        ..Default::default()
+    };
+    let v = validate(
+        &prior,
+        &cases,
+        polar.as_ref(),
+        &settings,
+        &split,
+        args.stall_angle_deg.map(f64::to_radians),
+    )?;
+    for line in report::validation::summary_lines(&v) {
+        eprintln!("{line}");
+    }
+    let table = if args.pooled {
+        report::validation::pooled_table(&v)
+    } else {
+        report::validation::predictions_table(&v)
+    };
+    let mut inputs: Vec<&Path> = args.cases.iter().map(PathBuf::as_path).collect();
+    inputs.extend(args.train.as_deref());
+    inputs.extend(args.test.as_deref());
+    inputs.extend(args.polar.as_deref());
+    inputs.extend(args.prior.as_deref());
+    emit(&table, &args.output, &inputs)
+}

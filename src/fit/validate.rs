@@ -1,0 +1,331 @@
+//! How well a fit predicts cases it never saw: refit on some cases, predict others, and
+//! measure the error of the predicted harmonics and loops (`stallfit validate`, and the
+//! pipeline's K-fold error beside its training residual).
+//!
+//! Cases are grouped by label (every coefficient of a case is held out together). K-fold
+//! splits put the labels, in sorted order (numbers by value), into folds round-robin, so that
+//! each fold spans the conditions of the set; K equal to the number of cases is
+//! leave-one-case-out.
+//!
+//! The errors, for each held-out case and coefficient:
+//! - of the harmonics `c0, s1, c1, s2, c2` (predicted minus measured), and their rms over
+//!   `c0, s1, c1` (`harmonic_rms`);
+//! - of the loop on a uniform phase grid: the predicted two-harmonic loop against the measured
+//!   loop. By Parseval, on a uniform grid its rms is
+//!   `sqrt(Δc0² + (Δs1² + Δc1² + Δs2² + Δc2²)/2 + floor²)`, where the floor is the measured
+//!   loop's rms about its own two-harmonic series: what no two-harmonic model can remove;
+//! - both divided by the measured loop's range (largest minus smallest sample), the
+//!   normalisation Beddoes-Leishman studies report.
+//!
+//! Regimes, by the largest angle of the motion against the static stall angle `α_ss` (the
+//! prior's lift stall angle unless set): attached when `α0 + αv <= α_ss`, light stall when it
+//! is at most 5 deg beyond, deep stall beyond that.
+
+use super::cases::FitCase;
+use super::dynamic::DynamicFitSettings;
+use super::refit::{refit, Refit};
+use super::static_fit::Polar;
+use crate::aero::FitTable;
+use crate::error::{invalid, Result};
+use crate::signal::{Coefficient, HarmonicSet};
+
+/// How cases are split into training and test sets.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Split {
+    /// K folds of the one set (K = the number of cases: leave one case out).
+    Folds(usize),
+    /// Fit on one set, predict another.
+    TrainTest {
+        /// The cases predicted (the function's `cases` are the training set).
+        test: Vec<FitCase>,
+    },
+}
+
+/// The dynamic-stall regime of a case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Regime {
+    /// The largest angle at or below the static stall angle.
+    Attached,
+    /// The largest angle at most [`LIGHT_STALL_MARGIN_DEG`] beyond the static stall angle.
+    LightStall,
+    /// Beyond that.
+    DeepStall,
+}
+
+/// How far past the static stall angle a motion may reach and count as light stall, degrees.
+pub const LIGHT_STALL_MARGIN_DEG: f64 = 5.0;
+
+impl Regime {
+    /// The regime of a motion of largest angle `alpha_max_rad` for a static stall angle
+    /// `stall_rad`.
+    pub fn of(alpha_max_rad: f64, stall_rad: f64) -> Self {
+        if alpha_max_rad <= stall_rad {
+            Regime::Attached
+        } else if alpha_max_rad <= stall_rad + LIGHT_STALL_MARGIN_DEG.to_radians() {
+            Regime::LightStall
+        } else {
+            Regime::DeepStall
+        }
+    }
+
+    /// The name in tables (`attached`, `light-stall`, `deep-stall`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Regime::Attached => "attached",
+            Regime::LightStall => "light-stall",
+            Regime::DeepStall => "deep-stall",
+        }
+    }
+}
+
+/// The prediction of one held-out case's coefficient.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CasePrediction {
+    /// Fold the case was held out in (0 for a train/test split).
+    pub fold: usize,
+    /// The measured case.
+    pub case: FitCase,
+    /// The harmonics the fit predicts for it.
+    pub predicted: HarmonicSet,
+    /// Its regime.
+    pub regime: Regime,
+}
+
+impl CasePrediction {
+    /// Predicted minus measured harmonics `c0, s1, c1, s2, c2`.
+    pub fn harmonic_errors(&self) -> [f64; 5] {
+        let (p, m) = (self.predicted.to_array(), self.case.harmonics.to_array());
+        std::array::from_fn(|i| p[i] - m[i])
+    }
+
+    /// rms of the errors of `c0, s1, c1`.
+    pub fn harmonic_rms(&self) -> f64 {
+        let e = self.harmonic_errors();
+        ((e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) / 3.0).sqrt()
+    }
+
+    /// rms of the predicted two-harmonic loop minus the measured loop on a uniform phase
+    /// grid (module doc), when the measured loop's floor is known.
+    pub fn loop_rms(&self) -> Option<f64> {
+        let e = self.harmonic_errors();
+        let floor = self.case.loop_floor?;
+        Some(
+            (e[0] * e[0]
+                + 0.5 * (e[1] * e[1] + e[2] * e[2] + e[3] * e[3] + e[4] * e[4])
+                + floor * floor)
+                .sqrt(),
+        )
+    }
+
+    /// [`CasePrediction::loop_rms`] divided by the measured loop's range.
+    pub fn normalized_loop_rms(&self) -> Option<f64> {
+        Some(self.loop_rms()? / self.case.loop_range.filter(|r| *r > 0.0)?)
+    }
+
+    /// The floor divided by the measured loop's range.
+    pub fn normalized_floor(&self) -> Option<f64> {
+        Some(self.case.loop_floor? / self.case.loop_range.filter(|r| *r > 0.0)?)
+    }
+}
+
+/// Pooled errors of one coefficient over a set of predictions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PooledError {
+    /// The coefficient.
+    pub coefficient: Coefficient,
+    /// The regime pooled over (`None`: all).
+    pub regime: Option<Regime>,
+    /// Number of case predictions.
+    pub cases: usize,
+    /// rms over the cases of the `c0, s1, c1` errors.
+    pub harmonic_rms: f64,
+    /// Mean normalised loop error, where the loops' floors and ranges are known.
+    pub mean_normalized_loop_rms: Option<f64>,
+    /// Mean normalised two-harmonic floor.
+    pub mean_normalized_floor: Option<f64>,
+}
+
+/// Pools predictions of `coefficient` (of one regime, or all).
+pub fn pool(
+    predictions: &[CasePrediction],
+    coefficient: Coefficient,
+    regime: Option<Regime>,
+) -> Option<PooledError> {
+    let of: Vec<&CasePrediction> = predictions
+        .iter()
+        .filter(|p| p.case.coefficient == coefficient && regime.is_none_or(|r| p.regime == r))
+        .collect();
+    if of.is_empty() {
+        return None;
+    }
+    let n = of.len() as f64;
+    let mean = |v: Vec<Option<f64>>| -> Option<f64> {
+        let v: Option<Vec<f64>> = v.into_iter().collect();
+        v.map(|v| v.iter().sum::<f64>() / v.len() as f64)
+    };
+    Some(PooledError {
+        coefficient,
+        regime,
+        cases: of.len(),
+        harmonic_rms: (of.iter().map(|p| p.harmonic_rms().powi(2)).sum::<f64>() / n).sqrt(),
+        mean_normalized_loop_rms: mean(of.iter().map(|p| p.normalized_loop_rms()).collect()),
+        mean_normalized_floor: mean(of.iter().map(|p| p.normalized_floor()).collect()),
+    })
+}
+
+/// What a validation found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Validation {
+    /// Every held-out case and coefficient, predicted.
+    pub predictions: Vec<CasePrediction>,
+    /// The fit on all training cases predicting the same cases (the training residual).
+    pub training: Vec<CasePrediction>,
+    /// Number of folds (1 for a train/test split).
+    pub folds: usize,
+    /// The static stall angle the regimes are judged by, radians.
+    pub stall_angle_rad: f64,
+}
+
+impl Validation {
+    /// Pooled prediction errors: per fitted coefficient, all regimes then each regime
+    /// present.
+    pub fn pooled(&self) -> Vec<PooledError> {
+        pooled_of(&self.predictions)
+    }
+
+    /// Pooled training errors (the fit on all the cases, on those cases).
+    pub fn pooled_training(&self) -> Vec<PooledError> {
+        pooled_of(&self.training)
+    }
+}
+
+fn pooled_of(p: &[CasePrediction]) -> Vec<PooledError> {
+    let mut out = Vec::new();
+    for c in [Coefficient::Cl, Coefficient::Cm] {
+        for r in [
+            None,
+            Some(Regime::Attached),
+            Some(Regime::LightStall),
+            Some(Regime::DeepStall),
+        ] {
+            out.extend(pool(p, c, r));
+        }
+    }
+    out
+}
+
+/// Sorted case labels: numbers by value, then the rest by text.
+fn sorted_labels(cases: &[FitCase]) -> Vec<String> {
+    let mut labels: Vec<String> = Vec::new();
+    for c in cases {
+        if !labels.contains(&c.label) {
+            labels.push(c.label.clone());
+        }
+    }
+    labels.sort_by(|a, b| match (a.parse::<f64>(), b.parse::<f64>()) {
+        (Ok(x), Ok(y)) => x.total_cmp(&y),
+        (Ok(_), Err(_)) => std::cmp::Ordering::Less,
+        (Err(_), Ok(_)) => std::cmp::Ordering::Greater,
+        _ => a.cmp(b),
+    });
+    labels
+}
+
+/// Predicts `cases` with a refit's table (the model the flutter solver uses).
+fn predict(fit: &Refit, cases: &[FitCase], fold: usize, stall_rad: f64) -> Vec<CasePrediction> {
+    let model = fit.table.model();
+    cases
+        .iter()
+        .filter(|c| match c.coefficient {
+            Coefficient::Cl => fit.lift.is_some(),
+            Coefficient::Cm => fit.moment.is_some(),
+            _ => false,
+        })
+        .map(|c| {
+            let r = model.pitch_response(c.alpha0_rad, c.alphav_rad, c.reduced_frequency);
+            let predicted = if c.coefficient == Coefficient::Cl {
+                r.lift.total
+            } else {
+                r.moment.total
+            };
+            CasePrediction {
+                fold,
+                case: c.clone(),
+                predicted,
+                regime: Regime::of(c.alpha0_rad + c.alphav_rad, stall_rad),
+            }
+        })
+        .collect()
+}
+
+/// Refits on training cases and predicts held-out ones (see the module doc). `cases` are the
+/// set to split ([`Split::Folds`]) or the training set ([`Split::TrainTest`]); only `cl` and
+/// `cm` cases are fitted and predicted. `stall_angle_rad` sets the regimes' static stall angle
+/// (the prior's lift stall angle when `None`).
+pub fn validate(
+    prior: &FitTable,
+    cases: &[FitCase],
+    polar: Option<&Polar>,
+    settings: &DynamicFitSettings,
+    split: &Split,
+    stall_angle_rad: Option<f64>,
+) -> Result<Validation> {
+    let fitted = |v: &[FitCase]| -> Vec<FitCase> {
+        v.iter()
+            .filter(|c| c.coefficient.is_fitted())
+            .cloned()
+            .collect()
+    };
+    let cases = fitted(cases);
+    let stall = stall_angle_rad.unwrap_or(prior.lift.stall_angle_deg.to_radians());
+    let fit_on = |train: &[FitCase]| refit(prior, train, polar, settings, "validation", &[]);
+    let full = fit_on(&cases)?;
+    let (predictions, training, folds) = match split {
+        Split::TrainTest { test } => {
+            let test = fitted(test);
+            (
+                predict(&full, &test, 0, stall),
+                predict(&full, &cases, 0, stall),
+                1,
+            )
+        }
+        Split::Folds(k) => {
+            let labels = sorted_labels(&cases);
+            let k = *k;
+            if k < 2 || k > labels.len() {
+                return Err(invalid(
+                    "folds",
+                    k as f64,
+                    &format!(
+                        "must be between 2 and the number of cases ({})",
+                        labels.len()
+                    ),
+                ));
+            }
+            let fold_of = |label: &str| {
+                labels
+                    .iter()
+                    .position(|l| l == label)
+                    .expect("a label of the set")
+                    % k
+            };
+            let mut predictions = Vec::new();
+            for fold in 0..k {
+                let (test, train): (Vec<FitCase>, Vec<FitCase>) = cases
+                    .iter()
+                    .cloned()
+                    .partition(|c| fold_of(&c.label) == fold);
+                let fit = fit_on(&train)?;
+                predictions.extend(predict(&fit, &test, fold, stall));
+            }
+            (predictions, predict(&full, &cases, 0, stall), k)
+        }
+    };
+    Ok(Validation {
+        predictions,
+        training,
+        folds,
+        stall_angle_rad: stall,
+    })
+}

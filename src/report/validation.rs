@@ -1,0 +1,126 @@
+//! The `validate` command's tables: each held-out case's prediction errors, and the pooled
+//! errors beside the training residual.
+
+use super::output::{Cell, Table};
+use crate::fit::validate::{PooledError, Validation};
+
+/// One row per held-out case and coefficient:
+/// `fold,case,coefficient,regime,alpha0_deg,alphav_deg,k,c0_err,s1_err,c1_err,s2_err,c2_err,
+/// harmonic_rms,loop_rms,loop_range,loop_rms_norm,floor_norm` (the loop columns empty where
+/// the measured loop's floor or range is unknown).
+pub fn predictions_table(v: &Validation) -> Table {
+    let mut t = Table::new(&[
+        "fold",
+        "case",
+        "coefficient",
+        "regime",
+        "alpha0_deg",
+        "alphav_deg",
+        "k",
+        "c0_err",
+        "s1_err",
+        "c1_err",
+        "s2_err",
+        "c2_err",
+        "harmonic_rms",
+        "loop_rms",
+        "loop_range",
+        "loop_rms_norm",
+        "floor_norm",
+    ]);
+    t.digits = 5;
+    for p in &v.predictions {
+        let c = &p.case;
+        let mut row: Vec<Cell> = vec![
+            p.fold.into(),
+            c.label.clone().into(),
+            c.coefficient.name().to_string().into(),
+            p.regime.name().to_string().into(),
+            c.alpha0_rad.to_degrees().into(),
+            c.alphav_rad.to_degrees().into(),
+            c.reduced_frequency.into(),
+        ];
+        row.extend(p.harmonic_errors().map(Cell::from));
+        row.push(p.harmonic_rms().into());
+        row.push(p.loop_rms().into());
+        row.push(c.loop_range.into());
+        row.push(p.normalized_loop_rms().into());
+        row.push(p.normalized_floor().into());
+        t.push(row);
+    }
+    t
+}
+
+/// One row per coefficient and regime (`all` first):
+/// `coefficient,regime,cases,prediction_harmonic_rms,training_harmonic_rms,
+/// prediction_loop_rms_norm,training_loop_rms_norm,floor_norm,folds`.
+pub fn pooled_table(v: &Validation) -> Table {
+    let mut t = Table::new(&[
+        "coefficient",
+        "regime",
+        "cases",
+        "prediction_harmonic_rms",
+        "training_harmonic_rms",
+        "prediction_loop_rms_norm",
+        "training_loop_rms_norm",
+        "floor_norm",
+        "folds",
+    ]);
+    t.digits = 5;
+    let training = v.pooled_training();
+    for p in v.pooled() {
+        let train = training
+            .iter()
+            .find(|q| q.coefficient == p.coefficient && q.regime == p.regime);
+        t.push(vec![
+            p.coefficient.name().to_string().into(),
+            p.regime.map_or("all", |r| r.name()).to_string().into(),
+            p.cases.into(),
+            p.harmonic_rms.into(),
+            train.map(|q| q.harmonic_rms).into(),
+            p.mean_normalized_loop_rms.into(),
+            train.and_then(|q| q.mean_normalized_loop_rms).into(),
+            p.mean_normalized_floor.into(),
+            v.folds.into(),
+        ]);
+    }
+    t
+}
+
+/// One line per fitted coefficient: prediction error beside the training residual.
+pub fn summary_lines(v: &Validation) -> Vec<String> {
+    let training = v.pooled_training();
+    let split = if v.folds > 1 {
+        format!("{}-fold", v.folds)
+    } else {
+        "test-set".to_string()
+    };
+    v.pooled()
+        .iter()
+        .filter(|p| p.regime.is_none())
+        .map(|p: &PooledError| {
+            let train = training
+                .iter()
+                .find(|q| q.coefficient == p.coefficient && q.regime.is_none());
+            let mut line = format!(
+                "{}: {split} prediction error (c0, s1, c1 rms) {:.4} over {} cases (training residual {})",
+                p.coefficient,
+                p.harmonic_rms,
+                p.cases,
+                train.map_or("-".into(), |q| format!("{:.4}", q.harmonic_rms))
+            );
+            if let Some(l) = p.mean_normalized_loop_rms {
+                line += &format!(
+                    "; loop error / loop range {:.3} (training {}; two-harmonic floor {})",
+                    l,
+                    train
+                        .and_then(|q| q.mean_normalized_loop_rms)
+                        .map_or("-".into(), |x| format!("{x:.3}")),
+                    p.mean_normalized_floor
+                        .map_or("-".into(), |x| format!("{x:.3}"))
+                );
+            }
+            line
+        })
+        .collect()
+}
