@@ -329,3 +329,69 @@ pub fn validate(
         stall_angle_rad: stall,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::TAU;
+
+    #[test]
+    fn the_loop_rms_is_the_rms_on_a_uniform_phase_grid() {
+        // A measured loop with a third harmonic beyond the two a model predicts: M(φ) =
+        // M2(φ) + a sin 3φ, so its floor is a/√2 (its rms about its own two-harmonic series).
+        // The loop rms of the prediction must equal the rms of P2 - M taken directly on a fine
+        // uniform phase grid, and the range the measured samples' range.
+        let m = HarmonicSet::from_array([0.8, 0.5, 0.1, 0.05, -0.03]);
+        let p = HarmonicSet::from_array([0.75, 0.55, 0.05, 0.0, 0.02]);
+        let a = 0.04;
+        let n = 720;
+        let measured = |phi: f64| m.evaluate(phi) + a * (3.0 * phi).sin();
+        let direct = ((0..n)
+            .map(|j| {
+                let phi = TAU * j as f64 / n as f64;
+                (p.evaluate(phi) - measured(phi)).powi(2)
+            })
+            .sum::<f64>()
+            / n as f64)
+            .sqrt();
+        let samples: Vec<f64> = (0..n)
+            .map(|j| measured(TAU * j as f64 / n as f64))
+            .collect();
+        let range = samples.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+            - samples.iter().cloned().fold(f64::INFINITY, f64::min);
+        let case = FitCase {
+            label: "1".into(),
+            coefficient: Coefficient::Cl,
+            alpha0_rad: 0.1,
+            alphav_rad: 0.1,
+            reduced_frequency: 0.1,
+            harmonics: m,
+            line: 2,
+            loop_floor: Some(a / 2f64.sqrt()),
+            loop_range: Some(range),
+            flow: Default::default(),
+        };
+        let pred = CasePrediction {
+            fold: 0,
+            case,
+            predicted: p,
+            regime: Regime::Attached,
+        };
+        assert!(
+            (pred.loop_rms().unwrap() - direct).abs() < 1e-12,
+            "{direct}"
+        );
+        assert!((pred.normalized_loop_rms().unwrap() - direct / range).abs() < 1e-12);
+        let e = [-0.05, 0.05, -0.05];
+        let want = (e.iter().map(|x| x * x).sum::<f64>() / 3.0).sqrt();
+        assert!((pred.harmonic_rms() - want).abs() < 1e-15);
+    }
+
+    #[test]
+    fn regimes_follow_the_stated_rule() {
+        let stall = 10f64.to_radians();
+        assert_eq!(Regime::of(9.9f64.to_radians(), stall), Regime::Attached);
+        assert_eq!(Regime::of(14.9f64.to_radians(), stall), Regime::LightStall);
+        assert_eq!(Regime::of(15.1f64.to_radians(), stall), Regime::DeepStall);
+    }
+}

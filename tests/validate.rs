@@ -1,0 +1,151 @@
+//! `stallfit manifest` and `stallfit validate` on the real binary: the bundled synthetic loops
+//! (always), and the Glasgow runs in ../shared/data/glasgow1991 (skipped, visibly, when absent).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn stallfit(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_stallfit"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the binary runs")
+}
+
+/// The rows of a CSV output as maps from column name to cell.
+fn rows(o: &Output) -> Vec<std::collections::HashMap<String, String>> {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    let mut lines = text.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    lines
+        .map(|l| {
+            header
+                .iter()
+                .cloned()
+                .zip(l.split(',').map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+fn num(r: &std::collections::HashMap<String, String>, c: &str) -> f64 {
+    r[c].parse().unwrap_or_else(|_| panic!("{c}: `{}`", r[c]))
+}
+
+#[test]
+fn leave_one_out_on_the_bundled_loops_predicts_at_the_noise_level() {
+    // The six bundled loops are synthesized from the Table 5 set with Gaussian noise 0.005 on
+    // 192 samples each (data/synthetic/make.sh), so the model class holds the truth: a held-out
+    // case's harmonics can be predicted to about the noise of one harmonic,
+    // 0.005 sqrt(2/192) = 5.1e-4. Allowed: three times that. The loops' floor (their rms about
+    // their own two-harmonic series) is the noise itself, 0.005 (within 15 %: the spread of an
+    // rms of 187 residuals is 5 %).
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/synthetic");
+    let o = stallfit(&["validate", "cases.csv", "--folds", "6"], &dir);
+    let per_case = rows(&o);
+    assert_eq!(per_case.len(), 12);
+    for r in &per_case {
+        let floor = num(r, "floor_norm") * num(r, "loop_range");
+        assert!((floor - 0.005).abs() < 0.15 * 0.005, "{r:?}");
+    }
+    let o = stallfit(&["validate", "cases.csv", "--folds", "6", "--pooled"], &dir);
+    for r in rows(&o).iter().filter(|r| r["regime"] == "all") {
+        assert!(
+            num(r, "prediction_harmonic_rms") < 3.0 * 0.005 * (2.0f64 / 192.0).sqrt(),
+            "{r:?}"
+        );
+        assert_eq!(r["cases"], "6");
+    }
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("6-fold prediction error") && e.contains("training residual"),
+        "{e}"
+    );
+}
+
+#[test]
+fn validate_refuses_impossible_splits() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/synthetic");
+    let o = stallfit(&["validate", "cases.csv", "--folds", "7"], &dir);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("folds"));
+    let o = stallfit(&["validate", "cases.csv"], &dir);
+    assert!(!o.status.success());
+}
+
+fn glasgow() -> Option<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/glasgow1991");
+    if dir.is_dir() {
+        Some(std::fs::canonicalize(dir).unwrap())
+    } else {
+        eprintln!("SKIPPED: ../shared/data/glasgow1991 is not present; the database manifest and validation checks did not run");
+        None
+    }
+}
+
+#[test]
+fn a_glasgow_folder_becomes_a_manifest_the_pipeline_and_validate_run_on() {
+    let Some(db) = glasgow() else { return };
+    let tmp = tempfile::tempdir().unwrap();
+    let o = stallfit(
+        &["manifest", db.to_str().unwrap(), "--out", "cases.csv"],
+        tmp.path(),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // The README: one corrupt record among the 73; it is named and left out.
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("left out") && e.contains("not one sinusoidal cycle"),
+        "{e}"
+    );
+    let text = std::fs::read_to_string(tmp.path().join("cases.csv")).unwrap();
+    assert!(text.starts_with("case,file,alpha0_deg,alphav_deg,k,mach,reynolds\n"));
+    assert_eq!(text.lines().count(), 1 + 72);
+    // Mach numbers of the runs: 0.11-0.12 (README).
+    for l in text.lines().skip(1) {
+        let m: f64 = l.split(',').nth(5).unwrap().parse().unwrap();
+        assert!((0.11..0.12).contains(&m), "{l}");
+    }
+    // Predicting the set it was fitted on, a train/test split is the training residual.
+    let o = stallfit(
+        &[
+            "validate",
+            "--train",
+            "cases.csv",
+            "--test",
+            "cases.csv",
+            "--pooled",
+        ],
+        tmp.path(),
+    );
+    for r in rows(&o) {
+        assert_eq!(
+            r["prediction_harmonic_rms"], r["training_harmonic_rms"],
+            "{r:?}"
+        );
+    }
+    let o = stallfit(
+        &["validate", "cases.csv", "--folds", "5", "--pooled"],
+        tmp.path(),
+    );
+    let pooled = rows(&o);
+    let all = |c: &str| {
+        pooled
+            .iter()
+            .find(|r| r["coefficient"] == c && r["regime"] == "all")
+            .unwrap()
+            .clone()
+    };
+    for c in ["cl", "cm"] {
+        let r = all(c);
+        assert_eq!(r["cases"], "72");
+        // No model beats the two-harmonic floor on the loop.
+        assert!(
+            num(&r, "prediction_loop_rms_norm") >= num(&r, "floor_norm"),
+            "{r:?}"
+        );
+    }
+    let o = stallfit(&["pipeline", "cases.csv", "--out-dir", "rep"], tmp.path());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
