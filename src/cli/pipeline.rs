@@ -106,6 +106,11 @@ pub fn run(args: PipelineArgs) -> Result<()> {
             f.rms_after
         );
     }
+    if let Some(v) = &report.validation {
+        for line in stallfit::report::validation::summary_lines(v) {
+            outln!("  {line}");
+        }
+    }
     for l in &report.linear {
         outln!(
             "linear flutter ({}): {:.2} m/s, {:.2} Hz; divergence {:.2} m/s",

@@ -53,6 +53,17 @@ pub(super) fn index_markdown(
     s += "\n## Fit\n\n";
     s += "[fit.toml](fit.toml) is the fitted fit file; every command takes it with `--fit`.\n\n";
     s += &report::fit::fit_summary_table(&r.refit).render(OutputFormat::Md);
+    if let Some(v) = &r.validation {
+        s += &format!(
+            "\n### Prediction of cases the fit never saw\n\nEach case predicted by a fit on the others ({}-fold; [prediction.csv](prediction.csv) per case, [prediction_pooled.csv](prediction_pooled.csv) pooled), beside the training residual:\n\n",
+            v.folds
+        );
+        for line in report::validation::summary_lines(v) {
+            s += &format!("- {line}\n");
+        }
+        s += "\n";
+        s += &report::validation::pooled_table(v).render(OutputFormat::Md);
+    }
     s += "\nMeasured and fitted loops: ";
     s += &figure_links(files, "figures/fit_loop_case_");
     s += "; harmonics fitted against measured: [fit_residuals.svg](figures/fit_residuals.svg).\n";

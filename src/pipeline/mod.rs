@@ -172,6 +172,9 @@ pub struct PipelineReport {
     pub boundary: Vec<RootAnglePoint>,
     /// The boundary points of the bending family (near 3 Hz) found, by root angle.
     pub bending_boundary: Vec<RootAnglePoint>,
+    /// The K-fold prediction error of the fit (K = [`PREDICTION_FOLDS`], or one case out
+    /// when there are fewer cases), `None` with fewer than three cases.
+    pub validation: Option<crate::fit::validate::Validation>,
     /// What could not be computed, in words (a branch or boundary point not found).
     pub notes: Vec<String>,
     /// Files of the report folder, relative to it.
@@ -179,6 +182,9 @@ pub struct PipelineReport {
     /// Staging folders of killed earlier runs that this run removed.
     pub stale_staging_removed: Vec<PathBuf>,
 }
+
+/// Folds of the pipeline's prediction error (fewer cases: leave one case out).
+pub const PREDICTION_FOLDS: usize = 5;
 
 /// The C_L and C_M harmonics of one manifest row's loop file as fit cases: extracted with the
 /// row's motion (checked against the file's alpha column), its `k` (checked against a time
@@ -441,6 +447,33 @@ pub fn run(
     stage.write("fit.toml", fitted.table.to_toml_string().as_bytes())?;
     stage.table("fit_summary", &report::fit::fit_summary_table(&fitted))?;
 
+    progress("predicting each case from a fit without it (K-fold)");
+    let labels = {
+        let mut l: Vec<&str> = cases.iter().map(|c| c.label.as_str()).collect();
+        l.sort_unstable();
+        l.dedup();
+        l.len()
+    };
+    let mut notes = Vec::new();
+    let validation = if labels >= 3 {
+        let v = crate::fit::validate::validate(
+            &settings.prior,
+            &cases,
+            polar.as_ref(),
+            &fit_settings,
+            &crate::fit::validate::Split::Folds(PREDICTION_FOLDS.min(labels)),
+            None,
+        )?;
+        stage.table("prediction", &report::validation::predictions_table(&v))?;
+        stage.table("prediction_pooled", &report::validation::pooled_table(&v))?;
+        Some(v)
+    } else {
+        notes.push(format!(
+            "prediction error: {labels} case(s); at least three are needed to hold one out"
+        ));
+        None
+    };
+
     progress("drawing the fit against the measurements");
     for m in measured_loops(&specs, &cases)? {
         let svg = fit_loop_figure(&m, &model, &prior_model, &settings.prior.name)?;
@@ -470,7 +503,6 @@ pub fn run(
 
     progress("limit-cycle branches");
     let branch_settings = BranchSettings::default();
-    let mut notes = Vec::new();
     let mut branches = Vec::new();
     let mut lco = None::<Table>;
     {
@@ -555,6 +587,7 @@ pub fn run(
         branches,
         boundary,
         bending_boundary,
+        validation,
         notes,
         files: Vec::new(),
         stale_staging_removed: Vec::new(),
