@@ -149,3 +149,53 @@ fn a_glasgow_folder_becomes_a_manifest_the_pipeline_and_validate_run_on() {
     let o = stallfit(&["pipeline", "cases.csv", "--out-dir", "rep"], tmp.path());
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
+
+#[test]
+fn mcalister_frames_and_glasgow_runs_in_one_manifest_give_a_fit_whose_mach_range_spans_both() {
+    // The McAlister frames were measured at M 0.035 (../shared/data/mcalister1982/frames.csv),
+    // the Glasgow runs at M 0.115-0.119 (their run records): the fit file records the span,
+    // and the pipeline says so.
+    let Some(db) = glasgow() else { return };
+    let mc = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/mcalister1982");
+    if !mc.is_dir() {
+        eprintln!(
+            "SKIPPED: ../shared/data/mcalister1982 is not present; the mixed manifest did not run"
+        );
+        return;
+    }
+    let mc = std::fs::canonicalize(mc).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let o = stallfit(&["manifest", db.to_str().unwrap()], tmp.path());
+    assert!(o.status.success());
+    let mut manifest = String::from_utf8(o.stdout).unwrap();
+    let frames = std::fs::read_to_string(mc.join("frames.csv")).unwrap();
+    for l in frames.lines().skip(1) {
+        let c: Vec<&str> = l.split(',').collect();
+        let (frame, mach, k, a0, av) = (c[0], c[1], c[2], c[3], c[4]);
+        if k.parse::<f64>().unwrap() < 0.05 {
+            continue; // the quasi-static frame is a polar, not a loop
+        }
+        for coefficient in ["cl", "cm"] {
+            manifest += &format!(
+                "mc{frame},{},{a0},{av},{k},{mach},\n",
+                mc.join(format!("frame_{frame}_{coefficient}_phase.csv"))
+                    .display()
+            );
+        }
+    }
+    std::fs::write(tmp.path().join("mixed.csv"), manifest).unwrap();
+    let o = stallfit(&["pipeline", "mixed.csv", "--out-dir", "rep"], tmp.path());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("Mach 0.035-0.119"),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let fit = std::fs::read_to_string(tmp.path().join("rep/fit.toml")).unwrap();
+    let table: toml::Table = fit.parse().unwrap();
+    let mach = table["provenance"]["data_range"]["mach"]
+        .as_array()
+        .unwrap();
+    assert!((mach[0].as_float().unwrap() - 0.035).abs() < 1e-12);
+    assert!((mach[1].as_float().unwrap() - 0.11919).abs() < 1e-12);
+}

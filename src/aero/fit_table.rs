@@ -64,6 +64,26 @@ pub struct Provenance {
     /// uncertainties).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub details: Option<toml::Table>,
+    /// The conditions of the data the parameters were fitted to (absent where unknown, as in
+    /// the published sets).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub data_range: Option<DataRange>,
+}
+
+/// The span of the conditions a fit's data were measured at: what it may be trusted within.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DataRange {
+    /// Smallest and largest reduced frequency `k`.
+    pub reduced_frequency: [f64; 2],
+    /// Smallest and largest largest angle of the motions `α0 + αv`, degrees.
+    pub max_angle_deg: [f64; 2],
+    /// Smallest and largest Mach number, where every case's is known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mach: Option<[f64; 2]>,
+    /// Smallest and largest Reynolds number, where every case's is known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reynolds: Option<[f64; 2]>,
 }
 
 /// One force section of a fit file (`[lift]` or `[moment]`). `R` is the r-parabola

@@ -14,7 +14,7 @@ pub mod theodorsen;
 
 pub use coefficients::{LinearCoefficients, R3Form, RParabolas, RValues};
 pub use fit_table::{
-    FitTable, ForceSection, MomentRSpec, Provenance, CHEN1993_HARM7D1, CHEN1993_TABLE5,
+    DataRange, FitTable, ForceSection, MomentRSpec, Provenance, CHEN1993_HARM7D1, CHEN1993_TABLE5,
     MOMENT_SLOPE_LIMIT_PER_RAD, PARAMETER_RANGES, SCHEMA_VERSION,
 };
 pub use loops::LoopPoint;

@@ -117,6 +117,15 @@ fn lco(a: LcoArgs) -> Result<()> {
     if let Some(end) = &branch.end {
         eprintln!("{end}");
     }
+    let solutions: Vec<(f64, f64)> = branch
+        .points
+        .iter()
+        .map(|p| (p.point.speed_mps, p.point.frequency_hz))
+        .collect();
+    for n in stallfit::flutter::outside_fitted_range(&fit, &wing, "limit-cycle branch", &solutions)
+    {
+        eprintln!("{n}");
+    }
     emit(
         &report::tables::lco_table(&branch.points),
         &a.output,
@@ -208,6 +217,13 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
     bar.finish();
     if points.is_empty() {
         bail!("no boundary point was found");
+    }
+    let solutions: Vec<(f64, f64)> = points
+        .iter()
+        .map(|p| (p.cycle.point.speed_mps, p.cycle.point.frequency_hz))
+        .collect();
+    for n in stallfit::flutter::outside_fitted_range(&fit, &wing, "flutter boundary", &solutions) {
+        eprintln!("{n}");
     }
     emit(
         &report::tables::boundary_table(&points),

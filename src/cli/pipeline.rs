@@ -95,6 +95,21 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         fit.lift.static_curve.stall_angle_rad.to_degrees(),
         fit.lift.static_curve.post_stall_slope_per_rad
     );
+    if let Some(d) = &report.refit.table.provenance.data_range {
+        outln!(
+            "fit data: k {:.4}-{:.4}, largest angles {:.1}-{:.1} deg{}{}",
+            d.reduced_frequency[0],
+            d.reduced_frequency[1],
+            d.max_angle_deg[0],
+            d.max_angle_deg[1],
+            d.mach
+                .map_or(String::new(), |m| format!(", Mach {:.3}-{:.3}", m[0], m[1])),
+            d.reynolds.map_or(String::new(), |r| format!(
+                ", Reynolds {:.3e}-{:.3e}",
+                r[0], r[1]
+            ))
+        );
+    }
     for f in [&report.refit.lift, &report.refit.moment]
         .into_iter()
         .flatten()
@@ -110,6 +125,9 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         for line in stallfit::report::validation::summary_lines(v) {
             outln!("  {line}");
         }
+    }
+    for n in &report.extrapolation {
+        eprintln!("outside the fitted data: {n}");
     }
     for l in &report.linear {
         outln!(

@@ -46,6 +46,35 @@ pub struct Refit {
     pub moment: Option<DynamicFit>,
 }
 
+/// The span of the cases' conditions (Mach and Reynolds numbers only where every case has
+/// them).
+pub fn data_range(cases: &[FitCase]) -> Option<crate::aero::DataRange> {
+    if cases.is_empty() {
+        return None;
+    }
+    let span = |v: Vec<f64>| -> [f64; 2] {
+        v.iter()
+            .fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], x| {
+                [lo.min(*x), hi.max(*x)]
+            })
+    };
+    let all = |f: &dyn Fn(&FitCase) -> Option<f64>| -> Option<[f64; 2]> {
+        let v: Option<Vec<f64>> = cases.iter().map(f).collect();
+        v.map(span)
+    };
+    Some(crate::aero::DataRange {
+        reduced_frequency: span(cases.iter().map(|c| c.reduced_frequency).collect()),
+        max_angle_deg: span(
+            cases
+                .iter()
+                .map(|c| (c.alpha0_rad + c.alphav_rad).to_degrees())
+                .collect(),
+        ),
+        mach: all(&|c| c.flow.mach),
+        reynolds: all(&|c| c.flow.reynolds),
+    })
+}
+
 fn curve_of<R>(s: &crate::aero::ForceSection<R>) -> StaticCurve {
     StaticCurve {
         slope_per_rad: s.slope_per_rad,
@@ -314,6 +343,7 @@ pub fn refit(
             prior.name
         )),
         details: Some(details),
+        data_range: data_range(cases),
     };
     table.validate()?;
     Ok(Refit {

@@ -39,3 +39,59 @@ pub fn table1_rows(
     }
     Ok(rows)
 }
+
+/// Where flutter solutions `(speed m/s, frequency Hz)` of `wing` lie outside the conditions
+/// `fit` was fitted to: their Mach numbers (by the wing's speed of sound) and reduced
+/// frequencies `k = ω b / U` against the fit file's data range. One sentence per condition
+/// that some solutions leave, naming `what`, how many and their span; empty when all lie
+/// inside or the fit file records no range (the published sets).
+pub fn outside_fitted_range(
+    fit: &crate::aero::FitTable,
+    wing: &crate::structure::Wing,
+    what: &str,
+    solutions: &[(f64, f64)],
+) -> Vec<String> {
+    let Some(range) = &fit.provenance.data_range else {
+        return Vec::new();
+    };
+    let conditions = solutions.iter().map(|&(u, f)| {
+        (
+            u / wing.speed_of_sound(),
+            std::f64::consts::TAU * f * wing.semichord_m() / u,
+        )
+    });
+    let mut out = Vec::new();
+    let mut report = |name: &str, values: Vec<f64>, span: Option<[f64; 2]>| {
+        let Some([lo, hi]) = span else { return };
+        let outside: Vec<f64> = values.into_iter().filter(|v| *v < lo || *v > hi).collect();
+        if outside.is_empty() {
+            return;
+        }
+        let (a, b) = outside
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(*v), b.max(*v))
+            });
+        let at = if (b - a).abs() < 5e-4 {
+            format!("{a:.3}")
+        } else {
+            format!("{a:.3}-{b:.3}")
+        };
+        out.push(format!(
+            "{what}: {} of {} solution(s) at {name} {at}, outside the fit's data ({name} {lo:.3}-{hi:.3}): the model is extrapolated there",
+            outside.len(),
+            solutions.len()
+        ));
+    };
+    report(
+        "Mach",
+        conditions.clone().map(|c| c.0).collect(),
+        range.mach,
+    );
+    report(
+        "k",
+        conditions.map(|c| c.1).collect(),
+        Some(range.reduced_frequency),
+    );
+    out
+}

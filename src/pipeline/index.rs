@@ -93,6 +93,22 @@ pub(super) fn index_markdown(
     s += " deg: [limit_cycles.csv](limit_cycles.csv). Figures: ";
     s += &figure_links(files, "figures/fig1");
     s += ".\n";
+    if !r.extrapolation.is_empty() {
+        s += "\n## Outside the fitted data\n\n";
+        if let Some(d) = &r.refit.table.provenance.data_range {
+            s += &format!(
+                "The fit's data span k {:.3}-{:.3}{} (largest angles {:.1}-{:.1} deg). Flutter results beyond them use the model where no measurement supports it:\n\n",
+                d.reduced_frequency[0],
+                d.reduced_frequency[1],
+                d.mach.map_or(String::new(), |m| format!(", M {:.3}-{:.3}", m[0], m[1])),
+                d.max_angle_deg[0],
+                d.max_angle_deg[1]
+            );
+        }
+        for n in &r.extrapolation {
+            s += &format!("- {n}\n");
+        }
+    }
     if !r.notes.is_empty() {
         s += "\n## Not computed\n\n";
         for n in &r.notes {

@@ -177,6 +177,9 @@ pub struct PipelineReport {
     pub validation: Option<crate::fit::validate::Validation>,
     /// What could not be computed, in words (a branch or boundary point not found).
     pub notes: Vec<String>,
+    /// Flutter results that lie outside the conditions the fit's data span (Mach number,
+    /// reduced frequency), in words.
+    pub extrapolation: Vec<String>,
     /// Files of the report folder, relative to it.
     pub files: Vec<String>,
     /// Staging folders of killed earlier runs that this run removed.
@@ -575,6 +578,30 @@ pub fn run(
     let bending_boundary = boundary_of(BranchFamily::Bending, &mut notes);
     let both: Vec<_> = boundary.iter().chain(&bending_boundary).copied().collect();
     stage.table("boundary", &report::tables::boundary_table(&both))?;
+    let mut extrapolation = Vec::new();
+    for l in linear.iter().filter(|l| l.method == "hbm") {
+        extrapolation.extend(crate::flutter::outside_fitted_range(
+            &fitted.table,
+            wing,
+            "linear flutter (hbm, the fitted model)",
+            &[(l.flutter.speed_mps, l.flutter.frequency_hz)],
+        ));
+    }
+    for (name, points) in [
+        ("torsion boundary", &boundary),
+        ("bending boundary", &bending_boundary),
+    ] {
+        let solutions: Vec<(f64, f64)> = points
+            .iter()
+            .map(|p| (p.cycle.point.speed_mps, p.cycle.point.frequency_hz))
+            .collect();
+        extrapolation.extend(crate::flutter::outside_fitted_range(
+            &fitted.table,
+            wing,
+            name,
+            &solutions,
+        ));
+    }
     for (name, svg) in report::figures::figures_10_to_12(wing, model)? {
         stage.write(&format!("figures/{name}"), svg.as_bytes())?;
     }
@@ -589,6 +616,7 @@ pub fn run(
         bending_boundary,
         validation,
         notes,
+        extrapolation,
         files: Vec::new(),
         stale_staging_removed: Vec::new(),
     };

@@ -45,6 +45,10 @@ pub struct Wing {
     /// Torsion mode value at the stall station, overriding `sin(π x̄ / 2)`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub torsion_mode_at_stall_station: Option<f64>,
+    /// Speed of sound of the air, m/s, for the Mach number of a flutter speed
+    /// ([`Wing::speed_of_sound`]; the standard sea-level 340.3 m/s when omitted).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_of_sound_mps: Option<f64>,
     /// Free-form remarks.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub notes: Option<String>,
@@ -54,7 +58,11 @@ pub struct Wing {
     pub torsion_nonlinearity: super::NonlinearityHandle,
 }
 
+/// Speed of sound of the standard sea-level atmosphere (ISA, 15 °C), m/s.
+pub const STANDARD_SPEED_OF_SOUND_MPS: f64 = 340.3;
+
 /// The thesis wing (Table 4), as shipped in `data/wings/chen1993.toml`.
+
 pub const CHEN1993_WING: &str = include_str!("../../data/wings/chen1993.toml");
 
 impl Wing {
@@ -168,7 +176,14 @@ impl Wing {
         Ok(())
     }
 
-    /// Semi-chord `b`, metres.
+    /// Speed of sound, m/s: the wing file's `speed_of_sound_mps`, else
+    /// [`STANDARD_SPEED_OF_SOUND_MPS`].
+    pub fn speed_of_sound(&self) -> f64 {
+        self.speed_of_sound_mps
+            .unwrap_or(STANDARD_SPEED_OF_SOUND_MPS)
+    }
+
+    /// Semi-chord `b = c / 2`, metres.
     pub fn semichord_m(&self) -> f64 {
         0.5 * self.chord_m
     }
