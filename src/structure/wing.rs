@@ -62,7 +62,6 @@ pub struct Wing {
 pub const STANDARD_SPEED_OF_SOUND_MPS: f64 = 340.3;
 
 /// The thesis wing (Table 4), as shipped in `data/wings/chen1993.toml`.
-
 pub const CHEN1993_WING: &str = include_str!("../../data/wings/chen1993.toml");
 
 impl Wing {
