@@ -11,7 +11,10 @@ use stallfit::fit::refit::{refit, InputFile};
 use stallfit::signal::HarmonicSet;
 use std::path::Path;
 
-fn table5() -> (stallfit::aero::AirfoilModel, [f64; 9]) {
+fn table5() -> (
+    stallfit::aero::AirfoilModel,
+    [f64; stallfit::fit::dynamic::PARAMETERS],
+) {
     let m = FitTable::chen1993_table5().model();
     let p = parameter_vector(&m.lift.static_curve, &m.lift_r);
     (m, p)
@@ -117,8 +120,8 @@ fn standard_errors_match_the_monte_carlo_scatter() {
         ..Default::default()
     };
     let reps = 40;
-    let mut values = vec![Vec::new(); 9];
-    let mut ses = [0.0; 9];
+    let mut values = vec![Vec::new(); stallfit::fit::dynamic::PARAMETERS];
+    let mut ses = [0.0; stallfit::fit::dynamic::PARAMETERS];
     for _ in 0..reps {
         let cases: Vec<FitCase> = clean
             .iter()
@@ -310,7 +313,11 @@ fn bad_fit_input_is_refused() {
     assert!(e.contains("fewer than the 8 free parameters"), "{e}");
     // A start outside the bounds.
     let settings = DynamicFitSettings {
-        upper: [20.0, 0.1, 100.0, 20.0, 20.0, 20.0, 20.0, 50.0, 50.0],
+        upper: {
+            let mut u = DynamicFitSettings::default().upper;
+            u[..9].copy_from_slice(&[20.0, 0.1, 100.0, 20.0, 20.0, 20.0, 20.0, 50.0, 50.0]);
+            u
+        },
         ..Default::default()
     };
     let six = synthetic_cases(&TABLE6);

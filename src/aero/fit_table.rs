@@ -44,8 +44,10 @@ use crate::error::{finite, invalid, Error, Result};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::path::Path;
 
-/// The schema version this build reads and writes.
-pub const SCHEMA_VERSION: u32 = 1;
+/// The newest schema version this build reads and writes: version 2 adds the further break
+/// points of the static curve (`further_break_points`); a file without them is written as
+/// version 1, which still loads and means what it meant.
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// Where a parameter table came from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -109,6 +111,56 @@ pub struct ForceSection<R> {
     pub post_stall_slope_per_rad: f64,
     /// The r-parabolas.
     pub r_parabolas: R,
+    /// Further break points of the static curve beyond the stall angle (schema version 2;
+    /// none in the thesis's curve), in increasing angle.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub further_break_points: Vec<BreakPoint>,
+}
+
+/// A further break point of a fit file's static curve (see [`crate::aero::static_curve`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BreakPoint {
+    /// Break angle, degrees.
+    pub angle_deg: f64,
+    /// Change of the deviation's slope there, per radian.
+    pub slope_per_rad: f64,
+}
+
+impl<R> ForceSection<R> {
+    /// The section's static curve.
+    pub fn static_curve(&self) -> StaticCurve {
+        let mut curve = StaticCurve::single_break(
+            self.slope_per_rad,
+            self.stall_angle_deg.to_radians(),
+            self.post_stall_slope_per_rad,
+        );
+        for (h, b) in curve
+            .further_hinges
+            .iter_mut()
+            .zip(&self.further_break_points)
+        {
+            h.angle_rad = b.angle_deg.to_radians();
+            h.slope_per_rad = b.slope_per_rad;
+        }
+        curve
+    }
+
+    /// Sets the section's static curve (its further hinges in use become break points).
+    pub fn set_static_curve(&mut self, curve: &StaticCurve) {
+        self.slope_per_rad = curve.slope_per_rad;
+        self.stall_angle_deg = curve.stall_angle_rad.to_degrees();
+        self.post_stall_slope_per_rad = curve.post_stall_slope_per_rad;
+        self.further_break_points = curve
+            .further_hinges
+            .iter()
+            .filter(|h| h.slope_per_rad != 0.0)
+            .map(|h| BreakPoint {
+                angle_deg: h.angle_rad.to_degrees(),
+                slope_per_rad: h.slope_per_rad,
+            })
+            .collect();
+    }
 }
 
 /// The moment's r-coefficients in a fit file: `"lift"` or a parabola table.
@@ -216,11 +268,20 @@ impl FitTable {
 
     /// Checks every number: finite, and in the range the model needs.
     pub fn validate(&self) -> Result<()> {
-        if self.schema_version != SCHEMA_VERSION {
+        if !(1..=SCHEMA_VERSION).contains(&self.schema_version) {
             return Err(invalid(
                 "schema_version",
                 self.schema_version as f64,
-                &format!("this build reads schema version {SCHEMA_VERSION}"),
+                &format!("this build reads schema versions 1 to {SCHEMA_VERSION}"),
+            ));
+        }
+        let hinged = !self.lift.further_break_points.is_empty()
+            || !self.moment.further_break_points.is_empty();
+        if hinged && self.schema_version < 2 {
+            return Err(invalid(
+                "schema_version",
+                self.schema_version as f64,
+                "further_break_points need schema version 2",
             ));
         }
         validate_section("lift", &self.lift)?;
@@ -255,22 +316,19 @@ fn force_model<R>(s: &ForceSection<R>) -> ForceModel {
             lambda1: s.lambda1,
             lambda2: s.lambda2,
         },
-        static_curve: StaticCurve {
-            slope_per_rad: s.slope_per_rad,
-            stall_angle_rad: s.stall_angle_deg.to_radians(),
-            post_stall_slope_per_rad: s.post_stall_slope_per_rad,
-        },
+        static_curve: s.static_curve(),
     }
 }
 
 /// The physical range of each ONERA parameter, in the order `a0` (/rad), `alpha1` (rad), `b1`
-/// (/rad), `r10, r12, r20, r22, r30, r32`: what a fit file may hold and the bounds of the
+/// (/rad), `r10, r12, r20, r22, r30, r32`, then `alpha2, b2, alpha3, b3, alpha4, b4` of the
+/// further hinges: what a fit file may hold and the bounds of the
 /// dynamic fit. A lift slope above 20 /rad (three times thin-airfoil theory's 2π) or a
 /// post-stall deviation slope above 100 /rad is no airfoil's; `r20` must be positive (eq 3.4
 /// loses its stiffness at zero); the stall angle lies within 0.5-40 deg. The moment's static
 /// slope (the aerodynamic centre's offset from the quarter chord) may be of either sign and
 /// is bounded by [`MOMENT_SLOPE_LIMIT_PER_RAD`] instead of the first range.
-pub const PARAMETER_RANGES: [(f64, f64); 9] = [
+pub const PARAMETER_RANGES: [(f64, f64); 15] = [
     (0.01, 20.0),
     (
         0.5 * std::f64::consts::PI / 180.0,
@@ -283,6 +341,22 @@ pub const PARAMETER_RANGES: [(f64, f64); 9] = [
     (-20.0, 20.0),
     (-50.0, 50.0),
     (-50.0, 50.0),
+    // Further hinges: angles in the stall angle's range, slope changes of either sign.
+    (
+        0.5 * std::f64::consts::PI / 180.0,
+        40.0 * std::f64::consts::PI / 180.0,
+    ),
+    (-100.0, 100.0),
+    (
+        0.5 * std::f64::consts::PI / 180.0,
+        40.0 * std::f64::consts::PI / 180.0,
+    ),
+    (-100.0, 100.0),
+    (
+        0.5 * std::f64::consts::PI / 180.0,
+        40.0 * std::f64::consts::PI / 180.0,
+    ),
+    (-100.0, 100.0),
 ];
 
 /// Largest magnitude of the moment's static slope, /rad (the lift slope's range).
@@ -351,7 +425,44 @@ fn validate_section<R>(name: &str, s: &ForceSection<R>) -> Result<()> {
         r[2],
         " /rad",
         "the deviation slope b1 is not negative and of the order of the lift slope",
-    )
+    )?;
+    let further = &s.further_break_points;
+    if further.len() > crate::aero::MAX_HINGES - 1 {
+        return Err(invalid(
+            &format!("{name}.further_break_points"),
+            further.len() as f64,
+            &format!(
+                "at most {} further break points (a curve of {} hinges)",
+                crate::aero::MAX_HINGES - 1,
+                crate::aero::MAX_HINGES
+            ),
+        ));
+    }
+    let mut previous = s.stall_angle_deg;
+    for (j, b) in further.iter().enumerate() {
+        let key = format!("{name}.further_break_points[{j}]");
+        finite(&format!("{key}.angle_deg"), b.angle_deg)?;
+        finite(&format!("{key}.slope_per_rad"), b.slope_per_rad)?;
+        if b.angle_deg <= previous || b.angle_deg > r[1].1.to_degrees() {
+            return Err(invalid(
+                &format!("{key}.angle_deg"),
+                b.angle_deg,
+                &format!(
+                    "break points lie above the stall angle and the one before ({previous} deg), at most {} deg",
+                    r[1].1.to_degrees()
+                ),
+            ));
+        }
+        in_range(
+            &format!("{key}.slope_per_rad"),
+            b.slope_per_rad,
+            (-r[2].1, r[2].1),
+            " /rad",
+            "a change of the deviation's slope of the order of the lift slope",
+        )?;
+        previous = b.angle_deg;
+    }
+    Ok(())
 }
 
 fn validate_r(name: &str, p: &RParabolas) -> Result<()> {

@@ -14,8 +14,8 @@ pub mod theodorsen;
 
 pub use coefficients::{LinearCoefficients, R3Form, RParabolas, RValues};
 pub use fit_table::{
-    DataRange, FitTable, ForceSection, MomentRSpec, Provenance, CHEN1993_HARM7D1, CHEN1993_TABLE5,
-    MOMENT_SLOPE_LIMIT_PER_RAD, PARAMETER_RANGES, SCHEMA_VERSION,
+    BreakPoint, DataRange, FitTable, ForceSection, MomentRSpec, Provenance, CHEN1993_HARM7D1,
+    CHEN1993_TABLE5, MOMENT_SLOPE_LIMIT_PER_RAD, PARAMETER_RANGES, SCHEMA_VERSION,
 };
 pub use loops::LoopPoint;
 pub use motion::{
@@ -26,5 +26,5 @@ pub use onera::{
     ForceResponse, MomentR,
 };
 pub use scalar::{constant, Scalar};
-pub use static_curve::{StallDeviation, StaticCurve};
+pub use static_curve::{Hinge, StallDeviation, StaticCurve, MAX_HINGES, NO_FURTHER_HINGES};
 pub use synth::{synthesize, synthesize_into, SynthLayout, SynthSample, SynthSettings};

@@ -1,13 +1,37 @@
-//! The static force curve with a single break point and its Fourier integrals.
+//! The static force curve, a sum of hinges, and its Fourier integrals.
 //!
 //! Thesis eq 3.6 and 3.32 with the symmetric curve of Appendix D:
 //! `C(α) = a0 α - ΔC(α)`, where the stall deviation is
 //! `ΔC = b1 (α - α1)` above the stall angle `α1`, `ΔC = b1 (α + α1)` below the second stall
-//! angle `-α1`, and zero between them.
+//! angle `-α1`, and zero between them. A real post-stall polar bends more than once (the
+//! lift of a NACA 0012 drops at stall, then levels off): up to [`MAX_HINGES`] `- 1` further
+//! hinges `b_j (α - α_j)⁺` (and `b_j (α + α_j)⁻` below `-α_j`) add to the deviation. Each
+//! hinge's Fourier integrals over a sinusoidal motion have the closed form of D.6-D.8, so the
+//! deviation's harmonics stay exact (and generic over dual numbers) whatever the number of
+//! hinges. The thesis's curve is the one with no further hinge.
 
 use super::scalar::{constant, Scalar};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI};
+
+/// Most hinges a static curve has (the stall angle's and three more).
+pub const MAX_HINGES: usize = 4;
+
+/// A further break point of the static curve: the deviation gains `slope (α - angle)` above
+/// `angle` (and `slope (α + angle)` below `-angle`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Hinge<T = f64> {
+    /// Break angle `α_j`, radians.
+    pub angle_rad: T,
+    /// Change of the deviation's slope `b_j` there, per radian (0: no hinge).
+    pub slope_per_rad: T,
+}
+
+/// No further hinge: the thesis's curve.
+pub const NO_FURTHER_HINGES: [Hinge<f64>; MAX_HINGES - 1] = [Hinge {
+    angle_rad: 0.0,
+    slope_per_rad: 0.0,
+}; MAX_HINGES - 1];
 
 /// Static force curve of one coefficient (lift or moment), thesis eq 3.6, 3.32 and Appendix D.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -20,6 +44,9 @@ pub struct StaticCurve<T = f64> {
     /// Slope `b1` of the stall deviation `ΔC = b1 (α - α1)`, per radian (Table 5: 8.30 lift,
     /// 0.40 moment).
     pub post_stall_slope_per_rad: T,
+    /// Further hinges beyond the stall angle (slope 0: unused; [`NO_FURTHER_HINGES`] for the
+    /// thesis's curve).
+    pub further_hinges: [Hinge<T>; MAX_HINGES - 1],
 }
 
 /// Fourier components of the stall deviation `ΔC(α0 + αv sin φ)` in the phase `φ` of the
@@ -42,28 +69,67 @@ impl StaticCurve<f64> {
             slope_per_rad: constant(self.slope_per_rad),
             stall_angle_rad: constant(self.stall_angle_rad),
             post_stall_slope_per_rad: constant(self.post_stall_slope_per_rad),
+            further_hinges: self.further_hinges.map(|h| Hinge {
+                angle_rad: constant(h.angle_rad),
+                slope_per_rad: constant(h.slope_per_rad),
+            }),
         }
+    }
+
+    /// The thesis's curve: one break point at `±α1`.
+    pub fn single_break(
+        slope_per_rad: f64,
+        stall_angle_rad: f64,
+        post_stall_slope_per_rad: f64,
+    ) -> Self {
+        Self {
+            slope_per_rad,
+            stall_angle_rad,
+            post_stall_slope_per_rad,
+            further_hinges: NO_FURTHER_HINGES,
+        }
+    }
+
+    /// Every hinge in use as `(angle, slope)`, the stall angle's first.
+    pub fn hinges(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        std::iter::once((self.stall_angle_rad, self.post_stall_slope_per_rad)).chain(
+            self.further_hinges
+                .iter()
+                .filter(|h| h.slope_per_rad != 0.0)
+                .map(|h| (h.angle_rad, h.slope_per_rad)),
+        )
+    }
+
+    /// Number of hinges in use (1 for the thesis's curve).
+    pub fn hinge_count(&self) -> usize {
+        1 + self
+            .further_hinges
+            .iter()
+            .filter(|h| h.slope_per_rad != 0.0)
+            .count()
     }
 
     /// The stall deviation `ΔC(α)` at angle `alpha_rad`.
     pub fn deviation(&self, alpha_rad: f64) -> f64 {
-        let (a1, b1) = (self.stall_angle_rad, self.post_stall_slope_per_rad);
-        if alpha_rad > a1 {
-            b1 * (alpha_rad - a1)
-        } else if alpha_rad < -a1 {
-            b1 * (alpha_rad + a1)
-        } else {
-            0.0
-        }
+        self.hinges()
+            .map(|(a, b)| {
+                if alpha_rad > a {
+                    b * (alpha_rad - a)
+                } else if alpha_rad < -a {
+                    b * (alpha_rad + a)
+                } else {
+                    0.0
+                }
+            })
+            .sum()
     }
 
-    /// The slope `dΔC/dα` at `alpha_rad`: `b1` beyond the stall angles, 0 between them.
+    /// The slope `dΔC/dα` at `alpha_rad`: the sum of the slopes of the hinges passed.
     pub fn deviation_slope(&self, alpha_rad: f64) -> f64 {
-        if alpha_rad.abs() > self.stall_angle_rad {
-            self.post_stall_slope_per_rad
-        } else {
-            0.0
-        }
+        self.hinges()
+            .filter(|(a, _)| alpha_rad.abs() > *a)
+            .map(|(_, b)| b)
+            .sum()
     }
 
     /// The static coefficient `C(α) = a0 α - ΔC(α)` (eq 3.6).
@@ -103,8 +169,30 @@ impl<T: Scalar> StaticCurve<T> {
     /// limit (`mean = ΔC(α0)`, no oscillating part) instead of dividing by zero in eq 3.46.
     /// `alphav_rad` must be non-negative.
     pub fn deviation_harmonics(&self, alpha0_rad: T, alphav_rad: T) -> StallDeviation<T> {
-        let a1 = self.stall_angle_rad;
-        let b1_pi = self.post_stall_slope_per_rad / PI;
+        let mut d = hinge_harmonics(
+            self.stall_angle_rad,
+            self.post_stall_slope_per_rad,
+            alpha0_rad,
+            alphav_rad,
+        );
+        for h in &self.further_hinges {
+            // An unused hinge (slope exactly 0) adds nothing; a fit frees only hinges in use.
+            if h.slope_per_rad.re() != 0.0 {
+                let e = hinge_harmonics(h.angle_rad, h.slope_per_rad, alpha0_rad, alphav_rad);
+                d.mean = d.mean + e.mean;
+                d.s1 = d.s1 + e.s1;
+                d.c2 = d.c2 + e.c2;
+            }
+        }
+        d
+    }
+}
+
+/// The Fourier components of one symmetric hinge `b (α - a)⁺ + b (α + a)⁻` over the motion
+/// `α = α0 + αv sin φ` (eqs D.6-D.10 with the `cos 3φ1` reading of eq 3.43).
+fn hinge_harmonics<T: Scalar>(a1: T, b1: T, alpha0_rad: T, alphav_rad: T) -> StallDeviation<T> {
+    let b1_pi = b1 / PI;
+    {
         let (a0, av) = (alpha0_rad, alphav_rad);
         // Upper stall angle α1: the stalled arc is φ in (φ1, π - φ1).
         let p = integration_limit(a1, a0, av);
@@ -131,7 +219,8 @@ mod tests {
     fn quadrature(curve: &StaticCurve, a0: f64, av: f64) -> [f64; 3] {
         let alpha = |phi: f64| a0 + av * phi.sin();
         let mut cuts = vec![-FRAC_PI_2, FRAC_PI_2, 1.5 * PI];
-        for target in [curve.stall_angle_rad, -curve.stall_angle_rad] {
+        let kinks: Vec<f64> = curve.hinges().flat_map(|(a, _)| [a, -a]).collect();
+        for target in kinks {
             // α(φ) is monotone on [-π/2, π/2] and on [π/2, 3π/2].
             for (lo, hi) in [(-FRAC_PI_2, FRAC_PI_2), (FRAC_PI_2, 1.5 * PI)] {
                 let (fl, fh) = (alpha(lo) - target, alpha(hi) - target);
@@ -168,39 +257,44 @@ mod tests {
     #[test]
     fn closed_form_matches_quadrature() {
         // Oracle: numerical quadrature of eqs 3.38-3.40 (tolerance 1e-10, issue 2).
-        let curve = StaticCurve {
-            slope_per_rad: 6.28,
-            stall_angle_rad: 10f64.to_radians(),
-            post_stall_slope_per_rad: 8.3,
+        let one = StaticCurve::single_break(6.28, 10f64.to_radians(), 8.3);
+        // A NACA 0012-like polar: a sharp drop at 12 deg, a partial recovery at 16 deg,
+        // levelling at 22 deg (hinge slopes of both signs).
+        let mut three = StaticCurve::single_break(6.28, 12f64.to_radians(), 20.0);
+        three.further_hinges[0] = Hinge {
+            angle_rad: 16f64.to_radians(),
+            slope_per_rad: -14.0,
         };
-        let mut worst: f64 = 0.0;
-        for i in 0..=40 {
-            for j in 0..=30 {
-                // α0 from -30 to 30 deg, αv from 0.01 to 45 deg: unstalled, one stall angle,
-                // both stall angles, and fully stalled oscillations.
-                let a0 = (-30.0 + 1.5 * i as f64).to_radians();
-                let av = (0.01 + 1.5 * j as f64).to_radians();
-                let d = curve.deviation_harmonics(a0, av);
-                let q = quadrature(&curve, a0, av);
-                for (x, y) in [d.mean, d.s1, d.c2].iter().zip(q) {
-                    worst = worst.max((x - y).abs());
+        three.further_hinges[1] = Hinge {
+            angle_rad: 22f64.to_radians(),
+            slope_per_rad: -4.0,
+        };
+        for curve in [one, three] {
+            let mut worst: f64 = 0.0;
+            for i in 0..=40 {
+                for j in 0..=30 {
+                    // α0 from -30 to 30 deg, αv from 0.01 to 45 deg: unstalled, one stall angle,
+                    // both stall angles, and fully stalled oscillations.
+                    let a0 = (-30.0 + 1.5 * i as f64).to_radians();
+                    let av = (0.01 + 1.5 * j as f64).to_radians();
+                    let d = curve.deviation_harmonics(a0, av);
+                    let q = quadrature(&curve, a0, av);
+                    for (x, y) in [d.mean, d.s1, d.c2].iter().zip(q) {
+                        worst = worst.max((x - y).abs());
+                    }
                 }
             }
+            assert!(
+                worst < 1e-10,
+                "largest closed-form/quadrature gap {worst:e}"
+            );
         }
-        assert!(
-            worst < 1e-10,
-            "largest closed-form/quadrature gap {worst:e}"
-        );
     }
 
     #[test]
     fn zero_amplitude_is_the_static_limit() {
         // αv → 0: the mean tends to ΔC(α0) and the oscillating parts vanish (eq 3.32).
-        let curve = StaticCurve {
-            slope_per_rad: 6.28,
-            stall_angle_rad: 0.2,
-            post_stall_slope_per_rad: 8.3,
-        };
+        let curve = StaticCurve::single_break(6.28, 0.2, 8.3);
         for a0 in [-0.5, -0.1, 0.0, 0.15, 0.2, 0.35] {
             let d = curve.deviation_harmonics(a0, 0.0);
             assert!((d.mean - curve.deviation(a0)).abs() < 1e-14);

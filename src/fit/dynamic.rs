@@ -2,7 +2,9 @@
 //! several oscillation cases, by bounded weighted least squares (Appendix B).
 //!
 //! Parameters (order of [`PARAMETER_NAMES`]): `a0` (per rad), `alpha1` (rad inside, degrees in
-//! reports), `b1` (per rad), `r10, r12, r20, r22, r30, r32`. The residuals are
+//! reports), `b1` (per rad), `r10, r12, r20, r22, r30, r32`, then the further hinges of the
+//! static curve `alpha2, b2, alpha3, b3, alpha4, b4` (angles as `alpha1`; a hinge of slope 0
+//! is not in use and stays fixed). The residuals are
 //! `w_j (model_j - data_j)` for the five harmonics `j` of every case, plus, for regularised
 //! parameters, `sqrt(λ) (p - p_prior) / scale`. The Jacobian is exact: the model is
 //! evaluated with a dual number seeded in each free parameter (forward mode, one pass per
@@ -20,10 +22,37 @@ use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
 use serde::Serialize;
 
+/// Number of fit parameters: the thesis's nine and two per further hinge.
+pub const PARAMETERS: usize = 9 + 2 * (crate::aero::MAX_HINGES - 1);
+
 /// Names of the fit parameters, in the order of the parameter vector.
-pub const PARAMETER_NAMES: [&str; 9] = [
-    "a0", "alpha1", "b1", "r10", "r12", "r20", "r22", "r30", "r32",
+pub const PARAMETER_NAMES: [&str; PARAMETERS] = [
+    "a0", "alpha1", "b1", "r10", "r12", "r20", "r22", "r30", "r32", "alpha2", "b2", "alpha3", "b3",
+    "alpha4", "b4",
 ];
+
+/// Whether parameter `i` is an angle (radians inside, degrees in reports).
+pub fn is_angle(i: usize) -> bool {
+    i == 1 || (i >= 9 && (i - 9) % 2 == 0)
+}
+
+/// Index of the angle parameter of hinge `j` (0: the stall angle `alpha1`).
+pub fn hinge_angle_index(j: usize) -> usize {
+    if j == 0 {
+        1
+    } else {
+        9 + 2 * (j - 1)
+    }
+}
+
+/// Index of the slope parameter of hinge `j` (0: `b1`).
+pub fn hinge_slope_index(j: usize) -> usize {
+    if j == 0 {
+        2
+    } else {
+        10 + 2 * (j - 1)
+    }
+}
 
 /// Index of a parameter by name.
 pub fn parameter_index(name: &str) -> Option<usize> {
@@ -42,9 +71,9 @@ pub struct DynamicFitSettings {
     pub regularization: Vec<(usize, f64)>,
     /// Lower bounds of the nine parameters (the physical ranges of a fit file,
     /// [`crate::aero::PARAMETER_RANGES`], by default).
-    pub lower: [f64; 9],
+    pub lower: [f64; PARAMETERS],
     /// Upper bounds of the nine parameters.
-    pub upper: [f64; 9],
+    pub upper: [f64; PARAMETERS],
     /// Number of starts: the prior, then seeded random perturbations of it (8).
     pub starts: usize,
     /// Seed of the perturbed starts.
@@ -116,8 +145,9 @@ impl DynamicFitSettings {
 }
 
 /// The parameters of one coefficient as a vector in the order of [`PARAMETER_NAMES`].
-pub fn parameter_vector(curve: &StaticCurve, r: &RParabolas) -> [f64; 9] {
-    [
+pub fn parameter_vector(curve: &StaticCurve, r: &RParabolas) -> [f64; PARAMETERS] {
+    let mut v = [0.0; PARAMETERS];
+    v[..9].copy_from_slice(&[
         curve.slope_per_rad,
         curve.stall_angle_rad,
         curve.post_stall_slope_per_rad,
@@ -127,7 +157,25 @@ pub fn parameter_vector(curve: &StaticCurve, r: &RParabolas) -> [f64; 9] {
         r.r22,
         r.r30,
         r.r32,
-    ]
+    ]);
+    for (j, h) in curve.further_hinges.iter().enumerate() {
+        v[hinge_angle_index(j + 1)] = h.angle_rad;
+        v[hinge_slope_index(j + 1)] = h.slope_per_rad;
+    }
+    v
+}
+
+/// The static curve of a parameter vector.
+pub fn curve_of_vector<T: Scalar>(p: &[T; PARAMETERS]) -> StaticCurve<T> {
+    StaticCurve {
+        slope_per_rad: p[0],
+        stall_angle_rad: p[1],
+        post_stall_slope_per_rad: p[2],
+        further_hinges: std::array::from_fn(|j| crate::aero::Hinge {
+            angle_rad: p[hinge_angle_index(j + 1)],
+            slope_per_rad: p[hinge_slope_index(j + 1)],
+        }),
+    }
 }
 
 /// The least-squares problem: cases, fixed linear coefficients and the parameter layout.
@@ -135,7 +183,7 @@ pub struct DynamicFitProblem<'a> {
     cases: &'a [FitCase],
     linear: LinearCoefficients,
     r3_form: R3Form,
-    prior: [f64; 9],
+    prior: [f64; PARAMETERS],
     settings: &'a DynamicFitSettings,
 }
 
@@ -145,7 +193,7 @@ impl<'a> DynamicFitProblem<'a> {
         cases: &'a [FitCase],
         linear: LinearCoefficients,
         r3_form: R3Form,
-        prior: [f64; 9],
+        prior: [f64; PARAMETERS],
         settings: &'a DynamicFitSettings,
     ) -> Self {
         Self {
@@ -162,8 +210,8 @@ impl<'a> DynamicFitProblem<'a> {
         5 * self.cases.len()
     }
 
-    fn full<T: Scalar>(&self, free_values: &[T]) -> [T; 9] {
-        let mut p: [T; 9] = self.prior.map(T::from);
+    fn full<T: Scalar>(&self, free_values: &[T]) -> [T; PARAMETERS] {
+        let mut p: [T; PARAMETERS] = self.prior.map(T::from);
         for (k, &i) in self.settings.free.iter().enumerate() {
             p[i] = free_values[k];
         }
@@ -171,7 +219,7 @@ impl<'a> DynamicFitProblem<'a> {
     }
 
     /// The model's harmonics for every case at the full parameter vector `p`.
-    pub fn model_harmonics<T: Scalar>(&self, p: &[T; 9]) -> Vec<HarmonicSet<T>> {
+    pub fn model_harmonics<T: Scalar>(&self, p: &[T; PARAMETERS]) -> Vec<HarmonicSet<T>> {
         let linear = LinearCoefficients {
             s1: T::from(self.linear.s1),
             s2: T::from(self.linear.s2),
@@ -181,11 +229,7 @@ impl<'a> DynamicFitProblem<'a> {
         };
         let model = ForceModel {
             linear,
-            static_curve: StaticCurve {
-                slope_per_rad: p[0],
-                stall_angle_rad: p[1],
-                post_stall_slope_per_rad: p[2],
-            },
+            static_curve: curve_of_vector(p),
         };
         let r = RParabolas {
             r3_form: self.r3_form,
@@ -303,7 +347,8 @@ pub struct CaseResidual {
 pub struct DynamicFit {
     /// `cl` or `cm`.
     pub coefficient: crate::signal::Coefficient,
-    /// All nine parameters (fixed ones at their prior values).
+    /// The parameters: the thesis's nine, then the further hinges in use (fixed ones at their
+    /// prior values).
     pub parameters: Vec<FittedParameter>,
     /// Correlation matrix of the free parameters (order of `settings.free`).
     pub correlation: Vec<Vec<f64>>,
@@ -321,8 +366,8 @@ pub struct DynamicFit {
     pub iterations: u64,
     /// Starts tried, and how many reached the best cost (within 1e-9 relative).
     pub starts: (usize, usize),
-    /// The fitted parameter vector (radians for `alpha1`).
-    pub vector: [f64; 9],
+    /// The fitted parameter vector (radians for the angles).
+    pub vector: [f64; PARAMETERS],
 }
 
 /// The verdict on one coefficient's fit, with its reasons.
@@ -403,7 +448,7 @@ pub fn fit_dynamic(
     cases: &[FitCase],
     linear: LinearCoefficients,
     r3_form: R3Form,
-    prior: [f64; 9],
+    prior: [f64; PARAMETERS],
     settings: &DynamicFitSettings,
 ) -> Result<DynamicFit> {
     settings.validate()?;
@@ -558,10 +603,18 @@ pub fn fit_dynamic(
                 .collect()
         })
         .collect();
-    let parameters = (0..9)
+    // The thesis's nine, then the further hinges in use (free, or of non-zero slope).
+    let in_use = |i: usize| {
+        i < 9 || settings.free.contains(&i) || {
+            let j = 1 + (i - 9) / 2;
+            full[hinge_slope_index(j)] != 0.0
+        }
+    };
+    let parameters = (0..PARAMETERS)
+        .filter(|&i| in_use(i))
         .map(|i| {
             let k = settings.free.iter().position(|&f| f == i);
-            let deg = if i == 1 { 1f64.to_degrees() } else { 1.0 };
+            let deg = if is_angle(i) { 1f64.to_degrees() } else { 1.0 };
             let value = full[i] * deg;
             let se = k.map_or(f64::NAN, |k| cov[k][k].max(0.0).sqrt() * deg);
             let rel = se / value.abs();

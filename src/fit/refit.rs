@@ -76,14 +76,10 @@ pub fn data_range(cases: &[FitCase]) -> Option<crate::aero::DataRange> {
 }
 
 fn curve_of<R>(s: &crate::aero::ForceSection<R>) -> StaticCurve {
-    StaticCurve {
-        slope_per_rad: s.slope_per_rad,
-        stall_angle_rad: s.stall_angle_deg.to_radians(),
-        post_stall_slope_per_rad: s.post_stall_slope_per_rad,
-    }
+    s.static_curve()
 }
 
-fn r_from(v: &[f64; 9], form: R3Form) -> RParabolas {
+fn r_from(v: &[f64; super::dynamic::PARAMETERS], form: R3Form) -> RParabolas {
     RParabolas {
         r3_form: form,
         r10: v[3],
@@ -235,9 +231,9 @@ pub fn refit(
             prior_v,
             &lift_settings,
         )?;
-        table.lift.slope_per_rad = f.vector[0];
-        table.lift.stall_angle_deg = f.vector[1].to_degrees();
-        table.lift.post_stall_slope_per_rad = f.vector[2];
+        table
+            .lift
+            .set_static_curve(&super::dynamic::curve_of_vector(&f.vector));
         table.lift.r_parabolas = r_from(&f.vector, table.lift.r_parabolas.r3_form);
         Some(f)
     };

@@ -257,11 +257,7 @@ pub fn fit_static_curve(
         Err(_) => [f64::NAN; 3],
     };
     Ok(StaticFit {
-        curve: StaticCurve {
-            slope_per_rad: a0,
-            stall_angle_rad: alpha1,
-            post_stall_slope_per_rad: b1,
-        },
+        curve: StaticCurve::single_break(a0, alpha1, b1),
         standard_errors,
         rms_residual: (ssr / n as f64).sqrt(),
         points: n,
@@ -279,11 +275,7 @@ mod tests {
     fn recovers_a_synthetic_polar() {
         // Points from the Table 5 lift curve (a0 6.28, α1 10°, b1 8.3) from -5° to 20°, with
         // noise 0.01: the fit returns the curve within a few standard errors.
-        let truth = StaticCurve {
-            slope_per_rad: 6.28,
-            stall_angle_rad: 10f64.to_radians(),
-            post_stall_slope_per_rad: 8.3,
-        };
+        let truth = StaticCurve::single_break(6.28, 10f64.to_radians(), 8.3);
         let mut rng = rand::rngs::StdRng::seed_from_u64(5);
         let noise = Normal::new(0.0, 0.01).unwrap();
         let alpha: Vec<f64> = (0..=100)
