@@ -179,9 +179,9 @@ impl<T: Scalar> StaticCurve<T> {
             // An unused hinge (slope exactly 0) adds nothing; a fit frees only hinges in use.
             if h.slope_per_rad.re() != 0.0 {
                 let e = hinge_harmonics(h.angle_rad, h.slope_per_rad, alpha0_rad, alphav_rad);
-                d.mean = d.mean + e.mean;
-                d.s1 = d.s1 + e.s1;
-                d.c2 = d.c2 + e.c2;
+                d.mean += e.mean;
+                d.s1 += e.s1;
+                d.c2 += e.c2;
             }
         }
         d
