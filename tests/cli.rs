@@ -474,7 +474,7 @@ fn pipeline_runs_on_the_bundled_loops_and_keeps_an_earlier_report() {
     let speed: f64 = hbm.split_whitespace().nth(3).unwrap().parse().unwrap();
     assert!((speed - 21.70).abs() < 0.05, "{hbm}");
     // Progress goes to stderr, stage by stage.
-    assert!(stderr(&o).contains("[7/7]"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("[8/8]"), "{}", stderr(&o));
     assert!(dir
         .path()
         .join("report/figures/fit_loop_case_6.svg")

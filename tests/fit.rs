@@ -366,3 +366,60 @@ fn static_fit_of_the_quasi_static_frame() {
     assert!((5.0..7.5).contains(&f.curve.slope_per_rad), "{f:?}");
     assert!(f.curve.post_stall_slope_per_rad > 0.0);
 }
+
+#[test]
+fn a_three_hinge_static_curve_is_found_and_recovered() {
+    // Harmonics made by the Table 5 model with a NACA 0012-like post-stall curve (a drop at
+    // 10 deg, a partial recovery at 15 deg, levelling at 19 deg) on the 20-case design: the
+    // BIC chooses three hinges and the fit returns the break angles to 0.05 deg and the slopes
+    // to 1 % (noise-free data, the truth in the model class).
+    use stallfit::aero::{Hinge, StaticCurve};
+    use stallfit::fit::dynamic::HingeCount;
+    use stallfit::fit::hinges::fit_with_hinges;
+    let (mut m, _) = table5();
+    let mut curve = StaticCurve::single_break(6.28, 10f64.to_radians(), 12.0);
+    curve.further_hinges[0] = Hinge {
+        angle_rad: 15f64.to_radians(),
+        slope_per_rad: -7.0,
+    };
+    curve.further_hinges[1] = Hinge {
+        angle_rad: 19f64.to_radians(),
+        slope_per_rad: -3.0,
+    };
+    m.lift.static_curve = curve;
+    let cases: Vec<FitCase> = design20()
+        .iter()
+        .enumerate()
+        .map(|(i, &(a0, av, k))| {
+            let (a0, av) = (a0.to_radians(), av.to_radians());
+            FitCase {
+                label: format!("{}", i + 1),
+                coefficient: stallfit::signal::Coefficient::Cl,
+                alpha0_rad: a0,
+                alphav_rad: av,
+                reduced_frequency: k,
+                harmonics: m.lift.pitch_response_own_r(&m.lift_r, a0, av, k).total,
+                line: i as u64 + 2,
+                loop_floor: None,
+                loop_range: None,
+                flow: Default::default(),
+            }
+        })
+        .collect();
+    // The prior: the thesis's one-hinge Table 5 curve.
+    let (_, prior) = table5();
+    let settings = DynamicFitSettings {
+        hinges: HingeCount::Select { max: 4 },
+        starts: 8,
+        ..Default::default()
+    };
+    let (fit, trials) =
+        fit_with_hinges(&cases, m.lift.linear, R3Form::Absolute, prior, &settings).unwrap();
+    let found = stallfit::fit::dynamic::curve_of_vector(&fit.vector);
+    assert_eq!(found.hinge_count(), 3, "{trials:?}");
+    let want = [(10.0, 12.0), (15.0, -7.0), (19.0, -3.0)];
+    for ((a, b), (wa, wb)) in found.hinges().zip(want) {
+        assert!((a.to_degrees() - wa).abs() < 0.05, "{:?}", found);
+        assert!((b - wb).abs() < 0.01 * wb.abs(), "{:?}", found);
+    }
+}

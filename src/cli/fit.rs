@@ -4,7 +4,7 @@ use super::io::*;
 use anyhow::{Context, Result};
 use clap::Args;
 use stallfit::fit::cases::read_fit_cases;
-use stallfit::fit::dynamic::{parameter_index, DynamicFitSettings, PARAMETER_NAMES};
+use stallfit::fit::dynamic::{parameter_index, DynamicFitSettings, HingeCount, PARAMETER_NAMES};
 use stallfit::fit::refit::{refit, InputFile};
 use stallfit::fit::static_fit::read_polar;
 use stallfit::report::{self, check_file_target, write_atomically};
@@ -36,6 +36,10 @@ pub struct FitArgs {
     /// Regularise toward the prior: NAME=LAMBDA pairs, comma-separated (e.g. r12=1,r22=1).
     #[arg(long, value_delimiter = ',')]
     pub regularize: Vec<String>,
+    /// Hinges of the lift's static curve when it is fitted: auto (1 to 4, by BIC), prior (as
+    /// many as the prior's) or a count.
+    #[arg(long, default_value = "auto", value_parser = parse_hinges)]
+    pub hinges: HingeCount,
     /// Number of starts.
     #[arg(long, default_value_t = 8)]
     pub starts: usize,
@@ -54,6 +58,27 @@ pub struct FitArgs {
     /// Format of the summary printed on standard output.
     #[arg(long, value_enum, default_value = "csv")]
     pub format: Format,
+}
+
+/// Parses `--hinges`: `prior` (the prior's count), `auto` (1 to 4 by BIC) or a count.
+pub fn parse_hinges(s: &str) -> Result<HingeCount, String> {
+    match s.trim() {
+        "prior" => Ok(HingeCount::Prior),
+        "auto" => Ok(HingeCount::Select {
+            max: stallfit::aero::MAX_HINGES,
+        }),
+        n => n
+            .parse::<usize>()
+            .ok()
+            .filter(|n| (1..=stallfit::aero::MAX_HINGES).contains(n))
+            .map(HingeCount::Fixed)
+            .ok_or_else(|| {
+                format!(
+                    "`{n}`: expected prior, auto or a count from 1 to {}",
+                    stallfit::aero::MAX_HINGES
+                )
+            }),
+    }
 }
 
 /// The parameter indices of a `--free` list.
@@ -79,6 +104,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         prior,
         weights,
         regularize,
+        hinges,
         starts,
         seed,
         name,
@@ -115,6 +141,7 @@ pub fn run(args: FitArgs) -> Result<()> {
     let mut settings = DynamicFitSettings {
         starts,
         seed,
+        hinges,
         ..Default::default()
     };
     settings.free = parse_free(&free)?;

@@ -24,6 +24,9 @@ pub struct PipelineArgs {
     /// The report folder.
     #[arg(long)]
     pub out_dir: PathBuf,
+    /// Hinges of the lift's static curve when it is fitted (as `fit --hinges`).
+    #[arg(long, default_value = "auto", value_parser = super::fit::parse_hinges)]
+    pub hinges: stallfit::fit::dynamic::HingeCount,
     /// Replace an existing report folder.
     #[arg(long)]
     pub force: bool,
@@ -37,6 +40,7 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         wing,
         prior,
         out_dir,
+        hinges,
         force,
     } = args;
     use stallfit::pipeline::{run, BundledLoops, PipelineSettings};
@@ -46,6 +50,7 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         polar,
         ..PipelineSettings::default()
     };
+    settings.fit.hinges = hinges;
     // With no manifest, the loops built into the binary (unpacked while the run lasts).
     let bundled = if loops.is_empty() {
         let b = BundledLoops::unpack()?;
@@ -68,7 +73,7 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         settings.prior_source = p.display().to_string();
         settings.other_inputs.push(p.clone());
     }
-    let bar = super::progress::Progress::new(7, "pipeline stages");
+    let bar = super::progress::Progress::new(8, "pipeline stages");
     let mut progress = |what: &str| bar.stage(what);
     let report = run(&loops, &settings, &out_dir, force, &mut progress);
     bar.finish();

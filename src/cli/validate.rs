@@ -37,6 +37,9 @@ pub struct ValidateArgs {
         default_value = "alpha1,b1,r10,r12,r20,r22,r30,r32"
     )]
     pub free: Vec<String>,
+    /// Hinges of the lift's static curve (as `fit --hinges`).
+    #[arg(long, default_value = "auto", value_parser = super::fit::parse_hinges)]
+    pub hinges: stallfit::fit::dynamic::HingeCount,
     /// Static stall angle the regimes are judged by, degrees (the prior's lift stall angle
     /// when omitted).
     #[arg(long)]
@@ -82,6 +85,7 @@ pub fn run(args: ValidateArgs) -> Result<()> {
     let polar = args.polar.as_deref().map(read_polar).transpose()?;
     let settings = DynamicFitSettings {
         free: super::fit::parse_free(&args.free)?,
+        hinges: args.hinges,
         ..Default::default()
     };
     let v = validate(

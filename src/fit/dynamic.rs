@@ -80,6 +80,24 @@ pub struct DynamicFitSettings {
     pub seed: u64,
     /// Iteration limit of each start (200).
     pub max_iters: u64,
+    /// How many hinges the lift's static curve gets when its static curve is fitted (see
+    /// [`super::hinges`]; 1 to 4 by BIC by default); the moment keeps the lift's break
+    /// angles.
+    pub hinges: HingeCount,
+}
+
+/// The number of hinges of a fitted static curve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HingeCount {
+    /// As many as the prior's curve has (the thesis's: one).
+    Prior,
+    /// Exactly this many (1 to [`crate::aero::MAX_HINGES`]).
+    Fixed(usize),
+    /// The count from 1 to `max` with the lowest Bayesian information criterion.
+    Select {
+        /// Largest count tried.
+        max: usize,
+    },
 }
 
 impl Default for DynamicFitSettings {
@@ -94,6 +112,9 @@ impl Default for DynamicFitSettings {
             starts: 8,
             seed: 1,
             max_iters: 200,
+            hinges: HingeCount::Select {
+                max: crate::aero::MAX_HINGES,
+            },
         }
     }
 }
@@ -105,7 +126,7 @@ impl DynamicFitSettings {
             return Err(invalid("free", 0.0, "at least one parameter must be free"));
         }
         for &i in &self.free {
-            if i >= 9 {
+            if i >= PARAMETERS {
                 return Err(invalid("free", i as f64, "parameter index out of range"));
             }
         }

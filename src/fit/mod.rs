@@ -3,6 +3,7 @@
 
 pub mod cases;
 pub mod dynamic;
+pub mod hinges;
 pub mod lm;
 pub mod refit;
 pub mod static_fit;

@@ -44,6 +44,9 @@ pub struct Refit {
     pub lift: Option<DynamicFit>,
     /// Dynamic fit of the moment, when the harmonics have cm rows.
     pub moment: Option<DynamicFit>,
+    /// The hinge counts tried for the lift's static curve, with their BIC (empty when the
+    /// count was not chosen: the prior's, or a static curve held).
+    pub lift_hinges: Vec<super::hinges::HingeTrial>,
 }
 
 /// The span of the cases' conditions (Mach and Reynolds numbers only where every case has
@@ -220,17 +223,19 @@ pub fn refit(
     if static_lift.is_some() && !settings.free.iter().any(|&i| i < 3) {
         lift_settings.free.retain(|&i| i >= 3);
     }
+    let mut lift_hinges = Vec::new();
     let lift = if cl_cases.is_empty() {
         None
     } else {
         let prior_v = parameter_vector(&curve_of(&table.lift), &table.lift.r_parabolas);
-        let f = fit_dynamic(
+        let (f, trials) = super::hinges::fit_with_hinges(
             &cl_cases,
             prior.model().lift.linear,
             table.lift.r_parabolas.r3_form,
             prior_v,
             &lift_settings,
         )?;
+        lift_hinges = trials;
         table
             .lift
             .set_static_curve(&super::dynamic::curve_of_vector(&f.vector));
@@ -246,11 +251,32 @@ pub fn refit(
             MomentRSpec::Lift => table.lift.r_parabolas,
             MomentRSpec::Own(p) => p,
         };
-        let prior_v = parameter_vector(&curve_of(&table.moment), &r_start);
+        // The moment's curve breaks where the lift's does: its further hinges take the lift's
+        // angles (held) with slopes of their own (fitted with its curve).
+        let mut moment_curve = curve_of(&table.moment);
+        let lift_curve = curve_of(&table.lift);
+        for (m, l) in moment_curve
+            .further_hinges
+            .iter_mut()
+            .zip(&lift_curve.further_hinges)
+        {
+            m.angle_rad = l.angle_rad;
+            if l.slope_per_rad == 0.0 {
+                m.slope_per_rad = 0.0;
+            } else if m.slope_per_rad == 0.0 {
+                m.slope_per_rad = -moment_curve.post_stall_slope_per_rad.abs().max(0.01) / 3.0;
+            }
+        }
+        let prior_v = parameter_vector(&moment_curve, &r_start);
         let mut ms = settings.clone();
-        ms.free.retain(|&i| i != 1);
+        ms.free.retain(|&i| i != 1 && i < 9);
+        if ms.free.contains(&2) {
+            for j in 1..lift_curve.hinge_count() {
+                ms.free.push(super::dynamic::hinge_slope_index(j));
+            }
+        }
         if static_moment.is_some() && !settings.free.iter().any(|&i| i == 0 || i == 2) {
-            ms.free.retain(|&i| i >= 3);
+            ms.free.retain(|&i| (3..9).contains(&i));
         }
         // The moment's slope may be of either sign and small.
         ms.lower[0] = -20.0;
@@ -261,8 +287,9 @@ pub fn refit(
             prior_v,
             &ms,
         )?;
-        table.moment.slope_per_rad = f.vector[0];
-        table.moment.post_stall_slope_per_rad = f.vector[2];
+        table
+            .moment
+            .set_static_curve(&super::dynamic::curve_of_vector(&f.vector));
         table.moment.r_parabolas = MomentRSpec::Own(r_from(&f.vector, r_start.r3_form));
         Some(f)
     };
@@ -326,6 +353,36 @@ pub fn refit(
     if let Some(f) = &lift {
         details.insert("lift".into(), fit_details(f, &lift_settings).into());
     }
+    if !lift_hinges.is_empty() {
+        let mut t = toml::Table::new();
+        t.insert(
+            "criterion".into(),
+            "BIC = n ln(SSR/n) + p ln n on the harmonic residuals".into(),
+        );
+        t.insert(
+            "chosen".into(),
+            (table.lift.further_break_points.len() as i64 + 1).into(),
+        );
+        t.insert(
+            "tried".into(),
+            lift_hinges
+                .iter()
+                .map(|h| {
+                    let mut e = toml::Table::new();
+                    e.insert("hinges".into(), (h.hinges as i64).into());
+                    if let Some(b) = h.bic {
+                        e.insert("bic".into(), b.into());
+                    }
+                    if h.rms.is_finite() {
+                        e.insert("rms".into(), h.rms.into());
+                    }
+                    toml::Value::from(e)
+                })
+                .collect::<Vec<_>>()
+                .into(),
+        );
+        details.insert("lift_hinges".into(), t.into());
+    }
     if let Some(f) = &moment {
         details.insert("moment".into(), fit_details(f, settings).into());
     }
@@ -341,6 +398,15 @@ pub fn refit(
         details: Some(details),
         data_range: data_range(cases),
     };
+    // Version 2 only for a curve that needs it: a fit without further break points reads
+    // the same in every build.
+    table.schema_version = if table.lift.further_break_points.is_empty()
+        && table.moment.further_break_points.is_empty()
+    {
+        1
+    } else {
+        2
+    };
     table.validate()?;
     Ok(Refit {
         table,
@@ -348,5 +414,6 @@ pub fn refit(
         static_moment,
         lift,
         moment,
+        lift_hinges,
     })
 }

@@ -1,0 +1,184 @@
+//! How many hinges the fitted static curve needs: the lift's curve fitted with 1 to N
+//! hinges, the count chosen by the Bayesian information criterion on the harmonic residuals,
+//! `BIC = n ln(SSR / n) + p ln n` (`n` harmonics, `p` free parameters, SSR the weighted sum of
+//! squared residuals; Schwarz 1978). A count whose fitted hinges are out of order (a lowest
+//! hinge with a negative slope, or break angles that coincide) is not a curve and is skipped.
+
+use super::cases::FitCase;
+use super::dynamic::{
+    fit_dynamic, hinge_angle_index, hinge_slope_index, DynamicFit, DynamicFitProblem,
+    DynamicFitSettings, HingeCount, PARAMETERS,
+};
+use crate::aero::{LinearCoefficients, R3Form, MAX_HINGES};
+use crate::error::{invalid, Result};
+
+/// Spacing of the start angles of added hinges above the previous one, degrees.
+pub const HINGE_START_SPACING_DEG: f64 = 4.0;
+
+/// One count tried: the count, its BIC, and the fit's rms residual.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct HingeTrial {
+    /// Number of hinges.
+    pub hinges: usize,
+    /// Bayesian information criterion (lower is better), `None` when the count was skipped.
+    pub bic: Option<f64>,
+    /// rms of the weighted harmonic residuals.
+    pub rms: f64,
+}
+
+/// The start vector for a curve of `hinges` hinges from the prior's: hinges the prior lacks
+/// start [`HINGE_START_SPACING_DEG`] above the one before, with a third of `b1` taken back
+/// (the lift levels off after stall); hinges beyond the count are dropped.
+fn start_with(prior: &[f64; PARAMETERS], hinges: usize) -> [f64; PARAMETERS] {
+    let mut v = *prior;
+    for j in 1..MAX_HINGES {
+        let (a, b) = (hinge_angle_index(j), hinge_slope_index(j));
+        if j >= hinges {
+            v[a] = 0.0;
+            v[b] = 0.0;
+        } else if v[b] == 0.0 {
+            let before = v[hinge_angle_index(j - 1)];
+            v[a] = (before + HINGE_START_SPACING_DEG.to_radians()).min(38f64.to_radians());
+            v[b] = -v[2].abs().max(1.0) / 3.0;
+        }
+    }
+    v
+}
+
+/// Sorts the hinges of a fitted vector by angle; `false` when they make no curve (the lowest
+/// slope negative, or two angles within 0.1 deg).
+fn in_order(v: &mut [f64; PARAMETERS], hinges: usize) -> bool {
+    let mut h: Vec<(f64, f64)> = (0..hinges)
+        .map(|j| (v[hinge_angle_index(j)], v[hinge_slope_index(j)]))
+        .collect();
+    h.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (j, (a, b)) in h.iter().enumerate() {
+        v[hinge_angle_index(j)] = *a;
+        v[hinge_slope_index(j)] = *b;
+    }
+    h[0].1 >= 0.0 && h.windows(2).all(|w| w[1].0 - w[0].0 > 0.1f64.to_radians())
+}
+
+/// The fit with its "before" figures at the real `prior` (the fit started from a vector with
+/// added hinges).
+fn measured_from(
+    mut fit: DynamicFit,
+    cases: &[FitCase],
+    linear: LinearCoefficients,
+    r3_form: R3Form,
+    prior: &[f64; PARAMETERS],
+    settings: &DynamicFitSettings,
+) -> DynamicFit {
+    let problem = DynamicFitProblem::new(cases, linear, r3_form, *prior, settings);
+    let before = problem.model_harmonics(prior);
+    let w = settings.harmonic_weights;
+    let mut ssr = 0.0;
+    for ((c, m), r) in cases.iter().zip(&before).zip(&mut fit.residuals) {
+        r.before = *m - c.harmonics;
+        for (j, (a, b)) in m.to_array().iter().zip(c.harmonics.to_array()).enumerate() {
+            ssr += ((a - b) * w[j]).powi(2);
+        }
+    }
+    fit.rms_before = (ssr / (5 * cases.len()) as f64).sqrt();
+    fit
+}
+
+/// Fits one coefficient's parameters with the hinge count `settings.hinges` asks for, when its
+/// static curve is free (`alpha1` or `b1` among the free parameters; else as
+/// [`fit_dynamic`]). Returns the chosen fit and the counts tried.
+pub fn fit_with_hinges(
+    cases: &[FitCase],
+    linear: LinearCoefficients,
+    r3_form: R3Form,
+    prior: [f64; PARAMETERS],
+    settings: &DynamicFitSettings,
+) -> Result<(DynamicFit, Vec<HingeTrial>)> {
+    let curve_free = settings.free.iter().any(|&i| i == 1 || i == 2);
+    let counts: Vec<usize> = match settings.hinges {
+        _ if !curve_free => Vec::new(),
+        HingeCount::Prior => Vec::new(),
+        HingeCount::Fixed(n) => {
+            if !(1..=MAX_HINGES).contains(&n) {
+                return Err(invalid(
+                    "hinges",
+                    n as f64,
+                    &format!("a static curve has 1 to {MAX_HINGES} hinges"),
+                ));
+            }
+            vec![n]
+        }
+        HingeCount::Select { max } => {
+            if !(1..=MAX_HINGES).contains(&max) {
+                return Err(invalid(
+                    "hinges",
+                    max as f64,
+                    &format!("a static curve has 1 to {MAX_HINGES} hinges"),
+                ));
+            }
+            (1..=max).collect()
+        }
+    };
+    if counts.is_empty() {
+        return Ok((
+            fit_dynamic(cases, linear, r3_form, prior, settings)?,
+            Vec::new(),
+        ));
+    }
+    let mut trials = Vec::new();
+    let mut best: Option<(f64, DynamicFit)> = None;
+    let mut last_error = None;
+    for &h in &counts {
+        let start = start_with(&prior, h);
+        let mut s = settings.clone();
+        s.free.retain(|&i| i < 9);
+        for j in 1..h {
+            s.free.push(hinge_angle_index(j));
+            s.free.push(hinge_slope_index(j));
+        }
+        let fit = match fit_dynamic(cases, linear, r3_form, start, &s) {
+            Ok(f) => f,
+            Err(e) => {
+                trials.push(HingeTrial {
+                    hinges: h,
+                    bic: None,
+                    rms: f64::NAN,
+                });
+                last_error = Some(e);
+                continue;
+            }
+        };
+        let mut v = fit.vector;
+        let ordered = in_order(&mut v, h);
+        // Hinges that crossed over are put in order and the fit restated from there (it
+        // converges at once), so that names, values and standard errors stay together.
+        let fit = if ordered && v != fit.vector {
+            fit_dynamic(cases, linear, r3_form, v, &s)?
+        } else {
+            fit
+        };
+        let fit = measured_from(fit, cases, linear, r3_form, &prior, &s);
+        let n = (5 * cases.len()) as f64;
+        let ssr = fit.rms_after.powi(2) * n;
+        let bic = (ordered && ssr > 0.0).then(|| n * (ssr / n).ln() + s.free.len() as f64 * n.ln());
+        trials.push(HingeTrial {
+            hinges: h,
+            bic,
+            rms: fit.rms_after,
+        });
+        if let Some(b) = bic {
+            if best.as_ref().is_none_or(|(bb, _)| b < *bb) {
+                best = Some((b, fit));
+            }
+        }
+    }
+    match best {
+        Some((_, f)) => Ok((f, trials)),
+        None => Err(last_error.unwrap_or_else(|| {
+            invalid(
+                "hinges",
+                counts.len() as f64,
+                "no hinge count gave an ordered static curve",
+            )
+        })),
+    }
+}
