@@ -87,7 +87,33 @@ fn every_command_line_of_the_readme_runs_on_the_bundled_data() {
         bin_dir.display(),
         std::env::var("PATH").unwrap_or_default()
     );
+    let shared = root.join("../shared/data");
     for c in &commands {
+        // Lines on the shared databases run from the checkout's folder, when they are there.
+        if c.contains("../shared/") || c.contains("glasgow.csv") {
+            if !shared.is_dir() {
+                eprintln!("SKIPPED {c}: ../shared/data is not present");
+                continue;
+            }
+            let line = c
+                .replacen("cargo run --release -- ", "stallfit ", 1)
+                .replace(
+                    "../shared/",
+                    &format!("{}/", root.join("../shared").display()),
+                );
+            let o = Command::new("sh")
+                .args(["-c", &line])
+                .current_dir(dir.path())
+                .env("PATH", &path)
+                .output()
+                .unwrap();
+            assert!(
+                o.status.success(),
+                "README command failed: {c}\n{}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+            continue;
+        }
         let line = if let Some(rest) = c.strip_prefix("cargo run --release -- ") {
             format!("stallfit {rest}")
         } else if let Some(name) = c.strip_prefix("cargo run --release --example ") {

@@ -151,7 +151,10 @@ pub fn fit_with_hinges(
         let ordered = in_order(&mut v, h);
         // Hinges that crossed over are put in order and the fit restated from there (it
         // converges at once), so that names, values and standard errors stay together.
-        let moved = v.iter().zip(&fit.vector).any(|(a, b)| a.to_bits() != b.to_bits());
+        let moved = v
+            .iter()
+            .zip(&fit.vector)
+            .any(|(a, b)| a.to_bits() != b.to_bits());
         let fit = if ordered && moved {
             fit_dynamic(cases, linear, r3_form, v, &s)?
         } else {
