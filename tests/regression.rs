@@ -1119,8 +1119,8 @@ fn a_fit_input_with_coefficients_the_fit_has_no_section_for_says_so() {
 #[test]
 fn the_pipeline_states_the_fit_verdict_with_its_reasons() {
     // The fit's verdict per coefficient is printed on stderr and at the top of index.md, and
-    // each parameter it names as not identified is one the fit summary marks free and not
-    // identified (relative standard error above 0.5).
+    // each parameter it names as not identified (or on a bound) is one the fit summary marks
+    // free and not identified (relative standard error above 0.5, or on a bound).
     let dir = tempfile::tempdir().unwrap();
     let o = stallfit(&["pipeline", "--out-dir", "r"], dir.path());
     assert!(o.status.success(), "{}", stderr(&o));
@@ -1140,9 +1140,199 @@ fn the_pipeline_states_the_fit_verdict_with_its_reasons() {
         let c: Vec<&str> = line.split(',').collect();
         let named = top.lines().any(|l| {
             l.starts_with(&format!("- {}: ", c[col("coefficient")]))
-                && l.contains(&format!("{} not identified", c[col("parameter")]))
+                && (l.contains(&format!("{} not identified", c[col("parameter")]))
+                    || l.contains(&format!("{} on a bound", c[col("parameter")])))
         });
         let flagged = c[col("free")] == "true" && c[col("identified")] == "false";
         assert_eq!(named, flagged, "{line}");
     }
+}
+
+// --- Trustworthy refits -------------------------------------------------------------------
+
+/// A static polar of the Table 5 lift curve (a0 6.28 /rad, α1 10 deg, b1 8.3 /rad; Table 5),
+/// noise-free, at the given angles (deg).
+fn table5_polar(angles: impl Iterator<Item = f64>) -> String {
+    let mut s = String::from("alpha_deg,cl\n");
+    for d in angles {
+        let a = d.to_radians();
+        let dev = if d > 10.0 {
+            8.3 * (a - 10f64.to_radians())
+        } else if d < -10.0 {
+            8.3 * (a + 10f64.to_radians())
+        } else {
+            0.0
+        };
+        s += &format!("{d},{}\n", 6.28 * a - dev);
+    }
+    s
+}
+
+#[test]
+fn fit_and_pipeline_hold_a_polars_static_curve_alike() {
+    // Issue: `fit --static` refitted alpha1 and b1 (the default --free holds them) while
+    // `pipeline --static` held the polar's curve. One rule now: held unless
+    // --static-curve refitted. Both must give the polar's own curve (Table 5's, to 0.05 deg
+    // and 1 %).
+    let dir = tempfile::tempdir().unwrap();
+    copy_bundled_loops(dir.path());
+    std::fs::write(
+        dir.path().join("polar.csv"),
+        table5_polar((-8..=24).map(|i| i as f64)),
+    )
+    .unwrap();
+    let o = stallfit(
+        &[
+            "pipeline",
+            "cases.csv",
+            "--static",
+            "polar.csv",
+            "--out-dir",
+            "rep",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = stallfit(
+        &[
+            "fit",
+            "--harmonics",
+            "rep/harmonics.csv",
+            "--static",
+            "polar.csv",
+            "--out",
+            "f.toml",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    for file in ["rep/fit.toml", "f.toml"] {
+        let t: toml::Table = std::fs::read_to_string(dir.path().join(file))
+            .unwrap()
+            .parse()
+            .unwrap();
+        let lift = &t["lift"];
+        let a1 = lift["stall_angle_deg"].as_float().unwrap();
+        let b1 = lift["post_stall_slope_per_rad"].as_float().unwrap();
+        let a0 = lift["slope_per_rad"].as_float().unwrap();
+        assert!((a1 - 10.0).abs() < 0.05, "{file}: alpha1 {a1}");
+        assert!((b1 - 8.3).abs() < 0.083, "{file}: b1 {b1}");
+        assert!((a0 - 6.28).abs() < 0.0628, "{file}: a0 {a0}");
+    }
+}
+
+#[test]
+fn a_polar_of_post_stall_angles_only_is_refused_with_its_range() {
+    // Issue: a polar covering only post-stall angles gave a0 = 54 /rad and a flutter report.
+    let dir = tempfile::tempdir().unwrap();
+    copy_bundled_loops(dir.path());
+    std::fs::write(
+        dir.path().join("polar.csv"),
+        table5_polar((12..=30).map(|i| i as f64)),
+    )
+    .unwrap();
+    let o = stallfit(
+        &[
+            "pipeline",
+            "cases.csv",
+            "--static",
+            "polar.csv",
+            "--out-dir",
+            "rep",
+        ],
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(
+        e.contains("polar.csv") && e.contains("12.0 to 30.0 deg") && e.contains("missing"),
+        "{e}"
+    );
+    assert!(!dir.path().join("rep").exists());
+}
+
+#[test]
+fn zero_harmonic_weights_are_refused() {
+    // Issue: zero weights reported every parameter identified with standard error 0.
+    let dir = tempfile::tempdir().unwrap();
+    let h = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/chen1993/table7_experimental.csv");
+    let o = stallfit(
+        &[
+            "fit",
+            "--harmonics",
+            h.to_str().unwrap(),
+            "--weights",
+            "1,1,1,0,0",
+            "--out",
+            "f.toml",
+        ],
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("weights.s2"), "{}", stderr(&o));
+    assert!(!dir.path().join("f.toml").exists());
+}
+
+#[test]
+fn a_parameter_on_a_bound_is_never_reported_identified() {
+    // Issue: the moment's r12, r22, r32 sat exactly on their bounds (-20, -20, -50) with the
+    // McAlister frames and a polar, and some fits reported such parameters as identified.
+    let mc = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/mcalister1982");
+    if !mc.is_dir() {
+        eprintln!(
+            "SKIPPED: ../shared/data/mcalister1982 is not present; the bound check did not run"
+        );
+        return;
+    }
+    let mc = std::fs::canonicalize(mc).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let mut manifest = String::from("case,file,alpha0_deg,alphav_deg,k\n");
+    for (frame, av, k) in [(8019, 9.9, 0.104), (8021, 10.0, 0.151), (8023, 9.9, 0.253)] {
+        for c in ["cl", "cm"] {
+            manifest += &format!(
+                "{frame},{},10,{av},{k}\n",
+                mc.join(format!("frame_{frame}_{c}_phase.csv")).display()
+            );
+        }
+    }
+    std::fs::write(dir.path().join("mc.csv"), manifest).unwrap();
+    let polar = mc.join("frame_13205_cl_alpha.csv");
+    let o = stallfit(
+        &[
+            "pipeline",
+            "mc.csv",
+            "--static",
+            polar.to_str().unwrap(),
+            "--out-dir",
+            "rep",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary = std::fs::read_to_string(dir.path().join("rep/fit_summary.csv")).unwrap();
+    let mut lines = summary.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    let bounds = stallfit::aero::PARAMETER_RANGES;
+    let mut on_bound = 0;
+    for l in lines {
+        let c: Vec<&str> = l.split(',').collect();
+        let Some(i) = stallfit::fit::dynamic::parameter_index(c[col("parameter")]) else {
+            continue;
+        };
+        if c[col("free")] != "true" || i == 0 || i == 1 {
+            continue;
+        }
+        let v: f64 = c[col("value")].parse().unwrap();
+        let (lo, hi) = bounds[i];
+        if (v - lo).abs() < 1e-6 * (hi - lo) || (v - hi).abs() < 1e-6 * (hi - lo) {
+            on_bound += 1;
+            assert_eq!(c[col("identified")], "false", "{l}");
+            assert_eq!(c[col("status")], "at a bound", "{l}");
+        }
+    }
+    assert!(
+        on_bound > 0,
+        "the frames still drive some parameter to a bound: {summary}"
+    );
 }

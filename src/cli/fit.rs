@@ -19,6 +19,10 @@ pub struct FitArgs {
     /// Static polar CSV (alpha_deg with cl and/or cm) for the static curve.
     #[arg(long = "static")]
     pub polar: Option<PathBuf>,
+    /// With --static: hold the polar's static curve (held) or refit it from the loops
+    /// starting there (refitted).
+    #[arg(long, value_enum, default_value = "held")]
+    pub static_curve: super::io::StaticCurveArg,
     /// Free parameters, comma-separated subset of a0,alpha1,b1,r10,r12,r20,r22,r30,r32.
     #[arg(
         long,
@@ -31,7 +35,7 @@ pub struct FitArgs {
     #[arg(long)]
     pub prior: Option<PathBuf>,
     /// Weights of the harmonics c0,s1,c1,s2,c2.
-    #[arg(long, value_delimiter = ',', num_args = 1..=5, allow_hyphen_values = true)]
+    #[arg(long, value_delimiter = ',', num_args = 1..=5)]
     pub weights: Option<Vec<f64>>,
     /// Regularise toward the prior: NAME=LAMBDA pairs, comma-separated (e.g. r12=1,r22=1).
     #[arg(long, value_delimiter = ',')]
@@ -100,6 +104,7 @@ pub fn run(args: FitArgs) -> Result<()> {
     let FitArgs {
         harmonics,
         polar,
+        static_curve,
         free,
         prior,
         weights,
@@ -142,6 +147,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         starts,
         seed,
         hinges,
+        polar_curve: static_curve.rule(),
         ..Default::default()
     };
     settings.free = parse_free(&free)?;

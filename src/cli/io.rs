@@ -55,6 +55,23 @@ impl WingAndFit {
     }
 }
 
+/// `--static-curve`: what a refit does with a polar's static curve.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum StaticCurveArg {
+    Held,
+    Refitted,
+}
+
+impl StaticCurveArg {
+    /// The library's rule.
+    pub fn rule(self) -> stallfit::fit::dynamic::PolarCurve {
+        match self {
+            StaticCurveArg::Held => stallfit::fit::dynamic::PolarCurve::Held,
+            StaticCurveArg::Refitted => stallfit::fit::dynamic::PolarCurve::Refitted,
+        }
+    }
+}
+
 #[derive(Clone, Copy, ValueEnum)]
 pub enum RModeArg {
     Frozen,

@@ -15,6 +15,10 @@ pub struct PipelineArgs {
     /// Static polar (CSV with alpha_deg and cl/cm) for the static curve.
     #[arg(long = "static")]
     pub polar: Option<PathBuf>,
+    /// With --static: hold the polar's static curve (held) or refit it from the loops
+    /// starting there (refitted).
+    #[arg(long, value_enum, default_value = "held")]
+    pub static_curve: super::io::StaticCurveArg,
     /// Wing file (TOML); the thesis wing of Table 4 when omitted.
     #[arg(long)]
     pub wing: Option<PathBuf>,
@@ -37,6 +41,7 @@ pub fn run(args: PipelineArgs) -> Result<()> {
     let PipelineArgs {
         loops,
         polar,
+        static_curve,
         wing,
         prior,
         out_dir,
@@ -51,6 +56,7 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         ..PipelineSettings::default()
     };
     settings.fit.hinges = hinges;
+    settings.fit.polar_curve = static_curve.rule();
     // With no manifest, the loops built into the binary (unpacked while the run lasts).
     let bundled = if loops.is_empty() {
         let b = BundledLoops::unpack()?;

@@ -27,6 +27,10 @@ pub struct ValidateArgs {
     /// Static polar for the static curve (as `fit --static`).
     #[arg(long = "static")]
     pub polar: Option<PathBuf>,
+    /// With --static: hold the polar's static curve (held) or refit it from the loops
+    /// starting there (refitted).
+    #[arg(long, value_enum, default_value = "held")]
+    pub static_curve: super::io::StaticCurveArg,
     /// Prior fit file (Table 5 set when omitted).
     #[arg(long)]
     pub prior: Option<PathBuf>,
@@ -86,6 +90,7 @@ pub fn run(args: ValidateArgs) -> Result<()> {
     let settings = DynamicFitSettings {
         free: super::fit::parse_free(&args.free)?,
         hinges: args.hinges,
+        polar_curve: args.static_curve.rule(),
         ..Default::default()
     };
     let v = validate(

@@ -84,6 +84,19 @@ pub struct DynamicFitSettings {
     /// [`super::hinges`]; 1 to 4 by BIC by default); the moment keeps the lift's break
     /// angles.
     pub hinges: HingeCount,
+    /// What a refit does with the static curve a polar gave (see [`PolarCurve`]).
+    pub polar_curve: PolarCurve,
+}
+
+/// What a refit with a static polar does with the curve the polar gave.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PolarCurve {
+    /// Held: the loops fit the r-parabolas only (the default, as the thesis does).
+    #[default]
+    Held,
+    /// Refitted: the loops refit the static-curve parameters that are free, starting from
+    /// the polar's curve.
+    Refitted,
 }
 
 /// The number of hinges of a fitted static curve.
@@ -115,6 +128,7 @@ impl Default for DynamicFitSettings {
             hinges: HingeCount::Select {
                 max: crate::aero::MAX_HINGES,
             },
+            polar_curve: PolarCurve::Held,
         }
     }
 }
@@ -160,6 +174,15 @@ impl DynamicFitSettings {
         }
         if self.starts == 0 {
             return Err(invalid("starts", 0.0, "at least one start"));
+        }
+        for (j, w) in self.harmonic_weights.iter().enumerate() {
+            if !(w.is_finite() && *w > 0.0) {
+                return Err(invalid(
+                    &format!("weights.{}", ["c0", "s1", "c1", "s2", "c2"][j]),
+                    *w,
+                    "a harmonic's weight must be positive (a zero weight leaves the fit blind to it and reports every parameter as determined with no error)",
+                ));
+            }
         }
         Ok(())
     }
@@ -348,8 +371,38 @@ pub struct FittedParameter {
     /// `standard_error / |value|`.
     pub relative_standard_error: f64,
     /// False when the data leave the parameter poorly determined (relative standard error
-    /// above 0.5): treat its value as a guess, fix it, or regularise it.
+    /// above 0.5) or it ended on a bound: treat its value as a guess, fix it, or regularise
+    /// it.
     pub identified: bool,
+    /// What the data say of it.
+    pub status: ParameterStatus,
+}
+
+/// What a fit's data say of one parameter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ParameterStatus {
+    /// Not free: held at its prior value.
+    Fixed,
+    /// Free and determined (relative standard error at most 0.5).
+    Identified,
+    /// Free but the data leave it undetermined (relative standard error above 0.5, or none).
+    PoorlyDetermined,
+    /// Free and ended on a bound of its range: the data push it out of the physical range,
+    /// so its value says nothing of the airfoil.
+    AtBound,
+}
+
+impl ParameterStatus {
+    /// `fixed`, `identified`, `poorly determined` or `at a bound`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ParameterStatus::Fixed => "fixed",
+            ParameterStatus::Identified => "identified",
+            ParameterStatus::PoorlyDetermined => "poorly determined",
+            ParameterStatus::AtBound => "at a bound",
+        }
+    }
 }
 
 /// The residual of one case before and after the fit.
@@ -440,11 +493,15 @@ impl DynamicFit {
             .parameters
             .iter()
             .filter(|p| p.free && !p.identified)
-            .map(|p| {
-                format!(
+            .map(|p| match p.status {
+                ParameterStatus::AtBound => format!(
+                    "{} on a bound of its range ({:.4}): the data push it out of the physical range",
+                    p.name, p.value
+                ),
+                _ => format!(
                     "{} not identified (relative standard error {:.2})",
                     p.name, p.relative_standard_error
-                )
+                ),
             })
             .collect();
         let (tried, best) = self.starts;
@@ -639,13 +696,24 @@ pub fn fit_dynamic(
             let value = full[i] * deg;
             let se = k.map_or(f64::NAN, |k| cov[k][k].max(0.0).sqrt() * deg);
             let rel = se / value.abs();
+            // On a bound: within a millionth of the range's width.
+            let width = (settings.upper[i] - settings.lower[i]).abs().max(1e-12);
+            let on_bound = (full[i] - settings.lower[i]).abs() <= 1e-6 * width
+                || (full[i] - settings.upper[i]).abs() <= 1e-6 * width;
+            let status = match k {
+                None => ParameterStatus::Fixed,
+                Some(_) if on_bound => ParameterStatus::AtBound,
+                Some(_) if rel.is_finite() && rel <= 0.5 => ParameterStatus::Identified,
+                Some(_) => ParameterStatus::PoorlyDetermined,
+            };
             FittedParameter {
                 name: PARAMETER_NAMES[i].to_string(),
                 value,
                 free: k.is_some(),
                 standard_error: se,
                 relative_standard_error: rel,
-                identified: k.is_none() || (rel.is_finite() && rel <= 0.5),
+                identified: matches!(status, ParameterStatus::Fixed | ParameterStatus::Identified),
+                status,
             }
         })
         .collect();

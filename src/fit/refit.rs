@@ -108,6 +108,7 @@ fn fit_details(f: &DynamicFit, settings: &DynamicFitSettings) -> toml::Table {
                 p.relative_standard_error.into(),
             );
             e.insert("identified".into(), p.identified.into());
+            e.insert("status".into(), p.status.name().into());
         }
         params.insert(p.name.clone(), e.into());
     }
@@ -182,6 +183,7 @@ pub fn refit(
         };
         if let Some(cl) = col("cl") {
             let f = fit_static_curve(&polar.alpha_rad, cl, None, Some(0.01))?;
+            super::static_fit::check_lift_polar(polar, &f)?;
             table.lift.slope_per_rad = f.curve.slope_per_rad;
             table.lift.stall_angle_deg = f.curve.stall_angle_rad.to_degrees();
             table.lift.post_stall_slope_per_rad = f.curve.post_stall_slope_per_rad;
@@ -220,8 +222,11 @@ pub fn refit(
         });
     }
     let mut lift_settings = settings.clone();
-    if static_lift.is_some() && !settings.free.iter().any(|&i| i < 3) {
-        lift_settings.free.retain(|&i| i >= 3);
+    // One rule for every caller: a polar's static curve is held unless the settings ask for
+    // it to be refitted.
+    let held = settings.polar_curve == super::dynamic::PolarCurve::Held;
+    if static_lift.is_some() && held {
+        lift_settings.free.retain(|&i| (3..9).contains(&i));
     }
     let mut lift_hinges = Vec::new();
     let lift = if cl_cases.is_empty() {
@@ -275,7 +280,7 @@ pub fn refit(
                 ms.free.push(super::dynamic::hinge_slope_index(j));
             }
         }
-        if static_moment.is_some() && !settings.free.iter().any(|&i| i == 0 || i == 2) {
+        if static_moment.is_some() && held {
             ms.free.retain(|&i| (3..9).contains(&i));
         }
         // The moment's slope may be of either sign and small.

@@ -432,11 +432,9 @@ pub fn run(
         }
         None => None,
     };
-    // With a polar the static curve is the polar's; the loops fit the r-parabolas.
-    let mut fit_settings = settings.fit.clone();
-    if polar.is_some() {
-        fit_settings.free.retain(|&i| i >= 3);
-    }
+    // With a polar the static curve is the polar's unless the settings ask for it refitted
+    // (the rule lives in `refit`, the same for `stallfit fit`).
+    let fit_settings = settings.fit.clone();
     let fitted = refit(
         &settings.prior,
         &cases,

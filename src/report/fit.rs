@@ -3,7 +3,8 @@
 use super::output::{Cell, Table};
 use crate::fit::refit::Refit;
 
-/// `coefficient,parameter,value,standard_error,relative_standard_error,free,identified`,
+/// `coefficient,parameter,value,standard_error,relative_standard_error,free,identified,status`
+/// (status: fixed, identified, poorly determined, at a bound),
 /// then the rms residuals before and after and the stopping reason as rows with parameter
 /// `rms_before`, `rms_after`, `condition_number`.
 pub fn fit_summary_table(r: &Refit) -> Table {
@@ -15,6 +16,7 @@ pub fn fit_summary_table(r: &Refit) -> Table {
         "relative_standard_error",
         "free",
         "identified",
+        "status",
     ]);
     for f in [&r.lift, &r.moment].into_iter().flatten() {
         for p in &f.parameters {
@@ -34,6 +36,7 @@ pub fn fit_summary_table(r: &Refit) -> Table {
                 },
                 p.free.to_string().into(),
                 p.identified.to_string().into(),
+                p.status.name().into(),
             ]);
         }
         for (name, v) in [
@@ -45,6 +48,7 @@ pub fn fit_summary_table(r: &Refit) -> Table {
                 f.coefficient.name().into(),
                 name.into(),
                 v.into(),
+                Cell::Empty,
                 Cell::Empty,
                 Cell::Empty,
                 Cell::Empty,
