@@ -71,6 +71,12 @@ pub enum Error {
         /// Why it is refused.
         reason: String,
     },
+    /// A fit failed and what was asked would build on it.
+    #[error("the fit failed ({reasons}); its flutter analyses were not run (give --accept-poor-fit to run them on it anyway)")]
+    FitFailed {
+        /// Why, per coefficient.
+        reasons: String,
+    },
     /// The output file exists and overwriting was not allowed.
     #[error("{} exists; pass --force to overwrite it", path.display())]
     WouldOverwrite {

@@ -1308,7 +1308,34 @@ fn a_parameter_on_a_bound_is_never_reported_identified() {
         ],
         dir.path(),
     );
+    // The frames determine none of the r's with the polar's curve held: the fit fails, and
+    // the pipeline stops before flutter unless told to go on, then says so in the report.
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("the fit failed") && stderr(&o).contains("--accept-poor-fit"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!dir.path().join("rep").exists());
+    let o = stallfit(
+        &[
+            "pipeline",
+            "mc.csv",
+            "--static",
+            polar.to_str().unwrap(),
+            "--out-dir",
+            "rep",
+            "--accept-poor-fit",
+        ],
+        dir.path(),
+    );
     assert!(o.status.success(), "{}", stderr(&o));
+    let index = std::fs::read_to_string(dir.path().join("rep/index.md")).unwrap();
+    assert_eq!(
+        index.matches("come from a failed fit").count(),
+        2,
+        "{index}"
+    );
     let summary = std::fs::read_to_string(dir.path().join("rep/fit_summary.csv")).unwrap();
     let mut lines = summary.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();

@@ -31,6 +31,10 @@ pub struct PipelineArgs {
     /// Hinges of the lift's static curve when it is fitted (as `fit --hinges`).
     #[arg(long, default_value = "auto", value_parser = super::fit::parse_hinges)]
     pub hinges: stallfit::fit::dynamic::HingeCount,
+    /// Run the flutter analyses even on a fit whose verdict is failed (every flutter result
+    /// then says it comes from a failed fit).
+    #[arg(long)]
+    pub accept_poor_fit: bool,
     /// Replace an existing report folder.
     #[arg(long)]
     pub force: bool,
@@ -46,6 +50,7 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         prior,
         out_dir,
         hinges,
+        accept_poor_fit,
         force,
     } = args;
     use stallfit::pipeline::{run, BundledLoops, PipelineSettings};
@@ -56,6 +61,7 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         ..PipelineSettings::default()
     };
     settings.fit.hinges = hinges;
+    settings.accept_failed_fit = accept_poor_fit;
     settings.fit.polar_curve = static_curve.rule();
     // With no manifest, the loops built into the binary (unpacked while the run lasts).
     let bundled = if loops.is_empty() {
@@ -136,6 +142,9 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         for line in stallfit::report::validation::summary_lines(v) {
             outln!("  {line}");
         }
+    }
+    if let Some(why) = &report.failed_fit {
+        eprintln!("warning: every flutter result below comes from a failed fit ({why})");
     }
     for n in &report.extrapolation {
         eprintln!("outside the fitted data: {n}");

@@ -475,8 +475,9 @@ impl FitVerdict {
 }
 
 impl DynamicFit {
-    /// The verdict: `failed` when the residual is not finite or the fit ended worse than its
-    /// prior; `poorly determined` when a free parameter is not identified (relative standard
+    /// The verdict: `failed` when the residual is not finite, the fit ended worse than its
+    /// prior, or the data determine none of its free parameters (every one poorly determined
+    /// or on a bound: its values say nothing of the airfoil); `poorly determined` when a free parameter is not identified (relative standard
     /// error above 0.5, or none) or fewer than half of the starts reached the best cost (a
     /// multimodal cost); else `good`.
     pub fn verdict(&self) -> FitVerdict {
@@ -504,6 +505,14 @@ impl DynamicFit {
                 ),
             })
             .collect();
+        let free: Vec<&FittedParameter> = self.parameters.iter().filter(|p| p.free).collect();
+        if !free.is_empty() && free.iter().all(|p| !p.identified) {
+            reasons.insert(
+                0,
+                "the data determine none of its free parameters".to_string(),
+            );
+            return FitVerdict::Failed(reasons);
+        }
         let (tried, best) = self.starts;
         if 2 * best < tried {
             reasons.push(format!(

@@ -67,11 +67,16 @@ pub(super) fn index_markdown(
     s += "\nMeasured and fitted loops: ";
     s += &figure_links(files, "figures/fit_loop_case_");
     s += "; harmonics fitted against measured: [fit_residuals.svg](figures/fit_residuals.svg).\n";
+    let warning = r.failed_fit.as_ref().map(|why| {
+        format!("**These results come from a failed fit** ({why}); they were computed because the run accepted it.\n\n")
+    });
     s += "\n## Linear flutter\n\n";
+    s += warning.as_deref().unwrap_or("");
     s += &report::tables::table1_table(&r.linear, settings.wing.is_chen1993())
         .render(OutputFormat::Md);
     s += "\nU-g diagram: [ug_spanwise.svg](figures/ug_spanwise.svg).\n";
     s += "\n## Stall flutter with the fitted model\n\n";
+    s += warning.as_deref().unwrap_or("");
     s += &format!(
         "Flutter boundary at {} deg amplitude, per solution family (torsion-dominated, and the bending type near 3 Hz that deep stall makes possible; [boundary.csv](boundary.csv)):\n\n",
         settings.boundary_amplitude_deg

@@ -135,6 +135,9 @@ pub struct PipelineSettings {
     /// unpacked to a temporary folder ([`BundledLoops::folder`]) are
     /// `data/synthetic/NAME (built in)`.
     pub relabel: Option<(PathBuf, String)>,
+    /// Run the flutter analyses on a fit whose verdict is `failed` (they then say so);
+    /// without it the pipeline stops after the fit.
+    pub accept_failed_fit: bool,
 }
 
 impl Default for PipelineSettings {
@@ -153,6 +156,7 @@ impl Default for PipelineSettings {
             boundary_amplitude_deg: 1.0,
             other_inputs: Vec::new(),
             relabel: None,
+            accept_failed_fit: false,
         }
     }
 }
@@ -177,6 +181,9 @@ pub struct PipelineReport {
     pub validation: Option<crate::fit::validate::Validation>,
     /// What could not be computed, in words (a branch or boundary point not found).
     pub notes: Vec<String>,
+    /// Why the fit failed, when it did and its flutter analyses were run anyway (every
+    /// flutter result of the report then comes from a failed fit).
+    pub failed_fit: Option<String>,
     /// Flutter results that lie outside the conditions the fit's data span (Mach number,
     /// reduced frequency), in words.
     pub extrapolation: Vec<String>,
@@ -443,6 +450,23 @@ pub fn run(
         &settings.fit_name,
         &inputs,
     )?;
+    // A failed fit goes no further unless accepted: flutter numbers from it would be numbers
+    // nobody should believe.
+    let failed: Vec<String> = [&fitted.lift, &fitted.moment]
+        .into_iter()
+        .flatten()
+        .filter_map(|f| match f.verdict() {
+            crate::fit::dynamic::FitVerdict::Failed(r) => {
+                Some(format!("{}: {}", f.coefficient, r.join("; ")))
+            }
+            _ => None,
+        })
+        .collect();
+    if !failed.is_empty() && !settings.accept_failed_fit {
+        return Err(Error::FitFailed {
+            reasons: failed.join("; "),
+        });
+    }
     let model = fitted.table.model();
     let prior_model = settings.prior.model();
     stage.write("fit.toml", fitted.table.to_toml_string().as_bytes())?;
@@ -614,6 +638,7 @@ pub fn run(
         bending_boundary,
         validation,
         notes,
+        failed_fit: (!failed.is_empty()).then(|| failed.join("; ")),
         extrapolation,
         files: Vec::new(),
         stale_staging_removed: Vec::new(),
