@@ -246,11 +246,25 @@ fn the_traced_mcalister_frames_run_through_and_the_report_shows_the_fit() {
     }
     std::fs::write(&manifest, text).unwrap();
     let out = dir.path().join("report");
-    let settings = PipelineSettings {
+    let mut settings = PipelineSettings {
         polar: Some(data.join("frame_13205_cl_alpha.csv")),
         ..PipelineSettings::default()
     };
+    // With the polar's curve held, the three frames determine none of the r's (issue
+    // "Trustworthy refits": all twelve unidentified, some on their bounds): the fit fails and
+    // the pipeline stops before flutter unless the failed fit is accepted.
+    let e = run(
+        std::slice::from_ref(&manifest),
+        &settings,
+        &out,
+        false,
+        &mut no_progress,
+    )
+    .unwrap_err();
+    assert!(matches!(e, stallfit::Error::FitFailed { .. }), "{e}");
+    settings.accept_failed_fit = true;
     let report = run(&[manifest], &settings, &out, false, &mut no_progress).unwrap();
+    assert!(report.failed_fit.is_some());
     let lift = report.refit.lift.as_ref().unwrap();
     // The fit does not make the lift harmonics worse than the published set does (the
     // thesis's own fit to these frames; README of the data: 0.05-0.09 from Table 7).
