@@ -88,7 +88,11 @@ fn noise_free_round_trips_recover_the_parameters() {
         ] {
             start[i] *= f;
         }
-        let settings = DynamicFitSettings::default();
+        // Plain least squares: the round trip tests the optimiser, not a prior.
+        let settings = DynamicFitSettings {
+            prior: None,
+            ..Default::default()
+        };
         let fit = fit_dynamic(&cases, m.lift.linear, R3Form::Absolute, start, &settings).unwrap();
         for i in 1..9 {
             assert!(
@@ -254,7 +258,10 @@ fn fitting_table7_reduces_the_residual_and_flags_the_unidentifiable() {
 fn the_shipped_refit_is_what_the_command_makes() {
     // fits/naca0012-chen1993-refit.toml was written by
     //   stallfit fit --harmonics data/chen1993/table7_experimental.csv \
-    //     --regularize r12=0.01,r22=0.01,r30=0.01 --out fits/naca0012-chen1993-refit.toml
+    //     --regularize r12=0.01,r22=0.01,r30=0.01 --prior-width none --hinges prior \
+    //     --out fits/naca0012-chen1993-refit.toml
+    // (plain regularised least squares with the thesis's one-hinge curve, as it was made
+    // before the Gaussian prior and the hinge choice became the defaults).
     let shipped = FitTable::from_toml_str(
         include_str!("../fits/naca0012-chen1993-refit.toml"),
         Path::new("refit"),
@@ -262,6 +269,8 @@ fn the_shipped_refit_is_what_the_command_makes() {
     .unwrap();
     let settings = DynamicFitSettings {
         regularization: vec![(4, 0.01), (6, 0.01), (7, 0.01)],
+        prior: None,
+        hinges: stallfit::fit::dynamic::HingeCount::Prior,
         ..Default::default()
     };
     let bytes = include_bytes!("../data/chen1993/table7_experimental.csv");
@@ -411,6 +420,7 @@ fn a_three_hinge_static_curve_is_found_and_recovered() {
     let settings = DynamicFitSettings {
         hinges: HingeCount::Select { max: 4 },
         starts: 8,
+        prior: None,
         ..Default::default()
     };
     let (fit, trials) =

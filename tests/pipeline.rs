@@ -33,10 +33,14 @@ fn bundled_loops_give_back_the_published_fit_and_its_flutter_boundary() {
     // boundary of the published set (computed here directly) within 1 %.
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("report");
-    let settings = PipelineSettings {
+    // The prior is perturbed on purpose, to see the data move the fit. The Gaussian prior (on
+    // by default) would hold the parameters these six cases leave undetermined at the
+    // perturbed values, which is its job; this test of recovery from the data turns it off.
+    let mut settings = PipelineSettings {
         prior: perturbed_prior(),
         ..PipelineSettings::default()
     };
+    settings.fit.prior = None;
     let report = run(
         &[bundled_manifest()],
         &settings,

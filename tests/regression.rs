@@ -550,8 +550,20 @@ fn a_static_divergence_is_labelled_so_not_called_a_limit_cycle() {
     let Some(m) = mcalister_manifest(dir.path()) else {
         return;
     };
+    // The fit of the defect's report: plain least squares with the thesis's one-hinge curve
+    // (the defaults since, a Gaussian prior and a hinge choice, give another fit whose bending
+    // family at 0 deg has no static divergence to label).
     let o = stallfit(
-        &["pipeline", m.to_str().unwrap(), "--out-dir", "rep"],
+        &[
+            "pipeline",
+            m.to_str().unwrap(),
+            "--out-dir",
+            "rep",
+            "--prior-width",
+            "none",
+            "--hinges",
+            "prior",
+        ],
         dir.path(),
     );
     assert!(o.status.success(), "{}", stderr(&o));
@@ -1297,6 +1309,9 @@ fn a_parameter_on_a_bound_is_never_reported_identified() {
     }
     std::fs::write(dir.path().join("mc.csv"), manifest).unwrap();
     let polar = mc.join("frame_13205_cl_alpha.csv");
+    // Plain least squares (--prior-width none) lets the undetermined r's wander to their
+    // bounds, as in the issue; with the default Gaussian prior they stay near the prior
+    // (checked at the end).
     let o = stallfit(
         &[
             "pipeline",
@@ -1305,6 +1320,8 @@ fn a_parameter_on_a_bound_is_never_reported_identified() {
             polar.to_str().unwrap(),
             "--out-dir",
             "rep",
+            "--prior-width",
+            "none",
         ],
         dir.path(),
     );
@@ -1326,6 +1343,8 @@ fn a_parameter_on_a_bound_is_never_reported_identified() {
             "--out-dir",
             "rep",
             "--accept-poor-fit",
+            "--prior-width",
+            "none",
         ],
         dir.path(),
     );
@@ -1362,4 +1381,20 @@ fn a_parameter_on_a_bound_is_never_reported_identified() {
         on_bound > 0,
         "the frames still drive some parameter to a bound: {summary}"
     );
+    // With the default Gaussian prior no parameter ends on a bound.
+    let o = stallfit(
+        &[
+            "pipeline",
+            "mc.csv",
+            "--static",
+            polar.to_str().unwrap(),
+            "--out-dir",
+            "rep2",
+            "--accept-poor-fit",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary = std::fs::read_to_string(dir.path().join("rep2/fit_summary.csv")).unwrap();
+    assert!(!summary.contains("at a bound"), "{summary}");
 }

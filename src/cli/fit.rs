@@ -44,6 +44,10 @@ pub struct FitArgs {
     /// many as the prior's) or a count.
     #[arg(long, default_value = "auto", value_parser = parse_hinges)]
     pub hinges: HingeCount,
+    /// Gaussian prior on every free parameter around the prior fit file's value: its relative
+    /// width (1 by default), or none.
+    #[arg(long, default_value = "1", value_parser = parse_prior_width)]
+    pub prior_width: PriorWidth,
     /// Number of starts.
     #[arg(long, default_value_t = 8)]
     pub starts: usize,
@@ -85,6 +89,28 @@ pub fn parse_hinges(s: &str) -> Result<HingeCount, String> {
     }
 }
 
+/// `--prior-width`: the Gaussian prior of the fit, or none.
+#[derive(Clone, Copy)]
+pub struct PriorWidth(pub Option<stallfit::fit::dynamic::GaussianPrior>);
+
+/// Parses `--prior-width`: `none` (no Gaussian prior) or the prior's relative width.
+pub fn parse_prior_width(s: &str) -> Result<PriorWidth, String> {
+    if s.trim() == "none" {
+        return Ok(PriorWidth(None));
+    }
+    let w: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}`: expected none or a positive relative width"))?;
+    if !(w.is_finite() && w > 0.0) {
+        return Err(format!("`{s}`: the width must be positive"));
+    }
+    Ok(PriorWidth(Some(stallfit::fit::dynamic::GaussianPrior {
+        relative_width: w,
+        ..Default::default()
+    })))
+}
+
 /// The parameter indices of a `--free` list.
 pub fn parse_free(free: &[String]) -> Result<Vec<usize>> {
     free.iter()
@@ -110,6 +136,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         weights,
         regularize,
         hinges,
+        prior_width,
         starts,
         seed,
         name,
@@ -147,6 +174,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         starts,
         seed,
         hinges,
+        prior: prior_width.0,
         polar_curve: static_curve.rule(),
         ..Default::default()
     };

@@ -31,6 +31,9 @@ pub struct PipelineArgs {
     /// Hinges of the lift's static curve when it is fitted (as `fit --hinges`).
     #[arg(long, default_value = "auto", value_parser = super::fit::parse_hinges)]
     pub hinges: stallfit::fit::dynamic::HingeCount,
+    /// Gaussian prior's relative width, or none (as `fit --prior-width`).
+    #[arg(long, default_value = "1", value_parser = super::fit::parse_prior_width)]
+    pub prior_width: super::fit::PriorWidth,
     /// Run the flutter analyses even on a fit whose verdict is failed (every flutter result
     /// then says it comes from a failed fit).
     #[arg(long)]
@@ -50,6 +53,7 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         prior,
         out_dir,
         hinges,
+        prior_width,
         accept_poor_fit,
         force,
     } = args;
@@ -61,6 +65,7 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         ..PipelineSettings::default()
     };
     settings.fit.hinges = hinges;
+    settings.fit.prior = prior_width.0;
     settings.accept_failed_fit = accept_poor_fit;
     settings.fit.polar_curve = static_curve.rule();
     // With no manifest, the loops built into the binary (unpacked while the run lasts).

@@ -44,6 +44,9 @@ pub struct ValidateArgs {
     /// Hinges of the lift's static curve (as `fit --hinges`).
     #[arg(long, default_value = "auto", value_parser = super::fit::parse_hinges)]
     pub hinges: stallfit::fit::dynamic::HingeCount,
+    /// Gaussian prior's relative width, or none (as `fit --prior-width`).
+    #[arg(long, default_value = "1", value_parser = super::fit::parse_prior_width)]
+    pub prior_width: super::fit::PriorWidth,
     /// Static stall angle the regimes are judged by, degrees (the prior's lift stall angle
     /// when omitted).
     #[arg(long)]
@@ -90,6 +93,7 @@ pub fn run(args: ValidateArgs) -> Result<()> {
     let settings = DynamicFitSettings {
         free: super::fit::parse_free(&args.free)?,
         hinges: args.hinges,
+        prior: args.prior_width.0,
         polar_curve: args.static_curve.rule(),
         ..Default::default()
     };

@@ -86,7 +86,38 @@ pub struct DynamicFitSettings {
     pub hinges: HingeCount,
     /// What a refit does with the static curve a polar gave (see [`PolarCurve`]).
     pub polar_curve: PolarCurve,
+    /// A Gaussian prior on every free parameter, centred on the prior fit file's value:
+    /// `None` for none (plain least squares).
+    pub prior: Option<GaussianPrior>,
 }
+
+/// A Gaussian prior on the free parameters of a fit: each adds the residual
+/// `σ_h (p - p_prior) / (w · max(|p_prior|, floor))`, where `σ_h` is the expected error of one
+/// measured harmonic and `w` the prior's relative width. A parameter the data determine moves
+/// as the data say; one they do not stays near the prior instead of wandering to a bound.
+/// Whether a parameter is identified is judged from the data's information alone.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GaussianPrior {
+    /// Relative width `w` of the prior (1: one standard deviation is the prior's own size).
+    pub relative_width: f64,
+    /// Expected error of one measured harmonic, `σ_h`; 0 (the default): the data's own, the
+    /// rms residual of a fit without the prior (see [`fit_dynamic`]).
+    pub harmonic_error: f64,
+}
+
+impl Default for GaussianPrior {
+    /// Width 1 (a parameter may move by its own size at the cost of one harmonic's error),
+    /// `σ_h` from the data.
+    fn default() -> Self {
+        Self {
+            relative_width: 1.0,
+            harmonic_error: 0.0,
+        }
+    }
+}
+
+/// Smallest scale of a parameter in the prior's width (a prior value of 0 still has a width).
+pub const PRIOR_SCALE_FLOOR: f64 = 0.1;
 
 /// What a refit with a static polar does with the curve the polar gave.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -129,6 +160,7 @@ impl Default for DynamicFitSettings {
                 max: crate::aero::MAX_HINGES,
             },
             polar_curve: PolarCurve::Held,
+            prior: Some(GaussianPrior::default()),
         }
     }
 }
@@ -313,6 +345,12 @@ impl<'a> DynamicFitProblem<'a> {
         for &(i, lambda) in &self.settings.regularization {
             let scale = self.prior[i].abs().max(0.01);
             out.push((p[i] - self.prior[i]) * (lambda.sqrt() / scale));
+        }
+        if let Some(g) = &self.settings.prior {
+            for &i in &self.settings.free {
+                let scale = self.prior[i].abs().max(PRIOR_SCALE_FLOOR);
+                out.push((p[i] - self.prior[i]) * (g.harmonic_error / (g.relative_width * scale)));
+            }
         }
         out
     }
@@ -531,7 +569,39 @@ impl DynamicFit {
 type StartOutcome = (f64, Vec<f64>, String, u64);
 
 /// Fits one coefficient's parameters to its cases, starting from `prior`.
+///
+/// With a [`GaussianPrior`] whose harmonic error is not given (`harmonic_error` 0), the error
+/// is the data's own: the rms residual of a first fit without the prior (an empirical-Bayes
+/// estimate: noise and model error together), so the prior weighs the same against data of
+/// any quality.
 pub fn fit_dynamic(
+    cases: &[FitCase],
+    linear: LinearCoefficients,
+    r3_form: R3Form,
+    prior: [f64; PARAMETERS],
+    settings: &DynamicFitSettings,
+) -> Result<DynamicFit> {
+    if let Some(g) = settings.prior {
+        if g.harmonic_error <= 0.0 {
+            let plain = DynamicFitSettings {
+                prior: None,
+                ..settings.clone()
+            };
+            let first = fit_dynamic_once(cases, linear, r3_form, prior, &plain)?;
+            let with = DynamicFitSettings {
+                prior: Some(GaussianPrior {
+                    harmonic_error: first.rms_after.max(1e-6),
+                    ..g
+                }),
+                ..settings.clone()
+            };
+            return fit_dynamic_once(cases, linear, r3_form, prior, &with);
+        }
+    }
+    fit_dynamic_once(cases, linear, r3_form, prior, settings)
+}
+
+fn fit_dynamic_once(
     cases: &[FitCase],
     linear: LinearCoefficients,
     r3_form: R3Form,
@@ -652,7 +722,11 @@ pub fn fit_dynamic(
     let ssr_data: f64 = r[..m_data].iter().map(|x| x * x).sum();
     let dof = m_data as f64 - nfree as f64;
     let sigma2 = if dof > 0.0 { ssr_data / dof } else { f64::NAN };
-    let m = rows.len();
+    // Identifiability from the data (and any explicit regularisation), not from the
+    // Gaussian prior's rows, which come last: a parameter only the prior holds is not
+    // identified.
+    let prior_rows = if settings.prior.is_some() { nfree } else { 0 };
+    let m = rows.len() - prior_rows;
     let j = Mat::<f64>::from_fn(m, nfree, |i, k| rows[i][k]);
     let norms: Vec<f64> = (0..nfree)
         .map(|k| {
