@@ -231,12 +231,16 @@ fn fitting_table7_reduces_the_residual_and_flags_the_unidentifiable() {
         .into_iter()
         .filter(|c| c.coefficient == "cl")
         .collect();
+    // ERRATA's statement is about the plain least-squares problem: no Gaussian prior.
     let fit = fit_dynamic(
         &cl,
         m.lift.linear,
         R3Form::Absolute,
         prior,
-        &DynamicFitSettings::default(),
+        &DynamicFitSettings {
+            prior: None,
+            ..Default::default()
+        },
     )
     .unwrap();
     assert!(

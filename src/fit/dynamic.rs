@@ -581,13 +581,26 @@ pub fn fit_dynamic(
     prior: [f64; PARAMETERS],
     settings: &DynamicFitSettings,
 ) -> Result<DynamicFit> {
+    fit_dynamic_from(cases, linear, r3_form, prior, prior, settings)
+}
+
+/// [`fit_dynamic`] with its first start at `start` (the perturbed starts around it) instead of
+/// the prior, which still fills the fixed parameters and centres the Gaussian prior.
+pub fn fit_dynamic_from(
+    cases: &[FitCase],
+    linear: LinearCoefficients,
+    r3_form: R3Form,
+    prior: [f64; PARAMETERS],
+    start: [f64; PARAMETERS],
+    settings: &DynamicFitSettings,
+) -> Result<DynamicFit> {
     if let Some(g) = settings.prior {
         if g.harmonic_error <= 0.0 {
             let plain = DynamicFitSettings {
                 prior: None,
                 ..settings.clone()
             };
-            let first = fit_dynamic_once(cases, linear, r3_form, prior, &plain)?;
+            let first = fit_dynamic_once(cases, linear, r3_form, prior, start, &plain)?;
             let with = DynamicFitSettings {
                 prior: Some(GaussianPrior {
                     harmonic_error: first.rms_after.max(1e-6),
@@ -595,10 +608,11 @@ pub fn fit_dynamic(
                 }),
                 ..settings.clone()
             };
-            return fit_dynamic_once(cases, linear, r3_form, prior, &with);
+            // The second fit starts where the first ended.
+            return fit_dynamic_once(cases, linear, r3_form, prior, first.vector, &with);
         }
     }
-    fit_dynamic_once(cases, linear, r3_form, prior, settings)
+    fit_dynamic_once(cases, linear, r3_form, prior, start, settings)
 }
 
 fn fit_dynamic_once(
@@ -606,6 +620,7 @@ fn fit_dynamic_once(
     linear: LinearCoefficients,
     r3_form: R3Form,
     prior: [f64; PARAMETERS],
+    start: [f64; PARAMETERS],
     settings: &DynamicFitSettings,
 ) -> Result<DynamicFit> {
     settings.validate()?;
@@ -638,7 +653,7 @@ fn fit_dynamic_once(
     let problem = DynamicFitProblem::new(cases, linear, r3_form, prior, settings);
     let lower: Vec<f64> = settings.free.iter().map(|&i| settings.lower[i]).collect();
     let upper: Vec<f64> = settings.free.iter().map(|&i| settings.upper[i]).collect();
-    let start0: Vec<f64> = settings.free.iter().map(|&i| prior[i]).collect();
+    let start0: Vec<f64> = settings.free.iter().map(|&i| start[i]).collect();
     if let Some(k) = (0..nfree).find(|&k| start0[k] < lower[k] || start0[k] > upper[k]) {
         let i = settings.free[k];
         return Err(invalid(

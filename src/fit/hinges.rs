@@ -1,13 +1,14 @@
 //! How many hinges the fitted static curve needs: the lift's curve fitted with 1 to N
 //! hinges, the count chosen by the Bayesian information criterion on the harmonic residuals,
 //! `BIC = n ln(SSR / n) + p ln n` (`n` harmonics, `p` free parameters, SSR the weighted sum of
-//! squared residuals; Schwarz 1978). A count whose fitted hinges are out of order (a lowest
+//! squared residuals; Schwarz 1978), counting up from one and stopping at the first count that
+//! does not lower it. A count whose fitted hinges are out of order (a lowest
 //! hinge with a negative slope, or break angles that coincide) is not a curve and is skipped.
 
 use super::cases::FitCase;
 use super::dynamic::{
-    fit_dynamic, hinge_angle_index, hinge_slope_index, DynamicFit, DynamicFitProblem,
-    DynamicFitSettings, HingeCount, PARAMETERS,
+    fit_dynamic, fit_dynamic_from, hinge_angle_index, hinge_slope_index, DynamicFit,
+    DynamicFitProblem, DynamicFitSettings, HingeCount, PARAMETERS,
 };
 use crate::aero::{LinearCoefficients, R3Form, MAX_HINGES};
 use crate::error::{invalid, Result};
@@ -127,15 +128,36 @@ pub fn fit_with_hinges(
     let mut trials = Vec::new();
     let mut best: Option<(f64, DynamicFit)> = None;
     let mut last_error = None;
+    // A Gaussian prior that takes its harmonic error from the data takes it once, from the
+    // one-hinge fit without the prior, for every count (so the counts are compared on the
+    // same footing and each is fitted once).
+    let mut settings = settings.clone();
+    if let Some(g) = settings.prior {
+        if g.harmonic_error <= 0.0 {
+            let mut plain = settings.clone();
+            plain.prior = None;
+            plain.free.retain(|&i| i < 9);
+            let first = fit_dynamic(cases, linear, r3_form, start_with(&prior, 1), &plain)?;
+            settings.prior = Some(crate::fit::dynamic::GaussianPrior {
+                harmonic_error: first.rms_after.max(1e-6),
+                ..g
+            });
+        }
+    }
+    let settings = &settings;
+    let mut previous: Option<[f64; PARAMETERS]> = None;
     for &h in &counts {
-        let start = start_with(&prior, h);
+        // The prior: the prior's curve with the added hinges' start values; the start: the
+        // previous count's optimum with the new hinge added (it converges in few steps).
+        let centre = start_with(&prior, h);
+        let start = previous.map_or(centre, |p| start_with(&p, h));
         let mut s = settings.clone();
         s.free.retain(|&i| i < 9);
         for j in 1..h {
             s.free.push(hinge_angle_index(j));
             s.free.push(hinge_slope_index(j));
         }
-        let fit = match fit_dynamic(cases, linear, r3_form, start, &s) {
+        let fit = match fit_dynamic_from(cases, linear, r3_form, centre, start, &s) {
             Ok(f) => f,
             Err(e) => {
                 trials.push(HingeTrial {
@@ -156,7 +178,7 @@ pub fn fit_with_hinges(
             .zip(&fit.vector)
             .any(|(a, b)| a.to_bits() != b.to_bits());
         let fit = if ordered && moved {
-            fit_dynamic(cases, linear, r3_form, v, &s)?
+            fit_dynamic_from(cases, linear, r3_form, centre, v, &s)?
         } else {
             fit
         };
@@ -169,10 +191,15 @@ pub fn fit_with_hinges(
             bic,
             rms: fit.rms_after,
         });
-        if let Some(b) = bic {
-            if best.as_ref().is_none_or(|(bb, _)| b < *bb) {
+        match bic {
+            Some(b) if best.as_ref().is_none_or(|(bb, _)| b < *bb) => {
+                previous = Some(fit.vector);
                 best = Some((b, fit));
             }
+            // A count that does not lower the BIC ends the search: more hinges only fit
+            // the noise.
+            Some(_) => break,
+            None => {}
         }
     }
     match best {
