@@ -437,3 +437,63 @@ fn a_three_hinge_static_curve_is_found_and_recovered() {
         assert!((b - wb).abs() < 0.01 * wb.abs(), "{:?}", found);
     }
 }
+
+#[test]
+fn normal_force_is_fitted_with_the_lift_equations_and_round_trips() {
+    // C_N cases made by the lift's ONERA equations with a static curve of their own
+    // (a0 6.0 /rad, stall 12 deg, b1 6.0 /rad; the Table 5 r-parabolas) on the 20-case design:
+    // the refit's [normal] section reproduces them (noise-free: to 1e-6), the lift and moment
+    // sections stay the prior's, and the fit file reads back with schema version 2.
+    let (mut m, _) = table5();
+    m.lift.static_curve = stallfit::aero::StaticCurve::single_break(6.0, 12f64.to_radians(), 6.0);
+    let cases: Vec<FitCase> = design20()
+        .iter()
+        .enumerate()
+        .map(|(i, &(a0, av, k))| {
+            let (a0, av) = (a0.to_radians(), av.to_radians());
+            FitCase {
+                label: format!("{}", i + 1),
+                coefficient: stallfit::signal::Coefficient::Cn,
+                alpha0_rad: a0,
+                alphav_rad: av,
+                reduced_frequency: k,
+                harmonics: m.lift.pitch_response_own_r(&m.lift_r, a0, av, k).total,
+                line: i as u64 + 2,
+                loop_floor: None,
+                loop_range: None,
+                flow: Default::default(),
+            }
+        })
+        .collect();
+    let settings = DynamicFitSettings {
+        prior: None,
+        free: (0..9).collect(),
+        ..Default::default()
+    };
+    let r = refit(
+        &FitTable::chen1993_table5(),
+        &cases,
+        None,
+        &settings,
+        "cn",
+        &[],
+    )
+    .unwrap();
+    assert!(r.lift.is_none() && r.moment.is_none() && r.normal.is_some());
+    let (force, rp) = r.table.normal_model().unwrap();
+    for c in &cases {
+        let p = force
+            .pitch_response_own_r(&rp, c.alpha0_rad, c.alphav_rad, c.reduced_frequency)
+            .total;
+        assert!(
+            p.max_abs_diff(&c.harmonics) < 1e-6,
+            "case {}: {p:?}",
+            c.label
+        );
+    }
+    let text = r.table.to_toml_string();
+    let back = FitTable::from_toml_str(&text, Path::new("cn.toml")).unwrap();
+    assert_eq!(back.schema_version, 2);
+    assert_eq!(back.normal, r.table.normal);
+    assert_eq!(back.lift, FitTable::chen1993_table5().lift);
+}

@@ -1099,20 +1099,21 @@ fn a_root_angle_branch_that_turns_back_says_so() {
 
 #[test]
 fn a_fit_input_with_coefficients_the_fit_has_no_section_for_says_so() {
-    // Issue: `fit` refused cn rows with a garbled message. A known coefficient the ONERA fit
-    // has no section for is named with its line; an unknown name lists the known ones.
+    // Issue: `fit` refused cn rows with a garbled message. C_N is fitted now (issue "Refit from
+    // the public dynamic-stall databases"); a known coefficient the ONERA fit has no section
+    // for (cd) is named with its file and line; an unknown name lists the known ones.
     let dir = tempfile::tempdir().unwrap();
     let header = "coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2\n";
     let row = ",9.8,9.9,0.104,0.63,0.69,0.32,0.12,0.01\n";
-    std::fs::write(dir.path().join("cn.csv"), format!("{header}cl{row}cn{row}")).unwrap();
+    std::fs::write(dir.path().join("cd.csv"), format!("{header}cl{row}cd{row}")).unwrap();
     let o = stallfit(
-        &["fit", "--harmonics", "cn.csv", "--out", "f.toml"],
+        &["fit", "--harmonics", "cd.csv", "--out", "f.toml"],
         dir.path(),
     );
     assert!(!o.status.success());
     let e = stderr(&o);
     assert!(
-        e.contains("line 3") && e.contains("`cn` rows cannot be fitted"),
+        e.contains("cd.csv, line 3") && e.contains("`cd` rows cannot be fitted"),
         "{e}"
     );
     std::fs::write(dir.path().join("cx.csv"), format!("{header}cx{row}")).unwrap();

@@ -225,6 +225,11 @@ pub struct FitTable {
     pub lift: ForceSection<RParabolas>,
     /// Quarter-chord moment coefficient section.
     pub moment: ForceSection<MomentRSpec>,
+    /// Normal-force coefficient section (schema version 2), when C_N was fitted: the lift's
+    /// ONERA equations with C_N's own static curve and r-parabolas. The flutter solver uses
+    /// the lift and moment; this section predicts C_N loops.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub normal: Option<ForceSection<RParabolas>>,
 }
 
 /// The published Table 2 + Table 5 parameter set, as shipped in `fits/chen1993-table5.toml`.
@@ -277,11 +282,11 @@ impl FitTable {
         }
         let hinged = !self.lift.further_break_points.is_empty()
             || !self.moment.further_break_points.is_empty();
-        if hinged && self.schema_version < 2 {
+        if (hinged || self.normal.is_some()) && self.schema_version < 2 {
             return Err(invalid(
                 "schema_version",
                 self.schema_version as f64,
-                "further_break_points need schema version 2",
+                "further_break_points and a [normal] section need schema version 2",
             ));
         }
         validate_section("lift", &self.lift)?;
@@ -290,7 +295,19 @@ impl FitTable {
         if let MomentRSpec::Own(p) = &self.moment.r_parabolas {
             validate_r("moment.r_parabolas", p)?;
         }
+        if let Some(n) = &self.normal {
+            validate_section("normal", n)?;
+            validate_r("normal.r_parabolas", &n.r_parabolas)?;
+        }
         Ok(())
+    }
+
+    /// The normal-force model, when the table has a `[normal]` section: its force model and
+    /// r-parabolas (the lift's equations).
+    pub fn normal_model(&self) -> Option<(ForceModel, RParabolas)> {
+        self.normal
+            .as_ref()
+            .map(|n| (force_model(n), n.r_parabolas))
     }
 
     /// The model the table describes.

@@ -158,6 +158,18 @@ pub fn run(args: FitArgs) -> Result<()> {
     })?;
     let text = String::from_utf8_lossy(&bytes);
     let cases = read_fit_cases(&text, &harmonics)?;
+    if let Some(c) = cases.iter().find(|c| !c.coefficient.is_fitted()) {
+        return Err(stallfit::Error::Data {
+            path: harmonics.clone(),
+            line: c.line,
+            column: Some("coefficient".into()),
+            message: format!(
+                "`{}` rows cannot be fitted: the ONERA fit has lift (cl), moment (cm) and normal-force (cn) sections; leave the {} rows out of the fit input",
+                c.coefficient, c.coefficient
+            ),
+        }
+        .into());
+    }
     let mut inputs = vec![InputFile::new(&harmonics.display().to_string(), &bytes)];
     let polar = match &polar {
         Some(p) => {

@@ -132,9 +132,13 @@ pub fn run(args: PipelineArgs) -> Result<()> {
             ))
         );
     }
-    for f in [&report.refit.lift, &report.refit.moment]
-        .into_iter()
-        .flatten()
+    for f in [
+        &report.refit.lift,
+        &report.refit.moment,
+        &report.refit.normal,
+    ]
+    .into_iter()
+    .flatten()
     {
         outln!(
             "  {}: rms residual {:.4} -> {:.4}",

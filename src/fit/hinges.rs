@@ -152,6 +152,10 @@ pub fn fit_with_hinges(
         let centre = start_with(&prior, h);
         let start = previous.map_or(centre, |p| start_with(&p, h));
         let mut s = settings.clone();
+        // Counts above one start from the previous optimum: half the starts suffice.
+        if previous.is_some() {
+            s.starts = (settings.starts / 2).max(1);
+        }
         s.free.retain(|&i| i < 9);
         for j in 1..h {
             s.free.push(hinge_angle_index(j));

@@ -44,6 +44,8 @@ pub struct Refit {
     pub lift: Option<DynamicFit>,
     /// Dynamic fit of the moment, when the harmonics have cm rows.
     pub moment: Option<DynamicFit>,
+    /// Dynamic fit of the normal force, when the harmonics have cn rows.
+    pub normal: Option<DynamicFit>,
     /// The hinge counts tried for the lift's static curve, with their BIC (empty when the
     /// count was not chosen: the prior's, or a static curve held).
     pub lift_hinges: Vec<super::hinges::HingeTrial>,
@@ -208,15 +210,19 @@ pub fn refit(
             .cloned()
             .collect()
     };
-    let (cl_cases, cm_cases) = (of(Coefficient::Cl), of(Coefficient::Cm));
+    let (cl_cases, cm_cases, cn_cases) = (
+        of(Coefficient::Cl),
+        of(Coefficient::Cm),
+        of(Coefficient::Cn),
+    );
     if let Some(other) = cases.iter().find(|c| !c.coefficient.is_fitted()) {
         return Err(Error::Data {
             path: "the fit input".into(),
             line: other.line,
             column: Some("coefficient".into()),
             message: format!(
-                "`{}` rows cannot be fitted: the ONERA fit has a lift (cl) and a moment (cm) \
-                 section; leave the {} rows out of the fit input",
+                "`{}` rows cannot be fitted: the ONERA fit has lift (cl), moment (cm) and \
+                 normal-force (cn) sections; leave the {} rows out of the fit input",
                 other.coefficient, other.coefficient
             ),
         });
@@ -246,6 +252,28 @@ pub fn refit(
             .set_static_curve(&super::dynamic::curve_of_vector(&f.vector));
         table.lift.r_parabolas = r_from(&f.vector, table.lift.r_parabolas.r3_form);
         Some(f)
+    };
+    // The normal force: the lift's equations and linear coefficients, its own static curve
+    // and r-parabolas, started from the prior's normal section or else the lift's.
+    let normal = if cn_cases.is_empty() {
+        None
+    } else {
+        let mut section = prior.normal.clone().unwrap_or_else(|| prior.lift.clone());
+        let prior_v = parameter_vector(&section.static_curve(), &section.r_parabolas);
+        let mut ns = settings.clone();
+        // Its static curve is not the polar's lift curve: refitted whenever the loops can.
+        ns.free.retain(|&i| i < 9);
+        let (f, _) = super::hinges::fit_with_hinges(
+            &cn_cases,
+            prior.model().lift.linear,
+            section.r_parabolas.r3_form,
+            prior_v,
+            &ns,
+        )?;
+        section.set_static_curve(&super::dynamic::curve_of_vector(&f.vector));
+        section.r_parabolas = r_from(&f.vector, section.r_parabolas.r3_form);
+        table.normal = Some(section);
+        Some((f, ns))
     };
     // The moment keeps the lift's stall angle.
     table.moment.stall_angle_deg = table.lift.stall_angle_deg;
@@ -391,6 +419,9 @@ pub fn refit(
     if let Some(f) = &moment {
         details.insert("moment".into(), fit_details(f, settings).into());
     }
+    if let Some((f, ns)) = &normal {
+        details.insert("normal".into(), fit_details(f, ns).into());
+    }
     table.name = name.to_string();
     table.provenance = Provenance {
         source: inputs.iter().map(|i| i.path.as_str()).collect::<Vec<_>>().join(", "),
@@ -407,6 +438,7 @@ pub fn refit(
     // the same in every build.
     table.schema_version = if table.lift.further_break_points.is_empty()
         && table.moment.further_break_points.is_empty()
+        && table.normal.is_none()
     {
         1
     } else {
@@ -419,6 +451,7 @@ pub fn refit(
         static_moment,
         lift,
         moment,
+        normal: normal.map(|(f, _)| f),
         lift_hinges,
     })
 }

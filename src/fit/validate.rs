@@ -202,7 +202,7 @@ impl Validation {
 
 fn pooled_of(p: &[CasePrediction]) -> Vec<PooledError> {
     let mut out = Vec::new();
-    for c in [Coefficient::Cl, Coefficient::Cm] {
+    for c in [Coefficient::Cl, Coefficient::Cm, Coefficient::Cn] {
         for r in [
             None,
             Some(Regime::Attached),
@@ -235,19 +235,23 @@ fn sorted_labels(cases: &[FitCase]) -> Vec<String> {
 /// Predicts `cases` with a refit's table (the model the flutter solver uses).
 fn predict(fit: &Refit, cases: &[FitCase], fold: usize, stall_rad: f64) -> Vec<CasePrediction> {
     let model = fit.table.model();
+    let normal = fit.table.normal_model();
     cases
         .iter()
         .filter(|c| match c.coefficient {
             Coefficient::Cl => fit.lift.is_some(),
             Coefficient::Cm => fit.moment.is_some(),
+            Coefficient::Cn => fit.normal.is_some() && normal.is_some(),
             _ => false,
         })
         .map(|c| {
-            let r = model.pitch_response(c.alpha0_rad, c.alphav_rad, c.reduced_frequency);
-            let predicted = if c.coefficient == Coefficient::Cl {
-                r.lift.total
-            } else {
-                r.moment.total
+            let (a0, av, k) = (c.alpha0_rad, c.alphav_rad, c.reduced_frequency);
+            let predicted = match (c.coefficient, &normal) {
+                (Coefficient::Cn, Some((force, r))) => {
+                    force.pitch_response_own_r(r, a0, av, k).total
+                }
+                (Coefficient::Cl, _) => model.pitch_response(a0, av, k).lift.total,
+                _ => model.pitch_response(a0, av, k).moment.total,
             };
             CasePrediction {
                 fold,
@@ -260,8 +264,8 @@ fn predict(fit: &Refit, cases: &[FitCase], fold: usize, stall_rad: f64) -> Vec<C
 }
 
 /// Refits on training cases and predicts held-out ones (see the module doc). `cases` are the
-/// set to split ([`Split::Folds`]) or the training set ([`Split::TrainTest`]); only `cl` and
-/// `cm` cases are fitted and predicted. `stall_angle_rad` sets the regimes' static stall angle
+/// set to split ([`Split::Folds`]) or the training set ([`Split::TrainTest`]); the `cl`, `cm`
+/// and `cn` cases are fitted and predicted. `stall_angle_rad` sets the regimes' static stall angle
 /// (the prior's lift stall angle when `None`).
 pub fn validate(
     prior: &FitTable,

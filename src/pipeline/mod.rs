@@ -452,7 +452,7 @@ pub fn run(
     )?;
     // A failed fit goes no further unless accepted: flutter numbers from it would be numbers
     // nobody should believe.
-    let failed: Vec<String> = [&fitted.lift, &fitted.moment]
+    let failed: Vec<String> = [&fitted.lift, &fitted.moment, &fitted.normal]
         .into_iter()
         .flatten()
         .filter_map(|f| match f.verdict() {

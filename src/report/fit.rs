@@ -18,7 +18,7 @@ pub fn fit_summary_table(r: &Refit) -> Table {
         "identified",
         "status",
     ]);
-    for f in [&r.lift, &r.moment].into_iter().flatten() {
+    for f in [&r.lift, &r.moment, &r.normal].into_iter().flatten() {
         for p in &f.parameters {
             t.push(vec![
                 f.coefficient.name().into(),
@@ -62,7 +62,7 @@ pub fn fit_summary_table(r: &Refit) -> Table {
 /// The fit's verdict per coefficient in words, one line each (`cl: good`, `cm: poorly
 /// determined: r12 not identified (relative standard error 3.20); ...`).
 pub fn verdict_lines(r: &crate::fit::refit::Refit) -> Vec<String> {
-    [&r.lift, &r.moment]
+    [&r.lift, &r.moment, &r.normal]
         .into_iter()
         .flatten()
         .map(|f| {

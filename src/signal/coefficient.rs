@@ -52,9 +52,10 @@ impl Coefficient {
             .find(|c| c.name().eq_ignore_ascii_case(name))
     }
 
-    /// Whether the ONERA fit has a section for it: lift (`cl`) and moment (`cm`).
+    /// Whether the ONERA fit has a section for it: lift (`cl`), moment (`cm`) and normal
+    /// force (`cn`, fitted with the lift's equations).
     pub fn is_fitted(self) -> bool {
-        matches!(self, Coefficient::Cl | Coefficient::Cm)
+        matches!(self, Coefficient::Cl | Coefficient::Cm | Coefficient::Cn)
     }
 }
 
