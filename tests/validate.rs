@@ -199,3 +199,30 @@ fn mcalister_frames_and_glasgow_runs_in_one_manifest_give_a_fit_whose_mach_range
     assert!((mach[0].as_float().unwrap() - 0.035).abs() < 1e-12);
     assert!((mach[1].as_float().unwrap() - 0.11919).abs() < 1e-12);
 }
+
+#[test]
+fn validate_draws_the_best_and_worst_predicted_loops_and_the_errors() {
+    // Issue: a figure of predicted against measured loops for the worst and best cases and
+    // one of error against mean angle and k, written as a whole folder.
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/synthetic");
+    let tmp = tempfile::tempdir().unwrap();
+    let o = stallfit(
+        &[
+            "validate",
+            src.join("cases.csv").to_str().unwrap(),
+            "--folds",
+            "3",
+            "--figures",
+            "figs",
+        ],
+        tmp.path(),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let loops = std::fs::read_to_string(tmp.path().join("figs/prediction_loops.svg")).unwrap();
+    for title in ["best cl", "worst cl", "best cm", "worst cm"] {
+        assert!(loops.contains(title), "{title}");
+    }
+    let errors = std::fs::read_to_string(tmp.path().join("figs/prediction_errors.svg")).unwrap();
+    assert!(errors.contains("against mean angle") && errors.contains("against reduced frequency"));
+    assert!(tmp.path().join("figs/.stallfit-report").exists());
+}

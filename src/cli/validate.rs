@@ -54,6 +54,10 @@ pub struct ValidateArgs {
     /// Print the pooled errors (per coefficient and regime) instead of each case's.
     #[arg(long)]
     pub pooled: bool,
+    /// Write the figures (best and worst predicted loops; error against mean angle and k)
+    /// into this folder (written whole; replaced only with --force when stallfit wrote it).
+    #[arg(long)]
+    pub figures: Option<PathBuf>,
     #[command(flatten)]
     pub output: Output,
 }
@@ -118,5 +122,20 @@ pub fn run(args: ValidateArgs) -> Result<()> {
     inputs.extend(args.test.as_deref());
     inputs.extend(args.polar.as_deref());
     inputs.extend(args.prior.as_deref());
+    if let Some(dir) = &args.figures {
+        remove_staging_on_signals();
+        let owned: Vec<PathBuf> = inputs.iter().map(|p| p.to_path_buf()).collect();
+        let mut folder = report::folder::Staging::begin(dir, args.output.force, &owned)?;
+        folder.write(
+            "prediction_loops.svg",
+            report::validation::prediction_loops_figure(&v)?.as_bytes(),
+        )?;
+        folder.write(
+            "prediction_errors.svg",
+            report::validation::prediction_errors_figure(&v)?.as_bytes(),
+        )?;
+        folder.finish(dir, args.output.force, &owned)?;
+        eprintln!("wrote the figures to {}", dir.display());
+    }
     emit(&table, &args.output, &inputs)
 }

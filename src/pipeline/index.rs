@@ -63,6 +63,7 @@ pub(super) fn index_markdown(
         }
         s += "\n";
         s += &report::validation::pooled_table(v).render(OutputFormat::Md);
+        s += "\nBest and worst predicted loops: [prediction_loops.svg](figures/prediction_loops.svg); error against mean angle and k: [prediction_errors.svg](figures/prediction_errors.svg).\n";
     }
     s += "\nMeasured and fitted loops: ";
     s += &figure_links(files, "figures/fit_loop_case_");

@@ -491,6 +491,14 @@ pub fn run(
         )?;
         stage.table("prediction", &report::validation::predictions_table(&v))?;
         stage.table("prediction_pooled", &report::validation::pooled_table(&v))?;
+        stage.write(
+            "figures/prediction_loops.svg",
+            report::validation::prediction_loops_figure(&v)?.as_bytes(),
+        )?;
+        stage.write(
+            "figures/prediction_errors.svg",
+            report::validation::prediction_errors_figure(&v)?.as_bytes(),
+        )?;
         Some(v)
     } else {
         notes.push(format!(

@@ -124,3 +124,122 @@ pub fn summary_lines(v: &Validation) -> Vec<String> {
         })
         .collect()
 }
+
+/// The measured (two-harmonic series) and predicted loops against α of the best and the worst
+/// predicted case of every coefficient validated (by the rms of the c0, s1, c1 errors).
+/// The measured loop is drawn from its harmonics; its rms about them is the floor the tables
+/// report.
+pub fn prediction_loops_figure(v: &Validation) -> crate::error::Result<String> {
+    use super::figures::{render_panels, Panel, Series};
+    use plotters::prelude::SeriesLabelPosition;
+    let mut panels = Vec::new();
+    for c in [
+        crate::signal::Coefficient::Cl,
+        crate::signal::Coefficient::Cm,
+        crate::signal::Coefficient::Cn,
+    ] {
+        let mut of: Vec<&crate::fit::validate::CasePrediction> = v
+            .predictions
+            .iter()
+            .filter(|p| p.case.coefficient == c)
+            .collect();
+        if of.is_empty() {
+            continue;
+        }
+        of.sort_by(|a, b| a.harmonic_rms().total_cmp(&b.harmonic_rms()));
+        let picks = if of.len() == 1 {
+            vec![("only", of[0])]
+        } else {
+            vec![("best", of[0]), ("worst", of[of.len() - 1])]
+        };
+        for (which, p) in picks {
+            let case = &p.case;
+            let curve = |h: &crate::signal::HarmonicSet| -> Vec<(f64, f64)> {
+                (0..=180)
+                    .map(|j| {
+                        let phi = std::f64::consts::TAU * j as f64 / 180.0;
+                        (
+                            (case.alpha0_rad + case.alphav_rad * phi.sin()).to_degrees(),
+                            h.evaluate(phi),
+                        )
+                    })
+                    .collect()
+            };
+            panels.push(Panel {
+                title: format!(
+                    "{which} {c}: case {}, alpha = {:.1} + {:.1} sin, k = {:.3} (error {:.4})",
+                    case.label,
+                    case.alpha0_rad.to_degrees(),
+                    case.alphav_rad.to_degrees(),
+                    case.reduced_frequency,
+                    p.harmonic_rms()
+                ),
+                x_label: "angle of attack (deg)".into(),
+                y_label: c.name().into(),
+                series: vec![
+                    Series {
+                        name: "measured (two harmonics)".into(),
+                        points: curve(&case.harmonics),
+                        markers: false,
+                    },
+                    Series {
+                        name: "predicted by a fit without it".into(),
+                        points: curve(&p.predicted),
+                        markers: false,
+                    },
+                ],
+                legend: SeriesLabelPosition::UpperLeft,
+            });
+        }
+    }
+    render_panels(&panels, 900, 380)
+}
+
+/// The prediction error (rms of the c0, s1, c1 errors) of every held-out case against its
+/// mean angle and against its reduced frequency, one series per coefficient.
+pub fn prediction_errors_figure(v: &Validation) -> crate::error::Result<String> {
+    use super::figures::{render_panels, Panel, Series};
+    use plotters::prelude::SeriesLabelPosition;
+    let series = |x: fn(&crate::fit::cases::FitCase) -> f64| -> Vec<Series> {
+        [
+            crate::signal::Coefficient::Cl,
+            crate::signal::Coefficient::Cm,
+            crate::signal::Coefficient::Cn,
+        ]
+        .into_iter()
+        .filter_map(|c| {
+            let points: Vec<(f64, f64)> = v
+                .predictions
+                .iter()
+                .filter(|p| p.case.coefficient == c)
+                .map(|p| (x(&p.case), p.harmonic_rms()))
+                .collect();
+            (!points.is_empty()).then(|| Series {
+                name: c.name().into(),
+                points,
+                markers: true,
+            })
+        })
+        .collect()
+    };
+    render_panels(
+        &[
+            Panel {
+                title: "prediction error against mean angle".into(),
+                x_label: "mean angle alpha0 (deg)".into(),
+                y_label: "rms error of c0, s1, c1".into(),
+                series: series(|c| c.alpha0_rad.to_degrees()),
+                legend: SeriesLabelPosition::UpperLeft,
+            },
+            Panel {
+                title: "prediction error against reduced frequency".into(),
+                x_label: "reduced frequency k".into(),
+                y_label: "rms error of c0, s1, c1".into(),
+                series: series(|c| c.reduced_frequency),
+                legend: SeriesLabelPosition::UpperLeft,
+            },
+        ],
+        900,
+        380,
+    )
+}
