@@ -254,6 +254,9 @@ fn the_traced_mcalister_frames_run_through_and_the_report_shows_the_fit() {
         polar: Some(data.join("frame_13205_cl_alpha.csv")),
         ..PipelineSettings::default()
     };
+    // The polar's curve held (the thesis's way; the default now fits it jointly with the
+    // loops, see the regression tests).
+    settings.fit.polar_curve = stallfit::fit::dynamic::PolarCurve::Held;
     // With the polar's curve held, the three frames determine none of the r's (issue
     // "Trustworthy refits": all twelve unidentified, some on their bounds): the fit fails and
     // the pipeline stops before flutter unless the failed fit is accepted.

@@ -1323,6 +1323,8 @@ fn a_parameter_on_a_bound_is_never_reported_identified() {
             "rep",
             "--prior-width",
             "none",
+            "--static-curve",
+            "held",
         ],
         dir.path(),
     );
@@ -1346,6 +1348,8 @@ fn a_parameter_on_a_bound_is_never_reported_identified() {
             "--accept-poor-fit",
             "--prior-width",
             "none",
+            "--static-curve",
+            "held",
         ],
         dir.path(),
     );
@@ -1392,10 +1396,36 @@ fn a_parameter_on_a_bound_is_never_reported_identified() {
             "--out-dir",
             "rep2",
             "--accept-poor-fit",
+            "--static-curve",
+            "held",
         ],
         dir.path(),
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let summary = std::fs::read_to_string(dir.path().join("rep2/fit_summary.csv")).unwrap();
     assert!(!summary.contains("at a bound"), "{summary}");
+    // The default fits the static curve to the polar and the loops together: a physical
+    // curve (issue: slope 5.5-7 /rad, stall 9-13 deg) from a fit that does not fail.
+    let o = stallfit(
+        &[
+            "pipeline",
+            "mc.csv",
+            "--static",
+            polar.to_str().unwrap(),
+            "--out-dir",
+            "rep3",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let t: toml::Table = std::fs::read_to_string(dir.path().join("rep3/fit.toml"))
+        .unwrap()
+        .parse()
+        .unwrap();
+    let a0 = t["lift"]["slope_per_rad"].as_float().unwrap();
+    let a1 = t["lift"]["stall_angle_deg"].as_float().unwrap();
+    assert!(
+        (5.5..7.0).contains(&a0) && (9.0..13.0).contains(&a1),
+        "{a0} {a1}"
+    );
 }

@@ -19,9 +19,10 @@ pub struct FitArgs {
     /// Static polar CSV (alpha_deg with cl and/or cm) for the static curve.
     #[arg(long = "static")]
     pub polar: Option<PathBuf>,
-    /// With --static: hold the polar's static curve (held) or refit it from the loops
-    /// starting there (refitted).
-    #[arg(long, value_enum, default_value = "held")]
+    /// With --static: fit the static curve to the polar and the loops together (joint: the
+    /// polar's standard errors as the prior of a0, alpha1, b1), hold the polar's curve
+    /// (held), or refit it from the loops starting there (refitted).
+    #[arg(long, value_enum, default_value = "joint")]
     pub static_curve: super::io::StaticCurveArg,
     /// Free parameters, comma-separated subset of a0,alpha1,b1,r10,r12,r20,r22,r30,r32.
     #[arg(

@@ -58,7 +58,12 @@ impl WingAndFit {
 /// `--static-curve`: what a refit does with a polar's static curve.
 #[derive(Clone, Copy, ValueEnum)]
 pub enum StaticCurveArg {
+    /// Fitted to the polar and the loops together (the polar's standard errors as the prior
+    /// of a0, alpha1, b1).
+    Joint,
+    /// Held at the polar's curve.
     Held,
+    /// Refitted from the loops, starting at the polar's curve.
     Refitted,
 }
 
@@ -66,6 +71,7 @@ impl StaticCurveArg {
     /// The library's rule.
     pub fn rule(self) -> stallfit::fit::dynamic::PolarCurve {
         match self {
+            StaticCurveArg::Joint => stallfit::fit::dynamic::PolarCurve::Joint { weight: 1.0 },
             StaticCurveArg::Held => stallfit::fit::dynamic::PolarCurve::Held,
             StaticCurveArg::Refitted => stallfit::fit::dynamic::PolarCurve::Refitted,
         }

@@ -15,9 +15,10 @@ pub struct PipelineArgs {
     /// Static polar (CSV with alpha_deg and cl/cm) for the static curve.
     #[arg(long = "static")]
     pub polar: Option<PathBuf>,
-    /// With --static: hold the polar's static curve (held) or refit it from the loops
-    /// starting there (refitted).
-    #[arg(long, value_enum, default_value = "held")]
+    /// With --static: fit the static curve to the polar and the loops together (joint: the
+    /// polar's standard errors as the prior of a0, alpha1, b1), hold the polar's curve
+    /// (held), or refit it from the loops starting there (refitted).
+    #[arg(long, value_enum, default_value = "joint")]
     pub static_curve: super::io::StaticCurveArg,
     /// Wing file (TOML); the thesis wing of Table 4 when omitted.
     #[arg(long)]

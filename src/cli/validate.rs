@@ -27,9 +27,10 @@ pub struct ValidateArgs {
     /// Static polar for the static curve (as `fit --static`).
     #[arg(long = "static")]
     pub polar: Option<PathBuf>,
-    /// With --static: hold the polar's static curve (held) or refit it from the loops
-    /// starting there (refitted).
-    #[arg(long, value_enum, default_value = "held")]
+    /// With --static: fit the static curve to the polar and the loops together (joint: the
+    /// polar's standard errors as the prior of a0, alpha1, b1), hold the polar's curve
+    /// (held), or refit it from the loops starting there (refitted).
+    #[arg(long, value_enum, default_value = "joint")]
     pub static_curve: super::io::StaticCurveArg,
     /// Prior fit file (Table 5 set when omitted).
     #[arg(long)]

@@ -103,6 +103,10 @@ pub struct GaussianPrior {
     /// Expected error of one measured harmonic, `σ_h`; 0 (the default): the data's own, the
     /// rms residual of a fit without the prior (see [`fit_dynamic`]).
     pub harmonic_error: f64,
+    /// Absolute widths (standard deviations, in the parameter vector's units) of `a0, alpha1,
+    /// b1`, replacing the relative width where given: a static polar's standard errors when
+    /// the polar's curve is fitted jointly with the loops ([`PolarCurve::Joint`]).
+    pub absolute_widths: [Option<f64>; 3],
 }
 
 impl Default for GaussianPrior {
@@ -112,6 +116,7 @@ impl Default for GaussianPrior {
         Self {
             relative_width: 1.0,
             harmonic_error: 0.0,
+            absolute_widths: [None; 3],
         }
     }
 }
@@ -120,14 +125,28 @@ impl Default for GaussianPrior {
 pub const PRIOR_SCALE_FLOOR: f64 = 0.1;
 
 /// What a refit with a static polar does with the curve the polar gave.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PolarCurve {
-    /// Held: the loops fit the r-parabolas only (the default, as the thesis does).
-    #[default]
+    /// Held: the loops fit the r-parabolas only (as the thesis does).
     Held,
     /// Refitted: the loops refit the static-curve parameters that are free, starting from
-    /// the polar's curve.
+    /// the polar's curve (held near it only by the relative Gaussian prior).
     Refitted,
+    /// Fitted to the polar and the loops together (the default): as `Refitted`, with the
+    /// polar's standard errors on `a0, alpha1, b1` as the widths of their prior, divided by
+    /// the square root of `weight` (1: the polar's own statistical weight). The polar enters
+    /// as the Gaussian its least-squares fit leaves (a Laplace approximation of its
+    /// likelihood).
+    Joint {
+        /// Weight of the polar against the loops.
+        weight: f64,
+    },
+}
+
+impl Default for PolarCurve {
+    fn default() -> Self {
+        PolarCurve::Joint { weight: 1.0 }
+    }
 }
 
 /// The number of hinges of a fitted static curve.
@@ -159,7 +178,7 @@ impl Default for DynamicFitSettings {
             hinges: HingeCount::Select {
                 max: crate::aero::MAX_HINGES,
             },
-            polar_curve: PolarCurve::Held,
+            polar_curve: PolarCurve::default(),
             prior: Some(GaussianPrior::default()),
         }
     }
@@ -348,8 +367,14 @@ impl<'a> DynamicFitProblem<'a> {
         }
         if let Some(g) = &self.settings.prior {
             for &i in &self.settings.free {
-                let scale = self.prior[i].abs().max(PRIOR_SCALE_FLOOR);
-                out.push((p[i] - self.prior[i]) * (g.harmonic_error / (g.relative_width * scale)));
+                let width = g
+                    .absolute_widths
+                    .get(i)
+                    .copied()
+                    .flatten()
+                    .filter(|w| w.is_finite() && *w > 0.0)
+                    .unwrap_or(g.relative_width * self.prior[i].abs().max(PRIOR_SCALE_FLOOR));
+                out.push((p[i] - self.prior[i]) * (g.harmonic_error / width));
             }
         }
         out
@@ -740,9 +765,25 @@ fn fit_dynamic_once(
     // Identifiability from the data (and any explicit regularisation), not from the
     // Gaussian prior's rows, which come last: a parameter only the prior holds is not
     // identified.
+    // A polar's rows (absolute widths, jointly fitted) are data and count.
     let prior_rows = if settings.prior.is_some() { nfree } else { 0 };
-    let m = rows.len() - prior_rows;
-    let j = Mat::<f64>::from_fn(m, nfree, |i, k| rows[i][k]);
+    let first_prior_row = rows.len() - prior_rows;
+    let mut kept: Vec<usize> = (0..first_prior_row).collect();
+    if let Some(g) = &settings.prior {
+        for (k, &i) in settings.free.iter().enumerate() {
+            let absolute = g
+                .absolute_widths
+                .get(i)
+                .copied()
+                .flatten()
+                .is_some_and(|w| w.is_finite() && w > 0.0);
+            if absolute {
+                kept.push(first_prior_row + k);
+            }
+        }
+    }
+    let m = kept.len();
+    let j = Mat::<f64>::from_fn(m, nfree, |i, k| rows[kept[i]][k]);
     let norms: Vec<f64> = (0..nfree)
         .map(|k| {
             (0..m)

@@ -234,6 +234,21 @@ pub fn refit(
     if static_lift.is_some() && held {
         lift_settings.free.retain(|&i| (3..9).contains(&i));
     }
+    // Jointly: the polar's standard errors are the widths of the lift curve's prior (a0 and
+    // b1 in their units, alpha1 from degrees to radians), so the polar weighs as its data do.
+    if let (Some(f), super::dynamic::PolarCurve::Joint { weight }) =
+        (&static_lift, settings.polar_curve)
+    {
+        if let Some(g) = lift_settings.prior.as_mut() {
+            let scale = 1.0 / weight.max(1e-12).sqrt();
+            let [a0, a1_deg, b1] = f.standard_errors;
+            g.absolute_widths = [
+                Some(a0 * scale),
+                Some(a1_deg.to_radians() * scale),
+                Some(b1 * scale),
+            ];
+        }
+    }
     let mut lift_hinges = Vec::new();
     let lift = if cl_cases.is_empty() {
         None
