@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 /// Everything that can go wrong in the library, each naming what is at fault.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A parameter (of a command, a fit file or a wing) has a value the model cannot use.
     #[error("parameter `{name}` = {}: {reason}", crate::numeric::without_float_noise(*value))]
