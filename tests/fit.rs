@@ -23,6 +23,16 @@ fn table5() -> (
 /// Lift cases at the given (α0°, αv°, k) with the harmonics of the Table 5 model.
 fn synthetic_cases(conditions: &[(f64, f64, f64)]) -> Vec<FitCase> {
     let (m, _) = table5();
+    cases_of(&m, conditions, stallfit::signal::Coefficient::Cl)
+}
+
+/// Cases of `coefficient` at the given (α0°, αv°, k) with the harmonics of `m`'s lift
+/// equations (its lift static curve and r-parabolas).
+fn cases_of(
+    m: &stallfit::aero::AirfoilModel,
+    conditions: &[(f64, f64, f64)],
+    coefficient: stallfit::signal::Coefficient,
+) -> Vec<FitCase> {
     conditions
         .iter()
         .enumerate()
@@ -30,7 +40,7 @@ fn synthetic_cases(conditions: &[(f64, f64, f64)]) -> Vec<FitCase> {
             let (a0, av) = (a0.to_radians(), av.to_radians());
             FitCase {
                 label: format!("{}", i + 1),
-                coefficient: stallfit::signal::Coefficient::Cl,
+                coefficient,
                 alpha0_rad: a0,
                 alphav_rad: av,
                 reduced_frequency: k,
@@ -400,25 +410,7 @@ fn a_three_hinge_static_curve_is_found_and_recovered() {
         slope_per_rad: -3.0,
     };
     m.lift.static_curve = curve;
-    let cases: Vec<FitCase> = design20()
-        .iter()
-        .enumerate()
-        .map(|(i, &(a0, av, k))| {
-            let (a0, av) = (a0.to_radians(), av.to_radians());
-            FitCase {
-                label: format!("{}", i + 1),
-                coefficient: stallfit::signal::Coefficient::Cl,
-                alpha0_rad: a0,
-                alphav_rad: av,
-                reduced_frequency: k,
-                harmonics: m.lift.pitch_response_own_r(&m.lift_r, a0, av, k).total,
-                line: i as u64 + 2,
-                loop_floor: None,
-                loop_range: None,
-                flow: Default::default(),
-            }
-        })
-        .collect();
+    let cases = cases_of(&m, &design20(), stallfit::signal::Coefficient::Cl);
     // The prior: the thesis's one-hinge Table 5 curve.
     let (_, prior) = table5();
     let settings = DynamicFitSettings {
@@ -446,25 +438,7 @@ fn normal_force_is_fitted_with_the_lift_equations_and_round_trips() {
     // sections stay the prior's, and the fit file reads back with schema version 2.
     let (mut m, _) = table5();
     m.lift.static_curve = stallfit::aero::StaticCurve::single_break(6.0, 12f64.to_radians(), 6.0);
-    let cases: Vec<FitCase> = design20()
-        .iter()
-        .enumerate()
-        .map(|(i, &(a0, av, k))| {
-            let (a0, av) = (a0.to_radians(), av.to_radians());
-            FitCase {
-                label: format!("{}", i + 1),
-                coefficient: stallfit::signal::Coefficient::Cn,
-                alpha0_rad: a0,
-                alphav_rad: av,
-                reduced_frequency: k,
-                harmonics: m.lift.pitch_response_own_r(&m.lift_r, a0, av, k).total,
-                line: i as u64 + 2,
-                loop_floor: None,
-                loop_range: None,
-                flow: Default::default(),
-            }
-        })
-        .collect();
+    let cases = cases_of(&m, &design20(), stallfit::signal::Coefficient::Cn);
     let settings = DynamicFitSettings {
         prior: None,
         free: (0..9).collect(),
