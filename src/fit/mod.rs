@@ -5,6 +5,8 @@ pub mod cases;
 pub mod dynamic;
 pub mod hinges;
 pub mod lm;
+pub mod outcome;
 pub mod refit;
+pub mod settings;
 pub mod static_fit;
 pub mod validate;

@@ -1,0 +1,214 @@
+//! The dynamic fit's parameter layout and settings: which parameters there are and how
+//! they are addressed, which are free, their bounds, the Gaussian prior, the hinge count and
+//! what a polar's static curve does ([`super::dynamic`] solves with them).
+
+use crate::error::{invalid, Result};
+use crate::signal::HarmonicSet;
+
+/// Number of fit parameters: the thesis's nine and two per further hinge.
+pub const PARAMETERS: usize = 9 + 2 * (crate::aero::MAX_HINGES - 1);
+
+/// Names of the fit parameters, in the order of the parameter vector.
+pub const PARAMETER_NAMES: [&str; PARAMETERS] = [
+    "a0", "alpha1", "b1", "r10", "r12", "r20", "r22", "r30", "r32", "alpha2", "b2", "alpha3", "b3",
+    "alpha4", "b4",
+];
+
+/// Whether parameter `i` is an angle (radians inside, degrees in reports).
+pub fn is_angle(i: usize) -> bool {
+    i == 1 || (i >= 9 && (i - 9) % 2 == 0)
+}
+
+/// Index of the angle parameter of hinge `j` (0: the stall angle `alpha1`).
+pub fn hinge_angle_index(j: usize) -> usize {
+    if j == 0 {
+        1
+    } else {
+        9 + 2 * (j - 1)
+    }
+}
+
+/// Index of the slope parameter of hinge `j` (0: `b1`).
+pub fn hinge_slope_index(j: usize) -> usize {
+    if j == 0 {
+        2
+    } else {
+        10 + 2 * (j - 1)
+    }
+}
+
+/// Index of a parameter by name.
+pub fn parameter_index(name: &str) -> Option<usize> {
+    PARAMETER_NAMES.iter().position(|n| *n == name)
+}
+
+/// Settings of the dynamic fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DynamicFitSettings {
+    /// Indices of the free parameters (default: alpha1, b1 and the six r's).
+    pub free: Vec<usize>,
+    /// Weight of each harmonic (c0, s1, c1, s2, c2); 1 by default.
+    pub harmonic_weights: [f64; 5],
+    /// Regularisation toward the prior: (parameter index, λ). Each adds the residual
+    /// `sqrt(λ) (p - p_prior) / max(|p_prior|, 0.01)`.
+    pub regularization: Vec<(usize, f64)>,
+    /// Lower bounds of the nine parameters (the physical ranges of a fit file,
+    /// [`crate::aero::PARAMETER_RANGES`], by default).
+    pub lower: [f64; PARAMETERS],
+    /// Upper bounds of the nine parameters.
+    pub upper: [f64; PARAMETERS],
+    /// Number of starts: the prior, then seeded random perturbations of it (8).
+    pub starts: usize,
+    /// Seed of the perturbed starts.
+    pub seed: u64,
+    /// Iteration limit of each start (200).
+    pub max_iters: u64,
+    /// How many hinges the lift's static curve gets when its static curve is fitted (see
+    /// [`super::hinges`]; 1 to 4 by BIC by default); the moment keeps the lift's break
+    /// angles.
+    pub hinges: HingeCount,
+    /// What a refit does with the static curve a polar gave (see [`PolarCurve`]).
+    pub polar_curve: PolarCurve,
+    /// A Gaussian prior on every free parameter, centred on the prior fit file's value:
+    /// `None` for none (plain least squares).
+    pub prior: Option<GaussianPrior>,
+}
+
+/// A Gaussian prior on the free parameters of a fit: each adds the residual
+/// `σ_h (p - p_prior) / (w · max(|p_prior|, floor))`, where `σ_h` is the expected error of one
+/// measured harmonic and `w` the prior's relative width. A parameter the data determine moves
+/// as the data say; one they do not stays near the prior instead of wandering to a bound.
+/// Whether a parameter is identified is judged from the data's information alone.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GaussianPrior {
+    /// Relative width `w` of the prior (1: one standard deviation is the prior's own size).
+    pub relative_width: f64,
+    /// Expected error of one measured harmonic, `σ_h`; 0 (the default): the data's own, the
+    /// rms residual of a fit without the prior (see [`fit_dynamic`]).
+    pub harmonic_error: f64,
+    /// Absolute widths (standard deviations, in the parameter vector's units) of `a0, alpha1,
+    /// b1`, replacing the relative width where given: a static polar's standard errors when
+    /// the polar's curve is fitted jointly with the loops ([`PolarCurve::Joint`]).
+    pub absolute_widths: [Option<f64>; 3],
+}
+
+impl Default for GaussianPrior {
+    /// Width 1 (a parameter may move by its own size at the cost of one harmonic's error),
+    /// `σ_h` from the data.
+    fn default() -> Self {
+        Self {
+            relative_width: 1.0,
+            harmonic_error: 0.0,
+            absolute_widths: [None; 3],
+        }
+    }
+}
+
+/// Smallest scale of a parameter in the prior's width (a prior value of 0 still has a width).
+pub const PRIOR_SCALE_FLOOR: f64 = 0.1;
+
+/// What a refit with a static polar does with the curve the polar gave.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PolarCurve {
+    /// Held: the loops fit the r-parabolas only (as the thesis does).
+    Held,
+    /// Refitted: the loops refit the static-curve parameters that are free, starting from
+    /// the polar's curve (held near it only by the relative Gaussian prior).
+    Refitted,
+    /// Fitted to the polar and the loops together (the default): as `Refitted`, with the
+    /// polar's standard errors on `a0, alpha1, b1` as the widths of their prior, divided by
+    /// the square root of `weight` (1: the polar's own statistical weight). The polar enters
+    /// as the Gaussian its least-squares fit leaves (a Laplace approximation of its
+    /// likelihood).
+    Joint {
+        /// Weight of the polar against the loops.
+        weight: f64,
+    },
+}
+
+impl Default for PolarCurve {
+    fn default() -> Self {
+        PolarCurve::Joint { weight: 1.0 }
+    }
+}
+
+/// The number of hinges of a fitted static curve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HingeCount {
+    /// As many as the prior's curve has (the thesis's: one).
+    Prior,
+    /// Exactly this many (1 to [`crate::aero::MAX_HINGES`]).
+    Fixed(usize),
+    /// The count from 1 to `max` with the lowest Bayesian information criterion.
+    Select {
+        /// Largest count tried.
+        max: usize,
+    },
+}
+
+impl Default for DynamicFitSettings {
+    fn default() -> Self {
+        let ranges = crate::aero::PARAMETER_RANGES;
+        Self {
+            free: (1..9).collect(),
+            harmonic_weights: [1.0; 5],
+            regularization: Vec::new(),
+            lower: ranges.map(|r| r.0),
+            upper: ranges.map(|r| r.1),
+            starts: 8,
+            seed: 1,
+            max_iters: 200,
+            hinges: HingeCount::Select {
+                max: crate::aero::MAX_HINGES,
+            },
+            polar_curve: PolarCurve::default(),
+            prior: Some(GaussianPrior::default()),
+        }
+    }
+}
+
+impl DynamicFitSettings {
+    /// Checks the settings, naming what is wrong.
+    pub fn validate(&self) -> Result<()> {
+        if self.free.is_empty() {
+            return Err(invalid("free", 0.0, "at least one parameter must be free"));
+        }
+        for &i in &self.free {
+            if i >= PARAMETERS {
+                return Err(invalid("free", i as f64, "parameter index out of range"));
+            }
+        }
+        for &(i, l) in &self.regularization {
+            if i >= PARAMETERS || !(l.is_finite() && l >= 0.0) {
+                return Err(invalid(
+                    "regularization",
+                    l,
+                    "needs a parameter index and λ >= 0",
+                ));
+            }
+        }
+        for (i, name) in PARAMETER_NAMES.iter().enumerate() {
+            // NaN bounds count as inverted.
+            if self.lower[i].is_nan() || self.upper[i].is_nan() || self.lower[i] > self.upper[i] {
+                return Err(invalid(
+                    &format!("bounds.{name}"),
+                    self.lower[i],
+                    "lower bound above upper bound",
+                ));
+            }
+        }
+        if self.starts == 0 {
+            return Err(invalid("starts", 0.0, "at least one start"));
+        }
+        for (j, w) in self.harmonic_weights.iter().enumerate() {
+            if !(w.is_finite() && *w > 0.0) {
+                return Err(invalid(
+                    &format!("weights.{}", HarmonicSet::NAMES[j]),
+                    *w,
+                    "a harmonic's weight must be positive (a zero weight leaves the fit blind to it and reports every parameter as determined with no error)",
+                ));
+            }
+        }
+        Ok(())
+    }
+}
