@@ -117,7 +117,7 @@ pub struct ForceSection<R> {
     pub further_break_points: Vec<BreakPoint>,
 }
 
-/// A further break point of a fit file's static curve (see [`crate::aero::static_curve`]).
+/// A further break point of a fit file's static curve (see [`crate::aero::StaticCurve`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BreakPoint {

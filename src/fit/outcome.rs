@@ -8,7 +8,7 @@ use serde::Serialize;
 /// A fitted parameter with its uncertainty.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FittedParameter {
-    /// Name (see [`PARAMETER_NAMES`]); `alpha1` is reported in degrees.
+    /// Name (see [`super::settings::PARAMETER_NAMES`]); `alpha1` is reported in degrees.
     pub name: String,
     /// Value (degrees for `alpha1`).
     pub value: f64,

@@ -84,7 +84,7 @@ pub struct GaussianPrior {
     /// Relative width `w` of the prior (1: one standard deviation is the prior's own size).
     pub relative_width: f64,
     /// Expected error of one measured harmonic, `σ_h`; 0 (the default): the data's own, the
-    /// rms residual of a fit without the prior (see [`fit_dynamic`]).
+    /// rms residual of a fit without the prior (see [`super::dynamic::fit_dynamic`]).
     pub harmonic_error: f64,
     /// Absolute widths (standard deviations, in the parameter vector's units) of `a0, alpha1,
     /// b1`, replacing the relative width where given: a static polar's standard errors when

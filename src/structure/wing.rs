@@ -176,7 +176,7 @@ impl Wing {
     }
 
     /// Speed of sound, m/s: the wing file's `speed_of_sound_mps`, else
-    /// [`STANDARD_SPEED_OF_SOUND_MPS`].
+    /// `STANDARD_SPEED_OF_SOUND_MPS`.
     pub fn speed_of_sound(&self) -> f64 {
         self.speed_of_sound_mps
             .unwrap_or(STANDARD_SPEED_OF_SOUND_MPS)
