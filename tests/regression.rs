@@ -1086,7 +1086,33 @@ fn a_root_angle_branch_that_turns_back_says_so() {
         })
         .collect();
     let slow_at_2 = rows.iter().find(|r| (r.0 - 2.0).abs() < 1e-9).unwrap().1;
-    assert!((slow_at_2 - 20.67).abs() < 0.05, "{rows:?}");
+    // The slow sheet at 2 deg is the lowest-speed cycle there, which the boundary search
+    // (onset from the static path, no continuation) finds on its own: the reference.
+    let o2 = stallfit(
+        &[
+            "flutter",
+            "boundary",
+            "--fit",
+            fit.to_str().unwrap(),
+            "--root-angles-deg",
+            "2:2:1",
+        ],
+        dir.path(),
+    );
+    assert!(o2.status.success(), "{}", stderr(&o2));
+    let searched: f64 = String::from_utf8_lossy(&o2.stdout)
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .nth(2)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        (slow_at_2 - searched).abs() < 0.05,
+        "{rows:?} against {searched}"
+    );
     assert_eq!(
         rows.iter().filter(|r| (r.0 - 4.5).abs() < 1e-9).count(),
         2,
@@ -1094,6 +1120,7 @@ fn a_root_angle_branch_that_turns_back_says_so() {
     );
     let last = rows.last().unwrap();
     assert!((last.0 - 1.0).abs() < 1e-9 && last.1 > 30.0, "{rows:?}");
+    // 1 to 4.5 deg up the slow sheet and 4.5 back to 1 down the fast one: 8 + 8 grid points.
     assert_eq!(rows.len(), 16, "{rows:?}");
 }
 

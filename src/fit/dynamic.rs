@@ -138,6 +138,18 @@ impl<'a> DynamicFitProblem<'a> {
             .collect()
     }
 
+    /// rms of the weighted harmonic residuals of `models` (one per case) against the data.
+    pub fn weighted_rms(&self, models: &[HarmonicSet]) -> f64 {
+        let w = self.settings.harmonic_weights;
+        let mut s = 0.0;
+        for (c, m) in self.cases.iter().zip(models) {
+            for (j, (a, b)) in m.to_array().iter().zip(c.harmonics.to_array()).enumerate() {
+                s += ((a - b) * w[j]).powi(2);
+            }
+        }
+        (s / self.data_rows() as f64).sqrt()
+    }
+
     fn residuals_of<T: Scalar>(&self, free_values: &[T]) -> Vec<T> {
         let p = self.full(free_values);
         let w = self.settings.harmonic_weights;
@@ -475,21 +487,6 @@ fn fit_dynamic_once(
         .collect();
     let before_model = problem.model_harmonics(&prior);
     let after_model = problem.model_harmonics(&full);
-    let w = settings.harmonic_weights;
-    let weighted_rms = |models: &[HarmonicSet]| {
-        let mut s = 0.0;
-        for (c, mdl) in cases.iter().zip(models) {
-            for (j, (a, b)) in mdl
-                .to_array()
-                .iter()
-                .zip(c.harmonics.to_array())
-                .enumerate()
-            {
-                s += ((a - b) * w[j]).powi(2);
-            }
-        }
-        (s / m_data as f64).sqrt()
-    };
     let residuals = cases
         .iter()
         .zip(before_model.iter().zip(&after_model))
@@ -504,8 +501,8 @@ fn fit_dynamic_once(
         parameters,
         correlation,
         condition_number,
-        rms_before: weighted_rms(&before_model),
-        rms_after: weighted_rms(&after_model),
+        rms_before: problem.weighted_rms(&before_model),
+        rms_after: problem.weighted_rms(&after_model),
         residuals,
         stopping_reason: reason,
         iterations,

@@ -72,15 +72,10 @@ fn measured_from(
 ) -> DynamicFit {
     let problem = DynamicFitProblem::new(cases, linear, r3_form, *prior, settings);
     let before = problem.model_harmonics(prior);
-    let w = settings.harmonic_weights;
-    let mut ssr = 0.0;
     for ((c, m), r) in cases.iter().zip(&before).zip(&mut fit.residuals) {
         r.before = *m - c.harmonics;
-        for (j, (a, b)) in m.to_array().iter().zip(c.harmonics.to_array()).enumerate() {
-            ssr += ((a - b) * w[j]).powi(2);
-        }
     }
-    fit.rms_before = (ssr / (5 * cases.len()) as f64).sqrt();
+    fit.rms_before = problem.weighted_rms(&before);
     fit
 }
 

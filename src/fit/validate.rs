@@ -281,16 +281,37 @@ pub fn validate(
             .cloned()
             .collect()
     };
+    let full = refit(prior, &fitted(cases), polar, settings, "validation", &[])?;
+    validate_with(&full, prior, cases, polar, settings, split, stall_angle_rad)
+}
+
+/// [`validate`] around a fit already made on all of `cases` with the same prior, polar and
+/// settings (the pipeline's own fit), which gives the training residual and, for a
+/// train/test split, the predictions: only the folds are refitted.
+pub fn validate_with(
+    full: &Refit,
+    prior: &FitTable,
+    cases: &[FitCase],
+    polar: Option<&Polar>,
+    settings: &DynamicFitSettings,
+    split: &Split,
+    stall_angle_rad: Option<f64>,
+) -> Result<Validation> {
+    let fitted = |v: &[FitCase]| -> Vec<FitCase> {
+        v.iter()
+            .filter(|c| c.coefficient.is_fitted())
+            .cloned()
+            .collect()
+    };
     let cases = fitted(cases);
     let stall = stall_angle_rad.unwrap_or(prior.lift.stall_angle_deg.to_radians());
     let fit_on = |train: &[FitCase]| refit(prior, train, polar, settings, "validation", &[]);
-    let full = fit_on(&cases)?;
     let (predictions, training, folds) = match split {
         Split::TrainTest { test } => {
             let test = fitted(test);
             (
-                predict(&full, &test, 0, stall),
-                predict(&full, &cases, 0, stall),
+                predict(full, &test, 0, stall),
+                predict(full, &cases, 0, stall),
                 1,
             )
         }
@@ -323,7 +344,7 @@ pub fn validate(
                 let fit = fit_on(&train)?;
                 predictions.extend(predict(&fit, &test, fold, stall));
             }
-            (predictions, predict(&full, &cases, 0, stall), k)
+            (predictions, predict(full, &cases, 0, stall), k)
         }
     };
     Ok(Validation {

@@ -481,7 +481,9 @@ pub fn run(
     };
     let mut notes = Vec::new();
     let validation = if labels >= 3 {
-        let v = crate::fit::validate::validate(
+        // Around the fit just made: only the folds are refitted.
+        let v = crate::fit::validate::validate_with(
+            &fitted,
             &settings.prior,
             &cases,
             polar.as_ref(),

@@ -38,7 +38,7 @@ pub(super) fn time_history(
     let band = 0.25 * (amax - amin);
 
     // Pass 2: cycles between upward crossings of the mid value.
-    let mut reader = LoopReader::open(path, &settings.coefficients)?;
+    let mut reader = LoopReader::open_as(path, &settings.coefficients, settings.input_format)?;
     let channels = reader.columns().coefficients.len();
     let mut acc = Accumulator::new(names(&reader), settings.harmonics);
     let mut buf = CycleBuffer::new(channels);
