@@ -8,11 +8,17 @@ use stallfit::flutter::{
 use stallfit::structure::Wing;
 
 fn row(method: &str, theodorsen: TheodorsenModel) -> stallfit::flutter::LinearFlutterResult {
-    linear_flutter_table(&Wing::chen1993(), theodorsen, &LinearSettings::default())
-        .unwrap()
-        .into_iter()
-        .find(|r| r.method == method)
-        .unwrap()
+    let aero = stallfit::aero::FitTable::chen1993_table5().model();
+    linear_flutter_table(
+        &Wing::chen1993(),
+        &aero,
+        theodorsen,
+        &LinearSettings::default(),
+    )
+    .unwrap()
+    .into_iter()
+    .find(|r| r.method == method)
+    .unwrap()
 }
 
 /// Table 1 (thesis Chapter 4) with the ERRATA.md readings: Padé 21.44 m/s, 13.55 Hz
@@ -150,4 +156,25 @@ fn no_flutter_in_range_is_said_plainly() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("below 15 m/s"), "{e}");
+}
+
+/// The U-g spanwise row and the linear harmonic-balance row solve the same problem (one
+/// bending and one torsion mode, single lag, no stall) from the same air loads by two
+/// different methods: their flutter points agree to solver precision (1e-6 m/s, 1e-6 Hz),
+/// for the published set and for a fitted lift slope.
+#[test]
+fn ug_spanwise_and_linear_hbm_agree_for_any_lift_slope() {
+    let wing = Wing::chen1993();
+    for slope in [6.28, 5.2] {
+        let mut fit = stallfit::aero::FitTable::chen1993_table5();
+        fit.lift.slope_per_rad = slope;
+        let rows = stallfit::flutter::table1_rows(&wing, fit.model(), false).unwrap();
+        let ug = rows.iter().find(|r| r.method == "ug-spanwise").unwrap();
+        let hbm = rows.iter().find(|r| r.method == "hbm").unwrap();
+        assert!(
+            (ug.flutter.speed_mps - hbm.flutter.speed_mps).abs() < 1e-6
+                && (ug.flutter.frequency_hz - hbm.flutter.frequency_hz).abs() < 1e-6,
+            "a0 {slope}: {ug:?} against {hbm:?}"
+        );
+    }
 }

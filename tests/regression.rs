@@ -1456,3 +1456,50 @@ fn a_parameter_on_a_bound_is_never_reported_identified() {
         "{a0} {a1}"
     );
 }
+
+/// Issue 18.6: the linear rows ignored the fit (21.44 m/s whatever the fitted lift slope).
+/// The typical section's divergence speed is `sqrt(2 Kα / (ρ b² a0))` for a mid-chord
+/// centre of gravity and no aerodynamic moment slope (thesis section 2.2, `2π → a0`), so a fit
+/// with lift slope 5.75 per rad must give `V_D(6.28) · sqrt(6.28 / 5.75)` (to 1e-9 relative),
+/// and its flutter speed must rise (a smaller slope loads the section less).
+#[test]
+fn flutter_linear_uses_the_fitted_lift_slope() {
+    let dir = tempfile::tempdir().unwrap();
+    let table5 = include_str!("../fits/chen1993-table5.toml");
+    let soft = table5.replacen("slope_per_rad = 6.28", "slope_per_rad = 5.75", 1);
+    assert_ne!(soft, table5);
+    std::fs::write(dir.path().join("soft.toml"), soft).unwrap();
+    let rows = |args: &[&str]| -> Vec<(String, f64, f64)> {
+        let o = stallfit(args, dir.path());
+        assert!(o.status.success(), "{}", stderr(&o));
+        stdout(&o)
+            .lines()
+            .skip(1)
+            .map(|l| {
+                let f: Vec<&str> = l.split(',').collect();
+                (
+                    f[0].to_string(),
+                    f[3].parse().unwrap(),
+                    f[5].parse().unwrap(),
+                )
+            })
+            .collect()
+    };
+    let published = rows(&["flutter", "linear"]);
+    let fitted = rows(&["flutter", "linear", "--fit", "soft.toml"]);
+    for ((m, u0, vd0), (_, u1, vd1)) in published.iter().zip(&fitted) {
+        let expected = vd0 * (6.28f64 / 5.75).sqrt();
+        assert!(
+            (vd1 - expected).abs() < 1e-9 * expected,
+            "{m}: divergence {vd1} against {expected}"
+        );
+        assert!(u1 > &(u0 + 0.2), "{m}: flutter {u1} m/s against {u0} m/s");
+    }
+    // The published set gives Table 1 (21.44 m/s Padé, 0.05 m/s; ERRATA.md).
+    assert!((published[0].1 - 21.44).abs() < 0.05, "{published:?}");
+    // The pipeline's report and `tables 1` use the same air loads.
+    let tables = rows(&["tables", "1", "--fit", "soft.toml"]);
+    for ((m, u, vd), (_, u1, vd1)) in tables.iter().zip(&fitted) {
+        assert!((u - u1).abs() < 1e-9 && (vd - vd1).abs() < 1e-9, "{m}");
+    }
+}

@@ -507,18 +507,24 @@ fn harmonics_of_files<'py>(
 }
 
 /// Linear flutter and divergence of a wing (Table 1's layout: Padé state space, U-g typical
-/// section and spanwise modes), the thesis wing by default.
+/// section and spanwise modes), the thesis wing by default, with the air loads of the fit's
+/// linear parts (the published Table 5 set by default).
 #[pyfunction]
-#[pyo3(signature = (wing=None, theodorsen="single-lag", max_speed_mps=60.0))]
+#[pyo3(signature = (wing=None, theodorsen="single-lag", max_speed_mps=60.0, fit=None))]
 fn flutter_linear<'py>(
     py: Python<'py>,
     wing: Option<PathBuf>,
     theodorsen: &str,
     max_speed_mps: f64,
+    fit: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let wing = wing_of(wing)?;
+    let aero = fit_of(fit)?.model();
     let model = match theodorsen {
-        "single-lag" => TheodorsenModel::THESIS_SINGLE_LAG,
+        "single-lag" => TheodorsenModel::SingleLag {
+            lambda1: aero.lift.linear.lambda1,
+            lambda2: aero.lift.linear.lambda2,
+        },
         "exact" => TheodorsenModel::Exact,
         other => {
             return Err(err(format!(
@@ -530,7 +536,7 @@ fn flutter_linear<'py>(
         max_speed_mps,
         ..Default::default()
     };
-    let rows = stallfit::flutter::linear_flutter_table(&wing, model, &settings).map_err(err)?;
+    let rows = stallfit::flutter::linear_flutter_table(&wing, &aero, model, &settings).map_err(err)?;
     table_dict(
         py,
         &stallfit::report::tables::table1_table(&rows, wing.is_chen1993()),

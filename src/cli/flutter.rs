@@ -269,6 +269,11 @@ pub struct LinearArgs {
     /// Wing file (TOML); the thesis wing of Table 4 when omitted.
     #[arg(long)]
     pub wing: Option<std::path::PathBuf>,
+    /// Fit file whose linear air loads (lift slope, apparent-mass coefficients, single-lag
+    /// constants) the rows use; the published Table 5 set (thin-airfoil values of Table 2)
+    /// when omitted.
+    #[arg(long)]
+    pub fit: Option<std::path::PathBuf>,
     /// Theodorsen function of the U-g rows (the Padé row is single-lag by construction).
     #[arg(long, value_enum, default_value = "single-lag")]
     pub theodorsen: Theodorsen,
@@ -285,10 +290,19 @@ fn linear(a: LinearArgs) -> Result<()> {
         max_speed_mps: a.max_speed_mps,
         ..Default::default()
     };
-    let rows = stallfit::flutter::linear_flutter_table(&wing, a.theodorsen.model(), &settings)?;
+    let fit = load_fit(a.fit.as_deref())?;
+    let aero = fit.model();
+    let theodorsen = match a.theodorsen.model() {
+        TheodorsenModel::SingleLag { .. } => TheodorsenModel::SingleLag {
+            lambda1: aero.lift.linear.lambda1,
+            lambda2: aero.lift.linear.lambda2,
+        },
+        exact => exact,
+    };
+    let rows = stallfit::flutter::linear_flutter_table(&wing, &aero, theodorsen, &settings)?;
     emit(
         &report::tables::table1_table(&rows, wing.is_chen1993()),
         &a.output,
-        &paths([&a.wing]),
+        &paths([&a.wing, &a.fit]),
     )
 }

@@ -430,7 +430,8 @@ impl FlutterModel {
 pub fn linear_hbm_flutter(wing: &Wing, aero: AirfoilModel) -> Result<HarmonicBalancePoint> {
     let mut model = FlutterModel::new(wing, aero, 0.0)?;
     model.stall = false;
-    let section = super::AeroelasticSection::of_wing(wing, super::SectionModel::Spanwise);
+    let section =
+        super::AeroelasticSection::of_wing(wing, super::SectionModel::Spanwise).with_airfoil(&aero);
     let seed = super::ug_flutter(
         &section,
         crate::aero::theodorsen::TheodorsenModel::THESIS_SINGLE_LAG,

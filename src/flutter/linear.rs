@@ -386,15 +386,19 @@ pub fn divergence_speed(section: &AeroelasticSection, max_speed_mps: f64) -> Res
         })
 }
 
-/// Table 1's linear rows for a wing: Padé (typical section, single lag), U-g typical and U-g
-/// spanwise, with the Theodorsen model given for the U-g rows (the thesis used the single lag).
+/// Table 1's linear rows for a wing and an airfoil: Padé (typical section, single lag), U-g
+/// typical and U-g spanwise, with the Theodorsen model given for the U-g rows (the thesis used
+/// the single lag). The air loads are the airfoil model's linear parts (its lift slope and
+/// apparent-mass coefficients, [`AeroelasticSection::with_airfoil`]): the published Table 5
+/// set gives the thesis's rows, a fitted model its own.
 pub fn linear_flutter_table(
     wing: &crate::structure::Wing,
+    aero: &crate::aero::AirfoilModel,
     theodorsen: TheodorsenModel,
     settings: &LinearSettings,
 ) -> Result<Vec<LinearFlutterResult>> {
-    let typical = AeroelasticSection::of_wing(wing, SectionModel::Typical);
-    let spanwise = AeroelasticSection::of_wing(wing, SectionModel::Spanwise);
+    let typical = AeroelasticSection::of_wing(wing, SectionModel::Typical).with_airfoil(aero);
+    let spanwise = AeroelasticSection::of_wing(wing, SectionModel::Spanwise).with_airfoil(aero);
     let mut rows = Vec::new();
     if let TheodorsenModel::SingleLag { lambda1, lambda2 } = theodorsen {
         rows.push(LinearFlutterResult {

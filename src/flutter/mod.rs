@@ -16,9 +16,8 @@ pub use linear::{
 pub use section::{AeroelasticSection, SectionModel};
 
 /// The linear rows of Table 1 for a wing and an airfoil model: the Padé state space and the
-/// U-g method (typical section, spanwise modes) with the thesis's single-lag Theodorsen
-/// function, then the linear harmonic-balance (HBM) row with the model's linear
-/// coefficients; with `exact_theodorsen`, the U-g rows with the exact Theodorsen function
+/// U-g method (typical section, spanwise modes) with the model's lift slope, apparent-mass
+/// coefficients and single-lag constants, then the linear harmonic-balance (HBM) row; with `exact_theodorsen`, the U-g rows with the exact Theodorsen function
 /// follow. `stallfit tables 1` prints them all; the pipeline's report the single-lag and HBM
 /// rows.
 pub fn table1_rows(
@@ -28,11 +27,16 @@ pub fn table1_rows(
 ) -> crate::Result<Vec<LinearFlutterResult>> {
     use crate::aero::theodorsen::TheodorsenModel;
     let settings = LinearSettings::default();
-    let mut rows = linear_flutter_table(wing, TheodorsenModel::THESIS_SINGLE_LAG, &settings)?;
+    let lag = TheodorsenModel::SingleLag {
+        lambda1: aero.lift.linear.lambda1,
+        lambda2: aero.lift.linear.lambda2,
+    };
+    let mut rows = linear_flutter_table(wing, &aero, lag, &settings)?;
     rows.push(harmonic_balance::hbm_table1_row(wing, aero)?);
     if exact_theodorsen {
         rows.extend(linear_flutter_table(
             wing,
+            &aero,
             TheodorsenModel::Exact,
             &settings,
         )?);
