@@ -164,3 +164,49 @@ proptest::proptest! {
         }
     }
 }
+
+/// Camber: below stall the static curve's value at zero angle `C_L0` loads the wing exactly as
+/// a root angle `C_L0 / a0L` does (`C_L = C_L0 + a0L θ = a0L (θ + C_L0/a0L)`; the transferred
+/// moment gains `C_L0/4`, as the root angle's `a0L θ/4`). With the stall terms off, the
+/// harmonic-balance residual and the time-domain right-hand side of the cambered wing at
+/// `θR = 0` equal those of the symmetric wing at `θR = C_L0/a0L`, to rounding (1e-12).
+#[test]
+fn camber_below_stall_is_a_root_angle_shift() {
+    use stallfit::flutter::time_domain::STATES;
+    use stallfit::flutter::time_domain::{RMode, TimeDomainModel};
+    use stallfit::numeric::dopri::OdeSystem;
+    let wing = Wing::chen1993();
+    let symmetric = FitTable::chen1993_table5().model();
+    let mut cambered = symmetric;
+    cambered.lift.static_curve.zero_angle_coefficient = 0.25;
+    let shift = 0.25 / symmetric.lift.static_curve.slope_per_rad;
+    let mut a = FlutterModel::new(&wing, cambered, 0.0).unwrap();
+    let mut b = FlutterModel::new(&wing, symmetric, shift).unwrap();
+    a.stall = false;
+    b.stall = false;
+    let x: [f64; 6] = [0.01, -0.02, 0.003, -0.004, 0.9, 0.3];
+    let (ra, rb) = (a.residual(&x, 0.02f64), b.residual(&x, 0.02f64));
+    for (p, q) in ra.iter().zip(&rb) {
+        assert!(
+            (p - q).abs() <= 1e-12 * (1.0 + q.abs()),
+            "{ra:?} against {rb:?}"
+        );
+    }
+    let ta = TimeDomainModel::new(a, 18.0, RMode::Frozen, 4.0).unwrap();
+    let tb = TimeDomainModel::new(b, 18.0, RMode::Frozen, 4.0).unwrap();
+    let y = ta.rest_state(0.01, 0.02, 0.001);
+    let (mut da, mut db) = ([0.0; STATES], [0.0; STATES]);
+    ta.rhs(0.0, &y, &mut da);
+    tb.rhs(0.0, &y, &mut db);
+    for (p, q) in da.iter().zip(&db) {
+        assert!(
+            (p - q).abs() <= 1e-12 * (1.0 + q.abs()),
+            "{da:?} against {db:?}"
+        );
+    }
+    // And the camber is not ignored: the cambered wing's residual differs from the
+    // symmetric wing's at the same root angle.
+    let mut c = FlutterModel::new(&wing, symmetric, 0.0).unwrap();
+    c.stall = false;
+    assert!((c.residual(&x, 0.02f64)[0] - ra[0]).abs() > 1e-3);
+}

@@ -45,8 +45,9 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::path::Path;
 
 /// The newest schema version this build reads and writes: version 2 adds the further break
-/// points of the static curve (`further_break_points`); a file without them is written as
-/// version 1, which still loads and means what it meant.
+/// points of the static curve (`further_break_points`), its value at zero angle
+/// (`zero_angle_coefficient`, camber) and the `[normal]` section; a file without them is
+/// written as version 1, which still loads and means what it meant.
 pub const SCHEMA_VERSION: u32 = 2;
 
 /// Where a parameter table came from.
@@ -115,6 +116,15 @@ pub struct ForceSection<R> {
     /// none in the thesis's curve), in increasing angle.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub further_break_points: Vec<BreakPoint>,
+    /// The static curve's value at zero angle `C_Z0` (schema version 2; 0 when absent, the
+    /// thesis's symmetric airfoil): `C_L0 = -a0 α_L0` for lift with zero-lift angle `α_L0`,
+    /// `C_M0` for the moment.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub zero_angle_coefficient: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// A further break point of a fit file's static curve (see [`crate::aero::StaticCurve`]).
@@ -143,7 +153,13 @@ impl<R> ForceSection<R> {
             h.angle_rad = b.angle_deg.to_radians();
             h.slope_per_rad = b.slope_per_rad;
         }
+        curve.zero_angle_coefficient = self.zero_angle_coefficient;
         curve
+    }
+
+    /// Whether the section needs schema version 2 (further break points or camber).
+    pub fn needs_version_2(&self) -> bool {
+        !self.further_break_points.is_empty() || self.zero_angle_coefficient != 0.0
     }
 
     /// Sets the section's static curve (its further hinges in use become break points).
@@ -151,6 +167,7 @@ impl<R> ForceSection<R> {
         self.slope_per_rad = curve.slope_per_rad;
         self.stall_angle_deg = curve.stall_angle_rad.to_degrees();
         self.post_stall_slope_per_rad = curve.post_stall_slope_per_rad;
+        self.zero_angle_coefficient = curve.zero_angle_coefficient;
         self.further_break_points = curve
             .further_hinges
             .iter()
@@ -280,13 +297,11 @@ impl FitTable {
                 &format!("this build reads schema versions 1 to {SCHEMA_VERSION}"),
             ));
         }
-        let hinged = !self.lift.further_break_points.is_empty()
-            || !self.moment.further_break_points.is_empty();
-        if (hinged || self.normal.is_some()) && self.schema_version < 2 {
+        if self.needs_version_2() && self.schema_version < 2 {
             return Err(invalid(
                 "schema_version",
                 self.schema_version as f64,
-                "further_break_points and a [normal] section need schema version 2",
+                "further_break_points, zero_angle_coefficient and a [normal] section need schema version 2",
             ));
         }
         validate_section("lift", &self.lift)?;
@@ -300,6 +315,12 @@ impl FitTable {
             validate_r("normal.r_parabolas", &n.r_parabolas)?;
         }
         Ok(())
+    }
+
+    /// Whether the table needs schema version 2: further break points, a camber constant or
+    /// a `[normal]` section.
+    pub fn needs_version_2(&self) -> bool {
+        self.lift.needs_version_2() || self.moment.needs_version_2() || self.normal.is_some()
     }
 
     /// The normal-force model, when the table has a `[normal]` section: its force model and
@@ -339,13 +360,14 @@ fn force_model<R>(s: &ForceSection<R>) -> ForceModel {
 
 /// The physical range of each ONERA parameter, in the order `a0` (/rad), `alpha1` (rad), `b1`
 /// (/rad), `r10, r12, r20, r22, r30, r32`, then `alpha2, b2, alpha3, b3, alpha4, b4` of the
-/// further hinges: what a fit file may hold and the bounds of the
+/// further hinges and the value at zero angle `cz0` (a lift within ±1, the zero-lift angle
+/// of a strongly cambered airfoil; a moment within ±0.3): what a fit file may hold and the bounds of the
 /// dynamic fit. A lift slope above 20 /rad (three times thin-airfoil theory's 2π) or a
 /// post-stall deviation slope above 100 /rad is no airfoil's; `r20` must be positive (eq 3.4
 /// loses its stiffness at zero); the stall angle lies within 0.5-40 deg. The moment's static
 /// slope (the aerodynamic centre's offset from the quarter chord) may be of either sign and
 /// is bounded by [`MOMENT_SLOPE_LIMIT_PER_RAD`] instead of the first range.
-pub const PARAMETER_RANGES: [(f64, f64); 15] = [
+pub const PARAMETER_RANGES: [(f64, f64); 16] = [
     (0.01, 20.0),
     (
         0.5 * std::f64::consts::PI / 180.0,
@@ -374,7 +396,16 @@ pub const PARAMETER_RANGES: [(f64, f64); 15] = [
         40.0 * std::f64::consts::PI / 180.0,
     ),
     (-100.0, 100.0),
+    (-ZERO_ANGLE_LIFT_LIMIT, ZERO_ANGLE_LIFT_LIMIT),
 ];
+
+/// Largest magnitude of the lift's value at zero angle `C_L0` (a zero-lift angle of about
+/// -9 deg at 2π: beyond any airfoil's camber).
+pub const ZERO_ANGLE_LIFT_LIMIT: f64 = 1.0;
+
+/// Largest magnitude of the moment's value at zero angle `C_M0` (cambered airfoils reach
+/// about -0.1).
+pub const ZERO_ANGLE_MOMENT_LIMIT: f64 = 0.3;
 
 /// Largest magnitude of the moment's static slope, /rad (the lift slope's range).
 pub const MOMENT_SLOPE_LIMIT_PER_RAD: f64 = 20.0;
@@ -400,9 +431,22 @@ fn validate_section<R>(name: &str, s: &ForceSection<R>) -> Result<()> {
         ("slope_per_rad", s.slope_per_rad),
         ("stall_angle_deg", s.stall_angle_deg),
         ("post_stall_slope_per_rad", s.post_stall_slope_per_rad),
+        ("zero_angle_coefficient", s.zero_angle_coefficient),
     ] {
         finite(&format!("{name}.{key}"), v)?;
     }
+    let limit = if name == "moment" {
+        ZERO_ANGLE_MOMENT_LIMIT
+    } else {
+        ZERO_ANGLE_LIFT_LIMIT
+    };
+    in_range(
+        &format!("{name}.zero_angle_coefficient"),
+        s.zero_angle_coefficient,
+        (-limit, limit),
+        "",
+        "the static curve's value at zero angle comes from camber",
+    )?;
     if s.lambda1 <= 0.0 {
         return Err(invalid(
             &format!("{name}.lambda1"),
@@ -549,5 +593,38 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("lift.r_parabolas.r20"), "{e}");
+    }
+
+    #[test]
+    fn camber_needs_version_2_and_round_trips() {
+        // A version-1 file with a camber constant is refused naming the key; version 2 loads
+        // it, the curve carries it (C(0) = C_Z0, zero-lift angle -C_L0/a0) and it round-trips.
+        let cambered = CHEN1993_TABLE5.replace(
+            "post_stall_slope_per_rad = 8.30\n",
+            "post_stall_slope_per_rad = 8.30\nzero_angle_coefficient = 0.157\n",
+        );
+        let e = FitTable::from_toml_str(&cambered, Path::new("f.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("zero_angle_coefficient") && e.contains("f.toml"),
+            "{e}"
+        );
+        let v2 = cambered.replace("schema_version = 1", "schema_version = 2");
+        let t = FitTable::from_toml_str(&v2, Path::new("f.toml")).unwrap();
+        let curve = t.lift.static_curve();
+        assert!((curve.value(0.0) - 0.157).abs() < 1e-15);
+        assert!((curve.zero_lift_angle_rad() + 0.157 / 6.28).abs() < 1e-15);
+        let back = FitTable::from_toml_str(&t.to_toml_string(), Path::new("x")).unwrap();
+        assert_eq!(back, t);
+        // A camber no airfoil has is refused.
+        let wild = v2.replace(
+            "zero_angle_coefficient = 0.157",
+            "zero_angle_coefficient = 3.0",
+        );
+        let e = FitTable::from_toml_str(&wild, Path::new("f.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("lift.zero_angle_coefficient"), "{e}");
     }
 }

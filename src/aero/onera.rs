@@ -87,7 +87,8 @@ impl<T: Scalar> ForceModel<T> {
     /// the lag gives `C_Zγ = a0 C(ik) W` for the forcing `w = α + θ̇`, with `C(ik) = F + iG`:
     /// `C_Zγs = F ws - G wc`, `C_Zγc = G ws + F wc`, where `ws = αs - k θc`,
     /// `wc = αc + k θs`. Then `C_Z1s = -k s1 αc - k² s2 θs - k s3 θc + C_Zγs` and
-    /// `C_Z1c = k s1 αs - k² s2 θc + k s3 θs + C_Zγc`, `C_Z10 = a0 θ0`.
+    /// `C_Z1c = k s1 αs - k² s2 θc + k s3 θs + C_Zγc`, `C_Z10 = C_Z0 + a0 θ0` (the static
+    /// curve's camber constant `C_Z0` is steady: the lag passes it unchanged).
     pub fn linear_response(&self, motion: &HarmonicMotion<T>, k: T) -> HarmonicSet<T> {
         let l = &self.linear;
         let a0 = self.static_curve.slope_per_rad;
@@ -101,7 +102,7 @@ impl<T: Scalar> ForceModel<T> {
         let k2 = k * k;
         let zero = constant(0.0);
         HarmonicSet {
-            c0: a0 * motion.theta0_rad,
+            c0: self.static_curve.zero_angle_coefficient + a0 * motion.theta0_rad,
             s1: -k * l.s1 * alpha.cos_rad - k2 * l.s2 * ts - k * l.s3 * tc + gamma_s,
             c1: k * l.s1 * alpha.sin_rad - k2 * l.s2 * tc + k * l.s3 * ts + gamma_c,
             s2: zero,

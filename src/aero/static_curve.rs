@@ -8,7 +8,11 @@
 //! hinges `b_j (α - α_j)⁺` (and `b_j (α + α_j)⁻` below `-α_j`) add to the deviation. Each
 //! hinge's Fourier integrals over a sinusoidal motion have the closed form of D.6-D.8, so the
 //! deviation's harmonics stay exact (and generic over dual numbers) whatever the number of
-//! hinges. The thesis's curve is the one with no further hinge.
+//! hinges. A cambered airfoil's curve does not pass through the origin: the constant
+//! `C_Z0` (the coefficient at zero angle: `-a0 α_L0` for a lift with zero-lift angle `α_L0`,
+//! `C_M0` for the moment) adds to the linear part, `C(α) = C_Z0 + a0 α - ΔC(α)`; its
+//! harmonics are the constant itself. The thesis's curve is the one with no further hinge and
+//! `C_Z0 = 0`.
 
 use super::scalar::{constant, Scalar};
 use serde::{Deserialize, Serialize};
@@ -47,6 +51,9 @@ pub struct StaticCurve<T = f64> {
     /// Further hinges beyond the stall angle (slope 0: unused; [`NO_FURTHER_HINGES`] for the
     /// thesis's curve).
     pub further_hinges: [Hinge<T>; MAX_HINGES - 1],
+    /// `C_Z0`, the linear part's value at zero angle of attack (camber): `-a0 α_L0` for lift,
+    /// `C_M0` for the quarter-chord moment; 0 for the thesis's symmetric NACA 0012.
+    pub zero_angle_coefficient: T,
 }
 
 /// Fourier components of the stall deviation `ΔC(α0 + αv sin φ)` in the phase `φ` of the
@@ -73,6 +80,7 @@ impl StaticCurve<f64> {
                 angle_rad: constant(h.angle_rad),
                 slope_per_rad: constant(h.slope_per_rad),
             }),
+            zero_angle_coefficient: constant(self.zero_angle_coefficient),
         }
     }
 
@@ -87,6 +95,17 @@ impl StaticCurve<f64> {
             stall_angle_rad,
             post_stall_slope_per_rad,
             further_hinges: NO_FURTHER_HINGES,
+            zero_angle_coefficient: 0.0,
+        }
+    }
+
+    /// The zero-lift angle `α_L0 = -C_Z0 / a0` of a lift curve, radians (0 for a curve with
+    /// no slope).
+    pub fn zero_lift_angle_rad(&self) -> f64 {
+        if self.slope_per_rad == 0.0 {
+            0.0
+        } else {
+            -self.zero_angle_coefficient / self.slope_per_rad
         }
     }
 
@@ -132,9 +151,9 @@ impl StaticCurve<f64> {
             .sum()
     }
 
-    /// The static coefficient `C(α) = a0 α - ΔC(α)` (eq 3.6).
+    /// The static coefficient `C(α) = C_Z0 + a0 α - ΔC(α)` (eq 3.6 with camber).
     pub fn value(&self, alpha_rad: f64) -> f64 {
-        self.slope_per_rad * alpha_rad - self.deviation(alpha_rad)
+        self.zero_angle_coefficient + self.slope_per_rad * alpha_rad - self.deviation(alpha_rad)
     }
 }
 

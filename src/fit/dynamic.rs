@@ -4,7 +4,8 @@
 //! Parameters (order of [`PARAMETER_NAMES`]): `a0` (per rad), `alpha1` (rad inside, degrees in
 //! reports), `b1` (per rad), `r10, r12, r20, r22, r30, r32`, then the further hinges of the
 //! static curve `alpha2, b2, alpha3, b3, alpha4, b4` (angles as `alpha1`; a hinge of slope 0
-//! is not in use and stays fixed). The residuals are
+//! is not in use and stays fixed), and `cz0`, the curve's value at zero angle (camber). The
+//! residuals are
 //! `w_j (model_j - data_j)` for the five harmonics `j` of every case, plus, for regularised
 //! parameters, `sqrt(λ) (p - p_prior) / scale`. The Jacobian is exact: the model is
 //! evaluated with a dual number seeded in each free parameter (forward mode, one pass per
@@ -25,6 +26,7 @@ pub use super::outcome::{CaseResidual, DynamicFit, FitVerdict, FittedParameter, 
 pub use super::settings::{
     hinge_angle_index, hinge_slope_index, is_angle, parameter_index, DynamicFitSettings,
     GaussianPrior, HingeCount, PolarCurve, PARAMETERS, PARAMETER_NAMES, PRIOR_SCALE_FLOOR,
+    ZERO_ANGLE_INDEX,
 };
 
 /// The parameters of one coefficient as a vector in the order of [`PARAMETER_NAMES`].
@@ -45,6 +47,7 @@ pub fn parameter_vector(curve: &StaticCurve, r: &RParabolas) -> [f64; PARAMETERS
         v[hinge_angle_index(j + 1)] = h.angle_rad;
         v[hinge_slope_index(j + 1)] = h.slope_per_rad;
     }
+    v[ZERO_ANGLE_INDEX] = curve.zero_angle_coefficient;
     v
 }
 
@@ -58,6 +61,7 @@ pub fn curve_of_vector<T: Scalar>(p: &[T; PARAMETERS]) -> StaticCurve<T> {
             angle_rad: p[hinge_angle_index(j + 1)],
             slope_per_rad: p[hinge_slope_index(j + 1)],
         }),
+        zero_angle_coefficient: p[ZERO_ANGLE_INDEX],
     }
 }
 
@@ -449,12 +453,16 @@ fn fit_dynamic_once(
                 .collect()
         })
         .collect();
-    // The thesis's nine, then the further hinges in use (free, or of non-zero slope).
+    // The thesis's nine, then the further hinges in use (free, or of non-zero slope), then
+    // the camber constant when free or not zero.
     let in_use = |i: usize| {
-        i < 9 || settings.free.contains(&i) || {
-            let j = 1 + (i - 9) / 2;
-            full[hinge_slope_index(j)] != 0.0
-        }
+        i < 9
+            || settings.free.contains(&i)
+            || if i == ZERO_ANGLE_INDEX {
+                full[i] != 0.0
+            } else {
+                full[hinge_slope_index(1 + (i - 9) / 2)] != 0.0
+            }
     };
     let parameters = (0..PARAMETERS)
         .filter(|&i| in_use(i))

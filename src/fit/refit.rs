@@ -451,14 +451,7 @@ pub fn refit(
     };
     // Version 2 only for a curve that needs it: a fit without further break points reads
     // the same in every build.
-    table.schema_version = if table.lift.further_break_points.is_empty()
-        && table.moment.further_break_points.is_empty()
-        && table.normal.is_none()
-    {
-        1
-    } else {
-        2
-    };
+    table.schema_version = if table.needs_version_2() { 2 } else { 1 };
     table.validate()?;
     Ok(Refit {
         table,

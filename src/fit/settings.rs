@@ -5,18 +5,22 @@
 use crate::error::{invalid, Result};
 use crate::signal::HarmonicSet;
 
-/// Number of fit parameters: the thesis's nine and two per further hinge.
-pub const PARAMETERS: usize = 9 + 2 * (crate::aero::MAX_HINGES - 1);
+/// Number of fit parameters: the thesis's nine, two per further hinge, and the curve's value
+/// at zero angle `cz0`.
+pub const PARAMETERS: usize = 9 + 2 * (crate::aero::MAX_HINGES - 1) + 1;
+
+/// Index of `cz0`, the static curve's value at zero angle (`C_L0 = -a0 α_L0` or `C_M0`).
+pub const ZERO_ANGLE_INDEX: usize = PARAMETERS - 1;
 
 /// Names of the fit parameters, in the order of the parameter vector.
 pub const PARAMETER_NAMES: [&str; PARAMETERS] = [
     "a0", "alpha1", "b1", "r10", "r12", "r20", "r22", "r30", "r32", "alpha2", "b2", "alpha3", "b3",
-    "alpha4", "b4",
+    "alpha4", "b4", "cz0",
 ];
 
 /// Whether parameter `i` is an angle (radians inside, degrees in reports).
 pub fn is_angle(i: usize) -> bool {
-    i == 1 || (i >= 9 && (i - 9) % 2 == 0)
+    i == 1 || (9..ZERO_ANGLE_INDEX).contains(&i) && (i - 9) % 2 == 0
 }
 
 /// Index of the angle parameter of hinge `j` (0: the stall angle `alpha1`).

@@ -157,6 +157,10 @@ impl FlutterModel {
         let tt_c = mt.c1 + lt.c1 * 0.25;
         let a0l = aero.lift.static_curve.slope_per_rad;
         let a0t = aero.moment.static_curve.slope_per_rad + a0l * 0.25;
+        // Camber: the static curves' values at zero angle, steady and uniform along the span
+        // like the root angle's loads (transferred moment C_M0 + C_L0/4).
+        let cl0 = aero.lift.static_curve.zero_angle_coefficient;
+        let ct0 = aero.moment.static_curve.zero_angle_coefficient + cl0 * 0.25;
 
         // Stall at the stall station (eqs 3.129-3.131).
         let alpha0 = theta_r + pa * q2o * 0.5;
@@ -196,8 +200,9 @@ impl FlutterModel {
             None => (zero, zero, zero),
         };
         [
-            mb_mass * om2 * ka2 * q1o - (i4 * a0l * theta_r + i2 * a0l * 0.5 * q2o + i4 * bl0),
-            mt_mass * ka2 * q2o - (i5 * a0t * theta_r + i3 * a0t * 0.5 * q2o + i5 * bt0)
+            mb_mass * om2 * ka2 * q1o
+                - (i4 * (a0l * theta_r + cl0) + i2 * a0l * 0.5 * q2o + i4 * bl0),
+            mt_mass * ka2 * q2o - (i5 * (a0t * theta_r + ct0) + i3 * a0t * 0.5 * q2o + i5 * bt0)
                 + cn * (q2o * q2o + amp2 * 1.5) * q2o
                 + fn0,
             mb_mass * (om2 * ka2 - k2) * q1s - (i1 * lb.s1 + i2 * lt.s1 + i4 * bls),

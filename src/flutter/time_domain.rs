@@ -356,18 +356,21 @@ impl OdeSystem<STATES> for TimeDomainModel {
                 .load_and_lag_rate(q2, q2r, q1r, y[LAG_MOMENT_TORSION]);
         let a0l = eq.aero.lift.static_curve.slope_per_rad;
         let a0t = eq.aero.moment.static_curve.slope_per_rad + 0.25 * a0l;
+        // Camber (the static curves' values at zero angle), as in the harmonic balance.
+        let cl0 = eq.aero.lift.static_curve.zero_angle_coefficient;
+        let ct0 = eq.aero.moment.static_curve.zero_angle_coefficient + 0.25 * cl0;
         let (cl2, cm2) = if eq.stall {
             (y[CL2], y[CM2])
         } else {
             (0.0, 0.0)
         };
-        let f1 = lb + i4 * (a0l * eq.root_angle_rad + cl2)
+        let f1 = lb + i4 * (a0l * eq.root_angle_rad + cl0 + cl2)
             - self.bending_mass * eq.omega_ratio.powi(2) * ka2 * q1;
         let mut cubic = self.torsion_mass * ka2 * 0.25 * eq.cubic_torsion * q2 * q2 * q2;
         if let Some(n) = eq.torsion_nonlinearity.get() {
             cubic += self.torsion_mass * ka2 * n.value(q2, q2r);
         }
-        let f2 = mt + 0.25 * lt + i5 * (a0t * eq.root_angle_rad + cm2 + 0.25 * cl2)
+        let f2 = mt + 0.25 * lt + i5 * (a0t * eq.root_angle_rad + ct0 + cm2 + 0.25 * cl2)
             - self.torsion_mass * ka2 * q2
             - cubic;
         let inv = &self.inverse_mass;
