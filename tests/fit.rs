@@ -241,7 +241,8 @@ fn fitting_table7_reduces_the_residual_and_flags_the_unidentifiable() {
         .into_iter()
         .filter(|c| c.coefficient == "cl")
         .collect();
-    // ERRATA's statement is about the plain least-squares problem: no Gaussian prior.
+    // ERRATA's statement is about the thesis's plain least-squares problem: its eight free
+    // parameters (alpha1, b1, the r's; no camber constant) and no Gaussian prior.
     let fit = fit_dynamic(
         &cl,
         m.lift.linear,
@@ -249,6 +250,7 @@ fn fitting_table7_reduces_the_residual_and_flags_the_unidentifiable() {
         prior,
         &DynamicFitSettings {
             prior: None,
+            free: (1..9).collect(),
             ..Default::default()
         },
     )
@@ -273,9 +275,10 @@ fn the_shipped_refit_is_what_the_command_makes() {
     // fits/naca0012-chen1993-refit.toml was written by
     //   stallfit fit --harmonics data/chen1993/table7_experimental.csv \
     //     --regularize r12=0.01,r22=0.01,r30=0.01 --prior-width none --hinges prior \
-    //     --out fits/naca0012-chen1993-refit.toml
-    // (plain regularised least squares with the thesis's one-hinge curve, as it was made
-    // before the Gaussian prior and the hinge choice became the defaults).
+    //     --free alpha1,b1,r10,r12,r20,r22,r30,r32 --out fits/naca0012-chen1993-refit.toml
+    // (plain regularised least squares with the thesis's one-hinge curve and free set, as it
+    // was made before the Gaussian prior, the hinge choice and the camber constant became the
+    // defaults).
     let shipped = FitTable::from_toml_str(
         include_str!("../fits/naca0012-chen1993-refit.toml"),
         Path::new("refit"),
@@ -284,6 +287,7 @@ fn the_shipped_refit_is_what_the_command_makes() {
     let settings = DynamicFitSettings {
         regularization: vec![(4, 0.01), (6, 0.01), (7, 0.01)],
         prior: None,
+        free: (1..9).collect(),
         hinges: stallfit::fit::dynamic::HingeCount::Prior,
         ..Default::default()
     };
@@ -323,7 +327,7 @@ fn the_shipped_refit_is_what_the_command_makes() {
 fn bad_fit_input_is_refused() {
     let (m, prior) = table5();
     let one = synthetic_cases(&TABLE6[..1]);
-    // One case has 5 harmonics: too few for 8 free parameters.
+    // One case has 5 harmonics: too few for the 9 free parameters of the default set.
     let e = fit_dynamic(
         &one,
         m.lift.linear,
@@ -333,7 +337,7 @@ fn bad_fit_input_is_refused() {
     )
     .unwrap_err()
     .to_string();
-    assert!(e.contains("fewer than the 8 free parameters"), "{e}");
+    assert!(e.contains("fewer than the 9 free parameters"), "{e}");
     // A start outside the bounds.
     let settings = DynamicFitSettings {
         upper: {

@@ -551,8 +551,9 @@ fn a_static_divergence_is_labelled_so_not_called_a_limit_cycle() {
         return;
     };
     // The fit of the defect's report: plain least squares with the thesis's one-hinge curve
-    // (the defaults since, a Gaussian prior and a hinge choice, give another fit whose bending
-    // family at 0 deg has no static divergence to label).
+    // and free set (the defaults since, a Gaussian prior, a hinge choice and the camber
+    // constants, give another fit whose bending family at 0 deg has no static divergence to
+    // label).
     let o = stallfit(
         &[
             "pipeline",
@@ -563,6 +564,8 @@ fn a_static_divergence_is_labelled_so_not_called_a_limit_cycle() {
             "none",
             "--hinges",
             "prior",
+            "--free",
+            "alpha1,b1,r10,r12,r20,r22,r30,r32",
         ],
         dir.path(),
     );

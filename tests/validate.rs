@@ -226,3 +226,30 @@ fn validate_draws_the_best_and_worst_predicted_loops_and_the_errors() {
     assert!(errors.contains("against mean angle") && errors.contains("against reduced frequency"));
     assert!(tmp.path().join("figs/.stallfit-report").exists());
 }
+
+/// Issue 18: with the moment's static slope and C_M0 held at zero, the predicted C_M loop of
+/// light-stall runs the fit never saw tilted the wrong way (its part in phase with alpha
+/// -0.006 to -0.030 against a measured +0.008 to +0.011; the thesis's fit, 5-fold on the 72
+/// Glasgow runs, had a mean in-phase error of -0.013). Fitted by default, the in-phase part's
+/// mean 5-fold error over the light-stall runs is below a third of the measured part (0.003),
+/// so the predicted loops tilt the measured way.
+#[test]
+fn glasgow_light_stall_moment_loops_tilt_the_measured_way() {
+    let Some(db) = glasgow() else { return };
+    let tmp = tempfile::tempdir().unwrap();
+    let o = stallfit(
+        &["manifest", db.to_str().unwrap(), "--out", "cases.csv"],
+        tmp.path(),
+    );
+    assert!(o.status.success());
+    let o = stallfit(&["validate", "cases.csv", "--folds", "5"], tmp.path());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let light: Vec<f64> = rows(&o)
+        .iter()
+        .filter(|r| r["coefficient"] == "cm" && r["regime"] == "light-stall")
+        .map(|r| num(r, "s1_err"))
+        .collect();
+    assert!(light.len() >= 10, "{} light-stall runs", light.len());
+    let bias = light.iter().sum::<f64>() / light.len() as f64;
+    assert!(bias.abs() < 0.003, "mean in-phase C_M error {bias}");
+}

@@ -24,11 +24,12 @@ pub struct FitArgs {
     /// (held), or refit it from the loops starting there (refitted).
     #[arg(long, value_enum, default_value = "joint")]
     pub static_curve: super::io::StaticCurveArg,
-    /// Free parameters, comma-separated subset of a0,alpha1,b1,r10,r12,r20,r22,r30,r32.
+    /// Free parameters, comma-separated subset of a0,alpha1,b1,r10,...,r32,cz0 (the camber
+    /// constant: C_L0 = -a0 alpha_L0, C_M0); the moment frees its static slope with its cz0.
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "alpha1,b1,r10,r12,r20,r22,r30,r32"
+        default_value = stallfit::fit::dynamic::DEFAULT_FREE
     )]
     pub free: Vec<String>,
     /// Prior fit file: linear coefficients, start and regularisation target (Table 5 set

@@ -29,6 +29,13 @@ pub struct PipelineArgs {
     /// The report folder.
     #[arg(long)]
     pub out_dir: PathBuf,
+    /// Free parameters (as `fit --free`).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = stallfit::fit::dynamic::DEFAULT_FREE
+    )]
+    pub free: Vec<String>,
     /// Hinges of the lift's static curve when it is fitted (as `fit --hinges`).
     #[arg(long, default_value = "auto", value_parser = super::fit::parse_hinges)]
     pub hinges: stallfit::fit::dynamic::HingeCount,
@@ -53,6 +60,7 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         wing,
         prior,
         out_dir,
+        free,
         hinges,
         prior_width,
         accept_poor_fit,
@@ -65,6 +73,7 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         polar,
         ..PipelineSettings::default()
     };
+    settings.fit.free = super::fit::parse_free(&free)?;
     settings.fit.hinges = hinges;
     settings.fit.prior = prior_width.0;
     settings.accept_failed_fit = accept_poor_fit;

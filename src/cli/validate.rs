@@ -39,7 +39,7 @@ pub struct ValidateArgs {
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "alpha1,b1,r10,r12,r20,r22,r30,r32"
+        default_value = stallfit::fit::dynamic::DEFAULT_FREE
     )]
     pub free: Vec<String>,
     /// Hinges of the lift's static curve (as `fit --hinges`).

@@ -7,8 +7,8 @@
 
 use super::cases::FitCase;
 use super::dynamic::{
-    fit_dynamic, fit_dynamic_from, hinge_angle_index, hinge_slope_index, DynamicFit,
-    DynamicFitProblem, DynamicFitSettings, HingeCount, PARAMETERS,
+    fit_dynamic, fit_dynamic_from, hinge_angle_index, hinge_slope_index, is_further_hinge,
+    DynamicFit, DynamicFitProblem, DynamicFitSettings, HingeCount, PARAMETERS,
 };
 use crate::aero::{LinearCoefficients, R3Form, MAX_HINGES};
 use crate::error::{invalid, Result};
@@ -131,7 +131,7 @@ pub fn fit_with_hinges(
         if g.harmonic_error <= 0.0 {
             let mut plain = settings.clone();
             plain.prior = None;
-            plain.free.retain(|&i| i < 9);
+            plain.free.retain(|&i| !is_further_hinge(i));
             let first = fit_dynamic(cases, linear, r3_form, start_with(&prior, 1), &plain)?;
             settings.prior = Some(crate::fit::dynamic::GaussianPrior {
                 harmonic_error: first.rms_after.max(1e-6),
@@ -151,7 +151,7 @@ pub fn fit_with_hinges(
         if previous.is_some() {
             s.starts = (settings.starts / 2).max(1);
         }
-        s.free.retain(|&i| i < 9);
+        s.free.retain(|&i| !is_further_hinge(i));
         for j in 1..h {
             s.free.push(hinge_angle_index(j));
             s.free.push(hinge_slope_index(j));

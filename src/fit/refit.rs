@@ -4,6 +4,7 @@
 use super::cases::FitCase;
 use super::dynamic::{
     fit_dynamic, parameter_vector, DynamicFit, DynamicFitSettings, PARAMETER_NAMES,
+    ZERO_ANGLE_INDEX,
 };
 use super::static_fit::{fit_static_curve, Polar, StaticFit};
 use crate::aero::{FitTable, MomentRSpec, Provenance, R3Form, RParabolas, StaticCurve};
@@ -277,7 +278,7 @@ pub fn refit(
         let prior_v = parameter_vector(&section.static_curve(), &section.r_parabolas);
         let mut ns = settings.clone();
         // Its static curve is not the polar's lift curve: refitted whenever the loops can.
-        ns.free.retain(|&i| i < 9);
+        ns.free.retain(|&i| !super::settings::is_further_hinge(i));
         let (f, _) = super::hinges::fit_with_hinges(
             &cn_cases,
             prior.model().lift.linear,
@@ -317,7 +318,16 @@ pub fn refit(
         }
         let prior_v = parameter_vector(&moment_curve, &r_start);
         let mut ms = settings.clone();
-        ms.free.retain(|&i| i != 1 && i < 9);
+        ms.free
+            .retain(|&i| i != 1 && !super::settings::is_further_hinge(i));
+        // The moment's static slope (the aerodynamic centre's offset from the quarter chord)
+        // goes with its camber constant: both free by default, held at the prior's 0 by the
+        // Gaussian prior where the data do not determine them.
+        if ms.free.contains(&ZERO_ANGLE_INDEX) && !ms.free.contains(&0) {
+            ms.free.insert(0, 0);
+        }
+        ms.lower[ZERO_ANGLE_INDEX] = -crate::aero::ZERO_ANGLE_MOMENT_LIMIT;
+        ms.upper[ZERO_ANGLE_INDEX] = crate::aero::ZERO_ANGLE_MOMENT_LIMIT;
         if ms.free.contains(&2) {
             for j in 1..lift_curve.hinge_count() {
                 ms.free.push(super::dynamic::hinge_slope_index(j));

@@ -23,6 +23,11 @@ pub fn is_angle(i: usize) -> bool {
     i == 1 || (9..ZERO_ANGLE_INDEX).contains(&i) && (i - 9) % 2 == 0
 }
 
+/// Whether parameter `i` belongs to a further hinge (`alpha2, b2, ... alpha4, b4`).
+pub fn is_further_hinge(i: usize) -> bool {
+    (9..ZERO_ANGLE_INDEX).contains(&i)
+}
+
 /// Index of the angle parameter of hinge `j` (0: the stall angle `alpha1`).
 pub fn hinge_angle_index(j: usize) -> usize {
     if j == 0 {
@@ -41,6 +46,12 @@ pub fn hinge_slope_index(j: usize) -> usize {
     }
 }
 
+/// The parameters a fit frees by default (the command line's `--free` default): the stall
+/// curve's `alpha1, b1`, the six r's and the camber constant `cz0`. The lift slope `a0` stays
+/// the prior's (a polar, not the loops, is what determines it); the moment frees its static
+/// slope with its `cz0`.
+pub const DEFAULT_FREE: &str = "alpha1,b1,r10,r12,r20,r22,r30,r32,cz0";
+
 /// Index of a parameter by name.
 pub fn parameter_index(name: &str) -> Option<usize> {
     PARAMETER_NAMES.iter().position(|n| *n == name)
@@ -49,7 +60,8 @@ pub fn parameter_index(name: &str) -> Option<usize> {
 /// Settings of the dynamic fit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DynamicFitSettings {
-    /// Indices of the free parameters (default: alpha1, b1 and the six r's).
+    /// Indices of the free parameters (default: alpha1, b1, the six r's and the camber
+    /// constant `cz0`; the moment's static slope `a0` is fitted with its `cz0`).
     pub free: Vec<usize>,
     /// Weight of each harmonic (c0, s1, c1, s2, c2); 1 by default.
     pub harmonic_weights: [f64; 5],
@@ -154,7 +166,10 @@ impl Default for DynamicFitSettings {
     fn default() -> Self {
         let ranges = crate::aero::PARAMETER_RANGES;
         Self {
-            free: (1..9).collect(),
+            free: DEFAULT_FREE
+                .split(',')
+                .map(|n| parameter_index(n).expect("DEFAULT_FREE names parameters"))
+                .collect(),
             harmonic_weights: [1.0; 5],
             regularization: Vec::new(),
             lower: ranges.map(|r| r.0),
