@@ -327,13 +327,18 @@ fn the_shipped_refit_is_what_the_command_makes() {
 fn bad_fit_input_is_refused() {
     let (m, prior) = table5();
     let one = synthetic_cases(&TABLE6[..1]);
-    // One case has 5 harmonics: too few for the 9 free parameters of the default set.
+    // One case has 5 harmonics: too few for the 9 free parameters of the default set by plain
+    // least squares (with the Gaussian prior every parameter has a prior row and the
+    // problem is posed).
     let e = fit_dynamic(
         &one,
         m.lift.linear,
         R3Form::Absolute,
         prior,
-        &DynamicFitSettings::default(),
+        &DynamicFitSettings {
+            prior: None,
+            ..Default::default()
+        },
     )
     .unwrap_err()
     .to_string();

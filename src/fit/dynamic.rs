@@ -130,14 +130,26 @@ impl<'a> DynamicFitProblem<'a> {
         self.cases
             .iter()
             .map(|c| {
-                model
-                    .pitch_response_own_r(
-                        &r,
-                        T::from(c.alpha0_rad),
-                        T::from(c.alphav_rad),
-                        T::from(c.reduced_frequency),
-                    )
-                    .total
+                let (a0, av, k) = (
+                    T::from(c.alpha0_rad),
+                    T::from(c.alphav_rad),
+                    T::from(c.reduced_frequency),
+                );
+                match &self.settings.r_from {
+                    None => model.pitch_response_own_r(&r, a0, av, k).total,
+                    Some(source) => {
+                        let other = source.curve.deviation_harmonics(c.alpha0_rad, c.alphav_rad);
+                        let rv = source.parabolas.evaluate(other.mean);
+                        let r = crate::aero::RValues {
+                            r1: T::from(rv.r1),
+                            r2: T::from(rv.r2),
+                            r3: T::from(rv.r3),
+                        };
+                        let motion = crate::aero::HarmonicMotion::pure_pitch(a0, av);
+                        let deviation = model.static_curve.deviation_harmonics(a0, av);
+                        model.respond(&motion, k, deviation, r).total
+                    }
+                }
             })
             .collect()
     }
@@ -254,23 +266,45 @@ pub fn fit_dynamic_from(
 ) -> Result<DynamicFit> {
     if let Some(g) = settings.prior {
         if g.harmonic_error <= 0.0 {
-            let plain = DynamicFitSettings {
-                prior: None,
-                ..settings.clone()
-            };
-            let first = fit_dynamic_once(cases, linear, r3_form, prior, start, &plain)?;
+            let (error, first) =
+                data_harmonic_error(cases, linear, r3_form, prior, start, settings)?;
             let with = DynamicFitSettings {
                 prior: Some(GaussianPrior {
-                    harmonic_error: first.rms_after.max(1e-6),
+                    harmonic_error: error,
                     ..g
                 }),
                 ..settings.clone()
             };
             // The second fit starts where the first ended.
-            return fit_dynamic_once(cases, linear, r3_form, prior, first.vector, &with);
+            return fit_dynamic_once(cases, linear, r3_form, prior, first.unwrap_or(start), &with);
         }
     }
     fit_dynamic_once(cases, linear, r3_form, prior, start, settings)
+}
+
+/// The data's own error of one harmonic, for a Gaussian prior that takes it from the data:
+/// the rms residual of a fit without the prior (returned with its optimum), or, where the
+/// harmonics are too few for that fit (fewer than the free parameters), the rms misfit of the
+/// prior itself (an upper bound: the data cannot measure their own noise then).
+pub fn data_harmonic_error(
+    cases: &[FitCase],
+    linear: LinearCoefficients,
+    r3_form: R3Form,
+    prior: [f64; PARAMETERS],
+    start: [f64; PARAMETERS],
+    settings: &DynamicFitSettings,
+) -> Result<(f64, Option<[f64; PARAMETERS]>)> {
+    let plain = DynamicFitSettings {
+        prior: None,
+        ..settings.clone()
+    };
+    if 5 * cases.len() + plain.regularization.len() >= plain.free.len() {
+        let first = fit_dynamic_once(cases, linear, r3_form, prior, start, &plain)?;
+        return Ok((first.rms_after.max(1e-6), Some(first.vector)));
+    }
+    let problem = DynamicFitProblem::new(cases, linear, r3_form, prior, &plain);
+    let misfit = problem.weighted_rms(&problem.model_harmonics(&prior));
+    Ok((misfit.max(1e-6), None))
 }
 
 fn fit_dynamic_once(
@@ -297,7 +331,10 @@ fn fit_dynamic_once(
         ));
     }
     let nfree = settings.free.len();
-    if 5 * cases.len() + settings.regularization.len() < nfree {
+    // A Gaussian prior on every free parameter makes the problem well posed whatever the
+    // number of cases; without it the harmonics (and regularisation rows) must outnumber the
+    // free parameters.
+    if settings.prior.is_none() && 5 * cases.len() + settings.regularization.len() < nfree {
         return Err(invalid(
             "free",
             nfree as f64,
@@ -415,8 +452,10 @@ fn fit_dynamic_once(
             }
         }
     }
-    let m = kept.len();
-    let j = Mat::<f64>::from_fn(m, nfree, |i, k| rows[kept[i]][k]);
+    // Fewer data rows than free parameters (a prior makes that fit posed): zero rows pad the
+    // Jacobian so that the undetermined directions show as zero singular values.
+    let m = kept.len().max(nfree);
+    let j = Mat::<f64>::from_fn(m, nfree, |i, k| kept.get(i).map_or(0.0, |&r| rows[r][k]));
     let norms: Vec<f64> = (0..nfree)
         .map(|k| {
             (0..m)

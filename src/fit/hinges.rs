@@ -129,12 +129,14 @@ pub fn fit_with_hinges(
     let mut settings = settings.clone();
     if let Some(g) = settings.prior {
         if g.harmonic_error <= 0.0 {
-            let mut plain = settings.clone();
-            plain.prior = None;
-            plain.free.retain(|&i| !is_further_hinge(i));
-            let first = fit_dynamic(cases, linear, r3_form, start_with(&prior, 1), &plain)?;
+            let mut one = settings.clone();
+            one.free.retain(|&i| !is_further_hinge(i));
+            let centre = start_with(&prior, 1);
+            let (error, _) = crate::fit::dynamic::data_harmonic_error(
+                cases, linear, r3_form, centre, centre, &one,
+            )?;
             settings.prior = Some(crate::fit::dynamic::GaussianPrior {
-                harmonic_error: first.rms_after.max(1e-6),
+                harmonic_error: error,
                 ..g
             });
         }

@@ -6,7 +6,8 @@ use super::dynamic::{
     fit_dynamic, parameter_vector, DynamicFit, DynamicFitSettings, PARAMETER_NAMES,
     ZERO_ANGLE_INDEX,
 };
-use super::static_fit::{fit_static_curve, Polar, StaticFit};
+use super::settings::HingeCount;
+use super::static_fit::{fit_static_curve_with, Polar, StaticFit, StaticFitOptions};
 use crate::aero::{FitTable, MomentRSpec, Provenance, R3Form, RParabolas, StaticCurve};
 use crate::error::{Error, Result};
 use crate::signal::Coefficient;
@@ -185,22 +186,37 @@ pub fn refit(
                 .map(|(_, v)| v)
         };
         if let Some(cl) = col("cl") {
-            let f = fit_static_curve(&polar.alpha_rad, cl, None, Some(0.01))?;
+            // The polar chooses the lift curve's hinges (the loops then keep its count).
+            let hinges = match settings.hinges {
+                HingeCount::Prior => HingeCount::Fixed(table.lift.static_curve().hinge_count()),
+                h => h,
+            };
+            let f = fit_static_curve_with(
+                &polar.alpha_rad,
+                cl,
+                &StaticFitOptions {
+                    break_angles: None,
+                    hinges,
+                    min_slope: Some(0.01),
+                },
+            )?;
             super::static_fit::check_lift_polar(polar, &f)?;
-            table.lift.slope_per_rad = f.curve.slope_per_rad;
-            table.lift.stall_angle_deg = f.curve.stall_angle_rad.to_degrees();
-            table.lift.post_stall_slope_per_rad = f.curve.post_stall_slope_per_rad;
+            table.lift.set_static_curve(&f.curve);
             static_lift = Some(f);
         }
         if let Some(cm) = col("cm") {
-            let f = fit_static_curve(
+            // The moment breaks where the lift does.
+            let angles: Vec<f64> = table.lift.static_curve().hinges().map(|h| h.0).collect();
+            let f = fit_static_curve_with(
                 &polar.alpha_rad,
                 cm,
-                Some(table.lift.stall_angle_deg.to_radians()),
-                None,
+                &StaticFitOptions {
+                    break_angles: Some(angles),
+                    hinges: HingeCount::Prior,
+                    min_slope: None,
+                },
             )?;
-            table.moment.slope_per_rad = f.curve.slope_per_rad;
-            table.moment.post_stall_slope_per_rad = f.curve.post_stall_slope_per_rad;
+            table.moment.set_static_curve(&f.curve);
             static_moment = Some(f);
         }
     }
@@ -235,19 +251,20 @@ pub fn refit(
     if static_lift.is_some() && held {
         lift_settings.free.retain(|&i| (3..9).contains(&i));
     }
-    // Jointly: the polar's standard errors are the widths of the lift curve's prior (a0 and
-    // b1 in their units, alpha1 from degrees to radians), so the polar weighs as its data do.
+    // Jointly: the polar's standard errors are the widths of the lift curve's prior (each in
+    // the parameter vector's units), so the polar weighs as its data do. The loops keep the
+    // polar's hinge count.
+    if static_lift.is_some() {
+        lift_settings.hinges = HingeCount::Prior;
+    }
     if let (Some(f), super::dynamic::PolarCurve::Joint { weight }) =
         (&static_lift, settings.polar_curve)
     {
         if let Some(g) = lift_settings.prior.as_mut() {
             let scale = 1.0 / weight.max(1e-12).sqrt();
-            let [a0, a1_deg, b1] = f.standard_errors;
-            g.absolute_widths = [
-                Some(a0 * scale),
-                Some(a1_deg.to_radians() * scale),
-                Some(b1 * scale),
-            ];
+            for &(i, se) in &f.parameter_errors {
+                g.absolute_widths[i] = Some(se * scale);
+            }
         }
     }
     let mut lift_hinges = Vec::new();
@@ -321,9 +338,17 @@ pub fn refit(
         ms.free
             .retain(|&i| i != 1 && !super::settings::is_further_hinge(i));
         // The moment's static slope (the aerodynamic centre's offset from the quarter chord)
-        // goes with its camber constant: both free by default, held at the prior's 0 by the
-        // Gaussian prior where the data do not determine them.
-        if ms.free.contains(&ZERO_ANGLE_INDEX) && !ms.free.contains(&0) {
+        // goes with its camber constant: both free by default where the cases have two mean
+        // angles at least 1 deg apart (at one mean angle a slope and a constant are one
+        // number), held at the prior's by the Gaussian prior where the data do not determine
+        // them.
+        let (lo, hi) = cm_cases
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), c| {
+                (l.min(c.alpha0_rad), h.max(c.alpha0_rad))
+            });
+        let two_angles = (hi - lo).to_degrees() >= 1.0;
+        if two_angles && ms.free.contains(&ZERO_ANGLE_INDEX) && !ms.free.contains(&0) {
             ms.free.insert(0, 0);
         }
         ms.lower[ZERO_ANGLE_INDEX] = -crate::aero::ZERO_ANGLE_MOMENT_LIMIT;
@@ -338,18 +363,50 @@ pub fn refit(
         }
         // The moment's slope may be of either sign and small.
         ms.lower[0] = -20.0;
-        let f = fit_dynamic(
-            &cm_cases,
-            prior.model().moment.linear,
-            r_start.r3_form,
-            prior_v,
-            &ms,
-        )?;
+        let linear = prior.model().moment.linear;
+        let own = fit_dynamic(&cm_cases, linear, r_start.r3_form, prior_v, &ms)?;
+        // Appendix B: the moment takes the lift's r values (at the lift's mean deviation)
+        // unless the data determine its own: its own parabolas are kept where they lower the
+        // BIC (their six parameters against the better fit).
+        let mut with_lift_r = ms.clone();
+        with_lift_r.free.retain(|&i| !(3..9).contains(&i));
+        with_lift_r.r_from = Some(super::settings::RSource {
+            parabolas: table.lift.r_parabolas,
+            curve: table.lift.static_curve(),
+        });
+        let shared = if with_lift_r.free.is_empty() {
+            None
+        } else {
+            Some(fit_dynamic(
+                &cm_cases,
+                linear,
+                r_start.r3_form,
+                prior_v,
+                &with_lift_r,
+            )?)
+        };
+        let bic = |f: &DynamicFit, p: usize| {
+            let n = 5.0 * cm_cases.len() as f64;
+            n * (f.rms_after.powi(2).max(1e-300)).ln() + p as f64 * n.ln()
+        };
+        let use_own = match &shared {
+            None => true,
+            Some(sh) => bic(&own, ms.free.len()) < bic(sh, with_lift_r.free.len()),
+        };
+        let (f, used) = if use_own {
+            (own, ms)
+        } else {
+            (shared.expect("fitted"), with_lift_r)
+        };
         table
             .moment
             .set_static_curve(&super::dynamic::curve_of_vector(&f.vector));
-        table.moment.r_parabolas = MomentRSpec::Own(r_from(&f.vector, r_start.r3_form));
-        Some(f)
+        table.moment.r_parabolas = if use_own {
+            MomentRSpec::Own(r_from(&f.vector, r_start.r3_form))
+        } else {
+            MomentRSpec::Lift
+        };
+        Some((f, used))
     };
     let mut details = toml::Table::new();
     let files: Vec<toml::Value> = inputs
@@ -441,8 +498,19 @@ pub fn refit(
         );
         details.insert("lift_hinges".into(), t.into());
     }
-    if let Some(f) = &moment {
-        details.insert("moment".into(), fit_details(f, settings).into());
+    if let Some((f, ms)) = &moment {
+        let mut t = fit_details(f, ms);
+        t.insert(
+            "r_values".into(),
+            match table.moment.r_parabolas {
+                MomentRSpec::Lift => {
+                    "the lift's (Appendix B): the data do not determine the moment's own"
+                }
+                MomentRSpec::Own(_) => "the moment's own: they lower the BIC against the lift's",
+            }
+            .into(),
+        );
+        details.insert("moment".into(), t.into());
     }
     if let Some((f, ns)) = &normal {
         details.insert("normal".into(), fit_details(f, ns).into());
@@ -468,7 +536,7 @@ pub fn refit(
         static_lift,
         static_moment,
         lift,
-        moment,
+        moment: moment.map(|(f, _)| f),
         normal: normal.map(|(f, _)| f),
         lift_hinges,
     })

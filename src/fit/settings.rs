@@ -88,6 +88,21 @@ pub struct DynamicFitSettings {
     /// A Gaussian prior on every free parameter, centred on the prior fit file's value:
     /// `None` for none (plain least squares).
     pub prior: Option<GaussianPrior>,
+    /// Where the r values come from: `None` (the default), the coefficient's own parabolas
+    /// (`r10 ... r32` of the parameter vector) at its own mean deviation; `Some`, another
+    /// coefficient's parabolas at that coefficient's mean deviation (the moment with the
+    /// lift's r values, Appendix B), the r parameters then unused.
+    pub r_from: Option<RSource>,
+}
+
+/// The r values of another coefficient (Appendix B: the moment takes the lift's): its
+/// parabolas evaluated at its own mean stall deviation for each case's motion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RSource {
+    /// The other coefficient's r-parabolas.
+    pub parabolas: crate::aero::RParabolas,
+    /// The other coefficient's static curve (its mean deviation evaluates the parabolas).
+    pub curve: crate::aero::StaticCurve,
 }
 
 /// A Gaussian prior on the free parameters of a fit: each adds the residual
@@ -102,10 +117,11 @@ pub struct GaussianPrior {
     /// Expected error of one measured harmonic, `σ_h`; 0 (the default): the data's own, the
     /// rms residual of a fit without the prior (see [`super::dynamic::fit_dynamic`]).
     pub harmonic_error: f64,
-    /// Absolute widths (standard deviations, in the parameter vector's units) of `a0, alpha1,
-    /// b1`, replacing the relative width where given: a static polar's standard errors when
-    /// the polar's curve is fitted jointly with the loops ([`PolarCurve::Joint`]).
-    pub absolute_widths: [Option<f64>; 3],
+    /// Absolute widths (standard deviations, in the parameter vector's units) by parameter
+    /// index, replacing the relative width where given: a static polar's standard errors of
+    /// its curve's parameters when that curve is fitted jointly with the loops
+    /// ([`PolarCurve::Joint`]).
+    pub absolute_widths: [Option<f64>; PARAMETERS],
 }
 
 impl Default for GaussianPrior {
@@ -115,7 +131,7 @@ impl Default for GaussianPrior {
         Self {
             relative_width: 1.0,
             harmonic_error: 0.0,
-            absolute_widths: [None; 3],
+            absolute_widths: [None; PARAMETERS],
         }
     }
 }
@@ -133,7 +149,8 @@ pub enum PolarCurve {
     Refitted,
     /// Fitted to the polar and the loops together (the default): as `Refitted`, with the
     /// polar's standard errors on `a0, alpha1, b1` as the widths of their prior, divided by
-    /// the square root of `weight` (1: the polar's own statistical weight). The polar enters
+    /// the square root of `weight` (1: the polar's own statistical weight); every parameter of
+    /// the polar's curve (`a0`, `cz0`, each hinge's angle and slope) is weighed so. The polar enters
     /// as the Gaussian its least-squares fit leaves (a Laplace approximation of its
     /// likelihood).
     Joint {
@@ -182,6 +199,7 @@ impl Default for DynamicFitSettings {
             },
             polar_curve: PolarCurve::default(),
             prior: Some(GaussianPrior::default()),
+            r_from: None,
         }
     }
 }

@@ -1,13 +1,19 @@
-//! The static-curve fit: slope `a0`, stall angle `α1` and post-stall slope `b1` of eq 3.32
-//! (symmetric curve of Appendix D) to a static polar, by least squares.
+//! The static-curve fit to a static polar, by least squares: the curve's value at zero angle
+//! `C_Z0`, slope `a0`, and its hinges, the stall angle `α1` with its post-stall slope `b1`
+//! (eq 3.32, the symmetric curve of Appendix D) and up to three further break points.
 //!
-//! For a fixed break point the model `C = a0 α - b1 d(α; α1)`, with
-//! `d = (α - α1)⁺ + (α + α1)⁻`, is linear in `(a0, b1)`: a convex QP with the bounds
-//! `b1 >= 0` (and `a0 >= a0_min` for lift), solved with clarabel. The break point is found by
-//! an outer one-dimensional search: a grid scan of the profile cost, refined by golden
-//! section (argmin's `GoldenSectionSearch`) around the best grid point.
+//! For fixed break angles the model `C = C_Z0 + a0 α - Σ b_j d(α; α_j)`, with
+//! `d = (α - α_j)⁺ + (α + α_j)⁻`, is linear in `(a0, C_Z0, b_j)`: its normal equations are
+//! solved directly, and where the solution leaves the bounds `b1 >= 0` (and `a0 >= a0_min`
+//! for lift) the convex QP is solved with clarabel. The break angles are found by an outer
+//! search: a grid scan of the profile cost for each added hinge, refined by golden sections
+//! (argmin's `GoldenSectionSearch`) of each angle in turn. The number of hinges is chosen by
+//! the Bayesian information criterion `n ln(SSR/n) + p ln n` (`p = 2 + 2h`), counting up
+//! from one and stopping at the first count that does not lower it.
 
-use crate::aero::StaticCurve;
+use super::hinges::HingeTrial;
+use super::settings::{hinge_angle_index, hinge_slope_index, HingeCount, ZERO_ANGLE_INDEX};
+use crate::aero::{StaticCurve, MAX_HINGES};
 use crate::error::{invalid, Error, Result};
 use crate::signal::ingest::{LoopReader, Sample};
 use argmin::core::{CostFunction, Executor, State};
@@ -143,49 +149,160 @@ pub struct StaticFit {
     pub curve: StaticCurve,
     /// Standard errors of (a0, α1 in degrees, b1).
     pub standard_errors: [f64; 3],
+    /// Standard error of every fitted parameter as `(index in the dynamic fit's parameter
+    /// vector, standard error in its units)` (radians for angles): `a0`, `cz0`, and each
+    /// hinge's angle (when searched) and slope.
+    pub parameter_errors: Vec<(usize, f64)>,
     /// rms residual.
     pub rms_residual: f64,
     /// Number of points.
     pub points: usize,
-    /// clarabel's status at the final break point.
+    /// How the linear problem at the final break angles was solved (`normal equations`, or
+    /// clarabel's status where a bound was active).
     pub status: String,
+    /// The hinge counts tried with their BIC (one entry when the count was not chosen).
+    pub hinge_trials: Vec<HingeTrial>,
 }
 
-/// Unit deviation `d(α; α1) = (α - α1)⁺ + (α + α1)⁻` (the stall deviation with `b1 = 1`).
-fn unit_deviation(alpha: f64, alpha1: f64) -> f64 {
-    if alpha > alpha1 {
-        alpha - alpha1
-    } else if alpha < -alpha1 {
-        alpha + alpha1
+/// What a static fit searches.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StaticFitOptions {
+    /// Break angles held, radians, in increasing order (the moment takes the lift's);
+    /// `None`: searched.
+    pub break_angles: Option<Vec<f64>>,
+    /// Number of hinges when the angles are searched ([`HingeCount::Prior`]: the thesis's
+    /// one).
+    pub hinges: HingeCount,
+    /// Lower bound of `a0` (lift: a small positive number; moment: `None`).
+    pub min_slope: Option<f64>,
+}
+
+impl Default for StaticFitOptions {
+    /// Searched break angles, 1 to [`MAX_HINGES`] hinges by BIC, `a0 >= 0.01`.
+    fn default() -> Self {
+        Self {
+            break_angles: None,
+            hinges: HingeCount::Select { max: MAX_HINGES },
+            min_slope: Some(0.01),
+        }
+    }
+}
+
+/// Fewest points a polar needs past each break angle (the slope change there is determined
+/// by the points beyond it).
+pub const POINTS_PAST_EACH_BREAK: usize = 3;
+
+/// Smallest spacing of two break angles of a polar's curve, degrees: a measured polar does not
+/// resolve features finer than its stall transition (a drop and recovery within a degree is
+/// the hysteresis of a slow loop or the tracing, not the static curve), and the residuals of
+/// neighbouring points are correlated, so the BIC alone would follow them.
+pub const MIN_HINGE_SPACING_DEG: f64 = 2.0;
+
+/// Unit deviation `d(α; a) = (α - a)⁺ + (α + a)⁻` (the stall deviation with `b = 1`).
+fn unit_deviation(alpha: f64, a: f64) -> f64 {
+    if alpha > a {
+        alpha - a
+    } else if alpha < -a {
+        alpha + a
     } else {
         0.0
     }
 }
 
-/// Bounded least squares in `(a0, b1)` for a fixed break point: returns `(a0, b1, ssr, status)`.
-fn qp_at(
+/// The linear fit at fixed break angles: `x = (a0, C_Z0, b_1, ..., b_h)`.
+#[derive(Debug, Clone)]
+struct LinearFit {
+    x: Vec<f64>,
+    ssr: f64,
+    status: String,
+}
+
+/// Whether every break angle has at least [`POINTS_PAST_EACH_BREAK`] points between it and
+/// the next (or beyond the last).
+fn breaks_supported(alpha: &[f64], angles: &[f64]) -> bool {
+    angles.iter().enumerate().all(|(j, &a)| {
+        let next = angles.get(j + 1).copied().unwrap_or(f64::INFINITY);
+        alpha
+            .iter()
+            .filter(|x| x.abs() > a && x.abs() <= next)
+            .count()
+            >= POINTS_PAST_EACH_BREAK
+    })
+}
+
+/// Least squares in `(a0, C_Z0, b_j)` at fixed break angles, with `b1 >= 0` and
+/// `a0 >= min_slope`: the normal equations, or clarabel's QP where a bound is active.
+fn linear_at(
     alpha: &[f64],
     c: &[f64],
-    alpha1: f64,
+    angles: &[f64],
     min_slope: Option<f64>,
-) -> Result<(f64, f64, f64, SolverStatus)> {
-    // ½‖A x - c‖² = ½ xᵀ (AᵀA) x - (Aᵀc)ᵀ x + const, A = [α, -d].
-    let (mut aa, mut ab, mut bb, mut ac, mut bc) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for (&a, &y) in alpha.iter().zip(c) {
-        let d = -unit_deviation(a, alpha1);
-        aa += a * a;
-        ab += a * d;
-        bb += d * d;
-        ac += a * y;
-        bc += d * y;
-    }
-    let p = CscMatrix::from(&[[aa, ab], [0.0, bb]]);
-    let q = vec![-ac, -bc];
-    // Constraints A x + s = b, s >= 0: -b1 <= 0, and -a0 <= -min_slope.
-    let (a, b) = match min_slope {
-        Some(lo) => (CscMatrix::from(&[[0.0, -1.0], [-1.0, 0.0]]), vec![0.0, -lo]),
-        None => (CscMatrix::from(&[[0.0, -1.0]]), vec![0.0]),
+) -> Result<LinearFit> {
+    let p = 2 + angles.len();
+    let row = |a: f64| -> Vec<f64> {
+        let mut r = vec![a, 1.0];
+        r.extend(angles.iter().map(|&aj| -unit_deviation(a, aj)));
+        r
     };
+    let mut ata = faer::Mat::<f64>::zeros(p, p);
+    let mut atc = faer::Mat::<f64>::zeros(p, 1);
+    for (&a, &y) in alpha.iter().zip(c) {
+        let r = row(a);
+        for i in 0..p {
+            atc[(i, 0)] += r[i] * y;
+            for j in 0..p {
+                ata[(i, j)] += r[i] * r[j];
+            }
+        }
+    }
+    let ssr_of = |x: &[f64]| -> f64 {
+        alpha
+            .iter()
+            .zip(c)
+            .map(|(&a, &y)| {
+                let m: f64 = row(a).iter().zip(x).map(|(r, v)| r * v).sum();
+                (m - y).powi(2)
+            })
+            .sum()
+    };
+    let lo = min_slope.unwrap_or(f64::NEG_INFINITY);
+    if let Ok(llt) = ata.llt(faer::Side::Lower) {
+        use faer::prelude::*;
+        let sol = llt.solve(&atc);
+        let x: Vec<f64> = (0..p).map(|i| sol[(i, 0)]).collect();
+        if x.iter().all(|v| v.is_finite()) && x[2] >= 0.0 && x[0] >= lo {
+            let ssr = ssr_of(&x);
+            return Ok(LinearFit {
+                x,
+                ssr,
+                status: "normal equations".into(),
+            });
+        }
+    }
+    // A bound is active (or the normal equations are singular): the convex QP
+    // ½ xᵀ(AᵀA)x - (Aᵀc)ᵀx with -b1 <= 0 and -a0 <= -min_slope.
+    let upper: Vec<Vec<f64>> = (0..p)
+        .map(|i| {
+            (0..p)
+                .map(|j| if j >= i { ata[(i, j)] } else { 0.0 })
+                .collect()
+        })
+        .collect();
+    let pm = CscMatrix::from(&upper);
+    let q: Vec<f64> = (0..p).map(|i| -atc[(i, 0)]).collect();
+    let mut rows = vec![{
+        let mut r = vec![0.0; p];
+        r[2] = -1.0;
+        r
+    }];
+    let mut b = vec![0.0];
+    if let Some(lo) = min_slope {
+        let mut r = vec![0.0; p];
+        r[0] = -1.0;
+        rows.push(r);
+        b.push(-lo);
+    }
+    let a = CscMatrix::from(&rows);
     let cones = [NonnegativeConeT(b.len())];
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
@@ -194,10 +311,11 @@ fn qp_at(
         .tol_feas(1e-12)
         .build()
         .map_err(|e| invalid("clarabel settings", f64::NAN, &format!("{e:?}")))?;
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).map_err(|e| {
+    let first = angles.first().copied().unwrap_or(f64::NAN);
+    let mut solver = DefaultSolver::new(&pm, &q, &a, &b, &cones, settings).map_err(|e| {
         invalid(
             "static fit",
-            alpha1,
+            first,
             &format!("clarabel refused the problem: {e:?}"),
         )
     })?;
@@ -207,43 +325,206 @@ fn qp_at(
         return Err(Error::NotConverged {
             what: format!(
                 "static-curve QP at α1 = {:.3} deg (clarabel status {status:?})",
-                alpha1.to_degrees()
+                first.to_degrees()
             ),
             iterations: solver.solution.iterations as u64,
             residual: solver.solution.r_prim.max(solver.solution.r_dual),
         });
     }
-    let (a0, b1) = (solver.solution.x[0], solver.solution.x[1].max(0.0));
-    let ssr: f64 = alpha
-        .iter()
-        .zip(c)
-        .map(|(&al, &y)| (a0 * al - b1 * unit_deviation(al, alpha1) - y).powi(2))
-        .sum();
-    Ok((a0, b1, ssr, status))
+    let mut x = solver.solution.x.clone();
+    x[2] = x[2].max(0.0);
+    let ssr = ssr_of(&x);
+    Ok(LinearFit {
+        x,
+        ssr,
+        status: format!("{status:?}"),
+    })
 }
 
+/// The profile cost of a set of break angles (infinite where unsupported or unsolvable).
 struct Profile<'a> {
     alpha: &'a [f64],
     c: &'a [f64],
     min_slope: Option<f64>,
 }
 
-impl CostFunction for Profile<'_> {
-    type Param = f64;
-    type Output = f64;
-    fn cost(&self, a1: &f64) -> std::result::Result<f64, argmin::core::Error> {
-        Ok(qp_at(self.alpha, self.c, *a1, self.min_slope).map_or(f64::INFINITY, |r| r.2))
+impl Profile<'_> {
+    fn at(&self, angles: &[f64]) -> f64 {
+        let mut sorted = angles.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        if sorted
+            .windows(2)
+            .any(|w| w[1] - w[0] < MIN_HINGE_SPACING_DEG.to_radians())
+            || !breaks_supported(self.alpha, &sorted)
+        {
+            return f64::INFINITY;
+        }
+        linear_at(self.alpha, self.c, &sorted, self.min_slope).map_or(f64::INFINITY, |f| f.ssr)
     }
 }
 
-/// Fits `a0, α1, b1` to `(α, C)` points. `stall_angle_rad`: fixed break point (the moment
-/// uses the lift's), or `None` to search it in `(0.5°, max|α|)`. `min_slope`: lower bound of
-/// `a0` (lift: a small positive number; moment: `None`).
+/// The profile cost as a function of one break angle, the others held.
+struct OneAngle<'a> {
+    profile: &'a Profile<'a>,
+    angles: Vec<f64>,
+    index: usize,
+}
+
+impl CostFunction for OneAngle<'_> {
+    type Param = f64;
+    type Output = f64;
+    fn cost(&self, a: &f64) -> std::result::Result<f64, argmin::core::Error> {
+        let mut angles = self.angles.clone();
+        angles[self.index] = *a;
+        Ok(self.profile.at(&angles))
+    }
+}
+
+/// Golden-section refinement of angle `index` within `(lo, hi)` from `start`; returns the
+/// better of the refined and the starting angle.
+fn refine_angle(profile: &Profile, angles: &[f64], index: usize, lo: f64, hi: f64) -> f64 {
+    let start = angles[index];
+    if hi - lo <= 1e-9 {
+        return start;
+    }
+    let f = OneAngle {
+        profile,
+        angles: angles.to_vec(),
+        index,
+    };
+    let base = f.cost(&start).unwrap_or(f64::INFINITY);
+    let refined = GoldenSectionSearch::new(lo, hi)
+        .and_then(|g| g.with_tolerance(1e-10))
+        .ok()
+        .and_then(|gss| {
+            Executor::new(
+                OneAngle {
+                    profile,
+                    angles: angles.to_vec(),
+                    index,
+                },
+                gss,
+            )
+            .configure(|s| s.param(start.clamp(lo, hi)).max_iters(200))
+            .run()
+            .ok()
+        })
+        .and_then(|r| r.state().get_best_param().copied());
+    match refined {
+        Some(a) if f.cost(&a).unwrap_or(f64::INFINITY) <= base => a,
+        _ => start,
+    }
+}
+
+/// Grid points of the break-angle search.
+const GRID: usize = 60;
+
+/// The best break angles for `h` hinges, adding one to `previous` (the best `h - 1`): a grid
+/// scan of the added angle, then golden sections of each angle in turn, twice.
+fn search_angles(profile: &Profile, previous: &[f64], lo: f64, hi: f64) -> Option<Vec<f64>> {
+    let step = (hi - lo) / GRID as f64;
+    let mut best: Option<(f64, Vec<f64>)> = None;
+    for g in 0..=GRID {
+        let a = lo + step * g as f64;
+        let mut angles = previous.to_vec();
+        angles.push(a);
+        angles.sort_by(f64::total_cmp);
+        let cost = profile.at(&angles);
+        if cost.is_finite() && best.as_ref().is_none_or(|(b, _)| cost < *b) {
+            best = Some((cost, angles));
+        }
+    }
+    let (_, mut angles) = best?;
+    for _ in 0..2 {
+        for j in 0..angles.len() {
+            let below = if j == 0 { lo } else { angles[j - 1] };
+            let above = angles.get(j + 1).copied().unwrap_or(hi);
+            let l = (angles[j] - step).max(below);
+            let h = (angles[j] + step).min(above);
+            angles[j] = refine_angle(profile, &angles, j, l, h);
+        }
+    }
+    Some(angles)
+}
+
+/// Standard errors of the fitted parameters from the Jacobian of the model in
+/// `(a0, C_Z0, [α_j,] b_j)`, `σ² = SSR/(n - p)`, as `(parameter index, error)`.
+fn parameter_errors(
+    alpha: &[f64],
+    angles: &[f64],
+    x: &[f64],
+    ssr: f64,
+    angles_fitted: bool,
+) -> Vec<(usize, f64)> {
+    let mut index = vec![0, ZERO_ANGLE_INDEX];
+    for j in 0..angles.len() {
+        if angles_fitted {
+            index.push(hinge_angle_index(j));
+        }
+        index.push(hinge_slope_index(j));
+    }
+    let p = index.len();
+    let mut jtj = faer::Mat::<f64>::zeros(p, p);
+    for &a in alpha {
+        let mut r = vec![a, 1.0];
+        for (j, &aj) in angles.iter().enumerate() {
+            let b = x[2 + j];
+            if angles_fitted {
+                r.push(if a > aj {
+                    b
+                } else if a < -aj {
+                    -b
+                } else {
+                    0.0
+                });
+            }
+            r.push(-unit_deviation(a, aj));
+        }
+        for i in 0..p {
+            for k in 0..p {
+                jtj[(i, k)] += r[i] * r[k];
+            }
+        }
+    }
+    let sigma2 = ssr / (alpha.len() as f64 - p as f64).max(1.0);
+    let diag: Vec<f64> = match jtj.llt(faer::Side::Lower) {
+        Ok(llt) => {
+            use faer::prelude::*;
+            let inv = llt.solve(faer::Mat::<f64>::identity(p, p));
+            (0..p).map(|i| (sigma2 * inv[(i, i)]).sqrt()).collect()
+        }
+        Err(_) => vec![f64::NAN; p],
+    };
+    index.into_iter().zip(diag).collect()
+}
+
+/// Fits `a0, α1, b1` (and the value at zero angle) to `(α, C)` points: the thesis's
+/// one-hinge curve. `stall_angle_rad`: fixed break point (the moment uses the lift's), or
+/// `None` to search it in `(0.5°, max|α|)`. `min_slope`: lower bound of `a0` (lift: a small
+/// positive number; moment: `None`). [`fit_static_curve_with`] chooses further hinges.
 pub fn fit_static_curve(
     alpha: &[f64],
     c: &[f64],
     stall_angle_rad: Option<f64>,
     min_slope: Option<f64>,
+) -> Result<StaticFit> {
+    fit_static_curve_with(
+        alpha,
+        c,
+        &StaticFitOptions {
+            break_angles: stall_angle_rad.map(|a| vec![a]),
+            hinges: HingeCount::Fixed(1),
+            min_slope,
+        },
+    )
+}
+
+/// Fits a static curve to `(α, C)` points as `options` say: the break angles held or
+/// searched, the number of hinges fixed or chosen by BIC.
+pub fn fit_static_curve_with(
+    alpha: &[f64],
+    c: &[f64],
+    options: &StaticFitOptions,
 ) -> Result<StaticFit> {
     let n = alpha.len();
     if n < 4 || c.len() != n {
@@ -253,95 +534,106 @@ pub fn fit_static_curve(
             "a static fit needs at least 4 points",
         ));
     }
-    let amax = alpha.iter().map(|a| a.abs()).fold(0.0, f64::max);
-    let alpha1 = match stall_angle_rad {
-        Some(a1) => a1,
+    let profile = Profile {
+        alpha,
+        c,
+        min_slope: options.min_slope,
+    };
+    let bic = |ssr: f64, h: usize| {
+        let nf = n as f64;
+        nf * (ssr.max(1e-300) / nf).ln() + (2 + 2 * h) as f64 * nf.ln()
+    };
+    let (angles, trials) = match &options.break_angles {
+        Some(angles) => (angles.clone(), Vec::new()),
         None => {
             let lo = 0.5f64.to_radians();
-            let hi = amax;
+            let hi = alpha.iter().map(|a| a.abs()).fold(0.0, f64::max);
             if hi <= lo {
                 return Err(invalid(
                     "polar",
-                    amax.to_degrees(),
+                    hi.to_degrees(),
                     "the angles do not reach past 0.5 deg: no stall to fit",
                 ));
             }
-            let profile = Profile {
-                alpha,
-                c,
-                min_slope,
+            let (first, last) = match options.hinges {
+                HingeCount::Prior => (1, 1),
+                HingeCount::Fixed(h) => (h.clamp(1, MAX_HINGES), h.clamp(1, MAX_HINGES)),
+                HingeCount::Select { max } => (1, max.clamp(1, MAX_HINGES)),
             };
-            let grid = 60;
-            let (mut best, mut best_cost) = (lo, f64::INFINITY);
-            for g in 0..=grid {
-                let a1 = lo + (hi - lo) * g as f64 / grid as f64;
-                let cost = profile.cost(&a1).unwrap_or(f64::INFINITY);
-                if cost < best_cost {
-                    best = a1;
-                    best_cost = cost;
+            let mut trials = Vec::new();
+            let mut chosen: Option<(f64, Vec<f64>)> = None;
+            let mut previous: Vec<f64> = Vec::new();
+            for h in 1..=last {
+                let Some(angles) = search_angles(&profile, &previous, lo, hi) else {
+                    break;
+                };
+                let ssr = profile.at(&angles);
+                previous = angles.clone();
+                if h < first {
+                    continue;
                 }
+                let b = bic(ssr, h);
+                trials.push(HingeTrial {
+                    hinges: h,
+                    bic: Some(b),
+                    rms: (ssr / n as f64).sqrt(),
+                });
+                if chosen.as_ref().is_some_and(|(best, _)| b >= *best) {
+                    break;
+                }
+                chosen = Some((b, angles));
             }
-            let step = (hi - lo) / grid as f64;
-            let (l, h) = ((best - step).max(lo), (best + step).min(hi));
-            let gss = GoldenSectionSearch::new(l, h)
-                .and_then(|g| g.with_tolerance(1e-10))
-                .map_err(|e| invalid("stall search", best, &e.to_string()))?;
-            let refined = Executor::new(profile, gss)
-                .configure(|s| s.param(best).max_iters(200))
-                .run()
-                .ok()
-                .and_then(|r| r.state().get_best_param().copied())
-                .unwrap_or(best);
-            let check = Profile {
-                alpha,
-                c,
-                min_slope,
+            let Some((_, angles)) = chosen else {
+                return Err(invalid(
+                    "polar",
+                    n as f64,
+                    &format!(
+                        "no break angle has {POINTS_PAST_EACH_BREAK} points past it: the polar does not reach past stall"
+                    ),
+                ));
             };
-            if check.cost(&refined).unwrap_or(f64::INFINITY) <= best_cost {
-                refined
-            } else {
-                best
-            }
+            (angles, trials)
         }
     };
-    let (a0, b1, ssr, status) = qp_at(alpha, c, alpha1, min_slope)?;
-    // Standard errors from the Jacobian of C = a0 α - b1 d(α; α1) in (a0, α1, b1).
-    let mut jtj = [[0.0; 3]; 3];
-    for &a in alpha {
-        let da1 = if a > alpha1 {
-            b1
-        } else if a < -alpha1 {
-            -b1
-        } else {
-            0.0
-        };
-        let row = [a, da1, -unit_deviation(a, alpha1)];
-        for i in 0..3 {
-            for j in 0..3 {
-                jtj[i][j] += row[i] * row[j];
-            }
+    let fit = linear_at(alpha, c, &angles, options.min_slope)?;
+    let mut curve = StaticCurve::single_break(fit.x[0], angles[0], fit.x[2]);
+    curve.zero_angle_coefficient = fit.x[1];
+    for (j, h) in curve.further_hinges.iter_mut().enumerate() {
+        if let Some(&a) = angles.get(j + 1) {
+            h.angle_rad = a;
+            h.slope_per_rad = fit.x[3 + j];
         }
     }
-    let m = faer::Mat::<f64>::from_fn(3, 3, |i, j| jtj[i][j]);
-    let sigma2 = ssr / (n as f64 - 3.0).max(1.0);
-    let standard_errors = match m.llt(faer::Side::Lower) {
-        Ok(llt) => {
-            use faer::prelude::*;
-            let inv = llt.solve(faer::Mat::<f64>::identity(3, 3));
-            [
-                (sigma2 * inv[(0, 0)]).sqrt(),
-                (sigma2 * inv[(1, 1)]).sqrt().to_degrees(),
-                (sigma2 * inv[(2, 2)]).sqrt(),
-            ]
-        }
-        Err(_) => [f64::NAN; 3],
+    let errors = parameter_errors(
+        alpha,
+        &angles,
+        &fit.x,
+        fit.ssr,
+        options.break_angles.is_none(),
+    );
+    let se = |i: usize| {
+        errors
+            .iter()
+            .find(|(k, _)| *k == i)
+            .map_or(f64::NAN, |e| e.1)
+    };
+    let trials = if trials.is_empty() {
+        vec![HingeTrial {
+            hinges: angles.len(),
+            bic: Some(bic(fit.ssr, angles.len())),
+            rms: (fit.ssr / n as f64).sqrt(),
+        }]
+    } else {
+        trials
     };
     Ok(StaticFit {
-        curve: StaticCurve::single_break(a0, alpha1, b1),
-        standard_errors,
-        rms_residual: (ssr / n as f64).sqrt(),
+        curve,
+        standard_errors: [se(0), se(1).to_degrees(), se(2)],
+        parameter_errors: errors,
+        rms_residual: (fit.ssr / n as f64).sqrt(),
         points: n,
-        status: format!("{status:?}"),
+        status: fit.status,
+        hinge_trials: trials,
     })
 }
 
