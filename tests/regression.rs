@@ -1506,3 +1506,40 @@ fn flutter_linear_uses_the_fitted_lift_slope() {
         assert!((u - u1).abs() < 1e-9 && (vd - vd1).abs() < 1e-9, "{m}");
     }
 }
+
+/// Issue 18: holding a real polar's static curve made the prediction of loops it was not fitted
+/// on worse (C_L harmonics rms 0.167 with a polar against 0.119 without). With frame 13205 as
+/// the polar, fitted jointly with the loops at the default weight, leave-one-out prediction of
+/// the three McAlister loops' C_L is no worse than without the polar (1 % allowance for the
+/// optimiser). (That the curve is physical, slope 5.5-7 /rad and stall 9-13 deg, is
+/// `a_parameter_on_a_bound_is_never_reported_identified`'s last check.)
+#[test]
+fn a_real_polar_does_not_make_loop_prediction_worse() {
+    let dir = tempfile::tempdir().unwrap();
+    let Some(m) = mcalister_manifest(dir.path()) else {
+        return;
+    };
+    let polar = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data/mcalister1982/frame_13205_cl_alpha.csv");
+    let pooled_cl = |extra: &[&str]| -> f64 {
+        let mut args = vec!["validate", m.to_str().unwrap(), "--folds", "3", "--pooled"];
+        args.extend_from_slice(extra);
+        let o = stallfit(&args, dir.path());
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = stdout(&o);
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+        lines
+            .map(|l| l.split(',').collect::<Vec<&str>>())
+            .find(|c| c[col("coefficient")] == "cl" && c[col("regime")] == "all")
+            .map(|c| c[col("prediction_harmonic_rms")].parse().unwrap())
+            .unwrap()
+    };
+    let without = pooled_cl(&[]);
+    let with = pooled_cl(&["--static", polar.to_str().unwrap()]);
+    assert!(
+        with <= 1.01 * without,
+        "C_L prediction {with} with the polar against {without} without"
+    );
+}

@@ -19,11 +19,8 @@ pub struct FitArgs {
     /// Static polar CSV (alpha_deg with cl and/or cm) for the static curve.
     #[arg(long = "static")]
     pub polar: Option<PathBuf>,
-    /// With --static: fit the static curve to the polar and the loops together (joint: the
-    /// polar's standard errors as the prior of a0, alpha1, b1), hold the polar's curve
-    /// (held), or refit it from the loops starting there (refitted).
-    #[arg(long, value_enum, default_value = "joint")]
-    pub static_curve: super::io::StaticCurveArg,
+    #[command(flatten)]
+    pub static_curve: super::io::StaticCurveArgs,
     /// Free parameters, comma-separated subset of a0,alpha1,b1,r10,...,r32,cz0 (the camber
     /// constant: C_L0 = -a0 alpha_L0, C_M0); the moment frees its static slope with its cz0.
     #[arg(
@@ -189,7 +186,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         seed,
         hinges,
         prior: prior_width.0,
-        polar_curve: static_curve.rule(),
+        polar_curve: static_curve.rule()?,
         ..Default::default()
     };
     settings.free = parse_free(&free)?;

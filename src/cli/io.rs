@@ -59,7 +59,7 @@ impl WingAndFit {
 #[derive(Clone, Copy, ValueEnum)]
 pub enum StaticCurveArg {
     /// Fitted to the polar and the loops together (the polar's standard errors as the prior
-    /// of a0, alpha1, b1).
+    /// of its curve's parameters).
     Joint,
     /// Held at the polar's curve.
     Held,
@@ -67,14 +67,38 @@ pub enum StaticCurveArg {
     Refitted,
 }
 
-impl StaticCurveArg {
+/// What `--static` does with the polar's curve: `--static-curve` and `--polar-weight`.
+#[derive(clap::Args, Clone, Copy)]
+pub struct StaticCurveArgs {
+    /// With --static: fit the static curve to the polar and the loops together (joint: the
+    /// polar's standard errors, divided by sqrt(--polar-weight), as the prior of its curve's
+    /// parameters), hold the polar's curve (held), or refit it from the loops starting there
+    /// (refitted).
+    #[arg(long, value_enum, default_value = "joint")]
+    pub static_curve: StaticCurveArg,
+    /// With --static-curve joint: the polar's weight against the loops (1: its own
+    /// statistical weight).
+    #[arg(long, allow_negative_numbers = true, default_value_t = stallfit::fit::dynamic::DEFAULT_POLAR_WEIGHT)]
+    pub polar_weight: f64,
+}
+
+impl StaticCurveArgs {
     /// The library's rule.
-    pub fn rule(self) -> stallfit::fit::dynamic::PolarCurve {
-        match self {
-            StaticCurveArg::Joint => stallfit::fit::dynamic::PolarCurve::Joint { weight: 1.0 },
-            StaticCurveArg::Held => stallfit::fit::dynamic::PolarCurve::Held,
-            StaticCurveArg::Refitted => stallfit::fit::dynamic::PolarCurve::Refitted,
+    pub fn rule(self) -> Result<stallfit::fit::dynamic::PolarCurve> {
+        use stallfit::fit::dynamic::PolarCurve;
+        if !(self.polar_weight.is_finite() && self.polar_weight > 0.0) {
+            bail!(
+                "--polar-weight {}: the polar's weight must be positive (--static-curve refitted gives it none)",
+                self.polar_weight
+            );
         }
+        Ok(match self.static_curve {
+            StaticCurveArg::Joint => PolarCurve::Joint {
+                weight: self.polar_weight,
+            },
+            StaticCurveArg::Held => PolarCurve::Held,
+            StaticCurveArg::Refitted => PolarCurve::Refitted,
+        })
     }
 }
 

@@ -15,11 +15,8 @@ pub struct PipelineArgs {
     /// Static polar (CSV with alpha_deg and cl/cm) for the static curve.
     #[arg(long = "static")]
     pub polar: Option<PathBuf>,
-    /// With --static: fit the static curve to the polar and the loops together (joint: the
-    /// polar's standard errors as the prior of a0, alpha1, b1), hold the polar's curve
-    /// (held), or refit it from the loops starting there (refitted).
-    #[arg(long, value_enum, default_value = "joint")]
-    pub static_curve: super::io::StaticCurveArg,
+    #[command(flatten)]
+    pub static_curve: super::io::StaticCurveArgs,
     /// Wing file (TOML); the thesis wing of Table 4 when omitted.
     #[arg(long)]
     pub wing: Option<PathBuf>,
@@ -77,7 +74,7 @@ pub fn run(args: PipelineArgs) -> Result<()> {
     settings.fit.hinges = hinges;
     settings.fit.prior = prior_width.0;
     settings.accept_failed_fit = accept_poor_fit;
-    settings.fit.polar_curve = static_curve.rule();
+    settings.fit.polar_curve = static_curve.rule()?;
     // With no manifest, the loops built into the binary (unpacked while the run lasts).
     let bundled = if loops.is_empty() {
         let b = BundledLoops::unpack()?;

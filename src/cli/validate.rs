@@ -27,11 +27,8 @@ pub struct ValidateArgs {
     /// Static polar for the static curve (as `fit --static`).
     #[arg(long = "static")]
     pub polar: Option<PathBuf>,
-    /// With --static: fit the static curve to the polar and the loops together (joint: the
-    /// polar's standard errors as the prior of a0, alpha1, b1), hold the polar's curve
-    /// (held), or refit it from the loops starting there (refitted).
-    #[arg(long, value_enum, default_value = "joint")]
-    pub static_curve: super::io::StaticCurveArg,
+    #[command(flatten)]
+    pub static_curve: super::io::StaticCurveArgs,
     /// Prior fit file (Table 5 set when omitted).
     #[arg(long)]
     pub prior: Option<PathBuf>,
@@ -99,7 +96,7 @@ pub fn run(args: ValidateArgs) -> Result<()> {
         free: super::fit::parse_free(&args.free)?,
         hinges: args.hinges,
         prior: args.prior_width.0,
-        polar_curve: args.static_curve.rule(),
+        polar_curve: args.static_curve.rule()?,
         ..Default::default()
     };
     let v = validate(

@@ -25,8 +25,8 @@ use rayon::prelude::*;
 pub use super::outcome::{CaseResidual, DynamicFit, FitVerdict, FittedParameter, ParameterStatus};
 pub use super::settings::{
     hinge_angle_index, hinge_slope_index, is_angle, is_further_hinge, parameter_index,
-    DynamicFitSettings, GaussianPrior, HingeCount, PolarCurve, DEFAULT_FREE, PARAMETERS,
-    PARAMETER_NAMES, PRIOR_SCALE_FLOOR, ZERO_ANGLE_INDEX,
+    DynamicFitSettings, GaussianPrior, HingeCount, PolarCurve, RSource, DEFAULT_FREE,
+    DEFAULT_POLAR_WEIGHT, PARAMETERS, PARAMETER_NAMES, PRIOR_SCALE_FLOOR, ZERO_ANGLE_INDEX,
 };
 
 /// The parameters of one coefficient as a vector in the order of [`PARAMETER_NAMES`].

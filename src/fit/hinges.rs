@@ -92,7 +92,12 @@ pub fn fit_with_hinges(
     let curve_free = settings.free.iter().any(|&i| i == 1 || i == 2);
     let counts: Vec<usize> = match settings.hinges {
         _ if !curve_free => Vec::new(),
-        HingeCount::Prior => Vec::new(),
+        // The prior's count, its hinges fitted and kept in order like any other count.
+        HingeCount::Prior => vec![
+            1 + (1..MAX_HINGES)
+                .filter(|&j| prior[hinge_slope_index(j)] != 0.0)
+                .count(),
+        ],
         HingeCount::Fixed(n) => {
             if !(1..=MAX_HINGES).contains(&n) {
                 return Err(invalid(

@@ -364,39 +364,59 @@ pub fn refit(
         // The moment's slope may be of either sign and small.
         ms.lower[0] = -20.0;
         let linear = prior.model().moment.linear;
-        let own = fit_dynamic(&cm_cases, linear, r_start.r3_form, prior_v, &ms)?;
         // Appendix B: the moment takes the lift's r values (at the lift's mean deviation)
-        // unless the data determine its own: its own parabolas are kept where they lower the
-        // BIC (their six parameters against the better fit).
-        let mut with_lift_r = ms.clone();
-        with_lift_r.free.retain(|&i| !(3..9).contains(&i));
-        with_lift_r.r_from = Some(super::settings::RSource {
-            parabolas: table.lift.r_parabolas,
-            curve: table.lift.static_curve(),
-        });
-        let shared = if with_lift_r.free.is_empty() {
-            None
-        } else {
-            Some(fit_dynamic(
-                &cm_cases,
-                linear,
-                r_start.r3_form,
-                prior_v,
-                &with_lift_r,
-            )?)
-        };
+        // unless the data determine its own, and it breaks where the lift does, with a slope
+        // change of its own at each further break unless the data do not call for one: of the
+        // four fits (own or lift's r values, with or without the further breaks' slopes) the
+        // one of lowest BIC is kept.
+        let mut candidates: Vec<(bool, [f64; super::dynamic::PARAMETERS], DynamicFitSettings)> =
+            Vec::new();
+        let further: Vec<usize> = (1..lift_curve.hinge_count())
+            .map(super::dynamic::hinge_slope_index)
+            .collect();
+        for own_r in [true, false] {
+            for breaks in [true, false] {
+                if !breaks && further.is_empty() {
+                    continue;
+                }
+                let mut s = ms.clone();
+                let mut v = prior_v;
+                if !own_r {
+                    s.free.retain(|&i| !(3..9).contains(&i));
+                    s.r_from = Some(super::settings::RSource {
+                        parabolas: table.lift.r_parabolas,
+                        curve: table.lift.static_curve(),
+                    });
+                }
+                if !breaks {
+                    s.free.retain(|i| !further.contains(i));
+                    for &i in &further {
+                        v[i] = 0.0;
+                    }
+                }
+                if !s.free.is_empty() {
+                    candidates.push((own_r, v, s));
+                }
+            }
+        }
         let bic = |f: &DynamicFit, p: usize| {
             let n = 5.0 * cm_cases.len() as f64;
             n * (f.rms_after.powi(2).max(1e-300)).ln() + p as f64 * n.ln()
         };
-        let use_own = match &shared {
-            None => true,
-            Some(sh) => bic(&own, ms.free.len()) < bic(sh, with_lift_r.free.len()),
-        };
-        let (f, used) = if use_own {
-            (own, ms)
-        } else {
-            (shared.expect("fitted"), with_lift_r)
+        let mut best: Option<(f64, bool, DynamicFit, DynamicFitSettings)> = None;
+        for (own_r, v, s) in candidates {
+            let f = fit_dynamic(&cm_cases, linear, r_start.r3_form, v, &s)?;
+            let b = bic(&f, s.free.len());
+            if best.as_ref().is_none_or(|(bb, ..)| b < *bb) {
+                best = Some((b, own_r, f, s));
+            }
+        }
+        let Some((_, use_own, f, used)) = best else {
+            return Err(crate::error::invalid(
+                "free",
+                0.0,
+                "the moment has no free parameter",
+            ));
         };
         table
             .moment

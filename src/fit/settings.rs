@@ -159,9 +159,21 @@ pub enum PolarCurve {
     },
 }
 
+/// The default weight of a polar fitted jointly with the loops (see [`PolarCurve::Joint`]):
+/// 0.03, the polar's standard errors widened by about 6. A traced polar's points are not
+/// independent (neighbours share the tracing and, in a slow loop such as McAlister's frame
+/// 13205, the hysteresis), so its own standard errors overstate what it knows. Measured as
+/// leave-one-out prediction of the three McAlister loops with frame 13205 as the polar, C_L
+/// harmonics rms: weight 1 0.123, 0.3 0.115, 0.1 0.109, 0.03 0.104, 0.01 0.102, against 0.106
+/// without the polar (C_M 0.023 at every weight); below 0.03 the lift's curve is no longer
+/// identified by the loops and the polar together (the refitted rule fails there).
+pub const DEFAULT_POLAR_WEIGHT: f64 = 0.03;
+
 impl Default for PolarCurve {
     fn default() -> Self {
-        PolarCurve::Joint { weight: 1.0 }
+        PolarCurve::Joint {
+            weight: DEFAULT_POLAR_WEIGHT,
+        }
     }
 }
 
