@@ -33,6 +33,40 @@ fn glasgow(c: &mut Criterion) {
         .flat_map(|spec| stallfit::pipeline::fit_cases_of(spec).unwrap())
         .collect();
     let prior = stallfit::aero::FitTable::chen1993_table5();
+    // One coefficient's dynamic fit of the 72 runs (issue "Trustworthy refits": under 100
+    // ms): the lift with the default settings (hinge count by BIC, Gaussian prior, 8 starts).
+    let cl: Vec<_> = cases
+        .iter()
+        .filter(|c| c.coefficient == stallfit::signal::Coefficient::Cl)
+        .cloned()
+        .collect();
+    let model = prior.model();
+    let start = stallfit::fit::dynamic::parameter_vector(&model.lift.static_curve, &model.lift_r);
+    group.bench_function("glasgow_dynamic_fit_cl_72_runs", |b| {
+        b.iter(|| {
+            stallfit::fit::hinges::fit_with_hinges(
+                &cl,
+                model.lift.linear,
+                model.lift_r.r3_form,
+                start,
+                &DynamicFitSettings::default(),
+            )
+            .unwrap()
+        })
+    });
+    group.bench_function("glasgow_refit_cl_cm_cn_72_runs", |b| {
+        b.iter(|| {
+            stallfit::fit::refit::refit(
+                &prior,
+                &cases,
+                None,
+                &DynamicFitSettings::default(),
+                "glasgow",
+                &[],
+            )
+            .unwrap()
+        })
+    });
     group.bench_function("glasgow_validate_5_folds_72_runs", |b| {
         b.iter(|| {
             validate(

@@ -40,6 +40,18 @@ fn fits(c: &mut Criterion) {
     c.bench_function("static_fit_101_points", |b| {
         b.iter(|| fit_static_curve(&alpha, &cl, None, Some(0.01)).unwrap())
     });
+    // The same polar with 1 to 4 hinges chosen by BIC (issue "Trustworthy refits": under
+    // 20 ms).
+    c.bench_function("static_fit_101_points_hinge_selection", |b| {
+        b.iter(|| {
+            stallfit::fit::static_fit::fit_static_curve_with(
+                &alpha,
+                &cl,
+                &stallfit::fit::static_fit::StaticFitOptions::default(),
+            )
+            .unwrap()
+        })
+    });
 }
 
 criterion_group!(benches, fits);

@@ -193,9 +193,9 @@ fn exact_jacobian_matches_central_differences() {
             for row in 0..ru.len() {
                 let fd = (ru[row] - rd[row]) / (2.0 * h);
                 assert!(
-                    (exact[row][k] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                    (exact[(row, k)] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
                     "row {row} col {k}: {} vs {fd}",
-                    exact[row][k]
+                    exact[(row, k)]
                 );
             }
         }

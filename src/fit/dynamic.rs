@@ -18,7 +18,7 @@ use crate::error::{invalid, Error, Result};
 use crate::signal::HarmonicSet;
 use argmin::core::{Executor, Jacobian, Operator, State};
 use faer::Mat;
-use num_dual::Dual64;
+use num_dual::DualSVec64;
 use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
 
@@ -105,8 +105,8 @@ impl<'a> DynamicFitProblem<'a> {
         p
     }
 
-    /// The model's harmonics for every case at the full parameter vector `p`.
-    pub fn model_harmonics<T: Scalar>(&self, p: &[T; PARAMETERS]) -> Vec<HarmonicSet<T>> {
+    /// The force model and r-parabolas of the full parameter vector `p`.
+    fn model_of<T: Scalar>(&self, p: &[T; PARAMETERS]) -> (ForceModel<T>, RParabolas<T>) {
         let linear = LinearCoefficients {
             s1: T::from(self.linear.s1),
             s2: T::from(self.linear.s2),
@@ -127,30 +127,44 @@ impl<'a> DynamicFitProblem<'a> {
             r30: p[7],
             r32: p[8],
         };
+        (model, r)
+    }
+
+    /// The model's harmonics of one case.
+    fn case_harmonics<T: Scalar>(
+        &self,
+        c: &FitCase,
+        model: &ForceModel<T>,
+        r: &RParabolas<T>,
+    ) -> HarmonicSet<T> {
+        let (a0, av, k) = (
+            T::from(c.alpha0_rad),
+            T::from(c.alphav_rad),
+            T::from(c.reduced_frequency),
+        );
+        match &self.settings.r_from {
+            None => model.pitch_response_own_r(r, a0, av, k).total,
+            Some(source) => {
+                let other = source.curve.deviation_harmonics(c.alpha0_rad, c.alphav_rad);
+                let rv = source.parabolas.evaluate(other.mean);
+                let r = crate::aero::RValues {
+                    r1: T::from(rv.r1),
+                    r2: T::from(rv.r2),
+                    r3: T::from(rv.r3),
+                };
+                let motion = crate::aero::HarmonicMotion::pure_pitch(a0, av);
+                let deviation = model.static_curve.deviation_harmonics(a0, av);
+                model.respond(&motion, k, deviation, r).total
+            }
+        }
+    }
+
+    /// The model's harmonics for every case at the full parameter vector `p`.
+    pub fn model_harmonics<T: Scalar>(&self, p: &[T; PARAMETERS]) -> Vec<HarmonicSet<T>> {
+        let (model, r) = self.model_of(p);
         self.cases
             .iter()
-            .map(|c| {
-                let (a0, av, k) = (
-                    T::from(c.alpha0_rad),
-                    T::from(c.alphav_rad),
-                    T::from(c.reduced_frequency),
-                );
-                match &self.settings.r_from {
-                    None => model.pitch_response_own_r(&r, a0, av, k).total,
-                    Some(source) => {
-                        let other = source.curve.deviation_harmonics(c.alpha0_rad, c.alphav_rad);
-                        let rv = source.parabolas.evaluate(other.mean);
-                        let r = crate::aero::RValues {
-                            r1: T::from(rv.r1),
-                            r2: T::from(rv.r2),
-                            r3: T::from(rv.r3),
-                        };
-                        let motion = crate::aero::HarmonicMotion::pure_pitch(a0, av);
-                        let deviation = model.static_curve.deviation_harmonics(a0, av);
-                        model.respond(&motion, k, deviation, r).total
-                    }
-                }
-            })
+            .map(|c| self.case_harmonics(c, &model, &r))
             .collect()
     }
 
@@ -170,8 +184,9 @@ impl<'a> DynamicFitProblem<'a> {
         let p = self.full(free_values);
         let w = self.settings.harmonic_weights;
         let mut out = Vec::with_capacity(self.data_rows() + self.settings.regularization.len());
-        for (c, m) in self.cases.iter().zip(self.model_harmonics(&p)) {
-            let model = m.to_array();
+        let (model, r) = self.model_of(&p);
+        for c in self.cases {
+            let model = self.case_harmonics(c, &model, &r).to_array();
             let data = c.harmonics.to_array();
             for j in 0..5 {
                 out.push((model[j] - data[j]) * w[j]);
@@ -207,31 +222,27 @@ impl Operator for DynamicFitProblem<'_> {
 
 impl Jacobian for DynamicFitProblem<'_> {
     type Param = Vec<f64>;
-    type Jacobian = Vec<Vec<f64>>;
-    fn jacobian(&self, p: &Vec<f64>) -> std::result::Result<Vec<Vec<f64>>, argmin::core::Error> {
+    type Jacobian = Mat<f64>;
+    /// The exact Jacobian in one pass: a vector dual number carries the derivatives with
+    /// respect to every free parameter at once (the values and the transcendental functions
+    /// of the model are evaluated once, not once per column).
+    fn jacobian(&self, p: &Vec<f64>) -> std::result::Result<Mat<f64>, argmin::core::Error> {
+        Ok(self.jacobian_in::<PARAMETERS>(p))
+    }
+}
+
+impl DynamicFitProblem<'_> {
+    /// The Jacobian with derivative vectors of width `N >= p.len()`.
+    fn jacobian_in<const N: usize>(&self, p: &[f64]) -> Mat<f64> {
         let n = p.len();
-        let mut rows: Vec<Vec<f64>> = Vec::new();
-        for col in 0..n {
-            let x: Vec<Dual64> = p
-                .iter()
-                .enumerate()
-                .map(|(i, &v)| {
-                    if i == col {
-                        Dual64::from(v).derivative()
-                    } else {
-                        Dual64::from(v)
-                    }
-                })
-                .collect();
-            let r = self.residuals_of(&x);
-            if rows.is_empty() {
-                rows = vec![vec![0.0; n]; r.len()];
-            }
-            for (row, d) in rows.iter_mut().zip(&r) {
-                row[col] = d.eps;
-            }
-        }
-        Ok(rows)
+        assert!(n <= N, "at most {N} free parameters");
+        let x: Vec<DualSVec64<N>> = p
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| DualSVec64::from_re(v).derivative(i))
+            .collect();
+        let r = self.residuals_of(&x);
+        Mat::from_fn(r.len(), n, |i, k| r[i].eps.0.as_ref().map_or(0.0, |e| e[k]))
     }
 }
 
@@ -437,7 +448,7 @@ fn fit_dynamic_once(
     // identified.
     // A polar's rows (absolute widths, jointly fitted) are data and count.
     let prior_rows = if settings.prior.is_some() { nfree } else { 0 };
-    let first_prior_row = rows.len() - prior_rows;
+    let first_prior_row = rows.nrows() - prior_rows;
     let mut kept: Vec<usize> = (0..first_prior_row).collect();
     if let Some(g) = &settings.prior {
         for (k, &i) in settings.free.iter().enumerate() {
@@ -455,7 +466,7 @@ fn fit_dynamic_once(
     // Fewer data rows than free parameters (a prior makes that fit posed): zero rows pad the
     // Jacobian so that the undetermined directions show as zero singular values.
     let m = kept.len().max(nfree);
-    let j = Mat::<f64>::from_fn(m, nfree, |i, k| kept.get(i).map_or(0.0, |&r| rows[r][k]));
+    let j = Mat::<f64>::from_fn(m, nfree, |i, k| kept.get(i).map_or(0.0, |&r| rows[(r, k)]));
     let norms: Vec<f64> = (0..nfree)
         .map(|k| {
             (0..m)

@@ -16,7 +16,7 @@ use faer::prelude::*;
 use faer::Mat;
 
 /// The state argmin keeps for this solver: parameters, Jacobian rows and residuals.
-pub type LmState = IterState<Vec<f64>, (), Vec<Vec<f64>>, (), Vec<f64>, f64>;
+pub type LmState = IterState<Vec<f64>, (), Mat<f64>, (), Vec<f64>, f64>;
 
 /// Settings of the solver.
 #[derive(Debug, Clone, PartialEq)]
@@ -81,7 +81,7 @@ fn cost(r: &[f64]) -> f64 {
 impl<O> Solver<O, LmState> for LevenbergMarquardt
 where
     O: Operator<Param = Vec<f64>, Output = Vec<f64>>
-        + Jacobian<Param = Vec<f64>, Jacobian = Vec<Vec<f64>>>,
+        + Jacobian<Param = Vec<f64>, Jacobian = Mat<f64>>,
 {
     fn name(&self) -> &str {
         "Levenberg-Marquardt (bounded)"
@@ -133,10 +133,9 @@ where
         let p = state.get_param().cloned().expect("set in init");
         let r = state.get_residuals().cloned().expect("set in init");
         let c0 = state.get_cost();
-        let rows = problem.jacobian(&p)?;
+        let j = problem.jacobian(&p)?;
         let n = p.len();
-        let m = rows.len();
-        let j = Mat::<f64>::from_fn(m, n, |i, k| rows[i][k]);
+        let m = j.nrows();
         let rv = Mat::<f64>::from_fn(m, 1, |i, _| r[i]);
         let a = j.transpose() * &j;
         let g = j.transpose() * &rv;
@@ -241,9 +240,10 @@ mod tests {
     }
     impl Jacobian for Rosenbrock {
         type Param = Vec<f64>;
-        type Jacobian = Vec<Vec<f64>>;
-        fn jacobian(&self, p: &Vec<f64>) -> Result<Vec<Vec<f64>>, Error> {
-            Ok(vec![vec![-20.0 * p[0], 10.0], vec![-1.0, 0.0]])
+        type Jacobian = Mat<f64>;
+        fn jacobian(&self, p: &Vec<f64>) -> Result<Mat<f64>, Error> {
+            let rows = [[-20.0 * p[0], 10.0], [-1.0, 0.0]];
+            Ok(Mat::from_fn(2, 2, |i, k| rows[i][k]))
         }
     }
 
