@@ -459,6 +459,33 @@ fn simulate_follows_the_contract_and_streams_its_history() {
 }
 
 #[test]
+fn the_bundled_refit_finds_the_moment_takes_the_lifts_r_values() {
+    // The bundled loops were made from the published set, whose moment takes the lift's r
+    // values (Appendix B, fits/chen1993-table5.toml): the refit's choice between the lift's r
+    // values and the moment's own (by BIC) must find that, and the symmetric airfoil's camber
+    // constants near zero (within 0.01).
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(&["pipeline", "--out-dir", "rep"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let fit: toml::Table = std::fs::read_to_string(dir.path().join("rep/fit.toml"))
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert_eq!(
+        fit["moment"]["r_parabolas"].as_str(),
+        Some("lift"),
+        "{fit:?}"
+    );
+    for s in ["lift", "moment"] {
+        let c0 = fit[s]
+            .get("zero_angle_coefficient")
+            .and_then(|v| v.as_float())
+            .unwrap_or(0.0);
+        assert!(c0.abs() < 0.01, "{s}: {c0}");
+    }
+}
+
+#[test]
 fn pipeline_runs_on_the_bundled_loops_and_keeps_an_earlier_report() {
     // The README's main command: no loops means the bundled synthetic Table 6 loops, whose
     // refit must give the published flutter speed at 0 deg (Table 1 HBM row: 21.70 m/s).

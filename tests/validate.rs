@@ -148,6 +148,22 @@ fn a_glasgow_folder_becomes_a_manifest_the_pipeline_and_validate_run_on() {
     }
     let o = stallfit(&["pipeline", "cases.csv", "--out-dir", "rep"], tmp.path());
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // The Glasgow runs are of a NACA 0012, a symmetric airfoil: its fitted camber constant must
+    // put the zero-lift angle at 0 within 0.5 deg (the flow angularity of a wind tunnel).
+    let fit: toml::Table = std::fs::read_to_string(tmp.path().join("rep/fit.toml"))
+        .unwrap()
+        .parse()
+        .unwrap();
+    let lift = &fit["lift"];
+    let cl0 = lift
+        .get("zero_angle_coefficient")
+        .and_then(|v| v.as_float())
+        .unwrap_or(0.0);
+    let zero_lift_deg = (-cl0 / lift["slope_per_rad"].as_float().unwrap()).to_degrees();
+    assert!(
+        zero_lift_deg.abs() < 0.5,
+        "zero-lift angle {zero_lift_deg} deg"
+    );
 }
 
 #[test]

@@ -124,6 +124,18 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         fit.lift.static_curve.stall_angle_rad.to_degrees(),
         fit.lift.static_curve.post_stall_slope_per_rad
     );
+    let table = &report.refit.table;
+    outln!(
+        "static curves: lift {} hinge(s), zero-lift angle {:.2} deg; moment slope {:.4} /rad, C_M0 {:.4}, {} r values",
+        fit.lift.static_curve.hinge_count(),
+        fit.lift.static_curve.zero_lift_angle_rad().to_degrees(),
+        fit.moment.static_curve.slope_per_rad,
+        fit.moment.static_curve.zero_angle_coefficient,
+        match table.moment.r_parabolas {
+            stallfit::aero::MomentRSpec::Lift => "the lift's",
+            stallfit::aero::MomentRSpec::Own(_) => "its own",
+        }
+    );
     if let Some(d) = &report.refit.table.provenance.data_range {
         outln!(
             "fit data: k {:.4}-{:.4}, largest angles {:.1}-{:.1} deg{}{}",

@@ -483,6 +483,28 @@ pub fn refit(
                 .collect::<Vec<_>>()
                 .into(),
         );
+        t.insert(
+            "hinge_criterion".into(),
+            "BIC = n ln(SSR/n) + (2 + 2h) ln n on the polar's points, breaks at least 2 deg apart"
+                .into(),
+        );
+        t.insert("hinges".into(), (f.curve.hinge_count() as i64).into());
+        t.insert(
+            "hinges_tried".into(),
+            f.hinge_trials
+                .iter()
+                .map(|h| {
+                    let mut e = toml::Table::new();
+                    e.insert("hinges".into(), (h.hinges as i64).into());
+                    if let Some(b) = h.bic {
+                        e.insert("bic".into(), b.into());
+                    }
+                    e.insert("rms".into(), h.rms.into());
+                    toml::Value::from(e)
+                })
+                .collect::<Vec<_>>()
+                .into(),
+        );
         details.insert("static_lift".into(), t.into());
     }
     if let Some(f) = &lift {
