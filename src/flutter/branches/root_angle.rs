@@ -153,7 +153,11 @@ pub fn root_angle_branch(
         }
         let d: [f64; 8] = std::array::from_fn(|i| cur[i] - prev[i]);
         let n = norm(&d);
-        let t: [f64; 8] = d.map(|v| v / n);
+        let secant: [f64; 8] = d.map(|v| v / n);
+        // The branch's tangent at the current point (the secant only orients it): a secant
+        // over a long step can cut across a nearby fold, and a hyperplane normal to it then
+        // meets the branch only far away.
+        let t = branch_tangent(&at, &cur, &secant).unwrap_or(secant);
         // At most one grid step in the root angle per step.
         let ds_here = ds.min(step_rad / t[7].abs().max(1e-300));
         let pred: [f64; 8] = std::array::from_fn(|i| cur[i] + ds_here * t[i]);
@@ -254,6 +258,43 @@ fn labelled(point: HarmonicBalancePoint) -> LimitCyclePoint {
     }
 }
 
+/// The augmented system's Jacobian at `z`: the amplitude system's seven rows with their
+/// root-angle column (the amplitude equation does not depend on θR), and `last` as the eighth.
+fn augmented_jacobian(
+    at: &impl Fn(f64) -> FlutterModel,
+    z: &[f64; 8],
+    last: &[f64; 8],
+) -> [[f64; 8]; 8] {
+    let y: [f64; 7] = std::array::from_fn(|i| z[i]);
+    let m = at(z[7]);
+    let jy = m.amplitude_jacobian(&y);
+    let x: [f64; 6] = std::array::from_fn(|i| y[i]);
+    let jt = m.root_angle_derivative(&x, y[6]);
+    std::array::from_fn(|r| {
+        std::array::from_fn(|c| match (r, c) {
+            (7, c) => last[c],
+            (6, 7) => 0.0,
+            (r, 7) => jt[r],
+            (r, c) => jy[r][c],
+        })
+    })
+}
+
+/// The unit tangent of the branch at `z` (the null direction of the amplitude system's
+/// Jacobian), oriented along `orient`: the solution of `[J; orientᵀ] τ = e8`, normalised.
+fn branch_tangent(
+    at: &impl Fn(f64) -> FlutterModel,
+    z: &[f64; 8],
+    orient: &[f64; 8],
+) -> Option<[f64; 8]> {
+    let lu = crate::numeric::small_lu::SmallLu::new(augmented_jacobian(at, z, orient))?;
+    let mut e = [0.0; 8];
+    e[7] = 1.0;
+    let tau = lu.solve(e);
+    let n = norm(&tau);
+    (n.is_finite() && n > 0.0).then(|| tau.map(|v| v / n))
+}
+
 /// Newton on `F(x, q̃2s; θR) = 0`, `αv(x, q̃2s) = amplitude`, `t · (z - pred) = 0` from `pred`.
 fn arclength_corrector(
     at: &impl Fn(f64) -> FlutterModel,
@@ -269,23 +310,8 @@ fn arclength_corrector(
         let along: f64 = (0..8).map(|i| t[i] * (z[i] - pred[i])).sum();
         std::array::from_fn(|i| if i < 7 { f[i] } else { along })
     };
-    // The amplitude system's Jacobian, the root-angle column (the amplitude equation does not
-    // depend on θR) and the arclength row.
-    let jacobian = |z: &[f64; 8]| -> [[f64; 8]; 8] {
-        let (y, theta) = split(z);
-        let m = at(theta);
-        let jy = m.amplitude_jacobian(&y);
-        let x: [f64; 6] = std::array::from_fn(|i| y[i]);
-        let jt = m.root_angle_derivative(&x, y[6]);
-        std::array::from_fn(|r| {
-            std::array::from_fn(|c| match (r, c) {
-                (7, c) => t[c],
-                (6, 7) => 0.0,
-                (r, 7) => jt[r],
-                (r, c) => jy[r][c],
-            })
-        })
-    };
+    // The amplitude system's Jacobian with the arclength row.
+    let jacobian = |z: &[f64; 8]| augmented_jacobian(at, z, t);
     chord_newton(
         pred,
         residual,
