@@ -547,3 +547,66 @@ fn boundary_by_search_and_by_continuation_agree_through_the_binary() {
         }
     }
 }
+
+#[test]
+fn flutter_boundary_samples_adds_the_band_columns() {
+    // DESIGN.md: `--samples N [--seed S]` adds speed_p05_mps ... no_onset_share; the percentiles
+    // are ordered and the nominal boundary lies inside its band; the published set (no
+    // covariance) is refused with the reason.
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(&["pipeline", "--out-dir", "rep"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let args = [
+        "flutter",
+        "boundary",
+        "--fit",
+        "rep/fit.toml",
+        "--root-angles-deg",
+        "0:10:5",
+        "--samples",
+        "60",
+        "--seed",
+        "3",
+    ];
+    let o = stallfit(&args, dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "root_angle_deg,branch,speed_mps,frequency_hz,mean_angle_deg,speed_p05_mps,speed_p50_mps,speed_p95_mps,frequency_p05_hz,frequency_p50_hz,frequency_p95_hz,no_onset_share"
+    );
+    let mut rows = 0;
+    for l in lines {
+        let v: Vec<f64> = l
+            .split(',')
+            .enumerate()
+            .filter(|(i, _)| *i != 1)
+            .map(|(_, x)| x.parse().unwrap())
+            .collect();
+        let (speed, p05, p50, p95) = (v[1], v[4], v[5], v[6]);
+        assert!(p05 <= p50 && p50 <= p95, "{l}");
+        assert!(p05 <= speed && speed <= p95, "{l}");
+        rows += 1;
+    }
+    assert_eq!(rows, 3);
+    // The same seed gives the same band.
+    assert_eq!(stdout(&stallfit(&args, dir.path())), text);
+    let o = stallfit(
+        &[
+            "flutter",
+            "boundary",
+            "--root-angles-deg",
+            "0:10:5",
+            "--samples",
+            "5",
+        ],
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("no uncertainty to propagate"),
+        "{}",
+        stderr(&o)
+    );
+}

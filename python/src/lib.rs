@@ -536,7 +536,8 @@ fn flutter_linear<'py>(
         max_speed_mps,
         ..Default::default()
     };
-    let rows = stallfit::flutter::linear_flutter_table(&wing, &aero, model, &settings).map_err(err)?;
+    let rows =
+        stallfit::flutter::linear_flutter_table(&wing, &aero, model, &settings).map_err(err)?;
     table_dict(
         py,
         &stallfit::report::tables::table1_table(&rows, wing.is_chen1993()),

@@ -152,6 +152,14 @@ pub struct BoundaryArgs {
     /// rows), instead of searching for the lowest-speed cycle at every angle.
     #[arg(long)]
     pub continuation: bool,
+    /// Draw this many parameter sets from the fit's Gaussian (its recorded standard errors and
+    /// correlations) and add the 5th, 50th and 95th percentiles of the onset speed and
+    /// frequency at every root angle, and the share of draws with no onset.
+    #[arg(long)]
+    pub samples: Option<usize>,
+    /// Seed of the draws.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
     #[command(flatten)]
     pub output: Output,
 }
@@ -196,6 +204,21 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
             &a.model.paths(),
         );
     }
+    if a.samples.is_some() && a.continuation {
+        bail!("--samples draws the boundary by search; leave out --continuation");
+    }
+    // The draws first: a fit with no covariance is refused before any work.
+    let draws = match a.samples {
+        Some(0) => bail!("--samples 0: at least one draw"),
+        Some(n) => Some(
+            stallfit::fit::uncertainty::draw_fit_tables(&fit, n, a.seed)?
+                .iter()
+                .map(|t| t.model())
+                .collect::<Vec<_>>(),
+        ),
+        None => None,
+    };
+    let mut bands = Vec::new();
     let families = a.family.families();
     let bar = super::progress::Progress::new((angles.len() * families.len()) as u64, "root angles");
     for family in families {
@@ -209,6 +232,23 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
             &|_, _| bar.tick(),
         );
         let (found, failed) = stallfit::flutter::branches::split_boundary(results);
+        if let Some(models) = &draws {
+            let band = stallfit::flutter::branches::boundary_band(
+                &wing,
+                models,
+                &angles,
+                a.amplitude_deg,
+                family,
+                &Default::default(),
+            );
+            for p in &found {
+                bands.push(
+                    band.iter()
+                        .find(|b| (b.root_angle_rad - p.root_angle_rad).abs() < 1e-12)
+                        .copied(),
+                );
+            }
+        }
         points.extend(found);
         for (r, e) in failed {
             bar.println(&format!("root angle {:.2} deg: {e}", r.to_degrees()));
@@ -225,11 +265,12 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
     for n in stallfit::flutter::outside_fitted_range(&fit, &wing, "flutter boundary", &solutions) {
         eprintln!("{n}");
     }
-    emit(
-        &report::tables::boundary_table(&points),
-        &a.output,
-        &a.model.paths(),
-    )
+    let table = if draws.is_some() {
+        report::tables::boundary_table_with_bands(&points, &bands)
+    } else {
+        report::tables::boundary_table(&points)
+    };
+    emit(&table, &a.output, &a.model.paths())
 }
 
 /// Arguments of `stallfit flutter statics`.

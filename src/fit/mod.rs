@@ -9,4 +9,5 @@ pub mod outcome;
 pub mod refit;
 pub mod settings;
 pub mod static_fit;
+pub mod uncertainty;
 pub mod validate;

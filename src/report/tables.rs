@@ -288,6 +288,42 @@ pub fn lco_table(points: &[crate::flutter::branches::LimitCyclePoint]) -> Table 
 }
 
 /// The flutter boundary (`root_angle_deg,branch,speed_mps,frequency_hz,mean_angle_deg`).
+/// The boundary table with the band of each row (DESIGN.md: `speed_p05_mps, speed_p50_mps,
+/// speed_p95_mps, frequency_p05_hz, frequency_p50_hz, frequency_p95_hz, no_onset_share`),
+/// `bands[i]` being row `i`'s (empty cells where a row has none).
+pub fn boundary_table_with_bands(
+    points: &[crate::flutter::branches::RootAnglePoint],
+    bands: &[Option<crate::flutter::branches::BoundaryBand>],
+) -> Table {
+    let base = boundary_table(points);
+    let mut names: Vec<&str> = base.columns.iter().map(String::as_str).collect();
+    names.extend([
+        "speed_p05_mps",
+        "speed_p50_mps",
+        "speed_p95_mps",
+        "frequency_p05_hz",
+        "frequency_p50_hz",
+        "frequency_p95_hz",
+        "no_onset_share",
+    ]);
+    let mut t = Table::new(&names);
+    for (row, band) in base.rows.into_iter().zip(bands) {
+        let mut row = row;
+        match band {
+            Some(b) => {
+                for v in b.speed_mps.iter().chain(&b.frequency_hz) {
+                    row.push((*v).into());
+                }
+                row.push(b.no_onset_share.into());
+            }
+            None => row.extend((0..7).map(|_| Cell::Empty)),
+        }
+        t.push(row);
+    }
+    t
+}
+
+/// The boundary table (DESIGN.md: `root_angle_deg,branch,speed_mps,frequency_hz,mean_angle_deg`).
 pub fn boundary_table(points: &[crate::flutter::branches::RootAnglePoint]) -> Table {
     let mut t = Table::new(&[
         "root_angle_deg",

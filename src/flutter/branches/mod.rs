@@ -2,12 +2,14 @@
 //! branches start from), the onset of each solution family, continuation in amplitude and
 //! by pseudo-arclength, and the flutter boundary against root angle.
 
+mod band;
 mod continuation;
 mod damping;
 mod onset;
 mod root_angle;
 mod statics;
 
+pub use band::{boundary_band, BoundaryBand};
 pub use continuation::{
     arclength_branch, limit_cycle_at_speed, limit_cycle_branch, limit_cycle_branch_ended,
     limit_cycle_branch_of, Branch, BRANCH_START_AMPLITUDE_DEG,
