@@ -98,6 +98,25 @@ fn r_from(v: &[f64; super::dynamic::PARAMETERS], form: R3Form) -> RParabolas {
     }
 }
 
+/// Hinge counts tried, as a TOML array of `{hinges, bic, rms}` (absent where not known).
+fn trials_toml(trials: &[super::hinges::HingeTrial]) -> toml::Value {
+    trials
+        .iter()
+        .map(|h| {
+            let mut e = toml::Table::new();
+            e.insert("hinges".into(), (h.hinges as i64).into());
+            if let Some(b) = h.bic {
+                e.insert("bic".into(), b.into());
+            }
+            if h.rms.is_finite() {
+                e.insert("rms".into(), h.rms.into());
+            }
+            toml::Value::from(e)
+        })
+        .collect::<Vec<_>>()
+        .into()
+}
+
 fn fit_details(f: &DynamicFit, settings: &DynamicFitSettings) -> toml::Table {
     let mut t = toml::Table::new();
     let mut params = toml::Table::new();
@@ -489,22 +508,7 @@ pub fn refit(
                 .into(),
         );
         t.insert("hinges".into(), (f.curve.hinge_count() as i64).into());
-        t.insert(
-            "hinges_tried".into(),
-            f.hinge_trials
-                .iter()
-                .map(|h| {
-                    let mut e = toml::Table::new();
-                    e.insert("hinges".into(), (h.hinges as i64).into());
-                    if let Some(b) = h.bic {
-                        e.insert("bic".into(), b.into());
-                    }
-                    e.insert("rms".into(), h.rms.into());
-                    toml::Value::from(e)
-                })
-                .collect::<Vec<_>>()
-                .into(),
-        );
+        t.insert("hinges_tried".into(), trials_toml(&f.hinge_trials));
         details.insert("static_lift".into(), t.into());
     }
     if let Some(f) = &lift {
@@ -520,24 +524,7 @@ pub fn refit(
             "chosen".into(),
             (table.lift.further_break_points.len() as i64 + 1).into(),
         );
-        t.insert(
-            "tried".into(),
-            lift_hinges
-                .iter()
-                .map(|h| {
-                    let mut e = toml::Table::new();
-                    e.insert("hinges".into(), (h.hinges as i64).into());
-                    if let Some(b) = h.bic {
-                        e.insert("bic".into(), b.into());
-                    }
-                    if h.rms.is_finite() {
-                        e.insert("rms".into(), h.rms.into());
-                    }
-                    toml::Value::from(e)
-                })
-                .collect::<Vec<_>>()
-                .into(),
-        );
+        t.insert("tried".into(), trials_toml(&lift_hinges));
         details.insert("lift_hinges".into(), t.into());
     }
     if let Some((f, ms)) = &moment {
