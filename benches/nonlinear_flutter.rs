@@ -57,5 +57,46 @@ fn nonlinear(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, nonlinear);
+/// The boundary's band (issue "Which limit cycles are real", item 3: a 61-angle torsion
+/// boundary with 1000 samples under 10 s): the refit of the bundled loops, 1000 parameter sets
+/// drawn from its covariance, the onset at 61 root angles for each.
+fn band(c: &mut Criterion) {
+    let manifest =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/synthetic/cases.csv");
+    let cases = stallfit::pipeline::cases_from_file(&manifest).unwrap();
+    let fit = stallfit::fit::refit::refit(
+        &FitTable::chen1993_table5(),
+        &cases,
+        None,
+        &Default::default(),
+        "bundled",
+        &[],
+    )
+    .unwrap()
+    .table;
+    let wing = Wing::chen1993();
+    let angles: Vec<f64> = (0..=60).map(|i| (0.25 * i as f64).to_radians()).collect();
+    let mut group = c.benchmark_group("band");
+    group.sample_size(10);
+    group.bench_function("boundary_band_61_angles_1000_samples", |b| {
+        b.iter(|| {
+            let models: Vec<_> = stallfit::fit::uncertainty::draw_fit_tables(&fit, 1000, 1)
+                .unwrap()
+                .iter()
+                .map(|t| t.model())
+                .collect();
+            stallfit::flutter::branches::boundary_band(
+                &wing,
+                &models,
+                &angles,
+                1.0,
+                BranchFamily::Torsion,
+                &Default::default(),
+            )
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, nonlinear, band);
 criterion_main!(benches);

@@ -164,6 +164,17 @@ fn a_glasgow_folder_becomes_a_manifest_the_pipeline_and_validate_run_on() {
         zero_lift_deg.abs() < 0.5,
         "zero-lift angle {zero_lift_deg} deg"
     );
+    // The recorded covariance is consistent (its order names every row; a hinged lift curve's
+    // hinges included), so the boundary's band can be drawn from it.
+    for section in ["lift", "moment"] {
+        let d = &fit["provenance"]["details"][section];
+        let order = d["correlation_order"].as_array().unwrap().len();
+        assert_eq!(
+            d["correlation"].as_array().unwrap().len(),
+            order,
+            "{section}"
+        );
+    }
 }
 
 #[test]

@@ -558,6 +558,7 @@ fn fit_dynamic_once(
         coefficient,
         parameters,
         correlation,
+        free: settings.free.clone(),
         condition_number,
         rms_before: problem.weighted_rms(&before_model),
         rms_after: problem.weighted_rms(&after_model),

@@ -73,8 +73,11 @@ pub struct DynamicFit {
     /// The parameters: the thesis's nine, then the further hinges in use (fixed ones at their
     /// prior values).
     pub parameters: Vec<FittedParameter>,
-    /// Correlation matrix of the free parameters (order of `settings.free`).
+    /// Correlation matrix of the free parameters, in the order of [`Self::free`].
     pub correlation: Vec<Vec<f64>>,
+    /// Indices of the free parameters in the order of the correlation matrix (the settings'
+    /// free list, with the hinges the hinge search added).
+    pub free: Vec<usize>,
     /// Condition number of the column-scaled Jacobian at the optimum.
     pub condition_number: f64,
     /// rms of the (weighted) harmonic residuals at the prior.

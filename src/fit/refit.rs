@@ -117,7 +117,7 @@ fn trials_toml(trials: &[super::hinges::HingeTrial]) -> toml::Value {
         .into()
 }
 
-fn fit_details(f: &DynamicFit, settings: &DynamicFitSettings) -> toml::Table {
+fn fit_details(f: &DynamicFit) -> toml::Table {
     let mut t = toml::Table::new();
     let mut params = toml::Table::new();
     for p in &f.parameters {
@@ -143,11 +143,7 @@ fn fit_details(f: &DynamicFit, settings: &DynamicFitSettings) -> toml::Table {
     t.insert("iterations".into(), (f.iterations as i64).into());
     t.insert("starts_run".into(), (f.starts.0 as i64).into());
     t.insert("starts_reaching_best".into(), (f.starts.1 as i64).into());
-    let free: Vec<toml::Value> = settings
-        .free
-        .iter()
-        .map(|&i| PARAMETER_NAMES[i].into())
-        .collect();
+    let free: Vec<toml::Value> = f.free.iter().map(|&i| PARAMETER_NAMES[i].into()).collect();
     t.insert("correlation_order".into(), free.into());
     let corr: Vec<toml::Value> = f
         .correlation
@@ -512,7 +508,7 @@ pub fn refit(
         details.insert("static_lift".into(), t.into());
     }
     if let Some(f) = &lift {
-        details.insert("lift".into(), fit_details(f, &lift_settings).into());
+        details.insert("lift".into(), fit_details(f).into());
     }
     if !lift_hinges.is_empty() {
         let mut t = toml::Table::new();
@@ -527,8 +523,8 @@ pub fn refit(
         t.insert("tried".into(), trials_toml(&lift_hinges));
         details.insert("lift_hinges".into(), t.into());
     }
-    if let Some((f, ms)) = &moment {
-        let mut t = fit_details(f, ms);
+    if let Some((f, _)) = &moment {
+        let mut t = fit_details(f);
         t.insert(
             "r_values".into(),
             match table.moment.r_parabolas {
@@ -541,8 +537,8 @@ pub fn refit(
         );
         details.insert("moment".into(), t.into());
     }
-    if let Some((f, ns)) = &normal {
-        details.insert("normal".into(), fit_details(f, ns).into());
+    if let Some((f, _)) = &normal {
+        details.insert("normal".into(), fit_details(f).into());
     }
     table.name = name.to_string();
     table.provenance = Provenance {

@@ -191,7 +191,8 @@ pub fn with_parameter(fit: &FitTable, section: Section, name: &str, value: f64) 
     t
 }
 
-/// `n` fit tables drawn from the fit's Gaussians (seeded: the same seed gives the same draws).
+/// `n` fit tables drawn from the fit's Gaussians (seeded: the same seed gives the same draws),
+/// without the fit's provenance details.
 /// A draw outside the fit file's physical ranges is drawn again (at most 20 times, then the
 /// mean is kept), so every table is a valid model. Errors when the fit records no covariance.
 pub fn draw_fit_tables(fit: &FitTable, n: usize, seed: u64) -> Result<Vec<FitTable>> {
@@ -227,11 +228,15 @@ pub fn draw_fit_tables(fit: &FitTable, n: usize, seed: u64) -> Result<Vec<FitTab
         })
         .collect::<Result<_>>()?;
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+    // The draws carry the parameters, not the fit's provenance details (the memory of a
+    // thousand draws is then a thousand parameter tables).
+    let mut base = fit.clone();
+    base.provenance.details = None;
     let mut out = Vec::with_capacity(n);
     for _ in 0..n {
-        let mut table = fit.clone();
+        let mut table = base.clone();
         for attempt in 0..=20 {
-            let mut t = fit.clone();
+            let mut t = base.clone();
             for (g, l) in gaussians.iter().zip(&factors) {
                 let k = g.names.len();
                 let z: Vec<f64> = (0..k).map(|_| StandardNormal.sample(&mut rng)).collect();
@@ -257,7 +262,7 @@ pub fn draw_fit_tables(fit: &FitTable, n: usize, seed: u64) -> Result<Vec<FitTab
                 break;
             }
             if attempt == 20 {
-                table = fit.clone();
+                table = base.clone();
             }
         }
         out.push(table);

@@ -89,6 +89,14 @@ pub(super) fn index_markdown(
         .copied()
         .collect();
     s += &report::tables::boundary_table(&both).render(OutputFormat::Md);
+    if r.band_samples > 0 {
+        s += &format!(
+            "\nThe torsion boundary's band, from {} parameter sets drawn from the fit's covariance (5th, 50th and 95th percentiles of the onset speed and frequency, and the share of draws with no onset; the bending family's by `stallfit flutter boundary --family bending --samples N`): [boundary.csv](boundary.csv), [figures/boundary_band.svg](figures/boundary_band.svg).\n",
+            r.band_samples
+        );
+    } else {
+        s += "\nNo band: the fit records no covariance (a published set), so there is no uncertainty to propagate.\n";
+    }
     s += "\nLimit-cycle branches at root angles ";
     s += &settings
         .branch_root_angles_deg

@@ -128,6 +128,11 @@ pub struct PipelineSettings {
     pub boundary_root_angles_deg: Vec<f64>,
     /// Stall-station amplitude that defines the boundary, degrees (1).
     pub boundary_amplitude_deg: f64,
+    /// Parameter sets drawn from the fit's covariance for the boundary's band (100; 0: no
+    /// band).
+    pub band_samples: usize,
+    /// Seed of the band's draws (1).
+    pub band_seed: u64,
     /// Input files beyond the manifests, their loops and the polar (the wing and prior
     /// files): the report folder may not hold them.
     pub other_inputs: Vec<PathBuf>,
@@ -154,6 +159,8 @@ impl Default for PipelineSettings {
             max_amplitude_deg: 16.0,
             boundary_root_angles_deg: (0..=15).map(f64::from).collect(),
             boundary_amplitude_deg: 1.0,
+            band_samples: 100,
+            band_seed: 1,
             other_inputs: Vec::new(),
             relabel: None,
             accept_failed_fit: false,
@@ -176,6 +183,9 @@ pub struct PipelineReport {
     pub boundary: Vec<RootAnglePoint>,
     /// The boundary points of the bending family (near 3 Hz) found, by root angle.
     pub bending_boundary: Vec<RootAnglePoint>,
+    /// Parameter sets the boundary's band was drawn from (0: no band, the fit records no
+    /// covariance or none was asked for).
+    pub band_samples: usize,
     /// The K-fold prediction error of the fit (K = [`PREDICTION_FOLDS`], or one case out
     /// when there are fewer cases), `None` with fewer than three cases.
     pub validation: Option<crate::fit::validate::Validation>,
@@ -609,7 +619,62 @@ pub fn run(
     let boundary = boundary_of(BranchFamily::Torsion, &mut notes);
     let bending_boundary = boundary_of(BranchFamily::Bending, &mut notes);
     let both: Vec<_> = boundary.iter().chain(&bending_boundary).copied().collect();
-    stage.table("boundary", &report::tables::boundary_table(&both))?;
+    // The band: the boundary of parameter sets drawn from the fit's covariance.
+    let draws = if settings.band_samples > 0
+        && !crate::fit::uncertainty::parameter_gaussians(&fitted.table)?.is_empty()
+    {
+        progress("the boundary's band");
+        crate::fit::uncertainty::draw_fit_tables(
+            &fitted.table,
+            settings.band_samples,
+            settings.band_seed,
+        )?
+        .iter()
+        .map(|t| t.model())
+        .collect()
+    } else {
+        Vec::new()
+    };
+    let mut band_rows = Vec::new();
+    let mut bands = Vec::new();
+    if !draws.is_empty() {
+        // The torsion family's band (the bending family's onset search, from the static path,
+        // costs ten times as much per draw; `flutter boundary --family bending --samples N`
+        // draws it).
+        for (family, points) in [
+            (BranchFamily::Torsion, &boundary),
+            (BranchFamily::Bending, &bending_boundary),
+        ] {
+            if family == BranchFamily::Bending {
+                band_rows.extend(points.iter().map(|_| None));
+                continue;
+            }
+            let band = crate::flutter::branches::boundary_band(
+                wing,
+                &draws,
+                &angles,
+                settings.boundary_amplitude_deg,
+                family,
+                &branch_settings,
+            );
+            for p in points.iter() {
+                band_rows.push(
+                    band.iter()
+                        .find(|b| (b.root_angle_rad - p.root_angle_rad).abs() < 1e-12)
+                        .copied(),
+                );
+            }
+            bands.push((family, band));
+        }
+        stage.table(
+            "boundary",
+            &report::tables::boundary_table_with_bands(&both, &band_rows),
+        )?;
+        let svg = report::figures::boundary_band_figure(&boundary, &bending_boundary, &bands)?;
+        stage.write("figures/boundary_band.svg", svg.as_bytes())?;
+    } else {
+        stage.table("boundary", &report::tables::boundary_table(&both))?;
+    }
     let mut extrapolation = Vec::new();
     for l in linear.iter().filter(|l| l.method == "hbm") {
         extrapolation.extend(crate::flutter::outside_fitted_range(
@@ -646,6 +711,7 @@ pub fn run(
         branches,
         boundary,
         bending_boundary,
+        band_samples: draws.len(),
         validation,
         notes,
         failed_fit: (!failed.is_empty()).then(|| failed.join("; ")),

@@ -380,3 +380,56 @@ pub fn figures_10_to_12(
         ("fig12_flutter_boundary.svg".into(), fig12_svg),
     ])
 }
+
+/// The flutter boundary with its band: the onset speed against root angle per family, with
+/// the 5th and 95th percentiles over parameter sets drawn from the fit's covariance.
+pub fn boundary_band_figure(
+    torsion: &[crate::flutter::branches::RootAnglePoint],
+    bending: &[crate::flutter::branches::RootAnglePoint],
+    bands: &[(
+        crate::flutter::branches::BranchFamily,
+        Vec<crate::flutter::branches::BoundaryBand>,
+    )],
+) -> Result<String> {
+    let mut series = Vec::new();
+    for (name, points) in [("torsion", torsion), ("bending", bending)] {
+        if points.is_empty() {
+            continue;
+        }
+        series.push(Series {
+            name: format!("{name} boundary"),
+            points: points
+                .iter()
+                .map(|p| (p.root_angle_rad.to_degrees(), p.cycle.point.speed_mps))
+                .collect(),
+            markers: false,
+        });
+    }
+    for (family, band) in bands {
+        for (k, label) in [(0, "5th"), (2, "95th")] {
+            let points: Vec<(f64, f64)> = band
+                .iter()
+                .filter(|b| b.speed_mps[k].is_finite())
+                .map(|b| (b.root_angle_rad.to_degrees(), b.speed_mps[k]))
+                .collect();
+            if !points.is_empty() {
+                series.push(Series {
+                    name: format!("{} {label} percentile", family.name()),
+                    points,
+                    markers: true,
+                });
+            }
+        }
+    }
+    render_panels(
+        &[Panel {
+            title: "Flutter boundary (1° amplitude) with its band from the fit's covariance".into(),
+            x_label: "root angle of attack (deg)".into(),
+            y_label: "flutter speed (m/s)".into(),
+            series,
+            legend: SeriesLabelPosition::UpperRight,
+        }],
+        900,
+        480,
+    )
+}
