@@ -241,13 +241,7 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
                 family,
                 &Default::default(),
             );
-            for p in &found {
-                bands.push(
-                    band.iter()
-                        .find(|b| (b.root_angle_rad - p.root_angle_rad).abs() < 1e-12)
-                        .copied(),
-                );
-            }
+            bands.extend(stallfit::flutter::branches::bands_for(&found, &band));
         }
         points.extend(found);
         for (r, e) in failed {

@@ -51,6 +51,19 @@ pub fn parameter_vector(curve: &StaticCurve, r: &RParabolas) -> [f64; PARAMETERS
     v
 }
 
+/// The r-parabolas of a parameter vector (entries `r10 ... r32`), with `r3_form`.
+pub fn parabolas_of_vector(p: &[f64; PARAMETERS], r3_form: R3Form) -> RParabolas {
+    RParabolas {
+        r3_form,
+        r10: p[3],
+        r12: p[4],
+        r20: p[5],
+        r22: p[6],
+        r30: p[7],
+        r32: p[8],
+    }
+}
+
 /// The static curve of a parameter vector.
 pub fn curve_of_vector<T: Scalar>(p: &[T; PARAMETERS]) -> StaticCurve<T> {
     StaticCurve {
@@ -227,22 +240,16 @@ impl Jacobian for DynamicFitProblem<'_> {
     /// respect to every free parameter at once (the values and the transcendental functions
     /// of the model are evaluated once, not once per column).
     fn jacobian(&self, p: &Vec<f64>) -> std::result::Result<Mat<f64>, argmin::core::Error> {
-        Ok(self.jacobian_in::<PARAMETERS>(p))
-    }
-}
-
-impl DynamicFitProblem<'_> {
-    /// The Jacobian with derivative vectors of width `N >= p.len()`.
-    fn jacobian_in<const N: usize>(&self, p: &[f64]) -> Mat<f64> {
         let n = p.len();
-        assert!(n <= N, "at most {N} free parameters");
-        let x: Vec<DualSVec64<N>> = p
+        let x: Vec<DualSVec64<PARAMETERS>> = p
             .iter()
             .enumerate()
             .map(|(i, &v)| DualSVec64::from_re(v).derivative(i))
             .collect();
         let r = self.residuals_of(&x);
-        Mat::from_fn(r.len(), n, |i, k| r[i].eps.0.as_ref().map_or(0.0, |e| e[k]))
+        Ok(Mat::from_fn(r.len(), n, |i, k| {
+            r[i].eps.0.as_ref().map_or(0.0, |e| e[k])
+        }))
     }
 }
 

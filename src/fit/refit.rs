@@ -8,7 +8,7 @@ use super::dynamic::{
 };
 use super::settings::HingeCount;
 use super::static_fit::{fit_static_curve_with, Polar, StaticFit, StaticFitOptions};
-use crate::aero::{FitTable, MomentRSpec, Provenance, R3Form, RParabolas, StaticCurve};
+use crate::aero::{FitTable, MomentRSpec, Provenance, StaticCurve};
 use crate::error::{Error, Result};
 use crate::signal::Coefficient;
 use sha2::{Digest, Sha256};
@@ -84,18 +84,6 @@ pub fn data_range(cases: &[FitCase]) -> Option<crate::aero::DataRange> {
 
 fn curve_of<R>(s: &crate::aero::ForceSection<R>) -> StaticCurve {
     s.static_curve()
-}
-
-fn r_from(v: &[f64; super::dynamic::PARAMETERS], form: R3Form) -> RParabolas {
-    RParabolas {
-        r3_form: form,
-        r10: v[3],
-        r12: v[4],
-        r20: v[5],
-        r22: v[6],
-        r30: v[7],
-        r32: v[8],
-    }
 }
 
 /// Hinge counts tried, as a TOML array of `{hinges, bic, rms}` (absent where not known).
@@ -298,7 +286,8 @@ pub fn refit(
         table
             .lift
             .set_static_curve(&super::dynamic::curve_of_vector(&f.vector));
-        table.lift.r_parabolas = r_from(&f.vector, table.lift.r_parabolas.r3_form);
+        table.lift.r_parabolas =
+            super::dynamic::parabolas_of_vector(&f.vector, table.lift.r_parabolas.r3_form);
         Some(f)
     };
     // The normal force: the lift's equations and linear coefficients, its own static curve
@@ -319,7 +308,8 @@ pub fn refit(
             &ns,
         )?;
         section.set_static_curve(&super::dynamic::curve_of_vector(&f.vector));
-        section.r_parabolas = r_from(&f.vector, section.r_parabolas.r3_form);
+        section.r_parabolas =
+            super::dynamic::parabolas_of_vector(&f.vector, section.r_parabolas.r3_form);
         table.normal = Some(section);
         Some((f, ns))
     };
@@ -437,7 +427,10 @@ pub fn refit(
             .moment
             .set_static_curve(&super::dynamic::curve_of_vector(&f.vector));
         table.moment.r_parabolas = if use_own {
-            MomentRSpec::Own(r_from(&f.vector, r_start.r3_form))
+            MomentRSpec::Own(super::dynamic::parabolas_of_vector(
+                &f.vector,
+                r_start.r3_form,
+            ))
         } else {
             MomentRSpec::Lift
         };

@@ -8,7 +8,10 @@
 //! moment are fitted apart, so they are independent. The published sets record none: they
 //! have no uncertainty to propagate.
 
-use crate::aero::{FitTable, ForceSection, MomentRSpec, RParabolas};
+use super::dynamic::{
+    curve_of_vector, is_angle, parabolas_of_vector, parameter_index, parameter_vector,
+};
+use crate::aero::{FitTable, MomentRSpec};
 use crate::error::{invalid, Result};
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
@@ -119,62 +122,30 @@ pub fn parameter_gaussians(fit: &FitTable) -> Result<Vec<ParameterGaussian>> {
     Ok(out)
 }
 
-/// Sets parameter `name` (fit-file units) of a section.
-fn set_parameter<R>(
-    section: &mut ForceSection<R>,
-    r: &mut Option<&mut RParabolas>,
-    name: &str,
-    value: f64,
-) {
-    match name {
-        "a0" => section.slope_per_rad = value,
-        "alpha1" => section.stall_angle_deg = value,
-        "b1" => section.post_stall_slope_per_rad = value,
-        "cz0" => section.zero_angle_coefficient = value,
-        "r10" | "r12" | "r20" | "r22" | "r30" | "r32" => {
-            if let Some(p) = r.as_deref_mut() {
-                match name {
-                    "r10" => p.r10 = value,
-                    "r12" => p.r12 = value,
-                    "r20" => p.r20 = value,
-                    "r22" => p.r22 = value,
-                    "r30" => p.r30 = value,
-                    _ => p.r32 = value,
-                }
-            }
-        }
-        other => {
-            // alpha2..alpha4, b2..b4: the further break points in order.
-            let (kind, j) = other.split_at(if other.starts_with("alpha") { 5 } else { 1 });
-            if let Ok(j) = j.parse::<usize>() {
-                if let Some(b) = section.further_break_points.get_mut(j.wrapping_sub(2)) {
-                    if kind == "alpha" {
-                        b.angle_deg = value;
-                    } else {
-                        b.slope_per_rad = value;
-                    }
-                }
-            }
-        }
-    }
-}
-
-/// Sets parameter `name` (fit-file units: degrees for angles) of `section` in `table`.
+/// Sets parameter `name` (fit-file units: degrees for angles) of `section` in `table`,
+/// through the fit's parameter vector (the moment's r values only when it has its own).
 fn set_in_table(t: &mut FitTable, section: Section, name: &str, v: f64) {
+    let Some(i) = parameter_index(name) else {
+        return;
+    };
+    let value = if is_angle(i) { v.to_radians() } else { v };
     match section {
         Section::Lift => {
-            let mut r = t.lift.r_parabolas;
-            set_parameter(&mut t.lift, &mut Some(&mut r), name, v);
-            t.lift.r_parabolas = r;
+            let mut p = parameter_vector(&t.lift.static_curve(), &t.lift.r_parabolas);
+            p[i] = value;
+            t.lift.set_static_curve(&curve_of_vector(&p));
+            t.lift.r_parabolas = parabolas_of_vector(&p, t.lift.r_parabolas.r3_form);
         }
         Section::Moment => {
-            let mut own = match t.moment.r_parabolas {
-                MomentRSpec::Own(p) => Some(p),
-                MomentRSpec::Lift => None,
+            let r = match t.moment.r_parabolas {
+                MomentRSpec::Own(r) => r,
+                MomentRSpec::Lift => t.lift.r_parabolas,
             };
-            set_parameter(&mut t.moment, &mut own.as_mut(), name, v);
-            if let Some(p) = own {
-                t.moment.r_parabolas = MomentRSpec::Own(p);
+            let mut p = parameter_vector(&t.moment.static_curve(), &r);
+            p[i] = value;
+            t.moment.set_static_curve(&curve_of_vector(&p));
+            if let MomentRSpec::Own(_) = t.moment.r_parabolas {
+                t.moment.r_parabolas = MomentRSpec::Own(parabolas_of_vector(&p, r.r3_form));
             }
         }
     }
@@ -235,7 +206,7 @@ pub fn draw_fit_tables(fit: &FitTable, n: usize, seed: u64) -> Result<Vec<FitTab
     let mut out = Vec::with_capacity(n);
     for _ in 0..n {
         let mut table = base.clone();
-        for attempt in 0..=20 {
+        for _ in 0..=20 {
             let mut t = base.clone();
             for (g, l) in gaussians.iter().zip(&factors) {
                 let k = g.names.len();
@@ -260,9 +231,6 @@ pub fn draw_fit_tables(fit: &FitTable, n: usize, seed: u64) -> Result<Vec<FitTab
             if t.validate().is_ok() {
                 table = t;
                 break;
-            }
-            if attempt == 20 {
-                table = base.clone();
             }
         }
         out.push(table);

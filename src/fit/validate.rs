@@ -275,14 +275,16 @@ pub fn validate(
     split: &Split,
     stall_angle_rad: Option<f64>,
 ) -> Result<Validation> {
-    let fitted = |v: &[FitCase]| -> Vec<FitCase> {
-        v.iter()
-            .filter(|c| c.coefficient.is_fitted())
-            .cloned()
-            .collect()
-    };
     let full = refit(prior, &fitted(cases), polar, settings, "validation", &[])?;
     validate_with(&full, prior, cases, polar, settings, split, stall_angle_rad)
+}
+
+/// The cases a fit takes (the coefficients it has sections for).
+fn fitted(v: &[FitCase]) -> Vec<FitCase> {
+    v.iter()
+        .filter(|c| c.coefficient.is_fitted())
+        .cloned()
+        .collect()
 }
 
 /// [`validate`] around a fit already made on all of `cases` with the same prior, polar and
@@ -297,12 +299,6 @@ pub fn validate_with(
     split: &Split,
     stall_angle_rad: Option<f64>,
 ) -> Result<Validation> {
-    let fitted = |v: &[FitCase]| -> Vec<FitCase> {
-        v.iter()
-            .filter(|c| c.coefficient.is_fitted())
-            .cloned()
-            .collect()
-    };
     let cases = fitted(cases);
     let stall = stall_angle_rad.unwrap_or(prior.lift.stall_angle_deg.to_radians());
     let fit_on = |train: &[FitCase]| refit(prior, train, polar, settings, "validation", &[]);

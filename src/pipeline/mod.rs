@@ -657,13 +657,7 @@ pub fn run(
                 family,
                 &branch_settings,
             );
-            for p in points.iter() {
-                band_rows.push(
-                    band.iter()
-                        .find(|b| (b.root_angle_rad - p.root_angle_rad).abs() < 1e-12)
-                        .copied(),
-                );
-            }
+            band_rows.extend(crate::flutter::branches::bands_for(points, &band));
             bands.push((family, band));
         }
         stage.table(

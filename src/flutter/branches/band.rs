@@ -78,3 +78,18 @@ pub fn boundary_band(
         })
         .collect()
 }
+
+/// The band row of each boundary point (by root angle), `None` where the band has none.
+pub fn bands_for(
+    points: &[super::RootAnglePoint],
+    band: &[BoundaryBand],
+) -> Vec<Option<BoundaryBand>> {
+    points
+        .iter()
+        .map(|p| {
+            band.iter()
+                .find(|b| (b.root_angle_rad - p.root_angle_rad).abs() < 1e-12)
+                .copied()
+        })
+        .collect()
+}

@@ -9,7 +9,7 @@ mod onset;
 mod root_angle;
 mod statics;
 
-pub use band::{boundary_band, BoundaryBand};
+pub use band::{bands_for, boundary_band, BoundaryBand};
 pub use continuation::{
     arclength_branch, limit_cycle_at_speed, limit_cycle_branch, limit_cycle_branch_ended,
     limit_cycle_branch_of, Branch, BRANCH_START_AMPLITUDE_DEG,
