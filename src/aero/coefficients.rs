@@ -106,6 +106,22 @@ impl<T: Scalar> RParabolas<T> {
         };
         RValues { r1, r2, r3 }
     }
+
+    /// `dr3/dΔC0`, the slope of `r3` in the mean stall deviation (of either [`R3Form`]).
+    pub fn r3_slope(&self, mean_deviation: T) -> T {
+        let d = mean_deviation;
+        let d2 = d * d;
+        let p3_slope = d * self.r32 * 2.0;
+        match self.r3_form {
+            R3Form::Absolute => p3_slope,
+            R3Form::ScaledByR2 => {
+                let sqrt_r2 = self.r20 + self.r22 * d2;
+                let p3 = self.r30 + self.r32 * d2;
+                // r3 = p3 s², s = r20 + r22 ΔC0²: r3' = p3' s² + p3 2 s s'.
+                p3_slope * sqrt_r2 * sqrt_r2 + p3 * sqrt_r2 * d * self.r22 * 4.0
+            }
+        }
+    }
 }
 
 #[cfg(test)]

@@ -128,16 +128,17 @@ impl StaticCurve<f64> {
             .count()
     }
 
-    /// The stall deviation `ΔC(α)` at angle `alpha_rad`.
-    pub fn deviation(&self, alpha_rad: f64) -> f64 {
+    /// The stall deviation `ΔC(α)` at angle `alpha_rad` (in any scalar type: a dual number
+    /// carries the derivative `dΔC/dα` of the side of each break point it is on).
+    pub fn deviation<T: Scalar>(&self, alpha_rad: T) -> T {
         self.hinges()
             .map(|(a, b)| {
                 if alpha_rad > a {
-                    b * (alpha_rad - a)
+                    (alpha_rad - a) * b
                 } else if alpha_rad < -a {
-                    b * (alpha_rad + a)
+                    (alpha_rad + a) * b
                 } else {
-                    0.0
+                    constant(0.0)
                 }
             })
             .sum()

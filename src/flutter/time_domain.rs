@@ -19,9 +19,23 @@
 //! The cycle mean is followed by two cascaded first-order filters of time constant
 //! `T_f` (a few torsion periods): in a settled oscillation of reduced frequency `k` their
 //! output ripples by `1 / (1 + (k T_f)²)` of the deviation's first harmonic.
+//!
+//! Eq 3.4 forces the stall part with the rate of the deviation, `r3 dΔC/dτ`, and `dΔC/dα`
+//! jumps at every break point: written with `dC2/dτ` as a state, the right-hand side would
+//! jump wherever the angle crosses one. Each stall part's second state is therefore
+//! `ζ = dC2/dτ + r3 ΔC` (r3 at the deviation the r-coefficients are evaluated at), for which
+//! eq 3.4 reads
+//!
+//! `dC2/dτ = ζ - r3 ΔC`,  `dζ/dτ = -r1 dC2/dτ - r2 (C2 + ΔC) + ΔC dr3/dτ`,
+//!
+//! with no derivative of `ΔC`. In the frozen mode `dr3/dτ` is the slope of the r3 parabola
+//! times the rate of the filtered mean, so the right-hand side is continuous (it only kinks
+//! at a break point) and the flow is continuously differentiable: the variational equations
+//! of [`crate::flutter::floquet`] need no jump (saltation) terms. The right-hand side is
+//! written once, generic over the scalar type, for both.
 
 use super::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
-use crate::aero::{ForceModel, MomentR, RValues};
+use crate::aero::{ForceModel, MomentR, RParabolas, RValues, Scalar};
 use crate::error::{invalid, Result};
 use crate::numeric::dopri::OdeSystem;
 use std::f64::consts::{PI, TAU};
@@ -47,12 +61,12 @@ pub mod index {
     pub const LAG_MOMENT_TORSION: usize = 6;
     /// Stall lift `C_L2` at the stall station.
     pub const CL2: usize = 7;
-    /// `dC_L2/dτ`.
-    pub const CL2_RATE: usize = 8;
+    /// `ζ_L = dC_L2/dτ + r3 ΔC_L` (see the module documentation).
+    pub const CL2_AUX: usize = 8;
     /// Stall moment `C_M2` at the stall station.
     pub const CM2: usize = 9;
-    /// `dC_M2/dτ`.
-    pub const CM2_RATE: usize = 10;
+    /// `ζ_M = dC_M2/dτ + r3 ΔC_M`.
+    pub const CM2_AUX: usize = 10;
     /// First filter of the lift deviation (cycle mean).
     pub const MEAN_LIFT_1: usize = 11;
     /// Second filter of the lift deviation: the cycle-mean `ΔC_L0` used in frozen mode.
@@ -122,15 +136,16 @@ impl WeightedLoad {
 
     /// The circulatory forcing `w = α + θ'` of the weighted motion: `θ = wt q̃2/2`,
     /// `h/b = wb q̃1 + wt q̃2/4`, `α = θ - (h/b)'`.
-    fn forcing(&self, q2: f64, q1_rate: f64, q2_rate: f64) -> f64 {
-        0.5 * self.wt * q2 - self.wb * q1_rate + 0.25 * self.wt * q2_rate
+    fn forcing<T: Scalar>(&self, q2: T, q1_rate: T, q2_rate: T) -> T {
+        q2 * (0.5 * self.wt) - q1_rate * self.wb + q2_rate * (0.25 * self.wt)
     }
 
     /// The load apart from its acceleration terms, and the rate of its lag state.
-    fn load_and_lag_rate(&self, q2: f64, q2_rate: f64, q1_rate: f64, lag: f64) -> (f64, f64) {
+    fn load_and_lag_rate<T: Scalar>(&self, q2: T, q2_rate: T, q1_rate: T, lag: T) -> (T, T) {
         let w = self.forcing(q2, q1_rate, q2_rate);
-        let load = 0.5 * self.wt * (self.s1 + self.s3) * q2_rate + lag + self.lambda2 * self.a0 * w;
-        let lag_rate = -self.lambda1 * lag + self.lambda1 * (1.0 - self.lambda2) * self.a0 * w;
+        let load =
+            q2_rate * (0.5 * self.wt * (self.s1 + self.s3)) + lag + w * (self.lambda2 * self.a0);
+        let lag_rate = w * (self.lambda1 * (1.0 - self.lambda2) * self.a0) - lag * self.lambda1;
         (load, lag_rate)
     }
 
@@ -248,9 +263,10 @@ impl TimeDomainModel {
 
     /// The angle of attack at the stall station (eqs 3.129-3.131 in time):
     /// `α = θR + φα q̃2/2 - φh q̃1' - φα q̃2'/4`, radians.
-    pub fn stall_station_angle(&self, y: &[f64; STATES]) -> f64 {
+    pub fn stall_station_angle<T: Scalar>(&self, y: &[T; STATES]) -> T {
         let (ph, pa) = self.equations.modes_at_stall;
-        self.equations.root_angle_rad + 0.5 * pa * y[Q2] - ph * y[Q1_RATE] - 0.25 * pa * y[Q2_RATE]
+        y[Q2] * (0.5 * pa) - y[Q1_RATE] * ph - y[Q2_RATE] * (0.25 * pa)
+            + self.equations.root_angle_rad
     }
 
     fn r_values(&self, lift_dev: f64, moment_dev: f64) -> (RValues, RValues) {
@@ -287,6 +303,9 @@ impl TimeDomainModel {
             );
             y[CL2] = -dl;
             y[CM2] = -dm;
+            let (rl, rm) = self.r_values(dl, dm);
+            y[CL2_AUX] = rl.r3 * dl;
+            y[CM2_AUX] = rm.r3 * dm;
             y[MEAN_LIFT_1] = dl;
             y[MEAN_LIFT_2] = dl;
             y[MEAN_MOMENT_1] = dm;
@@ -326,10 +345,17 @@ impl TimeDomainModel {
             let alpha_s = 0.5 * pa * q2s + ph * k * q1c;
             let alpha_c = -0.25 * pa * k * q2s - ph * k * q1s;
             let s = self.equations.stall_loads(alpha0, alpha_s, alpha_c, k);
+            let alpha = self.stall_station_angle(&y);
+            let aero = &self.equations.aero;
+            let (dl, dm) = (
+                aero.lift.static_curve.deviation(alpha),
+                aero.moment.static_curve.deviation(alpha),
+            );
+            let (rl, rm) = self.r_values(s.lift_mean_deviation, s.moment_mean_deviation);
             y[CL2] = s.lift.c0 + s.lift.c1 + s.lift.c2;
-            y[CL2_RATE] = k * (s.lift.s1 + 2.0 * s.lift.s2);
+            y[CL2_AUX] = k * (s.lift.s1 + 2.0 * s.lift.s2) + rl.r3 * dl;
             y[CM2] = s.moment.c0 + s.moment.c1 + s.moment.c2;
-            y[CM2_RATE] = k * (s.moment.s1 + 2.0 * s.moment.s2);
+            y[CM2_AUX] = k * (s.moment.s1 + 2.0 * s.moment.s2) + rm.r3 * dm;
             y[MEAN_LIFT_1] = s.lift_mean_deviation;
             y[MEAN_LIFT_2] = s.lift_mean_deviation;
             y[MEAN_MOMENT_1] = s.moment_mean_deviation;
@@ -339,9 +365,12 @@ impl TimeDomainModel {
     }
 }
 
-impl OdeSystem<STATES> for TimeDomainModel {
-    fn rhs(&self, _tau: f64, y: &[f64; STATES], d: &mut [f64; STATES]) {
+impl TimeDomainModel {
+    /// `dy/dτ` in any scalar type: `f64` for the integration, dual numbers for the exact
+    /// Jacobian of the variational equations ([`crate::flutter::floquet`]).
+    pub fn derivatives<T: Scalar>(&self, y: &[T; STATES]) -> [T; STATES] {
         let eq = &self.equations;
+        let zero = T::from(0.0);
         let ka2 = self.torsion_reduced_frequency.powi(2);
         let [_, _, _, i4, i5] = eq.integrals;
         let (q1, q2, q1r, q2r) = (y[Q1], y[Q2], y[Q1_RATE], y[Q2_RATE]);
@@ -362,20 +391,25 @@ impl OdeSystem<STATES> for TimeDomainModel {
         let (cl2, cm2) = if eq.stall {
             (y[CL2], y[CM2])
         } else {
-            (0.0, 0.0)
+            (zero, zero)
         };
-        let f1 = lb + i4 * (a0l * eq.root_angle_rad + cl0 + cl2)
-            - self.bending_mass * eq.omega_ratio.powi(2) * ka2 * q1;
-        let mut cubic = self.torsion_mass * ka2 * 0.25 * eq.cubic_torsion * q2 * q2 * q2;
+        let f1 = lb + cl2 * i4 + i4 * (a0l * eq.root_angle_rad + cl0)
+            - q1 * (self.bending_mass * eq.omega_ratio.powi(2) * ka2);
+        let mut cubic = q2 * q2 * q2 * (self.torsion_mass * ka2 * 0.25 * eq.cubic_torsion);
         if let Some(n) = eq.torsion_nonlinearity.get() {
-            cubic += self.torsion_mass * ka2 * n.value(q2, q2r);
+            // The value and its gradient carry the first derivatives a dual number needs.
+            let (q2_re, q2r_re) = (q2.re(), q2r.re());
+            let (g2, g2r) = n.gradient(q2_re, q2r_re);
+            let f_n = (q2 - q2_re) * g2 + (q2r - q2r_re) * g2r + n.value(q2_re, q2r_re);
+            cubic += f_n * (self.torsion_mass * ka2);
         }
-        let f2 = mt + 0.25 * lt + i5 * (a0t * eq.root_angle_rad + ct0 + cm2 + 0.25 * cl2)
-            - self.torsion_mass * ka2 * q2
+        let f2 = mt + lt * 0.25 + (cm2 + cl2 * 0.25) * i5 + i5 * (a0t * eq.root_angle_rad + ct0)
+            - q2 * (self.torsion_mass * ka2)
             - cubic;
         let inv = &self.inverse_mass;
-        let q1a = inv[0][0] * f1 + inv[0][1] * f2;
-        let q2a = inv[1][0] * f1 + inv[1][1] * f2;
+        let q1a = f1 * inv[0][0] + f2 * inv[0][1];
+        let q2a = f1 * inv[1][0] + f2 * inv[1][1];
+        let mut d = [zero; STATES];
         d[Q1] = q1r;
         d[Q2] = q2r;
         d[Q1_RATE] = q1a;
@@ -384,33 +418,72 @@ impl OdeSystem<STATES> for TimeDomainModel {
         d[LAG_LIFT_TORSION] = lt_rate;
         d[LAG_MOMENT_TORSION] = mt_rate;
         if !eq.stall {
-            for v in &mut d[CL2..] {
-                *v = 0.0;
-            }
-            return;
+            return d;
         }
         let (ph, pa) = eq.modes_at_stall;
         let alpha = self.stall_station_angle(y);
-        let alpha_rate = 0.5 * pa * q2r - ph * q1a - 0.25 * pa * q2a;
         let lift_curve = &eq.aero.lift.static_curve;
         let moment_curve = &eq.aero.moment.static_curve;
         let (dl, dm) = (lift_curve.deviation(alpha), moment_curve.deviation(alpha));
-        let (dl_rate, dm_rate) = (
-            lift_curve.deviation_slope(alpha) * alpha_rate,
-            moment_curve.deviation_slope(alpha) * alpha_rate,
-        );
-        let (rl, rm) = match self.r_mode {
-            RMode::Frozen => self.r_values(y[MEAN_LIFT_2], y[MEAN_MOMENT_2]),
-            RMode::Instantaneous => self.r_values(dl, dm),
-        };
-        d[CL2] = y[CL2_RATE];
-        d[CL2_RATE] = -rl.r1 * y[CL2_RATE] - rl.r2 * y[CL2] - rl.r2 * dl - rl.r3 * dl_rate;
-        d[CM2] = y[CM2_RATE];
-        d[CM2_RATE] = -rm.r1 * y[CM2_RATE] - rm.r2 * y[CM2] - rm.r2 * dm - rm.r3 * dm_rate;
+        // The deviations the r-coefficients are evaluated at, and their rates.
         let tf = self.mean_filter_tau;
+        let (el, em, el_rate, em_rate) = match self.r_mode {
+            RMode::Frozen => (
+                y[MEAN_LIFT_2],
+                y[MEAN_MOMENT_2],
+                (y[MEAN_LIFT_1] - y[MEAN_LIFT_2]) / tf,
+                (y[MEAN_MOMENT_1] - y[MEAN_MOMENT_2]) / tf,
+            ),
+            RMode::Instantaneous => {
+                let alpha_rate = q2r * (0.5 * pa) - q1a * ph - q2a * (0.25 * pa);
+                let a = alpha.re();
+                (
+                    dl,
+                    dm,
+                    alpha_rate * lift_curve.deviation_slope(a),
+                    alpha_rate * moment_curve.deviation_slope(a),
+                )
+            }
+        };
+        let aero = &eq.aero;
+        let (moment_r, em, em_rate) = match &aero.moment_r {
+            MomentR::SameAsLift => (&aero.lift_r, el, el_rate),
+            MomentR::Own(p) => (p, em, em_rate),
+        };
+        let (cl2_rate, zl_rate) = stall_lag(&aero.lift_r, el, el_rate, y[CL2], y[CL2_AUX], dl);
+        let (cm2_rate, zm_rate) = stall_lag(moment_r, em, em_rate, y[CM2], y[CM2_AUX], dm);
+        d[CL2] = cl2_rate;
+        d[CL2_AUX] = zl_rate;
+        d[CM2] = cm2_rate;
+        d[CM2_AUX] = zm_rate;
         d[MEAN_LIFT_1] = (dl - y[MEAN_LIFT_1]) / tf;
         d[MEAN_LIFT_2] = (y[MEAN_LIFT_1] - y[MEAN_LIFT_2]) / tf;
         d[MEAN_MOMENT_1] = (dm - y[MEAN_MOMENT_1]) / tf;
         d[MEAN_MOMENT_2] = (y[MEAN_MOMENT_1] - y[MEAN_MOMENT_2]) / tf;
+        d
+    }
+}
+
+/// Eq 3.4 for one stall part in the states `(C2, ζ = dC2/dτ + r3 ΔC)`: the rates of both, for
+/// the r-coefficients of `parabolas` evaluated at the deviation `e` (changing at `e_rate`)
+/// and the deviation `deviation` of the static curve.
+fn stall_lag<T: Scalar>(
+    parabolas: &RParabolas,
+    e: T,
+    e_rate: T,
+    c2: T,
+    aux: T,
+    deviation: T,
+) -> (T, T) {
+    let p = parabolas.to_scalar::<T>();
+    let r = p.evaluate(e);
+    let c2_rate = aux - r.r3 * deviation;
+    let aux_rate = -r.r1 * c2_rate - r.r2 * (c2 + deviation) + deviation * p.r3_slope(e) * e_rate;
+    (c2_rate, aux_rate)
+}
+
+impl OdeSystem<STATES> for TimeDomainModel {
+    fn rhs(&self, _tau: f64, y: &[f64; STATES], d: &mut [f64; STATES]) {
+        *d = self.derivatives(y);
     }
 }
