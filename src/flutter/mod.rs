@@ -3,6 +3,7 @@
 //! simulation that checks them.
 
 pub mod branches;
+pub mod floquet;
 pub mod harmonic_balance;
 pub mod linear;
 pub mod section;

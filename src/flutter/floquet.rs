@@ -1,0 +1,503 @@
+//! Which limit cycles are real: the periodic orbit of the time-domain equations near each
+//! harmonic-balance cycle, found by shooting, and its Floquet multipliers.
+//!
+//! The harmonic balance keeps one harmonic and says nothing of stability. Here the cycle is
+//! refined into a periodic orbit of [`TimeDomainModel`] (the frozen-r model the harmonic
+//! balance solves, with its cycle-mean filters): Newton on the initial state `y0` and the
+//! period `T` of `φ(T, y0) = y0`, with the phase fixed by the Poincaré section through the
+//! harmonic-balance state orthogonal to the flow there (Seydel, *Practical Bifurcation and
+//! Stability Analysis*, 3rd ed., section 7.3). The Jacobian of the flow, the monodromy matrix
+//! `M = ∂φ(T, y0)/∂y0`, is the solution of the variational equations `Φ' = J(y(τ)) Φ`,
+//! `Φ(0) = I`, integrated beside the orbit by the same Dormand-Prince method; `J` is exact
+//! (one pass of the right-hand side in vector dual numbers). The time-domain state's stall
+//! parts are written so that the flow is continuously differentiable across the static
+//! curve's break points (see [`crate::flutter::time_domain`]), so no jump terms are needed.
+//!
+//! The eigenvalues of `M` are the Floquet multipliers. One is 1 (the flow's direction along
+//! the orbit, the trivial multiplier); the cycle is stable when all the others lie inside the
+//! unit circle. Where stability changes along a branch, the multiplier that left the circle
+//! says how (Seydel 7.4): through +1 (a fold), through -1 (period doubling), or as a complex
+//! pair (a torus, Neimark-Sacker).
+
+use super::branches::{CycleKind, LimitCyclePoint};
+use super::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
+use super::time_domain::{RMode, TimeDomainModel, STATES};
+use crate::error::{invalid, Error, Result};
+use crate::numeric::dopri::{integrate, DormandPrince, OdeSystem};
+use num_complex::Complex64;
+use num_dual::DualSVec64;
+use rayon::prelude::*;
+use serde::Serialize;
+use std::f64::consts::TAU;
+use std::ops::ControlFlow;
+
+/// States of the orbit with its variational equations: `y` and the `STATES × STATES`
+/// matrix `Φ` (row-major).
+const VARIATIONAL: usize = STATES * (STATES + 1);
+
+/// States the stall-free equations move (modal coordinates, rates and lag states); the stall
+/// and filter states stand still without stall and have no multiplier of their own.
+const STALL_FREE_STATES: usize = 7;
+
+/// Samples of the stall-station angle per period for the orbit's mean and amplitude.
+const ANGLE_SAMPLES: usize = 256;
+
+/// Settings of the shooting and of the multipliers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FloquetSettings {
+    /// Integrator of the orbit and its variational equations.
+    pub integrator: DormandPrince,
+    /// Largest `|φ(T, y0) - y0|` (max norm) of a converged orbit, relative to the largest
+    /// state (at least 1).
+    pub tolerance: f64,
+    /// Newton iterations at most.
+    pub max_iterations: usize,
+    /// Time constant of the cycle-mean filters, torsion periods (2, as `simulate`).
+    pub mean_filter_periods: f64,
+}
+
+impl Default for FloquetSettings {
+    fn default() -> Self {
+        Self {
+            integrator: DormandPrince {
+                rtol: 1e-9,
+                atol: 1e-11,
+                ..DormandPrince::default()
+            },
+            tolerance: 1e-7,
+            max_iterations: 12,
+            mean_filter_periods: 2.0,
+        }
+    }
+}
+
+/// How a cycle is unstable: the way its largest nontrivial multiplier left the unit circle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StabilityLoss {
+    /// A real multiplier above +1: the branch turns (a fold of cycles).
+    Fold,
+    /// A real multiplier below -1: period doubling.
+    PeriodDoubling,
+    /// A complex pair outside the circle: a torus (Neimark-Sacker).
+    Torus,
+}
+
+impl StabilityLoss {
+    /// `fold`, `period_doubling` or `torus` (the `stability_change` column).
+    pub fn name(self) -> &'static str {
+        match self {
+            StabilityLoss::Fold => "fold",
+            StabilityLoss::PeriodDoubling => "period_doubling",
+            StabilityLoss::Torus => "torus",
+        }
+    }
+
+    /// The kind of a multiplier outside the unit circle.
+    fn of(multiplier: Complex64) -> Self {
+        if multiplier.im.abs() > 1e-6 * multiplier.norm() {
+            StabilityLoss::Torus
+        } else if multiplier.re > 0.0 {
+            StabilityLoss::Fold
+        } else {
+            StabilityLoss::PeriodDoubling
+        }
+    }
+}
+
+/// The periodic orbit of the time-domain equations found from a harmonic-balance cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeriodicOrbit {
+    /// State at the start of the period (on the Poincaré section).
+    pub initial_state: [f64; STATES],
+    /// Period in `τ = U t / b`.
+    pub period_tau: f64,
+    /// Frequency, Hz.
+    pub frequency_hz: f64,
+    /// Mean stall-station angle over the period, degrees.
+    pub mean_angle_deg: f64,
+    /// First-harmonic amplitude of the stall-station angle, degrees: beside the harmonic
+    /// balance's own, it measures what the one-harmonic truncation misses.
+    pub amplitude_deg: f64,
+    /// `|φ(T, y0) - y0|` (max norm) at the orbit.
+    pub residual: f64,
+    /// Newton iterations used.
+    pub iterations: usize,
+}
+
+/// A cycle's periodic orbit and Floquet multipliers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CycleStability {
+    /// The orbit.
+    pub orbit: PeriodicOrbit,
+    /// Every multiplier, largest modulus first (the stall and filter states' are left out
+    /// of a stall-free model, where they do not move).
+    pub multipliers: Vec<Complex64>,
+    /// The multiplier nearest 1: the flow's own direction.
+    pub trivial_multiplier: Complex64,
+    /// The largest nontrivial multiplier (by modulus).
+    pub critical_multiplier: Complex64,
+}
+
+/// Distance from 1 within which a second multiplier makes a cycle neutral.
+pub const NEUTRAL_TOLERANCE: f64 = 1e-5;
+
+impl CycleStability {
+    /// The largest modulus of the nontrivial multipliers (`floquet_max_abs`).
+    pub fn max_abs(&self) -> f64 {
+        self.critical_multiplier.norm()
+    }
+
+    /// Whether a second multiplier is 1 (within [`NEUTRAL_TOLERANCE`]): a cycle of a family of
+    /// any amplitude at one speed, as where the motion stays inside one straight piece of the
+    /// static curves. Neither stable nor unstable: a disturbance moves it to a neighbour.
+    pub fn neutral(&self) -> bool {
+        (self.critical_multiplier - 1.0).norm() < NEUTRAL_TOLERANCE
+    }
+
+    /// Whether every nontrivial multiplier lies inside the unit circle (and the cycle is not
+    /// neutral).
+    pub fn stable(&self) -> bool {
+        !self.neutral() && self.max_abs() < 1.0
+    }
+
+    /// How the cycle is unstable (`None` when stable or neutral).
+    pub fn instability(&self) -> Option<StabilityLoss> {
+        (!self.stable() && !self.neutral()).then(|| StabilityLoss::of(self.critical_multiplier))
+    }
+
+    /// `stable`, `neutral`, or how the cycle is unstable (`fold`, `period_doubling`,
+    /// `torus`): the `stability` column.
+    pub fn label(&self) -> &'static str {
+        match self.instability() {
+            Some(loss) => loss.name(),
+            None if self.neutral() => "neutral",
+            None => "stable",
+        }
+    }
+}
+
+/// Whether the flutter onset of a branch is supercritical (small cycles grow out of the
+/// steady state and are stable) or subcritical (the small cycles are unstable: a larger
+/// disturbance jumps to a large cycle below the linear flutter speed).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum OnsetCriticality {
+    /// The smallest cycle is stable.
+    Supercritical,
+    /// The smallest cycle is unstable.
+    Subcritical,
+}
+
+impl OnsetCriticality {
+    /// `supercritical` or `subcritical`.
+    pub fn name(self) -> &'static str {
+        match self {
+            OnsetCriticality::Supercritical => "supercritical",
+            OnsetCriticality::Subcritical => "subcritical",
+        }
+    }
+}
+
+/// The orbit with its variational equations, in the state layout of [`VARIATIONAL`].
+struct Variational<'a>(&'a TimeDomainModel);
+
+impl OdeSystem<VARIATIONAL> for Variational<'_> {
+    fn rhs(&self, _tau: f64, x: &[f64; VARIATIONAL], d: &mut [f64; VARIATIONAL]) {
+        let y: [DualSVec64<STATES>; STATES] =
+            std::array::from_fn(|i| DualSVec64::from_re(x[i]).derivative(i));
+        let f = self.0.derivatives(&y);
+        let mut jacobian = [[0.0; STATES]; STATES];
+        for (i, fi) in f.iter().enumerate() {
+            d[i] = fi.re;
+            if let Some(e) = fi.eps.0.as_ref() {
+                for (k, v) in jacobian[i].iter_mut().enumerate() {
+                    *v = e[k];
+                }
+            }
+        }
+        let phi = &x[STATES..];
+        let (_, rates) = d.split_at_mut(STATES);
+        for (row, out) in jacobian.iter().zip(rates.chunks_exact_mut(STATES)) {
+            out.fill(0.0);
+            for (k, &jk) in row.iter().enumerate() {
+                if jk != 0.0 {
+                    for (o, p) in out.iter_mut().zip(&phi[k * STATES..(k + 1) * STATES]) {
+                        *o += jk * p;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// One period from `y0`: the state after `period`, the monodromy matrix and the stall-station
+/// angle's mean and first-harmonic amplitude (radians).
+fn one_period(
+    model: &TimeDomainModel,
+    y0: &[f64; STATES],
+    period: f64,
+    integrator: &DormandPrince,
+) -> Result<([f64; STATES], [[f64; STATES]; STATES], f64, f64)> {
+    let mut x = [0.0; VARIATIONAL];
+    x[..STATES].copy_from_slice(y0);
+    for i in 0..STATES {
+        x[STATES + i * STATES + i] = 1.0;
+    }
+    let (mut next, mut sum, mut sin, mut cos) = (0usize, 0.0, 0.0, 0.0);
+    let dt = period / ANGLE_SAMPLES as f64;
+    let end = integrate(&Variational(model), integrator, 0.0, x, period, |step| {
+        while next < ANGLE_SAMPLES && next as f64 * dt <= step.t1 {
+            let t = next as f64 * dt;
+            let s = step.state_at(t);
+            let y: [f64; STATES] = std::array::from_fn(|i| s[i]);
+            let a = model.stall_station_angle(&y);
+            let phase = TAU * next as f64 / ANGLE_SAMPLES as f64;
+            sum += a;
+            sin += a * phase.sin();
+            cos += a * phase.cos();
+            next += 1;
+        }
+        ControlFlow::Continue(())
+    })?;
+    let n = ANGLE_SAMPLES as f64;
+    let y: [f64; STATES] = std::array::from_fn(|i| end.y[i]);
+    let m: [[f64; STATES]; STATES] =
+        std::array::from_fn(|i| std::array::from_fn(|j| end.y[STATES + i * STATES + j]));
+    Ok((y, m, sum / n, 2.0 / n * sin.hypot(cos)))
+}
+
+/// The periodic orbit of `model` from the start `y_start` and period guess `period_guess`
+/// (in `τ`), with its monodromy matrix.
+///
+/// Errors: the integration fails, the Newton matrix is singular, or the orbit does not close
+/// to `settings.tolerance` within `settings.max_iterations` (reported with its residual).
+pub fn periodic_orbit(
+    model: &TimeDomainModel,
+    y_start: [f64; STATES],
+    period_guess: f64,
+    settings: &FloquetSettings,
+) -> Result<(PeriodicOrbit, [[f64; STATES]; STATES])> {
+    if !(period_guess.is_finite() && period_guess > 0.0) {
+        return Err(invalid("period_tau", period_guess, "must be positive"));
+    }
+    let active = active_states(model);
+    let mut f_ref = [0.0; STATES];
+    model.rhs(0.0, &y_start, &mut f_ref);
+    let (mut y0, mut period) = (y_start, period_guess);
+    let mut residual = f64::INFINITY;
+    for iteration in 1..=settings.max_iterations {
+        let (y_end, m, mean, amplitude) = one_period(model, &y0, period, &settings.integrator)?;
+        let r: [f64; STATES] = std::array::from_fn(|i| y_end[i] - y0[i]);
+        residual = r[..active].iter().fold(0.0, |a: f64, v| a.max(v.abs()));
+        let scale = y0[..active].iter().fold(1.0, |a: f64, v| a.max(v.abs()));
+        if residual <= settings.tolerance * scale {
+            let orbit = PeriodicOrbit {
+                initial_state: y0,
+                period_tau: period,
+                frequency_hz: 1.0 / (period * model.seconds_per_tau()),
+                mean_angle_deg: mean.to_degrees(),
+                amplitude_deg: amplitude.to_degrees(),
+                residual,
+                iterations: iteration,
+            };
+            return Ok((orbit, m));
+        }
+        // [M - I, f(y(T)); f(y_ref)ᵀ, 0] [Δy; ΔT] = -[r; f(y_ref)·(y0 - y_ref)].
+        let mut f_end = [0.0; STATES];
+        model.rhs(0.0, &y_end, &mut f_end);
+        let mut a = [[0.0; STATES + 1]; STATES + 1];
+        let mut b = [0.0; STATES + 1];
+        for i in 0..STATES {
+            if i < active {
+                a[i][..STATES].copy_from_slice(&m[i]);
+                a[i][i] -= 1.0;
+                a[i][STATES] = f_end[i];
+                b[i] = -r[i];
+                a[STATES][i] = f_ref[i];
+                b[STATES] -= f_ref[i] * (y0[i] - y_start[i]);
+            } else {
+                // A state that does not move keeps its value.
+                a[i][i] = 1.0;
+            }
+        }
+        let step = least_norm_step(&a, &b).ok_or_else(|| Error::NotConverged {
+            what: "periodic orbit by shooting (singular Newton matrix)".into(),
+            iterations: iteration as u64,
+            residual,
+        })?;
+        // Keep the period positive: halve a step that would reverse it.
+        let mut scale = 1.0;
+        while period + scale * step[STATES] <= 0.1 * period {
+            scale *= 0.5;
+        }
+        for (yi, s) in y0.iter_mut().zip(&step) {
+            *yi += scale * s;
+        }
+        period += scale * step[STATES];
+    }
+    Err(Error::NotConverged {
+        what: format!(
+            "periodic orbit by shooting (period {period:.4} in τ, {} m/s)",
+            model.speed_mps
+        ),
+        iterations: settings.max_iterations as u64,
+        residual,
+    })
+}
+
+/// Relative size below which a singular value of the shooting's Newton matrix counts as zero.
+const SINGULAR_CUTOFF: f64 = 1e-7;
+
+/// The Newton step of least norm, `Σ v_i (u_iᵀ b) / σ_i` over the singular values above
+/// [`SINGULAR_CUTOFF`] of the largest. A cycle inside one straight piece of the static curves
+/// belongs to a family of any amplitude (the equations are linear there, the branch is
+/// vertical and a second multiplier is 1): the matrix is then singular along the family, and
+/// a plain solve would slide the orbit along it on integration error alone.
+fn least_norm_step(
+    a: &[[f64; STATES + 1]; STATES + 1],
+    b: &[f64; STATES + 1],
+) -> Option<[f64; STATES + 1]> {
+    const N: usize = STATES + 1;
+    let m = faer::Mat::<f64>::from_fn(N, N, |i, j| a[i][j]);
+    let svd = m.svd().ok()?;
+    let (u, v, sigma) = (svd.U(), svd.V(), svd.S().column_vector());
+    let largest = (0..N).map(|i| sigma[i]).fold(0.0, f64::max);
+    if !(largest.is_finite() && largest > 0.0) {
+        return None;
+    }
+    let mut x = [0.0; N];
+    for i in 0..N {
+        if sigma[i] > SINGULAR_CUTOFF * largest {
+            let c = (0..N).map(|r| u[(r, i)] * b[r]).sum::<f64>() / sigma[i];
+            for (j, xj) in x.iter_mut().enumerate() {
+                *xj += c * v[(j, i)];
+            }
+        }
+    }
+    Some(x)
+}
+
+/// The states that move: all of them with stall, the stall-free ones without.
+fn active_states(model: &TimeDomainModel) -> usize {
+    if model.equations.stall {
+        STATES
+    } else {
+        STALL_FREE_STATES
+    }
+}
+
+/// The Floquet multipliers of a monodromy matrix (its active block), largest modulus first.
+pub fn multipliers(monodromy: &[[f64; STATES]; STATES], active: usize) -> Result<Vec<Complex64>> {
+    let m = faer::Mat::<f64>::from_fn(active, active, |i, j| monodromy[i][j]);
+    let mut ev: Vec<Complex64> = m
+        .eigenvalues()
+        .map_err(|e| Error::NotConverged {
+            what: format!("eigenvalues of the monodromy matrix ({e:?})"),
+            iterations: 0,
+            residual: f64::NAN,
+        })?
+        .into_iter()
+        .map(|c| Complex64::new(c.re, c.im))
+        .collect();
+    ev.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
+    Ok(ev)
+}
+
+/// The periodic orbit near the harmonic-balance cycle `point` of `equations` (at the point's
+/// speed) and its Floquet multipliers.
+///
+/// Errors: the point is a static divergence (no cycle), the shooting does not converge, or
+/// the eigenvalues fail.
+pub fn cycle_stability(
+    equations: &FlutterModel,
+    point: &HarmonicBalancePoint,
+    settings: &FloquetSettings,
+) -> Result<CycleStability> {
+    let k = point.x[5];
+    if !(k.is_finite() && k > 0.0)
+        || point.frequency_hz.abs() < super::branches::DIVERGENCE_FREQUENCY_HZ
+    {
+        return Err(invalid(
+            "frequency_hz",
+            point.frequency_hz,
+            "a static divergence is not a cycle: it has no Floquet multipliers",
+        ));
+    }
+    let model = TimeDomainModel::new(
+        equations.clone(),
+        point.speed_mps,
+        RMode::Frozen,
+        settings.mean_filter_periods,
+    )?;
+    let y_start = model.balance_state(point)?;
+    let (orbit, monodromy) = periodic_orbit(&model, y_start, TAU / k, settings)?;
+    let multipliers = multipliers(&monodromy, active_states(&model))?;
+    let trivial = multipliers
+        .iter()
+        .enumerate()
+        .min_by(|a, b| (a.1 - 1.0).norm().total_cmp(&(b.1 - 1.0).norm()))
+        .map(|(i, _)| i)
+        .unwrap_or(0);
+    let critical = multipliers
+        .iter()
+        .enumerate()
+        .find(|(i, _)| *i != trivial)
+        .map_or(Complex64::new(0.0, 0.0), |(_, m)| *m);
+    Ok(CycleStability {
+        orbit,
+        trivial_multiplier: multipliers[trivial],
+        critical_multiplier: critical,
+        multipliers,
+    })
+}
+
+/// [`cycle_stability`] of every point of a branch (in parallel); divergence points and cycles
+/// whose orbit was not found carry their error.
+pub fn branch_stability(
+    equations: &FlutterModel,
+    points: &[LimitCyclePoint],
+    settings: &FloquetSettings,
+) -> Vec<Result<CycleStability>> {
+    points
+        .par_iter()
+        .map(|p| {
+            if p.family == CycleKind::Divergence {
+                return Err(invalid(
+                    "frequency_hz",
+                    p.point.frequency_hz,
+                    "a static divergence is not a cycle: it has no Floquet multipliers",
+                ));
+            }
+            cycle_stability(equations, &p.point, settings)
+        })
+        .collect()
+}
+
+/// Where stability changes along a branch: entry `i` is the kind of loss between point
+/// `i - 1` and point `i` (read from the unstable side's critical multiplier), `None` where
+/// nothing changes or either side is unknown.
+pub fn stability_changes(stabilities: &[Option<&CycleStability>]) -> Vec<Option<StabilityLoss>> {
+    let mut out = vec![None; stabilities.len()];
+    for i in 1..stabilities.len() {
+        if let (Some(a), Some(b)) = (stabilities[i - 1], stabilities[i]) {
+            if a.stable() != b.stable() {
+                let unstable = if a.stable() { b } else { a };
+                out[i] = unstable.instability();
+            }
+        }
+    }
+    out
+}
+
+/// Whether the branch's onset is sub- or supercritical, from its first (smallest) cycle's
+/// stability; `None` when that is unknown.
+pub fn onset_criticality(first: Option<&CycleStability>) -> Option<OnsetCriticality> {
+    first.map(|s| {
+        if s.stable() {
+            OnsetCriticality::Supercritical
+        } else {
+            OnsetCriticality::Subcritical
+        }
+    })
+}
