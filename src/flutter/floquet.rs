@@ -231,14 +231,28 @@ impl OdeSystem<VARIATIONAL> for Variational<'_> {
     }
 }
 
-/// One period from `y0`: the state after `period`, the monodromy matrix and the stall-station
-/// angle's mean and first-harmonic amplitude (radians).
+/// The monodromy matrix `∂φ(T, y0)/∂y0` (rows: states at the end).
+pub type Monodromy = [[f64; STATES]; STATES];
+
+/// What one period of the orbit with its variational equations gives.
+struct PeriodEnd {
+    /// The state after the period.
+    state: [f64; STATES],
+    /// The Jacobian of the flow over the period.
+    monodromy: Monodromy,
+    /// Mean of the stall-station angle, radians.
+    mean_rad: f64,
+    /// Its first-harmonic amplitude, radians.
+    amplitude_rad: f64,
+}
+
+/// One period from `y0`.
 fn one_period(
     model: &TimeDomainModel,
     y0: &[f64; STATES],
     period: f64,
     integrator: &DormandPrince,
-) -> Result<([f64; STATES], [[f64; STATES]; STATES], f64, f64)> {
+) -> Result<PeriodEnd> {
     let mut x = [0.0; VARIATIONAL];
     x[..STATES].copy_from_slice(y0);
     for i in 0..STATES {
@@ -261,10 +275,12 @@ fn one_period(
         ControlFlow::Continue(())
     })?;
     let n = ANGLE_SAMPLES as f64;
-    let y: [f64; STATES] = std::array::from_fn(|i| end.y[i]);
-    let m: [[f64; STATES]; STATES] =
-        std::array::from_fn(|i| std::array::from_fn(|j| end.y[STATES + i * STATES + j]));
-    Ok((y, m, sum / n, 2.0 / n * sin.hypot(cos)))
+    Ok(PeriodEnd {
+        state: std::array::from_fn(|i| end.y[i]),
+        monodromy: std::array::from_fn(|i| std::array::from_fn(|j| end.y[STATES + i * STATES + j])),
+        mean_rad: sum / n,
+        amplitude_rad: 2.0 / n * sin.hypot(cos),
+    })
 }
 
 /// The periodic orbit of `model` from the start `y_start` and period guess `period_guess`
@@ -277,7 +293,7 @@ pub fn periodic_orbit(
     y_start: [f64; STATES],
     period_guess: f64,
     settings: &FloquetSettings,
-) -> Result<(PeriodicOrbit, [[f64; STATES]; STATES])> {
+) -> Result<(PeriodicOrbit, Monodromy)> {
     if !(period_guess.is_finite() && period_guess > 0.0) {
         return Err(invalid("period_tau", period_guess, "must be positive"));
     }
@@ -287,7 +303,12 @@ pub fn periodic_orbit(
     let (mut y0, mut period) = (y_start, period_guess);
     let mut residual = f64::INFINITY;
     for iteration in 1..=settings.max_iterations {
-        let (y_end, m, mean, amplitude) = one_period(model, &y0, period, &settings.integrator)?;
+        let PeriodEnd {
+            state: y_end,
+            monodromy: m,
+            mean_rad: mean,
+            amplitude_rad: amplitude,
+        } = one_period(model, &y0, period, &settings.integrator)?;
         let r: [f64; STATES] = std::array::from_fn(|i| y_end[i] - y0[i]);
         residual = r[..active].iter().fold(0.0, |a: f64, v| a.max(v.abs()));
         let scale = y0[..active].iter().fold(1.0, |a: f64, v| a.max(v.abs()));
@@ -388,7 +409,7 @@ fn active_states(model: &TimeDomainModel) -> usize {
 }
 
 /// The Floquet multipliers of a monodromy matrix (its active block), largest modulus first.
-pub fn multipliers(monodromy: &[[f64; STATES]; STATES], active: usize) -> Result<Vec<Complex64>> {
+pub fn multipliers(monodromy: &Monodromy, active: usize) -> Result<Vec<Complex64>> {
     let m = faer::Mat::<f64>::from_fn(active, active, |i, j| monodromy[i][j]);
     let mut ev: Vec<Complex64> = m
         .eigenvalues()
