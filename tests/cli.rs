@@ -526,9 +526,11 @@ fn boundary_by_search_and_by_continuation_agree_through_the_binary() {
         assert!(o.status.success(), "{}", stderr(&o));
         let text = stdout(&o);
         let mut lines = text.lines();
+        // The contract's columns, then each cycle's stability (DESIGN.md).
         assert_eq!(
             lines.next().unwrap(),
-            "root_angle_deg,branch,speed_mps,frequency_hz,mean_angle_deg"
+            "root_angle_deg,branch,speed_mps,frequency_hz,mean_angle_deg,\
+             stable,floquet_max_abs,stability,stability_change,orbit_amplitude_deg"
         );
         lines
             .map(|l| l.split(',').map(str::to_string).collect())
@@ -574,12 +576,15 @@ fn flutter_boundary_samples_adds_the_band_columns() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "root_angle_deg,branch,speed_mps,frequency_hz,mean_angle_deg,speed_p05_mps,speed_p50_mps,speed_p95_mps,frequency_p05_hz,frequency_p50_hz,frequency_p95_hz,no_onset_share"
+        "root_angle_deg,branch,speed_mps,frequency_hz,mean_angle_deg,speed_p05_mps,speed_p50_mps,speed_p95_mps,frequency_p05_hz,frequency_p50_hz,frequency_p95_hz,no_onset_share,\
+         stable,floquet_max_abs,stability,stability_change,orbit_amplitude_deg"
     );
     let mut rows = 0;
     for l in lines {
+        // The numbers of the contract and band columns (the stability columns follow).
         let v: Vec<f64> = l
             .split(',')
+            .take(12)
             .enumerate()
             .filter(|(i, _)| *i != 1)
             .map(|(_, x)| x.parse().unwrap())

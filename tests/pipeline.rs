@@ -87,15 +87,15 @@ fn bundled_loops_give_back_the_published_fit_and_its_flutter_boundary() {
         &Wing::chen1993(),
         truth,
         &report
-            .boundary
+            .boundary()
             .iter()
             .map(|b| b.root_angle_rad)
             .collect::<Vec<_>>(),
         1.0,
         &BranchSettings::default(),
     );
-    assert!(report.boundary.len() >= 15, "{:?}", report.notes);
-    for (b, (_, published)) in report.boundary.iter().zip(reference) {
+    assert!(report.boundary().len() >= 15, "{:?}", report.notes);
+    for (b, (_, published)) in report.boundary().iter().zip(reference) {
         let (root, ours) = (&b.root_angle_rad, &b.cycle);
         let published = published.unwrap().point;
         let p = ours.point;
@@ -301,6 +301,6 @@ fn the_traced_mcalister_frames_run_through_and_the_report_shows_the_fit() {
         "McAlister pipeline: lift rms {:.4} -> {:.4}, {} boundary points",
         lift.rms_before,
         lift.rms_after,
-        report.boundary.len()
+        report.boundary().len()
     );
 }

@@ -27,7 +27,8 @@ fn err(e: impl std::fmt::Display) -> PyErr {
 }
 
 /// A table as a dict of columns: numbers as float64 arrays (NaN for empty cells), whole
-/// numbers as int64 arrays, text as lists of str (None for empty cells).
+/// numbers as int64 arrays, yes/no values as lists of bool, text as lists of str (None for
+/// empty cells).
 fn table_dict<'py>(py: Python<'py>, t: &Table) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     for (j, name) in t.columns.iter().enumerate() {
@@ -36,7 +37,20 @@ fn table_dict<'py>(py: Python<'py>, t: &Table) -> PyResult<Bound<'py, PyDict>> {
         let numbers = cells
             .iter()
             .all(|c| matches!(c, Cell::Number(_) | Cell::Integer(_) | Cell::Empty));
-        if integers {
+        let booleans = cells.iter().any(|c| matches!(c, Cell::Bool(_)))
+            && cells
+                .iter()
+                .all(|c| matches!(c, Cell::Bool(_) | Cell::Empty));
+        if booleans {
+            let v: Vec<Option<bool>> = cells
+                .iter()
+                .map(|c| match c {
+                    Cell::Bool(b) => Some(*b),
+                    _ => None,
+                })
+                .collect();
+            d.set_item(name, PyList::new(py, v)?)?;
+        } else if integers {
             let v: Vec<i64> = cells
                 .iter()
                 .map(|c| match c {
@@ -62,6 +76,7 @@ fn table_dict<'py>(py: Python<'py>, t: &Table) -> PyResult<Bound<'py, PyDict>> {
                     Cell::Text(s) => Some(s.clone()),
                     Cell::Number(x) => Some(x.to_string()),
                     Cell::Integer(i) => Some(i.to_string()),
+                    Cell::Bool(b) => Some(b.to_string()),
                     Cell::Empty => None,
                 })
                 .collect();
@@ -568,9 +583,12 @@ fn statics<'py>(
 
 /// The limit-cycle branch of a family at a root angle (harmonic balance, continuation in the
 /// stall-station amplitude from its 0.5-deg onset), as `flutter lco` prints it; where the
-/// branch stops short of the amplitudes asked for, a Python warning says why.
+/// branch stops short of the amplitudes asked for, a Python warning says why. With
+/// `stability=True` (the default) every cycle carries its stability (`stable`,
+/// `floquet_max_abs`, `stability`, `stability_change`, `orbit_amplitude_deg`).
 #[pyfunction]
-#[pyo3(signature = (root_angle_deg, wing=None, fit=None, max_amplitude_deg=16.0, step_deg=0.5, family="torsion"))]
+#[pyo3(signature = (root_angle_deg, wing=None, fit=None, max_amplitude_deg=16.0, step_deg=0.5, family="torsion", stability=true))]
+#[allow(clippy::too_many_arguments)]
 fn lco_branch<'py>(
     py: Python<'py>,
     root_angle_deg: f64,
@@ -579,6 +597,7 @@ fn lco_branch<'py>(
     max_amplitude_deg: f64,
     step_deg: f64,
     family: &str,
+    stability: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let wing = wing_of(wing)?;
     let fit = fit_of(fit)?;
@@ -596,14 +615,33 @@ fn lco_branch<'py>(
         py.import("warnings")?
             .call_method1("warn", (end.clone(),))?;
     }
-    table_dict(py, &stallfit::report::tables::lco_table(&branch.points))
+    let stability = if stability {
+        let equations = stallfit::flutter::harmonic_balance::FlutterModel::new(
+            &wing,
+            fit.model(),
+            root_angle_deg.to_radians(),
+        )
+        .map_err(err)?;
+        stallfit::flutter::floquet::branch_stability(
+            &equations,
+            &branch.points,
+            &Default::default(),
+        )
+    } else {
+        Default::default()
+    };
+    table_dict(
+        py,
+        &stallfit::report::tables::lco_table(&branch.points, &stability),
+    )
 }
 
 /// The flutter boundary against root angle at a stall-station amplitude (`flutter
 /// boundary`): one row per angle where a cycle was found; the angles where none was found are
-/// reported as Python warnings with the reason.
+/// reported as Python warnings with the reason. With `stability=True` (the default) every
+/// boundary cycle carries its stability columns.
 #[pyfunction]
-#[pyo3(signature = (root_angles_deg, wing=None, fit=None, amplitude_deg=1.0, family="torsion"))]
+#[pyo3(signature = (root_angles_deg, wing=None, fit=None, amplitude_deg=1.0, family="torsion", stability=true))]
 fn flutter_boundary<'py>(
     py: Python<'py>,
     root_angles_deg: Vec<f64>,
@@ -611,6 +649,7 @@ fn flutter_boundary<'py>(
     fit: Option<&Bound<'py, PyAny>>,
     amplitude_deg: f64,
     family: &str,
+    stability: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let wing = wing_of(wing)?;
     let fit = fit_of(fit)?;
@@ -637,7 +676,20 @@ fn flutter_boundary<'py>(
             (format!("root angle {:.2} deg: {e}", r.to_degrees()),),
         )?;
     }
-    table_dict(py, &stallfit::report::tables::boundary_table(&points))
+    let stability = if stability {
+        stallfit::flutter::floquet::boundary_stability(
+            &wing,
+            fit.model(),
+            &points,
+            &Default::default(),
+        )
+    } else {
+        Default::default()
+    };
+    table_dict(
+        py,
+        &stallfit::report::tables::boundary_table(&[(points.as_slice(), &stability)]),
+    )
 }
 
 /// Time-domain simulation of the wing at a root angle and speed (`simulate`): the settled

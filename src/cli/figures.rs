@@ -49,7 +49,14 @@ pub fn run(a: FiguresArgs) -> Result<()> {
             report::figures::figure_ug(&wing, SectionModel::Spanwise, single, 30.0)?,
         ),
     ];
-    figures.extend(report::figures::figures_10_to_12(&wing, fit.model())?);
+    let study = stallfit::flutter::study::study(
+        &wing,
+        fit.model(),
+        &Default::default(),
+        &Default::default(),
+        &Default::default(),
+    )?;
+    figures.extend(report::figures::figures_10_to_12(&study)?);
     for (name, svg) in &figures {
         folder.write(name, svg.as_bytes())?;
     }

@@ -5,6 +5,7 @@ use anyhow::{bail, Result};
 use clap::{Args, Subcommand, ValueEnum};
 use stallfit::aero::theodorsen::TheodorsenModel;
 use stallfit::flutter::branches::BranchFamily;
+use stallfit::flutter::floquet::{boundary_stability, BranchStability};
 use stallfit::report;
 
 /// The analyses of `stallfit flutter`.
@@ -99,8 +100,25 @@ pub struct LcoArgs {
     /// Solution family to follow: torsion-dominated, or bending-type (near 3 Hz).
     #[arg(long, value_enum, default_value = "torsion")]
     pub family: FamilyArg,
+    /// Leave out the cycles' stability (the Floquet multipliers of each cycle's time-domain
+    /// orbit): its columns are then empty.
+    #[arg(long)]
+    pub no_stability: bool,
     #[command(flatten)]
     pub output: Output,
+}
+
+/// Each cycle's stability, unless left out.
+fn stability_of(
+    wing: &stallfit::structure::Wing,
+    aero: stallfit::aero::AirfoilModel,
+    points: &[stallfit::flutter::branches::RootAnglePoint],
+    skip: bool,
+) -> BranchStability {
+    if skip {
+        return BranchStability::default();
+    }
+    boundary_stability(wing, aero, points, &Default::default())
 }
 
 fn lco(a: LcoArgs) -> Result<()> {
@@ -126,8 +144,24 @@ fn lco(a: LcoArgs) -> Result<()> {
     {
         eprintln!("{n}");
     }
+    let stability = if a.no_stability {
+        BranchStability::default()
+    } else {
+        let equations = stallfit::flutter::harmonic_balance::FlutterModel::new(
+            &wing,
+            fit.model(),
+            a.root_angle_deg.to_radians(),
+        )?;
+        let s = stallfit::flutter::floquet::branch_stability(
+            &equations,
+            &branch.points,
+            &Default::default(),
+        );
+        eprintln!("{}", s.describe(&branch.points));
+        s
+    };
     emit(
-        &report::tables::lco_table(&branch.points),
+        &report::tables::lco_table(&branch.points, &stability),
         &a.output,
         &a.model.paths(),
     )
@@ -160,6 +194,9 @@ pub struct BoundaryArgs {
     /// Seed of the draws.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Leave out the boundary cycles' stability (their columns are then empty).
+    #[arg(long)]
+    pub no_stability: bool,
     #[command(flatten)]
     pub output: Output,
 }
@@ -172,7 +209,6 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
         .into_iter()
         .map(|d| stallfit::aero::check_angle_deg("root_angles_deg", d).map(f64::to_radians))
         .collect::<Result<_, _>>()?;
-    let mut points = Vec::new();
     if a.continuation {
         let (from, to) = (angles[0], angles[angles.len() - 1]);
         let step = if angles.len() > 1 {
@@ -180,6 +216,7 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
         } else {
             1f64.to_radians()
         };
+        let mut families = Vec::new();
         for family in a.family.families() {
             let (branch, end) = stallfit::flutter::branches::root_angle_branch(
                 &wing,
@@ -196,10 +233,12 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
             if let Some(e) = end {
                 eprintln!("{} family: {e}", family.name());
             }
-            points.extend(branch);
+            let stability = stability_of(&wing, fit.model(), &branch, a.no_stability);
+            families.push((branch, stability));
         }
+        let rows: Vec<_> = families.iter().map(|(p, s)| (p.as_slice(), s)).collect();
         return emit(
-            &report::tables::boundary_table(&points),
+            &report::tables::boundary_table(&rows),
             &a.output,
             &a.model.paths(),
         );
@@ -219,6 +258,7 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
         None => None,
     };
     let mut bands = Vec::new();
+    let mut found_families = Vec::new();
     let families = a.family.families();
     let bar = super::progress::Progress::new((angles.len() * families.len()) as u64, "root angles");
     for family in families {
@@ -243,26 +283,36 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
             );
             bands.extend(stallfit::flutter::branches::bands_for(&found, &band));
         }
-        points.extend(found);
+        found_families.push(found);
         for (r, e) in failed {
             bar.println(&format!("root angle {:.2} deg: {e}", r.to_degrees()));
         }
     }
     bar.finish();
-    if points.is_empty() {
+    if found_families.iter().all(Vec::is_empty) {
         bail!("no boundary point was found");
     }
-    let solutions: Vec<(f64, f64)> = points
+    let stabilities: Vec<BranchStability> = found_families
         .iter()
+        .map(|p| stability_of(&wing, fit.model(), p, a.no_stability))
+        .collect();
+    let rows: Vec<_> = found_families
+        .iter()
+        .zip(&stabilities)
+        .map(|(p, s)| (p.as_slice(), s))
+        .collect();
+    let solutions: Vec<(f64, f64)> = found_families
+        .iter()
+        .flatten()
         .map(|p| (p.cycle.point.speed_mps, p.cycle.point.frequency_hz))
         .collect();
     for n in stallfit::flutter::outside_fitted_range(&fit, &wing, "flutter boundary", &solutions) {
         eprintln!("{n}");
     }
     let table = if draws.is_some() {
-        report::tables::boundary_table_with_bands(&points, &bands)
+        report::tables::boundary_table_with_bands(&rows, &bands)
     } else {
-        report::tables::boundary_table(&points)
+        report::tables::boundary_table(&rows)
     };
     emit(&table, &a.output, &a.model.paths())
 }

@@ -187,8 +187,8 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         );
     }
     for (name, boundary) in [
-        ("torsion", &report.boundary),
-        ("bending", &report.bending_boundary),
+        ("torsion", report.boundary()),
+        ("bending", report.bending_boundary()),
     ] {
         // Solutions whose frequency collapsed to zero are static divergences, said so.
         for p in boundary

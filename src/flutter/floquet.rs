@@ -19,11 +19,13 @@
 //! says how (Seydel 7.4): through +1 (a fold), through -1 (period doubling), or as a complex
 //! pair (a torus, Neimark-Sacker).
 
-use super::branches::{CycleKind, LimitCyclePoint};
+use super::branches::{CycleKind, LimitCyclePoint, RootAnglePoint};
 use super::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
 use super::time_domain::{RMode, TimeDomainModel, STATES};
+use crate::aero::AirfoilModel;
 use crate::error::{invalid, Error, Result};
-use crate::numeric::dopri::{integrate, DormandPrince, OdeSystem};
+use crate::numeric::dopri::{integrate, AcceptedStep, DormandPrince, OdeSystem};
+use crate::structure::Wing;
 use num_complex::Complex64;
 use num_dual::DualSVec64;
 use rayon::prelude::*;
@@ -62,10 +64,12 @@ impl Default for FloquetSettings {
             integrator: DormandPrince {
                 rtol: 1e-9,
                 atol: 1e-11,
+                // A period takes a few hundred steps; far more means a motion gone wild.
+                max_steps: 20_000,
                 ..DormandPrince::default()
             },
             tolerance: 1e-7,
-            max_iterations: 12,
+            max_iterations: 16,
             mean_filter_periods: 2.0,
         }
     }
@@ -130,10 +134,10 @@ pub struct PeriodicOrbit {
 pub struct CycleStability {
     /// The orbit.
     pub orbit: PeriodicOrbit,
-    /// Every multiplier, largest modulus first (the stall and filter states' are left out
-    /// of a stall-free model, where they do not move).
+    /// The nontrivial multipliers, largest modulus first (the stall and filter states' are
+    /// left out of a stall-free model, where they do not move).
     pub multipliers: Vec<Complex64>,
-    /// The multiplier nearest 1: the flow's own direction.
+    /// The trivial multiplier, of the flow's own direction (1 on an exact orbit).
     pub trivial_multiplier: Complex64,
     /// The largest nontrivial multiplier (by modulus).
     pub critical_multiplier: Complex64,
@@ -152,27 +156,38 @@ impl CycleStability {
     /// any amplitude at one speed, as where the motion stays inside one straight piece of the
     /// static curves. Neither stable nor unstable: a disturbance moves it to a neighbour.
     pub fn neutral(&self) -> bool {
-        (self.critical_multiplier - 1.0).norm() < NEUTRAL_TOLERANCE
+        !self.unstable()
+            && self
+                .multipliers
+                .iter()
+                .any(|m| (m - 1.0).norm() < NEUTRAL_TOLERANCE)
     }
 
-    /// Whether every nontrivial multiplier lies inside the unit circle (and the cycle is not
-    /// neutral).
+    /// Whether a nontrivial multiplier lies outside the unit circle (beyond the neutral
+    /// tolerance).
+    pub fn unstable(&self) -> bool {
+        self.max_abs() >= 1.0 && (self.critical_multiplier - 1.0).norm() >= NEUTRAL_TOLERANCE
+    }
+
+    /// Whether every nontrivial multiplier lies inside the unit circle.
     pub fn stable(&self) -> bool {
-        !self.neutral() && self.max_abs() < 1.0
+        !self.unstable() && !self.neutral()
     }
 
     /// How the cycle is unstable (`None` when stable or neutral).
     pub fn instability(&self) -> Option<StabilityLoss> {
-        (!self.stable() && !self.neutral()).then(|| StabilityLoss::of(self.critical_multiplier))
+        self.unstable()
+            .then(|| StabilityLoss::of(self.critical_multiplier))
     }
 
-    /// `stable`, `neutral`, or how the cycle is unstable (`fold`, `period_doubling`,
-    /// `torus`): the `stability` column.
+    /// `stable`, `unstable` or `neutral`: the `stability` column.
     pub fn label(&self) -> &'static str {
-        match self.instability() {
-            Some(loss) => loss.name(),
-            None if self.neutral() => "neutral",
-            None => "stable",
+        if self.unstable() {
+            "unstable"
+        } else if self.neutral() {
+            "neutral"
+        } else {
+            "stable"
         }
     }
 }
@@ -234,52 +249,95 @@ impl OdeSystem<VARIATIONAL> for Variational<'_> {
 /// The monodromy matrix `∂φ(T, y0)/∂y0` (rows: states at the end).
 pub type Monodromy = [[f64; STATES]; STATES];
 
-/// What one period of the orbit with its variational equations gives.
+/// What one period of the orbit gives.
 struct PeriodEnd {
     /// The state after the period.
     state: [f64; STATES],
-    /// The Jacobian of the flow over the period.
-    monodromy: Monodromy,
+    /// The Jacobian of the flow over the period, when the variational equations were
+    /// integrated.
+    monodromy: Option<Monodromy>,
     /// Mean of the stall-station angle, radians.
     mean_rad: f64,
     /// Its first-harmonic amplitude, radians.
     amplitude_rad: f64,
 }
 
-/// One period from `y0`.
+/// The stall-station angle sampled at [`ANGLE_SAMPLES`] equal steps of one period from the
+/// dense output, summed into its mean and first harmonic.
+struct AngleSampler {
+    next: usize,
+    dt: f64,
+    sums: [f64; 3],
+}
+
+impl AngleSampler {
+    fn new(period: f64) -> Self {
+        Self {
+            next: 0,
+            dt: period / ANGLE_SAMPLES as f64,
+            sums: [0.0; 3],
+        }
+    }
+
+    /// Takes the samples inside an accepted step (the orbit is its first [`STATES`] states).
+    fn take<const N: usize>(&mut self, model: &TimeDomainModel, step: &AcceptedStep<N>) {
+        while self.next < ANGLE_SAMPLES && self.next as f64 * self.dt <= step.t1 {
+            let s = step.state_at(self.next as f64 * self.dt);
+            let y: [f64; STATES] = std::array::from_fn(|i| s[i]);
+            let a = model.stall_station_angle(&y);
+            let phase = TAU * self.next as f64 / ANGLE_SAMPLES as f64;
+            self.sums[0] += a;
+            self.sums[1] += a * phase.sin();
+            self.sums[2] += a * phase.cos();
+            self.next += 1;
+        }
+    }
+
+    /// Mean and first-harmonic amplitude.
+    fn mean_and_amplitude(&self) -> (f64, f64) {
+        let n = ANGLE_SAMPLES as f64;
+        (self.sums[0] / n, 2.0 / n * self.sums[1].hypot(self.sums[2]))
+    }
+}
+
+/// One period from `y0`, with the variational equations when `with_monodromy`.
 fn one_period(
     model: &TimeDomainModel,
     y0: &[f64; STATES],
     period: f64,
     integrator: &DormandPrince,
+    with_monodromy: bool,
 ) -> Result<PeriodEnd> {
-    let mut x = [0.0; VARIATIONAL];
-    x[..STATES].copy_from_slice(y0);
-    for i in 0..STATES {
-        x[STATES + i * STATES + i] = 1.0;
-    }
-    let (mut next, mut sum, mut sin, mut cos) = (0usize, 0.0, 0.0, 0.0);
-    let dt = period / ANGLE_SAMPLES as f64;
-    let end = integrate(&Variational(model), integrator, 0.0, x, period, |step| {
-        while next < ANGLE_SAMPLES && next as f64 * dt <= step.t1 {
-            let t = next as f64 * dt;
-            let s = step.state_at(t);
-            let y: [f64; STATES] = std::array::from_fn(|i| s[i]);
-            let a = model.stall_station_angle(&y);
-            let phase = TAU * next as f64 / ANGLE_SAMPLES as f64;
-            sum += a;
-            sin += a * phase.sin();
-            cos += a * phase.cos();
-            next += 1;
+    let mut sampler = AngleSampler::new(period);
+    let (state, monodromy) = if with_monodromy {
+        let mut x = [0.0; VARIATIONAL];
+        x[..STATES].copy_from_slice(y0);
+        for i in 0..STATES {
+            x[STATES + i * STATES + i] = 1.0;
         }
-        ControlFlow::Continue(())
-    })?;
-    let n = ANGLE_SAMPLES as f64;
+        let end = integrate(&Variational(model), integrator, 0.0, x, period, |step| {
+            sampler.take(model, step);
+            ControlFlow::Continue(())
+        })?;
+        (
+            std::array::from_fn(|i| end.y[i]),
+            Some(std::array::from_fn(|i| {
+                std::array::from_fn(|j| end.y[STATES + i * STATES + j])
+            })),
+        )
+    } else {
+        let end = integrate(model, integrator, 0.0, *y0, period, |step| {
+            sampler.take(model, step);
+            ControlFlow::Continue(())
+        })?;
+        (end.y, None)
+    };
+    let (mean_rad, amplitude_rad) = sampler.mean_and_amplitude();
     Ok(PeriodEnd {
-        state: std::array::from_fn(|i| end.y[i]),
-        monodromy: std::array::from_fn(|i| std::array::from_fn(|j| end.y[STATES + i * STATES + j])),
-        mean_rad: sum / n,
-        amplitude_rad: 2.0 / n * sin.hypot(cos),
+        state,
+        monodromy,
+        mean_rad,
+        amplitude_rad,
     })
 }
 
@@ -302,17 +360,51 @@ pub fn periodic_orbit(
     model.rhs(0.0, &y_start, &mut f_ref);
     let (mut y0, mut period) = (y_start, period_guess);
     let mut residual = f64::INFINITY;
+    // The chord method: the monodromy matrix of the Newton matrix is integrated at the first
+    // iterate and again only when an iteration fails to cut the residual five-fold; the other
+    // iterations integrate the orbit alone.
+    let mut jacobian: Option<Monodromy> = None;
+    let mut first_residual = f64::INFINITY;
+    let integrator = &settings.integrator;
     for iteration in 1..=settings.max_iterations {
-        let PeriodEnd {
-            state: y_end,
-            monodromy: m,
-            mean_rad: mean,
-            amplitude_rad: amplitude,
-        } = one_period(model, &y0, period, &settings.integrator)?;
+        let mut end = one_period(model, &y0, period, integrator, jacobian.is_none())?;
+        let misfit = |end: &PeriodEnd| -> f64 {
+            (0..active).fold(0.0, |a: f64, i| a.max((end.state[i] - y0[i]).abs()))
+        };
+        let previous = residual;
+        residual = misfit(&end);
+        if iteration == 1 {
+            first_residual = residual;
+        } else if residual > DIVERGED * first_residual {
+            // Single shooting cannot follow a strongly unstable orbit from a poor start.
+            return Err(Error::NotConverged {
+                what: format!(
+                    "periodic orbit by shooting (the iterates diverge from the harmonic-balance \
+                     start, period {period:.4} in τ, {} m/s)",
+                    model.speed_mps
+                ),
+                iterations: iteration as u64,
+                residual,
+            });
+        }
+        if end.monodromy.is_none() && residual > 0.2 * previous {
+            end = one_period(model, &y0, period, integrator, true)?;
+        }
+        if let Some(m) = end.monodromy {
+            jacobian = Some(m);
+        }
+        let y_end = end.state;
         let r: [f64; STATES] = std::array::from_fn(|i| y_end[i] - y0[i]);
-        residual = r[..active].iter().fold(0.0, |a: f64, v| a.max(v.abs()));
+        let (mean, amplitude) = (end.mean_rad, end.amplitude_rad);
         let scale = y0[..active].iter().fold(1.0, |a: f64, v| a.max(v.abs()));
         if residual <= settings.tolerance * scale {
+            // The multipliers are those of the orbit found, not of an earlier iterate.
+            let m = match end.monodromy {
+                Some(m) => m,
+                None => one_period(model, &y0, period, integrator, true)?
+                    .monodromy
+                    .unwrap_or_default(),
+            };
             let orbit = PeriodicOrbit {
                 initial_state: y0,
                 period_tau: period,
@@ -325,6 +417,7 @@ pub fn periodic_orbit(
             return Ok((orbit, m));
         }
         // [M - I, f(y(T)); f(y_ref)ᵀ, 0] [Δy; ΔT] = -[r; f(y_ref)·(y0 - y_ref)].
+        let m = jacobian.unwrap_or_default();
         let mut f_end = [0.0; STATES];
         model.rhs(0.0, &y_end, &mut f_end);
         let mut a = [[0.0; STATES + 1]; STATES + 1];
@@ -347,15 +440,17 @@ pub fn periodic_orbit(
             iterations: iteration as u64,
             residual,
         })?;
-        // Keep the period positive: halve a step that would reverse it.
-        let mut scale = 1.0;
-        while period + scale * step[STATES] <= 0.1 * period {
-            scale *= 0.5;
-        }
+        // Damped: no state moves by more than half the orbit's size and the period by no
+        // more than a quarter in one step (a full step from a poor start can throw the orbit
+        // into a motion so large that the stall lag becomes too stiff to integrate).
+        let largest = step[..active].iter().fold(0.0, |a: f64, v| a.max(v.abs()));
+        let damping = (MAX_STATE_STEP * scale / largest.max(f64::MIN_POSITIVE))
+            .min(MAX_PERIOD_STEP * period / step[STATES].abs().max(f64::MIN_POSITIVE))
+            .min(1.0);
         for (yi, s) in y0.iter_mut().zip(&step) {
-            *yi += scale * s;
+            *yi += damping * s;
         }
-        period += scale * step[STATES];
+        period += damping * step[STATES];
     }
     Err(Error::NotConverged {
         what: format!(
@@ -366,6 +461,16 @@ pub fn periodic_orbit(
         residual,
     })
 }
+
+/// Growth of the shooting residual over its first value at which the iterates are judged
+/// to diverge.
+const DIVERGED: f64 = 100.0;
+
+/// Largest change of a state in one Newton step, relative to the largest state (at least 1).
+const MAX_STATE_STEP: f64 = 0.5;
+
+/// Largest relative change of the period in one Newton step.
+const MAX_PERIOD_STEP: f64 = 0.25;
 
 /// Relative size below which a singular value of the shooting's Newton matrix counts as zero.
 const SINGULAR_CUTOFF: f64 = 1e-7;
@@ -453,46 +558,220 @@ pub fn cycle_stability(
     )?;
     let y_start = model.balance_state(point)?;
     let (orbit, monodromy) = periodic_orbit(&model, y_start, TAU / k, settings)?;
-    let multipliers = multipliers(&monodromy, active_states(&model))?;
-    let trivial = multipliers
-        .iter()
-        .enumerate()
-        .min_by(|a, b| (a.1 - 1.0).norm().total_cmp(&(b.1 - 1.0).norm()))
-        .map(|(i, _)| i)
-        .unwrap_or(0);
-    let critical = multipliers
-        .iter()
-        .enumerate()
-        .find(|(i, _)| *i != trivial)
-        .map_or(Complex64::new(0.0, 0.0), |(_, m)| *m);
+    let mut flow = [0.0; STATES];
+    model.rhs(0.0, &orbit.initial_state, &mut flow);
+    let (trivial, nontrivial) = poincare_multipliers(&monodromy, &flow, active_states(&model))?;
+    let critical = nontrivial
+        .first()
+        .copied()
+        .unwrap_or(Complex64::new(0.0, 0.0));
     Ok(CycleStability {
         orbit,
-        trivial_multiplier: multipliers[trivial],
+        trivial_multiplier: trivial,
         critical_multiplier: critical,
-        multipliers,
+        multipliers: nontrivial,
     })
 }
 
-/// [`cycle_stability`] of every point of a branch (in parallel); divergence points and cycles
-/// whose orbit was not found carry their error.
+/// The trivial multiplier and the others (largest modulus first) of a monodromy matrix `M`
+/// whose orbit has the flow direction `f` at its start, from the first `active` states.
+///
+/// `M f = f` on an exact orbit, so the trivial multiplier is the Rayleigh quotient
+/// `fᵀ M f / fᵀ f`, and the others are the eigenvalues of the Jacobian of the Poincaré map on
+/// the section orthogonal to `f`, `Bᵀ M B` for an orthonormal basis `B` of `f⊥` (the columns
+/// of the Householder reflector that maps `f` to the first axis, but the first; Seydel 7.3).
+/// Taking the flow direction out this way keeps the multipliers apart from the trivial one
+/// when a second multiplier is near 1: the eigenvalues of a double root of `M` itself would
+/// split as the square root of the integration error.
+pub fn poincare_multipliers(
+    monodromy: &Monodromy,
+    flow: &[f64; STATES],
+    active: usize,
+) -> Result<(Complex64, Vec<Complex64>)> {
+    let n = active;
+    let norm = flow[..n].iter().map(|v| v * v).sum::<f64>().sqrt();
+    if !(norm.is_finite() && norm > 0.0) {
+        return Err(invalid(
+            "flow",
+            norm,
+            "the orbit's start is an equilibrium: no flow direction to take out",
+        ));
+    }
+    let u: Vec<f64> = flow[..n].iter().map(|v| v / norm).collect();
+    let mf: Vec<f64> = (0..n)
+        .map(|i| (0..n).map(|j| monodromy[i][j] * u[j]).sum())
+        .collect();
+    let trivial = Complex64::new(u.iter().zip(&mf).map(|(a, b)| a * b).sum(), 0.0);
+    // H = I - 2 v vᵀ / vᵀv with v = u + sign(u0) e1 maps u to -sign(u0) e1.
+    let mut v = u.clone();
+    v[0] += if u[0] >= 0.0 { 1.0 } else { -1.0 };
+    let vv: f64 = v.iter().map(|x| x * x).sum();
+    let h = |i: usize, j: usize| f64::from(u8::from(i == j)) - 2.0 * v[i] * v[j] / vv;
+    let basis = faer::Mat::<f64>::from_fn(n, n - 1, |i, j| h(i, j + 1));
+    let m = faer::Mat::<f64>::from_fn(n, n, |i, j| monodromy[i][j]);
+    let reduced = basis.transpose() * &m * &basis;
+    let mut ev: Vec<Complex64> = reduced
+        .eigenvalues()
+        .map_err(|e| Error::NotConverged {
+            what: format!("eigenvalues of the Poincaré map's Jacobian ({e:?})"),
+            iterations: 0,
+            residual: f64::NAN,
+        })?
+        .into_iter()
+        .map(|c| Complex64::new(c.re, c.im))
+        .collect();
+    ev.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
+    Ok((trivial, ev))
+}
+
+/// The stability of every point of a branch (or of a boundary), with where it changes.
+#[derive(Debug, Default)]
+pub struct BranchStability {
+    /// Per point: the cycle's orbit and multipliers, `None` where they were not found.
+    pub cycles: Vec<Option<CycleStability>>,
+    /// Per point: the kind of loss between the point before and this one
+    /// ([`stability_changes`]).
+    pub changes: Vec<Option<StabilityLoss>>,
+    /// The points without a result (index, why): counted and reported, never dropped.
+    pub failures: Vec<(usize, Error)>,
+}
+
+impl BranchStability {
+    /// Gathers per-point results.
+    pub fn of(results: Vec<Result<CycleStability>>) -> Self {
+        let mut cycles = Vec::with_capacity(results.len());
+        let mut failures = Vec::new();
+        for (i, r) in results.into_iter().enumerate() {
+            match r {
+                Ok(s) => cycles.push(Some(s)),
+                Err(e) => {
+                    cycles.push(None);
+                    failures.push((i, e));
+                }
+            }
+        }
+        let changes = stability_changes(&cycles.iter().map(Option::as_ref).collect::<Vec<_>>());
+        Self {
+            cycles,
+            changes,
+            failures,
+        }
+    }
+
+    /// Point `i`'s stability, if found.
+    pub fn at(&self, i: usize) -> Option<&CycleStability> {
+        self.cycles.get(i).and_then(Option::as_ref)
+    }
+
+    /// The first cycle that is not neutral: a branch that starts inside one straight piece of
+    /// the static curves rises vertically at the linear flutter speed through neutral cycles
+    /// until the motion reaches a break point, and its onset is judged where it leaves them.
+    fn first_decided(&self) -> Option<usize> {
+        (0..self.cycles.len()).find(|&i| self.at(i).is_some_and(|s| !s.neutral()))
+    }
+
+    /// The onset's kind, from the branch's first cycle that is not neutral.
+    pub fn onset(&self) -> Option<OnsetCriticality> {
+        onset_criticality(self.first_decided().and_then(|i| self.at(i)))
+    }
+
+    /// One paragraph for a person: the onset's kind, the stretches of the branch by stability
+    /// (amplitudes and speeds of `points`, the branch the results are of) and the points
+    /// without a result.
+    pub fn describe(&self, points: &[LimitCyclePoint]) -> String {
+        let mut s = String::from("stability (Floquet multipliers of the time-domain orbit):");
+        if let (Some(kind), Some(i)) = (self.onset(), self.first_decided()) {
+            let p = &points[i].point;
+            s += &format!(
+                " the onset is {} (the {:.2}-deg cycle at {:.2} m/s is {}{});",
+                kind.name(),
+                p.amplitude_deg,
+                p.speed_mps,
+                self.at(i).map_or("unknown", CycleStability::label),
+                if i > 0 {
+                    ", the smaller ones being neutral or without an orbit"
+                } else {
+                    ""
+                }
+            );
+        }
+        let mut i = 0;
+        let mut stretches = Vec::new();
+        while i < points.len() {
+            let label = self.at(i).map_or("unknown", CycleStability::label);
+            let mut j = i;
+            while j + 1 < points.len()
+                && self.at(j + 1).map_or("unknown", CycleStability::label) == label
+            {
+                j += 1;
+            }
+            let (a, b) = (&points[i].point, &points[j].point);
+            stretches.push(format!(
+                "{label} from {:.2} to {:.2} deg ({:.2}-{:.2} m/s)",
+                a.amplitude_deg, b.amplitude_deg, a.speed_mps, b.speed_mps
+            ));
+            i = j + 1;
+        }
+        s += &format!(" {}", stretches.join("; "));
+        if let Some((i, e)) = self.failures.first() {
+            s += &format!(
+                "; {} of {} cycles without an orbit (first, point {}: {e})",
+                self.failures.len(),
+                points.len(),
+                i + 1
+            );
+        }
+        s
+    }
+}
+
+/// A cycle's stability, or why it has none.
+fn stability_of_point(
+    equations: &FlutterModel,
+    p: &LimitCyclePoint,
+    settings: &FloquetSettings,
+) -> Result<CycleStability> {
+    if p.family == CycleKind::Divergence {
+        return Err(invalid(
+            "frequency_hz",
+            p.point.frequency_hz,
+            "a static divergence is not a cycle: it has no Floquet multipliers",
+        ));
+    }
+    cycle_stability(equations, &p.point, settings)
+}
+
+/// [`cycle_stability`] of every point of a branch of `equations` (in parallel).
 pub fn branch_stability(
     equations: &FlutterModel,
     points: &[LimitCyclePoint],
     settings: &FloquetSettings,
-) -> Vec<Result<CycleStability>> {
-    points
-        .par_iter()
-        .map(|p| {
-            if p.family == CycleKind::Divergence {
-                return Err(invalid(
-                    "frequency_hz",
-                    p.point.frequency_hz,
-                    "a static divergence is not a cycle: it has no Floquet multipliers",
-                ));
-            }
-            cycle_stability(equations, &p.point, settings)
-        })
-        .collect()
+) -> BranchStability {
+    BranchStability::of(
+        points
+            .par_iter()
+            .map(|p| stability_of_point(equations, p, settings))
+            .collect(),
+    )
+}
+
+/// [`cycle_stability`] of every point of a flutter boundary (each at its own root angle), in
+/// parallel.
+pub fn boundary_stability(
+    wing: &Wing,
+    aero: AirfoilModel,
+    points: &[RootAnglePoint],
+    settings: &FloquetSettings,
+) -> BranchStability {
+    BranchStability::of(
+        points
+            .par_iter()
+            .map(|p| {
+                let equations = FlutterModel::new(wing, aero, p.root_angle_rad)?;
+                stability_of_point(&equations, &p.cycle, settings)
+            })
+            .collect(),
+    )
 }
 
 /// Where stability changes along a branch: entry `i` is the kind of loss between point

@@ -8,6 +8,7 @@ pub mod harmonic_balance;
 pub mod linear;
 pub mod section;
 pub mod simulate;
+pub mod study;
 pub mod time_domain;
 
 pub use linear::{

@@ -83,12 +83,13 @@ pub(super) fn index_markdown(
         settings.boundary_amplitude_deg
     );
     let both: Vec<_> = r
-        .boundary
+        .study
+        .boundaries
         .iter()
-        .chain(&r.bending_boundary)
-        .copied()
+        .map(|b| (b.points.as_slice(), &b.stability))
         .collect();
     s += &report::tables::boundary_table(&both).render(OutputFormat::Md);
+    s += "\n`stable` and `floquet_max_abs`: the Floquet multipliers of the time-domain periodic orbit found by shooting from each harmonic-balance cycle (stable when every nontrivial multiplier lies inside the unit circle; `neutral` when a second multiplier is 1, a cycle inside one straight piece of the static curves).\n";
     if r.band_samples > 0 {
         s += &format!(
             "\nThe torsion boundary's band, from {} parameter sets drawn from the fit's covariance (5th, 50th and 95th percentiles of the onset speed and frequency, and the share of draws with no onset; the bending family's by `stallfit flutter boundary --family bending --samples N`): [boundary.csv](boundary.csv), [figures/boundary_band.svg](figures/boundary_band.svg).\n",
@@ -106,7 +107,15 @@ pub(super) fn index_markdown(
         .join(", ");
     s += " deg: [limit_cycles.csv](limit_cycles.csv). Figures: ";
     s += &figure_links(files, "figures/fig1");
-    s += ".\n";
+    s += " (cycles solid where stable, dashed where not).\n\n";
+    for b in &r.study.branches {
+        s += &format!(
+            "- root angle {} deg, {}.\n",
+            // Degrees as the settings give them (the radians' round trip leaves 1e-15).
+            (b.root_angle_rad.to_degrees() * 1e9).round() / 1e9,
+            b.stability.describe(&b.points)
+        );
+    }
     if !r.extrapolation.is_empty() {
         s += "\n## Outside the fitted data\n\n";
         if let Some(d) = &r.refit.table.provenance.data_range {

@@ -16,10 +16,9 @@ use crate::fit::cases::FitCase;
 use crate::fit::dynamic::DynamicFitSettings;
 use crate::fit::refit::{refit, InputFile, Refit};
 use crate::fit::static_fit::read_polar;
-use crate::flutter::branches::{
-    flutter_boundary_of, limit_cycle_branch_ended, split_boundary, BranchFamily, BranchSettings,
-    RootAnglePoint,
-};
+use crate::flutter::branches::{BranchFamily, BranchSettings, RootAnglePoint};
+use crate::flutter::floquet::FloquetSettings;
+use crate::flutter::study::{study, StallFlutterStudy, StudiedBoundary, StudyGrids};
 use crate::flutter::LinearFlutterResult;
 use crate::report::fit_figures::{fit_loop_figure, fit_residual_figure, MeasuredLoop};
 use crate::report::folder::Staging;
@@ -169,7 +168,7 @@ impl Default for PipelineSettings {
 }
 
 /// What a pipeline run produced.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct PipelineReport {
     /// The harmonics of every loop, as fit cases.
     pub cases: Vec<FitCase>,
@@ -177,12 +176,9 @@ pub struct PipelineReport {
     pub refit: Refit,
     /// Linear flutter and divergence (Padé, U-g typical and spanwise, HBM with the fit).
     pub linear: Vec<LinearFlutterResult>,
-    /// Limit-cycle branches by root angle (radians) and their points.
-    pub branches: Vec<(f64, Vec<crate::flutter::branches::LimitCyclePoint>)>,
-    /// The boundary points of the torsion family found, by root angle (radians).
-    pub boundary: Vec<RootAnglePoint>,
-    /// The boundary points of the bending family (near 3 Hz) found, by root angle.
-    pub bending_boundary: Vec<RootAnglePoint>,
+    /// The limit-cycle branches and the boundary of both families, with every cycle's
+    /// stability.
+    pub study: StallFlutterStudy,
     /// Parameter sets the boundary's band was drawn from (0: no band, the fit records no
     /// covariance or none was asked for).
     pub band_samples: usize,
@@ -201,6 +197,22 @@ pub struct PipelineReport {
     pub files: Vec<String>,
     /// Staging folders of killed earlier runs that this run removed.
     pub stale_staging_removed: Vec<PathBuf>,
+}
+
+impl PipelineReport {
+    /// The torsion family's boundary points.
+    pub fn boundary(&self) -> &[RootAnglePoint] {
+        self.study
+            .boundary(BranchFamily::Torsion)
+            .map_or(&[], |b| b.points.as_slice())
+    }
+
+    /// The bending family's boundary points (near 3 Hz).
+    pub fn bending_boundary(&self) -> &[RootAnglePoint] {
+        self.study
+            .boundary(BranchFamily::Bending)
+            .map_or(&[], |b| b.points.as_slice())
+    }
 }
 
 /// Folds of the pipeline's prediction error (fewer cases: leave one case out).
@@ -546,79 +558,71 @@ pub fn run(
             .as_bytes(),
     )?;
 
-    progress("limit-cycle branches");
+    progress("limit-cycle branches, the flutter boundary and their stability");
     let branch_settings = BranchSettings::default();
-    let mut branches = Vec::new();
+    let grids = StudyGrids {
+        branch_root_angles_deg: settings.branch_root_angles_deg.clone(),
+        max_amplitude_deg: settings.max_amplitude_deg,
+        boundary_root_angles_deg: settings.boundary_root_angles_deg.clone(),
+        boundary_amplitude_deg: settings.boundary_amplitude_deg,
+        ..StudyGrids::default()
+    };
+    let study = study(
+        wing,
+        model,
+        &grids,
+        &branch_settings,
+        &FloquetSettings::default(),
+    )?;
+    for (r, e) in &study.failures {
+        notes.push(format!("branch at root angle {} deg: {e}", r.to_degrees()));
+    }
     let mut lco = None::<Table>;
-    {
-        use rayon::prelude::*;
-        let found: Vec<_> = settings
-            .branch_root_angles_deg
-            .par_iter()
-            .map(|&d| {
-                (
-                    d,
-                    limit_cycle_branch_ended(
-                        wing,
-                        model,
-                        d.to_radians(),
-                        settings.max_amplitude_deg,
-                        0.5,
-                        BranchFamily::Torsion,
-                        &branch_settings,
-                    ),
-                )
-            })
-            .collect();
-        for (d, b) in found {
-            match b {
-                Ok(branch) => {
-                    if let Some(end) = branch.end {
-                        notes.push(format!("branch at root angle {d} deg: {end}"));
-                    }
-                    let points = branch.points;
-                    let t = with_root_angle(d, report::tables::lco_table(&points));
-                    match &mut lco {
-                        Some(all) => all.rows.extend(t.rows),
-                        None => lco = Some(t),
-                    }
-                    branches.push((d.to_radians(), points));
-                }
-                Err(e) => notes.push(format!("branch at root angle {d} deg: {e}")),
-            }
+    for b in &study.branches {
+        let d = b.root_angle_rad.to_degrees();
+        if let Some(end) = &b.end {
+            notes.push(format!("branch at root angle {d} deg: {end}"));
+        }
+        let t = with_root_angle(d, report::tables::lco_table(&b.points, &b.stability));
+        match &mut lco {
+            Some(all) => all.rows.extend(t.rows),
+            None => lco = Some(t),
         }
     }
     if let Some(t) = &lco {
         stage.table("limit_cycles", t)?;
     }
-
-    progress("flutter boundary");
     let angles: Vec<f64> = settings
         .boundary_root_angles_deg
         .iter()
         .map(|d| d.to_radians())
         .collect();
-    let boundary_of = |family: BranchFamily, notes: &mut Vec<String>| {
-        let (found, failed) = split_boundary(flutter_boundary_of(
-            wing,
-            model,
-            &angles,
-            settings.boundary_amplitude_deg,
-            family,
-            &branch_settings,
-        ));
-        for (r, e) in failed {
+    for b in &study.boundaries {
+        for (r, e) in &b.failed {
             notes.push(format!(
                 "{} boundary at {:.2} deg: {e}",
-                family.name(),
+                b.family.name(),
                 r.to_degrees()
             ));
         }
-        found
+    }
+    let no_boundary = StudiedBoundary {
+        family: BranchFamily::Torsion,
+        points: Vec::new(),
+        stability: Default::default(),
+        failed: Vec::new(),
     };
-    let boundary = boundary_of(BranchFamily::Torsion, &mut notes);
-    let bending_boundary = boundary_of(BranchFamily::Bending, &mut notes);
-    let both: Vec<_> = boundary.iter().chain(&bending_boundary).copied().collect();
+    let torsion = study
+        .boundary(BranchFamily::Torsion)
+        .unwrap_or(&no_boundary);
+    let bending = study
+        .boundary(BranchFamily::Bending)
+        .unwrap_or(&no_boundary);
+    let (boundary, bending_boundary) = (&torsion.points, &bending.points);
+    let both = [
+        (boundary.as_slice(), &torsion.stability),
+        (bending_boundary.as_slice(), &bending.stability),
+    ];
     // The band: the boundary of parameter sets drawn from the fit's covariance.
     let draws = if settings.band_samples > 0
         && !crate::fit::uncertainty::parameter_gaussians(&fitted.table)?.is_empty()
@@ -642,8 +646,8 @@ pub fn run(
         // costs ten times as much per draw; `flutter boundary --family bending --samples N`
         // draws it).
         for (family, points) in [
-            (BranchFamily::Torsion, &boundary),
-            (BranchFamily::Bending, &bending_boundary),
+            (BranchFamily::Torsion, boundary),
+            (BranchFamily::Bending, bending_boundary),
         ] {
             if family == BranchFamily::Bending {
                 band_rows.extend(points.iter().map(|_| None));
@@ -664,7 +668,7 @@ pub fn run(
             "boundary",
             &report::tables::boundary_table_with_bands(&both, &band_rows),
         )?;
-        let svg = report::figures::boundary_band_figure(&boundary, &bending_boundary, &bands)?;
+        let svg = report::figures::boundary_band_figure(boundary, bending_boundary, &bands)?;
         stage.write("figures/boundary_band.svg", svg.as_bytes())?;
     } else {
         stage.table("boundary", &report::tables::boundary_table(&both))?;
@@ -679,8 +683,8 @@ pub fn run(
         ));
     }
     for (name, points) in [
-        ("torsion boundary", &boundary),
-        ("bending boundary", &bending_boundary),
+        ("torsion boundary", boundary),
+        ("bending boundary", bending_boundary),
     ] {
         let solutions: Vec<(f64, f64)> = points
             .iter()
@@ -693,7 +697,7 @@ pub fn run(
             &solutions,
         ));
     }
-    for (name, svg) in report::figures::figures_10_to_12(wing, model)? {
+    for (name, svg) in report::figures::figures_10_to_12(&study)? {
         stage.write(&format!("figures/{name}"), svg.as_bytes())?;
     }
 
@@ -702,9 +706,7 @@ pub fn run(
         cases,
         refit: fitted,
         linear,
-        branches,
-        boundary,
-        bending_boundary,
+        study,
         band_samples: draws.len(),
         validation,
         notes,

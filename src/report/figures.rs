@@ -2,6 +2,7 @@
 
 use crate::aero::theodorsen::TheodorsenModel;
 use crate::error::{Error, Result};
+use crate::flutter::branches::LimitCyclePoint;
 use crate::flutter::{
     pade_eigenvalues, pade_flutter, ug_sweep, AeroelasticSection, LinearSettings, SectionModel,
 };
@@ -9,14 +10,26 @@ use crate::structure::Wing;
 use plotters::prelude::*;
 use std::f64::consts::TAU;
 
-/// One named series of a chart.
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SeriesStyle {
+    /// A solid line.
+    Line,
+    /// A dashed line (unstable cycles).
+    Dashed,
+    /// Markers at the points.
+    Markers,
+}
+
+/// One named series of a chart. A series with an empty name continues the one before it:
+/// same colour, no legend entry (a branch drawn solid where stable, dashed where not).
 pub struct Series {
     /// Legend text.
     pub name: String,
     /// Points `(x, y)`.
     pub points: Vec<(f64, f64)>,
-    /// Draw as markers instead of a line.
-    pub markers: bool,
+    /// How it is drawn.
+    pub style: SeriesStyle,
 }
 
 /// A chart panel: title, axis labels with units, and its series.
@@ -97,29 +110,42 @@ pub fn render_panels(panels: &[Panel], width: u32, panel_height: u32) -> Result<
                 .y_desc(panel.y_label.as_str())
                 .draw()
                 .map_err(plot_err)?;
+            let mut colour = 0;
             for (i, s) in panel.series.iter().enumerate() {
-                let color = COLORS[i % COLORS.len()];
+                if i > 0 && !s.name.is_empty() {
+                    colour += 1;
+                }
+                let color = COLORS[colour % COLORS.len()];
                 let pts: Vec<(f64, f64)> = s
                     .points
                     .iter()
                     .copied()
                     .filter(|p| p.0.is_finite() && p.1.is_finite())
                     .collect();
-                if s.markers {
-                    chart
+                let drawn = match s.style {
+                    SeriesStyle::Markers => chart
                         .draw_series(pts.iter().map(|&p| Circle::new(p, 2, color.filled())))
-                        .map_err(plot_err)?
-                        .label(s.name.as_str())
-                        .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled()));
-                } else {
-                    chart
+                        .map_err(plot_err)?,
+                    SeriesStyle::Line => chart
                         .draw_series(LineSeries::new(pts, color.stroke_width(2)))
-                        .map_err(plot_err)?
-                        .label(s.name.as_str())
-                        .legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                        });
+                        .map_err(plot_err)?,
+                    SeriesStyle::Dashed => chart
+                        .draw_series(DashedLineSeries::new(pts, 6, 4, color.stroke_width(2)))
+                        .map_err(plot_err)?,
+                };
+                if s.name.is_empty() {
+                    continue;
                 }
+                let style = s.style;
+                drawn
+                    .label(s.name.as_str())
+                    .legend(move |(x, y)| match style {
+                        SeriesStyle::Markers => {
+                            Circle::new((x + 10, y), 3, color.filled()).into_dyn()
+                        }
+                        _ => PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                            .into_dyn(),
+                    });
             }
             chart
                 .configure_series_labels()
@@ -151,13 +177,13 @@ pub fn figure7_root_locus(wing: &Wing, max_speed: f64) -> Result<String> {
     let mut series = vec![Series {
         name: format!("eigenvalues, U = 1 to {max_speed} m/s"),
         points: pts,
-        markers: true,
+        style: SeriesStyle::Markers,
     }];
     if let Ok(f) = pade_flutter(&section, 0.15, 0.55, &LinearSettings::default()) {
         series.push(Series {
             name: format!("flutter: {:.2} m/s, {:.2} Hz", f.speed_mps, f.frequency_hz),
             points: vec![(0.0, f.frequency_hz)],
-            markers: true,
+            style: SeriesStyle::Markers,
         });
     }
     render_panels(
@@ -194,7 +220,7 @@ pub fn figure_ug(
                     .filter(|p| p.speed_mps <= max_speed)
                     .map(|p| (p.speed_mps, f(p)))
                     .collect(),
-                markers: false,
+                style: SeriesStyle::Line,
             })
             .collect()
     };
@@ -227,98 +253,126 @@ pub fn figure_ug(
     )
 }
 
-/// Figures 10-12 for a wing and airfoil: static position and average angle against speed,
-/// limit-cycle amplitude against speed and frequency, and the flutter boundary, for the root
-/// angles 1, 5, 10 and 15 deg. Returns `(file name, SVG)` pairs.
+/// A curve split into runs drawn solid where `stable[i]` holds and dashed where it does not
+/// (unstable, neutral or unknown); neighbouring runs share their end point, and the first
+/// carries the name.
+fn by_stability(name: String, points: &[(f64, f64)], stable: &[bool]) -> Vec<Series> {
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < points.len() {
+        let mut j = i;
+        while j + 1 < points.len() && stable[j + 1] == stable[i] {
+            j += 1;
+        }
+        let end = (j + 1).min(points.len() - 1);
+        out.push(Series {
+            name: if out.is_empty() {
+                name.clone()
+            } else {
+                String::new()
+            },
+            points: points[i..=end].to_vec(),
+            style: if stable[i] {
+                SeriesStyle::Line
+            } else {
+                SeriesStyle::Dashed
+            },
+        });
+        i = j + 1;
+    }
+    out
+}
+
+/// Figures 10-12 of a stall-flutter study: static position and average angle against speed,
+/// limit-cycle amplitude against speed and frequency, and the flutter boundary per family;
+/// cycles drawn solid where stable, dashed where not. Returns `(file name, SVG)` pairs.
 pub fn figures_10_to_12(
-    wing: &Wing,
-    aero: crate::aero::AirfoilModel,
+    study: &crate::flutter::study::StallFlutterStudy,
 ) -> Result<Vec<(String, String)>> {
-    use crate::flutter::branches::{limit_cycle_branch, static_path, BranchSettings};
-    let settings = BranchSettings::default();
-    let roots = [1.0f64, 5.0, 10.0, 15.0];
-    let speeds: Vec<f64> = (1..=60).map(|i| 0.5 * i as f64).collect();
+    use crate::flutter::branches::CycleKind;
     let (mut fig10, mut amp_u, mut amp_f) = (Vec::new(), Vec::new(), Vec::new());
-    for r in roots {
-        let (path, _) = static_path(wing, aero, r.to_radians(), &speeds)?;
+    for path in &study.static_paths {
         fig10.push(Series {
-            name: format!("static, θR = {r}°"),
+            name: format!("static, θR = {}°", path.root_angle_rad.to_degrees().round()),
             points: path
+                .points
                 .iter()
                 .map(|p| (p.speed_mps, p.mean_angle_deg))
                 .collect(),
-            markers: false,
+            style: SeriesStyle::Line,
         });
-        if let Ok(branch) = limit_cycle_branch(wing, aero, r.to_radians(), 16.0, 0.5, &settings) {
-            fig10.push(Series {
-                name: format!("limit cycle mean, θR = {r}°"),
-                points: branch
-                    .iter()
-                    .map(|p| (p.point.speed_mps, p.point.mean_angle_deg))
-                    .collect(),
-                markers: true,
-            });
-            amp_u.push(Series {
-                name: format!("θR = {r}°"),
-                points: branch
-                    .iter()
-                    .map(|p| (p.point.speed_mps, p.point.amplitude_deg))
-                    .collect(),
-                markers: false,
-            });
-            amp_f.push(Series {
-                name: format!("θR = {r}°"),
-                points: branch
-                    .iter()
-                    .map(|p| (p.point.frequency_hz, p.point.amplitude_deg))
-                    .collect(),
-                markers: false,
-            });
-        }
     }
-    let angles: Vec<f64> = (0..=60).map(|i| (0.25 * i as f64).to_radians()).collect();
-    let boundary_of = |family| -> Vec<crate::flutter::branches::RootAnglePoint> {
-        // The figure draws the points found; the angles without an onset are left blank.
-        crate::flutter::branches::split_boundary(crate::flutter::branches::flutter_boundary_of(
-            wing, aero, &angles, 1.0, family, &settings,
-        ))
-        .0
-    };
-    use crate::flutter::branches::BranchFamily;
-    let families = [
-        (
-            "torsion-type limit cycles",
-            boundary_of(BranchFamily::Torsion),
-        ),
-        (
-            "bending-type limit cycles (~3 Hz)",
-            boundary_of(BranchFamily::Bending),
-        ),
-    ];
-    let series_of = |pick: fn(&crate::flutter::branches::LimitCyclePoint) -> f64| -> Vec<Series> {
-        // Cycles per family; solutions whose frequency collapsed to zero are static
-        // divergences and get a series of their own.
+    for b in &study.branches {
+        let r = b.root_angle_rad.to_degrees().round();
+        fig10.push(Series {
+            name: format!("limit cycle mean, θR = {r}°"),
+            points: b
+                .points
+                .iter()
+                .map(|p| (p.point.speed_mps, p.point.mean_angle_deg))
+                .collect(),
+            style: SeriesStyle::Markers,
+        });
+        let stable: Vec<bool> = (0..b.points.len())
+            .map(|i| b.stability.at(i).is_some_and(|s| s.stable()))
+            .collect();
+        let pick = |f: fn(&LimitCyclePoint) -> f64| -> Vec<(f64, f64)> {
+            b.points
+                .iter()
+                .map(|p| (f(p), p.point.amplitude_deg))
+                .collect()
+        };
+        amp_u.extend(by_stability(
+            format!("θR = {r}°"),
+            &pick(|p| p.point.speed_mps),
+            &stable,
+        ));
+        amp_f.extend(by_stability(
+            format!("θR = {r}°"),
+            &pick(|p| p.point.frequency_hz),
+            &stable,
+        ));
+    }
+    let series_of = |pick: fn(&LimitCyclePoint) -> f64| -> Vec<Series> {
+        // Cycles per family, solid where stable; solutions whose frequency collapsed to zero
+        // are static divergences and get a series of their own.
         let mut out = Vec::new();
-        for (name, b) in &families {
-            for (label, divergence) in [
-                (name.to_string(), false),
-                ("static divergence".to_string(), true),
-            ] {
-                let points: Vec<(f64, f64)> = b
-                    .iter()
-                    .filter(|p| {
-                        (p.cycle.family == crate::flutter::branches::CycleKind::Divergence)
-                            == divergence
-                    })
-                    .map(|p| (p.root_angle_rad.to_degrees(), pick(&p.cycle)))
-                    .collect();
-                if !points.is_empty() {
-                    out.push(Series {
-                        name: label,
-                        points,
-                        markers: divergence,
-                    });
+        for b in &study.boundaries {
+            let name = match b.family {
+                crate::flutter::branches::BranchFamily::Torsion => "torsion-type limit cycles",
+                crate::flutter::branches::BranchFamily::Bending => {
+                    "bending-type limit cycles (~3 Hz)"
                 }
+            };
+            let cycles: Vec<usize> = (0..b.points.len())
+                .filter(|&i| b.points[i].cycle.family != CycleKind::Divergence)
+                .collect();
+            let points: Vec<(f64, f64)> = cycles
+                .iter()
+                .map(|&i| {
+                    (
+                        b.points[i].root_angle_rad.to_degrees(),
+                        pick(&b.points[i].cycle),
+                    )
+                })
+                .collect();
+            let stable: Vec<bool> = cycles
+                .iter()
+                .map(|&i| b.stability.at(i).is_some_and(|s| s.stable()))
+                .collect();
+            out.extend(by_stability(name.to_string(), &points, &stable));
+            let divergence: Vec<(f64, f64)> = b
+                .points
+                .iter()
+                .filter(|p| p.cycle.family == CycleKind::Divergence)
+                .map(|p| (p.root_angle_rad.to_degrees(), pick(&p.cycle)))
+                .collect();
+            if !divergence.is_empty() {
+                out.push(Series {
+                    name: "static divergence".into(),
+                    points: divergence,
+                    style: SeriesStyle::Markers,
+                });
             }
         }
         out
@@ -337,7 +391,7 @@ pub fn figures_10_to_12(
     let fig11_svg = render_panels(
         &[
             Panel {
-                title: "Figure 11. Limit-cycle amplitude against speed".into(),
+                title: "Figure 11. Limit-cycle amplitude against speed (solid: stable, dashed: unstable)".into(),
                 x_label: "speed U (m/s)".into(),
                 y_label: "amplitude at the stall station (deg)".into(),
                 series: amp_u,
@@ -357,7 +411,7 @@ pub fn figures_10_to_12(
     let fig12_svg = render_panels(
         &[
             Panel {
-                title: "Figure 12. Flutter boundary (1° amplitude), per solution family".into(),
+                title: "Figure 12. Flutter boundary (1° amplitude), per family (solid: stable, dashed: unstable)".into(),
                 x_label: "root angle of attack (deg)".into(),
                 y_label: "flutter speed (m/s)".into(),
                 series: series_of(|p| p.point.speed_mps),
@@ -402,7 +456,7 @@ pub fn boundary_band_figure(
                 .iter()
                 .map(|p| (p.root_angle_rad.to_degrees(), p.cycle.point.speed_mps))
                 .collect(),
-            markers: false,
+            style: SeriesStyle::Line,
         });
     }
     for (family, band) in bands {
@@ -416,7 +470,7 @@ pub fn boundary_band_figure(
                 series.push(Series {
                     name: format!("{} {label} percentile", family.name()),
                     points,
-                    markers: true,
+                    style: SeriesStyle::Markers,
                 });
             }
         }

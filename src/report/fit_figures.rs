@@ -1,7 +1,7 @@
 //! Figures of a fit: measured loops against the fitted ONERA loops (the thesis's Figures
 //! 13-15) and the fitted against the measured harmonics of every case.
 
-use super::figures::{render_panels, Panel, Series};
+use super::figures::{render_panels, Panel, Series, SeriesStyle};
 use crate::aero::AirfoilModel;
 use crate::error::Result;
 use crate::fit::cases::FitCase;
@@ -56,17 +56,17 @@ pub fn fit_loop_figure(
                 Series {
                     name: "measured".into(),
                     points: points.to_vec(),
-                    markers: true,
+                    style: SeriesStyle::Markers,
                 },
                 Series {
                     name: "fitted ONERA model".into(),
                     points: fit_loop.iter().map(|p| (p.alpha_deg, pick(p))).collect(),
-                    markers: false,
+                    style: SeriesStyle::Line,
                 },
                 Series {
                     name: format!("prior ({prior_name})"),
                     points: prior_loop.iter().map(|p| (p.alpha_deg, pick(p))).collect(),
-                    markers: false,
+                    style: SeriesStyle::Line,
                 },
             ],
             legend: SeriesLabelPosition::UpperLeft,
@@ -116,12 +116,12 @@ pub fn fit_residual_figure(cases: &[FitCase], fitted: &AirfoilModel) -> Result<S
                 Series {
                     name: "harmonics".into(),
                     points,
-                    markers: true,
+                    style: SeriesStyle::Markers,
                 },
                 Series {
                     name: "agreement".into(),
                     points: vec![(lo, lo), (hi, hi)],
-                    markers: false,
+                    style: SeriesStyle::Line,
                 },
             ],
             legend: SeriesLabelPosition::UpperLeft,

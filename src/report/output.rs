@@ -28,8 +28,16 @@ pub enum Cell {
     /// A whole number (a count, a case number), written without a decimal point and as a
     /// JSON number.
     Integer(i64),
+    /// A yes/no value: `true`/`false` in CSV and Markdown, a JSON boolean.
+    Bool(bool),
     /// No value (an empty CSV cell, JSON `null`).
     Empty,
+}
+
+impl From<bool> for Cell {
+    fn from(b: bool) -> Self {
+        Cell::Bool(b)
+    }
 }
 
 impl From<f64> for Cell {
@@ -137,6 +145,7 @@ impl Table {
                                     .map_or(serde_json::Value::Null, serde_json::Value::Number)
                             }
                             Cell::Integer(i) => serde_json::Value::Number((*i).into()),
+                            Cell::Bool(b) => serde_json::Value::Bool(*b),
                             Cell::Empty => serde_json::Value::Null,
                         };
                         (k.clone(), v)
@@ -159,6 +168,7 @@ impl Table {
                     Cell::Text(t) => t.clone(),
                     Cell::Number(x) => format!("{:.*}", self.digits, without_float_noise(*x)),
                     Cell::Integer(i) => i.to_string(),
+                    Cell::Bool(b) => b.to_string(),
                     Cell::Empty => String::new(),
                 })
                 .collect();
@@ -174,6 +184,7 @@ fn csv_cell(c: &Cell) -> String {
         Cell::Text(s) => s.clone(),
         Cell::Number(x) => full_precision(*x),
         Cell::Integer(i) => i.to_string(),
+        Cell::Bool(b) => b.to_string(),
         Cell::Empty => String::new(),
     }
 }

@@ -1,7 +1,7 @@
 //! Reports of a time-domain simulation: the summary row, the streamed history and its
 //! figure.
 
-use super::figures::{render_panels, Panel, Series};
+use super::figures::{render_panels, Panel, Series, SeriesStyle};
 use super::output::{AtomicFile, Table};
 use crate::error::Result;
 use crate::flutter::simulate::{HistorySample, SimulationResult};
@@ -116,7 +116,7 @@ pub fn simulation_figure(samples: &[HistorySample], result: &SimulationResult) -
                 series: vec![Series {
                     name: "alpha".into(),
                     points: history,
-                    markers: false,
+                    style: SeriesStyle::Line,
                 }],
                 legend: SeriesLabelPosition::UpperRight,
             },
@@ -127,7 +127,7 @@ pub fn simulation_figure(samples: &[HistorySample], result: &SimulationResult) -
                 series: vec![Series {
                     name: "q2".into(),
                     points: portrait,
-                    markers: false,
+                    style: SeriesStyle::Line,
                 }],
                 legend: SeriesLabelPosition::UpperRight,
             },

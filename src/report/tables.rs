@@ -3,6 +3,7 @@
 
 use super::output::{Cell, Table};
 use crate::aero::{FitTable, MomentRSpec, RParabolas};
+use crate::flutter::floquet::BranchStability;
 use crate::reference::{table6, table7, Coefficient, PitchCase, Table7Source};
 use crate::signal::HarmonicSet;
 
@@ -246,10 +247,43 @@ pub fn statics_table(points: &[crate::flutter::branches::StaticPoint]) -> Table 
     t
 }
 
+/// The columns of a cycle's stability (DESIGN.md: `stable`, `floquet_max_abs`; then how it is
+/// unstable, where stability changes, and the time-domain orbit's amplitude beside the
+/// harmonic balance's).
+const STABILITY_COLUMNS: [&str; 5] = [
+    "stable",
+    "floquet_max_abs",
+    "stability",
+    "stability_change",
+    "orbit_amplitude_deg",
+];
+
+/// Row `i`'s stability cells (empty where it was not found).
+fn stability_cells(stability: &BranchStability, i: usize) -> [Cell; 5] {
+    match stability.at(i) {
+        Some(s) => [
+            s.stable().into(),
+            s.max_abs().into(),
+            s.label().into(),
+            stability
+                .changes
+                .get(i)
+                .copied()
+                .flatten()
+                .map_or(Cell::Empty, |c| c.name().into()),
+            s.orbit.amplitude_deg.into(),
+        ],
+        None => std::array::from_fn(|_| Cell::Empty),
+    }
+}
+
 /// A limit-cycle branch (`branch,amplitude_deg,speed_mps,frequency_hz,mean_angle_deg,k,
-/// k_alpha,q1o,q2o,q1s,q1c,q2s,q2c,residual`).
-pub fn lco_table(points: &[crate::flutter::branches::LimitCyclePoint]) -> Table {
-    let mut t = Table::new(&[
+/// k_alpha,q1o,q2o,q1s,q1c,q2s,q2c,residual`, then the [`STABILITY_COLUMNS`] of each cycle).
+pub fn lco_table(
+    points: &[crate::flutter::branches::LimitCyclePoint],
+    stability: &BranchStability,
+) -> Table {
+    let mut names = vec![
         "branch",
         "amplitude_deg",
         "speed_mps",
@@ -264,10 +298,12 @@ pub fn lco_table(points: &[crate::flutter::branches::LimitCyclePoint]) -> Table 
         "q2s",
         "q2c",
         "residual",
-    ]);
-    for lp in points {
+    ];
+    names.extend(STABILITY_COLUMNS);
+    let mut t = Table::new(&names);
+    for (i, lp) in points.iter().enumerate() {
         let p = &lp.point;
-        t.push(vec![
+        let mut row = vec![
             lp.family.name().into(),
             p.amplitude_deg.into(),
             p.speed_mps.into(),
@@ -282,7 +318,9 @@ pub fn lco_table(points: &[crate::flutter::branches::LimitCyclePoint]) -> Table 
             p.q2s.into(),
             0.0.into(),
             p.residual.into(),
-        ]);
+        ];
+        row.extend(stability_cells(stability, i));
+        t.push(row);
     }
     t
 }
@@ -292,11 +330,13 @@ pub fn lco_table(points: &[crate::flutter::branches::LimitCyclePoint]) -> Table 
 /// speed_p95_mps, frequency_p05_hz, frequency_p50_hz, frequency_p95_hz, no_onset_share`),
 /// `bands[i]` being row `i`'s (empty cells where a row has none).
 pub fn boundary_table_with_bands(
-    points: &[crate::flutter::branches::RootAnglePoint],
+    families: &[BoundaryRows],
     bands: &[Option<crate::flutter::branches::BoundaryBand>],
 ) -> Table {
-    let base = boundary_table(points);
-    let mut names: Vec<&str> = base.columns.iter().map(String::as_str).collect();
+    let base = boundary_table(families);
+    // The band columns follow the contract's five, before the stability columns.
+    let at = base.columns.len() - STABILITY_COLUMNS.len();
+    let mut names: Vec<&str> = base.columns[..at].iter().map(String::as_str).collect();
     names.extend([
         "speed_p05_mps",
         "speed_p50_mps",
@@ -306,9 +346,11 @@ pub fn boundary_table_with_bands(
         "frequency_p95_hz",
         "no_onset_share",
     ]);
+    names.extend(base.columns[at..].iter().map(String::as_str));
     let mut t = Table::new(&names);
     for (row, band) in base.rows.into_iter().zip(bands) {
         let mut row = row;
+        let stability = row.split_off(at);
         match band {
             Some(b) => {
                 for v in b.speed_mps.iter().chain(&b.frequency_hz) {
@@ -318,23 +360,36 @@ pub fn boundary_table_with_bands(
             }
             None => row.extend((0..7).map(|_| Cell::Empty)),
         }
+        row.extend(stability);
         t.push(row);
     }
     t
 }
 
-/// The boundary table (DESIGN.md: `root_angle_deg,branch,speed_mps,frequency_hz,mean_angle_deg`).
-pub fn boundary_table(points: &[crate::flutter::branches::RootAnglePoint]) -> Table {
-    let mut t = Table::new(&[
+/// One family's boundary points and their stability: rows of a boundary table.
+pub type BoundaryRows<'a> = (
+    &'a [crate::flutter::branches::RootAnglePoint],
+    &'a BranchStability,
+);
+
+/// The boundary table (DESIGN.md: `root_angle_deg,branch,speed_mps,frequency_hz,mean_angle_deg`,
+/// then the [`STABILITY_COLUMNS`] of each boundary cycle), one family's rows after another.
+pub fn boundary_table(families: &[BoundaryRows]) -> Table {
+    let mut names = vec![
         "root_angle_deg",
         "branch",
         "speed_mps",
         "frequency_hz",
         "mean_angle_deg",
-    ]);
-    for p in points {
+    ];
+    names.extend(STABILITY_COLUMNS);
+    let mut t = Table::new(&names);
+    for (i, (p, stability)) in families
+        .iter()
+        .flat_map(|(points, s)| points.iter().enumerate().map(move |(i, p)| (i, (p, *s))))
+    {
         let lp = &p.cycle;
-        t.push(vec![
+        let mut row = vec![
             p.root_angle_rad.to_degrees().into(),
             lp.family.name().into(),
             lp.point.speed_mps.into(),
@@ -346,7 +401,9 @@ pub fn boundary_table(points: &[crate::flutter::branches::RootAnglePoint]) -> Ta
             }
             .into(),
             lp.point.mean_angle_deg.into(),
-        ]);
+        ];
+        row.extend(stability_cells(stability, i));
+        t.push(row);
     }
     t
 }

@@ -130,7 +130,7 @@ pub fn summary_lines(v: &Validation) -> Vec<String> {
 /// The measured loop is drawn from its harmonics; its rms about them is the floor the tables
 /// report.
 pub fn prediction_loops_figure(v: &Validation) -> crate::error::Result<String> {
-    use super::figures::{render_panels, Panel, Series};
+    use super::figures::{render_panels, Panel, Series, SeriesStyle};
     use plotters::prelude::SeriesLabelPosition;
     let mut panels = Vec::new();
     for c in [
@@ -180,12 +180,12 @@ pub fn prediction_loops_figure(v: &Validation) -> crate::error::Result<String> {
                     Series {
                         name: "measured (two harmonics)".into(),
                         points: curve(&case.harmonics),
-                        markers: false,
+                        style: SeriesStyle::Line,
                     },
                     Series {
                         name: "predicted by a fit without it".into(),
                         points: curve(&p.predicted),
-                        markers: false,
+                        style: SeriesStyle::Line,
                     },
                 ],
                 legend: SeriesLabelPosition::UpperLeft,
@@ -198,7 +198,7 @@ pub fn prediction_loops_figure(v: &Validation) -> crate::error::Result<String> {
 /// The prediction error (rms of the c0, s1, c1 errors) of every held-out case against its
 /// mean angle and against its reduced frequency, one series per coefficient.
 pub fn prediction_errors_figure(v: &Validation) -> crate::error::Result<String> {
-    use super::figures::{render_panels, Panel, Series};
+    use super::figures::{render_panels, Panel, Series, SeriesStyle};
     use plotters::prelude::SeriesLabelPosition;
     let series = |x: fn(&crate::fit::cases::FitCase) -> f64| -> Vec<Series> {
         [
@@ -217,7 +217,7 @@ pub fn prediction_errors_figure(v: &Validation) -> crate::error::Result<String> 
             (!points.is_empty()).then(|| Series {
                 name: c.name().into(),
                 points,
-                markers: true,
+                style: SeriesStyle::Markers,
             })
         })
         .collect()

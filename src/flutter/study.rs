@@ -1,0 +1,193 @@
+//! A stall-flutter study of one wing and airfoil, computed once: the static paths, the
+//! limit-cycle branches and the flutter boundary of each family, every cycle with its
+//! stability. The pipeline's tables and Figures 10-12 are drawn from the same study, so a
+//! report's Figure 12 is its boundary.csv.
+
+use super::branches::{
+    flutter_boundary_of, limit_cycle_branch_ended, split_boundary, static_path, BranchFamily,
+    BranchSettings, LimitCyclePoint, RootAnglePoint, StaticPoint,
+};
+use super::floquet::{boundary_stability, branch_stability, BranchStability, FloquetSettings};
+use super::harmonic_balance::FlutterModel;
+use crate::aero::AirfoilModel;
+use crate::error::{Error, Result};
+use crate::structure::Wing;
+use rayon::prelude::*;
+
+/// The grids of a study.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudyGrids {
+    /// Root angles of the static paths and limit-cycle branches, degrees (1, 5, 10, 15: the
+    /// thesis's Figures 10 and 11).
+    pub branch_root_angles_deg: Vec<f64>,
+    /// Speeds of the static paths, m/s (0.5 to 30 by 0.5).
+    pub static_speeds_mps: Vec<f64>,
+    /// Largest stall-station amplitude of a branch, degrees (16).
+    pub max_amplitude_deg: f64,
+    /// Amplitude step of a branch, degrees (0.5).
+    pub amplitude_step_deg: f64,
+    /// Root angles of the boundary, degrees (0 to 15 by 0.25: Figure 12).
+    pub boundary_root_angles_deg: Vec<f64>,
+    /// Stall-station amplitude that defines the boundary, degrees (1).
+    pub boundary_amplitude_deg: f64,
+    /// Families whose boundary is found (torsion and bending).
+    pub boundary_families: Vec<BranchFamily>,
+}
+
+impl Default for StudyGrids {
+    fn default() -> Self {
+        Self {
+            branch_root_angles_deg: vec![1.0, 5.0, 10.0, 15.0],
+            static_speeds_mps: (1..=60).map(|i| 0.5 * f64::from(i)).collect(),
+            max_amplitude_deg: 16.0,
+            amplitude_step_deg: 0.5,
+            boundary_root_angles_deg: (0..=60).map(|i| 0.25 * f64::from(i)).collect(),
+            boundary_amplitude_deg: 1.0,
+            boundary_families: vec![BranchFamily::Torsion, BranchFamily::Bending],
+        }
+    }
+}
+
+/// The static path at one root angle.
+#[derive(Debug)]
+pub struct StudiedPath {
+    /// Root angle, radians.
+    pub root_angle_rad: f64,
+    /// The equilibria found from low speed.
+    pub points: Vec<StaticPoint>,
+    /// Why the path stopped early, if it did.
+    pub end: Option<Error>,
+}
+
+/// A limit-cycle branch at one root angle with each cycle's stability.
+#[derive(Debug)]
+pub struct StudiedBranch {
+    /// Root angle, radians.
+    pub root_angle_rad: f64,
+    /// The branch's cycles, smallest amplitude first.
+    pub points: Vec<LimitCyclePoint>,
+    /// Why the branch stopped before the largest amplitude, if it did.
+    pub end: Option<String>,
+    /// Each cycle's stability.
+    pub stability: BranchStability,
+}
+
+/// One family's flutter boundary with each boundary cycle's stability.
+#[derive(Debug)]
+pub struct StudiedBoundary {
+    /// The family.
+    pub family: BranchFamily,
+    /// The boundary points found.
+    pub points: Vec<RootAnglePoint>,
+    /// Each point's stability.
+    pub stability: BranchStability,
+    /// Root angles (radians) without a point, and why.
+    pub failed: Vec<(f64, Error)>,
+}
+
+/// What a study found.
+#[derive(Debug)]
+pub struct StallFlutterStudy {
+    /// Static paths, one per branch root angle (an angle whose path failed is left out and
+    /// named in `failures`).
+    pub static_paths: Vec<StudiedPath>,
+    /// Branches, one per branch root angle whose branch was found.
+    pub branches: Vec<StudiedBranch>,
+    /// Root angles (radians) whose static path or branch was not found, and why.
+    pub failures: Vec<(f64, Error)>,
+    /// Boundaries, one per family of the grids.
+    pub boundaries: Vec<StudiedBoundary>,
+}
+
+impl StallFlutterStudy {
+    /// The boundary of `family`, if it was studied.
+    pub fn boundary(&self, family: BranchFamily) -> Option<&StudiedBoundary> {
+        self.boundaries.iter().find(|b| b.family == family)
+    }
+}
+
+/// Runs the study of `wing` with airfoil `aero` on `grids` (branches in parallel).
+pub fn study(
+    wing: &Wing,
+    aero: AirfoilModel,
+    grids: &StudyGrids,
+    settings: &BranchSettings,
+    floquet: &FloquetSettings,
+) -> Result<StallFlutterStudy> {
+    crate::aero::check_amplitude_deg("max_amplitude_deg", grids.max_amplitude_deg)?;
+    crate::aero::check_amplitude_deg("amplitude_deg", grids.boundary_amplitude_deg)?;
+    let roots: Vec<f64> = grids
+        .branch_root_angles_deg
+        .iter()
+        .map(|d| crate::aero::check_angle_deg("root_angle_deg", *d).map(f64::to_radians))
+        .collect::<Result<_>>()?;
+    let mut out = StallFlutterStudy {
+        static_paths: Vec::new(),
+        branches: Vec::new(),
+        failures: Vec::new(),
+        boundaries: Vec::new(),
+    };
+    let per_root: Vec<_> = roots
+        .par_iter()
+        .map(|&r| {
+            let path = static_path(wing, aero, r, &grids.static_speeds_mps);
+            let branch = limit_cycle_branch_ended(
+                wing,
+                aero,
+                r,
+                grids.max_amplitude_deg,
+                grids.amplitude_step_deg,
+                BranchFamily::Torsion,
+                settings,
+            )
+            .and_then(|b| {
+                let equations = FlutterModel::new(wing, aero, r)?;
+                let stability = branch_stability(&equations, &b.points, floquet);
+                Ok(StudiedBranch {
+                    root_angle_rad: r,
+                    points: b.points,
+                    end: b.end,
+                    stability,
+                })
+            });
+            (r, path, branch)
+        })
+        .collect();
+    for (r, path, branch) in per_root {
+        match path {
+            Ok((points, end)) => out.static_paths.push(StudiedPath {
+                root_angle_rad: r,
+                points,
+                end,
+            }),
+            Err(e) => out.failures.push((r, e)),
+        }
+        match branch {
+            Ok(b) => out.branches.push(b),
+            Err(e) => out.failures.push((r, e)),
+        }
+    }
+    let angles: Vec<f64> = grids
+        .boundary_root_angles_deg
+        .iter()
+        .map(|d| d.to_radians())
+        .collect();
+    for &family in &grids.boundary_families {
+        let (points, failed) = split_boundary(flutter_boundary_of(
+            wing,
+            aero,
+            &angles,
+            grids.boundary_amplitude_deg,
+            family,
+            settings,
+        ));
+        let stability = boundary_stability(wing, aero, &points, floquet);
+        out.boundaries.push(StudiedBoundary {
+            family,
+            points,
+            stability,
+            failed,
+        });
+    }
+    Ok(out)
+}
