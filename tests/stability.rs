@@ -263,6 +263,7 @@ fn the_time_domain_agrees_with_the_multipliers_over_whole_branches() {
             }
         }
     }
+    eprintln!("{stable_checked} stable and {unstable_checked} unstable cycles judged");
     assert!(
         stable_checked >= 10 && unstable_checked >= 10,
         "{stable_checked} stable and {unstable_checked} unstable cycles judged"
