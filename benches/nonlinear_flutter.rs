@@ -98,5 +98,37 @@ fn band(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, nonlinear, band);
+/// The stability of cycles (issue "Which limit cycles are real", items 1-2 targets: the
+/// Floquet multipliers of one cycle under 200 µs, a 120-point branch with stability under
+/// 20 ms): shooting from the harmonic-balance cycle and the monodromy matrix.
+fn stability(c: &mut Criterion) {
+    use stallfit::flutter::floquet::{branch_stability, cycle_stability, FloquetSettings};
+    let wing = Wing::chen1993();
+    let aero = FitTable::chen1993_table5().model();
+    let s = BranchSettings::default();
+    let tr = 5f64.to_radians();
+    let model = FlutterModel::new(&wing, aero, tr).unwrap();
+    let branch = limit_cycle_branch(&wing, aero, tr, 12.0, 0.1, &s).unwrap();
+    let settings = FloquetSettings::default();
+    // The 6-deg cycle at root angle 5 deg (stable, 3 Newton iterations from the balance).
+    let cycle = branch
+        .iter()
+        .min_by(|a, b| {
+            (a.point.amplitude_deg - 6.0)
+                .abs()
+                .total_cmp(&(b.point.amplitude_deg - 6.0).abs())
+        })
+        .unwrap();
+    let mut group = c.benchmark_group("stability");
+    group.sample_size(10);
+    group.bench_function("floquet_one_cycle_theta_r_5deg_6deg", |b| {
+        b.iter(|| cycle_stability(&model, &cycle.point, &settings).unwrap())
+    });
+    group.bench_function("branch_120_points_with_stability_theta_r_5deg", |b| {
+        b.iter(|| branch_stability(&model, &branch, &settings))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, nonlinear, band, stability);
 criterion_main!(benches);

@@ -9,7 +9,7 @@
 //! Stability Analysis*, 3rd ed., section 7.3). The Jacobian of the flow, the monodromy matrix
 //! `M = ∂φ(T, y0)/∂y0`, is the solution of the variational equations `Φ' = J(y(τ)) Φ`,
 //! `Φ(0) = I`, integrated beside the orbit by the same Dormand-Prince method; `J` is exact
-//! (one pass of the right-hand side in vector dual numbers). The time-domain state's stall
+//! ([`TimeDomainModel::jacobian`]: in closed form, checked against vector dual numbers). The time-domain state's stall
 //! parts are written so that the flow is continuously differentiable across the static
 //! curve's break points (see [`crate::flutter::time_domain`]), so no jump terms are needed.
 //!
@@ -27,7 +27,6 @@ use crate::error::{invalid, Error, Result};
 use crate::numeric::dopri::{integrate, AcceptedStep, DormandPrince, OdeSystem};
 use crate::structure::Wing;
 use num_complex::Complex64;
-use num_dual::DualSVec64;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::f64::consts::TAU;
@@ -219,18 +218,10 @@ struct Variational<'a>(&'a TimeDomainModel);
 
 impl OdeSystem<VARIATIONAL> for Variational<'_> {
     fn rhs(&self, _tau: f64, x: &[f64; VARIATIONAL], d: &mut [f64; VARIATIONAL]) {
-        let y: [DualSVec64<STATES>; STATES] =
-            std::array::from_fn(|i| DualSVec64::from_re(x[i]).derivative(i));
+        let y: [f64; STATES] = std::array::from_fn(|i| x[i]);
         let f = self.0.derivatives(&y);
-        let mut jacobian = [[0.0; STATES]; STATES];
-        for (i, fi) in f.iter().enumerate() {
-            d[i] = fi.re;
-            if let Some(e) = fi.eps.0.as_ref() {
-                for (k, v) in jacobian[i].iter_mut().enumerate() {
-                    *v = e[k];
-                }
-            }
-        }
+        d[..STATES].copy_from_slice(&f);
+        let jacobian = self.0.jacobian(&y);
         let phi = &x[STATES..];
         let (_, rates) = d.split_at_mut(STATES);
         for (row, out) in jacobian.iter().zip(rates.chunks_exact_mut(STATES)) {

@@ -40,6 +40,9 @@ use crate::error::{invalid, Result};
 use crate::numeric::dopri::OdeSystem;
 use std::f64::consts::{PI, TAU};
 
+mod jacobian;
+pub use jacobian::Jacobian;
+
 /// Number of states of the coupled system.
 pub const STATES: usize = 15;
 
