@@ -75,6 +75,7 @@ def lco_branch(
     max_amplitude_deg: float = 16.0,
     step_deg: float = 0.5,
     family: str = "torsion",
+    stability: bool = True,
 ) -> Columns: ...
 def flutter_boundary(
     root_angles_deg: Sequence[float],
@@ -82,6 +83,7 @@ def flutter_boundary(
     fit: FitArg = None,
     amplitude_deg: float = 1.0,
     family: str = "torsion",
+    stability: bool = True,
 ) -> Columns: ...
 def simulate(
     root_angle_deg: float,

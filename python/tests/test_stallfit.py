@@ -137,3 +137,19 @@ def test_the_1_deg_boundary_follows_the_chapter_4_trends():
     assert np.all(np.diff(b["speed_mps"]) < 0)
     assert np.all(np.diff(b["frequency_hz"]) > 0)
     assert 20.0 < b["frequency_hz"][-1] < 24.7
+
+
+def test_cycles_carry_their_stability():
+    # README "Which limit cycles are real": at root angle 10 deg the 8-deg cycle is stable (the
+    # time domain settles back onto it), at 1 deg every cycle is unstable; the stability
+    # columns are booleans and numbers, and stability=False leaves them empty.
+    b = stallfit.lco_branch(10.0, max_amplitude_deg=8.0)
+    i = int(np.argmin(np.abs(b["amplitude_deg"] - 8.0)))
+    assert b["stable"][i] is True
+    assert b["floquet_max_abs"][i] < 1.0
+    assert abs(b["orbit_amplitude_deg"][i] / 8.0 - 1) < 0.01
+    one = stallfit.lco_branch(1.0, max_amplitude_deg=6.0)
+    assert not any(one["stable"])
+    assert all(s == "unstable" for s in one["stability"])
+    quiet = stallfit.lco_branch(1.0, max_amplitude_deg=2.0, stability=False)
+    assert all(s is None for s in quiet["stable"])
