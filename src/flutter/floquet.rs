@@ -351,19 +351,25 @@ pub fn periodic_orbit(
     model.rhs(0.0, &y_start, &mut f_ref);
     let (mut y0, mut period) = (y_start, period_guess);
     let mut residual = f64::INFINITY;
-    // The chord method: the monodromy matrix of the Newton matrix is integrated at the first
-    // iterate and again only when an iteration fails to cut the residual five-fold; the other
-    // iterations integrate the orbit alone.
+    // The chord method: every iteration integrates the orbit alone; the monodromy matrix of
+    // the Newton matrix is integrated at the first iterate, and again only when an iteration
+    // fails to cut the residual five-fold, at the Newton matrix's tolerance (it steers the
+    // iterates, it does not decide where they end); the multipliers come from one last pass
+    // at the orbit found, at the integrator's own tolerance.
     let mut jacobian: Option<Monodromy> = None;
     let mut first_residual = f64::INFINITY;
     let integrator = &settings.integrator;
+    let steering = DormandPrince {
+        rtol: integrator.rtol.max(NEWTON_MATRIX_RTOL),
+        atol: integrator.atol.max(NEWTON_MATRIX_RTOL * 1e-2),
+        ..*integrator
+    };
     for iteration in 1..=settings.max_iterations {
-        let mut end = one_period(model, &y0, period, integrator, jacobian.is_none())?;
-        let misfit = |end: &PeriodEnd| -> f64 {
-            (0..active).fold(0.0, |a: f64, i| a.max((end.state[i] - y0[i]).abs()))
-        };
+        let end = one_period(model, &y0, period, integrator, false)?;
+        let y_end = end.state;
+        let r: [f64; STATES] = std::array::from_fn(|i| y_end[i] - y0[i]);
         let previous = residual;
-        residual = misfit(&end);
+        residual = r[..active].iter().fold(0.0, |a: f64, v| a.max(v.abs()));
         if iteration == 1 {
             first_residual = residual;
         } else if residual > DIVERGED * first_residual {
@@ -378,24 +384,13 @@ pub fn periodic_orbit(
                 residual,
             });
         }
-        if end.monodromy.is_none() && residual > 0.2 * previous {
-            end = one_period(model, &y0, period, integrator, true)?;
-        }
-        if let Some(m) = end.monodromy {
-            jacobian = Some(m);
-        }
-        let y_end = end.state;
-        let r: [f64; STATES] = std::array::from_fn(|i| y_end[i] - y0[i]);
         let (mean, amplitude) = (end.mean_rad, end.amplitude_rad);
         let scale = y0[..active].iter().fold(1.0, |a: f64, v| a.max(v.abs()));
         if residual <= settings.tolerance * scale {
             // The multipliers are those of the orbit found, not of an earlier iterate.
-            let m = match end.monodromy {
-                Some(m) => m,
-                None => one_period(model, &y0, period, integrator, true)?
-                    .monodromy
-                    .unwrap_or_default(),
-            };
+            let m = one_period(model, &y0, period, integrator, true)?
+                .monodromy
+                .unwrap_or_default();
             let orbit = PeriodicOrbit {
                 initial_state: y0,
                 period_tau: period,
@@ -406,6 +401,9 @@ pub fn periodic_orbit(
                 iterations: iteration,
             };
             return Ok((orbit, m));
+        }
+        if jacobian.is_none() || residual > 0.2 * previous {
+            jacobian = one_period(model, &y0, period, &steering, true)?.monodromy;
         }
         // [M - I, f(y(T)); f(y_ref)ᵀ, 0] [Δy; ΔT] = -[r; f(y_ref)·(y0 - y_ref)].
         let m = jacobian.unwrap_or_default();
@@ -452,6 +450,9 @@ pub fn periodic_orbit(
         residual,
     })
 }
+
+/// Relative tolerance of the monodromy matrices that only steer the Newton iterates.
+const NEWTON_MATRIX_RTOL: f64 = 1e-6;
 
 /// Growth of the shooting residual over its first value at which the iterates are judged
 /// to diverge.

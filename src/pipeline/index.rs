@@ -80,7 +80,7 @@ pub(super) fn index_markdown(
     s += warning.as_deref().unwrap_or("");
     s += &format!(
         "Flutter boundary at {} deg amplitude, per solution family (torsion-dominated, and the bending type near 3 Hz that deep stall makes possible; [boundary.csv](boundary.csv)):\n\n",
-        settings.boundary_amplitude_deg
+        settings.grids.boundary_amplitude_deg
     );
     let both: Vec<_> = r
         .study
@@ -100,6 +100,7 @@ pub(super) fn index_markdown(
     }
     s += "\nLimit-cycle branches at root angles ";
     s += &settings
+        .grids
         .branch_root_angles_deg
         .iter()
         .map(|d| format!("{d}"))

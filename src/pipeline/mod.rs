@@ -119,14 +119,10 @@ pub struct PipelineSettings {
     pub fit: DynamicFitSettings,
     /// Name of the fitted fit file.
     pub fit_name: String,
-    /// Root angles of the limit-cycle branches, degrees (1, 5, 10, 15).
-    pub branch_root_angles_deg: Vec<f64>,
-    /// Largest amplitude of the branches, degrees (16).
-    pub max_amplitude_deg: f64,
-    /// Root angles of the boundary, degrees (0 to 15 by 1).
-    pub boundary_root_angles_deg: Vec<f64>,
-    /// Stall-station amplitude that defines the boundary, degrees (1).
-    pub boundary_amplitude_deg: f64,
+    /// The grids of the stall-flutter study: branches at root angles 1, 5, 10 and 15 deg to
+    /// 16 deg amplitude, the boundary of both families at 1 deg amplitude for root angles 0
+    /// to 15 deg by 1.
+    pub grids: StudyGrids,
     /// Parameter sets drawn from the fit's covariance for the boundary's band (100; 0: no
     /// band).
     pub band_samples: usize,
@@ -154,10 +150,10 @@ impl Default for PipelineSettings {
             polar: None,
             fit: DynamicFitSettings::default(),
             fit_name: "pipeline-fit".into(),
-            branch_root_angles_deg: vec![1.0, 5.0, 10.0, 15.0],
-            max_amplitude_deg: 16.0,
-            boundary_root_angles_deg: (0..=15).map(f64::from).collect(),
-            boundary_amplitude_deg: 1.0,
+            grids: StudyGrids {
+                boundary_root_angles_deg: (0..=15).map(f64::from).collect(),
+                ..StudyGrids::default()
+            },
             band_samples: 100,
             band_seed: 1,
             other_inputs: Vec::new(),
@@ -403,12 +399,16 @@ pub fn run(
     force: bool,
     progress: &mut dyn FnMut(&str),
 ) -> Result<PipelineReport> {
-    crate::aero::check_amplitude_deg("boundary_amplitude_deg", settings.boundary_amplitude_deg)?;
-    crate::aero::check_amplitude_deg("max_amplitude_deg", settings.max_amplitude_deg)?;
+    crate::aero::check_amplitude_deg(
+        "boundary_amplitude_deg",
+        settings.grids.boundary_amplitude_deg,
+    )?;
+    crate::aero::check_amplitude_deg("max_amplitude_deg", settings.grids.max_amplitude_deg)?;
     for &d in settings
+        .grids
         .boundary_root_angles_deg
         .iter()
-        .chain(&settings.branch_root_angles_deg)
+        .chain(&settings.grids.branch_root_angles_deg)
     {
         crate::aero::check_angle_deg("root_angle_deg", d)?;
     }
@@ -560,17 +560,10 @@ pub fn run(
 
     progress("limit-cycle branches, the flutter boundary and their stability");
     let branch_settings = BranchSettings::default();
-    let grids = StudyGrids {
-        branch_root_angles_deg: settings.branch_root_angles_deg.clone(),
-        max_amplitude_deg: settings.max_amplitude_deg,
-        boundary_root_angles_deg: settings.boundary_root_angles_deg.clone(),
-        boundary_amplitude_deg: settings.boundary_amplitude_deg,
-        ..StudyGrids::default()
-    };
     let study = study(
         wing,
         model,
-        &grids,
+        &settings.grids,
         &branch_settings,
         &FloquetSettings::default(),
     )?;
@@ -593,6 +586,7 @@ pub fn run(
         stage.table("limit_cycles", t)?;
     }
     let angles: Vec<f64> = settings
+        .grids
         .boundary_root_angles_deg
         .iter()
         .map(|d| d.to_radians())
@@ -657,7 +651,7 @@ pub fn run(
                 wing,
                 &draws,
                 &angles,
-                settings.boundary_amplitude_deg,
+                settings.grids.boundary_amplitude_deg,
                 family,
                 &branch_settings,
             );
