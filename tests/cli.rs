@@ -615,3 +615,56 @@ fn flutter_boundary_samples_adds_the_band_columns() {
         stderr(&o)
     );
 }
+
+#[test]
+fn flutter_lco_says_which_cycles_are_stable_and_how_the_onset_is() {
+    // Issue 17 through the binary: at root angle 10 deg the 8-deg cycle is stable (the time
+    // domain settles back onto it), at 1 deg the 6-deg cycle is not (it grows away); the onset
+    // at 5 deg is supercritical, at 1 deg subcritical (stderr); JSON carries `stable` as a
+    // boolean.
+    let dir = tempfile::tempdir().unwrap();
+    let lco = |root: &str, format: &str| {
+        let o = stallfit(
+            &[
+                "flutter",
+                "lco",
+                "--root-angle-deg",
+                root,
+                "--max-amplitude-deg",
+                "8",
+                "--format",
+                format,
+            ],
+            dir.path(),
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        o
+    };
+    let ten: serde_json::Value = serde_json::from_str(&stdout(&lco("10", "json"))).unwrap();
+    let rows = ten.as_array().unwrap();
+    let eight = rows
+        .iter()
+        .find(|r| (r["amplitude_deg"].as_f64().unwrap() - 8.0).abs() < 1e-9)
+        .unwrap();
+    assert_eq!(eight["stable"], serde_json::Value::Bool(true), "{eight}");
+    assert!(eight["floquet_max_abs"].as_f64().unwrap() < 1.0);
+    let one = lco("1", "csv");
+    assert!(
+        stderr(&one).contains("the onset is subcritical"),
+        "{}",
+        stderr(&one)
+    );
+    let text = stdout(&one);
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let (amp, stable) = (
+        header.iter().position(|c| *c == "amplitude_deg").unwrap(),
+        header.iter().position(|c| *c == "stable").unwrap(),
+    );
+    let six: Vec<&str> = lines
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .find(|r| (r[amp].parse::<f64>().unwrap() - 6.0).abs() < 1e-9)
+        .unwrap();
+    assert_eq!(six[stable], "false");
+    assert!(stderr(&lco("5", "csv")).contains("the onset is supercritical"));
+}
