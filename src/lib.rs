@@ -34,7 +34,8 @@
 //! Dependence runs one way: [`signal`] (loop files, harmonics) and [`aero`] (the ONERA model)
 //! know nothing of fitting or flutter; [`fit`] fits the model to harmonics; [`structure`]
 //! holds the wing and its modes; [`flutter`] has linear flutter, the harmonic balance with its
-//! branches and boundary, and the time-domain simulation; [`report`] writes tables and
+//! branches and boundary, the time-domain simulation, and the stability of every limit cycle
+//! (Floquet multipliers of its time-domain orbit, [`flutter::floquet`]); [`report`] writes tables and
 //! figures; [`pipeline`] joins every stage from loops to a report folder; the `stallfit` binary
 //! only parses arguments and prints. [`numeric`] holds the shared numerical pieces
 //! (quadrature, roots, the Dormand-Prince integrator, small stack LU solves).

@@ -1,6 +1,7 @@
 //! Flutter analyses of the wing: linear flutter and divergence, the harmonic-balance
-//! equations of stall flutter with their branches and boundary, and the time-domain
-//! simulation that checks them.
+//! equations of stall flutter with their branches and boundary, the time-domain simulation
+//! that checks them, the stability of each cycle ([`floquet`]), and a whole study computed
+//! once for the tables and figures ([`study`]).
 
 pub mod branches;
 pub mod floquet;

@@ -250,7 +250,7 @@ pub fn statics_table(points: &[crate::flutter::branches::StaticPoint]) -> Table 
 /// The columns of a cycle's stability (DESIGN.md: `stable`, `floquet_max_abs`; then how it is
 /// unstable, where stability changes, and the time-domain orbit's amplitude beside the
 /// harmonic balance's).
-const STABILITY_COLUMNS: [&str; 5] = [
+pub const STABILITY_COLUMNS: [&str; 5] = [
     "stable",
     "floquet_max_abs",
     "stability",

@@ -89,7 +89,7 @@ fn static_equilibrium(model: &FlutterModel, u: f64, mut q: [f64; 2]) -> Option<[
 /// the equilibrium is lost below the last of them, the error saying where.
 ///
 /// The path is followed from wind-off (no deflection at zero speed) in steps of
-/// [`STATIC_PATH_STEP_MPS`] on a fixed lattice; a requested speed off the lattice is solved
+/// `STATIC_PATH_STEP_MPS` (0.5 m/s) on a fixed lattice; a requested speed off the lattice is solved
 /// from the lattice point just below it. Where Newton fails, the end of the path is located
 /// by bisection to 1/1000 of a step and reported: past it the equilibrium reached from
 /// wind-off no longer exists (static divergence, or a fold of the path in speed).
