@@ -1,0 +1,188 @@
+//! The stability of a whole branch or boundary: per-point results, where stability changes,
+//! the onset's kind, and a paragraph for a person.
+
+use super::{cycle_stability, CycleStability, FloquetSettings, OnsetCriticality, StabilityLoss};
+use crate::aero::AirfoilModel;
+use crate::error::{invalid, Error, Result};
+use crate::flutter::branches::{CycleKind, LimitCyclePoint, RootAnglePoint};
+use crate::flutter::harmonic_balance::FlutterModel;
+use crate::structure::Wing;
+use rayon::prelude::*;
+
+/// The stability of every point of a branch (or of a boundary), with where it changes.
+#[derive(Debug, Default)]
+pub struct BranchStability {
+    /// Per point: the cycle's orbit and multipliers, `None` where they were not found.
+    pub cycles: Vec<Option<CycleStability>>,
+    /// Per point: the kind of loss between the point before and this one
+    /// ([`stability_changes`]).
+    pub changes: Vec<Option<StabilityLoss>>,
+    /// The points without a result (index, why): counted and reported, never dropped.
+    pub failures: Vec<(usize, Error)>,
+}
+
+impl BranchStability {
+    /// Gathers per-point results.
+    pub fn of(results: Vec<Result<CycleStability>>) -> Self {
+        let mut cycles = Vec::with_capacity(results.len());
+        let mut failures = Vec::new();
+        for (i, r) in results.into_iter().enumerate() {
+            match r {
+                Ok(s) => cycles.push(Some(s)),
+                Err(e) => {
+                    cycles.push(None);
+                    failures.push((i, e));
+                }
+            }
+        }
+        let changes = stability_changes(&cycles.iter().map(Option::as_ref).collect::<Vec<_>>());
+        Self {
+            cycles,
+            changes,
+            failures,
+        }
+    }
+
+    /// Point `i`'s stability, if found.
+    pub fn at(&self, i: usize) -> Option<&CycleStability> {
+        self.cycles.get(i).and_then(Option::as_ref)
+    }
+
+    /// The first cycle that is not neutral: a branch that starts inside one straight piece of
+    /// the static curves rises vertically at the linear flutter speed through neutral cycles
+    /// until the motion reaches a break point, and its onset is judged where it leaves them.
+    fn first_decided(&self) -> Option<usize> {
+        (0..self.cycles.len()).find(|&i| self.at(i).is_some_and(|s| !s.neutral()))
+    }
+
+    /// The onset's kind, from the branch's first cycle that is not neutral.
+    pub fn onset(&self) -> Option<OnsetCriticality> {
+        onset_criticality(self.first_decided().and_then(|i| self.at(i)))
+    }
+
+    /// One paragraph for a person: the onset's kind, the stretches of the branch by stability
+    /// (amplitudes and speeds of `points`, the branch the results are of) and the points
+    /// without a result.
+    pub fn describe(&self, points: &[LimitCyclePoint]) -> String {
+        let mut s = String::from("stability (Floquet multipliers of the time-domain orbit):");
+        if let (Some(kind), Some(i)) = (self.onset(), self.first_decided()) {
+            let p = &points[i].point;
+            s += &format!(
+                " the onset is {} (the {:.2}-deg cycle at {:.2} m/s is {}{});",
+                kind.name(),
+                p.amplitude_deg,
+                p.speed_mps,
+                self.at(i).map_or("unknown", CycleStability::label),
+                if i > 0 {
+                    ", the smaller ones being neutral or without an orbit"
+                } else {
+                    ""
+                }
+            );
+        }
+        let mut i = 0;
+        let mut stretches = Vec::new();
+        while i < points.len() {
+            let label = self.at(i).map_or("unknown", CycleStability::label);
+            let mut j = i;
+            while j + 1 < points.len()
+                && self.at(j + 1).map_or("unknown", CycleStability::label) == label
+            {
+                j += 1;
+            }
+            let (a, b) = (&points[i].point, &points[j].point);
+            stretches.push(format!(
+                "{label} from {:.2} to {:.2} deg ({:.2}-{:.2} m/s)",
+                a.amplitude_deg, b.amplitude_deg, a.speed_mps, b.speed_mps
+            ));
+            i = j + 1;
+        }
+        s += &format!(" {}", stretches.join("; "));
+        if let Some((i, e)) = self.failures.first() {
+            s += &format!(
+                "; {} of {} cycles without an orbit (first, point {}: {e})",
+                self.failures.len(),
+                points.len(),
+                i + 1
+            );
+        }
+        s
+    }
+}
+
+/// A cycle's stability, or why it has none.
+fn stability_of_point(
+    equations: &FlutterModel,
+    p: &LimitCyclePoint,
+    settings: &FloquetSettings,
+) -> Result<CycleStability> {
+    if p.family == CycleKind::Divergence {
+        return Err(invalid(
+            "frequency_hz",
+            p.point.frequency_hz,
+            "a static divergence is not a cycle: it has no Floquet multipliers",
+        ));
+    }
+    cycle_stability(equations, &p.point, settings)
+}
+
+/// [`cycle_stability`] of every point of a branch of `equations` (in parallel).
+pub fn branch_stability(
+    equations: &FlutterModel,
+    points: &[LimitCyclePoint],
+    settings: &FloquetSettings,
+) -> BranchStability {
+    BranchStability::of(
+        points
+            .par_iter()
+            .map(|p| stability_of_point(equations, p, settings))
+            .collect(),
+    )
+}
+
+/// [`cycle_stability`] of every point of a flutter boundary (each at its own root angle), in
+/// parallel.
+pub fn boundary_stability(
+    wing: &Wing,
+    aero: AirfoilModel,
+    points: &[RootAnglePoint],
+    settings: &FloquetSettings,
+) -> BranchStability {
+    BranchStability::of(
+        points
+            .par_iter()
+            .map(|p| {
+                let equations = FlutterModel::new(wing, aero, p.root_angle_rad)?;
+                stability_of_point(&equations, &p.cycle, settings)
+            })
+            .collect(),
+    )
+}
+
+/// Where stability changes along a branch: entry `i` is the kind of loss between point
+/// `i - 1` and point `i` (read from the unstable side's critical multiplier), `None` where
+/// nothing changes or either side is unknown.
+pub fn stability_changes(stabilities: &[Option<&CycleStability>]) -> Vec<Option<StabilityLoss>> {
+    let mut out = vec![None; stabilities.len()];
+    for i in 1..stabilities.len() {
+        if let (Some(a), Some(b)) = (stabilities[i - 1], stabilities[i]) {
+            if a.stable() != b.stable() {
+                let unstable = if a.stable() { b } else { a };
+                out[i] = unstable.instability();
+            }
+        }
+    }
+    out
+}
+
+/// Whether the branch's onset is sub- or supercritical, from its first (smallest) cycle's
+/// stability; `None` when that is unknown.
+pub fn onset_criticality(first: Option<&CycleStability>) -> Option<OnsetCriticality> {
+    first.map(|s| {
+        if s.stable() {
+            OnsetCriticality::Supercritical
+        } else {
+            OnsetCriticality::Subcritical
+        }
+    })
+}

@@ -1,0 +1,330 @@
+//! Which limit cycles are real: the periodic orbit of the time-domain equations near each
+//! harmonic-balance cycle, found by shooting, and its Floquet multipliers.
+//!
+//! The harmonic balance keeps one harmonic and says nothing of stability. Here the cycle is
+//! refined into a periodic orbit of [`TimeDomainModel`] (the frozen-r model the harmonic
+//! balance solves, with its cycle-mean filters): Newton on the initial state `y0` and the
+//! period `T` of `φ(T, y0) = y0`, with the phase fixed by the Poincaré section through the
+//! harmonic-balance state orthogonal to the flow there (Seydel, *Practical Bifurcation and
+//! Stability Analysis*, 3rd ed., section 7.3). The Jacobian of the flow, the monodromy matrix
+//! `M = ∂φ(T, y0)/∂y0`, is the solution of the variational equations `Φ' = J(y(τ)) Φ`,
+//! `Φ(0) = I`, integrated beside the orbit by the same Dormand-Prince method; `J` is exact
+//! ([`TimeDomainModel::jacobian`]: in closed form, checked against vector dual numbers). The time-domain state's stall
+//! parts are written so that the flow is continuously differentiable across the static
+//! curve's break points (see [`crate::flutter::time_domain`]), so no jump terms are needed.
+//!
+//! The eigenvalues of `M` are the Floquet multipliers. One is 1 (the flow's direction along
+//! the orbit, the trivial multiplier); the cycle is stable when all the others lie inside the
+//! unit circle. Where stability changes along a branch, the multiplier that left the circle
+//! says how (Seydel 7.4): through +1 (a fold), through -1 (period doubling), or as a complex
+//! pair (a torus, Neimark-Sacker).
+
+mod branch;
+mod shooting;
+
+pub use branch::{
+    boundary_stability, branch_stability, onset_criticality, stability_changes, BranchStability,
+};
+pub use shooting::{periodic_orbit, Monodromy};
+
+use super::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
+use super::time_domain::{RMode, TimeDomainModel, STATES};
+use crate::error::{invalid, Error, Result};
+use crate::numeric::dopri::{DormandPrince, OdeSystem};
+use num_complex::Complex64;
+use serde::Serialize;
+use std::f64::consts::TAU;
+
+/// States the stall-free equations move (modal coordinates, rates and lag states); the stall
+/// and filter states stand still without stall and have no multiplier of their own.
+const STALL_FREE_STATES: usize = 7;
+
+/// Settings of the shooting and of the multipliers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FloquetSettings {
+    /// Integrator of the orbit and its variational equations.
+    pub integrator: DormandPrince,
+    /// Largest `|φ(T, y0) - y0|` (max norm) of a converged orbit, relative to the largest
+    /// state (at least 1).
+    pub tolerance: f64,
+    /// Newton iterations at most.
+    pub max_iterations: usize,
+    /// Time constant of the cycle-mean filters, torsion periods (2, as `simulate`).
+    pub mean_filter_periods: f64,
+}
+
+impl Default for FloquetSettings {
+    fn default() -> Self {
+        Self {
+            integrator: DormandPrince {
+                rtol: 1e-9,
+                atol: 1e-11,
+                // A period takes a few hundred steps; far more means a motion gone wild.
+                max_steps: 20_000,
+                ..DormandPrince::default()
+            },
+            tolerance: 1e-7,
+            max_iterations: 16,
+            mean_filter_periods: 2.0,
+        }
+    }
+}
+
+/// How a cycle is unstable: the way its largest nontrivial multiplier left the unit circle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StabilityLoss {
+    /// A real multiplier above +1: the branch turns (a fold of cycles).
+    Fold,
+    /// A real multiplier below -1: period doubling.
+    PeriodDoubling,
+    /// A complex pair outside the circle: a torus (Neimark-Sacker).
+    Torus,
+}
+
+impl StabilityLoss {
+    /// `fold`, `period_doubling` or `torus` (the `stability_change` column).
+    pub fn name(self) -> &'static str {
+        match self {
+            StabilityLoss::Fold => "fold",
+            StabilityLoss::PeriodDoubling => "period_doubling",
+            StabilityLoss::Torus => "torus",
+        }
+    }
+
+    /// The kind of a multiplier outside the unit circle.
+    fn of(multiplier: Complex64) -> Self {
+        if multiplier.im.abs() > 1e-6 * multiplier.norm() {
+            StabilityLoss::Torus
+        } else if multiplier.re > 0.0 {
+            StabilityLoss::Fold
+        } else {
+            StabilityLoss::PeriodDoubling
+        }
+    }
+}
+
+/// The periodic orbit of the time-domain equations found from a harmonic-balance cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeriodicOrbit {
+    /// State at the start of the period (on the Poincaré section).
+    pub initial_state: [f64; STATES],
+    /// Period in `τ = U t / b`.
+    pub period_tau: f64,
+    /// Frequency, Hz.
+    pub frequency_hz: f64,
+    /// Mean stall-station angle over the period, degrees.
+    pub mean_angle_deg: f64,
+    /// First-harmonic amplitude of the stall-station angle, degrees: beside the harmonic
+    /// balance's own, it measures what the one-harmonic truncation misses.
+    pub amplitude_deg: f64,
+    /// `|φ(T, y0) - y0|` (max norm) at the orbit.
+    pub residual: f64,
+    /// Newton iterations used.
+    pub iterations: usize,
+}
+
+/// A cycle's periodic orbit and Floquet multipliers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CycleStability {
+    /// The orbit.
+    pub orbit: PeriodicOrbit,
+    /// The nontrivial multipliers, largest modulus first (the stall and filter states' are
+    /// left out of a stall-free model, where they do not move).
+    pub multipliers: Vec<Complex64>,
+    /// The trivial multiplier, of the flow's own direction (1 on an exact orbit).
+    pub trivial_multiplier: Complex64,
+    /// The largest nontrivial multiplier (by modulus).
+    pub critical_multiplier: Complex64,
+}
+
+/// Distance from 1 within which a second multiplier makes a cycle neutral.
+pub const NEUTRAL_TOLERANCE: f64 = 1e-5;
+
+impl CycleStability {
+    /// The largest modulus of the nontrivial multipliers (`floquet_max_abs`).
+    pub fn max_abs(&self) -> f64 {
+        self.critical_multiplier.norm()
+    }
+
+    /// Whether a second multiplier is 1 (within [`NEUTRAL_TOLERANCE`]): a cycle of a family of
+    /// any amplitude at one speed, as where the motion stays inside one straight piece of the
+    /// static curves. Neither stable nor unstable: a disturbance moves it to a neighbour.
+    pub fn neutral(&self) -> bool {
+        !self.unstable()
+            && self
+                .multipliers
+                .iter()
+                .any(|m| (m - 1.0).norm() < NEUTRAL_TOLERANCE)
+    }
+
+    /// Whether a nontrivial multiplier lies outside the unit circle (beyond the neutral
+    /// tolerance).
+    pub fn unstable(&self) -> bool {
+        self.max_abs() >= 1.0 && (self.critical_multiplier - 1.0).norm() >= NEUTRAL_TOLERANCE
+    }
+
+    /// Whether every nontrivial multiplier lies inside the unit circle.
+    pub fn stable(&self) -> bool {
+        !self.unstable() && !self.neutral()
+    }
+
+    /// How the cycle is unstable (`None` when stable or neutral).
+    pub fn instability(&self) -> Option<StabilityLoss> {
+        self.unstable()
+            .then(|| StabilityLoss::of(self.critical_multiplier))
+    }
+
+    /// `stable`, `unstable` or `neutral`: the `stability` column.
+    pub fn label(&self) -> &'static str {
+        if self.unstable() {
+            "unstable"
+        } else if self.neutral() {
+            "neutral"
+        } else {
+            "stable"
+        }
+    }
+}
+
+/// Whether the flutter onset of a branch is supercritical (small cycles grow out of the
+/// steady state and are stable) or subcritical (the small cycles are unstable: a larger
+/// disturbance jumps to a large cycle below the linear flutter speed).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum OnsetCriticality {
+    /// The smallest cycle is stable.
+    Supercritical,
+    /// The smallest cycle is unstable.
+    Subcritical,
+}
+
+impl OnsetCriticality {
+    /// `supercritical` or `subcritical`.
+    pub fn name(self) -> &'static str {
+        match self {
+            OnsetCriticality::Supercritical => "supercritical",
+            OnsetCriticality::Subcritical => "subcritical",
+        }
+    }
+}
+
+/// The states that move: all of them with stall, the stall-free ones without.
+fn active_states(model: &TimeDomainModel) -> usize {
+    if model.equations.stall {
+        STATES
+    } else {
+        STALL_FREE_STATES
+    }
+}
+
+/// The Floquet multipliers of a monodromy matrix (its active block), largest modulus first.
+pub fn multipliers(monodromy: &Monodromy, active: usize) -> Result<Vec<Complex64>> {
+    let m = faer::Mat::<f64>::from_fn(active, active, |i, j| monodromy[i][j]);
+    let mut ev: Vec<Complex64> = m
+        .eigenvalues()
+        .map_err(|e| Error::NotConverged {
+            what: format!("eigenvalues of the monodromy matrix ({e:?})"),
+            iterations: 0,
+            residual: f64::NAN,
+        })?
+        .into_iter()
+        .map(|c| Complex64::new(c.re, c.im))
+        .collect();
+    ev.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
+    Ok(ev)
+}
+
+/// The periodic orbit near the harmonic-balance cycle `point` of `equations` (at the point's
+/// speed) and its Floquet multipliers.
+///
+/// Errors: the point is a static divergence (no cycle), the shooting does not converge, or
+/// the eigenvalues fail.
+pub fn cycle_stability(
+    equations: &FlutterModel,
+    point: &HarmonicBalancePoint,
+    settings: &FloquetSettings,
+) -> Result<CycleStability> {
+    let k = point.x[5];
+    if !(k.is_finite() && k > 0.0)
+        || point.frequency_hz.abs() < super::branches::DIVERGENCE_FREQUENCY_HZ
+    {
+        return Err(invalid(
+            "frequency_hz",
+            point.frequency_hz,
+            "a static divergence is not a cycle: it has no Floquet multipliers",
+        ));
+    }
+    let model = TimeDomainModel::new(
+        equations.clone(),
+        point.speed_mps,
+        RMode::Frozen,
+        settings.mean_filter_periods,
+    )?;
+    let y_start = model.balance_state(point)?;
+    let (orbit, monodromy) = periodic_orbit(&model, y_start, TAU / k, settings)?;
+    let mut flow = [0.0; STATES];
+    model.rhs(0.0, &orbit.initial_state, &mut flow);
+    let (trivial, nontrivial) = poincare_multipliers(&monodromy, &flow, active_states(&model))?;
+    let critical = nontrivial
+        .first()
+        .copied()
+        .unwrap_or(Complex64::new(0.0, 0.0));
+    Ok(CycleStability {
+        orbit,
+        trivial_multiplier: trivial,
+        critical_multiplier: critical,
+        multipliers: nontrivial,
+    })
+}
+
+/// The trivial multiplier and the others (largest modulus first) of a monodromy matrix `M`
+/// whose orbit has the flow direction `f` at its start, from the first `active` states.
+///
+/// `M f = f` on an exact orbit, so the trivial multiplier is the Rayleigh quotient
+/// `fᵀ M f / fᵀ f`, and the others are the eigenvalues of the Jacobian of the Poincaré map on
+/// the section orthogonal to `f`, `Bᵀ M B` for an orthonormal basis `B` of `f⊥` (the columns
+/// of the Householder reflector that maps `f` to the first axis, but the first; Seydel 7.3).
+/// Taking the flow direction out this way keeps the multipliers apart from the trivial one
+/// when a second multiplier is near 1: the eigenvalues of a double root of `M` itself would
+/// split as the square root of the integration error.
+pub fn poincare_multipliers(
+    monodromy: &Monodromy,
+    flow: &[f64; STATES],
+    active: usize,
+) -> Result<(Complex64, Vec<Complex64>)> {
+    let n = active;
+    let norm = flow[..n].iter().map(|v| v * v).sum::<f64>().sqrt();
+    if !(norm.is_finite() && norm > 0.0) {
+        return Err(invalid(
+            "flow",
+            norm,
+            "the orbit's start is an equilibrium: no flow direction to take out",
+        ));
+    }
+    let u: Vec<f64> = flow[..n].iter().map(|v| v / norm).collect();
+    let mf: Vec<f64> = (0..n)
+        .map(|i| (0..n).map(|j| monodromy[i][j] * u[j]).sum())
+        .collect();
+    let trivial = Complex64::new(u.iter().zip(&mf).map(|(a, b)| a * b).sum(), 0.0);
+    // H = I - 2 v vᵀ / vᵀv with v = u + sign(u0) e1 maps u to -sign(u0) e1.
+    let mut v = u.clone();
+    v[0] += if u[0] >= 0.0 { 1.0 } else { -1.0 };
+    let vv: f64 = v.iter().map(|x| x * x).sum();
+    let h = |i: usize, j: usize| f64::from(u8::from(i == j)) - 2.0 * v[i] * v[j] / vv;
+    let basis = faer::Mat::<f64>::from_fn(n, n - 1, |i, j| h(i, j + 1));
+    let m = faer::Mat::<f64>::from_fn(n, n, |i, j| monodromy[i][j]);
+    let reduced = basis.transpose() * &m * &basis;
+    let mut ev: Vec<Complex64> = reduced
+        .eigenvalues()
+        .map_err(|e| Error::NotConverged {
+            what: format!("eigenvalues of the Poincaré map's Jacobian ({e:?})"),
+            iterations: 0,
+            residual: f64::NAN,
+        })?
+        .into_iter()
+        .map(|c| Complex64::new(c.re, c.im))
+        .collect();
+    ev.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
+    Ok((trivial, ev))
+}

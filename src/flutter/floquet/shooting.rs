@@ -1,0 +1,299 @@
+//! Shooting: the periodic orbit of the time-domain equations from a start near it, with the
+//! monodromy matrix from the variational equations.
+
+use super::{active_states, FloquetSettings, PeriodicOrbit};
+use crate::error::{invalid, Error, Result};
+use crate::flutter::time_domain::{TimeDomainModel, STATES};
+use crate::numeric::dopri::{integrate, AcceptedStep, DormandPrince, OdeSystem};
+use std::f64::consts::TAU;
+use std::ops::ControlFlow;
+
+/// States of the orbit with its variational equations: `y` and the `STATES × STATES`
+/// matrix `Φ` (row-major).
+const VARIATIONAL: usize = STATES * (STATES + 1);
+
+/// Samples of the stall-station angle per period for the orbit's mean and amplitude.
+const ANGLE_SAMPLES: usize = 256;
+
+/// The orbit with its variational equations, in the state layout of [`VARIATIONAL`].
+struct Variational<'a>(&'a TimeDomainModel);
+
+impl OdeSystem<VARIATIONAL> for Variational<'_> {
+    fn rhs(&self, _tau: f64, x: &[f64; VARIATIONAL], d: &mut [f64; VARIATIONAL]) {
+        let y: [f64; STATES] = std::array::from_fn(|i| x[i]);
+        let f = self.0.derivatives(&y);
+        d[..STATES].copy_from_slice(&f);
+        let jacobian = self.0.jacobian(&y);
+        let phi = &x[STATES..];
+        let (_, rates) = d.split_at_mut(STATES);
+        for (row, out) in jacobian.iter().zip(rates.chunks_exact_mut(STATES)) {
+            out.fill(0.0);
+            for (k, &jk) in row.iter().enumerate() {
+                if jk != 0.0 {
+                    for (o, p) in out.iter_mut().zip(&phi[k * STATES..(k + 1) * STATES]) {
+                        *o += jk * p;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The monodromy matrix `∂φ(T, y0)/∂y0` (rows: states at the end).
+pub type Monodromy = [[f64; STATES]; STATES];
+
+/// What one period of the orbit gives.
+struct PeriodEnd {
+    /// The state after the period.
+    state: [f64; STATES],
+    /// The Jacobian of the flow over the period, when the variational equations were
+    /// integrated.
+    monodromy: Option<Monodromy>,
+    /// Mean of the stall-station angle, radians.
+    mean_rad: f64,
+    /// Its first-harmonic amplitude, radians.
+    amplitude_rad: f64,
+}
+
+/// The stall-station angle sampled at [`ANGLE_SAMPLES`] equal steps of one period from the
+/// dense output, summed into its mean and first harmonic.
+struct AngleSampler {
+    next: usize,
+    dt: f64,
+    sums: [f64; 3],
+}
+
+impl AngleSampler {
+    fn new(period: f64) -> Self {
+        Self {
+            next: 0,
+            dt: period / ANGLE_SAMPLES as f64,
+            sums: [0.0; 3],
+        }
+    }
+
+    /// Takes the samples inside an accepted step (the orbit is its first [`STATES`] states).
+    fn take<const N: usize>(&mut self, model: &TimeDomainModel, step: &AcceptedStep<N>) {
+        while self.next < ANGLE_SAMPLES && self.next as f64 * self.dt <= step.t1 {
+            let s = step.state_at(self.next as f64 * self.dt);
+            let y: [f64; STATES] = std::array::from_fn(|i| s[i]);
+            let a = model.stall_station_angle(&y);
+            let phase = TAU * self.next as f64 / ANGLE_SAMPLES as f64;
+            self.sums[0] += a;
+            self.sums[1] += a * phase.sin();
+            self.sums[2] += a * phase.cos();
+            self.next += 1;
+        }
+    }
+
+    /// Mean and first-harmonic amplitude.
+    fn mean_and_amplitude(&self) -> (f64, f64) {
+        let n = ANGLE_SAMPLES as f64;
+        (self.sums[0] / n, 2.0 / n * self.sums[1].hypot(self.sums[2]))
+    }
+}
+
+/// One period from `y0`, with the variational equations when `with_monodromy`.
+fn one_period(
+    model: &TimeDomainModel,
+    y0: &[f64; STATES],
+    period: f64,
+    integrator: &DormandPrince,
+    with_monodromy: bool,
+) -> Result<PeriodEnd> {
+    let mut sampler = AngleSampler::new(period);
+    let (state, monodromy) = if with_monodromy {
+        let mut x = [0.0; VARIATIONAL];
+        x[..STATES].copy_from_slice(y0);
+        for i in 0..STATES {
+            x[STATES + i * STATES + i] = 1.0;
+        }
+        let end = integrate(&Variational(model), integrator, 0.0, x, period, |step| {
+            sampler.take(model, step);
+            ControlFlow::Continue(())
+        })?;
+        (
+            std::array::from_fn(|i| end.y[i]),
+            Some(std::array::from_fn(|i| {
+                std::array::from_fn(|j| end.y[STATES + i * STATES + j])
+            })),
+        )
+    } else {
+        let end = integrate(model, integrator, 0.0, *y0, period, |step| {
+            sampler.take(model, step);
+            ControlFlow::Continue(())
+        })?;
+        (end.y, None)
+    };
+    let (mean_rad, amplitude_rad) = sampler.mean_and_amplitude();
+    Ok(PeriodEnd {
+        state,
+        monodromy,
+        mean_rad,
+        amplitude_rad,
+    })
+}
+
+/// The periodic orbit of `model` from the start `y_start` and period guess `period_guess`
+/// (in `τ`), with its monodromy matrix.
+///
+/// Errors: the integration fails, the Newton matrix is singular, or the orbit does not close
+/// to `settings.tolerance` within `settings.max_iterations` (reported with its residual).
+pub fn periodic_orbit(
+    model: &TimeDomainModel,
+    y_start: [f64; STATES],
+    period_guess: f64,
+    settings: &FloquetSettings,
+) -> Result<(PeriodicOrbit, Monodromy)> {
+    if !(period_guess.is_finite() && period_guess > 0.0) {
+        return Err(invalid("period_tau", period_guess, "must be positive"));
+    }
+    let active = active_states(model);
+    let mut f_ref = [0.0; STATES];
+    model.rhs(0.0, &y_start, &mut f_ref);
+    let (mut y0, mut period) = (y_start, period_guess);
+    let mut residual = f64::INFINITY;
+    // The chord method: every iteration integrates the orbit alone; the monodromy matrix of
+    // the Newton matrix is integrated at the first iterate, and again only when an iteration
+    // fails to cut the residual five-fold, at the Newton matrix's tolerance (it steers the
+    // iterates, it does not decide where they end); the multipliers come from one last pass
+    // at the orbit found, at the integrator's own tolerance.
+    let mut jacobian: Option<Monodromy> = None;
+    let mut first_residual = f64::INFINITY;
+    let integrator = &settings.integrator;
+    let steering = DormandPrince {
+        rtol: integrator.rtol.max(NEWTON_MATRIX_RTOL),
+        atol: integrator.atol.max(NEWTON_MATRIX_RTOL * 1e-2),
+        ..*integrator
+    };
+    for iteration in 1..=settings.max_iterations {
+        let end = one_period(model, &y0, period, integrator, false)?;
+        let y_end = end.state;
+        let r: [f64; STATES] = std::array::from_fn(|i| y_end[i] - y0[i]);
+        let previous = residual;
+        residual = r[..active].iter().fold(0.0, |a: f64, v| a.max(v.abs()));
+        if iteration == 1 {
+            first_residual = residual;
+        } else if residual > DIVERGED * first_residual {
+            // Single shooting cannot follow a strongly unstable orbit from a poor start.
+            return Err(Error::NotConverged {
+                what: format!(
+                    "periodic orbit by shooting (the iterates diverge from the harmonic-balance \
+                     start, period {period:.4} in τ, {} m/s)",
+                    model.speed_mps
+                ),
+                iterations: iteration as u64,
+                residual,
+            });
+        }
+        let (mean, amplitude) = (end.mean_rad, end.amplitude_rad);
+        let scale = y0[..active].iter().fold(1.0, |a: f64, v| a.max(v.abs()));
+        if residual <= settings.tolerance * scale {
+            // The multipliers are those of the orbit found, not of an earlier iterate.
+            let m = one_period(model, &y0, period, integrator, true)?
+                .monodromy
+                .unwrap_or_default();
+            let orbit = PeriodicOrbit {
+                initial_state: y0,
+                period_tau: period,
+                frequency_hz: 1.0 / (period * model.seconds_per_tau()),
+                mean_angle_deg: mean.to_degrees(),
+                amplitude_deg: amplitude.to_degrees(),
+                residual,
+                iterations: iteration,
+            };
+            return Ok((orbit, m));
+        }
+        if jacobian.is_none() || residual > 0.2 * previous {
+            jacobian = one_period(model, &y0, period, &steering, true)?.monodromy;
+        }
+        // [M - I, f(y(T)); f(y_ref)ᵀ, 0] [Δy; ΔT] = -[r; f(y_ref)·(y0 - y_ref)].
+        let m = jacobian.unwrap_or_default();
+        let mut f_end = [0.0; STATES];
+        model.rhs(0.0, &y_end, &mut f_end);
+        let mut a = [[0.0; STATES + 1]; STATES + 1];
+        let mut b = [0.0; STATES + 1];
+        for i in 0..STATES {
+            if i < active {
+                a[i][..STATES].copy_from_slice(&m[i]);
+                a[i][i] -= 1.0;
+                a[i][STATES] = f_end[i];
+                b[i] = -r[i];
+                a[STATES][i] = f_ref[i];
+                b[STATES] -= f_ref[i] * (y0[i] - y_start[i]);
+            } else {
+                // A state that does not move keeps its value.
+                a[i][i] = 1.0;
+            }
+        }
+        let step = least_norm_step(&a, &b).ok_or_else(|| Error::NotConverged {
+            what: "periodic orbit by shooting (singular Newton matrix)".into(),
+            iterations: iteration as u64,
+            residual,
+        })?;
+        // Damped: no state moves by more than half the orbit's size and the period by no
+        // more than a quarter in one step (a full step from a poor start can throw the orbit
+        // into a motion so large that the stall lag becomes too stiff to integrate).
+        let largest = step[..active].iter().fold(0.0, |a: f64, v| a.max(v.abs()));
+        let damping = (MAX_STATE_STEP * scale / largest.max(f64::MIN_POSITIVE))
+            .min(MAX_PERIOD_STEP * period / step[STATES].abs().max(f64::MIN_POSITIVE))
+            .min(1.0);
+        for (yi, s) in y0.iter_mut().zip(&step) {
+            *yi += damping * s;
+        }
+        period += damping * step[STATES];
+    }
+    Err(Error::NotConverged {
+        what: format!(
+            "periodic orbit by shooting (period {period:.4} in τ, {} m/s)",
+            model.speed_mps
+        ),
+        iterations: settings.max_iterations as u64,
+        residual,
+    })
+}
+
+/// Relative tolerance of the monodromy matrices that only steer the Newton iterates.
+const NEWTON_MATRIX_RTOL: f64 = 1e-6;
+
+/// Growth of the shooting residual over its first value at which the iterates are judged
+/// to diverge.
+const DIVERGED: f64 = 100.0;
+
+/// Largest change of a state in one Newton step, relative to the largest state (at least 1).
+const MAX_STATE_STEP: f64 = 0.5;
+
+/// Largest relative change of the period in one Newton step.
+const MAX_PERIOD_STEP: f64 = 0.25;
+
+/// Relative size below which a singular value of the shooting's Newton matrix counts as zero.
+const SINGULAR_CUTOFF: f64 = 1e-7;
+
+/// The Newton step of least norm, `Σ v_i (u_iᵀ b) / σ_i` over the singular values above
+/// [`SINGULAR_CUTOFF`] of the largest. A cycle inside one straight piece of the static curves
+/// belongs to a family of any amplitude (the equations are linear there, the branch is
+/// vertical and a second multiplier is 1): the matrix is then singular along the family, and
+/// a plain solve would slide the orbit along it on integration error alone.
+fn least_norm_step(
+    a: &[[f64; STATES + 1]; STATES + 1],
+    b: &[f64; STATES + 1],
+) -> Option<[f64; STATES + 1]> {
+    const N: usize = STATES + 1;
+    let m = faer::Mat::<f64>::from_fn(N, N, |i, j| a[i][j]);
+    let svd = m.svd().ok()?;
+    let (u, v, sigma) = (svd.U(), svd.V(), svd.S().column_vector());
+    let largest = (0..N).map(|i| sigma[i]).fold(0.0, f64::max);
+    if !(largest.is_finite() && largest > 0.0) {
+        return None;
+    }
+    let mut x = [0.0; N];
+    for i in 0..N {
+        if sigma[i] > SINGULAR_CUTOFF * largest {
+            let c = (0..N).map(|r| u[(r, i)] * b[r]).sum::<f64>() / sigma[i];
+            for (j, xj) in x.iter_mut().enumerate() {
+                *xj += c * v[(j, i)];
+            }
+        }
+    }
+    Some(x)
+}
