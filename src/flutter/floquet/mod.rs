@@ -221,10 +221,15 @@ fn active_states(model: &TimeDomainModel) -> usize {
 /// The Floquet multipliers of a monodromy matrix (its active block), largest modulus first.
 pub fn multipliers(monodromy: &Monodromy, active: usize) -> Result<Vec<Complex64>> {
     let m = faer::Mat::<f64>::from_fn(active, active, |i, j| monodromy[i][j]);
+    eigenvalues_largest_first(&m, "the monodromy matrix")
+}
+
+/// The eigenvalues of `m` (faer's dense eigensolver), largest modulus first.
+fn eigenvalues_largest_first(m: &faer::Mat<f64>, what: &str) -> Result<Vec<Complex64>> {
     let mut ev: Vec<Complex64> = m
         .eigenvalues()
         .map_err(|e| Error::NotConverged {
-            what: format!("eigenvalues of the monodromy matrix ({e:?})"),
+            what: format!("eigenvalues of {what} ({e:?})"),
             iterations: 0,
             residual: f64::NAN,
         })?
@@ -315,16 +320,6 @@ pub fn poincare_multipliers(
     let basis = faer::Mat::<f64>::from_fn(n, n - 1, |i, j| h(i, j + 1));
     let m = faer::Mat::<f64>::from_fn(n, n, |i, j| monodromy[i][j]);
     let reduced = basis.transpose() * &m * &basis;
-    let mut ev: Vec<Complex64> = reduced
-        .eigenvalues()
-        .map_err(|e| Error::NotConverged {
-            what: format!("eigenvalues of the Poincaré map's Jacobian ({e:?})"),
-            iterations: 0,
-            residual: f64::NAN,
-        })?
-        .into_iter()
-        .map(|c| Complex64::new(c.re, c.im))
-        .collect();
-    ev.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
+    let ev = eigenvalues_largest_first(&reduced, "the Poincaré map's Jacobian")?;
     Ok((trivial, ev))
 }
