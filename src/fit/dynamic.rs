@@ -52,7 +52,7 @@ pub fn parameter_vector(curve: &StaticCurve, r: &RParabolas) -> [f64; PARAMETERS
 }
 
 /// The r-parabolas of a parameter vector (entries `r10 ... r32`), with `r3_form`.
-pub fn parabolas_of_vector(p: &[f64; PARAMETERS], r3_form: R3Form) -> RParabolas {
+pub fn parabolas_of_vector<T: Scalar>(p: &[T; PARAMETERS], r3_form: R3Form) -> RParabolas<T> {
     RParabolas {
         r3_form,
         r10: p[3],
@@ -131,15 +131,7 @@ impl<'a> DynamicFitProblem<'a> {
             linear,
             static_curve: curve_of_vector(p),
         };
-        let r = RParabolas {
-            r3_form: self.r3_form,
-            r10: p[3],
-            r12: p[4],
-            r20: p[5],
-            r22: p[6],
-            r30: p[7],
-            r32: p[8],
-        };
+        let r = parabolas_of_vector(p, self.r3_form);
         (model, r)
     }
 

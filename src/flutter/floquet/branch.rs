@@ -3,8 +3,8 @@
 
 use super::{cycle_stability, CycleStability, FloquetSettings, OnsetCriticality, StabilityLoss};
 use crate::aero::AirfoilModel;
-use crate::error::{invalid, Error, Result};
-use crate::flutter::branches::{CycleKind, LimitCyclePoint, RootAnglePoint};
+use crate::error::{Error, Result};
+use crate::flutter::branches::{LimitCyclePoint, RootAnglePoint};
 use crate::flutter::harmonic_balance::FlutterModel;
 use crate::structure::Wing;
 use rayon::prelude::*;
@@ -110,22 +110,6 @@ impl BranchStability {
     }
 }
 
-/// A cycle's stability, or why it has none.
-fn stability_of_point(
-    equations: &FlutterModel,
-    p: &LimitCyclePoint,
-    settings: &FloquetSettings,
-) -> Result<CycleStability> {
-    if p.family == CycleKind::Divergence {
-        return Err(invalid(
-            "frequency_hz",
-            p.point.frequency_hz,
-            "a static divergence is not a cycle: it has no Floquet multipliers",
-        ));
-    }
-    cycle_stability(equations, &p.point, settings)
-}
-
 /// [`cycle_stability`] of every point of a branch of `equations` (in parallel).
 pub fn branch_stability(
     equations: &FlutterModel,
@@ -135,7 +119,7 @@ pub fn branch_stability(
     BranchStability::of(
         points
             .par_iter()
-            .map(|p| stability_of_point(equations, p, settings))
+            .map(|p| cycle_stability(equations, &p.point, settings))
             .collect(),
     )
 }
@@ -153,7 +137,7 @@ pub fn boundary_stability(
             .par_iter()
             .map(|p| {
                 let equations = FlutterModel::new(wing, aero, p.root_angle_rad)?;
-                stability_of_point(&equations, &p.cycle, settings)
+                cycle_stability(&equations, &p.cycle.point, settings)
             })
             .collect(),
     )

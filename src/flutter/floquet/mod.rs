@@ -65,7 +65,8 @@ impl Default for FloquetSettings {
             },
             tolerance: 1e-7,
             max_iterations: 16,
-            mean_filter_periods: 2.0,
+            mean_filter_periods: crate::flutter::simulate::SimulationSettings::default()
+                .mean_filter_periods,
         }
     }
 }

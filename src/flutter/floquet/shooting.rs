@@ -46,9 +46,6 @@ pub type Monodromy = [[f64; STATES]; STATES];
 struct PeriodEnd {
     /// The state after the period.
     state: [f64; STATES],
-    /// The Jacobian of the flow over the period, when the variational equations were
-    /// integrated.
-    monodromy: Option<Monodromy>,
     /// Mean of the stall-station angle, radians.
     mean_rad: f64,
     /// Its first-harmonic amplitude, radians.
@@ -93,45 +90,45 @@ impl AngleSampler {
     }
 }
 
-/// One period from `y0`, with the variational equations when `with_monodromy`.
+/// One period of the orbit from `y0`, with its stall-station angle's mean and amplitude.
 fn one_period(
     model: &TimeDomainModel,
     y0: &[f64; STATES],
     period: f64,
     integrator: &DormandPrince,
-    with_monodromy: bool,
 ) -> Result<PeriodEnd> {
     let mut sampler = AngleSampler::new(period);
-    let (state, monodromy) = if with_monodromy {
-        let mut x = [0.0; VARIATIONAL];
-        x[..STATES].copy_from_slice(y0);
-        for i in 0..STATES {
-            x[STATES + i * STATES + i] = 1.0;
-        }
-        let end = integrate(&Variational(model), integrator, 0.0, x, period, |step| {
-            sampler.take(model, step);
-            ControlFlow::Continue(())
-        })?;
-        (
-            std::array::from_fn(|i| end.y[i]),
-            Some(std::array::from_fn(|i| {
-                std::array::from_fn(|j| end.y[STATES + i * STATES + j])
-            })),
-        )
-    } else {
-        let end = integrate(model, integrator, 0.0, *y0, period, |step| {
-            sampler.take(model, step);
-            ControlFlow::Continue(())
-        })?;
-        (end.y, None)
-    };
+    let end = integrate(model, integrator, 0.0, *y0, period, |step| {
+        sampler.take(model, step);
+        ControlFlow::Continue(())
+    })?;
     let (mean_rad, amplitude_rad) = sampler.mean_and_amplitude();
     Ok(PeriodEnd {
-        state,
-        monodromy,
+        state: end.y,
         mean_rad,
         amplitude_rad,
     })
+}
+
+/// The monodromy matrix over `period` from `y0`: the variational equations integrated
+/// beside the orbit from `Φ(0) = I`.
+fn monodromy(
+    model: &TimeDomainModel,
+    y0: &[f64; STATES],
+    period: f64,
+    integrator: &DormandPrince,
+) -> Result<Monodromy> {
+    let mut x = [0.0; VARIATIONAL];
+    x[..STATES].copy_from_slice(y0);
+    for i in 0..STATES {
+        x[STATES + i * STATES + i] = 1.0;
+    }
+    let end = integrate(&Variational(model), integrator, 0.0, x, period, |_| {
+        ControlFlow::Continue(())
+    })?;
+    Ok(std::array::from_fn(|i| {
+        std::array::from_fn(|j| end.y[STATES + i * STATES + j])
+    }))
 }
 
 /// The periodic orbit of `model` from the start `y_start` and period guess `period_guess`
@@ -167,7 +164,7 @@ pub fn periodic_orbit(
         ..*integrator
     };
     for iteration in 1..=settings.max_iterations {
-        let end = one_period(model, &y0, period, integrator, false)?;
+        let end = one_period(model, &y0, period, integrator)?;
         let y_end = end.state;
         let r: [f64; STATES] = std::array::from_fn(|i| y_end[i] - y0[i]);
         let previous = residual;
@@ -190,9 +187,7 @@ pub fn periodic_orbit(
         let scale = y0[..active].iter().fold(1.0, |a: f64, v| a.max(v.abs()));
         if residual <= settings.tolerance * scale {
             // The multipliers are those of the orbit found, not of an earlier iterate.
-            let m = one_period(model, &y0, period, integrator, true)?
-                .monodromy
-                .unwrap_or_default();
+            let m = monodromy(model, &y0, period, integrator)?;
             let orbit = PeriodicOrbit {
                 initial_state: y0,
                 period_tau: period,
@@ -205,7 +200,7 @@ pub fn periodic_orbit(
             return Ok((orbit, m));
         }
         if jacobian.is_none() || residual > 0.2 * previous {
-            jacobian = one_period(model, &y0, period, &steering, true)?.monodromy;
+            jacobian = Some(monodromy(model, &y0, period, &steering)?);
         }
         // [M - I, f(y(T)); f(y_ref)ᵀ, 0] [Δy; ΔT] = -[r; f(y_ref)·(y0 - y_ref)].
         let m = jacobian.unwrap_or_default();
