@@ -10,6 +10,7 @@ mod onera;
 mod scalar;
 mod static_curve;
 mod synth;
+mod varying_r;
 pub mod theodorsen;
 
 pub use coefficients::{LinearCoefficients, R3Form, RParabolas, RValues};
@@ -28,4 +29,5 @@ pub use onera::{
 };
 pub use scalar::{constant, Scalar};
 pub use static_curve::{Hinge, StallDeviation, StaticCurve, MAX_HINGES, NO_FURTHER_HINGES};
+pub use varying_r::{stall_response_varying_r, RMode, HARMONICS as VARYING_R_HARMONICS};
 pub use synth::{synthesize, synthesize_into, SynthLayout, SynthSample, SynthSettings};

@@ -182,6 +182,41 @@ fn integration_limit<T: Scalar>(break_angle: T, alpha0: T, alphav: T) -> T {
 }
 
 impl<T: Scalar> StaticCurve<T> {
+    /// The stall deviation `ΔC(α)` and its slope `dΔC/dα` at `alpha_rad`, with the curve's
+    /// own parameters in the scalar type (a dual number then carries the derivatives in the
+    /// break angles and slopes too). Hinges of slope exactly 0 are not in use.
+    pub fn deviation_with_slope(&self, alpha_rad: T) -> (T, T) {
+        let zero = constant::<T>(0.0);
+        let (mut value, mut slope) = (zero, zero);
+        let mut add = |a: T, b: T| {
+            if alpha_rad.re() > a.re() {
+                value += (alpha_rad - a) * b;
+                slope += b;
+            } else if alpha_rad.re() < -a.re() {
+                value += (alpha_rad + a) * b;
+                slope += b;
+            }
+        };
+        add(self.stall_angle_rad, self.post_stall_slope_per_rad);
+        for h in &self.further_hinges {
+            if h.slope_per_rad.re() != 0.0 {
+                add(h.angle_rad, h.slope_per_rad);
+            }
+        }
+        (value, slope)
+    }
+
+    /// The break angles in use, positive (the stall angle's first); the curve also breaks at
+    /// their negatives.
+    pub fn break_angles(&self) -> impl Iterator<Item = T> + '_ {
+        std::iter::once(self.stall_angle_rad).chain(
+            self.further_hinges
+                .iter()
+                .filter(|h| h.slope_per_rad.re() != 0.0)
+                .map(|h| h.angle_rad),
+        )
+    }
+
     /// Closed-form Fourier components of the stall deviation for the motion
     /// `α = α0 + αv sin φ` (radians), eqs D.6-D.10 with the `cos 3φ1` reading of eq 3.43.
     ///

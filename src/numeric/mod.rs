@@ -1,6 +1,7 @@
 //! Small numerical building blocks shared by the modules: quadrature, bracketed roots and an
 //! adaptive Runge-Kutta integrator.
 
+pub mod dense;
 pub mod dopri;
 pub mod newton;
 pub mod small_lu;

@@ -1,0 +1,431 @@
+//! The stall part with the r-coefficients at the instantaneous deviation, by Hill's method.
+//!
+//! The thesis's harmonic balance (eqs 3.47-3.62, Appendix B) evaluates `r1, r2, r3` of eq 3.4
+//! at the cycle-mean deviation `ΔC0`: over one cycle the stall equation is then linear with
+//! constant coefficients, and the mean of its response is `-ΔC0` at every reduced frequency.
+//! The ONERA model as Tran and Petot wrote it evaluates them at the instantaneous deviation
+//! `ΔC(α(τ))` ([`RMode::Instantaneous`]): the stall part lags less where the flow is attached
+//! than where it is separated, and its mean depends on `k` (measured loops' mean lift does:
+//! on the Glasgow NACA 0012 runs at 19.5 ± 10 deg it is 0.94 at `k = 0.01` and 1.31 at
+//! `k = 0.15`).
+//!
+//! For a prescribed motion `α = α0 + αv sin φ`, `φ = kτ`, the equation
+//! `C̈ + r1(φ) Ċ + r2(φ) C = -r2(φ) ΔC(φ) - r3(φ) ΔĊ(φ)` is linear with periodic
+//! coefficients, and its periodic response is found exactly in the span of the first
+//! [`HARMONICS`] harmonics (Hill's method, e.g. Nayfeh & Mook, *Nonlinear Oscillations*,
+//! 1979, §5.3): with complex Fourier coefficients `û_n` of `C` and `ρ1_m, ρ2_m` of
+//! `r1, r2`, for every `m` in `-N..=N`,
+//!
+//! `-m² k² û_m + Σ_n (ρ2_{m-n} + i n k ρ1_{m-n}) û_n = f̂_m`,
+//!
+//! where `f` is the right-hand side. The Fourier coefficients come from Gauss-Legendre
+//! quadrature on the arcs between the phases where `α` crosses a break angle (the integrands
+//! are smooth on each arc), so they are differentiable in every parameter: the fit's
+//! dual-number Jacobian stays exact. With constant r the system decouples into the
+//! closed form of [`super::stall_response_in_alpha_phase`] (a test checks the two agree).
+
+use super::coefficients::{RParabolas, RValues};
+use super::scalar::{constant, Scalar};
+use super::static_curve::StaticCurve;
+use crate::numeric::dense::solve_in_place;
+use crate::numeric::gauss_legendre;
+use crate::signal::HarmonicSet;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::sync::OnceLock;
+
+/// Where the r-coefficients of eq 3.4 are evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RMode {
+    /// At the cycle-mean deviation `ΔC0`: the thesis's harmonic balance (eqs B.1-B.3). The
+    /// time domain follows the mean with a slow filter, to verify the balance.
+    #[default]
+    Frozen,
+    /// At the instantaneous deviation `ΔC(α(τ))`: Tran and Petot's form, whose mean load
+    /// depends on the reduced frequency (see the module documentation).
+    Instantaneous,
+}
+
+impl RMode {
+    /// `frozen` or `instantaneous`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            RMode::Frozen => "frozen",
+            RMode::Instantaneous => "instantaneous",
+        }
+    }
+}
+
+/// Harmonics `N` the periodic response is resolved in (the mean and the first two are
+/// reported; the higher ones carry the coupling through the varying coefficients). The
+/// response is continuously differentiable with a jump in its second derivative wherever
+/// the angle crosses a break, so its harmonics decay like `n⁻³` and the reported ones
+/// converge like `N⁻³`: at 12 they are within 5e-5 of 32 harmonics' values (test), three
+/// orders below the harmonic residuals of a fit to measured loops.
+pub const HARMONICS: usize = 12;
+
+/// Gauss-Legendre points on each arc of at most π/4 between break-angle crossings.
+const POINTS_PER_ARC: usize = 12;
+
+fn nodes() -> &'static [(f64, f64)] {
+    static NODES: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
+    NODES.get_or_init(|| gauss_legendre(POINTS_PER_ARC))
+}
+
+/// A complex number in the scalar type (only what Hill's matrix needs).
+#[derive(Clone, Copy)]
+struct Cx<T> {
+    re: T,
+    im: T,
+}
+
+impl<T: Scalar> Cx<T> {
+    fn zero() -> Self {
+        Self {
+            re: constant(0.0),
+            im: constant(0.0),
+        }
+    }
+    fn conj(self) -> Self {
+        Self {
+            re: self.re,
+            im: -self.im,
+        }
+    }
+}
+
+/// The phases in `[-π/2, 3π/2]` that cut the cycle into arcs on which the deviation and
+/// the r-coefficients are smooth: the turning points, every π/4, and the crossings of the
+/// break angles `±α_j` of `curves`.
+fn arc_cuts<T: Scalar>(
+    curves: &[&StaticCurve<T>],
+    alpha0: T,
+    alphav: T,
+    harmonics: usize,
+) -> Vec<T> {
+    // Arcs of at most π/4, shorter for more harmonics (the integrands then oscillate faster).
+    let arcs = 8 * harmonics.div_ceil(HARMONICS).max(1);
+    let mut cuts: Vec<T> = (0..=arcs)
+        .map(|j| constant(-FRAC_PI_2 + TAU * j as f64 / arcs as f64))
+        .collect();
+    if alphav.re() > 0.0 {
+        for curve in curves {
+            for a in curve.break_angles() {
+                for target in [a, -a] {
+                    let delta = (target - alpha0) / alphav;
+                    if delta.re().abs() < 1.0 {
+                        let up = delta.asin();
+                        cuts.push(up);
+                        cuts.push(constant::<T>(PI) - up);
+                    }
+                }
+            }
+        }
+    }
+    cuts.sort_by(|a, b| a.re().total_cmp(&b.re()));
+    cuts
+}
+
+/// Periodic stall response `C_Z2` of one force in the phase `φ` of the angle of attack
+/// `α = α0 + αv sin φ` (radians) at reduced frequency `k > 0`, with `r1, r2, r3` from
+/// `parabolas` at the instantaneous deviation of `r_curve` (the force's own curve, or the
+/// lift's when the moment takes the lift's r values), and the deviation of `curve` as the
+/// forcing. Returns `None` when Hill's matrix is singular (an r2 that vanishes over the
+/// whole cycle).
+pub fn stall_response_varying_r<T: Scalar>(
+    curve: &StaticCurve<T>,
+    r_curve: &StaticCurve<T>,
+    parabolas: &RParabolas<T>,
+    alpha0_rad: T,
+    alphav_rad: T,
+    k: T,
+) -> Option<HarmonicSet<T>> {
+    hill(curve, r_curve, parabolas, alpha0_rad, alphav_rad, k, HARMONICS)
+}
+
+/// Hill's method with `harmonics` harmonics, at least 2 (see [`stall_response_varying_r`]).
+fn hill<T: Scalar>(
+    curve: &StaticCurve<T>,
+    r_curve: &StaticCurve<T>,
+    parabolas: &RParabolas<T>,
+    alpha0_rad: T,
+    alphav_rad: T,
+    k: T,
+    harmonics: usize,
+) -> Option<HarmonicSet<T>> {
+    let n_max = harmonics.max(2);
+    let (a0, av) = (alpha0_rad, alphav_rad);
+    // Fourier coefficients ρ1_m, ρ2_m (m = 0..2N) and f̂_m (m = 0..N), (1/2π) ∫ g e^{-imφ}.
+    let mut rho1 = vec![Cx::<T>::zero(); 2 * n_max + 1];
+    let mut rho2 = vec![Cx::<T>::zero(); 2 * n_max + 1];
+    let mut forcing = vec![Cx::<T>::zero(); n_max + 1];
+    let cuts = arc_cuts(&[curve, r_curve], a0, av, n_max);
+    for w in cuts.windows(2) {
+        let (lo, hi) = (w[0], w[1]);
+        if hi.re() <= lo.re() {
+            continue;
+        }
+        let half = (hi - lo) * 0.5;
+        let mid = (hi + lo) * 0.5;
+        for &(x, wt) in nodes() {
+            let phi = mid + half * x;
+            let weight = half * (wt / TAU);
+            let (s, c) = (phi.sin(), phi.cos());
+            let alpha = a0 + av * s;
+            let (dev, slope) = curve.deviation_with_slope(alpha);
+            let e = if std::ptr::eq(curve, r_curve) {
+                dev
+            } else {
+                r_curve.deviation_with_slope(alpha).0
+            };
+            let RValues { r1, r2, r3 } = parabolas.evaluate(e);
+            // dΔC/dτ = k dΔC/dα αv cos φ.
+            let f = -(r2 * dev) - r3 * k * slope * av * c;
+            let (g1, g2, gf) = (r1 * weight, r2 * weight, f * weight);
+            // e^{-imφ} by recurrence from e^{-iφ} = (c, -s).
+            let (mut em_re, mut em_im) = (constant::<T>(1.0), constant::<T>(0.0));
+            for m in 0..=2 * n_max {
+                rho1[m].re += g1 * em_re;
+                rho1[m].im += g1 * em_im;
+                rho2[m].re += g2 * em_re;
+                rho2[m].im += g2 * em_im;
+                if m <= n_max {
+                    forcing[m].re += gf * em_re;
+                    forcing[m].im += gf * em_im;
+                }
+                let next_re = em_re * c + em_im * s;
+                em_im = em_im * c - em_re * s;
+                em_re = next_re;
+            }
+        }
+    }
+    let coefficient = |rho: &[Cx<T>], j: isize| {
+        if j >= 0 {
+            rho[j as usize]
+        } else {
+            rho[(-j) as usize].conj()
+        }
+    };
+    // Real unknowns: x0 = û_0, then (x_n, y_n) = (Re û_n, Im û_n) for n = 1..N, at columns
+    // 0 and (2n - 1, 2n). Equations: Re of row m = 0, then Re and Im of rows m = 1..N.
+    let size = 2 * n_max + 1;
+    let mut a = vec![constant::<T>(0.0); size * size];
+    let mut b = vec![constant::<T>(0.0); size];
+    let row_of = |m: usize, imaginary: bool| if m == 0 { 0 } else { 2 * m - 1 + imaginary as usize };
+    for m in 0..=n_max {
+        let mi = m as isize;
+        // Column of û_0: ρ2_m x0.
+        let a00 = coefficient(&rho2, mi);
+        let cells = |n: usize| -> (Cx<T>, Cx<T>) {
+            // Terms of û_n and of û_{-n} = conj(û_n): a û_n + b conj(û_n) with
+            // a = ρ2_{m-n} + i n k ρ1_{m-n}, b = ρ2_{m+n} - i n k ρ1_{m+n}; this is
+            // (a + b) x_n + i (a - b) y_n.
+            let nk = k * n as f64;
+            let (p2, p1) = (coefficient(&rho2, mi - n as isize), coefficient(&rho1, mi - n as isize));
+            let (q2, q1) = (coefficient(&rho2, mi + n as isize), coefficient(&rho1, mi + n as isize));
+            let aa = Cx {
+                re: p2.re - nk * p1.im,
+                im: p2.im + nk * p1.re,
+            };
+            let bb = Cx {
+                re: q2.re + nk * q1.im,
+                im: q2.im - nk * q1.re,
+            };
+            let x_col = Cx {
+                re: aa.re + bb.re,
+                im: aa.im + bb.im,
+            };
+            let y_col = Cx {
+                re: -(aa.im - bb.im),
+                im: aa.re - bb.re,
+            };
+            (x_col, y_col)
+        };
+        let parts: &[bool] = if m == 0 { &[false] } else { &[false, true] };
+        for &imaginary in parts {
+            let row = row_of(m, imaginary);
+            let pick = |z: Cx<T>| if imaginary { z.im } else { z.re };
+            a[row * size] = pick(a00);
+            for n in 1..=n_max {
+                let (x_col, y_col) = cells(n);
+                a[row * size + 2 * n - 1] = pick(x_col);
+                a[row * size + 2 * n] = pick(y_col);
+            }
+            if m > 0 {
+                let diagonal = row_of(m, imaginary);
+                a[row * size + diagonal] -= k * k * (m * m) as f64;
+            }
+            b[row] = pick(forcing[m]);
+        }
+    }
+    solve_in_place(&mut a, &mut b)?;
+    // C = û_0 + Σ 2 Re(û_n e^{inφ}) = x0 + Σ (2 x_n cos nφ - 2 y_n sin nφ).
+    Some(HarmonicSet {
+        c0: b[0],
+        s1: -b[2] * 2.0,
+        c1: b[1] * 2.0,
+        s2: -b[4] * 2.0,
+        c2: b[3] * 2.0,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aero::{stall_response_in_alpha_phase, Hinge, R3Form};
+
+    /// A NACA 0012-like lift curve: stall at 12.8 deg, recovery past 19.8 deg.
+    fn two_hinge_curve() -> StaticCurve {
+        let mut c = StaticCurve::single_break(6.28, 12.76f64.to_radians(), 11.0);
+        c.further_hinges[0] = Hinge {
+            angle_rad: 19.77f64.to_radians(),
+            slope_per_rad: -7.24,
+        };
+        c
+    }
+
+    /// r-parabolas with strong dependence on the deviation (all three vary).
+    fn varying() -> RParabolas {
+        RParabolas {
+            r3_form: R3Form::Absolute,
+            r10: 0.28,
+            r12: 0.15,
+            r20: 0.14,
+            r22: -0.03,
+            r30: -0.033,
+            r32: 0.05,
+        }
+    }
+
+    /// The periodic response by direct integration of eq 3.4 in the phase φ (states C and
+    /// dC/dφ), classical Runge-Kutta with steps that end on every break-angle crossing (the
+    /// right-hand side is smooth inside each step), run until the transient has died, then
+    /// projected on the harmonics by Gauss-Legendre quadrature of the last cycle's interpolant.
+    fn integrated(curve: &StaticCurve, p: &RParabolas, a0: f64, av: f64, k: f64) -> [f64; 5] {
+        let rhs = |phi: f64, y: [f64; 2]| {
+            let alpha = a0 + av * phi.sin();
+            let (dev, slope) = curve.deviation_with_slope(alpha);
+            let r = p.evaluate(dev);
+            // τ = φ / k: C̈ = k² C'', Ċ = k C'.
+            let forcing = -r.r2 * dev - r.r3 * k * slope * av * phi.cos();
+            [y[1], (forcing - r.r2 * y[0] - r.r1 * k * y[1]) / (k * k)]
+        };
+        let cuts: Vec<f64> = arc_cuts(&[curve], a0, av, HARMONICS);
+        let mut y = [0.0, 0.0];
+        let mut last = Vec::new();
+        let cycles = (40.0 * k / 0.1).ceil().max(3.0) as usize + 3;
+        for cycle in 0..cycles {
+            for w in cuts.windows(2) {
+                let (lo, hi) = (w[0], w[1]);
+                if hi <= lo {
+                    continue;
+                }
+                let steps = 400;
+                let h = (hi - lo) / steps as f64;
+                for i in 0..steps {
+                    let t = lo + h * i as f64;
+                    if cycle == cycles - 1 {
+                        last.push((t, y[0]));
+                    }
+                    let k1 = rhs(t, y);
+                    let k2 = rhs(t + h / 2.0, [y[0] + h / 2.0 * k1[0], y[1] + h / 2.0 * k1[1]]);
+                    let k3 = rhs(t + h / 2.0, [y[0] + h / 2.0 * k2[0], y[1] + h / 2.0 * k2[1]]);
+                    let k4 = rhs(t + h, [y[0] + h * k3[0], y[1] + h * k3[1]]);
+                    for j in 0..2 {
+                        y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+                    }
+                }
+            }
+        }
+        // Composite Simpson over each arc's samples (uniform within an arc).
+        let mut out = [0.0; 5];
+        last.push((cuts[cuts.len() - 1], y[0]));
+        let mut start = 0;
+        while start + 1 < last.len() {
+            let end = (start + 400).min(last.len() - 1);
+            let mut i = start;
+            while i + 2 <= end {
+                let (t0, t1, t2) = (last[i].0, last[i + 1].0, last[i + 2].0);
+                let h = (t2 - t0) / 6.0;
+                for (t, c, w) in [(t0, last[i].1, 1.0), (t1, last[i + 1].1, 4.0), (t2, last[i + 2].1, 1.0)] {
+                    let g = [1.0 / TAU, t.sin() / PI, t.cos() / PI, (2.0 * t).sin() / PI, (2.0 * t).cos() / PI];
+                    for j in 0..5 {
+                        out[j] += h * w * c * g[j];
+                    }
+                }
+                i += 2;
+            }
+            start = end;
+        }
+        out
+    }
+
+    #[test]
+    fn constant_r_is_the_thesis_closed_form() {
+        // Oracle: eqs 3.47-3.62 with D.6-D.8 (the frozen harmonic balance): with r12 = r22 =
+        // r32 = 0 the r-coefficients do not vary and Hill's system decouples into it exactly.
+        let curve = two_hinge_curve();
+        let p = RParabolas {
+            r12: 0.0,
+            r22: 0.0,
+            r32: 0.0,
+            ..varying()
+        };
+        let mut worst: f64 = 0.0;
+        for (a0, av) in [(15.0, 10.0), (10.0, 4.0), (20.0, 8.0), (3.0, 8.0), (-14.0, 6.0)] {
+            let (a0, av) = (f64::to_radians(a0), f64::to_radians(av));
+            for k in [0.01, 0.1, 0.25] {
+                let d = curve.deviation_harmonics(a0, av);
+                let closed = stall_response_in_alpha_phase(&d, &p.evaluate(d.mean), k);
+                let hill = stall_response_varying_r(&curve, &curve, &p, a0, av, k).unwrap();
+                for (x, y) in hill.to_array().iter().zip(closed.to_array()) {
+                    worst = worst.max((x - y).abs());
+                }
+            }
+        }
+        assert!(worst < 1e-11, "Hill vs closed form: {worst:e}");
+    }
+
+    #[test]
+    fn varying_r_matches_direct_integration() {
+        // Oracle: the periodic solution of eq 3.4 with r at the instantaneous deviation,
+        // integrated directly (above). Tolerance 1e-4 absolute (the deviations are O(1)):
+        // Hill's truncation at 12 harmonics is below 5e-5 (next test), the integration's own
+        // error below 1e-8 at 400 steps per arc.
+        let curve = two_hinge_curve();
+        let p = varying();
+        for (a0, av) in [(15.0, 10.0), (19.5, 10.0), (10.0, 4.0)] {
+            let (a0, av) = (f64::to_radians(a0), f64::to_radians(av));
+            for k in [0.02, 0.1, 0.2] {
+                let hill = stall_response_varying_r(&curve, &curve, &p, a0, av, k).unwrap();
+                let direct = integrated(&curve, &p, a0, av, k);
+                for (x, y) in hill.to_array().iter().zip(direct) {
+                    assert!((x - y).abs() < 1e-4, "k {k}: Hill {x} vs integrated {y}");
+                }
+            }
+        }
+        // The mean now depends on k (the point of the varying form): at 19.5 ± 10 deg it
+        // differs between k = 0.02 and 0.2 by more than 0.05.
+        let (a0, av) = (19.5f64.to_radians(), 10f64.to_radians());
+        let slow = stall_response_varying_r(&curve, &curve, &p, a0, av, 0.02).unwrap();
+        let fast = stall_response_varying_r(&curve, &curve, &p, a0, av, 0.2).unwrap();
+        assert!((slow.c0 - fast.c0).abs() > 0.05);
+    }
+
+    #[test]
+    fn harmonics_are_converged() {
+        // The reported harmonics with 12 and with 32 harmonics in Hill's system agree to 5e-5
+        // (the deviation's range here is about 1.5; the error falls like N⁻³).
+        let curve = two_hinge_curve();
+        let p = varying();
+        for k in [0.01, 0.05, 0.2] {
+            let (a0, av) = (15f64.to_radians(), 10f64.to_radians());
+            let a = hill(&curve, &curve, &p, a0, av, k, HARMONICS).unwrap();
+            let b = hill(&curve, &curve, &p, a0, av, k, 32).unwrap();
+            for (x, y) in a.to_array().iter().zip(b.to_array()) {
+                assert!((x - y).abs() < 5e-5, "k {k}: {x} vs {y}");
+            }
+        }
+    }
+}
