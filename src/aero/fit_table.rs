@@ -40,6 +40,7 @@
 use super::coefficients::{LinearCoefficients, RParabolas};
 use super::onera::{AirfoilModel, ForceModel, MomentR};
 use super::static_curve::StaticCurve;
+use super::varying_r::RMode;
 use crate::error::{finite, invalid, Error, Result};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::path::Path;
@@ -47,8 +48,11 @@ use std::path::Path;
 /// The newest schema version this build reads and writes: version 2 adds the further break
 /// points of the static curve (`further_break_points`), its value at zero angle
 /// (`zero_angle_coefficient`, camber) and the `[normal]` section; a file without them is
-/// written as version 1, which still loads and means what it meant.
-pub const SCHEMA_VERSION: u32 = 2;
+/// written as version 1, which still loads and means what it meant. Version 3 adds
+/// `r_mode = "instantaneous"` (the r-coefficients at the instantaneous deviation): a build
+/// that does not know the key would read such a file as the thesis's model, so it must refuse
+/// it; a file without the key is still written as version 1 or 2.
+pub const SCHEMA_VERSION: u32 = 3;
 
 /// Where a parameter table came from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -247,6 +251,17 @@ pub struct FitTable {
     /// the lift and moment; this section predicts C_N loops.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub normal: Option<ForceSection<RParabolas>>,
+    /// Where the r-coefficients are evaluated over a cycle (key `r_mode`): `frozen`, at the
+    /// mean deviation as the thesis's harmonic balance does (the default, and the meaning of
+    /// every file without the key), or `instantaneous` (Hill's method,
+    /// [`crate::aero::stall_response_varying_r`]). The parameters of one mode do not describe
+    /// the same airfoil in the other.
+    #[serde(default, skip_serializing_if = "is_frozen")]
+    pub r_mode: RMode,
+}
+
+fn is_frozen(mode: &RMode) -> bool {
+    *mode == RMode::Frozen
 }
 
 /// The published Table 2 + Table 5 parameter set, as shipped in `fits/chen1993-table5.toml`.
@@ -304,6 +319,13 @@ impl FitTable {
                 "further_break_points, zero_angle_coefficient and a [normal] section need schema version 2",
             ));
         }
+        if self.r_mode == RMode::Instantaneous && self.schema_version < 3 {
+            return Err(invalid(
+                "schema_version",
+                self.schema_version as f64,
+                "r_mode = \"instantaneous\" needs schema version 3",
+            ));
+        }
         validate_section("lift", &self.lift)?;
         validate_r("lift.r_parabolas", &self.lift.r_parabolas)?;
         validate_section("moment", &self.moment)?;
@@ -321,6 +343,18 @@ impl FitTable {
     /// a `[normal]` section.
     pub fn needs_version_2(&self) -> bool {
         self.lift.needs_version_2() || self.moment.needs_version_2() || self.normal.is_some()
+    }
+
+    /// The oldest schema version that holds the table: 3 with `r_mode = "instantaneous"`,
+    /// 2 with what [`Self::needs_version_2`] lists, else 1.
+    pub fn minimum_schema_version(&self) -> u32 {
+        if self.r_mode == RMode::Instantaneous {
+            3
+        } else if self.needs_version_2() {
+            2
+        } else {
+            1
+        }
     }
 
     /// The normal-force model, when the table has a `[normal]` section: its force model and
@@ -341,6 +375,7 @@ impl FitTable {
                 MomentRSpec::Lift => MomentR::SameAsLift,
                 MomentRSpec::Own(p) => MomentR::Own(p),
             },
+            r_mode: self.r_mode,
         }
     }
 }

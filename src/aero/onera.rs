@@ -17,6 +17,7 @@ use super::motion::{AngleOfAttack, HarmonicMotion};
 use super::scalar::{constant, Scalar};
 use super::static_curve::{StallDeviation, StaticCurve};
 use super::theodorsen::single_lag;
+use super::varying_r::RMode;
 use crate::signal::HarmonicSet;
 use serde::{Deserialize, Serialize};
 
@@ -49,6 +50,9 @@ pub struct AirfoilModel<T = f64> {
     pub moment: ForceModel<T>,
     /// r-coefficients of the moment.
     pub moment_r: MomentR<T>,
+    /// Where the r-coefficients are evaluated over a cycle (the thesis's mean deviation by
+    /// default).
+    pub r_mode: RMode,
 }
 
 /// The harmonic response of one force coefficient, split into its parts.
@@ -78,6 +82,36 @@ pub struct AirfoilResponse<T = f64> {
     pub lift: ForceResponse<T>,
     /// Quarter-chord moment coefficient.
     pub moment: ForceResponse<T>,
+}
+
+impl<T: Scalar> ForceResponse<T> {
+    /// A response of NaN loads (a model that has no periodic response).
+    fn not_a_number() -> Self {
+        let nan = constant::<T>(f64::NAN);
+        let set = HarmonicSet {
+            c0: nan,
+            s1: nan,
+            c1: nan,
+            s2: nan,
+            c2: nan,
+        };
+        ForceResponse {
+            total: set,
+            linear: set,
+            stall: set,
+            stall_in_alpha_phase: set,
+            deviation: StallDeviation {
+                mean: nan,
+                s1: nan,
+                c2: nan,
+            },
+            r: RValues {
+                r1: nan,
+                r2: nan,
+                r3: nan,
+            },
+        }
+    }
 }
 
 impl<T: Scalar> ForceModel<T> {
@@ -136,20 +170,69 @@ impl<T: Scalar> ForceModel<T> {
     }
 
     /// Response to pure pitch `α = α0 + αv sin kτ` with the force's own r-parabolas evaluated
-    /// at its own mean deviation: the model one coefficient is fitted with.
+    /// at its own deviation as `r_mode` says: the model one coefficient is fitted with.
     pub fn pitch_response_own_r(
         &self,
         parabolas: &RParabolas<T>,
+        r_mode: RMode,
         alpha0_rad: T,
         alphav_rad: T,
         k: T,
     ) -> ForceResponse<T> {
         let motion = HarmonicMotion::pure_pitch(alpha0_rad, alphav_rad);
+        if r_mode == RMode::Instantaneous {
+            return self
+                .respond_varying_r(&motion, k, parabolas, None)
+                .unwrap_or_else(ForceResponse::not_a_number);
+        }
         let deviation = self
             .static_curve
             .deviation_harmonics(alpha0_rad, alphav_rad);
         let r = parabolas.evaluate(deviation.mean);
         self.respond(&motion, k, deviation, r)
+    }
+}
+
+impl<T: Scalar> ForceModel<T> {
+    /// The force's response to `motion` with the r-coefficients of `parabolas` at the
+    /// instantaneous deviation of `r_curve` (the force's own static curve when `None`), by
+    /// Hill's method ([`super::stall_response_varying_r`]). The response's `deviation` and `r`
+    /// are the closed-form deviation harmonics and the r values at their mean, for reference.
+    /// `None` when Hill's matrix is singular.
+    pub fn respond_varying_r(
+        &self,
+        motion: &HarmonicMotion<T>,
+        k: T,
+        parabolas: &RParabolas<T>,
+        r_curve: Option<&StaticCurve<T>>,
+    ) -> Option<ForceResponse<T>> {
+        let alpha = motion.angle_of_attack(k);
+        let (cos_xi, sin_xi) = alpha.phase();
+        let (a0, av) = (alpha.mean_rad, alpha.amplitude_rad());
+        let own = &self.static_curve;
+        let stall_phi = super::stall_response_varying_r(
+            own,
+            r_curve.unwrap_or(own),
+            parabolas,
+            a0,
+            av,
+            k,
+        )?;
+        let deviation = own.deviation_harmonics(a0, av);
+        let mean_for_r = match r_curve {
+            Some(c) => c.deviation_harmonics(a0, av).mean,
+            None => deviation.mean,
+        };
+        let linear = self.linear_response(motion, k);
+        let stall = to_motion_phase(&stall_phi, cos_xi, sin_xi);
+        Some(ForceResponse {
+            total: linear + stall,
+            linear,
+            stall,
+            stall_in_alpha_phase: stall_phi,
+            deviation,
+            r: parabolas.evaluate(mean_for_r),
+        })
     }
 }
 
@@ -230,8 +313,29 @@ impl<T: Scalar> AirfoilModel<T> {
     }
 
     /// Harmonic response of lift and moment to `motion` at reduced frequency `k > 0`.
+    ///
+    /// With [`RMode::Instantaneous`] the stall parts come from Hill's method; a singular Hill
+    /// matrix (an r2 that vanishes over the whole cycle) gives NaN loads, as a zero r2 does
+    /// in the closed form.
     pub fn response(&self, motion: &HarmonicMotion<T>, k: T) -> AirfoilResponse<T> {
         let alpha = motion.angle_of_attack(k);
+        if self.r_mode == RMode::Instantaneous {
+            let (moment_r, moment_r_curve) = match &self.moment_r {
+                MomentR::SameAsLift => (&self.lift_r, Some(&self.lift.static_curve)),
+                MomentR::Own(p) => (p, None),
+            };
+            return AirfoilResponse {
+                alpha,
+                lift: self
+                    .lift
+                    .respond_varying_r(motion, k, &self.lift_r, None)
+                    .unwrap_or_else(ForceResponse::not_a_number),
+                moment: self
+                    .moment
+                    .respond_varying_r(motion, k, moment_r, moment_r_curve)
+                    .unwrap_or_else(ForceResponse::not_a_number),
+            };
+        }
         let ((lift_dev, lift_r), (moment_dev, moment_r)) =
             self.stall_inputs(alpha.mean_rad, alpha.amplitude_rad());
         AirfoilResponse {
@@ -263,6 +367,7 @@ impl AirfoilModel<f64> {
                 MomentR::SameAsLift => MomentR::SameAsLift,
                 MomentR::Own(p) => MomentR::Own(p.to_scalar()),
             },
+            r_mode: self.r_mode,
         }
     }
 }

@@ -61,12 +61,13 @@ impl RMode {
 /// reported; the higher ones carry the coupling through the varying coefficients). The
 /// response is continuously differentiable with a jump in its second derivative wherever
 /// the angle crosses a break, so its harmonics decay like `n⁻³` and the reported ones
-/// converge like `N⁻³`: at 12 they are within 5e-5 of 32 harmonics' values (test), three
-/// orders below the harmonic residuals of a fit to measured loops.
-pub const HARMONICS: usize = 12;
+/// converge like `N⁻³`: at 8 they are within 1e-3 of 32 harmonics' values (5e-4 at the
+/// lowest k, where the response follows the kinked deviation most closely; test), two
+/// orders below the harmonic residuals of a fit to measured loops (0.02-0.07).
+pub const HARMONICS: usize = 8;
 
 /// Gauss-Legendre points on each arc of at most π/4 between break-angle crossings.
-const POINTS_PER_ARC: usize = 12;
+const POINTS_PER_ARC: usize = 10;
 
 fn nodes() -> &'static [(f64, f64)] {
     static NODES: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
@@ -95,35 +96,36 @@ impl<T: Scalar> Cx<T> {
     }
 }
 
-/// The phases in `[-π/2, 3π/2]` that cut the cycle into arcs on which the deviation and
-/// the r-coefficients are smooth: the turning points, every π/4, and the crossings of the
-/// break angles `±α_j` of `curves`.
-fn arc_cuts<T: Scalar>(
-    curves: &[&StaticCurve<T>],
-    alpha0: T,
-    alphav: T,
-    harmonics: usize,
-) -> Vec<T> {
-    // Arcs of at most π/4, shorter for more harmonics (the integrands then oscillate faster).
-    let arcs = 8 * harmonics.div_ceil(HARMONICS).max(1);
-    let mut cuts: Vec<T> = (0..=arcs)
-        .map(|j| constant(-FRAC_PI_2 + TAU * j as f64 / arcs as f64))
-        .collect();
+/// The crossings of the break angles `±α_j` of `curve` by `α0 + αv sin φ`: each as the break
+/// angle crossed and the phase in `[-π/2, 3π/2]` (the phase carries the derivatives in `α0`,
+/// `αv` and the break angle).
+fn crossings<T: Scalar>(curve: &StaticCurve<T>, alpha0: T, alphav: T) -> Vec<(T, T)> {
+    let mut out = Vec::new();
     if alphav.re() > 0.0 {
-        for curve in curves {
-            for a in curve.break_angles() {
-                for target in [a, -a] {
-                    let delta = (target - alpha0) / alphav;
-                    if delta.re().abs() < 1.0 {
-                        let up = delta.asin();
-                        cuts.push(up);
-                        cuts.push(constant::<T>(PI) - up);
-                    }
+        for a in curve.break_angles() {
+            for target in [a, -a] {
+                let delta = (target - alpha0) / alphav;
+                if delta.re().abs() < 1.0 {
+                    let up = delta.asin();
+                    out.push((target, up));
+                    out.push((target, constant::<T>(PI) - up));
                 }
             }
         }
     }
-    cuts.sort_by(|a, b| a.re().total_cmp(&b.re()));
+    out
+}
+
+/// The phases in `[-π/2, 3π/2]` that cut the cycle into arcs on which the deviation and
+/// the r-coefficients are smooth: the turning points, equal steps (of at most π/4, shorter
+/// for more harmonics: the integrands then oscillate faster), and `crossings`.
+fn arc_cuts(crossings: &[f64], harmonics: usize) -> Vec<f64> {
+    let arcs = 8 * harmonics.div_ceil(8).max(1);
+    let mut cuts: Vec<f64> = (0..=arcs)
+        .map(|j| -FRAC_PI_2 + TAU * j as f64 / arcs as f64)
+        .chain(crossings.iter().copied())
+        .collect();
+    cuts.sort_by(f64::total_cmp);
     cuts
 }
 
@@ -160,31 +162,43 @@ fn hill<T: Scalar>(
     let mut rho1 = vec![Cx::<T>::zero(); 2 * n_max + 1];
     let mut rho2 = vec![Cx::<T>::zero(); 2 * n_max + 1];
     let mut forcing = vec![Cx::<T>::zero(); n_max + 1];
-    let cuts = arc_cuts(&[curve, r_curve], a0, av, n_max);
+    // The integrands are smooth on each arc, so the nodes are plain numbers; where an
+    // integrand jumps at a crossing, the crossing's motion adds the Leibniz term below.
+    let own_crossings = crossings(curve, a0, av);
+    let mut all: Vec<f64> = own_crossings.iter().map(|(_, p)| p.re()).collect();
+    if !std::ptr::eq(curve, r_curve) {
+        all.extend(crossings(r_curve, a0, av).iter().map(|(_, p)| p.re()));
+    }
+    let cuts = arc_cuts(&all, n_max);
+    // r1, r2 and the forcing f at one phase.
+    let at = |phi: f64| {
+        let (s, c) = phi.sin_cos();
+        let alpha = a0 + av * s;
+        let (dev, slope) = curve.deviation_with_slope(alpha);
+        let e = if std::ptr::eq(curve, r_curve) {
+            dev
+        } else {
+            r_curve.deviation_with_slope(alpha).0
+        };
+        let RValues { r1, r2, r3 } = parabolas.evaluate(e);
+        // dΔC/dτ = k dΔC/dα αv cos φ.
+        let f = -(r2 * dev) - r3 * k * slope * av * c;
+        (r1, r2, f, r3)
+    };
     for w in cuts.windows(2) {
         let (lo, hi) = (w[0], w[1]);
-        if hi.re() <= lo.re() {
+        if hi <= lo {
             continue;
         }
-        let half = (hi - lo) * 0.5;
-        let mid = (hi + lo) * 0.5;
+        let (half, mid) = (0.5 * (hi - lo), 0.5 * (hi + lo));
         for &(x, wt) in nodes() {
             let phi = mid + half * x;
-            let weight = half * (wt / TAU);
-            let (s, c) = (phi.sin(), phi.cos());
-            let alpha = a0 + av * s;
-            let (dev, slope) = curve.deviation_with_slope(alpha);
-            let e = if std::ptr::eq(curve, r_curve) {
-                dev
-            } else {
-                r_curve.deviation_with_slope(alpha).0
-            };
-            let RValues { r1, r2, r3 } = parabolas.evaluate(e);
-            // dΔC/dτ = k dΔC/dα αv cos φ.
-            let f = -(r2 * dev) - r3 * k * slope * av * c;
+            let weight = half * wt / TAU;
+            let (r1, r2, f, _) = at(phi);
             let (g1, g2, gf) = (r1 * weight, r2 * weight, f * weight);
             // e^{-imφ} by recurrence from e^{-iφ} = (c, -s).
-            let (mut em_re, mut em_im) = (constant::<T>(1.0), constant::<T>(0.0));
+            let (s, c) = phi.sin_cos();
+            let (mut em_re, mut em_im) = (1.0, 0.0);
             for m in 0..=2 * n_max {
                 rho1[m].re += g1 * em_re;
                 rho1[m].im += g1 * em_im;
@@ -198,6 +212,26 @@ fn hill<T: Scalar>(
                 em_im = em_im * c - em_re * s;
                 em_re = next_re;
             }
+        }
+    }
+    // r1 and r2 are continuous in φ; the forcing's rate term jumps where α crosses a break of
+    // `curve` (its slope dΔC/dα changes there). Moving the crossing phase φc moves the jump:
+    // d/dp ∫ g e^{-imφ} gains (g(φc⁻) - g(φc⁺)) e^{-imφc} dφc/dp / 2π. The dual
+    // `φc - Re φc` carries dφc/dp with no value.
+    for (target, phase) in &own_crossings {
+        let pc = phase.re();
+        let (_, _, _, r3) = at(pc);
+        let step = 1e-9;
+        let below = curve.deviation_with_slope(*target - step).1.re();
+        let above = curve.deviation_with_slope(*target + step).1.re();
+        let rising = pc.cos() > 0.0;
+        let (slope_before, slope_after) = if rising { (below, above) } else { (above, below) };
+        let jump = -(r3.re() * k.re() * av.re() * pc.cos()) * (slope_before - slope_after);
+        let moved = (*phase - pc) * (jump / TAU);
+        for (m, coefficient) in forcing.iter_mut().enumerate() {
+            let (sm, cm) = (m as f64 * pc).sin_cos();
+            coefficient.re += moved * cm;
+            coefficient.im -= moved * sm;
         }
     }
     let coefficient = |rho: &[Cx<T>], j: isize| {
@@ -311,7 +345,8 @@ mod tests {
             let forcing = -r.r2 * dev - r.r3 * k * slope * av * phi.cos();
             [y[1], (forcing - r.r2 * y[0] - r.r1 * k * y[1]) / (k * k)]
         };
-        let cuts: Vec<f64> = arc_cuts(&[curve], a0, av, HARMONICS);
+        let crossed: Vec<f64> = crossings(curve, a0, av).iter().map(|c| c.1).collect();
+        let cuts = arc_cuts(&crossed, HARMONICS);
         let mut y = [0.0, 0.0];
         let mut last = Vec::new();
         let cycles = (40.0 * k / 0.1).ceil().max(3.0) as usize + 3;
@@ -390,8 +425,8 @@ mod tests {
     #[test]
     fn varying_r_matches_direct_integration() {
         // Oracle: the periodic solution of eq 3.4 with r at the instantaneous deviation,
-        // integrated directly (above). Tolerance 1e-4 absolute (the deviations are O(1)):
-        // Hill's truncation at 12 harmonics is below 5e-5 (next test), the integration's own
+        // integrated directly (above). Tolerance 1e-3 absolute (the deviations are O(1)):
+        // Hill's truncation at 8 harmonics is below 1e-3 (last test), the integration's own
         // error below 1e-8 at 400 steps per arc.
         let curve = two_hinge_curve();
         let p = varying();
@@ -401,7 +436,7 @@ mod tests {
                 let hill = stall_response_varying_r(&curve, &curve, &p, a0, av, k).unwrap();
                 let direct = integrated(&curve, &p, a0, av, k);
                 for (x, y) in hill.to_array().iter().zip(direct) {
-                    assert!((x - y).abs() < 1e-4, "k {k}: Hill {x} vs integrated {y}");
+                    assert!((x - y).abs() < 1e-3, "k {k}: Hill {x} vs integrated {y}");
                 }
             }
         }
@@ -414,8 +449,77 @@ mod tests {
     }
 
     #[test]
+    fn dual_derivatives_match_central_differences() {
+        // Oracle: central differences of the f64 response (step 1e-6, tolerance 1e-6
+        // relative to the largest harmonic). The parameters: every break angle and slope, the
+        // six r's, the motion's mean and amplitude, and k; with the moment-like case of r
+        // taken from another curve as well.
+        use num_dual::DualSVec64;
+        type D = DualSVec64<14>;
+        let curve = two_hinge_curve();
+        let other = StaticCurve::single_break(6.28, 11.0f64.to_radians(), 9.0);
+        let p = varying();
+        let base = [
+            curve.stall_angle_rad,
+            curve.post_stall_slope_per_rad,
+            curve.further_hinges[0].angle_rad,
+            curve.further_hinges[0].slope_per_rad,
+            p.r10,
+            p.r12,
+            p.r20,
+            p.r22,
+            p.r30,
+            p.r32,
+            15f64.to_radians(),
+            10f64.to_radians(),
+            0.08,
+            other.stall_angle_rad,
+        ];
+        let eval = |x: &[D; 14], own: bool| -> HarmonicSet<D> {
+            let mut c = curve.to_scalar::<D>();
+            c.stall_angle_rad = x[0];
+            c.post_stall_slope_per_rad = x[1];
+            c.further_hinges[0].angle_rad = x[2];
+            c.further_hinges[0].slope_per_rad = x[3];
+            let mut o = other.to_scalar::<D>();
+            o.stall_angle_rad = x[13];
+            let q = RParabolas {
+                r3_form: R3Form::Absolute,
+                r10: x[4],
+                r12: x[5],
+                r20: x[6],
+                r22: x[7],
+                r30: x[8],
+                r32: x[9],
+            };
+            let r_curve = if own { c } else { o };
+            stall_response_varying_r(&c, &r_curve, &q, x[10], x[11], x[12]).unwrap()
+        };
+        for own in [true, false] {
+            let seeded: [D; 14] = std::array::from_fn(|i| D::from_re(base[i]).derivative(i));
+            let d = eval(&seeded, own).to_array();
+            let scale = d.iter().map(|v| v.re.abs()).fold(0.0, f64::max);
+            for i in 0..14 {
+                let at = |h: f64| {
+                    let x: [D; 14] = std::array::from_fn(|j| D::from(base[j] + if j == i { h } else { 0.0 }));
+                    eval(&x, own).to_array().map(|v| v.re)
+                };
+                let (hi, lo) = (at(1e-6), at(-1e-6));
+                for j in 0..5 {
+                    let fd = (hi[j] - lo[j]) / 2e-6;
+                    let ad = d[j].eps.0.as_ref().map_or(0.0, |e| e[i]);
+                    assert!(
+                        (fd - ad).abs() < 1e-6 * scale.max(1.0) + 1e-6 * fd.abs(),
+                        "own {own}, parameter {i}, harmonic {j}: dual {ad} vs difference {fd}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
     fn harmonics_are_converged() {
-        // The reported harmonics with 12 and with 32 harmonics in Hill's system agree to 5e-5
+        // The reported harmonics with 8 and with 32 harmonics in Hill's system agree to 1e-3
         // (the deviation's range here is about 1.5; the error falls like N⁻³).
         let curve = two_hinge_curve();
         let p = varying();
@@ -424,7 +528,7 @@ mod tests {
             let a = hill(&curve, &curve, &p, a0, av, k, HARMONICS).unwrap();
             let b = hill(&curve, &curve, &p, a0, av, k, 32).unwrap();
             for (x, y) in a.to_array().iter().zip(b.to_array()) {
-                assert!((x - y).abs() < 5e-5, "k {k}: {x} vs {y}");
+                assert!((x - y).abs() < 1e-3, "k {k}: {x} vs {y}");
             }
         }
     }

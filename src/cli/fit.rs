@@ -47,6 +47,11 @@ pub struct FitArgs {
     /// width (1 by default), or none.
     #[arg(long, default_value = "1", value_parser = parse_prior_width)]
     pub prior_width: PriorWidth,
+    /// Where the fitted model evaluates its r-coefficients over a cycle: frozen at the
+    /// cycle-mean deviation (the thesis's harmonic balance) or at the instantaneous deviation
+    /// (mean loads that depend on k; written into the fit file as schema 3).
+    #[arg(long, value_enum, default_value = "frozen")]
+    pub r_mode: super::io::RModeArg,
     /// Number of starts.
     #[arg(long, default_value_t = 8)]
     pub starts: usize,
@@ -136,6 +141,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         regularize,
         hinges,
         prior_width,
+        r_mode,
         starts,
         seed,
         name,
@@ -187,6 +193,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         hinges,
         prior: prior_width.0,
         polar_curve: static_curve.rule()?,
+        r_mode: r_mode.into(),
         ..Default::default()
     };
     settings.free = parse_free(&free)?;

@@ -102,10 +102,22 @@ impl StaticCurveArgs {
     }
 }
 
+/// Where the r-coefficients are evaluated (`--r-mode`).
 #[derive(Clone, Copy, ValueEnum)]
 pub enum RModeArg {
+    /// At the cycle-mean deviation (the thesis's harmonic balance).
     Frozen,
+    /// At the instantaneous deviation (Tran & Petot; Hill's method in the harmonics).
     Instantaneous,
+}
+
+impl From<RModeArg> for stallfit::aero::RMode {
+    fn from(a: RModeArg) -> Self {
+        match a {
+            RModeArg::Frozen => stallfit::aero::RMode::Frozen,
+            RModeArg::Instantaneous => stallfit::aero::RMode::Instantaneous,
+        }
+    }
 }
 
 #[derive(Clone, Copy, ValueEnum)]

@@ -39,6 +39,11 @@ pub struct PipelineArgs {
     /// Gaussian prior's relative width, or none (as `fit --prior-width`).
     #[arg(long, default_value = "1", value_parser = super::fit::parse_prior_width)]
     pub prior_width: super::fit::PriorWidth,
+    /// Where the fitted model evaluates its r-coefficients over a cycle: frozen at the
+    /// cycle-mean deviation (the thesis's harmonic balance) or at the instantaneous deviation
+    /// (mean loads that depend on k; written into the fit file as schema 3).
+    #[arg(long, value_enum, default_value = "frozen")]
+    pub r_mode: super::io::RModeArg,
     /// Run the flutter analyses even on a fit whose verdict is failed (every flutter result
     /// then says it comes from a failed fit).
     #[arg(long)]
@@ -60,6 +65,7 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         free,
         hinges,
         prior_width,
+        r_mode,
         accept_poor_fit,
         force,
     } = args;
@@ -73,6 +79,7 @@ pub fn run(args: PipelineArgs) -> Result<()> {
     settings.fit.free = super::fit::parse_free(&free)?;
     settings.fit.hinges = hinges;
     settings.fit.prior = prior_width.0;
+    settings.fit.r_mode = r_mode.into();
     settings.accept_failed_fit = accept_poor_fit;
     settings.fit.polar_curve = static_curve.rule()?;
     // With no manifest, the loops built into the binary (unpacked while the run lasts).

@@ -21,9 +21,10 @@ pub struct SimulateArgs {
     #[arg(long, allow_negative_numbers = true, default_value_t = 400.0)]
     pub cycles: f64,
     /// Where the r-coefficients are evaluated: at the cycle-mean deviation (the model
-    /// the harmonic balance solves) or at the instantaneous deviation.
-    #[arg(long, value_enum, default_value = "frozen")]
-    pub r_mode: RModeArg,
+    /// the harmonic balance solves) or at the instantaneous deviation (default: the fit
+    /// file's `r_mode`, frozen for the thesis's sets).
+    #[arg(long, value_enum)]
+    pub r_mode: Option<RModeArg>,
     /// Start at rest on the static equilibrium (disturbed), or on the harmonic-balance
     /// limit cycle at this speed.
     #[arg(long, value_enum, default_value = "rest")]
@@ -56,7 +57,6 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         output,
     } = args;
     use stallfit::flutter::simulate::{simulate_wing, SimulationSettings, Start};
-    use stallfit::flutter::time_domain::RMode;
     let (wing, fit) = model.load()?;
     let inputs = model.paths();
     for p in [&history, &figure, &output.out].into_iter().flatten() {
@@ -78,10 +78,7 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         ),
     };
     let settings = SimulationSettings {
-        r_mode: match r_mode {
-            RModeArg::Frozen => RMode::Frozen,
-            RModeArg::Instantaneous => RMode::Instantaneous,
-        },
+        r_mode: r_mode.map_or(fit.r_mode, Into::into),
         max_cycles: cycles,
         ..SimulationSettings::default()
     };

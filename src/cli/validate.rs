@@ -45,6 +45,11 @@ pub struct ValidateArgs {
     /// Gaussian prior's relative width, or none (as `fit --prior-width`).
     #[arg(long, default_value = "1", value_parser = super::fit::parse_prior_width)]
     pub prior_width: super::fit::PriorWidth,
+    /// Where the fitted models evaluates its r-coefficients over a cycle: frozen at the
+    /// cycle-mean deviation (the thesis's harmonic balance) or at the instantaneous deviation
+    /// (mean loads that depend on k; written into the fit file as schema 3).
+    #[arg(long, value_enum, default_value = "frozen")]
+    pub r_mode: super::io::RModeArg,
     /// Static stall angle the regimes are judged by, degrees (the prior's lift stall angle
     /// when omitted).
     #[arg(long)]
@@ -97,6 +102,7 @@ pub fn run(args: ValidateArgs) -> Result<()> {
         hinges: args.hinges,
         prior: args.prior_width.0,
         polar_curve: args.static_curve.rule()?,
+        r_mode: args.r_mode.into(),
         ..Default::default()
     };
     let v = validate(

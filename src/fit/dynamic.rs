@@ -13,7 +13,9 @@
 
 use super::cases::FitCase;
 use super::lm::LevenbergMarquardt;
-use crate::aero::{ForceModel, LinearCoefficients, R3Form, RParabolas, Scalar, StaticCurve};
+use crate::aero::{
+    ForceModel, LinearCoefficients, R3Form, RMode, RParabolas, Scalar, StaticCurve,
+};
 use crate::error::{invalid, Error, Result};
 use crate::signal::HarmonicSet;
 use argmin::core::{Executor, Jacobian, Operator, State};
@@ -147,8 +149,20 @@ impl<'a> DynamicFitProblem<'a> {
             T::from(c.alphav_rad),
             T::from(c.reduced_frequency),
         );
+        if self.settings.r_mode == RMode::Instantaneous {
+            if let Some(source) = &self.settings.r_from {
+                let motion = crate::aero::HarmonicMotion::pure_pitch(a0, av);
+                let (parabolas, curve) = (source.parabolas.to_scalar(), source.curve.to_scalar());
+                if let Some(x) = model.respond_varying_r(&motion, k, &parabolas, Some(&curve)) {
+                    return x.total;
+                }
+                return HarmonicSet::from_array([T::from(f64::NAN); 5]);
+            }
+        }
         match &self.settings.r_from {
-            None => model.pitch_response_own_r(r, a0, av, k).total,
+            None => model
+                .pitch_response_own_r(r, self.settings.r_mode, a0, av, k)
+                .total,
             Some(source) => {
                 let other = source.curve.deviation_harmonics(c.alpha0_rad, c.alphav_rad);
                 let rv = source.parabolas.evaluate(other.mean);
@@ -339,6 +353,24 @@ fn fit_dynamic_once(
             0.0,
             "a dynamic fit takes the cases of one coefficient",
         ));
+    }
+    // The varying-r model costs a few hundred times the frozen one per evaluation (Hill's
+    // method in dual numbers): its starts are the frozen model's, so the frozen fit runs the
+    // multi-start search and the varying-r fit continues from its optimum. The start count
+    // reported is the frozen search's.
+    if settings.r_mode == RMode::Instantaneous && settings.starts > 1 {
+        let frozen_settings = DynamicFitSettings {
+            r_mode: RMode::Frozen,
+            ..settings.clone()
+        };
+        let frozen = fit_dynamic_once(cases, linear, r3_form, prior, start, &frozen_settings)?;
+        let warm = DynamicFitSettings {
+            starts: 1,
+            ..settings.clone()
+        };
+        let mut fit = fit_dynamic_once(cases, linear, r3_form, prior, frozen.vector, &warm)?;
+        fit.starts = frozen.starts;
+        return Ok(fit);
     }
     let nfree = settings.free.len();
     // A Gaussian prior on every free parameter makes the problem well posed whatever the

@@ -547,7 +547,8 @@ pub fn refit(
     };
     // Version 2 only for a curve that needs it: a fit without further break points reads
     // the same in every build.
-    table.schema_version = if table.needs_version_2() { 2 } else { 1 };
+    table.r_mode = settings.r_mode;
+    table.schema_version = table.minimum_schema_version();
     table.validate()?;
     Ok(Refit {
         table,

@@ -93,6 +93,10 @@ pub struct DynamicFitSettings {
     /// coefficient's parabolas at that coefficient's mean deviation (the moment with the
     /// lift's r values, Appendix B), the r parameters then unused.
     pub r_from: Option<RSource>,
+    /// Where the r-coefficients are evaluated over a cycle: at the mean deviation (the
+    /// thesis's harmonic balance, the default) or at the instantaneous deviation (Hill's
+    /// method, [`crate::aero::stall_response_varying_r`]).
+    pub r_mode: crate::aero::RMode,
 }
 
 /// The r values of another coefficient (Appendix B: the moment takes the lift's): its
@@ -212,6 +216,7 @@ impl Default for DynamicFitSettings {
             polar_curve: PolarCurve::default(),
             prior: Some(GaussianPrior::default()),
             r_from: None,
+            r_mode: crate::aero::RMode::Frozen,
         }
     }
 }

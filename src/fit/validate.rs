@@ -248,7 +248,9 @@ fn predict(fit: &Refit, cases: &[FitCase], fold: usize, stall_rad: f64) -> Vec<C
             let (a0, av, k) = (c.alpha0_rad, c.alphav_rad, c.reduced_frequency);
             let predicted = match (c.coefficient, &normal) {
                 (Coefficient::Cn, Some((force, r))) => {
-                    force.pitch_response_own_r(r, a0, av, k).total
+                    force
+                        .pitch_response_own_r(r, fit.table.r_mode, a0, av, k)
+                        .total
                 }
                 (Coefficient::Cl, _) => model.pitch_response(a0, av, k).lift.total,
                 _ => model.pitch_response(a0, av, k).moment.total,

@@ -9,7 +9,7 @@
 //! `C_T = C_M + C_L / 4`). The linear air loads are the ONERA linear part (eqs 3.20-3.31)
 //! of the modal motions, weighted by `I1, I2` (lift) and `I2, I3` (transferred moment).
 
-use crate::aero::{AirfoilModel, HarmonicMotion, Scalar};
+use crate::aero::{AirfoilModel, HarmonicMotion, MomentR, RMode, Scalar};
 use crate::error::{Error, Result};
 use crate::numeric::newton::{chord_newton, NewtonFailure};
 use crate::numeric::small_lu::SmallLu;
@@ -511,8 +511,29 @@ fn stall_loads_of<T: Scalar>(
     };
     let alpha = motion.angle_of_attack(k);
     let ((ld, lr), (md, mr)) = aero.stall_inputs(alpha0, alpha.amplitude_rad());
-    let ls = crate::aero::stall_response_in_alpha_phase(&ld, &lr, k);
-    let ms = crate::aero::stall_response_in_alpha_phase(&md, &mr, k);
+    let (ls, ms) = match aero.r_mode {
+        RMode::Frozen => (
+            crate::aero::stall_response_in_alpha_phase(&ld, &lr, k),
+            crate::aero::stall_response_in_alpha_phase(&md, &mr, k),
+        ),
+        // The model the fit used: r at the instantaneous deviation, by Hill's method (the
+        // moment at the lift's deviation when it takes the lift's r values). A singular Hill
+        // matrix gives NaN loads, which the Newton iteration reports as not converged.
+        RMode::Instantaneous => {
+            let av = alpha.amplitude_rad();
+            let (lift_curve, moment_curve) =
+                (&aero.lift.static_curve, &aero.moment.static_curve);
+            let varying = |curve, r_curve, p| {
+                crate::aero::stall_response_varying_r(curve, r_curve, p, alpha0, av, k)
+                    .unwrap_or_else(|| HarmonicSet::from_array([T::from(f64::NAN); 5]))
+            };
+            let ms = match &aero.moment_r {
+                MomentR::SameAsLift => varying(moment_curve, lift_curve, &aero.lift_r),
+                MomentR::Own(p) => varying(moment_curve, moment_curve, p),
+            };
+            (varying(lift_curve, lift_curve, &aero.lift_r), ms)
+        }
+    };
     let (cx, sx) = alpha.phase();
     StallLoads {
         lift: crate::aero::to_motion_phase(&ls, cx, sx),

@@ -28,7 +28,7 @@ pub use branch::{
 pub use shooting::{periodic_orbit, Monodromy};
 
 use super::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
-use super::time_domain::{RMode, TimeDomainModel, STATES};
+use super::time_domain::{TimeDomainModel, STATES};
 use crate::error::{invalid, Error, Result};
 use crate::numeric::dopri::{DormandPrince, OdeSystem};
 use num_complex::Complex64;
@@ -264,7 +264,11 @@ pub fn cycle_stability(
     let model = TimeDomainModel::new(
         equations.clone(),
         point.speed_mps,
-        RMode::Frozen,
+        // The model the balance solved: the fit's r mode. With r at the instantaneous
+        // deviation the right-hand side jumps where the angle crosses a further break (its
+        // `ΔC dr3/dτ` term), and the variational equations carry no jump terms there: the
+        // multipliers are then those of the flow between the crossings.
+        equations.aero.r_mode,
         settings.mean_filter_periods,
     )?;
     let y_start = model.balance_state(point)?;

@@ -81,25 +81,7 @@ pub mod index {
 }
 use index::*;
 
-/// Where the r-coefficients of eq 3.4 are evaluated.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum RMode {
-    /// At the cycle-mean deviation `ΔC0` (followed by a slow filter): the model the harmonic
-    /// balance solves, for verification.
-    Frozen,
-    /// At the instantaneous deviation `ΔC(α(τ))`: the physical variant.
-    Instantaneous,
-}
-
-impl RMode {
-    /// `frozen` or `instantaneous`.
-    pub fn name(&self) -> &'static str {
-        match self {
-            RMode::Frozen => "frozen",
-            RMode::Instantaneous => "instantaneous",
-        }
-    }
-}
+pub use crate::aero::RMode;
 
 /// The weights of one spanwise-weighted linear load: `wb × bending + wt × torsion`.
 #[derive(Debug, Clone, Copy, PartialEq)]
