@@ -280,3 +280,165 @@ fn glasgow_light_stall_moment_loops_tilt_the_measured_way() {
     let bias = light.iter().sum::<f64>() / light.len() as f64;
     assert!(bias.abs() < 0.003, "mean in-phase C_M error {bias}");
 }
+
+/// The published Table 5 set as a fit file, with `r_mode` and the r-parabolas' curvatures
+/// `r12, r22, r32` replaced as given (None: as published).
+fn table5_with(schema: u32, r_mode: &str, curvatures: Option<[f64; 3]>) -> String {
+    let mut text = include_str!("../fits/chen1993-table5.toml")
+        .replace("schema_version = 1", &format!("schema_version = {schema}"))
+        .replace(
+            "name = \"chen1993-table5\"",
+            &format!("name = \"chen1993-table5\"\nr_mode = \"{r_mode}\""),
+        );
+    if let Some([a, b, c]) = curvatures {
+        text = text
+            .replace("r12 = 0.150", &format!("r12 = {a}"))
+            .replace("r22 = 0.005", &format!("r22 = {b}"))
+            .replace("r32 = 0.116", &format!("r32 = {c}"));
+    }
+    text
+}
+
+#[test]
+fn a_fit_file_with_r_at_the_instantaneous_deviation_means_that_model() {
+    let tmp = tempfile::tempdir().unwrap();
+    let model = |fit: &str, a0: &str, av: &str, k: &str| -> Vec<f64> {
+        let o = stallfit(
+            &[
+                "model",
+                "--fit",
+                fit,
+                "--alpha0-deg",
+                a0,
+                "--alphav-deg",
+                av,
+                "--k",
+                k,
+            ],
+            tmp.path(),
+        );
+        rows(&o)
+            .iter()
+            .flat_map(|r| ["c0", "s1", "c1", "s2", "c2"].map(|c| num(r, c)))
+            .collect()
+    };
+    // A schema-2 reader does not know the key: the file must say schema 3.
+    std::fs::write(
+        tmp.path().join("v2.toml"),
+        table5_with(2, "instantaneous", None),
+    )
+    .unwrap();
+    let o = stallfit(
+        &[
+            "model",
+            "--fit",
+            "v2.toml",
+            "--alpha0-deg",
+            "15",
+            "--alphav-deg",
+            "10",
+            "--k",
+            "0.1",
+        ],
+        tmp.path(),
+    );
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("schema version 3"), "{e}");
+    // With constant r (r12 = r22 = r32 = 0) the r values do not vary over a cycle, so the
+    // instantaneous model is the thesis's closed form (eqs 3.47-3.62), to 1e-9.
+    for (name, mode) in [("frozen.toml", "frozen"), ("inst.toml", "instantaneous")] {
+        let text = table5_with(3, mode, Some([0.0, 0.0, 0.0]));
+        std::fs::write(tmp.path().join(name), text).unwrap();
+    }
+    for (a0, av, k) in [
+        ("15", "10", "0.1"),
+        ("19.5", "10", "0.01"),
+        ("4", "8", "0.2"),
+    ] {
+        let f = model("frozen.toml", a0, av, k);
+        let i = model("inst.toml", a0, av, k);
+        for (x, y) in f.iter().zip(&i) {
+            assert!((x - y).abs() < 1e-9, "{a0} {av} {k}: {f:?} vs {i:?}");
+        }
+    }
+    // With the published curvatures the instantaneous model's mean lift depends on k (the
+    // stall part's mean is no longer -ΔC0), the frozen one's does not.
+    std::fs::write(
+        tmp.path().join("inst5.toml"),
+        table5_with(3, "instantaneous", None),
+    )
+    .unwrap();
+    let frozen: Vec<f64> = ["0.01", "0.15"]
+        .iter()
+        .map(|k| model("frozen.toml", "19.5", "10", k)[0])
+        .collect();
+    let inst: Vec<f64> = ["0.01", "0.15"]
+        .iter()
+        .map(|k| model("inst5.toml", "19.5", "10", k)[0])
+        .collect();
+    let published: Vec<f64> = ["0.01", "0.15"]
+        .iter()
+        .map(|k| {
+            let o = stallfit(
+                &[
+                    "model",
+                    "--alpha0-deg",
+                    "19.5",
+                    "--alphav-deg",
+                    "10",
+                    "--k",
+                    k,
+                ],
+                tmp.path(),
+            );
+            num(&rows(&o)[0], "c0")
+        })
+        .collect();
+    assert!((frozen[0] - frozen[1]).abs() < 1e-12, "{frozen:?}");
+    assert!((published[0] - published[1]).abs() < 1e-12, "{published:?}");
+    assert!((inst[0] - inst[1]).abs() > 0.01, "{inst:?}");
+}
+
+#[test]
+#[ignore = "about 4 minutes: 5-fold refits of the varying-r model on the 72 Glasgow runs"]
+fn glasgow_five_fold_with_r_at_the_instantaneous_deviation_meets_the_issue_targets() {
+    // Issue 19's targets: pooled 5-fold C_L (c0, s1, c1) prediction error at or below 0.060 and
+    // C_M at or below 0.020 on the 72 good runs. With r at the cycle-mean deviation the mean
+    // lift cannot depend on k and C_L stays near 0.078 (measured); with r at the
+    // instantaneous deviation it is 0.058 (C_M 0.017).
+    let Some(db) = glasgow() else { return };
+    let tmp = tempfile::tempdir().unwrap();
+    let o = stallfit(
+        &["manifest", db.to_str().unwrap(), "--out", "cases.csv"],
+        tmp.path(),
+    );
+    assert!(o.status.success());
+    let pooled = |mode: &str| {
+        let o = stallfit(
+            &[
+                "validate",
+                "cases.csv",
+                "--folds",
+                "5",
+                "--pooled",
+                "--r-mode",
+                mode,
+            ],
+            tmp.path(),
+        );
+        rows(&o)
+    };
+    let all = |rows: &[std::collections::HashMap<String, String>], c: &str| {
+        let r = rows
+            .iter()
+            .find(|r| r["coefficient"] == c && r["regime"] == "all")
+            .unwrap();
+        num(r, "prediction_harmonic_rms")
+    };
+    let inst = pooled("instantaneous");
+    let frozen = pooled("frozen");
+    assert!(all(&inst, "cl") <= 0.060, "C_L {}", all(&inst, "cl"));
+    assert!(all(&inst, "cm") <= 0.020, "C_M {}", all(&inst, "cm"));
+    assert!(all(&inst, "cl") < all(&frozen, "cl"));
+}

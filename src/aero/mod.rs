@@ -10,8 +10,8 @@ mod onera;
 mod scalar;
 mod static_curve;
 mod synth;
-mod varying_r;
 pub mod theodorsen;
+mod varying_r;
 
 pub use coefficients::{LinearCoefficients, R3Form, RParabolas, RValues};
 pub use fit_table::{
@@ -29,5 +29,5 @@ pub use onera::{
 };
 pub use scalar::{constant, Scalar};
 pub use static_curve::{Hinge, StallDeviation, StaticCurve, MAX_HINGES, NO_FURTHER_HINGES};
-pub use varying_r::{stall_response_varying_r, RMode, HARMONICS as VARYING_R_HARMONICS};
 pub use synth::{synthesize, synthesize_into, SynthLayout, SynthSample, SynthSettings};
+pub use varying_r::{stall_response_varying_r, RMode, HARMONICS as VARYING_R_HARMONICS};

@@ -170,8 +170,20 @@ impl<T: Scalar> ForceModel<T> {
     }
 
     /// Response to pure pitch `α = α0 + αv sin kτ` with the force's own r-parabolas evaluated
-    /// at its own deviation as `r_mode` says: the model one coefficient is fitted with.
+    /// at its own mean deviation: the thesis's model of one coefficient.
     pub fn pitch_response_own_r(
+        &self,
+        parabolas: &RParabolas<T>,
+        alpha0_rad: T,
+        alphav_rad: T,
+        k: T,
+    ) -> ForceResponse<T> {
+        self.pitch_response_in_mode(parabolas, RMode::Frozen, alpha0_rad, alphav_rad, k)
+    }
+
+    /// Response to pure pitch `α = α0 + αv sin kτ` with the force's own r-parabolas evaluated
+    /// at its own deviation as `r_mode` says: the model one coefficient is fitted with.
+    pub fn pitch_response_in_mode(
         &self,
         parabolas: &RParabolas<T>,
         r_mode: RMode,
@@ -210,14 +222,8 @@ impl<T: Scalar> ForceModel<T> {
         let (cos_xi, sin_xi) = alpha.phase();
         let (a0, av) = (alpha.mean_rad, alpha.amplitude_rad());
         let own = &self.static_curve;
-        let stall_phi = super::stall_response_varying_r(
-            own,
-            r_curve.unwrap_or(own),
-            parabolas,
-            a0,
-            av,
-            k,
-        )?;
+        let stall_phi =
+            super::stall_response_varying_r(own, r_curve.unwrap_or(own), parabolas, a0, av, k)?;
         let deviation = own.deviation_harmonics(a0, av);
         let mean_for_r = match r_curve {
             Some(c) => c.deviation_harmonics(a0, av).mean,

@@ -143,7 +143,9 @@ pub fn stall_response_varying_r<T: Scalar>(
     alphav_rad: T,
     k: T,
 ) -> Option<HarmonicSet<T>> {
-    hill(curve, r_curve, parabolas, alpha0_rad, alphav_rad, k, HARMONICS)
+    hill(
+        curve, r_curve, parabolas, alpha0_rad, alphav_rad, k, HARMONICS,
+    )
 }
 
 /// Hill's method with `harmonics` harmonics, at least 2 (see [`stall_response_varying_r`]).
@@ -225,7 +227,11 @@ fn hill<T: Scalar>(
         let below = curve.deviation_with_slope(*target - step).1.re();
         let above = curve.deviation_with_slope(*target + step).1.re();
         let rising = pc.cos() > 0.0;
-        let (slope_before, slope_after) = if rising { (below, above) } else { (above, below) };
+        let (slope_before, slope_after) = if rising {
+            (below, above)
+        } else {
+            (above, below)
+        };
         let jump = -(r3.re() * k.re() * av.re() * pc.cos()) * (slope_before - slope_after);
         let moved = (*phase - pc) * (jump / TAU);
         for (m, coefficient) in forcing.iter_mut().enumerate() {
@@ -246,8 +252,14 @@ fn hill<T: Scalar>(
     let size = 2 * n_max + 1;
     let mut a = vec![constant::<T>(0.0); size * size];
     let mut b = vec![constant::<T>(0.0); size];
-    let row_of = |m: usize, imaginary: bool| if m == 0 { 0 } else { 2 * m - 1 + imaginary as usize };
-    for m in 0..=n_max {
+    let row_of = |m: usize, imaginary: bool| {
+        if m == 0 {
+            0
+        } else {
+            2 * m - 1 + imaginary as usize
+        }
+    };
+    for (m, &f_m) in forcing.iter().enumerate() {
         let mi = m as isize;
         // Column of û_0: ρ2_m x0.
         let a00 = coefficient(&rho2, mi);
@@ -256,8 +268,14 @@ fn hill<T: Scalar>(
             // a = ρ2_{m-n} + i n k ρ1_{m-n}, b = ρ2_{m+n} - i n k ρ1_{m+n}; this is
             // (a + b) x_n + i (a - b) y_n.
             let nk = k * n as f64;
-            let (p2, p1) = (coefficient(&rho2, mi - n as isize), coefficient(&rho1, mi - n as isize));
-            let (q2, q1) = (coefficient(&rho2, mi + n as isize), coefficient(&rho1, mi + n as isize));
+            let (p2, p1) = (
+                coefficient(&rho2, mi - n as isize),
+                coefficient(&rho1, mi - n as isize),
+            );
+            let (q2, q1) = (
+                coefficient(&rho2, mi + n as isize),
+                coefficient(&rho1, mi + n as isize),
+            );
             let aa = Cx {
                 re: p2.re - nk * p1.im,
                 im: p2.im + nk * p1.re,
@@ -290,7 +308,7 @@ fn hill<T: Scalar>(
                 let diagonal = row_of(m, imaginary);
                 a[row * size + diagonal] -= k * k * (m * m) as f64;
             }
-            b[row] = pick(forcing[m]);
+            b[row] = pick(f_m);
         }
     }
     solve_in_place(&mut a, &mut b)?;
@@ -364,8 +382,14 @@ mod tests {
                         last.push((t, y[0]));
                     }
                     let k1 = rhs(t, y);
-                    let k2 = rhs(t + h / 2.0, [y[0] + h / 2.0 * k1[0], y[1] + h / 2.0 * k1[1]]);
-                    let k3 = rhs(t + h / 2.0, [y[0] + h / 2.0 * k2[0], y[1] + h / 2.0 * k2[1]]);
+                    let k2 = rhs(
+                        t + h / 2.0,
+                        [y[0] + h / 2.0 * k1[0], y[1] + h / 2.0 * k1[1]],
+                    );
+                    let k3 = rhs(
+                        t + h / 2.0,
+                        [y[0] + h / 2.0 * k2[0], y[1] + h / 2.0 * k2[1]],
+                    );
                     let k4 = rhs(t + h, [y[0] + h * k3[0], y[1] + h * k3[1]]);
                     for j in 0..2 {
                         y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
@@ -383,8 +407,18 @@ mod tests {
             while i + 2 <= end {
                 let (t0, t1, t2) = (last[i].0, last[i + 1].0, last[i + 2].0);
                 let h = (t2 - t0) / 6.0;
-                for (t, c, w) in [(t0, last[i].1, 1.0), (t1, last[i + 1].1, 4.0), (t2, last[i + 2].1, 1.0)] {
-                    let g = [1.0 / TAU, t.sin() / PI, t.cos() / PI, (2.0 * t).sin() / PI, (2.0 * t).cos() / PI];
+                for (t, c, w) in [
+                    (t0, last[i].1, 1.0),
+                    (t1, last[i + 1].1, 4.0),
+                    (t2, last[i + 2].1, 1.0),
+                ] {
+                    let g = [
+                        1.0 / TAU,
+                        t.sin() / PI,
+                        t.cos() / PI,
+                        (2.0 * t).sin() / PI,
+                        (2.0 * t).cos() / PI,
+                    ];
                     for j in 0..5 {
                         out[j] += h * w * c * g[j];
                     }
@@ -408,7 +442,13 @@ mod tests {
             ..varying()
         };
         let mut worst: f64 = 0.0;
-        for (a0, av) in [(15.0, 10.0), (10.0, 4.0), (20.0, 8.0), (3.0, 8.0), (-14.0, 6.0)] {
+        for (a0, av) in [
+            (15.0, 10.0),
+            (10.0, 4.0),
+            (20.0, 8.0),
+            (3.0, 8.0),
+            (-14.0, 6.0),
+        ] {
             let (a0, av) = (f64::to_radians(a0), f64::to_radians(av));
             for k in [0.01, 0.1, 0.25] {
                 let d = curve.deviation_harmonics(a0, av);
@@ -501,7 +541,8 @@ mod tests {
             let scale = d.iter().map(|v| v.re.abs()).fold(0.0, f64::max);
             for i in 0..14 {
                 let at = |h: f64| {
-                    let x: [D; 14] = std::array::from_fn(|j| D::from(base[j] + if j == i { h } else { 0.0 }));
+                    let x: [D; 14] =
+                        std::array::from_fn(|j| D::from(base[j] + if j == i { h } else { 0.0 }));
                     eval(&x, own).to_array().map(|v| v.re)
                 };
                 let (hi, lo) = (at(1e-6), at(-1e-6));

@@ -13,9 +13,7 @@
 
 use super::cases::FitCase;
 use super::lm::LevenbergMarquardt;
-use crate::aero::{
-    ForceModel, LinearCoefficients, R3Form, RMode, RParabolas, Scalar, StaticCurve,
-};
+use crate::aero::{ForceModel, LinearCoefficients, R3Form, RMode, RParabolas, Scalar, StaticCurve};
 use crate::error::{invalid, Error, Result};
 use crate::signal::HarmonicSet;
 use argmin::core::{Executor, Jacobian, Operator, State};
@@ -160,9 +158,11 @@ impl<'a> DynamicFitProblem<'a> {
             }
         }
         match &self.settings.r_from {
-            None => model
-                .pitch_response_own_r(r, self.settings.r_mode, a0, av, k)
-                .total,
+            None => {
+                model
+                    .pitch_response_in_mode(r, self.settings.r_mode, a0, av, k)
+                    .total
+            }
             Some(source) => {
                 let other = source.curve.deviation_harmonics(c.alpha0_rad, c.alphav_rad);
                 let rv = source.parabolas.evaluate(other.mean);

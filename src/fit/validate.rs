@@ -249,7 +249,7 @@ fn predict(fit: &Refit, cases: &[FitCase], fold: usize, stall_rad: f64) -> Vec<C
             let predicted = match (c.coefficient, &normal) {
                 (Coefficient::Cn, Some((force, r))) => {
                     force
-                        .pitch_response_own_r(r, fit.table.r_mode, a0, av, k)
+                        .pitch_response_in_mode(r, fit.table.r_mode, a0, av, k)
                         .total
                 }
                 (Coefficient::Cl, _) => model.pitch_response(a0, av, k).lift.total,

@@ -521,8 +521,7 @@ fn stall_loads_of<T: Scalar>(
         // matrix gives NaN loads, which the Newton iteration reports as not converged.
         RMode::Instantaneous => {
             let av = alpha.amplitude_rad();
-            let (lift_curve, moment_curve) =
-                (&aero.lift.static_curve, &aero.moment.static_curve);
+            let (lift_curve, moment_curve) = (&aero.lift.static_curve, &aero.moment.static_curve);
             let varying = |curve, r_curve, p| {
                 crate::aero::stall_response_varying_r(curve, r_curve, p, alpha0, av, k)
                     .unwrap_or_else(|| HarmonicSet::from_array([T::from(f64::NAN); 5]))
