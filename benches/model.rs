@@ -24,5 +24,26 @@ fn table7_six_cases(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, table7_six_cases);
+/// The same six cases with r at the instantaneous deviation (Hill's method, 8 harmonics):
+/// the cost of `--r-mode instantaneous` per evaluation, beside the closed form above.
+fn table7_six_cases_varying_r(c: &mut Criterion) {
+    let mut model = FitTable::chen1993_table5().model();
+    model.r_mode = stallfit::aero::RMode::Instantaneous;
+    let cases: Vec<(f64, f64, f64)> = table6()
+        .iter()
+        .map(|c| (c.alpha0_deg.to_radians(), c.alphav_deg.to_radians(), c.k))
+        .collect();
+    c.bench_function("table7_six_cases_lift_and_moment_varying_r", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for &(a0, av, k) in black_box(&cases) {
+                let r = model.pitch_response(a0, av, k);
+                acc += r.lift.total.c0 + r.moment.total.s1;
+            }
+            acc
+        })
+    });
+}
+
+criterion_group!(benches, table7_six_cases, table7_six_cases_varying_r);
 criterion_main!(benches);
