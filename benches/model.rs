@@ -1,49 +1,39 @@
 //! The six-case Table 7 evaluation of the 2-D ONERA model (issue 2: target under 10 µs for all
-//! six cases, lift and moment, on the project's 2-core machine).
+//! six cases, lift and moment, on the project's 2-core machine), in the thesis's closed form
+//! and with r at the instantaneous deviation (Hill's method: the cost of
+//! `--r-mode instantaneous` per evaluation).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use stallfit::aero::FitTable;
+use stallfit::aero::{AirfoilModel, FitTable, RMode};
 use stallfit::reference::table6;
 use std::hint::black_box;
 
+fn six_cases(c: &mut Criterion, name: &str, model: AirfoilModel) {
+    let cases: Vec<(f64, f64, f64)> = table6()
+        .iter()
+        .map(|c| (c.alpha0_deg.to_radians(), c.alphav_deg.to_radians(), c.k))
+        .collect();
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for &(a0, av, k) in black_box(&cases) {
+                let r = model.pitch_response(a0, av, k);
+                acc += r.lift.total.c0 + r.moment.total.s1;
+            }
+            acc
+        })
+    });
+}
+
 fn table7_six_cases(c: &mut Criterion) {
     let model = FitTable::chen1993_table5().model();
-    let cases: Vec<(f64, f64, f64)> = table6()
-        .iter()
-        .map(|c| (c.alpha0_deg.to_radians(), c.alphav_deg.to_radians(), c.k))
-        .collect();
-    c.bench_function("table7_six_cases_lift_and_moment", |b| {
-        b.iter(|| {
-            let mut acc = 0.0;
-            for &(a0, av, k) in black_box(&cases) {
-                let r = model.pitch_response(a0, av, k);
-                acc += r.lift.total.c0 + r.moment.total.s1;
-            }
-            acc
-        })
-    });
+    six_cases(c, "table7_six_cases_lift_and_moment", model);
+    let varying = AirfoilModel {
+        r_mode: RMode::Instantaneous,
+        ..model
+    };
+    six_cases(c, "table7_six_cases_lift_and_moment_varying_r", varying);
 }
 
-/// The same six cases with r at the instantaneous deviation (Hill's method, 8 harmonics):
-/// the cost of `--r-mode instantaneous` per evaluation, beside the closed form above.
-fn table7_six_cases_varying_r(c: &mut Criterion) {
-    let mut model = FitTable::chen1993_table5().model();
-    model.r_mode = stallfit::aero::RMode::Instantaneous;
-    let cases: Vec<(f64, f64, f64)> = table6()
-        .iter()
-        .map(|c| (c.alpha0_deg.to_radians(), c.alphav_deg.to_radians(), c.k))
-        .collect();
-    c.bench_function("table7_six_cases_lift_and_moment_varying_r", |b| {
-        b.iter(|| {
-            let mut acc = 0.0;
-            for &(a0, av, k) in black_box(&cases) {
-                let r = model.pitch_response(a0, av, k);
-                acc += r.lift.total.c0 + r.moment.total.s1;
-            }
-            acc
-        })
-    });
-}
-
-criterion_group!(benches, table7_six_cases, table7_six_cases_varying_r);
+criterion_group!(benches, table7_six_cases);
 criterion_main!(benches);
