@@ -4,16 +4,18 @@
 //! at the cycle-mean deviation `ΔC0`: over one cycle the stall equation is then linear with
 //! constant coefficients, and the mean of its response is `-ΔC0` at every reduced frequency.
 //! The ONERA model as Tran and Petot wrote it evaluates them at the instantaneous deviation
-//! `ΔC(α(τ))` ([`RMode::Instantaneous`]): the stall part lags less where the flow is attached
-//! than where it is separated, and its mean depends on `k` (measured loops' mean lift does:
+//! `ΔC(α(τ))` ([`RMode::Instantaneous`]): the stall part lags by different amounts where the
+//! flow is attached and where it is separated, and its mean depends on `k` (measured loops'
+//! mean lift does:
 //! on the Glasgow NACA 0012 runs at 19.5 ± 10 deg it is 0.94 at `k = 0.01` and 1.31 at
 //! `k = 0.15`).
 //!
 //! For a prescribed motion `α = α0 + αv sin φ`, `φ = kτ`, the equation
 //! `C̈ + r1(φ) Ċ + r2(φ) C = -r2(φ) ΔC(φ) - r3(φ) ΔĊ(φ)` is linear with periodic
-//! coefficients, and its periodic response is found exactly in the span of the first
-//! [`HARMONICS`] harmonics (Hill's method, e.g. Nayfeh & Mook, *Nonlinear Oscillations*,
-//! 1979, §5.3): with complex Fourier coefficients `û_n` of `C` and `ρ1_m, ρ2_m` of
+//! coefficients. Its periodic response is approximated in the span of the first
+//! [`HARMONICS`] harmonics by Galerkin projection (Hill's method, e.g. Nayfeh & Mook,
+//! *Nonlinear Oscillations*, 1979, §5.3): with complex Fourier coefficients `û_n` of `C` and
+//! `ρ1_m, ρ2_m` of
 //! `r1, r2`, for every `m` in `-N..=N`,
 //!
 //! `-m² k² û_m + Σ_n (ρ2_{m-n} + i n k ρ1_{m-n}) û_n = f̂_m`,
