@@ -84,6 +84,19 @@ fn glasgow() -> Option<PathBuf> {
     }
 }
 
+/// A temporary folder holding `cases.csv`, the manifest of the shared Glasgow runs (None,
+/// visibly, when they are absent).
+fn glasgow_manifest() -> Option<tempfile::TempDir> {
+    let db = glasgow()?;
+    let tmp = tempfile::tempdir().unwrap();
+    let o = stallfit(
+        &["manifest", db.to_str().unwrap(), "--out", "cases.csv"],
+        tmp.path(),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    Some(tmp)
+}
+
 #[test]
 fn a_glasgow_folder_becomes_a_manifest_the_pipeline_and_validate_run_on() {
     let Some(db) = glasgow() else { return };
@@ -262,13 +275,9 @@ fn validate_draws_the_best_and_worst_predicted_loops_and_the_errors() {
 /// so the predicted loops tilt the measured way.
 #[test]
 fn glasgow_light_stall_moment_loops_tilt_the_measured_way() {
-    let Some(db) = glasgow() else { return };
-    let tmp = tempfile::tempdir().unwrap();
-    let o = stallfit(
-        &["manifest", db.to_str().unwrap(), "--out", "cases.csv"],
-        tmp.path(),
-    );
-    assert!(o.status.success());
+    let Some(tmp) = glasgow_manifest() else {
+        return;
+    };
     let o = stallfit(&["validate", "cases.csv", "--folds", "5"], tmp.path());
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let light: Vec<f64> = rows(&o)
@@ -407,13 +416,9 @@ fn glasgow_five_fold_with_r_at_the_instantaneous_deviation_meets_the_issue_targe
     // C_M at or below 0.020 on the 72 good runs. With r at the cycle-mean deviation the mean
     // lift cannot depend on k and C_L stays near 0.078 (measured); with r at the
     // instantaneous deviation it is 0.058 (C_M 0.017).
-    let Some(db) = glasgow() else { return };
-    let tmp = tempfile::tempdir().unwrap();
-    let o = stallfit(
-        &["manifest", db.to_str().unwrap(), "--out", "cases.csv"],
-        tmp.path(),
-    );
-    assert!(o.status.success());
+    let Some(tmp) = glasgow_manifest() else {
+        return;
+    };
     let pooled = |mode: &str| {
         let o = stallfit(
             &[

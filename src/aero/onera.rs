@@ -88,13 +88,7 @@ impl<T: Scalar> ForceResponse<T> {
     /// A response of NaN loads (a model that has no periodic response).
     fn not_a_number() -> Self {
         let nan = constant::<T>(f64::NAN);
-        let set = HarmonicSet {
-            c0: nan,
-            s1: nan,
-            c1: nan,
-            s2: nan,
-            c2: nan,
-        };
+        let set = HarmonicSet::from_array([nan; 5]);
         ForceResponse {
             total: set,
             linear: set,
@@ -318,6 +312,15 @@ impl<T: Scalar> AirfoilModel<T> {
         ((lift_dev, lift_r), (moment_dev, moment_r))
     }
 
+    /// The moment's r-parabolas and the static curve whose deviation they are evaluated at:
+    /// the lift's (Appendix B) or the moment's own.
+    pub fn moment_r_source(&self) -> (&RParabolas<T>, &StaticCurve<T>) {
+        match &self.moment_r {
+            MomentR::SameAsLift => (&self.lift_r, &self.lift.static_curve),
+            MomentR::Own(p) => (p, &self.moment.static_curve),
+        }
+    }
+
     /// Harmonic response of lift and moment to `motion` at reduced frequency `k > 0`.
     ///
     /// With [`RMode::Instantaneous`] the stall parts come from Hill's method; a singular Hill
@@ -326,10 +329,7 @@ impl<T: Scalar> AirfoilModel<T> {
     pub fn response(&self, motion: &HarmonicMotion<T>, k: T) -> AirfoilResponse<T> {
         let alpha = motion.angle_of_attack(k);
         if self.r_mode == RMode::Instantaneous {
-            let (moment_r, moment_r_curve) = match &self.moment_r {
-                MomentR::SameAsLift => (&self.lift_r, Some(&self.lift.static_curve)),
-                MomentR::Own(p) => (p, None),
-            };
+            let (moment_r, moment_r_curve) = self.moment_r_source();
             return AirfoilResponse {
                 alpha,
                 lift: self
@@ -338,7 +338,7 @@ impl<T: Scalar> AirfoilModel<T> {
                     .unwrap_or_else(ForceResponse::not_a_number),
                 moment: self
                     .moment
-                    .respond_varying_r(motion, k, moment_r, moment_r_curve)
+                    .respond_varying_r(motion, k, moment_r, Some(moment_r_curve))
                     .unwrap_or_else(ForceResponse::not_a_number),
             };
         }

@@ -297,18 +297,18 @@ fn hill<T: Scalar>(
             (x_col, y_col)
         };
         let parts: &[bool] = if m == 0 { &[false] } else { &[false, true] };
+        let columns: Vec<(Cx<T>, Cx<T>)> = (1..=n_max).map(cells).collect();
         for &imaginary in parts {
             let row = row_of(m, imaginary);
             let pick = |z: Cx<T>| if imaginary { z.im } else { z.re };
             a[row * size] = pick(a00);
-            for n in 1..=n_max {
-                let (x_col, y_col) = cells(n);
+            for (n, &(x_col, y_col)) in (1..).zip(&columns) {
                 a[row * size + 2 * n - 1] = pick(x_col);
                 a[row * size + 2 * n] = pick(y_col);
             }
             if m > 0 {
-                let diagonal = row_of(m, imaginary);
-                a[row * size + diagonal] -= k * k * (m * m) as f64;
+                // û_m's own column: the row of its real (imaginary) part holds x_m (y_m).
+                a[row * size + row] -= k * k * (m * m) as f64;
             }
             b[row] = pick(f_m);
         }

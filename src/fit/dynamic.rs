@@ -147,15 +147,18 @@ impl<'a> DynamicFitProblem<'a> {
             T::from(c.alphav_rad),
             T::from(c.reduced_frequency),
         );
-        if self.settings.r_mode == RMode::Instantaneous {
-            if let Some(source) = &self.settings.r_from {
-                let motion = crate::aero::HarmonicMotion::pure_pitch(a0, av);
-                let (parabolas, curve) = (source.parabolas.to_scalar(), source.curve.to_scalar());
-                if let Some(x) = model.respond_varying_r(&motion, k, &parabolas, Some(&curve)) {
-                    return x.total;
-                }
-                return HarmonicSet::from_array([T::from(f64::NAN); 5]);
-            }
+        // r at the instantaneous deviation: the force's own parabolas, or another
+        // coefficient's at that coefficient's deviation.
+        if let (RMode::Instantaneous, Some(source)) = (self.settings.r_mode, &self.settings.r_from)
+        {
+            let motion = crate::aero::HarmonicMotion::pure_pitch(a0, av);
+            let (parabolas, curve) = (source.parabolas.to_scalar(), source.curve.to_scalar());
+            return model
+                .respond_varying_r(&motion, k, &parabolas, Some(&curve))
+                .map_or_else(
+                    || HarmonicSet::from_array([T::from(f64::NAN); 5]),
+                    |x| x.total,
+                );
         }
         match &self.settings.r_from {
             None => {

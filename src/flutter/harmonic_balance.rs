@@ -9,7 +9,7 @@
 //! `C_T = C_M + C_L / 4`). The linear air loads are the ONERA linear part (eqs 3.20-3.31)
 //! of the modal motions, weighted by `I1, I2` (lift) and `I2, I3` (transferred moment).
 
-use crate::aero::{AirfoilModel, HarmonicMotion, MomentR, RMode, Scalar};
+use crate::aero::{AirfoilModel, HarmonicMotion, RMode, Scalar};
 use crate::error::{Error, Result};
 use crate::numeric::newton::{chord_newton, NewtonFailure};
 use crate::numeric::small_lu::SmallLu;
@@ -526,11 +526,11 @@ fn stall_loads_of<T: Scalar>(
                 crate::aero::stall_response_varying_r(curve, r_curve, p, alpha0, av, k)
                     .unwrap_or_else(|| HarmonicSet::from_array([T::from(f64::NAN); 5]))
             };
-            let ms = match &aero.moment_r {
-                MomentR::SameAsLift => varying(moment_curve, lift_curve, &aero.lift_r),
-                MomentR::Own(p) => varying(moment_curve, moment_curve, p),
-            };
-            (varying(lift_curve, lift_curve, &aero.lift_r), ms)
+            let (moment_r, moment_r_curve) = aero.moment_r_source();
+            (
+                varying(lift_curve, lift_curve, &aero.lift_r),
+                varying(moment_curve, moment_r_curve, moment_r),
+            )
         }
     };
     let (cx, sx) = alpha.phase();
