@@ -121,9 +121,21 @@ impl FlutterModel {
     /// [`FlutterModel::residual`] with the root angle `θR` (radians) given in place of the
     /// model's own: the form continuation in root angle differentiates.
     pub fn residual_at_root_angle<T: Scalar>(&self, x: &[T; 6], q2s: T, theta_r: T) -> [T; 6] {
+        self.residual_in_any_phase(x, q2s, T::from(0.0), theta_r)
+    }
+
+    /// Eqs 3.144-3.149 with the torsion's cosine part `q̃2c` given as well (the phase
+    /// reference is then free): the form a bending-referenced cycle (`q̃1c = 0`) needs. The
+    /// oscillating residuals turn with the phase like the motion does.
+    pub fn residual_in_any_phase<T: Scalar>(
+        &self,
+        x: &[T; 6],
+        q2s: T,
+        q2c: T,
+        theta_r: T,
+    ) -> [T; 6] {
         let c = |v: f64| T::from(v);
         let [q1o, q2o, q1s, q1c, ka, k] = *x;
-        let q2c = c(0.0);
         let [i1, i2, i3, i4, i5] = self.integrals.map(c);
         let (ph, pa) = (c(self.modes_at_stall.0), c(self.modes_at_stall.1));
         let aero = self.aero.to_scalar::<T>();

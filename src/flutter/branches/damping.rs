@@ -2,10 +2,12 @@
 //! static path: the U-g method applied to the harmonic-balance equations (a describing
 //! function of the stall). Its first change of sign brackets the onset of the torsion family.
 
+use crate::aero::Scalar;
 use crate::error::{Error, Result};
 use crate::flutter::harmonic_balance::FlutterModel;
 use crate::numeric::newton::chord_newton;
 use crate::numeric::small_lu::SmallLu;
+use num_dual::Dual64;
 use std::f64::consts::PI;
 
 /// A neutral cycle held by an added structural damping at a given speed.
@@ -33,6 +35,14 @@ impl DampedCycle {
     }
 }
 
+/// The generalised stiffnesses of the bending and torsion equations at `kα` (as in the
+/// residual): the hysteretic damping `g` multiplies them.
+fn generalised_stiffnesses(model: &FlutterModel, ka: f64) -> (f64, f64) {
+    let kb = model.mu * PI * model.integrals[0] * model.omega_ratio.powi(2) * ka * ka;
+    let kt = model.mu * PI * 0.25 * model.r_alpha.powi(2) * model.integrals[2] * ka * ka;
+    (kb, kt)
+}
+
 /// Solves eqs 3.144-3.149 at speed `speed_mps` and torsion amplitude `q2s` with a hysteretic
 /// structural damping `g` on both modes (stiffness `K (1 + i g)`) as the unknown in place of
 /// `kα`, by chord Newton from `start` (`y` of [`DampedCycle`]); `warm` carries the factored
@@ -47,9 +57,7 @@ pub fn damped_cycle(
     warm: &mut Option<SmallLu<6>>,
 ) -> Result<DampedCycle> {
     let ka = model.omega_alpha * model.semichord / speed_mps;
-    // Generalised stiffnesses of the bending and torsion equations (as in the residual).
-    let kb = model.mu * PI * model.integrals[0] * model.omega_ratio.powi(2) * ka * ka;
-    let kt = model.mu * PI * 0.25 * model.r_alpha.powi(2) * model.integrals[2] * ka * ka;
+    let (kb, kt) = generalised_stiffnesses(model, ka);
     let unknowns = |y: &[f64; 6]| [y[0], y[1], y[2], y[3], ka, y[5]];
     // i g K q: the sine part of q moves into the cosine equation and the cosine part, with its
     // sign changed, into the sine equation.
@@ -99,17 +107,75 @@ pub fn damped_cycle(
     }
 }
 
+/// A march of the required damping along the static path, speed by speed.
+#[derive(Debug)]
+pub struct DampingMarch<C> {
+    /// The cycles computed, in increasing speed, up to and including the first speed at which
+    /// the required damping changes sign: the last two bracket the sign change when there is
+    /// one.
+    pub cycles: Vec<C>,
+    /// Why the march stopped short of both a sign change and the last speed (Newton did not
+    /// converge there: the branch folds, or its frequency collapses), if it did.
+    pub stopped: Option<Error>,
+}
+
+impl<C> DampingMarch<C> {
+    /// The last two cycles when the damping changes sign between them.
+    pub fn bracket(&self, damping: impl Fn(&C) -> f64) -> Option<(&C, &C)> {
+        match self.cycles.as_slice() {
+            [.., lo, hi] if damping(lo).signum() != damping(hi).signum() => Some((lo, hi)),
+            _ => None,
+        }
+    }
+}
+
+/// The march shared by both families: each speed solved from the previous cycle's state
+/// (the first from `first`), up to the first change of sign of `damping`.
+fn march<C>(
+    speeds: &[f64],
+    first: impl Fn(f64) -> C,
+    mut solve: impl FnMut(f64, &C) -> Result<C>,
+    damping: impl Fn(&C) -> f64,
+) -> DampingMarch<C> {
+    let mut cycles: Vec<C> = Vec::new();
+    for &u in speeds {
+        let solved = match cycles.last() {
+            Some(c) => solve(u, c),
+            None => solve(u, &first(u)),
+        };
+        let c = match solved {
+            Ok(c) => c,
+            Err(e) => {
+                return DampingMarch {
+                    cycles,
+                    stopped: Some(e),
+                }
+            }
+        };
+        let crossed = cycles
+            .last()
+            .is_some_and(|p| damping(p).signum() != damping(&c).signum());
+        cycles.push(c);
+        if crossed {
+            break;
+        }
+    }
+    DampingMarch {
+        cycles,
+        stopped: None,
+    }
+}
+
 /// The damped cycles of the torsion mode at the speeds `speeds` (increasing), each started
 /// from the previous one and the first from the wind-off torsion mode (`k = kα`, `g = 0`),
-/// up to and including the first speed at which the required damping changes sign. Returns
-/// the cycles computed; the last two bracket the sign change when there is one.
-pub fn damping_path(model: &FlutterModel, q2s: f64, speeds: &[f64]) -> Result<Vec<DampedCycle>> {
-    let mut out: Vec<DampedCycle> = Vec::new();
+/// up to and including the first speed at which the required damping changes sign.
+pub fn damping_path(model: &FlutterModel, q2s: f64, speeds: &[f64]) -> DampingMarch<DampedCycle> {
     let mut warm = None;
-    for &u in speeds {
-        let start = match out.last() {
-            Some(c) => c.y,
-            None => [
+    march(
+        speeds,
+        |u| DampedCycle {
+            speed_mps: u,
+            y: [
                 0.0,
                 0.0,
                 0.0,
@@ -117,17 +183,155 @@ pub fn damping_path(model: &FlutterModel, q2s: f64, speeds: &[f64]) -> Result<Ve
                 0.0,
                 model.omega_alpha * model.semichord / u,
             ],
-        };
-        let c = damped_cycle(model, u, q2s, start, 1e-9, 30, &mut warm)?;
-        let crossed = out
-            .last()
-            .is_some_and(|p| p.damping().signum() != c.damping().signum());
-        out.push(c);
-        if crossed {
-            break;
-        }
+        },
+        |u, c| damped_cycle(model, u, q2s, c.y, 1e-9, 30, &mut warm),
+        DampedCycle::damping,
+    )
+}
+
+/// A neutral cycle of the bending family held by an added structural damping, at a given
+/// stall-station amplitude, with the phase referenced to the bending motion (`q̃1c = 0`):
+/// the wind-off bending mode, which has no torsion at all, is then a regular start (in the
+/// torsion-referenced phase of eqs 3.144-3.149 its bending amplitude would be infinite).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DampedBendingCycle {
+    /// Flow speed, m/s.
+    pub speed_mps: f64,
+    /// `(q̃1o, q̃2o, q̃1s, q̃2s, q̃2c, g, k)`: mean deflections, the bending amplitude, the
+    /// torsion's sine and cosine parts, the structural damping coefficient `g` (hysteretic,
+    /// on both modes) and the reduced frequency.
+    pub y: [f64; 7],
+}
+
+impl DampedBendingCycle {
+    /// The structural damping coefficient `g` the cycle needs (negative while the flow damps
+    /// it).
+    pub fn damping(&self) -> f64 {
+        self.y[5]
     }
-    Ok(out)
+
+    /// The same motion in the torsion-referenced phase of eqs 3.144-3.149 (`q̃2c = 0`): the
+    /// unknowns `(q̃1o, q̃2o, q̃1s, q̃1c, kα, k)` at this speed and the torsion amplitude `q̃2s`.
+    /// With `q2 = B sin(θ + φ)` the time shift `θ' = θ + φ` turns the bending `a sin θ` into
+    /// `a cos φ sin θ' - a sin φ cos θ'`.
+    pub fn torsion_referenced(&self, model: &FlutterModel) -> ([f64; 6], f64) {
+        let [q1o, q2o, a, q2s, q2c, _, k] = self.y;
+        let phi = q2c.atan2(q2s);
+        let ka = model.omega_alpha * model.semichord / self.speed_mps;
+        (
+            [q1o, q2o, a * phi.cos(), -a * phi.sin(), ka, k],
+            q2s.hypot(q2c),
+        )
+    }
+}
+
+/// Eqs 3.144-3.149 with the damping `g` of [`damped_cycle`], in the bending-referenced phase,
+/// and the stall-station amplitude equation `αv - amplitude_rad` (eqs 3.129-3.131) as the
+/// seventh, at `y` of [`DampedBendingCycle`].
+fn damped_bending_residual<T: Scalar>(
+    model: &FlutterModel,
+    speed_mps: f64,
+    amplitude_rad: f64,
+    y: &[T; 7],
+) -> [T; 7] {
+    let ka = model.omega_alpha * model.semichord / speed_mps;
+    let (kb, kt) = generalised_stiffnesses(model, ka);
+    let [q1o, q2o, q1s, q2s, q2c, g, k] = *y;
+    let zero = T::from(0.0);
+    let x = [q1o, q2o, q1s, zero, T::from(ka), k];
+    let r = model.residual_in_any_phase(&x, q2s, q2c, T::from(model.root_angle_rad));
+    let (ph, pa) = model.modes_at_stall;
+    let alpha_s = (q2s * 0.5 + k * q2c * 0.25) * pa;
+    let alpha_c = (q2c * 0.5 - k * q2s * 0.25) * pa - k * q1s * ph;
+    let amplitude = (alpha_s * alpha_s + alpha_c * alpha_c).sqrt();
+    // i g K q: sine parts move into the cosine equations, cosine parts (sign changed) into
+    // the sine equations; the bending has no cosine part here.
+    [
+        r[0],
+        r[1],
+        r[2],
+        r[3] + g * q1s * kb,
+        r[4] - g * q2c * kt,
+        r[5] + g * q2s * kt,
+        amplitude - amplitude_rad,
+    ]
+}
+
+/// Solves the bending-referenced damped cycle at speed `speed_mps` and stall-station
+/// amplitude `amplitude_rad` by chord Newton from `start` (`y` of [`DampedBendingCycle`]),
+/// the Jacobian by forward-mode dual numbers; `warm` carries the factored Jacobian between
+/// nearby speeds.
+pub fn damped_bending_cycle(
+    model: &FlutterModel,
+    speed_mps: f64,
+    amplitude_rad: f64,
+    start: [f64; 7],
+    tol: f64,
+    max_iters: usize,
+    warm: &mut Option<SmallLu<7>>,
+) -> Result<DampedBendingCycle> {
+    let residual = |y: &[f64; 7]| damped_bending_residual(model, speed_mps, amplitude_rad, y);
+    let jacobian = |y: &[f64; 7]| {
+        let mut j = [[0.0; 7]; 7];
+        for col in 0..7 {
+            let yd: [Dual64; 7] = std::array::from_fn(|i| {
+                let v = Dual64::from(y[i]);
+                if i == col {
+                    v.derivative()
+                } else {
+                    v
+                }
+            });
+            let f = damped_bending_residual(model, speed_mps, amplitude_rad, &yd);
+            for (row, fr) in j.iter_mut().zip(&f) {
+                row[col] = fr.eps;
+            }
+        }
+        j
+    };
+    // The bending amplitude stays positive (its sign change is the same cycle half a period
+    // later) and so does the frequency.
+    let admissible = |y: &[f64; 7]| y[2] > 0.0 && y[6] > 0.0;
+    match chord_newton(start, residual, jacobian, admissible, tol, max_iters, warm) {
+        Ok(end) => Ok(DampedBendingCycle {
+            speed_mps,
+            y: end.y,
+        }),
+        Err((_, end)) => Err(Error::NotConverged {
+            what: format!(
+                "damped bending cycle at {speed_mps} m/s, stall-station amplitude {:.4} deg",
+                amplitude_rad.to_degrees()
+            ),
+            iterations: end.iterations as u64,
+            residual: end.norm,
+        }),
+    }
+}
+
+/// The damped cycles of the bending mode at the speeds `speeds` (increasing) and stall-station
+/// amplitude `amplitude_rad`, each started from the previous one and the first from the
+/// wind-off bending mode (`k = ωh b / U`, no torsion, `g = 0`), up to and including the first
+/// speed at which the required damping changes sign: the march of [`damping_path`] for the
+/// bending family.
+pub fn bending_damping_path(
+    model: &FlutterModel,
+    amplitude_rad: f64,
+    speeds: &[f64],
+) -> DampingMarch<DampedBendingCycle> {
+    let mut warm = None;
+    let ph = model.modes_at_stall.0;
+    march(
+        speeds,
+        |u| {
+            let k = model.omega_ratio * model.omega_alpha * model.semichord / u;
+            DampedBendingCycle {
+                speed_mps: u,
+                y: [0.0, 0.0, amplitude_rad / (ph * k), 0.0, 0.0, 0.0, k],
+            }
+        },
+        |u, c| damped_bending_cycle(model, u, amplitude_rad, c.y, 1e-9, 30, &mut warm),
+        DampedBendingCycle::damping,
+    )
 }
 
 #[cfg(test)]
@@ -144,8 +348,8 @@ mod tests {
         let mut model = FlutterModel::new(&wing, FitTable::chen1993_table5().model(), 0.0).unwrap();
         model.stall = false;
         let speeds: Vec<f64> = (1..=20).map(|i| 2.0 * i as f64).collect();
-        let path = damping_path(&model, 1e-3, &speeds).unwrap();
-        let (a, b) = (path[path.len() - 2], path[path.len() - 1]);
+        let path = damping_path(&model, 1e-3, &speeds);
+        let (&a, &b) = path.bracket(DampedCycle::damping).unwrap();
         assert!(a.damping() < 0.0 && b.damping() > 0.0);
         assert!(a.speed_mps < 21.70 && 21.70 < b.speed_mps, "{a:?} {b:?}");
         // At the flutter speed itself the cycle needs no damping.

@@ -14,7 +14,10 @@ pub use continuation::{
     arclength_branch, limit_cycle_at_speed, limit_cycle_branch, limit_cycle_branch_ended,
     limit_cycle_branch_of, Branch, BRANCH_START_AMPLITUDE_DEG,
 };
-pub use damping::{damped_cycle, damping_path, DampedCycle};
+pub use damping::{
+    bending_damping_path, damped_bending_cycle, damped_cycle, damping_path, DampedBendingCycle,
+    DampedCycle, DampingMarch,
+};
 pub use onset::{
     flutter_boundary, flutter_boundary_observed, flutter_boundary_of, flutter_onset,
     flutter_onset_of, split_boundary, BranchFamily,

@@ -1,6 +1,8 @@
 //! The onset of each solution family on the static path, and the boundary against root angle.
 
-use super::damping::damping_path;
+use super::damping::{
+    bending_damping_path, damping_path, DampedBendingCycle, DampedCycle, DampingMarch,
+};
 use super::*;
 use crate::aero::AirfoilModel;
 use crate::error::{Error, Result};
@@ -83,12 +85,18 @@ pub fn flutter_onset_of(
     // The torsion family: the first speed on the static path where the cycle stops needing
     // damping, then Newton from there; the seeds below when that finds nothing valid.
     let by_damping = match wanted {
-        BranchFamily::Torsion => onset_by_damping(&model, &path, q2s, settings).filter(valid),
-        BranchFamily::Bending => None,
+        BranchFamily::Torsion => onset_by_damping(&model, &path, q2s, settings, &valid),
+        BranchFamily::Bending => {
+            onset_by_bending_damping(&model, &path, amplitude_deg.to_radians(), settings, &valid)
+        }
     };
     let best = match by_damping {
-        Some(p) => Some(p),
-        None => onset_by_seeds(wing, &model, &path, q2s, wanted, &valid, settings)?,
+        Marched::Onset(p) => Some(p),
+        Marched::NoOnset => None,
+        Marched::Seeds => {
+            let seeds: Vec<&StaticPoint> = path.iter().step_by(4).collect();
+            onset_by_seeds(wing, &model, &seeds, q2s, wanted, &valid, settings)?
+        }
     };
     let mut p = best.ok_or_else(|| Error::NotFound {
         what: format!(
@@ -136,39 +144,112 @@ pub fn flutter_onset_of(
 }
 
 /// The torsion cycle at the first change of sign of the required damping along the static
-/// path (speeds every 2 m/s): Newton with `kα` free from the state interpolated to the zero
-/// of `g`, else from either end of the bracket. `None` when the path finds no sign change or
-/// Newton fails.
+/// path (speeds every 2 m/s, [`damping_path`]): Newton with `kα` free from the state
+/// interpolated to the zero of `g`, else from either end of the bracket.
 fn onset_by_damping(
     model: &FlutterModel,
     path: &[StaticPoint],
     q2s: f64,
     settings: &BranchSettings,
-) -> Option<HarmonicBalancePoint> {
+    valid: &dyn Fn(&HarmonicBalancePoint) -> bool,
+) -> Marched {
     let speeds: Vec<f64> = path.iter().step_by(4).map(|p| p.speed_mps).collect();
-    let cycles = damping_path(model, q2s, &speeds).ok()?;
-    let [lo, hi] = *cycles.last_chunk::<2>()?;
-    if lo.damping().signum() == hi.damping().signum() {
-        return None;
-    }
-    let t = lo.damping() / (lo.damping() - hi.damping());
-    let (xl, xh) = (lo.unknowns(model), hi.unknowns(model));
-    let speed = lo.speed_mps + t * (hi.speed_mps - lo.speed_mps);
-    let mut x: [f64; 6] = std::array::from_fn(|i| xl[i] + t * (xh[i] - xl[i]));
-    x[4] = model.omega_alpha * model.semichord / speed;
-    [x, xl, xh]
-        .into_iter()
-        .find_map(|x0| model.solve(x0, q2s, settings.tolerance, 20).ok())
+    let march = damping_path(model, q2s, &speeds);
+    Marched::of(&march, false, DampedCycle::damping, valid, |lo, hi| {
+        let t = lo.damping() / (lo.damping() - hi.damping());
+        let (xl, xh) = (lo.unknowns(model), hi.unknowns(model));
+        let speed = lo.speed_mps + t * (hi.speed_mps - lo.speed_mps);
+        let mut x: [f64; 6] = std::array::from_fn(|i| xl[i] + t * (xh[i] - xl[i]));
+        x[4] = model.omega_alpha * model.semichord / speed;
+        [x, xl, xh]
+            .into_iter()
+            .find_map(|x0| model.solve(x0, q2s, settings.tolerance, 20).ok())
+    })
 }
 
-/// The cycle of the family at the lowest speed found by Newton from seeds along the static
-/// path (mean deflections from the statics; for the torsion family the oscillating part
-/// from the linear flutter mode, for the bending family bending-dominated motions near the
-/// bending frequency).
+/// The bending cycle at the first change of sign of the required damping along the static
+/// path (speeds every 2 m/s, [`bending_damping_path`] at the stall-station amplitude
+/// `amplitude_rad`): Newton at that amplitude with `kα` free from the cycle interpolated to
+/// the zero of `g`, else from either end of the bracket.
+fn onset_by_bending_damping(
+    model: &FlutterModel,
+    path: &[StaticPoint],
+    amplitude_rad: f64,
+    settings: &BranchSettings,
+    valid: &dyn Fn(&HarmonicBalancePoint) -> bool,
+) -> Marched {
+    let speeds: Vec<f64> = path.iter().step_by(4).map(|p| p.speed_mps).collect();
+    let march = bending_damping_path(model, amplitude_rad, &speeds);
+    Marched::of(
+        &march,
+        true,
+        DampedBendingCycle::damping,
+        valid,
+        |lo, hi| {
+            let t = lo.damping() / (lo.damping() - hi.damping());
+            let mid = DampedBendingCycle {
+                speed_mps: lo.speed_mps + t * (hi.speed_mps - lo.speed_mps),
+                y: std::array::from_fn(|i| lo.y[i] + t * (hi.y[i] - lo.y[i])),
+            };
+            [mid, *lo, *hi].into_iter().find_map(|c| {
+                let (x, q2s) = c.torsion_referenced(model);
+                model
+                    .solve_at_amplitude(x, q2s, amplitude_rad, settings.tolerance, 30)
+                    .ok()
+            })
+        },
+    )
+}
+
+/// How far above its own speed a seed of the static path still converges to a cycle, m/s
+/// (the seed search stops this far above the lowest cycle found).
+const SEED_REACH_MPS: f64 = 4.0;
+
+/// What a march of the required damping along the static path says of a family's onset.
+enum Marched {
+    /// The valid cycle at the first sign change.
+    Onset(HarmonicBalancePoint),
+    /// No valid cycle at a sign change: the seeds decide. The march stopped short (Newton
+    /// failed: the branch folds, or its frequency collapses as at a static divergence, which
+    /// the seeds may find and label), or it ran the whole path without a sign change, or
+    /// Newton at the sign change failed or found a cycle of another family or off the
+    /// static path.
+    Seeds,
+    /// The march ran the whole static path and the damping never changed sign, taken as no
+    /// onset (the bending family only: on the three bundled fits at stall-station amplitudes
+    /// of 0.5, 1 and 2 deg and 61 root angles each, the seeds found no bending cycle wherever
+    /// its march found no sign change; the torsion family's seeds do find cycles there near
+    /// the top of the speed range, so for it the seeds still decide).
+    NoOnset,
+}
+
+impl Marched {
+    /// The verdict of `march`, with `onset` the Newton solve from a sign change's bracket.
+    fn of<C>(
+        march: &DampingMarch<C>,
+        whole_path_decides: bool,
+        damping: impl Fn(&C) -> f64,
+        valid: &dyn Fn(&HarmonicBalancePoint) -> bool,
+        onset: impl Fn(&C, &C) -> Option<HarmonicBalancePoint>,
+    ) -> Marched {
+        match (march.bracket(&damping), &march.stopped) {
+            (Some((lo, hi)), _) => onset(lo, hi)
+                .filter(|p| valid(p))
+                .map_or(Marched::Seeds, Marched::Onset),
+            (None, None) if whole_path_decides => Marched::NoOnset,
+            (None, _) => Marched::Seeds,
+        }
+    }
+}
+
+/// The cycle of the family at the lowest speed found by Newton from `seeds`, points of the
+/// static path (every 2 m/s; mean deflections from the statics; for the torsion family the
+/// oscillating part from the linear flutter mode, for the bending family bending-dominated
+/// motions near the bending frequency).
 fn onset_by_seeds(
     wing: &Wing,
     model: &FlutterModel,
-    path: &[StaticPoint],
+    seeds: &[&StaticPoint],
     q2s: f64,
     wanted: BranchFamily,
     valid: &(dyn Fn(&HarmonicBalancePoint) -> bool + Sync),
@@ -198,9 +279,7 @@ fn onset_by_seeds(
         BranchFamily::Bending => 0.3 * q2s,
     };
     let wh = wing.bending_frequency_rad_s();
-    // Newton from every fourth point of the static path (every 2 m/s).
     use rayon::prelude::*;
-    let seeds: Vec<&StaticPoint> = path.iter().step_by(4).collect();
     let solve_seed = |s: &&StaticPoint| {
         let ka = model.omega_alpha * b / s.speed_mps;
         shapes.iter().find_map(|&(m1, m2, k)| {
@@ -219,7 +298,7 @@ fn onset_by_seeds(
     // own speed). The lowest-speed cycle wins, ties by seed order.
     let mut best: Option<HarmonicBalancePoint> = None;
     for chunk in seeds.chunks(4) {
-        if best.is_some_and(|p| chunk[0].speed_mps > p.speed_mps + 4.0) {
+        if best.is_some_and(|p| chunk[0].speed_mps > p.speed_mps + SEED_REACH_MPS) {
             break;
         }
         let found: Vec<_> = chunk.par_iter().map(solve_seed).collect();
