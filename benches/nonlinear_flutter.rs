@@ -5,8 +5,8 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use stallfit::aero::FitTable;
 use stallfit::flutter::branches::{
-    flutter_boundary, flutter_onset, limit_cycle_branch, root_angle_branch, BranchFamily,
-    BranchSettings,
+    flutter_boundaries_observed, flutter_boundary, flutter_onset, limit_cycle_branch,
+    root_angle_branch, BranchFamily, BranchSettings,
 };
 use stallfit::flutter::harmonic_balance::FlutterModel;
 use stallfit::structure::Wing;
@@ -31,9 +31,27 @@ fn nonlinear(c: &mut Criterion) {
     group.bench_function("branch_120_points_theta_r_5deg", |b| {
         b.iter(|| limit_cycle_branch(&wing, aero, tr, 12.0, 0.1, &s).unwrap())
     });
+    // The branch's onset alone: the branch's points cost the difference over 120.
+    group.bench_function("onset_theta_r_5deg", |b| {
+        b.iter(|| flutter_onset(&wing, aero, tr, 1.0, &s).unwrap())
+    });
     let angles: Vec<f64> = (0..=60).map(|i| (0.25 * i as f64).to_radians()).collect();
     group.bench_function("boundary_61_root_angles", |b| {
         b.iter(|| flutter_boundary(&wing, aero, &angles, 1.0, &s))
+    });
+    // Issue 15: both families at 61 root angles under 20 ms (the bending family's own march).
+    group.bench_function("boundary_61_root_angles_both_families", |b| {
+        b.iter(|| {
+            flutter_boundaries_observed(
+                &wing,
+                aero,
+                &angles,
+                1.0,
+                &[BranchFamily::Torsion, BranchFamily::Bending],
+                &s,
+                &|_, _| {},
+            )
+        })
     });
     // The same cycle followed from 1 to 15 deg in steps of 0.25 deg (57 angles) by
     // pseudo-arclength continuation in root angle, onset at 1 deg included.

@@ -261,16 +261,16 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
     let mut found_families = Vec::new();
     let families = a.family.families();
     let bar = super::progress::Progress::new((angles.len() * families.len()) as u64, "root angles");
-    for family in families {
-        let results = stallfit::flutter::branches::flutter_boundary_observed(
-            &wing,
-            fit.model(),
-            &angles,
-            a.amplitude_deg,
-            family,
-            &Default::default(),
-            &|_, _| bar.tick(),
-        );
+    let boundaries = stallfit::flutter::branches::flutter_boundaries_observed(
+        &wing,
+        fit.model(),
+        &angles,
+        a.amplitude_deg,
+        &families,
+        &Default::default(),
+        &|_, _| bar.tick(),
+    );
+    for (family, results) in families.into_iter().zip(boundaries) {
         let (found, failed) = stallfit::flutter::branches::split_boundary(results);
         if let Some(models) = &draws {
             let band = stallfit::flutter::branches::boundary_band(

@@ -15,7 +15,7 @@ use crate::numeric::newton::{chord_newton, NewtonFailure};
 use crate::numeric::small_lu::SmallLu;
 use crate::signal::HarmonicSet;
 use crate::structure::Wing;
-use num_dual::Dual64;
+use num_dual::{Dual64, DualSVec64};
 use serde::Serialize;
 use std::f64::consts::{PI, TAU};
 
@@ -233,29 +233,33 @@ impl FlutterModel {
         self.jacobian_columns(x, q2s, [0, 1, 2, 3, 4, 5])
     }
 
-    /// The columns `cols` of the Jacobian `∂F/∂x` (one dual pass each): the static problem
-    /// needs only the mean deflections' two.
+    /// The columns `cols` of the Jacobian `∂F/∂x`, by one pass of the residual in vector dual
+    /// numbers that carry the `C` derivatives together (the real part, with its trigonometry
+    /// and stall-angle crossings, is computed once): the static problem needs only the mean
+    /// deflections' two.
     pub fn jacobian_columns<const C: usize>(
         &self,
         x: &[f64; 6],
         q2s: f64,
         cols: [usize; C],
     ) -> [[f64; C]; 6] {
-        let mut j = [[0.0; C]; 6];
-        for (c, &col) in cols.iter().enumerate() {
-            let xd: [Dual64; 6] = std::array::from_fn(|i| {
-                if i == col {
-                    Dual64::from(x[i]).derivative()
-                } else {
-                    Dual64::from(x[i])
-                }
-            });
-            let f = self.residual(&xd, Dual64::from(q2s));
-            for (jrow, frow) in j.iter_mut().zip(&f) {
-                jrow[c] = frow.eps;
+        let xd: [DualSVec64<C>; 6] = std::array::from_fn(|i| {
+            let v = DualSVec64::from_re(x[i]);
+            match cols.iter().position(|&c| c == i) {
+                Some(c) => v.derivative(c),
+                None => v,
             }
-        }
-        j
+        });
+        let f = self.residual(&xd, DualSVec64::from_re(q2s));
+        f.map(|fr| {
+            let mut row = [0.0; C];
+            if let Some(e) = fr.eps.0.as_ref() {
+                for (c, v) in row.iter_mut().enumerate() {
+                    *v = e[c];
+                }
+            }
+            row
+        })
     }
 
     /// `∂F/∂θR`: the residual's derivative with respect to the root angle (radians).

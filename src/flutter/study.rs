@@ -4,8 +4,8 @@
 //! report's Figure 12 is its boundary.csv.
 
 use super::branches::{
-    flutter_boundary_of, limit_cycle_branch_ended, split_boundary, static_path, BranchFamily,
-    BranchSettings, LimitCyclePoint, RootAnglePoint, StaticPoint,
+    flutter_boundaries_observed, limit_cycle_branch_ended, split_boundary, static_path,
+    BranchFamily, BranchSettings, LimitCyclePoint, RootAnglePoint, StaticPoint,
 };
 use super::floquet::{boundary_stability, branch_stability, BranchStability, FloquetSettings};
 use super::harmonic_balance::FlutterModel;
@@ -172,15 +172,17 @@ pub fn study(
         .iter()
         .map(|d| d.to_radians())
         .collect();
-    for &family in &grids.boundary_families {
-        let (points, failed) = split_boundary(flutter_boundary_of(
-            wing,
-            aero,
-            &angles,
-            grids.boundary_amplitude_deg,
-            family,
-            settings,
-        ));
+    let boundaries = flutter_boundaries_observed(
+        wing,
+        aero,
+        &angles,
+        grids.boundary_amplitude_deg,
+        &grids.boundary_families,
+        settings,
+        &|_, _| {},
+    );
+    for (&family, results) in grids.boundary_families.iter().zip(boundaries) {
+        let (points, failed) = split_boundary(results);
         let stability = boundary_stability(wing, aero, &points, floquet);
         out.boundaries.push(StudiedBoundary {
             family,

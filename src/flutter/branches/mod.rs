@@ -19,8 +19,8 @@ pub use damping::{
     DampedCycle, DampingMarch,
 };
 pub use onset::{
-    flutter_boundary, flutter_boundary_observed, flutter_boundary_of, flutter_onset,
-    flutter_onset_of, split_boundary, BranchFamily,
+    flutter_boundaries_observed, flutter_boundary, flutter_boundary_observed, flutter_boundary_of,
+    flutter_onset, flutter_onset_of, flutter_onsets, split_boundary, BranchFamily,
 };
 pub use root_angle::{root_angle_branch, RootAngleGrid, RootAnglePoint};
 pub use statics::{static_path, statics, StaticPoint};

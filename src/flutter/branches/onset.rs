@@ -64,6 +64,28 @@ pub fn flutter_onset_of(
     wanted: BranchFamily,
     settings: &BranchSettings,
 ) -> Result<LimitCyclePoint> {
+    let mut onsets = flutter_onsets(
+        wing,
+        aero,
+        root_angle_rad,
+        amplitude_deg,
+        &[wanted],
+        settings,
+    )?;
+    onsets.remove(0)
+}
+
+/// [`flutter_onset_of`] for each of `families` at one root angle, on one static path (the
+/// path is most of a torsion onset's cost). The outer error is the one all share (the wing,
+/// the amplitude or the static path); the inner ones are each family's, in the order given.
+pub fn flutter_onsets(
+    wing: &Wing,
+    aero: AirfoilModel,
+    root_angle_rad: f64,
+    amplitude_deg: f64,
+    families: &[BranchFamily],
+    settings: &BranchSettings,
+) -> Result<Vec<Result<LimitCyclePoint>>> {
     crate::aero::check_amplitude_deg("amplitude_deg", amplitude_deg)?;
     let model = FlutterModel::new(wing, aero, root_angle_rad)?;
     let speeds: Vec<f64> = (1..=(settings.max_speed_mps * 2.0) as usize)
@@ -71,9 +93,34 @@ pub fn flutter_onset_of(
         .collect();
     // The static path as far as it exists (it may end where the equilibrium is lost).
     let (path, lost) = static_path(wing, aero, root_angle_rad, &speeds)?;
+    let on_path = |&wanted: &BranchFamily| {
+        onset_on_path(
+            wing,
+            &model,
+            &path,
+            lost.is_some(),
+            amplitude_deg,
+            wanted,
+            settings,
+        )
+    };
+    Ok(families.iter().map(on_path).collect())
+}
+
+/// One family's onset on the static path `path` (`lost`: the path ends below the top speed).
+fn onset_on_path(
+    wing: &Wing,
+    model: &FlutterModel,
+    path: &[StaticPoint],
+    lost: bool,
+    amplitude_deg: f64,
+    wanted: BranchFamily,
+    settings: &BranchSettings,
+) -> Result<LimitCyclePoint> {
+    let root_angle_rad = model.root_angle_rad;
     let q2s = amplitude_deg.to_radians() / (0.5 * model.modes_at_stall.1);
     let valid = |p: &HarmonicBalancePoint| {
-        let on_static = static_q2o(&path, p.speed_mps)
+        let on_static = static_q2o(path, p.speed_mps)
             .is_some_and(|q| (p.x[1] - q).abs() <= 0.05 * q.abs() + 0.01);
         // The bending family's onset may collapse to zero frequency: a static divergence,
         // kept and labelled as such rather than dropped.
@@ -85,9 +132,9 @@ pub fn flutter_onset_of(
     // The torsion family: the first speed on the static path where the cycle stops needing
     // damping, then Newton from there; the seeds below when that finds nothing valid.
     let by_damping = match wanted {
-        BranchFamily::Torsion => onset_by_damping(&model, &path, q2s, settings, &valid),
+        BranchFamily::Torsion => onset_by_damping(model, path, q2s, settings, &valid),
         BranchFamily::Bending => {
-            onset_by_bending_damping(&model, &path, amplitude_deg.to_radians(), settings, &valid)
+            onset_by_bending_damping(model, path, amplitude_deg.to_radians(), settings, &valid)
         }
     };
     let best = match by_damping {
@@ -95,7 +142,7 @@ pub fn flutter_onset_of(
         Marched::NoOnset => None,
         Marched::Seeds => {
             let seeds: Vec<&StaticPoint> = path.iter().step_by(4).collect();
-            onset_by_seeds(wing, &model, &seeds, q2s, wanted, &valid, settings)?
+            onset_by_seeds(wing, model, &seeds, q2s, wanted, &valid, settings)?
         }
     };
     let mut p = best.ok_or_else(|| Error::NotFound {
@@ -104,8 +151,8 @@ pub fn flutter_onset_of(
             wanted.name(),
             root_angle_rad.to_degrees()
         ),
-        range: match (&lost, path.last()) {
-            (Some(_), Some(last)) => format!(
+        range: match (lost, path.last()) {
+            (true, Some(last)) => format!(
                 "on the static equilibrium from low speed, which ends at {:.1} m/s (static divergence or loss of the equilibrium)",
                 last.speed_mps
             ),
@@ -372,6 +419,46 @@ pub fn flutter_boundary_observed(
         .collect()
 }
 
+/// The boundaries of several families: [`flutter_boundary_of`] for each of `families` (one
+/// list each, in the order given) with each root angle's static path computed once for all
+/// of them, telling `on_angle` of each root angle and family as its search ends.
+pub fn flutter_boundaries_observed(
+    wing: &Wing,
+    aero: AirfoilModel,
+    root_angles_rad: &[f64],
+    amplitude_deg: f64,
+    families: &[BranchFamily],
+    settings: &BranchSettings,
+    on_angle: &(dyn Fn(f64, &Result<LimitCyclePoint>) + Sync),
+) -> Vec<Vec<(f64, Result<LimitCyclePoint>)>> {
+    use rayon::prelude::*;
+    let per_angle: Vec<Vec<Result<LimitCyclePoint>>> = root_angles_rad
+        .par_iter()
+        .map(|&r| {
+            let onsets = flutter_onsets(wing, aero, r, amplitude_deg, families, settings)
+                .unwrap_or_else(|_| {
+                    // What all share failed: each family says so in its own words.
+                    families
+                        .iter()
+                        .map(|&f| flutter_onset_of(wing, aero, r, amplitude_deg, f, settings))
+                        .collect()
+                });
+            for p in &onsets {
+                on_angle(r, p);
+            }
+            onsets
+        })
+        .collect();
+    let mut out: Vec<Vec<(f64, Result<LimitCyclePoint>)>> =
+        families.iter().map(|_| Vec::new()).collect();
+    for (&r, onsets) in root_angles_rad.iter().zip(per_angle) {
+        for (list, p) in out.iter_mut().zip(onsets) {
+            list.push((r, p));
+        }
+    }
+    out
+}
+
 /// A boundary sweep's results split into its points and the root angles where no onset was
 /// found, each with its error (radians).
 pub fn split_boundary(
@@ -389,4 +476,53 @@ pub fn split_boundary(
         }
     }
     (points, failures)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aero::FitTable;
+
+    /// The bending family's damping march and the seed search it replaced are two methods
+    /// for the same cycle: at root angles across the range (the thesis's Table 5 set and its
+    /// wing), the onset the march finds is the one the seeds find, to 1e-6 m/s (both solve
+    /// eqs 3.144-3.149 to the same tolerance).
+    #[test]
+    fn the_bending_march_finds_the_cycle_the_seeds_find() {
+        let wing = Wing::chen1993();
+        let aero = FitTable::chen1993_table5().model();
+        let settings = BranchSettings::default();
+        for deg in [2.0, 6.0, 10.0, 14.0] {
+            let r = f64::to_radians(deg);
+            let marched =
+                flutter_onset_of(&wing, aero, r, 1.0, BranchFamily::Bending, &settings).unwrap();
+            let model = FlutterModel::new(&wing, aero, r).unwrap();
+            let speeds: Vec<f64> = (1..=80).map(|i| 0.5 * i as f64).collect();
+            let (path, _) = static_path(&wing, aero, r, &speeds).unwrap();
+            let seeds: Vec<&StaticPoint> = path.iter().step_by(4).collect();
+            let q2s = 1f64.to_radians() / (0.5 * model.modes_at_stall.1);
+            let bending = |p: &HarmonicBalancePoint| family(p) == CycleKind::Bending;
+            let seeded = onset_by_seeds(
+                &wing,
+                &model,
+                &seeds,
+                q2s,
+                BranchFamily::Bending,
+                &bending,
+                &settings,
+            )
+            .unwrap()
+            .unwrap();
+            let seeded = model
+                .solve_at_amplitude(seeded.x, seeded.q2s, 1f64.to_radians(), 1e-10, 40)
+                .unwrap();
+            assert_eq!(marched.family, CycleKind::Bending);
+            assert!(
+                (marched.point.speed_mps - seeded.speed_mps).abs() < 1e-6,
+                "{deg} deg: march {} m/s, seeds {} m/s",
+                marched.point.speed_mps,
+                seeded.speed_mps
+            );
+        }
+    }
 }
