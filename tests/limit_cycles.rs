@@ -293,8 +293,16 @@ fn the_bending_family_lives_in_deep_stall_near_3_hz() {
         assert!(st.mean_angle_deg > 10.0, "θR = {root_deg}: {st:?}");
         assert!((p.point.mean_angle_deg - st.mean_angle_deg).abs() < 0.5);
     }
-    let none = flutter_onset_of(&w, a, 0.0, 1.0, BranchFamily::Bending, &s).unwrap_err();
-    assert!(none.to_string().contains("bending limit cycle"), "{none}");
+    // At θR = 0 the family has no limit cycle: its branch ends in the static divergence,
+    // which is reported labelled as such (frequency zero, at the static divergence speed:
+    // Table 1 gives 20.82-20.86 m/s by its four methods), or not at all.
+    match flutter_onset_of(&w, a, 0.0, 1.0, BranchFamily::Bending, &s) {
+        Ok(p) => {
+            assert_eq!(p.family, "divergence", "{p:?}");
+            assert!((20.80..20.88).contains(&p.point.speed_mps), "{p:?}");
+        }
+        Err(none) => assert!(none.to_string().contains("bending limit cycle"), "{none}"),
+    }
 }
 
 #[test]

@@ -161,23 +161,24 @@ impl StaticCurve<f64> {
 /// The limit of integration `φ1` of eqs 3.44-3.45 for a break point at `break_angle`:
 /// `asin δ` with `δ = (α_break - α0) / αv`, clamped to `±π/2` outside `[-1, 1]`.
 /// Written without dividing by `αv` when the amplitude is zero (the static limit), where the
-/// clamp follows the sign of `α_break - α0`.
-fn integration_limit<T: Scalar>(break_angle: T, alpha0: T, alphav: T) -> T {
+/// clamp follows the sign of `α_break - α0`. Returns `(φ1, sin φ1, cos φ1)`.
+fn integration_limit<T: Scalar>(break_angle: T, alpha0: T, alphav: T) -> (T, T, T) {
     let gap = break_angle - alpha0;
+    let end = |up: bool| {
+        let sign = if up { 1.0 } else { -1.0 };
+        (constant(sign * FRAC_PI_2), constant(sign), constant(0.0))
+    };
     if alphav.re() <= 0.0 {
-        return constant(if gap.re() >= 0.0 {
-            FRAC_PI_2
-        } else {
-            -FRAC_PI_2
-        });
+        return end(gap.re() >= 0.0);
     }
     let delta = gap / alphav;
     if delta.re() >= 1.0 {
-        constant(FRAC_PI_2)
+        end(true)
     } else if delta.re() <= -1.0 {
-        constant(-FRAC_PI_2)
+        end(false)
     } else {
-        delta.asin()
+        // |p| < π/2: cos p is the positive root.
+        (delta.asin(), delta, (-(delta * delta) + 1.0).sqrt())
     }
 }
 
@@ -250,16 +251,18 @@ fn hinge_harmonics<T: Scalar>(a1: T, b1: T, alpha0_rad: T, alphav_rad: T) -> Sta
     {
         let (a0, av) = (alpha0_rad, alphav_rad);
         // Upper stall angle α1: the stalled arc is φ in (φ1, π - φ1).
-        let p = integration_limit(a1, a0, av);
+        let (p, sp, cp) = integration_limit(a1, a0, av);
         // Second stall angle -α1: the stalled arc is φ in (-π - φ̃1, φ̃1).
-        let pt = integration_limit(-a1, a0, av);
-        let (cp, cpt) = (p.cos(), pt.cos());
+        let (pt, spt, cpt) = integration_limit(-a1, a0, av);
+        // sin 2p = 2 sin p cos p and cos 3p = cos p (1 - 4 sin² p): no trigonometry beyond
+        // the limits' arcsines (the residual of the harmonic balance is mostly this).
         let mean = b1_pi * ((a1 - a0) * (p - FRAC_PI_2) + av * cp)
             - b1_pi * ((-a1 - a0) * (pt + FRAC_PI_2) + av * cpt);
-        let s1 = b1_pi * av * (-(p - FRAC_PI_2) - (p * 2.0).sin() * 0.5)
-            - b1_pi * av * (-(pt + FRAC_PI_2) - (pt * 2.0).sin() * 0.5);
-        let c2 = b1_pi * av * (-cp * 0.5 - (p * 3.0).cos() / 6.0)
-            - b1_pi * av * (-cpt * 0.5 - (pt * 3.0).cos() / 6.0);
+        let s1 = b1_pi * av * (-(p - FRAC_PI_2) - sp * cp)
+            - b1_pi * av * (-(pt + FRAC_PI_2) - spt * cpt);
+        let cos3 = |s: T, c: T| c * (-(s * s) * 4.0 + 1.0);
+        let c2 = b1_pi * av * (-cp * 0.5 - cos3(sp, cp) / 6.0)
+            - b1_pi * av * (-cpt * 0.5 - cos3(spt, cpt) / 6.0);
         StallDeviation { mean, s1, c2 }
     }
 }

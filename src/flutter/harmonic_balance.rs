@@ -371,8 +371,9 @@ impl FlutterModel {
         match chord_newton(y0, residual, jacobian, admissible, tol, max_iters, warm) {
             Ok(end) => {
                 let (x, q2s) = split(&end.y);
-                let r = self.residual(&x, q2s);
-                let n = r.iter().map(|v| v * v).sum::<f64>().sqrt();
+                // The harmonic-balance part of the last residual (the amplitude equation's
+                // row left out).
+                let n = end.residual[..6].iter().map(|v| v * v).sum::<f64>().sqrt();
                 Ok(self.point(x, q2s, n, end.iterations))
             }
             Err((_, end)) => Err(Error::NotConverged {

@@ -19,6 +19,8 @@ pub enum NewtonFailure {
 pub struct NewtonEnd<const N: usize> {
     /// Last iterate.
     pub y: [f64; N],
+    /// The residual there (what a caller would otherwise evaluate again).
+    pub residual: [f64; N],
     /// Euclidean norm of the residual there.
     pub norm: f64,
     /// Iterations used.
@@ -47,8 +49,9 @@ pub fn chord_newton<const N: usize>(
     let mut f = residual(&y);
     let mut norm = norm_of(&f);
     let mut lu: Option<Option<SmallLu<N>>> = warm.take().map(Some);
-    let end = |y, norm, iterations| NewtonEnd {
+    let end = |y, residual, norm, iterations| NewtonEnd {
         y,
+        residual,
         norm,
         iterations,
     };
@@ -57,7 +60,7 @@ pub fn chord_newton<const N: usize>(
     for it in 0..max_iters {
         if norm < tol && it > 0 && last_step_small {
             *warm = lu.flatten();
-            return Ok(end(y, norm, it));
+            return Ok(end(y, f, norm, it));
         }
         let fresh = lu.is_none();
         let factors = lu.get_or_insert_with(|| SmallLu::new(jacobian(&y)));
@@ -66,7 +69,7 @@ pub fn chord_newton<const N: usize>(
             .map_or([f64::NAN; N], |lu| lu.solve(f.map(|v| -v)));
         if d.iter().any(|v| !v.is_finite()) {
             if fresh {
-                return stop(NewtonFailure::Singular, end(y, norm, it), tol);
+                return stop(NewtonFailure::Singular, end(y, f, norm, it), tol);
             }
             lu = None;
             continue;
@@ -97,7 +100,7 @@ pub fn chord_newton<const N: usize>(
         }
         if !accepted {
             if fresh {
-                return stop(NewtonFailure::NoDescent, end(y, norm, it), tol);
+                return stop(NewtonFailure::NoDescent, end(y, f, norm, it), tol);
             }
             lu = None;
             continue;
@@ -108,9 +111,9 @@ pub fn chord_newton<const N: usize>(
     }
     if norm < tol && last_step_small {
         *warm = lu.flatten();
-        return Ok(end(y, norm, max_iters));
+        return Ok(end(y, f, norm, max_iters));
     }
-    Err((NewtonFailure::Budget, end(y, norm, max_iters)))
+    Err((NewtonFailure::Budget, end(y, f, norm, max_iters)))
 }
 
 fn stop<const N: usize>(

@@ -3,8 +3,8 @@
 //! millions of times, and the owned `Mat` API would allocate four times per step.
 
 use faer::dyn_stack::MemStack;
-use faer::linalg::lu::partial_pivoting::{factor, solve};
-use faer::{MatMut, MatRef, Par};
+use faer::linalg::lu::partial_pivoting::factor;
+use faer::{MatMut, Par};
 use std::mem::MaybeUninit;
 
 /// The LU factors of an `N × N` matrix (row-major, on the stack) with its row permutation.
@@ -44,8 +44,38 @@ impl<const N: usize> SmallLu<N> {
         ok.then_some(lu)
     }
 
-    /// Solves `A x = b`.
+    /// Solves `A x = b`: the row permutation, then the two triangular substitutions with the
+    /// unit lower factor and the upper one, written out for the fixed `N` (for a 6×6 or 7×7
+    /// system these 2N² operations cost less than the dispatch of faer's general triangular
+    /// solves, which were a sixth of a limit-cycle branch's time; the factorisation, with its
+    /// pivot search, stays faer's).
     pub fn solve(&self, b: [f64; N]) -> [f64; N] {
+        let f = &self.factors;
+        // P A = L U with row i of P A the row perm[i] of A.
+        let mut x: [f64; N] = std::array::from_fn(|i| b[self.perm[i]]);
+        for i in 0..N {
+            let mut v = x[i];
+            for j in 0..i {
+                v -= f[i][j] * x[j];
+            }
+            x[i] = v;
+        }
+        for i in (0..N).rev() {
+            let mut v = x[i];
+            for j in i + 1..N {
+                v -= f[i][j] * x[j];
+            }
+            x[i] = v / f[i][i];
+        }
+        x
+    }
+
+    /// [`SmallLu::solve`] by faer's own triangular solves (the reference the written-out
+    /// substitution is tested against).
+    #[cfg(test)]
+    fn solve_by_faer(&self, b: [f64; N]) -> [f64; N] {
+        use faer::linalg::lu::partial_pivoting::solve;
+        use faer::MatRef;
         let mut x = b;
         let mut buf = [MaybeUninit::<u8>::uninit(); SCRATCH];
         let stack = MemStack::new(&mut buf);
@@ -73,5 +103,31 @@ mod tests {
             assert!((g - e).abs() < 1e-14, "{got:?}");
         }
         assert!(SmallLu::new([[1.0, 2.0], [2.0, 4.0]]).is_none());
+    }
+
+    #[test]
+    fn the_written_out_solve_is_faers() {
+        // A 7×7 system whose pivots need row exchanges at several steps: the substitution
+        // agrees with faer's triangular solves to rounding (1e-13 relative).
+        let a: [[f64; 7]; 7] = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                let (x, y) = (i as f64, j as f64);
+                (1.3 * x + 0.7 * y * y).sin() + if (i + 3 * j) % 7 == 0 { 4.0 } else { 0.0 }
+            })
+        });
+        let b: [f64; 7] = std::array::from_fn(|i| 1.0 + i as f64);
+        let lu = SmallLu::new(a).unwrap();
+        let (mine, faers) = (lu.solve(b), lu.solve_by_faer(b));
+        for (m, f) in mine.iter().zip(faers) {
+            assert!(
+                (m - f).abs() <= 1e-13 * f.abs().max(1.0),
+                "{mine:?} {faers:?}"
+            );
+        }
+        // And it solves the system.
+        for (row, bi) in a.iter().zip(b) {
+            let r: f64 = row.iter().zip(&mine).map(|(u, v)| u * v).sum();
+            assert!((r - bi).abs() < 1e-12, "{r} {bi}");
+        }
     }
 }

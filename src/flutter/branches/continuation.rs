@@ -68,28 +68,51 @@ pub fn limit_cycle_branch_of(
     .map(|b| b.points)
 }
 
-/// The next cycle of a branch at stall-station amplitude `target_deg` from the last one
-/// (`cur`, with `prev` before it for a secant predictor), αv given; failing that, in `q̃2s`.
+/// The next cycle of a branch at stall-station amplitude `target_deg` from the last ones
+/// (`history`, oldest first, the last the current cycle): predicted by the polynomial in the
+/// amplitude through up to three of them (quadratic extrapolation), αv given; failing that,
+/// in `q̃2s`.
 fn next_at_amplitude(
     model: &FlutterModel,
-    cur: &crate::flutter::harmonic_balance::HarmonicBalancePoint,
-    prev: Option<&crate::flutter::harmonic_balance::HarmonicBalancePoint>,
+    history: &[LimitCyclePoint],
     target_deg: f64,
     per_deg: f64,
     settings: &BranchSettings,
     warm: &mut Option<crate::numeric::small_lu::SmallLu<7>>,
 ) -> Result<crate::flutter::harmonic_balance::HarmonicBalancePoint> {
     let q2s = target_deg * per_deg;
-    let (guess, q2s_guess): ([f64; 6], f64) = match prev {
-        Some(prev) => {
-            let t = (target_deg - cur.amplitude_deg) / (cur.amplitude_deg - prev.amplitude_deg);
-            (
-                std::array::from_fn(|j| cur.x[j] + (cur.x[j] - prev.x[j]) * t),
-                cur.q2s + (cur.q2s - prev.q2s) * t,
-            )
-        }
-        None => (cur.x, q2s),
+    let known = &history[history.len().saturating_sub(3)..];
+    let cur = known[known.len() - 1].point;
+    // Lagrange weights of the known cycles at the target amplitude.
+    let weights: Vec<f64> = (0..known.len())
+        .map(|i| {
+            let ai = known[i].point.amplitude_deg;
+            (0..known.len()).filter(|&j| j != i).fold(1.0, |w, j| {
+                let aj = known[j].point.amplitude_deg;
+                w * (target_deg - aj) / (ai - aj)
+            })
+        })
+        .collect();
+    let guess: [f64; 6] = std::array::from_fn(|j| {
+        known
+            .iter()
+            .zip(&weights)
+            .map(|(p, w)| w * p.point.x[j])
+            .sum()
+    });
+    let q2s_guess: f64 = known
+        .iter()
+        .zip(&weights)
+        .map(|(p, w)| w * p.point.q2s)
+        .sum();
+    let (guess, q2s_guess) = if known.len() == 1 {
+        (cur.x, q2s)
+    } else {
+        (guess, q2s_guess)
     };
+    if cur.iterations > 4 {
+        *warm = None;
+    }
     model
         .solve_at_amplitude_warm(
             guess,
@@ -173,26 +196,14 @@ pub fn limit_cycle_branch_ended(
     let start_on_grid = (1..=n).any(|i| (grid(i) - start_deg).abs() <= tol);
     let mut end = None;
 
-    // Down the grid below the starting amplitude, from the onset.
-    let mut below: Vec<LimitCyclePoint> = Vec::new();
+    // Down the grid below the starting amplitude, from the onset (the onset first).
+    let mut below: Vec<LimitCyclePoint> = vec![onset];
     {
         let mut warm = None;
         let targets = (1..=n).rev().map(grid).filter(|&a| a < start_deg - tol);
         for target in targets {
-            let (cur, prev) = match below.len() {
-                0 => (onset.point, None),
-                1 => (below[0].point, Some(onset.point)),
-                k => (below[k - 1].point, Some(below[k - 2].point)),
-            };
-            match next_at_amplitude(
-                &model,
-                &cur,
-                prev.as_ref(),
-                target,
-                per_deg,
-                settings,
-                &mut warm,
-            ) {
+            let cur = below[below.len() - 1].point;
+            match next_at_amplitude(&model, &below, target, per_deg, settings, &mut warm) {
                 Ok(p) => below.push(LimitCyclePoint {
                     point: p,
                     family: family(&p),
@@ -207,7 +218,7 @@ pub fn limit_cycle_branch_ended(
             }
         }
     }
-    let mut out: Vec<LimitCyclePoint> = below.into_iter().rev().collect();
+    let mut out: Vec<LimitCyclePoint> = below.into_iter().skip(1).rev().collect();
     if start_on_grid {
         out.push(onset);
     }
@@ -219,15 +230,7 @@ pub fn limit_cycle_branch_ended(
     for (k, &target) in targets.iter().enumerate() {
         let cur = up[up.len() - 1].point;
         let prev = (up.len() >= 2).then(|| up[up.len() - 2].point);
-        match next_at_amplitude(
-            &model,
-            &cur,
-            prev.as_ref(),
-            target,
-            per_deg,
-            settings,
-            &mut warm,
-        ) {
+        match next_at_amplitude(&model, &up, target, per_deg, settings, &mut warm) {
             Ok(next) => {
                 let p = LimitCyclePoint {
                     point: next,

@@ -6,7 +6,9 @@ use super::damping::{
 use super::*;
 use crate::aero::AirfoilModel;
 use crate::error::{Error, Result};
-use crate::flutter::harmonic_balance::{linear_hbm_flutter, FlutterModel, HarmonicBalancePoint};
+use crate::flutter::harmonic_balance::{
+    hbm_divergence_speed, linear_hbm_flutter, FlutterModel, HarmonicBalancePoint,
+};
 use crate::structure::Wing;
 
 /// The two families of solutions of eqs 3.144-3.149 (ERRATA.md): torsion-dominated limit
@@ -227,6 +229,11 @@ fn onset_by_bending_damping(
 ) -> Marched {
     let speeds: Vec<f64> = path.iter().step_by(4).map(|p| p.speed_mps).collect();
     let march = bending_damping_path(model, amplitude_rad, &speeds);
+    if let Some(p) = divergence_ending(model, &march, &speeds, amplitude_rad, settings) {
+        if valid(&p) {
+            return Marched::Onset(p);
+        }
+    }
     Marched::of(
         &march,
         true,
@@ -246,6 +253,34 @@ fn onset_by_bending_damping(
             })
         },
     )
+}
+
+/// Where the bending march stops short because its frequency collapses at the static
+/// divergence (eqs 3.144-3.149 without stall, [`hbm_divergence_speed`], lies between its last
+/// speed and the one it failed at), the zero-frequency solution there: Newton at the
+/// stall-station amplitude from the last cycle moved to the divergence speed, at half its
+/// frequency. `None` otherwise, or when Newton fails.
+fn divergence_ending(
+    model: &FlutterModel,
+    march: &DampingMarch<DampedBendingCycle>,
+    speeds: &[f64],
+    amplitude_rad: f64,
+    settings: &BranchSettings,
+) -> Option<HarmonicBalancePoint> {
+    march.stopped.as_ref()?;
+    let last = march.cycles.last()?;
+    let failed_at = *speeds.get(march.cycles.len())?;
+    let divergence = hbm_divergence_speed(model).ok()?;
+    if !(last.speed_mps..=failed_at).contains(&divergence) {
+        return None;
+    }
+    let (mut x, q2s) = last.torsion_referenced(model);
+    x[4] = model.omega_alpha * model.semichord / divergence;
+    x[5] *= 0.5;
+    model
+        .solve_at_amplitude(x, q2s, amplitude_rad, settings.tolerance, 40)
+        .ok()
+        .filter(|p| family(p) == CycleKind::Divergence)
 }
 
 /// How far above its own speed a seed of the static path still converges to a cycle, m/s
