@@ -636,9 +636,8 @@ pub fn run(
     let mut band_rows = Vec::new();
     let mut bands = Vec::new();
     if !draws.is_empty() {
-        // The torsion family's band (the bending family's onset search, from the static path,
-        // costs ten times as much per draw; `flutter boundary --family bending --samples N`
-        // draws it).
+        // The torsion family's band (the bending family's, drawn by `flutter boundary
+        // --family bending --samples N`, is left out of the report to keep its run short).
         for (family, points) in [
             (BranchFamily::Torsion, boundary),
             (BranchFamily::Bending, bending_boundary),

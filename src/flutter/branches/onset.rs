@@ -54,10 +54,14 @@ pub fn flutter_onset(
 
 /// The limit cycle of the given family and stall-station amplitude `amplitude_deg` at the
 /// lowest speed whose mean deflection lies on the static equilibrium reached from low speed.
-/// For the torsion family, the first speed where the cycle's required structural damping
-/// changes sign along the static path ([`damping_path`]), then Newton there; failing that
-/// (and for the bending family), Newton from seeds along the static path (see
-/// `onset_by_seeds`). Finally the stall-station amplitude is set exactly.
+/// Each family marches the structural damping its cycle needs along the static path from
+/// its wind-off mode and takes the first change of sign, then Newton there: the torsion
+/// family at the torsion amplitude ([`damping_path`]), the bending family at the
+/// stall-station amplitude in the bending-referenced phase ([`bending_damping_path`]; where
+/// that march ends at the static divergence, the divergence is returned, labelled so).
+/// Failing that, Newton from seeds along the static path (see `onset_by_seeds`); the bending
+/// family's march that runs the whole path without a sign change is taken as no onset.
+/// Finally the stall-station amplitude is set exactly.
 pub fn flutter_onset_of(
     wing: &Wing,
     aero: AirfoilModel,
