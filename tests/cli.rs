@@ -668,3 +668,28 @@ fn flutter_lco_says_which_cycles_are_stable_and_how_the_onset_is() {
     assert_eq!(six[stable], "false");
     assert!(stderr(&lco("5", "csv")).contains("the onset is supercritical"));
 }
+
+#[test]
+fn cells_padded_with_spaces_read_as_the_bare_numbers() {
+    // The CSV reader no longer trims every cell of a row (issue 15: it was a sixth of the
+    // read time); the cells read are trimmed one by one. A loop file with spaces around
+    // every cell must give the same harmonics as the bundled file it was made from.
+    let dir = tempfile::tempdir().unwrap();
+    let bare = include_str!("../data/synthetic/case1_phase_exact.csv");
+    let padded: String = bare
+        .lines()
+        .map(|l| format!("  {}  \n", l.replace(',', " ,\t ")))
+        .collect();
+    std::fs::write(dir.path().join("bare.csv"), bare).unwrap();
+    std::fs::write(dir.path().join("padded.csv"), padded).unwrap();
+    let run = |name: &str| {
+        let o = stallfit(&["harmonics", name], dir.path());
+        assert!(o.status.success(), "{}", stderr(&o));
+        // Without the file column, which names the file.
+        stdout(&o)
+            .lines()
+            .map(|l| l.split_once(',').unwrap().1.to_string())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(run("bare.csv"), run("padded.csv"));
+}

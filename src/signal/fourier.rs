@@ -144,7 +144,7 @@ pub fn phase_weights(phases: &[f64]) -> Vec<f64> {
 
 /// The Fourier basis `1, sin φ, cos φ, ..., sin Hφ, cos Hφ` at one phase, by the angle-addition
 /// recurrence (one `sin_cos` per phase).
-fn basis_row(phi: f64, harmonics: usize, out: &mut [f64]) {
+pub(crate) fn basis_row(phi: f64, harmonics: usize, out: &mut [f64]) {
     let (s1, c1) = phi.sin_cos();
     out[0] = 1.0;
     let (mut s, mut c) = (s1, c1);

@@ -202,28 +202,27 @@ pub(super) fn refine_period(
             return period0;
         };
         let a = &fit.series;
-        // Columns: the Fourier basis, then d(series)/dT = Σ m (s_m cos mφ - c_m sin mφ) (-φ/T).
-        let design = Mat::<f64>::from_fn(n, m + 1, |i, j| {
+        // Columns: the Fourier basis, then d(series)/dT = Σ m (s_m cos mφ - c_m sin mφ) (-φ/T),
+        // all from one basis row per sample (one `sin_cos` each, by recurrence).
+        let mut design = Mat::<f64>::zeros(n, m + 1);
+        let mut residual = Mat::<f64>::zeros(n, 1);
+        let mut row = vec![0.0; m];
+        for i in 0..n {
             let phi = phases[i];
-            if j == 0 {
-                1.0
-            } else if j <= 2 * harmonics {
-                let h = j.div_ceil(2) as f64;
-                if j % 2 == 1 {
-                    (h * phi).sin()
-                } else {
-                    (h * phi).cos()
-                }
-            } else {
-                let mut d = 0.0;
-                for (k, (s, c)) in a.sin.iter().zip(&a.cos).enumerate() {
-                    let h = (k + 1) as f64;
-                    d += h * (s * (h * phi).cos() - c * (h * phi).sin());
-                }
-                -d * phi / period
+            crate::signal::fourier::basis_row(phi, harmonics, &mut row);
+            let mut value = a.mean;
+            let mut d = 0.0;
+            for (k, (s, c)) in a.sin.iter().zip(&a.cos).enumerate() {
+                let (sin_h, cos_h) = (row[1 + 2 * k], row[2 + 2 * k]);
+                value += s * sin_h + c * cos_h;
+                d += (k + 1) as f64 * (s * cos_h - c * sin_h);
             }
-        });
-        let residual = Mat::<f64>::from_fn(n, 1, |i, _| alpha[i] - a.evaluate(phases[i]));
+            for (j, v) in row.iter().enumerate() {
+                design[(i, j)] = *v;
+            }
+            design[(i, m)] = -d * phi / period;
+            residual[(i, 0)] = alpha[i] - value;
+        }
         let step = design.qr().solve_lstsq(&residual);
         let dt = step[(m, 0)];
         if !dt.is_finite() || dt.abs() > 0.05 * period {

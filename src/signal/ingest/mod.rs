@@ -141,6 +141,8 @@ enum Records {
         reader: csv::Reader<Box<dyn Read>>,
         /// Lines before the first one the CSV reader sees.
         line_offset: u64,
+        /// Semicolons separate the cells, so a comma is the decimal separator.
+        decimal_comma: bool,
     },
     Whitespace {
         reader: Box<dyn BufRead>,
@@ -294,7 +296,6 @@ impl LoopReader {
                 };
                 let reader = csv::ReaderBuilder::new()
                     .comment(Some(b'#'))
-                    .trim(csv::Trim::All)
                     .flexible(true)
                     .has_headers(false)
                     .delimiter(if delimiter == Delimiter::Comma {
@@ -306,6 +307,7 @@ impl LoopReader {
                 Records::Csv {
                     reader,
                     line_offset: data_start - 1,
+                    decimal_comma: delimiter == Delimiter::Semicolon,
                 }
             }
         };
@@ -364,10 +366,15 @@ impl LoopReader {
                 "the cell is not UTF-8 text".into(),
             )
         })?;
+        // The cells are trimmed here, not by the CSV reader (which would trim every cell of
+        // the row, read or not).
         let text = text.trim();
         let parsed = match &self.records {
             // Where semicolons separate the cells, a comma is the decimal separator.
-            Records::Csv { .. } if text.contains(',') => text.replace(',', ".").parse::<f64>(),
+            Records::Csv {
+                decimal_comma: true,
+                ..
+            } if text.contains(',') => text.replace(',', ".").parse::<f64>(),
             _ => text.parse::<f64>(),
         };
         let x = parsed.map_err(|_| {
@@ -406,6 +413,7 @@ impl LoopReader {
             Records::Csv {
                 reader,
                 line_offset,
+                ..
             } => {
                 let more = reader.read_byte_record(&mut self.record).map_err(|e| {
                     let line = e.position().map_or(1, |p| p.line().max(1)) + *line_offset;
