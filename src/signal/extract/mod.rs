@@ -15,9 +15,7 @@
 //! (standard error of the mean) is the uncertainty, or the least-squares standard error when
 //! there is one cycle. Memory is one cycle, except for traced loops (one loop).
 
-use super::fourier::{
-    fit_cycle, phase_weights, CycleDesign, CycleFit, FourierSeries, UniformCycleFft,
-};
+use super::fourier::{phase_weights, CycleDesign, CycleFit, FourierSeries, UniformCycleFft};
 use super::ingest::{Abscissa, InputFormat, LoopReader, Sample};
 use crate::error::{Error, Result};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};

@@ -196,31 +196,44 @@ pub(super) fn refine_period(
         return period0;
     }
     let mut period = period0;
+    let mut basis = Mat::<f64>::zeros(n, m);
+    let mut design = Mat::<f64>::zeros(n, m + 1);
+    let mut residual = Mat::<f64>::zeros(n, 1);
+    let values = Mat::<f64>::from_fn(n, 1, |i, _| alpha[i]);
+    let mut row = vec![0.0; m];
     for _ in 0..8 {
-        let phases: Vec<f64> = times.iter().map(|t| TAU * (t - start) / period).collect();
-        let Some(fit) = fit_cycle(&phases, alpha, &vec![1.0; n], harmonics) else {
-            return period0;
-        };
-        let a = &fit.series;
-        // Columns: the Fourier basis, then d(series)/dT = Σ m (s_m cos mφ - c_m sin mφ) (-φ/T),
-        // all from one basis row per sample (one `sin_cos` each, by recurrence).
-        let mut design = Mat::<f64>::zeros(n, m + 1);
-        let mut residual = Mat::<f64>::zeros(n, 1);
-        let mut row = vec![0.0; m];
+        let phase = |i: usize| TAU * (times[i] - start) / period;
+        // The Fourier basis at the phases of this period, one `sin_cos` per sample.
         for i in 0..n {
-            let phi = phases[i];
-            crate::signal::fourier::basis_row(phi, harmonics, &mut row);
-            let mut value = a.mean;
+            crate::signal::fourier::basis_row(phase(i), harmonics, &mut row);
+            for (j, v) in row.iter().enumerate() {
+                basis[(i, j)] = *v;
+            }
+        }
+        // The series of α at this period (least squares, unit weights), refused when the
+        // phases do not determine it (a tiny pivot of R, as the cycle fits refuse it).
+        let qr = basis.qr();
+        let r = qr.R();
+        let pivots = (0..m).map(|j| r[(j, j)].abs());
+        let (lo, hi) = pivots.fold((f64::INFINITY, 0.0f64), |(l, h), d| (l.min(d), h.max(d)));
+        if lo.is_nan() || lo <= 1e-7 * hi {
+            return period0;
+        }
+        let a = qr.solve_lstsq(&values);
+        // Columns: the basis, then d(series)/dT = Σ h (s_h cos hφ - c_h sin hφ) (-φ/T).
+        for i in 0..n {
+            let mut value = a[(0, 0)];
             let mut d = 0.0;
-            for (k, (s, c)) in a.sin.iter().zip(&a.cos).enumerate() {
-                let (sin_h, cos_h) = (row[1 + 2 * k], row[2 + 2 * k]);
+            for k in 0..harmonics {
+                let (sin_h, cos_h) = (basis[(i, 1 + 2 * k)], basis[(i, 2 + 2 * k)]);
+                let (s, c) = (a[(1 + 2 * k, 0)], a[(2 + 2 * k, 0)]);
                 value += s * sin_h + c * cos_h;
                 d += (k + 1) as f64 * (s * cos_h - c * sin_h);
             }
-            for (j, v) in row.iter().enumerate() {
-                design[(i, j)] = *v;
+            for j in 0..m {
+                design[(i, j)] = basis[(i, j)];
             }
-            design[(i, m)] = -d * phi / period;
+            design[(i, m)] = -d * phase(i) / period;
             residual[(i, 0)] = alpha[i] - value;
         }
         let step = design.qr().solve_lstsq(&residual);
