@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 use crate::flutter::harmonic_balance::FlutterModel;
 use crate::numeric::newton::chord_newton;
 use crate::numeric::small_lu::SmallLu;
-use num_dual::Dual64;
+use num_dual::DualSVec64;
 use std::f64::consts::PI;
 
 /// A neutral cycle held by an added structural damping at a given speed.
@@ -259,7 +259,7 @@ fn damped_bending_residual<T: Scalar>(
 
 /// Solves the bending-referenced damped cycle at speed `speed_mps` and stall-station
 /// amplitude `amplitude_rad` by chord Newton from `start` (`y` of [`DampedBendingCycle`]),
-/// the Jacobian by forward-mode dual numbers; `warm` carries the factored Jacobian between
+/// the Jacobian by forward-mode vector dual numbers; `warm` carries the factored Jacobian between
 /// nearby speeds.
 pub fn damped_bending_cycle(
     model: &FlutterModel,
@@ -271,23 +271,19 @@ pub fn damped_bending_cycle(
     warm: &mut Option<SmallLu<7>>,
 ) -> Result<DampedBendingCycle> {
     let residual = |y: &[f64; 7]| damped_bending_residual(model, speed_mps, amplitude_rad, y);
+    // The Jacobian in one pass of vector dual numbers (all seven derivatives together).
     let jacobian = |y: &[f64; 7]| {
-        let mut j = [[0.0; 7]; 7];
-        for col in 0..7 {
-            let yd: [Dual64; 7] = std::array::from_fn(|i| {
-                let v = Dual64::from(y[i]);
-                if i == col {
-                    v.derivative()
-                } else {
-                    v
+        let yd: [DualSVec64<7>; 7] =
+            std::array::from_fn(|i| DualSVec64::from_re(y[i]).derivative(i));
+        damped_bending_residual(model, speed_mps, amplitude_rad, &yd).map(|f| {
+            let mut row = [0.0; 7];
+            if let Some(e) = f.eps.0.as_ref() {
+                for (c, v) in row.iter_mut().enumerate() {
+                    *v = e[c];
                 }
-            });
-            let f = damped_bending_residual(model, speed_mps, amplitude_rad, &yd);
-            for (row, fr) in j.iter_mut().zip(&f) {
-                row[col] = fr.eps;
             }
-        }
-        j
+            row
+        })
     };
     // The bending amplitude stays positive (its sign change is the same cycle half a period
     // later) and so does the frequency.
