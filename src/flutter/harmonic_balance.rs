@@ -250,16 +250,7 @@ impl FlutterModel {
                 None => v,
             }
         });
-        let f = self.residual(&xd, DualSVec64::from_re(q2s));
-        f.map(|fr| {
-            let mut row = [0.0; C];
-            if let Some(e) = fr.eps.0.as_ref() {
-                for (c, v) in row.iter_mut().enumerate() {
-                    *v = e[c];
-                }
-            }
-            row
-        })
+        crate::numeric::dual_rows(&self.residual(&xd, DualSVec64::from_re(q2s)))
     }
 
     /// `∂F/∂θR`: the residual's derivative with respect to the root angle (radians).

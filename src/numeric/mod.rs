@@ -128,6 +128,18 @@ pub fn without_float_noise(x: f64) -> f64 {
     format!("{x:.14e}").parse().unwrap_or(x)
 }
 
+/// The derivative parts of `M` vector dual numbers as the rows of an `M × N` Jacobian (a
+/// number with no derivative part gives a zero row): the read-out of a one-pass forward-mode
+/// Jacobian.
+pub fn dual_rows<const M: usize, const N: usize>(
+    f: &[num_dual::DualSVec64<N>; M],
+) -> [[f64; N]; M] {
+    std::array::from_fn(|i| match f[i].eps.0.as_ref() {
+        Some(e) => std::array::from_fn(|k| e[k]),
+        None => [0.0; N],
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -83,33 +83,29 @@ fn next_at_amplitude(
     let q2s = target_deg * per_deg;
     let known = &history[history.len().saturating_sub(3)..];
     let cur = known[known.len() - 1].point;
-    // Lagrange weights of the known cycles at the target amplitude.
-    let weights: Vec<f64> = (0..known.len())
-        .map(|i| {
-            let ai = known[i].point.amplitude_deg;
-            (0..known.len()).filter(|&j| j != i).fold(1.0, |w, j| {
-                let aj = known[j].point.amplitude_deg;
-                w * (target_deg - aj) / (ai - aj)
-            })
-        })
-        .collect();
-    let guess: [f64; 6] = std::array::from_fn(|j| {
-        known
-            .iter()
-            .zip(&weights)
-            .map(|(p, w)| w * p.point.x[j])
-            .sum()
-    });
-    let q2s_guess: f64 = known
-        .iter()
-        .zip(&weights)
-        .map(|(p, w)| w * p.point.q2s)
-        .sum();
     let (guess, q2s_guess) = if known.len() == 1 {
         (cur.x, q2s)
     } else {
-        (guess, q2s_guess)
+        // Lagrange weights of the known cycles at the target amplitude (on the stack: this
+        // runs once per branch point).
+        let mut weights = [0.0; 3];
+        for (i, w) in weights.iter_mut().enumerate().take(known.len()) {
+            let ai = known[i].point.amplitude_deg;
+            *w = (0..known.len()).filter(|&j| j != i).fold(1.0, |w, j| {
+                let aj = known[j].point.amplitude_deg;
+                w * (target_deg - aj) / (ai - aj)
+            });
+        }
+        let along = |value: &dyn Fn(&LimitCyclePoint) -> f64| -> f64 {
+            known.iter().zip(&weights).map(|(p, w)| w * value(p)).sum()
+        };
+        (
+            std::array::from_fn(|j| along(&|p| p.point.x[j])),
+            along(&|p| p.point.q2s),
+        )
     };
+    // A point that took many chord iterations leaves a stale factorisation: the next point
+    // starts from a fresh Jacobian instead (quadratic convergence from the predictor).
     if cur.iterations > 4 {
         *warm = None;
     }

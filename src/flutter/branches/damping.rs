@@ -275,15 +275,12 @@ pub fn damped_bending_cycle(
     let jacobian = |y: &[f64; 7]| {
         let yd: [DualSVec64<7>; 7] =
             std::array::from_fn(|i| DualSVec64::from_re(y[i]).derivative(i));
-        damped_bending_residual(model, speed_mps, amplitude_rad, &yd).map(|f| {
-            let mut row = [0.0; 7];
-            if let Some(e) = f.eps.0.as_ref() {
-                for (c, v) in row.iter_mut().enumerate() {
-                    *v = e[c];
-                }
-            }
-            row
-        })
+        crate::numeric::dual_rows(&damped_bending_residual(
+            model,
+            speed_mps,
+            amplitude_rad,
+            &yd,
+        ))
     };
     // The bending amplitude stays positive (its sign change is the same cycle half a period
     // later) and so does the frequency.

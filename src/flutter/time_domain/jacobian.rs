@@ -183,16 +183,7 @@ impl TimeDomainModel {
     pub fn dual_jacobian(&self, y: &[f64; STATES]) -> Jacobian {
         let yd: [DualSVec64<STATES>; STATES] =
             std::array::from_fn(|i| DualSVec64::from_re(y[i]).derivative(i));
-        let f = self.derivatives(&yd);
-        std::array::from_fn(|i| {
-            let mut row = [0.0; STATES];
-            if let Some(e) = f[i].eps.0.as_ref() {
-                for (k, v) in row.iter_mut().enumerate() {
-                    *v = e[k];
-                }
-            }
-            row
-        })
+        crate::numeric::dual_rows(&self.derivatives(&yd))
     }
 }
 
