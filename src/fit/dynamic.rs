@@ -248,17 +248,32 @@ impl Jacobian for DynamicFitProblem<'_> {
     /// The exact Jacobian in one pass: a vector dual number carries the derivatives with
     /// respect to every free parameter at once (the values and the transcendental functions
     /// of the model are evaluated once, not once per column).
+    ///
+    /// The dual numbers are as wide as the free parameters need (rounded up to an even
+    /// width), not [`PARAMETERS`]: every arithmetic operation costs in proportion to the width.
     fn jacobian(&self, p: &Vec<f64>) -> std::result::Result<Mat<f64>, argmin::core::Error> {
-        let n = p.len();
-        let x: Vec<DualSVec64<PARAMETERS>> = p
+        Ok(match p.len() {
+            0..=8 => self.jacobian_of_width::<8>(p),
+            9..=10 => self.jacobian_of_width::<10>(p),
+            11..=12 => self.jacobian_of_width::<12>(p),
+            13..=14 => self.jacobian_of_width::<14>(p),
+            _ => self.jacobian_of_width::<PARAMETERS>(p),
+        })
+    }
+}
+
+impl DynamicFitProblem<'_> {
+    /// The Jacobian with dual numbers of `W ≥ p.len()` derivative components.
+    fn jacobian_of_width<const W: usize>(&self, p: &[f64]) -> Mat<f64> {
+        let x: Vec<DualSVec64<W>> = p
             .iter()
             .enumerate()
             .map(|(i, &v)| DualSVec64::from_re(v).derivative(i))
             .collect();
         let r = self.residuals_of(&x);
-        Ok(Mat::from_fn(r.len(), n, |i, k| {
+        Mat::from_fn(r.len(), p.len(), |i, k| {
             r[i].eps.0.as_ref().map_or(0.0, |e| e[k])
-        }))
+        })
     }
 }
 

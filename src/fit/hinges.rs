@@ -16,6 +16,22 @@ use crate::error::{invalid, Result};
 /// Spacing of the start angles of added hinges above the previous one, degrees.
 pub const HINGE_START_SPACING_DEG: f64 = 4.0;
 
+/// Relative size of residuals that are rounding, not misfit: a fit within `1e-12` of the
+/// data's rms has fitted them exactly, and a further hinge that lowers the residual below that
+/// only fits the rounding of double precision (the BIC would otherwise prefer it).
+pub const ROUNDING_RMS: f64 = 1e-12;
+
+/// rms of the weighted harmonics of `cases` themselves (the scale of the data).
+fn data_rms(cases: &[FitCase], settings: &DynamicFitSettings) -> f64 {
+    let w = settings.harmonic_weights;
+    let s: f64 = cases
+        .iter()
+        .flat_map(|c| c.harmonics.to_array().into_iter().zip(w))
+        .map(|(h, w)| (h * w).powi(2))
+        .sum();
+    (s / (5 * cases.len()).max(1) as f64).sqrt()
+}
+
 /// One count tried: the count, its BIC, and the fit's rms residual.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct HingeTrial {
@@ -190,7 +206,10 @@ pub fn fit_with_hinges(
         };
         let fit = measured_from(fit, cases, linear, r3_form, &prior, &s);
         let n = (5 * cases.len()) as f64;
-        let ssr = fit.rms_after.powi(2) * n;
+        // Residuals below the data's rounding cannot tell two counts apart (noise-free data
+        // fitted exactly): the rms counts at least ROUNDING_RMS of the data's own rms.
+        let floor = ROUNDING_RMS * data_rms(cases, settings);
+        let ssr = fit.rms_after.max(floor).powi(2) * n;
         let bic = (ordered && ssr > 0.0).then(|| n * (ssr / n).ln() + s.free.len() as f64 * n.ln());
         trials.push(HingeTrial {
             hinges: h,

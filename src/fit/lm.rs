@@ -4,7 +4,12 @@
 //! Gauss-Newton fails exactly where this fit needs help: the thesis's six cases leave some
 //! r-coefficients nearly unidentified, so `JᵀJ` is close to singular and an undamped step
 //! is huge. The damped step `(JᵀJ + μ diag(JᵀJ)) δ = -Jᵀ r` stays finite, and bounds are kept
-//! by projecting each trial point into the box. The problem (residuals and Jacobian) is an
+//! by projecting each trial point into the box. The damping follows the gain ratio `ρ` of the
+//! actual to the predicted decrease of the cost (Nielsen's rule, in Madsen, Nielsen and
+//! Tingleff, *Methods for Non-Linear Least Squares Problems*, 2004, eq 2.21): a step that
+//! gains what the linear model promised lowers it, one that overshoots a curved valley raises
+//! it, so the solver does not zig-zag across the valley in steps that each gain 1e-9 of the
+//! cost. The problem (residuals and Jacobian) is an
 //! argmin `Operator + Jacobian`; this struct holds only hyper-parameters and the damping state;
 //! argmin's `Executor` owns the loop, the iteration limit and the stopping reason.
 
@@ -34,6 +39,8 @@ pub struct LevenbergMarquardt {
     /// Stop when `|Jᵀ r|∞` is below `gtol` (1e-14).
     pub gtol: f64,
     damping: f64,
+    /// Growth factor of the damping after a rejected step (Nielsen's `ν`).
+    growth: f64,
 }
 
 impl LevenbergMarquardt {
@@ -64,6 +71,7 @@ impl LevenbergMarquardt {
             ftol: 1e-15,
             gtol: 1e-14,
             damping: 1e-3,
+            growth: 2.0,
         })
     }
 
@@ -120,6 +128,7 @@ where
             .into());
         }
         self.damping = self.initial_damping;
+        self.growth = 2.0;
         let r = problem.apply(&p)?;
         let c = cost(&r);
         Ok((state.param(p).residuals(r).cost(c), None))
@@ -187,6 +196,11 @@ where
             self.project(&mut trial);
             let rt = problem.apply(&trial)?;
             let ct = cost(&rt);
+            // The decrease the linear model predicts for the step taken (after projection),
+            // `gᵀδ - ½ δᵀAδ` with `δ = p - trial`.
+            let taken = Mat::<f64>::from_fn(n, 1, |i, _| p[i] - trial[i]);
+            let predicted = (taken.transpose() * &g)[(0, 0)]
+                - 0.5 * (taken.transpose() * (&a * &taken))[(0, 0)];
             if ct.is_finite() && ct <= c0 {
                 let dx = trial
                     .iter()
@@ -194,7 +208,14 @@ where
                     .map(|(a, b)| (a - b).abs())
                     .fold(0.0, f64::max);
                 let px = p.iter().map(|x| x.abs()).fold(0.0, f64::max);
-                self.damping = (self.damping / 3.0).max(1e-15);
+                let rho = if predicted > 0.0 {
+                    (c0 - ct) / predicted
+                } else {
+                    1.0
+                };
+                self.damping =
+                    (self.damping * (1.0 / 3.0f64).max(1.0 - (2.0 * rho - 1.0).powi(3))).max(1e-15);
+                self.growth = 2.0;
                 let mut next = state.param(trial).residuals(rt).cost(ct);
                 if dx <= self.xtol * (px + self.xtol) {
                     next = next
@@ -206,7 +227,8 @@ where
                 }
                 return Ok((next, None));
             }
-            self.damping *= 4.0;
+            self.damping *= self.growth;
+            self.growth *= 2.0;
         }
         Ok((
             state.terminate_with(TerminationReason::SolverExit(
