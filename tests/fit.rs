@@ -480,3 +480,73 @@ fn normal_force_is_fitted_with_the_lift_equations_and_round_trips() {
     assert_eq!(back.normal, r.table.normal);
     assert_eq!(back.lift, FitTable::chen1993_table5().lift);
 }
+
+#[test]
+fn a_negative_stall_of_its_own_is_held_through_a_refit_and_fits_what_the_mirror_cannot() {
+    // Truth: the Table 5 set with a lift that stalls earlier below zero (at -7 deg, deviation
+    // slope 5 /rad), as a cambered airfoil does. Its lift harmonics on 12 motions, half of
+    // them reaching below -7 deg, are fitted from a start with other r values (HARM7d1's
+    // magnitudes) and the truth's negative side in the prior: the refit keeps the negative
+    // side in its file (schema 4) and returns the truth's stall angle, slope and r values
+    // (noise-free data: 1e-4 relative). The same data fitted with the mirrored curve misfit
+    // by far more (the negative loops' mean and first harmonic are the negative stall's).
+    let text = stallfit::aero::CHEN1993_TABLE5
+        .replace("schema_version = 1", "schema_version = 4")
+        .replace(
+            "post_stall_slope_per_rad = 8.30\n",
+            "post_stall_slope_per_rad = 8.30\nnegative_break_points = [{ angle_deg = -7.0, slope_per_rad = 5.0 }]\n",
+        );
+    let truth = FitTable::from_toml_str(&text, Path::new("truth.toml")).unwrap();
+    let m = truth.model();
+    let design: Vec<(f64, f64, f64)> = (0..12)
+        .map(|i| {
+            let f = i as f64;
+            (
+                -8.0 + 2.0 * f,
+                6.0 + (f * 3.7) % 6.0,
+                0.05 + (f * 0.061) % 0.2,
+            )
+        })
+        .collect();
+    let cases = cases_of(&m, &design, stallfit::signal::Coefficient::Cl);
+    let mut start = truth.clone();
+    start.lift.r_parabolas.r10 = 0.5;
+    start.lift.r_parabolas.r20 = 0.3;
+    start.lift.r_parabolas.r30 = -0.1;
+    let settings = DynamicFitSettings {
+        free: ["alpha1", "b1", "r10", "r12", "r20", "r22", "r30", "r32"]
+            .iter()
+            .map(|n| stallfit::fit::dynamic::parameter_index(n).unwrap())
+            .collect(),
+        hinges: stallfit::fit::dynamic::HingeCount::Prior,
+        prior: None,
+        ..Default::default()
+    };
+    let out = refit(&start, &cases, None, &settings, "own", &[]).unwrap();
+    assert_eq!(
+        out.table.lift.negative_break_points,
+        truth.lift.negative_break_points
+    );
+    assert_eq!(out.table.minimum_schema_version(), 4);
+    let (a, b) = (out.table.model(), m);
+    let pa = parameter_vector(&a.lift.static_curve, &a.lift_r);
+    let pb = parameter_vector(&b.lift.static_curve, &b.lift_r);
+    for i in 1..9 {
+        assert!(
+            (pa[i] - pb[i]).abs() < 1e-4 * (pb[i].abs() + 0.01),
+            "parameter {i}: {} against the truth's {}",
+            pa[i],
+            pb[i]
+        );
+    }
+    let own_rms = out.lift.as_ref().unwrap().rms_after;
+    let mut mirrored = start.clone();
+    mirrored.lift.negative_break_points.clear();
+    let out = refit(&mirrored, &cases, None, &settings, "mirror", &[]).unwrap();
+    let mirror_rms = out.lift.as_ref().unwrap().rms_after;
+    assert!(out.table.lift.negative_break_points.is_empty());
+    assert!(
+        own_rms < 1e-6 && mirror_rms > 0.01,
+        "rms with the negative stall {own_rms}, with the mirror {mirror_rms}"
+    );
+}

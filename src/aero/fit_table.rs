@@ -51,8 +51,10 @@ use std::path::Path;
 /// written as version 1, which still loads and means what it meant. Version 3 adds
 /// `r_mode = "instantaneous"` (the r-coefficients at the instantaneous deviation): a build
 /// that does not know the key would read such a file as the thesis's model, so it must refuse
-/// it; a file without the key is still written as version 1 or 2.
-pub const SCHEMA_VERSION: u32 = 3;
+/// it; a file without the key is still written as version 1 or 2. Version 4 adds a negative
+/// stall of its own (`negative_break_points`): read by an older build, a curve that no longer
+/// mirrors would be taken for the mirror, so only a file with the key is written as version 4.
+pub const SCHEMA_VERSION: u32 = 4;
 
 /// Where a parameter table came from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -125,6 +127,12 @@ pub struct ForceSection<R> {
     /// `C_M0` for the moment.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub zero_angle_coefficient: f64,
+    /// The negative stall's own break points (schema version 4), in decreasing angle, every
+    /// angle negative: the deviation gains `slope (α - angle)` below each. Absent: the negative
+    /// side mirrors the positive one (`-stall_angle_deg` with `post_stall_slope_per_rad`, and
+    /// the mirror of each further break point), as in the thesis.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub negative_break_points: Vec<BreakPoint>,
 }
 
 fn is_zero(v: &f64) -> bool {
@@ -158,7 +166,23 @@ impl<R> ForceSection<R> {
             h.slope_per_rad = b.slope_per_rad;
         }
         curve.zero_angle_coefficient = self.zero_angle_coefficient;
+        if !self.negative_break_points.is_empty() {
+            let mut side = [crate::aero::Hinge {
+                angle_rad: 0.0,
+                slope_per_rad: 0.0,
+            }; crate::aero::MAX_HINGES];
+            for (h, b) in side.iter_mut().zip(&self.negative_break_points) {
+                h.angle_rad = b.angle_deg.to_radians();
+                h.slope_per_rad = b.slope_per_rad;
+            }
+            curve.negative_stall = Some(side);
+        }
         curve
+    }
+
+    /// Whether the section needs schema version 4 (a negative stall of its own).
+    pub fn needs_version_4(&self) -> bool {
+        !self.negative_break_points.is_empty()
     }
 
     /// Whether the section needs schema version 2 (further break points or camber).
@@ -175,6 +199,16 @@ impl<R> ForceSection<R> {
         self.further_break_points = curve
             .further_hinges
             .iter()
+            .filter(|h| h.slope_per_rad != 0.0)
+            .map(|h| BreakPoint {
+                angle_deg: h.angle_rad.to_degrees(),
+                slope_per_rad: h.slope_per_rad,
+            })
+            .collect();
+        self.negative_break_points = curve
+            .negative_stall
+            .iter()
+            .flatten()
             .filter(|h| h.slope_per_rad != 0.0)
             .map(|h| BreakPoint {
                 angle_deg: h.angle_rad.to_degrees(),
@@ -326,6 +360,13 @@ impl FitTable {
                 "r_mode = \"instantaneous\" needs schema version 3",
             ));
         }
+        if self.needs_version_4() && self.schema_version < 4 {
+            return Err(invalid(
+                "schema_version",
+                self.schema_version as f64,
+                "negative_break_points (a negative stall of its own) need schema version 4",
+            ));
+        }
         validate_section("lift", &self.lift)?;
         validate_r("lift.r_parabolas", &self.lift.r_parabolas)?;
         validate_section("moment", &self.moment)?;
@@ -345,10 +386,19 @@ impl FitTable {
         self.lift.needs_version_2() || self.moment.needs_version_2() || self.normal.is_some()
     }
 
-    /// The oldest schema version that holds the table: 3 with `r_mode = "instantaneous"`,
-    /// 2 with what [`Self::needs_version_2`] lists, else 1.
+    /// Whether the table needs schema version 4: a section with a negative stall of its own.
+    pub fn needs_version_4(&self) -> bool {
+        self.lift.needs_version_4()
+            || self.moment.needs_version_4()
+            || self.normal.as_ref().is_some_and(|n| n.needs_version_4())
+    }
+
+    /// The oldest schema version that holds the table: 4 with a negative stall of its own,
+    /// 3 with `r_mode = "instantaneous"`, 2 with what [`Self::needs_version_2`] lists, else 1.
     pub fn minimum_schema_version(&self) -> u32 {
-        if self.r_mode == RMode::Instantaneous {
+        if self.needs_version_4() {
+            4
+        } else if self.r_mode == RMode::Instantaneous {
             3
         } else if self.needs_version_2() {
             2
@@ -558,6 +608,47 @@ fn validate_section<R>(name: &str, s: &ForceSection<R>) -> Result<()> {
         )?;
         previous = b.angle_deg;
     }
+    let negative = &s.negative_break_points;
+    if negative.len() > crate::aero::MAX_HINGES {
+        return Err(invalid(
+            &format!("{name}.negative_break_points"),
+            negative.len() as f64,
+            &format!("at most {} negative break points", crate::aero::MAX_HINGES),
+        ));
+    }
+    let mut previous = 0.0;
+    for (j, b) in negative.iter().enumerate() {
+        let key = format!("{name}.negative_break_points[{j}]");
+        finite(&format!("{key}.angle_deg"), b.angle_deg)?;
+        finite(&format!("{key}.slope_per_rad"), b.slope_per_rad)?;
+        if b.angle_deg >= previous || b.angle_deg < -r[1].1.to_degrees() {
+            return Err(invalid(
+                &format!("{key}.angle_deg"),
+                b.angle_deg,
+                &format!(
+                    "negative break points lie below zero and the one before ({previous} deg), at least -{} deg",
+                    r[1].1.to_degrees()
+                ),
+            ));
+        }
+        let range = if j == 0 {
+            (0.0, r[2].1)
+        } else {
+            (-r[2].1, r[2].1)
+        };
+        in_range(
+            &format!("{key}.slope_per_rad"),
+            b.slope_per_rad,
+            range,
+            " /rad",
+            if j == 0 {
+                "the negative stall's deviation slope is not negative, like b1"
+            } else {
+                "a change of the deviation's slope of the order of the lift slope"
+            },
+        )?;
+        previous = b.angle_deg;
+    }
     Ok(())
 }
 
@@ -661,5 +752,55 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("lift.zero_angle_coefficient"), "{e}");
+    }
+
+    #[test]
+    fn a_negative_stall_of_its_own_needs_version_4_and_round_trips() {
+        // A file before version 4 with negative break points is refused naming the key (a
+        // build that read it as the mirror would describe another airfoil); version 4 loads
+        // them into the curve, writes them back as version 4, and refuses a break point at a
+        // positive angle.
+        let own = CHEN1993_TABLE5.replace(
+            "post_stall_slope_per_rad = 8.30\n",
+            "post_stall_slope_per_rad = 8.30\nnegative_break_points = [{ angle_deg = -8.0, slope_per_rad = 5.0 }, { angle_deg = -14.0, slope_per_rad = -2.0 }]\n",
+        );
+        for v in ["1", "2", "3"] {
+            let text = own.replace("schema_version = 1", &format!("schema_version = {v}"));
+            let e = FitTable::from_toml_str(&text, Path::new("f.toml"))
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.contains("negative_break_points") && e.contains("version 4"),
+                "{e}"
+            );
+        }
+        let v4 = own.replace("schema_version = 1", "schema_version = 4");
+        let t = FitTable::from_toml_str(&v4, Path::new("f.toml")).unwrap();
+        assert_eq!(t.minimum_schema_version(), 4);
+        let curve = t.lift.static_curve();
+        assert_eq!(
+            curve.negative_hinges(),
+            vec![((-8f64).to_radians(), 5.0), ((-14f64).to_radians(), -2.0)]
+        );
+        // The positive side is the published one; below -8 deg the negative side's.
+        assert_eq!(
+            curve.hinges().collect::<Vec<_>>(),
+            vec![(10f64.to_radians(), 8.3)]
+        );
+        let a = (-10f64).to_radians();
+        assert!((curve.deviation(a) - 5.0 * (-2f64).to_radians()).abs() < 1e-15);
+        let back = FitTable::from_toml_str(&t.to_toml_string(), Path::new("x")).unwrap();
+        assert_eq!(back, t);
+        let mut section = t.lift.clone();
+        section.negative_break_points.clear();
+        section.set_static_curve(&curve);
+        assert_eq!(section, t.lift);
+        let wrong = v4.replace("angle_deg = -14.0", "angle_deg = 3.0");
+        let e = FitTable::from_toml_str(&wrong, Path::new("f.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("lift.negative_break_points[1].angle_deg"), "{e}");
+        // The published file is still version 1.
+        assert_eq!(FitTable::chen1993_table5().minimum_schema_version(), 1);
     }
 }

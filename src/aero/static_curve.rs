@@ -13,6 +13,12 @@
 //! `C_M0` for the moment) adds to the linear part, `C(α) = C_Z0 + a0 α - ΔC(α)`; its
 //! harmonics are the constant itself. The thesis's curve is the one with no further hinge and
 //! `C_Z0 = 0`.
+//!
+//! The negative side mirrors the positive one unless the curve has a negative stall of its
+//! own ([`StaticCurve::negative_stall`]: a cambered airfoil stalls at different angles and
+//! slopes below zero lift): then the deviation below zero is `Σ b⁻_j (α - α⁻_j)⁻`, with
+//! negative break angles `α⁻_j` and slopes `b⁻_j` of its own, and each of those hinges has the
+//! same closed form.
 
 use super::scalar::{constant, Scalar};
 use serde::{Deserialize, Serialize};
@@ -54,6 +60,11 @@ pub struct StaticCurve<T = f64> {
     /// `C_Z0`, the linear part's value at zero angle of attack (camber): `-a0 α_L0` for lift,
     /// `C_M0` for the quarter-chord moment; 0 for the thesis's symmetric NACA 0012.
     pub zero_angle_coefficient: T,
+    /// The negative stall's own hinges, when it does not mirror the positive one: break
+    /// angles `α⁻_j` (radians, negative) and slopes `b⁻_j` (per radian; 0: unused), each adding
+    /// `b⁻_j (α - α⁻_j)` to the deviation below `α⁻_j`. `None`: the hinges at `-α_j` with the
+    /// slopes `b_j` (the thesis's symmetric curve).
+    pub negative_stall: Option<[Hinge<T>; MAX_HINGES]>,
 }
 
 /// Fourier components of the stall deviation `ΔC(α0 + αv sin φ)` in the phase `φ` of the
@@ -81,6 +92,12 @@ impl StaticCurve<f64> {
                 slope_per_rad: constant(h.slope_per_rad),
             }),
             zero_angle_coefficient: constant(self.zero_angle_coefficient),
+            negative_stall: self.negative_stall.map(|side| {
+                side.map(|h| Hinge {
+                    angle_rad: constant(h.angle_rad),
+                    slope_per_rad: constant(h.slope_per_rad),
+                })
+            }),
         }
     }
 
@@ -96,6 +113,7 @@ impl StaticCurve<f64> {
             post_stall_slope_per_rad,
             further_hinges: NO_FURTHER_HINGES,
             zero_angle_coefficient: 0.0,
+            negative_stall: None,
         }
     }
 
@@ -119,6 +137,19 @@ impl StaticCurve<f64> {
         )
     }
 
+    /// Every hinge of the negative side in use as `(angle, slope)`, angles negative: the
+    /// mirror of [`Self::hinges`] unless the curve has a negative stall of its own.
+    pub fn negative_hinges(&self) -> Vec<(f64, f64)> {
+        match &self.negative_stall {
+            None => self.hinges().map(|(a, b)| (-a, b)).collect(),
+            Some(side) => side
+                .iter()
+                .filter(|h| h.slope_per_rad != 0.0)
+                .map(|h| (h.angle_rad, h.slope_per_rad))
+                .collect(),
+        }
+    }
+
     /// Number of hinges in use (1 for the thesis's curve).
     pub fn hinge_count(&self) -> usize {
         1 + self
@@ -131,25 +162,48 @@ impl StaticCurve<f64> {
     /// The stall deviation `ΔC(α)` at angle `alpha_rad` (in any scalar type: a dual number
     /// carries the derivative `dΔC/dα` of the side of each break point it is on).
     pub fn deviation<T: Scalar>(&self, alpha_rad: T) -> T {
-        self.hinges()
-            .map(|(a, b)| {
-                if alpha_rad > a {
-                    (alpha_rad - a) * b
-                } else if alpha_rad < -a {
-                    (alpha_rad + a) * b
-                } else {
-                    constant(0.0)
-                }
-            })
-            .sum()
+        if self.negative_stall.is_none() {
+            return self
+                .hinges()
+                .map(|(a, b)| {
+                    if alpha_rad > a {
+                        (alpha_rad - a) * b
+                    } else if alpha_rad < -a {
+                        (alpha_rad + a) * b
+                    } else {
+                        constant(0.0)
+                    }
+                })
+                .sum();
+        }
+        let upper: T = self
+            .hinges()
+            .filter(|(a, _)| alpha_rad > *a)
+            .map(|(a, b)| (alpha_rad - a) * b)
+            .sum();
+        let lower: T = self
+            .negative_hinges()
+            .into_iter()
+            .filter(|(a, _)| alpha_rad < *a)
+            .map(|(a, b)| (alpha_rad - a) * b)
+            .sum();
+        upper + lower
     }
 
     /// The slope `dΔC/dα` at `alpha_rad`: the sum of the slopes of the hinges passed.
     pub fn deviation_slope(&self, alpha_rad: f64) -> f64 {
-        self.hinges()
-            .filter(|(a, _)| alpha_rad.abs() > *a)
+        let upper: f64 = self
+            .hinges()
+            .filter(|(a, _)| alpha_rad > *a)
             .map(|(_, b)| b)
-            .sum()
+            .sum();
+        let lower: f64 = self
+            .negative_hinges()
+            .into_iter()
+            .filter(|(a, _)| alpha_rad < *a)
+            .map(|(_, b)| b)
+            .sum();
+        upper + lower
     }
 
     /// The static coefficient `C(α) = C_Z0 + a0 α - ΔC(α)` (eq 3.6 with camber).
@@ -189,11 +243,12 @@ impl<T: Scalar> StaticCurve<T> {
     pub fn deviation_with_slope(&self, alpha_rad: T) -> (T, T) {
         let zero = constant::<T>(0.0);
         let (mut value, mut slope) = (zero, zero);
+        let mirrored = self.negative_stall.is_none();
         let mut add = |a: T, b: T| {
             if alpha_rad.re() > a.re() {
                 value += (alpha_rad - a) * b;
                 slope += b;
-            } else if alpha_rad.re() < -a.re() {
+            } else if mirrored && alpha_rad.re() < -a.re() {
                 value += (alpha_rad + a) * b;
                 slope += b;
             }
@@ -204,18 +259,35 @@ impl<T: Scalar> StaticCurve<T> {
                 add(h.angle_rad, h.slope_per_rad);
             }
         }
+        for h in self.negative_stall.iter().flatten() {
+            if h.slope_per_rad.re() != 0.0 && alpha_rad.re() < h.angle_rad.re() {
+                value += (alpha_rad - h.angle_rad) * h.slope_per_rad;
+                slope += h.slope_per_rad;
+            }
+        }
         (value, slope)
     }
 
-    /// The break angles in use, positive (the stall angle's first); the curve also breaks at
-    /// their negatives.
-    pub fn break_angles(&self) -> impl Iterator<Item = T> + '_ {
-        std::iter::once(self.stall_angle_rad).chain(
+    /// Every break angle in use, signed: each positive one (the stall angle's first) followed
+    /// by its mirror, or, with a negative stall of its own, the positive ones and then the
+    /// negative side's.
+    pub fn break_angles(&self) -> Vec<T> {
+        let upper = std::iter::once(self.stall_angle_rad).chain(
             self.further_hinges
                 .iter()
                 .filter(|h| h.slope_per_rad.re() != 0.0)
                 .map(|h| h.angle_rad),
-        )
+        );
+        match &self.negative_stall {
+            None => upper.flat_map(|a| [a, -a]).collect(),
+            Some(side) => upper
+                .chain(
+                    side.iter()
+                        .filter(|h| h.slope_per_rad.re() != 0.0)
+                        .map(|h| h.angle_rad),
+                )
+                .collect(),
+        }
     }
 
     /// Closed-form Fourier components of the stall deviation for the motion
@@ -225,22 +297,98 @@ impl<T: Scalar> StaticCurve<T> {
     /// limit (`mean = ΔC(α0)`, no oscillating part) instead of dividing by zero in eq 3.46.
     /// `alphav_rad` must be non-negative.
     pub fn deviation_harmonics(&self, alpha0_rad: T, alphav_rad: T) -> StallDeviation<T> {
-        let mut d = hinge_harmonics(
+        let Some(side) = &self.negative_stall else {
+            let mut d = hinge_harmonics(
+                self.stall_angle_rad,
+                self.post_stall_slope_per_rad,
+                alpha0_rad,
+                alphav_rad,
+            );
+            for h in &self.further_hinges {
+                // An unused hinge (slope exactly 0) adds nothing; a fit frees only hinges in
+                // use.
+                if h.slope_per_rad.re() != 0.0 {
+                    let e = hinge_harmonics(h.angle_rad, h.slope_per_rad, alpha0_rad, alphav_rad);
+                    d.add(e);
+                }
+            }
+            return d;
+        };
+        let mut d = upper_hinge_harmonics(
             self.stall_angle_rad,
-            self.post_stall_slope_per_rad,
+            self.post_stall_slope_per_rad / PI,
             alpha0_rad,
             alphav_rad,
         );
         for h in &self.further_hinges {
-            // An unused hinge (slope exactly 0) adds nothing; a fit frees only hinges in use.
             if h.slope_per_rad.re() != 0.0 {
-                let e = hinge_harmonics(h.angle_rad, h.slope_per_rad, alpha0_rad, alphav_rad);
-                d.mean += e.mean;
-                d.s1 += e.s1;
-                d.c2 += e.c2;
+                d.add(upper_hinge_harmonics(
+                    h.angle_rad,
+                    h.slope_per_rad / PI,
+                    alpha0_rad,
+                    alphav_rad,
+                ));
+            }
+        }
+        for h in side {
+            if h.slope_per_rad.re() != 0.0 {
+                d.add(lower_hinge_harmonics(
+                    h.angle_rad,
+                    h.slope_per_rad / PI,
+                    alpha0_rad,
+                    alphav_rad,
+                ));
             }
         }
         d
+    }
+}
+
+impl<T: Scalar> StallDeviation<T> {
+    /// Adds another deviation's components (the deviation of a sum of hinges).
+    fn add(&mut self, other: StallDeviation<T>) {
+        self.mean += other.mean;
+        self.s1 += other.s1;
+        self.c2 += other.c2;
+    }
+}
+
+/// `cos 3p` from `sin p` and `cos p`: `cos p (1 - 4 sin² p)`.
+fn cos3<T: Scalar>(s: T, c: T) -> T {
+    c * (-(s * s) * 4.0 + 1.0)
+}
+
+/// The Fourier components of one upper hinge `b (α - a)⁺` over `α = α0 + αv sin φ`, with
+/// `b_pi = b / π`: the stalled arc is `φ` in `(φ1, π - φ1)` (eqs D.6-D.8).
+fn upper_hinge_harmonics<T: Scalar>(
+    a: T,
+    b_pi: T,
+    alpha0_rad: T,
+    alphav_rad: T,
+) -> StallDeviation<T> {
+    let (a0, av) = (alpha0_rad, alphav_rad);
+    let (p, sp, cp) = integration_limit(a, a0, av);
+    StallDeviation {
+        mean: b_pi * ((a - a0) * (p - FRAC_PI_2) + av * cp),
+        s1: b_pi * av * (-(p - FRAC_PI_2) - sp * cp),
+        c2: b_pi * av * (-cp * 0.5 - cos3(sp, cp) / 6.0),
+    }
+}
+
+/// The Fourier components of one lower hinge `b (α - a)⁻` (break angle `a`, negative) over
+/// `α = α0 + αv sin φ`, with `b_pi = b / π`: the stalled arc is `φ` in `(-π - φ1, φ1)`.
+fn lower_hinge_harmonics<T: Scalar>(
+    a: T,
+    b_pi: T,
+    alpha0_rad: T,
+    alphav_rad: T,
+) -> StallDeviation<T> {
+    let (a0, av) = (alpha0_rad, alphav_rad);
+    let (p, sp, cp) = integration_limit(a, a0, av);
+    StallDeviation {
+        mean: -(b_pi * ((a - a0) * (p + FRAC_PI_2) + av * cp)),
+        s1: -(b_pi * av * (-(p + FRAC_PI_2) - sp * cp)),
+        c2: -(b_pi * av * (-cp * 0.5 - cos3(sp, cp) / 6.0)),
     }
 }
 
@@ -260,7 +408,6 @@ fn hinge_harmonics<T: Scalar>(a1: T, b1: T, alpha0_rad: T, alphav_rad: T) -> Sta
             - b1_pi * ((-a1 - a0) * (pt + FRAC_PI_2) + av * cpt);
         let s1 = b1_pi * av * (-(p - FRAC_PI_2) - sp * cp)
             - b1_pi * av * (-(pt + FRAC_PI_2) - spt * cpt);
-        let cos3 = |s: T, c: T| c * (-(s * s) * 4.0 + 1.0);
         let c2 = b1_pi * av * (-cp * 0.5 - cos3(sp, cp) / 6.0)
             - b1_pi * av * (-cpt * 0.5 - cos3(spt, cpt) / 6.0);
         StallDeviation { mean, s1, c2 }
@@ -277,7 +424,7 @@ mod tests {
     fn quadrature(curve: &StaticCurve, a0: f64, av: f64) -> [f64; 3] {
         let alpha = |phi: f64| a0 + av * phi.sin();
         let mut cuts = vec![-FRAC_PI_2, FRAC_PI_2, 1.5 * PI];
-        let kinks: Vec<f64> = curve.hinges().flat_map(|(a, _)| [a, -a]).collect();
+        let kinks: Vec<f64> = curve.break_angles();
         for target in kinks {
             // α(φ) is monotone on [-π/2, π/2] and on [π/2, 3π/2].
             for (lo, hi) in [(-FRAC_PI_2, FRAC_PI_2), (FRAC_PI_2, 1.5 * PI)] {
@@ -327,7 +474,29 @@ mod tests {
             angle_rad: 22f64.to_radians(),
             slope_per_rad: -4.0,
         };
-        for curve in [one, three] {
+        // A cambered airfoil's curve: its negative stall of its own, earlier and softer
+        // (-8 deg, slope 5) with a second break at -15 deg.
+        let mut cambered = three;
+        cambered.zero_angle_coefficient = 0.2;
+        cambered.negative_stall = Some([
+            Hinge {
+                angle_rad: (-8f64).to_radians(),
+                slope_per_rad: 5.0,
+            },
+            Hinge {
+                angle_rad: (-15f64).to_radians(),
+                slope_per_rad: -3.0,
+            },
+            Hinge {
+                angle_rad: 0.0,
+                slope_per_rad: 0.0,
+            },
+            Hinge {
+                angle_rad: 0.0,
+                slope_per_rad: 0.0,
+            },
+        ]);
+        for curve in [one, three, cambered] {
             let mut worst: f64 = 0.0;
             for i in 0..=40 {
                 for j in 0..=30 {
@@ -347,6 +516,69 @@ mod tests {
                 "largest closed-form/quadrature gap {worst:e}"
             );
         }
+    }
+
+    #[test]
+    fn a_negative_stall_of_its_own_is_its_own_and_a_mirror_is_the_symmetric_curve() {
+        // Pointwise: below the negative break angles the deviation follows the negative
+        // side's hinges; above zero it is the positive side's. A negative side written out
+        // as the mirror gives the symmetric curve's harmonics to rounding.
+        let mut curve = StaticCurve::single_break(6.28, 12f64.to_radians(), 9.0);
+        curve.further_hinges[0] = Hinge {
+            angle_rad: 18f64.to_radians(),
+            slope_per_rad: -4.0,
+        };
+        let mut mirror = curve;
+        let mut side = [Hinge {
+            angle_rad: 0.0,
+            slope_per_rad: 0.0,
+        }; MAX_HINGES];
+        for (h, (a, b)) in side.iter_mut().zip(curve.hinges()) {
+            *h = Hinge {
+                angle_rad: -a,
+                slope_per_rad: b,
+            };
+        }
+        mirror.negative_stall = Some(side);
+        for i in 0..=30 {
+            for j in 0..=20 {
+                let a0 = (-25.0 + 1.7 * i as f64).to_radians();
+                let av = (0.5 + 1.3 * j as f64).to_radians();
+                let (d, m) = (
+                    curve.deviation_harmonics(a0, av),
+                    mirror.deviation_harmonics(a0, av),
+                );
+                for (x, y) in [(d.mean, m.mean), (d.s1, m.s1), (d.c2, m.c2)] {
+                    assert!((x - y).abs() < 1e-13, "{x} vs {y} at {a0} {av}");
+                }
+            }
+        }
+        let mut own = curve;
+        own.negative_stall = Some([
+            Hinge {
+                angle_rad: (-7f64).to_radians(),
+                slope_per_rad: 4.0,
+            },
+            side[1],
+            side[2],
+            side[3],
+        ]);
+        // At -10 deg only the -7 deg hinge is passed: b⁻ (α - α⁻) = 4 (-3 deg).
+        let alpha = (-10f64).to_radians();
+        assert!((own.deviation(alpha) - 4.0 * (-3f64).to_radians()).abs() < 1e-15);
+        assert!((own.deviation_slope(alpha) - 4.0).abs() < 1e-15);
+        assert!(curve.deviation(alpha).abs() < 1e-15);
+        // Above zero the positive side is unchanged.
+        let alpha = 20f64.to_radians();
+        assert!((own.deviation(alpha) - curve.deviation(alpha)).abs() < 1e-15);
+        // The generic value and slope agree with the f64 ones on both sides.
+        for deg in [-30.0, -16.0, -9.0, -3.0, 5.0, 14.0, 25.0] {
+            let a: f64 = f64::to_radians(deg);
+            let (v, sl) = own.deviation_with_slope(a);
+            assert!((v - own.deviation(a)).abs() < 1e-15);
+            assert!((sl - own.deviation_slope(a)).abs() < 1e-15);
+        }
+        assert_eq!(own.break_angles().len(), 4);
     }
 
     #[test]

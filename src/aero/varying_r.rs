@@ -98,20 +98,18 @@ impl<T: Scalar> Cx<T> {
     }
 }
 
-/// The crossings of the break angles `±α_j` of `curve` by `α0 + αv sin φ`: each as the break
+/// The crossings of the break angles (`±α_j`, or the negative stall's own) of `curve` by `α0 + αv sin φ`: each as the break
 /// angle crossed and the phase in `[-π/2, 3π/2]` (the phase carries the derivatives in `α0`,
 /// `αv` and the break angle).
 fn crossings<T: Scalar>(curve: &StaticCurve<T>, alpha0: T, alphav: T) -> Vec<(T, T)> {
     let mut out = Vec::new();
     if alphav.re() > 0.0 {
-        for a in curve.break_angles() {
-            for target in [a, -a] {
-                let delta = (target - alpha0) / alphav;
-                if delta.re().abs() < 1.0 {
-                    let up = delta.asin();
-                    out.push((target, up));
-                    out.push((target, constant::<T>(PI) - up));
-                }
+        for target in curve.break_angles() {
+            let delta = (target - alpha0) / alphav;
+            if delta.re().abs() < 1.0 {
+                let up = delta.asin();
+                out.push((target, up));
+                out.push((target, constant::<T>(PI) - up));
             }
         }
     }

@@ -64,7 +64,23 @@ pub fn parabolas_of_vector<T: Scalar>(p: &[T; PARAMETERS], r3_form: R3Form) -> R
     }
 }
 
-/// The static curve of a parameter vector.
+/// The static curve of a parameter vector with the negative side `negative_stall` (`None`:
+/// the mirror of the positive side; see [`DynamicFitSettings::negative_stall`]).
+pub fn curve_with_negative_stall<T: Scalar>(
+    p: &[T; PARAMETERS],
+    negative_stall: Option<&[crate::aero::Hinge; crate::aero::MAX_HINGES]>,
+) -> StaticCurve<T> {
+    let mut curve = curve_of_vector(p);
+    curve.negative_stall = negative_stall.map(|side| {
+        side.map(|h| crate::aero::Hinge {
+            angle_rad: T::from(h.angle_rad),
+            slope_per_rad: T::from(h.slope_per_rad),
+        })
+    });
+    curve
+}
+
+/// The static curve of a parameter vector (its negative side the mirror of the positive).
 pub fn curve_of_vector<T: Scalar>(p: &[T; PARAMETERS]) -> StaticCurve<T> {
     StaticCurve {
         slope_per_rad: p[0],
@@ -75,6 +91,7 @@ pub fn curve_of_vector<T: Scalar>(p: &[T; PARAMETERS]) -> StaticCurve<T> {
             slope_per_rad: p[hinge_slope_index(j + 1)],
         }),
         zero_angle_coefficient: p[ZERO_ANGLE_INDEX],
+        negative_stall: None,
     }
 }
 
@@ -129,7 +146,7 @@ impl<'a> DynamicFitProblem<'a> {
         };
         let model = ForceModel {
             linear,
-            static_curve: curve_of_vector(p),
+            static_curve: curve_with_negative_stall(p, self.settings.negative_stall.as_ref()),
         };
         let r = parabolas_of_vector(p, self.r3_form);
         (model, r)

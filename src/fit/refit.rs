@@ -270,6 +270,8 @@ pub fn refit(
             }
         }
     }
+    // A negative stall of its own (from the prior or the polar) is held through the fit.
+    lift_settings.negative_stall = curve_of(&table.lift).negative_stall;
     let mut lift_hinges = Vec::new();
     let lift = if cl_cases.is_empty() {
         None
@@ -285,7 +287,10 @@ pub fn refit(
         lift_hinges = trials;
         table
             .lift
-            .set_static_curve(&super::dynamic::curve_of_vector(&f.vector));
+            .set_static_curve(&super::dynamic::curve_with_negative_stall(
+                &f.vector,
+                lift_settings.negative_stall.as_ref(),
+            ));
         table.lift.r_parabolas =
             super::dynamic::parabolas_of_vector(&f.vector, table.lift.r_parabolas.r3_form);
         Some(f)
@@ -298,6 +303,7 @@ pub fn refit(
         let mut section = prior.normal.clone().unwrap_or_else(|| prior.lift.clone());
         let prior_v = parameter_vector(&section.static_curve(), &section.r_parabolas);
         let mut ns = settings.clone();
+        ns.negative_stall = section.static_curve().negative_stall;
         // Its static curve is not the polar's lift curve: refitted whenever the loops can.
         ns.free.retain(|&i| !super::settings::is_further_hinge(i));
         let (f, _) = super::hinges::fit_with_hinges(
@@ -307,7 +313,10 @@ pub fn refit(
             prior_v,
             &ns,
         )?;
-        section.set_static_curve(&super::dynamic::curve_of_vector(&f.vector));
+        section.set_static_curve(&super::dynamic::curve_with_negative_stall(
+            &f.vector,
+            ns.negative_stall.as_ref(),
+        ));
         section.r_parabolas =
             super::dynamic::parabolas_of_vector(&f.vector, section.r_parabolas.r3_form);
         table.normal = Some(section);
@@ -340,6 +349,7 @@ pub fn refit(
         }
         let prior_v = parameter_vector(&moment_curve, &r_start);
         let mut ms = settings.clone();
+        ms.negative_stall = moment_curve.negative_stall;
         ms.free
             .retain(|&i| i != 1 && !super::settings::is_further_hinge(i));
         // The moment's static slope (the aerodynamic centre's offset from the quarter chord)
@@ -425,7 +435,10 @@ pub fn refit(
         };
         table
             .moment
-            .set_static_curve(&super::dynamic::curve_of_vector(&f.vector));
+            .set_static_curve(&super::dynamic::curve_with_negative_stall(
+                &f.vector,
+                used.negative_stall.as_ref(),
+            ));
         table.moment.r_parabolas = if use_own {
             MomentRSpec::Own(super::dynamic::parabolas_of_vector(
                 &f.vector,

@@ -97,6 +97,10 @@ pub struct DynamicFitSettings {
     /// thesis's harmonic balance, the default) or at the instantaneous deviation (Hill's
     /// method, [`crate::aero::stall_response_varying_r`]).
     pub r_mode: crate::aero::RMode,
+    /// The negative stall's own hinges, held through the fit (not in the parameter vector:
+    /// they come from the prior fit file or the polar). `None` (the default): the fitted
+    /// curve's negative side mirrors its positive side, as in the thesis.
+    pub negative_stall: Option<[crate::aero::Hinge; crate::aero::MAX_HINGES]>,
 }
 
 /// The r values of another coefficient (Appendix B: the moment takes the lift's): its
@@ -217,6 +221,7 @@ impl Default for DynamicFitSettings {
             prior: Some(GaussianPrior::default()),
             r_from: None,
             r_mode: crate::aero::RMode::Frozen,
+            negative_stall: None,
         }
     }
 }

@@ -9,7 +9,7 @@
 //! have no uncertainty to propagate.
 
 use super::dynamic::{
-    curve_of_vector, is_angle, parabolas_of_vector, parameter_index, parameter_vector,
+    curve_with_negative_stall, is_angle, parabolas_of_vector, parameter_index, parameter_vector,
 };
 use crate::aero::{FitTable, MomentRSpec};
 use crate::error::{invalid, Result};
@@ -133,7 +133,9 @@ fn set_in_table(t: &mut FitTable, section: Section, name: &str, v: f64) {
         Section::Lift => {
             let mut p = parameter_vector(&t.lift.static_curve(), &t.lift.r_parabolas);
             p[i] = value;
-            t.lift.set_static_curve(&curve_of_vector(&p));
+            let side = t.lift.static_curve().negative_stall;
+            t.lift
+                .set_static_curve(&curve_with_negative_stall(&p, side.as_ref()));
             t.lift.r_parabolas = parabolas_of_vector(&p, t.lift.r_parabolas.r3_form);
         }
         Section::Moment => {
@@ -143,7 +145,9 @@ fn set_in_table(t: &mut FitTable, section: Section, name: &str, v: f64) {
             };
             let mut p = parameter_vector(&t.moment.static_curve(), &r);
             p[i] = value;
-            t.moment.set_static_curve(&curve_of_vector(&p));
+            let side = t.moment.static_curve().negative_stall;
+            t.moment
+                .set_static_curve(&curve_with_negative_stall(&p, side.as_ref()));
             if let MomentRSpec::Own(_) = t.moment.r_parabolas {
                 t.moment.r_parabolas = MomentRSpec::Own(parabolas_of_vector(&p, r.r3_form));
             }
