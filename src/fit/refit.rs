@@ -201,6 +201,7 @@ pub fn refit(
                     break_angles: None,
                     hinges,
                     min_slope: Some(0.01),
+                    negative_break_angles: None,
                 },
             )?;
             super::static_fit::check_lift_polar(polar, &f)?;
@@ -208,8 +209,13 @@ pub fn refit(
             static_lift = Some(f);
         }
         if let Some(cm) = col("cm") {
-            // The moment breaks where the lift does.
-            let angles: Vec<f64> = table.lift.static_curve().hinges().map(|h| h.0).collect();
+            // The moment breaks where the lift does, on both sides.
+            let lift_curve = table.lift.static_curve();
+            let angles: Vec<f64> = lift_curve.hinges().map(|h| h.0).collect();
+            let negative_break_angles = lift_curve
+                .negative_stall
+                .is_some()
+                .then(|| lift_curve.negative_hinges().iter().map(|h| h.0).collect());
             let f = fit_static_curve_with(
                 &polar.alpha_rad,
                 cm,
@@ -217,6 +223,7 @@ pub fn refit(
                     break_angles: Some(angles),
                     hinges: HingeCount::Prior,
                     min_slope: None,
+                    negative_break_angles,
                 },
             )?;
             table.moment.set_static_curve(&f.curve);

@@ -10,6 +10,11 @@
 //! (argmin's `GoldenSectionSearch`) of each angle in turn. The number of hinges is chosen by
 //! the Bayesian information criterion `n ln(SSR/n) + p ln n` (`p = 2 + 2h`), counting up
 //! from one and stopping at the first count that does not lower it.
+//!
+//! A polar that reaches past a negative stall may show one of its own (a cambered airfoil
+//! stalls at other angles and slopes below zero lift): after the symmetric fit, the negative
+//! side's hinges `b⁻_j (α - α⁻_j)⁻` are searched the same way with the positive side held,
+//! and kept where they lower the BIC below the mirrored curve's.
 
 use super::hinges::HingeTrial;
 use super::settings::{hinge_angle_index, hinge_slope_index, HingeCount, ZERO_ANGLE_INDEX};
@@ -162,6 +167,10 @@ pub struct StaticFit {
     pub status: String,
     /// The hinge counts tried with their BIC (one entry when the count was not chosen).
     pub hinge_trials: Vec<HingeTrial>,
+    /// The negative side's own hinge counts tried, with the BIC of the whole curve (empty
+    /// when the polar does not reach below zero or the angles were held); the mirrored
+    /// curve's BIC is the chosen count's in `hinge_trials`.
+    pub negative_hinge_trials: Vec<HingeTrial>,
 }
 
 /// What a static fit searches.
@@ -175,6 +184,10 @@ pub struct StaticFitOptions {
     pub hinges: HingeCount,
     /// Lower bound of `a0` (lift: a small positive number; moment: `None`).
     pub min_slope: Option<f64>,
+    /// The negative side's own break angles held, radians, negative (the moment takes the
+    /// lift's). `None`: searched where the angles are searched and the polar reaches below
+    /// zero, else the mirror of the positive side.
+    pub negative_break_angles: Option<Vec<f64>>,
 }
 
 impl Default for StaticFitOptions {
@@ -184,6 +197,7 @@ impl Default for StaticFitOptions {
             break_angles: None,
             hinges: HingeCount::Select { max: MAX_HINGES },
             min_slope: Some(0.01),
+            negative_break_angles: None,
         }
     }
 }
@@ -206,6 +220,110 @@ fn unit_deviation(alpha: f64, a: f64) -> f64 {
         alpha + a
     } else {
         0.0
+    }
+}
+
+/// The break angles of a curve: the positive side's, increasing, and the negative side's
+/// own, increasing (most negative first), or `None` for the mirror of the positive side.
+#[derive(Debug, Clone, PartialEq)]
+struct Breaks {
+    upper: Vec<f64>,
+    lower: Option<Vec<f64>>,
+}
+
+impl Breaks {
+    /// The symmetric curve's break angles.
+    fn mirrored(upper: &[f64]) -> Self {
+        Self {
+            upper: upper.to_vec(),
+            lower: None,
+        }
+    }
+
+    /// Number of hinges (slopes) in the linear model.
+    fn count(&self) -> usize {
+        self.upper.len() + self.lower.as_ref().map_or(0, Vec::len)
+    }
+
+    /// The unit deviation of each hinge at `alpha`, upper ones first.
+    fn deviations(&self, alpha: f64) -> Vec<f64> {
+        match &self.lower {
+            None => self
+                .upper
+                .iter()
+                .map(|&a| unit_deviation(alpha, a))
+                .collect(),
+            Some(lower) => self
+                .upper
+                .iter()
+                .map(|&a| (alpha - a).max(0.0))
+                .chain(lower.iter().map(|&a| (alpha - a).min(0.0)))
+                .collect(),
+        }
+    }
+
+    /// The derivative of each hinge's unit deviation in its break angle, per unit slope, at
+    /// `alpha` (upper ones first).
+    fn angle_derivatives(&self, alpha: f64) -> Vec<f64> {
+        match &self.lower {
+            None => self
+                .upper
+                .iter()
+                .map(|&a| {
+                    if alpha > a {
+                        -1.0
+                    } else if alpha < -a {
+                        1.0
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
+            Some(lower) => self
+                .upper
+                .iter()
+                .map(|&a| if alpha > a { -1.0 } else { 0.0 })
+                .chain(lower.iter().map(|&a| if alpha < a { -1.0 } else { 0.0 }))
+                .collect(),
+        }
+    }
+
+    /// Indices in `x = (a0, C_Z0, b...)` of the slopes that must not be negative: the first
+    /// hinge passed on each side going out from zero.
+    fn nonnegative_slopes(&self) -> Vec<usize> {
+        let mut v = vec![2];
+        // The negative side's first hinge is the one nearest zero (its last, increasing).
+        if let Some(l) = self.lower.as_ref().filter(|l| !l.is_empty()) {
+            v.push(2 + self.upper.len() + l.len() - 1);
+        }
+        v
+    }
+
+    /// Whether every break angle has at least [`POINTS_PAST_EACH_BREAK`] points between it
+    /// and the next one out (or beyond the last), and the angles of each side are at least
+    /// [`MIN_HINGE_SPACING_DEG`] apart.
+    fn supported(&self, alpha: &[f64]) -> bool {
+        let spaced = |v: &[f64]| {
+            v.windows(2)
+                .all(|w| w[1] - w[0] >= MIN_HINGE_SPACING_DEG.to_radians())
+        };
+        let Some(lower) = &self.lower else {
+            return spaced(&self.upper) && breaks_supported(alpha, &self.upper);
+        };
+        let upper_ok = self.upper.iter().enumerate().all(|(j, &a)| {
+            let next = self.upper.get(j + 1).copied().unwrap_or(f64::INFINITY);
+            alpha.iter().filter(|&&x| x > a && x <= next).count() >= POINTS_PAST_EACH_BREAK
+        });
+        // The negative side outward is decreasing: its next one out is the one before.
+        let lower_ok = lower.iter().enumerate().all(|(j, &a)| {
+            let next = if j == 0 {
+                f64::NEG_INFINITY
+            } else {
+                lower[j - 1]
+            };
+            alpha.iter().filter(|&&x| x < a && x >= next).count() >= POINTS_PAST_EACH_BREAK
+        });
+        spaced(&self.upper) && spaced(lower) && upper_ok && lower_ok
     }
 }
 
@@ -235,13 +353,14 @@ fn breaks_supported(alpha: &[f64], angles: &[f64]) -> bool {
 fn linear_at(
     alpha: &[f64],
     c: &[f64],
-    angles: &[f64],
+    breaks: &Breaks,
     min_slope: Option<f64>,
 ) -> Result<LinearFit> {
-    let p = 2 + angles.len();
+    let p = 2 + breaks.count();
+    let nonnegative = breaks.nonnegative_slopes();
     let row = |a: f64| -> Vec<f64> {
         let mut r = vec![a, 1.0];
-        r.extend(angles.iter().map(|&aj| -unit_deviation(a, aj)));
+        r.extend(breaks.deviations(a).into_iter().map(|d| -d));
         r
     };
     let mut ata = faer::Mat::<f64>::zeros(p, p);
@@ -270,7 +389,8 @@ fn linear_at(
         use faer::prelude::*;
         let sol = llt.solve(&atc);
         let x: Vec<f64> = (0..p).map(|i| sol[(i, 0)]).collect();
-        if x.iter().all(|v| v.is_finite()) && x[2] >= 0.0 && x[0] >= lo {
+        if x.iter().all(|v| v.is_finite()) && nonnegative.iter().all(|&i| x[i] >= 0.0) && x[0] >= lo
+        {
             let ssr = ssr_of(&x);
             return Ok(LinearFit {
                 x,
@@ -280,7 +400,7 @@ fn linear_at(
         }
     }
     // A bound is active (or the normal equations are singular): the convex QP
-    // ½ xᵀ(AᵀA)x - (Aᵀc)ᵀx with -b1 <= 0 and -a0 <= -min_slope.
+    // ½ xᵀ(AᵀA)x - (Aᵀc)ᵀx with -b1 <= 0 (and -b⁻1 <= 0) and -a0 <= -min_slope.
     let upper: Vec<Vec<f64>> = (0..p)
         .map(|i| {
             (0..p)
@@ -290,12 +410,15 @@ fn linear_at(
         .collect();
     let pm = CscMatrix::from(&upper);
     let q: Vec<f64> = (0..p).map(|i| -atc[(i, 0)]).collect();
-    let mut rows = vec![{
-        let mut r = vec![0.0; p];
-        r[2] = -1.0;
-        r
-    }];
-    let mut b = vec![0.0];
+    let mut rows: Vec<Vec<f64>> = nonnegative
+        .iter()
+        .map(|&i| {
+            let mut r = vec![0.0; p];
+            r[i] = -1.0;
+            r
+        })
+        .collect();
+    let mut b = vec![0.0; rows.len()];
     if let Some(lo) = min_slope {
         let mut r = vec![0.0; p];
         r[0] = -1.0;
@@ -311,7 +434,7 @@ fn linear_at(
         .tol_feas(1e-12)
         .build()
         .map_err(|e| invalid("clarabel settings", f64::NAN, &format!("{e:?}")))?;
-    let first = angles.first().copied().unwrap_or(f64::NAN);
+    let first = breaks.upper.first().copied().unwrap_or(f64::NAN);
     let mut solver = DefaultSolver::new(&pm, &q, &a, &b, &cones, settings).map_err(|e| {
         invalid(
             "static fit",
@@ -332,7 +455,9 @@ fn linear_at(
         });
     }
     let mut x = solver.solution.x.clone();
-    x[2] = x[2].max(0.0);
+    for &i in &nonnegative {
+        x[i] = x[i].max(0.0);
+    }
     let ssr = ssr_of(&x);
     Ok(LinearFit {
         x,
@@ -349,23 +474,28 @@ struct Profile<'a> {
 }
 
 impl Profile<'_> {
-    fn at(&self, angles: &[f64]) -> f64 {
-        let mut sorted = angles.to_vec();
-        sorted.sort_by(f64::total_cmp);
-        if sorted
-            .windows(2)
-            .any(|w| w[1] - w[0] < MIN_HINGE_SPACING_DEG.to_radians())
-            || !breaks_supported(self.alpha, &sorted)
-        {
+    /// The profile cost of the break angles (each side sorted here).
+    fn of(&self, breaks: &Breaks) -> f64 {
+        let mut sorted = breaks.clone();
+        sorted.upper.sort_by(f64::total_cmp);
+        if let Some(l) = sorted.lower.as_mut() {
+            l.sort_by(f64::total_cmp);
+        }
+        if !sorted.supported(self.alpha) {
             return f64::INFINITY;
         }
         linear_at(self.alpha, self.c, &sorted, self.min_slope).map_or(f64::INFINITY, |f| f.ssr)
+    }
+
+    /// The profile cost of the symmetric curve with these break angles.
+    fn at(&self, angles: &[f64]) -> f64 {
+        self.of(&Breaks::mirrored(angles))
     }
 }
 
 /// The profile cost as a function of one break angle, the others held.
 struct OneAngle<'a> {
-    profile: &'a Profile<'a>,
+    cost: &'a dyn Fn(&[f64]) -> f64,
     angles: Vec<f64>,
     index: usize,
 }
@@ -376,19 +506,25 @@ impl CostFunction for OneAngle<'_> {
     fn cost(&self, a: &f64) -> std::result::Result<f64, argmin::core::Error> {
         let mut angles = self.angles.clone();
         angles[self.index] = *a;
-        Ok(self.profile.at(&angles))
+        Ok((self.cost)(&angles))
     }
 }
 
 /// Golden-section refinement of angle `index` within `(lo, hi)` from `start`; returns the
 /// better of the refined and the starting angle.
-fn refine_angle(profile: &Profile, angles: &[f64], index: usize, lo: f64, hi: f64) -> f64 {
+fn refine_angle(
+    profile: &dyn Fn(&[f64]) -> f64,
+    angles: &[f64],
+    index: usize,
+    lo: f64,
+    hi: f64,
+) -> f64 {
     let start = angles[index];
     if hi - lo <= 1e-9 {
         return start;
     }
     let f = OneAngle {
-        profile,
+        cost: profile,
         angles: angles.to_vec(),
         index,
     };
@@ -399,7 +535,7 @@ fn refine_angle(profile: &Profile, angles: &[f64], index: usize, lo: f64, hi: f6
         .and_then(|gss| {
             Executor::new(
                 OneAngle {
-                    profile,
+                    cost: profile,
                     angles: angles.to_vec(),
                     index,
                 },
@@ -421,7 +557,12 @@ const GRID: usize = 60;
 
 /// The best break angles for `h` hinges, adding one to `previous` (the best `h - 1`): a grid
 /// scan of the added angle, then golden sections of each angle in turn, twice.
-fn search_angles(profile: &Profile, previous: &[f64], lo: f64, hi: f64) -> Option<Vec<f64>> {
+fn search_angles(
+    profile: &dyn Fn(&[f64]) -> f64,
+    previous: &[f64],
+    lo: f64,
+    hi: f64,
+) -> Option<Vec<f64>> {
     let step = (hi - lo) / GRID as f64;
     let mut best: Option<(f64, Vec<f64>)> = None;
     for g in 0..=GRID {
@@ -429,7 +570,7 @@ fn search_angles(profile: &Profile, previous: &[f64], lo: f64, hi: f64) -> Optio
         let mut angles = previous.to_vec();
         angles.push(a);
         angles.sort_by(f64::total_cmp);
-        let cost = profile.at(&angles);
+        let cost = profile(&angles);
         if cost.is_finite() && best.as_ref().is_none_or(|(b, _)| cost < *b) {
             best = Some((cost, angles));
         }
@@ -448,37 +589,35 @@ fn search_angles(profile: &Profile, previous: &[f64], lo: f64, hi: f64) -> Optio
 }
 
 /// Standard errors of the fitted parameters from the Jacobian of the model in
-/// `(a0, C_Z0, [α_j,] b_j)`, `σ² = SSR/(n - p)`, as `(parameter index, error)`.
+/// `(a0, C_Z0, [α_j,] b_j)`, `σ² = SSR/(n - p)`, as `(parameter index, error)`. A negative
+/// side of its own enters the Jacobian (its parameters are estimated with the others) but is
+/// not in the dynamic fit's parameter vector, so its errors are not returned.
 fn parameter_errors(
     alpha: &[f64],
-    angles: &[f64],
+    breaks: &Breaks,
     x: &[f64],
     ssr: f64,
     angles_fitted: bool,
 ) -> Vec<(usize, f64)> {
-    let mut index = vec![0, ZERO_ANGLE_INDEX];
-    for j in 0..angles.len() {
+    let mut index = vec![Some(0), Some(ZERO_ANGLE_INDEX)];
+    for j in 0..breaks.count() {
+        let upper = j < breaks.upper.len();
         if angles_fitted {
-            index.push(hinge_angle_index(j));
+            index.push(upper.then(|| hinge_angle_index(j)));
         }
-        index.push(hinge_slope_index(j));
+        index.push(upper.then(|| hinge_slope_index(j)));
     }
     let p = index.len();
     let mut jtj = faer::Mat::<f64>::zeros(p, p);
     for &a in alpha {
         let mut r = vec![a, 1.0];
-        for (j, &aj) in angles.iter().enumerate() {
+        let (d, dd) = (breaks.deviations(a), breaks.angle_derivatives(a));
+        for j in 0..breaks.count() {
             let b = x[2 + j];
             if angles_fitted {
-                r.push(if a > aj {
-                    b
-                } else if a < -aj {
-                    -b
-                } else {
-                    0.0
-                });
+                r.push(-b * dd[j]);
             }
-            r.push(-unit_deviation(a, aj));
+            r.push(-d[j]);
         }
         for i in 0..p {
             for k in 0..p {
@@ -495,7 +634,11 @@ fn parameter_errors(
         }
         Err(_) => vec![f64::NAN; p],
     };
-    index.into_iter().zip(diag).collect()
+    index
+        .into_iter()
+        .zip(diag)
+        .filter_map(|(i, e)| i.map(|i| (i, e)))
+        .collect()
 }
 
 /// Fits `a0, α1, b1` (and the value at zero angle) to `(α, C)` points: the thesis's
@@ -515,6 +658,7 @@ pub fn fit_static_curve(
             break_angles: stall_angle_rad.map(|a| vec![a]),
             hinges: HingeCount::Fixed(1),
             min_slope,
+            negative_break_angles: None,
         },
     )
 }
@@ -539,10 +683,12 @@ pub fn fit_static_curve_with(
         c,
         min_slope: options.min_slope,
     };
+    // `h` hinges in all (both sides), each with an angle and a slope.
     let bic = |ssr: f64, h: usize| {
         let nf = n as f64;
         nf * (ssr.max(1e-300) / nf).ln() + (2 + 2 * h) as f64 * nf.ln()
     };
+    let at = |angles: &[f64]| profile.at(angles);
     let (angles, trials) = match &options.break_angles {
         Some(angles) => (angles.clone(), Vec::new()),
         None => {
@@ -555,34 +701,8 @@ pub fn fit_static_curve_with(
                     "the angles do not reach past 0.5 deg: no stall to fit",
                 ));
             }
-            let (first, last) = match options.hinges {
-                HingeCount::Prior => (1, 1),
-                HingeCount::Fixed(h) => (h.clamp(1, MAX_HINGES), h.clamp(1, MAX_HINGES)),
-                HingeCount::Select { max } => (1, max.clamp(1, MAX_HINGES)),
-            };
-            let mut trials = Vec::new();
-            let mut chosen: Option<(f64, Vec<f64>)> = None;
-            let mut previous: Vec<f64> = Vec::new();
-            for h in 1..=last {
-                let Some(angles) = search_angles(&profile, &previous, lo, hi) else {
-                    break;
-                };
-                let ssr = profile.at(&angles);
-                previous = angles.clone();
-                if h < first {
-                    continue;
-                }
-                let b = bic(ssr, h);
-                trials.push(HingeTrial {
-                    hinges: h,
-                    bic: Some(b),
-                    rms: (ssr / n as f64).sqrt(),
-                });
-                if chosen.as_ref().is_some_and(|(best, _)| b >= *best) {
-                    break;
-                }
-                chosen = Some((b, angles));
-            }
+            let (first, last) = hinge_counts(options.hinges);
+            let (chosen, trials) = count_up(&at, (lo, hi), (first, last), 0, &bic, n);
             let Some((_, angles)) = chosen else {
                 return Err(invalid(
                     "polar",
@@ -595,7 +715,25 @@ pub fn fit_static_curve_with(
             (angles, trials)
         }
     };
-    let fit = linear_at(alpha, c, &angles, options.min_slope)?;
+    let (breaks, negative_hinge_trials) = match &options.negative_break_angles {
+        Some(lower) => {
+            let mut lower = lower.clone();
+            lower.sort_by(f64::total_cmp);
+            (
+                Breaks {
+                    upper: angles,
+                    lower: Some(lower),
+                },
+                Vec::new(),
+            )
+        }
+        None if options.break_angles.is_none() => {
+            negative_side(&profile, &angles, hinge_counts(options.hinges), &bic)
+        }
+        None => (Breaks::mirrored(&angles), Vec::new()),
+    };
+    let fit = linear_at(alpha, c, &breaks, options.min_slope)?;
+    let angles = &breaks.upper;
     let mut curve = StaticCurve::single_break(fit.x[0], angles[0], fit.x[2]);
     curve.zero_angle_coefficient = fit.x[1];
     for (j, h) in curve.further_hinges.iter_mut().enumerate() {
@@ -604,9 +742,23 @@ pub fn fit_static_curve_with(
             h.slope_per_rad = fit.x[3 + j];
         }
     }
+    if let Some(lower) = &breaks.lower {
+        let mut side = [crate::aero::Hinge {
+            angle_rad: 0.0,
+            slope_per_rad: 0.0,
+        }; MAX_HINGES];
+        // Fit files list them outward from zero (decreasing angle).
+        for (k, (j, &a)) in lower.iter().enumerate().rev().enumerate() {
+            side[k] = crate::aero::Hinge {
+                angle_rad: a,
+                slope_per_rad: fit.x[2 + angles.len() + j],
+            };
+        }
+        curve.negative_stall = Some(side);
+    }
     let errors = parameter_errors(
         alpha,
-        &angles,
+        &breaks,
         &fit.x,
         fit.ssr,
         options.break_angles.is_none(),
@@ -620,7 +772,7 @@ pub fn fit_static_curve_with(
     let trials = if trials.is_empty() {
         vec![HingeTrial {
             hinges: angles.len(),
-            bic: Some(bic(fit.ssr, angles.len())),
+            bic: Some(bic(fit.ssr, breaks.count())),
             rms: (fit.ssr / n as f64).sqrt(),
         }]
     } else {
@@ -634,7 +786,115 @@ pub fn fit_static_curve_with(
         points: n,
         status: fit.status,
         hinge_trials: trials,
+        negative_hinge_trials,
     })
+}
+
+/// The counts of hinges a search tries, `(first, last)`.
+fn hinge_counts(hinges: HingeCount) -> (usize, usize) {
+    match hinges {
+        HingeCount::Prior => (1, 1),
+        HingeCount::Fixed(h) => (h.clamp(1, MAX_HINGES), h.clamp(1, MAX_HINGES)),
+        HingeCount::Select { max } => (1, max.clamp(1, MAX_HINGES)),
+    }
+}
+
+/// The hinge count of one side by BIC: counts `first..=last` of break angles in `(lo, hi)`
+/// searched by [`search_angles`] (each count adding one angle to the best of the count
+/// before), counting up and stopping at the first count that does not lower the BIC; `other`
+/// hinges of the other side count in the BIC. Returns the chosen (BIC, angles) and the counts
+/// tried.
+fn count_up(
+    cost: &dyn Fn(&[f64]) -> f64,
+    (lo, hi): (f64, f64),
+    (first, last): (usize, usize),
+    other: usize,
+    bic: &dyn Fn(f64, usize) -> f64,
+    n: usize,
+) -> (Option<(f64, Vec<f64>)>, Vec<HingeTrial>) {
+    let mut trials = Vec::new();
+    let mut chosen: Option<(f64, Vec<f64>)> = None;
+    let mut previous: Vec<f64> = Vec::new();
+    for h in 1..=last {
+        let Some(angles) = search_angles(cost, &previous, lo, hi) else {
+            break;
+        };
+        let ssr = cost(&angles);
+        previous = angles.clone();
+        if h < first {
+            continue;
+        }
+        let b = bic(ssr, other + h);
+        trials.push(HingeTrial {
+            hinges: h,
+            bic: Some(b),
+            rms: (ssr / n as f64).sqrt(),
+        });
+        if chosen.as_ref().is_some_and(|(best, _)| b >= *best) {
+            break;
+        }
+        chosen = Some((b, angles));
+    }
+    (chosen, trials)
+}
+
+/// A negative side of its own for a polar that reaches below zero, against the mirrored curve
+/// of break angles `symmetric` (the symmetric fit): the positive side searched (its count as
+/// `counts` says) with the negative side held, then the negative side's hinges (1 to
+/// [`MAX_HINGES`]) with the positive side held, starting from a straight line below zero, in
+/// turn twice. Kept where its BIC is below the mirrored curve's.
+/// Returns the break angles and the negative side's counts tried.
+fn negative_side(
+    profile: &Profile,
+    symmetric: &[f64],
+    counts: (usize, usize),
+    bic: &dyn Fn(f64, usize) -> f64,
+) -> (Breaks, Vec<HingeTrial>) {
+    let mirrored = Breaks::mirrored(symmetric);
+    let n = profile.alpha.len();
+    let lowest = profile.alpha.iter().copied().fold(0.0, f64::min);
+    let highest = profile.alpha.iter().copied().fold(0.0, f64::max);
+    let floor = 0.5f64.to_radians();
+    if lowest >= -floor || highest <= floor {
+        return (mirrored, Vec::new());
+    }
+    let with = |upper: &[f64], lower: &[f64]| Breaks {
+        upper: upper.to_vec(),
+        lower: Some(lower.to_vec()),
+    };
+    // Each side's count is judged with the other side's misfit in the residual: the sides
+    // are searched in turn, twice, each with the other's latest angles held.
+    let (mut upper, mut lower, mut trials) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..2 {
+        let upper_cost = |u: &[f64]| profile.of(&with(u, &lower));
+        let (Some((_, u)), _) =
+            count_up(&upper_cost, (floor, highest), counts, lower.len(), bic, n)
+        else {
+            return (mirrored, trials);
+        };
+        upper = u;
+        let lower_cost = |l: &[f64]| profile.of(&with(&upper, l));
+        let (chosen, t) = count_up(
+            &lower_cost,
+            (lowest, -floor),
+            (1, MAX_HINGES),
+            upper.len(),
+            bic,
+            n,
+        );
+        trials = t;
+        let Some((_, l)) = chosen else {
+            return (mirrored, trials);
+        };
+        lower = l;
+    }
+    let own = with(&upper, &lower);
+    let own_bic = bic(profile.of(&own), own.count());
+    if own_bic < bic(profile.of(&mirrored), mirrored.count()) {
+        (own, trials)
+    } else {
+        (mirrored, trials)
+    }
 }
 
 #[cfg(test)]
@@ -677,5 +937,81 @@ mod tests {
             "{f:?}"
         );
         assert!((f.curve.post_stall_slope_per_rad - 8.3).abs() < 1e-5);
+    }
+
+    #[test]
+    fn a_polar_past_both_stalls_gets_a_negative_stall_of_its_own_only_where_it_has_one() {
+        // A cambered airfoil's polar from -20 to 22 deg, noise 0.005: C_L0 0.15, a0 6.0, stall
+        // at 13 deg (b1 9) levelling at 18 deg (-5), and a negative stall of its own at -9 deg
+        // (slope 6). The fit finds both sides (break angles to 0.3 deg, slopes within 4
+        // standard errors of a refit at the found angles or 5 %), and the BIC prefers it to
+        // the mirror. The same points of a symmetric curve keep the mirror.
+        use crate::aero::Hinge;
+        let mut truth = StaticCurve::single_break(6.0, 13f64.to_radians(), 9.0);
+        truth.zero_angle_coefficient = 0.15;
+        truth.further_hinges[0] = Hinge {
+            angle_rad: 18f64.to_radians(),
+            slope_per_rad: -5.0,
+        };
+        let mut side = [Hinge {
+            angle_rad: 0.0,
+            slope_per_rad: 0.0,
+        }; MAX_HINGES];
+        side[0] = Hinge {
+            angle_rad: (-9f64).to_radians(),
+            slope_per_rad: 6.0,
+        };
+        let symmetric = truth;
+        truth.negative_stall = Some(side);
+        let alpha: Vec<f64> = (0..=168)
+            .map(|i| (-20.0 + 0.25 * i as f64).to_radians())
+            .collect();
+        let mut rng = rand::rngs::StdRng::seed_from_u64(11);
+        let noise = Normal::new(0.0, 0.005).unwrap();
+        let c: Vec<f64> = alpha
+            .iter()
+            .map(|&a| truth.value(a) + noise.sample(&mut rng))
+            .collect();
+        let f = fit_static_curve_with(&alpha, &c, &StaticFitOptions::default()).unwrap();
+        let negative = f.curve.negative_hinges();
+        assert!(f.curve.negative_stall.is_some(), "{f:?}");
+        assert_eq!(negative.len(), 1, "{f:?}");
+        assert!((negative[0].0.to_degrees() + 9.0).abs() < 0.3, "{f:?}");
+        assert!((negative[0].1 - 6.0).abs() < 0.05 * 6.0, "{f:?}");
+        let upper: Vec<(f64, f64)> = f.curve.hinges().collect();
+        assert_eq!(upper.len(), 2, "{f:?}");
+        assert!((upper[0].0.to_degrees() - 13.0).abs() < 0.3, "{f:?}");
+        assert!((upper[1].0.to_degrees() - 18.0).abs() < 0.3, "{f:?}");
+        assert!((f.curve.slope_per_rad - 6.0).abs() < 0.05 * 6.0, "{f:?}");
+        assert!(
+            (f.curve.zero_angle_coefficient - 0.15).abs() < 0.01,
+            "{f:?}"
+        );
+        assert!((f.rms_residual - 0.005).abs() < 0.001, "{f:?}");
+        let mirrored_bic = f.hinge_trials.last().unwrap().bic.unwrap();
+        let own_bic = f.negative_hinge_trials[0].bic.unwrap();
+        assert!(own_bic < mirrored_bic, "{f:?}");
+        // The symmetric curve's points: the mirror is kept.
+        let c: Vec<f64> = alpha
+            .iter()
+            .map(|&a| symmetric.value(a) + noise.sample(&mut rng))
+            .collect();
+        let f = fit_static_curve_with(&alpha, &c, &StaticFitOptions::default()).unwrap();
+        assert!(f.curve.negative_stall.is_none(), "{f:?}");
+        assert!(
+            (f.curve.stall_angle_rad.to_degrees() - 13.0).abs() < 0.3,
+            "{f:?}"
+        );
+        // Held angles (the moment takes the lift's) are used as given.
+        let held = StaticFitOptions {
+            break_angles: Some(vec![13f64.to_radians(), 18f64.to_radians()]),
+            hinges: HingeCount::Prior,
+            min_slope: None,
+            negative_break_angles: Some(vec![(-9f64).to_radians()]),
+        };
+        let c: Vec<f64> = alpha.iter().map(|&a| truth.value(a)).collect();
+        let f = fit_static_curve_with(&alpha, &c, &held).unwrap();
+        assert!(f.rms_residual < 1e-12, "{f:?}");
+        assert!((f.curve.negative_hinges()[0].1 - 6.0).abs() < 1e-9, "{f:?}");
     }
 }
