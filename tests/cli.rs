@@ -693,3 +693,69 @@ fn cells_padded_with_spaces_read_as_the_bare_numbers() {
     };
     assert_eq!(run("bare.csv"), run("padded.csv"));
 }
+
+#[test]
+fn fit_static_with_a_polar_past_both_stalls_writes_a_negative_stall_of_its_own() {
+    // A cambered airfoil's lift polar from -20 to 22 deg (independently written here:
+    // C_L = 0.15 + 6 α - 9 (α - 13°)⁺ below -9 deg stalling with slope 6, noise-free) with
+    // the thesis's Table 7 harmonics: `fit --static` finds the negative stall at -9 deg and
+    // writes it into a schema-4 fit file that `model` reads; the summary lists it as held.
+    let dir = tempfile::tempdir().unwrap();
+    let mut polar = String::from("alpha_deg,cl\n");
+    for i in 0..=168 {
+        let a: f64 = -20.0 + 0.25 * i as f64;
+        let r = a.to_radians();
+        let up = (r - 13f64.to_radians()).max(0.0);
+        let down = (r + 9f64.to_radians()).min(0.0);
+        let cl = 0.15 + 6.0 * r - 9.0 * up - 6.0 * down;
+        polar.push_str(&format!("{a},{cl}\n"));
+    }
+    std::fs::write(dir.path().join("polar.csv"), polar).unwrap();
+    let harmonics =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("data/chen1993/table7_experimental.csv");
+    let o = stallfit(
+        &[
+            "fit",
+            "--harmonics",
+            harmonics.to_str().unwrap(),
+            "--static",
+            "polar.csv",
+            "--out",
+            "fit.toml",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(dir.path().join("fit.toml")).unwrap();
+    assert!(text.contains("schema_version = 4"), "{text}");
+    let table = stallfit::aero::FitTable::from_toml_str(&text, Path::new("fit.toml")).unwrap();
+    let negative = &table.lift.negative_break_points;
+    assert_eq!(negative.len(), 1, "{negative:?}");
+    assert!((negative[0].angle_deg + 9.0).abs() < 0.3, "{negative:?}");
+    assert!(
+        (negative[0].slope_per_rad - 6.0).abs() < 0.3,
+        "{negative:?}"
+    );
+    let summary = stdout(&o);
+    assert!(
+        summary
+            .lines()
+            .any(|l| l.starts_with("cl,negative_alpha1,") && l.ends_with(",fixed")),
+        "{summary}"
+    );
+    let o = stallfit(
+        &[
+            "model",
+            "--fit",
+            "fit.toml",
+            "--alpha0-deg",
+            "-4",
+            "--alphav-deg",
+            "10",
+            "--k",
+            "0.1",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+}

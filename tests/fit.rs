@@ -385,7 +385,7 @@ fn static_fit_of_the_quasi_static_frame() {
     // Frame 13205 (k = 0.003, 5 ± 10 deg) is a quasi-static polar of the NACA 0012. The
     // single-break-point curve puts the break where the traced lift curve bends, near 10 deg
     // (issue 3 expects 10-13 deg; the fit gives 9.6 ± 0.3), with a lift slope near 2π.
-    let polar = stallfit::fit::static_fit::read_polar(&p).unwrap();
+    let polar = stallfit::fit::polar::read_polar(&p).unwrap();
     let f = stallfit::fit::static_fit::fit_static_curve(
         &polar.alpha_rad,
         &polar.coefficients[0].1,

@@ -6,7 +6,7 @@
 use proptest::prelude::*;
 use stallfit::aero::FitTable;
 use stallfit::fit::cases::read_fit_cases;
-use stallfit::fit::static_fit::read_polar;
+use stallfit::fit::polar::read_polar;
 use stallfit::pipeline::parse_manifest;
 use stallfit::structure::Wing;
 use std::path::Path;

@@ -218,7 +218,7 @@ impl Fit {
         let cases = stallfit::fit::cases::read_fit_cases(&text, &origin).map_err(err)?;
         let prior = fit_of(prior)?;
         let polar = polar
-            .map(|p| stallfit::fit::static_fit::read_polar(&p))
+            .map(|p| stallfit::fit::polar::read_polar(&p))
             .transpose()
             .map_err(err)?;
         let mut settings = DynamicFitSettings {

@@ -5,8 +5,8 @@ use anyhow::{Context, Result};
 use clap::Args;
 use stallfit::fit::cases::read_fit_cases;
 use stallfit::fit::dynamic::{parameter_index, DynamicFitSettings, HingeCount, PARAMETER_NAMES};
+use stallfit::fit::polar::read_polar;
 use stallfit::fit::refit::{refit, InputFile};
-use stallfit::fit::static_fit::read_polar;
 use stallfit::report::{self, check_file_target, write_atomically};
 use std::path::PathBuf;
 

@@ -4,7 +4,7 @@ use super::io::*;
 use anyhow::Result;
 use clap::Args;
 use stallfit::fit::dynamic::DynamicFitSettings;
-use stallfit::fit::static_fit::read_polar;
+use stallfit::fit::polar::read_polar;
 use stallfit::fit::validate::{validate, Split};
 use stallfit::pipeline::cases_from_file;
 use stallfit::report;

@@ -6,6 +6,7 @@ pub mod dynamic;
 pub mod hinges;
 pub mod lm;
 pub mod outcome;
+pub mod polar;
 pub mod refit;
 pub mod settings;
 pub mod static_fit;

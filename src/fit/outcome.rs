@@ -27,6 +27,21 @@ pub struct FittedParameter {
     pub status: ParameterStatus,
 }
 
+impl FittedParameter {
+    /// A parameter held through the fit at `value` (status fixed, no standard error).
+    pub fn held(name: &str, value: f64) -> Self {
+        Self {
+            name: name.into(),
+            value,
+            free: false,
+            standard_error: f64::NAN,
+            relative_standard_error: f64::NAN,
+            identified: true,
+            status: ParameterStatus::Fixed,
+        }
+    }
+}
+
 /// What a fit's data say of one parameter.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]

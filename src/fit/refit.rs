@@ -6,8 +6,9 @@ use super::dynamic::{
     fit_dynamic, parameter_vector, DynamicFit, DynamicFitSettings, PARAMETER_NAMES,
     ZERO_ANGLE_INDEX,
 };
+use super::polar::Polar;
 use super::settings::HingeCount;
-use super::static_fit::{fit_static_curve_with, Polar, StaticFit, StaticFitOptions};
+use super::static_fit::{fit_static_curve_with, StaticFit, StaticFitOptions};
 use crate::aero::{FitTable, MomentRSpec, Provenance, StaticCurve};
 use crate::error::{Error, Result};
 use crate::signal::Coefficient;
@@ -204,7 +205,7 @@ pub fn refit(
                     negative_break_angles: None,
                 },
             )?;
-            super::static_fit::check_lift_polar(polar, &f)?;
+            super::polar::check_lift_polar(polar, &f)?;
             table.lift.set_static_curve(&f.curve);
             static_lift = Some(f);
         }

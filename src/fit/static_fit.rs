@@ -20,7 +20,6 @@ use super::hinges::HingeTrial;
 use super::settings::{hinge_angle_index, hinge_slope_index, HingeCount, ZERO_ANGLE_INDEX};
 use crate::aero::{StaticCurve, MAX_HINGES};
 use crate::error::{invalid, Error, Result};
-use crate::signal::ingest::{LoopReader, Sample};
 use argmin::core::{CostFunction, Executor, State};
 use argmin::solver::goldensectionsearch::GoldenSectionSearch;
 use clarabel::algebra::CscMatrix;
@@ -28,124 +27,6 @@ use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
 use serde::Serialize;
-use std::path::Path;
-
-/// A static polar: angles (radians) and coefficient values.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Polar {
-    /// The file it was read from (named in errors).
-    pub path: std::path::PathBuf,
-    /// Angles of attack, radians.
-    pub alpha_rad: Vec<f64>,
-    /// Coefficient columns by name (`cl`, `cm`).
-    pub coefficients: Vec<(String, Vec<f64>)>,
-}
-
-/// Reads a polar (CSV with `alpha_deg` or `alpha_rad` and coefficient columns; a quasi-static
-/// loop such as McAlister's frame 13205 works as is: every point is used).
-pub fn read_polar(path: &Path) -> Result<Polar> {
-    let mut reader = LoopReader::open(path, &[])?;
-    if !reader.columns().has_alpha() {
-        return Err(Error::Data {
-            path: path.to_path_buf(),
-            line: 1,
-            column: Some("alpha_deg".into()),
-            message: "a polar needs an alpha_deg (or alpha_rad) column".into(),
-        });
-    }
-    let names = reader.columns().coefficient_names();
-    let mut alpha = Vec::new();
-    let mut values = vec![Vec::new(); names.len()];
-    let mut s = Sample::default();
-    while reader.next_sample(&mut s)? {
-        alpha.push(s.alpha);
-        for (v, x) in values.iter_mut().zip(&s.values) {
-            v.push(*x);
-        }
-    }
-    Ok(Polar {
-        path: path.to_path_buf(),
-        alpha_rad: alpha,
-        coefficients: names.into_iter().zip(values).collect(),
-    })
-}
-
-/// The range of lift slopes a static fit may return, /rad: thin-airfoil theory's 2π with the
-/// spread of real airfoils and compressibility at low Mach numbers (measured NACA 0012
-/// slopes are 5.7-6.9 /rad); outside it the polar does not determine the slope.
-pub const LIFT_SLOPE_RANGE_PER_RAD: (f64, f64) = (3.0, 8.0);
-
-/// Points a polar needs on each side of the stall angle, and the attached span, degrees.
-pub const POLAR_POINTS_EACH_SIDE: usize = 3;
-
-/// Smallest span of attached angles (below the stall angle) a polar must cover, degrees.
-pub const POLAR_ATTACHED_SPAN_DEG: f64 = 4.0;
-
-/// Refuses a lift polar that does not cover what its static fit needs, or a fit whose lift
-/// slope is not an airfoil's: at least [`POLAR_POINTS_EACH_SIDE`] points below the fitted stall
-/// angle spanning [`POLAR_ATTACHED_SPAN_DEG`], as many past it, and a slope within
-/// [`LIFT_SLOPE_RANGE_PER_RAD`]. The error names the angle range found and what is missing.
-pub fn check_lift_polar(polar: &Polar, fit: &StaticFit) -> Result<()> {
-    let a1 = fit.curve.stall_angle_rad;
-    let (lo, hi) = polar
-        .alpha_rad
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), a| {
-            (l.min(*a), h.max(*a))
-        });
-    let attached: Vec<f64> = polar
-        .alpha_rad
-        .iter()
-        .copied()
-        .filter(|a| a.abs() < a1)
-        .collect();
-    let stalled = polar.alpha_rad.iter().filter(|a| **a > a1).count();
-    let span = attached
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), a| {
-            (l.min(*a), h.max(*a))
-        });
-    let span_deg = if attached.is_empty() {
-        0.0
-    } else {
-        (span.1 - span.0).to_degrees()
-    };
-    let found = format!(
-        "the polar covers {:.1} to {:.1} deg, {} point(s) below the fitted stall angle {:.1} deg (spanning {:.1} deg) and {} past it",
-        lo.to_degrees(),
-        hi.to_degrees(),
-        attached.len(),
-        a1.to_degrees(),
-        span_deg,
-        stalled
-    );
-    let fault = |what: String| {
-        crate::error::data_error(
-            &polar.path,
-            1,
-            Some("alpha_deg"),
-            format!("{found}: {what}"),
-        )
-    };
-    if attached.len() < POLAR_POINTS_EACH_SIDE || span_deg < POLAR_ATTACHED_SPAN_DEG {
-        return Err(fault(format!(
-            "the attached range is missing: at least {POLAR_POINTS_EACH_SIDE} points below stall spanning {POLAR_ATTACHED_SPAN_DEG} deg are needed to determine the lift slope"
-        )));
-    }
-    if stalled < POLAR_POINTS_EACH_SIDE {
-        return Err(fault(format!(
-            "the post-stall range is missing: at least {POLAR_POINTS_EACH_SIDE} points past stall are needed to determine the post-stall slope"
-        )));
-    }
-    let (smin, smax) = LIFT_SLOPE_RANGE_PER_RAD;
-    let a0 = fit.curve.slope_per_rad;
-    if !(smin..=smax).contains(&a0) {
-        return Err(fault(format!(
-            "the fitted lift slope {a0:.2} /rad is outside {smin}-{smax} /rad: no airfoil's"
-        )));
-    }
-    Ok(())
-}
 
 /// The outcome of a static fit.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -23,8 +23,8 @@
 
 use super::cases::FitCase;
 use super::dynamic::DynamicFitSettings;
+use super::polar::Polar;
 use super::refit::{refit, Refit};
-use super::static_fit::Polar;
 use crate::aero::FitTable;
 use crate::error::{invalid, Result};
 use crate::signal::{Coefficient, HarmonicSet};

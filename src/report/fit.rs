@@ -18,8 +18,29 @@ pub fn fit_summary_table(r: &Refit) -> Table {
         "identified",
         "status",
     ]);
-    for f in [&r.lift, &r.moment, &r.normal].into_iter().flatten() {
-        for p in &f.parameters {
+    let no_breaks = Vec::new();
+    let negative = [
+        &r.table.lift.negative_break_points,
+        &r.table.moment.negative_break_points,
+        r.table
+            .normal
+            .as_ref()
+            .map_or(&no_breaks, |n| &n.negative_break_points),
+    ];
+    for (f, negative) in [&r.lift, &r.moment, &r.normal].into_iter().zip(negative) {
+        let Some(f) = f else { continue };
+        // A negative stall of its own (from the polar or the prior) is held through the
+        // dynamic fit: listed as fixed, angles in degrees like alpha1.
+        let held = negative.iter().enumerate().flat_map(|(j, b)| {
+            [
+                (format!("negative_alpha{}", j + 1), b.angle_deg),
+                (format!("negative_b{}", j + 1), b.slope_per_rad),
+            ]
+        });
+        let held: Vec<crate::fit::outcome::FittedParameter> = held
+            .map(|(name, value)| crate::fit::outcome::FittedParameter::held(&name, value))
+            .collect();
+        for p in f.parameters.iter().chain(&held) {
             t.push(vec![
                 f.coefficient.name().into(),
                 p.name.clone().into(),
