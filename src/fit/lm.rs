@@ -34,7 +34,11 @@ pub struct LevenbergMarquardt {
     pub initial_damping: f64,
     /// Stop when the step is below `xtol (|p| + xtol)` (1e-12).
     pub xtol: f64,
-    /// Stop when the relative decrease of the cost is below `ftol` (1e-15).
+    /// Stop when the relative decrease of the cost is below `ftol` (1e-10). Near the optimum
+    /// a relative change `δ` of the sum of squares moves the parameters by about
+    /// `sqrt(δ (n - p))` standard errors (`n` residuals, `p` parameters): 1e-10 is 2e-4 of a
+    /// standard error at 400 residuals, while a flat valley crawled in steps of that size
+    /// took hundreds of iterations more (MINPACK and scipy stop at 1.5e-8).
     pub ftol: f64,
     /// Stop when `|Jᵀ r|∞` is below `gtol` (1e-14).
     pub gtol: f64,
@@ -68,7 +72,7 @@ impl LevenbergMarquardt {
             upper,
             initial_damping: 1e-3,
             xtol: 1e-12,
-            ftol: 1e-15,
+            ftol: 1e-10,
             gtol: 1e-14,
             damping: 1e-3,
             growth: 2.0,
