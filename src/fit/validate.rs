@@ -333,14 +333,23 @@ pub fn validate_with(
                     .expect("a label of the set")
                     % k
             };
+            // The folds' fits are independent: in parallel (rayon), gathered in fold order
+            // so the table does not depend on threads.
+            use rayon::prelude::*;
+            let per_fold: Vec<Result<Vec<CasePrediction>>> = (0..k)
+                .into_par_iter()
+                .map(|fold| {
+                    let (test, train): (Vec<FitCase>, Vec<FitCase>) = cases
+                        .iter()
+                        .cloned()
+                        .partition(|c| fold_of(&c.label) == fold);
+                    let fit = fit_on(&train)?;
+                    Ok(predict(&fit, &test, fold, stall))
+                })
+                .collect();
             let mut predictions = Vec::new();
-            for fold in 0..k {
-                let (test, train): (Vec<FitCase>, Vec<FitCase>) = cases
-                    .iter()
-                    .cloned()
-                    .partition(|c| fold_of(&c.label) == fold);
-                let fit = fit_on(&train)?;
-                predictions.extend(predict(&fit, &test, fold, stall));
+            for p in per_fold {
+                predictions.extend(p?);
             }
             (predictions, predict(full, &cases, 0, stall), k)
         }
