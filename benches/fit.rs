@@ -52,6 +52,37 @@ fn fits(c: &mut Criterion) {
             .unwrap()
         })
     });
+    // A cambered polar past both stalls (-20 to 22 deg; stall at 13 deg levelling at 18, a
+    // negative stall of its own at -9): both sides' hinges searched (issue "Trustworthy
+    // refits": the static fit with hinge selection under 20 ms).
+    let mut cambered = stallfit::aero::StaticCurve::single_break(6.0, 13f64.to_radians(), 9.0);
+    cambered.zero_angle_coefficient = 0.15;
+    cambered.further_hinges[0].angle_rad = 18f64.to_radians();
+    cambered.further_hinges[0].slope_per_rad = -5.0;
+    let mut side = [stallfit::aero::Hinge {
+        angle_rad: 0.0,
+        slope_per_rad: 0.0,
+    }; stallfit::aero::MAX_HINGES];
+    side[0].angle_rad = (-9f64).to_radians();
+    side[0].slope_per_rad = 6.0;
+    cambered.negative_stall = Some(side);
+    let alpha: Vec<f64> = (0..=168)
+        .map(|i| (-20.0 + 0.25 * i as f64).to_radians())
+        .collect();
+    let cl: Vec<f64> = alpha
+        .iter()
+        .map(|&a| cambered.value(a) + 0.005 * (a * 37.0).sin())
+        .collect();
+    c.bench_function("static_fit_169_points_both_stalls", |b| {
+        b.iter(|| {
+            stallfit::fit::static_fit::fit_static_curve_with(
+                &alpha,
+                &cl,
+                &stallfit::fit::static_fit::StaticFitOptions::default(),
+            )
+            .unwrap()
+        })
+    });
 }
 
 criterion_group!(benches, fits);

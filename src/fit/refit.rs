@@ -202,7 +202,7 @@ pub fn refit(
                     break_angles: None,
                     hinges,
                     min_slope: Some(0.01),
-                    negative_break_angles: None,
+                    negative_side: super::static_fit::NegativeSide::Searched,
                 },
             )?;
             super::polar::check_lift_polar(polar, &f)?;
@@ -213,10 +213,13 @@ pub fn refit(
             // The moment breaks where the lift does, on both sides.
             let lift_curve = table.lift.static_curve();
             let angles: Vec<f64> = lift_curve.hinges().map(|h| h.0).collect();
-            let negative_break_angles = lift_curve
-                .negative_stall
-                .is_some()
-                .then(|| lift_curve.negative_hinges().iter().map(|h| h.0).collect());
+            let negative_side = if lift_curve.negative_stall.is_some() {
+                super::static_fit::NegativeSide::Held(
+                    lift_curve.negative_hinges().iter().map(|h| h.0).collect(),
+                )
+            } else {
+                super::static_fit::NegativeSide::Mirrored
+            };
             let f = fit_static_curve_with(
                 &polar.alpha_rad,
                 cm,
@@ -224,7 +227,7 @@ pub fn refit(
                     break_angles: Some(angles),
                     hinges: HingeCount::Prior,
                     min_slope: None,
-                    negative_break_angles,
+                    negative_side,
                 },
             )?;
             table.moment.set_static_curve(&f.curve);

@@ -65,10 +65,21 @@ pub struct StaticFitOptions {
     pub hinges: HingeCount,
     /// Lower bound of `a0` (lift: a small positive number; moment: `None`).
     pub min_slope: Option<f64>,
-    /// The negative side's own break angles held, radians, negative (the moment takes the
-    /// lift's). `None`: searched where the angles are searched and the polar reaches below
-    /// zero, else the mirror of the positive side.
-    pub negative_break_angles: Option<Vec<f64>>,
+    /// What the curve does below zero.
+    pub negative_side: NegativeSide,
+}
+
+/// The negative side of a fitted static curve.
+#[derive(Debug, Clone, PartialEq)]
+pub enum NegativeSide {
+    /// The mirror of the positive side (the thesis's symmetric curve, Appendix D).
+    Mirrored,
+    /// A negative stall of its own where the polar calls for one ([`negative_side`]), else
+    /// the mirror; with held positive break angles, the mirror.
+    Searched,
+    /// A negative stall of its own at these break angles, radians, negative (the moment
+    /// takes the lift's).
+    Held(Vec<f64>),
 }
 
 impl Default for StaticFitOptions {
@@ -78,7 +89,7 @@ impl Default for StaticFitOptions {
             break_angles: None,
             hinges: HingeCount::Select { max: MAX_HINGES },
             min_slope: Some(0.01),
-            negative_break_angles: None,
+            negative_side: NegativeSide::Searched,
         }
     }
 }
@@ -229,6 +240,104 @@ fn breaks_supported(alpha: &[f64], angles: &[f64]) -> bool {
     })
 }
 
+/// The design matrix's row at `alpha`: `(α, 1, -d_1(α), ..., -d_h(α))`.
+fn design_row(breaks: &Breaks, alpha: f64) -> Vec<f64> {
+    let mut r = vec![alpha, 1.0];
+    r.extend(breaks.deviations(alpha).into_iter().map(|d| -d));
+    r
+}
+
+/// `AᵀA` and `Aᵀc` of the linear model at fixed break angles.
+fn normal_matrices(alpha: &[f64], c: &[f64], breaks: &Breaks) -> (faer::Mat<f64>, faer::Mat<f64>) {
+    let p = 2 + breaks.count();
+    let mut ata = faer::Mat::<f64>::zeros(p, p);
+    let mut atc = faer::Mat::<f64>::zeros(p, 1);
+    for (&a, &y) in alpha.iter().zip(c) {
+        let r = design_row(breaks, a);
+        for i in 0..p {
+            atc[(i, 0)] += r[i] * y;
+            for j in 0..p {
+                ata[(i, j)] += r[i] * r[j];
+            }
+        }
+    }
+    (ata, atc)
+}
+
+/// The profile cost (SSR) at fixed break angles, as [`linear_at`] finds it, without the QP
+/// where the bounds active at the optimum are the ones the unconstrained solution violates:
+/// those parameters are held at their bounds, the rest solved from the reduced normal
+/// equations, and the point accepted when it is feasible and every held bound's multiplier
+/// has the sign of a minimum (the Karush-Kuhn-Tucker conditions of the convex problem, so the
+/// cost is the QP's). Otherwise the QP decides. The break-angle searches evaluate this a few
+/// thousand times.
+fn profile_ssr(alpha: &[f64], c: &[f64], breaks: &Breaks, min_slope: Option<f64>) -> f64 {
+    use faer::prelude::*;
+    let p = 2 + breaks.count();
+    let (ata, atc) = normal_matrices(alpha, c, breaks);
+    let mut bounds: Vec<(usize, f64)> = breaks
+        .nonnegative_slopes()
+        .into_iter()
+        .map(|i| (i, 0.0))
+        .collect();
+    if let Some(lo) = min_slope {
+        bounds.push((0, lo));
+    }
+    // The residuals summed directly (the quadratic form in AᵀA would lose the digits of a
+    // near-exact fit to cancellation).
+    let ssr = |x: &[f64]| -> f64 {
+        alpha
+            .iter()
+            .zip(c)
+            .map(|(&a, &y)| {
+                let m: f64 = design_row(breaks, a)
+                    .iter()
+                    .zip(x)
+                    .map(|(r, v)| r * v)
+                    .sum();
+                (m - y).powi(2)
+            })
+            .sum()
+    };
+    let solve_with = |held: &[(usize, f64)]| -> Option<Vec<f64>> {
+        let free: Vec<usize> = (0..p).filter(|i| held.iter().all(|h| h.0 != *i)).collect();
+        let m = faer::Mat::<f64>::from_fn(free.len(), free.len(), |i, j| ata[(free[i], free[j])]);
+        let rhs = faer::Mat::<f64>::from_fn(free.len(), 1, |i, _| {
+            atc[(free[i], 0)]
+                - held
+                    .iter()
+                    .map(|&(k, v)| ata[(free[i], k)] * v)
+                    .sum::<f64>()
+        });
+        let sol = m.llt(faer::Side::Lower).ok()?.solve(&rhs);
+        let mut x = vec![0.0; p];
+        for &(k, v) in held {
+            x[k] = v;
+        }
+        for (i, &f) in free.iter().enumerate() {
+            x[f] = sol[(i, 0)];
+        }
+        x.iter().all(|v| v.is_finite()).then_some(x)
+    };
+    let feasible = |x: &[f64]| bounds.iter().all(|&(i, l)| x[i] >= l);
+    if let Some(x) = solve_with(&[]) {
+        if feasible(&x) {
+            return ssr(&x);
+        }
+        let held: Vec<(usize, f64)> = bounds.iter().copied().filter(|&(i, l)| x[i] < l).collect();
+        if let Some(y) = solve_with(&held) {
+            // ∂(½ SSR)/∂x_k = (AᵀA x - Aᵀc)_k ≥ 0 at a lower bound held.
+            let kkt = held.iter().all(|&(k, _)| {
+                (0..p).map(|j| ata[(k, j)] * y[j]).sum::<f64>() - atc[(k, 0)] >= 0.0
+            });
+            if feasible(&y) && kkt {
+                return ssr(&y);
+            }
+        }
+    }
+    linear_at(alpha, c, breaks, min_slope).map_or(f64::INFINITY, |f| f.ssr)
+}
+
 /// Least squares in `(a0, C_Z0, b_j)` at fixed break angles, with `b1 >= 0` and
 /// `a0 >= min_slope`: the normal equations, or clarabel's QP where a bound is active.
 fn linear_at(
@@ -239,22 +348,8 @@ fn linear_at(
 ) -> Result<LinearFit> {
     let p = 2 + breaks.count();
     let nonnegative = breaks.nonnegative_slopes();
-    let row = |a: f64| -> Vec<f64> {
-        let mut r = vec![a, 1.0];
-        r.extend(breaks.deviations(a).into_iter().map(|d| -d));
-        r
-    };
-    let mut ata = faer::Mat::<f64>::zeros(p, p);
-    let mut atc = faer::Mat::<f64>::zeros(p, 1);
-    for (&a, &y) in alpha.iter().zip(c) {
-        let r = row(a);
-        for i in 0..p {
-            atc[(i, 0)] += r[i] * y;
-            for j in 0..p {
-                ata[(i, j)] += r[i] * r[j];
-            }
-        }
-    }
+    let row = |a: f64| design_row(breaks, a);
+    let (ata, atc) = normal_matrices(alpha, c, breaks);
     let ssr_of = |x: &[f64]| -> f64 {
         alpha
             .iter()
@@ -365,7 +460,7 @@ impl Profile<'_> {
         if !sorted.supported(self.alpha) {
             return f64::INFINITY;
         }
-        linear_at(self.alpha, self.c, &sorted, self.min_slope).map_or(f64::INFINITY, |f| f.ssr)
+        profile_ssr(self.alpha, self.c, &sorted, self.min_slope)
     }
 
     /// The profile cost of the symmetric curve with these break angles.
@@ -539,7 +634,7 @@ pub fn fit_static_curve(
             break_angles: stall_angle_rad.map(|a| vec![a]),
             hinges: HingeCount::Fixed(1),
             min_slope,
-            negative_break_angles: None,
+            negative_side: NegativeSide::Mirrored,
         },
     )
 }
@@ -596,8 +691,8 @@ pub fn fit_static_curve_with(
             (angles, trials)
         }
     };
-    let (breaks, negative_hinge_trials) = match &options.negative_break_angles {
-        Some(lower) => {
+    let (breaks, negative_hinge_trials) = match &options.negative_side {
+        NegativeSide::Held(lower) => {
             let mut lower = lower.clone();
             lower.sort_by(f64::total_cmp);
             (
@@ -608,10 +703,10 @@ pub fn fit_static_curve_with(
                 Vec::new(),
             )
         }
-        None if options.break_angles.is_none() => {
+        NegativeSide::Searched if options.break_angles.is_none() => {
             negative_side(&profile, &angles, hinge_counts(options.hinges), &bic)
         }
-        None => (Breaks::mirrored(&angles), Vec::new()),
+        NegativeSide::Searched | NegativeSide::Mirrored => (Breaks::mirrored(&angles), Vec::new()),
     };
     let fit = linear_at(alpha, c, &breaks, options.min_slope)?;
     let angles = &breaks.upper;
@@ -719,11 +814,53 @@ fn count_up(
     (chosen, trials)
 }
 
+/// Significance below which the mirrored curve's misfit below zero calls for a negative side
+/// of its own (the F test of [`mirror_misfits_below_zero`]).
+pub const NEGATIVE_SIDE_SIGNIFICANCE: f64 = 0.01;
+
+/// Whether the mirror of the curve fitted to the points at or above zero (the symmetric fit's
+/// break angles, its slopes refitted to those points) fails to predict the points below zero,
+/// by the F test of the mean squared residuals (`F = (SSR₋/n₋) / (SSR₊/(n₊ - p))`, `p` the
+/// curve's parameters, one-sided at [`NEGATIVE_SIDE_SIGNIFICANCE`]): a polar whose negative
+/// side the mirror predicts (a symmetric airfoil, or one that does not reach its negative
+/// stall) is not searched for one of its own.
+fn mirror_misfits_below_zero(profile: &Profile, mirrored: &Breaks) -> bool {
+    let (alpha, c): (Vec<f64>, Vec<f64>) = profile
+        .alpha
+        .iter()
+        .zip(profile.c)
+        .filter(|(a, _)| **a >= 0.0)
+        .map(|(a, y)| (*a, *y))
+        .unzip();
+    let Ok(fit) = linear_at(&alpha, &c, mirrored, profile.min_slope) else {
+        return false;
+    };
+    let (mut below, mut above) = ((0.0, 0usize), (0.0, 0usize));
+    for (&a, &y) in profile.alpha.iter().zip(profile.c) {
+        let d = mirrored.deviations(a);
+        let model =
+            fit.x[0] * a + fit.x[1] - d.iter().zip(&fit.x[2..]).map(|(d, b)| d * b).sum::<f64>();
+        let side = if a < 0.0 { &mut below } else { &mut above };
+        side.0 += (model - y).powi(2);
+        side.1 += 1;
+    }
+    let p = 2 + 2 * mirrored.count();
+    if below.1 < POINTS_PAST_EACH_BREAK || above.1 <= p || above.0 <= 0.0 {
+        return below.0 > 0.0 && above.0 <= 0.0;
+    }
+    let (d1, d2) = (below.1 as f64, (above.1 - p) as f64);
+    let f = (below.0 / d1) / (above.0 / d2);
+    // P(F > f) for F(d1, d2): the regularised incomplete beta I_{d2/(d2 + d1 f)}(d2/2, d1/2).
+    let p_value = puruspe::betai(d2 / 2.0, d1 / 2.0, d2 / (d2 + d1 * f));
+    p_value < NEGATIVE_SIDE_SIGNIFICANCE
+}
+
 /// A negative side of its own for a polar that reaches below zero, against the mirrored curve
 /// of break angles `symmetric` (the symmetric fit): the positive side searched (its count as
-/// `counts` says) with the negative side held, then the negative side's hinges (1 to
-/// [`MAX_HINGES`]) with the positive side held, starting from a straight line below zero, in
-/// turn twice. Kept where its BIC is below the mirrored curve's.
+/// `counts` says) with the negative side held, then the negative side's hinges (as many as
+/// `counts` allows) with the positive side held, starting from a straight line below zero, in
+/// turn twice, where the mirror misfits the points below zero
+/// ([`mirror_misfits_below_zero`]). Kept where its BIC is below the mirrored curve's.
 /// Returns the break angles and the negative side's counts tried.
 fn negative_side(
     profile: &Profile,
@@ -737,6 +874,9 @@ fn negative_side(
     let highest = profile.alpha.iter().copied().fold(0.0, f64::max);
     let floor = 0.5f64.to_radians();
     if lowest >= -floor || highest <= floor {
+        return (mirrored, Vec::new());
+    }
+    if !mirror_misfits_below_zero(profile, &mirrored) {
         return (mirrored, Vec::new());
     }
     let with = |upper: &[f64], lower: &[f64]| Breaks {
@@ -755,14 +895,7 @@ fn negative_side(
         };
         upper = u;
         let lower_cost = |l: &[f64]| profile.of(&with(&upper, l));
-        let (chosen, t) = count_up(
-            &lower_cost,
-            (lowest, -floor),
-            (1, MAX_HINGES),
-            upper.len(),
-            bic,
-            n,
-        );
+        let (chosen, t) = count_up(&lower_cost, (lowest, -floor), counts, upper.len(), bic, n);
         trials = t;
         let Some((_, l)) = chosen else {
             return (mirrored, trials);
@@ -888,7 +1021,7 @@ mod tests {
             break_angles: Some(vec![13f64.to_radians(), 18f64.to_radians()]),
             hinges: HingeCount::Prior,
             min_slope: None,
-            negative_break_angles: Some(vec![(-9f64).to_radians()]),
+            negative_side: NegativeSide::Held(vec![(-9f64).to_radians()]),
         };
         let c: Vec<f64> = alpha.iter().map(|&a| truth.value(a)).collect();
         let f = fit_static_curve_with(&alpha, &c, &held).unwrap();
