@@ -314,29 +314,32 @@ impl<T: Scalar> StaticCurve<T> {
             }
             return d;
         };
-        let mut d = upper_hinge_harmonics(
+        let mut d = side_harmonics(
             self.stall_angle_rad,
             self.post_stall_slope_per_rad / PI,
             alpha0_rad,
             alphav_rad,
+            true,
         );
         for h in &self.further_hinges {
             if h.slope_per_rad.re() != 0.0 {
-                d.add(upper_hinge_harmonics(
+                d.add(side_harmonics(
                     h.angle_rad,
                     h.slope_per_rad / PI,
                     alpha0_rad,
                     alphav_rad,
+                    true,
                 ));
             }
         }
         for h in side {
             if h.slope_per_rad.re() != 0.0 {
-                d.add(lower_hinge_harmonics(
+                d.add(side_harmonics(
                     h.angle_rad,
                     h.slope_per_rad / PI,
                     alpha0_rad,
                     alphav_rad,
+                    false,
                 ));
             }
         }
@@ -358,60 +361,43 @@ fn cos3<T: Scalar>(s: T, c: T) -> T {
     c * (-(s * s) * 4.0 + 1.0)
 }
 
-/// The Fourier components of one upper hinge `b (α - a)⁺` over `α = α0 + αv sin φ`, with
-/// `b_pi = b / π`: the stalled arc is `φ` in `(φ1, π - φ1)` (eqs D.6-D.8).
-fn upper_hinge_harmonics<T: Scalar>(
+/// The Fourier components of one side's hinge over `α = α0 + αv sin φ`, with `b_pi = b / π`
+/// (eqs D.6-D.8): upper, `b (α - a)⁺`, stalled for `φ` in `(φ1, π - φ1)`; lower, `b (α - a)⁻`
+/// (`a` negative), stalled for `φ` in `(-π - φ1, φ1)`.
+fn side_harmonics<T: Scalar>(
     a: T,
     b_pi: T,
     alpha0_rad: T,
     alphav_rad: T,
+    upper: bool,
 ) -> StallDeviation<T> {
     let (a0, av) = (alpha0_rad, alphav_rad);
     let (p, sp, cp) = integration_limit(a, a0, av);
-    StallDeviation {
-        mean: b_pi * ((a - a0) * (p - FRAC_PI_2) + av * cp),
-        s1: b_pi * av * (-(p - FRAC_PI_2) - sp * cp),
+    let arc = if upper { p - FRAC_PI_2 } else { p + FRAC_PI_2 };
+    let d = StallDeviation {
+        mean: b_pi * ((a - a0) * arc + av * cp),
+        s1: b_pi * av * (-arc - sp * cp),
         c2: b_pi * av * (-cp * 0.5 - cos3(sp, cp) / 6.0),
-    }
-}
-
-/// The Fourier components of one lower hinge `b (α - a)⁻` (break angle `a`, negative) over
-/// `α = α0 + αv sin φ`, with `b_pi = b / π`: the stalled arc is `φ` in `(-π - φ1, φ1)`.
-fn lower_hinge_harmonics<T: Scalar>(
-    a: T,
-    b_pi: T,
-    alpha0_rad: T,
-    alphav_rad: T,
-) -> StallDeviation<T> {
-    let (a0, av) = (alpha0_rad, alphav_rad);
-    let (p, sp, cp) = integration_limit(a, a0, av);
-    StallDeviation {
-        mean: -(b_pi * ((a - a0) * (p + FRAC_PI_2) + av * cp)),
-        s1: -(b_pi * av * (-(p + FRAC_PI_2) - sp * cp)),
-        c2: -(b_pi * av * (-cp * 0.5 - cos3(sp, cp) / 6.0)),
+    };
+    if upper {
+        d
+    } else {
+        StallDeviation {
+            mean: -d.mean,
+            s1: -d.s1,
+            c2: -d.c2,
+        }
     }
 }
 
 /// The Fourier components of one symmetric hinge `b (α - a)⁺ + b (α + a)⁻` over the motion
-/// `α = α0 + αv sin φ` (eqs D.6-D.10 with the `cos 3φ1` reading of eq 3.43).
+/// `α = α0 + αv sin φ` (eqs D.6-D.10 with the `cos 3φ1` reading of eq 3.43): its upper side
+/// at `a` and its lower side at `-a`.
 fn hinge_harmonics<T: Scalar>(a1: T, b1: T, alpha0_rad: T, alphav_rad: T) -> StallDeviation<T> {
     let b1_pi = b1 / PI;
-    {
-        let (a0, av) = (alpha0_rad, alphav_rad);
-        // Upper stall angle α1: the stalled arc is φ in (φ1, π - φ1).
-        let (p, sp, cp) = integration_limit(a1, a0, av);
-        // Second stall angle -α1: the stalled arc is φ in (-π - φ̃1, φ̃1).
-        let (pt, spt, cpt) = integration_limit(-a1, a0, av);
-        // sin 2p = 2 sin p cos p and cos 3p = cos p (1 - 4 sin² p): no trigonometry beyond
-        // the limits' arcsines (the residual of the harmonic balance is mostly this).
-        let mean = b1_pi * ((a1 - a0) * (p - FRAC_PI_2) + av * cp)
-            - b1_pi * ((-a1 - a0) * (pt + FRAC_PI_2) + av * cpt);
-        let s1 = b1_pi * av * (-(p - FRAC_PI_2) - sp * cp)
-            - b1_pi * av * (-(pt + FRAC_PI_2) - spt * cpt);
-        let c2 = b1_pi * av * (-cp * 0.5 - cos3(sp, cp) / 6.0)
-            - b1_pi * av * (-cpt * 0.5 - cos3(spt, cpt) / 6.0);
-        StallDeviation { mean, s1, c2 }
-    }
+    let mut d = side_harmonics(a1, b1_pi, alpha0_rad, alphav_rad, true);
+    d.add(side_harmonics(-a1, b1_pi, alpha0_rad, alphav_rad, false));
+    d
 }
 
 #[cfg(test)]
