@@ -779,7 +779,7 @@ mod tests {
         assert_eq!(t.minimum_schema_version(), 4);
         let curve = t.lift.static_curve();
         assert_eq!(
-            curve.negative_hinges(),
+            curve.negative_hinges().collect::<Vec<_>>(),
             vec![((-8f64).to_radians(), 5.0), ((-14f64).to_radians(), -2.0)]
         );
         // The positive side is the published one; below -8 deg the negative side's.

@@ -139,15 +139,20 @@ impl StaticCurve<f64> {
 
     /// Every hinge of the negative side in use as `(angle, slope)`, angles negative: the
     /// mirror of [`Self::hinges`] unless the curve has a negative stall of its own.
-    pub fn negative_hinges(&self) -> Vec<(f64, f64)> {
-        match &self.negative_stall {
-            None => self.hinges().map(|(a, b)| (-a, b)).collect(),
-            Some(side) => side
-                .iter()
-                .filter(|h| h.slope_per_rad != 0.0)
-                .map(|h| (h.angle_rad, h.slope_per_rad))
-                .collect(),
-        }
+    pub fn negative_hinges(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        let mirror = self
+            .negative_stall
+            .is_none()
+            .then(|| self.hinges().map(|(a, b)| (-a, b)))
+            .into_iter()
+            .flatten();
+        let own = self
+            .negative_stall
+            .iter()
+            .flatten()
+            .filter(|h| h.slope_per_rad != 0.0)
+            .map(|h| (h.angle_rad, h.slope_per_rad));
+        mirror.chain(own)
     }
 
     /// Number of hinges in use (1 for the thesis's curve).
@@ -162,20 +167,8 @@ impl StaticCurve<f64> {
     /// The stall deviation `ΔC(α)` at angle `alpha_rad` (in any scalar type: a dual number
     /// carries the derivative `dΔC/dα` of the side of each break point it is on).
     pub fn deviation<T: Scalar>(&self, alpha_rad: T) -> T {
-        if self.negative_stall.is_none() {
-            return self
-                .hinges()
-                .map(|(a, b)| {
-                    if alpha_rad > a {
-                        (alpha_rad - a) * b
-                    } else if alpha_rad < -a {
-                        (alpha_rad + a) * b
-                    } else {
-                        constant(0.0)
-                    }
-                })
-                .sum();
-        }
+        // At most one side's hinges are passed at any angle (the break angles of the positive
+        // side are positive, the negative side's negative).
         let upper: T = self
             .hinges()
             .filter(|(a, _)| alpha_rad > *a)
@@ -183,7 +176,6 @@ impl StaticCurve<f64> {
             .sum();
         let lower: T = self
             .negative_hinges()
-            .into_iter()
             .filter(|(a, _)| alpha_rad < *a)
             .map(|(a, b)| (alpha_rad - a) * b)
             .sum();
@@ -199,7 +191,6 @@ impl StaticCurve<f64> {
             .sum();
         let lower: f64 = self
             .negative_hinges()
-            .into_iter()
             .filter(|(a, _)| alpha_rad < *a)
             .map(|(_, b)| b)
             .sum();
@@ -321,26 +312,11 @@ impl<T: Scalar> StaticCurve<T> {
             alphav_rad,
             true,
         );
-        for h in &self.further_hinges {
+        let upper = self.further_hinges.iter().map(|h| (h, true));
+        for (h, is_upper) in upper.chain(side.iter().map(|h| (h, false))) {
             if h.slope_per_rad.re() != 0.0 {
-                d.add(side_harmonics(
-                    h.angle_rad,
-                    h.slope_per_rad / PI,
-                    alpha0_rad,
-                    alphav_rad,
-                    true,
-                ));
-            }
-        }
-        for h in side {
-            if h.slope_per_rad.re() != 0.0 {
-                d.add(side_harmonics(
-                    h.angle_rad,
-                    h.slope_per_rad / PI,
-                    alpha0_rad,
-                    alphav_rad,
-                    false,
-                ));
+                let (a, b_pi) = (h.angle_rad, h.slope_per_rad / PI);
+                d.add(side_harmonics(a, b_pi, alpha0_rad, alphav_rad, is_upper));
             }
         }
         d

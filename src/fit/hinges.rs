@@ -163,6 +163,7 @@ pub fn fit_with_hinges(
         }
     }
     let settings = &settings;
+    let floor = ROUNDING_RMS * data_rms(cases, settings);
     let mut previous: Option<[f64; PARAMETERS]> = None;
     for &h in &counts {
         // The prior: the prior's curve with the added hinges' start values; the start: the
@@ -208,7 +209,6 @@ pub fn fit_with_hinges(
         let n = (5 * cases.len()) as f64;
         // Residuals below the data's rounding cannot tell two counts apart (noise-free data
         // fitted exactly): the rms counts at least ROUNDING_RMS of the data's own rms.
-        let floor = ROUNDING_RMS * data_rms(cases, settings);
         let ssr = fit.rms_after.max(floor).powi(2) * n;
         let bic = (ordered && ssr > 0.0).then(|| n * (ssr / n).ln() + s.free.len() as f64 * n.ln());
         trials.push(HingeTrial {

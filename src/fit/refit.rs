@@ -215,7 +215,7 @@ pub fn refit(
             let angles: Vec<f64> = lift_curve.hinges().map(|h| h.0).collect();
             let negative_side = if lift_curve.negative_stall.is_some() {
                 super::static_fit::NegativeSide::Held(
-                    lift_curve.negative_hinges().iter().map(|h| h.0).collect(),
+                    lift_curve.negative_hinges().map(|h| h.0).collect(),
                 )
             } else {
                 super::static_fit::NegativeSide::Mirrored

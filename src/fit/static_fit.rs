@@ -200,22 +200,15 @@ impl Breaks {
                 .all(|w| w[1] - w[0] >= MIN_HINGE_SPACING_DEG.to_radians())
         };
         let Some(lower) = &self.lower else {
-            return spaced(&self.upper) && breaks_supported(alpha, &self.upper);
+            return spaced(&self.upper) && points_past_each(alpha, &self.upper, f64::abs);
         };
-        let upper_ok = self.upper.iter().enumerate().all(|(j, &a)| {
-            let next = self.upper.get(j + 1).copied().unwrap_or(f64::INFINITY);
-            alpha.iter().filter(|&&x| x > a && x <= next).count() >= POINTS_PAST_EACH_BREAK
-        });
-        // The negative side outward is decreasing: its next one out is the one before.
-        let lower_ok = lower.iter().enumerate().all(|(j, &a)| {
-            let next = if j == 0 {
-                f64::NEG_INFINITY
-            } else {
-                lower[j - 1]
-            };
-            alpha.iter().filter(|&&x| x < a && x >= next).count() >= POINTS_PAST_EACH_BREAK
-        });
-        spaced(&self.upper) && spaced(lower) && upper_ok && lower_ok
+        // The negative side counted outward as the positive side is: angles and points
+        // negated, the angles then increasing.
+        let outward: Vec<f64> = lower.iter().rev().map(|a| -a).collect();
+        spaced(&self.upper)
+            && spaced(lower)
+            && points_past_each(alpha, &self.upper, |x| x)
+            && points_past_each(alpha, &outward, |x| -x)
     }
 }
 
@@ -227,14 +220,16 @@ struct LinearFit {
     status: String,
 }
 
-/// Whether every break angle has at least [`POINTS_PAST_EACH_BREAK`] points between it and
-/// the next (or beyond the last).
-fn breaks_supported(alpha: &[f64], angles: &[f64]) -> bool {
+/// Whether every break angle (increasing) has at least [`POINTS_PAST_EACH_BREAK`] points
+/// between it and the next (or beyond the last), each point at the coordinate `along(α)`:
+/// `α` for one side, `|α|` for the mirrored curve's two sides at once.
+fn points_past_each(alpha: &[f64], angles: &[f64], along: impl Fn(f64) -> f64) -> bool {
     angles.iter().enumerate().all(|(j, &a)| {
         let next = angles.get(j + 1).copied().unwrap_or(f64::INFINITY);
         alpha
             .iter()
-            .filter(|x| x.abs() > a && x.abs() <= next)
+            .map(|&x| along(x))
+            .filter(|&x| x > a && x <= next)
             .count()
             >= POINTS_PAST_EACH_BREAK
     })
@@ -245,6 +240,24 @@ fn design_row(breaks: &Breaks, alpha: f64) -> Vec<f64> {
     let mut r = vec![alpha, 1.0];
     r.extend(breaks.deviations(alpha).into_iter().map(|d| -d));
     r
+}
+
+/// The model's value at `alpha` for the parameters `x = (a0, C_Z0, b...)`.
+fn model_at(breaks: &Breaks, alpha: f64, x: &[f64]) -> f64 {
+    design_row(breaks, alpha)
+        .iter()
+        .zip(x)
+        .map(|(r, v)| r * v)
+        .sum()
+}
+
+/// The sum of squared residuals of the model `x` at fixed break angles.
+fn ssr_at(alpha: &[f64], c: &[f64], breaks: &Breaks, x: &[f64]) -> f64 {
+    alpha
+        .iter()
+        .zip(c)
+        .map(|(&a, &y)| (model_at(breaks, a, x) - y).powi(2))
+        .sum()
 }
 
 /// `AᵀA` and `Aᵀc` of the linear model at fixed break angles.
@@ -285,20 +298,7 @@ fn profile_ssr(alpha: &[f64], c: &[f64], breaks: &Breaks, min_slope: Option<f64>
     }
     // The residuals summed directly (the quadratic form in AᵀA would lose the digits of a
     // near-exact fit to cancellation).
-    let ssr = |x: &[f64]| -> f64 {
-        alpha
-            .iter()
-            .zip(c)
-            .map(|(&a, &y)| {
-                let m: f64 = design_row(breaks, a)
-                    .iter()
-                    .zip(x)
-                    .map(|(r, v)| r * v)
-                    .sum();
-                (m - y).powi(2)
-            })
-            .sum()
-    };
+    let ssr = |x: &[f64]| ssr_at(alpha, c, breaks, x);
     let solve_with = |held: &[(usize, f64)]| -> Option<Vec<f64>> {
         let free: Vec<usize> = (0..p).filter(|i| held.iter().all(|h| h.0 != *i)).collect();
         let m = faer::Mat::<f64>::from_fn(free.len(), free.len(), |i, j| ata[(free[i], free[j])]);
@@ -348,18 +348,8 @@ fn linear_at(
 ) -> Result<LinearFit> {
     let p = 2 + breaks.count();
     let nonnegative = breaks.nonnegative_slopes();
-    let row = |a: f64| design_row(breaks, a);
     let (ata, atc) = normal_matrices(alpha, c, breaks);
-    let ssr_of = |x: &[f64]| -> f64 {
-        alpha
-            .iter()
-            .zip(c)
-            .map(|(&a, &y)| {
-                let m: f64 = row(a).iter().zip(x).map(|(r, v)| r * v).sum();
-                (m - y).powi(2)
-            })
-            .sum()
-    };
+    let ssr_of = |x: &[f64]| ssr_at(alpha, c, breaks, x);
     let lo = min_slope.unwrap_or(f64::NEG_INFINITY);
     if let Ok(llt) = ata.llt(faer::Side::Lower) {
         use faer::prelude::*;
@@ -837,11 +827,8 @@ fn mirror_misfits_below_zero(profile: &Profile, mirrored: &Breaks) -> bool {
     };
     let (mut below, mut above) = ((0.0, 0usize), (0.0, 0usize));
     for (&a, &y) in profile.alpha.iter().zip(profile.c) {
-        let d = mirrored.deviations(a);
-        let model =
-            fit.x[0] * a + fit.x[1] - d.iter().zip(&fit.x[2..]).map(|(d, b)| d * b).sum::<f64>();
         let side = if a < 0.0 { &mut below } else { &mut above };
-        side.0 += (model - y).powi(2);
+        side.0 += (model_at(mirrored, a, &fit.x) - y).powi(2);
         side.1 += 1;
     }
     let p = 2 + 2 * mirrored.count();
@@ -987,7 +974,7 @@ mod tests {
             .map(|&a| truth.value(a) + noise.sample(&mut rng))
             .collect();
         let f = fit_static_curve_with(&alpha, &c, &StaticFitOptions::default()).unwrap();
-        let negative = f.curve.negative_hinges();
+        let negative: Vec<(f64, f64)> = f.curve.negative_hinges().collect();
         assert!(f.curve.negative_stall.is_some(), "{f:?}");
         assert_eq!(negative.len(), 1, "{f:?}");
         assert!((negative[0].0.to_degrees() + 9.0).abs() < 0.3, "{f:?}");
@@ -1026,6 +1013,9 @@ mod tests {
         let c: Vec<f64> = alpha.iter().map(|&a| truth.value(a)).collect();
         let f = fit_static_curve_with(&alpha, &c, &held).unwrap();
         assert!(f.rms_residual < 1e-12, "{f:?}");
-        assert!((f.curve.negative_hinges()[0].1 - 6.0).abs() < 1e-9, "{f:?}");
+        assert!(
+            (f.curve.negative_hinges().next().unwrap().1 - 6.0).abs() < 1e-9,
+            "{f:?}"
+        );
     }
 }
