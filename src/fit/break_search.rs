@@ -6,6 +6,7 @@
 use super::hinges::HingeTrial;
 use crate::aero::MAX_HINGES;
 use crate::error::{invalid, Error, Result};
+use crate::numeric::small_lu::SmallLu;
 use argmin::core::{CostFunction, Executor, State};
 use argmin::solver::goldensectionsearch::GoldenSectionSearch;
 use clarabel::algebra::CscMatrix;
@@ -104,21 +105,178 @@ impl Breaks {
     /// Whether every break angle has at least [`POINTS_PAST_EACH_BREAK`] points between it
     /// and the next one out (or beyond the last), and the angles of each side are at least
     /// [`MIN_HINGE_SPACING_DEG`] apart.
-    pub(super) fn supported(&self, alpha: &[f64]) -> bool {
+    pub(super) fn supported(&self, sums: &PolarSums) -> bool {
         let spaced = |v: &[f64]| {
             v.windows(2)
                 .all(|w| w[1] - w[0] >= MIN_HINGE_SPACING_DEG.to_radians())
         };
-        let Some(lower) = &self.lower else {
-            return spaced(&self.upper) && points_past_each(alpha, &self.upper, f64::abs);
+        // Each break angle (increasing outward) with the next one out, or infinity.
+        let past_each = |angles: &[f64], count: &dyn Fn(f64, f64) -> usize| {
+            angles.iter().enumerate().all(|(j, &a)| {
+                let next = angles.get(j + 1).copied().unwrap_or(f64::INFINITY);
+                count(a, next) >= POINTS_PAST_EACH_BREAK
+            })
         };
-        // The negative side counted outward as the positive side is: angles and points
-        // negated, the angles then increasing.
+        let above = |a: f64, next: f64| sums.above_up_to(a, next);
+        let below = |a: f64, next: f64| sums.below_down_to(-a, -next);
+        let Some(lower) = &self.lower else {
+            // The mirrored curve's two sides at once: the points at |α| in (a, next].
+            let either = |a: f64, next: f64| above(a, next) + below(a, next);
+            return spaced(&self.upper) && past_each(&self.upper, &either);
+        };
+        // The negative side counted outward as the positive side is: angles negated, the
+        // angles then increasing.
         let outward: Vec<f64> = lower.iter().rev().map(|a| -a).collect();
         spaced(&self.upper)
             && spaced(lower)
-            && points_past_each(alpha, &self.upper, |x| x)
-            && points_past_each(alpha, &outward, |x| -x)
+            && past_each(&self.upper, &above)
+            && past_each(&outward, &below)
+    }
+
+    /// The terms of each column of the design matrix as ramps: `α`, `1`, and each hinge's
+    /// `-d_j(α)` (two ramps for a mirrored hinge, one for a side's own).
+    fn ramp_columns(&self) -> ([[Ramp; 2]; MAX_TERMS], [usize; MAX_TERMS]) {
+        let everywhere = |slope, offset| Ramp {
+            lo: f64::NEG_INFINITY,
+            hi: f64::INFINITY,
+            slope,
+            offset,
+        };
+        let none = everywhere(0.0, 0.0);
+        let mut columns = [[none; 2]; MAX_TERMS];
+        let mut counts = [0; MAX_TERMS];
+        columns[0][0] = everywhere(1.0, 0.0);
+        columns[1][0] = everywhere(0.0, 1.0);
+        counts[0] = 1;
+        counts[1] = 1;
+        // -(α - a) past an upper break a; -(α - a) below a lower one.
+        let past = |a: f64| Ramp {
+            lo: a,
+            hi: f64::INFINITY,
+            slope: -1.0,
+            offset: a,
+        };
+        let short_of = |a: f64| Ramp {
+            lo: f64::NEG_INFINITY,
+            hi: a,
+            slope: -1.0,
+            offset: a,
+        };
+        for (j, &a) in self.upper.iter().enumerate() {
+            columns[2 + j][0] = past(a);
+            counts[2 + j] = 1;
+            if self.lower.is_none() {
+                columns[2 + j][1] = short_of(-a);
+                counts[2 + j] = 2;
+            }
+        }
+        for (j, &a) in self.lower.iter().flatten().enumerate() {
+            columns[2 + self.upper.len() + j][0] = short_of(a);
+            counts[2 + self.upper.len() + j] = 1;
+        }
+        (columns, counts)
+    }
+}
+
+/// One term of a design column: `slope α + offset` for `lo < α < hi`, zero elsewhere (a
+/// ramp is zero at its finite end, so whether the end counts does not matter).
+#[derive(Debug, Clone, Copy)]
+struct Ramp {
+    lo: f64,
+    hi: f64,
+    slope: f64,
+    offset: f64,
+}
+
+/// A polar's points sorted by angle with the running sums of `1, α, α², C, αC`: every entry
+/// of the normal equations at any break angles is a difference of two running sums (each
+/// column is a sum of ramps, each product of two ramps a quadratic in α on an interval), so
+/// the profile cost of a set of break angles costs `O(p² log n)`, not `O(n p²)`.
+#[derive(Debug, Clone)]
+pub(super) struct PolarSums {
+    alpha: Vec<f64>,
+    /// `running[i]` = the sums of `(1, α, α², C, αC)` over the first `i` points.
+    running: Vec<[f64; 5]>,
+    /// `Σ C²`.
+    squares: f64,
+}
+
+impl PolarSums {
+    /// The sums of a polar's points.
+    pub(super) fn new(alpha: &[f64], c: &[f64]) -> Self {
+        let mut points: Vec<(f64, f64)> = alpha.iter().copied().zip(c.iter().copied()).collect();
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut running = Vec::with_capacity(points.len() + 1);
+        let mut sum = [0.0; 5];
+        running.push(sum);
+        for &(a, y) in &points {
+            for (s, v) in sum.iter_mut().zip([1.0, a, a * a, y, a * y]) {
+                *s += v;
+            }
+            running.push(sum);
+        }
+        Self {
+            alpha: points.iter().map(|p| p.0).collect(),
+            running,
+            squares: c.iter().map(|y| y * y).sum(),
+        }
+    }
+
+    /// Number of points with `a < α <= next`.
+    fn above_up_to(&self, a: f64, next: f64) -> usize {
+        let end = self.alpha.partition_point(|&x| x <= next);
+        end.saturating_sub(self.alpha.partition_point(|&x| x <= a))
+    }
+
+    /// Number of points with `next <= α < a`.
+    fn below_down_to(&self, a: f64, next: f64) -> usize {
+        let end = self.alpha.partition_point(|&x| x < a);
+        end.saturating_sub(self.alpha.partition_point(|&x| x < next))
+    }
+
+    /// The sums of `(1, α, α², C, αC)` over the sorted points `first..end`.
+    fn between(&self, first: usize, end: usize) -> [f64; 5] {
+        if end <= first {
+            return [0.0; 5];
+        }
+        let (e, f) = (&self.running[end], &self.running[first]);
+        std::array::from_fn(|k| e[k] - f[k])
+    }
+
+    /// `AᵀA` (upper triangle) and `Aᵀc` of the linear model at `breaks`.
+    fn normal_equations(
+        &self,
+        breaks: &Breaks,
+    ) -> ([[f64; MAX_TERMS]; MAX_TERMS], [f64; MAX_TERMS]) {
+        let p = 2 + breaks.count();
+        let (columns, counts) = breaks.ramp_columns();
+        // Each ramp's points as the index range `first..end` of the sorted angles (the
+        // intersection of two ramps is then the later first and the earlier end).
+        let range = |u: &Ramp| {
+            (
+                self.alpha.partition_point(|&x| x <= u.lo),
+                self.alpha.partition_point(|&x| x < u.hi),
+            )
+        };
+        let ranges: [[(usize, usize); 2]; MAX_TERMS] =
+            std::array::from_fn(|i| std::array::from_fn(|k| range(&columns[i][k])));
+        let mut ata = [[0.0; MAX_TERMS]; MAX_TERMS];
+        let mut atc = [0.0; MAX_TERMS];
+        for i in 0..p {
+            for (u, &(uf, ue)) in columns[i][..counts[i]].iter().zip(&ranges[i]) {
+                let m = self.between(uf, ue);
+                atc[i] += u.slope * m[4] + u.offset * m[3];
+                for j in i..p {
+                    for (v, &(vf, ve)) in columns[j][..counts[j]].iter().zip(&ranges[j]) {
+                        let m = self.between(uf.max(vf), ue.min(ve));
+                        ata[i][j] += u.slope * v.slope * m[2]
+                            + (u.slope * v.offset + u.offset * v.slope) * m[1]
+                            + u.offset * v.offset * m[0];
+                    }
+                }
+            }
+        }
+        (ata, atc)
     }
 }
 
@@ -128,21 +286,6 @@ pub(super) struct LinearFit {
     pub(super) x: Vec<f64>,
     pub(super) ssr: f64,
     pub(super) status: String,
-}
-
-/// Whether every break angle (increasing) has at least [`POINTS_PAST_EACH_BREAK`] points
-/// between it and the next (or beyond the last), each point at the coordinate `along(α)`:
-/// `α` for one side, `|α|` for the mirrored curve's two sides at once.
-pub(super) fn points_past_each(alpha: &[f64], angles: &[f64], along: impl Fn(f64) -> f64) -> bool {
-    angles.iter().enumerate().all(|(j, &a)| {
-        let next = angles.get(j + 1).copied().unwrap_or(f64::INFINITY);
-        alpha
-            .iter()
-            .map(|&x| along(x))
-            .filter(|&x| x > a && x <= next)
-            .count()
-            >= POINTS_PAST_EACH_BREAK
-    })
 }
 
 /// Most terms of the linear model: `a0`, `C_Z0` and a slope for each hinge of either side.
@@ -215,72 +358,6 @@ pub(super) fn normal_matrices(
         faer::Mat::from_fn(p, p, |i, j| ata[i.min(j)][i.max(j)]),
         faer::Mat::from_fn(p, 1, |i, _| atc[i]),
     )
-}
-
-/// The profile cost (SSR) at fixed break angles, as [`linear_at`] finds it, without the QP
-/// where the bounds active at the optimum are the ones the unconstrained solution violates:
-/// those parameters are held at their bounds, the rest solved from the reduced normal
-/// equations, and the point accepted when it is feasible and every held bound's multiplier
-/// has the sign of a minimum (the Karush-Kuhn-Tucker conditions of the convex problem, so the
-/// cost is the QP's). Otherwise the QP decides. The break-angle searches evaluate this a few
-/// thousand times.
-pub(super) fn profile_ssr(
-    alpha: &[f64],
-    c: &[f64],
-    breaks: &Breaks,
-    min_slope: Option<f64>,
-) -> f64 {
-    use faer::prelude::*;
-    let p = 2 + breaks.count();
-    let (ata, atc) = normal_matrices(alpha, c, breaks);
-    let mut bounds: Vec<(usize, f64)> = breaks
-        .nonnegative_slopes()
-        .into_iter()
-        .map(|i| (i, 0.0))
-        .collect();
-    if let Some(lo) = min_slope {
-        bounds.push((0, lo));
-    }
-    // The residuals summed directly (the quadratic form in AᵀA would lose the digits of a
-    // near-exact fit to cancellation).
-    let ssr = |x: &[f64]| ssr_at(alpha, c, breaks, x);
-    let solve_with = |held: &[(usize, f64)]| -> Option<Vec<f64>> {
-        let free: Vec<usize> = (0..p).filter(|i| held.iter().all(|h| h.0 != *i)).collect();
-        let m = faer::Mat::<f64>::from_fn(free.len(), free.len(), |i, j| ata[(free[i], free[j])]);
-        let rhs = faer::Mat::<f64>::from_fn(free.len(), 1, |i, _| {
-            atc[(free[i], 0)]
-                - held
-                    .iter()
-                    .map(|&(k, v)| ata[(free[i], k)] * v)
-                    .sum::<f64>()
-        });
-        let sol = m.llt(faer::Side::Lower).ok()?.solve(&rhs);
-        let mut x = vec![0.0; p];
-        for &(k, v) in held {
-            x[k] = v;
-        }
-        for (i, &f) in free.iter().enumerate() {
-            x[f] = sol[(i, 0)];
-        }
-        x.iter().all(|v| v.is_finite()).then_some(x)
-    };
-    let feasible = |x: &[f64]| bounds.iter().all(|&(i, l)| x[i] >= l);
-    if let Some(x) = solve_with(&[]) {
-        if feasible(&x) {
-            return ssr(&x);
-        }
-        let held: Vec<(usize, f64)> = bounds.iter().copied().filter(|&(i, l)| x[i] < l).collect();
-        if let Some(y) = solve_with(&held) {
-            // ∂(½ SSR)/∂x_k = (AᵀA x - Aᵀc)_k ≥ 0 at a lower bound held.
-            let kkt = held.iter().all(|&(k, _)| {
-                (0..p).map(|j| ata[(k, j)] * y[j]).sum::<f64>() - atc[(k, 0)] >= 0.0
-            });
-            if feasible(&y) && kkt {
-                return ssr(&y);
-            }
-        }
-    }
-    linear_at(alpha, c, breaks, min_slope).map_or(f64::INFINITY, |f| f.ssr)
 }
 
 /// Least squares in `(a0, C_Z0, b_j)` at fixed break angles, with `b1 >= 0` and
@@ -377,19 +454,79 @@ pub(super) fn linear_at(
     })
 }
 
+/// The resolution of the searches' profile cost relative to `Σ C²`: the rounding of its
+/// quadratic form ([`Profile::of`], about `p² ε Σ C²` with `p <= 10` terms) with a margin. As
+/// an rms residual it is 1e-6 of the data's rms, below the resolution of any measured polar
+/// (three or four digits).
+pub(super) const COST_RESOLUTION: f64 = 1e-12;
+
 /// The profile cost of a set of break angles (infinite where unsupported or unsolvable).
 pub(super) struct Profile<'a> {
     pub(super) alpha: &'a [f64],
     pub(super) c: &'a [f64],
     pub(super) min_slope: Option<f64>,
+    sums: PolarSums,
 }
 
-impl Profile<'_> {
-    /// The profile cost of the break angles (each side sorted here).
+impl<'a> Profile<'a> {
+    /// The profile cost of the polar `(alpha, c)` with `a0 >= min_slope`.
+    pub(super) fn new(alpha: &'a [f64], c: &'a [f64], min_slope: Option<f64>) -> Self {
+        Self {
+            alpha,
+            c,
+            min_slope,
+            sums: PolarSums::new(alpha, c),
+        }
+    }
+
+    /// The profile cost (SSR) of the break angles (each side sorted here) for the searches:
+    /// the quadratic form `Σ C² - 2 xᵀAᵀc + xᵀAᵀA x` of the running sums, good to
+    /// [`COST_RESOLUTION`] of `Σ C²`.
     pub(super) fn of(&self, breaks: &Breaks) -> f64 {
+        self.solved(breaks, |x, ata, atc| {
+            let p = x.len();
+            let mut ssr = self.sums.squares;
+            for i in 0..p {
+                ssr -= 2.0 * x[i] * atc[i];
+                for j in 0..p {
+                    ssr += x[i] * ata[i.min(j)][i.max(j)] * x[j];
+                }
+            }
+            ssr.max(0.0)
+        })
+    }
+
+    /// The profile cost with the residuals summed directly, to the last digit of a
+    /// near-exact fit: the cost the hinge counts are judged by.
+    pub(super) fn exact(&self, breaks: &Breaks) -> f64 {
+        self.solved(breaks, |x, _, _| ssr_at(self.alpha, self.c, breaks, x))
+    }
+
+    /// The profile cost of the symmetric curve with these break angles, for the searches.
+    pub(super) fn at(&self, angles: &[f64]) -> f64 {
+        self.of(&Breaks::mirrored(angles))
+    }
+
+    /// The profile cost of the symmetric curve with these break angles, judged.
+    pub(super) fn exact_at(&self, angles: &[f64]) -> f64 {
+        self.exact(&Breaks::mirrored(angles))
+    }
+
+    /// The cost `ssr(x, AᵀA, Aᵀc)` of the least-squares slopes at the break angles (sorted
+    /// here), as [`linear_at`] finds them, without the QP where the bounds active at the
+    /// optimum are the ones the unconstrained solution violates: those parameters are held at
+    /// their bounds, the rest solved from the reduced normal equations, and the point
+    /// accepted when it is feasible and every held bound's multiplier has the sign of a
+    /// minimum (the Karush-Kuhn-Tucker conditions of the convex problem, so the cost is the
+    /// QP's). Otherwise the QP decides, its SSR summed directly.
+    fn solved(
+        &self,
+        breaks: &Breaks,
+        ssr: impl Fn(&[f64], &[[f64; MAX_TERMS]; MAX_TERMS], &[f64; MAX_TERMS]) -> f64,
+    ) -> f64 {
         let increasing = |v: &[f64]| v.windows(2).all(|w| w[0] <= w[1]);
         let sorted_copy;
-        let sorted = if increasing(&breaks.upper) && breaks.lower.as_deref().is_none_or(increasing)
+        let breaks = if increasing(&breaks.upper) && breaks.lower.as_deref().is_none_or(increasing)
         {
             breaks
         } else {
@@ -401,15 +538,61 @@ impl Profile<'_> {
             sorted_copy = s;
             &sorted_copy
         };
-        if !sorted.supported(self.alpha) {
+        if !breaks.supported(&self.sums) {
             return f64::INFINITY;
         }
-        profile_ssr(self.alpha, self.c, sorted, self.min_slope)
-    }
-
-    /// The profile cost of the symmetric curve with these break angles.
-    pub(super) fn at(&self, angles: &[f64]) -> f64 {
-        self.of(&Breaks::mirrored(angles))
+        let p = 2 + breaks.count();
+        let (ata, atc) = self.sums.normal_equations(breaks);
+        let a = |i: usize, j: usize| ata[i.min(j)][i.max(j)];
+        let mut bounds: Vec<(usize, f64)> = breaks
+            .nonnegative_slopes()
+            .into_iter()
+            .map(|i| (i, 0.0))
+            .collect();
+        if let Some(lo) = self.min_slope {
+            bounds.push((0, lo));
+        }
+        // The reduced normal equations of the free parameters on the stack, padded to
+        // MAX_TERMS with the identity (held and absent parameters solve to their values).
+        let solve_with = |held: &[(usize, f64)]| -> Option<Vec<f64>> {
+            let is_free = |i: usize| i < p && held.iter().all(|h| h.0 != i);
+            let m: [[f64; MAX_TERMS]; MAX_TERMS] = std::array::from_fn(|i| {
+                std::array::from_fn(|j| match (is_free(i), is_free(j)) {
+                    (true, true) => a(i, j),
+                    _ => f64::from(i == j),
+                })
+            });
+            let rhs: [f64; MAX_TERMS] = std::array::from_fn(|i| {
+                if is_free(i) {
+                    atc[i] - held.iter().map(|&(k, v)| a(i, k) * v).sum::<f64>()
+                } else {
+                    0.0
+                }
+            });
+            let mut x = SmallLu::new(m)?.solve(rhs)[..p].to_vec();
+            for &(k, v) in held {
+                x[k] = v;
+            }
+            x.iter().all(|v| v.is_finite()).then_some(x)
+        };
+        let feasible = |x: &[f64]| bounds.iter().all(|&(i, l)| x[i] >= l);
+        if let Some(x) = solve_with(&[]) {
+            if feasible(&x) {
+                return ssr(&x, &ata, &atc);
+            }
+            let held: Vec<(usize, f64)> =
+                bounds.iter().copied().filter(|&(i, l)| x[i] < l).collect();
+            if let Some(y) = solve_with(&held) {
+                // ∂(½ SSR)/∂x_k = (AᵀA x - Aᵀc)_k ≥ 0 at a lower bound held.
+                let kkt = held
+                    .iter()
+                    .all(|&(k, _)| (0..p).map(|j| a(k, j) * y[j]).sum::<f64>() - atc[k] >= 0.0);
+                if feasible(&y) && kkt {
+                    return ssr(&y, &ata, &atc);
+                }
+            }
+        }
+        linear_at(self.alpha, self.c, breaks, self.min_slope).map_or(f64::INFINITY, |f| f.ssr)
     }
 }
 
@@ -509,12 +692,13 @@ pub(super) fn search_angles(
 }
 
 /// The hinge count of one side by BIC: counts `first..=last` of break angles in `(lo, hi)`
-/// searched by [`search_angles`] (each count adding one angle to the best of the count
-/// before), counting up and stopping at the first count that does not lower the BIC; `other`
-/// hinges of the other side count in the BIC. Returns the chosen (BIC, angles) and the counts
+/// searched by [`search_angles`] on `cost` (each count adding one angle to the best of the
+/// count before) and judged by their `judged` cost, counting up and stopping at the first
+/// count that does not lower the BIC; `other` hinges of the other side count in the BIC. Returns the chosen (BIC, angles) and the counts
 /// tried.
 pub(super) fn count_up(
     cost: &dyn Fn(&[f64]) -> f64,
+    judged: &dyn Fn(&[f64]) -> f64,
     (lo, hi): (f64, f64),
     (first, last): (usize, usize),
     other: usize,
@@ -528,7 +712,7 @@ pub(super) fn count_up(
         let Some(angles) = search_angles(cost, &previous, lo, hi) else {
             break;
         };
-        let ssr = cost(&angles);
+        let ssr = judged(&angles);
         previous = angles.clone();
         if h < first {
             continue;
@@ -545,4 +729,82 @@ pub(super) fn count_up(
         chosen = Some((b, angles));
     }
     (chosen, trials)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A polar of unevenly spaced points, some exactly at break angles.
+    fn polar() -> (Vec<f64>, Vec<f64>) {
+        let alpha: Vec<f64> = (0..83)
+            .map(|i| (-19.0 + 0.5 * i as f64 + 0.1 * (i as f64 * 1.7).sin()).to_radians())
+            .collect();
+        let c = alpha
+            .iter()
+            .map(|a| 0.1 + 6.0 * a - (3.0 * a).powi(3))
+            .collect();
+        (alpha, c)
+    }
+
+    #[test]
+    fn running_sums_give_the_normal_equations_summed_point_by_point() {
+        // The normal equations from the running sums against the same sums taken over the
+        // design rows point by point (`normal_matrices`), for a mirrored curve and for a curve
+        // with a negative side of its own: equal to rounding (1e-12 of the largest entry).
+        let (alpha, c) = polar();
+        let sums = PolarSums::new(&alpha, &c);
+        let deg = f64::to_radians;
+        let cases = [
+            Breaks::mirrored(&[deg(9.0), deg(13.5), deg(17.0)]),
+            Breaks {
+                upper: vec![deg(11.0), deg(16.0)],
+                lower: Some(vec![deg(-15.0), deg(-8.75)]),
+            },
+            Breaks {
+                upper: vec![deg(0.6)],
+                lower: Some(vec![deg(-0.6)]),
+            },
+        ];
+        for breaks in &cases {
+            let p = 2 + breaks.count();
+            let (ata, atc) = sums.normal_equations(breaks);
+            let (direct, direct_c) = normal_matrices(&alpha, &c, breaks);
+            let scale = (0..p).map(|i| direct[(i, i)]).fold(0.0, f64::max);
+            for i in 0..p {
+                assert!(
+                    (atc[i] - direct_c[(i, 0)]).abs() < 1e-12 * scale,
+                    "{breaks:?} c {i}"
+                );
+                for j in i..p {
+                    assert!(
+                        (ata[i][j] - direct[(i, j)]).abs() < 1e-12 * scale,
+                        "{breaks:?} ({i}, {j}): {} vs {}",
+                        ata[i][j],
+                        direct[(i, j)]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_searches_cost_agrees_with_the_directly_summed_one() {
+        // The quadratic form of the running sums against the residuals summed directly: the
+        // same SSR to 1e-10 of Σ C² on a curve that does not fit the polar exactly.
+        let (alpha, c) = polar();
+        let profile = Profile::new(&alpha, &c, Some(0.01));
+        let squares: f64 = c.iter().map(|y| y * y).sum();
+        for breaks in [
+            Breaks::mirrored(&[10f64.to_radians()]),
+            Breaks {
+                upper: vec![12f64.to_radians()],
+                lower: Some(vec![(-7f64).to_radians()]),
+            },
+        ] {
+            let (fast, exact) = (profile.of(&breaks), profile.exact(&breaks));
+            assert!(exact > 1e-6 * squares, "the curve should not fit exactly");
+            assert!((fast - exact).abs() < 1e-10 * squares, "{fast} vs {exact}");
+        }
+    }
 }

@@ -16,7 +16,7 @@
 //! side's hinges `b⁻_j (α - α⁻_j)⁻` are searched the same way with the positive side held,
 //! and kept where they lower the BIC below the mirrored curve's.
 
-use super::break_search::{count_up, linear_at, model_at, Breaks, Profile};
+use super::break_search::{count_up, linear_at, model_at, Breaks, Profile, COST_RESOLUTION};
 pub use super::break_search::{MIN_HINGE_SPACING_DEG, POINTS_PAST_EACH_BREAK};
 use super::hinges::HingeTrial;
 use super::settings::{hinge_angle_index, hinge_slope_index, HingeCount, ZERO_ANGLE_INDEX};
@@ -192,17 +192,19 @@ pub fn fit_static_curve_with(
             &format!("a static curve has at most {MAX_HINGES} hinges on each side"),
         ));
     }
-    let profile = Profile {
-        alpha,
-        c,
-        min_slope: options.min_slope,
-    };
-    // `h` hinges in all (both sides), each with an angle and a slope.
+    let profile = Profile::new(alpha, c, options.min_slope);
+    // `h` hinges in all (both sides), each with an angle and a slope. The SSR floored at the
+    // searches' resolution: below it a count's SSR is where the search's rounding left its
+    // angles, not what the hinges fit (an exact polar would otherwise take a fourth hinge).
+    let floor = COST_RESOLUTION * c.iter().map(|y| y * y).sum::<f64>();
     let bic = |ssr: f64, h: usize| {
         let nf = n as f64;
-        nf * (ssr.max(1e-300) / nf).ln() + (2 + 2 * h) as f64 * nf.ln()
+        nf * (ssr.max(floor).max(1e-300) / nf).ln() + (2 + 2 * h) as f64 * nf.ln()
     };
-    let at = |angles: &[f64]| profile.at(angles);
+    let (at, exact_at) = (
+        |angles: &[f64]| profile.at(angles),
+        |angles: &[f64]| profile.exact_at(angles),
+    );
     let (angles, trials) = match &options.break_angles {
         Some(angles) => (angles.clone(), Vec::new()),
         None => {
@@ -216,7 +218,7 @@ pub fn fit_static_curve_with(
                 ));
             }
             let (first, last) = hinge_counts(options.hinges);
-            let (chosen, trials) = count_up(&at, (lo, hi), (first, last), 0, &bic, n);
+            let (chosen, trials) = count_up(&at, &exact_at, (lo, hi), (first, last), 0, &bic, n);
             let Some((_, angles)) = chosen else {
                 return Err(invalid(
                     "polar",
@@ -384,14 +386,30 @@ fn negative_side(
     let (mut upper, mut lower, mut trials) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..2 {
         let upper_cost = |u: &[f64]| profile.of(&with(u, &lower));
-        let (Some((_, u)), _) =
-            count_up(&upper_cost, (floor, highest), counts, lower.len(), bic, n)
-        else {
+        let upper_judged = |u: &[f64]| profile.exact(&with(u, &lower));
+        let (Some((_, u)), _) = count_up(
+            &upper_cost,
+            &upper_judged,
+            (floor, highest),
+            counts,
+            lower.len(),
+            bic,
+            n,
+        ) else {
             return (mirrored, trials);
         };
         upper = u;
         let lower_cost = |l: &[f64]| profile.of(&with(&upper, l));
-        let (chosen, t) = count_up(&lower_cost, (lowest, -floor), counts, upper.len(), bic, n);
+        let lower_judged = |l: &[f64]| profile.exact(&with(&upper, l));
+        let (chosen, t) = count_up(
+            &lower_cost,
+            &lower_judged,
+            (lowest, -floor),
+            counts,
+            upper.len(),
+            bic,
+            n,
+        );
         trials = t;
         let Some((_, l)) = chosen else {
             return (mirrored, trials);
@@ -399,8 +417,8 @@ fn negative_side(
         lower = l;
     }
     let own = with(&upper, &lower);
-    let own_bic = bic(profile.of(&own), own.count());
-    if own_bic < bic(profile.of(&mirrored), mirrored.count()) {
+    let own_bic = bic(profile.exact(&own), own.count());
+    if own_bic < bic(profile.exact(&mirrored), mirrored.count()) {
         (own, trials)
     } else {
         (mirrored, trials)
