@@ -1130,12 +1130,13 @@ fn a_root_angle_branch_that_turns_back_says_so() {
 #[test]
 fn a_fit_input_with_coefficients_the_fit_has_no_section_for_says_so() {
     // Issue: `fit` refused cn rows with a garbled message. C_N is fitted now (issue "Refit from
-    // the public dynamic-stall databases"); a known coefficient the ONERA fit has no section
-    // for (cd) is named with its file and line; an unknown name lists the known ones.
+    // the public dynamic-stall databases"); a table with only a coefficient the ONERA fit has
+    // no section for (cd) is refused with its file and line; an unknown name lists the known
+    // ones.
     let dir = tempfile::tempdir().unwrap();
     let header = "coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2\n";
     let row = ",9.8,9.9,0.104,0.63,0.69,0.32,0.12,0.01\n";
-    std::fs::write(dir.path().join("cd.csv"), format!("{header}cl{row}cd{row}")).unwrap();
+    std::fs::write(dir.path().join("cd.csv"), format!("{header}cd{row}cd{row}")).unwrap();
     let o = stallfit(
         &["fit", "--harmonics", "cd.csv", "--out", "f.toml"],
         dir.path(),
@@ -1143,7 +1144,7 @@ fn a_fit_input_with_coefficients_the_fit_has_no_section_for_says_so() {
     assert!(!o.status.success());
     let e = stderr(&o);
     assert!(
-        e.contains("cd.csv, line 3") && e.contains("`cd` rows cannot be fitted"),
+        e.contains("cd.csv, line 2") && e.contains("`cd` rows cannot be fitted"),
         "{e}"
     );
     std::fs::write(dir.path().join("cx.csv"), format!("{header}cx{row}")).unwrap();
@@ -1157,6 +1158,53 @@ fn a_fit_input_with_coefficients_the_fit_has_no_section_for_says_so() {
         "{e}"
     );
     assert!(!dir.path().join("f.toml").exists());
+}
+
+#[test]
+fn fit_takes_the_harmonics_commands_table_with_its_drag_rows_and_says_what_it_left_out() {
+    // Issue: `stallfit harmonics` writes cd and ct rows for a Glasgow run beside cl, cn and
+    // cm, and `fit --harmonics` refused the whole table for them, so its own output had to be
+    // filtered by hand. The fit now takes the rows it has sections for, names the rows it
+    // left out on stderr, and fits what it would fit without them: the same lift section as
+    // the table without the drag rows (the bundled Table 7 harmonics).
+    let dir = tempfile::tempdir().unwrap();
+    let table = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("data/chen1993/table7_experimental.csv"),
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("plain.csv"), &table).unwrap();
+    let with_drag = format!(
+        "{table}7,cd,9.8,9.9,0.104,0.20,0.15,0.05,0.02,0.01\n8,ct,9.8,9.9,0.104,-0.1,0.02,0.01,0.0,0.0\n"
+    );
+    std::fs::write(dir.path().join("drag.csv"), with_drag).unwrap();
+    let lift_of = |input: &str, out: &str| {
+        let o = stallfit(
+            &[
+                "fit",
+                "--harmonics",
+                input,
+                "--free",
+                "r10,r20",
+                "--out",
+                out,
+            ],
+            dir.path(),
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        let t: toml::Table = std::fs::read_to_string(dir.path().join(out))
+            .unwrap()
+            .parse()
+            .unwrap();
+        (t["lift"].clone(), stderr(&o))
+    };
+    let (plain, quiet) = lift_of("plain.csv", "plain.toml");
+    let (drag, said) = lift_of("drag.csv", "drag.toml");
+    assert_eq!(plain, drag);
+    assert!(!quiet.contains("left out"), "{quiet}");
+    assert!(
+        said.contains("drag.csv: left out 2 row(s) of `cd`, `ct`"),
+        "{said}"
+    );
 }
 
 #[test]

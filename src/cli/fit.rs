@@ -163,17 +163,37 @@ pub fn run(args: FitArgs) -> Result<()> {
     })?;
     let text = String::from_utf8_lossy(&bytes);
     let cases = read_fit_cases(&text, &harmonics)?;
-    if let Some(c) = cases.iter().find(|c| !c.coefficient.is_fitted()) {
-        return Err(stallfit::Error::Data {
-            path: harmonics.clone(),
-            line: c.line,
-            column: Some("coefficient".into()),
-            message: format!(
-                "`{}` rows cannot be fitted: the ONERA fit has lift (cl), moment (cm) and normal-force (cn) sections; leave the {} rows out of the fit input",
-                c.coefficient, c.coefficient
-            ),
+    // `stallfit harmonics` writes drag and chordwise-force rows beside lift, moment and normal
+    // force (a Glasgow run has all five): the fit takes the rows it has sections for and says
+    // which it left out; a table with none of them is refused.
+    let (cases, skipped): (Vec<_>, Vec<_>) =
+        cases.into_iter().partition(|c| c.coefficient.is_fitted());
+    if let Some(c) = skipped.first() {
+        if cases.is_empty() {
+            return Err(stallfit::Error::Data {
+                path: harmonics.clone(),
+                line: c.line,
+                column: Some("coefficient".into()),
+                message: format!(
+                    "`{}` rows cannot be fitted: the ONERA fit has lift (cl), moment (cm) and normal-force (cn) sections, and the file has no rows of those",
+                    c.coefficient
+                ),
+            }
+            .into());
         }
-        .into());
+        let mut names: Vec<String> = skipped
+            .iter()
+            .map(|c| format!("`{}`", c.coefficient))
+            .collect();
+        names.sort();
+        names.dedup();
+        eprintln!(
+            "{}: left out {} row(s) of {} (from line {}): the ONERA fit has lift (cl), moment (cm) and normal-force (cn) sections",
+            harmonics.display(),
+            skipped.len(),
+            names.join(", "),
+            c.line
+        );
     }
     let mut inputs = vec![InputFile::new(&harmonics.display().to_string(), &bytes)];
     let polar = match &polar {
