@@ -48,6 +48,18 @@ fn leave_one_out_on_the_bundled_loops_predicts_at_the_noise_level() {
     for r in &per_case {
         let floor = num(r, "floor_norm") * num(r, "loop_range");
         assert!((floor - 0.005).abs() < 0.15 * 0.005, "{r:?}");
+        // Without the mean's error the loop error loses the c0 term of its Parseval sum
+        // (loop² = Δc0² + without², to the printed digits), and keeps the floor.
+        let (whole, without) = (
+            num(r, "loop_rms_norm"),
+            num(r, "loop_rms_norm_without_mean"),
+        );
+        let c0 = num(r, "c0_err") / num(r, "loop_range");
+        assert!(
+            (whole * whole - without * without - c0 * c0).abs() < 1e-4 * whole * whole
+                && without >= num(r, "floor_norm"),
+            "{r:?}"
+        );
     }
     let o = stallfit(&["validate", "cases.csv", "--folds", "6", "--pooled"], &dir);
     for r in rows(&o).iter().filter(|r| r["regime"] == "all") {

@@ -118,6 +118,22 @@ impl CasePrediction {
         )
     }
 
+    /// The loop error with the mean's error left out: the rms of the predicted loop shifted
+    /// to the measured mean, against the measured loop (the loop's shape and phase). Where it
+    /// is much below [`CasePrediction::loop_rms`], the error is an offset of the mean: on the
+    /// Glasgow light-stall moment loops, runs of the same motion measured on different days
+    /// differ in their mean C_M by up to 0.016, a third of their loop range.
+    pub fn loop_rms_without_mean(&self) -> Option<f64> {
+        let e = self.harmonic_errors();
+        let floor = self.case.loop_floor?;
+        Some((0.5 * (e[1] * e[1] + e[2] * e[2] + e[3] * e[3] + e[4] * e[4]) + floor * floor).sqrt())
+    }
+
+    /// [`CasePrediction::loop_rms_without_mean`] divided by the measured loop's range.
+    pub fn normalized_loop_rms_without_mean(&self) -> Option<f64> {
+        Some(self.loop_rms_without_mean()? / self.case.loop_range.filter(|r| *r > 0.0)?)
+    }
+
     /// [`CasePrediction::loop_rms`] divided by the measured loop's range.
     pub fn normalized_loop_rms(&self) -> Option<f64> {
         Some(self.loop_rms()? / self.case.loop_range.filter(|r| *r > 0.0)?)
@@ -144,6 +160,9 @@ pub struct PooledError {
     pub mean_normalized_loop_rms: Option<f64>,
     /// Mean normalised two-harmonic floor.
     pub mean_normalized_floor: Option<f64>,
+    /// Mean normalised loop error with the mean's error left out
+    /// ([`CasePrediction::loop_rms_without_mean`]).
+    pub mean_normalized_loop_rms_without_mean: Option<f64>,
 }
 
 /// Pools predictions of `coefficient` (of one regime, or all).
@@ -171,6 +190,11 @@ pub fn pool(
         harmonic_rms: (of.iter().map(|p| p.harmonic_rms().powi(2)).sum::<f64>() / n).sqrt(),
         mean_normalized_loop_rms: mean(of.iter().map(|p| p.normalized_loop_rms()).collect()),
         mean_normalized_floor: mean(of.iter().map(|p| p.normalized_floor()).collect()),
+        mean_normalized_loop_rms_without_mean: mean(
+            of.iter()
+                .map(|p| p.normalized_loop_rms_without_mean())
+                .collect(),
+        ),
     })
 }
 
@@ -414,6 +438,23 @@ mod tests {
             "{direct}"
         );
         assert!((pred.normalized_loop_rms().unwrap() - direct / range).abs() < 1e-12);
+        // Without the mean's error: the predicted loop shifted by the mean's error, on the
+        // same grid.
+        let shift = p.c0 - m.c0;
+        let shifted = ((0..n)
+            .map(|j| {
+                let phi = TAU * j as f64 / n as f64;
+                (p.evaluate(phi) - shift - measured(phi)).powi(2)
+            })
+            .sum::<f64>()
+            / n as f64)
+            .sqrt();
+        assert!(shifted < direct - 0.01, "{shifted} {direct}");
+        assert!(
+            (pred.loop_rms_without_mean().unwrap() - shifted).abs() < 1e-12,
+            "{shifted}"
+        );
+        assert!((pred.normalized_loop_rms_without_mean().unwrap() - shifted / range).abs() < 1e-12);
         let e = [-0.05, 0.05, -0.05];
         let want = (e.iter().map(|x| x * x).sum::<f64>() / 3.0).sqrt();
         assert!((pred.harmonic_rms() - want).abs() < 1e-15);

@@ -6,8 +6,9 @@ use crate::fit::validate::{PooledError, Validation};
 
 /// One row per held-out case and coefficient:
 /// `fold,case,coefficient,regime,alpha0_deg,alphav_deg,k,c0_err,s1_err,c1_err,s2_err,c2_err,
-/// harmonic_rms,loop_rms,loop_range,loop_rms_norm,floor_norm` (the loop columns empty where
-/// the measured loop's floor or range is unknown).
+/// harmonic_rms,loop_rms,loop_range,loop_rms_norm,floor_norm,loop_rms_norm_without_mean` (the
+/// loop columns empty where the measured loop's floor or range is unknown; the last is the
+/// normalised loop error with the mean's error left out).
 pub fn predictions_table(v: &Validation) -> Table {
     let mut t = Table::new(&[
         "fold",
@@ -27,6 +28,7 @@ pub fn predictions_table(v: &Validation) -> Table {
         "loop_range",
         "loop_rms_norm",
         "floor_norm",
+        "loop_rms_norm_without_mean",
     ]);
     t.digits = 5;
     for p in &v.predictions {
@@ -46,6 +48,7 @@ pub fn predictions_table(v: &Validation) -> Table {
         row.push(c.loop_range.into());
         row.push(p.normalized_loop_rms().into());
         row.push(p.normalized_floor().into());
+        row.push(p.normalized_loop_rms_without_mean().into());
         t.push(row);
     }
     t
@@ -53,7 +56,8 @@ pub fn predictions_table(v: &Validation) -> Table {
 
 /// One row per coefficient and regime (`all` first):
 /// `coefficient,regime,cases,prediction_harmonic_rms,training_harmonic_rms,
-/// prediction_loop_rms_norm,training_loop_rms_norm,floor_norm,folds`.
+/// prediction_loop_rms_norm,training_loop_rms_norm,floor_norm,folds,
+/// prediction_loop_rms_norm_without_mean`.
 pub fn pooled_table(v: &Validation) -> Table {
     let mut t = Table::new(&[
         "coefficient",
@@ -65,6 +69,7 @@ pub fn pooled_table(v: &Validation) -> Table {
         "training_loop_rms_norm",
         "floor_norm",
         "folds",
+        "prediction_loop_rms_norm_without_mean",
     ]);
     t.digits = 5;
     let training = v.pooled_training();
@@ -82,6 +87,7 @@ pub fn pooled_table(v: &Validation) -> Table {
             train.and_then(|q| q.mean_normalized_loop_rms).into(),
             p.mean_normalized_floor.into(),
             v.folds.into(),
+            p.mean_normalized_loop_rms_without_mean.into(),
         ]);
     }
     t
@@ -111,12 +117,14 @@ pub fn summary_lines(v: &Validation) -> Vec<String> {
             );
             if let Some(l) = p.mean_normalized_loop_rms {
                 line += &format!(
-                    "; loop error / loop range {:.3} (training {}; two-harmonic floor {})",
+                    "; loop error / loop range {:.3} (training {}; two-harmonic floor {}; without the mean's error {})",
                     l,
                     train
                         .and_then(|q| q.mean_normalized_loop_rms)
                         .map_or("-".into(), |x| format!("{x:.3}")),
                     p.mean_normalized_floor
+                        .map_or("-".into(), |x| format!("{x:.3}")),
+                    p.mean_normalized_loop_rms_without_mean
                         .map_or("-".into(), |x| format!("{x:.3}"))
                 );
             }
