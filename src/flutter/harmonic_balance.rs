@@ -48,6 +48,30 @@ pub struct FlutterModel {
     pub stall: bool,
 }
 
+/// Where each unknown of the harmonic balance sits in its vector `x` (Appendix E), and in
+/// the vectors the continuations extend it to.
+pub mod unknown {
+    /// `q̃1o`: the bending displacement's mean.
+    pub const BENDING_MEAN: usize = 0;
+    /// `q̃2o`: the torsion's mean, radians.
+    pub const TORSION_MEAN: usize = 1;
+    /// `q̃1s`: the bending's part in phase with the torsion.
+    pub const BENDING_SINE: usize = 2;
+    /// `q̃1c`: the bending's part in quadrature with the torsion.
+    pub const BENDING_COSINE: usize = 3;
+    /// `kα = ωα b / U`: the flow speed's parameter.
+    pub const K_ALPHA: usize = 4;
+    /// `k = ω b / U`: the cycle's reduced frequency.
+    pub const REDUCED_FREQUENCY: usize = 5;
+    /// `q̃2s`, the torsion amplitude: appended to `x` by the branch's arclength continuation
+    /// (its 7-vector).
+    pub const TORSION_AMPLITUDE: usize = 6;
+    /// The root angle, radians: appended by the root-angle continuation (its 8-vector).
+    pub const ROOT_ANGLE: usize = 7;
+    /// The structural damping `g`, in the place of `kα` in the damping march's vector.
+    pub const DAMPING: usize = K_ALPHA;
+}
+
 /// A point of a harmonic-balance solution.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct HarmonicBalancePoint {
@@ -301,17 +325,17 @@ impl FlutterModel {
     /// `y = (x, q̃2s)`: the system of the stall-station amplitude as the given parameter.
     pub(crate) fn amplitude_residual(&self, y: &[f64; 7], amplitude_rad: f64) -> [f64; 7] {
         let x: [f64; 6] = std::array::from_fn(|i| y[i]);
-        let f = self.residual(&x, y[6]);
-        let (amp, _) = self.amplitude_with_gradient(&x, y[6]);
+        let f = self.residual(&x, y[unknown::TORSION_AMPLITUDE]);
+        let (amp, _) = self.amplitude_with_gradient(&x, y[unknown::TORSION_AMPLITUDE]);
         std::array::from_fn(|i| if i < 6 { f[i] } else { amp - amplitude_rad })
     }
 
     /// The exact Jacobian of [`FlutterModel::amplitude_residual`] with respect to `y`.
     pub(crate) fn amplitude_jacobian(&self, y: &[f64; 7]) -> [[f64; 7]; 7] {
         let x: [f64; 6] = std::array::from_fn(|i| y[i]);
-        let jx = self.jacobian(&x, y[6]);
-        let jq = self.q2s_derivative(&x, y[6]);
-        let (_, ga) = self.amplitude_with_gradient(&x, y[6]);
+        let jx = self.jacobian(&x, y[unknown::TORSION_AMPLITUDE]);
+        let jq = self.q2s_derivative(&x, y[unknown::TORSION_AMPLITUDE]);
+        let (_, ga) = self.amplitude_with_gradient(&x, y[unknown::TORSION_AMPLITUDE]);
         std::array::from_fn(|r| {
             std::array::from_fn(|c| match (r, c) {
                 (6, c) => ga[c],
@@ -355,10 +379,13 @@ impl FlutterModel {
             ));
         }
         let y0: [f64; 7] = std::array::from_fn(|i| if i < 6 { start[i] } else { q2s_start });
-        let split = |y: &[f64; 7]| -> ([f64; 6], f64) { (std::array::from_fn(|i| y[i]), y[6]) };
+        let split = |y: &[f64; 7]| -> ([f64; 6], f64) {
+            (std::array::from_fn(|i| y[i]), y[unknown::TORSION_AMPLITUDE])
+        };
         let residual = |y: &[f64; 7]| self.amplitude_residual(y, amplitude_rad);
         let jacobian = |y: &[f64; 7]| self.amplitude_jacobian(y);
-        let admissible = |y: &[f64; 7]| y[4] > 0.0 && y[5] > 0.0;
+        let admissible =
+            |y: &[f64; 7]| y[unknown::K_ALPHA] > 0.0 && y[unknown::REDUCED_FREQUENCY] > 0.0;
         match chord_newton(y0, residual, jacobian, admissible, tol, max_iters, warm) {
             Ok(end) => {
                 let (x, q2s) = split(&end.y);
@@ -387,7 +414,8 @@ impl FlutterModel {
         tol: f64,
         max_iters: usize,
     ) -> Result<HarmonicBalancePoint> {
-        let admissible = |x: &[f64; 6]| x[4] > 0.0 && x[5] > 0.0;
+        let admissible =
+            |x: &[f64; 6]| x[unknown::K_ALPHA] > 0.0 && x[unknown::REDUCED_FREQUENCY] > 0.0;
         match chord_newton(
             start,
             |x| self.residual(x, q2s),
@@ -421,16 +449,17 @@ impl FlutterModel {
         residual: f64,
         iterations: usize,
     ) -> HarmonicBalancePoint {
-        let speed = self.omega_alpha * self.semichord / x[4];
+        let speed = self.omega_alpha * self.semichord / x[unknown::K_ALPHA];
         let pa = self.modes_at_stall.1;
-        let k = x[5];
+        let k = x[unknown::REDUCED_FREQUENCY];
         let (amplitude_rad, _) = self.amplitude_with_gradient(&x, q2s);
         HarmonicBalancePoint {
             x,
             q2s,
             speed_mps: speed,
             frequency_hz: k * speed / self.semichord / TAU,
-            mean_angle_deg: (self.root_angle_rad + 0.5 * pa * x[1]).to_degrees(),
+            mean_angle_deg: (self.root_angle_rad + 0.5 * pa * x[unknown::TORSION_MEAN])
+                .to_degrees(),
             amplitude_deg: amplitude_rad.to_degrees(),
             residual,
             iterations,
@@ -494,7 +523,7 @@ pub fn hbm_table1_row(wing: &Wing, aero: AirfoilModel) -> Result<super::LinearFl
         flutter: super::FlutterPoint {
             speed_mps: p.speed_mps,
             frequency_hz: p.frequency_hz,
-            reduced_frequency: p.x[5],
+            reduced_frequency: p.x[unknown::REDUCED_FREQUENCY],
         },
         divergence_speed_mps: hbm_divergence_speed(&model)?,
     })

@@ -4,6 +4,7 @@
 use super::output::{Cell, Table};
 use crate::aero::{FitTable, MomentRSpec, RParabolas};
 use crate::flutter::floquet::BranchStability;
+use crate::flutter::harmonic_balance::unknown;
 use crate::reference::{table6, table7, Coefficient, PitchCase, Table7Source};
 use crate::signal::HarmonicSet;
 
@@ -309,12 +310,12 @@ pub fn lco_table(
             p.speed_mps.into(),
             p.frequency_hz.into(),
             p.mean_angle_deg.into(),
-            p.x[5].into(),
-            p.x[4].into(),
-            p.x[0].into(),
-            p.x[1].into(),
-            p.x[2].into(),
-            p.x[3].into(),
+            p.x[unknown::REDUCED_FREQUENCY].into(),
+            p.x[unknown::K_ALPHA].into(),
+            p.x[unknown::BENDING_MEAN].into(),
+            p.x[unknown::TORSION_MEAN].into(),
+            p.x[unknown::BENDING_SINE].into(),
+            p.x[unknown::BENDING_COSINE].into(),
             p.q2s.into(),
             0.0.into(),
             p.residual.into(),

@@ -4,6 +4,7 @@
 use super::*;
 use crate::aero::AirfoilModel;
 use crate::error::{invalid, Error, Result};
+use crate::flutter::harmonic_balance::unknown;
 use crate::flutter::harmonic_balance::FlutterModel;
 use crate::structure::Wing;
 
@@ -348,14 +349,14 @@ pub fn arclength_branch(
         // Corrector: F(y) = 0 with t · (y - pred) = 0, by the project's Newton.
         let residual = |y: &[f64; 7]| -> [f64; 7] {
             let x: [f64; 6] = std::array::from_fn(|i| y[i]);
-            let f = model.residual(&x, y[6]);
+            let f = model.residual(&x, y[unknown::TORSION_AMPLITUDE]);
             let along: f64 = (0..7).map(|i| t[i] * (y[i] - pred[i])).sum();
             std::array::from_fn(|i| if i < 6 { f[i] } else { along })
         };
         let jacobian = |y: &[f64; 7]| -> [[f64; 7]; 7] {
             let x: [f64; 6] = std::array::from_fn(|i| y[i]);
-            let jx = model.jacobian(&x, y[6]);
-            let jq = model.q2s_derivative(&x, y[6]);
+            let jx = model.jacobian(&x, y[unknown::TORSION_AMPLITUDE]);
+            let jq = model.q2s_derivative(&x, y[unknown::TORSION_AMPLITUDE]);
             std::array::from_fn(|r| {
                 std::array::from_fn(|c| match (r, c) {
                     (6, c) => t[c],
@@ -368,7 +369,7 @@ pub fn arclength_branch(
             pred,
             residual,
             jacobian,
-            |y| y[4] > 0.0 && y[5] > 0.0,
+            |y| y[unknown::K_ALPHA] > 0.0 && y[unknown::REDUCED_FREQUENCY] > 0.0,
             tolerance,
             30,
             &mut None,
@@ -378,7 +379,7 @@ pub fn arclength_branch(
             Err((_, end)) => (false, end.y, end.norm),
         };
         let last = out[out.len() - 1].point;
-        if !converged || y[4] <= 0.0 || y[5] <= 0.0 {
+        if !converged || y[unknown::K_ALPHA] <= 0.0 || y[unknown::REDUCED_FREQUENCY] <= 0.0 {
             // A sharp turn: shorten the step, up to six times, before giving up.
             if halvings < 6 {
                 ds *= 0.5;
@@ -399,13 +400,13 @@ pub fn arclength_branch(
             halvings -= 1;
             ds = (ds * 2.0).min(ds_max);
         }
-        if y[6] <= 1e-6 * out[0].point.q2s.abs() {
+        if y[unknown::TORSION_AMPLITUDE] <= 1e-6 * out[0].point.q2s.abs() {
             // The branch has come back to the static equilibrium (zero amplitude): beyond
             // it lies the trivial solution, on which k is arbitrary.
             break;
         }
         let x: [f64; 6] = std::array::from_fn(|i| y[i]);
-        let p = model.solve(x, y[6], tolerance, 5)?;
+        let p = model.solve(x, y[unknown::TORSION_AMPLITUDE], tolerance, 5)?;
         out.push(LimitCyclePoint {
             point: p,
             family: family(&p),

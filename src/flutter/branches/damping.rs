@@ -4,6 +4,7 @@
 
 use crate::aero::Scalar;
 use crate::error::{Error, Result};
+use crate::flutter::harmonic_balance::unknown;
 use crate::flutter::harmonic_balance::FlutterModel;
 use crate::numeric::newton::chord_newton;
 use crate::numeric::small_lu::SmallLu;
@@ -24,7 +25,7 @@ impl DampedCycle {
     /// The structural damping coefficient `g` the cycle needs: negative while the flow damps
     /// it (stable), positive when the flow feeds it.
     pub fn damping(&self) -> f64 {
-        self.y[4]
+        self.y[unknown::DAMPING]
     }
 
     /// The harmonic-balance unknowns `(q̃1o, q̃2o, q̃1s, q̃1c, kα, k)` at this speed.
@@ -63,9 +64,9 @@ pub fn damped_cycle(
     // sign changed, into the sine equation.
     let residual = |y: &[f64; 6]| {
         let mut r = model.residual(&unknowns(y), q2s);
-        let g = y[4];
-        r[2] -= g * kb * y[3];
-        r[3] += g * kb * y[2];
+        let g = y[unknown::DAMPING];
+        r[2] -= g * kb * y[unknown::BENDING_COSINE];
+        r[3] += g * kb * y[unknown::BENDING_SINE];
         r[5] += g * kt * q2s;
         r
     };
@@ -78,7 +79,7 @@ pub fn damped_cycle(
                 row[col] = jrow[c];
             }
         }
-        let g = y[4];
+        let g = y[unknown::DAMPING];
         j[2][3] -= g * kb;
         j[3][2] += g * kb;
         j[2][4] = -kb * y[3];
@@ -90,7 +91,7 @@ pub fn damped_cycle(
         start,
         residual,
         jacobian,
-        |y| y[5] > 0.0,
+        |y| y[unknown::REDUCED_FREQUENCY] > 0.0,
         tol,
         max_iters,
         warm,

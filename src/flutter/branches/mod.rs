@@ -25,6 +25,7 @@ pub use onset::{
 pub use root_angle::{root_angle_branch, RootAngleGrid, RootAnglePoint};
 pub use statics::{static_path, statics, StaticPoint};
 
+use crate::flutter::harmonic_balance::unknown;
 use serde::Serialize;
 
 /// What a converged harmonic-balance solution is: a limit cycle of one of the two solution
@@ -92,7 +93,7 @@ pub const DIVERGENCE_FREQUENCY_HZ: f64 = 1e-3;
 pub(crate) fn family(p: &crate::flutter::harmonic_balance::HarmonicBalancePoint) -> CycleKind {
     if p.frequency_hz.abs() < DIVERGENCE_FREQUENCY_HZ {
         CycleKind::Divergence
-    } else if p.q2s.abs() >= p.x[2].hypot(p.x[3]) {
+    } else if p.q2s.abs() >= p.x[unknown::BENDING_SINE].hypot(p.x[unknown::BENDING_COSINE]) {
         CycleKind::Torsion
     } else {
         CycleKind::Bending

@@ -6,6 +6,7 @@ use super::damping::{
 use super::*;
 use crate::aero::AirfoilModel;
 use crate::error::{Error, Result};
+use crate::flutter::harmonic_balance::unknown;
 use crate::flutter::harmonic_balance::{
     hbm_divergence_speed, linear_hbm_flutter, FlutterModel, HarmonicBalancePoint,
 };
@@ -127,7 +128,7 @@ fn onset_on_path(
     let q2s = amplitude_deg.to_radians() / (0.5 * model.modes_at_stall.1);
     let valid = |p: &HarmonicBalancePoint| {
         let on_static = static_q2o(path, p.speed_mps)
-            .is_some_and(|q| (p.x[1] - q).abs() <= 0.05 * q.abs() + 0.01);
+            .is_some_and(|q| (p.x[unknown::TORSION_MEAN] - q).abs() <= 0.05 * q.abs() + 0.01);
         // The bending family's onset may collapse to zero frequency: a static divergence,
         // kept and labelled as such rather than dropped.
         let kind = family(p);
@@ -213,7 +214,7 @@ fn onset_by_damping(
         let (xl, xh) = (lo.unknowns(model), hi.unknowns(model));
         let speed = lo.speed_mps + t * (hi.speed_mps - lo.speed_mps);
         let mut x: [f64; 6] = std::array::from_fn(|i| xl[i] + t * (xh[i] - xl[i]));
-        x[4] = model.omega_alpha * model.semichord / speed;
+        x[unknown::K_ALPHA] = model.omega_alpha * model.semichord / speed;
         [x, xl, xh]
             .into_iter()
             .find_map(|x0| model.solve(x0, q2s, settings.tolerance, 20).ok())
@@ -279,8 +280,8 @@ fn divergence_ending(
         return None;
     }
     let (mut x, q2s) = last.torsion_referenced(model);
-    x[4] = model.omega_alpha * model.semichord / divergence;
-    x[5] *= 0.5;
+    x[unknown::K_ALPHA] = model.omega_alpha * model.semichord / divergence;
+    x[unknown::REDUCED_FREQUENCY] *= 0.5;
     model
         .solve_at_amplitude(x, q2s, amplitude_rad, settings.tolerance, 40)
         .ok()
@@ -346,8 +347,11 @@ fn onset_by_seeds(
     let shapes: Vec<(f64, f64, f64)> = match wanted {
         BranchFamily::Torsion => {
             let lin = linear_hbm_flutter(wing, model.aero)?;
-            let mode = (lin.x[2] / lin.q2s, lin.x[3] / lin.q2s);
-            vec![(mode.0, mode.1, lin.x[5])]
+            let mode = (
+                lin.x[unknown::BENDING_SINE] / lin.q2s,
+                lin.x[unknown::BENDING_COSINE] / lin.q2s,
+            );
+            vec![(mode.0, mode.1, lin.x[unknown::REDUCED_FREQUENCY])]
         }
         BranchFamily::Bending => {
             // k is set per speed from the bending frequency below (marked by a negative k).

@@ -4,6 +4,7 @@
 use super::*;
 use crate::aero::AirfoilModel;
 use crate::error::{invalid, Error, Result};
+use crate::flutter::harmonic_balance::unknown;
 use crate::flutter::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
 use crate::numeric::newton::chord_newton;
 use crate::structure::Wing;
@@ -116,7 +117,7 @@ pub fn root_angle_branch(
     let mut ds = ds_max / 4.0;
     let mut halvings = 0;
     let budget = (64.0 * (to_rad - from_rad).abs() / step_rad).ceil() as usize + 8;
-    let speed_of = |z: &[f64; 8]| base.omega_alpha * base.semichord / z[4];
+    let speed_of = |z: &[f64; 8]| base.omega_alpha * base.semichord / z[unknown::K_ALPHA];
     // Where the branch stops short of the last angle, why (never silently).
     let stopped = |why: String| Error::NotFound {
         what: format!(
@@ -126,7 +127,7 @@ pub fn root_angle_branch(
         range: why,
     };
     for _ in 0..budget {
-        let along = (cur[7] - from_rad) * direction;
+        let along = (cur[unknown::ROOT_ANGLE] - from_rad) * direction;
         if along >= (to_rad - from_rad).abs() - 1e-12 {
             return Ok((out, None));
         }
@@ -145,7 +146,7 @@ pub fn root_angle_branch(
         if speed_of(&cur) > settings.max_speed_mps {
             let why = format!(
                 "beyond {:.2} deg root angle, where the branch leaves the speed range ({:.1} m/s, above {} m/s)",
-                cur[7].to_degrees(),
+                cur[unknown::ROOT_ANGLE].to_degrees(),
                 speed_of(&cur),
                 settings.max_speed_mps
             );
@@ -195,8 +196,8 @@ pub fn root_angle_branch(
         };
         // The grid angles this step crossed, in the order met.
         let (a, b) = (
-            (cur[7] - from_rad) * direction,
-            (z[7] - from_rad) * direction,
+            (cur[unknown::ROOT_ANGLE] - from_rad) * direction,
+            (z[unknown::ROOT_ANGLE] - from_rad) * direction,
         );
         let i_of = |s: f64| s / step_rad;
         let mut crossed: Vec<i64> = if b > a {
@@ -210,13 +211,18 @@ pub fn root_angle_branch(
         crossed.retain(|&i| {
             i >= 0
                 && grid_angle(i) * direction <= to_rad * direction + 1e-12
-                && (grid_angle(i) - cur[7]).abs() > 1e-12
+                && (grid_angle(i) - cur[unknown::ROOT_ANGLE]).abs() > 1e-12
         });
         for i in crossed {
             let theta = grid_angle(i);
-            let w = (theta - cur[7]) / (z[7] - cur[7]);
+            let w = (theta - cur[unknown::ROOT_ANGLE])
+                / (z[unknown::ROOT_ANGLE] - cur[unknown::ROOT_ANGLE]);
             let y: [f64; 8] = std::array::from_fn(|j| cur[j] + w * (z[j] - cur[j]));
-            match exact_at(theta, std::array::from_fn(|j| y[j]), y[6]) {
+            match exact_at(
+                theta,
+                std::array::from_fn(|j| y[j]),
+                y[unknown::TORSION_AMPLITUDE],
+            ) {
                 Ok(q) => out.push(q),
                 Err(e) => {
                     let end = continuation_error(&out, e);
@@ -231,13 +237,13 @@ pub fn root_angle_branch(
         }
         ds = (2.0 * ds_here).min(ds_max);
     }
-    let along = (cur[7] - from_rad) * direction;
+    let along = (cur[unknown::ROOT_ANGLE] - from_rad) * direction;
     if along >= (to_rad - from_rad).abs() - 1e-12 {
         return Ok((out, None));
     }
     let why = format!(
         "beyond {:.2} deg root angle: the step budget ({budget} steps) ran out",
-        cur[7].to_degrees()
+        cur[unknown::ROOT_ANGLE].to_degrees()
     );
     Ok((out, Some(stopped(why))))
 }
@@ -266,10 +272,10 @@ fn augmented_jacobian(
     last: &[f64; 8],
 ) -> [[f64; 8]; 8] {
     let y: [f64; 7] = std::array::from_fn(|i| z[i]);
-    let m = at(z[7]);
+    let m = at(z[unknown::ROOT_ANGLE]);
     let jy = m.amplitude_jacobian(&y);
     let x: [f64; 6] = std::array::from_fn(|i| y[i]);
-    let jt = m.root_angle_derivative(&x, y[6]);
+    let jt = m.root_angle_derivative(&x, y[unknown::TORSION_AMPLITUDE]);
     std::array::from_fn(|r| {
         std::array::from_fn(|c| match (r, c) {
             (7, c) => last[c],
@@ -303,7 +309,9 @@ fn arclength_corrector(
     amplitude_rad: f64,
     tol: f64,
 ) -> Result<[f64; 8]> {
-    let split = |z: &[f64; 8]| -> ([f64; 7], f64) { (std::array::from_fn(|i| z[i]), z[7]) };
+    let split = |z: &[f64; 8]| -> ([f64; 7], f64) {
+        (std::array::from_fn(|i| z[i]), z[unknown::ROOT_ANGLE])
+    };
     let residual = |z: &[f64; 8]| -> [f64; 8] {
         let (y, theta) = split(z);
         let f = at(theta).amplitude_residual(&y, amplitude_rad);
@@ -316,7 +324,7 @@ fn arclength_corrector(
         pred,
         residual,
         jacobian,
-        |z| z[4] > 0.0 && z[5] > 0.0,
+        |z| z[unknown::K_ALPHA] > 0.0 && z[unknown::REDUCED_FREQUENCY] > 0.0,
         tol,
         30,
         &mut None,

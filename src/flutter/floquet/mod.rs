@@ -30,6 +30,7 @@ pub use shooting::{periodic_orbit, Monodromy};
 use super::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
 use super::time_domain::{TimeDomainModel, STATES};
 use crate::error::{invalid, Error, Result};
+use crate::flutter::harmonic_balance::unknown;
 use crate::numeric::dopri::{DormandPrince, OdeSystem};
 use num_complex::Complex64;
 use serde::Serialize;
@@ -251,7 +252,7 @@ pub fn cycle_stability(
     point: &HarmonicBalancePoint,
     settings: &FloquetSettings,
 ) -> Result<CycleStability> {
-    let k = point.x[5];
+    let k = point.x[unknown::REDUCED_FREQUENCY];
     if !(k.is_finite() && k > 0.0)
         || point.frequency_hz.abs() < super::branches::DIVERGENCE_FREQUENCY_HZ
     {
