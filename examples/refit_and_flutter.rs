@@ -4,14 +4,9 @@
 //!
 //! Run with `cargo run --release --example refit_and_flutter`.
 
-use stallfit::aero::FitTable;
-use stallfit::fit::dynamic::DynamicFitSettings;
-use stallfit::fit::refit::refit;
-use stallfit::flutter::branches::{flutter_boundary_of, BranchFamily, BranchSettings};
-use stallfit::pipeline::{fit_cases_of, read_manifest, BundledLoops};
-use stallfit::structure::Wing;
+use stallfit::prelude::*;
 
-fn main() -> stallfit::Result<()> {
+fn main() -> Result<()> {
     // 1. The loops and their motion (the built-in data/synthetic/cases.csv).
     let bundled = BundledLoops::unpack()?;
     let mut cases = Vec::new();
@@ -56,9 +51,7 @@ fn main() -> stallfit::Result<()> {
     };
     println!("root_angle_deg,refit_speed_mps,published_speed_mps");
     for ((r, ours), (_, published)) in boundary(&fitted.table).into_iter().zip(boundary(&prior)) {
-        let speed = |p: stallfit::Result<stallfit::flutter::branches::LimitCyclePoint>| {
-            p.map_or(f64::NAN, |p| p.point.speed_mps)
-        };
+        let speed = |p: Result<LimitCyclePoint>| p.map_or(f64::NAN, |p| p.point.speed_mps);
         println!(
             "{:.0},{:.3},{:.3}",
             r.to_degrees(),

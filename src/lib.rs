@@ -53,3 +53,27 @@ pub mod signal;
 pub mod structure;
 
 pub use error::{Error, Result};
+
+/// The types and entry points of the path from measured loops to a flutter boundary, for one
+/// `use stallfit::prelude::*;`: reading loops and their harmonics, the ONERA model and its fit,
+/// the wing, linear flutter, limit-cycle branches and the boundary, the time domain.
+pub mod prelude {
+    pub use crate::aero::{
+        AirfoilModel, FitTable, HarmonicMotion, PitchOscillation, RMode, StaticCurve,
+    };
+    pub use crate::error::{Error, Result};
+    pub use crate::fit::cases::FitCase;
+    pub use crate::fit::dynamic::DynamicFitSettings;
+    pub use crate::fit::refit::{refit, Refit};
+    pub use crate::fit::validate::{validate, Validation};
+    pub use crate::flutter::branches::{
+        flutter_boundary_of, limit_cycle_branch, BranchFamily, BranchSettings, LimitCyclePoint,
+    };
+    pub use crate::flutter::harmonic_balance::FlutterModel;
+    pub use crate::flutter::linear::{linear_flutter_table, LinearSettings};
+    pub use crate::flutter::simulate::{simulate_wing, SimulationSettings};
+    pub use crate::pipeline::{fit_cases_of, read_manifest, BundledLoops};
+    pub use crate::signal::extract::{extract_harmonics, ExtractionSettings};
+    pub use crate::signal::{Coefficient, HarmonicSet};
+    pub use crate::structure::Wing;
+}
