@@ -550,3 +550,27 @@ fn a_negative_stall_of_its_own_is_held_through_a_refit_and_fits_what_the_mirror_
         "rms with the negative stall {own_rms}, with the mirror {mirror_rms}"
     );
 }
+
+#[test]
+fn failed_starts_are_counted_and_named_in_the_verdict() {
+    // Issue "One vocabulary": failed starts must be counted and reported, never dropped. On
+    // the noise-free Table 6 harmonics every one of the 8 starts ends with a finite cost (the
+    // model is finite everywhere inside the parameter ranges the starts are clamped to); a fit
+    // that lost starts says how many in its verdict.
+    let (m, truth) = table5();
+    let cases = synthetic_cases(TABLE6.as_ref());
+    let settings = DynamicFitSettings {
+        prior: None,
+        ..Default::default()
+    };
+    let mut fit = fit_dynamic(&cases, m.lift.linear, R3Form::Absolute, truth, &settings).unwrap();
+    assert_eq!(fit.failed_starts, 0);
+    assert_eq!(fit.starts.0, settings.starts);
+    fit.failed_starts = 3;
+    let reasons = match fit.verdict() {
+        stallfit::fit::outcome::FitVerdict::PoorlyDetermined(r) => r,
+        v => panic!("{v:?}"),
+    };
+    let want = format!("3 of {} starts failed", settings.starts + 3);
+    assert!(reasons.iter().any(|r| r.contains(&want)), "{reasons:?}");
+}

@@ -405,6 +405,7 @@ fn fit_dynamic_once(
         };
         let mut fit = fit_dynamic_once(cases, linear, r3_form, prior, frozen.vector, &warm)?;
         fit.starts = frozen.starts;
+        fit.failed_starts = frozen.failed_starts;
         return Ok(fit);
     }
     let nfree = settings.free.len();
@@ -632,6 +633,7 @@ fn fit_dynamic_once(
         stopping_reason: reason,
         iterations,
         starts: (costs.len(), agreeing),
+        failed_starts: settings.starts.saturating_sub(costs.len()),
         vector: full,
     })
 }

@@ -105,8 +105,12 @@ pub struct DynamicFit {
     pub stopping_reason: String,
     /// Iterations of the best start.
     pub iterations: u64,
-    /// Starts tried, and how many reached the best cost (within 1e-9 relative).
+    /// Starts that ended with a finite cost, and how many of them reached the best cost
+    /// (within 1e-9 relative).
     pub starts: (usize, usize),
+    /// Starts that failed: the solver stopped with an error, or its best cost is not finite.
+    /// Counted, never dropped: the verdict names them.
+    pub failed_starts: usize,
     /// The fitted parameter vector (radians for the angles).
     pub vector: [f64; PARAMETERS],
 }
@@ -146,7 +150,7 @@ impl DynamicFit {
     /// prior, or the data determine none of its free parameters (every one poorly determined
     /// or on a bound: its values say nothing of the airfoil); `poorly determined` when a free parameter is not identified (relative standard
     /// error above 0.5, or none) or fewer than half of the starts reached the best cost (a
-    /// multimodal cost); else `good`.
+    /// multimodal cost) or a start failed; else `good`.
     pub fn verdict(&self) -> FitVerdict {
         if !self.rms_after.is_finite() {
             return FitVerdict::Failed(vec!["the residual is not finite".into()]);
@@ -181,6 +185,13 @@ impl DynamicFit {
             return FitVerdict::Failed(reasons);
         }
         let (tried, best) = self.starts;
+        if self.failed_starts > 0 {
+            reasons.push(format!(
+                "{} of {} starts failed (the solver stopped with an error or a cost that is not finite)",
+                self.failed_starts,
+                self.failed_starts + tried
+            ));
+        }
         if 2 * best < tried {
             reasons.push(format!(
                 "only {best} of {tried} starts reached the best cost (the cost has several minima)"

@@ -132,6 +132,9 @@ fn fit_details(f: &DynamicFit) -> toml::Table {
     t.insert("iterations".into(), (f.iterations as i64).into());
     t.insert("starts_run".into(), (f.starts.0 as i64).into());
     t.insert("starts_reaching_best".into(), (f.starts.1 as i64).into());
+    if f.failed_starts > 0 {
+        t.insert("starts_failed".into(), (f.failed_starts as i64).into());
+    }
     let free: Vec<toml::Value> = f.free.iter().map(|&i| PARAMETER_NAMES[i].into()).collect();
     t.insert("correlation_order".into(), free.into());
     let corr: Vec<toml::Value> = f
