@@ -191,7 +191,7 @@ struct Ramp {
 /// A polar's points sorted by angle with the running sums of `1, α, α², C, αC`: every entry
 /// of the normal equations at any break angles is a difference of two running sums (each
 /// column is a sum of ramps, each product of two ramps a quadratic in α on an interval), so
-/// the profile cost of a set of break angles costs `O(p² log n)`, not `O(n p²)`.
+/// the profile cost of a set of break angles costs `O(p log n + p²)`, not `O(n p²)`.
 #[derive(Debug, Clone)]
 pub(super) struct PolarSums {
     alpha: Vec<f64>,
