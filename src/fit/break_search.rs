@@ -118,19 +118,21 @@ impl Breaks {
             })
         };
         let above = |a: f64, next: f64| sums.above_up_to(a, next);
-        let below = |a: f64, next: f64| sums.below_down_to(-a, -next);
         let Some(lower) = &self.lower else {
             // The mirrored curve's two sides at once: the points at |α| in (a, next].
-            let either = |a: f64, next: f64| above(a, next) + below(a, next);
+            let either = |a: f64, next: f64| above(a, next) + sums.below_down_to(-a, -next);
             return spaced(&self.upper) && past_each(&self.upper, &either);
         };
-        // The negative side counted outward as the positive side is: angles negated, the
-        // angles then increasing.
-        let outward: Vec<f64> = lower.iter().rev().map(|a| -a).collect();
-        spaced(&self.upper)
-            && spaced(lower)
-            && past_each(&self.upper, &above)
-            && past_each(&outward, &below)
+        // The negative side (increasing): the next break out of `lower[j]` is `lower[j - 1]`.
+        let lower_supported = lower.iter().enumerate().all(|(j, &a)| {
+            let next = if j == 0 {
+                f64::NEG_INFINITY
+            } else {
+                lower[j - 1]
+            };
+            sums.below_down_to(a, next) >= POINTS_PAST_EACH_BREAK
+        });
+        spaced(&self.upper) && spaced(lower) && past_each(&self.upper, &above) && lower_supported
     }
 
     /// The terms of each column of the design matrix as ramps: `α`, `1`, and each hinge's

@@ -108,12 +108,16 @@ impl CasePrediction {
     /// rms of the predicted two-harmonic loop minus the measured loop on a uniform phase
     /// grid (module doc), when the measured loop's floor is known.
     pub fn loop_rms(&self) -> Option<f64> {
+        self.parseval_loop_rms(true)
+    }
+
+    /// The loop rms by Parseval (module doc), with or without the mean's error.
+    fn parseval_loop_rms(&self, with_mean: bool) -> Option<f64> {
         let e = self.harmonic_errors();
         let floor = self.case.loop_floor?;
+        let mean = if with_mean { e[0] * e[0] } else { 0.0 };
         Some(
-            (e[0] * e[0]
-                + 0.5 * (e[1] * e[1] + e[2] * e[2] + e[3] * e[3] + e[4] * e[4])
-                + floor * floor)
+            (mean + 0.5 * (e[1] * e[1] + e[2] * e[2] + e[3] * e[3] + e[4] * e[4]) + floor * floor)
                 .sqrt(),
         )
     }
@@ -124,9 +128,7 @@ impl CasePrediction {
     /// Glasgow light-stall moment loops, runs of the same motion measured on different days
     /// differ in their mean C_M by up to 0.016, a third of their loop range.
     pub fn loop_rms_without_mean(&self) -> Option<f64> {
-        let e = self.harmonic_errors();
-        let floor = self.case.loop_floor?;
-        Some((0.5 * (e[1] * e[1] + e[2] * e[2] + e[3] * e[3] + e[4] * e[4]) + floor * floor).sqrt())
+        self.parseval_loop_rms(false)
     }
 
     /// [`CasePrediction::loop_rms_without_mean`] divided by the measured loop's range.
