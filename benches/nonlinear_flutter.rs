@@ -9,6 +9,7 @@ use stallfit::flutter::branches::{
     root_angle_branch, BranchFamily, BranchSettings,
 };
 use stallfit::flutter::harmonic_balance::FlutterModel;
+use stallfit::numeric::newton::NewtonSettings;
 use stallfit::structure::Wing;
 
 fn nonlinear(c: &mut Criterion) {
@@ -21,7 +22,11 @@ fn nonlinear(c: &mut Criterion) {
     // A Newton solve from a start 1 % off the solution.
     let start = onset.point.x.map(|v| v * 1.01);
     c.bench_function("newton_solve_theta_r_5deg", |b| {
-        b.iter(|| model.solve(start, onset.point.q2s, 1e-10, 30).unwrap())
+        b.iter(|| {
+            model
+                .solve(start, onset.point.q2s, NewtonSettings::new(1e-10, 30))
+                .unwrap()
+        })
     });
     c.bench_function("residual_and_dual_jacobian", |b| {
         b.iter(|| model.jacobian(&onset.point.x, onset.point.q2s))

@@ -72,6 +72,7 @@ pub mod prelude {
     pub use crate::flutter::harmonic_balance::FlutterModel;
     pub use crate::flutter::linear::{linear_flutter_table, LinearSettings};
     pub use crate::flutter::simulate::{simulate_wing, SimulationSettings};
+    pub use crate::numeric::newton::NewtonSettings;
     pub use crate::pipeline::{fit_cases_of, read_manifest, BundledLoops};
     pub use crate::signal::extract::{extract_harmonics, ExtractionSettings};
     pub use crate::signal::{Coefficient, HarmonicSet};

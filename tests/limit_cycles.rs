@@ -179,6 +179,7 @@ fn arclength_continuation_follows_the_same_branch_through_the_speed_maximum() {
     // 12 deg (thesis Chapter 4).
     use stallfit::flutter::branches::arclength_branch;
     use stallfit::flutter::harmonic_balance::FlutterModel;
+    use stallfit::numeric::newton::NewtonSettings;
     let (w, a, s) = setup();
     let tr = 1f64.to_radians();
     let natural = limit_cycle_branch(&w, a, tr, 16.0, 0.25, &s).unwrap();
@@ -204,7 +205,9 @@ fn arclength_continuation_follows_the_same_branch_through_the_speed_maximum() {
                     .total_cmp(&(y.point.q2s - p.point.q2s).abs())
             })
             .unwrap();
-        let again = model.solve(near.point.x, p.point.q2s, 1e-11, 60).unwrap();
+        let again = model
+            .solve(near.point.x, p.point.q2s, NewtonSettings::new(1e-11, 60))
+            .unwrap();
         assert!(
             (again.speed_mps - p.point.speed_mps).abs() < 1e-8,
             "at {} deg",

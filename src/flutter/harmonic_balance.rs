@@ -11,7 +11,7 @@
 
 use crate::aero::{AirfoilModel, HarmonicMotion, RMode, Scalar};
 use crate::error::{Error, Result};
-use crate::numeric::newton::{chord_newton, NewtonFailure};
+use crate::numeric::newton::{chord_newton, NewtonFailure, NewtonSettings};
 use crate::numeric::small_lu::SmallLu;
 use crate::signal::HarmonicSet;
 use crate::structure::Wing;
@@ -353,10 +353,9 @@ impl FlutterModel {
         start: [f64; 6],
         q2s_start: f64,
         amplitude_rad: f64,
-        tol: f64,
-        max_iters: usize,
+        newton: NewtonSettings,
     ) -> Result<HarmonicBalancePoint> {
-        self.solve_at_amplitude_warm(start, q2s_start, amplitude_rad, tol, max_iters, &mut None)
+        self.solve_at_amplitude_warm(start, q2s_start, amplitude_rad, newton, &mut None)
     }
 
     /// [`FlutterModel::solve_at_amplitude`] starting from the factored Jacobian `warm` of a
@@ -367,8 +366,7 @@ impl FlutterModel {
         start: [f64; 6],
         q2s_start: f64,
         amplitude_rad: f64,
-        tol: f64,
-        max_iters: usize,
+        newton: NewtonSettings,
         warm: &mut Option<SmallLu<7>>,
     ) -> Result<HarmonicBalancePoint> {
         if !(amplitude_rad.is_finite() && amplitude_rad > 0.0) {
@@ -386,7 +384,7 @@ impl FlutterModel {
         let jacobian = |y: &[f64; 7]| self.amplitude_jacobian(y);
         let admissible =
             |y: &[f64; 7]| y[unknown::K_ALPHA] > 0.0 && y[unknown::REDUCED_FREQUENCY] > 0.0;
-        match chord_newton(y0, residual, jacobian, admissible, tol, max_iters, warm) {
+        match chord_newton(y0, residual, jacobian, admissible, newton, warm) {
             Ok(end) => {
                 let (x, q2s) = split(&end.y);
                 // The harmonic-balance part of the last residual (the amplitude equation's
@@ -405,14 +403,13 @@ impl FlutterModel {
         }
     }
 
-    /// Solves eqs 3.144-3.149 at amplitude `q2s` by damped Newton from `start`: converged when
-    /// the residual norm is below `tol` and the last step below `1e3 tol` relative.
+    /// Solves eqs 3.144-3.149 at amplitude `q2s` by damped Newton from `start`, converged as
+    /// `newton` says.
     pub fn solve(
         &self,
         start: [f64; 6],
         q2s: f64,
-        tol: f64,
-        max_iters: usize,
+        newton: NewtonSettings,
     ) -> Result<HarmonicBalancePoint> {
         let admissible =
             |x: &[f64; 6]| x[unknown::K_ALPHA] > 0.0 && x[unknown::REDUCED_FREQUENCY] > 0.0;
@@ -421,8 +418,7 @@ impl FlutterModel {
             |x| self.residual(x, q2s),
             |x| self.jacobian(x, q2s),
             admissible,
-            tol,
-            max_iters,
+            newton,
             &mut None,
         ) {
             Ok(end) => Ok(self.point(end.y, q2s, end.norm, end.iterations)),
@@ -481,18 +477,20 @@ pub fn linear_hbm_flutter(wing: &Wing, aero: AirfoilModel) -> Result<HarmonicBal
     )?;
     let ka = model.omega_alpha * model.semichord / seed.speed_mps;
     let start = [0.0, 0.0, 0.0, 0.0, ka, seed.reduced_frequency];
-    model.solve(start, 1e-3, 1e-13, 50).map_err(|e| match e {
-        Error::NotConverged {
-            what,
-            iterations,
-            residual,
-        } => Error::NotConverged {
-            what: format!("linear harmonic-balance flutter ({what})"),
-            iterations,
-            residual,
-        },
-        other => other,
-    })
+    model
+        .solve(start, 1e-3, NewtonSettings::new(1e-13, 50))
+        .map_err(|e| match e {
+            Error::NotConverged {
+                what,
+                iterations,
+                residual,
+            } => Error::NotConverged {
+                what: format!("linear harmonic-balance flutter ({what})"),
+                iterations,
+                residual,
+            },
+            other => other,
+        })
 }
 
 /// Static divergence of the harmonic-balance equations without stall: eq 3.145 with no

@@ -1,6 +1,7 @@
-//! Small numerical building blocks shared by the modules: quadrature, bracketed roots and an
-//! adaptive Runge-Kutta integrator.
+//! Small numerical building blocks shared by the modules: quadrature, bracketed roots, an
+//! adaptive Runge-Kutta integrator, Newton and pseudo-arclength continuation.
 
+pub mod arclength;
 pub mod dense;
 pub mod dopri;
 pub mod newton;

@@ -2,6 +2,55 @@
 //! of the harmonic-balance equations in both of their parameterisations.
 
 use super::small_lu::SmallLu;
+use crate::error::{invalid, Result};
+use serde::{Deserialize, Serialize};
+
+/// When a Newton solve has converged, and how many iterations it may take.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct NewtonSettings {
+    /// Converged when the residual's Euclidean norm is below this and the last step moved
+    /// no component by more than `1e3` times this, relative (`|Δy_i| <= 1e3 tol (1 + |y_i|)`).
+    pub tolerance: f64,
+    /// Iteration budget.
+    pub max_iterations: usize,
+}
+
+impl Default for NewtonSettings {
+    /// A residual norm of 1e-10 (the branch searches' tolerance) within 30 iterations.
+    fn default() -> Self {
+        Self::new(1e-10, 30)
+    }
+}
+
+impl NewtonSettings {
+    /// Settings of a given tolerance and iteration budget.
+    pub const fn new(tolerance: f64, max_iterations: usize) -> Self {
+        Self {
+            tolerance,
+            max_iterations,
+        }
+    }
+
+    /// Refuses a tolerance that is not positive and finite, or a budget of no iterations.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
+            return Err(invalid(
+                "tolerance",
+                self.tolerance,
+                "must be positive and finite",
+            ));
+        }
+        if self.max_iterations == 0 {
+            return Err(invalid(
+                "max_iterations",
+                0.0,
+                "must be at least one iteration",
+            ));
+        }
+        Ok(())
+    }
+}
 
 /// Why a Newton solve stopped without converging.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -31,19 +80,21 @@ pub struct NewtonEnd<const N: usize> {
 /// the factored Jacobian kept while the norm falls at least fourfold per step and refreshed
 /// otherwise (a stale one is never damped below 0.2); trial points must be `admissible`.
 /// `warm` may hold a nearby solution's factorization to start from and holds the last one
-/// used on success. Converged when the norm is below `tol` and the last step moved no
-/// component by more than `1e3 tol` relative (`|Δy_i| <= 1e3 tol (1 + |y_i|)`), after at
-/// least one step (or when a fresh Jacobian can do no better and the norm is already below
-/// `tol`).
+/// used on success. Converged as [`NewtonSettings::tolerance`] says, after at least one step
+/// (or when a fresh Jacobian can do no better and the norm is already below the tolerance),
+/// within [`NewtonSettings::max_iterations`].
 pub fn chord_newton<const N: usize>(
     y0: [f64; N],
     residual: impl Fn(&[f64; N]) -> [f64; N],
     jacobian: impl Fn(&[f64; N]) -> [[f64; N]; N],
     admissible: impl Fn(&[f64; N]) -> bool,
-    tol: f64,
-    max_iters: usize,
+    settings: NewtonSettings,
     warm: &mut Option<SmallLu<N>>,
-) -> Result<NewtonEnd<N>, (NewtonFailure, NewtonEnd<N>)> {
+) -> std::result::Result<NewtonEnd<N>, (NewtonFailure, NewtonEnd<N>)> {
+    let NewtonSettings {
+        tolerance: tol,
+        max_iterations: max_iters,
+    } = settings;
     let norm_of = |f: &[f64; N]| f.iter().map(|v| v * v).sum::<f64>().sqrt();
     let mut y = y0;
     let mut f = residual(&y);
@@ -120,7 +171,7 @@ fn stop<const N: usize>(
     why: NewtonFailure,
     end: NewtonEnd<N>,
     tol: f64,
-) -> Result<NewtonEnd<N>, (NewtonFailure, NewtonEnd<N>)> {
+) -> std::result::Result<NewtonEnd<N>, (NewtonFailure, NewtonEnd<N>)> {
     if end.norm < tol {
         Ok(end)
     } else {
@@ -144,8 +195,7 @@ mod tests {
             |y| [1e-12 * (y[0] - 1.0)],
             |_| [[1e-12]],
             |_| true,
-            1e-10,
-            20,
+            NewtonSettings::new(1e-10, 20),
             &mut warm,
         )
         .unwrap();
@@ -162,8 +212,7 @@ mod tests {
             |v| [v[0] * v[0] + v[1] * v[1] - 2.0, v[0] - v[1]],
             |v| [[2.0 * v[0], 2.0 * v[1]], [1.0, -1.0]],
             |_| true,
-            1e-12,
-            50,
+            NewtonSettings::new(1e-12, 50),
             &mut None,
         )
         .unwrap();

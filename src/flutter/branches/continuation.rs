@@ -6,6 +6,7 @@ use crate::aero::AirfoilModel;
 use crate::error::{invalid, Error, Result};
 use crate::flutter::harmonic_balance::unknown;
 use crate::flutter::harmonic_balance::FlutterModel;
+use crate::numeric::arclength::{bordered_newton, Arclength, ArclengthStep};
 use crate::structure::Wing;
 
 /// The torsion-type limit-cycle branch at a root angle (see [`limit_cycle_branch_of`]).
@@ -115,12 +116,11 @@ fn next_at_amplitude(
             guess,
             q2s_guess,
             target_deg.to_radians(),
-            settings.tolerance,
-            30,
+            settings.newton(30),
             warm,
         )
-        .or_else(|_| model.solve(guess, q2s, settings.tolerance, 60))
-        .or_else(|_| model.solve(cur.x, q2s, settings.tolerance, 100))
+        .or_else(|_| model.solve(guess, q2s, settings.newton(60)))
+        .or_else(|_| model.solve(cur.x, q2s, settings.newton(100)))
 }
 
 /// Why a new point ends the branch: above the speed range, or of another family.
@@ -301,7 +301,7 @@ pub fn limit_cycle_branch_ended(
 
 /// Pseudo-arclength continuation of a branch in `y = (x, q̃2s)` from two converged points:
 /// secant predictor of length `ds` in `y`, corrector Newton on `F(y) = 0` together with
-/// `t · (y - y_pred) = 0` (`t` the unit secant). Unlike continuation in the amplitude, it
+/// `t · (y - y_pred) = 0` (`t` the unit secant), by [`crate::numeric::arclength`]. Unlike continuation in the amplitude, it
 /// passes folds where the amplitude turns back. Runs `steps` steps or until the stall-station
 /// amplitude exceeds `max_amplitude_deg` or the branch returns to zero amplitude (the static
 /// equilibrium); shortens its step up to six times at sharp turns, then stops with an error
@@ -318,8 +318,6 @@ pub fn arclength_branch(
     let pack = |p: &crate::flutter::harmonic_balance::HarmonicBalancePoint| -> [f64; 7] {
         [p.x[0], p.x[1], p.x[2], p.x[3], p.x[4], p.x[5], p.q2s]
     };
-    let mut prev = pack(first);
-    let mut cur = pack(second);
     let mut out = vec![
         LimitCyclePoint {
             point: *first,
@@ -330,28 +328,21 @@ pub fn arclength_branch(
             family: family(second),
         },
     ];
-    let ds_max = ds;
-    let mut ds = ds;
-    let mut halvings = 0;
+    let mut arc = Arclength::new(pack(first), pack(second), ds, ds, 6);
     let mut taken = 0;
     while taken < steps {
-        let mut t: [f64; 7] = std::array::from_fn(|i| cur[i] - prev[i]);
-        let n = t.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if n == 0.0 {
+        let Some(t) = arc.secant() else {
             return Err(invalid(
                 "arclength",
                 0.0,
                 "the two starting points coincide",
             ));
-        }
-        t.iter_mut().for_each(|v| *v /= n);
-        let pred: [f64; 7] = std::array::from_fn(|i| cur[i] + ds * t[i]);
+        };
         // Corrector: F(y) = 0 with t · (y - pred) = 0, by the project's Newton.
-        let residual = |y: &[f64; 7]| -> [f64; 7] {
+        let equations = |y: &[f64; 7]| -> [f64; 7] {
             let x: [f64; 6] = std::array::from_fn(|i| y[i]);
             let f = model.residual(&x, y[unknown::TORSION_AMPLITUDE]);
-            let along: f64 = (0..7).map(|i| t[i] * (y[i] - pred[i])).sum();
-            std::array::from_fn(|i| if i < 6 { f[i] } else { along })
+            std::array::from_fn(|i| if i < 6 { f[i] } else { 0.0 })
         };
         let jacobian = |y: &[f64; 7]| -> [[f64; 7]; 7] {
             let x: [f64; 6] = std::array::from_fn(|i| y[i]);
@@ -359,54 +350,57 @@ pub fn arclength_branch(
             let jq = model.q2s_derivative(&x, y[unknown::TORSION_AMPLITUDE]);
             std::array::from_fn(|r| {
                 std::array::from_fn(|c| match (r, c) {
-                    (6, c) => t[c],
+                    (6, _) => 0.0,
                     (r, 6) => jq[r],
                     (r, c) => jx[r][c],
                 })
             })
         };
-        let corrected = crate::numeric::newton::chord_newton(
-            pred,
-            residual,
-            jacobian,
-            |y| y[unknown::K_ALPHA] > 0.0 && y[unknown::REDUCED_FREQUENCY] > 0.0,
-            tolerance,
-            30,
-            &mut None,
-        );
-        let (converged, y, res) = match corrected {
-            Ok(end) => (true, end.y, end.norm),
-            Err((_, end)) => (false, end.y, end.norm),
-        };
-        let last = out[out.len() - 1].point;
-        if !converged || y[unknown::K_ALPHA] <= 0.0 || y[unknown::REDUCED_FREQUENCY] <= 0.0 {
-            // A sharp turn: shorten the step, up to six times, before giving up.
-            if halvings < 6 {
-                ds *= 0.5;
-                halvings += 1;
-                continue;
+        let admissible =
+            |y: &[f64; 7]| y[unknown::K_ALPHA] > 0.0 && y[unknown::REDUCED_FREQUENCY] > 0.0;
+        let step = arc.step(&t, f64::INFINITY, |pred, _| {
+            match bordered_newton(
+                *pred,
+                &t,
+                equations,
+                jacobian,
+                admissible,
+                NewtonSettings::new(tolerance, 30),
+            ) {
+                Ok(end) if admissible(&end.y) => Ok(end.y),
+                Ok(end) | Err((_, end)) => Err(end.norm),
             }
-            return Err(Error::NotConverged {
-                what: format!(
-                    "arclength continuation beyond {:.3} deg amplitude at {:.3} m/s (step {ds:.2e})",
-                    last.amplitude_deg, last.speed_mps
-                ),
-                iterations: 30,
-                residual: res,
-            });
-        }
+        });
+        let y = match step {
+            ArclengthStep::Accepted { .. } => arc.current,
+            // A sharp turn: the step is shortened, up to six times, before giving up.
+            ArclengthStep::Shortened => continue,
+            ArclengthStep::GaveUp(res) => {
+                let last = out[out.len() - 1].point;
+                return Err(Error::NotConverged {
+                    what: format!(
+                        "arclength continuation beyond {:.3} deg amplitude at {:.3} m/s (step {:.2e})",
+                        last.amplitude_deg,
+                        last.speed_mps,
+                        arc.step_length()
+                    ),
+                    iterations: 30,
+                    residual: res,
+                });
+            }
+        };
         taken += 1;
-        if halvings > 0 {
-            halvings -= 1;
-            ds = (ds * 2.0).min(ds_max);
-        }
         if y[unknown::TORSION_AMPLITUDE] <= 1e-6 * out[0].point.q2s.abs() {
             // The branch has come back to the static equilibrium (zero amplitude): beyond
             // it lies the trivial solution, on which k is arbitrary.
             break;
         }
         let x: [f64; 6] = std::array::from_fn(|i| y[i]);
-        let p = model.solve(x, y[unknown::TORSION_AMPLITUDE], tolerance, 5)?;
+        let p = model.solve(
+            x,
+            y[unknown::TORSION_AMPLITUDE],
+            NewtonSettings::new(tolerance, 5),
+        )?;
         out.push(LimitCyclePoint {
             point: p,
             family: family(&p),
@@ -414,8 +408,6 @@ pub fn arclength_branch(
         if p.amplitude_deg > max_amplitude_deg {
             break;
         }
-        prev = cur;
-        cur = y;
     }
     Ok(out)
 }
@@ -458,12 +450,12 @@ pub fn limit_cycle_at_speed(
     };
     let gap = |q2s: f64| {
         model
-            .solve(guess(q2s), q2s, settings.tolerance, 60)
+            .solve(guess(q2s), q2s, settings.newton(60))
             .map_or(f64::NAN, |p| p.speed_mps - speed_mps)
     };
     let q2s = crate::numeric::find_root(gap, a.q2s, b.q2s, 1e-12 * a.q2s.abs().max(1e-12))
         .map_err(|_| not_found())?;
-    let p = model.solve(guess(q2s), q2s, settings.tolerance, 60)?;
+    let p = model.solve(guess(q2s), q2s, settings.newton(60))?;
     Ok(LimitCyclePoint {
         point: p,
         family: family(&p),

@@ -6,7 +6,7 @@ use crate::aero::Scalar;
 use crate::error::{Error, Result};
 use crate::flutter::harmonic_balance::unknown;
 use crate::flutter::harmonic_balance::FlutterModel;
-use crate::numeric::newton::chord_newton;
+use crate::numeric::newton::{chord_newton, NewtonSettings};
 use crate::numeric::small_lu::SmallLu;
 use num_dual::DualSVec64;
 use std::f64::consts::PI;
@@ -53,8 +53,7 @@ pub fn damped_cycle(
     speed_mps: f64,
     q2s: f64,
     start: [f64; 6],
-    tol: f64,
-    max_iters: usize,
+    newton: NewtonSettings,
     warm: &mut Option<SmallLu<6>>,
 ) -> Result<DampedCycle> {
     let ka = model.omega_alpha * model.semichord / speed_mps;
@@ -92,8 +91,7 @@ pub fn damped_cycle(
         residual,
         jacobian,
         |y| y[unknown::REDUCED_FREQUENCY] > 0.0,
-        tol,
-        max_iters,
+        newton,
         warm,
     ) {
         Ok(end) => Ok(DampedCycle {
@@ -185,7 +183,7 @@ pub fn damping_path(model: &FlutterModel, q2s: f64, speeds: &[f64]) -> DampingMa
                 model.omega_alpha * model.semichord / u,
             ],
         },
-        |u, c| damped_cycle(model, u, q2s, c.y, 1e-9, 30, &mut warm),
+        |u, c| damped_cycle(model, u, q2s, c.y, NewtonSettings::new(1e-9, 30), &mut warm),
         DampedCycle::damping,
     )
 }
@@ -267,8 +265,7 @@ pub fn damped_bending_cycle(
     speed_mps: f64,
     amplitude_rad: f64,
     start: [f64; 7],
-    tol: f64,
-    max_iters: usize,
+    newton: NewtonSettings,
     warm: &mut Option<SmallLu<7>>,
 ) -> Result<DampedBendingCycle> {
     let residual = |y: &[f64; 7]| damped_bending_residual(model, speed_mps, amplitude_rad, y);
@@ -286,7 +283,7 @@ pub fn damped_bending_cycle(
     // The bending amplitude stays positive (its sign change is the same cycle half a period
     // later) and so does the frequency.
     let admissible = |y: &[f64; 7]| y[2] > 0.0 && y[6] > 0.0;
-    match chord_newton(start, residual, jacobian, admissible, tol, max_iters, warm) {
+    match chord_newton(start, residual, jacobian, admissible, newton, warm) {
         Ok(end) => Ok(DampedBendingCycle {
             speed_mps,
             y: end.y,
@@ -323,7 +320,16 @@ pub fn bending_damping_path(
                 y: [0.0, 0.0, amplitude_rad / (ph * k), 0.0, 0.0, 0.0, k],
             }
         },
-        |u, c| damped_bending_cycle(model, u, amplitude_rad, c.y, 1e-9, 30, &mut warm),
+        |u, c| {
+            damped_bending_cycle(
+                model,
+                u,
+                amplitude_rad,
+                c.y,
+                NewtonSettings::new(1e-9, 30),
+                &mut warm,
+            )
+        },
         DampedBendingCycle::damping,
     )
 }
@@ -349,7 +355,15 @@ mod tests {
         // At the flutter speed itself the cycle needs no damping.
         let lin = crate::flutter::harmonic_balance::linear_hbm_flutter(&wing, model.aero).unwrap();
         let y = [lin.x[0], lin.x[1], lin.x[2], lin.x[3], 0.01, lin.x[5]];
-        let c = damped_cycle(&model, lin.speed_mps, lin.q2s, y, 1e-12, 30, &mut None).unwrap();
+        let c = damped_cycle(
+            &model,
+            lin.speed_mps,
+            lin.q2s,
+            y,
+            NewtonSettings::new(1e-12, 30),
+            &mut None,
+        )
+        .unwrap();
         assert!(c.damping().abs() < 1e-9, "{}", c.damping());
     }
 }

@@ -26,6 +26,7 @@ pub use root_angle::{root_angle_branch, RootAngleGrid, RootAnglePoint};
 pub use statics::{static_path, statics, StaticPoint};
 
 use crate::flutter::harmonic_balance::unknown;
+use crate::numeric::newton::NewtonSettings;
 use serde::Serialize;
 
 /// What a converged harmonic-balance solution is: a limit cycle of one of the two solution
@@ -117,6 +118,13 @@ pub struct BranchSettings {
     pub max_speed_mps: f64,
     /// Residual norm a point must reach (1e-10; every reported point is below it).
     pub tolerance: f64,
+}
+
+impl BranchSettings {
+    /// Newton at this tolerance within `max_iterations`.
+    pub fn newton(&self, max_iterations: usize) -> NewtonSettings {
+        NewtonSettings::new(self.tolerance, max_iterations)
+    }
 }
 
 impl Default for BranchSettings {

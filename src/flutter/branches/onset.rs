@@ -177,8 +177,7 @@ fn onset_on_path(
                 p.x,
                 p.q2s,
                 (frac * amplitude_deg).to_radians(),
-                settings.tolerance,
-                40,
+                settings.newton(40),
             )?;
         }
     }
@@ -187,8 +186,7 @@ fn onset_on_path(
             p.x,
             p.q2s,
             amplitude_deg.to_radians(),
-            settings.tolerance,
-            40,
+            settings.newton(40),
         )?;
     }
     Ok(LimitCyclePoint {
@@ -217,7 +215,7 @@ fn onset_by_damping(
         x[unknown::K_ALPHA] = model.omega_alpha * model.semichord / speed;
         [x, xl, xh]
             .into_iter()
-            .find_map(|x0| model.solve(x0, q2s, settings.tolerance, 20).ok())
+            .find_map(|x0| model.solve(x0, q2s, settings.newton(20)).ok())
     })
 }
 
@@ -253,7 +251,7 @@ fn onset_by_bending_damping(
             [mid, *lo, *hi].into_iter().find_map(|c| {
                 let (x, q2s) = c.torsion_referenced(model);
                 model
-                    .solve_at_amplitude(x, q2s, amplitude_rad, settings.tolerance, 30)
+                    .solve_at_amplitude(x, q2s, amplitude_rad, settings.newton(30))
                     .ok()
             })
         },
@@ -283,7 +281,7 @@ fn divergence_ending(
     x[unknown::K_ALPHA] = model.omega_alpha * model.semichord / divergence;
     x[unknown::REDUCED_FREQUENCY] *= 0.5;
     model
-        .solve_at_amplitude(x, q2s, amplitude_rad, settings.tolerance, 40)
+        .solve_at_amplitude(x, q2s, amplitude_rad, settings.newton(40))
         .ok()
         .filter(|p| family(p) == CycleKind::Divergence)
 }
@@ -379,7 +377,7 @@ fn onset_by_seeds(
                 k
             };
             let x0 = [s.q1o, s.q2o, m1 * q2s_seed, m2 * q2s_seed, ka, k];
-            let p = model.solve(x0, q2s_seed, settings.tolerance, 20).ok()?;
+            let p = model.solve(x0, q2s_seed, settings.newton(20)).ok()?;
             valid(&p).then_some(p)
         })
     };
@@ -557,7 +555,12 @@ mod tests {
             .unwrap()
             .unwrap();
             let seeded = model
-                .solve_at_amplitude(seeded.x, seeded.q2s, 1f64.to_radians(), 1e-10, 40)
+                .solve_at_amplitude(
+                    seeded.x,
+                    seeded.q2s,
+                    1f64.to_radians(),
+                    NewtonSettings::new(1e-10, 40),
+                )
                 .unwrap();
             assert_eq!(marched.family, CycleKind::Bending);
             assert!(

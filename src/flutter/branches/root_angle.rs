@@ -6,7 +6,7 @@ use crate::aero::AirfoilModel;
 use crate::error::{invalid, Error, Result};
 use crate::flutter::harmonic_balance::unknown;
 use crate::flutter::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
-use crate::numeric::newton::chord_newton;
+use crate::numeric::arclength::{bordered_newton, branch_tangent, norm, Arclength, ArclengthStep};
 use crate::structure::Wing;
 
 /// A limit cycle at a root angle: a point of the flutter boundary, or of a branch followed in
@@ -80,7 +80,7 @@ pub fn root_angle_branch(
     };
     let exact_at = |theta: f64, x: [f64; 6], q2s: f64| {
         at(theta)
-            .solve_at_amplitude(x, q2s, amplitude_rad, settings.tolerance, 40)
+            .solve_at_amplitude(x, q2s, amplitude_rad, settings.newton(40))
             .map(|p| RootAnglePoint {
                 root_angle_rad: theta,
                 cycle: labelled(p),
@@ -108,14 +108,12 @@ pub fn root_angle_branch(
         })
     };
     let grid_angle = |i: i64| from_rad + direction * step_rad * i as f64;
-    let mut prev = pack(&out[0]);
-    let mut cur = pack(&second);
+    let (first, next) = (pack(&out[0]), pack(&second));
     if (second.root_angle_rad - grid_angle(1)).abs() < 1e-12 {
         out.push(second);
     }
-    let ds_max = 4.0 * norm(&std::array::from_fn::<f64, 8, _>(|i| cur[i] - prev[i]));
-    let mut ds = ds_max / 4.0;
-    let mut halvings = 0;
+    let ds_max = 4.0 * norm(&std::array::from_fn::<f64, 8, _>(|i| next[i] - first[i]));
+    let mut arc = Arclength::new(first, next, ds_max / 4.0, ds_max, 6);
     let budget = (64.0 * (to_rad - from_rad).abs() / step_rad).ceil() as usize + 8;
     let speed_of = |z: &[f64; 8]| base.omega_alpha * base.semichord / z[unknown::K_ALPHA];
     // Where the branch stops short of the last angle, why (never silently).
@@ -127,6 +125,7 @@ pub fn root_angle_branch(
         range: why,
     };
     for _ in 0..budget {
+        let cur = arc.current;
         let along = (cur[unknown::ROOT_ANGLE] - from_rad) * direction;
         if along >= (to_rad - from_rad).abs() - 1e-12 {
             return Ok((out, None));
@@ -152,24 +151,27 @@ pub fn root_angle_branch(
             );
             return Ok((out, Some(stopped(why))));
         }
-        let d: [f64; 8] = std::array::from_fn(|i| cur[i] - prev[i]);
-        let n = norm(&d);
-        let secant: [f64; 8] = d.map(|v| v / n);
+        let Some(secant) = arc.secant() else {
+            let why = format!(
+                "beyond {:.2} deg root angle, where the branch's last two points coincide",
+                cur[unknown::ROOT_ANGLE].to_degrees()
+            );
+            return Ok((out, Some(stopped(why))));
+        };
         // The branch's tangent at the current point (the secant only orients it): a secant
         // over a long step can cut across a nearby fold, and a hyperplane normal to it then
         // meets the branch only far away.
-        let t = branch_tangent(&at, &cur, &secant).unwrap_or(secant);
+        let t = branch_tangent(augmented_jacobian(&at, &cur), &secant).unwrap_or(secant);
         // At most one grid step in the root angle per step.
-        let ds_here = ds.min(step_rad / t[7].abs().max(1e-300));
-        let pred: [f64; 8] = std::array::from_fn(|i| cur[i] + ds_here * t[i]);
+        let limit = step_rad / t[unknown::ROOT_ANGLE].abs().max(1e-300);
         // The frequency parameters kα and k are small numbers beside the q̃ amplitudes, so
         // a corrector can land on another sheet of the branch (across a fold, at another
         // speed) in a step that looks short in the arclength norm; then the secant turns back
         // and the branch retraces itself. A correct corrector stays within a few percent of
         // the predictor's kα and k: beyond [`FREQUENCY_JUMP`] the step is taken again shorter.
-        let corrected = arclength_corrector(&at, pred, &t, amplitude_rad, settings.tolerance)
-            .and_then(|z| {
-                let jump = (4..6)
+        let step = arc.step(&t, limit, |pred, _| {
+            arclength_corrector(&at, *pred, &t, amplitude_rad, settings.tolerance).and_then(|z| {
+                let jump = (unknown::K_ALPHA..=unknown::REDUCED_FREQUENCY)
                     .map(|i| (z[i] - pred[i]).abs() / pred[i].abs())
                     .fold(0.0, f64::max);
                 if jump <= FREQUENCY_JUMP {
@@ -181,17 +183,15 @@ pub fn root_angle_branch(
                         residual: jump,
                     })
                 }
-            });
-        let z = match corrected {
-            Ok(z) => z,
-            Err(e) if halvings >= 6 => {
+            })
+        });
+        let z = match step {
+            ArclengthStep::Accepted { .. } => arc.current,
+            // A sharp turn: the step is halved, up to six times, before giving up.
+            ArclengthStep::Shortened => continue,
+            ArclengthStep::GaveUp(e) => {
                 let end = continuation_error(&out, e);
                 return Ok((out, Some(end)));
-            }
-            Err(_) => {
-                halvings += 1;
-                ds = ds_here * 0.5;
-                continue;
             }
         };
         // The grid angles this step crossed, in the order met.
@@ -230,13 +230,8 @@ pub fn root_angle_branch(
                 }
             }
         }
-        prev = cur;
-        cur = z;
-        if halvings > 0 {
-            halvings -= 1;
-        }
-        ds = (2.0 * ds_here).min(ds_max);
     }
+    let cur = arc.current;
     let along = (cur[unknown::ROOT_ANGLE] - from_rad) * direction;
     if along >= (to_rad - from_rad).abs() - 1e-12 {
         return Ok((out, None));
@@ -253,10 +248,6 @@ pub fn root_angle_branch(
 /// tens of percent.
 const FREQUENCY_JUMP: f64 = 0.05;
 
-fn norm<const N: usize>(v: &[f64; N]) -> f64 {
-    v.iter().map(|a| a * a).sum::<f64>().sqrt()
-}
-
 fn labelled(point: HarmonicBalancePoint) -> LimitCyclePoint {
     LimitCyclePoint {
         point,
@@ -264,13 +255,10 @@ fn labelled(point: HarmonicBalancePoint) -> LimitCyclePoint {
     }
 }
 
-/// The augmented system's Jacobian at `z`: the amplitude system's seven rows with their
-/// root-angle column (the amplitude equation does not depend on θR), and `last` as the eighth.
-fn augmented_jacobian(
-    at: &impl Fn(f64) -> FlutterModel,
-    z: &[f64; 8],
-    last: &[f64; 8],
-) -> [[f64; 8]; 8] {
+/// The Jacobian at `z` of the amplitude system's seven equations in `(x, q̃2s, θR)`: its rows
+/// with their root-angle column (the amplitude equation does not depend on θR); the eighth row,
+/// which the arclength condition takes, zero.
+fn augmented_jacobian(at: &impl Fn(f64) -> FlutterModel, z: &[f64; 8]) -> [[f64; 8]; 8] {
     let y: [f64; 7] = std::array::from_fn(|i| z[i]);
     let m = at(z[unknown::ROOT_ANGLE]);
     let jy = m.amplitude_jacobian(&y);
@@ -278,27 +266,12 @@ fn augmented_jacobian(
     let jt = m.root_angle_derivative(&x, y[unknown::TORSION_AMPLITUDE]);
     std::array::from_fn(|r| {
         std::array::from_fn(|c| match (r, c) {
-            (7, c) => last[c],
+            (7, _) => 0.0,
             (6, 7) => 0.0,
             (r, 7) => jt[r],
             (r, c) => jy[r][c],
         })
     })
-}
-
-/// The unit tangent of the branch at `z` (the null direction of the amplitude system's
-/// Jacobian), oriented along `orient`: the solution of `[J; orientᵀ] τ = e8`, normalised.
-fn branch_tangent(
-    at: &impl Fn(f64) -> FlutterModel,
-    z: &[f64; 8],
-    orient: &[f64; 8],
-) -> Option<[f64; 8]> {
-    let lu = crate::numeric::small_lu::SmallLu::new(augmented_jacobian(at, z, orient))?;
-    let mut e = [0.0; 8];
-    e[7] = 1.0;
-    let tau = lu.solve(e);
-    let n = norm(&tau);
-    (n.is_finite() && n > 0.0).then(|| tau.map(|v| v / n))
 }
 
 /// Newton on `F(x, q̃2s; θR) = 0`, `αv(x, q̃2s) = amplitude`, `t · (z - pred) = 0` from `pred`.
@@ -309,25 +282,18 @@ fn arclength_corrector(
     amplitude_rad: f64,
     tol: f64,
 ) -> Result<[f64; 8]> {
-    let split = |z: &[f64; 8]| -> ([f64; 7], f64) {
-        (std::array::from_fn(|i| z[i]), z[unknown::ROOT_ANGLE])
+    let equations = |z: &[f64; 8]| -> [f64; 8] {
+        let y: [f64; 7] = std::array::from_fn(|i| z[i]);
+        let f = at(z[unknown::ROOT_ANGLE]).amplitude_residual(&y, amplitude_rad);
+        std::array::from_fn(|i| if i < 7 { f[i] } else { 0.0 })
     };
-    let residual = |z: &[f64; 8]| -> [f64; 8] {
-        let (y, theta) = split(z);
-        let f = at(theta).amplitude_residual(&y, amplitude_rad);
-        let along: f64 = (0..8).map(|i| t[i] * (z[i] - pred[i])).sum();
-        std::array::from_fn(|i| if i < 7 { f[i] } else { along })
-    };
-    // The amplitude system's Jacobian with the arclength row.
-    let jacobian = |z: &[f64; 8]| augmented_jacobian(at, z, t);
-    chord_newton(
+    bordered_newton(
         pred,
-        residual,
-        jacobian,
+        t,
+        equations,
+        |z| augmented_jacobian(at, z),
         |z| z[unknown::K_ALPHA] > 0.0 && z[unknown::REDUCED_FREQUENCY] > 0.0,
-        tol,
-        30,
-        &mut None,
+        NewtonSettings::new(tol, 30),
     )
     .map(|end| end.y)
     .map_err(|(_, end)| Error::NotConverged {
