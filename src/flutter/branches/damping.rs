@@ -31,8 +31,9 @@ impl DampedCycle {
     /// The harmonic-balance unknowns `(q̃1o, q̃2o, q̃1s, q̃1c, kα, k)` at this speed.
     pub fn unknowns(&self, model: &FlutterModel) -> [f64; 6] {
         let ka = model.omega_alpha * model.semichord / self.speed_mps;
-        let y = self.y;
-        [y[0], y[1], y[2], y[3], ka, y[5]]
+        let mut x = self.y;
+        x[unknown::K_ALPHA] = ka;
+        x
     }
 }
 
@@ -58,7 +59,11 @@ pub fn damped_cycle(
 ) -> Result<DampedCycle> {
     let ka = model.omega_alpha * model.semichord / speed_mps;
     let (kb, kt) = generalised_stiffnesses(model, ka);
-    let unknowns = |y: &[f64; 6]| [y[0], y[1], y[2], y[3], ka, y[5]];
+    let unknowns = |y: &[f64; 6]| {
+        let mut x = *y;
+        x[unknown::K_ALPHA] = ka;
+        x
+    };
     // i g K q: the sine part of q moves into the cosine equation and the cosine part, with its
     // sign changed, into the sine equation.
     let residual = |y: &[f64; 6]| {
@@ -70,7 +75,14 @@ pub fn damped_cycle(
         r
     };
     let jacobian = |y: &[f64; 6]| {
-        const COLS: [usize; 5] = [0, 1, 2, 3, 5];
+        // Every unknown but the damping, which stands where kα does in eqs 3.144-3.149.
+        const COLS: [usize; 5] = [
+            unknown::BENDING_MEAN,
+            unknown::TORSION_MEAN,
+            unknown::BENDING_SINE,
+            unknown::BENDING_COSINE,
+            unknown::REDUCED_FREQUENCY,
+        ];
         let jx = model.jacobian_columns(&unknowns(y), q2s, COLS);
         let mut j = [[0.0; 6]; 6];
         for (row, jrow) in j.iter_mut().zip(&jx) {
@@ -79,11 +91,11 @@ pub fn damped_cycle(
             }
         }
         let g = y[unknown::DAMPING];
-        j[2][3] -= g * kb;
-        j[3][2] += g * kb;
-        j[2][4] = -kb * y[3];
-        j[3][4] = kb * y[2];
-        j[5][4] = kt * q2s;
+        j[2][unknown::BENDING_COSINE] -= g * kb;
+        j[3][unknown::BENDING_SINE] += g * kb;
+        j[2][unknown::DAMPING] = -kb * y[unknown::BENDING_COSINE];
+        j[3][unknown::DAMPING] = kb * y[unknown::BENDING_SINE];
+        j[5][unknown::DAMPING] = kt * q2s;
         j
     };
     match chord_newton(
@@ -172,16 +184,10 @@ pub fn damping_path(model: &FlutterModel, q2s: f64, speeds: &[f64]) -> DampingMa
     let mut warm = None;
     march(
         speeds,
-        |u| DampedCycle {
-            speed_mps: u,
-            y: [
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                model.omega_alpha * model.semichord / u,
-            ],
+        |u| {
+            let mut y = [0.0; 6];
+            y[unknown::REDUCED_FREQUENCY] = model.omega_alpha * model.semichord / u;
+            DampedCycle { speed_mps: u, y }
         },
         |u, c| damped_cycle(model, u, q2s, c.y, NewtonSettings::new(1e-9, 30), &mut warm),
         DampedCycle::damping,
@@ -202,11 +208,29 @@ pub struct DampedBendingCycle {
     pub y: [f64; 7],
 }
 
+/// Where each unknown of a [`DampedBendingCycle`] sits in its vector `y`.
+pub mod bending_unknown {
+    /// `q̃1o`: the bending displacement's mean.
+    pub const BENDING_MEAN: usize = 0;
+    /// `q̃2o`: the torsion's mean, radians.
+    pub const TORSION_MEAN: usize = 1;
+    /// The bending amplitude (the phase's reference: the bending has no cosine part).
+    pub const BENDING_AMPLITUDE: usize = 2;
+    /// `q̃2s`: the torsion's part in phase with the bending.
+    pub const TORSION_SINE: usize = 3;
+    /// `q̃2c`: the torsion's part in quadrature with the bending.
+    pub const TORSION_COSINE: usize = 4;
+    /// The structural damping coefficient `g`.
+    pub const DAMPING: usize = 5;
+    /// `k = ω b / U`: the cycle's reduced frequency.
+    pub const REDUCED_FREQUENCY: usize = 6;
+}
+
 impl DampedBendingCycle {
     /// The structural damping coefficient `g` the cycle needs (negative while the flow damps
     /// it).
     pub fn damping(&self) -> f64 {
-        self.y[5]
+        self.y[bending_unknown::DAMPING]
     }
 
     /// The same motion in the torsion-referenced phase of eqs 3.144-3.149 (`q̃2c = 0`): the
@@ -282,7 +306,9 @@ pub fn damped_bending_cycle(
     };
     // The bending amplitude stays positive (its sign change is the same cycle half a period
     // later) and so does the frequency.
-    let admissible = |y: &[f64; 7]| y[2] > 0.0 && y[6] > 0.0;
+    let admissible = |y: &[f64; 7]| {
+        y[bending_unknown::BENDING_AMPLITUDE] > 0.0 && y[bending_unknown::REDUCED_FREQUENCY] > 0.0
+    };
     match chord_newton(start, residual, jacobian, admissible, newton, warm) {
         Ok(end) => Ok(DampedBendingCycle {
             speed_mps,
@@ -315,10 +341,10 @@ pub fn bending_damping_path(
         speeds,
         |u| {
             let k = model.omega_ratio * model.omega_alpha * model.semichord / u;
-            DampedBendingCycle {
-                speed_mps: u,
-                y: [0.0, 0.0, amplitude_rad / (ph * k), 0.0, 0.0, 0.0, k],
-            }
+            let mut y = [0.0; 7];
+            y[bending_unknown::BENDING_AMPLITUDE] = amplitude_rad / (ph * k);
+            y[bending_unknown::REDUCED_FREQUENCY] = k;
+            DampedBendingCycle { speed_mps: u, y }
         },
         |u, c| {
             damped_bending_cycle(

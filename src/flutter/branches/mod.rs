@@ -15,8 +15,8 @@ pub use continuation::{
     limit_cycle_branch_of, Branch, BRANCH_START_AMPLITUDE_DEG,
 };
 pub use damping::{
-    bending_damping_path, damped_bending_cycle, damped_cycle, damping_path, DampedBendingCycle,
-    DampedCycle, DampingMarch,
+    bending_damping_path, bending_unknown, damped_bending_cycle, damped_cycle, damping_path,
+    DampedBendingCycle, DampedCycle, DampingMarch,
 };
 pub use onset::{
     flutter_boundaries_observed, flutter_boundary, flutter_boundary_observed, flutter_boundary_of,
