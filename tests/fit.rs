@@ -5,7 +5,7 @@ use argmin::core::Jacobian;
 use stallfit::aero::{FitTable, R3Form};
 use stallfit::fit::cases::{read_fit_cases, FitCase};
 use stallfit::fit::dynamic::{
-    fit_dynamic, parameter_vector, DynamicFitProblem, DynamicFitSettings,
+    fit_dynamic, parameter_vector, DynamicFitProblem, DynamicFitSettings, FitParameter,
 };
 use stallfit::fit::refit::{refit, InputFile};
 use stallfit::signal::HarmonicSet;
@@ -129,7 +129,13 @@ fn standard_errors_match_the_monte_carlo_scatter() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(11);
     let noise = Normal::new(0.0, 0.01).unwrap();
     let settings = DynamicFitSettings {
-        free: vec![1, 2, 3, 5, 8],
+        free: vec![
+            FitParameter::Alpha1,
+            FitParameter::B1,
+            FitParameter::R10,
+            FitParameter::R20,
+            FitParameter::R32,
+        ],
         starts: 1,
         ..Default::default()
     };
@@ -147,13 +153,13 @@ fn standard_errors_match_the_monte_carlo_scatter() {
             })
             .collect();
         let fit = fit_dynamic(&cases, m.lift.linear, R3Form::Absolute, truth, &settings).unwrap();
-        for &i in &settings.free {
+        for i in settings.free.iter().map(|p| p.index()) {
             values[i].push(fit.vector[i]);
             let deg = if i == 1 { 1f64.to_radians() } else { 1.0 };
             ses[i] += fit.parameters[i].standard_error * deg / reps as f64;
         }
     }
-    for &i in &settings.free {
+    for i in settings.free.iter().map(|p| p.index()) {
         let mean = values[i].iter().sum::<f64>() / reps as f64;
         let sd =
             (values[i].iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (reps - 1) as f64).sqrt();
@@ -181,7 +187,7 @@ fn exact_jacobian_matches_central_differences() {
         let p: Vec<f64> = settings
             .free
             .iter()
-            .map(|&i| truth[i] * (1.0 + rng.random_range(-0.3..0.3)))
+            .map(|p| truth[p.index()] * (1.0 + rng.random_range(-0.3..0.3)))
             .collect();
         let exact = problem.jacobian(&p).unwrap();
         for k in 0..p.len() {
@@ -250,7 +256,7 @@ fn fitting_table7_reduces_the_residual_and_flags_the_unidentifiable() {
         prior,
         &DynamicFitSettings {
             prior: None,
-            free: (1..9).collect(),
+            free: FitParameter::ALL[1..9].to_vec(),
             ..Default::default()
         },
     )
@@ -285,9 +291,13 @@ fn the_shipped_refit_is_what_the_command_makes() {
     )
     .unwrap();
     let settings = DynamicFitSettings {
-        regularization: vec![(4, 0.01), (6, 0.01), (7, 0.01)],
+        regularization: vec![
+            (FitParameter::R12, 0.01),
+            (FitParameter::R22, 0.01),
+            (FitParameter::R30, 0.01),
+        ],
         prior: None,
-        free: (1..9).collect(),
+        free: FitParameter::ALL[1..9].to_vec(),
         hinges: stallfit::fit::dynamic::HingeCount::Prior,
         ..Default::default()
     };
@@ -450,7 +460,7 @@ fn normal_force_is_fitted_with_the_lift_equations_and_round_trips() {
     let cases = cases_of(&m, &design20(), stallfit::signal::Coefficient::Cn);
     let settings = DynamicFitSettings {
         prior: None,
-        free: (0..9).collect(),
+        free: FitParameter::ALL[..9].to_vec(),
         ..Default::default()
     };
     let r = refit(
@@ -516,7 +526,7 @@ fn a_negative_stall_of_its_own_is_held_through_a_refit_and_fits_what_the_mirror_
     let settings = DynamicFitSettings {
         free: ["alpha1", "b1", "r10", "r12", "r20", "r22", "r30", "r32"]
             .iter()
-            .map(|n| stallfit::fit::dynamic::parameter_index(n).unwrap())
+            .map(|n| FitParameter::from_name(n).unwrap())
             .collect(),
         hinges: stallfit::fit::dynamic::HingeCount::Prior,
         prior: None,

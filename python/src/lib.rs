@@ -205,7 +205,7 @@ impl Fit {
         seed: u64,
         name: &str,
     ) -> PyResult<Self> {
-        use stallfit::fit::dynamic::{parameter_index, DynamicFitSettings};
+        use stallfit::fit::dynamic::{DynamicFitSettings, FitParameter};
         let (text, origin) = if let Ok(d) = cases.cast::<PyDict>() {
             (cases_csv(d)?, PathBuf::from("<cases>"))
         } else {
@@ -230,7 +230,8 @@ impl Fit {
             settings.free = free
                 .iter()
                 .map(|n| {
-                    parameter_index(n).ok_or_else(|| err(format!("free: unknown parameter `{n}`")))
+                    FitParameter::from_name(n)
+                        .ok_or_else(|| err(format!("free: unknown parameter `{n}`")))
                 })
                 .collect::<PyResult<_>>()?;
         }

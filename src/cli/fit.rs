@@ -4,7 +4,7 @@ use super::io::*;
 use anyhow::{Context, Result};
 use clap::Args;
 use stallfit::fit::cases::read_fit_cases;
-use stallfit::fit::dynamic::{parameter_index, DynamicFitSettings, HingeCount, PARAMETER_NAMES};
+use stallfit::fit::dynamic::{DynamicFitSettings, FitParameter, HingeCount, PARAMETER_NAMES};
 use stallfit::fit::polar::read_polar;
 use stallfit::fit::refit::{refit, InputFile};
 use stallfit::report::{self, check_file_target, write_atomically};
@@ -115,11 +115,11 @@ pub fn parse_prior_width(s: &str) -> Result<PriorWidth, String> {
     })))
 }
 
-/// The parameter indices of a `--free` list.
-pub fn parse_free(free: &[String]) -> Result<Vec<usize>> {
+/// The parameters of a `--free` list.
+pub fn parse_free(free: &[String]) -> Result<Vec<FitParameter>> {
     free.iter()
         .map(|n| {
-            parameter_index(n.trim()).with_context(|| {
+            FitParameter::from_name(n.trim()).with_context(|| {
                 format!(
                     "--free: unknown parameter `{n}` (known: {})",
                     PARAMETER_NAMES.join(", ")
@@ -230,7 +230,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         let (n, l) = item
             .split_once('=')
             .with_context(|| format!("--regularize: `{item}` is not NAME=LAMBDA"))?;
-        let i = parameter_index(n.trim())
+        let i = FitParameter::from_name(n.trim())
             .with_context(|| format!("--regularize: unknown parameter `{n}`"))?;
         let l: f64 = l
             .trim()

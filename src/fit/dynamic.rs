@@ -24,25 +24,28 @@ use rayon::prelude::*;
 
 pub use super::outcome::{CaseResidual, DynamicFit, FitVerdict, FittedParameter, ParameterStatus};
 pub use super::settings::{
-    hinge_angle_index, hinge_slope_index, is_angle, is_further_hinge, parameter_index,
-    DynamicFitSettings, GaussianPrior, HingeCount, PolarCurve, RSource, DEFAULT_FREE,
-    DEFAULT_POLAR_WEIGHT, PARAMETERS, PARAMETER_NAMES, PRIOR_SCALE_FLOOR, ZERO_ANGLE_INDEX,
+    hinge_angle_index, hinge_slope_index, parameter_index, DynamicFitSettings, FitParameter,
+    GaussianPrior, HingeCount, PolarCurve, RSource, DEFAULT_FREE, DEFAULT_POLAR_WEIGHT, PARAMETERS,
+    PARAMETER_NAMES, PRIOR_SCALE_FLOOR, ZERO_ANGLE_INDEX,
 };
 
 /// The parameters of one coefficient as a vector in the order of [`PARAMETER_NAMES`].
 pub fn parameter_vector(curve: &StaticCurve, r: &RParabolas) -> [f64; PARAMETERS] {
+    use FitParameter as P;
     let mut v = [0.0; PARAMETERS];
-    v[..9].copy_from_slice(&[
-        curve.slope_per_rad,
-        curve.stall_angle_rad,
-        curve.post_stall_slope_per_rad,
-        r.r10,
-        r.r12,
-        r.r20,
-        r.r22,
-        r.r30,
-        r.r32,
-    ]);
+    for (p, value) in [
+        (P::A0, curve.slope_per_rad),
+        (P::Alpha1, curve.stall_angle_rad),
+        (P::B1, curve.post_stall_slope_per_rad),
+        (P::R10, r.r10),
+        (P::R12, r.r12),
+        (P::R20, r.r20),
+        (P::R22, r.r22),
+        (P::R30, r.r30),
+        (P::R32, r.r32),
+    ] {
+        v[p.index()] = value;
+    }
     for (j, h) in curve.further_hinges.iter().enumerate() {
         v[hinge_angle_index(j + 1)] = h.angle_rad;
         v[hinge_slope_index(j + 1)] = h.slope_per_rad;
@@ -53,14 +56,15 @@ pub fn parameter_vector(curve: &StaticCurve, r: &RParabolas) -> [f64; PARAMETERS
 
 /// The r-parabolas of a parameter vector (entries `r10 ... r32`), with `r3_form`.
 pub fn parabolas_of_vector<T: Scalar>(p: &[T; PARAMETERS], r3_form: R3Form) -> RParabolas<T> {
+    use FitParameter as P;
     RParabolas {
         r3_form,
-        r10: p[3],
-        r12: p[4],
-        r20: p[5],
-        r22: p[6],
-        r30: p[7],
-        r32: p[8],
+        r10: p[P::R10.index()],
+        r12: p[P::R12.index()],
+        r20: p[P::R20.index()],
+        r22: p[P::R22.index()],
+        r30: p[P::R30.index()],
+        r32: p[P::R32.index()],
     }
 }
 
@@ -83,9 +87,9 @@ pub fn curve_with_negative_stall<T: Scalar>(
 /// The static curve of a parameter vector (its negative side the mirror of the positive).
 pub fn curve_of_vector<T: Scalar>(p: &[T; PARAMETERS]) -> StaticCurve<T> {
     StaticCurve {
-        slope_per_rad: p[0],
-        stall_angle_rad: p[1],
-        post_stall_slope_per_rad: p[2],
+        slope_per_rad: p[FitParameter::A0.index()],
+        stall_angle_rad: p[FitParameter::Alpha1.index()],
+        post_stall_slope_per_rad: p[FitParameter::B1.index()],
         further_hinges: std::array::from_fn(|j| crate::aero::Hinge {
             angle_rad: p[hinge_angle_index(j + 1)],
             slope_per_rad: p[hinge_slope_index(j + 1)],
@@ -129,7 +133,7 @@ impl<'a> DynamicFitProblem<'a> {
 
     fn full<T: Scalar>(&self, free_values: &[T]) -> [T; PARAMETERS] {
         let mut p: [T; PARAMETERS] = self.prior.map(T::from);
-        for (k, &i) in self.settings.free.iter().enumerate() {
+        for (k, i) in self.settings.free.iter().map(|p| p.index()).enumerate() {
             p[i] = free_values[k];
         }
         p
@@ -231,12 +235,17 @@ impl<'a> DynamicFitProblem<'a> {
                 out.push((model[j] - data[j]) * w[j]);
             }
         }
-        for &(i, lambda) in &self.settings.regularization {
+        for (i, lambda) in self
+            .settings
+            .regularization
+            .iter()
+            .map(|&(p, l)| (p.index(), l))
+        {
             let scale = self.prior[i].abs().max(0.01);
             out.push((p[i] - self.prior[i]) * (lambda.sqrt() / scale));
         }
         if let Some(g) = &self.settings.prior {
-            for &i in &self.settings.free {
+            for i in self.settings.free.iter().map(|p| p.index()) {
                 let width = g
                     .absolute_widths
                     .get(i)
@@ -424,13 +433,20 @@ fn fit_dynamic_once(
         ));
     }
     let problem = DynamicFitProblem::new(cases, linear, r3_form, prior, settings);
-    let lower: Vec<f64> = settings.free.iter().map(|&i| settings.lower[i]).collect();
-    let upper: Vec<f64> = settings.free.iter().map(|&i| settings.upper[i]).collect();
-    let start0: Vec<f64> = settings.free.iter().map(|&i| start[i]).collect();
+    let lower: Vec<f64> = settings
+        .free
+        .iter()
+        .map(|p| settings.lower[p.index()])
+        .collect();
+    let upper: Vec<f64> = settings
+        .free
+        .iter()
+        .map(|p| settings.upper[p.index()])
+        .collect();
+    let start0: Vec<f64> = settings.free.iter().map(|p| start[p.index()]).collect();
     if let Some(k) = (0..nfree).find(|&k| start0[k] < lower[k] || start0[k] > upper[k]) {
-        let i = settings.free[k];
         return Err(invalid(
-            &format!("bounds.{}", PARAMETER_NAMES[i]),
+            &format!("bounds.{}", settings.free[k].name()),
             start0[k],
             &format!(
                 "the start lies outside the bounds [{}, {}]",
@@ -518,7 +534,7 @@ fn fit_dynamic_once(
     let first_prior_row = rows.nrows() - prior_rows;
     let mut kept: Vec<usize> = (0..first_prior_row).collect();
     if let Some(g) = &settings.prior {
-        for (k, &i) in settings.free.iter().enumerate() {
+        for (k, i) in settings.free.iter().map(|p| p.index()).enumerate() {
             let absolute = g
                 .absolute_widths
                 .get(i)
@@ -572,20 +588,21 @@ fn fit_dynamic_once(
         .collect();
     // The thesis's nine, then the further hinges in use (free, or of non-zero slope), then
     // the camber constant when free or not zero.
-    let in_use = |i: usize| {
-        i < 9
-            || settings.free.contains(&i)
-            || if i == ZERO_ANGLE_INDEX {
-                full[i] != 0.0
-            } else {
-                full[hinge_slope_index(1 + (i - 9) / 2)] != 0.0
+    let in_use = |p: FitParameter| {
+        p < FitParameter::Alpha2
+            || settings.free.contains(&p)
+            || match p.hinge() {
+                Some(j) => full[FitParameter::hinge_slope(j).index()] != 0.0,
+                None => full[p.index()] != 0.0,
             }
     };
-    let parameters = (0..PARAMETERS)
-        .filter(|&i| in_use(i))
-        .map(|i| {
-            let k = settings.free.iter().position(|&f| f == i);
-            let deg = if is_angle(i) { 1f64.to_degrees() } else { 1.0 };
+    let parameters = FitParameter::ALL
+        .into_iter()
+        .filter(|&p| in_use(p))
+        .map(|p| {
+            let i = p.index();
+            let k = settings.free.iter().position(|&f| f == p);
+            let deg = if p.is_angle() { 1f64.to_degrees() } else { 1.0 };
             let value = full[i] * deg;
             let se = k.map_or(f64::NAN, |k| cov[k][k].max(0.0).sqrt() * deg);
             let rel = se / value.abs();
@@ -600,7 +617,7 @@ fn fit_dynamic_once(
                 Some(_) => ParameterStatus::PoorlyDetermined,
             };
             FittedParameter {
-                name: PARAMETER_NAMES[i].to_string(),
+                name: p.name().to_string(),
                 value,
                 free: k.is_some(),
                 standard_error: se,

@@ -7,8 +7,8 @@
 
 use super::cases::FitCase;
 use super::dynamic::{
-    fit_dynamic, fit_dynamic_from, hinge_angle_index, hinge_slope_index, is_further_hinge,
-    DynamicFit, DynamicFitProblem, DynamicFitSettings, HingeCount, PARAMETERS,
+    fit_dynamic, fit_dynamic_from, hinge_angle_index, hinge_slope_index, DynamicFit,
+    DynamicFitProblem, DynamicFitSettings, FitParameter, HingeCount, PARAMETERS,
 };
 use crate::aero::{LinearCoefficients, R3Form, MAX_HINGES};
 use crate::error::{invalid, Result};
@@ -105,7 +105,10 @@ pub fn fit_with_hinges(
     prior: [f64; PARAMETERS],
     settings: &DynamicFitSettings,
 ) -> Result<(DynamicFit, Vec<HingeTrial>)> {
-    let curve_free = settings.free.iter().any(|&i| i == 1 || i == 2);
+    let curve_free = settings
+        .free
+        .iter()
+        .any(|p| matches!(p, FitParameter::Alpha1 | FitParameter::B1));
     let counts: Vec<usize> = match settings.hinges {
         _ if !curve_free => Vec::new(),
         // The prior's count, its hinges fitted and kept in order like any other count.
@@ -151,7 +154,7 @@ pub fn fit_with_hinges(
     if let Some(g) = settings.prior {
         if g.harmonic_error <= 0.0 {
             let mut one = settings.clone();
-            one.free.retain(|&i| !is_further_hinge(i));
+            one.free.retain(|p| !p.is_further_hinge());
             let centre = start_with(&prior, 1);
             let (error, _) = crate::fit::dynamic::data_harmonic_error(
                 cases, linear, r3_form, centre, centre, &one,
@@ -175,10 +178,10 @@ pub fn fit_with_hinges(
         if previous.is_some() {
             s.starts = (settings.starts / 2).max(1);
         }
-        s.free.retain(|&i| !is_further_hinge(i));
+        s.free.retain(|p| !p.is_further_hinge());
         for j in 1..h {
-            s.free.push(hinge_angle_index(j));
-            s.free.push(hinge_slope_index(j));
+            s.free.push(FitParameter::hinge_angle(j));
+            s.free.push(FitParameter::hinge_slope(j));
         }
         let fit = match fit_dynamic_from(cases, linear, r3_form, centre, start, &s) {
             Ok(f) => f,

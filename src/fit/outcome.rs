@@ -90,9 +90,9 @@ pub struct DynamicFit {
     pub parameters: Vec<FittedParameter>,
     /// Correlation matrix of the free parameters, in the order of [`Self::free`].
     pub correlation: Vec<Vec<f64>>,
-    /// Indices of the free parameters in the order of the correlation matrix (the settings'
-    /// free list, with the hinges the hinge search added).
-    pub free: Vec<usize>,
+    /// The free parameters in the order of the correlation matrix (the settings' free list,
+    /// with the hinges the hinge search added).
+    pub free: Vec<super::settings::FitParameter>,
     /// Condition number of the column-scaled Jacobian at the optimum.
     pub condition_number: f64,
     /// rms of the (weighted) harmonic residuals at the prior.

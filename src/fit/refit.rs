@@ -3,11 +3,10 @@
 
 use super::cases::FitCase;
 use super::dynamic::{
-    fit_dynamic, parameter_vector, DynamicFit, DynamicFitSettings, PARAMETER_NAMES,
-    ZERO_ANGLE_INDEX,
+    fit_dynamic, parameter_vector, DynamicFit, DynamicFitSettings, ZERO_ANGLE_INDEX,
 };
 use super::polar::Polar;
-use super::settings::HingeCount;
+use super::settings::{FitParameter, HingeCount};
 use super::static_fit::{fit_static_curve_with, StaticFit, StaticFitOptions};
 use crate::aero::{FitTable, MomentRSpec, Provenance, StaticCurve};
 use crate::error::{Error, Result};
@@ -135,7 +134,7 @@ fn fit_details(f: &DynamicFit) -> toml::Table {
     if f.failed_starts > 0 {
         t.insert("starts_failed".into(), (f.failed_starts as i64).into());
     }
-    let free: Vec<toml::Value> = f.free.iter().map(|&i| PARAMETER_NAMES[i].into()).collect();
+    let free: Vec<toml::Value> = f.free.iter().map(|p| p.name().into()).collect();
     t.insert("correlation_order".into(), free.into());
     let corr: Vec<toml::Value> = f
         .correlation
@@ -266,7 +265,7 @@ pub fn refit(
     // it to be refitted.
     let held = settings.polar_curve == super::dynamic::PolarCurve::Held;
     if static_lift.is_some() && held {
-        lift_settings.free.retain(|&i| (3..9).contains(&i));
+        lift_settings.free.retain(|p| p.is_r());
     }
     // Jointly: the polar's standard errors are the widths of the lift curve's prior (each in
     // the parameter vector's units), so the polar weighs as its data do. The loops keep the
@@ -319,7 +318,7 @@ pub fn refit(
         let mut ns = settings.clone();
         ns.negative_stall = section.static_curve().negative_stall;
         // Its static curve is not the polar's lift curve: refitted whenever the loops can.
-        ns.free.retain(|&i| !super::settings::is_further_hinge(i));
+        ns.free.retain(|p| !p.is_further_hinge());
         let (f, _) = super::hinges::fit_with_hinges(
             &cn_cases,
             prior.model().lift.linear,
@@ -365,7 +364,7 @@ pub fn refit(
         let mut ms = settings.clone();
         ms.negative_stall = moment_curve.negative_stall;
         ms.free
-            .retain(|&i| i != 1 && !super::settings::is_further_hinge(i));
+            .retain(|&p| p != FitParameter::Alpha1 && !p.is_further_hinge());
         // The moment's static slope (the aerodynamic centre's offset from the quarter chord)
         // goes with its camber constant: both free by default where the cases have two mean
         // angles at least 1 deg apart (at one mean angle a slope and a constant are one
@@ -377,21 +376,24 @@ pub fn refit(
                 (l.min(c.alpha0_rad), h.max(c.alpha0_rad))
             });
         let two_angles = (hi - lo).to_degrees() >= 1.0;
-        if two_angles && ms.free.contains(&ZERO_ANGLE_INDEX) && !ms.free.contains(&0) {
-            ms.free.insert(0, 0);
+        if two_angles
+            && ms.free.contains(&FitParameter::Cz0)
+            && !ms.free.contains(&FitParameter::A0)
+        {
+            ms.free.insert(0, FitParameter::A0);
         }
         ms.lower[ZERO_ANGLE_INDEX] = -crate::aero::ZERO_ANGLE_MOMENT_LIMIT;
         ms.upper[ZERO_ANGLE_INDEX] = crate::aero::ZERO_ANGLE_MOMENT_LIMIT;
-        if ms.free.contains(&2) {
+        if ms.free.contains(&FitParameter::B1) {
             for j in 1..lift_curve.hinge_count() {
-                ms.free.push(super::dynamic::hinge_slope_index(j));
+                ms.free.push(FitParameter::hinge_slope(j));
             }
         }
         if static_moment.is_some() && held {
-            ms.free.retain(|&i| (3..9).contains(&i));
+            ms.free.retain(|p| p.is_r());
         }
         // The moment's slope may be of either sign and small.
-        ms.lower[0] = -20.0;
+        ms.lower[FitParameter::A0.index()] = -20.0;
         let linear = prior.model().moment.linear;
         // Appendix B: the moment takes the lift's r values (at the lift's mean deviation)
         // unless the data determine its own, and it breaks where the lift does, with a slope
@@ -400,8 +402,8 @@ pub fn refit(
         // one of lowest BIC is kept.
         let mut candidates: Vec<(bool, [f64; super::dynamic::PARAMETERS], DynamicFitSettings)> =
             Vec::new();
-        let further: Vec<usize> = (1..lift_curve.hinge_count())
-            .map(super::dynamic::hinge_slope_index)
+        let further: Vec<FitParameter> = (1..lift_curve.hinge_count())
+            .map(FitParameter::hinge_slope)
             .collect();
         for own_r in [true, false] {
             for breaks in [true, false] {
@@ -411,7 +413,7 @@ pub fn refit(
                 let mut s = ms.clone();
                 let mut v = prior_v;
                 if !own_r {
-                    s.free.retain(|&i| !(3..9).contains(&i));
+                    s.free.retain(|p| !p.is_r());
                     s.r_from = Some(super::settings::RSource {
                         parabolas: table.lift.r_parabolas,
                         curve: table.lift.static_curve(),
@@ -419,8 +421,8 @@ pub fn refit(
                 }
                 if !breaks {
                     s.free.retain(|i| !further.contains(i));
-                    for &i in &further {
-                        v[i] = 0.0;
+                    for p in &further {
+                        v[p.index()] = 0.0;
                     }
                 }
                 if !s.free.is_empty() {
@@ -480,7 +482,7 @@ pub fn refit(
         settings
             .free
             .iter()
-            .map(|&i| toml::Value::from(PARAMETER_NAMES[i]))
+            .map(|p| toml::Value::from(p.name()))
             .collect::<Vec<_>>()
             .into(),
     );
@@ -498,7 +500,7 @@ pub fn refit(
         settings
             .regularization
             .iter()
-            .map(|(i, l)| toml::Value::from(format!("{}={l}", PARAMETER_NAMES[*i])))
+            .map(|(p, l)| toml::Value::from(format!("{}={l}", p.name())))
             .collect::<Vec<_>>()
             .into(),
     );

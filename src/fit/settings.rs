@@ -9,8 +9,139 @@ use crate::signal::HarmonicSet;
 /// at zero angle `cz0`.
 pub const PARAMETERS: usize = 9 + 2 * (crate::aero::MAX_HINGES - 1) + 1;
 
+/// One parameter of the dynamic fit. Its discriminant is its place in the parameter vector
+/// (`[f64; PARAMETERS]`, in the order of [`PARAMETER_NAMES`]): the lift slope, the first hinge,
+/// the six r's, the further hinges and the value at zero angle.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum FitParameter {
+    /// `a0`: the static curve's attached-flow slope, per radian.
+    A0,
+    /// `alpha1`: the stall angle (the first hinge's angle), radians inside, degrees in reports.
+    Alpha1,
+    /// `b1`: the first hinge's slope loss, per radian.
+    B1,
+    /// `r10`: the constant of the damping parabola `r1 = r10 + r12 ΔC²`.
+    R10,
+    /// `r12`: the quadratic coefficient of `r1`.
+    R12,
+    /// `r20`: the constant of the stiffness parabola `r2`.
+    R20,
+    /// `r22`: the quadratic coefficient of `r2`.
+    R22,
+    /// `r30`: the constant of the forcing parabola `r3`.
+    R30,
+    /// `r32`: the quadratic coefficient of `r3`.
+    R32,
+    /// `alpha2`: the second hinge's angle, radians.
+    Alpha2,
+    /// `b2`: the second hinge's slope loss, per radian.
+    B2,
+    /// `alpha3`: the third hinge's angle, radians.
+    Alpha3,
+    /// `b3`: the third hinge's slope loss, per radian.
+    B3,
+    /// `alpha4`: the fourth hinge's angle, radians.
+    Alpha4,
+    /// `b4`: the fourth hinge's slope loss, per radian.
+    B4,
+    /// `cz0`: the static curve's value at zero angle (`C_L0 = -a0 α_L0`, or `C_M0`).
+    Cz0,
+}
+
+impl FitParameter {
+    /// Every parameter, in the order of the parameter vector.
+    pub const ALL: [FitParameter; PARAMETERS] = [
+        Self::A0,
+        Self::Alpha1,
+        Self::B1,
+        Self::R10,
+        Self::R12,
+        Self::R20,
+        Self::R22,
+        Self::R30,
+        Self::R32,
+        Self::Alpha2,
+        Self::B2,
+        Self::Alpha3,
+        Self::B3,
+        Self::Alpha4,
+        Self::B4,
+        Self::Cz0,
+    ];
+
+    /// The six r-coefficients, `r10 ... r32`.
+    pub const R: [FitParameter; 6] = [
+        Self::R10,
+        Self::R12,
+        Self::R20,
+        Self::R22,
+        Self::R30,
+        Self::R32,
+    ];
+
+    /// Its place in the parameter vector.
+    pub const fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The parameter at place `i` of the vector.
+    pub fn from_index(i: usize) -> Option<Self> {
+        Self::ALL.get(i).copied()
+    }
+
+    /// Its name in fit files and on the command line (`alpha1`, `r10`, ...).
+    pub fn name(self) -> &'static str {
+        PARAMETER_NAMES[self.index()]
+    }
+
+    /// The parameter of a name.
+    pub fn from_name(name: &str) -> Option<Self> {
+        PARAMETER_NAMES
+            .iter()
+            .position(|n| *n == name)
+            .map(|i| Self::ALL[i])
+    }
+
+    /// Whether it is an angle (radians inside, degrees in reports).
+    pub fn is_angle(self) -> bool {
+        matches!(
+            self,
+            Self::Alpha1 | Self::Alpha2 | Self::Alpha3 | Self::Alpha4
+        )
+    }
+
+    /// Whether it is one of the six r-coefficients.
+    pub fn is_r(self) -> bool {
+        Self::R.contains(&self)
+    }
+
+    /// Whether it belongs to a further hinge (`alpha2, b2, ... alpha4, b4`).
+    pub fn is_further_hinge(self) -> bool {
+        self.hinge().is_some_and(|j| j > 0)
+    }
+
+    /// The hinge it belongs to (0: the stall angle's), if it is a hinge's angle or slope.
+    pub fn hinge(self) -> Option<usize> {
+        (0..crate::aero::MAX_HINGES)
+            .find(|&j| self == Self::hinge_angle(j) || self == Self::hinge_slope(j))
+    }
+
+    /// The angle of hinge `j` (0: the stall angle `alpha1`; `j < MAX_HINGES`).
+    pub fn hinge_angle(j: usize) -> Self {
+        [Self::Alpha1, Self::Alpha2, Self::Alpha3, Self::Alpha4][j]
+    }
+
+    /// The slope loss of hinge `j` (0: `b1`; `j < MAX_HINGES`).
+    pub fn hinge_slope(j: usize) -> Self {
+        [Self::B1, Self::B2, Self::B3, Self::B4][j]
+    }
+}
+
 /// Index of `cz0`, the static curve's value at zero angle (`C_L0 = -a0 α_L0` or `C_M0`).
-pub const ZERO_ANGLE_INDEX: usize = PARAMETERS - 1;
+pub const ZERO_ANGLE_INDEX: usize = FitParameter::Cz0.index();
 
 /// Names of the fit parameters, in the order of the parameter vector.
 pub const PARAMETER_NAMES: [&str; PARAMETERS] = [
@@ -18,32 +149,14 @@ pub const PARAMETER_NAMES: [&str; PARAMETERS] = [
     "alpha4", "b4", "cz0",
 ];
 
-/// Whether parameter `i` is an angle (radians inside, degrees in reports).
-pub fn is_angle(i: usize) -> bool {
-    i == 1 || (9..ZERO_ANGLE_INDEX).contains(&i) && (i - 9) % 2 == 0
-}
-
-/// Whether parameter `i` belongs to a further hinge (`alpha2, b2, ... alpha4, b4`).
-pub fn is_further_hinge(i: usize) -> bool {
-    (9..ZERO_ANGLE_INDEX).contains(&i)
-}
-
 /// Index of the angle parameter of hinge `j` (0: the stall angle `alpha1`).
 pub fn hinge_angle_index(j: usize) -> usize {
-    if j == 0 {
-        1
-    } else {
-        9 + 2 * (j - 1)
-    }
+    FitParameter::hinge_angle(j).index()
 }
 
 /// Index of the slope parameter of hinge `j` (0: `b1`).
 pub fn hinge_slope_index(j: usize) -> usize {
-    if j == 0 {
-        2
-    } else {
-        10 + 2 * (j - 1)
-    }
+    FitParameter::hinge_slope(j).index()
 }
 
 /// The parameters a fit frees by default (the command line's `--free` default): the stall
@@ -54,20 +167,20 @@ pub const DEFAULT_FREE: &str = "alpha1,b1,r10,r12,r20,r22,r30,r32,cz0";
 
 /// Index of a parameter by name.
 pub fn parameter_index(name: &str) -> Option<usize> {
-    PARAMETER_NAMES.iter().position(|n| *n == name)
+    FitParameter::from_name(name).map(FitParameter::index)
 }
 
 /// Settings of the dynamic fit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DynamicFitSettings {
-    /// Indices of the free parameters (default: alpha1, b1, the six r's and the camber
-    /// constant `cz0`; the moment's static slope `a0` is fitted with its `cz0`).
-    pub free: Vec<usize>,
+    /// The free parameters (default: alpha1, b1, the six r's and the camber constant `cz0`;
+    /// the moment's static slope `a0` is fitted with its `cz0`).
+    pub free: Vec<FitParameter>,
     /// Weight of each harmonic (c0, s1, c1, s2, c2); 1 by default.
     pub harmonic_weights: [f64; 5],
-    /// Regularisation toward the prior: (parameter index, λ). Each adds the residual
+    /// Regularisation toward the prior: (parameter, λ). Each adds the residual
     /// `sqrt(λ) (p - p_prior) / max(|p_prior|, 0.01)`.
-    pub regularization: Vec<(usize, f64)>,
+    pub regularization: Vec<(FitParameter, f64)>,
     /// Lower bounds of the nine parameters (the physical ranges of a fit file,
     /// [`crate::aero::PARAMETER_RANGES`], by default).
     pub lower: [f64; PARAMETERS],
@@ -205,7 +318,7 @@ impl Default for DynamicFitSettings {
         Self {
             free: DEFAULT_FREE
                 .split(',')
-                .map(|n| parameter_index(n).expect("DEFAULT_FREE names parameters"))
+                .map(|n| FitParameter::from_name(n).expect("DEFAULT_FREE names parameters"))
                 .collect(),
             harmonic_weights: [1.0; 5],
             regularization: Vec::new(),
@@ -232,17 +345,12 @@ impl DynamicFitSettings {
         if self.free.is_empty() {
             return Err(invalid("free", 0.0, "at least one parameter must be free"));
         }
-        for &i in &self.free {
-            if i >= PARAMETERS {
-                return Err(invalid("free", i as f64, "parameter index out of range"));
-            }
-        }
-        for &(i, l) in &self.regularization {
-            if i >= PARAMETERS || !(l.is_finite() && l >= 0.0) {
+        for &(p, l) in &self.regularization {
+            if !(l.is_finite() && l >= 0.0) {
                 return Err(invalid(
-                    "regularization",
+                    &format!("regularization.{}", p.name()),
                     l,
-                    "needs a parameter index and λ >= 0",
+                    "needs λ >= 0",
                 ));
             }
         }

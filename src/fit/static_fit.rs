@@ -19,7 +19,9 @@
 use super::break_search::{count_up, linear_at, model_at, Breaks, Profile, COST_RESOLUTION};
 pub use super::break_search::{MIN_HINGE_SPACING_DEG, POINTS_PAST_EACH_BREAK};
 use super::hinges::HingeTrial;
-use super::settings::{hinge_angle_index, hinge_slope_index, HingeCount, ZERO_ANGLE_INDEX};
+use super::settings::{
+    hinge_angle_index, hinge_slope_index, FitParameter, HingeCount, ZERO_ANGLE_INDEX,
+};
 use crate::aero::{StaticCurve, MAX_HINGES};
 use crate::error::{invalid, Result};
 use serde::Serialize;
@@ -101,7 +103,7 @@ fn parameter_errors(
     ssr: f64,
     angles_fitted: bool,
 ) -> Vec<(usize, f64)> {
-    let mut index = vec![Some(0), Some(ZERO_ANGLE_INDEX)];
+    let mut index = vec![Some(FitParameter::A0.index()), Some(ZERO_ANGLE_INDEX)];
     for j in 0..breaks.count() {
         let upper = j < breaks.upper.len();
         if angles_fitted {

@@ -9,7 +9,7 @@
 //! have no uncertainty to propagate.
 
 use super::dynamic::{
-    curve_with_negative_stall, is_angle, parabolas_of_vector, parameter_index, parameter_vector,
+    curve_with_negative_stall, parabolas_of_vector, parameter_vector, FitParameter,
 };
 use crate::aero::{FitTable, MomentRSpec};
 use crate::error::{invalid, Result};
@@ -125,10 +125,15 @@ pub fn parameter_gaussians(fit: &FitTable) -> Result<Vec<ParameterGaussian>> {
 /// Sets parameter `name` (fit-file units: degrees for angles) of `section` in `table`,
 /// through the fit's parameter vector (the moment's r values only when it has its own).
 fn set_in_table(t: &mut FitTable, section: Section, name: &str, v: f64) {
-    let Some(i) = parameter_index(name) else {
+    let Some(parameter) = FitParameter::from_name(name) else {
         return;
     };
-    let value = if is_angle(i) { v.to_radians() } else { v };
+    let i = parameter.index();
+    let value = if parameter.is_angle() {
+        v.to_radians()
+    } else {
+        v
+    };
     match section {
         Section::Lift => {
             let mut p = parameter_vector(&t.lift.static_curve(), &t.lift.r_parabolas);

@@ -41,10 +41,7 @@ pub(super) fn index_markdown(
         "- fit: {} starts, seed {}, free parameters {:?}\n",
         fit.starts,
         fit.seed,
-        fit.free
-            .iter()
-            .map(|&i| crate::fit::dynamic::PARAMETER_NAMES[i])
-            .collect::<Vec<_>>()
+        fit.free.iter().map(|p| p.name()).collect::<Vec<_>>()
     );
     s += "- inputs (SHA-256):\n";
     for i in inputs {
