@@ -8,7 +8,8 @@ use rand_distr::{Distribution, Normal, Uniform};
 use std::f64::consts::{FRAC_PI_2, TAU};
 
 /// How synthetic samples are laid out.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum SynthLayout {
     /// A phase history (`phase_deg`).
     Phase,
@@ -26,7 +27,8 @@ pub enum SynthLayout {
 }
 
 /// Settings of a synthetic record.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct SynthSettings {
     /// Layout of the record.
     pub layout: SynthLayout,
@@ -52,6 +54,53 @@ impl Default for SynthSettings {
             jitter: 0.0,
             seed: 1,
         }
+    }
+}
+
+impl SynthSettings {
+    /// Refuses fewer than 4 samples a cycle, no cycles, a negative noise, a jitter outside
+    /// [0, 1), a time layout without a positive semichord and speed, and a traced loop of more
+    /// than one cycle.
+    pub fn validate(&self) -> Result<()> {
+        if self.samples_per_cycle < 4 {
+            return Err(invalid(
+                "samples_per_cycle",
+                self.samples_per_cycle as f64,
+                "at least 4 samples per cycle",
+            ));
+        }
+        if self.cycles == 0 {
+            return Err(invalid("cycles", 0.0, "at least one cycle"));
+        }
+        if !(self.noise >= 0.0 && self.noise.is_finite()) {
+            return Err(invalid(
+                "noise",
+                self.noise,
+                "must be a non-negative number",
+            ));
+        }
+        if !(0.0..1.0).contains(&self.jitter) {
+            return Err(invalid("jitter", self.jitter, "must lie in [0, 1)"));
+        }
+        if let SynthLayout::Time {
+            semichord_m,
+            speed_mps,
+        } = self.layout
+        {
+            for (n, v) in [("semichord_m", semichord_m), ("speed_mps", speed_mps)] {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(invalid(n, v, "must be a positive number"));
+                }
+            }
+        }
+        if self.layout == SynthLayout::Traced && self.cycles != 1 {
+            return Err(invalid(
+                "cycles",
+                self.cycles as f64,
+                "a traced loop is one cycle in traversal order (as digitised from a plot): ask for 1",
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -92,47 +141,14 @@ pub fn synthesize_into(
     settings: &SynthSettings,
     sink: &mut dyn FnMut(SynthSample) -> Result<()>,
 ) -> Result<()> {
-    if settings.samples_per_cycle < 4 {
-        return Err(invalid(
-            "samples_per_cycle",
-            settings.samples_per_cycle as f64,
-            "at least 4 samples per cycle",
-        ));
-    }
-    if settings.cycles == 0 {
-        return Err(invalid("cycles", 0.0, "at least one cycle"));
-    }
-    if !(settings.noise >= 0.0 && settings.noise.is_finite()) {
-        return Err(invalid(
-            "noise",
-            settings.noise,
-            "must be a non-negative number",
-        ));
-    }
-    if !(0.0..1.0).contains(&settings.jitter) {
-        return Err(invalid("jitter", settings.jitter, "must lie in [0, 1)"));
-    }
+    settings.validate()?;
     let omega = match settings.layout {
         SynthLayout::Time {
             semichord_m,
             speed_mps,
-        } => {
-            for (n, v) in [("semichord_m", semichord_m), ("speed_mps", speed_mps)] {
-                if !(v.is_finite() && v > 0.0) {
-                    return Err(invalid(n, v, "must be a positive number"));
-                }
-            }
-            Some(osc.reduced_frequency * speed_mps / semichord_m)
-        }
+        } => Some(osc.reduced_frequency * speed_mps / semichord_m),
         _ => None,
     };
-    if settings.layout == SynthLayout::Traced && settings.cycles != 1 {
-        return Err(invalid(
-            "cycles",
-            settings.cycles as f64,
-            "a traced loop is one cycle in traversal order (as digitised from a plot): ask for 1",
-        ));
-    }
     let cycles = settings.cycles;
     let r = model.pitch_response(osc.alpha0_rad, osc.alphav_rad, osc.reduced_frequency);
     let mut rng = rand::rngs::StdRng::seed_from_u64(settings.seed);

@@ -171,7 +171,8 @@ pub fn parameter_index(name: &str) -> Option<usize> {
 }
 
 /// Settings of the dynamic fit.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct DynamicFitSettings {
     /// The free parameters (default: alpha1, b1, the six r's and the camber constant `cz0`;
     /// the moment's static slope `a0` is fitted with its `cz0`).
@@ -218,7 +219,7 @@ pub struct DynamicFitSettings {
 
 /// The r values of another coefficient (Appendix B: the moment takes the lift's): its
 /// parabolas evaluated at its own mean stall deviation for each case's motion.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RSource {
     /// The other coefficient's r-parabolas.
     pub parabolas: crate::aero::RParabolas,
@@ -231,7 +232,7 @@ pub struct RSource {
 /// measured harmonic and `w` the prior's relative width. A parameter the data determine moves
 /// as the data say; one they do not stays near the prior instead of wandering to a bound.
 /// Whether a parameter is identified is judged from the data's information alone.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct GaussianPrior {
     /// Relative width `w` of the prior (1: one standard deviation is the prior's own size).
     pub relative_width: f64,
@@ -261,7 +262,8 @@ impl Default for GaussianPrior {
 pub const PRIOR_SCALE_FLOOR: f64 = 0.1;
 
 /// What a refit with a static polar does with the curve the polar gave.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum PolarCurve {
     /// Held: the loops fit the r-parabolas only (as the thesis does).
     Held,
@@ -299,7 +301,8 @@ impl Default for PolarCurve {
 }
 
 /// The number of hinges of a fitted static curve.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum HingeCount {
     /// As many as the prior's curve has (the thesis's: one).
     Prior,

@@ -57,7 +57,8 @@ pub struct UgBranch {
 }
 
 /// Settings of the linear analyses.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct LinearSettings {
     /// Highest speed searched, m/s (60).
     pub max_speed_mps: f64,

@@ -20,7 +20,8 @@ use std::f64::consts::TAU;
 use std::ops::ControlFlow;
 
 /// Settings of a simulation.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct SimulationSettings {
     /// Where the r-coefficients are evaluated (frozen by default: the verification model).
     pub r_mode: RMode,
@@ -64,7 +65,9 @@ impl Default for SimulationSettings {
 }
 
 impl SimulationSettings {
-    fn validate(&self) -> Result<()> {
+    /// Refuses cycle counts, tolerances and amplitudes that are not positive, fewer than three
+    /// judged cycles, and an integrator whose settings are not positive.
+    pub fn validate(&self) -> Result<()> {
         for (name, v) in [
             ("cycles", self.max_cycles),
             ("settle_tolerance", self.settle_tolerance),

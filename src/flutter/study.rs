@@ -15,7 +15,7 @@ use crate::structure::Wing;
 use rayon::prelude::*;
 
 /// The grids of a study.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StudyGrids {
     /// Root angles of the static paths and limit-cycle branches, degrees (1, 5, 10, 15: the
     /// thesis's Figures 10 and 11).
@@ -32,6 +32,33 @@ pub struct StudyGrids {
     pub boundary_amplitude_deg: f64,
     /// Families whose boundary is found (torsion and bending).
     pub boundary_families: Vec<BranchFamily>,
+}
+
+impl StudyGrids {
+    /// Refuses amplitudes, an amplitude step and speeds that are not positive, and root angles
+    /// outside the range of the model.
+    pub fn validate(&self) -> Result<()> {
+        crate::aero::check_amplitude_deg("boundary_amplitude_deg", self.boundary_amplitude_deg)?;
+        crate::aero::check_amplitude_deg("max_amplitude_deg", self.max_amplitude_deg)?;
+        for &d in self
+            .boundary_root_angles_deg
+            .iter()
+            .chain(&self.branch_root_angles_deg)
+        {
+            crate::aero::check_angle_deg("root_angle_deg", d)?;
+        }
+        crate::aero::check_amplitude_deg("amplitude_step_deg", self.amplitude_step_deg)?;
+        for &u in &self.static_speeds_mps {
+            if !(u.is_finite() && u > 0.0) {
+                return Err(crate::error::invalid(
+                    "static_speeds_mps",
+                    u,
+                    "must be positive",
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 impl Default for StudyGrids {

@@ -21,7 +21,7 @@ pub trait OdeSystem<const N: usize> {
 }
 
 /// Settings of the integrator.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DormandPrince {
     /// Relative tolerance on each state.
     pub rtol: f64,
@@ -144,7 +144,8 @@ fn combine<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> 
 }
 
 impl DormandPrince {
-    fn validate(&self) -> Result<()> {
+    /// Refuses tolerances and steps that are not positive.
+    pub fn validate(&self) -> Result<()> {
         let positive = |name: &str, v: f64| {
             if v > 0.0 {
                 Ok(())

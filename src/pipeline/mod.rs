@@ -101,7 +101,8 @@ impl BundledLoops {
 }
 
 /// What the pipeline runs with.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct PipelineSettings {
     /// The fit file the fit starts from (linear coefficients and the prior of the
     /// parameters): the published Table 5 set by default.
@@ -138,6 +139,16 @@ pub struct PipelineSettings {
     /// Run the flutter analyses on a fit whose verdict is `failed` (they then say so);
     /// without it the pipeline stops after the fit.
     pub accept_failed_fit: bool,
+}
+
+impl PipelineSettings {
+    /// Checks the grids, the fit's settings, the wing and the prior, naming what is wrong.
+    pub fn validate(&self) -> Result<()> {
+        self.grids.validate()?;
+        self.fit.validate()?;
+        self.wing.validate()?;
+        self.prior.validate()
+    }
 }
 
 impl Default for PipelineSettings {
@@ -399,19 +410,7 @@ pub fn run(
     force: bool,
     progress: &mut dyn FnMut(&str),
 ) -> Result<PipelineReport> {
-    crate::aero::check_amplitude_deg(
-        "boundary_amplitude_deg",
-        settings.grids.boundary_amplitude_deg,
-    )?;
-    crate::aero::check_amplitude_deg("max_amplitude_deg", settings.grids.max_amplitude_deg)?;
-    for &d in settings
-        .grids
-        .boundary_root_angles_deg
-        .iter()
-        .chain(&settings.grids.branch_root_angles_deg)
-    {
-        crate::aero::check_angle_deg("root_angle_deg", d)?;
-    }
+    settings.validate()?;
     // Every input is known before anything is written: the report folder may replace an
     // earlier report only, never a folder that holds an input.
     let label = |p: &Path| match &settings.relabel {

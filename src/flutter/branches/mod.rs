@@ -112,7 +112,8 @@ pub(crate) fn static_q2o(path: &[StaticPoint], u: f64) -> Option<f64> {
 }
 
 /// Settings of the limit-cycle searches.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct BranchSettings {
     /// Highest speed of the static path and of the seeds, m/s (40).
     pub max_speed_mps: f64,
@@ -121,6 +122,19 @@ pub struct BranchSettings {
 }
 
 impl BranchSettings {
+    /// Refuses a speed range or a tolerance that is not positive.
+    pub fn validate(&self) -> crate::error::Result<()> {
+        for (name, v) in [
+            ("max_speed_mps", self.max_speed_mps),
+            ("tolerance", self.tolerance),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(crate::error::invalid(name, v, "must be positive"));
+            }
+        }
+        Ok(())
+    }
+
     /// Newton at this tolerance within `max_iterations`.
     pub fn newton(&self, max_iterations: usize) -> NewtonSettings {
         NewtonSettings::new(self.tolerance, max_iterations)

@@ -15,7 +15,8 @@ use crate::structure::Wing;
 /// The two families of solutions of eqs 3.144-3.149 (ERRATA.md): torsion-dominated limit
 /// cycles (10-25 Hz for the thesis wing) and bending-type ones near 3 Hz, which come from the
 /// negative plunge damping of deep stall (`b1 > a0L`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum BranchFamily {
     /// Torsion amplitude `q̃2s` above the bending amplitude `|q̃1|`.
     Torsion,
@@ -93,6 +94,7 @@ pub fn flutter_onsets(
     families: &[BranchFamily],
     settings: &BranchSettings,
 ) -> Result<Vec<Result<LimitCyclePoint>>> {
+    settings.validate()?;
     crate::aero::check_amplitude_deg("amplitude_deg", amplitude_deg)?;
     let model = FlutterModel::new(wing, aero, root_angle_rad)?;
     let speeds: Vec<f64> = (1..=(settings.max_speed_mps * 2.0) as usize)

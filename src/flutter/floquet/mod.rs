@@ -41,7 +41,8 @@ use std::f64::consts::TAU;
 const STALL_FREE_STATES: usize = 7;
 
 /// Settings of the shooting and of the multipliers.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct FloquetSettings {
     /// Integrator of the orbit and its variational equations.
     pub integrator: DormandPrince,
@@ -52,6 +53,32 @@ pub struct FloquetSettings {
     pub max_iterations: usize,
     /// Time constant of the cycle-mean filters, torsion periods (2, as `simulate`).
     pub mean_filter_periods: f64,
+}
+
+impl FloquetSettings {
+    /// Refuses an integrator whose settings are not positive, a tolerance that is not positive,
+    /// no Newton iterations, and a filter time constant that is negative.
+    pub fn validate(&self) -> Result<()> {
+        self.integrator.validate()?;
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
+            return Err(invalid("tolerance", self.tolerance, "must be positive"));
+        }
+        if self.max_iterations == 0 {
+            return Err(invalid(
+                "max_iterations",
+                0.0,
+                "at least one Newton iteration",
+            ));
+        }
+        if !(self.mean_filter_periods.is_finite() && self.mean_filter_periods >= 0.0) {
+            return Err(invalid(
+                "mean_filter_periods",
+                self.mean_filter_periods,
+                "must be a non-negative number",
+            ));
+        }
+        Ok(())
+    }
 }
 
 impl Default for FloquetSettings {
@@ -252,6 +279,7 @@ pub fn cycle_stability(
     point: &HarmonicBalancePoint,
     settings: &FloquetSettings,
 ) -> Result<CycleStability> {
+    settings.validate()?;
     let k = point.x[unknown::REDUCED_FREQUENCY];
     if !(k.is_finite() && k > 0.0)
         || point.frequency_hz.abs() < super::branches::DIVERGENCE_FREQUENCY_HZ

@@ -29,7 +29,8 @@ mod traced;
 pub use cycle::SINGLE_CYCLE_RESIDUAL_SHARE;
 
 /// Settings of the harmonic extraction.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct ExtractionSettings {
     /// Number of harmonics fitted (2 by default: the thesis's set).
     pub harmonics: usize,
@@ -388,7 +389,7 @@ impl Accumulator {
 
 /// Extracts the harmonics of every coefficient column of a loop file.
 pub fn extract_harmonics(path: &Path, settings: &ExtractionSettings) -> Result<LoopHarmonics> {
-    validate(settings)?;
+    settings.validate()?;
     let reader = LoopReader::open_as(path, &settings.coefficients, settings.input_format)?;
     let h = match reader.columns().abscissa {
         Abscissa::Phase => phase::phase_history(reader, settings),
@@ -427,7 +428,15 @@ pub fn extract_harmonics(path: &Path, settings: &ExtractionSettings) -> Result<L
     Ok(h)
 }
 
-pub(super) fn validate(s: &ExtractionSettings) -> Result<()> {
+impl ExtractionSettings {
+    /// Refuses no harmonics, a semichord, speed or amplitude that is not positive, and a mean
+    /// angle that is not finite.
+    pub fn validate(&self) -> Result<()> {
+        validate(self)
+    }
+}
+
+fn validate(s: &ExtractionSettings) -> Result<()> {
     use crate::error::invalid;
     if s.harmonics == 0 {
         return Err(invalid("harmonics", 0.0, "at least one harmonic is needed"));

@@ -36,7 +36,8 @@ use std::path::{Path, PathBuf};
 pub const KNOWN_COEFFICIENTS: [&str; 6] = ["cl", "cm", "cn", "cd", "cc", "ct"];
 
 /// Which reader a file is read with.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum InputFormat {
     /// Chosen from the content (a Glasgow header makes it [`InputFormat::Glasgow`]).
     #[default]
