@@ -4,7 +4,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use stallfit::aero::FitTable;
 use stallfit::flutter::harmonic_balance::FlutterModel;
-use stallfit::flutter::simulate::{simulate, SimulationSettings};
+use stallfit::flutter::simulate::{simulate, SimulationSettings, StartedFrom};
 use stallfit::flutter::time_domain::{RMode, TimeDomainModel};
 use stallfit::structure::Wing;
 use std::f64::consts::TAU;
@@ -29,7 +29,7 @@ fn time_domain(c: &mut Criterion) {
             ..SimulationSettings::default()
         };
         group.bench_function(format!("tau_3000_theta_r_10deg_{}", r_mode.name()), |b| {
-            b.iter(|| simulate(&model, y0, "rest", &settings, None).unwrap())
+            b.iter(|| simulate(&model, y0, StartedFrom::GivenState, &settings, None).unwrap())
         });
     }
     group.finish();

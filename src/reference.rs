@@ -167,8 +167,8 @@ pub const TABLE1_CSV: &str = include_str!("../data/chen1993/table1.csv");
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Table1Row {
-    /// `pade`, `ug-typical`, `ug-spanwise` or `hbm`.
-    pub method: String,
+    /// The method.
+    pub method: crate::flutter::linear::LinearMethod,
     /// Reduced frequency at flutter.
     pub k: f64,
     /// Flutter speed, m/s.

@@ -10,7 +10,7 @@ use stallfit::flutter::floquet::{
     branch_stability, cycle_stability, multipliers, CycleStability, FloquetSettings, Monodromy,
 };
 use stallfit::flutter::harmonic_balance::{linear_hbm_flutter, FlutterModel};
-use stallfit::flutter::simulate::{simulate, Settlement, SimulationSettings};
+use stallfit::flutter::simulate::{simulate, Settlement, SimulationSettings, StartedFrom};
 use stallfit::flutter::time_domain::{RMode, TimeDomainModel, STATES};
 use stallfit::numeric::dopri::{integrate, DormandPrince, OdeSystem};
 use stallfit::structure::Wing;
@@ -239,7 +239,7 @@ fn the_time_domain_agrees_with_the_multipliers_over_whole_branches() {
             let mut y0 = s.orbit.initial_state;
             let pa = equations.modes_at_stall.1;
             y0[1] += 0.01 * s.orbit.amplitude_deg.to_radians() / (0.5 * pa);
-            let run = simulate(&model, y0, "orbit, disturbed", &settings, None).unwrap();
+            let run = simulate(&model, y0, StartedFrom::GivenState, &settings, None).unwrap();
             let off = (run.amplitude_deg - s.orbit.amplitude_deg).abs() / s.orbit.amplitude_deg;
             let context = format!(
                 "root {root} deg, {:.2} deg cycle at {:.3} m/s, |multiplier| {:.3}: \

@@ -6,7 +6,7 @@ use stallfit::aero::{AirfoilModel, FitTable, MomentR};
 use stallfit::flutter::branches::{limit_cycle_branch, BranchSettings, LimitCyclePoint};
 use stallfit::flutter::harmonic_balance::FlutterModel;
 use stallfit::flutter::simulate::{
-    simulate, simulate_wing, Settlement, SimulationResult, SimulationSettings, Start,
+    simulate, simulate_wing, Settlement, SimulationResult, SimulationSettings, Start, StartedFrom,
 };
 use stallfit::flutter::time_domain::{RMode, TimeDomainModel};
 use stallfit::flutter::{pade_eigenvalues, AeroelasticSection, SectionModel};
@@ -53,7 +53,7 @@ fn linear_decay_and_growth_match_the_pade_eigenvalues() {
         // Linear: the size of the disturbance does not matter; 1e-3 rad keeps 30 periods of
         // growth below the amplitude limit.
         let y0 = model.rest_state(0.0, 0.0, 1e-3);
-        let r = simulate(&model, y0, "rest", &settings, None).unwrap();
+        let r = simulate(&model, y0, StartedFrom::GivenState, &settings, None).unwrap();
         let ev = pade_eigenvalues(&section, speed, 0.15, 0.55).unwrap();
         let mode = ev
             .iter()
@@ -156,7 +156,7 @@ fn settled_cycles_agree_with_the_harmonic_balance_on_stable_torsion_branches() {
             )
             .unwrap();
             agree(&r, &p, &format!("θR = {root_deg} deg from {}", r.start));
-            assert_eq!(r.r_mode, "frozen");
+            assert_eq!(r.r_mode.name(), "frozen");
         }
     }
 }
@@ -192,7 +192,10 @@ fn instantaneous_and_frozen_r_agree_when_the_parabolas_are_flat() {
         .unwrap()
     };
     let (f, i) = (run(RMode::Frozen), run(RMode::Instantaneous));
-    assert_eq!((f.r_mode, i.r_mode), ("frozen", "instantaneous"));
+    assert_eq!(
+        (f.r_mode.name(), i.r_mode.name()),
+        ("frozen", "instantaneous")
+    );
     assert_eq!(f.settlement, Settlement::Settled, "{f:?}");
     assert!((f.amplitude_deg - i.amplitude_deg).abs() < 1e-4 * f.amplitude_deg);
     assert!((f.frequency_hz - i.frequency_hz).abs() < 1e-5 * f.frequency_hz);

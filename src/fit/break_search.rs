@@ -287,7 +287,7 @@ impl PolarSums {
 pub(super) struct LinearFit {
     pub(super) x: Vec<f64>,
     pub(super) ssr: f64,
-    pub(super) status: String,
+    pub(super) status: super::static_fit::LinearSolve,
 }
 
 /// Most terms of the linear model: `a0`, `C_Z0` and a slope for each hinge of either side.
@@ -385,7 +385,7 @@ pub(super) fn linear_at(
             return Ok(LinearFit {
                 x,
                 ssr,
-                status: "normal equations".into(),
+                status: super::static_fit::LinearSolve::NormalEquations,
             });
         }
     }
@@ -452,7 +452,9 @@ pub(super) fn linear_at(
     Ok(LinearFit {
         x,
         ssr,
-        status: format!("{status:?}"),
+        status: super::static_fit::LinearSolve::QuadraticProgram {
+            almost_solved: status == SolverStatus::AlmostSolved,
+        },
     })
 }
 

@@ -304,7 +304,7 @@ impl DynamicFitProblem<'_> {
 }
 
 /// One start's result: cost, parameters, stopping reason, iterations.
-type StartOutcome = (f64, Vec<f64>, String, u64);
+type StartOutcome = (f64, Vec<f64>, super::lm::LmStop, u64);
 
 /// Fits one coefficient's parameters to its cases, starting from `prior`.
 ///
@@ -489,23 +489,20 @@ fn fit_dynamic_once(
                 (
                     cost,
                     p,
-                    state.get_termination_status().to_string(),
+                    super::lm::LmStop::of(state.get_termination_status()),
                     state.get_iter(),
                 )
             })
         })
         .collect();
     let costs: Vec<f64> = runs.iter().flatten().map(|r| r.0).collect();
-    let best =
-        runs.into_iter()
-            .flatten()
-            .fold(
-                None,
-                |best: Option<(f64, Vec<f64>, String, u64)>, r| match best {
-                    Some(b) if b.0 <= r.0 => Some(b),
-                    _ => Some(r),
-                },
-            );
+    let best = runs
+        .into_iter()
+        .flatten()
+        .fold(None, |best: Option<StartOutcome>, r| match best {
+            Some(b) if b.0 <= r.0 => Some(b),
+            _ => Some(r),
+        });
     let (best_cost, p, reason, iterations) = best.ok_or_else(|| Error::NotConverged {
         what: format!("dynamic fit of {coefficient}"),
         iterations: settings.max_iters,

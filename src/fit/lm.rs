@@ -20,6 +20,79 @@ use argmin::core::{
 use faer::prelude::*;
 use faer::Mat;
 
+/// Why a run of the solver stopped.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+#[serde(into = "String")]
+pub enum LmStop {
+    /// The largest gradient component fell below `gtol`.
+    GradientBelowGtol,
+    /// Every parameter sits on a bound with its descent pointing out of the box.
+    EveryParameterAtBound,
+    /// The step fell below `xtol` relative.
+    StepBelowXtol,
+    /// The relative decrease of the cost fell below `ftol`.
+    CostChangeBelowFtol,
+    /// No step lowered the cost even with large damping (a minimum to rounding).
+    NoDecrease,
+    /// The cost reached zero.
+    ZeroCost,
+    /// argmin's iteration limit.
+    IterationLimit,
+    /// Anything else argmin reports (its own words).
+    Other(String),
+}
+
+impl LmStop {
+    /// The stop in words, as fit files record it (`cost change below ftol`).
+    pub fn name(&self) -> &str {
+        match self {
+            Self::GradientBelowGtol => "gradient below gtol",
+            Self::EveryParameterAtBound => "every parameter held at a bound",
+            Self::StepBelowXtol => "step below xtol",
+            Self::CostChangeBelowFtol => "cost change below ftol",
+            Self::NoDecrease => {
+                "no decrease found even with large damping (at a minimum to rounding)"
+            }
+            Self::ZeroCost => "Target cost value reached",
+            Self::IterationLimit => "Maximum number of iterations reached",
+            Self::Other(words) => words,
+        }
+    }
+
+    /// The stop argmin reports at the end of a run.
+    pub fn of(status: &TerminationStatus) -> Self {
+        let words = status.to_string();
+        [
+            Self::GradientBelowGtol,
+            Self::EveryParameterAtBound,
+            Self::StepBelowXtol,
+            Self::CostChangeBelowFtol,
+            Self::NoDecrease,
+            Self::ZeroCost,
+            Self::IterationLimit,
+        ]
+        .into_iter()
+        .find(|s| s.name() == words)
+        .unwrap_or(Self::Other(words))
+    }
+
+    fn exit(self) -> TerminationReason {
+        TerminationReason::SolverExit(self.name().to_string())
+    }
+}
+
+impl From<LmStop> for String {
+    fn from(s: LmStop) -> String {
+        s.name().to_string()
+    }
+}
+
+impl std::fmt::Display for LmStop {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// The state argmin keeps for this solver: parameters, Jacobian rows and residuals.
 pub type LmState = IterState<Vec<f64>, (), Mat<f64>, (), Vec<f64>, f64>;
 
@@ -154,10 +227,7 @@ where
         let g = j.transpose() * &rv;
         let gmax = (0..n).map(|i| g[(i, 0)].abs()).fold(0.0, f64::max);
         if gmax < self.gtol {
-            return Ok((
-                state.terminate_with(TerminationReason::SolverExit("gradient below gtol".into())),
-                None,
-            ));
+            return Ok((state.terminate_with(LmStop::GradientBelowGtol.exit()), None));
         }
         let dmax = (0..n).map(|i| a[(i, i)]).fold(0.0, f64::max).max(1e-300);
         // Active set: parameters on a bound whose descent direction points out of the box are
@@ -172,9 +242,7 @@ where
         let nf = free.len();
         if nf == 0 {
             return Ok((
-                state.terminate_with(TerminationReason::SolverExit(
-                    "every parameter held at a bound".into(),
-                )),
+                state.terminate_with(LmStop::EveryParameterAtBound.exit()),
                 None,
             ));
         }
@@ -222,24 +290,16 @@ where
                 self.growth = 2.0;
                 let mut next = state.param(trial).residuals(rt).cost(ct);
                 if dx <= self.xtol * (px + self.xtol) {
-                    next = next
-                        .terminate_with(TerminationReason::SolverExit("step below xtol".into()));
+                    next = next.terminate_with(LmStop::StepBelowXtol.exit());
                 } else if c0 - ct <= self.ftol * c0 {
-                    next = next.terminate_with(TerminationReason::SolverExit(
-                        "cost change below ftol".into(),
-                    ));
+                    next = next.terminate_with(LmStop::CostChangeBelowFtol.exit());
                 }
                 return Ok((next, None));
             }
             self.damping *= self.growth;
             self.growth *= 2.0;
         }
-        Ok((
-            state.terminate_with(TerminationReason::SolverExit(
-                "no decrease found even with large damping (at a minimum to rounding)".into(),
-            )),
-            None,
-        ))
+        Ok((state.terminate_with(LmStop::NoDecrease.exit()), None))
     }
 
     fn terminate(&mut self, state: &LmState) -> TerminationStatus {

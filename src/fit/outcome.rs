@@ -102,7 +102,7 @@ pub struct DynamicFit {
     /// Per case, per harmonic residuals.
     pub residuals: Vec<CaseResidual>,
     /// argmin's stopping reason for the best start.
-    pub stopping_reason: String,
+    pub stopping_reason: super::lm::LmStop,
     /// Iterations of the best start.
     pub iterations: u64,
     /// Starts that ended with a finite cost, and how many of them reached the best cost

@@ -127,7 +127,7 @@ fn fit_details(f: &DynamicFit) -> toml::Table {
     t.insert("condition_number".into(), f.condition_number.into());
     t.insert("rms_residual_before".into(), f.rms_before.into());
     t.insert("rms_residual_after".into(), f.rms_after.into());
-    t.insert("stopping_reason".into(), f.stopping_reason.clone().into());
+    t.insert("stopping_reason".into(), f.stopping_reason.name().into());
     t.insert("iterations".into(), (f.iterations as i64).into());
     t.insert("starts_run".into(), (f.starts.0 as i64).into());
     t.insert("starts_reaching_best".into(), (f.starts.1 as i64).into());

@@ -26,6 +26,33 @@ use crate::aero::{StaticCurve, MAX_HINGES};
 use crate::error::{invalid, Result};
 use serde::Serialize;
 
+/// How the linear problem of a static fit at its break angles was solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LinearSolve {
+    /// By the normal equations: no bound was active.
+    NormalEquations,
+    /// By clarabel's convex QP, where a bound was active (a slope held at zero).
+    QuadraticProgram {
+        /// Clarabel reported the problem almost solved (to its reduced tolerances).
+        almost_solved: bool,
+    },
+}
+
+impl std::fmt::Display for LinearSolve {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::NormalEquations => "normal equations",
+            Self::QuadraticProgram {
+                almost_solved: false,
+            } => "QP solved",
+            Self::QuadraticProgram {
+                almost_solved: true,
+            } => "QP almost solved",
+        })
+    }
+}
+
 /// The outcome of a static fit.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StaticFit {
@@ -41,9 +68,8 @@ pub struct StaticFit {
     pub rms_residual: f64,
     /// Number of points.
     pub points: usize,
-    /// How the linear problem at the final break angles was solved (`normal equations`, or
-    /// clarabel's status where a bound was active).
-    pub status: String,
+    /// How the linear problem at the final break angles was solved.
+    pub status: LinearSolve,
     /// The hinge counts tried with their BIC (one entry when the count was not chosen).
     pub hinge_trials: Vec<HingeTrial>,
     /// The negative side's own hinge counts tried, with the BIC of the whole curve (empty

@@ -516,8 +516,9 @@ pub fn hbm_table1_row(wing: &Wing, aero: AirfoilModel) -> Result<super::LinearFl
     let p = linear_hbm_flutter(wing, aero)?;
     let model = FlutterModel::new(wing, aero, 0.0)?;
     Ok(super::LinearFlutterResult {
-        method: "hbm".into(),
-        theodorsen: "single-lag".into(),
+        method: super::linear::LinearMethod::Hbm,
+        // The harmonic balance's unsteady lift is ONERA's, the thesis's single lag.
+        theodorsen: crate::aero::theodorsen::TheodorsenModel::THESIS_SINGLE_LAG,
         flutter: super::FlutterPoint {
             speed_mps: p.speed_mps,
             frequency_hz: p.frequency_hz,

@@ -21,13 +21,51 @@ pub struct FlutterPoint {
     pub reduced_frequency: f64,
 }
 
+/// The methods of Table 1.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LinearMethod {
+    /// The Padé state space of the typical section (eigenvalues against speed).
+    Pade,
+    /// The U-g method on the typical section.
+    UgTypical,
+    /// The U-g method with the spanwise mode shapes.
+    UgSpanwise,
+    /// The harmonic balance without stall (eqs 3.144-3.149, linear).
+    Hbm,
+}
+
+impl LinearMethod {
+    /// Its name in Table 1 (`pade`, `ug-typical`, `ug-spanwise`, `hbm`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Pade => "pade",
+            Self::UgTypical => "ug-typical",
+            Self::UgSpanwise => "ug-spanwise",
+            Self::Hbm => "hbm",
+        }
+    }
+}
+
+impl std::fmt::Display for LinearMethod {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl PartialEq<&str> for LinearMethod {
+    fn eq(&self, name: &&str) -> bool {
+        self.name() == *name
+    }
+}
+
 /// One row of Table 1.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LinearFlutterResult {
-    /// `pade`, `ug-typical` or `ug-spanwise`.
-    pub method: String,
-    /// `single-lag` or `exact`.
-    pub theodorsen: String,
+    /// The method.
+    pub method: LinearMethod,
+    /// The Theodorsen function's model.
+    pub theodorsen: TheodorsenModel,
     /// The flutter point.
     pub flutter: FlutterPoint,
     /// Static divergence speed, m/s.
@@ -403,16 +441,19 @@ pub fn linear_flutter_table(
     let mut rows = Vec::new();
     if let TheodorsenModel::SingleLag { lambda1, lambda2 } = theodorsen {
         rows.push(LinearFlutterResult {
-            method: "pade".into(),
-            theodorsen: theodorsen.name().into(),
+            method: LinearMethod::Pade,
+            theodorsen,
             flutter: pade_flutter(&typical, lambda1, lambda2, settings)?,
             divergence_speed_mps: divergence_speed(&typical, settings.max_speed_mps)?,
         });
     }
-    for (name, section) in [("ug-typical", typical), ("ug-spanwise", spanwise)] {
+    for (method, section) in [
+        (LinearMethod::UgTypical, typical),
+        (LinearMethod::UgSpanwise, spanwise),
+    ] {
         rows.push(LinearFlutterResult {
-            method: name.into(),
-            theodorsen: theodorsen.name().into(),
+            method,
+            theodorsen,
             flutter: ug_flutter(&section, theodorsen, settings)?,
             divergence_speed_mps: divergence_speed(&section, settings.max_speed_mps)?,
         });

@@ -14,7 +14,7 @@ pub mod time_domain;
 
 pub use linear::{
     divergence_speed, linear_flutter_table, pade_eigenvalues, pade_flutter, ug_flutter, ug_sweep,
-    FlutterPoint, LinearFlutterResult, LinearSettings, UgBranch, UgPoint,
+    FlutterPoint, LinearFlutterResult, LinearMethod, LinearSettings, UgBranch, UgPoint,
 };
 pub use section::{AeroelasticSection, SectionModel};
 

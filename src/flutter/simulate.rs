@@ -137,14 +137,14 @@ pub struct CycleRecord {
 /// What a simulation found.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SimulationResult {
-    /// `frozen` or `instantaneous`.
-    pub r_mode: &'static str,
+    /// Where the r-coefficients were evaluated over a cycle.
+    pub r_mode: RMode,
     /// Flow speed, m/s.
     pub speed_mps: f64,
     /// Root angle, degrees.
     pub root_angle_deg: f64,
     /// How the run started.
-    pub start: &'static str,
+    pub start: StartedFrom,
     /// Settled, growing, decaying or not periodic.
     pub settlement: Settlement,
     /// First-harmonic amplitude of the stall-station angle over the last cycle, degrees.
@@ -358,7 +358,7 @@ fn close_cycle(points: &[(f64, f64)]) -> Option<CycleRecord> {
 pub fn simulate(
     model: &TimeDomainModel,
     start: [f64; STATES],
-    start_name: &'static str,
+    start_name: StartedFrom,
     settings: &SimulationSettings,
     mut history: Option<&mut dyn FnMut(&HistorySample)>,
 ) -> Result<SimulationResult> {
@@ -486,7 +486,7 @@ pub fn simulate(
     };
     let eq = &model.equations;
     Ok(SimulationResult {
-        r_mode: model.r_mode.name(),
+        r_mode: model.r_mode,
         speed_mps: model.speed_mps,
         root_angle_deg: eq.root_angle_rad.to_degrees(),
         start: start_name,
@@ -521,6 +521,46 @@ pub enum Start {
     Balance(HarmonicBalancePoint),
 }
 
+/// Where a simulation actually started (a rest start lands on the undeformed wing where there
+/// is no static equilibrium at its speed).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StartedFrom {
+    /// On a harmonic-balance solution.
+    HarmonicBalance,
+    /// On the static equilibrium reached from low speed, disturbed.
+    StaticEquilibrium,
+    /// On the undeformed wing, disturbed: no static equilibrium at this speed.
+    UndeformedWing,
+    /// On a state the caller gave ([`simulate`]).
+    GivenState,
+}
+
+impl StartedFrom {
+    /// The start in words, as the tables print it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::HarmonicBalance => "harmonic balance",
+            Self::StaticEquilibrium => "static equilibrium, disturbed",
+            Self::UndeformedWing => {
+                "undeformed wing, disturbed (no static equilibrium at this speed)"
+            }
+            Self::GivenState => "given state",
+        }
+    }
+}
+
+impl std::fmt::Display for StartedFrom {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl Serialize for StartedFrom {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
 /// Simulates the wing with airfoil `aero` at root angle `root_angle_rad` and speed
 /// `speed_mps` from `start`.
 pub fn simulate_wing(
@@ -540,7 +580,7 @@ pub fn simulate_wing(
         settings.mean_filter_periods,
     )?;
     let (y0, name) = match start {
-        Start::Balance(p) => (model.balance_state(&p)?, "harmonic balance"),
+        Start::Balance(p) => (model.balance_state(&p)?, StartedFrom::HarmonicBalance),
         Start::Rest { disturbance_deg } => {
             crate::error::finite("disturbance_deg", disturbance_deg)?;
             let mut speeds: Vec<f64> = (1..)
@@ -552,11 +592,11 @@ pub fn simulate_wing(
             match path.last() {
                 Some(p) if (p.speed_mps - speed_mps).abs() < 1e-12 => (
                     model.rest_state(p.q1o, p.q2o, disturbance_deg.to_radians()),
-                    "static equilibrium, disturbed",
+                    StartedFrom::StaticEquilibrium,
                 ),
                 _ => (
                     model.rest_state(0.0, 0.0, disturbance_deg.to_radians()),
-                    "undeformed wing, disturbed (no static equilibrium at this speed)",
+                    StartedFrom::UndeformedWing,
                 ),
             }
         }

@@ -666,7 +666,10 @@ pub fn run(
         stage.table("boundary", &report::tables::boundary_table(&both))?;
     }
     let mut extrapolation = Vec::new();
-    for l in linear.iter().filter(|l| l.method == "hbm") {
+    for l in linear
+        .iter()
+        .filter(|l| l.method == crate::flutter::linear::LinearMethod::Hbm)
+    {
         extrapolation.extend(crate::flutter::outside_fitted_range(
             &fitted.table,
             wing,

@@ -189,8 +189,8 @@ pub fn table1_table(rows: &[crate::flutter::LinearFlutterResult], thesis_wing: b
     let printed = crate::reference::table1();
     for r in rows {
         let mut row: Vec<Cell> = vec![
-            r.method.clone().into(),
-            r.theodorsen.clone().into(),
+            r.method.name().into(),
+            r.theodorsen.name().into(),
             r.flutter.reduced_frequency.into(),
             r.flutter.speed_mps.into(),
             r.flutter.frequency_hz.into(),
@@ -199,7 +199,7 @@ pub fn table1_table(rows: &[crate::flutter::LinearFlutterResult], thesis_wing: b
         if thesis_wing {
             let p = printed
                 .iter()
-                .find(|p| p.method == r.method && r.theodorsen == "single-lag");
+                .find(|p| p.method == r.method && r.theodorsen.name() == "single-lag");
             row.extend([
                 p.map(|p| p.k).into(),
                 p.map(|p| p.flutter_speed_mps).into(),
