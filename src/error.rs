@@ -7,12 +7,12 @@ use std::path::PathBuf;
 #[non_exhaustive]
 pub enum Error {
     /// A parameter (of a command, a fit file or a wing) has a value the model cannot use.
-    #[error("parameter `{name}` = {}: {reason}", crate::numeric::without_float_noise(*value))]
+    #[error("parameter `{name}`{}: {reason}", value.map(|v| format!(" = {}", crate::numeric::without_float_noise(v))).unwrap_or_default())]
     InvalidParameter {
         /// Dotted name of the parameter, as the user wrote it (`lift.stall_angle_deg`, `k`).
         name: String,
-        /// The offending value.
-        value: f64,
+        /// The offending value, when the fault is a number.
+        value: Option<f64>,
         /// What is wrong with it.
         reason: String,
     },
@@ -63,6 +63,28 @@ pub enum Error {
         /// Residual norm at the last iterate.
         residual: f64,
     },
+    /// A computation failed for a reason that has no residual to report: an eigensolver or a
+    /// root bracket refused, a figure could not be drawn, no start of a fit reached a finite
+    /// cost.
+    #[error("{what}: {reason}")]
+    Failed {
+        /// Which computation.
+        what: String,
+        /// Why, in words.
+        reason: String,
+    },
+    /// A time integration stopped short of the end of its interval.
+    #[error("{what}: stopped at t = {time} after {steps} steps ({reason})")]
+    IntegrationStopped {
+        /// Which integration.
+        what: String,
+        /// The time reached (the integrator's own variable).
+        time: f64,
+        /// Steps taken, accepted and rejected.
+        steps: u64,
+        /// Why it stopped.
+        reason: String,
+    },
     /// An output path that stallfit refuses to write whatever the flags: not a regular file or
     /// a report folder of its own, or one of the command's inputs.
     #[error("{}: {reason}", path.display())]
@@ -96,7 +118,7 @@ pub(crate) fn finite(name: &str, value: f64) -> Result<f64> {
     } else {
         Err(Error::InvalidParameter {
             name: name.to_string(),
-            value,
+            value: Some(value),
             reason: "must be a finite number".into(),
         })
     }
@@ -106,7 +128,15 @@ pub(crate) fn finite(name: &str, value: f64) -> Result<f64> {
 pub(crate) fn invalid(name: &str, value: f64, reason: &str) -> Error {
     Error::InvalidParameter {
         name: name.to_string(),
-        value,
+        value: Some(value),
+        reason: reason.to_string(),
+    }
+}
+
+/// Builds an [`Error::Failed`].
+pub(crate) fn failed(what: impl Into<String>, reason: impl std::fmt::Display) -> Error {
+    Error::Failed {
+        what: what.into(),
         reason: reason.to_string(),
     }
 }
@@ -264,4 +294,31 @@ pub(crate) fn csv_number(
         ));
     }
     Ok(Some(x))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fault with no number says so rather than printing an invented one; a fault with a
+    /// number prints it.
+    #[test]
+    fn faults_without_a_number_print_none() {
+        let e = Error::InvalidParameter {
+            name: "wing".into(),
+            value: None,
+            reason: "no modes".into(),
+        };
+        assert_eq!(e.to_string(), "parameter `wing`: no modes");
+        assert_eq!(
+            invalid("k", 0.5, "too large").to_string(),
+            "parameter `k` = 0.5: too large"
+        );
+        let f = failed("eigenvalues of the Padé state matrix", "no convergence");
+        assert_eq!(
+            f.to_string(),
+            "eigenvalues of the Padé state matrix: no convergence"
+        );
+        assert!(!f.to_string().contains("NaN"));
+    }
 }

@@ -314,7 +314,10 @@ impl FitTable {
                 reason,
             } => Error::Toml {
                 path: origin.to_path_buf(),
-                message: format!("parameter `{name}` = {value}: {reason}"),
+                message: format!(
+                    "parameter `{name}`{}: {reason}",
+                    value.map(|v| format!(" = {v}")).unwrap_or_default()
+                ),
             },
             other => other,
         })?;

@@ -423,7 +423,7 @@ pub(super) fn linear_at(
         .tol_gap_rel(1e-12)
         .tol_feas(1e-12)
         .build()
-        .map_err(|e| invalid("clarabel settings", f64::NAN, &format!("{e:?}")))?;
+        .map_err(|e| crate::error::failed("clarabel settings", format_args!("{e:?}")))?;
     let first = breaks.upper.first().copied().unwrap_or(f64::NAN);
     let mut solver = DefaultSolver::new(&pm, &q, &a, &b, &cones, settings).map_err(|e| {
         invalid(

@@ -14,7 +14,7 @@
 use super::cases::FitCase;
 use super::lm::LevenbergMarquardt;
 use crate::aero::{ForceModel, LinearCoefficients, R3Form, RMode, RParabolas, Scalar, StaticCurve};
-use crate::error::{invalid, Error, Result};
+use crate::error::{invalid, Result};
 use crate::signal::HarmonicSet;
 use argmin::core::{Executor, Jacobian, Operator, State};
 use faer::Mat;
@@ -503,10 +503,14 @@ fn fit_dynamic_once(
             Some(b) if b.0 <= r.0 => Some(b),
             _ => Some(r),
         });
-    let (best_cost, p, reason, iterations) = best.ok_or_else(|| Error::NotConverged {
-        what: format!("dynamic fit of {coefficient}"),
-        iterations: settings.max_iters,
-        residual: f64::NAN,
+    let (best_cost, p, reason, iterations) = best.ok_or_else(|| {
+        crate::error::failed(
+            format!("dynamic fit of {coefficient}"),
+            format_args!(
+                "none of its {} starts reached a finite cost within {} iterations",
+                settings.starts, settings.max_iters
+            ),
+        )
     })?;
     let agreeing = costs
         .iter()
@@ -517,7 +521,7 @@ fn fit_dynamic_once(
     // Statistics at the optimum.
     let rows = problem
         .jacobian(&p)
-        .map_err(|e| invalid("jacobian", f64::NAN, &e.to_string()))?;
+        .map_err(|e| crate::error::failed("the fit's Jacobian", e))?;
     let r = problem.residuals_of(&p);
     let m_data = problem.data_rows();
     let ssr_data: f64 = r[..m_data].iter().map(|x| x * x).sum();
@@ -557,9 +561,9 @@ fn fit_dynamic_once(
         })
         .collect();
     let js = Mat::<f64>::from_fn(m, nfree, |i, k| j[(i, k)] / norms[k]);
-    let svd = js
-        .thin_svd()
-        .map_err(|e| invalid("jacobian", f64::NAN, &format!("SVD failed: {e:?}")))?;
+    let svd = js.thin_svd().map_err(|e| {
+        crate::error::failed("the fit's Jacobian", format_args!("SVD failed: {e:?}"))
+    })?;
     let sv: Vec<f64> = (0..nfree).map(|k| svd.S()[k]).collect();
     let smax = sv.iter().copied().fold(0.0, f64::max);
     let smin = sv.iter().copied().fold(f64::INFINITY, f64::min);

@@ -236,13 +236,8 @@ pub fn ug_flutter(
                     pts[1].damping_g
                 }
             };
-            let k = find_root(g_of_k, b.reduced_frequency, a.reduced_frequency, 1e-12).map_err(
-                |e| Error::NotConverged {
-                    what: format!("U-g flutter crossing ({e})"),
-                    iterations: 0,
-                    residual: f64::NAN,
-                },
-            )?;
+            let k = find_root(g_of_k, b.reduced_frequency, a.reduced_frequency, 1e-12)
+                .map_err(|e| crate::error::failed("U-g flutter crossing", e))?;
             let roots = section.ug_roots(k, theodorsen.at(k));
             let p = roots
                 .map(|z| ug_point(section, k, z))
@@ -324,10 +319,11 @@ pub fn pade_eigenvalues(
     lambda2: f64,
 ) -> Result<Vec<Complex64>> {
     let a = pade_state_matrix(section, speed, lambda1, lambda2);
-    let ev = a.eigenvalues().map_err(|e| Error::NotConverged {
-        what: format!("eigenvalues of the Padé state matrix at {speed} m/s ({e:?})"),
-        iterations: 0,
-        residual: f64::NAN,
+    let ev = a.eigenvalues().map_err(|e| {
+        crate::error::failed(
+            format!("eigenvalues of the Padé state matrix at {speed} m/s"),
+            format_args!("{e:?}"),
+        )
     })?;
     Ok(ev.into_iter().map(|c| Complex64::new(c.re, c.im)).collect())
 }
@@ -371,11 +367,8 @@ pub fn pade_flutter(
         let u1 = (u0 + settings.speed_step_mps).min(settings.max_speed_mps);
         let g1 = growth(u1);
         if g0 < 0.0 && g1 >= 0.0 {
-            let u = find_root(growth, u0, u1, 1e-10).map_err(|e| Error::NotConverged {
-                what: format!("Padé flutter crossing ({e})"),
-                iterations: 0,
-                residual: f64::NAN,
-            })?;
+            let u = find_root(growth, u0, u1, 1e-10)
+                .map_err(|e| crate::error::failed("Padé flutter crossing", e))?;
             let ev = pade_eigenvalues(section, u, lambda1, lambda2)?;
             let (_, omega) =
                 critical_oscillatory(&ev).expect("an oscillatory root at the crossing");

@@ -261,12 +261,11 @@ pub fn integrate<const N: usize>(
         ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
     loop {
         if stats.accepted + stats.rejected >= settings.max_steps {
-            return Err(Error::NotConverged {
-                what: format!(
-                    "Dormand-Prince integration to t = {t_end} (stopped at t = {t}, reported as the residual)"
-                ),
-                iterations: (stats.accepted + stats.rejected) as u64,
-                residual: t,
+            return Err(Error::IntegrationStopped {
+                what: format!("Dormand-Prince integration to t = {t_end}"),
+                time: t,
+                steps: (stats.accepted + stats.rejected) as u64,
+                reason: format!("its budget of {} steps spent", settings.max_steps),
             });
         }
         h = h.min(settings.max_step);
@@ -275,10 +274,11 @@ pub fn integrate<const N: usize>(
             h = t_end - t;
         }
         if h.abs() <= 10.0 * f64::EPSILON * t.abs().max(1.0) {
-            return Err(Error::NotConverged {
-                what: format!("Dormand-Prince integration: step size underflow at t = {t}"),
-                iterations: (stats.accepted + stats.rejected) as u64,
-                residual: h,
+            return Err(Error::IntegrationStopped {
+                what: format!("Dormand-Prince integration to t = {t_end}"),
+                time: t,
+                steps: (stats.accepted + stats.rejected) as u64,
+                reason: format!("step size underflow, h = {h:e}"),
             });
         }
         system.rhs(t + C2 * h, &combine(&y, h, &[(A21, &k1)]), &mut k2);
@@ -322,10 +322,11 @@ pub fn integrate<const N: usize>(
                 last_rejected = true;
                 continue;
             }
-            return Err(Error::NotConverged {
-                what: format!("Dormand-Prince integration: the state is not finite at t = {t}"),
-                iterations: (stats.accepted + stats.rejected) as u64,
-                residual: f64::NAN,
+            return Err(Error::IntegrationStopped {
+                what: format!("Dormand-Prince integration to t = {t_end}"),
+                time: t,
+                steps: (stats.accepted + stats.rejected) as u64,
+                reason: "the state is not finite".into(),
             });
         }
         let fac11 = err_norm.powf(EXPO1);
@@ -503,6 +504,11 @@ mod tests {
             ControlFlow::Continue(())
         })
         .unwrap_err();
-        assert!(e.to_string().contains("did not converge"), "{e}");
+        // The budget's end is a stop at a time, not a residual (issue 14 item 5).
+        assert!(
+            matches!(e, Error::IntegrationStopped { steps: 5, .. })
+                && e.to_string().contains("budget of 5 steps"),
+            "{e}"
+        );
     }
 }

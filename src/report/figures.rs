@@ -69,11 +69,7 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 }
 
 fn plot_err(e: impl std::fmt::Display) -> Error {
-    Error::InvalidParameter {
-        name: "figure".into(),
-        value: f64::NAN,
-        reason: format!("drawing failed: {e}"),
-    }
+    crate::error::failed("figure", format_args!("drawing failed: {e}"))
 }
 
 /// Renders panels stacked vertically into one SVG document.

@@ -274,24 +274,24 @@ pub fn limit_cycle_branch_ended(
                         return Ok(Branch { points: out, end });
                     }
                 }
-                let (iterations, residual) = match &e {
+                let what = format!(
+                    "limit-cycle branch at root angle {:.2} deg beyond {:.2} deg amplitude, in amplitude and by arclength (last good point {:.3} m/s, {:.3} Hz)",
+                    root_angle_rad.to_degrees(),
+                    cur.amplitude_deg,
+                    cur.speed_mps,
+                    cur.frequency_hz
+                );
+                return Err(match e {
                     Error::NotConverged {
                         iterations,
                         residual,
                         ..
-                    } => (*iterations, *residual),
-                    _ => (0, f64::NAN),
-                };
-                return Err(Error::NotConverged {
-                    what: format!(
-                        "limit-cycle branch at root angle {:.2} deg beyond {:.2} deg amplitude, in amplitude and by arclength (last good point {:.3} m/s, {:.3} Hz)",
-                        root_angle_rad.to_degrees(),
-                        cur.amplitude_deg,
-                        cur.speed_mps,
-                        cur.frequency_hz
-                    ),
-                    iterations,
-                    residual,
+                    } => Error::NotConverged {
+                        what,
+                        iterations,
+                        residual,
+                    },
+                    other => crate::error::failed(what, other),
                 });
             }
         }
@@ -332,10 +332,9 @@ pub fn arclength_branch(
     let mut taken = 0;
     while taken < steps {
         let Some(t) = arc.secant() else {
-            return Err(invalid(
-                "arclength",
-                0.0,
-                "the two starting points coincide",
+            return Err(crate::error::failed(
+                "arclength continuation",
+                "its two starting points coincide",
             ));
         };
         // Corrector: F(y) = 0 with t · (y - pred) = 0, by the project's Newton.

@@ -177,11 +177,12 @@ pub fn root_angle_branch(
                 if jump <= FREQUENCY_JUMP {
                     Ok(z)
                 } else {
-                    Err(Error::NotConverged {
-                        what: "arclength step in root angle (the corrector left the branch)".into(),
-                        iterations: 0,
-                        residual: jump,
-                    })
+                    Err(crate::error::failed(
+                        "arclength step in root angle",
+                        format_args!(
+                            "the corrector left the branch (kα or k moved by {jump:.3} of the predictor's)"
+                        ),
+                    ))
                 }
             })
         });
@@ -305,22 +306,22 @@ fn arclength_corrector(
 
 fn continuation_error(out: &[RootAnglePoint], e: Error) -> Error {
     let last = out[out.len() - 1];
-    let (iterations, residual) = match e {
+    let what = format!(
+        "continuation in root angle beyond {:.3} deg (last good point {:.3} m/s, {:.3} Hz)",
+        last.root_angle_rad.to_degrees(),
+        last.cycle.point.speed_mps,
+        last.cycle.point.frequency_hz
+    );
+    match e {
         Error::NotConverged {
             iterations,
             residual,
             ..
-        } => (iterations, residual),
-        _ => (0, f64::NAN),
-    };
-    Error::NotConverged {
-        what: format!(
-            "continuation in root angle beyond {:.3} deg (last good point {:.3} m/s, {:.3} Hz)",
-            last.root_angle_rad.to_degrees(),
-            last.cycle.point.speed_mps,
-            last.cycle.point.frequency_hz
-        ),
-        iterations,
-        residual,
+        } => Error::NotConverged {
+            what,
+            iterations,
+            residual,
+        },
+        other => crate::error::failed(what, other),
     }
 }

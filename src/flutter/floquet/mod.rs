@@ -29,7 +29,7 @@ pub use shooting::{periodic_orbit, Monodromy};
 
 use super::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
 use super::time_domain::{TimeDomainModel, STATES};
-use crate::error::{invalid, Error, Result};
+use crate::error::{invalid, Result};
 use crate::flutter::harmonic_balance::unknown;
 use crate::numeric::dopri::{DormandPrince, OdeSystem};
 use num_complex::Complex64;
@@ -257,11 +257,7 @@ pub fn multipliers(monodromy: &Monodromy, active: usize) -> Result<Vec<Complex64
 fn eigenvalues_largest_first(m: &faer::Mat<f64>, what: &str) -> Result<Vec<Complex64>> {
     let mut ev: Vec<Complex64> = m
         .eigenvalues()
-        .map_err(|e| Error::NotConverged {
-            what: format!("eigenvalues of {what} ({e:?})"),
-            iterations: 0,
-            residual: f64::NAN,
-        })?
+        .map_err(|e| crate::error::failed(format!("eigenvalues of {what}"), format_args!("{e:?}")))?
         .into_iter()
         .map(|c| Complex64::new(c.re, c.im))
         .collect();
