@@ -67,30 +67,18 @@ fn unknown_keys_and_wrong_values_are_named() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("alpha9"), "{e}");
-    for (text, name) in [
-        ("tolerance = -1.0", "tolerance"),
-        ("max_speed_mps = 0.0", "max_speed_mps"),
-    ] {
-        let b: BranchSettings = toml::from_str(text).unwrap();
-        let e = b.validate().unwrap_err().to_string();
-        assert!(e.contains(name), "{text}: {e}");
+    macro_rules! refused {
+        ($($t:ty: $text:expr => $name:expr),* $(,)?) => {$(
+            let read: $t = toml::from_str($text).unwrap();
+            let e = read.validate().unwrap_err().to_string();
+            assert!(e.contains($name), "{}: {e}", $text);
+        )*};
     }
-    let n: NewtonSettings = toml::from_str("max_iterations = 0").unwrap();
-    assert!(n
-        .validate()
-        .unwrap_err()
-        .to_string()
-        .contains("max_iterations"));
-    let s: SynthSettings = toml::from_str("samples_per_cycle = 2").unwrap();
-    assert!(s
-        .validate()
-        .unwrap_err()
-        .to_string()
-        .contains("samples_per_cycle"));
-    let fl: FloquetSettings = toml::from_str("max_iterations = 0").unwrap();
-    assert!(fl
-        .validate()
-        .unwrap_err()
-        .to_string()
-        .contains("max_iterations"));
+    refused!(
+        BranchSettings: "tolerance = -1.0" => "tolerance",
+        BranchSettings: "max_speed_mps = 0.0" => "max_speed_mps",
+        NewtonSettings: "max_iterations = 0" => "max_iterations",
+        SynthSettings: "samples_per_cycle = 2" => "samples_per_cycle",
+        FloquetSettings: "max_iterations = 0" => "max_iterations",
+    );
 }

@@ -72,16 +72,6 @@ impl FitParameter {
         Self::Cz0,
     ];
 
-    /// The six r-coefficients, `r10 ... r32`.
-    pub const R: [FitParameter; 6] = [
-        Self::R10,
-        Self::R12,
-        Self::R20,
-        Self::R22,
-        Self::R30,
-        Self::R32,
-    ];
-
     /// Its place in the parameter vector.
     pub const fn index(self) -> usize {
         self as usize
@@ -115,7 +105,10 @@ impl FitParameter {
 
     /// Whether it is one of the six r-coefficients.
     pub fn is_r(self) -> bool {
-        Self::R.contains(&self)
+        matches!(
+            self,
+            Self::R10 | Self::R12 | Self::R20 | Self::R22 | Self::R30 | Self::R32
+        )
     }
 
     /// Whether it belongs to a further hinge (`alpha2, b2, ... alpha4, b4`).
