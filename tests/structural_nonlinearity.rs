@@ -134,3 +134,17 @@ fn a_users_nonlinearity_limits_the_cycle_alike_in_both_analyses() {
     );
     assert!((r.frequency_hz - p.frequency_hz).abs() < 0.005 * p.frequency_hz);
 }
+
+/// A cubic stiffness in the wing file and a torsion nonlinearity set in code would both be
+/// added (the cubic counted twice when the nonlinearity is the same cubic): such a wing is
+/// refused, naming the wing file's key.
+#[test]
+fn a_wing_with_both_a_cubic_stiffness_and_a_nonlinearity_is_refused() {
+    let mut both = Wing::chen1993();
+    both.cubic_torsion_stiffness = 20.0;
+    both.torsion_nonlinearity = NonlinearityHandle::new(CubicTorsion { c_n: 20.0 });
+    let e = FlutterModel::new(&both, FitTable::chen1993_table5().model(), 0.0)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("cubic_torsion_stiffness"), "{e}");
+}

@@ -36,7 +36,8 @@ pub struct Wing {
     pub air_density_kg_m3: f64,
     /// Span station of the stall evaluation, as a fraction of the span (0.75).
     pub stall_station: f64,
-    /// `C_N` of Appendix F, cubic torsional stiffening (0: linear).
+    /// `C_N` of Appendix F, cubic torsional stiffening (0: linear). The one cubic law of a
+    /// wing: a wing with a torsion nonlinearity set in code must leave it 0.
     #[serde(default)]
     pub cubic_torsion_stiffness: f64,
     /// Bending mode value at the stall station, overriding the cantilever mode's.
@@ -142,6 +143,14 @@ impl Wing {
             self.static_moment_per_length_kg,
         )?;
         finite("cubic_torsion_stiffness", self.cubic_torsion_stiffness)?;
+        if self.cubic_torsion_stiffness != 0.0 && self.torsion_nonlinearity.get().is_some() {
+            // Both would be added: one restoring law, given once.
+            return Err(invalid(
+                "cubic_torsion_stiffness",
+                self.cubic_torsion_stiffness,
+                "a wing with a torsion nonlinearity set in code takes its whole restoring law from it: set the cubic stiffness to 0 (or give the cubic as the nonlinearity, CubicTorsion)",
+            ));
+        }
         finite("stall_station", self.stall_station)?;
         if !(0.0..=1.0).contains(&self.stall_station) {
             return Err(invalid(
