@@ -218,29 +218,22 @@ impl<R> ForceSection<R> {
     }
 }
 
-/// The moment's r-coefficients in a fit file: `"lift"` or a parabola table.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum MomentRSpec {
-    /// `r_parabolas = "lift"`: the lift's r values (Appendix B).
-    Lift,
-    /// A table of the moment's own parabolas (HARM7d1).
-    Own(RParabolas),
-}
-
-impl Serialize for MomentRSpec {
+// The moment's r-coefficients in a fit file: `r_parabolas = "lift"` (the lift's r values,
+// Appendix B) or a table of the moment's own parabolas (HARM7d1).
+impl Serialize for MomentR {
     fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
         match self {
-            MomentRSpec::Lift => s.serialize_str("lift"),
-            MomentRSpec::Own(p) => p.serialize(s),
+            MomentR::SameAsLift => s.serialize_str("lift"),
+            MomentR::Own(p) => p.serialize(s),
         }
     }
 }
 
-impl<'de> Deserialize<'de> for MomentRSpec {
+impl<'de> Deserialize<'de> for MomentR {
     fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
         struct Visitor;
         impl<'de> serde::de::Visitor<'de> for Visitor {
-            type Value = MomentRSpec;
+            type Value = MomentR;
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
                 f.write_str(r#"the string "lift" or a table of r-parabolas"#)
             }
@@ -249,7 +242,7 @@ impl<'de> Deserialize<'de> for MomentRSpec {
                 v: &str,
             ) -> std::result::Result<Self::Value, E> {
                 if v == "lift" {
-                    Ok(MomentRSpec::Lift)
+                    Ok(MomentR::SameAsLift)
                 } else {
                     Err(E::invalid_value(serde::de::Unexpected::Str(v), &self))
                 }
@@ -259,7 +252,7 @@ impl<'de> Deserialize<'de> for MomentRSpec {
                 map: A,
             ) -> std::result::Result<Self::Value, A::Error> {
                 RParabolas::deserialize(serde::de::value::MapAccessDeserializer::new(map))
-                    .map(MomentRSpec::Own)
+                    .map(MomentR::Own)
             }
         }
         d.deserialize_any(Visitor)
@@ -279,7 +272,7 @@ pub struct FitTable {
     /// Lift coefficient section.
     pub lift: ForceSection<RParabolas>,
     /// Quarter-chord moment coefficient section.
-    pub moment: ForceSection<MomentRSpec>,
+    pub moment: ForceSection<MomentR>,
     /// Normal-force coefficient section (schema version 2), when C_N was fitted: the lift's
     /// ONERA equations with C_N's own static curve and r-parabolas. The flutter solver uses
     /// the lift and moment; this section predicts C_N loops.
@@ -373,7 +366,7 @@ impl FitTable {
         validate_section("lift", &self.lift)?;
         validate_r("lift.r_parabolas", &self.lift.r_parabolas)?;
         validate_section("moment", &self.moment)?;
-        if let MomentRSpec::Own(p) = &self.moment.r_parabolas {
+        if let MomentR::Own(p) = &self.moment.r_parabolas {
             validate_r("moment.r_parabolas", p)?;
         }
         if let Some(n) = &self.normal {
@@ -424,10 +417,7 @@ impl FitTable {
             lift: force_model(&self.lift),
             lift_r: self.lift.r_parabolas,
             moment: force_model(&self.moment),
-            moment_r: match self.moment.r_parabolas {
-                MomentRSpec::Lift => MomentR::SameAsLift,
-                MomentRSpec::Own(p) => MomentR::Own(p),
-            },
+            moment_r: self.moment.r_parabolas,
             r_mode: self.r_mode,
         }
     }
@@ -697,9 +687,9 @@ mod tests {
     #[test]
     fn bundled_tables_parse() {
         let t5 = FitTable::chen1993_table5();
-        assert_eq!(t5.moment.r_parabolas, MomentRSpec::Lift);
+        assert_eq!(t5.moment.r_parabolas, MomentR::SameAsLift);
         let h = FitTable::from_toml_str(CHEN1993_HARM7D1, Path::new("harm7d1")).unwrap();
-        assert!(matches!(h.moment.r_parabolas, MomentRSpec::Own(_)));
+        assert!(matches!(h.moment.r_parabolas, MomentR::Own(_)));
         // Round trip through TOML.
         let back = FitTable::from_toml_str(&t5.to_toml_string(), Path::new("x")).unwrap();
         assert_eq!(back, t5);

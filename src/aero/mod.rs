@@ -15,9 +15,9 @@ mod varying_r;
 
 pub use coefficients::{LinearCoefficients, R3Form, RParabolas, RValues};
 pub use fit_table::{
-    BreakPoint, DataRange, FitTable, ForceSection, MomentRSpec, Provenance, CHEN1993_HARM7D1,
-    CHEN1993_TABLE5, MOMENT_SLOPE_LIMIT_PER_RAD, PARAMETER_RANGES, SCHEMA_VERSION,
-    ZERO_ANGLE_LIFT_LIMIT, ZERO_ANGLE_MOMENT_LIMIT,
+    BreakPoint, DataRange, FitTable, ForceSection, Provenance, CHEN1993_HARM7D1, CHEN1993_TABLE5,
+    MOMENT_SLOPE_LIMIT_PER_RAD, PARAMETER_RANGES, SCHEMA_VERSION, ZERO_ANGLE_LIFT_LIMIT,
+    ZERO_ANGLE_MOMENT_LIMIT,
 };
 pub use loops::LoopPoint;
 pub use motion::{

@@ -30,7 +30,8 @@ pub struct ForceModel<T = f64> {
     pub static_curve: StaticCurve<T>,
 }
 
-/// Where the moment takes its r-coefficients from (Appendix B and ERRATA.md).
+/// Where the moment takes its r-coefficients from (Appendix B and ERRATA.md). A fit file
+/// writes it as `r_parabolas = "lift"` or as a table of the moment's own parabolas.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum MomentR<T = f64> {
     /// The lift's r values, evaluated at the lift's `ΔC_L0` (Appendix B, Table 5 set).

@@ -139,8 +139,8 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         fit.moment.static_curve.slope_per_rad,
         fit.moment.static_curve.zero_angle_coefficient,
         match table.moment.r_parabolas {
-            stallfit::aero::MomentRSpec::Lift => "the lift's",
-            stallfit::aero::MomentRSpec::Own(_) => "its own",
+            stallfit::aero::MomentR::SameAsLift => "the lift's",
+            stallfit::aero::MomentR::Own(_) => "its own",
         }
     );
     if let Some(d) = &report.refit.table.provenance.data_range {

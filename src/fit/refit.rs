@@ -8,7 +8,7 @@ use super::dynamic::{
 use super::polar::Polar;
 use super::settings::{FitParameter, HingeCount};
 use super::static_fit::{fit_static_curve_with, StaticFit, StaticFitOptions};
-use crate::aero::{FitTable, MomentRSpec, Provenance, StaticCurve};
+use crate::aero::{FitTable, MomentR, Provenance, StaticCurve};
 use crate::error::{Error, Result};
 use crate::signal::Coefficient;
 use sha2::{Digest, Sha256};
@@ -341,8 +341,8 @@ pub fn refit(
         None
     } else {
         let r_start = match table.moment.r_parabolas {
-            MomentRSpec::Lift => table.lift.r_parabolas,
-            MomentRSpec::Own(p) => p,
+            MomentR::SameAsLift => table.lift.r_parabolas,
+            MomentR::Own(p) => p,
         };
         // The moment's curve breaks where the lift's does: its further hinges take the lift's
         // angles (held) with slopes of their own (fitted with its curve).
@@ -456,12 +456,12 @@ pub fn refit(
                 used.negative_stall.as_ref(),
             ));
         table.moment.r_parabolas = if use_own {
-            MomentRSpec::Own(super::dynamic::parabolas_of_vector(
+            MomentR::Own(super::dynamic::parabolas_of_vector(
                 &f.vector,
                 r_start.r3_form,
             ))
         } else {
-            MomentRSpec::Lift
+            MomentR::SameAsLift
         };
         Some((f, used))
     };
@@ -550,10 +550,10 @@ pub fn refit(
         t.insert(
             "r_values".into(),
             match table.moment.r_parabolas {
-                MomentRSpec::Lift => {
+                MomentR::SameAsLift => {
                     "the lift's (Appendix B): the data do not determine the moment's own"
                 }
-                MomentRSpec::Own(_) => "the moment's own: they lower the BIC against the lift's",
+                MomentR::Own(_) => "the moment's own: they lower the BIC against the lift's",
             }
             .into(),
         );

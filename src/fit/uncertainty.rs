@@ -11,7 +11,7 @@
 use super::dynamic::{
     curve_with_negative_stall, parabolas_of_vector, parameter_vector, FitParameter,
 };
-use crate::aero::{FitTable, MomentRSpec};
+use crate::aero::{FitTable, MomentR};
 use crate::error::{invalid, Result};
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
@@ -145,16 +145,16 @@ fn set_in_table(t: &mut FitTable, section: Section, name: &str, v: f64) {
         }
         Section::Moment => {
             let r = match t.moment.r_parabolas {
-                MomentRSpec::Own(r) => r,
-                MomentRSpec::Lift => t.lift.r_parabolas,
+                MomentR::Own(r) => r,
+                MomentR::SameAsLift => t.lift.r_parabolas,
             };
             let mut p = parameter_vector(&t.moment.static_curve(), &r);
             p[i] = value;
             let side = t.moment.static_curve().negative_stall;
             t.moment
                 .set_static_curve(&curve_with_negative_stall(&p, side.as_ref()));
-            if let MomentRSpec::Own(_) = t.moment.r_parabolas {
-                t.moment.r_parabolas = MomentRSpec::Own(parabolas_of_vector(&p, r.r3_form));
+            if let MomentR::Own(_) = t.moment.r_parabolas {
+                t.moment.r_parabolas = MomentR::Own(parabolas_of_vector(&p, r.r3_form));
             }
         }
     }

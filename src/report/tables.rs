@@ -2,7 +2,7 @@
 //! (harmonics of the 2-D loop model against experiment).
 
 use super::output::{Cell, Table};
-use crate::aero::{FitTable, MomentRSpec, RParabolas};
+use crate::aero::{FitTable, MomentR, RParabolas};
 use crate::flutter::floquet::BranchStability;
 use crate::flutter::harmonic_balance::unknown;
 use crate::reference::{table6, table7, Coefficient, PitchCase, Table7Source};
@@ -74,8 +74,8 @@ pub fn table5_table(fit: &FitTable) -> Table {
             fit.moment.post_stall_slope_per_rad,
             fit.moment.slope_per_rad,
             match fit.moment.r_parabolas {
-                MomentRSpec::Lift => None,
-                MomentRSpec::Own(p) => Some(p),
+                MomentR::SameAsLift => None,
+                MomentR::Own(p) => Some(p),
             },
         ),
     ] {
