@@ -197,9 +197,13 @@ pub fn table1_table(rows: &[crate::flutter::LinearFlutterResult], thesis_wing: b
             r.divergence_speed_mps.into(),
         ];
         if thesis_wing {
-            let p = printed
-                .iter()
-                .find(|p| p.method == r.method && r.theodorsen.name() == "single-lag");
+            let p = printed.iter().find(|p| {
+                p.method == r.method
+                    && matches!(
+                        r.theodorsen,
+                        crate::aero::theodorsen::TheodorsenModel::SingleLag { .. }
+                    )
+            });
             row.extend([
                 p.map(|p| p.k).into(),
                 p.map(|p| p.flutter_speed_mps).into(),

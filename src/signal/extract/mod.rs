@@ -432,30 +432,26 @@ impl ExtractionSettings {
     /// Refuses no harmonics, a semichord, speed or amplitude that is not positive, and a mean
     /// angle that is not finite.
     pub fn validate(&self) -> Result<()> {
-        validate(self)
-    }
-}
-
-fn validate(s: &ExtractionSettings) -> Result<()> {
-    use crate::error::invalid;
-    if s.harmonics == 0 {
-        return Err(invalid("harmonics", 0.0, "at least one harmonic is needed"));
-    }
-    for (name, v) in [
-        ("semichord_m", s.semichord_m),
-        ("speed_mps", s.speed_mps),
-        ("alphav", s.alphav_rad),
-    ] {
-        if let Some(v) = v {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(invalid(name, v, "must be a positive number"));
+        use crate::error::invalid;
+        if self.harmonics == 0 {
+            return Err(invalid("harmonics", 0.0, "at least one harmonic is needed"));
+        }
+        for (name, v) in [
+            ("semichord_m", self.semichord_m),
+            ("speed_mps", self.speed_mps),
+            ("alphav", self.alphav_rad),
+        ] {
+            if let Some(v) = v {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(invalid(name, v, "must be a positive number"));
+                }
             }
         }
+        if let Some(a) = self.alpha0_rad {
+            crate::error::finite("alpha0", a)?;
+        }
+        Ok(())
     }
-    if let Some(a) = s.alpha0_rad {
-        crate::error::finite("alpha0", a)?;
-    }
-    Ok(())
 }
 
 pub(super) fn names(reader: &LoopReader) -> Vec<String> {
