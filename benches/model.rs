@@ -11,7 +11,10 @@ use std::hint::black_box;
 fn six_cases(c: &mut Criterion, name: &str, model: AirfoilModel) {
     let cases: Vec<(f64, f64, f64)> = table6()
         .iter()
-        .map(|c| (c.alpha0_deg.to_radians(), c.alphav_deg.to_radians(), c.k))
+        .map(|c| {
+            let m = c.motion;
+            (m.alpha0_rad, m.alphav_rad, m.reduced_frequency)
+        })
         .collect();
     c.bench_function(name, |b| {
         b.iter(|| {

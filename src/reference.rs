@@ -1,6 +1,7 @@
 //! Reference values from the thesis (Tables 1, 3, 5, 6 and 7), shipped in `data/chen1993/`
 //! with their source and built into the binary: facts the tables and tests compare with.
 
+use crate::aero::PitchOscillation;
 use crate::error::{Error, Result};
 pub use crate::signal::Coefficient;
 use crate::signal::HarmonicSet;
@@ -12,18 +13,23 @@ pub const TABLE6_CSV: &str = include_str!("../data/chen1993/table6.csv");
 /// Text of `data/chen1993/table7.csv` (thesis Table 7).
 pub const TABLE7_CSV: &str = include_str!("../data/chen1993/table7.csv");
 
-/// One oscillation case of Table 6: pure pitch `α = α0 + αv sin kτ`.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// One oscillation case of Table 6: its number and its pure pitch `α = α0 + αv sin kτ`.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PitchCase {
     /// Case number (1-6).
     pub case: u32,
-    /// Mean angle of attack, degrees.
-    pub alpha0_deg: f64,
-    /// Pitch amplitude, degrees.
-    pub alphav_deg: f64,
-    /// Reduced frequency `k = ω b / U`.
-    pub k: f64,
+    /// The pitch motion (printed in degrees, held in radians).
+    pub motion: PitchOscillation,
+}
+
+/// One row of `data/chen1993/table6.csv` as printed (degrees).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Table6Record {
+    case: u32,
+    alpha0_deg: f64,
+    alphav_deg: f64,
+    k: f64,
 }
 
 /// Which kind of row of Table 7 a harmonic set is.
@@ -84,8 +90,16 @@ fn parse_csv<R: serde::de::DeserializeOwned>(text: &str, path: &Path) -> Result<
 
 /// The six cases of Table 6, from `data/chen1993/table6.csv`.
 pub fn table6() -> Vec<PitchCase> {
-    parse_csv(TABLE6_CSV, Path::new("data/chen1993/table6.csv"))
-        .expect("the bundled data/chen1993/table6.csv is valid")
+    let records: Vec<Table6Record> = parse_csv(TABLE6_CSV, Path::new("data/chen1993/table6.csv"))
+        .expect("the bundled data/chen1993/table6.csv is valid");
+    records
+        .into_iter()
+        .map(|r| PitchCase {
+            case: r.case,
+            motion: PitchOscillation::from_degrees(r.alpha0_deg, r.alphav_deg, r.k)
+                .expect("the bundled Table 6 motions are valid"),
+        })
+        .collect()
 }
 
 /// The printed rows of Table 7, from `data/chen1993/table7.csv`.

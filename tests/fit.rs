@@ -41,9 +41,11 @@ fn cases_of(
             FitCase {
                 label: format!("{}", i + 1),
                 coefficient,
-                alpha0_rad: a0,
-                alphav_rad: av,
-                reduced_frequency: k,
+                motion: stallfit::aero::PitchOscillation {
+                    alpha0_rad: a0,
+                    alphav_rad: av,
+                    reduced_frequency: k,
+                },
                 harmonics: m.lift.pitch_response_own_r(&m.lift_r, a0, av, k).total,
                 line: i as u64 + 2,
                 loop_floor: None,
@@ -223,8 +225,8 @@ fn the_fit_input_file_is_table6_joined_with_table7() {
         let n: u32 = c.label.parse().unwrap();
         let cond = t6.iter().find(|x| x.case == n).unwrap();
         assert!(
-            (c.alpha0_rad - cond.alpha0_deg.to_radians()).abs() < 1e-12
-                && (c.reduced_frequency - cond.k).abs() < 1e-12
+            (c.motion.alpha0_rad - cond.motion.alpha0_rad).abs() < 1e-12
+                && (c.motion.reduced_frequency - cond.motion.reduced_frequency).abs() < 1e-12
         );
         let row = t7
             .iter()
@@ -476,7 +478,12 @@ fn normal_force_is_fitted_with_the_lift_equations_and_round_trips() {
     let (force, rp) = r.table.normal_model().unwrap();
     for c in &cases {
         let p = force
-            .pitch_response_own_r(&rp, c.alpha0_rad, c.alphav_rad, c.reduced_frequency)
+            .pitch_response_own_r(
+                &rp,
+                c.motion.alpha0_rad,
+                c.motion.alphav_rad,
+                c.motion.reduced_frequency,
+            )
             .total;
         assert!(
             p.max_abs_diff(&c.harmonics) < 1e-6,

@@ -167,4 +167,16 @@ impl PitchOscillation {
             reduced_frequency: k,
         })
     }
+
+    /// Validates an oscillation given in radians as [`PitchOscillation::from_degrees`] does
+    /// (faults named and valued in degrees, as users give them); the radians are kept as
+    /// given.
+    pub fn from_radians(alpha0_rad: f64, alphav_rad: f64, k: f64) -> crate::Result<Self> {
+        Self::from_degrees(alpha0_rad.to_degrees(), alphav_rad.to_degrees(), k)?;
+        Ok(Self {
+            alpha0_rad,
+            alphav_rad,
+            reduced_frequency: k,
+        })
+    }
 }

@@ -1,5 +1,6 @@
 //! The fit's input: harmonic sets of oscillation cases, read from a harmonics CSV file.
 
+use crate::aero::PitchOscillation;
 use crate::error::{data_error, Result};
 use crate::signal::HarmonicSet;
 use std::path::Path;
@@ -11,12 +12,8 @@ pub struct FitCase {
     pub label: String,
     /// `cl` or `cm`.
     pub coefficient: crate::signal::Coefficient,
-    /// Mean angle, radians.
-    pub alpha0_rad: f64,
-    /// Amplitude, radians.
-    pub alphav_rad: f64,
-    /// Reduced frequency.
-    pub reduced_frequency: f64,
+    /// The pitch motion the case was measured at.
+    pub motion: PitchOscillation,
     /// Measured harmonics.
     pub harmonics: HarmonicSet,
     /// Line of the file it came from.
@@ -139,9 +136,11 @@ pub fn read_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
         let case = FitCase {
             label,
             coefficient,
-            alpha0_rad: a0.to_radians(),
-            alphav_rad: av.to_radians(),
-            reduced_frequency: k,
+            motion: PitchOscillation {
+                alpha0_rad: a0.to_radians(),
+                alphav_rad: av.to_radians(),
+                reduced_frequency: k,
+            },
             harmonics: h,
             line,
             loop_floor: number(&c_floor)?,
@@ -154,9 +153,9 @@ pub fn read_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
         };
         if let Some(other) = cases.iter().find(|c| {
             c.coefficient == case.coefficient
-                && (c.alpha0_rad - case.alpha0_rad).abs() < 1e-12
-                && (c.alphav_rad - case.alphav_rad).abs() < 1e-12
-                && (c.reduced_frequency - case.reduced_frequency).abs() < 1e-12
+                && (c.motion.alpha0_rad - case.motion.alpha0_rad).abs() < 1e-12
+                && (c.motion.alphav_rad - case.motion.alphav_rad).abs() < 1e-12
+                && (c.motion.reduced_frequency - case.motion.reduced_frequency).abs() < 1e-12
         }) {
             if other.harmonics.max_abs_diff(&case.harmonics) > 1e-12 {
                 return Err(data_error(

@@ -164,9 +164,9 @@ impl<'a> DynamicFitProblem<'a> {
         r: &RParabolas<T>,
     ) -> HarmonicSet<T> {
         let (a0, av, k) = (
-            T::from(c.alpha0_rad),
-            T::from(c.alphav_rad),
-            T::from(c.reduced_frequency),
+            T::from(c.motion.alpha0_rad),
+            T::from(c.motion.alphav_rad),
+            T::from(c.motion.reduced_frequency),
         );
         // r at the instantaneous deviation: the force's own parabolas, or another
         // coefficient's at that coefficient's deviation.
@@ -188,7 +188,9 @@ impl<'a> DynamicFitProblem<'a> {
                     .total
             }
             Some(source) => {
-                let other = source.curve.deviation_harmonics(c.alpha0_rad, c.alphav_rad);
+                let other = source
+                    .curve
+                    .deviation_harmonics(c.motion.alpha0_rad, c.motion.alphav_rad);
                 let rv = source.parabolas.evaluate(other.mean);
                 let r = crate::aero::RValues {
                     r1: T::from(rv.r1),

@@ -70,11 +70,11 @@ pub fn data_range(cases: &[FitCase]) -> Option<crate::aero::DataRange> {
         v.map(span)
     };
     Some(crate::aero::DataRange {
-        reduced_frequency: span(cases.iter().map(|c| c.reduced_frequency).collect()),
+        reduced_frequency: span(cases.iter().map(|c| c.motion.reduced_frequency).collect()),
         max_angle_deg: span(
             cases
                 .iter()
-                .map(|c| (c.alpha0_rad + c.alphav_rad).to_degrees())
+                .map(|c| (c.motion.alpha0_rad + c.motion.alphav_rad).to_degrees())
                 .collect(),
         ),
         mach: all(&|c| c.flow.mach),
@@ -184,14 +184,14 @@ pub fn refit(
     let mut table = prior.clone();
     let (mut static_lift, mut static_moment) = (None, None);
     if let Some(polar) = polar {
-        let col = |n: &str| {
+        let col = |coefficient: Coefficient| {
             polar
                 .coefficients
                 .iter()
-                .find(|(c, _)| c == n)
+                .find(|(c, _)| c == coefficient.name())
                 .map(|(_, v)| v)
         };
-        if let Some(cl) = col("cl") {
+        if let Some(cl) = col(Coefficient::Cl) {
             // The polar chooses the lift curve's hinges (the loops then keep its count).
             let hinges = match settings.hinges {
                 HingeCount::Prior => HingeCount::Fixed(table.lift.static_curve().hinge_count()),
@@ -211,7 +211,7 @@ pub fn refit(
             table.lift.set_static_curve(&f.curve);
             static_lift = Some(f);
         }
-        if let Some(cm) = col("cm") {
+        if let Some(cm) = col(Coefficient::Cm) {
             // The moment breaks where the lift does, on both sides.
             let lift_curve = table.lift.static_curve();
             let angles: Vec<f64> = lift_curve.hinges().map(|h| h.0).collect();
@@ -373,7 +373,7 @@ pub fn refit(
         let (lo, hi) = cm_cases
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), c| {
-                (l.min(c.alpha0_rad), h.max(c.alpha0_rad))
+                (l.min(c.motion.alpha0_rad), h.max(c.motion.alpha0_rad))
             });
         let two_angles = (hi - lo).to_degrees() >= 1.0;
         if two_angles

@@ -271,7 +271,11 @@ fn predict(fit: &Refit, cases: &[FitCase], fold: usize, stall_rad: f64) -> Vec<C
             _ => false,
         })
         .map(|c| {
-            let (a0, av, k) = (c.alpha0_rad, c.alphav_rad, c.reduced_frequency);
+            let (a0, av, k) = (
+                c.motion.alpha0_rad,
+                c.motion.alphav_rad,
+                c.motion.reduced_frequency,
+            );
             let predicted = match (c.coefficient, &normal) {
                 (Coefficient::Cn, Some((force, r))) => {
                     force
@@ -285,7 +289,7 @@ fn predict(fit: &Refit, cases: &[FitCase], fold: usize, stall_rad: f64) -> Vec<C
                 fold,
                 case: c.clone(),
                 predicted,
-                regime: Regime::of(c.alpha0_rad + c.alphav_rad, stall_rad),
+                regime: Regime::of(c.motion.alpha0_rad + c.motion.alphav_rad, stall_rad),
             }
         })
         .collect()
@@ -420,9 +424,11 @@ mod tests {
         let case = FitCase {
             label: "1".into(),
             coefficient: Coefficient::Cl,
-            alpha0_rad: 0.1,
-            alphav_rad: 0.1,
-            reduced_frequency: 0.1,
+            motion: crate::aero::PitchOscillation {
+                alpha0_rad: 0.1,
+                alphav_rad: 0.1,
+                reduced_frequency: 0.1,
+            },
             harmonics: m,
             line: 2,
             loop_floor: Some(a / 2f64.sqrt()),

@@ -13,21 +13,26 @@
 //! `semichord_m` and `speed_mps` are given. The optional columns `mach` and `reynolds` give
 //! the flow of each run. Lines starting with `#` are comments.
 
-use crate::error::{data_error, Result};
+use crate::aero::PitchOscillation;
+use crate::error::{data_error, Error, Result};
 use std::path::{Path, PathBuf};
 
 /// One loop file and the oscillation it was measured at.
+///
+/// The row's motion becomes a [`PitchOscillation`] once its reduced frequency is known:
+/// given in the row, or measured from a time history with the row's semi-chord and speed
+/// ([`LoopSpec::motion`]). Until then the row holds the pitch angles and the `k` it gives.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoopSpec {
     /// Case label (cases group files).
     pub case: String,
     /// The loop file.
     pub file: PathBuf,
-    /// Mean angle of the pitch motion, degrees.
-    pub alpha0_deg: f64,
-    /// Amplitude of the pitch motion, degrees.
-    pub alphav_deg: f64,
-    /// Reduced frequency `k = ω b / U`, when given.
+    /// Mean angle of the pitch motion, radians (the `alpha0_deg` column).
+    pub alpha0_rad: f64,
+    /// Amplitude of the pitch motion, radians (the `alphav_deg` column).
+    pub alphav_rad: f64,
+    /// Reduced frequency `k = ω b / U`, when the row gives it.
     pub reduced_frequency: Option<f64>,
     /// Semi-chord, m (for a time history without `k`).
     pub semichord_m: Option<f64>,
@@ -91,11 +96,25 @@ pub fn parse_manifest(text: &str, path: &Path) -> Result<Vec<LoopSpec>> {
         if file.is_empty() {
             return Err(data_error(path, line, Some("file"), "empty cell".into()));
         }
+        let (alpha0_deg, alphav_deg) =
+            (required(c_a0, "alpha0_deg")?, required(c_av, "alphav_deg")?);
+        for (column, v) in [("alpha0_deg", alpha0_deg), ("alphav_deg", alphav_deg)] {
+            crate::aero::check_angle_deg(column, v)
+                .map_err(|e| data_error(path, line, Some(column), e.to_string()))?;
+        }
+        if alphav_deg <= 0.0 {
+            return Err(data_error(
+                path,
+                line,
+                Some("alphav_deg"),
+                format!("{alphav_deg}: the amplitude must be positive"),
+            ));
+        }
         let spec = LoopSpec {
             case,
             file: base.join(file),
-            alpha0_deg: required(c_a0, "alpha0_deg")?,
-            alphav_deg: required(c_av, "alphav_deg")?,
+            alpha0_rad: alpha0_deg.to_radians(),
+            alphav_rad: alphav_deg.to_radians(),
             reduced_frequency: number(c_k, "k")?,
             semichord_m: number(c_b, "semichord_m")?,
             speed_mps: number(c_u, "speed_mps")?,
@@ -104,21 +123,6 @@ pub fn parse_manifest(text: &str, path: &Path) -> Result<Vec<LoopSpec>> {
             manifest: path.to_path_buf(),
             line,
         };
-        for (column, v) in [
-            ("alpha0_deg", spec.alpha0_deg),
-            ("alphav_deg", spec.alphav_deg),
-        ] {
-            crate::aero::check_angle_deg(column, v)
-                .map_err(|e| data_error(path, line, Some(column), e.to_string()))?;
-        }
-        if spec.alphav_deg <= 0.0 {
-            return Err(data_error(
-                path,
-                line,
-                Some("alphav_deg"),
-                format!("{}: the amplitude must be positive", spec.alphav_deg),
-            ));
-        }
         if let Some(m) = spec.mach {
             if !(0.0..1.0).contains(&m) {
                 return Err(data_error(
@@ -166,8 +170,8 @@ pub fn parse_manifest(text: &str, path: &Path) -> Result<Vec<LoopSpec>> {
         };
         if let Some(other) = out.iter().find(|o| {
             o.case == spec.case
-                && (differs(o.alpha0_deg, spec.alpha0_deg)
-                    || differs(o.alphav_deg, spec.alphav_deg)
+                && (differs(o.alpha0_rad.to_degrees(), spec.alpha0_rad.to_degrees())
+                    || differs(o.alphav_rad.to_degrees(), spec.alphav_rad.to_degrees())
                     || k_differs(o.reduced_frequency, spec.reduced_frequency))
         }) {
             return Err(data_error(
@@ -188,6 +192,23 @@ pub fn parse_manifest(text: &str, path: &Path) -> Result<Vec<LoopSpec>> {
     Ok(out)
 }
 
+impl LoopSpec {
+    /// The row's pitch motion at its own `k`, else at `measured_k` (a time history's, from
+    /// the row's semi-chord and speed); an error naming the loop file when neither is known.
+    pub fn motion(&self, measured_k: Option<f64>) -> Result<PitchOscillation> {
+        let k = self
+            .reduced_frequency
+            .or(measured_k)
+            .ok_or_else(|| Error::Data {
+                path: self.file.clone(),
+                line: 1,
+                column: Some("k".into()),
+                message: "no reduced frequency: give k in the manifest".into(),
+            })?;
+        PitchOscillation::from_radians(self.alpha0_rad, self.alphav_rad, k)
+    }
+}
+
 /// Reads the manifest at `path`.
 pub fn read_manifest(path: &Path) -> Result<Vec<LoopSpec>> {
     let text = crate::error::read_text(path)?;
@@ -197,6 +218,28 @@ pub fn read_manifest(path: &Path) -> Result<Vec<LoopSpec>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_row_becomes_a_pitch_oscillation_once_its_k_is_known() {
+        // A time-history row without k (its semi-chord and speed give k from the measured
+        // frequency): no motion until a k is measured; the row's own k wins over a measured
+        // one; the angles are the columns' degrees in radians, exactly.
+        let p = Path::new("/data/loops/cases.csv");
+        let specs = parse_manifest(
+            "case,file,alpha0_deg,alphav_deg,k,semichord_m,speed_mps\n1,a.csv,14.9,9.9,,0.305,41.2\n2,b.csv,10,5,0.1,,\n",
+            p,
+        )
+        .unwrap();
+        let e = specs[0].motion(None).unwrap_err().to_string();
+        assert!(e.contains("a.csv") && e.contains("`k`"), "{e}");
+        let m = specs[0].motion(Some(0.02)).unwrap();
+        let bits = |x: f64| x.to_bits();
+        assert_eq!(bits(m.alpha0_rad), bits(14.9f64.to_radians()));
+        assert_eq!(bits(m.alphav_rad), bits(9.9f64.to_radians()));
+        assert_eq!(bits(m.reduced_frequency), bits(0.02));
+        let given = specs[1].motion(Some(0.3)).unwrap().reduced_frequency;
+        assert_eq!(bits(given), bits(0.1));
+    }
 
     #[test]
     fn rows_resolve_against_the_manifest_folder_and_bad_rows_are_named() {

@@ -10,7 +10,7 @@ mod index;
 pub mod manifest;
 pub mod scan;
 
-use crate::aero::{FitTable, PitchOscillation};
+use crate::aero::FitTable;
 use crate::error::{Error, Result};
 use crate::fit::cases::FitCase;
 use crate::fit::dynamic::DynamicFitSettings;
@@ -231,8 +231,8 @@ pub const PREDICTION_FOLDS: usize = 5;
 /// named by the manifest row that lists it.
 pub fn fit_cases_of(spec: &LoopSpec) -> Result<Vec<FitCase>> {
     let settings = ExtractionSettings {
-        alpha0_rad: Some(spec.alpha0_deg.to_radians()),
-        alphav_rad: Some(spec.alphav_deg.to_radians()),
+        alpha0_rad: Some(spec.alpha0_rad),
+        alphav_rad: Some(spec.alphav_rad),
         semichord_m: spec.semichord_m,
         speed_mps: spec.speed_mps,
         ..ExtractionSettings::default()
@@ -249,16 +249,7 @@ pub fn fit_cases_of(spec: &LoopSpec) -> Result<Vec<FitCase>> {
     if let Some(k) = spec.reduced_frequency {
         h.check_reduced_frequency(k)?;
     }
-    let k = spec
-        .reduced_frequency
-        .or(h.reduced_frequency)
-        .ok_or_else(|| Error::Data {
-            path: spec.file.clone(),
-            line: 1,
-            column: Some("k".into()),
-            message: "no reduced frequency: give k in the manifest".into(),
-        })?;
-    let osc = PitchOscillation::from_degrees(spec.alpha0_deg, spec.alphav_deg, k)?;
+    let osc = spec.motion(h.reduced_frequency)?;
     Ok(h.coefficients
         .iter()
         .filter_map(|c| {
@@ -269,9 +260,7 @@ pub fn fit_cases_of(spec: &LoopSpec) -> Result<Vec<FitCase>> {
         .map(|(coefficient, c)| FitCase {
             label: spec.case.clone(),
             coefficient,
-            alpha0_rad: osc.alpha0_rad,
-            alphav_rad: osc.alphav_rad,
-            reduced_frequency: osc.reduced_frequency,
+            motion: osc,
             harmonics: c.series.to_harmonic_set(),
             line: spec.line,
             loop_floor: Some(c.rms_residual),
@@ -339,19 +328,22 @@ fn harmonics_of(
 fn measured_loops(specs: &[LoopSpec], cases: &[FitCase]) -> Result<Vec<MeasuredLoop>> {
     let mut out: Vec<MeasuredLoop> = Vec::new();
     for spec in specs {
-        let k = cases
+        // A loop none of whose coefficients was fitted has no motion to draw its model at.
+        let Some(motion) = cases
             .iter()
             .find(|c| c.label == spec.case)
-            .map_or(f64::NAN, |c| c.reduced_frequency);
+            .map(|c| c.motion)
+        else {
+            continue;
+        };
         let i = match out.iter().position(|m| m.case == spec.case) {
             Some(i) => i,
             None => {
                 out.push(MeasuredLoop {
                     case: spec.case.clone(),
-                    alpha0_deg: spec.alpha0_deg,
-                    alphav_deg: spec.alphav_deg,
-                    reduced_frequency: k,
-                    ..MeasuredLoop::default()
+                    motion,
+                    cl: Vec::new(),
+                    cm: Vec::new(),
                 });
                 out.len() - 1
             }
@@ -365,7 +357,7 @@ fn measured_loops(specs: &[LoopSpec], cases: &[FitCase]) -> Result<Vec<MeasuredL
             let alpha = if s.alpha.is_finite() {
                 s.alpha.to_degrees()
             } else if kind == Abscissa::Phase {
-                spec.alpha0_deg + spec.alphav_deg * s.abscissa.sin()
+                (spec.alpha0_rad + spec.alphav_rad * s.abscissa.sin()).to_degrees()
             } else {
                 continue;
             };

@@ -113,8 +113,8 @@ pub fn scan_runs(inputs: &[PathBuf]) -> Result<ManifestScan> {
         scan.rows.push(LoopSpec {
             case: case_label(&file),
             file: file.clone(),
-            alpha0_deg: a0.to_degrees(),
-            alphav_deg: av.to_degrees(),
+            alpha0_rad: a0,
+            alphav_rad: av,
             reduced_frequency: Some(k),
             semichord_m: None,
             speed_mps: None,
@@ -160,8 +160,8 @@ pub fn manifest_table(rows: &[LoopSpec], folder: Option<&Path>) -> Table {
         t.push(vec![
             Cell::from(r.case.clone()),
             Cell::from(as_named_from(&r.file, folder)),
-            r.alpha0_deg.into(),
-            r.alphav_deg.into(),
+            r.alpha0_rad.to_degrees().into(),
+            r.alphav_rad.to_degrees().into(),
             r.reduced_frequency.into(),
             r.mach.into(),
             r.reynolds.into(),

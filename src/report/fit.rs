@@ -111,9 +111,9 @@ pub fn fit_cases_table(cases: &[crate::fit::cases::FitCase]) -> Table {
         let mut row = vec![
             c.label.clone().into(),
             c.coefficient.name().into(),
-            c.alpha0_rad.to_degrees().into(),
-            c.alphav_rad.to_degrees().into(),
-            c.reduced_frequency.into(),
+            c.motion.alpha0_rad.to_degrees().into(),
+            c.motion.alphav_rad.to_degrees().into(),
+            c.motion.reduced_frequency.into(),
         ];
         row.extend(c.harmonics.to_array().map(Into::into));
         t.push(row);

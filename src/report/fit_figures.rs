@@ -2,22 +2,19 @@
 //! 13-15) and the fitted against the measured harmonics of every case.
 
 use super::figures::{render_panels, Panel, Series, SeriesStyle};
-use crate::aero::AirfoilModel;
+use crate::aero::{AirfoilModel, PitchOscillation};
 use crate::error::Result;
 use crate::fit::cases::FitCase;
+use crate::numeric::without_float_noise;
 use plotters::prelude::SeriesLabelPosition;
 
 /// The measured points of one case: `(α in degrees, coefficient)` for C_L and C_M.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct MeasuredLoop {
     /// Case label.
     pub case: String,
-    /// Mean angle, degrees.
-    pub alpha0_deg: f64,
-    /// Amplitude, degrees.
-    pub alphav_deg: f64,
-    /// Reduced frequency.
-    pub reduced_frequency: f64,
+    /// The pitch motion the loop was measured at.
+    pub motion: PitchOscillation,
     /// Lift points.
     pub cl: Vec<(f64, f64)>,
     /// Moment points.
@@ -35,9 +32,9 @@ pub fn fit_loop_figure(
     let loop_of = |m: &AirfoilModel| {
         let mut pts = m
             .pitch_response(
-                measured.alpha0_deg.to_radians(),
-                measured.alphav_deg.to_radians(),
-                measured.reduced_frequency,
+                measured.motion.alpha0_rad,
+                measured.motion.alphav_rad,
+                measured.motion.reduced_frequency,
             )
             .loop_points(181);
         pts.push(pts[0]);
@@ -48,7 +45,10 @@ pub fn fit_loop_figure(
         |name: &str, points: &[(f64, f64)], pick: fn(&crate::aero::LoopPoint) -> f64| Panel {
             title: format!(
                 "case {}: {name}, alpha = {} + {} sin(k tau) deg, k = {}",
-                measured.case, measured.alpha0_deg, measured.alphav_deg, measured.reduced_frequency
+                measured.case,
+                without_float_noise(measured.motion.alpha0_rad.to_degrees()),
+                without_float_noise(measured.motion.alphav_rad.to_degrees()),
+                measured.motion.reduced_frequency
             ),
             x_label: "angle of attack (deg)".into(),
             y_label: name.into(),
@@ -89,7 +89,11 @@ pub fn fit_residual_figure(cases: &[FitCase], fitted: &AirfoilModel) -> Result<S
     for (coefficient, title) in [(Coefficient::Cl, "C_L"), (Coefficient::Cm, "C_M")] {
         let mut points = Vec::new();
         for c in cases.iter().filter(|c| c.coefficient == coefficient) {
-            let r = fitted.pitch_response(c.alpha0_rad, c.alphav_rad, c.reduced_frequency);
+            let r = fitted.pitch_response(
+                c.motion.alpha0_rad,
+                c.motion.alphav_rad,
+                c.motion.reduced_frequency,
+            );
             let model = if coefficient == Coefficient::Cl {
                 r.lift.total
             } else {

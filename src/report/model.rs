@@ -2,6 +2,7 @@
 
 use super::output::{Cell, Table};
 use crate::aero::{FitTable, PitchOscillation};
+use crate::signal::Coefficient;
 
 /// C_L and C_M harmonics of `fit` for a pure-pitch oscillation
 /// (`coefficient,c0,s1,c1,s2,c2`, one row each for `cl` and `cm`).
@@ -10,8 +11,11 @@ pub fn model_harmonics_table(fit: &FitTable, osc: &PitchOscillation) -> Table {
         .model()
         .pitch_response(osc.alpha0_rad, osc.alphav_rad, osc.reduced_frequency);
     let mut t = Table::new(&["coefficient", "c0", "s1", "c1", "s2", "c2"]);
-    for (name, h) in [("cl", r.lift.total), ("cm", r.moment.total)] {
-        let mut row = vec![Cell::from(name)];
+    for (coefficient, h) in [
+        (Coefficient::Cl, r.lift.total),
+        (Coefficient::Cm, r.moment.total),
+    ] {
+        let mut row = vec![Cell::from(coefficient.name())];
         row.extend(h.to_array().map(Cell::from));
         t.push(row);
     }

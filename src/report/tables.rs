@@ -15,9 +15,9 @@ pub fn table6_table() -> Table {
     for c in table6() {
         t.push(vec![
             (c.case as usize).into(),
-            c.alpha0_deg.into(),
-            c.alphav_deg.into(),
-            c.k.into(),
+            c.motion.alpha0_rad.to_degrees().into(),
+            c.motion.alphav_rad.to_degrees().into(),
+            c.motion.reduced_frequency.into(),
         ]);
     }
     t
@@ -109,11 +109,10 @@ fn source_name(s: Table7Source) -> &'static str {
 
 /// One Table 7 row of the model: the C_L and C_M harmonics of `fit` for a case.
 pub fn model_harmonics(fit: &FitTable, case: &PitchCase) -> (HarmonicSet, HarmonicSet) {
-    let r = fit.model().pitch_response(
-        case.alpha0_deg.to_radians(),
-        case.alphav_deg.to_radians(),
-        case.k,
-    );
+    let m = &case.motion;
+    let r = fit
+        .model()
+        .pitch_response(m.alpha0_rad, m.alphav_rad, m.reduced_frequency);
     (r.lift.total, r.moment.total)
 }
 
@@ -149,9 +148,9 @@ pub fn table7_table(fit: &FitTable) -> Table {
                 let mut row: Vec<Cell> = vec![
                     (case.case as usize).into(),
                     coefficient.name().into(),
-                    case.alpha0_deg.into(),
-                    case.alphav_deg.into(),
-                    case.k.into(),
+                    case.motion.alpha0_rad.to_degrees().into(),
+                    case.motion.alphav_rad.to_degrees().into(),
+                    case.motion.reduced_frequency.into(),
                     source.into(),
                 ];
                 row.extend(h.to_array().map(Cell::from));

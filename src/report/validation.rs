@@ -38,9 +38,9 @@ pub fn predictions_table(v: &Validation) -> Table {
             c.label.clone().into(),
             c.coefficient.name().to_string().into(),
             p.regime.name().to_string().into(),
-            c.alpha0_rad.to_degrees().into(),
-            c.alphav_rad.to_degrees().into(),
-            c.reduced_frequency.into(),
+            c.motion.alpha0_rad.to_degrees().into(),
+            c.motion.alphav_rad.to_degrees().into(),
+            c.motion.reduced_frequency.into(),
         ];
         row.extend(p.harmonic_errors().map(Cell::from));
         row.push(p.harmonic_rms().into());
@@ -167,7 +167,8 @@ pub fn prediction_loops_figure(v: &Validation) -> crate::error::Result<String> {
                     .map(|j| {
                         let phi = std::f64::consts::TAU * j as f64 / 180.0;
                         (
-                            (case.alpha0_rad + case.alphav_rad * phi.sin()).to_degrees(),
+                            (case.motion.alpha0_rad + case.motion.alphav_rad * phi.sin())
+                                .to_degrees(),
                             h.evaluate(phi),
                         )
                     })
@@ -177,9 +178,9 @@ pub fn prediction_loops_figure(v: &Validation) -> crate::error::Result<String> {
                 title: format!(
                     "{which} {c}: case {}, alpha = {:.1} + {:.1} sin, k = {:.3} (error {:.4})",
                     case.label,
-                    case.alpha0_rad.to_degrees(),
-                    case.alphav_rad.to_degrees(),
-                    case.reduced_frequency,
+                    case.motion.alpha0_rad.to_degrees(),
+                    case.motion.alphav_rad.to_degrees(),
+                    case.motion.reduced_frequency,
                     p.harmonic_rms()
                 ),
                 x_label: "angle of attack (deg)".into(),
@@ -236,14 +237,14 @@ pub fn prediction_errors_figure(v: &Validation) -> crate::error::Result<String> 
                 title: "prediction error against mean angle".into(),
                 x_label: "mean angle alpha0 (deg)".into(),
                 y_label: "rms error of c0, s1, c1".into(),
-                series: series(|c| c.alpha0_rad.to_degrees()),
+                series: series(|c| c.motion.alpha0_rad.to_degrees()),
                 legend: SeriesLabelPosition::UpperLeft,
             },
             Panel {
                 title: "prediction error against reduced frequency".into(),
                 x_label: "reduced frequency k".into(),
                 y_label: "rms error of c0, s1, c1".into(),
-                series: series(|c| c.reduced_frequency),
+                series: series(|c| c.motion.reduced_frequency),
                 legend: SeriesLabelPosition::UpperLeft,
             },
         ],
