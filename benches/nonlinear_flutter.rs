@@ -17,7 +17,7 @@ fn nonlinear(c: &mut Criterion) {
     let aero = FitTable::chen1993_table5().model();
     let s = BranchSettings::default();
     let tr = 5f64.to_radians();
-    let onset = flutter_onset(&wing, aero, tr, 1.0, &s).unwrap();
+    let onset = flutter_onset(&wing, aero, tr, 1f64.to_radians(), &s).unwrap();
     let model = FlutterModel::new(&wing, aero, tr).unwrap();
     // A Newton solve from a start 1 % off the solution.
     let start = onset.point.x.map(|v| v * 1.01);
@@ -34,15 +34,18 @@ fn nonlinear(c: &mut Criterion) {
     let mut group = c.benchmark_group("branches");
     group.sample_size(10);
     group.bench_function("branch_120_points_theta_r_5deg", |b| {
-        b.iter(|| limit_cycle_branch(&wing, aero, tr, 12.0, 0.1, &s).unwrap())
+        b.iter(|| {
+            limit_cycle_branch(&wing, aero, tr, 12f64.to_radians(), 0.1f64.to_radians(), &s)
+                .unwrap()
+        })
     });
     // The branch's onset alone: the branch's points cost the difference over 120.
     group.bench_function("onset_theta_r_5deg", |b| {
-        b.iter(|| flutter_onset(&wing, aero, tr, 1.0, &s).unwrap())
+        b.iter(|| flutter_onset(&wing, aero, tr, 1f64.to_radians(), &s).unwrap())
     });
     let angles: Vec<f64> = (0..=60).map(|i| (0.25 * i as f64).to_radians()).collect();
     group.bench_function("boundary_61_root_angles", |b| {
-        b.iter(|| flutter_boundary(&wing, aero, &angles, 1.0, &s))
+        b.iter(|| flutter_boundary(&wing, aero, &angles, 1f64.to_radians(), &s))
     });
     // Issue 15: both families at 61 root angles under 20 ms (the bending family's own march).
     group.bench_function("boundary_61_root_angles_both_families", |b| {
@@ -51,7 +54,7 @@ fn nonlinear(c: &mut Criterion) {
                 &wing,
                 aero,
                 &angles,
-                1.0,
+                1f64.to_radians(),
                 &[BranchFamily::Torsion, BranchFamily::Bending],
                 &s,
                 &|_, _| {},
@@ -65,7 +68,7 @@ fn nonlinear(c: &mut Criterion) {
             root_angle_branch(
                 &wing,
                 aero,
-                1.0,
+                1f64.to_radians(),
                 stallfit::flutter::branches::RootAngleGrid {
                     from_rad: 1f64.to_radians(),
                     to_rad: 15f64.to_radians(),
@@ -112,7 +115,7 @@ fn band(c: &mut Criterion) {
                 &wing,
                 &models,
                 &angles,
-                1.0,
+                1f64.to_radians(),
                 BranchFamily::Torsion,
                 &Default::default(),
             )
@@ -131,7 +134,8 @@ fn stability(c: &mut Criterion) {
     let s = BranchSettings::default();
     let tr = 5f64.to_radians();
     let model = FlutterModel::new(&wing, aero, tr).unwrap();
-    let branch = limit_cycle_branch(&wing, aero, tr, 12.0, 0.1, &s).unwrap();
+    let branch =
+        limit_cycle_branch(&wing, aero, tr, 12f64.to_radians(), 0.1f64.to_radians(), &s).unwrap();
     let settings = FloquetSettings::default();
     // The 6-deg cycle at root angle 5 deg (stable, 3 Newton iterations from the balance).
     let cycle = branch

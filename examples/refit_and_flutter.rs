@@ -44,7 +44,7 @@ fn main() -> Result<()> {
             &wing,
             fit.model(),
             &angles,
-            1.0,
+            1f64.to_radians(),
             BranchFamily::Torsion,
             &settings,
         )

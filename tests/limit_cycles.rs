@@ -19,7 +19,7 @@ fn setup() -> (Wing, stallfit::aero::AirfoilModel, BranchSettings) {
 fn zero_root_angle_onset_is_the_linear_hbm_flutter_point() {
     // θR = 0 at 1 deg amplitude stays below stall: Table 1's HBM row, 21.70 m/s, 12.95 Hz.
     let (w, a, s) = setup();
-    let p = flutter_onset(&w, a, 0.0, 1.0, &s).unwrap();
+    let p = flutter_onset(&w, a, 0.0, 1f64.to_radians(), &s).unwrap();
     assert!(
         (p.point.speed_mps - 21.70).abs() < 0.05 && (p.point.frequency_hz - 12.95).abs() < 0.05,
         "{p:?}"
@@ -37,7 +37,7 @@ fn the_boundary_falls_in_speed_and_rises_toward_the_torsion_frequency() {
         .step_by(2)
         .map(|d| (d as f64).to_radians())
         .collect();
-    let pts: Vec<_> = flutter_boundary(&w, a, &angles, 1.0, &s)
+    let pts: Vec<_> = flutter_boundary(&w, a, &angles, 1f64.to_radians(), &s)
         .into_iter()
         .map(|(_, p)| p.unwrap())
         .collect();
@@ -65,7 +65,15 @@ fn at_one_degree_root_angle_the_branch_turns_back_near_12_degrees() {
     // Chapter 4 / Figure 11: "for the θR = 1° case, the velocity began to decrease at around
     // an oscillation amplitude of 12°" (the oscillation reaches the negative stall angle).
     let (w, a, s) = setup();
-    let b = limit_cycle_branch(&w, a, 1f64.to_radians(), 16.0, 0.5, &s).unwrap();
+    let b = limit_cycle_branch(
+        &w,
+        a,
+        1f64.to_radians(),
+        16f64.to_radians(),
+        0.5f64.to_radians(),
+        &s,
+    )
+    .unwrap();
     let top = b
         .iter()
         .max_by(|x, y| x.point.speed_mps.total_cmp(&y.point.speed_mps))
@@ -88,7 +96,15 @@ fn deep_in_stall_the_speed_is_nearly_constant_at_small_amplitude() {
     // from 1 to 3 deg amplitude; then the speed rises with amplitude.
     let (w, a, s) = setup();
     for tr in [10.0f64, 15.0] {
-        let b = limit_cycle_branch(&w, a, tr.to_radians(), 12.0, 1.0, &s).unwrap();
+        let b = limit_cycle_branch(
+            &w,
+            a,
+            tr.to_radians(),
+            12f64.to_radians(),
+            1f64.to_radians(),
+            &s,
+        )
+        .unwrap();
         let u1 = b[0].point.speed_mps;
         let u3 = b[2].point.speed_mps;
         assert!((u3 - u1).abs() < 0.01 * u1, "θR {tr}: {u1} -> {u3}");
@@ -103,8 +119,24 @@ fn cubic_torsion_stiffening_raises_the_limit_cycle_speed() {
     let (w, a, s) = setup();
     let mut stiff = w.clone();
     stiff.cubic_torsion_stiffness = 20.0;
-    let soft = limit_cycle_branch(&w, a, 5f64.to_radians(), 6.0, 2.0, &s).unwrap();
-    let hard = limit_cycle_branch(&stiff, a, 5f64.to_radians(), 6.0, 2.0, &s).unwrap();
+    let soft = limit_cycle_branch(
+        &w,
+        a,
+        5f64.to_radians(),
+        6f64.to_radians(),
+        2f64.to_radians(),
+        &s,
+    )
+    .unwrap();
+    let hard = limit_cycle_branch(
+        &stiff,
+        a,
+        5f64.to_radians(),
+        6f64.to_radians(),
+        2f64.to_radians(),
+        &s,
+    )
+    .unwrap();
     let (us, uh) = (soft.last().unwrap().point, hard.last().unwrap().point);
     assert!((us.amplitude_deg - uh.amplitude_deg).abs() < 0.5);
     assert!(
@@ -132,8 +164,14 @@ fn every_shipped_fit_file_runs_through_the_flutter_solver() {
         )
         .unwrap(),
     ] {
-        let p = flutter_onset(&Wing::chen1993(), fit.model(), 5f64.to_radians(), 1.0, &s)
-            .unwrap_or_else(|e| panic!("{}: {e}", fit.name));
+        let p = flutter_onset(
+            &Wing::chen1993(),
+            fit.model(),
+            5f64.to_radians(),
+            1f64.to_radians(),
+            &s,
+        )
+        .unwrap_or_else(|e| panic!("{}: {e}", fit.name));
         assert!(
             p.point.residual < 1e-9 && p.family == "torsion",
             "{}: {p:?}",
@@ -165,7 +203,7 @@ fn every_shipped_fit_file_runs_through_the_flutter_solver() {
             .len(),
         40
     );
-    let e = flutter_onset(&harm_wing, harm, 5f64.to_radians(), 1.0, &s)
+    let e = flutter_onset(&harm_wing, harm, 5f64.to_radians(), 1f64.to_radians(), &s)
         .unwrap_err()
         .to_string();
     assert!(e.contains("nothing found below 40 m/s"), "{e}");
@@ -182,7 +220,8 @@ fn arclength_continuation_follows_the_same_branch_through_the_speed_maximum() {
     use stallfit::numeric::newton::NewtonSettings;
     let (w, a, s) = setup();
     let tr = 1f64.to_radians();
-    let natural = limit_cycle_branch(&w, a, tr, 16.0, 0.25, &s).unwrap();
+    let natural =
+        limit_cycle_branch(&w, a, tr, 16f64.to_radians(), 0.25f64.to_radians(), &s).unwrap();
     let model = FlutterModel::new(&w, a, tr).unwrap();
     let arc = arclength_branch(
         &model,
@@ -190,7 +229,7 @@ fn arclength_continuation_follows_the_same_branch_through_the_speed_maximum() {
         &natural[1].point,
         0.01,
         400,
-        15.0,
+        15f64.to_radians(),
         1e-10,
     )
     .unwrap();
@@ -242,8 +281,8 @@ fn a_sharp_turn_is_passed_by_arclength_continuation() {
         &wing,
         fit.model(),
         1f64.to_radians(),
-        20.0,
-        0.5,
+        20f64.to_radians(),
+        0.5f64.to_radians(),
         &BranchSettings::default(),
     )
     .unwrap();
@@ -278,7 +317,8 @@ fn the_bending_family_lives_in_deep_stall_near_3_hz() {
     let (w, a, s) = setup();
     for root_deg in [2.0f64, 10.0, 15.0] {
         let root = root_deg.to_radians();
-        let p = flutter_onset_of(&w, a, root, 1.0, BranchFamily::Bending, &s).unwrap();
+        let p =
+            flutter_onset_of(&w, a, root, 1f64.to_radians(), BranchFamily::Bending, &s).unwrap();
         assert_eq!(p.family, "bending");
         assert!(p.point.residual < 1e-9);
         assert!(
@@ -299,7 +339,7 @@ fn the_bending_family_lives_in_deep_stall_near_3_hz() {
     // At θR = 0 the family has no limit cycle: its branch ends in the static divergence,
     // which is reported labelled as such (frequency zero, at the static divergence speed:
     // Table 1 gives 20.82-20.86 m/s by its four methods), or not at all.
-    match flutter_onset_of(&w, a, 0.0, 1.0, BranchFamily::Bending, &s) {
+    match flutter_onset_of(&w, a, 0.0, 1f64.to_radians(), BranchFamily::Bending, &s) {
         Ok(p) => {
             assert_eq!(p.family, "divergence", "{p:?}");
             assert!((20.80..20.88).contains(&p.point.speed_mps), "{p:?}");
@@ -318,7 +358,7 @@ fn continuation_in_root_angle_meets_the_boundary_on_its_grid() {
     let (branch, end) = stallfit::flutter::branches::root_angle_branch(
         &w,
         a,
-        1.0,
+        1f64.to_radians(),
         stallfit::flutter::branches::RootAngleGrid {
             from_rad: 1f64.to_radians(),
             to_rad: 15f64.to_radians(),
@@ -338,7 +378,9 @@ fn continuation_in_root_angle_meets_the_boundary_on_its_grid() {
             q.residual < 1e-9 && (q.amplitude_deg - 1.0).abs() < 1e-6,
             "{q:?}"
         );
-        let onset = flutter_onset(&w, a, theta, 1.0, &s).unwrap().point;
+        let onset = flutter_onset(&w, a, theta, 1f64.to_radians(), &s)
+            .unwrap()
+            .point;
         assert!(
             (q.speed_mps - onset.speed_mps).abs() < 1e-6 * onset.speed_mps
                 && (q.frequency_hz - onset.frequency_hz).abs() < 1e-6 * onset.frequency_hz,
@@ -365,7 +407,7 @@ fn continuation_in_root_angle_passes_a_turning_point() {
     let (branch, _) = stallfit::flutter::branches::root_angle_branch(
         &w,
         harm,
-        1.0,
+        1f64.to_radians(),
         stallfit::flutter::branches::RootAngleGrid {
             from_rad: 1f64.to_radians(),
             to_rad: 10f64.to_radians(),
@@ -407,7 +449,7 @@ fn a_search_cut_short_by_divergence_says_where_the_static_path_ends() {
     // search must say that the static equilibrium ends there, at a speed within 0.5 m/s
     // below the divergence speed.
     let (w, a, s) = setup();
-    let e = flutter_onset(&w, a, 0.25f64.to_radians(), 1.0, &s)
+    let e = flutter_onset(&w, a, 0.25f64.to_radians(), 1f64.to_radians(), &s)
         .unwrap_err()
         .to_string();
     let at = e

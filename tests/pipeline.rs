@@ -91,7 +91,7 @@ fn bundled_loops_give_back_the_published_fit_and_its_flutter_boundary() {
             .iter()
             .map(|b| b.root_angle_rad)
             .collect::<Vec<_>>(),
-        1.0,
+        1f64.to_radians(),
         &BranchSettings::default(),
     );
     assert!(report.boundary().len() >= 15, "{:?}", report.notes);

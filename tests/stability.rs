@@ -24,8 +24,8 @@ fn table5_branch(root_deg: f64) -> (FlutterModel, Vec<LimitCyclePoint>) {
         &wing,
         aero,
         root_deg.to_radians(),
-        16.0,
-        0.5,
+        16f64.to_radians(),
+        0.5f64.to_radians(),
         BranchFamily::Torsion,
         &Default::default(),
     )

@@ -55,8 +55,24 @@ fn the_cubic_through_the_trait_is_the_closed_form_of_eqs_f7_to_f9() {
     }
     // The same branch point from either form (θR = 10 deg, C_N = 20 raises the speed).
     let s = BranchSettings::default();
-    let pa = limit_cycle_branch(&closed, aero, 10f64.to_radians(), 4.0, 0.5, &s).unwrap();
-    let pb = limit_cycle_branch(&general, aero, 10f64.to_radians(), 4.0, 0.5, &s).unwrap();
+    let pa = limit_cycle_branch(
+        &closed,
+        aero,
+        10f64.to_radians(),
+        4f64.to_radians(),
+        0.5f64.to_radians(),
+        &s,
+    )
+    .unwrap();
+    let pb = limit_cycle_branch(
+        &general,
+        aero,
+        10f64.to_radians(),
+        4f64.to_radians(),
+        0.5f64.to_radians(),
+        &s,
+    )
+    .unwrap();
     let (ea, eb) = (pa.last().unwrap().point, pb.last().unwrap().point);
     assert!((ea.speed_mps - eb.speed_mps).abs() < 1e-8, "{ea:?} {eb:?}");
 }
@@ -110,8 +126,15 @@ fn a_users_nonlinearity_limits_the_cycle_alike_in_both_analyses() {
     let mut wing = Wing::chen1993();
     wing.torsion_nonlinearity = NonlinearityHandle::new(Quintic);
     let aero = FitTable::chen1993_table5().model();
-    let branch =
-        limit_cycle_branch(&wing, aero, 0.0, 6.0, 0.5, &BranchSettings::default()).unwrap();
+    let branch = limit_cycle_branch(
+        &wing,
+        aero,
+        0.0,
+        6f64.to_radians(),
+        0.5f64.to_radians(),
+        &BranchSettings::default(),
+    )
+    .unwrap();
     let p = branch.last().unwrap().point;
     assert!(
         p.speed_mps > 21.75,

@@ -89,8 +89,8 @@ fn branch_point_near(root_deg: f64, amplitude_deg: f64) -> LimitCyclePoint {
         &wing,
         aero,
         root_deg.to_radians(),
-        amplitude_deg + 1.0,
-        0.5,
+        (amplitude_deg + 1.0).to_radians(),
+        0.5f64.to_radians(),
         &BranchSettings::default(),
     )
     .unwrap();
@@ -142,7 +142,7 @@ fn settled_cycles_agree_with_the_harmonic_balance_on_stable_torsion_branches() {
         for start in [
             Start::Balance(hb),
             Start::Rest {
-                disturbance_deg: 1.0,
+                disturbance_rad: 1.0f64.to_radians(),
             },
         ] {
             let r = simulate_wing(
@@ -184,7 +184,7 @@ fn instantaneous_and_frozen_r_agree_when_the_parabolas_are_flat() {
             root,
             16.0,
             Start::Rest {
-                disturbance_deg: 2.0,
+                disturbance_rad: 2.0f64.to_radians(),
             },
             &settings,
             None,
@@ -212,8 +212,15 @@ fn cubic_torsion_stiffness_enters_both_analyses_alike() {
     let mut wing = Wing::chen1993();
     wing.cubic_torsion_stiffness = 5.0;
     let aero = FitTable::chen1993_table5().model();
-    let branch =
-        limit_cycle_branch(&wing, aero, 0.0, 8.5, 0.5, &BranchSettings::default()).unwrap();
+    let branch = limit_cycle_branch(
+        &wing,
+        aero,
+        0.0,
+        8.5f64.to_radians(),
+        0.5f64.to_radians(),
+        &BranchSettings::default(),
+    )
+    .unwrap();
     for amplitude in [3.0, 8.0] {
         let p = *branch
             .iter()
@@ -264,7 +271,7 @@ fn below_the_onset_a_disturbance_decays_and_the_history_is_streamed() {
         10f64.to_radians(),
         12.0,
         Start::Rest {
-            disturbance_deg: 2.0,
+            disturbance_rad: 2.0f64.to_radians(),
         },
         &settings,
         Some(&mut sink),
@@ -315,7 +322,7 @@ fn an_irregular_motion_is_reported_as_not_periodic() {
         5f64.to_radians(),
         20.0,
         Start::Rest {
-            disturbance_deg: 1.0,
+            disturbance_rad: 1.0f64.to_radians(),
         },
         &settings,
         None,
@@ -343,7 +350,7 @@ fn a_low_speed_torsion_onset_of_the_harm7d1_set_is_confirmed_in_time() {
         &wing,
         aero,
         tr,
-        1.0,
+        1f64.to_radians(),
         &BranchSettings::default(),
     )
     .unwrap();
@@ -362,7 +369,7 @@ fn a_low_speed_torsion_onset_of_the_harm7d1_set_is_confirmed_in_time() {
             tr,
             speed,
             Start::Rest {
-                disturbance_deg: 0.3,
+                disturbance_rad: 0.3f64.to_radians(),
             },
             &settings,
             None,

@@ -36,7 +36,7 @@ fn the_band_width_is_the_delta_method_spread() {
     let settings = BranchSettings::default();
     let theta = 5f64.to_radians();
     let speed = |t: &FitTable| {
-        flutter_onset(&wing, t.model(), theta, 1.0, &settings)
+        flutter_onset(&wing, t.model(), theta, 1f64.to_radians(), &settings)
             .unwrap()
             .point
             .speed_mps
@@ -70,7 +70,7 @@ fn the_band_width_is_the_delta_method_spread() {
         &wing,
         &models,
         &[theta],
-        1.0,
+        1f64.to_radians(),
         BranchFamily::Torsion,
         &settings,
     );

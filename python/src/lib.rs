@@ -606,8 +606,8 @@ fn lco_branch<'py>(
         &wing,
         fit.model(),
         root_angle_deg.to_radians(),
-        max_amplitude_deg,
-        step_deg,
+        max_amplitude_deg.to_radians(),
+        step_deg.to_radians(),
         family_of(family)?,
         &BranchSettings::default(),
     )
@@ -665,7 +665,7 @@ fn flutter_boundary<'py>(
         &wing,
         fit.model(),
         &angles,
-        amplitude_deg,
+        amplitude_deg.to_radians(),
         family,
         &BranchSettings::default(),
     );
@@ -717,14 +717,16 @@ fn simulate<'py>(
     let fit = fit_of(fit)?;
     let root = root_angle_deg.to_radians();
     let start = match start {
-        "rest" => Start::Rest { disturbance_deg },
+        "rest" => Start::Rest {
+            disturbance_rad: disturbance_deg.to_radians(),
+        },
         "balance" => Start::Balance(
             stallfit::flutter::branches::limit_cycle_at_speed(
                 &wing,
                 fit.model(),
                 root,
                 speed_mps,
-                20.0,
+                20f64.to_radians(),
                 &BranchSettings::default(),
             )
             .map_err(err)?

@@ -21,7 +21,8 @@ pub use fit_table::{
 };
 pub use loops::LoopPoint;
 pub use motion::{
-    check_amplitude_deg, check_angle_deg, AngleOfAttack, HarmonicMotion, PitchOscillation,
+    check_amplitude_deg, check_amplitude_rad, check_angle_deg, AngleOfAttack, HarmonicMotion,
+    PitchOscillation,
 };
 pub use onera::{
     stall_response_in_alpha_phase, to_motion_phase, AirfoilModel, AirfoilResponse, ForceModel,

@@ -127,8 +127,8 @@ fn lco(a: LcoArgs) -> Result<()> {
         &wing,
         fit.model(),
         a.root_angle_deg.to_radians(),
-        a.max_amplitude_deg,
-        a.step_deg,
+        a.max_amplitude_deg.to_radians(),
+        a.step_deg.to_radians(),
         a.family.family(),
         &Default::default(),
     )?;
@@ -221,7 +221,7 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
             let (branch, end) = stallfit::flutter::branches::root_angle_branch(
                 &wing,
                 fit.model(),
-                a.amplitude_deg,
+                a.amplitude_deg.to_radians(),
                 stallfit::flutter::branches::RootAngleGrid {
                     from_rad: from,
                     to_rad: to,
@@ -265,7 +265,7 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
         &wing,
         fit.model(),
         &angles,
-        a.amplitude_deg,
+        a.amplitude_deg.to_radians(),
         &families,
         &Default::default(),
         &|_, _| bar.tick(),
@@ -277,7 +277,7 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
                 &wing,
                 models,
                 &angles,
-                a.amplitude_deg,
+                a.amplitude_deg.to_radians(),
                 family,
                 &Default::default(),
             );

@@ -64,14 +64,16 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     }
     let root = root_angle_deg.to_radians();
     let start = match start {
-        StartArg::Rest => Start::Rest { disturbance_deg },
+        StartArg::Rest => Start::Rest {
+            disturbance_rad: disturbance_deg.to_radians(),
+        },
         StartArg::Balance => Start::Balance(
             stallfit::flutter::branches::limit_cycle_at_speed(
                 &wing,
                 fit.model(),
                 root,
                 speed_mps,
-                20.0,
+                20f64.to_radians(),
                 &Default::default(),
             )?
             .point,

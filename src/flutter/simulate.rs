@@ -512,10 +512,10 @@ pub fn simulate(
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Start {
     /// At rest on the static equilibrium reached from low speed (the undeformed wing when
-    /// there is none at this speed), the stall-station angle disturbed by `disturbance_deg`.
+    /// there is none at this speed), the stall-station angle disturbed by `disturbance_rad`.
     Rest {
         /// Disturbance of the stall-station angle, degrees.
-        disturbance_deg: f64,
+        disturbance_rad: f64,
     },
     /// On a harmonic-balance solution at the simulated speed.
     Balance(HarmonicBalancePoint),
@@ -581,8 +581,8 @@ pub fn simulate_wing(
     )?;
     let (y0, name) = match start {
         Start::Balance(p) => (model.balance_state(&p)?, StartedFrom::HarmonicBalance),
-        Start::Rest { disturbance_deg } => {
-            crate::error::finite("disturbance_deg", disturbance_deg)?;
+        Start::Rest { disturbance_rad } => {
+            crate::error::finite("disturbance_deg", disturbance_rad)?;
             let mut speeds: Vec<f64> = (1..)
                 .map(|i| 0.5 * i as f64)
                 .take_while(|&u| u < speed_mps)
@@ -591,11 +591,11 @@ pub fn simulate_wing(
             let (path, _) = static_path(wing, aero, root_angle_rad, &speeds)?;
             match path.last() {
                 Some(p) if (p.speed_mps - speed_mps).abs() < 1e-12 => (
-                    model.rest_state(p.q1o, p.q2o, disturbance_deg.to_radians()),
+                    model.rest_state(p.q1o, p.q2o, disturbance_rad),
                     StartedFrom::StaticEquilibrium,
                 ),
                 _ => (
-                    model.rest_state(0.0, 0.0, disturbance_deg.to_radians()),
+                    model.rest_state(0.0, 0.0, disturbance_rad),
                     StartedFrom::UndeformedWing,
                 ),
             }

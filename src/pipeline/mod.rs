@@ -641,7 +641,7 @@ pub fn run(
                 wing,
                 &draws,
                 &angles,
-                settings.grids.boundary_amplitude_deg,
+                settings.grids.boundary_amplitude_deg.to_radians(),
                 family,
                 &branch_settings,
             );

@@ -29,7 +29,7 @@ pub fn boundary_band(
     wing: &Wing,
     models: &[AirfoilModel],
     root_angles_rad: &[f64],
-    amplitude_deg: f64,
+    amplitude_rad: f64,
     family: BranchFamily,
     settings: &BranchSettings,
 ) -> Vec<BoundaryBand> {
@@ -41,7 +41,7 @@ pub fn boundary_band(
                 wing,
                 *m,
                 root_angles_rad,
-                amplitude_deg,
+                amplitude_rad,
                 family,
                 settings,
                 &|_, _| {},

@@ -7,6 +7,7 @@ use crate::error::{invalid, Error, Result};
 use crate::flutter::harmonic_balance::unknown;
 use crate::flutter::harmonic_balance::FlutterModel;
 use crate::numeric::arclength::{bordered_newton, Arclength, ArclengthStep};
+use crate::numeric::without_float_noise;
 use crate::structure::Wing;
 
 /// The torsion-type limit-cycle branch at a root angle (see [`limit_cycle_branch_of`]).
@@ -14,27 +15,27 @@ pub fn limit_cycle_branch(
     wing: &Wing,
     aero: AirfoilModel,
     root_angle_rad: f64,
-    max_amplitude_deg: f64,
-    step_deg: f64,
+    max_amplitude_rad: f64,
+    step_rad: f64,
     settings: &BranchSettings,
 ) -> Result<Vec<LimitCyclePoint>> {
     limit_cycle_branch_of(
         wing,
         aero,
         root_angle_rad,
-        max_amplitude_deg,
-        step_deg,
+        max_amplitude_rad,
+        step_rad,
         BranchFamily::Torsion,
         settings,
     )
 }
 
-/// Stall-station amplitude at which a branch starts, degrees: its onset is found at this
+/// Stall-station amplitude at which a branch starts (0.5 deg), radians: its onset is found at this
 /// amplitude whatever the step, and the branch is continued from there down to the smallest
 /// and up to the largest amplitude asked for, so that the branch does not depend on the step
 /// that samples it (a branch started at the first step's amplitude could land on another
 /// family of cycles for a small step).
-pub const BRANCH_START_AMPLITUDE_DEG: f64 = 0.5;
+pub const BRANCH_START_AMPLITUDE_RAD: f64 = 0.5f64.to_radians();
 
 /// A limit-cycle branch on an amplitude grid and, when it stops short of the amplitudes asked
 /// for, where and why.
@@ -53,8 +54,8 @@ pub fn limit_cycle_branch_of(
     wing: &Wing,
     aero: AirfoilModel,
     root_angle_rad: f64,
-    max_amplitude_deg: f64,
-    step_deg: f64,
+    max_amplitude_rad: f64,
+    step_rad: f64,
     family_wanted: BranchFamily,
     settings: &BranchSettings,
 ) -> Result<Vec<LimitCyclePoint>> {
@@ -62,27 +63,27 @@ pub fn limit_cycle_branch_of(
         wing,
         aero,
         root_angle_rad,
-        max_amplitude_deg,
-        step_deg,
+        max_amplitude_rad,
+        step_rad,
         family_wanted,
         settings,
     )
     .map(|b| b.points)
 }
 
-/// The next cycle of a branch at stall-station amplitude `target_deg` from the last ones
+/// The next cycle of a branch at stall-station amplitude `target_rad` from the last ones
 /// (`history`, oldest first, the last the current cycle): predicted by the polynomial in the
 /// amplitude through up to three of them (quadratic extrapolation), αv given; failing that,
 /// in `q̃2s`.
 fn next_at_amplitude(
     model: &FlutterModel,
     history: &[LimitCyclePoint],
-    target_deg: f64,
-    per_deg: f64,
+    target_rad: f64,
+    per_rad: f64,
     settings: &BranchSettings,
     warm: &mut Option<crate::numeric::small_lu::SmallLu<7>>,
 ) -> Result<crate::flutter::harmonic_balance::HarmonicBalancePoint> {
-    let q2s = target_deg * per_deg;
+    let q2s = target_rad * per_rad;
     let known = &history[history.len().saturating_sub(3)..];
     let cur = known[known.len() - 1].point;
     let (guess, q2s_guess) = if known.len() == 1 {
@@ -92,10 +93,10 @@ fn next_at_amplitude(
         // runs once per branch point).
         let mut weights = [0.0; 3];
         for (i, w) in weights.iter_mut().enumerate().take(known.len()) {
-            let ai = known[i].point.amplitude_deg;
+            let ai = known[i].point.amplitude_deg.to_radians();
             *w = (0..known.len()).filter(|&j| j != i).fold(1.0, |w, j| {
-                let aj = known[j].point.amplitude_deg;
-                w * (target_deg - aj) / (ai - aj)
+                let aj = known[j].point.amplitude_deg.to_radians();
+                w * (target_rad - aj) / (ai - aj)
             });
         }
         let along = |value: &dyn Fn(&LimitCyclePoint) -> f64| -> f64 {
@@ -112,13 +113,7 @@ fn next_at_amplitude(
         *warm = None;
     }
     model
-        .solve_at_amplitude_warm(
-            guess,
-            q2s_guess,
-            target_deg.to_radians(),
-            settings.newton(30),
-            warm,
-        )
+        .solve_at_amplitude_warm(guess, q2s_guess, target_rad, settings.newton(30), warm)
         .or_else(|_| model.solve(guess, q2s, settings.newton(60)))
         .or_else(|_| model.solve(cur.x, q2s, settings.newton(100)))
 }
@@ -151,9 +146,9 @@ fn out_of_range(
     None
 }
 
-/// The limit-cycle branch of a family at a root angle on the amplitude grid `step_deg,
-/// 2 step_deg, ...` up to `max_amplitude_deg`: the onset at [`BRANCH_START_AMPLITUDE_DEG`]
-/// (or `max_amplitude_deg` when smaller), continued down the grid below it and up the grid
+/// The limit-cycle branch of a family at a root angle on the amplitude grid `step_rad,
+/// 2 step_rad, ...` up to `max_amplitude_rad`: the onset at [`BRANCH_START_AMPLITUDE_RAD`]
+/// (or `max_amplitude_rad` when smaller), continued down the grid below it and up the grid
 /// above it with a secant predictor in the amplitude, and by pseudo-arclength past a fold in
 /// amplitude. The branch stops, saying so in [`Branch::end`], where it ends below its start,
 /// leaves the speed range of `settings`, or turns into another family; an error names the last
@@ -162,45 +157,45 @@ pub fn limit_cycle_branch_ended(
     wing: &Wing,
     aero: AirfoilModel,
     root_angle_rad: f64,
-    max_amplitude_deg: f64,
-    step_deg: f64,
+    max_amplitude_rad: f64,
+    step_rad: f64,
     family_wanted: BranchFamily,
     settings: &BranchSettings,
 ) -> Result<Branch> {
-    crate::aero::check_amplitude_deg("step_deg", step_deg)?;
-    crate::aero::check_amplitude_deg("max_amplitude_deg", max_amplitude_deg)?;
-    if max_amplitude_deg < step_deg {
+    crate::aero::check_amplitude_rad("step_deg", step_rad)?;
+    crate::aero::check_amplitude_rad("max_amplitude_deg", max_amplitude_rad)?;
+    if max_amplitude_rad < step_rad {
         return Err(invalid(
             "max_amplitude_deg",
-            max_amplitude_deg,
+            without_float_noise(max_amplitude_rad.to_degrees()),
             "must be at least the amplitude step",
         ));
     }
     let model = FlutterModel::new(wing, aero, root_angle_rad)?;
-    let start_deg = BRANCH_START_AMPLITUDE_DEG.min(max_amplitude_deg);
+    let start_rad = BRANCH_START_AMPLITUDE_RAD.min(max_amplitude_rad);
     let onset = flutter_onset_of(
         wing,
         aero,
         root_angle_rad,
-        start_deg,
+        start_rad,
         family_wanted,
         settings,
     )?;
-    let per_deg = onset.point.q2s / onset.point.amplitude_deg;
-    let n = (max_amplitude_deg / step_deg + 1e-9).floor() as usize;
-    let grid = |i: usize| i as f64 * step_deg;
-    let tol = 1e-9 * step_deg;
-    let start_on_grid = (1..=n).any(|i| (grid(i) - start_deg).abs() <= tol);
+    let per_rad = onset.point.q2s / onset.point.amplitude_deg.to_radians();
+    let n = (max_amplitude_rad / step_rad + 1e-9).floor() as usize;
+    let grid = |i: usize| i as f64 * step_rad;
+    let tol = 1e-9 * step_rad;
+    let start_on_grid = (1..=n).any(|i| (grid(i) - start_rad).abs() <= tol);
     let mut end = None;
 
     // Down the grid below the starting amplitude, from the onset (the onset first).
     let mut below: Vec<LimitCyclePoint> = vec![onset];
     {
         let mut warm = None;
-        let targets = (1..=n).rev().map(grid).filter(|&a| a < start_deg - tol);
+        let targets = (1..=n).rev().map(grid).filter(|&a| a < start_rad - tol);
         for target in targets {
             let cur = below[below.len() - 1].point;
-            match next_at_amplitude(&model, &below, target, per_deg, settings, &mut warm) {
+            match next_at_amplitude(&model, &below, target, per_rad, settings, &mut warm) {
                 Ok(p) => below.push(LimitCyclePoint {
                     point: p,
                     family: family(&p),
@@ -223,11 +218,11 @@ pub fn limit_cycle_branch_ended(
     // starts the next solve.
     let mut warm = None;
     let mut up: Vec<LimitCyclePoint> = vec![onset];
-    let targets: Vec<f64> = (1..=n).map(grid).filter(|&a| a > start_deg + tol).collect();
+    let targets: Vec<f64> = (1..=n).map(grid).filter(|&a| a > start_rad + tol).collect();
     for (k, &target) in targets.iter().enumerate() {
         let cur = up[up.len() - 1].point;
         let prev = (up.len() >= 2).then(|| up[up.len() - 2].point);
-        match next_at_amplitude(&model, &up, target, per_deg, settings, &mut warm) {
+        match next_at_amplitude(&model, &up, target, per_rad, settings, &mut warm) {
             Ok(next) => {
                 let p = LimitCyclePoint {
                     point: next,
@@ -261,7 +256,7 @@ pub fn limit_cycle_branch_ended(
                         &cur,
                         ds,
                         4 * (targets.len() - k),
-                        max_amplitude_deg,
+                        max_amplitude_rad,
                         settings.tolerance,
                     ) {
                         for p in arc.into_iter().skip(2) {
@@ -303,7 +298,7 @@ pub fn limit_cycle_branch_ended(
 /// secant predictor of length `ds` in `y`, corrector Newton on `F(y) = 0` together with
 /// `t · (y - y_pred) = 0` (`t` the unit secant), by [`crate::numeric::arclength`]. Unlike continuation in the amplitude, it
 /// passes folds where the amplitude turns back. Runs `steps` steps or until the stall-station
-/// amplitude exceeds `max_amplitude_deg` or the branch returns to zero amplitude (the static
+/// amplitude exceeds `max_amplitude_rad` or the branch returns to zero amplitude (the static
 /// equilibrium); shortens its step up to six times at sharp turns, then stops with an error
 /// naming the last good point.
 pub fn arclength_branch(
@@ -312,7 +307,7 @@ pub fn arclength_branch(
     second: &crate::flutter::harmonic_balance::HarmonicBalancePoint,
     ds: f64,
     steps: usize,
-    max_amplitude_deg: f64,
+    max_amplitude_rad: f64,
     tolerance: f64,
 ) -> Result<Vec<LimitCyclePoint>> {
     let pack = |p: &crate::flutter::harmonic_balance::HarmonicBalancePoint| -> [f64; 7] {
@@ -404,7 +399,7 @@ pub fn arclength_branch(
             point: p,
             family: family(&p),
         });
-        if p.amplitude_deg > max_amplitude_deg {
+        if p.amplitude_deg.to_radians() > max_amplitude_rad {
             break;
         }
     }
@@ -412,31 +407,38 @@ pub fn arclength_branch(
 }
 
 /// The torsion-type limit cycle at exactly `speed_mps`: the first stretch of the branch
-/// (from the onset, amplitude steps of 0.5 deg up to `max_amplitude_deg`) whose speeds
+/// (from the onset, amplitude steps of 0.5 deg up to `max_amplitude_rad`) whose speeds
 /// bracket `speed_mps`, refined in `q̃2s` by Brent's method.
 pub fn limit_cycle_at_speed(
     wing: &Wing,
     aero: AirfoilModel,
     root_angle_rad: f64,
     speed_mps: f64,
-    max_amplitude_deg: f64,
+    max_amplitude_rad: f64,
     settings: &BranchSettings,
 ) -> Result<LimitCyclePoint> {
     crate::error::finite("speed_mps", speed_mps)?;
-    let branch = limit_cycle_branch(wing, aero, root_angle_rad, max_amplitude_deg, 0.5, settings)?;
+    let step_rad = 0.5f64.to_radians();
+    let branch = limit_cycle_branch(
+        wing,
+        aero,
+        root_angle_rad,
+        max_amplitude_rad,
+        step_rad,
+        settings,
+    )?;
     let model = FlutterModel::new(wing, aero, root_angle_rad)?;
-    let not_found = || {
-        Error::NotFound {
+    let not_found = || Error::NotFound {
         what: format!(
             "torsion limit cycle at {speed_mps} m/s, root angle {:.2} deg",
             root_angle_rad.to_degrees()
         ),
         range: format!(
-            "on the branch up to {max_amplitude_deg} deg amplitude (its speeds run from {:.3} to {:.3} m/s)",
+            "on the branch up to {} deg amplitude (its speeds run from {:.3} to {:.3} m/s)",
+            without_float_noise(max_amplitude_rad.to_degrees()),
             branch.first().map_or(f64::NAN, |p| p.point.speed_mps),
             branch.last().map_or(f64::NAN, |p| p.point.speed_mps)
         ),
-    }
     };
     let pair = branch
         .windows(2)

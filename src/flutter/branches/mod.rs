@@ -12,7 +12,7 @@ mod statics;
 pub use band::{bands_for, boundary_band, BoundaryBand};
 pub use continuation::{
     arclength_branch, limit_cycle_at_speed, limit_cycle_branch, limit_cycle_branch_ended,
-    limit_cycle_branch_of, Branch, BRANCH_START_AMPLITUDE_DEG,
+    limit_cycle_branch_of, Branch, BRANCH_START_AMPLITUDE_RAD,
 };
 pub use damping::{
     bending_damping_path, bending_unknown, damped_bending_cycle, damped_cycle, damping_path,

@@ -10,6 +10,7 @@ use crate::flutter::harmonic_balance::unknown;
 use crate::flutter::harmonic_balance::{
     hbm_divergence_speed, linear_hbm_flutter, FlutterModel, HarmonicBalancePoint,
 };
+use crate::numeric::without_float_noise;
 use crate::structure::Wing;
 
 /// The two families of solutions of eqs 3.144-3.149 (ERRATA.md): torsion-dominated limit
@@ -34,27 +35,27 @@ impl BranchFamily {
     }
 }
 
-/// The torsion-type limit cycle of stall-station amplitude `amplitude_deg` at the lowest
+/// The torsion-type limit cycle of stall-station amplitude `amplitude_rad` at the lowest
 /// speed whose mean deflection lies on the static equilibrium reached from low speed (see
 /// [`flutter_onset_of`]).
 pub fn flutter_onset(
     wing: &Wing,
     aero: AirfoilModel,
     root_angle_rad: f64,
-    amplitude_deg: f64,
+    amplitude_rad: f64,
     settings: &BranchSettings,
 ) -> Result<LimitCyclePoint> {
     flutter_onset_of(
         wing,
         aero,
         root_angle_rad,
-        amplitude_deg,
+        amplitude_rad,
         BranchFamily::Torsion,
         settings,
     )
 }
 
-/// The limit cycle of the given family and stall-station amplitude `amplitude_deg` at the
+/// The limit cycle of the given family and stall-station amplitude `amplitude_rad` at the
 /// lowest speed whose mean deflection lies on the static equilibrium reached from low speed.
 /// Each family marches the structural damping its cycle needs along the static path from
 /// its wind-off mode and takes the first change of sign, then Newton there: the torsion
@@ -68,7 +69,7 @@ pub fn flutter_onset_of(
     wing: &Wing,
     aero: AirfoilModel,
     root_angle_rad: f64,
-    amplitude_deg: f64,
+    amplitude_rad: f64,
     wanted: BranchFamily,
     settings: &BranchSettings,
 ) -> Result<LimitCyclePoint> {
@@ -76,7 +77,7 @@ pub fn flutter_onset_of(
         wing,
         aero,
         root_angle_rad,
-        amplitude_deg,
+        amplitude_rad,
         &[wanted],
         settings,
     )?;
@@ -90,12 +91,12 @@ pub fn flutter_onsets(
     wing: &Wing,
     aero: AirfoilModel,
     root_angle_rad: f64,
-    amplitude_deg: f64,
+    amplitude_rad: f64,
     families: &[BranchFamily],
     settings: &BranchSettings,
 ) -> Result<Vec<Result<LimitCyclePoint>>> {
     settings.validate()?;
-    crate::aero::check_amplitude_deg("amplitude_deg", amplitude_deg)?;
+    crate::aero::check_amplitude_rad("amplitude_deg", amplitude_rad)?;
     let model = FlutterModel::new(wing, aero, root_angle_rad)?;
     let speeds: Vec<f64> = (1..=(settings.max_speed_mps * 2.0) as usize)
         .map(|i| 0.5 * i as f64)
@@ -108,7 +109,7 @@ pub fn flutter_onsets(
             &model,
             &path,
             lost.is_some(),
-            amplitude_deg,
+            amplitude_rad,
             wanted,
             settings,
         )
@@ -122,12 +123,12 @@ fn onset_on_path(
     model: &FlutterModel,
     path: &[StaticPoint],
     lost: bool,
-    amplitude_deg: f64,
+    amplitude_rad: f64,
     wanted: BranchFamily,
     settings: &BranchSettings,
 ) -> Result<LimitCyclePoint> {
     let root_angle_rad = model.root_angle_rad;
-    let q2s = amplitude_deg.to_radians() / (0.5 * model.modes_at_stall.1);
+    let q2s = amplitude_rad / (0.5 * model.modes_at_stall.1);
     let valid = |p: &HarmonicBalancePoint| {
         let on_static = static_q2o(path, p.speed_mps)
             .is_some_and(|q| (p.x[unknown::TORSION_MEAN] - q).abs() <= 0.05 * q.abs() + 0.01);
@@ -143,7 +144,7 @@ fn onset_on_path(
     let by_damping = match wanted {
         BranchFamily::Torsion => onset_by_damping(model, path, q2s, settings, &valid),
         BranchFamily::Bending => {
-            onset_by_bending_damping(model, path, amplitude_deg.to_radians(), settings, &valid)
+            onset_by_bending_damping(model, path, amplitude_rad, settings, &valid)
         }
     };
     let best = match by_damping {
@@ -156,8 +157,9 @@ fn onset_on_path(
     };
     let mut p = best.ok_or_else(|| Error::NotFound {
         what: format!(
-            "{} limit cycle of {amplitude_deg} deg at root angle {:.2} deg",
+            "{} limit cycle of {} deg at root angle {:.2} deg",
             wanted.name(),
+            without_float_noise(amplitude_rad.to_degrees()),
             root_angle_rad.to_degrees()
         ),
         range: match (lost, path.last()) {
@@ -174,22 +176,12 @@ fn onset_on_path(
     // Set the stall-station amplitude exactly (αv as the given parameter), in steps when the
     // seed's amplitude is far below it.
     for frac in [0.5, 0.75] {
-        if p.amplitude_deg < 0.9 * frac * amplitude_deg {
-            p = model.solve_at_amplitude(
-                p.x,
-                p.q2s,
-                (frac * amplitude_deg).to_radians(),
-                settings.newton(40),
-            )?;
+        if p.amplitude_deg.to_radians() < 0.9 * frac * amplitude_rad {
+            p = model.solve_at_amplitude(p.x, p.q2s, frac * amplitude_rad, settings.newton(40))?;
         }
     }
-    if (p.amplitude_deg - amplitude_deg).abs() > 1e-9 * amplitude_deg {
-        p = model.solve_at_amplitude(
-            p.x,
-            p.q2s,
-            amplitude_deg.to_radians(),
-            settings.newton(40),
-        )?;
+    if (p.amplitude_deg.to_radians() - amplitude_rad).abs() > 1e-9 * amplitude_rad {
+        p = model.solve_at_amplitude(p.x, p.q2s, amplitude_rad, settings.newton(40))?;
     }
     Ok(LimitCyclePoint {
         point: p,
@@ -406,26 +398,26 @@ pub fn flutter_boundary(
     wing: &Wing,
     aero: AirfoilModel,
     root_angles_rad: &[f64],
-    amplitude_deg: f64,
+    amplitude_rad: f64,
     settings: &BranchSettings,
 ) -> Vec<(f64, Result<LimitCyclePoint>)> {
     flutter_boundary_of(
         wing,
         aero,
         root_angles_rad,
-        amplitude_deg,
+        amplitude_rad,
         BranchFamily::Torsion,
         settings,
     )
 }
 
-/// The flutter boundary of a family: its onset at `amplitude_deg` for each root angle (in
+/// The flutter boundary of a family: its onset at `amplitude_rad` for each root angle (in
 /// parallel).
 pub fn flutter_boundary_of(
     wing: &Wing,
     aero: AirfoilModel,
     root_angles_rad: &[f64],
-    amplitude_deg: f64,
+    amplitude_rad: f64,
     family: BranchFamily,
     settings: &BranchSettings,
 ) -> Vec<(f64, Result<LimitCyclePoint>)> {
@@ -433,7 +425,7 @@ pub fn flutter_boundary_of(
         wing,
         aero,
         root_angles_rad,
-        amplitude_deg,
+        amplitude_rad,
         family,
         settings,
         &|_, _| {},
@@ -446,7 +438,7 @@ pub fn flutter_boundary_observed(
     wing: &Wing,
     aero: AirfoilModel,
     root_angles_rad: &[f64],
-    amplitude_deg: f64,
+    amplitude_rad: f64,
     family: BranchFamily,
     settings: &BranchSettings,
     on_angle: &(dyn Fn(f64, &Result<LimitCyclePoint>) + Sync),
@@ -455,7 +447,7 @@ pub fn flutter_boundary_observed(
     root_angles_rad
         .par_iter()
         .map(|&r| {
-            let p = flutter_onset_of(wing, aero, r, amplitude_deg, family, settings);
+            let p = flutter_onset_of(wing, aero, r, amplitude_rad, family, settings);
             on_angle(r, &p);
             (r, p)
         })
@@ -469,7 +461,7 @@ pub fn flutter_boundaries_observed(
     wing: &Wing,
     aero: AirfoilModel,
     root_angles_rad: &[f64],
-    amplitude_deg: f64,
+    amplitude_rad: f64,
     families: &[BranchFamily],
     settings: &BranchSettings,
     on_angle: &(dyn Fn(f64, &Result<LimitCyclePoint>) + Sync),
@@ -478,12 +470,12 @@ pub fn flutter_boundaries_observed(
     let per_angle: Vec<Vec<Result<LimitCyclePoint>>> = root_angles_rad
         .par_iter()
         .map(|&r| {
-            let onsets = flutter_onsets(wing, aero, r, amplitude_deg, families, settings)
+            let onsets = flutter_onsets(wing, aero, r, amplitude_rad, families, settings)
                 .unwrap_or_else(|_| {
                     // What all share failed: each family says so in its own words.
                     families
                         .iter()
-                        .map(|&f| flutter_onset_of(wing, aero, r, amplitude_deg, f, settings))
+                        .map(|&f| flutter_onset_of(wing, aero, r, amplitude_rad, f, settings))
                         .collect()
                 });
             for p in &onsets {
@@ -537,8 +529,15 @@ mod tests {
         let settings = BranchSettings::default();
         for deg in [2.0, 6.0, 10.0, 14.0] {
             let r = f64::to_radians(deg);
-            let marched =
-                flutter_onset_of(&wing, aero, r, 1.0, BranchFamily::Bending, &settings).unwrap();
+            let marched = flutter_onset_of(
+                &wing,
+                aero,
+                r,
+                1f64.to_radians(),
+                BranchFamily::Bending,
+                &settings,
+            )
+            .unwrap();
             let model = FlutterModel::new(&wing, aero, r).unwrap();
             let speeds: Vec<f64> = (1..=80).map(|i| 0.5 * i as f64).collect();
             let (path, _) = static_path(&wing, aero, r, &speeds).unwrap();

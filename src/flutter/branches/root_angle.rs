@@ -7,6 +7,7 @@ use crate::error::{invalid, Error, Result};
 use crate::flutter::harmonic_balance::unknown;
 use crate::flutter::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
 use crate::numeric::arclength::{bordered_newton, branch_tangent, norm, Arclength, ArclengthStep};
+use crate::numeric::without_float_noise;
 use crate::structure::Wing;
 
 /// A limit cycle at a root angle: a point of the flutter boundary, or of a branch followed in
@@ -30,7 +31,7 @@ pub struct RootAngleGrid {
     pub step_rad: f64,
 }
 
-/// The limit cycle of stall-station amplitude `amplitude_deg` followed in root angle from
+/// The limit cycle of stall-station amplitude `amplitude_rad` followed in root angle from
 /// its onset at `from_rad` (see [`flutter_onset_of`]) towards `to_rad`, reported on the grid
 /// `from_rad + i step_rad` (a grid angle the branch passes twice, across a turning point,
 /// gets two points). One plain step in the root angle, then pseudo-arclength continuation in
@@ -48,7 +49,7 @@ pub struct RootAngleGrid {
 pub fn root_angle_branch(
     wing: &Wing,
     aero: AirfoilModel,
-    amplitude_deg: f64,
+    amplitude_rad: f64,
     grid: RootAngleGrid,
     wanted: BranchFamily,
     settings: &BranchSettings,
@@ -63,7 +64,7 @@ pub fn root_angle_branch(
     }
     crate::error::finite("root angle", to_rad)?;
     let direction = (to_rad - from_rad).signum();
-    let onset = flutter_onset_of(wing, aero, from_rad, amplitude_deg, wanted, settings)?;
+    let onset = flutter_onset_of(wing, aero, from_rad, amplitude_rad, wanted, settings)?;
     let mut out = vec![RootAnglePoint {
         root_angle_rad: from_rad,
         cycle: onset,
@@ -71,7 +72,6 @@ pub fn root_angle_branch(
     if (to_rad - from_rad).abs() < 1e-15 {
         return Ok((out, None));
     }
-    let amplitude_rad = amplitude_deg.to_radians();
     let base = FlutterModel::new(wing, aero, from_rad)?;
     let at = |theta: f64| {
         let mut m = base.clone();
@@ -119,7 +119,8 @@ pub fn root_angle_branch(
     // Where the branch stops short of the last angle, why (never silently).
     let stopped = |why: String| Error::NotFound {
         what: format!(
-            "the {amplitude_deg}-deg cycle followed in root angle from {:.2} deg",
+            "the {}-deg cycle followed in root angle from {:.2} deg",
+            without_float_noise(amplitude_rad.to_degrees()),
             from_rad.to_degrees()
         ),
         range: why,
