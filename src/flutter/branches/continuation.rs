@@ -311,7 +311,10 @@ pub fn arclength_branch(
     tolerance: f64,
 ) -> Result<Vec<LimitCyclePoint>> {
     let pack = |p: &crate::flutter::harmonic_balance::HarmonicBalancePoint| -> [f64; 7] {
-        [p.x[0], p.x[1], p.x[2], p.x[3], p.x[4], p.x[5], p.q2s]
+        let mut y = [0.0; 7];
+        y[..6].copy_from_slice(&p.x);
+        y[unknown::TORSION_AMPLITUDE] = p.q2s;
+        y
     };
     let mut out = vec![
         LimitCyclePoint {

@@ -380,7 +380,9 @@ mod tests {
         assert!(a.speed_mps < 21.70 && 21.70 < b.speed_mps, "{a:?} {b:?}");
         // At the flutter speed itself the cycle needs no damping.
         let lin = crate::flutter::harmonic_balance::linear_hbm_flutter(&wing, model.aero).unwrap();
-        let y = [lin.x[0], lin.x[1], lin.x[2], lin.x[3], 0.01, lin.x[5]];
+        // The linear flutter point with the damping unknown (in place of kα) at 0.01.
+        let mut y = lin.x;
+        y[unknown::DAMPING] = 0.01;
         let c = damped_cycle(
             &model,
             lin.speed_mps,

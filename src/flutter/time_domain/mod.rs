@@ -304,7 +304,7 @@ impl TimeDomainModel {
     /// the cycle-mean deviations. The point must be at this model's speed.
     pub fn balance_state(&self, point: &HarmonicBalancePoint) -> Result<[f64; STATES]> {
         let ka = self.torsion_reduced_frequency;
-        if (point.x[4] - ka).abs() > 1e-9 * ka {
+        if (point.x[super::harmonic_balance::unknown::K_ALPHA] - ka).abs() > 1e-9 * ka {
             return Err(invalid(
                 "speed_mps",
                 self.speed_mps,
