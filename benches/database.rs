@@ -56,15 +56,8 @@ fn glasgow(c: &mut Criterion) {
     });
     group.bench_function("glasgow_refit_cl_cm_cn_72_runs", |b| {
         b.iter(|| {
-            stallfit::fit::refit::refit(
-                &prior,
-                &cases,
-                None,
-                &DynamicFitSettings::default(),
-                "glasgow",
-                &[],
-            )
-            .unwrap()
+            stallfit::fit::refit::refit(&prior, &cases, None, &DynamicFitSettings::default())
+                .unwrap()
         })
     });
     group.bench_function("glasgow_validate_5_folds_72_runs", |b| {

@@ -95,8 +95,6 @@ fn band(c: &mut Criterion) {
         &cases,
         None,
         &Default::default(),
-        "bundled",
-        &[],
     )
     .unwrap()
     .table;

@@ -17,14 +17,7 @@ fn main() -> Result<()> {
 
     // 2. The refit, started from the published set.
     let prior = FitTable::chen1993_table5();
-    let fitted = refit(
-        &prior,
-        &cases,
-        None,
-        &DynamicFitSettings::default(),
-        "example-refit",
-        &[],
-    )?;
+    let fitted = refit(&prior, &cases, None, &DynamicFitSettings::default())?;
     for f in [&fitted.lift, &fitted.moment].into_iter().flatten() {
         println!(
             "{}: rms residual {:.4} -> {:.4}",

@@ -313,9 +313,8 @@ fn the_shipped_refit_is_what_the_command_makes() {
         &thesis_cases(),
         None,
         &settings,
-        "naca0012-chen1993-refit",
-        &inputs,
     )
+    .and_then(|r| r.with_provenance("naca0012-chen1993-refit", &inputs))
     .unwrap();
     let (a, b) = (again.table.model(), shipped.model());
     let pa = parameter_vector(&a.lift.static_curve, &a.lift_r);
@@ -465,15 +464,7 @@ fn normal_force_is_fitted_with_the_lift_equations_and_round_trips() {
         free: FitParameter::ALL[..9].to_vec(),
         ..Default::default()
     };
-    let r = refit(
-        &FitTable::chen1993_table5(),
-        &cases,
-        None,
-        &settings,
-        "cn",
-        &[],
-    )
-    .unwrap();
+    let r = refit(&FitTable::chen1993_table5(), &cases, None, &settings).unwrap();
     assert!(r.lift.is_none() && r.moment.is_none() && r.normal.is_some());
     let (force, rp) = r.table.normal_model().unwrap();
     for c in &cases {
@@ -539,7 +530,7 @@ fn a_negative_stall_of_its_own_is_held_through_a_refit_and_fits_what_the_mirror_
         prior: None,
         ..Default::default()
     };
-    let out = refit(&start, &cases, None, &settings, "own", &[]).unwrap();
+    let out = refit(&start, &cases, None, &settings).unwrap();
     assert_eq!(
         out.table.lift.negative_break_points,
         truth.lift.negative_break_points
@@ -559,7 +550,7 @@ fn a_negative_stall_of_its_own_is_held_through_a_refit_and_fits_what_the_mirror_
     let own_rms = out.lift.as_ref().unwrap().rms_after;
     let mut mirrored = start.clone();
     mirrored.lift.negative_break_points.clear();
-    let out = refit(&mirrored, &cases, None, &settings, "mirror", &[]).unwrap();
+    let out = refit(&mirrored, &cases, None, &settings).unwrap();
     let mirror_rms = out.lift.as_ref().unwrap().rms_after;
     assert!(out.table.lift.negative_break_points.is_empty());
     assert!(

@@ -17,8 +17,6 @@ fn bundled_fit() -> FitTable {
         &cases,
         None,
         &DynamicFitSettings::default(),
-        "bundled",
-        &[],
     )
     .unwrap()
     .table

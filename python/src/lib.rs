@@ -235,7 +235,8 @@ impl Fit {
                 })
                 .collect::<PyResult<_>>()?;
         }
-        let r = stallfit::fit::refit::refit(&prior, &cases, polar.as_ref(), &settings, name, &[])
+        let r = stallfit::fit::refit::refit(&prior, &cases, polar.as_ref(), &settings)
+            .and_then(|r| r.with_provenance(name, &[]))
             .map_err(err)?;
         Ok(Self {
             table: r.table.clone(),

@@ -354,6 +354,19 @@ impl<T: Scalar> AirfoilModel<T> {
 
     /// Response to pure pitch `α = α0 + αv sin kτ` about the quarter chord (the 2-D loop
     /// model of Table 7).
+    ///
+    /// ```
+    /// use stallfit::prelude::*;
+    ///
+    /// // Table 6's case 4 (α = 14.9 + 9.9 sin kτ deg, k = 0.104), past stall.
+    /// let model = FitTable::chen1993_table5().model();
+    /// let r = model.pitch_response(14.9f64.to_radians(), 9.9f64.to_radians(), 0.104);
+    /// // The thesis's analytical C_L (Table 7): C0 0.764, S1 0.503, C1 0.504.
+    /// let printed = [0.764, 0.503, 0.504, 0.071, 0.024];
+    /// for (ours, theirs) in r.lift.total.to_array().iter().zip(printed) {
+    ///     assert!((ours - theirs).abs() < 0.0025);
+    /// }
+    /// ```
     pub fn pitch_response(&self, alpha0_rad: T, alphav_rad: T, k: T) -> AirfoilResponse<T> {
         self.response(&HarmonicMotion::pure_pitch(alpha0_rad, alphav_rad), k)
     }

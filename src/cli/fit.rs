@@ -242,7 +242,8 @@ pub fn run(args: FitArgs) -> Result<()> {
         out.file_stem()
             .map_or("refit".into(), |s| s.to_string_lossy().into_owned())
     });
-    let result = refit(&prior, &cases, polar.as_ref(), &settings, &name, &inputs)?;
+    let result =
+        refit(&prior, &cases, polar.as_ref(), &settings)?.with_provenance(&name, &inputs)?;
     write_atomically(&out, result.table.to_toml_string().as_bytes(), force)?;
     eprintln!("wrote {}", out.display());
     for line in report::fit::verdict_lines(&result) {

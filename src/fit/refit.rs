@@ -31,6 +31,14 @@ impl InputFile {
             sha256: digest.iter().map(|b| format!("{b:02x}")).collect(),
         }
     }
+
+    /// The fit file's record of it (`path`, `sha256`).
+    fn to_toml(&self) -> toml::Value {
+        let mut t = toml::Table::new();
+        t.insert("path".into(), self.path.clone().into());
+        t.insert("sha256".into(), self.sha256.clone().into());
+        t.into()
+    }
 }
 
 /// Everything a refit produced.
@@ -169,17 +177,35 @@ fn fit_details(f: &DynamicFit) -> toml::Table {
     t
 }
 
+/// Name of a refitted table until [`Refit::with_provenance`] names it.
+pub const REFIT_NAME: &str = "refit";
+
 /// Refits `prior` to the cases (and the polar, if given). The lift's free parameters are
 /// `settings.free`; when a polar is given, its static fit fixes `a0, alpha1, b1` unless they
 /// are listed as free. The moment is fitted with its own r-parabolas (the HARM7d1 form of the
 /// fit file) at the lift's stall angle (ERRATA.md), `alpha1` never free for it.
+///
+/// The table is named [`REFIT_NAME`] and records no input files; a fit file that is to say
+/// where it came from takes [`Refit::with_provenance`].
+///
+/// ```
+/// use stallfit::prelude::*;
+///
+/// // The thesis's twelve measured harmonic sets (Table 7, experimental rows).
+/// let text = include_str!("../../data/chen1993/table7_experimental.csv");
+/// let cases = stallfit::fit::cases::read_fit_cases(text, "table7.csv".as_ref())?;
+/// let prior = FitTable::chen1993_table5();
+/// let fitted = refit(&prior, &cases, None, &DynamicFitSettings::default())?;
+/// let lift = fitted.lift.as_ref().expect("the cases have C_L rows");
+/// // The fit starts from the published set and cannot end worse than it.
+/// assert!(lift.rms_after <= lift.rms_before);
+/// # Ok::<(), stallfit::Error>(())
+/// ```
 pub fn refit(
     prior: &FitTable,
     cases: &[FitCase],
     polar: Option<&Polar>,
     settings: &DynamicFitSettings,
-    name: &str,
-    inputs: &[InputFile],
 ) -> Result<Refit> {
     let mut table = prior.clone();
     let (mut static_lift, mut static_moment) = (None, None);
@@ -466,16 +492,8 @@ pub fn refit(
         Some((f, used))
     };
     let mut details = toml::Table::new();
-    let files: Vec<toml::Value> = inputs
-        .iter()
-        .map(|i| {
-            let mut t = toml::Table::new();
-            t.insert("path".into(), i.path.clone().into());
-            t.insert("sha256".into(), i.sha256.clone().into());
-            t.into()
-        })
-        .collect();
-    details.insert("inputs".into(), files.into());
+    // The input files are recorded by `Refit::with_provenance`.
+    details.insert("inputs".into(), toml::Value::Array(Vec::new()));
     let mut set = toml::Table::new();
     set.insert(
         "free".into(),
@@ -562,9 +580,9 @@ pub fn refit(
     if let Some((f, _)) = &normal {
         details.insert("normal".into(), fit_details(f).into());
     }
-    table.name = name.to_string();
+    table.name = REFIT_NAME.to_string();
     table.provenance = Provenance {
-        source: inputs.iter().map(|i| i.path.as_str()).collect::<Vec<_>>().join(", "),
+        source: String::new(),
         method: "least squares: static curve by clarabel QP with golden-section break point (when a polar is given); r-parabolas by bounded Levenberg-Marquardt (argmin) with exact dual-number Jacobians and several starts".into(),
         tool_version: format!("stallfit {}", env!("CARGO_PKG_VERSION")),
         notes: Some(format!(
@@ -588,4 +606,25 @@ pub fn refit(
         normal: normal.map(|(f, _)| f),
         lift_hinges,
     })
+}
+
+impl Refit {
+    /// Names the fitted table and records in its provenance the input files it was fitted
+    /// from (their paths as its `source`, with their SHA-256 in its details); refuses a name
+    /// the fit file cannot hold.
+    pub fn with_provenance(mut self, name: &str, inputs: &[InputFile]) -> Result<Self> {
+        let files: Vec<toml::Value> = inputs.iter().map(InputFile::to_toml).collect();
+        let p = &mut self.table.provenance;
+        p.source = inputs
+            .iter()
+            .map(|i| i.path.as_str())
+            .collect::<Vec<_>>()
+            .join(", ");
+        if let Some(details) = p.details.as_mut() {
+            details.insert("inputs".into(), files.into());
+        }
+        self.table.name = name.to_string();
+        self.table.validate()?;
+        Ok(self)
+    }
 }

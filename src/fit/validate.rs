@@ -307,7 +307,7 @@ pub fn validate(
     split: &Split,
     stall_angle_rad: Option<f64>,
 ) -> Result<Validation> {
-    let full = refit(prior, &fitted(cases), polar, settings, "validation", &[])?;
+    let full = refit(prior, &fitted(cases), polar, settings)?;
     validate_with(&full, prior, cases, polar, settings, split, stall_angle_rad)
 }
 
@@ -333,7 +333,7 @@ pub fn validate_with(
 ) -> Result<Validation> {
     let cases = fitted(cases);
     let stall = stall_angle_rad.unwrap_or(prior.lift.stall_angle_deg.to_radians());
-    let fit_on = |train: &[FitCase]| refit(prior, train, polar, settings, "validation", &[]);
+    let fit_on = |train: &[FitCase]| refit(prior, train, polar, settings);
     let (predictions, training, folds) = match split {
         Split::TrainTest { test } => {
             let test = fitted(test);

@@ -423,6 +423,25 @@ pub fn divergence_speed(section: &AeroelasticSection, max_speed_mps: f64) -> Res
 /// the single lag). The air loads are the airfoil model's linear parts (its lift slope and
 /// apparent-mass coefficients, [`AeroelasticSection::with_airfoil`]): the published Table 5
 /// set gives the thesis's rows, a fitted model its own.
+///
+/// ```
+/// use stallfit::aero::theodorsen::TheodorsenModel;
+/// use stallfit::flutter::LinearMethod;
+/// use stallfit::prelude::*;
+///
+/// let rows = linear_flutter_table(
+///     &Wing::chen1993(),
+///     &FitTable::chen1993_table5().model(),
+///     TheodorsenModel::THESIS_SINGLE_LAG,
+///     &LinearSettings::default(),
+/// )?;
+/// // Table 1's Padé row: flutter at 21.44 m/s and 13.56 Hz, divergence at 20.83 m/s.
+/// let pade = rows.iter().find(|r| r.method == LinearMethod::Pade).unwrap();
+/// assert!((pade.flutter.speed_mps - 21.44).abs() < 0.05);
+/// assert!((pade.flutter.frequency_hz - 13.56).abs() < 0.05);
+/// assert!((pade.divergence_speed_mps - 20.83).abs() < 0.05);
+/// # Ok::<(), stallfit::Error>(())
+/// ```
 pub fn linear_flutter_table(
     wing: &crate::structure::Wing,
     aero: &crate::aero::AirfoilModel,

@@ -563,6 +563,27 @@ impl Serialize for StartedFrom {
 
 /// Simulates the wing with airfoil `aero` at root angle `root_angle_rad` and speed
 /// `speed_mps` from `start`.
+///
+/// ```
+/// use stallfit::flutter::simulate::{Settlement, Start};
+/// use stallfit::prelude::*;
+///
+/// // At 1 deg root angle the boundary lies near 20 m/s (Table 1: 21.70 m/s at zero root
+/// // angle, lower with stall); at 15 m/s a disturbed static equilibrium is stable.
+/// let start = Start::Rest { disturbance_rad: 1f64.to_radians() };
+/// let r = simulate_wing(
+///     &Wing::chen1993(),
+///     FitTable::chen1993_table5().model(),
+///     1f64.to_radians(),
+///     15.0,
+///     start,
+///     &SimulationSettings::default(),
+///     None,
+/// )?;
+/// assert_eq!(r.settlement, Settlement::Decaying);
+/// assert!(r.amplitude_deg < 0.01 && r.growth_rate_per_s < 0.0);
+/// # Ok::<(), stallfit::Error>(())
+/// ```
 pub fn simulate_wing(
     wing: &Wing,
     aero: AirfoilModel,

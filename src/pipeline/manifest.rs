@@ -210,6 +210,18 @@ impl LoopSpec {
 }
 
 /// Reads the manifest at `path`.
+///
+/// ```
+/// // The bundled manifest of the six Table 6 loops.
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/data/synthetic/cases.csv");
+/// let rows = stallfit::prelude::read_manifest(path.as_ref())?;
+/// assert_eq!(rows.len(), 6);
+/// // Table 6, case 1: α0 = 9.8 deg, αv = 9.9 deg, k = 0.104.
+/// let motion = rows[0].motion(None)?;
+/// assert!((motion.alpha0_rad.to_degrees() - 9.8).abs() < 1e-12);
+/// assert!((motion.reduced_frequency - 0.104).abs() < 1e-12);
+/// # Ok::<(), stallfit::Error>(())
+/// ```
 pub fn read_manifest(path: &Path) -> Result<Vec<LoopSpec>> {
     let text = crate::error::read_text(path)?;
     parse_manifest(&text, path)

@@ -455,14 +455,8 @@ pub fn run(
     // With a polar the static curve is the polar's unless the settings ask for it refitted
     // (the rule lives in `refit`, the same for `stallfit fit`).
     let fit_settings = settings.fit.clone();
-    let fitted = refit(
-        &settings.prior,
-        &cases,
-        polar.as_ref(),
-        &fit_settings,
-        &settings.fit_name,
-        &inputs,
-    )?;
+    let fitted = refit(&settings.prior, &cases, polar.as_ref(), &fit_settings)?
+        .with_provenance(&settings.fit_name, &inputs)?;
     // A failed fit goes no further unless accepted: flutter numbers from it would be numbers
     // nobody should believe.
     let failed: Vec<String> = [&fitted.lift, &fitted.moment, &fitted.normal]

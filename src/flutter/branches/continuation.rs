@@ -11,6 +11,25 @@ use crate::numeric::without_float_noise;
 use crate::structure::Wing;
 
 /// The torsion-type limit-cycle branch at a root angle (see [`limit_cycle_branch_of`]).
+///
+/// ```
+/// use stallfit::prelude::*;
+///
+/// // At zero root angle a 1-deg cycle stays below stall: it is the linear flutter point of
+/// // the harmonic balance, Table 1's HBM row (21.70 m/s, 12.95 Hz).
+/// let branch = limit_cycle_branch(
+///     &Wing::chen1993(),
+///     FitTable::chen1993_table5().model(),
+///     0.0,
+///     1f64.to_radians(),
+///     0.5f64.to_radians(),
+///     &BranchSettings::default(),
+/// )?;
+/// let top = branch.last().unwrap().point;
+/// assert!((top.amplitude_deg - 1.0).abs() < 1e-6);
+/// assert!((top.speed_mps - 21.70).abs() < 0.05 && (top.frequency_hz - 12.95).abs() < 0.05);
+/// # Ok::<(), stallfit::Error>(())
+/// ```
 pub fn limit_cycle_branch(
     wing: &Wing,
     aero: AirfoilModel,

@@ -413,6 +413,25 @@ pub fn flutter_boundary(
 
 /// The flutter boundary of a family: its onset at `amplitude_rad` for each root angle (in
 /// parallel).
+///
+/// ```
+/// use stallfit::prelude::*;
+///
+/// let angles = [0.0, 10f64.to_radians()];
+/// let boundary = flutter_boundary_of(
+///     &Wing::chen1993(),
+///     FitTable::chen1993_table5().model(),
+///     &angles,
+///     1f64.to_radians(),
+///     BranchFamily::Torsion,
+///     &BranchSettings::default(),
+/// );
+/// let speed = |i: usize| boundary[i].1.as_ref().unwrap().point.speed_mps;
+/// // At zero root angle, Table 1's HBM flutter speed (21.70 m/s); stall at 10 deg lowers it
+/// // (the thesis's Figure 12).
+/// assert!((speed(0) - 21.70).abs() < 0.05);
+/// assert!(speed(1) < speed(0) - 2.0);
+/// ```
 pub fn flutter_boundary_of(
     wing: &Wing,
     aero: AirfoilModel,

@@ -388,6 +388,23 @@ impl Accumulator {
 }
 
 /// Extracts the harmonics of every coefficient column of a loop file.
+///
+/// ```
+/// use stallfit::prelude::*;
+///
+/// // An exact phase history of the published model at Table 6's case 1
+/// // (α = 9.8 + 9.9 sin kτ deg, k = 0.104; data/synthetic/README.md).
+/// let file = concat!(env!("CARGO_MANIFEST_DIR"), "/data/synthetic/case1_phase_exact.csv");
+/// let h = extract_harmonics(file.as_ref(), &ExtractionSettings::default())?;
+/// assert!((h.alpha0_rad.unwrap().to_degrees() - 9.8).abs() < 1e-6);
+/// let cl = h.coefficients.iter().find(|c| c.name == "cl").unwrap();
+/// // The thesis's analytical C_L of case 1 (Table 7): C0 0.632, S1 0.688, C1 0.316.
+/// let printed = [0.632, 0.688, 0.316, 0.121, 0.012];
+/// for (ours, theirs) in cl.series.to_harmonic_set().to_array().iter().zip(printed) {
+///     assert!((ours - theirs).abs() < 0.0025);
+/// }
+/// # Ok::<(), stallfit::Error>(())
+/// ```
 pub fn extract_harmonics(path: &Path, settings: &ExtractionSettings) -> Result<LoopHarmonics> {
     settings.validate()?;
     let reader = LoopReader::open_as(path, &settings.coefficients, settings.input_format)?;
