@@ -3,7 +3,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use stallfit::aero::{FitTable, R3Form};
-use stallfit::fit::cases::read_fit_cases;
+use stallfit::fit::cases::parse_fit_cases;
 use stallfit::fit::dynamic::{fit_dynamic, parameter_vector, DynamicFitSettings};
 use stallfit::fit::static_fit::fit_static_curve;
 use std::path::Path;
@@ -38,7 +38,7 @@ fn fit_with_defaults(alpha: &[f64], cl: &[f64]) -> stallfit::fit::static_fit::St
 
 fn fits(c: &mut Criterion) {
     let text = include_str!("../data/chen1993/table7_experimental.csv");
-    let cases: Vec<_> = read_fit_cases(text, Path::new("t7"))
+    let cases: Vec<_> = parse_fit_cases(text, Path::new("t7"))
         .unwrap()
         .into_iter()
         .filter(|c| c.coefficient == "cl")

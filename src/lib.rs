@@ -62,7 +62,7 @@ pub mod prelude {
         AirfoilModel, FitTable, HarmonicMotion, PitchOscillation, RMode, StaticCurve,
     };
     pub use crate::error::{Error, Result};
-    pub use crate::fit::cases::FitCase;
+    pub use crate::fit::cases::{read_fit_cases, FitCase};
     pub use crate::fit::dynamic::DynamicFitSettings;
     pub use crate::fit::refit::{refit, Refit};
     pub use crate::fit::validate::{validate, Validation};

@@ -3,7 +3,7 @@
 
 use argmin::core::Jacobian;
 use stallfit::aero::{FitTable, R3Form};
-use stallfit::fit::cases::{read_fit_cases, FitCase};
+use stallfit::fit::cases::{parse_fit_cases, FitCase};
 use stallfit::fit::dynamic::{
     fit_dynamic, parameter_vector, DynamicFitProblem, DynamicFitSettings, FitParameter,
 };
@@ -212,7 +212,7 @@ fn exact_jacobian_matches_central_differences() {
 
 fn thesis_cases() -> Vec<FitCase> {
     let text = include_str!("../data/chen1993/table7_experimental.csv");
-    read_fit_cases(text, Path::new("data/chen1993/table7_experimental.csv")).unwrap()
+    parse_fit_cases(text, Path::new("data/chen1993/table7_experimental.csv")).unwrap()
 }
 
 #[test]
@@ -370,16 +370,16 @@ fn bad_fit_input_is_refused() {
     assert!(e.contains("bounds.alpha1"), "{e}");
     // Inconsistent duplicated cases, and missing cells.
     let text = "case,coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2\n1,cl,10,10,0.1,1,1,1,1,1\n2,cl,10,10,0.1,1,1,1,1,0.5\n";
-    let e = read_fit_cases(text, Path::new("h.csv"))
+    let e = parse_fit_cases(text, Path::new("h.csv"))
         .unwrap_err()
         .to_string();
     assert!(e.contains("inconsistent") && e.contains("line 3"), "{e}");
     let text = "coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2\ncl,10,10,,1,1,1,1,1\n";
-    let e = read_fit_cases(text, Path::new("h.csv"))
+    let e = parse_fit_cases(text, Path::new("h.csv"))
         .unwrap_err()
         .to_string();
     assert!(e.contains("`k`") && e.contains("line 2"), "{e}");
-    let e = read_fit_cases("coefficient,alpha0_deg\n", Path::new("h.csv"))
+    let e = parse_fit_cases("coefficient,alpha0_deg\n", Path::new("h.csv"))
         .unwrap_err()
         .to_string();
     assert!(e.contains("alphav_deg"), "{e}");

@@ -5,7 +5,7 @@
 
 use proptest::prelude::*;
 use stallfit::aero::FitTable;
-use stallfit::fit::cases::read_fit_cases;
+use stallfit::fit::cases::parse_fit_cases;
 use stallfit::fit::polar::read_polar;
 use stallfit::pipeline::parse_manifest;
 use stallfit::structure::Wing;
@@ -118,7 +118,7 @@ proptest! {
     #[test]
     fn fit_cases_never_panic(e in csv_edits()) {
         let text = mutate_csv(CASES, &e);
-        if let Err(err) = read_fit_cases(&text, Path::new("h.csv")) {
+        if let Err(err) = parse_fit_cases(&text, Path::new("h.csv")) {
             prop_assert!(err.to_string().contains("h.csv"), "{err}");
         }
     }
@@ -136,7 +136,7 @@ proptest! {
         let text = String::from_utf8_lossy(&bytes);
         let _ = FitTable::from_toml_str(&text, Path::new("f.toml"));
         let _ = Wing::from_toml_str(&text, Path::new("w.toml"));
-        let _ = read_fit_cases(&text, Path::new("h.csv"));
+        let _ = parse_fit_cases(&text, Path::new("h.csv"));
         let _ = parse_manifest(&text, Path::new("m.csv"));
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("polar.csv");

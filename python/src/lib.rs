@@ -215,7 +215,7 @@ impl Fit {
                 p,
             )
         };
-        let cases = stallfit::fit::cases::read_fit_cases(&text, &origin).map_err(err)?;
+        let cases = stallfit::fit::cases::parse_fit_cases(&text, &origin).map_err(err)?;
         let prior = fit_of(prior)?;
         let polar = polar
             .map(|p| stallfit::fit::polar::read_polar(&p))

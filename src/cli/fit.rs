@@ -3,7 +3,7 @@
 use super::io::*;
 use anyhow::{Context, Result};
 use clap::Args;
-use stallfit::fit::cases::read_fit_cases;
+use stallfit::fit::cases::parse_fit_cases;
 use stallfit::fit::dynamic::{DynamicFitSettings, FitParameter, HingeCount, PARAMETER_NAMES};
 use stallfit::fit::polar::read_polar;
 use stallfit::fit::refit::{refit, InputFile};
@@ -162,7 +162,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         source,
     })?;
     let text = String::from_utf8_lossy(&bytes);
-    let cases = read_fit_cases(&text, &harmonics)?;
+    let cases = parse_fit_cases(&text, &harmonics)?;
     // `stallfit harmonics` writes drag and chordwise-force rows beside lift, moment and normal
     // force (a Glasgow run has all five): the fit takes the rows it has sections for and says
     // which it left out; a table with none of them is refused.

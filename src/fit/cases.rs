@@ -40,12 +40,17 @@ pub const FIT_CASE_COLUMNS: [&str; 9] = [
     "c2",
 ];
 
-/// Reads fit cases from CSV text with the columns of `stallfit harmonics`
+/// Reads the fit cases of the harmonics table at `path` (see [`parse_fit_cases`]).
+pub fn read_fit_cases(path: &Path) -> Result<Vec<FitCase>> {
+    parse_fit_cases(&crate::error::read_text(path)?, path)
+}
+
+/// Parses fit cases from CSV text with the columns of `stallfit harmonics`
 /// (`coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2`, plus optional `case` and `file`,
 /// and `rms_residual`, `range`, `mach`, `reynolds` where the table has them).
 /// Refuses missing cells, non-finite numbers, `k <= 0`, amplitudes `<= 0`, and two rows of
 /// the same coefficient at the same (α0, αv, k) with different harmonics.
-pub fn read_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
+pub fn parse_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
     let (mut reader, headers) = crate::error::csv_with_header(text, path)?;
     let col = |name: &str| headers.iter().position(|h| h == name);
     let required = FIT_CASE_COLUMNS;

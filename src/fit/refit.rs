@@ -192,8 +192,8 @@ pub const REFIT_NAME: &str = "refit";
 /// use stallfit::prelude::*;
 ///
 /// // The thesis's twelve measured harmonic sets (Table 7, experimental rows).
-/// let text = include_str!("../../data/chen1993/table7_experimental.csv");
-/// let cases = stallfit::fit::cases::read_fit_cases(text, "table7.csv".as_ref())?;
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/data/chen1993/table7_experimental.csv");
+/// let cases = stallfit::fit::cases::read_fit_cases(path.as_ref())?;
 /// let prior = FitTable::chen1993_table5();
 /// let fitted = refit(&prior, &cases, None, &DynamicFitSettings::default())?;
 /// let lift = fitted.lift.as_ref().expect("the cases have C_L rows");

@@ -282,7 +282,7 @@ pub fn cases_from_file(path: &Path) -> Result<Vec<FitCase>> {
     let (_, headers) = crate::error::csv_with_header(&text, path)?;
     let has = |n: &str| headers.iter().any(|h| h == n);
     if has("c0") {
-        crate::fit::cases::read_fit_cases(&text, path)
+        crate::fit::cases::parse_fit_cases(&text, path)
     } else if has("file") {
         let specs = parse_manifest(&text, path)?;
         let mut cases = Vec::new();
