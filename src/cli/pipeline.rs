@@ -104,7 +104,7 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         settings.prior_source = p.display().to_string();
         settings.other_inputs.push(p.clone());
     }
-    let bar = super::progress::Progress::new(8, "pipeline stages");
+    let bar = super::progress::Progress::new(stallfit::pipeline::STAGES, "pipeline stages");
     let mut progress = |what: &str| bar.stage(what);
     let report = run(&loops, &settings, &out_dir, force, &mut progress);
     bar.finish();

@@ -189,6 +189,14 @@ pub struct PipelineReport {
     /// Parameter sets the boundary's band was drawn from (0: no band, the fit records no
     /// covariance or none was asked for).
     pub band_samples: usize,
+    /// The boundary's band of each family that has one (the torsion family's when drawn).
+    pub bands: Vec<(BranchFamily, Vec<crate::flutter::branches::BoundaryBand>)>,
+    /// The measured points of every case, for the figures of the fit.
+    pub measured_loops: Vec<MeasuredLoop>,
+    /// The input files (manifests, loops, polar) with their SHA-256.
+    pub inputs: Vec<InputFile>,
+    /// How many of the inputs are loop files.
+    pub loop_files: usize,
     /// The K-fold prediction error of the fit (K = [`PREDICTION_FOLDS`], or one case out
     /// when there are fewer cases), `None` with fewer than three cases.
     pub validation: Option<crate::fit::validate::Validation>,
@@ -221,6 +229,9 @@ impl PipelineReport {
             .map_or(&[], |b| b.points.as_slice())
     }
 }
+
+/// How many stages [`run`] reports to its `progress` (the band's only when it is drawn).
+pub const STAGES: u64 = 8;
 
 /// Folds of the pipeline's prediction error (fewer cases: leave one case out).
 pub const PREDICTION_FOLDS: usize = 5;
@@ -393,25 +404,12 @@ fn with_root_angle(root_deg: f64, t: Table) -> Table {
     Table { columns, rows, ..t }
 }
 
-/// Runs the pipeline on the loops of `manifests` and writes the report folder `out_dir`
-/// (an existing folder is replaced only with `force`). `progress` hears of every stage.
-pub fn run(
+/// The loops the manifests list (a manifest given twice is read once) and the manifests as
+/// input files (labelled as the settings say).
+fn read_manifests(
     manifests: &[PathBuf],
     settings: &PipelineSettings,
-    out_dir: &Path,
-    force: bool,
-    progress: &mut dyn FnMut(&str),
-) -> Result<PipelineReport> {
-    settings.validate()?;
-    // Every input is known before anything is written: the report folder may replace an
-    // earlier report only, never a folder that holds an input.
-    let label = |p: &Path| match &settings.relabel {
-        Some((dir, name)) => match p.strip_prefix(dir) {
-            Ok(rest) => format!("{name}/{} (built in)", rest.display()),
-            Err(_) => p.display().to_string(),
-        },
-        None => p.display().to_string(),
-    };
+) -> Result<(Vec<LoopSpec>, Vec<InputFile>)> {
     let mut seen = Vec::new();
     let mut specs = Vec::new();
     let mut inputs = Vec::new();
@@ -424,21 +422,51 @@ pub fn run(
         seen.push(id);
         specs.extend(read_manifest(m)?);
         inputs.push(InputFile::new(
-            &label(m),
+            &settings.label(m),
             crate::error::read_text(m)?.as_bytes(),
         ));
     }
-    let mut input_paths: Vec<PathBuf> = manifests.to_vec();
-    input_paths.extend(specs.iter().map(|s| s.file.clone()));
-    input_paths.extend(settings.polar.iter().cloned());
-    input_paths.extend(settings.other_inputs.iter().cloned());
-    let mut stage = Staging::begin(out_dir, force, &input_paths)?;
+    Ok((specs, inputs))
+}
 
+impl PipelineSettings {
+    /// How a path is named in the report: relative to the built-in data when relabelled.
+    fn label(&self, p: &Path) -> String {
+        match &self.relabel {
+            Some((dir, name)) => match p.strip_prefix(dir) {
+                Ok(rest) => format!("{name}/{} (built in)", rest.display()),
+                Err(_) => p.display().to_string(),
+            },
+            None => p.display().to_string(),
+        }
+    }
+}
+
+/// Runs every stage of the pipeline on the loops of `manifests` and returns the results,
+/// writing nothing (`progress` hears of every stage); [`run`] writes them as a report
+/// folder.
+pub fn compute(
+    manifests: &[PathBuf],
+    settings: &PipelineSettings,
+    progress: &mut dyn FnMut(&str),
+) -> Result<PipelineReport> {
+    settings.validate()?;
+    let (specs, inputs) = read_manifests(manifests, settings)?;
+    compute_loops(&specs, inputs, settings, progress)
+}
+
+/// [`compute`] on the loops already read from the manifests (`inputs`: the manifests).
+fn compute_loops(
+    specs: &[LoopSpec],
+    mut inputs: Vec<InputFile>,
+    settings: &PipelineSettings,
+    progress: &mut dyn FnMut(&str),
+) -> Result<PipelineReport> {
     progress("reading the loops and extracting their harmonics");
-    let (cases, loop_inputs) = harmonics_of(&specs, &label)?;
+    let label = |p: &Path| settings.label(p);
+    let (cases, loop_inputs) = harmonics_of(specs, &label)?;
     let loop_files = loop_inputs.len();
     inputs.extend(loop_inputs);
-    stage.table("harmonics", &report::fit::fit_cases_table(&cases))?;
 
     progress("fitting the ONERA model");
     let polar = match &settings.polar {
@@ -454,8 +482,8 @@ pub fn run(
     };
     // With a polar the static curve is the polar's unless the settings ask for it refitted
     // (the rule lives in `refit`, the same for `stallfit fit`).
-    let fit_settings = settings.fit.clone();
-    let fitted = refit(&settings.prior, &cases, polar.as_ref(), &fit_settings)?
+    let fit_settings = &settings.fit;
+    let fitted = refit(&settings.prior, &cases, polar.as_ref(), fit_settings)?
         .with_provenance(&settings.fit_name, &inputs)?;
     // A failed fit goes no further unless accepted: flutter numbers from it would be numbers
     // nobody should believe.
@@ -475,9 +503,6 @@ pub fn run(
         });
     }
     let model = fitted.table.model();
-    let prior_model = settings.prior.model();
-    stage.write("fit.toml", fitted.table.to_toml_string().as_bytes())?;
-    stage.table("fit_summary", &report::fit::fit_summary_table(&fitted))?;
 
     progress("predicting each case from a fit without it (K-fold)");
     let labels = {
@@ -489,59 +514,26 @@ pub fn run(
     let mut notes = Vec::new();
     let validation = if labels >= 3 {
         // Around the fit just made: only the folds are refitted.
-        let v = crate::fit::validate::validate_with(
+        Some(crate::fit::validate::validate_with(
             &fitted,
             &settings.prior,
             &cases,
             polar.as_ref(),
-            &fit_settings,
+            fit_settings,
             &crate::fit::validate::Split::Folds(PREDICTION_FOLDS.min(labels)),
             None,
-        )?;
-        stage.table("prediction", &report::validation::predictions_table(&v))?;
-        stage.table("prediction_pooled", &report::validation::pooled_table(&v))?;
-        stage.write(
-            "figures/prediction_loops.svg",
-            report::validation::prediction_loops_figure(&v)?.as_bytes(),
-        )?;
-        stage.write(
-            "figures/prediction_errors.svg",
-            report::validation::prediction_errors_figure(&v)?.as_bytes(),
-        )?;
-        Some(v)
+        )?)
     } else {
         notes.push(format!(
             "prediction error: {labels} case(s); at least three are needed to hold one out"
         ));
         None
     };
-
-    progress("drawing the fit against the measurements");
-    for m in measured_loops(&specs, &cases)? {
-        let svg = fit_loop_figure(&m, &model, &prior_model, &settings.prior.name)?;
-        stage.write(
-            &format!("figures/fit_loop_case_{}.svg", m.case),
-            svg.as_bytes(),
-        )?;
-    }
-    stage.write(
-        "figures/fit_residuals.svg",
-        fit_residual_figure(&cases, &model)?.as_bytes(),
-    )?;
+    let measured_loops = measured_loops(specs, &cases)?;
 
     progress("linear flutter and divergence");
     let wing = &settings.wing;
-    let single = crate::aero::theodorsen::TheodorsenModel::THESIS_SINGLE_LAG;
     let linear = crate::flutter::table1_rows(wing, model, false)?;
-    stage.table(
-        "linear_flutter",
-        &report::tables::table1_table(&linear, wing.is_chen1993()),
-    )?;
-    stage.write(
-        "figures/ug_spanwise.svg",
-        report::figures::figure_ug(wing, crate::flutter::SectionModel::Spanwise, single, 30.0)?
-            .as_bytes(),
-    )?;
 
     progress("limit-cycle branches, the flutter boundary and their stability");
     let branch_settings = BranchSettings::default();
@@ -555,27 +547,14 @@ pub fn run(
     for (r, e) in &study.failures {
         notes.push(format!("branch at root angle {} deg: {e}", r.to_degrees()));
     }
-    let mut lco = None::<Table>;
     for b in &study.branches {
-        let d = b.root_angle_rad.to_degrees();
         if let Some(end) = &b.end {
-            notes.push(format!("branch at root angle {d} deg: {end}"));
-        }
-        let t = with_root_angle(d, report::tables::lco_table(&b.points, &b.stability));
-        match &mut lco {
-            Some(all) => all.rows.extend(t.rows),
-            None => lco = Some(t),
+            notes.push(format!(
+                "branch at root angle {} deg: {end}",
+                b.root_angle_rad.to_degrees()
+            ));
         }
     }
-    if let Some(t) = &lco {
-        stage.table("limit_cycles", t)?;
-    }
-    let angles: Vec<f64> = settings
-        .grids
-        .boundary_root_angles_deg
-        .iter()
-        .map(|d| d.to_radians())
-        .collect();
     for b in &study.boundaries {
         for (r, e) in &b.failed {
             notes.push(format!(
@@ -584,6 +563,151 @@ pub fn run(
                 r.to_degrees()
             ));
         }
+    }
+    let angles: Vec<f64> = settings
+        .grids
+        .boundary_root_angles_deg
+        .iter()
+        .map(|d| d.to_radians())
+        .collect();
+    // The band: the boundary of parameter sets drawn from the fit's covariance.
+    let draws = if settings.band_samples > 0
+        && !crate::fit::uncertainty::parameter_gaussians(&fitted.table)?.is_empty()
+    {
+        progress("the boundary's band");
+        crate::fit::uncertainty::draw_fit_tables(
+            &fitted.table,
+            settings.band_samples,
+            settings.band_seed,
+        )?
+        .iter()
+        .map(|t| t.model())
+        .collect()
+    } else {
+        Vec::new()
+    };
+    let mut bands = Vec::new();
+    if !draws.is_empty() {
+        // The torsion family's band (the bending family's, drawn by `flutter boundary
+        // --family bending --samples N`, is left out of the report to keep its run short).
+        bands.push((
+            BranchFamily::Torsion,
+            crate::flutter::branches::boundary_band(
+                wing,
+                &draws,
+                &angles,
+                settings.grids.boundary_amplitude_deg.to_radians(),
+                BranchFamily::Torsion,
+                &branch_settings,
+            ),
+        ));
+    }
+    let mut extrapolation = Vec::new();
+    for l in linear
+        .iter()
+        .filter(|l| l.method == crate::flutter::linear::LinearMethod::Hbm)
+    {
+        extrapolation.extend(crate::flutter::outside_fitted_range(
+            &fitted.table,
+            wing,
+            "linear flutter (hbm, the fitted model)",
+            &[(l.flutter.speed_mps, l.flutter.frequency_hz)],
+        ));
+    }
+    for (name, family) in [
+        ("torsion boundary", BranchFamily::Torsion),
+        ("bending boundary", BranchFamily::Bending),
+    ] {
+        let solutions: Vec<(f64, f64)> = study
+            .boundary(family)
+            .map_or(&[][..], |b| b.points.as_slice())
+            .iter()
+            .map(|p| (p.cycle.point.speed_mps, p.cycle.point.frequency_hz))
+            .collect();
+        extrapolation.extend(crate::flutter::outside_fitted_range(
+            &fitted.table,
+            wing,
+            name,
+            &solutions,
+        ));
+    }
+    Ok(PipelineReport {
+        cases,
+        refit: fitted,
+        linear,
+        study,
+        band_samples: draws.len(),
+        bands,
+        validation,
+        measured_loops,
+        notes,
+        failed_fit: (!failed.is_empty()).then(|| failed.join("; ")),
+        extrapolation,
+        inputs,
+        loop_files,
+        files: Vec::new(),
+        stale_staging_removed: Vec::new(),
+    })
+}
+
+/// Writes the tables and figures of `report` into the staged report folder.
+fn write_report(
+    report: &PipelineReport,
+    settings: &PipelineSettings,
+    stage: &mut Staging,
+) -> Result<()> {
+    let fitted = &report.refit;
+    let model = fitted.table.model();
+    stage.table("harmonics", &report::fit::fit_cases_table(&report.cases))?;
+    stage.write("fit.toml", fitted.table.to_toml_string().as_bytes())?;
+    stage.table("fit_summary", &report::fit::fit_summary_table(fitted))?;
+    if let Some(v) = &report.validation {
+        stage.table("prediction", &report::validation::predictions_table(v))?;
+        stage.table("prediction_pooled", &report::validation::pooled_table(v))?;
+        stage.write(
+            "figures/prediction_loops.svg",
+            report::validation::prediction_loops_figure(v)?.as_bytes(),
+        )?;
+        stage.write(
+            "figures/prediction_errors.svg",
+            report::validation::prediction_errors_figure(v)?.as_bytes(),
+        )?;
+    }
+    let prior_model = settings.prior.model();
+    for m in &report.measured_loops {
+        let svg = fit_loop_figure(m, &model, &prior_model, &settings.prior.name)?;
+        stage.write(
+            &format!("figures/fit_loop_case_{}.svg", m.case),
+            svg.as_bytes(),
+        )?;
+    }
+    stage.write(
+        "figures/fit_residuals.svg",
+        fit_residual_figure(&report.cases, &model)?.as_bytes(),
+    )?;
+    let wing = &settings.wing;
+    let single = crate::aero::theodorsen::TheodorsenModel::THESIS_SINGLE_LAG;
+    stage.table(
+        "linear_flutter",
+        &report::tables::table1_table(&report.linear, wing.is_chen1993()),
+    )?;
+    stage.write(
+        "figures/ug_spanwise.svg",
+        report::figures::figure_ug(wing, crate::flutter::SectionModel::Spanwise, single, 30.0)?
+            .as_bytes(),
+    )?;
+    let study = &report.study;
+    let mut lco = None::<Table>;
+    for b in &study.branches {
+        let d = b.root_angle_rad.to_degrees();
+        let t = with_root_angle(d, report::tables::lco_table(&b.points, &b.stability));
+        match &mut lco {
+            Some(all) => all.rows.extend(t.rows),
+            None => lco = Some(t),
+        }
+    }
+    if let Some(t) = &lco {
+        stage.table("limit_cycles", t)?;
     }
     let no_boundary = StudiedBoundary {
         family: BranchFamily::Torsion,
@@ -602,106 +726,65 @@ pub fn run(
         (boundary.as_slice(), &torsion.stability),
         (bending_boundary.as_slice(), &bending.stability),
     ];
-    // The band: the boundary of parameter sets drawn from the fit's covariance.
-    let draws = if settings.band_samples > 0
-        && !crate::fit::uncertainty::parameter_gaussians(&fitted.table)?.is_empty()
-    {
-        progress("the boundary's band");
-        crate::fit::uncertainty::draw_fit_tables(
-            &fitted.table,
-            settings.band_samples,
-            settings.band_seed,
-        )?
-        .iter()
-        .map(|t| t.model())
-        .collect()
+    if report.bands.is_empty() {
+        stage.table("boundary", &report::tables::boundary_table(&both))?;
     } else {
-        Vec::new()
-    };
-    let mut band_rows = Vec::new();
-    let mut bands = Vec::new();
-    if !draws.is_empty() {
-        // The torsion family's band (the bending family's, drawn by `flutter boundary
-        // --family bending --samples N`, is left out of the report to keep its run short).
+        // Each family's rows with its band where it has one.
+        let mut band_rows = Vec::new();
         for (family, points) in [
             (BranchFamily::Torsion, boundary),
             (BranchFamily::Bending, bending_boundary),
         ] {
-            if family == BranchFamily::Bending {
-                band_rows.extend(points.iter().map(|_| None));
-                continue;
+            match report.bands.iter().find(|(f, _)| *f == family) {
+                Some((_, band)) => {
+                    band_rows.extend(crate::flutter::branches::bands_for(points, band))
+                }
+                None => band_rows.extend(points.iter().map(|_| None)),
             }
-            let band = crate::flutter::branches::boundary_band(
-                wing,
-                &draws,
-                &angles,
-                settings.grids.boundary_amplitude_deg.to_radians(),
-                family,
-                &branch_settings,
-            );
-            band_rows.extend(crate::flutter::branches::bands_for(points, &band));
-            bands.push((family, band));
         }
         stage.table(
             "boundary",
             &report::tables::boundary_table_with_bands(&both, &band_rows),
         )?;
-        let svg = report::figures::boundary_band_figure(boundary, bending_boundary, &bands)?;
+        let svg = report::figures::boundary_band_figure(boundary, bending_boundary, &report.bands)?;
         stage.write("figures/boundary_band.svg", svg.as_bytes())?;
-    } else {
-        stage.table("boundary", &report::tables::boundary_table(&both))?;
     }
-    let mut extrapolation = Vec::new();
-    for l in linear
-        .iter()
-        .filter(|l| l.method == crate::flutter::linear::LinearMethod::Hbm)
-    {
-        extrapolation.extend(crate::flutter::outside_fitted_range(
-            &fitted.table,
-            wing,
-            "linear flutter (hbm, the fitted model)",
-            &[(l.flutter.speed_mps, l.flutter.frequency_hz)],
-        ));
-    }
-    for (name, points) in [
-        ("torsion boundary", boundary),
-        ("bending boundary", bending_boundary),
-    ] {
-        let solutions: Vec<(f64, f64)> = points
-            .iter()
-            .map(|p| (p.cycle.point.speed_mps, p.cycle.point.frequency_hz))
-            .collect();
-        extrapolation.extend(crate::flutter::outside_fitted_range(
-            &fitted.table,
-            wing,
-            name,
-            &solutions,
-        ));
-    }
-    for (name, svg) in report::figures::figures_10_to_12(&study)? {
+    for (name, svg) in report::figures::figures_10_to_12(study)? {
         stage.write(&format!("figures/{name}"), svg.as_bytes())?;
     }
+    Ok(())
+}
 
+/// Runs the pipeline on the loops of `manifests` ([`compute`]) and writes the report folder
+/// `out_dir` (an existing folder is replaced only with `force`). `progress` hears of every
+/// stage. Every input is known, and the folder checked, before any work is done.
+pub fn run(
+    manifests: &[PathBuf],
+    settings: &PipelineSettings,
+    out_dir: &Path,
+    force: bool,
+    progress: &mut dyn FnMut(&str),
+) -> Result<PipelineReport> {
+    settings.validate()?;
+    // Every input is known before anything is written: the report folder may replace an
+    // earlier report only, never a folder that holds an input.
+    let (specs, inputs) = read_manifests(manifests, settings)?;
+    let mut input_paths: Vec<PathBuf> = manifests.to_vec();
+    input_paths.extend(specs.iter().map(|s| s.file.clone()));
+    input_paths.extend(settings.polar.iter().cloned());
+    input_paths.extend(settings.other_inputs.iter().cloned());
+    let mut stage = Staging::begin(out_dir, force, &input_paths)?;
+    let mut report = compute_loops(&specs, inputs, settings, progress)?;
+
+    progress("writing the tables and figures");
+    write_report(&report, settings, &mut stage)?;
     progress("writing the index");
-    let mut report = PipelineReport {
-        cases,
-        refit: fitted,
-        linear,
-        study,
-        band_samples: draws.len(),
-        validation,
-        notes,
-        failed_fit: (!failed.is_empty()).then(|| failed.join("; ")),
-        extrapolation,
-        files: Vec::new(),
-        stale_staging_removed: Vec::new(),
-    };
     let index = index::index_markdown(
         &report,
         settings,
-        &fit_settings,
-        &inputs,
-        loop_files,
+        &settings.fit,
+        &report.inputs,
+        report.loop_files,
         stage.files(),
     );
     stage.write("index.md", index.as_bytes())?;
