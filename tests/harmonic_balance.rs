@@ -12,9 +12,19 @@ fn theta_r_zero_reproduces_the_hbm_row_of_table1() {
     // Table 1 HBM: 21.70 m/s, 12.95 Hz, k 0.263 (ERRATA.md: 0.262 with ω_α = 154.6 rad/s;
     // ω_α is derived from Table 4 here, 154.7 rad/s). Divergence printed 20.86; careful
     // implementations give 20.81 (ERRATA.md). Tolerances 0.05 m/s and 0.05 Hz.
+    let printed = stallfit::reference::table1()
+        .into_iter()
+        .find(|p| p.method == stallfit::flutter::LinearMethod::Hbm)
+        .unwrap();
     let r = hbm_table1_row(&Wing::chen1993(), FitTable::chen1993_table5().model()).unwrap();
-    assert!((r.flutter.speed_mps - 21.70).abs() < 0.05, "{r:?}");
-    assert!((r.flutter.frequency_hz - 12.95).abs() < 0.05, "{r:?}");
+    assert!(
+        (r.flutter.speed_mps - printed.flutter_speed_mps).abs() < 0.05,
+        "{r:?}"
+    );
+    assert!(
+        (r.flutter.frequency_hz - printed.flutter_frequency_hz).abs() < 0.05,
+        "{r:?}"
+    );
     assert!(
         (r.flutter.reduced_frequency - 0.2625).abs() < 0.0015,
         "{r:?}"

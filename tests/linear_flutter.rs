@@ -21,18 +21,21 @@ fn row(method: &str, theodorsen: TheodorsenModel) -> stallfit::flutter::LinearFl
     .unwrap()
 }
 
-/// Table 1 (thesis Chapter 4) with the ERRATA.md readings: Padé 21.44 m/s, 13.55 Hz
-/// (printed 13.56; careful implementations give 13.545), k 0.278, V_D 20.82 (printed 20.83);
-/// U-g typical the same; U-g spanwise 21.69-21.71 m/s, 12.96-12.98 Hz, k 0.263.
-/// Tolerance 0.05 m/s and 0.05 Hz (issue 4).
+/// Table 1 (thesis Chapter 4) as printed in data/chen1993/table1.csv: Padé, U-g typical and
+/// U-g spanwise rows. With the ERRATA.md readings careful implementations give Padé 13.545 Hz
+/// (printed 13.56) and V_D 20.82 (printed 20.83 on the Padé row), U-g spanwise 21.69-21.71 m/s
+/// and 12.96-12.98 Hz: within the tolerance of 0.05 m/s and 0.05 Hz (issue 4), k within 0.001.
 #[test]
 fn table1_single_lag_rows() {
     let single = TheodorsenModel::THESIS_SINGLE_LAG;
-    for (method, speed, freq, k) in [
-        ("pade", 21.44, 13.55, 0.278),
-        ("ug-typical", 21.43, 13.55, 0.278),
-        ("ug-spanwise", 21.70, 12.97, 0.263),
-    ] {
+    let printed = stallfit::reference::table1();
+    let linear_rows = printed
+        .iter()
+        .filter(|p| p.method != stallfit::flutter::LinearMethod::Hbm);
+    assert_eq!(linear_rows.clone().count(), 3);
+    for p in linear_rows {
+        let method = p.method.name();
+        let (speed, freq, k) = (p.flutter_speed_mps, p.flutter_frequency_hz, p.k);
         let r = row(method, single);
         assert!(
             (r.flutter.speed_mps - speed).abs() < 0.05,
@@ -50,7 +53,7 @@ fn table1_single_lag_rows() {
             r.flutter
         );
         assert!(
-            (r.divergence_speed_mps - 20.82).abs() < 0.05,
+            (r.divergence_speed_mps - p.divergence_speed_mps).abs() < 0.05,
             "{method}: {}",
             r.divergence_speed_mps
         );
