@@ -1591,3 +1591,40 @@ fn a_real_polar_does_not_make_loop_prediction_worse() {
         "C_L prediction {with} with the polar against {without} without"
     );
 }
+
+/// A loop with none of the fitted coefficients (here a drag-only file) drew a fit figure of
+/// its case with the model at k = NaN: the case had no fit case to take its motion from.
+/// Such a loop is now left out of the fit figures (its harmonics are still in the report).
+#[test]
+fn a_loop_without_a_fitted_coefficient_draws_no_fit_figure_at_nan_k() {
+    let dir = tempfile::tempdir().unwrap();
+    copy_bundled_loops(dir.path());
+    // The case 1 loop with its C_L column relabelled as drag and its C_M column dropped.
+    let text = std::fs::read_to_string(dir.path().join("table6_case1.csv")).unwrap();
+    let drag: String = text
+        .lines()
+        .map(|l| {
+            let cells: Vec<&str> = l.split(',').collect();
+            let cd = if cells[0] == "phase_deg" {
+                "cd"
+            } else {
+                cells[2]
+            };
+            format!("{},{},{cd}\n", cells[0], cells[1])
+        })
+        .collect();
+    std::fs::write(dir.path().join("drag_only.csv"), drag).unwrap();
+    let manifest = "case,file,alpha0_deg,alphav_deg,k\n\
+        2,table6_case2.csv,9.8,9.9,0.151\n3,table6_case3.csv,9.8,9.9,0.253\n\
+        4,table6_case4.csv,14.9,9.9,0.104\n9,drag_only.csv,9.8,9.9,0.104\n";
+    std::fs::write(dir.path().join("m.csv"), manifest).unwrap();
+    let o = stallfit(&["pipeline", "m.csv", "--out-dir", "report"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let figures = dir.path().join("report/figures");
+    assert!(figures.join("fit_loop_case_2.svg").exists());
+    assert!(!figures.join("fit_loop_case_9.svg").exists());
+    for e in std::fs::read_dir(&figures).unwrap() {
+        let svg = std::fs::read_to_string(e.unwrap().path()).unwrap();
+        assert!(!svg.contains("k = NaN"));
+    }
+}

@@ -55,25 +55,12 @@ fn the_cubic_through_the_trait_is_the_closed_form_of_eqs_f7_to_f9() {
     }
     // The same branch point from either form (θR = 10 deg, C_N = 20 raises the speed).
     let s = BranchSettings::default();
-    let pa = limit_cycle_branch(
-        &closed,
-        aero,
-        10f64.to_radians(),
-        4f64.to_radians(),
-        0.5f64.to_radians(),
-        &s,
-    )
-    .unwrap();
-    let pb = limit_cycle_branch(
-        &general,
-        aero,
-        10f64.to_radians(),
-        4f64.to_radians(),
-        0.5f64.to_radians(),
-        &s,
-    )
-    .unwrap();
-    let (ea, eb) = (pa.last().unwrap().point, pb.last().unwrap().point);
+    let top = |w: &Wing| {
+        let deg = f64::to_radians;
+        let b = limit_cycle_branch(w, aero, deg(10.0), deg(4.0), deg(0.5), &s).unwrap();
+        b.last().unwrap().point
+    };
+    let (ea, eb) = (top(&closed), top(&general));
     assert!((ea.speed_mps - eb.speed_mps).abs() < 1e-8, "{ea:?} {eb:?}");
 }
 
