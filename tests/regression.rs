@@ -1628,3 +1628,26 @@ fn a_loop_without_a_fitted_coefficient_draws_no_fit_figure_at_nan_k() {
         assert!(!svg.contains("k = NaN"));
     }
 }
+
+/// `flutter boundary --continuation` with its default angles (from 0 deg) stopped at once with
+/// "did not converge". The reason is physical: the symmetric wing's 1-deg cycle lies at
+/// Table 1's HBM flutter speed (21.70 m/s), above the static divergence speed (20.86 m/s
+/// printed, 20.81-20.83 by careful implementations; ERRATA.md), and off the symmetric angle
+/// the equilibrium from low speed is lost at divergence. The stop now says so.
+#[test]
+fn root_angle_continuation_from_zero_says_why_it_cannot_leave_the_symmetric_wing() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(
+        &["flutter", "boundary", "--continuation", "--no-stability"],
+        dir.path(),
+    );
+    let err = stderr(&o);
+    assert!(
+        err.contains("above the static divergence speed") && err.contains("--root-angles-deg"),
+        "{err}"
+    );
+    // The zero-angle point itself is still reported (Table 1 HBM row, 0.05 m/s).
+    let first = stdout(&o).lines().nth(1).unwrap_or_default().to_string();
+    let speed: f64 = first.split(',').nth(2).unwrap().parse().unwrap();
+    assert!((speed - 21.70).abs() < 0.05, "{first}");
+}

@@ -86,6 +86,12 @@ pub fn root_angle_branch(
                 cycle: labelled(p),
             })
     };
+    // Why the branch stopped: from a zero root angle past divergence, that; else the step
+    // that failed, after the last good point.
+    let end_of = |out: &[RootAnglePoint], e: Error| {
+        leaving_the_symmetric_wing(&base, &onset, amplitude_rad)
+            .unwrap_or_else(|| continuation_error(out, e))
+    };
     // The second point: the next grid angle, by a plain step (a shorter one if need be).
     let mut step = direction * step_rad;
     let second = loop {
@@ -93,7 +99,7 @@ pub fn root_angle_branch(
         match exact_at(from_rad + step, p.x, p.q2s) {
             Ok(q) => break q,
             Err(e) if step.abs() < step_rad / 32.0 => {
-                let end = continuation_error(&out, e);
+                let end = end_of(&out, e);
                 return Ok((out, Some(end)));
             }
             Err(_) => step *= 0.5,
@@ -192,7 +198,7 @@ pub fn root_angle_branch(
             // A sharp turn: the step is halved, up to six times, before giving up.
             ArclengthStep::Shortened => continue,
             ArclengthStep::GaveUp(e) => {
-                let end = continuation_error(&out, e);
+                let end = end_of(&out, e);
                 return Ok((out, Some(end)));
             }
         };
@@ -227,7 +233,7 @@ pub fn root_angle_branch(
             ) {
                 Ok(q) => out.push(q),
                 Err(e) => {
-                    let end = continuation_error(&out, e);
+                    let end = end_of(&out, e);
                     return Ok((out, Some(end)));
                 }
             }
@@ -302,6 +308,38 @@ fn arclength_corrector(
         what: "arclength step in root angle".into(),
         iterations: end.iterations as u64,
         residual: end.norm,
+    })
+}
+
+/// Why a branch cannot leave a zero root angle, when that is the reason: the symmetric wing
+/// keeps its zero-mean equilibrium at any speed, so its cycle may lie above the static
+/// divergence speed; off the symmetric angle the equilibrium from low speed is lost at
+/// divergence, and no cycle near this one exists to continue to.
+fn leaving_the_symmetric_wing(
+    model: &FlutterModel,
+    onset: &LimitCyclePoint,
+    amplitude_rad: f64,
+) -> Option<Error> {
+    let divergence = crate::flutter::harmonic_balance::hbm_divergence_speed(model).ok()?;
+    let speed = onset.point.speed_mps;
+    if model.root_angle_rad.abs() >= 1e-12 {
+        return None;
+    }
+    let at = if onset.family == CycleKind::Divergence {
+        format!("at zero root angle this family's onset is the static divergence itself ({speed:.3} m/s)")
+    } else if speed > divergence * (1.0 + 1e-9) {
+        format!("at zero root angle the cycle lies at {speed:.3} m/s, above the static divergence speed {divergence:.3} m/s")
+    } else {
+        return None;
+    };
+    Some(Error::Failed {
+        what: format!(
+            "the {}-deg cycle followed in root angle from 0 deg",
+            without_float_noise(amplitude_rad.to_degrees())
+        ),
+        reason: format!(
+            "{at}; off the symmetric angle the wing diverges statically first, so no cycle on the static equilibrium from low speed continues it (start at a root angle whose onset lies below divergence, e.g. --root-angles-deg 1:15:0.25)"
+        ),
     })
 }
 
