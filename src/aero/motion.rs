@@ -140,7 +140,6 @@ pub fn check_amplitude_deg(name: &str, value: f64) -> crate::Result<f64> {
 /// Checks an amplitude or amplitude step given in radians as [`check_amplitude_deg`] does,
 /// naming the parameter at fault and its value in degrees (the unit users give it in).
 pub fn check_amplitude_rad(name: &str, value_rad: f64) -> crate::Result<f64> {
-    crate::error::finite(name, value_rad)?;
     check_amplitude_deg(
         name,
         crate::numeric::without_float_noise(value_rad.to_degrees()),

@@ -6,7 +6,7 @@ use crate::aero::AirfoilModel;
 use crate::error::{invalid, Error, Result};
 use crate::flutter::harmonic_balance::unknown;
 use crate::flutter::harmonic_balance::FlutterModel;
-use crate::numeric::arclength::{bordered_newton, Arclength, ArclengthStep};
+use crate::numeric::arclength::{bordered_newton, norm, Arclength, ArclengthStep};
 use crate::numeric::without_float_noise;
 use crate::structure::Wing;
 
@@ -258,17 +258,8 @@ pub fn limit_cycle_branch_ended(
                 // The amplitude may turn back at a fold: continue by pseudo-arclength from
                 // the last two points, up to the amplitude asked for.
                 if let Some(prev) = prev {
-                    let pack = |p: &crate::flutter::harmonic_balance::HarmonicBalancePoint| {
-                        let mut y = p.x.to_vec();
-                        y.push(p.q2s);
-                        y
-                    };
-                    let ds = pack(&cur)
-                        .iter()
-                        .zip(pack(&prev))
-                        .map(|(a, b)| (a - b) * (a - b))
-                        .sum::<f64>()
-                        .sqrt();
+                    let (a, b) = (packed(&cur), packed(&prev));
+                    let ds = norm(&std::array::from_fn::<f64, 7, _>(|i| a[i] - b[i]));
                     if let Ok(arc) = arclength_branch(
                         &model,
                         &prev,
@@ -313,6 +304,14 @@ pub fn limit_cycle_branch_ended(
     Ok(Branch { points: out, end })
 }
 
+/// A cycle as the amplitude continuation's unknowns `y = (x, q̃2s)`.
+fn packed(p: &crate::flutter::harmonic_balance::HarmonicBalancePoint) -> [f64; 7] {
+    let mut y = [0.0; 7];
+    y[..6].copy_from_slice(&p.x);
+    y[unknown::TORSION_AMPLITUDE] = p.q2s;
+    y
+}
+
 /// Pseudo-arclength continuation of a branch in `y = (x, q̃2s)` from two converged points:
 /// secant predictor of length `ds` in `y`, corrector Newton on `F(y) = 0` together with
 /// `t · (y - y_pred) = 0` (`t` the unit secant), by [`crate::numeric::arclength`]. Unlike continuation in the amplitude, it
@@ -329,12 +328,6 @@ pub fn arclength_branch(
     max_amplitude_rad: f64,
     tolerance: f64,
 ) -> Result<Vec<LimitCyclePoint>> {
-    let pack = |p: &crate::flutter::harmonic_balance::HarmonicBalancePoint| -> [f64; 7] {
-        let mut y = [0.0; 7];
-        y[..6].copy_from_slice(&p.x);
-        y[unknown::TORSION_AMPLITUDE] = p.q2s;
-        y
-    };
     let mut out = vec![
         LimitCyclePoint {
             point: *first,
@@ -345,7 +338,7 @@ pub fn arclength_branch(
             family: family(second),
         },
     ];
-    let mut arc = Arclength::new(pack(first), pack(second), ds, ds, 6);
+    let mut arc = Arclength::new(packed(first), packed(second), ds, ds, 6);
     let mut taken = 0;
     while taken < steps {
         let Some(t) = arc.secant() else {
