@@ -25,12 +25,18 @@
 //! are smooth on each arc), so they are differentiable in every parameter: the fit's
 //! dual-number Jacobian stays exact. With constant r the system decouples into the
 //! closed form of [`super::stall_response_in_alpha_phase`] (a test checks the two agree).
+//!
+//! Hill's system is solved in plain numbers; the derivatives come from its adjoint (the
+//! implicit function theorem on the Galerkin residual, see `hill`), so the dual numbers are
+//! only evaluated at the nodes and summed five times each (one sum a reported harmonic),
+//! where a dual solve summed each node into all `5N + 3` Fourier coefficients of `r1`, `r2`
+//! and the forcing and then eliminated in dual numbers.
 
 use super::coefficients::{RParabolas, RValues};
 use super::scalar::{constant, Scalar};
 use super::static_curve::StaticCurve;
-use crate::numeric::dense::solve_in_place;
 use crate::numeric::gauss_legendre;
+use crate::numeric::small_lu::DenseLu;
 use crate::signal::HarmonicSet;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
@@ -160,10 +166,6 @@ fn hill<T: Scalar>(
 ) -> Option<HarmonicSet<T>> {
     let n_max = harmonics.max(2);
     let (a0, av) = (alpha0_rad, alphav_rad);
-    // Fourier coefficients ρ1_m, ρ2_m (m = 0..2N) and f̂_m (m = 0..N), (1/2π) ∫ g e^{-imφ}.
-    let mut rho1 = vec![Cx::<T>::zero(); 2 * n_max + 1];
-    let mut rho2 = vec![Cx::<T>::zero(); 2 * n_max + 1];
-    let mut forcing = vec![Cx::<T>::zero(); n_max + 1];
     // The integrands are smooth on each arc, so the nodes are plain numbers; where an
     // integrand jumps at a crossing, the crossing's motion adds the Leibniz term below.
     let own_crossings = crossings(curve, a0, av);
@@ -172,7 +174,7 @@ fn hill<T: Scalar>(
         all.extend(crossings(r_curve, a0, av).iter().map(|(_, p)| p.re()));
     }
     let cuts = arc_cuts(&all, n_max);
-    // r1, r2 and the forcing f at one phase.
+    // r1, r2, the forcing f and r3 at one phase.
     let at = |phi: f64| {
         let (s, c) = phi.sin_cos();
         let alpha = a0 + av * s;
@@ -185,21 +187,123 @@ fn hill<T: Scalar>(
         let RValues { r1, r2, r3 } = parabolas.evaluate(e);
         // dΔC/dτ = k dΔC/dα αv cos φ.
         let f = -(r2 * dev) - r3 * k * slope * av * c;
-        (r1, r2, f, r3)
+        ((s, c), (r1, r2, f, r3))
     };
-    for w in cuts.windows(2) {
-        let (lo, hi) = (w[0], w[1]);
-        if hi <= lo {
-            continue;
+    let samples: Vec<Sample<T>> = cuts
+        .windows(2)
+        .filter(|w| w[1] > w[0])
+        .flat_map(|w| {
+            let (half, mid) = (0.5 * (w[1] - w[0]), 0.5 * (w[1] + w[0]));
+            nodes()
+                .iter()
+                .map(move |&(x, wt)| (mid + half * x, half * wt / TAU))
+        })
+        .map(|(phi, weight)| {
+            let (sin_cos, (r1, r2, f, _)) = at(phi);
+            Sample {
+                sin_cos,
+                weight,
+                r1,
+                r2,
+                f,
+            }
+        })
+        .collect();
+    let system = HillSystem::new(&samples, k.re(), n_max)?;
+    let x = &system.solution;
+    if T::NDERIV == 0 {
+        return Some(harmonics_of(|j| constant(x[j])));
+    }
+    // The derivatives by the implicit function theorem: with the Galerkin residual
+    // R(x, θ) = A(θ) x - b(θ) and λ_j the rows of A⁻¹ of the reported unknowns (Aᵀ λ_j = e_j),
+    // dx_j = -λ_j · ∂R/∂θ. At the solution's nodes ∂R_m/∂θ is the quadrature of
+    // e^{-imφ} ∂h/∂θ with h = C̈ + r1 Ċ + r2 C - f (C the solution, fixed), so
+    // dx_j = -Σ_p w_p ψ_j(φ_p) ∂h_p/∂θ with ψ_j(φ) = λ_j0 + Σ_m (λ_j,2m-1 cos mφ - λ_j,2m sin mφ):
+    // five dual sums a node, where a dual solve summed each node into every Fourier
+    // coefficient of r1, r2 and f and then solved Hill's system in dual numbers.
+    let mut derivative = [constant::<T>(0.0); REPORTED];
+    let k2 = k * k;
+    for sample in &samples {
+        let ((u, du, ddu), psi) = system.at(sample.sin_cos);
+        let h = k2 * ddu + k * sample.r1 * du + sample.r2 * u - sample.f;
+        let dh = h - constant::<T>(h.re());
+        for (d, p) in derivative.iter_mut().zip(psi) {
+            *d += dh * (-sample.weight * p);
         }
-        let (half, mid) = (0.5 * (hi - lo), 0.5 * (hi + lo));
-        for &(x, wt) in nodes() {
-            let phi = mid + half * x;
-            let weight = half * wt / TAU;
-            let (r1, r2, f, _) = at(phi);
-            let (g1, g2, gf) = (r1 * weight, r2 * weight, f * weight);
+    }
+    // r1 and r2 are continuous in φ; the forcing's rate term jumps where α crosses a break of
+    // `curve` (its slope dΔC/dα changes there). Moving the crossing phase φc moves the jump:
+    // d/dp ∫ f e^{-imφ} gains (f(φc⁻) - f(φc⁺)) e^{-imφc} dφc/dp / 2π, and ∂R_m/∂p the
+    // opposite. The dual `φc - Re φc` carries dφc/dp with no value.
+    for (target, phase) in &own_crossings {
+        let pc = phase.re();
+        let (_, (_, _, _, r3)) = at(pc);
+        let step = 1e-9;
+        let below = curve.deviation_with_slope(*target - step).1.re();
+        let above = curve.deviation_with_slope(*target + step).1.re();
+        let rising = pc.cos() > 0.0;
+        let (slope_before, slope_after) = if rising {
+            (below, above)
+        } else {
+            (above, below)
+        };
+        let jump = -(r3.re() * k.re() * av.re() * pc.cos()) * (slope_before - slope_after);
+        let moved = (*phase - pc) * (jump / TAU);
+        for (d, p) in derivative.iter_mut().zip(system.at(pc.sin_cos()).1) {
+            *d += moved * p;
+        }
+    }
+    Some(harmonics_of(|j| derivative[j] + x[j]))
+}
+
+/// The reported unknowns: `x0 = û_0`, `x1, y1, x2, y2` (real and imaginary parts of `û_1`,
+/// `û_2`).
+const REPORTED: usize = 5;
+
+/// `C = û_0 + Σ 2 Re(û_n e^{inφ}) = x0 + Σ (2 x_n cos nφ - 2 y_n sin nφ)` as a harmonic set,
+/// from the reported unknowns.
+fn harmonics_of<T: Scalar>(x: impl Fn(usize) -> T) -> HarmonicSet<T> {
+    HarmonicSet {
+        c0: x(0),
+        s1: -x(2) * 2.0,
+        c1: x(1) * 2.0,
+        s2: -x(4) * 2.0,
+        c2: x(3) * 2.0,
+    }
+}
+
+/// One quadrature node: its phase's sine and cosine, its weight (over 2π) and the integrands there.
+struct Sample<T> {
+    /// `(sin φ, cos φ)` of the node's phase.
+    sin_cos: (f64, f64),
+    weight: f64,
+    r1: T,
+    r2: T,
+    f: T,
+}
+
+/// Hill's system in plain numbers, solved, with the adjoint rows of the reported unknowns.
+struct HillSystem {
+    harmonics: usize,
+    /// `x0`, then `(x_n, y_n)` for `n = 1..N`.
+    solution: Vec<f64>,
+    /// Row `j` of `A⁻¹` for each reported unknown `j`, in the equations' order (empty in
+    /// plain numbers: no derivative needs them).
+    adjoint: [Vec<f64>; REPORTED],
+}
+
+impl HillSystem {
+    /// Builds and solves Hill's system from the nodes' values. `None` when it is singular.
+    fn new<T: Scalar>(samples: &[Sample<T>], k: f64, n_max: usize) -> Option<Self> {
+        // Fourier coefficients ρ1_m, ρ2_m (m = 0..2N) and f̂_m (m = 0..N), (1/2π) ∫ g e^{-imφ}.
+        let mut rho1 = vec![Cx::<f64>::zero(); 2 * n_max + 1];
+        let mut rho2 = vec![Cx::<f64>::zero(); 2 * n_max + 1];
+        let mut forcing = vec![Cx::<f64>::zero(); n_max + 1];
+        for sample in samples {
+            let w = sample.weight;
+            let (g1, g2, gf) = (sample.r1.re() * w, sample.r2.re() * w, sample.f.re() * w);
             // e^{-imφ} by recurrence from e^{-iφ} = (c, -s).
-            let (s, c) = phi.sin_cos();
+            let (s, c) = sample.sin_cos;
             let (mut em_re, mut em_im) = (1.0, 0.0);
             for m in 0..=2 * n_max {
                 rho1[m].re += g1 * em_re;
@@ -215,43 +319,73 @@ fn hill<T: Scalar>(
                 em_re = next_re;
             }
         }
+        let (a, b) = hill_matrix(&rho1, &rho2, &forcing, k, n_max);
+        let size = b.len();
+        let lu = DenseLu::new(a, size)?;
+        let mut solution = b;
+        lu.solve(&mut solution);
+        // The adjoint rows only where derivatives are carried.
+        let adjoint: [Vec<f64>; REPORTED] = std::array::from_fn(|j| {
+            if T::NDERIV == 0 {
+                return Vec::new();
+            }
+            let mut row: Vec<f64> = (0..size).map(|i| f64::from(i == j)).collect();
+            lu.solve_transpose(&mut row);
+            row
+        });
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        (finite(&solution) && adjoint.iter().all(|r| finite(r))).then_some(Self {
+            harmonics: n_max,
+            solution,
+            adjoint,
+        })
     }
-    // r1 and r2 are continuous in φ; the forcing's rate term jumps where α crosses a break of
-    // `curve` (its slope dΔC/dα changes there). Moving the crossing phase φc moves the jump:
-    // d/dp ∫ g e^{-imφ} gains (g(φc⁻) - g(φc⁺)) e^{-imφc} dφc/dp / 2π. The dual
-    // `φc - Re φc` carries dφc/dp with no value.
-    for (target, phase) in &own_crossings {
-        let pc = phase.re();
-        let (_, _, _, r3) = at(pc);
-        let step = 1e-9;
-        let below = curve.deviation_with_slope(*target - step).1.re();
-        let above = curve.deviation_with_slope(*target + step).1.re();
-        let rising = pc.cos() > 0.0;
-        let (slope_before, slope_after) = if rising {
-            (below, above)
-        } else {
-            (above, below)
-        };
-        let jump = -(r3.re() * k.re() * av.re() * pc.cos()) * (slope_before - slope_after);
-        let moved = (*phase - pc) * (jump / TAU);
-        for (m, coefficient) in forcing.iter_mut().enumerate() {
-            let (sm, cm) = (m as f64 * pc).sin_cos();
-            coefficient.re += moved * cm;
-            coefficient.im -= moved * sm;
+
+    /// At the phase `φ` (given by its sine and cosine): the response `C`, `dC/dφ` and `d²C/dφ²`, and
+    /// `ψ_j(φ) = λ_j0 + Σ_m (λ_j,2m-1 cos mφ - λ_j,2m sin mφ)` for each reported unknown `j`
+    /// (the weight of a change of the residual's integrand at `phi` in that unknown).
+    fn at(&self, (s1, c1): (f64, f64)) -> ((f64, f64, f64), [f64; REPORTED]) {
+        let x = &self.solution;
+        let (mut u, mut du, mut ddu) = (x[0], 0.0, 0.0);
+        let mut psi: [f64; REPORTED] = std::array::from_fn(|j| self.adjoint[j][0]);
+        // cos nφ and sin nφ by recurrence from cos φ and sin φ.
+        let (mut s, mut c) = (s1, c1);
+        for n in 1..=self.harmonics {
+            let (xn, yn, nf) = (x[2 * n - 1], x[2 * n], n as f64);
+            let cos_part = 2.0 * (xn * c - yn * s);
+            u += cos_part;
+            du -= 2.0 * nf * (xn * s + yn * c);
+            ddu -= nf * nf * cos_part;
+            for (p, row) in psi.iter_mut().zip(&self.adjoint) {
+                *p += row[2 * n - 1] * c - row[2 * n] * s;
+            }
+            (s, c) = (s * c1 + c * s1, c * c1 - s * s1);
         }
+        ((u, du, ddu), psi)
     }
-    let coefficient = |rho: &[Cx<T>], j: isize| {
+}
+
+/// Hill's matrix `A` (row-major) and right-hand side `b` from the Fourier coefficients of
+/// `r1`, `r2` and the forcing. Real unknowns: `x0 = û_0`, then `(x_n, y_n) = (Re û_n, Im û_n)`
+/// for `n = 1..N`, at columns 0 and `(2n - 1, 2n)`. Equations: Re of row `m = 0`, then Re and
+/// Im of rows `m = 1..N`.
+fn hill_matrix(
+    rho1: &[Cx<f64>],
+    rho2: &[Cx<f64>],
+    forcing: &[Cx<f64>],
+    k: f64,
+    n_max: usize,
+) -> (Vec<f64>, Vec<f64>) {
+    let coefficient = |rho: &[Cx<f64>], j: isize| {
         if j >= 0 {
             rho[j as usize]
         } else {
             rho[(-j) as usize].conj()
         }
     };
-    // Real unknowns: x0 = û_0, then (x_n, y_n) = (Re û_n, Im û_n) for n = 1..N, at columns
-    // 0 and (2n - 1, 2n). Equations: Re of row m = 0, then Re and Im of rows m = 1..N.
     let size = 2 * n_max + 1;
-    let mut a = vec![constant::<T>(0.0); size * size];
-    let mut b = vec![constant::<T>(0.0); size];
+    let mut a = vec![0.0; size * size];
+    let mut b = vec![0.0; size];
     let row_of = |m: usize, imaginary: bool| {
         if m == 0 {
             0
@@ -259,22 +393,23 @@ fn hill<T: Scalar>(
             2 * m - 1 + imaginary as usize
         }
     };
+    let mut columns: Vec<(Cx<f64>, Cx<f64>)> = Vec::with_capacity(n_max);
     for (m, &f_m) in forcing.iter().enumerate() {
         let mi = m as isize;
         // Column of û_0: ρ2_m x0.
-        let a00 = coefficient(&rho2, mi);
-        let cells = |n: usize| -> (Cx<T>, Cx<T>) {
+        let a00 = coefficient(rho2, mi);
+        let cells = |n: usize| -> (Cx<f64>, Cx<f64>) {
             // Terms of û_n and of û_{-n} = conj(û_n): a û_n + b conj(û_n) with
             // a = ρ2_{m-n} + i n k ρ1_{m-n}, b = ρ2_{m+n} - i n k ρ1_{m+n}; this is
             // (a + b) x_n + i (a - b) y_n.
             let nk = k * n as f64;
             let (p2, p1) = (
-                coefficient(&rho2, mi - n as isize),
-                coefficient(&rho1, mi - n as isize),
+                coefficient(rho2, mi - n as isize),
+                coefficient(rho1, mi - n as isize),
             );
             let (q2, q1) = (
-                coefficient(&rho2, mi + n as isize),
-                coefficient(&rho1, mi + n as isize),
+                coefficient(rho2, mi + n as isize),
+                coefficient(rho1, mi + n as isize),
             );
             let aa = Cx {
                 re: p2.re - nk * p1.im,
@@ -295,10 +430,11 @@ fn hill<T: Scalar>(
             (x_col, y_col)
         };
         let parts: &[bool] = if m == 0 { &[false] } else { &[false, true] };
-        let columns: Vec<(Cx<T>, Cx<T>)> = (1..=n_max).map(cells).collect();
+        columns.clear();
+        columns.extend((1..=n_max).map(cells));
         for &imaginary in parts {
             let row = row_of(m, imaginary);
-            let pick = |z: Cx<T>| if imaginary { z.im } else { z.re };
+            let pick = |z: Cx<f64>| if imaginary { z.im } else { z.re };
             a[row * size] = pick(a00);
             for (n, &(x_col, y_col)) in (1..).zip(&columns) {
                 a[row * size + 2 * n - 1] = pick(x_col);
@@ -311,15 +447,7 @@ fn hill<T: Scalar>(
             b[row] = pick(f_m);
         }
     }
-    solve_in_place(&mut a, &mut b)?;
-    // C = û_0 + Σ 2 Re(û_n e^{inφ}) = x0 + Σ (2 x_n cos nφ - 2 y_n sin nφ).
-    Some(HarmonicSet {
-        c0: b[0],
-        s1: -b[2] * 2.0,
-        c1: b[1] * 2.0,
-        s2: -b[4] * 2.0,
-        c2: b[3] * 2.0,
-    })
+    (a, b)
 }
 
 #[cfg(test)]

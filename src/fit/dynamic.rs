@@ -225,18 +225,24 @@ impl<'a> DynamicFitProblem<'a> {
         (s / self.data_rows() as f64).sqrt()
     }
 
-    fn residuals_of<T: Scalar>(&self, free_values: &[T]) -> Vec<T> {
+    fn residuals_of<T: Scalar + Send + Sync>(&self, free_values: &[T]) -> Vec<T> {
         let p = self.full(free_values);
         let w = self.settings.harmonic_weights;
         let mut out = Vec::with_capacity(self.data_rows() + self.settings.regularization.len());
         let (model, r) = self.model_of(&p);
-        for c in self.cases {
+        let rows = |c: &FitCase| {
             let model = self.case_harmonics(c, &model, &r).to_array();
             let data = c.harmonics.to_array();
-            for j in 0..5 {
-                out.push((model[j] - data[j]) * w[j]);
-            }
-        }
+            std::array::from_fn::<T, 5, _>(|j| (model[j] - data[j]) * w[j])
+        };
+        // Hill's method costs tens of microseconds a case (the closed form a fraction of
+        // one): the cases in parallel then, in their order.
+        let per_case: Vec<[T; 5]> = if self.settings.r_mode == RMode::Instantaneous {
+            self.cases.par_iter().map(rows).collect()
+        } else {
+            self.cases.iter().map(rows).collect()
+        };
+        out.extend(per_case.into_iter().flatten());
         for (i, lambda) in self
             .settings
             .regularization

@@ -2,7 +2,6 @@
 //! adaptive Runge-Kutta integrator, Newton and pseudo-arclength continuation.
 
 pub mod arclength;
-pub mod dense;
 pub mod dopri;
 pub mod newton;
 pub mod small_lu;

@@ -1,6 +1,8 @@
 //! LU factorisation and solves of small dense systems on the stack, through faer's in-place
 //! partial-pivoting LU: the Newton steps of the harmonic balance solve 6×6 and 7×7 systems
-//! millions of times, and the owned `Mat` API would allocate four times per step.
+//! millions of times, and the owned `Mat` API would allocate four times per step. Hill's
+//! systems (a size known at run time, solved by the matrix and by its transpose) take
+//! [`DenseLu`].
 
 use faer::dyn_stack::MemStack;
 use faer::linalg::lu::partial_pivoting::factor;
@@ -88,9 +90,123 @@ impl<const N: usize> SmallLu<N> {
     }
 }
 
+/// The LU factors of an `n × n` matrix whose size is known at run time (Hill's systems of
+/// `2N + 1` unknowns), row-major on the heap, with solves by the matrix and by its
+/// transpose. Factored by faer's in-place partial-pivoting LU like [`SmallLu`], with the
+/// substitutions written out for the same reason.
+#[derive(Debug, Clone)]
+pub struct DenseLu {
+    n: usize,
+    factors: Vec<f64>,
+    perm: Vec<usize>,
+}
+
+impl DenseLu {
+    /// Factors the `n × n` matrix `a` (row-major, `n²` entries). `None` when a pivot is zero
+    /// or not finite, or `a` is not `n × n`.
+    pub fn new(mut a: Vec<f64>, n: usize) -> Option<Self> {
+        if a.len() != n * n {
+            return None;
+        }
+        let (mut perm, mut perm_inv) = (vec![0; n], vec![0; n]);
+        let mut buf = faer::dyn_stack::MemBuffer::new(factor::lu_in_place_scratch::<usize, f64>(
+            n,
+            n,
+            Par::Seq,
+            Default::default(),
+        ));
+        let m = MatMut::from_row_major_slice_mut(&mut a, n, n);
+        factor::lu_in_place(
+            m,
+            &mut perm,
+            &mut perm_inv,
+            Par::Seq,
+            MemStack::new(&mut buf),
+            Default::default(),
+        );
+        let ok = (0..n).all(|i| {
+            let p = a[i * n + i];
+            p.is_finite() && p != 0.0
+        });
+        ok.then_some(Self {
+            n,
+            factors: a,
+            perm,
+        })
+    }
+
+    /// Solves `A x = b` in place (`b` of length `n`).
+    pub fn solve(&self, b: &mut [f64]) {
+        let (n, f) = (self.n, &self.factors);
+        // P A = L U with row i of P A the row perm[i] of A.
+        let mut x: Vec<f64> = self.perm.iter().map(|&p| b[p]).collect();
+        for i in 0..n {
+            let row = &f[i * n..i * n + i];
+            x[i] -= row.iter().zip(&x[..i]).map(|(l, v)| l * v).sum::<f64>();
+        }
+        for i in (0..n).rev() {
+            let row = &f[i * n + i + 1..(i + 1) * n];
+            let s: f64 = row.iter().zip(&x[i + 1..]).map(|(u, v)| u * v).sum();
+            x[i] = (x[i] - s) / f[i * n + i];
+        }
+        b.copy_from_slice(&x);
+    }
+
+    /// Solves `Aᵀ y = b` in place: with `A = Pᵀ L U`, `Aᵀ = Uᵀ Lᵀ P`, so `Uᵀ z = b` forward,
+    /// `Lᵀ w = z` backward, and `y = Pᵀ w`.
+    pub fn solve_transpose(&self, b: &mut [f64]) {
+        let (n, f) = (self.n, &self.factors);
+        let mut z = b.to_vec();
+        for i in 0..n {
+            let s: f64 = (0..i).map(|j| f[j * n + i] * z[j]).sum();
+            z[i] = (z[i] - s) / f[i * n + i];
+        }
+        for i in (0..n).rev() {
+            let s: f64 = (i + 1..n).map(|j| f[j * n + i] * z[j]).sum();
+            z[i] -= s;
+        }
+        for (i, &p) in self.perm.iter().enumerate() {
+            b[p] = z[i];
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn dense_lu_solves_by_the_matrix_and_its_transpose() {
+        // A 9×9 system that needs row exchanges; its exact solution x is chosen and the right-
+        // hand sides built from it (A x and Aᵀ x), so both solves must return x (1e-12).
+        let n = 9;
+        let a: Vec<f64> = (0..n * n)
+            .map(|k| {
+                let (i, j) = ((k / n) as f64, (k % n) as f64);
+                (0.9 * i + 1.7 * j * j).cos()
+                    + if (2 * (k / n) + k % n) % n == 0 {
+                        3.0
+                    } else {
+                        0.0
+                    }
+            })
+            .collect();
+        let x: Vec<f64> = (0..n).map(|i| 1.0 - 0.5 * i as f64).collect();
+        let mut by_a: Vec<f64> = (0..n)
+            .map(|i| (0..n).map(|j| a[i * n + j] * x[j]).sum())
+            .collect();
+        let mut by_at: Vec<f64> = (0..n)
+            .map(|i| (0..n).map(|j| a[j * n + i] * x[j]).sum())
+            .collect();
+        let lu = DenseLu::new(a, n).unwrap();
+        lu.solve(&mut by_a);
+        lu.solve_transpose(&mut by_at);
+        for i in 0..n {
+            assert!((by_a[i] - x[i]).abs() < 1e-12, "{by_a:?}");
+            assert!((by_at[i] - x[i]).abs() < 1e-12, "{by_at:?}");
+        }
+        assert!(DenseLu::new(vec![1.0, 2.0, 2.0, 4.0], 2).is_none());
+    }
 
     #[test]
     fn solves_a_system_that_needs_pivoting() {
