@@ -93,6 +93,19 @@ impl RParabolas<f64> {
 }
 
 impl<T: Scalar> RParabolas<T> {
+    /// The parabolas' values (the real parts, without derivatives).
+    pub fn values(&self) -> RParabolas<f64> {
+        RParabolas {
+            r3_form: self.r3_form,
+            r10: self.r10.re(),
+            r12: self.r12.re(),
+            r20: self.r20.re(),
+            r22: self.r22.re(),
+            r30: self.r30.re(),
+            r32: self.r32.re(),
+        }
+    }
+
     /// `r1, r2, r3` at the mean stall deviation `ΔC0` (eqs B.1-B.3).
     pub fn evaluate(&self, mean_deviation: T) -> RValues<T> {
         let d2 = mean_deviation * mean_deviation;

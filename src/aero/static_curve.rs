@@ -259,6 +259,25 @@ impl<T: Scalar> StaticCurve<T> {
         (value, slope)
     }
 
+    /// The curve's values (the real parts, without derivatives).
+    pub fn values(&self) -> StaticCurve<f64> {
+        let hinge = |h: &Hinge<T>| Hinge {
+            angle_rad: h.angle_rad.re(),
+            slope_per_rad: h.slope_per_rad.re(),
+        };
+        StaticCurve {
+            slope_per_rad: self.slope_per_rad.re(),
+            stall_angle_rad: self.stall_angle_rad.re(),
+            post_stall_slope_per_rad: self.post_stall_slope_per_rad.re(),
+            further_hinges: std::array::from_fn(|j| hinge(&self.further_hinges[j])),
+            zero_angle_coefficient: self.zero_angle_coefficient.re(),
+            negative_stall: self
+                .negative_stall
+                .as_ref()
+                .map(|side| std::array::from_fn(|j| hinge(&side[j]))),
+        }
+    }
+
     /// Every break angle in use, signed: each positive one (the stall angle's first) followed
     /// by its mirror, or, with a negative stall of its own, the positive ones and then the
     /// negative side's.

@@ -174,32 +174,31 @@ fn hill<T: Scalar>(
         all.extend(crossings(r_curve, a0, av).iter().map(|(_, p)| p.re()));
     }
     let cuts = arc_cuts(&all, n_max);
-    // r1, r2, the forcing f and r3 at one phase.
-    let at = |phi: f64| {
-        let (s, c) = phi.sin_cos();
-        let alpha = a0 + av * s;
-        let (dev, slope) = curve.deviation_with_slope(alpha);
-        let e = if std::ptr::eq(curve, r_curve) {
-            dev
-        } else {
-            r_curve.deviation_with_slope(alpha).0
-        };
-        let RValues { r1, r2, r3 } = parabolas.evaluate(e);
-        // dΔC/dτ = k dΔC/dα αv cos φ.
-        let f = -(r2 * dev) - r3 * k * slope * av * c;
-        ((s, c), (r1, r2, f, r3))
-    };
-    let samples: Vec<Sample<T>> = cuts
+    let same = std::ptr::eq(curve, r_curve);
+    let nodes: Vec<((f64, f64), f64)> = cuts
         .windows(2)
         .filter(|w| w[1] > w[0])
         .flat_map(|w| {
             let (half, mid) = (0.5 * (w[1] - w[0]), 0.5 * (w[1] + w[0]));
             nodes()
                 .iter()
-                .map(move |&(x, wt)| (mid + half * x, half * wt / TAU))
+                .map(move |&(x, wt)| ((mid + half * x).sin_cos(), half * wt / TAU))
         })
-        .map(|(phi, weight)| {
-            let (sin_cos, (r1, r2, f, _)) = at(phi);
+        .collect();
+    // Hill's system in plain numbers, from the values of the curves and parabolas.
+    let (plain_curve, plain_r_curve) = (curve.values(), (!same).then(|| r_curve.values()));
+    let plain = Integrands {
+        curve: &plain_curve,
+        r_curve: plain_r_curve.as_ref(),
+        parabolas: &parabolas.values(),
+        alpha0_rad: a0.re(),
+        alphav_rad: av.re(),
+        k: k.re(),
+    };
+    let samples: Vec<Sample> = nodes
+        .iter()
+        .map(|&(sin_cos, weight)| {
+            let (r1, r2, f, _) = plain.at(sin_cos);
             Sample {
                 sin_cos,
                 weight,
@@ -209,7 +208,7 @@ fn hill<T: Scalar>(
             }
         })
         .collect();
-    let system = HillSystem::new(&samples, k.re(), n_max)?;
+    let system = HillSystem::new(&samples, k.re(), n_max, T::NDERIV > 0)?;
     let x = &system.solution;
     if T::NDERIV == 0 {
         return Some(harmonics_of(|j| constant(x[j])));
@@ -221,14 +220,23 @@ fn hill<T: Scalar>(
     // dx_j = -Σ_p w_p ψ_j(φ_p) ∂h_p/∂θ with ψ_j(φ) = λ_j0 + Σ_m (λ_j,2m-1 cos mφ - λ_j,2m sin mφ):
     // five dual sums a node, where a dual solve summed each node into every Fourier
     // coefficient of r1, r2 and f and then solved Hill's system in dual numbers.
+    let dual = Integrands {
+        curve,
+        r_curve: (!same).then_some(r_curve),
+        parabolas,
+        alpha0_rad: a0,
+        alphav_rad: av,
+        k,
+    };
     let mut derivative = [constant::<T>(0.0); REPORTED];
     let k2 = k * k;
-    for sample in &samples {
-        let ((u, du, ddu), psi) = system.at(sample.sin_cos);
-        let h = k2 * ddu + k * sample.r1 * du + sample.r2 * u - sample.f;
+    for &(sin_cos, weight) in &nodes {
+        let (r1, r2, f, _) = dual.at(sin_cos);
+        let ((u, du, ddu), psi) = system.at(sin_cos);
+        let h = k2 * ddu + k * r1 * du + r2 * u - f;
         let dh = h - constant::<T>(h.re());
         for (d, p) in derivative.iter_mut().zip(psi) {
-            *d += dh * (-sample.weight * p);
+            *d += dh * (-weight * p);
         }
     }
     // r1 and r2 are continuous in φ; the forcing's rate term jumps where α crosses a break of
@@ -237,7 +245,7 @@ fn hill<T: Scalar>(
     // opposite. The dual `φc - Re φc` carries dφc/dp with no value.
     for (target, phase) in &own_crossings {
         let pc = phase.re();
-        let (_, (_, _, _, r3)) = at(pc);
+        let (_, _, _, r3) = plain.at(pc.sin_cos());
         let step = 1e-9;
         let below = curve.deviation_with_slope(*target - step).1.re();
         let above = curve.deviation_with_slope(*target + step).1.re();
@@ -247,7 +255,7 @@ fn hill<T: Scalar>(
         } else {
             (above, below)
         };
-        let jump = -(r3.re() * k.re() * av.re() * pc.cos()) * (slope_before - slope_after);
+        let jump = -(r3 * k.re() * av.re() * pc.cos()) * (slope_before - slope_after);
         let moved = (*phase - pc) * (jump / TAU);
         for (d, p) in derivative.iter_mut().zip(system.at(pc.sin_cos()).1) {
             *d += moved * p;
@@ -272,14 +280,42 @@ fn harmonics_of<T: Scalar>(x: impl Fn(usize) -> T) -> HarmonicSet<T> {
     }
 }
 
-/// One quadrature node: its phase's sine and cosine, its weight (over 2π) and the integrands there.
-struct Sample<T> {
+/// One quadrature node: its phase's sine and cosine, its weight (over 2π) and the integrands
+/// there.
+struct Sample {
     /// `(sin φ, cos φ)` of the node's phase.
     sin_cos: (f64, f64),
     weight: f64,
-    r1: T,
-    r2: T,
-    f: T,
+    r1: f64,
+    r2: f64,
+    f: f64,
+}
+
+/// What the integrands of Hill's system depend on, in one scalar type.
+struct Integrands<'a, S> {
+    curve: &'a StaticCurve<S>,
+    /// The curve the r-coefficients are evaluated on when it is not `curve`.
+    r_curve: Option<&'a StaticCurve<S>>,
+    parabolas: &'a RParabolas<S>,
+    alpha0_rad: S,
+    alphav_rad: S,
+    k: S,
+}
+
+impl<S: Scalar> Integrands<'_, S> {
+    /// `r1`, `r2`, the forcing `f` and `r3` at the phase of sine and cosine `(s, c)`.
+    fn at(&self, (s, c): (f64, f64)) -> (S, S, S, S) {
+        let alpha = self.alpha0_rad + self.alphav_rad * s;
+        let (dev, slope) = self.curve.deviation_with_slope(alpha);
+        let e = match self.r_curve {
+            Some(r) => r.deviation_with_slope(alpha).0,
+            None => dev,
+        };
+        let RValues { r1, r2, r3 } = self.parabolas.evaluate(e);
+        // dΔC/dτ = k dΔC/dα αv cos φ.
+        let f = -(r2 * dev) - r3 * self.k * slope * self.alphav_rad * c;
+        (r1, r2, f, r3)
+    }
 }
 
 /// Hill's system in plain numbers, solved, with the adjoint rows of the reported unknowns.
@@ -294,14 +330,15 @@ struct HillSystem {
 
 impl HillSystem {
     /// Builds and solves Hill's system from the nodes' values. `None` when it is singular.
-    fn new<T: Scalar>(samples: &[Sample<T>], k: f64, n_max: usize) -> Option<Self> {
+    /// `adjoint`: whether to compute the adjoint rows (only derivatives need them).
+    fn new(samples: &[Sample], k: f64, n_max: usize, adjoint: bool) -> Option<Self> {
         // Fourier coefficients ρ1_m, ρ2_m (m = 0..2N) and f̂_m (m = 0..N), (1/2π) ∫ g e^{-imφ}.
         let mut rho1 = vec![Cx::<f64>::zero(); 2 * n_max + 1];
         let mut rho2 = vec![Cx::<f64>::zero(); 2 * n_max + 1];
         let mut forcing = vec![Cx::<f64>::zero(); n_max + 1];
         for sample in samples {
             let w = sample.weight;
-            let (g1, g2, gf) = (sample.r1.re() * w, sample.r2.re() * w, sample.f.re() * w);
+            let (g1, g2, gf) = (sample.r1 * w, sample.r2 * w, sample.f * w);
             // e^{-imφ} by recurrence from e^{-iφ} = (c, -s).
             let (s, c) = sample.sin_cos;
             let (mut em_re, mut em_im) = (1.0, 0.0);
@@ -324,9 +361,8 @@ impl HillSystem {
         let lu = DenseLu::new(a, size)?;
         let mut solution = b;
         lu.solve(&mut solution);
-        // The adjoint rows only where derivatives are carried.
         let adjoint: [Vec<f64>; REPORTED] = std::array::from_fn(|j| {
-            if T::NDERIV == 0 {
+            if !adjoint {
                 return Vec::new();
             }
             let mut row: Vec<f64> = (0..size).map(|i| f64::from(i == j)).collect();

@@ -92,8 +92,9 @@ impl<const N: usize> SmallLu<N> {
 
 /// The LU factors of an `n × n` matrix whose size is known at run time (Hill's systems of
 /// `2N + 1` unknowns), row-major on the heap, with solves by the matrix and by its
-/// transpose. Factored by faer's in-place partial-pivoting LU like [`SmallLu`], with the
-/// substitutions written out for the same reason.
+/// transpose. The partial-pivoting elimination is written out as well: at 17 unknowns faer's
+/// recursive LU and its dispatch took 8 % of Hill's evaluation in plain numbers (perf), more
+/// than the elimination's 1 600 multiplications.
 #[derive(Debug, Clone)]
 pub struct DenseLu {
     n: usize,
@@ -108,27 +109,32 @@ impl DenseLu {
         if a.len() != n * n {
             return None;
         }
-        let (mut perm, mut perm_inv) = (vec![0; n], vec![0; n]);
-        let mut buf = faer::dyn_stack::MemBuffer::new(factor::lu_in_place_scratch::<usize, f64>(
-            n,
-            n,
-            Par::Seq,
-            Default::default(),
-        ));
-        let m = MatMut::from_row_major_slice_mut(&mut a, n, n);
-        factor::lu_in_place(
-            m,
-            &mut perm,
-            &mut perm_inv,
-            Par::Seq,
-            MemStack::new(&mut buf),
-            Default::default(),
-        );
-        let ok = (0..n).all(|i| {
-            let p = a[i * n + i];
-            p.is_finite() && p != 0.0
-        });
-        ok.then_some(Self {
+        // Row pivoting by the largest magnitude, eliminating below each pivot.
+        let mut perm: Vec<usize> = (0..n).collect();
+        for col in 0..n {
+            let pivot =
+                (col..n).max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))?;
+            let p = a[pivot * n + col];
+            if p == 0.0 || !p.is_finite() {
+                return None;
+            }
+            if pivot != col {
+                for j in 0..n {
+                    a.swap(pivot * n + j, col * n + j);
+                }
+                perm.swap(pivot, col);
+            }
+            let (upper, lower) = a.split_at_mut((col + 1) * n);
+            let pivot_row = &upper[col * n..];
+            for row in lower.chunks_exact_mut(n) {
+                let factor = row[col] / p;
+                row[col] = factor;
+                for (x, u) in row[col + 1..].iter_mut().zip(&pivot_row[col + 1..]) {
+                    *x -= factor * u;
+                }
+            }
+        }
+        Some(Self {
             n,
             factors: a,
             perm,
