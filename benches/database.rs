@@ -60,6 +60,15 @@ fn glasgow(c: &mut Criterion) {
                 .unwrap()
         })
     });
+    // The same refit with r at the instantaneous deviation (Hill's method, `--r-mode
+    // instantaneous`): the frozen model's multi-start search, then one start of Hill's.
+    let instantaneous = DynamicFitSettings {
+        r_mode: stallfit::aero::RMode::Instantaneous,
+        ..DynamicFitSettings::default()
+    };
+    group.bench_function("glasgow_refit_cl_cm_cn_72_runs_instantaneous", |b| {
+        b.iter(|| stallfit::fit::refit::refit(&prior, &cases, None, &instantaneous).unwrap())
+    });
     group.bench_function("glasgow_validate_5_folds_72_runs", |b| {
         b.iter(|| {
             validate(

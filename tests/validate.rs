@@ -422,8 +422,9 @@ fn a_fit_file_with_r_at_the_instantaneous_deviation_means_that_model() {
 }
 
 #[test]
-#[ignore = "about 4 minutes: 5-fold refits of the varying-r model on the 72 Glasgow runs"]
 fn glasgow_five_fold_with_r_at_the_instantaneous_deviation_meets_the_issue_targets() {
+    // About 25 s on two cores since Hill's derivatives come from its adjoint (it took about
+    // 4 minutes before and ran only with the ignored sweeps).
     // Issue 19's targets: pooled 5-fold C_L (c0, s1, c1) prediction error at or below 0.060 and
     // C_M at or below 0.020 on the 72 good runs. With r at the cycle-mean deviation the mean
     // lift cannot depend on k and C_L stays near 0.078 (measured); with r at the
