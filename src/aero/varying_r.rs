@@ -168,13 +168,13 @@ fn hill<T: Scalar>(
     let (a0, av) = (alpha0_rad, alphav_rad);
     // The integrands are smooth on each arc, so the nodes are plain numbers; where an
     // integrand jumps at a crossing, the crossing's motion adds the Leibniz term below.
+    let same = std::ptr::eq(curve, r_curve);
     let own_crossings = crossings(curve, a0, av);
     let mut all: Vec<f64> = own_crossings.iter().map(|(_, p)| p.re()).collect();
-    if !std::ptr::eq(curve, r_curve) {
+    if !same {
         all.extend(crossings(r_curve, a0, av).iter().map(|(_, p)| p.re()));
     }
     let cuts = arc_cuts(&all, n_max);
-    let same = std::ptr::eq(curve, r_curve);
     let nodes: Vec<((f64, f64), f64)> = cuts
         .windows(2)
         .filter(|w| w[1] > w[0])
