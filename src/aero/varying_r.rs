@@ -28,7 +28,7 @@
 //!
 //! Hill's system is solved in plain numbers; the derivatives come from its adjoint (the
 //! implicit function theorem on the Galerkin residual, see `hill`), so the dual numbers are
-//! only evaluated at the nodes and summed five times each (one sum a reported harmonic),
+//! only evaluated at the nodes and summed five times each (once for each reported harmonic),
 //! where a dual solve summed each node into all `5N + 3` Fourier coefficients of `r1`, `r2`
 //! and the forcing and then eliminated in dual numbers.
 
