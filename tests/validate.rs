@@ -428,7 +428,7 @@ fn glasgow_five_fold_with_r_at_the_instantaneous_deviation_meets_the_issue_targe
     // Issue 19's targets: pooled 5-fold C_L (c0, s1, c1) prediction error at or below 0.060 and
     // C_M at or below 0.020 on the 72 good runs. With r at the cycle-mean deviation the mean
     // lift cannot depend on k and C_L stays near 0.078 (measured); with r at the
-    // instantaneous deviation it is 0.058 (C_M 0.017).
+    // instantaneous deviation it is 0.057 (C_M 0.017).
     let Some(tmp) = glasgow_manifest() else {
         return;
     };
@@ -459,4 +459,59 @@ fn glasgow_five_fold_with_r_at_the_instantaneous_deviation_meets_the_issue_targe
     assert!(all(&inst, "cl") <= 0.060, "C_L {}", all(&inst, "cl"));
     assert!(all(&inst, "cm") <= 0.020, "C_M {}", all(&inst, "cm"));
     assert!(all(&inst, "cl") < all(&frozen, "cl"));
+}
+
+#[test]
+fn an_instantaneous_refit_takes_its_hinge_count_from_the_frozen_model() {
+    // The lift's hinge count of a fit with r at the instantaneous deviation is chosen on the
+    // frozen model and only that count is refitted by Hill's method: the counts tried, their
+    // BIC and the count chosen are those of the frozen fit of the same runs (the oracle here),
+    // and the file says on which model they were judged.
+    let Some(db) = glasgow() else { return };
+    let tmp = tempfile::tempdir().unwrap();
+    let runs: Vec<String> = std::fs::read_dir(&db)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| {
+            let name = p.file_name().unwrap().to_string_lossy().to_string();
+            // The database's corrupt record (its README), which `harmonics` refuses.
+            name.ends_with("_coeffs.dat") && !name.starts_with("11013671")
+        })
+        .map(|p| p.to_string_lossy().to_string())
+        .collect();
+    let mut args = vec!["harmonics"];
+    args.extend(runs.iter().map(String::as_str));
+    let o = stallfit(&args, tmp.path());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    std::fs::write(tmp.path().join("h.csv"), &o.stdout).unwrap();
+    let hinges = |mode: &str| -> toml::Table {
+        let out = format!("{mode}.toml");
+        let o = stallfit(
+            &[
+                "fit",
+                "--harmonics",
+                "h.csv",
+                "--r-mode",
+                mode,
+                "--out",
+                &out,
+            ],
+            tmp.path(),
+        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let fit: toml::Table = std::fs::read_to_string(tmp.path().join(&out))
+            .unwrap()
+            .parse()
+            .unwrap();
+        fit["provenance"]["details"]["lift_hinges"]
+            .as_table()
+            .unwrap()
+            .clone()
+    };
+    let (frozen, inst) = (hinges("frozen"), hinges("instantaneous"));
+    assert_eq!(frozen["chosen"], inst["chosen"]);
+    assert_eq!(frozen["tried"], inst["tried"]);
+    assert!(frozen["tried"].as_array().unwrap().len() >= 2);
+    assert!(inst["criterion"].as_str().unwrap().contains("frozen model"));
+    assert!(!frozen["criterion"].as_str().unwrap().contains("frozen"));
 }

@@ -8,7 +8,7 @@ use super::dynamic::{
 use super::polar::Polar;
 use super::settings::{FitParameter, HingeCount};
 use super::static_fit::{fit_static_curve_with, StaticFit, StaticFitOptions};
-use crate::aero::{FitTable, MomentR, Provenance, StaticCurve};
+use crate::aero::{FitTable, MomentR, Provenance, RMode, StaticCurve};
 use crate::error::{Error, Result};
 use crate::signal::Coefficient;
 use sha2::{Digest, Sha256};
@@ -554,7 +554,15 @@ pub fn refit(
         let mut t = toml::Table::new();
         t.insert(
             "criterion".into(),
-            "BIC = n ln(SSR/n) + p ln n on the harmonic residuals".into(),
+            match settings.r_mode {
+                RMode::Frozen => "BIC = n ln(SSR/n) + p ln n on the harmonic residuals",
+                RMode::Instantaneous => {
+                    "BIC = n ln(SSR/n) + p ln n on the harmonic residuals of the frozen model \
+                     (r at the cycle-mean deviation); the chosen count refitted with r at the \
+                     instantaneous deviation"
+                }
+            }
+            .into(),
         );
         t.insert(
             "chosen".into(),
