@@ -149,7 +149,7 @@ pub fn fit_with_hinges(
     // the chosen count is fitted by Hill's method: the count describes the static curve, and
     // each count tried by Hill's method cost as much as the rest of a refit. On the 72
     // Glasgow runs (5-fold) this moved the C_L prediction error from 0.0578 to 0.0571, left
-    // C_M at 0.0173 and took a validation from 38 to 15 s of processor time.
+    // C_M at 0.0173 and took a validation from 38 to 11 s of processor time.
     if settings.r_mode == RMode::Instantaneous && counts.len() > 1 {
         let frozen = DynamicFitSettings {
             r_mode: RMode::Frozen,
