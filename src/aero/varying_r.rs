@@ -195,20 +195,7 @@ fn hill<T: Scalar>(
         alphav_rad: av.re(),
         k: k.re(),
     };
-    let samples: Vec<Sample> = nodes
-        .iter()
-        .map(|&(sin_cos, weight)| {
-            let (r1, r2, f, _) = plain.at(sin_cos);
-            Sample {
-                sin_cos,
-                weight,
-                r1,
-                r2,
-                f,
-            }
-        })
-        .collect();
-    let system = HillSystem::new(&samples, k.re(), n_max, T::NDERIV > 0)?;
+    let system = HillSystem::new(&nodes, &plain, n_max, T::NDERIV > 0)?;
     let x = &system.solution;
     if T::NDERIV == 0 {
         return Some(harmonics_of(|j| constant(x[j])));
@@ -245,19 +232,20 @@ fn hill<T: Scalar>(
     // opposite. The dual `φc - Re φc` carries dφc/dp with no value.
     for (target, phase) in &own_crossings {
         let pc = phase.re();
-        let (_, _, _, r3) = plain.at(pc.sin_cos());
+        let at_crossing = pc.sin_cos();
+        let (_, _, _, r3) = plain.at(at_crossing);
         let step = 1e-9;
         let below = curve.deviation_with_slope(*target - step).1.re();
         let above = curve.deviation_with_slope(*target + step).1.re();
-        let rising = pc.cos() > 0.0;
+        let rising = at_crossing.1 > 0.0;
         let (slope_before, slope_after) = if rising {
             (below, above)
         } else {
             (above, below)
         };
-        let jump = -(r3 * k.re() * av.re() * pc.cos()) * (slope_before - slope_after);
+        let jump = -(r3 * k.re() * av.re() * at_crossing.1) * (slope_before - slope_after);
         let moved = (*phase - pc) * (jump / TAU);
-        for (d, p) in derivative.iter_mut().zip(system.at(pc.sin_cos()).1) {
+        for (d, p) in derivative.iter_mut().zip(system.at(at_crossing).1) {
             *d += moved * p;
         }
     }
@@ -278,17 +266,6 @@ fn harmonics_of<T: Scalar>(x: impl Fn(usize) -> T) -> HarmonicSet<T> {
         s2: -x(4) * 2.0,
         c2: x(3) * 2.0,
     }
-}
-
-/// One quadrature node: its phase's sine and cosine, its weight (over 2π) and the integrands
-/// there.
-struct Sample {
-    /// `(sin φ, cos φ)` of the node's phase.
-    sin_cos: (f64, f64),
-    weight: f64,
-    r1: f64,
-    r2: f64,
-    f: f64,
 }
 
 /// What the integrands of Hill's system depend on, in one scalar type.
@@ -329,18 +306,23 @@ struct HillSystem {
 }
 
 impl HillSystem {
-    /// Builds and solves Hill's system from the nodes' values. `None` when it is singular.
+    /// Builds and solves Hill's system from the integrands at the quadrature nodes (each the
+    /// sine and cosine of its phase and its weight over 2π). `None` when it is singular.
     /// `adjoint`: whether to compute the adjoint rows (only derivatives need them).
-    fn new(samples: &[Sample], k: f64, n_max: usize, adjoint: bool) -> Option<Self> {
+    fn new(
+        nodes: &[((f64, f64), f64)],
+        integrands: &Integrands<f64>,
+        n_max: usize,
+        adjoint: bool,
+    ) -> Option<Self> {
         // Fourier coefficients ρ1_m, ρ2_m (m = 0..2N) and f̂_m (m = 0..N), (1/2π) ∫ g e^{-imφ}.
         let mut rho1 = vec![Cx::<f64>::zero(); 2 * n_max + 1];
         let mut rho2 = vec![Cx::<f64>::zero(); 2 * n_max + 1];
         let mut forcing = vec![Cx::<f64>::zero(); n_max + 1];
-        for sample in samples {
-            let w = sample.weight;
-            let (g1, g2, gf) = (sample.r1 * w, sample.r2 * w, sample.f * w);
+        for &((s, c), w) in nodes {
+            let (r1, r2, f, _) = integrands.at((s, c));
+            let (g1, g2, gf) = (r1 * w, r2 * w, f * w);
             // e^{-imφ} by recurrence from e^{-iφ} = (c, -s).
-            let (s, c) = sample.sin_cos;
             let (mut em_re, mut em_im) = (1.0, 0.0);
             for m in 0..=2 * n_max {
                 rho1[m].re += g1 * em_re;
@@ -356,7 +338,7 @@ impl HillSystem {
                 em_re = next_re;
             }
         }
-        let (a, b) = hill_matrix(&rho1, &rho2, &forcing, k, n_max);
+        let (a, b) = hill_matrix(&rho1, &rho2, &forcing, integrands.k, n_max);
         let size = b.len();
         let lu = DenseLu::new(a, size)?;
         let mut solution = b;

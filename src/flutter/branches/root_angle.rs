@@ -320,11 +320,11 @@ fn leaving_the_symmetric_wing(
     onset: &LimitCyclePoint,
     amplitude_rad: f64,
 ) -> Option<Error> {
-    let divergence = crate::flutter::harmonic_balance::hbm_divergence_speed(model).ok()?;
-    let speed = onset.point.speed_mps;
     if model.root_angle_rad.abs() >= 1e-12 {
         return None;
     }
+    let divergence = crate::flutter::harmonic_balance::hbm_divergence_speed(model).ok()?;
+    let speed = onset.point.speed_mps;
     let at = if onset.family == CycleKind::Divergence {
         format!("at zero root angle this family's onset is the static divergence itself ({speed:.3} m/s)")
     } else if speed > divergence * (1.0 + 1e-9) {
