@@ -90,12 +90,6 @@ struct Cx<T> {
 }
 
 impl<T: Scalar> Cx<T> {
-    fn zero() -> Self {
-        Self {
-            re: constant(0.0),
-            im: constant(0.0),
-        }
-    }
     fn conj(self) -> Self {
         Self {
             re: self.re,
@@ -316,28 +310,45 @@ impl HillSystem {
         adjoint: bool,
     ) -> Option<Self> {
         // Fourier coefficients ρ1_m, ρ2_m (m = 0..2N) and f̂_m (m = 0..N), (1/2π) ∫ g e^{-imφ}.
-        let mut rho1 = vec![Cx::<f64>::zero(); 2 * n_max + 1];
-        let mut rho2 = vec![Cx::<f64>::zero(); 2 * n_max + 1];
-        let mut forcing = vec![Cx::<f64>::zero(); n_max + 1];
-        for &((s, c), w) in nodes {
-            let (r1, r2, f, _) = integrands.at((s, c));
-            let (g1, g2, gf) = (r1 * w, r2 * w, f * w);
-            // e^{-imφ} by recurrence from e^{-iφ} = (c, -s).
-            let (mut em_re, mut em_im) = (1.0, 0.0);
-            for m in 0..=2 * n_max {
-                rho1[m].re += g1 * em_re;
-                rho1[m].im += g1 * em_im;
-                rho2[m].re += g2 * em_re;
-                rho2[m].im += g2 * em_im;
-                if m <= n_max {
-                    forcing[m].re += gf * em_re;
-                    forcing[m].im += gf * em_im;
+        // The nodes go in groups of `LANES`, each lane with its own sums: the recurrences of
+        // a group are independent, so they run side by side instead of one node's waiting on
+        // its own previous term.
+        const LANES: usize = 4;
+        let terms = 2 * n_max + 1;
+        // Per term m: Re and Im of ρ1, ρ2 and f̂ (f̂ for m <= N only), lane by lane.
+        let mut sums = vec![[[0.0; LANES]; 6]; terms];
+        for group in nodes.chunks(LANES) {
+            let (mut g, mut cos, mut sin) = ([[0.0; LANES]; 3], [1.0; LANES], [0.0; LANES]);
+            for (q, &((s, c), w)) in group.iter().enumerate() {
+                let (r1, r2, f, _) = integrands.at((s, c));
+                (g[0][q], g[1][q], g[2][q]) = (r1 * w, r2 * w, f * w);
+                (cos[q], sin[q]) = (c, s);
+            }
+            // e^{-imφ} by recurrence from e^{-iφ} = (c, -s); a lane past the group's end
+            // has no weight.
+            let (mut em_re, mut em_im) = ([1.0; LANES], [0.0; LANES]);
+            for (m, sum) in sums.iter_mut().enumerate() {
+                let parts = if m <= n_max { 3 } else { 2 };
+                for (j, gj) in g.iter().enumerate().take(parts) {
+                    for q in 0..LANES {
+                        sum[2 * j][q] += gj[q] * em_re[q];
+                        sum[2 * j + 1][q] += gj[q] * em_im[q];
+                    }
                 }
-                let next_re = em_re * c + em_im * s;
-                em_im = em_im * c - em_re * s;
-                em_re = next_re;
+                for q in 0..LANES {
+                    let next_re = em_re[q] * cos[q] + em_im[q] * sin[q];
+                    em_im[q] = em_im[q] * cos[q] - em_re[q] * sin[q];
+                    em_re[q] = next_re;
+                }
             }
         }
+        let total = |m: usize, j: usize| Cx {
+            re: sums[m][2 * j].iter().sum::<f64>(),
+            im: sums[m][2 * j + 1].iter().sum::<f64>(),
+        };
+        let rho1: Vec<Cx<f64>> = (0..terms).map(|m| total(m, 0)).collect();
+        let rho2: Vec<Cx<f64>> = (0..terms).map(|m| total(m, 1)).collect();
+        let forcing: Vec<Cx<f64>> = (0..=n_max).map(|m| total(m, 2)).collect();
         let (a, b) = hill_matrix(&rho1, &rho2, &forcing, integrands.k, n_max);
         let size = b.len();
         let lu = DenseLu::new(a, size)?;
