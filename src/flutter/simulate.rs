@@ -404,7 +404,7 @@ pub fn simulate(
         while (next as f64) * dt <= step.t1 {
             let tau = next as f64 * dt;
             let y = if next == 0 {
-                step.y0
+                *step.y0
             } else {
                 step.state_at(tau)
             };

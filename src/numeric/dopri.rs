@@ -71,30 +71,45 @@ pub struct IntegrationEnd<const N: usize> {
     pub stats: IntegrationStats,
 }
 
-/// One accepted step `[t0, t1]` with its continuous extension (order 4).
+/// One accepted step `[t0, t1]` with its continuous extension (order 4), borrowed from the
+/// integrator: the extension is formed from the step's stages only where it is asked for, so
+/// a system with many states that is never sampled inside its steps (the variational
+/// equations of a monodromy matrix) does not pay for it.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AcceptedStep<const N: usize> {
+pub struct AcceptedStep<'a, const N: usize> {
     /// Start of the step.
     pub t0: f64,
     /// End of the step.
     pub t1: f64,
     /// State at `t0`.
-    pub y0: [f64; N],
+    pub y0: &'a [f64; N],
     /// State at `t1`.
-    pub y1: [f64; N],
-    dense: [[f64; N]; 3],
+    pub y1: &'a [f64; N],
+    /// The step size the stages were taken with.
+    h: f64,
+    /// The stages `k1, k3, k4, k5, k6, k7` (`k2` has no weight in the extension).
+    stages: [&'a [f64; N]; 6],
 }
 
-impl<const N: usize> AcceptedStep<N> {
+impl<const N: usize> AcceptedStep<'_, N> {
     /// The dense-output state at `t` in `[t0, t1]` (Hairer's `CONTD5`).
     pub fn state_at(&self, t: f64) -> [f64; N] {
-        let h = self.t1 - self.t0;
-        let theta = if h > 0.0 { (t - self.t0) / h } else { 1.0 };
+        let span = self.t1 - self.t0;
+        let theta = if span > 0.0 {
+            (t - self.t0) / span
+        } else {
+            1.0
+        };
         let theta1 = 1.0 - theta;
-        let [bspl, rest, d5] = &self.dense;
+        let h = self.h;
+        let [k1, k3, k4, k5, k6, k7] = self.stages;
         std::array::from_fn(|i| {
             let diff = self.y1[i] - self.y0[i];
-            self.y0[i] + theta * (diff + theta1 * (bspl[i] + theta * (rest[i] + theta1 * d5[i])))
+            let bspl = h * k1[i] - diff;
+            let rest = diff - h * k7[i] - bspl;
+            let d5 =
+                h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+            self.y0[i] + theta * (diff + theta1 * (bspl + theta * (rest + theta1 * d5)))
         })
     }
 }
@@ -139,8 +154,19 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
+/// `y + h Σ a_j k_j`, the sum taken term by term over all states at once (the loop over the
+/// states inside, where it vectorises), in the order of `terms` from `-0.0` as `Sum` does.
 fn combine<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
-    std::array::from_fn(|i| y[i] + h * terms.iter().map(|(a, k)| a * k[i]).sum::<f64>())
+    let mut sum = [-0.0; N];
+    for (a, k) in terms {
+        for (s, ki) in sum.iter_mut().zip(k.iter()) {
+            *s += a * ki;
+        }
+    }
+    for (s, yi) in sum.iter_mut().zip(y.iter()) {
+        *s = yi + h * *s;
+    }
+    sum
 }
 
 impl DormandPrince {
@@ -333,33 +359,19 @@ pub fn integrate<const N: usize>(
         if err_norm <= 1.0 {
             let fac = (fac11 / fac_old.powf(BETA) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
             fac_old = err_norm.max(1e-4);
-            let dense = {
-                let bspl: [f64; N] = std::array::from_fn(|i| h * k1[i] - (y_new[i] - y[i]));
-                let rest: [f64; N] =
-                    std::array::from_fn(|i| (y_new[i] - y[i]) - h * k7[i] - bspl[i]);
-                let d5: [f64; N] = std::array::from_fn(|i| {
-                    h * (D1 * k1[i]
-                        + D3 * k3[i]
-                        + D4 * k4[i]
-                        + D5 * k5[i]
-                        + D6 * k6[i]
-                        + D7 * k7[i])
-                });
-                [bspl, rest, d5]
-            };
             let t_new = if last { t_end } else { t + h };
-            let step = AcceptedStep {
+            let flow = observer(&AcceptedStep {
                 t0: t,
                 t1: t_new,
-                y0: y,
-                y1: y_new,
-                dense,
-            };
+                y0: &y,
+                y1: &y_new,
+                h,
+                stages: [&k1, &k3, &k4, &k5, &k6, &k7],
+            });
             stats.accepted += 1;
             t = t_new;
             y = y_new;
             k1 = k7;
-            let flow = observer(&step);
             if flow.is_break() || last {
                 return Ok(IntegrationEnd {
                     t,
