@@ -359,31 +359,31 @@ impl LoopReader {
                 "the row has no cell here".into(),
             )
         })?;
-        let text = std::str::from_utf8(raw).map_err(|_| {
-            data_error(
-                &self.path,
-                line,
-                Some(name),
-                "the cell is not UTF-8 text".into(),
-            )
-        })?;
         // The cells are trimmed here, not by the CSV reader (which would trim every cell of
-        // the row, read or not).
-        let text = text.trim();
+        // the row, read or not), and parsed from their bytes: a number is ASCII, so a cell
+        // that is not UTF-8 text is no number either.
+        let bytes = raw.trim_ascii();
         let parsed = match &self.records {
             // Where semicolons separate the cells, a comma is the decimal separator.
             Records::Csv {
                 decimal_comma: true,
                 ..
-            } if text.contains(',') => text.replace(',', ".").parse::<f64>(),
-            _ => text.parse::<f64>(),
+            } if bytes.contains(&b',') => {
+                let dotted: Vec<u8> = bytes
+                    .iter()
+                    .map(|&b| if b == b',' { b'.' } else { b })
+                    .collect();
+                fast_float2::parse::<f64, _>(&dotted)
+            }
+            _ => fast_float2::parse::<f64, _>(bytes),
         };
+        let text = || String::from_utf8_lossy(bytes).trim().to_string();
         let x = parsed.map_err(|_| {
             data_error(
                 &self.path,
                 line,
                 Some(name),
-                format!("`{text}` is not a number"),
+                format!("`{}` is not a number", text()),
             )
         })?;
         if !x.is_finite() {
@@ -391,7 +391,7 @@ impl LoopReader {
                 &self.path,
                 line,
                 Some(name),
-                format!("`{text}` is not a finite number"),
+                format!("`{}` is not a finite number", text()),
             ));
         }
         Ok(x)
@@ -629,6 +629,42 @@ mod tests {
         let mut r = reader("time_s,alpha_deg,cl\n0,NaN,0.1\n", &[]).unwrap();
         let e = r.next_sample(&mut s).unwrap_err().to_string();
         assert!(e.contains("line 2") && e.contains("alpha_deg"), "{e}");
+    }
+
+    #[test]
+    fn cells_are_numbers_in_every_form_rust_reads_and_nothing_else() {
+        // The forms `str::parse::<f64>` accepts, padded as written by hand: each must read
+        // as the value Rust's own parser gives, to the bit.
+        let cells = [
+            "  1.5 ", "-.25", "+3", "1e-3", "2.E+2", "7.", "-0.0", "\t4.2e1",
+        ];
+        let text: String = std::iter::once("phase_deg,alpha_deg,cl\n".to_string())
+            .chain(cells.iter().map(|c| format!("0,1,{c}\n")))
+            .collect();
+        let mut r = reader(&text, &[]).unwrap();
+        let mut s = Sample::default();
+        for c in cells {
+            assert!(r.next_sample(&mut s).unwrap());
+            let expected: f64 = c.trim().parse().unwrap();
+            assert_eq!(s.values[0].to_bits(), expected.to_bits(), "{c:?}");
+        }
+        // A cell that is not UTF-8 is no number, named by its text.
+        let mut bytes = b"phase_deg,alpha_deg,cl\n0,1,1".to_vec();
+        bytes.extend([0xff, b'\n']);
+        let mut r = LoopReader::from_reader(
+            Box::new(std::io::Cursor::new(bytes)),
+            Path::new("t.csv"),
+            &[],
+        )
+        .unwrap();
+        let e = r.next_sample(&mut s).unwrap_err().to_string();
+        assert!(e.contains("line 2") && e.contains("is not a number"), "{e}");
+        // Half a number is none.
+        for bad in ["1.5e", "1.5.2", "--1", "1,5"] {
+            let mut r = reader(&format!("phase_deg,alpha_deg,cl\n0,1,\"{bad}\"\n"), &[]).unwrap();
+            let e = r.next_sample(&mut s).unwrap_err().to_string();
+            assert!(e.contains(bad), "{bad}: {e}");
+        }
     }
 
     #[test]
