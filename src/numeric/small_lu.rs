@@ -141,6 +141,11 @@ impl DenseLu {
         })
     }
 
+    /// The magnitudes of the pivots (the diagonal of `U`), in elimination order.
+    pub fn pivots(&self) -> impl Iterator<Item = f64> + '_ {
+        (0..self.n).map(|i| self.factors[i * self.n + i].abs())
+    }
+
     /// Solves `A x = b` in place (`b` of length `n`).
     pub fn solve(&self, b: &mut [f64]) {
         let (n, f) = (self.n, &self.factors);

@@ -160,13 +160,27 @@ pub(crate) fn basis_row(phi: f64, harmonics: usize, out: &mut [f64]) {
 pub struct CycleDesign {
     /// Design matrix scaled by the square roots of the weights (n × (2H+1)).
     a: Mat<f64>,
-    qr: faer::linalg::solvers::Qr<f64>,
+    solver: CycleSolver,
     /// Diagonal of `(Aᵀ W A)⁻¹`.
     inverse_diagonal: Vec<f64>,
     sqrt_w: Vec<f64>,
     weights: Vec<f64>,
     harmonics: usize,
 }
+
+/// How a cycle's least squares are solved.
+enum CycleSolver {
+    /// By the normal equations, `x = (AᵀA)⁻¹ Aᵀb`, where `AᵀA` is well conditioned: its
+    /// Cholesky pivots within a factor [`NORMAL_EQUATIONS_PIVOT_RATIO`] of each other, so
+    /// that it loses at most two digits against a QR (a whole cycle's Fourier basis is nearly
+    /// orthogonal: the ratio is about 0.7).
+    Normal(Mat<f64>),
+    /// By the QR factors of `A`, where the phases leave the basis far from orthogonal.
+    Qr(faer::linalg::solvers::Qr<f64>),
+}
+
+/// Smallest ratio of the Cholesky pivots of `AᵀA` at which the normal equations solve it.
+const NORMAL_EQUATIONS_PIVOT_RATIO: f64 = 0.1;
 
 impl CycleDesign {
     /// Builds and factors the problem; `None` when there are no more samples than
@@ -203,10 +217,14 @@ impl CycleDesign {
         }
         let inv = llt.solve(Mat::<f64>::identity(m, m));
         let inverse_diagonal = (0..m).map(|j| inv[(j, j)]).collect();
-        let qr = a.qr();
+        let solver = if dmin >= NORMAL_EQUATIONS_PIVOT_RATIO * dmax {
+            CycleSolver::Normal(inv)
+        } else {
+            CycleSolver::Qr(a.qr())
+        };
         Some(Self {
             a,
-            qr,
+            solver,
             inverse_diagonal,
             sqrt_w,
             weights: weights.to_vec(),
@@ -219,7 +237,10 @@ impl CycleDesign {
         let n = self.sqrt_w.len();
         let m = 1 + 2 * self.harmonics;
         let b = Mat::<f64>::from_fn(n, 1, |i, _| self.sqrt_w[i] * values[i]);
-        let x = self.qr.solve_lstsq(&b);
+        let x = match &self.solver {
+            CycleSolver::Normal(inverse) => inverse * (self.a.transpose() * &b),
+            CycleSolver::Qr(qr) => qr.solve_lstsq(&b),
+        };
         let coeffs: Vec<f64> = (0..m).map(|j| x[(j, 0)]).collect();
         let fitted = &self.a * &x;
         let mut ssr = 0.0;
@@ -321,6 +342,34 @@ mod tests {
         assert!(fit_cycle(&phases[..7], &values[..7], &[1.0; 7], 3).is_none());
         // All points at one phase: rank deficient.
         assert!(fit_cycle(&[0.5; 20], &[1.0; 20], &[1.0; 20], 2).is_none());
+    }
+
+    #[test]
+    fn both_solvers_recover_a_series_and_each_is_taken_where_it_belongs() {
+        // Oracle: the series itself, sampled without noise; weights of the harmonics' own
+        // order of magnitude so that the well-posed case is not trivially diagonal.
+        let s = series();
+        let fit = |phases: &[f64]| {
+            let values: Vec<f64> = phases.iter().map(|&p| s.evaluate(p)).collect();
+            let design = CycleDesign::new(phases, &phase_weights(phases), 3).unwrap();
+            let normal = matches!(design.solver, CycleSolver::Normal(_));
+            (design.fit(&values), normal)
+        };
+        // A whole cycle: the normal equations.
+        let whole: Vec<f64> = (0..200).map(|i| TAU * (i as f64 + 0.3) / 200.0).collect();
+        let (f, normal) = fit(&whole);
+        assert!(normal);
+        for (a, b) in f.series.to_vec().iter().zip(s.to_vec()) {
+            assert!((a - b).abs() < 1e-13, "{a} {b}");
+        }
+        // A third of a cycle: the basis is far from orthogonal (the pivot ratio is well below
+        // 0.1), and the QR keeps the series to 1e-8.
+        let third: Vec<f64> = (0..200).map(|i| TAU / 3.0 * i as f64 / 199.0).collect();
+        let (f, normal) = fit(&third);
+        assert!(!normal);
+        for (a, b) in f.series.to_vec().iter().zip(s.to_vec()) {
+            assert!((a - b).abs() < 1e-8, "{a} {b}");
+        }
     }
 
     #[test]

@@ -188,56 +188,78 @@ pub(super) fn refine_period(
     period0: f64,
     harmonics: usize,
 ) -> f64 {
-    use faer::prelude::*;
-    use faer::Mat;
+    use crate::numeric::small_lu::DenseLu;
     let n = times.len();
     let m = 1 + 2 * harmonics;
     if n <= m + 1 {
         return period0;
     }
+    // The least squares by their normal equations, summed in one pass over the samples: the
+    // Fourier basis over a whole period is nearly orthogonal (its Gram matrix is close to
+    // diag(n, n/2, ...)), so they lose nothing against a QR here, and they cost a pass where
+    // a QR of the n × m basis cost ten.
     let mut period = period0;
-    let mut basis = Mat::<f64>::zeros(n, m);
-    let mut design = Mat::<f64>::zeros(n, m + 1);
-    let mut residual = Mat::<f64>::zeros(n, 1);
-    let values = Mat::<f64>::from_fn(n, 1, |i, _| alpha[i]);
-    let mut row = vec![0.0; m];
+    let mut basis = vec![0.0; n * m];
+    let mut gram = vec![0.0; m * m];
     for _ in 0..8 {
         let phase = |i: usize| TAU * (times[i] - start) / period;
-        // The Fourier basis at the phases of this period, one `sin_cos` per sample.
-        for i in 0..n {
-            crate::signal::fourier::basis_row(phase(i), harmonics, &mut row);
-            for (j, v) in row.iter().enumerate() {
-                basis[(i, j)] = *v;
+        // The series of α at this period (unit weights): the basis, one `sin_cos` per
+        // sample, and its Gram matrix and moments.
+        gram.fill(0.0);
+        let mut coefficients = vec![0.0; m];
+        for (i, row) in basis.chunks_exact_mut(m).enumerate() {
+            crate::signal::fourier::basis_row(phase(i), harmonics, row);
+            for (j, &bj) in row.iter().enumerate() {
+                coefficients[j] += bj * alpha[i];
+                for (g, &bk) in gram[j * m..=j * m + j].iter_mut().zip(row.iter()) {
+                    *g += bj * bk;
+                }
             }
         }
-        // The series of α at this period (least squares, unit weights), refused when the
-        // phases do not determine it (a tiny pivot of R, as the cycle fits refuse it).
-        let qr = basis.qr();
-        let r = qr.R();
-        let pivots = (0..m).map(|j| r[(j, j)].abs());
-        let (lo, hi) = pivots.fold((f64::INFINITY, 0.0f64), |(l, h), d| (l.min(d), h.max(d)));
-        if lo.is_nan() || lo <= 1e-7 * hi {
+        for j in 0..m {
+            for k in 0..j {
+                gram[k * m + j] = gram[j * m + k];
+            }
+        }
+        // Refused when the phases do not determine the series (a tiny pivot, as the cycle
+        // fits refuse a tiny pivot of R: the Gram matrix's pivots are R's squared).
+        let Some(lu) = DenseLu::new(gram.clone(), m) else {
+            return period0;
+        };
+        let (lo, hi) = lu
+            .pivots()
+            .fold((f64::INFINITY, 0.0f64), |(l, h), d| (l.min(d), h.max(d)));
+        if lo.is_nan() || lo <= 1e-14 * hi {
             return period0;
         }
-        let a = qr.solve_lstsq(&values);
-        // Columns: the basis, then d(series)/dT = Σ h (s_h cos hφ - c_h sin hφ) (-φ/T).
-        for i in 0..n {
-            let mut value = a[(0, 0)];
+        lu.solve(&mut coefficients);
+        // The Gauss-Newton step in the period with the series free beside it: the column
+        // d(series)/dT = Σ h (s_h cos hφ - c_h sin hφ) (-φ/T) eliminated against the basis,
+        // δT = (dᵀr - zᵀBᵀr) / (dᵀd - zᵀBᵀd) with G z = Bᵀd.
+        let (mut b_d, mut b_r) = (vec![0.0; m], vec![0.0; m]);
+        let (mut d_d, mut d_r) = (0.0, 0.0);
+        for (i, row) in basis.chunks_exact(m).enumerate() {
+            let mut value = coefficients[0];
             let mut d = 0.0;
             for k in 0..harmonics {
-                let (sin_h, cos_h) = (basis[(i, 1 + 2 * k)], basis[(i, 2 + 2 * k)]);
-                let (s, c) = (a[(1 + 2 * k, 0)], a[(2 + 2 * k, 0)]);
+                let (sin_h, cos_h) = (row[1 + 2 * k], row[2 + 2 * k]);
+                let (s, c) = (coefficients[1 + 2 * k], coefficients[2 + 2 * k]);
                 value += s * sin_h + c * cos_h;
                 d += (k + 1) as f64 * (s * cos_h - c * sin_h);
             }
-            for j in 0..m {
-                design[(i, j)] = basis[(i, j)];
+            let d = -d * phase(i) / period;
+            let r = alpha[i] - value;
+            for (j, &bj) in row.iter().enumerate() {
+                b_d[j] += bj * d;
+                b_r[j] += bj * r;
             }
-            design[(i, m)] = -d * phase(i) / period;
-            residual[(i, 0)] = alpha[i] - value;
+            d_d += d * d;
+            d_r += d * r;
         }
-        let step = design.qr().solve_lstsq(&residual);
-        let dt = step[(m, 0)];
+        let mut z = b_d.clone();
+        lu.solve(&mut z);
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let dt = (d_r - dot(&z, &b_r)) / (d_d - dot(&z, &b_d));
         if !dt.is_finite() || dt.abs() > 0.05 * period {
             return period0;
         }
@@ -247,4 +269,38 @@ pub(super) fn refine_period(
         }
     }
     period
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_period_is_refined_from_a_one_percent_start_on_uneven_samples() {
+        // Oracle: the period the samples were made with. α has a second harmonic and a phase
+        // offset, the samples are unevenly spaced, and the cycle starts where the crossing
+        // estimate would put it (not at the series' zero phase).
+        let period = 0.37;
+        let alpha = |t: f64| {
+            let p = TAU * t / period + 0.3;
+            0.1 + 0.15 * p.sin() + 0.02 * (2.0 * p).cos()
+        };
+        let start = 0.011;
+        let times: Vec<f64> = (0..400)
+            .map(|i| start + period * (i as f64 + 0.4 * (i as f64 * 1.7).sin()) / 400.0)
+            .collect();
+        let values: Vec<f64> = times.iter().map(|&t| alpha(t)).collect();
+        for guess in [0.99 * period, 1.01 * period] {
+            let refined = refine_period(&times, &values, start, guess, 2);
+            assert!(
+                (refined - period).abs() < 1e-10 * period,
+                "{guess} -> {refined}"
+            );
+        }
+        // Too few samples for the series: the start is returned as it came.
+        assert_eq!(
+            refine_period(&times[..5], &values[..5], start, 0.3, 2).to_bits(),
+            0.3f64.to_bits()
+        );
+    }
 }
