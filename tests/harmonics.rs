@@ -345,3 +345,44 @@ fn one_phase_averaged_cycle_is_referenced_to_the_pitch_phase() {
     let h = extract_harmonics(&dir.path().join("t.csv"), &ExtractionSettings::default()).unwrap();
     assert!((h.frequency_hz.unwrap() - 2.0).abs() < 1e-12);
 }
+
+/// A time history's cycles are fitted on a thread of their own while the next are read: the
+/// error reported is still the first in the file. Here a cycle sampled at four points (too
+/// few for five coefficients) lies before a coefficient cell that is not a number (which
+/// the first pass, reading time and α only, does not see).
+#[test]
+fn a_time_history_reports_its_first_error_in_file_order() {
+    let dir = tempfile::tempdir().unwrap();
+    // α = 10 sin(2π t) deg, period 1 s: cycles of 40 samples, one of 4, then 40 again.
+    let mut rows = vec!["time_s,alpha_deg,cl".to_string()];
+    let mut t = 0.0;
+    let push = |t: f64, cl: &str, rows: &mut Vec<String>| {
+        let a = 10.0 * (std::f64::consts::TAU * t).sin();
+        rows.push(format!("{t:.6},{a:.9},{cl}"));
+    };
+    for (cycles, per_cycle) in [(3, 40), (1, 4), (3, 40)] {
+        for _ in 0..cycles * per_cycle {
+            push(t, "0.5", &mut rows);
+            t += 1.0 / per_cycle as f64;
+        }
+    }
+    let clean = rows.clone();
+    push(t, "abc", &mut rows);
+    let write = |name: &str, rows: &[String]| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, rows.join("\n") + "\n").unwrap();
+        path
+    };
+    let e = extract_harmonics(&write("both.csv", &rows), &ExtractionSettings::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("a cycle has 4 points"), "{e}");
+    // Without the short cycle the bad cell is the first error.
+    let mut late: Vec<String> = clean[..1].to_vec();
+    late.extend(clean[1..121].iter().cloned());
+    late.push(rows.last().unwrap().replace(&format!("{t:.6}"), "3.000000"));
+    let e = extract_harmonics(&write("cell.csv", &late), &ExtractionSettings::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("abc") && e.contains("line 122"), "{e}");
+}

@@ -164,6 +164,15 @@ impl CycleBuffer {
             v.push(*x);
         }
     }
+    /// An empty buffer with room for `samples` samples of `channels` coefficients.
+    pub(super) fn with_capacity(channels: usize, samples: usize) -> Self {
+        Self {
+            first_line: 0,
+            abscissa: Vec::with_capacity(samples),
+            alpha: Vec::with_capacity(samples),
+            values: vec![Vec::with_capacity(samples); channels],
+        }
+    }
     pub(super) fn len(&self) -> usize {
         self.abscissa.len()
     }

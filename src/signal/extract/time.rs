@@ -37,60 +37,96 @@ pub(super) fn time_history(
     let mid = 0.5 * (amax + amin);
     let band = 0.25 * (amax - amin);
 
-    // Pass 2: cycles between upward crossings of the mid value.
+    // Pass 2: cycles between upward crossings of the mid value. Reading a cycle and fitting
+    // the one before are independent: from the first whole cycle on, the fits run on a
+    // thread of their own, fed in order through a channel of two cycles (the results are
+    // those of fitting them in turn; memory stays a few cycles).
     let mut reader = LoopReader::open_as(path, &settings.coefficients, settings.input_format)?;
     let channels = reader.columns().coefficients.len();
-    let mut acc = Accumulator::new(names(&reader), settings.harmonics);
+    let mut fitter = Some(CycleFitter {
+        acc: Accumulator::new(names(&reader), settings.harmonics),
+        path,
+        harmonics: settings.harmonics,
+        periods: (f64::INFINITY, 0.0),
+        period_sum: 0.0,
+    });
     let mut buf = CycleBuffer::new(channels);
     let mut armed = false;
     let mut prev: Option<(f64, f64)> = None;
     let mut crossings: Vec<f64> = Vec::new();
-    let mut periods = (f64::INFINITY, 0.0f64);
-    let mut period_sum = 0.0;
     let mut dropped_head = false;
-    while reader.next_sample(&mut sample)? {
-        if sample.alpha < mid - band {
-            armed = true;
-        }
-        if armed && sample.alpha >= mid {
-            if let Some((t0, a0)) = prev {
-                let tc = t0 + (mid - a0) / (sample.alpha - a0) * (sample.abscissa - t0);
-                if let Some(&start) = crossings.last() {
-                    let period = refine_period(
-                        &buf.abscissa,
-                        &buf.alpha,
-                        start,
-                        tc - start,
-                        settings.harmonics,
-                    );
-                    periods = (periods.0.min(period), periods.1.max(period));
-                    period_sum += period;
-                    let phases: Vec<f64> = buf
-                        .abscissa
-                        .iter()
-                        .map(|t| TAU * (t - start) / period)
-                        .collect();
-                    let mut r = acc.fit(path, buf.first_line, &phases, &buf, false)?;
-                    // Re-reference to α = α0 + αv sin φ: φ_new = φ + ξ.
-                    if let Some(a) = &r.alpha {
-                        let xi = a.cos[0].atan2(a.sin[0]);
-                        r.alpha = Some(a.shifted(-xi));
-                        for f in &mut r.fits {
-                            f.series = f.series.shifted(-xi);
-                        }
+    let fitter = std::thread::scope(|scope| -> Result<CycleFitter> {
+        type Cycle = (CycleBuffer, f64, f64);
+        let mut pipeline: Option<(
+            std::sync::mpsc::SyncSender<Cycle>,
+            std::thread::ScopedJoinHandle<'_, Result<CycleFitter>>,
+        )> = None;
+        loop {
+            match reader.next_sample(&mut sample) {
+                Ok(true) => {}
+                Ok(false) => break,
+                Err(e) => {
+                    // A cycle that failed to fit lies before the row that failed to read.
+                    if let Some((sender, worker)) = pipeline.take() {
+                        drop(sender);
+                        worker
+                            .join()
+                            .unwrap_or_else(|panic| std::panic::resume_unwind(panic))?;
                     }
-                    acc.add(r);
-                } else {
-                    dropped_head = !buf.abscissa.is_empty();
+                    return Err(e);
                 }
-                buf.clear();
-                crossings.push(tc);
             }
-            armed = false;
+            if sample.alpha < mid - band {
+                armed = true;
+            }
+            if armed && sample.alpha >= mid {
+                if let Some((t0, a0)) = prev {
+                    let tc = t0 + (mid - a0) / (sample.alpha - a0) * (sample.abscissa - t0);
+                    if let Some(&start) = crossings.last() {
+                        let next = CycleBuffer::with_capacity(channels, buf.len());
+                        let cycle = (std::mem::replace(&mut buf, next), start, tc - start);
+                        let (sender, _) = pipeline.get_or_insert_with(|| {
+                            let (sender, cycles) = std::sync::mpsc::sync_channel::<Cycle>(2);
+                            let mut f = fitter.take().expect("the fitter starts once");
+                            let worker = scope.spawn(move || {
+                                for (b, start, guess) in cycles {
+                                    f.take(&b, start, guess)?;
+                                }
+                                Ok(f)
+                            });
+                            (sender, worker)
+                        });
+                        if sender.send(cycle).is_err() {
+                            // The fits stopped on an error, which the join below reports.
+                            break;
+                        }
+                    } else {
+                        dropped_head = !buf.abscissa.is_empty();
+                        buf.clear();
+                    }
+                    crossings.push(tc);
+                }
+                armed = false;
+            }
+            prev = Some((sample.abscissa, sample.alpha));
+            buf.push(&sample);
         }
-        prev = Some((sample.abscissa, sample.alpha));
-        buf.push(&sample);
-    }
+        match pipeline {
+            Some((sender, worker)) => {
+                drop(sender);
+                worker
+                    .join()
+                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+            }
+            None => Ok(fitter.take().expect("the fitter has not started")),
+        }
+    })?;
+    let CycleFitter {
+        acc,
+        periods,
+        period_sum,
+        ..
+    } = fitter;
     let dropped_tail = !buf.abscissa.is_empty();
     if acc.cycles() == 0 && crossings.len() <= 1 {
         // One phase-averaged cycle, sampled uniformly in time over exactly one period.
@@ -135,6 +171,44 @@ pub(super) fn time_history(
         coefficients,
         flow: FlowConditions::default(),
     })
+}
+
+/// The fits of a time history's whole cycles, in order: each cycle's period refined, its
+/// series fitted and turned so that α is a pure sine, and the running sums taken.
+struct CycleFitter<'a> {
+    acc: Accumulator,
+    path: &'a Path,
+    harmonics: usize,
+    /// The shortest and longest refined period.
+    periods: (f64, f64),
+    period_sum: f64,
+}
+
+impl CycleFitter<'_> {
+    /// Fits the cycle in `buf`, which starts at the crossing `start` and lasts about `guess`.
+    fn take(&mut self, buf: &CycleBuffer, start: f64, guess: f64) -> Result<()> {
+        let period = refine_period(&buf.abscissa, &buf.alpha, start, guess, self.harmonics);
+        self.periods = (self.periods.0.min(period), self.periods.1.max(period));
+        self.period_sum += period;
+        let phases: Vec<f64> = buf
+            .abscissa
+            .iter()
+            .map(|t| TAU * (t - start) / period)
+            .collect();
+        let mut r = self
+            .acc
+            .fit(self.path, buf.first_line, &phases, buf, false)?;
+        // Re-reference to α = α0 + αv sin φ: φ_new = φ + ξ.
+        if let Some(a) = &r.alpha {
+            let xi = a.cos[0].atan2(a.sin[0]);
+            r.alpha = Some(a.shifted(-xi));
+            for f in &mut r.fits {
+                f.series = f.series.shifted(-xi);
+            }
+        }
+        self.acc.add(r);
+        Ok(())
+    }
 }
 
 /// A time history of one period, sampled uniformly: the period is `n Δt` (the record ends
