@@ -90,6 +90,9 @@ pub fn limit_cycle_branch_of(
     .map(|b| b.points)
 }
 
+/// Cycles the branch predictor's polynomial passes through.
+const PREDICTOR_POINTS: usize = 4;
+
 /// The next cycle of a branch at stall-station amplitude `target_rad` from the last ones
 /// (`history`, oldest first, the last the current cycle): predicted by the polynomial in the
 /// amplitude through up to three of them (quadratic extrapolation), αv given; failing that,
@@ -103,14 +106,14 @@ fn next_at_amplitude(
     warm: &mut Option<crate::numeric::small_lu::SmallLu<7>>,
 ) -> Result<crate::flutter::harmonic_balance::HarmonicBalancePoint> {
     let q2s = target_rad * per_rad;
-    let known = &history[history.len().saturating_sub(3)..];
+    let known = &history[history.len().saturating_sub(PREDICTOR_POINTS)..];
     let cur = known[known.len() - 1].point;
     let (guess, q2s_guess) = if known.len() == 1 {
         (cur.x, q2s)
     } else {
         // Lagrange weights of the known cycles at the target amplitude (on the stack: this
         // runs once per branch point).
-        let mut weights = [0.0; 3];
+        let mut weights = [0.0; PREDICTOR_POINTS];
         for (i, w) in weights.iter_mut().enumerate().take(known.len()) {
             let ai = known[i].point.amplitude_deg.to_radians();
             *w = (0..known.len()).filter(|&j| j != i).fold(1.0, |w, j| {
