@@ -1,5 +1,6 @@
 //! Harmonic extraction from a one-million-row uniform time history (issue 8: at least 50 MB/s
-//! of CSV on the project's 2-core machine, memory proportional to one cycle).
+//! of CSV on the project's 2-core machine, memory proportional to one cycle; issue 15:
+//! 150 MB/s).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use stallfit::aero::{synthesize, FitTable, PitchOscillation, SynthLayout, SynthSettings};
