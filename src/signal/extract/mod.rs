@@ -149,10 +149,7 @@ pub(super) struct CycleBuffer {
 
 impl CycleBuffer {
     pub(super) fn new(channels: usize) -> Self {
-        Self {
-            values: vec![Vec::new(); channels],
-            ..Default::default()
-        }
+        Self::with_capacity(channels, 0)
     }
     pub(super) fn push(&mut self, s: &Sample) {
         if self.abscissa.is_empty() {

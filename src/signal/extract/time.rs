@@ -68,10 +68,7 @@ pub(super) fn time_history(
                 Err(e) => {
                     // A cycle that failed to fit lies before the row that failed to read.
                     if let Some((sender, worker)) = pipeline.take() {
-                        drop(sender);
-                        worker
-                            .join()
-                            .unwrap_or_else(|panic| std::panic::resume_unwind(panic))?;
+                        finish(sender, worker)?;
                     }
                     return Err(e);
                 }
@@ -112,12 +109,7 @@ pub(super) fn time_history(
             buf.push(&sample);
         }
         match pipeline {
-            Some((sender, worker)) => {
-                drop(sender);
-                worker
-                    .join()
-                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
-            }
+            Some((sender, worker)) => finish(sender, worker),
             None => Ok(fitter.take().expect("the fitter has not started")),
         }
     })?;
@@ -171,6 +163,17 @@ pub(super) fn time_history(
         coefficients,
         flow: FlowConditions::default(),
     })
+}
+
+/// Closes the cycles' channel and waits for their fits (a panic there carries on here).
+fn finish<'scope, 'a, T>(
+    sender: std::sync::mpsc::SyncSender<T>,
+    worker: std::thread::ScopedJoinHandle<'scope, Result<CycleFitter<'a>>>,
+) -> Result<CycleFitter<'a>> {
+    drop(sender);
+    worker
+        .join()
+        .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
 }
 
 /// The fits of a time history's whole cycles, in order: each cycle's period refined, its
