@@ -71,6 +71,63 @@ fn the_trivial_multiplier_is_one_on_every_converged_cycle() {
 }
 
 #[test]
+fn the_trivial_multiplier_is_one_on_the_smallest_cycles_too() {
+    // The branches at 5 and 10 deg from 0.1 deg by 0.1 deg. The orbits were once closed to
+    // 1e-7 of the states (near 1 on every cycle, their static part) rather than of the
+    // orbit's own size: the 0.2- and 0.3-deg cycles at 5 deg then had trivial multipliers
+    // 2.1e-6 and 3.2e-6 from 1, the 0.1-deg cycle at 10 deg 3.1e-6. The 0.1-deg cycle at 5
+    // deg stays at 1.1e-6: its orbit (2e-3 in the states) is closed to the integration's
+    // own error (ten times rtol 1e-9 of states near 1), so 2e-6 is allowed below 0.15 deg.
+    // Neutral cycles are left out: their family's multiplier is 1 as well, and the trivial
+    // one's Rayleigh quotient cannot be told from it to 1e-6 (the 0.7-deg cycle at 10 deg,
+    // 1.0e-6, before and after).
+    let wing = Wing::chen1993();
+    let aero = FitTable::chen1993_table5().model();
+    let mut checked = 0;
+    for root in [5.0f64, 10.0] {
+        let points = limit_cycle_branch_ended(
+            &wing,
+            aero,
+            root.to_radians(),
+            2f64.to_radians(),
+            0.1f64.to_radians(),
+            BranchFamily::Torsion,
+            &Default::default(),
+        )
+        .unwrap()
+        .points;
+        let equations = FlutterModel::new(&wing, aero, root.to_radians()).unwrap();
+        let stability = branch_stability(&equations, &points, &FloquetSettings::default());
+        assert!(
+            stability.failures.is_empty(),
+            "root {root} deg: {:?}",
+            stability.failures
+        );
+        for (i, p) in points.iter().enumerate() {
+            let s = stability.at(i).unwrap();
+            if s.neutral() {
+                continue;
+            }
+            let error = (s.trivial_multiplier - 1.0).norm();
+            let allowed = if p.point.amplitude_deg < 0.15 {
+                2e-6
+            } else {
+                1e-6
+            };
+            assert!(
+                error < allowed,
+                "root {root} deg, {:.2} deg cycle: trivial multiplier {} ({error:.2e} from 1)",
+                p.point.amplitude_deg,
+                s.trivial_multiplier
+            );
+            checked += 1;
+        }
+    }
+    eprintln!("{checked} cycles checked");
+    assert!(checked >= 20, "only {checked} cycles checked");
+}
+
+#[test]
 fn a_linear_cycle_has_the_exponentials_of_its_eigenvalues_as_multipliers() {
     // Without stall the equations are linear, y' = J y: the monodromy matrix is exp(J T) and
     // the multipliers are exp(λ_i T) for the eigenvalues λ_i of J. J here comes from central
@@ -268,4 +325,86 @@ fn the_time_domain_agrees_with_the_multipliers_over_whole_branches() {
         stable_checked >= 10 && unstable_checked >= 10,
         "{stable_checked} stable and {unstable_checked} unstable cycles judged"
     );
+}
+
+#[test]
+fn a_branch_started_from_its_neighbours_finds_the_orbits_each_cycle_finds_alone() {
+    // `branch_stability` starts each cycle from its balance moved by its neighbour's orbit
+    // correction; `cycle_stability` shoots from the balance alone, with no neighbour. Where
+    // a cycle is not neutral (a neutral cycle belongs to a family of any amplitude, and
+    // neither start has one orbit to find) and its orbit alone lies within 2 % of its
+    // balance's amplitude (near a fold of orbits the shooting from the balance can land on
+    // the far side: the 15.5-deg cycle at 5 deg alone finds an unstable orbit of 16.2 deg,
+    // from its neighbour a stable one of 15.3), the two must find the same orbit: the same
+    // verdict, the largest multiplier within 1e-5 (the neutral tolerance, to which a
+    // multiplier is trusted: orbits closed to 1e-7 of their size at two points a little apart
+    // give multipliers 4e-6 apart on the unstable 12-deg cycle at 1 deg) and the amplitude
+    // within 1 %.
+    // The HARM7d1 branch at 1 deg is where an unguarded hint slid away: from the 14-deg cycle
+    // on, each orbit shot from its neighbour's correction lay farther from its balance (11.5
+    // deg for 14, 6.7 deg for 16) where each cycle alone finds its own (14.3-16.1 deg).
+    let harm_wing = Wing::from_toml_str(
+        include_str!("../data/wings/chen1993-harm7d1.toml"),
+        std::path::Path::new("harm7d1"),
+    )
+    .unwrap();
+    let harm = FitTable::from_toml_str(stallfit::aero::CHEN1993_HARM7D1, std::path::Path::new("h"))
+        .unwrap()
+        .model();
+    let harm_branch = limit_cycle_branch_ended(
+        &harm_wing,
+        harm,
+        1f64.to_radians(),
+        16f64.to_radians(),
+        0.5f64.to_radians(),
+        BranchFamily::Torsion,
+        &Default::default(),
+    )
+    .unwrap();
+    let branches = [1.0, 5.0, 10.0, 15.0]
+        .map(|root| (format!("Table 5 at {root} deg"), table5_branch(root)))
+        .into_iter()
+        .chain([(
+            "HARM7d1 at 1 deg".to_string(),
+            (
+                FlutterModel::new(&harm_wing, harm, 1f64.to_radians()).unwrap(),
+                harm_branch.points,
+            ),
+        )]);
+    let mut compared = 0;
+    for (root, (equations, points)) in branches {
+        let hinted = branch_stability(&equations, &points, &FloquetSettings::default());
+        for (i, p) in points.iter().enumerate() {
+            let alone = cycle_stability(&equations, &p.point, &FloquetSettings::default());
+            let (Some(h), Ok(a)) = (hinted.at(i), alone) else {
+                continue;
+            };
+            let truncation =
+                (a.orbit.amplitude_deg - p.point.amplitude_deg).abs() / p.point.amplitude_deg;
+            if a.neutral() || truncation > 0.02 {
+                continue;
+            }
+            let context = format!(
+                "{root}, {:.2} deg cycle: alone {} {:.8} at {:.4} deg, from the \
+                 neighbour {} {:.8} at {:.4} deg",
+                p.point.amplitude_deg,
+                a.label(),
+                a.max_abs(),
+                a.orbit.amplitude_deg,
+                h.label(),
+                h.max_abs(),
+                h.orbit.amplitude_deg
+            );
+            assert_eq!(a.label(), h.label(), "{context}");
+            assert!(
+                (a.max_abs() - h.max_abs()).abs() < 1e-5 * a.max_abs(),
+                "{context}"
+            );
+            let off = (a.orbit.amplitude_deg - h.orbit.amplitude_deg).abs();
+            assert!(off < 0.01 * a.orbit.amplitude_deg, "{context}");
+            compared += 1;
+        }
+    }
+    eprintln!("{compared} cycles compared");
+    assert!(compared >= 60, "only {compared} cycles compared");
 }

@@ -1,7 +1,10 @@
 //! The stability of a whole branch or boundary: per-point results, where stability changes,
 //! the onset's kind, and a paragraph for a person.
 
-use super::{cycle_stability, CycleStability, FloquetSettings, OnsetCriticality, StabilityLoss};
+use super::{
+    cycle_stability_near, CycleStability, FloquetSettings, OnsetCriticality, ShootingHint,
+    StabilityLoss,
+};
 use crate::aero::AirfoilModel;
 use crate::error::{Error, Result};
 use crate::flutter::branches::{LimitCyclePoint, RootAnglePoint};
@@ -110,37 +113,67 @@ impl BranchStability {
     }
 }
 
-/// [`cycle_stability`] of every point of a branch of `equations` (in parallel).
+/// Points shot in turn, each from its neighbour's hint ([`ShootingHint`]); the runs go in
+/// parallel, each from a cold start at its first point. A fixed length, so that the results
+/// do not depend on the number of threads.
+const RUN_LENGTH: usize = 12;
+
+/// The stability of each of `points` by `shoot` (a point and its neighbour's hint, if any):
+/// in runs of [`RUN_LENGTH`] points in parallel, each point after a run's first started from
+/// its neighbour's hint, and from its own balance alone when the neighbour is neutral or
+/// without an orbit, or when the hinted start fails.
+fn stability_in_runs<P: Sync>(
+    points: &[P],
+    shoot: impl Fn(&P, Option<&ShootingHint>) -> Result<(CycleStability, Option<ShootingHint>)> + Sync,
+) -> BranchStability {
+    BranchStability::of(
+        points
+            .par_chunks(RUN_LENGTH)
+            .flat_map_iter(|run| {
+                let mut hint: Option<ShootingHint> = None;
+                let shoot = &shoot;
+                run.iter().map(move |p| {
+                    let hinted = hint.as_ref().and_then(|h| shoot(p, Some(h)).ok());
+                    match hinted.map_or_else(|| shoot(p, None), Ok) {
+                        Ok((stability, handed_on)) => {
+                            hint = handed_on;
+                            Ok(stability)
+                        }
+                        Err(e) => {
+                            hint = None;
+                            Err(e)
+                        }
+                    }
+                })
+            })
+            .collect(),
+    )
+}
+
+/// [`cycle_stability`](super::cycle_stability) of every point of a branch of `equations`, each started from its
+/// neighbour's orbit where it can be ([`stability_in_runs`]).
 pub fn branch_stability(
     equations: &FlutterModel,
     points: &[LimitCyclePoint],
     settings: &FloquetSettings,
 ) -> BranchStability {
-    BranchStability::of(
-        points
-            .par_iter()
-            .map(|p| cycle_stability(equations, &p.point, settings))
-            .collect(),
-    )
+    stability_in_runs(points, |p, hint| {
+        cycle_stability_near(equations, &p.point, settings, hint)
+    })
 }
 
-/// [`cycle_stability`] of every point of a flutter boundary (each at its own root angle), in
-/// parallel.
+/// [`cycle_stability`](super::cycle_stability) of every point of a flutter boundary (each at its own root angle), each
+/// started from its neighbour's orbit where it can be ([`stability_in_runs`]).
 pub fn boundary_stability(
     wing: &Wing,
     aero: AirfoilModel,
     points: &[RootAnglePoint],
     settings: &FloquetSettings,
 ) -> BranchStability {
-    BranchStability::of(
-        points
-            .par_iter()
-            .map(|p| {
-                let equations = FlutterModel::new(wing, aero, p.root_angle_rad)?;
-                cycle_stability(&equations, &p.cycle.point, settings)
-            })
-            .collect(),
-    )
+    stability_in_runs(points, |p, hint| {
+        let equations = FlutterModel::new(wing, aero, p.root_angle_rad)?;
+        cycle_stability_near(&equations, &p.cycle.point, settings, hint)
+    })
 }
 
 /// Where stability changes along a branch: entry `i` is the kind of loss between point

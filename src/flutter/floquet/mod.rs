@@ -25,7 +25,7 @@ mod shooting;
 pub use branch::{
     boundary_stability, branch_stability, onset_criticality, stability_changes, BranchStability,
 };
-pub use shooting::{periodic_orbit, Monodromy};
+pub use shooting::{periodic_orbit, periodic_orbit_from, Monodromy};
 
 use super::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
 use super::time_domain::{TimeDomainModel, STATES};
@@ -47,7 +47,9 @@ pub struct FloquetSettings {
     /// Integrator of the orbit and its variational equations.
     pub integrator: DormandPrince,
     /// Largest `|φ(T, y0) - y0|` (max norm) of a converged orbit, relative to the largest
-    /// state (at least 1).
+    /// state (at least 1). An orbit accepted so is closed further while the iterations cut
+    /// the residual five-fold, to the same tolerance of the orbit's own size
+    /// `max |f(y0)| T / 2π` (or to ten times the integrator's relative tolerance).
     pub tolerance: f64,
     /// Newton iterations at most.
     pub max_iterations: usize,
@@ -275,6 +277,54 @@ pub fn cycle_stability(
     point: &HarmonicBalancePoint,
     settings: &FloquetSettings,
 ) -> Result<CycleStability> {
+    cycle_stability_near(equations, point, settings, None).map(|(s, _)| s)
+}
+
+/// What a cycle hands on to its neighbour on a branch: how far its orbit lay from its
+/// harmonic-balance start, in state and period, and its monodromy matrix.
+///
+/// The one-harmonic truncation changes slowly along a branch, so a neighbour's balance moved
+/// by this correction starts the shooting closer to its orbit than the balance alone, and
+/// the neighbour's monodromy matrix steers the Newton iterations in place of one integrated
+/// at the start: the variational equations are then integrated once, at the orbit found (on
+/// the Table 5 branches at 1, 5, 10 and 15 deg by 0.1 deg, 11-23 % fewer evaluations of
+/// them than each cycle shot alone, 0.8-0.9 times the Newton iterations). A neutral cycle
+/// hands on nothing: its orbit is one member of a family of any amplitude, where the
+/// shooting lands anywhere along it, and its matrix is singular along that family, so
+/// neither says anything of its neighbour's.
+#[derive(Debug, Clone)]
+pub(crate) struct ShootingHint {
+    /// Orbit's initial state minus the balance state it was shot from.
+    state_correction: [f64; STATES],
+    /// Orbit's period over the balance's, `T k / 2π`.
+    period_ratio: f64,
+    /// `|orbit amplitude / balance amplitude - 1|`: how far the orbit lay from its balance.
+    truncation: f64,
+    /// The orbit's monodromy matrix: the neighbour's first Newton matrix.
+    monodromy: Monodromy,
+}
+
+/// How much farther from its balance than its neighbour's a cycle's orbit may lie when it
+/// was shot from the neighbour's hint (relative amplitude). The truncation changes slowly
+/// along a branch; a hinted orbit beyond this has slid to another orbit than the balance's
+/// own (on the HARM7d1 branch at 1 deg, from the 13.5-deg cycle's orbit to one of 11.5 deg
+/// for the 14-deg cycle, and further at each step after), and the cycle is shot again
+/// from its balance alone.
+const HINT_TRUNCATION_SLACK: f64 = 0.01;
+
+/// `|orbit amplitude / balance amplitude - 1|`.
+fn truncation(orbit: &PeriodicOrbit, point: &HarmonicBalancePoint) -> f64 {
+    (orbit.amplitude_deg / point.amplitude_deg - 1.0).abs()
+}
+
+/// [`cycle_stability`] started from a neighbour's [`ShootingHint`] when there is one, with the
+/// hint this cycle hands on (`None` from a neutral cycle).
+pub(crate) fn cycle_stability_near(
+    equations: &FlutterModel,
+    point: &HarmonicBalancePoint,
+    settings: &FloquetSettings,
+    hint: Option<&ShootingHint>,
+) -> Result<(CycleStability, Option<ShootingHint>)> {
     settings.validate()?;
     let k = point.x[unknown::REDUCED_FREQUENCY];
     if !(k.is_finite() && k > 0.0)
@@ -296,21 +346,47 @@ pub fn cycle_stability(
         equations.aero.r_mode,
         settings.mean_filter_periods,
     )?;
-    let y_start = model.balance_state(point)?;
-    let (orbit, monodromy) = periodic_orbit(&model, y_start, TAU / k, settings)?;
+    let balance = model.balance_state(point)?;
+    let (y_start, period_guess) = match hint {
+        Some(h) => (
+            std::array::from_fn(|i| balance[i] + h.state_correction[i]),
+            TAU / k * h.period_ratio,
+        ),
+        None => (balance, TAU / k),
+    };
+    let matrix = hint.map(|h| &h.monodromy);
+    let (orbit, monodromy) = periodic_orbit_from(&model, y_start, period_guess, matrix, settings)?;
+    let handed_on = ShootingHint {
+        state_correction: std::array::from_fn(|i| orbit.initial_state[i] - balance[i]),
+        period_ratio: orbit.period_tau * k / TAU,
+        truncation: truncation(&orbit, point),
+        monodromy,
+    };
+    if let Some(h) = hint {
+        if handed_on.truncation > h.truncation + HINT_TRUNCATION_SLACK {
+            return Err(invalid(
+                "orbit_amplitude_deg",
+                orbit.amplitude_deg,
+                "the orbit shot from the neighbour's has slid away from the balance's",
+            ));
+        }
+    }
     let mut flow = [0.0; STATES];
     model.rhs(0.0, &orbit.initial_state, &mut flow);
-    let (trivial, nontrivial) = poincare_multipliers(&monodromy, &flow, active_states(&model))?;
+    let (trivial, nontrivial) =
+        poincare_multipliers(&handed_on.monodromy, &flow, active_states(&model))?;
     let critical = nontrivial
         .first()
         .copied()
         .unwrap_or(Complex64::new(0.0, 0.0));
-    Ok(CycleStability {
+    let stability = CycleStability {
         orbit,
         trivial_multiplier: trivial,
         critical_multiplier: critical,
         multipliers: nontrivial,
-    })
+    };
+    let handed_on = (!stability.neutral()).then_some(handed_on);
+    Ok((stability, handed_on))
 }
 
 /// The trivial multiplier and the others (largest modulus first) of a monodromy matrix `M`

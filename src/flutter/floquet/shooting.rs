@@ -142,6 +142,19 @@ pub fn periodic_orbit(
     period_guess: f64,
     settings: &FloquetSettings,
 ) -> Result<(PeriodicOrbit, Monodromy)> {
+    periodic_orbit_from(model, y_start, period_guess, None, settings)
+}
+
+/// [`periodic_orbit`] with a first Newton matrix: the monodromy matrix of a nearby orbit (a
+/// neighbour's on a branch), used until an iteration fails to cut the residual five-fold, so
+/// that a start already close to its orbit needs no monodromy matrix of its own but the last.
+pub fn periodic_orbit_from(
+    model: &TimeDomainModel,
+    y_start: [f64; STATES],
+    period_guess: f64,
+    newton_matrix: Option<&Monodromy>,
+    settings: &FloquetSettings,
+) -> Result<(PeriodicOrbit, Monodromy)> {
     if !(period_guess.is_finite() && period_guess > 0.0) {
         return Err(invalid("period_tau", period_guess, "must be positive"));
     }
@@ -151,12 +164,13 @@ pub fn periodic_orbit(
     let (mut y0, mut period) = (y_start, period_guess);
     let mut residual = f64::INFINITY;
     // The chord method: every iteration integrates the orbit alone; the monodromy matrix of
-    // the Newton matrix is integrated at the first iterate, and again only when an iteration
-    // fails to cut the residual five-fold, at the Newton matrix's tolerance (it steers the
+    // the Newton matrix is integrated at the first iterate (unless a neighbour's is given),
+    // and again only when an iteration fails to cut the residual five-fold, at the Newton matrix's tolerance (it steers the
     // iterates, it does not decide where they end); the multipliers come from one last pass
     // at the orbit found, at the integrator's own tolerance.
-    let mut jacobian: Option<Monodromy> = None;
+    let mut jacobian: Option<Monodromy> = newton_matrix.copied();
     let mut first_residual = f64::INFINITY;
+    let mut best: Option<PeriodicOrbit> = None;
     let integrator = &settings.integrator;
     let steering = DormandPrince {
         rtol: integrator.rtol.max(NEWTON_MATRIX_RTOL),
@@ -183,21 +197,48 @@ pub fn periodic_orbit(
                 residual,
             });
         }
-        let (mean, amplitude) = (end.mean_rad, end.amplitude_rad);
+        let here = PeriodicOrbit {
+            initial_state: y0,
+            period_tau: period,
+            frequency_hz: 1.0 / (period * model.seconds_per_tau()),
+            mean_angle_deg: end.mean_rad.to_degrees(),
+            amplitude_deg: end.amplitude_rad.to_degrees(),
+            residual,
+            iterations: iteration,
+        };
+        // The multipliers are those of the orbit found, not of an earlier iterate.
+        let finish = |orbit: PeriodicOrbit| {
+            monodromy(model, &orbit.initial_state, orbit.period_tau, integrator).map(|m| (orbit, m))
+        };
+        if let Some(b) = best.filter(|b| residual.is_nan() || residual > 0.2 * b.residual) {
+            // The closure beyond acceptance stalled (at the integration's error, or on a
+            // family of cycles where the iterates slide): the best accepted iterate.
+            return finish(b);
+        }
         let scale = y0[..active].iter().fold(1.0, |a: f64, v| a.max(v.abs()));
-        if residual <= settings.tolerance * scale {
-            // The multipliers are those of the orbit found, not of an earlier iterate.
-            let m = monodromy(model, &y0, period, integrator)?;
-            let orbit = PeriodicOrbit {
-                initial_state: y0,
-                period_tau: period,
-                frequency_hz: 1.0 / (period * model.seconds_per_tau()),
-                mean_angle_deg: mean.to_degrees(),
-                amplitude_deg: amplitude.to_degrees(),
-                residual,
-                iterations: iteration,
-            };
-            return Ok((orbit, m));
+        // Accepted when closed to the tolerance of the states (at least 1: their static part
+        // is near 1 on every cycle), and finished when closed to the tolerance of the orbit's
+        // own size too, `max |f(y0)| T / 2π` (the amplitude of a harmonic motion in the
+        // residual's norm): a 0.2-deg cycle closed to 1e-7 of the states alone is open by
+        // 3e-5 of itself, and its trivial multiplier is 2e-6 from 1. Between the two the
+        // iterations go on while each cuts the residual five-fold, down to `CLOSURE_FLOOR`
+        // times the integrator's relative tolerance, its own error.
+        let mut f_start = [0.0; STATES];
+        model.rhs(0.0, &y0, &mut f_start);
+        let size = f_start[..active]
+            .iter()
+            .fold(0.0, |a: f64, v| a.max(v.abs()))
+            * period
+            / TAU;
+        let accepted = settings.tolerance * scale;
+        let closed = (settings.tolerance * size)
+            .max(CLOSURE_FLOOR * integrator.rtol * scale)
+            .min(accepted);
+        if residual <= closed {
+            return finish(here);
+        }
+        if residual <= accepted {
+            best = Some(here);
         }
         if jacobian.is_none() || residual > 0.2 * previous {
             jacobian = Some(monodromy(model, &y0, period, &steering)?);
@@ -238,6 +279,9 @@ pub fn periodic_orbit(
         }
         period += damping * step[STATES];
     }
+    if let Some(b) = best {
+        return monodromy(model, &b.initial_state, b.period_tau, integrator).map(|m| (b, m));
+    }
     Err(Error::NotConverged {
         what: format!(
             "periodic orbit by shooting (period {period:.4} in τ, {} m/s)",
@@ -247,6 +291,10 @@ pub fn periodic_orbit(
         residual,
     })
 }
+
+/// The closest an accepted orbit is closed further, in units of the integrator's relative
+/// tolerance of the states (the error of one period's integration is a few of them).
+const CLOSURE_FLOOR: f64 = 10.0;
 
 /// Relative tolerance of the monodromy matrices that only steer the Newton iterates.
 const NEWTON_MATRIX_RTOL: f64 = 1e-6;
