@@ -183,14 +183,8 @@ fn every_shipped_fit_file_runs_through_the_flutter_solver() {
             fit.name
         );
     }
-    let harm_wing = Wing::from_toml_str(
-        include_str!("../data/wings/chen1993-harm7d1.toml"),
-        std::path::Path::new("harm7d1"),
-    )
-    .unwrap();
-    let harm = FitTable::from_toml_str(stallfit::aero::CHEN1993_HARM7D1, std::path::Path::new("h"))
-        .unwrap()
-        .model();
+    let harm_wing = Wing::chen1993_harm7d1();
+    let harm = FitTable::chen1993_harm7d1().model();
     let lin = stallfit::flutter::harmonic_balance::linear_hbm_flutter(&harm_wing, harm).unwrap();
     assert!(
         lin.residual < 1e-9 && lin.speed_mps > 15.0 && lin.speed_mps < 30.0,

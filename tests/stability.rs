@@ -343,14 +343,8 @@ fn a_branch_started_from_its_neighbours_finds_the_orbits_each_cycle_finds_alone(
     // The HARM7d1 branch at 1 deg is where an unguarded hint slid away: from the 14-deg cycle
     // on, each orbit shot from its neighbour's correction lay farther from its balance (11.5
     // deg for 14, 6.7 deg for 16) where each cycle alone finds its own (14.3-16.1 deg).
-    let harm_wing = Wing::from_toml_str(
-        include_str!("../data/wings/chen1993-harm7d1.toml"),
-        std::path::Path::new("harm7d1"),
-    )
-    .unwrap();
-    let harm = FitTable::from_toml_str(stallfit::aero::CHEN1993_HARM7D1, std::path::Path::new("h"))
-        .unwrap()
-        .model();
+    let harm_wing = Wing::chen1993_harm7d1();
+    let harm = FitTable::chen1993_harm7d1().model();
     let harm_branch = limit_cycle_branch_ended(
         &harm_wing,
         harm,

@@ -328,6 +328,12 @@ impl FitTable {
             .expect("the bundled fits/chen1993-table5.toml is valid")
     }
 
+    /// The constants of the HARM7d1 listing (`fits/chen1993-harm7d1.toml`, built in).
+    pub fn chen1993_harm7d1() -> Self {
+        Self::from_toml_str(CHEN1993_HARM7D1, Path::new("fits/chen1993-harm7d1.toml"))
+            .expect("the bundled fits/chen1993-harm7d1.toml is valid")
+    }
+
     /// Serialises the table as TOML.
     pub fn to_toml_string(&self) -> String {
         toml::to_string_pretty(self).expect("a fit table always serialises")

@@ -6,4 +6,4 @@ mod wing;
 
 pub use modes::ModalIntegrals;
 pub use nonlinearity::{CubicTorsion, NonlinearityHandle, TorsionNonlinearity};
-pub use wing::{Wing, CHEN1993_WING};
+pub use wing::{Wing, CHEN1993_HARM7D1_WING, CHEN1993_WING};

@@ -65,6 +65,9 @@ pub const STANDARD_SPEED_OF_SOUND_MPS: f64 = 340.3;
 /// The thesis wing (Table 4), as shipped in `data/wings/chen1993.toml`.
 pub const CHEN1993_WING: &str = include_str!("../../data/wings/chen1993.toml");
 
+/// The wing of the HARM7d1 listing (`data/wings/chen1993-harm7d1.toml`), built in.
+pub const CHEN1993_HARM7D1_WING: &str = include_str!("../../data/wings/chen1993-harm7d1.toml");
+
 impl Wing {
     /// Parses and validates a wing file's text; `origin` names it in errors.
     pub fn from_toml_str(text: &str, origin: &Path) -> Result<Self> {
@@ -85,6 +88,15 @@ impl Wing {
     pub fn chen1993() -> Self {
         Self::from_toml_str(CHEN1993_WING, Path::new("data/wings/chen1993.toml"))
             .expect("the bundled data/wings/chen1993.toml is valid")
+    }
+
+    /// The wing of the HARM7d1 listing (`data/wings/chen1993-harm7d1.toml`, built in).
+    pub fn chen1993_harm7d1() -> Self {
+        Self::from_toml_str(
+            CHEN1993_HARM7D1_WING,
+            Path::new("data/wings/chen1993-harm7d1.toml"),
+        )
+        .expect("the bundled data/wings/chen1993-harm7d1.toml is valid")
     }
 
     /// Whether this is the thesis wing of Table 4: the same structure, flow and stall
