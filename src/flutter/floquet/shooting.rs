@@ -165,9 +165,10 @@ pub fn periodic_orbit_from(
     let mut residual = f64::INFINITY;
     // The chord method: every iteration integrates the orbit alone; the monodromy matrix of
     // the Newton matrix is integrated at the first iterate (unless a neighbour's is given),
-    // and again only when an iteration fails to cut the residual five-fold, at the Newton matrix's tolerance (it steers the
-    // iterates, it does not decide where they end); the multipliers come from one last pass
-    // at the orbit found, at the integrator's own tolerance.
+    // and again only when an iteration fails to cut the residual five-fold, at the Newton
+    // matrix's tolerance (it steers the iterates, it does not decide where they end); the
+    // multipliers come from one last pass at the orbit found, at the integrator's own
+    // tolerance.
     let mut jacobian: Option<Monodromy> = newton_matrix.copied();
     let mut first_residual = f64::INFINITY;
     let mut best: Option<PeriodicOrbit> = None;
@@ -238,6 +239,10 @@ pub fn periodic_orbit_from(
             return finish(here);
         }
         if residual <= accepted {
+            if residual > 0.2 * previous {
+                // The iterations contract too slowly to close it further for the cost.
+                return finish(here);
+            }
             best = Some(here);
         }
         if jacobian.is_none() || residual > 0.2 * previous {
