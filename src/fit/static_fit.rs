@@ -98,7 +98,7 @@ pub struct StaticFitOptions {
 pub enum NegativeSide {
     /// The mirror of the positive side (the thesis's symmetric curve, Appendix D).
     Mirrored,
-    /// A negative stall of its own where the polar calls for one ([`negative_side`]), else
+    /// A negative stall of its own where the polar calls for one (`negative_side`), else
     /// the mirror; with held positive break angles, the mirror.
     Searched,
     /// A negative stall of its own at these break angles, radians, negative (the moment
@@ -344,7 +344,7 @@ fn hinge_counts(hinges: HingeCount) -> (usize, usize) {
 }
 
 /// Significance below which the mirrored curve's misfit below zero calls for a negative side
-/// of its own (the F test of [`mirror_misfits_below_zero`]).
+/// of its own (the F test of `mirror_misfits_below_zero`).
 pub const NEGATIVE_SIDE_SIGNIFICANCE: f64 = 0.01;
 
 /// Whether the mirror of the curve fitted to the points at or above zero (the symmetric fit's

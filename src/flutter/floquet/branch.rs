@@ -150,8 +150,12 @@ fn stability_in_runs<P: Sync>(
     )
 }
 
-/// [`cycle_stability`](super::cycle_stability) of every point of a branch of `equations`, each started from its
-/// neighbour's orbit where it can be ([`stability_in_runs`]).
+/// [`cycle_stability`](super::cycle_stability) of every point of a branch of `equations`,
+/// in runs of 12 points in parallel, each point after a run's first shot from its
+/// neighbour's orbit where it can be: its balance moved by the neighbour's correction, the
+/// neighbour's monodromy matrix as the first Newton matrix; from its own balance alone after
+/// a neutral neighbour or none, or when the orbit found lies more than 1 % farther from its
+/// balance than the neighbour's.
 pub fn branch_stability(
     equations: &FlutterModel,
     points: &[LimitCyclePoint],
@@ -162,8 +166,8 @@ pub fn branch_stability(
     })
 }
 
-/// [`cycle_stability`](super::cycle_stability) of every point of a flutter boundary (each at its own root angle), each
-/// started from its neighbour's orbit where it can be ([`stability_in_runs`]).
+/// [`cycle_stability`](super::cycle_stability) of every point of a flutter boundary (each
+/// at its own root angle), in runs as [`branch_stability`] does.
 pub fn boundary_stability(
     wing: &Wing,
     aero: AirfoilModel,
