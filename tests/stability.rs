@@ -75,7 +75,7 @@ fn the_trivial_multiplier_is_one_on_the_smallest_cycles_too() {
     // The branches at 5 and 10 deg from 0.1 deg by 0.1 deg. The orbits were once closed to
     // 1e-7 of the states (near 1 on every cycle, their static part) rather than of the
     // orbit's own size: the 0.2- and 0.3-deg cycles at 5 deg then had trivial multipliers
-    // 2.1e-6 and 3.2e-6 from 1, the 0.1-deg cycle at 10 deg 3.1e-6. The 0.1-deg cycle at 5
+    // 2.1e-6 and 3.2e-6 from 1 (the issue asks 1e-6 on every cycle). The 0.1-deg cycle at 5
     // deg stays at 1.1e-6: its orbit (2e-3 in the states) is closed to the integration's
     // own error (ten times rtol 1e-9 of states near 1), so 2e-6 is allowed below 0.15 deg.
     // Neutral cycles are left out: their family's multiplier is 1 as well, and the trivial
