@@ -213,28 +213,69 @@ impl<T: Scalar> ForceModel<T> {
         parabolas: &RParabolas<T>,
         r_curve: Option<&StaticCurve<T>>,
     ) -> Option<ForceResponse<T>> {
+        let parts = self.varying_r_parts(motion, k, parabolas, r_curve)?;
+        let (a0, av) = (parts.alpha0_rad, parts.alphav_rad);
+        let deviation = self.static_curve.deviation_harmonics(a0, av);
+        let mean_for_r = match r_curve {
+            Some(c) => c.deviation_harmonics(a0, av).mean,
+            None => deviation.mean,
+        };
+        Some(ForceResponse {
+            total: parts.linear + parts.stall,
+            linear: parts.linear,
+            stall: parts.stall,
+            stall_in_alpha_phase: parts.stall_in_alpha_phase,
+            deviation,
+            r: parabolas.evaluate(mean_for_r),
+        })
+    }
+
+    /// The total of [`Self::respond_varying_r`] alone (linear part plus stall part), without
+    /// the reference deviation harmonics and r values: what a fit needs of each case (those
+    /// cost a twentieth of a refit by Hill's method). `None` when Hill's matrix is singular.
+    pub fn total_varying_r(
+        &self,
+        motion: &HarmonicMotion<T>,
+        k: T,
+        parabolas: &RParabolas<T>,
+        r_curve: Option<&StaticCurve<T>>,
+    ) -> Option<HarmonicSet<T>> {
+        let parts = self.varying_r_parts(motion, k, parabolas, r_curve)?;
+        Some(parts.linear + parts.stall)
+    }
+
+    /// The linear part and Hill's stall part (in the angle's phase and in the motion's) of
+    /// [`Self::respond_varying_r`].
+    fn varying_r_parts(
+        &self,
+        motion: &HarmonicMotion<T>,
+        k: T,
+        parabolas: &RParabolas<T>,
+        r_curve: Option<&StaticCurve<T>>,
+    ) -> Option<VaryingRParts<T>> {
         let alpha = motion.angle_of_attack(k);
         let (cos_xi, sin_xi) = alpha.phase();
         let (a0, av) = (alpha.mean_rad, alpha.amplitude_rad());
         let own = &self.static_curve;
         let stall_phi =
             super::stall_response_varying_r(own, r_curve.unwrap_or(own), parabolas, a0, av, k)?;
-        let deviation = own.deviation_harmonics(a0, av);
-        let mean_for_r = match r_curve {
-            Some(c) => c.deviation_harmonics(a0, av).mean,
-            None => deviation.mean,
-        };
-        let linear = self.linear_response(motion, k);
-        let stall = to_motion_phase(&stall_phi, cos_xi, sin_xi);
-        Some(ForceResponse {
-            total: linear + stall,
-            linear,
-            stall,
+        Some(VaryingRParts {
+            linear: self.linear_response(motion, k),
+            stall: to_motion_phase(&stall_phi, cos_xi, sin_xi),
             stall_in_alpha_phase: stall_phi,
-            deviation,
-            r: parabolas.evaluate(mean_for_r),
+            alpha0_rad: a0,
+            alphav_rad: av,
         })
     }
+}
+
+/// What [`ForceModel::respond_varying_r`] and [`ForceModel::total_varying_r`] share.
+struct VaryingRParts<T> {
+    linear: HarmonicSet<T>,
+    stall: HarmonicSet<T>,
+    stall_in_alpha_phase: HarmonicSet<T>,
+    alpha0_rad: T,
+    alphav_rad: T,
 }
 
 /// Stall part `C_Z2` in the phase `φ` of the angle of attack (eqs 3.47-3.62): the forced

@@ -170,16 +170,17 @@ impl<'a> DynamicFitProblem<'a> {
         );
         // r at the instantaneous deviation: the force's own parabolas, or another
         // coefficient's at that coefficient's deviation.
-        if let (RMode::Instantaneous, Some(source)) = (self.settings.r_mode, &self.settings.r_from)
-        {
+        if self.settings.r_mode == RMode::Instantaneous {
             let motion = crate::aero::HarmonicMotion::pure_pitch(a0, av);
-            let (parabolas, curve) = (source.parabolas.to_scalar(), source.curve.to_scalar());
-            return model
-                .respond_varying_r(&motion, k, &parabolas, Some(&curve))
-                .map_or_else(
-                    || HarmonicSet::from_array([T::from(f64::NAN); 5]),
-                    |x| x.total,
-                );
+            let total = match &self.settings.r_from {
+                Some(source) => {
+                    let (parabolas, curve) =
+                        (source.parabolas.to_scalar(), source.curve.to_scalar());
+                    model.total_varying_r(&motion, k, &parabolas, Some(&curve))
+                }
+                None => model.total_varying_r(&motion, k, r, None),
+            };
+            return total.unwrap_or_else(|| HarmonicSet::from_array([T::from(f64::NAN); 5]));
         }
         match &self.settings.r_from {
             None => {
