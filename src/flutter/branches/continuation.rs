@@ -95,8 +95,8 @@ const PREDICTOR_POINTS: usize = 4;
 
 /// The next cycle of a branch at stall-station amplitude `target_rad` from the last ones
 /// (`history`, oldest first, the last the current cycle): predicted by the polynomial in the
-/// amplitude through up to [`PREDICTOR_POINTS`] of them (cubic extrapolation), αv given; failing that,
-/// in `q̃2s`.
+/// amplitude through up to [`PREDICTOR_POINTS`] of them (cubic extrapolation), αv given;
+/// failing that, in `q̃2s`.
 fn next_at_amplitude(
     model: &FlutterModel,
     history: &[LimitCyclePoint],

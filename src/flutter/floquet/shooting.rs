@@ -178,6 +178,10 @@ pub fn periodic_orbit_from(
         atol: integrator.atol.max(NEWTON_MATRIX_RTOL * 1e-2),
         ..*integrator
     };
+    // The multipliers are those of the orbit found, not of an earlier iterate.
+    let finish = |orbit: PeriodicOrbit| {
+        monodromy(model, &orbit.initial_state, orbit.period_tau, integrator).map(|m| (orbit, m))
+    };
     for iteration in 1..=settings.max_iterations {
         let end = one_period(model, &y0, period, integrator)?;
         let y_end = end.state;
@@ -206,10 +210,6 @@ pub fn periodic_orbit_from(
             amplitude_deg: end.amplitude_rad.to_degrees(),
             residual,
             iterations: iteration,
-        };
-        // The multipliers are those of the orbit found, not of an earlier iterate.
-        let finish = |orbit: PeriodicOrbit| {
-            monodromy(model, &orbit.initial_state, orbit.period_tau, integrator).map(|m| (orbit, m))
         };
         if let Some(b) = best.filter(|b| residual.is_nan() || residual > 0.2 * b.residual) {
             // The closure beyond acceptance stalled (at the integration's error, or on a
@@ -285,7 +285,7 @@ pub fn periodic_orbit_from(
         period += damping * step[STATES];
     }
     if let Some(b) = best {
-        return monodromy(model, &b.initial_state, b.period_tau, integrator).map(|m| (b, m));
+        return finish(b);
     }
     Err(Error::NotConverged {
         what: format!(
