@@ -82,6 +82,11 @@ fn glasgow(c: &mut Criterion) {
             .unwrap()
         })
     });
+    // The 5-fold validation with r at the instantaneous deviation: the C_L target of #19
+    // (0.060) is met by this model, so its validation is what the 2 s target is held to.
+    group.bench_function("glasgow_validate_5_folds_72_runs_instantaneous", |b| {
+        b.iter(|| validate(&prior, &cases, None, &instantaneous, &Split::Folds(5), None).unwrap())
+    });
     group.finish();
 }
 
