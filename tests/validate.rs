@@ -515,3 +515,98 @@ fn an_instantaneous_refit_takes_its_hinge_count_from_the_frozen_model() {
     assert!(inst["criterion"].as_str().unwrap().contains("frozen model"));
     assert!(!frozen["criterion"].as_str().unwrap().contains("frozen"));
 }
+
+#[test]
+fn the_prior_weighs_by_the_data_best_fit_without_it() {
+    // The Gaussian prior's weight is the data's own error of one harmonic: the rms of the fit
+    // without the prior. That fit is a local search, and with r at the instantaneous deviation
+    // the moment's (its own r values, no further break) stopped at rms 0.038 on the 72 runs
+    // where the same model without the prior, continued from the fit with it, reaches 0.016: a
+    // prior 2.4 times too strong. The oracle: the fit without the prior started from the
+    // returned optimum (one start, its own search) finds no lower rms than the error recorded
+    // (within 2 %: it may go a little further from there).
+    use stallfit::fit::dynamic::{fit_dynamic, parameter_vector, DynamicFitSettings};
+    use stallfit::fit::settings::FitParameter as P;
+    let Some(db) = glasgow() else { return };
+    let tmp = tempfile::tempdir().unwrap();
+    let mut args = vec!["harmonics".to_string(), "--column".into(), "cm".into()];
+    for e in std::fs::read_dir(&db).unwrap() {
+        let p = e.unwrap().path();
+        let name = p.file_name().unwrap().to_string_lossy().to_string();
+        if name.ends_with("_coeffs.dat") && !name.starts_with("11013671") {
+            args.push(p.to_string_lossy().to_string());
+        }
+    }
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let o = stallfit(&args, tmp.path());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    let cases = stallfit::fit::cases::parse_fit_cases(&text, Path::new("h.csv")).unwrap();
+    assert_eq!(cases.len(), 72);
+    // The refit's own candidate: the moment's curve breaking at the fitted lift's stall angle,
+    // its r-parabolas started at the fitted lift's, its slope and camber constant free.
+    let mut settings = DynamicFitSettings {
+        r_mode: stallfit::aero::RMode::Instantaneous,
+        ..DynamicFitSettings::default()
+    };
+    let table5 = stallfit::aero::FitTable::chen1993_table5();
+    let lift_cases: Vec<_> = {
+        let o = stallfit(
+            &[&args[..1], &["--column", "cl"], &args[3..]].concat(),
+            tmp.path(),
+        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        stallfit::fit::cases::parse_fit_cases(
+            &String::from_utf8_lossy(&o.stdout),
+            Path::new("l.csv"),
+        )
+        .unwrap()
+    };
+    let lift = stallfit::fit::refit::refit(&table5, &lift_cases, None, &settings).unwrap();
+    let mut curve = table5.moment.static_curve();
+    curve.stall_angle_rad = lift.table.lift.stall_angle_deg.to_radians();
+    let prior = parameter_vector(&curve, &lift.table.lift.r_parabolas);
+    settings.free = vec![
+        P::A0,
+        P::B1,
+        P::R10,
+        P::R12,
+        P::R20,
+        P::R22,
+        P::R30,
+        P::R32,
+        P::Cz0,
+    ];
+    settings.lower[P::A0.index()] = -20.0;
+    settings.lower[P::Cz0.index()] = -stallfit::aero::ZERO_ANGLE_MOMENT_LIMIT;
+    settings.upper[P::Cz0.index()] = stallfit::aero::ZERO_ANGLE_MOMENT_LIMIT;
+    let model = table5.model();
+    let fit = fit_dynamic(
+        &cases,
+        model.moment.linear,
+        model.lift_r.r3_form,
+        prior,
+        &settings,
+    )
+    .unwrap();
+    let error = fit.prior_harmonic_error.expect("a prior from the data");
+    let plain = DynamicFitSettings {
+        prior: None,
+        starts: 1,
+        ..settings.clone()
+    };
+    let again = stallfit::fit::dynamic::fit_dynamic_from(
+        &cases,
+        model.moment.linear,
+        model.lift_r.r3_form,
+        prior,
+        fit.vector,
+        &plain,
+    )
+    .unwrap();
+    assert!(
+        error <= 1.02 * again.rms_after,
+        "the prior's error {error} against a fit without it of rms {}",
+        again.rms_after
+    );
+}

@@ -320,7 +320,11 @@ type StartOutcome = (f64, Vec<f64>, super::lm::LmStop, u64);
 /// With a [`GaussianPrior`] whose harmonic error is not given (`harmonic_error` 0), the error
 /// is the data's own: the rms residual of a first fit without the prior (an empirical-Bayes
 /// estimate: noise and model error together), so the prior weighs the same against data of
-/// any quality.
+/// any quality. That fit is a local search: where the fit with the prior then matches the data
+/// better than it did, it had stopped short of the data's best, and it is continued from the
+/// fit with the prior, whose fit is redone with the lower error (on the 72 Glasgow runs with r
+/// at the instantaneous deviation the moment's fit without the prior had stopped at rms
+/// 0.038, the fit with the prior reached 0.020, continued 0.016).
 pub fn fit_dynamic(
     cases: &[FitCase],
     linear: LinearCoefficients,
@@ -345,15 +349,50 @@ pub fn fit_dynamic_from(
         if g.harmonic_error <= 0.0 {
             let (error, first) =
                 data_harmonic_error(cases, linear, r3_form, prior, start, settings)?;
-            let with = DynamicFitSettings {
-                prior: Some(GaussianPrior {
-                    harmonic_error: error,
-                    ..g
-                }),
-                ..settings.clone()
+            let with_error = |error: f64, starts: usize| {
+                let mut s = settings.clone();
+                s.starts = starts;
+                if let Some(gp) = s.prior.as_mut() {
+                    gp.harmonic_error = error;
+                }
+                s
             };
             // The second fit starts where the first ended.
-            return fit_dynamic_once(cases, linear, r3_form, prior, first.unwrap_or(start), &with);
+            let fit = fit_dynamic_once(
+                cases,
+                linear,
+                r3_form,
+                prior,
+                first.unwrap_or(start),
+                &with_error(error, settings.starts),
+            )?;
+            // The fit without the prior is a local search: where the fit with it matches the
+            // data better, the first stopped in a minimum that is not the data's best, and its
+            // rms overstates the data's error (and so the prior's strength). It is then
+            // continued from the fit with the prior, and that fit redone with the lower error,
+            // each from one start (the search's start counts are kept).
+            if first.is_some() && fit.rms_after < error * (1.0 - 1e-9) {
+                let plain = DynamicFitSettings {
+                    prior: None,
+                    starts: 1,
+                    ..settings.clone()
+                };
+                let again = fit_dynamic_once(cases, linear, r3_form, prior, fit.vector, &plain)?;
+                if again.rms_after < error {
+                    let mut refit = fit_dynamic_once(
+                        cases,
+                        linear,
+                        r3_form,
+                        prior,
+                        fit.vector,
+                        &with_error(again.rms_after.max(1e-6), 1),
+                    )?;
+                    refit.starts = fit.starts;
+                    refit.failed_starts = fit.failed_starts;
+                    return Ok(refit);
+                }
+            }
+            return Ok(fit);
         }
     }
     fit_dynamic_once(cases, linear, r3_form, prior, start, settings)
@@ -661,6 +700,10 @@ fn fit_dynamic_once(
         iterations,
         starts: (costs.len(), agreeing),
         failed_starts: settings.starts.saturating_sub(costs.len()),
+        prior_harmonic_error: settings
+            .prior
+            .map(|g| g.harmonic_error)
+            .filter(|&e| e > 0.0),
         vector: full,
     })
 }

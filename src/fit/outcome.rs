@@ -111,6 +111,10 @@ pub struct DynamicFit {
     /// Starts that failed: the solver stopped with an error, or its best cost is not finite.
     /// Counted, never dropped: the verdict names them.
     pub failed_starts: usize,
+    /// The error of one harmonic that weighs the Gaussian prior against the data (the data's
+    /// own when the settings leave it to them: the rms residual of the fit without the prior),
+    /// `None` without a prior.
+    pub prior_harmonic_error: Option<f64>,
     /// The fitted parameter vector (radians for the angles).
     pub vector: [f64; PARAMETERS],
 }

@@ -142,6 +142,9 @@ fn fit_details(f: &DynamicFit) -> toml::Table {
     if f.failed_starts > 0 {
         t.insert("starts_failed".into(), (f.failed_starts as i64).into());
     }
+    if let Some(e) = f.prior_harmonic_error {
+        t.insert("prior_harmonic_error".into(), e.into());
+    }
     let free: Vec<toml::Value> = f.free.iter().map(|p| p.name().into()).collect();
     t.insert("correlation_order".into(), free.into());
     let corr: Vec<toml::Value> = f
