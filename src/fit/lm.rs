@@ -13,14 +13,14 @@
 //!
 //! Gauss-Newton's `JᵀJ` leaves out the residuals' curvature `Σ r_i ∇²r_i`, which is not small
 //! where the residuals are not (a model fitted to measured loops misses them by 0.02-0.07):
-//! near the minimum it then converges only linearly, each step taking 0.2-0.6 of the distance
-//! left (the ONERA fit with r at the instantaneous deviation crawled 20-40 iterations from a
-//! relative cost change of 1e-6 down to `ftol`). As NL2SOL does (Dennis, Gay and Welsch, *ACM
+//! near the minimum it then converges only linearly, each step leaving 0.2-0.65 of the
+//! distance that was left (the ONERA fit with r at the instantaneous deviation crawled 20-40
+//! iterations from a relative cost change of 1e-6 down to `ftol`). As NL2SOL does (Dennis, Gay and Welsch, *ACM
 //! TOMS* 7, 1981), a secant estimate `S` of that term is kept from the gradients seen, and
 //! each step is taken with `JᵀJ + S` or with `JᵀJ`, whichever model predicted the last step's
-//! decrease better; with `S` the convergence is superlinear (on the 72 Glasgow runs the
-//! continuation took 938 iterations in all instead of 1837, to the same minima within 1e-4 of
-//! a standard error).
+//! decrease better; with `S` the convergence is superlinear (the instantaneous fits of a 5-fold
+//! validation on the 72 Glasgow runs took 938 iterations in all instead of 1837; the refit of
+//! all 72 ends at the same minima within 1e-4 of a standard error).
 //!
 //! The problem (residuals and Jacobian) is an argmin `Operator + Jacobian`; this struct holds
 //! the hyper-parameters, the damping and the secant state; argmin's `Executor` owns the loop,
@@ -450,12 +450,6 @@ mod tests {
             .run()
             .is_err());
     }
-}
-
-#[cfg(test)]
-mod large_residual_tests {
-    use super::*;
-    use argmin::core::Executor;
 
     /// Jennrich and Sampson's problem (Moré, Garbow and Hillstrom 1981, problem 6, m = 10):
     /// `r_i = 2 + 2i - (e^{i x1} + e^{i x2})`.
