@@ -582,3 +582,58 @@ fn failed_starts_are_counted_and_named_in_the_verdict() {
     let want = format!("3 of {} starts failed", settings.starts + 3);
     assert!(reasons.iter().any(|r| r.contains(&want)), "{reasons:?}");
 }
+
+#[test]
+fn the_summary_says_what_the_prior_was_weighed_by() {
+    // A Gaussian prior that takes its weight from the data is weighed by the rms of the same
+    // fit without the prior: the oracle is that fit itself, made by the binary with
+    // `--prior-width none` on the thesis's Table 7 cases (one hinge, so both fit the same
+    // curve). The summary's `prior_harmonic_error` row and the fit file's record must be it.
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let tmp = tempfile::tempdir().unwrap();
+    let run = |width: &str| {
+        let out = tmp.path().join(format!("{width}.toml"));
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_stallfit"))
+            .args([
+                "fit",
+                "--harmonics",
+                "data/chen1993/table7_experimental.csv",
+            ])
+            .args(["--hinges", "1", "--prior-width", width, "--out"])
+            .arg(&out)
+            .current_dir(dir)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let summary = String::from_utf8_lossy(&o.stdout).to_string();
+        let row = |name: &str| -> Option<f64> {
+            summary
+                .lines()
+                .find(|l| l.starts_with(&format!("cl,{name},")))
+                .map(|l| l.split(',').nth(2).unwrap().parse().unwrap())
+        };
+        let file: toml::Table = std::fs::read_to_string(&out).unwrap().parse().unwrap();
+        let recorded = file["provenance"]["details"]["lift"]
+            .get("prior_harmonic_error")
+            .map(|v| v.as_float().unwrap());
+        (
+            row("rms_after").unwrap(),
+            row("prior_harmonic_error"),
+            recorded,
+        )
+    };
+    let (without_rms, without_row, without_record) = run("none");
+    assert_eq!((without_row, without_record), (None, None));
+    let (_, row, recorded) = run("1");
+    let row = row.expect("a prior_harmonic_error row");
+    assert!(
+        (row - without_rms).abs() <= 1e-12 * without_rms,
+        "{row} against {without_rms}"
+    );
+    // The summary prints 15 significant digits, the file all of them.
+    let recorded = recorded.expect("the fit file's record");
+    assert!(
+        (recorded - row).abs() <= 1e-12 * row,
+        "{recorded} against {row}"
+    );
+}

@@ -5,8 +5,9 @@ use crate::fit::refit::Refit;
 
 /// `coefficient,parameter,value,standard_error,relative_standard_error,free,identified,status`
 /// (status: fixed, identified, poorly determined, at a bound),
-/// then the rms residuals before and after and the stopping reason as rows with parameter
-/// `rms_before`, `rms_after`, `condition_number`.
+/// then the rms residuals before and after and the Jacobian's condition number as rows with
+/// parameter `rms_before`, `rms_after`, `condition_number`, and, for a fit with a Gaussian
+/// prior, the harmonic error it was weighed by (`prior_harmonic_error`).
 pub fn fit_summary_table(r: &Refit) -> Table {
     let mut t = Table::new(&[
         "coefficient",
@@ -60,11 +61,15 @@ pub fn fit_summary_table(r: &Refit) -> Table {
                 p.status.name().into(),
             ]);
         }
+        let prior = f.prior_harmonic_error.map(|e| ("prior_harmonic_error", e));
         for (name, v) in [
             ("rms_before", f.rms_before),
             ("rms_after", f.rms_after),
             ("condition_number", f.condition_number),
-        ] {
+        ]
+        .into_iter()
+        .chain(prior)
+        {
             t.push(vec![
                 f.coefficient.name().into(),
                 name.into(),
