@@ -395,9 +395,7 @@ fn continuation_in_root_angle_passes_a_turning_point() {
     // 4 deg is met twice, by two distinct converged cycles of the same amplitude, the second
     // faster (from there on the speed grows along the branch).
     let (w, _, s) = setup();
-    let harm = FitTable::from_toml_str(stallfit::aero::CHEN1993_HARM7D1, std::path::Path::new("h"))
-        .unwrap()
-        .model();
+    let harm = FitTable::chen1993_harm7d1().model();
     let (branch, _) = stallfit::flutter::branches::root_angle_branch(
         &w,
         harm,

@@ -694,7 +694,7 @@ mod tests {
     fn bundled_tables_parse() {
         let t5 = FitTable::chen1993_table5();
         assert_eq!(t5.moment.r_parabolas, MomentR::SameAsLift);
-        let h = FitTable::from_toml_str(CHEN1993_HARM7D1, Path::new("harm7d1")).unwrap();
+        let h = FitTable::chen1993_harm7d1();
         assert!(matches!(h.moment.r_parabolas, MomentR::Own(_)));
         // Round trip through TOML.
         let back = FitTable::from_toml_str(&t5.to_toml_string(), Path::new("x")).unwrap();

@@ -369,8 +369,9 @@ pub fn fit_dynamic_from(
             // The fit without the prior is a local search: where the fit with it matches the
             // data better, the first stopped in a minimum that is not the data's best, and its
             // rms overstates the data's error (and so the prior's strength). It is then
-            // continued from the fit with the prior, and that fit redone with the lower error,
-            // each from one start (the search's start counts are kept).
+            // continued from the fit with the prior (its cost only falls from there, so its rms
+            // ends below the first's), and that fit redone with the lower error, each from one
+            // start (the search's start counts are kept).
             if first.is_some() && fit.rms_after < error * (1.0 - 1e-9) {
                 let plain = DynamicFitSettings {
                     prior: None,
@@ -378,19 +379,17 @@ pub fn fit_dynamic_from(
                     ..settings.clone()
                 };
                 let again = fit_dynamic_once(cases, linear, r3_form, prior, fit.vector, &plain)?;
-                if again.rms_after < error {
-                    let mut refit = fit_dynamic_once(
-                        cases,
-                        linear,
-                        r3_form,
-                        prior,
-                        fit.vector,
-                        &with_error(again.rms_after.max(1e-6), 1),
-                    )?;
-                    refit.starts = fit.starts;
-                    refit.failed_starts = fit.failed_starts;
-                    return Ok(refit);
-                }
+                let mut refit = fit_dynamic_once(
+                    cases,
+                    linear,
+                    r3_form,
+                    prior,
+                    fit.vector,
+                    &with_error(again.rms_after.max(1e-6), 1),
+                )?;
+                refit.starts = fit.starts;
+                refit.failed_starts = fit.failed_starts;
+                return Ok(refit);
             }
             return Ok(fit);
         }

@@ -190,10 +190,9 @@ impl TimeDomainModel {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::aero::{FitTable, CHEN1993_HARM7D1};
+    use crate::aero::FitTable;
     use crate::flutter::harmonic_balance::FlutterModel;
     use crate::structure::Wing;
-    use std::path::Path;
 
     #[test]
     fn the_closed_form_jacobian_is_the_dual_number_one() {
@@ -202,10 +201,7 @@ mod tests {
         // the stall angle and below it: every entry equal to rounding.
         let mut wing = Wing::chen1993();
         wing.cubic_torsion_stiffness = 20.0;
-        let sets = [
-            FitTable::chen1993_table5(),
-            FitTable::from_toml_str(CHEN1993_HARM7D1, Path::new("harm7d1")).unwrap(),
-        ];
+        let sets = [FitTable::chen1993_table5(), FitTable::chen1993_harm7d1()];
         for fit in sets {
             for root_deg in [1.0, 10.0] {
                 let eq = FlutterModel::new(&wing, fit.model(), f64::to_radians(root_deg)).unwrap();
