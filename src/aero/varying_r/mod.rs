@@ -27,10 +27,13 @@
 //! closed form of [`super::stall_response_in_alpha_phase`] (a test checks the two agree).
 //!
 //! Hill's system is solved in plain numbers; the derivatives come from its adjoint (the
-//! implicit function theorem on the Galerkin residual, see `hill`), so the dual numbers are
-//! only evaluated at the nodes and summed five times each (once for each reported harmonic),
-//! where a dual solve summed each node into all `5N + 3` Fourier coefficients of `r1`, `r2`
-//! and the forcing and then eliminated in dual numbers.
+//! implicit function theorem on the Galerkin residual, see `hill`), and the residual's
+//! derivatives at the nodes in closed form ([`sensitivity`]): every parameter reaches the
+//! integrand through the r-parabolas' coefficients, the motion and the hinges the angle is
+//! past, so the nodes are summed in plain numbers, one sum for each of those primitives and
+//! reported harmonic, and the dual numbers enter once per primitive (where a dual solve
+//! summed each node into all `5N + 3` Fourier coefficients of `r1`, `r2` and the forcing and
+//! then eliminated in dual numbers, and then the adjoint summed each node's dual residual).
 
 use super::coefficients::{RParabolas, RValues};
 use super::scalar::{constant, Scalar};
@@ -38,9 +41,12 @@ use super::static_curve::StaticCurve;
 use crate::numeric::gauss_legendre;
 use crate::numeric::small_lu::DenseLu;
 use crate::signal::HarmonicSet;
+use sensitivity::Sensitivity;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::sync::OnceLock;
+
+mod sensitivity;
 
 /// Where the r-coefficients of eq 3.4 are evaluated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -120,13 +126,47 @@ fn crossings<T: Scalar>(curve: &StaticCurve<T>, alpha0: T, alphav: T) -> Vec<(T,
 /// the r-coefficients are smooth: the turning points, equal steps (of at most π/4, shorter
 /// for more harmonics: the integrands then oscillate faster), and `crossings`.
 fn arc_cuts(crossings: &[f64], harmonics: usize) -> Vec<f64> {
-    let arcs = 8 * harmonics.div_ceil(8).max(1);
-    let mut cuts: Vec<f64> = (0..=arcs)
-        .map(|j| -FRAC_PI_2 + TAU * j as f64 / arcs as f64)
+    let mut cuts: Vec<f64> = equal_cuts(harmonics)
         .chain(crossings.iter().copied())
         .collect();
     cuts.sort_by(f64::total_cmp);
     cuts
+}
+
+/// A quadrature node: the sine and cosine of its phase, and its weight over 2π.
+type Node = ((f64, f64), f64);
+
+/// The quadrature nodes of the arc `[lo, hi]`.
+fn arc_nodes(lo: f64, hi: f64) -> impl Iterator<Item = Node> {
+    let (half, mid) = (0.5 * (hi - lo), 0.5 * (hi + lo));
+    nodes()
+        .iter()
+        .map(move |&(x, wt)| ((mid + half * x).sin_cos(), half * wt / TAU))
+}
+
+/// The equal steps' cuts of [`arc_cuts`] for `harmonics`.
+fn equal_cuts(harmonics: usize) -> impl Iterator<Item = f64> {
+    let arcs = 8 * harmonics.div_ceil(8).max(1);
+    (0..=arcs).map(move |j| -FRAC_PI_2 + TAU * j as f64 / arcs as f64)
+}
+
+/// The nodes of `[lo, hi]` when it is one of the equal steps of [`HARMONICS`] uncut by a
+/// crossing: the same every call, so computed once (the cuts are the same computed numbers,
+/// so they compare exactly).
+fn uncut_arc(lo: f64, hi: f64, harmonics: usize) -> Option<&'static [Node]> {
+    static ARCS: OnceLock<Vec<(f64, f64, Vec<Node>)>> = OnceLock::new();
+    if harmonics != HARMONICS {
+        return None;
+    }
+    let arcs = ARCS.get_or_init(|| {
+        let cuts: Vec<f64> = equal_cuts(HARMONICS).collect();
+        cuts.windows(2)
+            .map(|w| (w[0], w[1], arc_nodes(w[0], w[1]).collect()))
+            .collect()
+    });
+    arcs.iter()
+        .find(|(a, b, _)| a.to_bits() == lo.to_bits() && b.to_bits() == hi.to_bits())
+        .map(|(_, _, n)| n.as_slice())
 }
 
 /// Periodic stall response `C_Z2` of one force in the phase `φ` of the angle of attack
@@ -169,16 +209,13 @@ fn hill<T: Scalar>(
         all.extend(crossings(r_curve, a0, av).iter().map(|(_, p)| p.re()));
     }
     let cuts = arc_cuts(&all, n_max);
-    let nodes: Vec<((f64, f64), f64)> = cuts
-        .windows(2)
-        .filter(|w| w[1] > w[0])
-        .flat_map(|w| {
-            let (half, mid) = (0.5 * (w[1] - w[0]), 0.5 * (w[1] + w[0]));
-            nodes()
-                .iter()
-                .map(move |&(x, wt)| ((mid + half * x).sin_cos(), half * wt / TAU))
-        })
-        .collect();
+    let mut nodes: Vec<Node> = Vec::with_capacity(POINTS_PER_ARC * cuts.len());
+    for w in cuts.windows(2).filter(|w| w[1] > w[0]) {
+        match uncut_arc(w[0], w[1], n_max) {
+            Some(cached) => nodes.extend_from_slice(cached),
+            None => nodes.extend(arc_nodes(w[0], w[1])),
+        }
+    }
     // Hill's system in plain numbers, from the values of the curves and parabolas.
     let (plain_curve, plain_r_curve) = (curve.values(), (!same).then(|| r_curve.values()));
     let plain = Integrands {
@@ -198,28 +235,21 @@ fn hill<T: Scalar>(
     // R(x, θ) = A(θ) x - b(θ) and λ_j the rows of A⁻¹ of the reported unknowns (Aᵀ λ_j = e_j),
     // dx_j = -λ_j · ∂R/∂θ. At the solution's nodes ∂R_m/∂θ is the quadrature of
     // e^{-imφ} ∂h/∂θ with h = C̈ + r1 Ċ + r2 C - f (C the solution, fixed), so
-    // dx_j = -Σ_p w_p ψ_j(φ_p) ∂h_p/∂θ with ψ_j(φ) = λ_j0 + Σ_m (λ_j,2m-1 cos mφ - λ_j,2m sin mφ):
-    // five dual sums a node, where a dual solve summed each node into every Fourier
-    // coefficient of r1, r2 and f and then solved Hill's system in dual numbers.
-    let dual = Integrands {
+    // dx_j = -Σ_p w_p ψ_j(φ_p) ∂h_p/∂θ with ψ_j(φ) = λ_j0 + Σ_m (λ_j,2m-1 cos mφ - λ_j,2m sin mφ),
+    // and ∂h_p/∂θ in closed form (`sensitivity`): plain sums at the nodes.
+    let mut sensitivity = Sensitivity::new(
         curve,
-        r_curve: (!same).then_some(r_curve),
+        (!same).then_some(r_curve),
         parabolas,
-        alpha0_rad: a0,
-        alphav_rad: av,
-        k,
-    };
-    let mut derivative = [constant::<T>(0.0); REPORTED];
-    let k2 = k * k;
+        [a0, av, k],
+        REPORTED,
+    );
     for &(sin_cos, weight) in &nodes {
-        let (r1, r2, f, _) = dual.at(sin_cos);
-        let ((u, du, ddu), psi) = system.at(sin_cos);
-        let h = k2 * ddu + k * r1 * du + r2 * u - f;
-        let dh = h - constant::<T>(h.re());
-        for (d, p) in derivative.iter_mut().zip(psi) {
-            *d += dh * (-weight * p);
-        }
+        let (response, psi) = system.at(sin_cos);
+        sensitivity.add_node(sin_cos, response, &psi.map(|p| -weight * p));
     }
+    let sums = sensitivity.derivatives();
+    let mut derivative: [T; REPORTED] = std::array::from_fn(|j| sums[j]);
     // r1 and r2 are continuous in φ; the forcing's rate term jumps where α crosses a break of
     // `curve` (its slope dΔC/dα changes there). Moving the crossing phase φc moves the jump:
     // d/dp ∫ f e^{-imφ} gains (f(φc⁻) - f(φc⁺)) e^{-imφc} dφc/dp / 2π, and ∂R_m/∂p the
@@ -304,7 +334,7 @@ impl HillSystem {
     /// sine and cosine of its phase and its weight over 2π). `None` when it is singular.
     /// `adjoint`: whether to compute the adjoint rows (only derivatives need them).
     fn new(
-        nodes: &[((f64, f64), f64)],
+        nodes: &[Node],
         integrands: &Integrands<f64>,
         n_max: usize,
         adjoint: bool,
@@ -648,68 +678,101 @@ mod tests {
     #[test]
     fn dual_derivatives_match_central_differences() {
         // Oracle: central differences of the f64 response (step 1e-6, tolerance 1e-6
-        // relative to the largest harmonic). The parameters: every break angle and slope, the
-        // six r's, the motion's mean and amplitude, and k; with the moment-like case of r
-        // taken from another curve as well.
+        // relative to the largest harmonic). The parameters: every break angle and slope (the
+        // negative stall's own first hinge on the curve that has one), the six r's, the
+        // motion's mean and amplitude, and k; with the moment-like case of r taken from
+        // another curve as well; both forms of r3; a motion past the positive stall only and
+        // one past both stalls (the mirrored break or the negative stall's own).
         use num_dual::DualSVec64;
-        type D = DualSVec64<14>;
-        let curve = two_hinge_curve();
-        let other = StaticCurve::single_break(6.28, 11.0f64.to_radians(), 9.0);
-        let p = varying();
-        let base = [
-            curve.stall_angle_rad,
-            curve.post_stall_slope_per_rad,
-            curve.further_hinges[0].angle_rad,
-            curve.further_hinges[0].slope_per_rad,
-            p.r10,
-            p.r12,
-            p.r20,
-            p.r22,
-            p.r30,
-            p.r32,
-            15f64.to_radians(),
-            10f64.to_radians(),
-            0.08,
-            other.stall_angle_rad,
-        ];
-        let eval = |x: &[D; 14], own: bool| -> HarmonicSet<D> {
-            let mut c = curve.to_scalar::<D>();
-            c.stall_angle_rad = x[0];
-            c.post_stall_slope_per_rad = x[1];
-            c.further_hinges[0].angle_rad = x[2];
-            c.further_hinges[0].slope_per_rad = x[3];
-            let mut o = other.to_scalar::<D>();
-            o.stall_angle_rad = x[13];
-            let q = RParabolas {
-                r3_form: R3Form::Absolute,
-                r10: x[4],
-                r12: x[5],
-                r20: x[6],
-                r22: x[7],
-                r30: x[8],
-                r32: x[9],
-            };
-            let r_curve = if own { c } else { o };
-            stall_response_varying_r(&c, &r_curve, &q, x[10], x[11], x[12]).unwrap()
+        const P: usize = 16;
+        type D = DualSVec64<P>;
+        let mirrored = two_hinge_curve();
+        let mut own_negative = two_hinge_curve();
+        let none = Hinge {
+            angle_rad: 0.0,
+            slope_per_rad: 0.0,
         };
-        for own in [true, false] {
-            let seeded: [D; 14] = std::array::from_fn(|i| D::from_re(base[i]).derivative(i));
-            let d = eval(&seeded, own).to_array();
-            let scale = d.iter().map(|v| v.re.abs()).fold(0.0, f64::max);
-            for i in 0..14 {
-                let at = |h: f64| {
-                    let x: [D; 14] =
-                        std::array::from_fn(|j| D::from(base[j] + if j == i { h } else { 0.0 }));
-                    eval(&x, own).to_array().map(|v| v.re)
+        let mut side = [none; crate::aero::MAX_HINGES];
+        side[0] = Hinge {
+            angle_rad: (-10.5f64).to_radians(),
+            slope_per_rad: 6.0,
+        };
+        own_negative.negative_stall = Some(side);
+        let other = StaticCurve::single_break(6.28, 11.0f64.to_radians(), 9.0);
+        for (curve, form, (a0, av)) in [
+            (&mirrored, R3Form::Absolute, (15.0, 10.0)),
+            (&mirrored, R3Form::ScaledByR2, (2.0, 16.0)),
+            (&own_negative, R3Form::Absolute, (2.0, 16.0)),
+            (&own_negative, R3Form::ScaledByR2, (15.0, 10.0)),
+        ] {
+            let p = RParabolas {
+                r3_form: form,
+                ..varying()
+            };
+            let negative = curve.negative_stall.map_or(none, |s| s[0]);
+            let base: [f64; P] = [
+                curve.stall_angle_rad,
+                curve.post_stall_slope_per_rad,
+                curve.further_hinges[0].angle_rad,
+                curve.further_hinges[0].slope_per_rad,
+                p.r10,
+                p.r12,
+                p.r20,
+                p.r22,
+                p.r30,
+                p.r32,
+                f64::to_radians(a0),
+                f64::to_radians(av),
+                0.08,
+                other.stall_angle_rad,
+                negative.angle_rad,
+                negative.slope_per_rad,
+            ];
+            let eval = |x: &[D; P], own: bool| -> HarmonicSet<D> {
+                let mut c = curve.to_scalar::<D>();
+                c.stall_angle_rad = x[0];
+                c.post_stall_slope_per_rad = x[1];
+                c.further_hinges[0].angle_rad = x[2];
+                c.further_hinges[0].slope_per_rad = x[3];
+                if let Some(side) = c.negative_stall.as_mut() {
+                    side[0].angle_rad = x[14];
+                    side[0].slope_per_rad = x[15];
+                }
+                let mut o = other.to_scalar::<D>();
+                o.stall_angle_rad = x[13];
+                let q = RParabolas {
+                    r3_form: form,
+                    r10: x[4],
+                    r12: x[5],
+                    r20: x[6],
+                    r22: x[7],
+                    r30: x[8],
+                    r32: x[9],
                 };
-                let (hi, lo) = (at(1e-6), at(-1e-6));
-                for j in 0..5 {
-                    let fd = (hi[j] - lo[j]) / 2e-6;
-                    let ad = d[j].eps.0.as_ref().map_or(0.0, |e| e[i]);
-                    assert!(
-                        (fd - ad).abs() < 1e-6 * scale.max(1.0) + 1e-6 * fd.abs(),
-                        "own {own}, parameter {i}, harmonic {j}: dual {ad} vs difference {fd}"
-                    );
+                let r_curve = if own { c } else { o };
+                stall_response_varying_r(&c, &r_curve, &q, x[10], x[11], x[12]).unwrap()
+            };
+            for own in [true, false] {
+                let seeded: [D; P] = std::array::from_fn(|i| D::from_re(base[i]).derivative(i));
+                let d = eval(&seeded, own).to_array();
+                let scale = d.iter().map(|v| v.re.abs()).fold(0.0, f64::max);
+                for i in 0..P {
+                    let at = |h: f64| {
+                        let x: [D; P] = std::array::from_fn(|j| {
+                            D::from(base[j] + if j == i { h } else { 0.0 })
+                        });
+                        eval(&x, own).to_array().map(|v| v.re)
+                    };
+                    let (hi, lo) = (at(1e-6), at(-1e-6));
+                    for j in 0..5 {
+                        let fd = (hi[j] - lo[j]) / 2e-6;
+                        let ad = d[j].eps.0.as_ref().map_or(0.0, |e| e[i]);
+                        assert!(
+                            (fd - ad).abs() < 1e-6 * scale.max(1.0) + 1e-6 * fd.abs(),
+                            "{form:?}, motion {a0} ± {av}, own {own}, parameter {i}, \
+                             harmonic {j}: dual {ad} vs difference {fd}"
+                        );
+                    }
                 }
             }
         }
