@@ -321,13 +321,16 @@ impl<S: Scalar> Integrands<'_, S> {
 
 /// Hill's system in plain numbers, solved, with the adjoint rows of the reported unknowns.
 struct HillSystem {
-    harmonics: usize,
     /// `x0`, then `(x_n, y_n)` for `n = 1..N`.
     solution: Vec<f64>,
-    /// Row `j` of `A⁻¹` for each reported unknown `j`, in the equations' order (empty in
-    /// plain numbers: no derivative needs them).
-    adjoint: [Vec<f64>; REPORTED],
+    /// What [`HillSystem::at`] sums (empty in plain numbers: no derivative needs it): the
+    /// functions `ψ_0..ψ_4, C, dC/dφ, d²C/dφ²` (lanes) of the phase, each
+    /// `v_0 + Σ_n (a_n cos nφ - b_n sin nφ)`: `v_0`, then `(a_n, b_n)` for `n = 1..N`.
+    series: Vec<([f64; LANES_AT], [f64; LANES_AT])>,
 }
+
+/// The functions [`HillSystem::at`] evaluates: the five `ψ_j`, then `C, dC/dφ, d²C/dφ²`.
+const LANES_AT: usize = REPORTED + 3;
 
 impl HillSystem {
     /// Builds and solves Hill's system from the integrands at the quadrature nodes (each the
@@ -384,43 +387,61 @@ impl HillSystem {
         let lu = DenseLu::new(a, size)?;
         let mut solution = b;
         lu.solve(&mut solution);
-        let adjoint: [Vec<f64>; REPORTED] = std::array::from_fn(|j| {
-            if !adjoint {
-                return Vec::new();
-            }
-            let mut row: Vec<f64> = (0..size).map(|i| f64::from(i == j)).collect();
-            lu.solve_transpose(&mut row);
-            row
-        });
+        let rows: Vec<Vec<f64>> = (0..if adjoint { REPORTED } else { 0 })
+            .map(|j| {
+                let mut row: Vec<f64> = (0..size).map(|i| f64::from(i == j)).collect();
+                lu.solve_transpose(&mut row);
+                row
+            })
+            .collect();
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-        (finite(&solution) && adjoint.iter().all(|r| finite(r))).then_some(Self {
-            harmonics: n_max,
-            solution,
-            adjoint,
-        })
+        if !(finite(&solution) && rows.iter().all(|r| finite(r))) {
+            return None;
+        }
+        // C = x0 + Σ 2 (x_n cos nφ - y_n sin nφ); dC/dφ = Σ (-2n y_n cos nφ - 2n x_n sin nφ);
+        // d²C/dφ² = Σ -2n² (x_n cos nφ - y_n sin nφ).
+        let series = if adjoint {
+            let x = &solution;
+            let mut v0 = [0.0; LANES_AT];
+            for (v, row) in v0.iter_mut().zip(&rows) {
+                *v = row[0];
+            }
+            v0[REPORTED] = x[0];
+            std::iter::once((v0, [0.0; LANES_AT]))
+                .chain((1..=n_max).map(|n| {
+                    let (xn, yn, nf) = (x[2 * n - 1], x[2 * n], n as f64);
+                    let (mut a, mut b) = ([0.0; LANES_AT], [0.0; LANES_AT]);
+                    for (j, row) in rows.iter().enumerate() {
+                        (a[j], b[j]) = (row[2 * n - 1], row[2 * n]);
+                    }
+                    let r = REPORTED;
+                    (a[r], b[r]) = (2.0 * xn, 2.0 * yn);
+                    (a[r + 1], b[r + 1]) = (-2.0 * nf * yn, 2.0 * nf * xn);
+                    (a[r + 2], b[r + 2]) = (-2.0 * nf * nf * xn, -2.0 * nf * nf * yn);
+                    (a, b)
+                }))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        Some(Self { solution, series })
     }
 
     /// At the phase `φ` (given by its sine and cosine): the response `C`, `dC/dφ` and `d²C/dφ²`, and
     /// `ψ_j(φ) = λ_j0 + Σ_m (λ_j,2m-1 cos mφ - λ_j,2m sin mφ)` for each reported unknown `j`
     /// (the weight of a change of the residual's integrand at `phi` in that unknown).
     fn at(&self, (s1, c1): (f64, f64)) -> ((f64, f64, f64), [f64; REPORTED]) {
-        let x = &self.solution;
-        let (mut u, mut du, mut ddu) = (x[0], 0.0, 0.0);
-        let mut psi: [f64; REPORTED] = std::array::from_fn(|j| self.adjoint[j][0]);
+        let mut v = self.series[0].0;
         // cos nφ and sin nφ by recurrence from cos φ and sin φ.
         let (mut s, mut c) = (s1, c1);
-        for n in 1..=self.harmonics {
-            let (xn, yn, nf) = (x[2 * n - 1], x[2 * n], n as f64);
-            let cos_part = 2.0 * (xn * c - yn * s);
-            u += cos_part;
-            du -= 2.0 * nf * (xn * s + yn * c);
-            ddu -= nf * nf * cos_part;
-            for (p, row) in psi.iter_mut().zip(&self.adjoint) {
-                *p += row[2 * n - 1] * c - row[2 * n] * s;
+        for (a, b) in &self.series[1..] {
+            for q in 0..LANES_AT {
+                v[q] += a[q] * c - b[q] * s;
             }
             (s, c) = (s * c1 + c * s1, c * c1 - s * s1);
         }
-        ((u, du, ddu), psi)
+        let r = REPORTED;
+        ((v[r], v[r + 1], v[r + 2]), std::array::from_fn(|j| v[j]))
     }
 }
 
