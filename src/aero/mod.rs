@@ -31,4 +31,7 @@ pub use onera::{
 pub use scalar::{constant, Scalar};
 pub use static_curve::{Hinge, StallDeviation, StaticCurve, MAX_HINGES, NO_FURTHER_HINGES};
 pub use synth::{synthesize, synthesize_into, SynthLayout, SynthSample, SynthSettings};
-pub use varying_r::{stall_response_varying_r, RMode, HARMONICS as VARYING_R_HARMONICS};
+pub use varying_r::{
+    stall_response_varying_r, stall_responses_varying_r_shared, RMode,
+    HARMONICS as VARYING_R_HARMONICS,
+};

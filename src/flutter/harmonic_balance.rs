@@ -563,10 +563,29 @@ fn stall_loads_of<T: Scalar>(
                     .unwrap_or_else(|| HarmonicSet::from_array([T::from(f64::NAN); 5]))
             };
             let (moment_r, moment_r_curve) = aero.moment_r_source();
-            (
-                varying(lift_curve, lift_curve, &aero.lift_r),
-                varying(moment_curve, moment_r_curve, moment_r),
-            )
+            if std::ptr::eq(moment_r_curve, lift_curve) && std::ptr::eq(moment_r, &aero.lift_r) {
+                // The moment with the lift's r values: one Hill matrix for both.
+                crate::aero::stall_responses_varying_r_shared(
+                    [lift_curve, moment_curve],
+                    lift_curve,
+                    &aero.lift_r,
+                    alpha0,
+                    av,
+                    k,
+                )
+                .map_or_else(
+                    || {
+                        let nan = HarmonicSet::from_array([T::from(f64::NAN); 5]);
+                        (nan, nan)
+                    },
+                    |[l, m]| (l, m),
+                )
+            } else {
+                (
+                    varying(lift_curve, lift_curve, &aero.lift_r),
+                    varying(moment_curve, moment_r_curve, moment_r),
+                )
+            }
         }
     };
     let (cx, sx) = alpha.phase();

@@ -183,29 +183,49 @@ pub fn stall_response_varying_r<T: Scalar>(
     alphav_rad: T,
     k: T,
 ) -> Option<HarmonicSet<T>> {
-    hill(
-        curve, r_curve, parabolas, alpha0_rad, alphav_rad, k, HARMONICS,
-    )
+    let motion = [alpha0_rad, alphav_rad, k];
+    let [response] = hill([curve], r_curve, parabolas, motion, HARMONICS)?;
+    Some(response)
 }
 
-/// Hill's method with `harmonics` harmonics, at least 2 (see [`stall_response_varying_r`]).
-fn hill<T: Scalar>(
-    curve: &StaticCurve<T>,
+/// The stall responses of two forces whose r values are read on the same curve with the same
+/// parabolas (lift and moment when the moment takes the lift's r values, `r_curve` then the
+/// lift's): [`stall_response_varying_r`] of each, with the one Hill matrix they share built
+/// and factored once. The cycle is cut at the crossings of both forces' breaks, so where the
+/// curves break at different angles each response is that of a finer quadrature.
+pub fn stall_responses_varying_r_shared<T: Scalar>(
+    curves: [&StaticCurve<T>; 2],
     r_curve: &StaticCurve<T>,
     parabolas: &RParabolas<T>,
     alpha0_rad: T,
     alphav_rad: T,
     k: T,
+) -> Option<[HarmonicSet<T>; 2]> {
+    let motion = [alpha0_rad, alphav_rad, k];
+    hill(curves, r_curve, parabolas, motion, HARMONICS)
+}
+
+/// Hill's method with `harmonics` harmonics, at least 2, for the forcings of `curves` with r
+/// read on `r_curve` (see [`stall_response_varying_r`]); `motion` is `[α0, αv, k]`.
+fn hill<T: Scalar, const F: usize>(
+    curves: [&StaticCurve<T>; F],
+    r_curve: &StaticCurve<T>,
+    parabolas: &RParabolas<T>,
+    motion: [T; 3],
     harmonics: usize,
-) -> Option<HarmonicSet<T>> {
+) -> Option<[HarmonicSet<T>; F]> {
     let n_max = harmonics.max(2);
-    let (a0, av) = (alpha0_rad, alphav_rad);
+    let [a0, av, k] = motion;
     // The integrands are smooth on each arc, so the nodes are plain numbers; where an
     // integrand jumps at a crossing, the crossing's motion adds the Leibniz term below.
-    let same = std::ptr::eq(curve, r_curve);
-    let own_crossings = crossings(curve, a0, av);
-    let mut all: Vec<f64> = own_crossings.iter().map(|(_, p)| p.re()).collect();
-    if !same {
+    let same = curves.map(|c| std::ptr::eq(c, r_curve));
+    let own_crossings = curves.map(|c| crossings(c, a0, av));
+    let mut all: Vec<f64> = own_crossings
+        .iter()
+        .flatten()
+        .map(|(_, p)| p.re())
+        .collect();
+    if !same.contains(&true) {
         all.extend(crossings(r_curve, a0, av).iter().map(|(_, p)| p.re()));
     }
     let cuts = arc_cuts(&all, n_max);
@@ -217,19 +237,20 @@ fn hill<T: Scalar>(
         }
     }
     // Hill's system in plain numbers, from the values of the curves and parabolas.
-    let (plain_curve, plain_r_curve) = (curve.values(), (!same).then(|| r_curve.values()));
     let plain = Integrands {
-        curve: &plain_curve,
-        r_curve: plain_r_curve.as_ref(),
-        parabolas: &parabolas.values(),
+        curves: curves.map(|c| c.values()),
+        same,
+        r_curve: r_curve.values(),
+        parabolas: parabolas.values(),
         alpha0_rad: a0.re(),
         alphav_rad: av.re(),
         k: k.re(),
     };
     let system = HillSystem::new(&nodes, &plain, n_max, T::NDERIV > 0)?;
-    let x = &system.solution;
     if T::NDERIV == 0 {
-        return Some(harmonics_of(|j| constant(x[j])));
+        return Some(std::array::from_fn(|i| {
+            harmonics_of(|j| constant(system.solutions[i][j]))
+        }));
     }
     // The derivatives by the implicit function theorem: with the Galerkin residual
     // R(x, θ) = A(θ) x - b(θ) and λ_j the rows of A⁻¹ of the reported unknowns (Aᵀ λ_j = e_j),
@@ -237,43 +258,48 @@ fn hill<T: Scalar>(
     // e^{-imφ} ∂h/∂θ with h = C̈ + r1 Ċ + r2 C - f (C the solution, fixed), so
     // dx_j = -Σ_p w_p ψ_j(φ_p) ∂h_p/∂θ with ψ_j(φ) = λ_j0 + Σ_m (λ_j,2m-1 cos mφ - λ_j,2m sin mφ),
     // and ∂h_p/∂θ in closed form (`sensitivity`): plain sums at the nodes.
-    let mut sensitivity = Sensitivity::new(
-        curve,
-        (!same).then_some(r_curve),
-        parabolas,
-        [a0, av, k],
-        REPORTED,
-    );
-    for &(sin_cos, weight) in &nodes {
-        let (response, psi) = system.at(sin_cos);
-        sensitivity.add_node(sin_cos, response, &psi.map(|p| -weight * p));
-    }
-    let sums = sensitivity.derivatives();
-    let mut derivative: [T; REPORTED] = std::array::from_fn(|j| sums[j]);
-    // r1 and r2 are continuous in φ; the forcing's rate term jumps where α crosses a break of
-    // `curve` (its slope dΔC/dα changes there). Moving the crossing phase φc moves the jump:
-    // d/dp ∫ f e^{-imφ} gains (f(φc⁻) - f(φc⁺)) e^{-imφc} dφc/dp / 2π, and ∂R_m/∂p the
-    // opposite. The dual `φc - Re φc` carries dφc/dp with no value.
-    for (target, phase) in &own_crossings {
-        let pc = phase.re();
-        let at_crossing = pc.sin_cos();
-        let (_, _, _, r3) = plain.at(at_crossing);
-        let step = 1e-9;
-        let below = curve.deviation_with_slope(*target - step).1.re();
-        let above = curve.deviation_with_slope(*target + step).1.re();
-        let rising = at_crossing.1 > 0.0;
-        let (slope_before, slope_after) = if rising {
-            (below, above)
-        } else {
-            (above, below)
-        };
-        let jump = -(r3 * k.re() * av.re() * at_crossing.1) * (slope_before - slope_after);
-        let moved = (*phase - pc) * (jump / TAU);
-        for (d, p) in derivative.iter_mut().zip(system.at(at_crossing).1) {
-            *d += moved * p;
+    let mut out = Vec::with_capacity(F);
+    for (i, curve) in curves.into_iter().enumerate() {
+        let mut sensitivity = Sensitivity::new(
+            curve,
+            (!same[i]).then_some(r_curve),
+            parabolas,
+            motion,
+            REPORTED,
+        );
+        for &(sin_cos, weight) in &nodes {
+            let (response, psi) = system.at(i, sin_cos);
+            sensitivity.add_node(sin_cos, response, &psi.map(|p| -weight * p));
         }
+        let sums = sensitivity.derivatives();
+        let mut derivative: [T; REPORTED] = std::array::from_fn(|j| sums[j]);
+        // r1 and r2 are continuous in φ; the forcing's rate term jumps where α crosses a
+        // break of `curve` (its slope dΔC/dα changes there). Moving the crossing phase φc
+        // moves the jump: d/dp ∫ f e^{-imφ} gains (f(φc⁻) - f(φc⁺)) e^{-imφc} dφc/dp / 2π,
+        // and ∂R_m/∂p the opposite. The dual `φc - Re φc` carries dφc/dp with no value.
+        for (target, phase) in &own_crossings[i] {
+            let pc = phase.re();
+            let at_crossing = pc.sin_cos();
+            let ((_, _, r3), _) = plain.r_at(at_crossing.0);
+            let step = 1e-9;
+            let below = curve.deviation_with_slope(*target - step).1.re();
+            let above = curve.deviation_with_slope(*target + step).1.re();
+            let rising = at_crossing.1 > 0.0;
+            let (slope_before, slope_after) = if rising {
+                (below, above)
+            } else {
+                (above, below)
+            };
+            let jump = -(r3 * k.re() * av.re() * at_crossing.1) * (slope_before - slope_after);
+            let moved = (*phase - pc) * (jump / TAU);
+            for (d, p) in derivative.iter_mut().zip(system.at(i, at_crossing).1) {
+                *d += moved * p;
+            }
+        }
+        let x = &system.solutions[i];
+        out.push(harmonics_of(|j| derivative[j] + x[j]));
     }
-    Some(harmonics_of(|j| derivative[j] + x[j]))
+    out.try_into().ok()
 }
 
 /// The reported unknowns: `x0 = û_0`, `x1, y1, x2, y2` (real and imaginary parts of `û_1`,
@@ -292,76 +318,94 @@ fn harmonics_of<T: Scalar>(x: impl Fn(usize) -> T) -> HarmonicSet<T> {
     }
 }
 
-/// What the integrands of Hill's system depend on, in one scalar type.
-struct Integrands<'a, S> {
-    curve: &'a StaticCurve<S>,
-    /// The curve the r-coefficients are evaluated on when it is not `curve`.
-    r_curve: Option<&'a StaticCurve<S>>,
-    parabolas: &'a RParabolas<S>,
-    alpha0_rad: S,
-    alphav_rad: S,
-    k: S,
+/// What the integrands of Hill's system depend on, in plain numbers: the forcings' curves,
+/// the curve the r-coefficients are evaluated on, and the motion.
+struct Integrands<const F: usize> {
+    curves: [StaticCurve; F],
+    /// Whether each of `curves` is `r_curve` (its deviation is then the one r is read at).
+    same: [bool; F],
+    r_curve: StaticCurve,
+    parabolas: RParabolas,
+    alpha0_rad: f64,
+    alphav_rad: f64,
+    k: f64,
 }
 
-impl<S: Scalar> Integrands<'_, S> {
-    /// `r1`, `r2`, the forcing `f` and `r3` at the phase of sine and cosine `(s, c)`.
-    fn at(&self, (s, c): (f64, f64)) -> (S, S, S, S) {
+impl<const F: usize> Integrands<F> {
+    /// `r1, r2, r3` at the phase of sine `s`, and the deviation and slope of `r_curve` there.
+    fn r_at(&self, s: f64) -> ((f64, f64, f64), (f64, f64)) {
         let alpha = self.alpha0_rad + self.alphav_rad * s;
-        let (dev, slope) = self.curve.deviation_with_slope(alpha);
-        let e = match self.r_curve {
-            Some(r) => r.deviation_with_slope(alpha).0,
-            None => dev,
+        let e = self.r_curve.deviation_with_slope(alpha);
+        let RValues { r1, r2, r3 } = self.parabolas.evaluate(e.0);
+        ((r1, r2, r3), e)
+    }
+
+    /// The forcing of curve `i` at the phase of sine and cosine `(s, c)`, with `r2, r3` and
+    /// `r_curve`'s deviation and slope there.
+    fn forcing(&self, i: usize, (s, c): (f64, f64), (r2, r3): (f64, f64), e: (f64, f64)) -> f64 {
+        let (dev, slope) = if self.same[i] {
+            e
+        } else {
+            self.curves[i].deviation_with_slope(self.alpha0_rad + self.alphav_rad * s)
         };
-        let RValues { r1, r2, r3 } = self.parabolas.evaluate(e);
         // dΔC/dτ = k dΔC/dα αv cos φ.
-        let f = -(r2 * dev) - r3 * self.k * slope * self.alphav_rad * c;
-        (r1, r2, f, r3)
+        -(r2 * dev) - r3 * self.k * slope * self.alphav_rad * c
     }
 }
 
-/// Hill's system in plain numbers, solved, with the adjoint rows of the reported unknowns.
+/// Hill's system in plain numbers, solved for each forcing, with the adjoint rows of the
+/// reported unknowns.
 struct HillSystem {
-    /// `x0`, then `(x_n, y_n)` for `n = 1..N`.
-    solution: Vec<f64>,
-    /// What [`HillSystem::at`] sums (empty in plain numbers: no derivative needs it): the
-    /// functions `ψ_0..ψ_4, C, dC/dφ, d²C/dφ²` (lanes) of the phase, each
+    /// For each forcing: `x0`, then `(x_n, y_n)` for `n = 1..N`.
+    solutions: Vec<Vec<f64>>,
+    /// For each forcing, what [`HillSystem::at`] sums (none in plain numbers: no derivative
+    /// needs it): the functions `ψ_0..ψ_4, C, dC/dφ, d²C/dφ²` (lanes) of the phase, each
     /// `v_0 + Σ_n (a_n cos nφ - b_n sin nφ)`: `v_0`, then `(a_n, b_n)` for `n = 1..N`.
-    series: Vec<([f64; LANES_AT], [f64; LANES_AT])>,
+    series: Vec<Vec<([f64; LANES_AT], [f64; LANES_AT])>>,
 }
 
 /// The functions [`HillSystem::at`] evaluates: the five `ψ_j`, then `C, dC/dφ, d²C/dφ²`.
 const LANES_AT: usize = REPORTED + 3;
 
+/// The most forcings one Hill matrix is solved for (lift and moment).
+const MAX_FORCINGS: usize = 2;
+
 impl HillSystem {
     /// Builds and solves Hill's system from the integrands at the quadrature nodes (each the
-    /// sine and cosine of its phase and its weight over 2π). `None` when it is singular.
-    /// `adjoint`: whether to compute the adjoint rows (only derivatives need them).
-    fn new(
+    /// sine and cosine of its phase and its weight over 2π), once for each forcing. `None`
+    /// when it is singular. `adjoint`: whether to compute the adjoint rows (only derivatives
+    /// need them).
+    fn new<const F: usize>(
         nodes: &[Node],
-        integrands: &Integrands<f64>,
+        integrands: &Integrands<F>,
         n_max: usize,
         adjoint: bool,
     ) -> Option<Self> {
-        // Fourier coefficients ρ1_m, ρ2_m (m = 0..2N) and f̂_m (m = 0..N), (1/2π) ∫ g e^{-imφ}.
-        // The nodes go in groups of `LANES`, each lane with its own sums: the recurrences of
-        // a group are independent, so they run side by side instead of one node's waiting on
-        // its own previous term.
+        const { assert!(F >= 1 && F <= MAX_FORCINGS) };
+        // Fourier coefficients ρ1_m, ρ2_m (m = 0..2N) and each forcing's f̂_m (m = 0..N),
+        // (1/2π) ∫ g e^{-imφ}. The nodes go in groups of `LANES`, each lane with its own
+        // sums: the recurrences of a group are independent, so they run side by side instead
+        // of one node's waiting on its own previous term.
         const LANES: usize = 4;
         let terms = 2 * n_max + 1;
-        // Per term m: Re and Im of ρ1, ρ2 and f̂ (f̂ for m <= N only), lane by lane.
-        let mut sums = vec![[[0.0; LANES]; 6]; terms];
+        // Per term m: Re and Im of ρ1, ρ2 and each f̂ (f̂ for m <= N only), lane by lane.
+        let mut sums = vec![[[0.0; LANES]; 2 * (2 + MAX_FORCINGS)]; terms];
         for group in nodes.chunks(LANES) {
-            let (mut g, mut cos, mut sin) = ([[0.0; LANES]; 3], [1.0; LANES], [0.0; LANES]);
+            let mut g = [[0.0; LANES]; 2 + MAX_FORCINGS];
+            let (mut cos, mut sin) = ([1.0; LANES], [0.0; LANES]);
             for (q, &((s, c), w)) in group.iter().enumerate() {
-                let (r1, r2, f, _) = integrands.at((s, c));
-                (g[0][q], g[1][q], g[2][q]) = (r1 * w, r2 * w, f * w);
+                let ((r1, r2, r3), e) = integrands.r_at(s);
+                (g[0][q], g[1][q]) = (r1 * w, r2 * w);
+                for i in 0..F {
+                    g[2 + i][q] = integrands.forcing(i, (s, c), (r2, r3), e) * w;
+                }
                 (cos[q], sin[q]) = (c, s);
             }
             // e^{-imφ} by recurrence from e^{-iφ} = (c, -s); a lane past the group's end
             // has no weight.
             let (mut em_re, mut em_im) = ([1.0; LANES], [0.0; LANES]);
             for (m, sum) in sums.iter_mut().enumerate() {
-                let parts = if m <= n_max { 3 } else { 2 };
+                let parts = if m <= n_max { 2 + F } else { 2 };
                 for (j, gj) in g.iter().enumerate().take(parts) {
                     for q in 0..LANES {
                         sum[2 * j][q] += gj[q] * em_re[q];
@@ -381,12 +425,16 @@ impl HillSystem {
         };
         let rho1: Vec<Cx<f64>> = (0..terms).map(|m| total(m, 0)).collect();
         let rho2: Vec<Cx<f64>> = (0..terms).map(|m| total(m, 1)).collect();
-        let forcing: Vec<Cx<f64>> = (0..=n_max).map(|m| total(m, 2)).collect();
-        let (a, b) = hill_matrix(&rho1, &rho2, &forcing, integrands.k, n_max);
-        let size = b.len();
+        let forcings: Vec<Vec<Cx<f64>>> = (0..F)
+            .map(|i| (0..=n_max).map(|m| total(m, 2 + i)).collect())
+            .collect();
+        let (a, rhs) = hill_matrix(&rho1, &rho2, &forcings, integrands.k, n_max);
+        let size = 2 * n_max + 1;
         let lu = DenseLu::new(a, size)?;
-        let mut solution = b;
-        lu.solve(&mut solution);
+        let mut solutions = rhs;
+        for solution in &mut solutions {
+            lu.solve(solution);
+        }
         let rows: Vec<Vec<f64>> = (0..if adjoint { REPORTED } else { 0 })
             .map(|j| {
                 let mut row: Vec<f64> = (0..size).map(|i| f64::from(i == j)).collect();
@@ -395,13 +443,12 @@ impl HillSystem {
             })
             .collect();
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-        if !(finite(&solution) && rows.iter().all(|r| finite(r))) {
+        if !(solutions.iter().all(|x| finite(x)) && rows.iter().all(|r| finite(r))) {
             return None;
         }
         // C = x0 + Σ 2 (x_n cos nφ - y_n sin nφ); dC/dφ = Σ (-2n y_n cos nφ - 2n x_n sin nφ);
         // d²C/dφ² = Σ -2n² (x_n cos nφ - y_n sin nφ).
-        let series = if adjoint {
-            let x = &solution;
+        let series_of = |x: &[f64]| -> Vec<([f64; LANES_AT], [f64; LANES_AT])> {
             let mut v0 = [0.0; LANES_AT];
             for (v, row) in v0.iter_mut().zip(&rows) {
                 *v = row[0];
@@ -421,20 +468,24 @@ impl HillSystem {
                     (a, b)
                 }))
                 .collect()
+        };
+        let series = if adjoint {
+            solutions.iter().map(|x| series_of(x)).collect()
         } else {
             Vec::new()
         };
-        Some(Self { solution, series })
+        Some(Self { solutions, series })
     }
 
     /// At the phase `φ` (given by its sine and cosine): the response `C`, `dC/dφ` and `d²C/dφ²`, and
     /// `ψ_j(φ) = λ_j0 + Σ_m (λ_j,2m-1 cos mφ - λ_j,2m sin mφ)` for each reported unknown `j`
     /// (the weight of a change of the residual's integrand at `phi` in that unknown).
-    fn at(&self, (s1, c1): (f64, f64)) -> ((f64, f64, f64), [f64; REPORTED]) {
-        let mut v = self.series[0].0;
+    fn at(&self, forcing: usize, (s1, c1): (f64, f64)) -> ((f64, f64, f64), [f64; REPORTED]) {
+        let series = &self.series[forcing];
+        let mut v = series[0].0;
         // cos nφ and sin nφ by recurrence from cos φ and sin φ.
         let (mut s, mut c) = (s1, c1);
-        for (a, b) in &self.series[1..] {
+        for (a, b) in &series[1..] {
             for q in 0..LANES_AT {
                 v[q] += a[q] * c - b[q] * s;
             }
@@ -445,17 +496,17 @@ impl HillSystem {
     }
 }
 
-/// Hill's matrix `A` (row-major) and right-hand side `b` from the Fourier coefficients of
-/// `r1`, `r2` and the forcing. Real unknowns: `x0 = û_0`, then `(x_n, y_n) = (Re û_n, Im û_n)`
+/// Hill's matrix `A` (row-major) and a right-hand side `b` for each forcing, from the Fourier
+/// coefficients of `r1`, `r2` and the forcings (`m = 0..=N` each). Real unknowns: `x0 = û_0`, then `(x_n, y_n) = (Re û_n, Im û_n)`
 /// for `n = 1..N`, at columns 0 and `(2n - 1, 2n)`. Equations: Re of row `m = 0`, then Re and
 /// Im of rows `m = 1..N`.
 fn hill_matrix(
     rho1: &[Cx<f64>],
     rho2: &[Cx<f64>],
-    forcing: &[Cx<f64>],
+    forcings: &[Vec<Cx<f64>>],
     k: f64,
     n_max: usize,
-) -> (Vec<f64>, Vec<f64>) {
+) -> (Vec<f64>, Vec<Vec<f64>>) {
     let coefficient = |rho: &[Cx<f64>], j: isize| {
         if j >= 0 {
             rho[j as usize]
@@ -465,7 +516,7 @@ fn hill_matrix(
     };
     let size = 2 * n_max + 1;
     let mut a = vec![0.0; size * size];
-    let mut b = vec![0.0; size];
+    let mut b = vec![vec![0.0; size]; forcings.len()];
     let row_of = |m: usize, imaginary: bool| {
         if m == 0 {
             0
@@ -474,7 +525,7 @@ fn hill_matrix(
         }
     };
     let mut columns: Vec<(Cx<f64>, Cx<f64>)> = Vec::with_capacity(n_max);
-    for (m, &f_m) in forcing.iter().enumerate() {
+    for m in 0..=n_max {
         let mi = m as isize;
         // Column of û_0: ρ2_m x0.
         let a00 = coefficient(rho2, mi);
@@ -524,7 +575,9 @@ fn hill_matrix(
                 // û_m's own column: the row of its real (imaginary) part holds x_m (y_m).
                 a[row * size + row] -= k * k * (m * m) as f64;
             }
-            b[row] = pick(f_m);
+            for (b, f) in b.iter_mut().zip(forcings) {
+                b[row] = pick(f[m]);
+            }
         }
     }
     (a, b)
@@ -800,6 +853,44 @@ mod tests {
     }
 
     #[test]
+    fn a_shared_hill_matrix_gives_each_force_its_own_response() {
+        // Oracle: the single-force solves. A moment-like curve breaking at the lift's angles
+        // (other slopes) is cut at the same phases, so the shared solve must agree to
+        // rounding (1e-12), values and derivatives in the motion; one breaking elsewhere is
+        // cut at both curves' crossings, a finer quadrature: agreement to Hill's own
+        // quadrature error (1e-6 here).
+        use num_dual::DualSVec64;
+        type D = DualSVec64<3>;
+        let lift = two_hinge_curve().to_scalar::<D>();
+        let mut moment = two_hinge_curve();
+        moment.post_stall_slope_per_rad = 0.45;
+        moment.further_hinges[0].slope_per_rad = -0.3;
+        let mut elsewhere = moment;
+        elsewhere.stall_angle_rad = 14.0f64.to_radians();
+        let p = varying().to_scalar::<D>();
+        let motion: [D; 3] = std::array::from_fn(|i| {
+            D::from_re([15f64.to_radians(), 10f64.to_radians(), 0.08][i]).derivative(i)
+        });
+        let [a0, av, k] = motion;
+        for (moment, tolerance) in [(moment, 1e-12), (elsewhere, 1e-6)] {
+            let moment = moment.to_scalar::<D>();
+            let [l, m] =
+                stall_responses_varying_r_shared([&lift, &moment], &lift, &p, a0, av, k).unwrap();
+            let l1 = stall_response_varying_r(&lift, &lift, &p, a0, av, k).unwrap();
+            let m1 = stall_response_varying_r(&moment, &lift, &p, a0, av, k).unwrap();
+            for (shared, alone) in [(l, l1), (m, m1)] {
+                for (x, y) in shared.to_array().iter().zip(alone.to_array()) {
+                    assert!((x.re - y.re).abs() < tolerance, "{} vs {}", x.re, y.re);
+                    let (dx, dy) = (x.eps.0.unwrap(), y.eps.0.unwrap());
+                    for i in 0..3 {
+                        assert!((dx[i] - dy[i]).abs() < 10.0 * tolerance, "{dx} vs {dy}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn harmonics_are_converged() {
         // The reported harmonics with 8 and with 32 harmonics in Hill's system agree to 1e-3
         // (the deviation's range here is about 1.5; the error falls like N⁻³).
@@ -807,8 +898,8 @@ mod tests {
         let p = varying();
         for k in [0.01, 0.05, 0.2] {
             let (a0, av) = (15f64.to_radians(), 10f64.to_radians());
-            let a = hill(&curve, &curve, &p, a0, av, k, HARMONICS).unwrap();
-            let b = hill(&curve, &curve, &p, a0, av, k, 32).unwrap();
+            let [a] = hill([&curve], &curve, &p, [a0, av, k], HARMONICS).unwrap();
+            let [b] = hill([&curve], &curve, &p, [a0, av, k], 32).unwrap();
             for (x, y) in a.to_array().iter().zip(b.to_array()) {
                 assert!((x - y).abs() < 1e-3, "k {k}: {x} vs {y}");
             }
