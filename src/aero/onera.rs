@@ -17,7 +17,7 @@ use super::motion::{AngleOfAttack, HarmonicMotion};
 use super::scalar::{constant, Scalar};
 use super::static_curve::{StallDeviation, StaticCurve};
 use super::theodorsen::single_lag;
-use super::varying_r::RMode;
+use super::varying_r::{stall_response_varying_r, stall_responses_varying_r_shared, RMode};
 use crate::signal::HarmonicSet;
 use serde::{Deserialize, Serialize};
 
@@ -360,6 +360,31 @@ impl<T: Scalar> AirfoilModel<T> {
         match &self.moment_r {
             MomentR::SameAsLift => (&self.lift_r, &self.lift.static_curve),
             MomentR::Own(p) => (p, &self.moment.static_curve),
+        }
+    }
+
+    /// The stall parts `C_Z2` of lift and moment in the phase `φ` of the angle of attack
+    /// `α0 + αv sin φ` with r at the instantaneous deviation (Hill's method); where the moment
+    /// takes the lift's r values the two share one Hill matrix. Each is `None` where its Hill
+    /// matrix is singular.
+    pub fn stall_parts_varying_r(
+        &self,
+        alpha0_rad: T,
+        alphav_rad: T,
+        k: T,
+    ) -> (Option<HarmonicSet<T>>, Option<HarmonicSet<T>>) {
+        let (a0, av) = (alpha0_rad, alphav_rad);
+        let (lift, moment) = (&self.lift.static_curve, &self.moment.static_curve);
+        match &self.moment_r {
+            MomentR::SameAsLift => {
+                let shared =
+                    stall_responses_varying_r_shared([lift, moment], lift, &self.lift_r, a0, av, k);
+                (shared.map(|[l, _]| l), shared.map(|[_, m]| m))
+            }
+            MomentR::Own(p) => (
+                stall_response_varying_r(lift, lift, &self.lift_r, a0, av, k),
+                stall_response_varying_r(moment, moment, p, a0, av, k),
+            ),
         }
     }
 

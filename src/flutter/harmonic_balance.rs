@@ -553,39 +553,13 @@ fn stall_loads_of<T: Scalar>(
             crate::aero::stall_response_in_alpha_phase(&md, &mr, k),
         ),
         // The model the fit used: r at the instantaneous deviation, by Hill's method (the
-        // moment at the lift's deviation when it takes the lift's r values). A singular Hill
+        // moment at the lift's deviation, sharing its Hill matrix, when it takes the lift's r
+        // values: `AirfoilModel::stall_parts_varying_r`). A singular Hill
         // matrix gives NaN loads, which the Newton iteration reports as not converged.
         RMode::Instantaneous => {
-            let av = alpha.amplitude_rad();
-            let (lift_curve, moment_curve) = (&aero.lift.static_curve, &aero.moment.static_curve);
-            let varying = |curve, r_curve, p| {
-                crate::aero::stall_response_varying_r(curve, r_curve, p, alpha0, av, k)
-                    .unwrap_or_else(|| HarmonicSet::from_array([T::from(f64::NAN); 5]))
-            };
-            let (moment_r, moment_r_curve) = aero.moment_r_source();
-            if std::ptr::eq(moment_r_curve, lift_curve) && std::ptr::eq(moment_r, &aero.lift_r) {
-                // The moment with the lift's r values: one Hill matrix for both.
-                crate::aero::stall_responses_varying_r_shared(
-                    [lift_curve, moment_curve],
-                    lift_curve,
-                    &aero.lift_r,
-                    alpha0,
-                    av,
-                    k,
-                )
-                .map_or_else(
-                    || {
-                        let nan = HarmonicSet::from_array([T::from(f64::NAN); 5]);
-                        (nan, nan)
-                    },
-                    |[l, m]| (l, m),
-                )
-            } else {
-                (
-                    varying(lift_curve, lift_curve, &aero.lift_r),
-                    varying(moment_curve, moment_r_curve, moment_r),
-                )
-            }
+            let (lift, moment) = aero.stall_parts_varying_r(alpha0, alpha.amplitude_rad(), k);
+            let nan = || HarmonicSet::from_array([T::from(f64::NAN); 5]);
+            (lift.unwrap_or_else(nan), moment.unwrap_or_else(nan))
         }
     };
     let (cx, sx) = alpha.phase();

@@ -258,21 +258,15 @@ fn hill<T: Scalar, const F: usize>(
     // e^{-imφ} ∂h/∂θ with h = C̈ + r1 Ċ + r2 C - f (C the solution, fixed), so
     // dx_j = -Σ_p w_p ψ_j(φ_p) ∂h_p/∂θ with ψ_j(φ) = λ_j0 + Σ_m (λ_j,2m-1 cos mφ - λ_j,2m sin mφ),
     // and ∂h_p/∂θ in closed form (`sensitivity`): plain sums at the nodes.
-    let mut out = Vec::with_capacity(F);
-    for (i, curve) in curves.into_iter().enumerate() {
-        let mut sensitivity = Sensitivity::new(
-            curve,
-            (!same[i]).then_some(r_curve),
-            parabolas,
-            motion,
-            REPORTED,
-        );
+    Some(std::array::from_fn(|i| {
+        let curve = curves[i];
+        let mut sensitivity =
+            Sensitivity::new(curve, (!same[i]).then_some(r_curve), parabolas, motion);
         for &(sin_cos, weight) in &nodes {
             let (response, psi) = system.at(i, sin_cos);
             sensitivity.add_node(sin_cos, response, &psi.map(|p| -weight * p));
         }
-        let sums = sensitivity.derivatives();
-        let mut derivative: [T; REPORTED] = std::array::from_fn(|j| sums[j]);
+        let mut derivative = sensitivity.derivatives();
         // r1 and r2 are continuous in φ; the forcing's rate term jumps where α crosses a
         // break of `curve` (its slope dΔC/dα changes there). Moving the crossing phase φc
         // moves the jump: d/dp ∫ f e^{-imφ} gains (f(φc⁻) - f(φc⁺)) e^{-imφc} dφc/dp / 2π,
@@ -297,9 +291,8 @@ fn hill<T: Scalar, const F: usize>(
             }
         }
         let x = &system.solutions[i];
-        out.push(harmonics_of(|j| derivative[j] + x[j]));
-    }
-    out.try_into().ok()
+        harmonics_of(|j| derivative[j] + x[j])
+    }))
 }
 
 /// The reported unknowns: `x0 = û_0`, `x1, y1, x2, y2` (real and imaginary parts of `û_1`,

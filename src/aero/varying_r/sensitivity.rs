@@ -17,6 +17,7 @@
 use super::super::coefficients::{R3Form, RParabolas};
 use super::super::scalar::{constant, Scalar};
 use super::super::static_curve::StaticCurve;
+use super::REPORTED;
 
 /// How a hinge adds to the deviation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -115,21 +116,20 @@ pub(super) struct Sensitivity<T> {
     k: f64,
     /// Every primitive in the scalar type.
     primitives: Vec<T>,
-    /// Per reported harmonic, the weighted sum of each primitive's coefficient.
-    sums: Vec<Vec<f64>>,
+    /// Per reported unknown, the weighted sum of each primitive's coefficient.
+    sums: [Vec<f64>; REPORTED],
     /// One node's coefficients.
     coefficients: Vec<f64>,
 }
 
 impl<T: Scalar> Sensitivity<T> {
     /// The primitives of `curve` (the forcing's), `r_curve` (when the r values are read on
-    /// another curve), `parabolas` and the motion, for `reported` harmonics' sums.
+    /// another curve), `parabolas` and the motion `[α0, αv, k]`.
     pub(super) fn new(
         curve: &StaticCurve<T>,
         r_curve: Option<&StaticCurve<T>>,
         parabolas: &RParabolas<T>,
         motion: [T; 3],
-        reported: usize,
     ) -> Self {
         let p = parabolas;
         let mut primitives: Vec<T> = motion.to_vec();
@@ -151,18 +151,18 @@ impl<T: Scalar> Sensitivity<T> {
             alphav: motion[1].re(),
             k: motion[2].re(),
             primitives,
-            sums: vec![vec![0.0; n]; reported],
+            sums: std::array::from_fn(|_| vec![0.0; n]),
             coefficients: vec![0.0; n],
         }
     }
 
     /// Adds the node at the phase of sine and cosine `(s, c)` with the response `(C, C', C'')`
-    /// there, each reported harmonic's sum weighted by `weights[j]` (`-w ψ_j(φ)`).
+    /// there, each reported unknown's sum weighted by `weights[j]` (`-w ψ_j(φ)`).
     pub(super) fn add_node(
         &mut self,
         (s, c): (f64, f64),
         response: (f64, f64, f64),
-        weights: &[f64],
+        weights: &[f64; REPORTED],
     ) {
         let (u, du, ddu) = response;
         let (k, av) = (self.k, self.alphav);
@@ -224,22 +224,19 @@ impl<T: Scalar> Sensitivity<T> {
         }
     }
 
-    /// The reported harmonics' derivative parts: `Σ_q sum_jq (q - Re q)`, a scalar with no
+    /// The reported unknowns' derivative parts: `Σ_q sum_jq (q - Re q)`, scalars with no
     /// value.
-    pub(super) fn derivatives(&self) -> Vec<T> {
+    pub(super) fn derivatives(&self) -> [T; REPORTED] {
         let deltas: Vec<T> = self
             .primitives
             .iter()
             .map(|&q| q - constant::<T>(q.re()))
             .collect();
-        self.sums
-            .iter()
-            .map(|sum| {
-                sum.iter()
-                    .zip(&deltas)
-                    .filter(|(s, _)| **s != 0.0)
-                    .fold(constant::<T>(0.0), |acc, (&s, &d)| acc + d * s)
-            })
-            .collect()
+        self.sums.each_ref().map(|sum| {
+            sum.iter()
+                .zip(&deltas)
+                .filter(|(s, _)| **s != 0.0)
+                .fold(constant::<T>(0.0), |acc, (&s, &d)| acc + d * s)
+        })
     }
 }
