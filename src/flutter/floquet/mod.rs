@@ -7,11 +7,14 @@
 //! period `T` of `φ(T, y0) = y0`, with the phase fixed by the Poincaré section through the
 //! harmonic-balance state orthogonal to the flow there (Seydel, *Practical Bifurcation and
 //! Stability Analysis*, 3rd ed., section 7.3). The Jacobian of the flow, the monodromy matrix
-//! `M = ∂φ(T, y0)/∂y0`, is the solution of the variational equations `Φ' = J(y(τ)) Φ`,
-//! `Φ(0) = I`, integrated beside the orbit by the same Dormand-Prince method; `J` is exact
-//! ([`TimeDomainModel::jacobian`]: in closed form, checked against vector dual numbers). The time-domain state's stall
-//! parts are written so that the flow is continuously differentiable across the static
-//! curve's break points (see [`crate::flutter::time_domain`]), so no jump terms are needed.
+//! `M = ∂φ(T, y0)/∂y0`, is the derivative of the orbit's own Dormand-Prince integration with
+//! respect to its start ([`crate::numeric::dopri::Tangent`]): the variational equations
+//! `Φ' = J(y(τ)) Φ`, `Φ(0) = I`, taken through the orbit's accepted steps with `J` exact at
+//! every stage ([`TimeDomainModel::jacobian`]: in closed form, checked against vector dual
+//! numbers). The time-domain state's stall parts are written so that the flow is continuously
+//! differentiable across the static curve's break points (see
+//! [`crate::flutter::time_domain`]), so no jump terms are needed; `J` jumps there, and the
+//! steps end on each crossing so that none straddles one.
 //!
 //! The eigenvalues of `M` are the Floquet multipliers. One is 1 (the flow's direction along
 //! the orbit, the trivial multiplier); the cycle is stable when all the others lie inside the
@@ -285,10 +288,11 @@ pub fn cycle_stability(
 ///
 /// The one-harmonic truncation changes slowly along a branch, so a neighbour's balance moved
 /// by this correction starts the shooting closer to its orbit than the balance alone, and
-/// the neighbour's monodromy matrix steers the Newton iterations in place of one integrated
-/// at the start: the variational equations are then integrated once, at the orbit found (on
-/// the Table 5 branches at 1, 5, 10 and 15 deg by 0.1 deg, 11-23 % fewer evaluations of
-/// them than each cycle shot alone, 0.8-0.9 times the Newton iterations). A neutral cycle
+/// the neighbour's monodromy matrix steers the Newton iterations in place of one taken at
+/// the start: the monodromy matrix is then taken once, with the pass that closes the orbit
+/// (on the Table 5 branches at 1, 5, 10 and 15 deg by 0.1 deg, when the matrices came from
+/// the variational equations integrated beside the orbit, 11-23 % fewer evaluations of them
+/// than each cycle shot alone, 0.8-0.9 times the Newton iterations). A neutral cycle
 /// hands on nothing: its orbit is one member of a family of any amplitude, where the
 /// shooting lands anywhere along it, and its matrix is singular along that family, so
 /// neither says anything of its neighbour's.

@@ -1,43 +1,17 @@
 //! Shooting: the periodic orbit of the time-domain equations from a start near it, with the
-//! monodromy matrix from the variational equations.
+//! monodromy matrix as the derivative of the integration's own map.
 
 use super::{active_states, FloquetSettings, PeriodicOrbit};
 use crate::error::{invalid, Error, Result};
 use crate::flutter::time_domain::{TimeDomainModel, STATES};
-use crate::numeric::dopri::{integrate, AcceptedStep, DormandPrince, OdeSystem};
+use crate::numeric::dopri::{
+    integrate_across_kinks, AcceptedStep, DormandPrince, OdeSystem, Tangent,
+};
 use std::f64::consts::TAU;
 use std::ops::ControlFlow;
 
-/// States of the orbit with its variational equations: `y` and the `STATES × STATES`
-/// matrix `Φ` (row-major).
-const VARIATIONAL: usize = STATES * (STATES + 1);
-
 /// Samples of the stall-station angle per period for the orbit's mean and amplitude.
 const ANGLE_SAMPLES: usize = 256;
-
-/// The orbit with its variational equations, in the state layout of [`VARIATIONAL`].
-struct Variational<'a>(&'a TimeDomainModel);
-
-impl OdeSystem<VARIATIONAL> for Variational<'_> {
-    fn rhs(&self, _tau: f64, x: &[f64; VARIATIONAL], d: &mut [f64; VARIATIONAL]) {
-        let y: [f64; STATES] = std::array::from_fn(|i| x[i]);
-        let f = self.0.derivatives(&y);
-        d[..STATES].copy_from_slice(&f);
-        let jacobian = self.0.jacobian(&y);
-        let phi = &x[STATES..];
-        let (_, rates) = d.split_at_mut(STATES);
-        for (row, out) in jacobian.iter().zip(rates.chunks_exact_mut(STATES)) {
-            out.fill(0.0);
-            for (k, &jk) in row.iter().enumerate() {
-                if jk != 0.0 {
-                    for (o, p) in out.iter_mut().zip(&phi[k * STATES..(k + 1) * STATES]) {
-                        *o += jk * p;
-                    }
-                }
-            }
-        }
-    }
-}
 
 /// The monodromy matrix `∂φ(T, y0)/∂y0` (rows: states at the end).
 pub type Monodromy = [[f64; STATES]; STATES];
@@ -50,6 +24,8 @@ struct PeriodEnd {
     mean_rad: f64,
     /// Its first-harmonic amplitude, radians.
     amplitude_rad: f64,
+    /// `∂y(T)/∂y(0)` of the integration, when asked for.
+    monodromy: Option<Monodromy>,
 }
 
 /// The stall-station angle sampled at [`ANGLE_SAMPLES`] equal steps of one period from the
@@ -90,45 +66,45 @@ impl AngleSampler {
     }
 }
 
-/// One period of the orbit from `y0`, with its stall-station angle's mean and amplitude.
+/// One period of the orbit from `y0`, with its stall-station angle's mean and amplitude, and
+/// with the monodromy matrix when `with_monodromy`: the derivative of the integration's map
+/// ([`Tangent`], Bock's internal numerical differentiation), the Jacobians taken at every
+/// stage of every accepted step. The steps end on each crossing of a break point of the
+/// static curves, where the Jacobian jumps; the matrix is then as accurate as the orbit (on
+/// the Table 5 cycle of 6 deg at root angle 5 deg, within 3.5e-9 of the variational equations
+/// integrated to 1e-11 and of central differences of the flow, at the default tolerance 1e-9;
+/// within 2e-4 when the steps straddle the crossings).
 fn one_period(
     model: &TimeDomainModel,
     y0: &[f64; STATES],
     period: f64,
     integrator: &DormandPrince,
+    with_monodromy: bool,
 ) -> Result<PeriodEnd> {
     let mut sampler = AngleSampler::new(period);
-    let end = integrate(model, integrator, 0.0, *y0, period, |step| {
-        sampler.take(model, step);
-        ControlFlow::Continue(())
-    })?;
+    let mut tangent = with_monodromy.then(Tangent::<STATES>::identity);
+    let end = integrate_across_kinks(
+        model,
+        integrator,
+        0.0,
+        *y0,
+        period,
+        |step| model.first_kink(step),
+        |step| {
+            sampler.take(model, step);
+            if let Some(t) = tangent.as_mut() {
+                t.advance(step, |_, y, direction| model.jacobian_along(y, direction));
+            }
+            ControlFlow::Continue(())
+        },
+    )?;
     let (mean_rad, amplitude_rad) = sampler.mean_and_amplitude();
     Ok(PeriodEnd {
         state: end.y,
         mean_rad,
         amplitude_rad,
+        monodromy: tangent.map(|t| *t.matrix()),
     })
-}
-
-/// The monodromy matrix over `period` from `y0`: the variational equations integrated
-/// beside the orbit from `Φ(0) = I`.
-fn monodromy(
-    model: &TimeDomainModel,
-    y0: &[f64; STATES],
-    period: f64,
-    integrator: &DormandPrince,
-) -> Result<Monodromy> {
-    let mut x = [0.0; VARIATIONAL];
-    x[..STATES].copy_from_slice(y0);
-    for i in 0..STATES {
-        x[STATES + i * STATES + i] = 1.0;
-    }
-    let end = integrate(&Variational(model), integrator, 0.0, x, period, |_| {
-        ControlFlow::Continue(())
-    })?;
-    Ok(std::array::from_fn(|i| {
-        std::array::from_fn(|j| end.y[STATES + i * STATES + j])
-    }))
 }
 
 /// The periodic orbit of `model` from the start `y_start` and period guess `period_guess`
@@ -163,31 +139,76 @@ pub fn periodic_orbit_from(
     model.rhs(0.0, &y_start, &mut f_ref);
     let (mut y0, mut period) = (y_start, period_guess);
     let mut residual = f64::INFINITY;
-    // The chord method: every iteration integrates the orbit alone; the monodromy matrix of
-    // the Newton matrix is integrated at the first iterate (unless a neighbour's is given),
-    // and again only when an iteration fails to cut the residual five-fold, at the Newton
-    // matrix's tolerance (it steers the iterates, it does not decide where they end); the
-    // multipliers come from one last pass at the orbit found, at the integrator's own
-    // tolerance.
+    // The chord method: an iteration integrates the orbit alone; the monodromy matrix of
+    // the Newton matrix is taken at the first iterate (unless a neighbour's is given), and
+    // again only when an iteration fails to cut the residual five-fold, from a pass at the
+    // Newton matrix's tolerance (it steers the iterates, it does not decide where they end).
+    // The multipliers are those of the orbit found, at the integrator's own tolerance: the
+    // pass the iterations are expected to close on (the residual cut as much as by the last
+    // iteration) carries the monodromy matrix with it, and an orbit found otherwise gets a
+    // pass of its own.
     let mut jacobian: Option<Monodromy> = newton_matrix.copied();
     let mut first_residual = f64::INFINITY;
-    let mut best: Option<PeriodicOrbit> = None;
+    let mut best: Option<(PeriodicOrbit, Option<Monodromy>)> = None;
+    let mut with_monodromy = false;
     let integrator = &settings.integrator;
+    // The step control sees the orbit's states, whose static part is near 1, and the
+    // monodromy matrix's error follows the states' error relative to the orbit's own size:
+    // the passes that give the multipliers are integrated to the tolerance scaled by the
+    // ratio of the orbit's size to its states' (on the Table 5 cycle of 1.5 deg at root angle
+    // 10 deg the trivial multiplier was 1.1e-6 from 1 without it).
+    let fine = {
+        let scale = y_start[..active]
+            .iter()
+            .fold(1.0, |a: f64, v| a.max(v.abs()));
+        let size =
+            f_ref[..active].iter().fold(0.0, |a: f64, v| a.max(v.abs())) * period_guess / TAU;
+        let ratio = (size / scale).clamp(MIN_SIZE_RATIO, 1.0);
+        DormandPrince {
+            rtol: integrator.rtol * ratio,
+            atol: integrator.atol * ratio,
+            ..*integrator
+        }
+    };
     let steering = DormandPrince {
         rtol: integrator.rtol.max(NEWTON_MATRIX_RTOL),
         atol: integrator.atol.max(NEWTON_MATRIX_RTOL * 1e-2),
         ..*integrator
     };
     // The multipliers are those of the orbit found, not of an earlier iterate.
-    let finish = |orbit: PeriodicOrbit| {
-        monodromy(model, &orbit.initial_state, orbit.period_tau, integrator).map(|m| (orbit, m))
+    let finish = |orbit: PeriodicOrbit, monodromy: Option<Monodromy>| match monodromy {
+        Some(m) => Ok((orbit, m)),
+        None => one_period(model, &orbit.initial_state, orbit.period_tau, &fine, true)
+            .map(|end| (orbit, end.monodromy.unwrap_or_default())),
     };
     for iteration in 1..=settings.max_iterations {
-        let end = one_period(model, &y0, period, integrator)?;
+        // With no Newton matrix yet, the pass that gives one is the iteration's own: far from
+        // the orbit its residual needs no more than the matrix's tolerance, and it is not
+        // taken as closed.
+        let mut loose = jacobian.is_none();
+        let mut end = if loose {
+            one_period(model, &y0, period, &steering, true)?
+        } else {
+            one_period(
+                model,
+                &y0,
+                period,
+                if with_monodromy { &fine } else { integrator },
+                with_monodromy,
+            )?
+        };
+        let scale = y0[..active].iter().fold(1.0, |a: f64, v| a.max(v.abs()));
+        if loose && gap(&end.state, &y0, active) <= LOOSE_TRUST * steering.rtol * scale {
+            // A start as close to its orbit as the loose pass can tell (the balance of a
+            // linear cycle is its orbit): the residual of the integrator's own tolerance.
+            jacobian = end.monodromy;
+            end = one_period(model, &y0, period, integrator, false)?;
+            loose = false;
+        }
         let y_end = end.state;
         let r: [f64; STATES] = std::array::from_fn(|i| y_end[i] - y0[i]);
         let previous = residual;
-        residual = r[..active].iter().fold(0.0, |a: f64, v| a.max(v.abs()));
+        residual = gap(&y_end, &y0, active);
         if iteration == 1 {
             first_residual = residual;
         } else if residual > DIVERGED * first_residual {
@@ -211,12 +232,14 @@ pub fn periodic_orbit_from(
             residual,
             iterations: iteration,
         };
-        if let Some(b) = best.filter(|b| residual.is_nan() || residual > 0.2 * b.residual) {
+        if let Some((b, m)) = best
+            .filter(|(b, _)| residual.is_nan() || residual > 0.2 * b.residual)
+            .filter(|_| !loose)
+        {
             // The closure beyond acceptance stalled (at the integration's error, or on a
             // family of cycles where the iterates slide): the best accepted iterate.
-            return finish(b);
+            return finish(b, m);
         }
-        let scale = y0[..active].iter().fold(1.0, |a: f64, v| a.max(v.abs()));
         // Accepted when closed to the tolerance of the states (at least 1: their static part
         // is near 1 on every cycle), and finished when closed to the tolerance of the orbit's
         // own size too, `max |f(y0)| T / 2π` (the amplitude of a harmonic motion in the
@@ -235,19 +258,32 @@ pub fn periodic_orbit_from(
         let closed = (settings.tolerance * size)
             .max(CLOSURE_FLOOR * integrator.rtol * scale)
             .min(accepted);
-        if residual <= closed {
-            return finish(here);
+        if residual <= closed && !loose {
+            return finish(here, end.monodromy);
         }
-        if residual <= accepted {
+        if residual <= accepted && !loose {
             if residual > 0.2 * previous {
                 // The iterations contract too slowly to close it further for the cost.
-                return finish(here);
+                return finish(here, end.monodromy);
             }
-            best = Some(here);
+            best = Some((here, end.monodromy));
         }
-        if jacobian.is_none() || residual > 0.2 * previous {
-            jacobian = Some(monodromy(model, &y0, period, &steering)?);
+        if let Some(m) = end.monodromy {
+            // A pass that carried its matrix: the best Newton matrix there is.
+            jacobian = Some(m);
+        } else if jacobian.is_none() || residual > 0.2 * previous {
+            // Near the orbit a matrix of the steering tolerance limits the iterations
+            // (where a second multiplier is near 1, `M - I` is nearly singular and its
+            // error is amplified): there the matrix is of the multipliers' own tolerance.
+            let tolerance = if residual <= FINE_MATRIX_RESIDUAL * accepted {
+                &fine
+            } else {
+                &steering
+            };
+            jacobian = one_period(model, &y0, period, tolerance, true)?.monodromy;
         }
+        // The next pass carries the monodromy matrix when it is expected to close.
+        with_monodromy = previous.is_finite() && residual * (residual / previous) <= closed;
         // [M - I, f(y(T)); f(y_ref)ᵀ, 0] [Δy; ΔT] = -[r; f(y_ref)·(y0 - y_ref)].
         let m = jacobian.unwrap_or_default();
         let mut f_end = [0.0; STATES];
@@ -284,8 +320,8 @@ pub fn periodic_orbit_from(
         }
         period += damping * step[STATES];
     }
-    if let Some(b) = best {
-        return finish(b);
+    if let Some((b, m)) = best {
+        return finish(b, m);
     }
     Err(Error::NotConverged {
         what: format!(
@@ -300,6 +336,27 @@ pub fn periodic_orbit_from(
 /// The closest an accepted orbit is closed further, in units of the integrator's relative
 /// tolerance of the states (the error of one period's integration is a few of them).
 const CLOSURE_FLOOR: f64 = 10.0;
+
+/// The smallest ratio of an orbit's size to its states' by which the tolerance of the passes
+/// that give the multipliers is tightened.
+const MIN_SIZE_RATIO: f64 = 1e-2;
+
+/// `max |a - b|` over the first `active` states.
+fn gap(a: &[f64; STATES], b: &[f64; STATES], active: usize) -> f64 {
+    a[..active]
+        .iter()
+        .zip(&b[..active])
+        .fold(0.0, |m: f64, (x, y)| m.max((x - y).abs()))
+}
+
+/// The residual of a pass at the steering tolerance, in units of that tolerance times the
+/// states' scale, below which it is not trusted to steer (the pass's own error is some ten of
+/// them) and the iteration's pass is taken again at the integrator's tolerance.
+const LOOSE_TRUST: f64 = 100.0;
+
+/// The residual, in units of the accepted one, below which a Newton matrix taken afresh is
+/// integrated to the multipliers' tolerance rather than the steering one.
+const FINE_MATRIX_RESIDUAL: f64 = 100.0;
 
 /// Relative tolerance of the monodromy matrices that only steer the Newton iterates.
 const NEWTON_MATRIX_RTOL: f64 = 1e-6;

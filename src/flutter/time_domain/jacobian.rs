@@ -77,6 +77,16 @@ impl TimeDomainModel {
     /// angle is on (not past the break: the slope before it) gives the derivative, as the
     /// dual numbers do.
     pub fn jacobian(&self, y: &[f64; STATES]) -> Jacobian {
+        self.jacobian_with_slopes_at(y, self.stall_station_angle(y))
+    }
+
+    /// [`TimeDomainModel::jacobian`] with the slopes of the static curves' deviations taken
+    /// at the angle `slope_angle_rad` (the side of a break point to take them on).
+    pub(super) fn jacobian_with_slopes_at(
+        &self,
+        y: &[f64; STATES],
+        slope_angle_rad: f64,
+    ) -> Jacobian {
         if self.r_mode == RMode::Instantaneous {
             return self.dual_jacobian(y);
         }
@@ -130,7 +140,7 @@ impl TimeDomainModel {
         let deviations = curves.map(|c| c.deviation(alpha));
         let grad_dev = curves.map(|c| {
             let mut g = [0.0; STATES];
-            axpy(&mut g, c.deviation_slope(alpha), &grad_alpha);
+            axpy(&mut g, c.deviation_slope(slope_angle_rad), &grad_alpha);
             g
         });
         // The mean each force's r-coefficients are evaluated at (the moment may take the

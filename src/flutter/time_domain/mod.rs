@@ -41,6 +41,7 @@ use crate::numeric::dopri::OdeSystem;
 use std::f64::consts::{PI, TAU};
 
 mod jacobian;
+mod kinks;
 pub use jacobian::Jacobian;
 
 /// Number of states of the coupled system.

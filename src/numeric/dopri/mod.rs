@@ -14,6 +14,9 @@
 use crate::error::{Error, Result};
 use std::ops::ControlFlow;
 
+mod tangent;
+pub use tangent::Tangent;
+
 /// A system of first-order ODEs `dy/dt = f(t, y)` with `N` states.
 pub trait OdeSystem<const N: usize> {
     /// Writes `f(t, y)` into `dydt`.
@@ -56,6 +59,8 @@ pub struct IntegrationStats {
     pub rejected: usize,
     /// Evaluations of the right-hand side.
     pub evaluations: usize,
+    /// Steps cut short to end on a kink of the right-hand side ([`integrate_across_kinks`]).
+    pub kinks: usize,
 }
 
 /// How an integration ended.
@@ -87,11 +92,21 @@ pub struct AcceptedStep<'a, const N: usize> {
     pub y1: &'a [f64; N],
     /// The step size the stages were taken with.
     h: f64,
-    /// The stages `k1, k3, k4, k5, k6, k7` (`k2` has no weight in the extension).
-    stages: [&'a [f64; N]; 6],
+    /// The stages `k1, ..., k7` (`k7` is `f(t1, y1)`).
+    stages: [&'a [f64; N]; 7],
 }
 
 impl<const N: usize> AcceptedStep<'_, N> {
+    /// `f(t0, y0)`.
+    pub fn rate_at_start(&self) -> &[f64; N] {
+        self.stages[0]
+    }
+
+    /// `f(t1, y1)`.
+    pub fn rate_at_end(&self) -> &[f64; N] {
+        self.stages[6]
+    }
+
     /// The dense-output state at `t` in `[t0, t1]` (Hairer's `CONTD5`).
     pub fn state_at(&self, t: f64) -> [f64; N] {
         let span = self.t1 - self.t0;
@@ -102,7 +117,7 @@ impl<const N: usize> AcceptedStep<'_, N> {
         };
         let theta1 = 1.0 - theta;
         let h = self.h;
-        let [k1, k3, k4, k5, k6, k7] = self.stages;
+        let [k1, _, k3, k4, k5, k6, k7] = self.stages;
         std::array::from_fn(|i| {
             let diff = self.y1[i] - self.y0[i];
             let bspl = h * k1[i] - diff;
@@ -247,6 +262,31 @@ pub fn integrate<const N: usize>(
     t0: f64,
     y0: [f64; N],
     t_end: f64,
+    observer: impl FnMut(&AcceptedStep<N>) -> ControlFlow<()>,
+) -> Result<IntegrationEnd<N>> {
+    integrate_across_kinks(system, settings, t0, y0, t_end, |_| None, observer)
+}
+
+/// Where inside a step a kink may lie and still be stepped onto, as a share of the step: one
+/// nearer either end than this is left inside it (its error there is of this share squared).
+const KINK_MARGIN: f64 = 1e-9;
+
+/// [`integrate`] for a right-hand side that is continuous but kinks (its derivative jumps)
+/// where the state crosses known surfaces: `first_kink(step)` gives the first time inside a
+/// step that would be accepted at which its dense output crosses one, and the step is then
+/// taken again, cut short to end there, so that no accepted step straddles a kink. The
+/// solution is then as accurate across a kink as elsewhere, and so is the derivative of the
+/// integrator's map ([`Tangent`]), whose right-hand side `J Φ` jumps there: a step straddling
+/// the jump carries an error of the order of the step times the jump, which the step control
+/// of the states alone does not see (on the Table 5 flutter cycles it left the monodromy
+/// matrix wrong by 2e-4 where the orbit was closed to 1e-8).
+pub fn integrate_across_kinks<const N: usize>(
+    system: &impl OdeSystem<N>,
+    settings: &DormandPrince,
+    t0: f64,
+    y0: [f64; N],
+    t_end: f64,
+    mut first_kink: impl FnMut(&AcceptedStep<N>) -> Option<f64>,
     mut observer: impl FnMut(&AcceptedStep<N>) -> ControlFlow<()>,
 ) -> Result<IntegrationEnd<N>> {
     settings.validate()?;
@@ -283,6 +323,9 @@ pub fn integrate<const N: usize>(
     stats.evaluations += 1;
     let mut fac_old: f64 = 1e-4;
     let mut last_rejected = false;
+    // The step size to go on with after a step cut short to end on a kink: the one the
+    // uncut step's error asked for.
+    let mut after_kink: Option<f64> = None;
     let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) =
         ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
     loop {
@@ -294,11 +337,17 @@ pub fn integrate<const N: usize>(
                 reason: format!("its budget of {} steps spent", settings.max_steps),
             });
         }
-        h = h.min(settings.max_step);
-        let last = t + 1.01 * h >= t_end;
-        if last {
-            h = t_end - t;
-        }
+        let last = if after_kink.is_some() {
+            // Cut to end on a kink before the end time: not stretched to it.
+            false
+        } else {
+            h = h.min(settings.max_step);
+            let last = t + 1.01 * h >= t_end;
+            if last {
+                h = t_end - t;
+            }
+            last
+        };
         if h.abs() <= 10.0 * f64::EPSILON * t.abs().max(1.0) {
             return Err(Error::IntegrationStopped {
                 what: format!("Dormand-Prince integration to t = {t_end}"),
@@ -343,6 +392,7 @@ pub fn integrate<const N: usize>(
         if !err_norm.is_finite() {
             if y_new.iter().all(|v| v.is_finite()) {
                 // An overflowing error estimate: retry with a much smaller step.
+                after_kink = None;
                 h *= FAC_MIN;
                 stats.rejected += 1;
                 last_rejected = true;
@@ -358,16 +408,30 @@ pub fn integrate<const N: usize>(
         let fac11 = err_norm.powf(EXPO1);
         if err_norm <= 1.0 {
             let fac = (fac11 / fac_old.powf(BETA) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-            fac_old = err_norm.max(1e-4);
             let t_new = if last { t_end } else { t + h };
-            let flow = observer(&AcceptedStep {
+            let step = AcceptedStep {
                 t0: t,
                 t1: t_new,
                 y0: &y,
                 y1: &y_new,
                 h,
-                stages: [&k1, &k3, &k4, &k5, &k6, &k7],
-            });
+                stages: [&k1, &k2, &k3, &k4, &k5, &k6, &k7],
+            };
+            if after_kink.is_none() {
+                let inside = KINK_MARGIN * (t_new - t);
+                if let Some(tk) =
+                    first_kink(&step).filter(|&tk| tk > t + inside && tk < t_new - inside)
+                {
+                    // Taken again to end on the kink; the step after it is the one this
+                    // step's error asks for.
+                    after_kink = Some(h / fac);
+                    h = tk - t;
+                    stats.kinks += 1;
+                    continue;
+                }
+            }
+            fac_old = err_norm.max(1e-4);
+            let flow = observer(&step);
             stats.accepted += 1;
             t = t_new;
             y = y_new;
@@ -385,8 +449,9 @@ pub fn integrate<const N: usize>(
                 h_new = h_new.min(h);
             }
             last_rejected = false;
-            h = h_new;
+            h = after_kink.take().unwrap_or(h_new);
         } else {
+            after_kink = None;
             h /= (fac11 / SAFETY).min(1.0 / FAC_MIN);
             stats.rejected += 1;
             last_rejected = true;

@@ -1,0 +1,271 @@
+//! The derivative of the integrator's own map with respect to the initial state.
+//!
+//! Differentiating each accepted Dormand-Prince step with its step size held fixed gives the
+//! same Runge-Kutta method applied to the variational equations `Φ' = J(t, y(t)) Φ`, with the
+//! Jacobian taken at each stage's own state (Bock's internal numerical differentiation:
+//! H. G. Bock, *Numerical treatment of inverse problems in chemical reaction kinetics*, in
+//! Ebert, Deuflhard & Jäger (eds.), *Modelling of Chemical Reaction Systems*, Springer 1981;
+//! Hairer, Nørsett & Wanner, *Solving ODEs I*, section II.6, on the variational equations).
+//! The product of these step derivatives is the exact derivative of the computed end state
+//! with respect to the start, to rounding: what a Newton iteration on that end state needs,
+//! and, for an orbit integrated to a tolerance, its monodromy matrix to that tolerance.
+//!
+//! Compared with integrating the variational equations beside the orbit as `N (N + 1)`
+//! states, the steps are the orbit's own (the step control sees only the `N` states of the
+//! orbit), and nothing is spent on rejected steps: the Jacobians are taken once a step has
+//! been accepted, at the stage states rebuilt from its stages.
+
+use super::{
+    AcceptedStep, A21, A31, A32, A41, A42, A43, A51, A52, A53, A54, A61, A62, A63, A64, A65, A71,
+    A73, A74, A75, A76, C2, C3, C4, C5,
+};
+
+/// An `N × N` matrix, rows by component of the state at the end.
+type Matrix<const N: usize> = [[f64; N]; N];
+
+/// `∂y(t)/∂y(t0)` of an integration, advanced one accepted step at a time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tangent<const N: usize> {
+    matrix: Matrix<N>,
+    support: Support<N>,
+}
+
+impl<const N: usize> Default for Tangent<N> {
+    fn default() -> Self {
+        Self::identity()
+    }
+}
+
+/// The entries of the Jacobians seen so far that were not zero, row by row (compressed
+/// rows): the products skip the rest. The entries a Jacobian can have are the same along an
+/// integration but for the few that vanish on some pieces of a piecewise-defined right-hand
+/// side, so the set is grown when one appears and otherwise only checked.
+#[derive(Debug, Clone, PartialEq)]
+struct Support<const N: usize> {
+    /// 1 where no Jacobian had a nonzero yet, 0 where one had.
+    unseen: Matrix<N>,
+    row_starts: [usize; N],
+    row_ends: [usize; N],
+    columns: Vec<usize>,
+}
+
+impl<const N: usize> Support<N> {
+    fn new() -> Self {
+        Self {
+            unseen: [[1.0; N]; N],
+            row_starts: [0; N],
+            row_ends: [0; N],
+            columns: Vec::new(),
+        }
+    }
+
+    /// Takes in the nonzeros of `j`. The check is one sum, `Σ |j| unseen`, without a branch
+    /// on each entry.
+    fn take(&mut self, j: &Matrix<N>) {
+        let mut outside = 0.0;
+        for (u, r) in self.unseen.iter().zip(j) {
+            for (ui, ri) in u.iter().zip(r) {
+                outside += ui * ri.abs();
+            }
+        }
+        if outside == 0.0 {
+            return;
+        }
+        self.columns.clear();
+        for (i, (u, r)) in self.unseen.iter_mut().zip(j).enumerate() {
+            self.row_starts[i] = self.columns.len();
+            for (k, (ui, ri)) in u.iter_mut().zip(r).enumerate() {
+                if *ri != 0.0 {
+                    *ui = 0.0;
+                }
+                if *ui == 0.0 {
+                    self.columns.push(k);
+                }
+            }
+            self.row_ends[i] = self.columns.len();
+        }
+    }
+
+    /// `j m` over the entries taken in.
+    fn multiply(&self, j: &Matrix<N>, m: &Matrix<N>) -> Matrix<N> {
+        let mut out = [[0.0; N]; N];
+        for (i, (row, o)) in j.iter().zip(out.iter_mut()).enumerate() {
+            // Summed in a local row, which stays in registers.
+            let mut sum = [0.0; N];
+            for &k in &self.columns[self.row_starts[i]..self.row_ends[i]] {
+                let jk = row[k];
+                for (si, v) in sum.iter_mut().zip(&m[k]) {
+                    *si += jk * v;
+                }
+            }
+            *o = sum;
+        }
+        out
+    }
+}
+
+impl<const N: usize> Tangent<N> {
+    /// The derivative at the start: the identity.
+    pub fn identity() -> Self {
+        Self {
+            matrix: std::array::from_fn(|i| std::array::from_fn(|j| f64::from(u8::from(i == j)))),
+            support: Support::new(),
+        }
+    }
+
+    /// `∂y(t)/∂y(t0)` (rows: components of `y(t)`, columns: of `y(t0)`).
+    pub fn matrix(&self) -> &Matrix<N> {
+        &self.matrix
+    }
+
+    /// Takes the derivative across one accepted step, `jacobian(t, y, d)` being `∂f/∂y` of
+    /// the system integrated (rows: components of `f`) at `(t, y)`, the step lying from
+    /// there in the direction `d` of the state (`f(t, y)` at the step's start and inside it,
+    /// `-f(t, y)` at its end): for a right-hand side that kinks where a step begins or ends
+    /// ([`super::integrate_across_kinks`]), the side of the kink to take it on. It is called
+    /// at the step's six stages; zeros of a sparse Jacobian cost nothing.
+    pub fn advance(
+        &mut self,
+        step: &AcceptedStep<N>,
+        mut jacobian: impl FnMut(f64, &[f64; N], &[f64; N]) -> Matrix<N>,
+    ) {
+        let [k1, k2, k3, k4, k5, k6, _] = step.stages;
+        let (t, h, y) = (step.t0, step.h, step.y0);
+        let phi = &self.matrix;
+        let support = &mut self.support;
+        let mut stage = |c: f64,
+                         rate: &[f64; N],
+                         ks: &[(f64, &[f64; N])],
+                         derivatives: &[(f64, &Matrix<N>)]| {
+            let state = super::combine(y, h, ks);
+            let j = jacobian(t + c * h, &state, rate);
+            support.take(&j);
+            support.multiply(&j, &combine(phi, h, derivatives))
+        };
+        let d1 = stage(0.0, k1, &[], &[]);
+        let d2 = stage(C2, k2, &[(A21, k1)], &[(A21, &d1)]);
+        let d3 = stage(C3, k3, &[(A31, k1), (A32, k2)], &[(A31, &d1), (A32, &d2)]);
+        let d4 = stage(
+            C4,
+            k4,
+            &[(A41, k1), (A42, k2), (A43, k3)],
+            &[(A41, &d1), (A42, &d2), (A43, &d3)],
+        );
+        let d5 = stage(
+            C5,
+            k5,
+            &[(A51, k1), (A52, k2), (A53, k3), (A54, k4)],
+            &[(A51, &d1), (A52, &d2), (A53, &d3), (A54, &d4)],
+        );
+        let backwards: [f64; N] = std::array::from_fn(|i| -k6[i]);
+        let d6 = stage(
+            1.0,
+            &backwards,
+            &[(A61, k1), (A62, k2), (A63, k3), (A64, k4), (A65, k5)],
+            &[(A61, &d1), (A62, &d2), (A63, &d3), (A64, &d4), (A65, &d5)],
+        );
+        self.matrix = combine(
+            phi,
+            h,
+            &[(A71, &d1), (A73, &d3), (A74, &d4), (A75, &d5), (A76, &d6)],
+        );
+    }
+}
+
+/// `m + h Σ a_j d_j`, entry by entry.
+fn combine<const N: usize>(m: &Matrix<N>, h: f64, terms: &[(f64, &Matrix<N>)]) -> Matrix<N> {
+    let mut out = *m;
+    for (a, d) in terms {
+        let ha = h * a;
+        for (o, r) in out.iter_mut().zip(d.iter()) {
+            for (oi, ri) in o.iter_mut().zip(r) {
+                *oi += ha * ri;
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::numeric::dopri::{integrate, DormandPrince, OdeSystem};
+    use std::ops::ControlFlow;
+
+    /// `y' = -y²`: `y(t) = y0 / (1 + y0 t)`, so `∂y(t)/∂y0 = 1 / (1 + y0 t)²`.
+    struct Riccati;
+
+    impl OdeSystem<1> for Riccati {
+        fn rhs(&self, _t: f64, y: &[f64; 1], d: &mut [f64; 1]) {
+            d[0] = -y[0] * y[0];
+        }
+    }
+
+    /// `x'' + 2ζω x' + ω² x = 0` as a first-order system.
+    struct Oscillator {
+        omega: f64,
+        zeta: f64,
+    }
+
+    impl OdeSystem<2> for Oscillator {
+        fn rhs(&self, _t: f64, y: &[f64; 2], d: &mut [f64; 2]) {
+            d[0] = y[1];
+            d[1] = -2.0 * self.zeta * self.omega * y[1] - self.omega * self.omega * y[0];
+        }
+    }
+
+    fn tangent_of<const N: usize>(
+        system: &impl OdeSystem<N>,
+        y0: [f64; N],
+        t_end: f64,
+        jacobian: impl Fn(f64, &[f64; N], &[f64; N]) -> Matrix<N>,
+    ) -> Matrix<N> {
+        let settings = DormandPrince {
+            rtol: 1e-11,
+            atol: 1e-13,
+            ..DormandPrince::default()
+        };
+        let mut tangent = Tangent::identity();
+        integrate(system, &settings, 0.0, y0, t_end, |step| {
+            tangent.advance(step, &jacobian);
+            ControlFlow::Continue(())
+        })
+        .unwrap();
+        *tangent.matrix()
+    }
+
+    #[test]
+    fn the_derivative_of_a_nonlinear_flow_is_the_closed_form_one() {
+        // 1 / (1 + y0 t)² at y0 = 2, t = 3: 1/49.
+        let m = tangent_of(&Riccati, [2.0], 3.0, |_, y, _| [[-2.0 * y[0]]]);
+        assert!((m[0][0] - 1.0 / 49.0).abs() < 1e-9, "{}", m[0][0]);
+    }
+
+    #[test]
+    fn the_derivative_of_a_linear_flow_is_its_transition_matrix() {
+        // The damped oscillator's transition matrix in closed form: the columns are the
+        // motions from (1, 0) and (0, 1), x(t) = e^{-σt} (x0 cos ω_d t + (v0 + σ x0)/ω_d sin ω_d t).
+        let o = Oscillator {
+            omega: 2.0,
+            zeta: 0.1,
+        };
+        let (s, wd) = (o.zeta * o.omega, o.omega * (1.0 - o.zeta * o.zeta).sqrt());
+        let t = 7.3;
+        let motion = |x0: f64, v0: f64| {
+            let (a, b) = (x0, (v0 + s * x0) / wd);
+            let e = (-s * t).exp();
+            let x = e * (a * (wd * t).cos() + b * (wd * t).sin());
+            let v = e * ((-s * a + wd * b) * (wd * t).cos() + (-s * b - wd * a) * (wd * t).sin());
+            [x, v]
+        };
+        let (c0, c1) = (motion(1.0, 0.0), motion(0.0, 1.0));
+        let w2 = o.omega * o.omega;
+        let m = tangent_of(&o, [0.3, -0.2], t, |_, _, _| {
+            [[0.0, 1.0], [-w2, -2.0 * o.zeta * o.omega]]
+        });
+        for i in 0..2 {
+            assert!((m[i][0] - c0[i]).abs() < 1e-9, "{m:?} against {c0:?}");
+            assert!((m[i][1] - c1[i]).abs() < 1e-9, "{m:?} against {c1:?}");
+        }
+    }
+}
