@@ -234,6 +234,73 @@ mod tests {
         *tangent.matrix()
     }
 
+    /// `y' = -y` above 1 and `1 - 2y` below: continuous at 1, its slope jumps there.
+    struct Kinked;
+
+    impl OdeSystem<1> for Kinked {
+        fn rhs(&self, _t: f64, y: &[f64; 1], d: &mut [f64; 1]) {
+            d[0] = if y[0] > 1.0 { -y[0] } else { 1.0 - 2.0 * y[0] };
+        }
+    }
+
+    #[test]
+    fn the_derivative_across_a_kink_is_the_closed_form_one() {
+        // From y0 > 1: y = y0 e^{-t} down to 1 at t1 = ln y0, then y = 1/2 + e^{-2(t - t1)}/2,
+        // so y(T) = 1/2 + y0² e^{-2T}/2 and ∂y(T)/∂y0 = y0 e^{-2T}: 2 e^{-4} at y0 = 2, T = 2.
+        let settings = DormandPrince {
+            rtol: 1e-10,
+            atol: 1e-12,
+            ..DormandPrince::default()
+        };
+        // The Jacobian on the side the step lies in, where the state is on the kink.
+        let jacobian = |_: f64, y: &[f64; 1], d: &[f64; 1]| {
+            let below = if (y[0] - 1.0).abs() < 1e-9 {
+                d[0] < 0.0
+            } else {
+                y[0] < 1.0
+            };
+            [[if below { -2.0 } else { -1.0 }]]
+        };
+        let first_kink = |step: &AcceptedStep<1>| {
+            let (mut a, mut b) = (step.t0, step.t1);
+            if (step.y0[0] - 1.0) * (step.y1[0] - 1.0) >= 0.0 {
+                return None;
+            }
+            for _ in 0..100 {
+                let m = 0.5 * (a + b);
+                if step.state_at(m)[0] > 1.0 {
+                    a = m;
+                } else {
+                    b = m;
+                }
+            }
+            Some(0.5 * (a + b))
+        };
+        let mut tangent = Tangent::identity();
+        let end = crate::numeric::dopri::integrate_across_kinks(
+            &Kinked,
+            &settings,
+            0.0,
+            [2.0],
+            2.0,
+            first_kink,
+            |step| {
+                tangent.advance(step, jacobian);
+                ControlFlow::Continue(())
+            },
+        )
+        .unwrap();
+        assert!(end.stats.kinks >= 1, "{:?}", end.stats);
+        assert!(
+            (end.y[0] - (0.5 + 2.0 * (-4f64).exp())).abs() < 1e-9,
+            "{:?}",
+            end.y
+        );
+        let want = 2.0 * (-4f64).exp();
+        let got = tangent.matrix()[0][0];
+        assert!((got - want).abs() < 1e-8, "{got} against {want}");
+    }
+
     #[test]
     fn the_derivative_of_a_nonlinear_flow_is_the_closed_form_one() {
         // 1 / (1 + y0 t)² at y0 = 2, t = 3: 1/49.
