@@ -152,24 +152,6 @@ pub fn periodic_orbit_from(
     let mut best: Option<(PeriodicOrbit, Option<Monodromy>)> = None;
     let mut with_monodromy = false;
     let integrator = &settings.integrator;
-    // The step control sees the orbit's states, whose static part is near 1, and the
-    // monodromy matrix's error follows the states' error relative to the orbit's own size:
-    // the passes that give the multipliers are integrated to the tolerance scaled by the
-    // ratio of the orbit's size to its states' (on the Table 5 cycle of 1.5 deg at root angle
-    // 10 deg the trivial multiplier was 1.1e-6 from 1 without it).
-    let fine = {
-        let scale = y_start[..active]
-            .iter()
-            .fold(1.0, |a: f64, v| a.max(v.abs()));
-        let size =
-            f_ref[..active].iter().fold(0.0, |a: f64, v| a.max(v.abs())) * period_guess / TAU;
-        let ratio = (size / scale).clamp(MIN_SIZE_RATIO, 1.0);
-        DormandPrince {
-            rtol: integrator.rtol * ratio,
-            atol: integrator.atol * ratio,
-            ..*integrator
-        }
-    };
     let steering = DormandPrince {
         rtol: integrator.rtol.max(NEWTON_MATRIX_RTOL),
         atol: integrator.atol.max(NEWTON_MATRIX_RTOL * 1e-2),
@@ -178,8 +160,14 @@ pub fn periodic_orbit_from(
     // The multipliers are those of the orbit found, not of an earlier iterate.
     let finish = |orbit: PeriodicOrbit, monodromy: Option<Monodromy>| match monodromy {
         Some(m) => Ok((orbit, m)),
-        None => one_period(model, &orbit.initial_state, orbit.period_tau, &fine, true)
-            .map(|end| (orbit, end.monodromy.unwrap_or_default())),
+        None => one_period(
+            model,
+            &orbit.initial_state,
+            orbit.period_tau,
+            integrator,
+            true,
+        )
+        .map(|end| (orbit, end.monodromy.unwrap_or_default())),
     };
     for iteration in 1..=settings.max_iterations {
         // With no Newton matrix yet, the pass that gives one is the iteration's own: far from
@@ -189,13 +177,7 @@ pub fn periodic_orbit_from(
         let mut end = if loose {
             one_period(model, &y0, period, &steering, true)?
         } else {
-            one_period(
-                model,
-                &y0,
-                period,
-                if with_monodromy { &fine } else { integrator },
-                with_monodromy,
-            )?
+            one_period(model, &y0, period, integrator, with_monodromy)?
         };
         let scale = y0[..active].iter().fold(1.0, |a: f64, v| a.max(v.abs()));
         if loose && gap(&end.state, &y0, active) <= LOOSE_TRUST * steering.rtol * scale {
@@ -276,7 +258,7 @@ pub fn periodic_orbit_from(
             // (where a second multiplier is near 1, `M - I` is nearly singular and its
             // error is amplified): there the matrix is of the multipliers' own tolerance.
             let tolerance = if residual <= FINE_MATRIX_RESIDUAL * accepted {
-                &fine
+                integrator
             } else {
                 &steering
             };
@@ -336,10 +318,6 @@ pub fn periodic_orbit_from(
 /// The closest an accepted orbit is closed further, in units of the integrator's relative
 /// tolerance of the states (the error of one period's integration is a few of them).
 const CLOSURE_FLOOR: f64 = 10.0;
-
-/// The smallest ratio of an orbit's size to its states' by which the tolerance of the passes
-/// that give the multipliers is tightened.
-const MIN_SIZE_RATIO: f64 = 1e-2;
 
 /// `max |a - b|` over the first `active` states.
 fn gap(a: &[f64; STATES], b: &[f64; STATES], active: usize) -> f64 {

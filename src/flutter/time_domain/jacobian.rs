@@ -91,40 +91,21 @@ impl TimeDomainModel {
             return self.dual_jacobian(y);
         }
         let eq = &self.equations;
-        let mut j = [[0.0; STATES]; STATES];
-        let ka2 = self.torsion_reduced_frequency.powi(2);
-        let [_, _, _, i4, i5] = eq.integrals;
-        let (lb, lb_rate) = self.lift_bending.gradients(LAG_LIFT_BENDING);
-        let (lt, lt_rate) = self.lift_torsion.gradients(LAG_LIFT_TORSION);
-        let (mt, mt_rate) = self.moment_torsion.gradients(LAG_MOMENT_TORSION);
-        let mut f1 = lb;
-        f1[Q1] -= self.bending_mass * eq.omega_ratio.powi(2) * ka2;
-        let mut f2 = mt;
-        axpy(&mut f2, 0.25, &lt);
-        let kt = self.torsion_mass * ka2;
-        f2[Q2] -= kt;
+        let mut j = self.constant_jacobian;
+        // The torsion stiffness's nonlinear part, through the inverse mass matrix.
+        let kt = self.torsion_mass * self.torsion_reduced_frequency.powi(2);
         let (q2, q2r) = (y[Q2], y[Q2_RATE]);
-        f2[Q2] -= 0.75 * eq.cubic_torsion * q2 * q2 * kt;
+        let mut stiffness = [-0.75 * eq.cubic_torsion * q2 * q2 * kt, 0.0];
         if let Some(n) = eq.torsion_nonlinearity.get() {
             let (g2, g2r) = n.gradient(q2, q2r);
-            f2[Q2] -= kt * g2;
-            f2[Q2_RATE] -= kt * g2r;
+            stiffness[0] -= kt * g2;
+            stiffness[1] -= kt * g2r;
         }
-        if eq.stall {
-            f1[CL2] += i4;
-            f2[CM2] += i5;
-            f2[CL2] += 0.25 * i5;
-        }
-        j[Q1][Q1_RATE] = 1.0;
-        j[Q2][Q2_RATE] = 1.0;
         let inv = &self.inverse_mass;
         for (row, k) in [(Q1_RATE, 0), (Q2_RATE, 1)] {
-            axpy(&mut j[row], inv[k][0], &f1);
-            axpy(&mut j[row], inv[k][1], &f2);
+            j[row][Q2] += inv[k][1] * stiffness[0];
+            j[row][Q2_RATE] += inv[k][1] * stiffness[1];
         }
-        j[LAG_LIFT_BENDING] = lb_rate;
-        j[LAG_LIFT_TORSION] = lt_rate;
-        j[LAG_MOMENT_TORSION] = mt_rate;
         if !eq.stall {
             return j;
         }
@@ -186,6 +167,39 @@ impl TimeDomainModel {
             g[m2] = -1.0 / tf;
             j[m2] = g;
         }
+        j
+    }
+
+    /// The part of `∂f/∂y` that does not depend on the state (frozen mode): the modal and lag
+    /// rows without the torsion stiffness's nonlinear part, and the stall parts' loads.
+    pub(super) fn state_free_jacobian(&self) -> Jacobian {
+        let eq = &self.equations;
+        let mut j = [[0.0; STATES]; STATES];
+        let ka2 = self.torsion_reduced_frequency.powi(2);
+        let [_, _, _, i4, i5] = eq.integrals;
+        let (lb, lb_rate) = self.lift_bending.gradients(LAG_LIFT_BENDING);
+        let (lt, lt_rate) = self.lift_torsion.gradients(LAG_LIFT_TORSION);
+        let (mt, mt_rate) = self.moment_torsion.gradients(LAG_MOMENT_TORSION);
+        let mut f1 = lb;
+        f1[Q1] -= self.bending_mass * eq.omega_ratio.powi(2) * ka2;
+        let mut f2 = mt;
+        axpy(&mut f2, 0.25, &lt);
+        f2[Q2] -= self.torsion_mass * ka2;
+        if eq.stall {
+            f1[CL2] += i4;
+            f2[CM2] += i5;
+            f2[CL2] += 0.25 * i5;
+        }
+        j[Q1][Q1_RATE] = 1.0;
+        j[Q2][Q2_RATE] = 1.0;
+        let inv = &self.inverse_mass;
+        for (row, k) in [(Q1_RATE, 0), (Q2_RATE, 1)] {
+            axpy(&mut j[row], inv[k][0], &f1);
+            axpy(&mut j[row], inv[k][1], &f2);
+        }
+        j[LAG_LIFT_BENDING] = lb_rate;
+        j[LAG_LIFT_TORSION] = lt_rate;
+        j[LAG_MOMENT_TORSION] = mt_rate;
         j
     }
 

@@ -22,13 +22,19 @@ const TURN_SAMPLES: usize = 4;
 
 impl TimeDomainModel {
     /// The break points of both static curves (radians), stall-free models having none.
-    fn break_angles(&self) -> impl Iterator<Item = f64> + '_ {
+    pub(super) fn break_points(&self) -> Vec<f64> {
         let aero = &self.equations.aero;
         let stall = self.equations.stall;
         [&aero.lift.static_curve, &aero.moment.static_curve]
             .into_iter()
             .filter(move |_| stall)
             .flat_map(|c| c.hinges().chain(c.negative_hinges()).map(|(a, _)| a))
+            .collect()
+    }
+
+    /// The break points the model keeps ([`Self::break_points`]).
+    fn break_angles(&self) -> impl Iterator<Item = f64> + '_ {
+        self.break_angles_rad.iter().copied()
     }
 
     /// The rate of the stall-station angle for the state rate `rate`.

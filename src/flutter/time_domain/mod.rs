@@ -155,7 +155,9 @@ impl WeightedLoad {
 /// The coupled system at one speed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimeDomainModel {
-    /// The constants of the flutter equations (wing, airfoil, root angle).
+    /// The constants of the flutter equations (wing, airfoil, root angle). The model keeps
+    /// what it derives from them (the Jacobian's constant part among it): build a new one
+    /// rather than change them.
     pub equations: FlutterModel,
     /// Flow speed, m/s.
     pub speed_mps: f64,
@@ -170,6 +172,10 @@ pub struct TimeDomainModel {
     inverse_mass: [[f64; 2]; 2],
     bending_mass: f64,
     torsion_mass: f64,
+    /// The part of the Jacobian that does not depend on the state.
+    constant_jacobian: Jacobian,
+    /// Where the right-hand side kinks: the static curves' break points (radians).
+    break_angles_rad: Vec<f64>,
 }
 
 impl TimeDomainModel {
@@ -222,7 +228,7 @@ impl TimeDomainModel {
             [m[1][1] / det, -m[0][1] / det],
             [-m[1][0] / det, m[0][0] / det],
         ];
-        Ok(Self {
+        let mut model = Self {
             mean_filter_tau: mean_filter_periods * TAU / ka,
             equations,
             speed_mps,
@@ -234,7 +240,12 @@ impl TimeDomainModel {
             inverse_mass,
             bending_mass,
             torsion_mass,
-        })
+            constant_jacobian: [[0.0; STATES]; STATES],
+            break_angles_rad: Vec::new(),
+        };
+        model.constant_jacobian = model.state_free_jacobian();
+        model.break_angles_rad = model.break_points();
+        Ok(model)
     }
 
     /// Torsional reduced frequency `kα = ωα b / U`.

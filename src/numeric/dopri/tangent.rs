@@ -28,6 +28,10 @@ type Matrix<const N: usize> = [[f64; N]; N];
 pub struct Tangent<const N: usize> {
     matrix: Matrix<N>,
     support: Support<N>,
+    /// The stages' derivatives `D_i = J_i (Φ + h Σ a_il D_l)` of the step being taken.
+    derivatives: [Matrix<N>; 6],
+    /// Room for the sum `Φ + h Σ a_il D_l`.
+    sum: Matrix<N>,
 }
 
 impl<const N: usize> Default for Tangent<N> {
@@ -42,8 +46,8 @@ impl<const N: usize> Default for Tangent<N> {
 /// side, so the set is grown when one appears and otherwise only checked.
 #[derive(Debug, Clone, PartialEq)]
 struct Support<const N: usize> {
-    /// 1 where no Jacobian had a nonzero yet, 0 where one had.
-    unseen: Matrix<N>,
+    /// All bits set where no Jacobian had a nonzero yet, none where one had.
+    unseen: [[u64; N]; N],
     row_starts: [usize; N],
     row_ends: [usize; N],
     columns: Vec<usize>,
@@ -52,23 +56,24 @@ struct Support<const N: usize> {
 impl<const N: usize> Support<N> {
     fn new() -> Self {
         Self {
-            unseen: [[1.0; N]; N],
+            unseen: [[u64::MAX; N]; N],
             row_starts: [0; N],
             row_ends: [0; N],
             columns: Vec::new(),
         }
     }
 
-    /// Takes in the nonzeros of `j`. The check is one sum, `Σ |j| unseen`, without a branch
-    /// on each entry.
+    /// Takes in the nonzeros of `j`. The check ORs the bits of the entries not taken in yet
+    /// (their sign bit shifted out, so that `-0.0` counts as zero): no branch on each entry,
+    /// and no floating-point sum, whose order would keep it from being vectorised.
     fn take(&mut self, j: &Matrix<N>) {
-        let mut outside = 0.0;
+        let mut outside = 0u64;
         for (u, r) in self.unseen.iter().zip(j) {
             for (ui, ri) in u.iter().zip(r) {
-                outside += ui * ri.abs();
+                outside |= (ri.to_bits() << 1) & ui;
             }
         }
-        if outside == 0.0 {
+        if outside == 0 {
             return;
         }
         self.columns.clear();
@@ -76,9 +81,9 @@ impl<const N: usize> Support<N> {
             self.row_starts[i] = self.columns.len();
             for (k, (ui, ri)) in u.iter_mut().zip(r).enumerate() {
                 if *ri != 0.0 {
-                    *ui = 0.0;
+                    *ui = 0;
                 }
-                if *ui == 0.0 {
+                if *ui == 0 {
                     self.columns.push(k);
                 }
             }
@@ -86,9 +91,9 @@ impl<const N: usize> Support<N> {
         }
     }
 
-    /// `j m` over the entries taken in.
-    fn multiply(&self, j: &Matrix<N>, m: &Matrix<N>) -> Matrix<N> {
-        let mut out = [[0.0; N]; N];
+    /// `out = j m` over the entries taken in.
+    #[inline(always)]
+    fn multiply_into(&self, j: &Matrix<N>, m: &Matrix<N>, out: &mut Matrix<N>) {
         for (i, (row, o)) in j.iter().zip(out.iter_mut()).enumerate() {
             // Summed in a local row, which stays in registers.
             let mut sum = [0.0; N];
@@ -100,7 +105,6 @@ impl<const N: usize> Support<N> {
             }
             *o = sum;
         }
-        out
     }
 }
 
@@ -110,6 +114,8 @@ impl<const N: usize> Tangent<N> {
         Self {
             matrix: std::array::from_fn(|i| std::array::from_fn(|j| f64::from(u8::from(i == j)))),
             support: Support::new(),
+            derivatives: [[[0.0; N]; N]; 6],
+            sum: [[0.0; N]; N],
         }
     }
 
@@ -127,63 +133,98 @@ impl<const N: usize> Tangent<N> {
     pub fn advance(
         &mut self,
         step: &AcceptedStep<N>,
+        jacobian: impl FnMut(f64, &[f64; N], &[f64; N]) -> Matrix<N>,
+    ) {
+        // The matrix sums run with the widest vector instructions the processor has (pulp
+        // picks them at run time): the same operations in the same order on every machine,
+        // two or four entries at a time.
+        pulp::Arch::new().dispatch(Advance {
+            tangent: self,
+            step,
+            jacobian,
+        });
+    }
+
+    /// [`Tangent::advance`], written out to be inlined where it is dispatched.
+    #[inline(always)]
+    fn advance_inline(
+        &mut self,
+        step: &AcceptedStep<N>,
         mut jacobian: impl FnMut(f64, &[f64; N], &[f64; N]) -> Matrix<N>,
     ) {
         let [k1, k2, k3, k4, k5, k6, _] = step.stages;
         let (t, h, y) = (step.t0, step.h, step.y0);
-        let phi = &self.matrix;
-        let support = &mut self.support;
-        let mut stage = |c: f64,
-                         rate: &[f64; N],
-                         ks: &[(f64, &[f64; N])],
-                         derivatives: &[(f64, &Matrix<N>)]| {
-            let state = super::combine(y, h, ks);
-            let j = jacobian(t + c * h, &state, rate);
-            support.take(&j);
-            support.multiply(&j, &combine(phi, h, derivatives))
-        };
-        let d1 = stage(0.0, k1, &[], &[]);
-        let d2 = stage(C2, k2, &[(A21, k1)], &[(A21, &d1)]);
-        let d3 = stage(C3, k3, &[(A31, k1), (A32, k2)], &[(A31, &d1), (A32, &d2)]);
-        let d4 = stage(
-            C4,
-            k4,
-            &[(A41, k1), (A42, k2), (A43, k3)],
-            &[(A41, &d1), (A42, &d2), (A43, &d3)],
-        );
-        let d5 = stage(
-            C5,
-            k5,
-            &[(A51, k1), (A52, k2), (A53, k3), (A54, k4)],
-            &[(A51, &d1), (A52, &d2), (A53, &d3), (A54, &d4)],
-        );
         let backwards: [f64; N] = std::array::from_fn(|i| -k6[i]);
-        let d6 = stage(
-            1.0,
-            &backwards,
-            &[(A61, k1), (A62, k2), (A63, k3), (A64, k4), (A65, k5)],
-            &[(A61, &d1), (A62, &d2), (A63, &d3), (A64, &d4), (A65, &d5)],
-        );
-        self.matrix = combine(
-            phi,
-            h,
-            &[(A71, &d1), (A73, &d3), (A74, &d4), (A75, &d5), (A76, &d6)],
-        );
-    }
-}
-
-/// `m + h Σ a_j d_j`, entry by entry.
-fn combine<const N: usize>(m: &Matrix<N>, h: f64, terms: &[(f64, &Matrix<N>)]) -> Matrix<N> {
-    let mut out = *m;
-    for (a, d) in terms {
-        let ha = h * a;
-        for (o, r) in out.iter_mut().zip(d.iter()) {
-            for (oi, ri) in o.iter_mut().zip(r) {
-                *oi += ha * ri;
+        let rates = [k1, k2, k3, k4, k5, &backwards];
+        let ks = [k1, k2, k3, k4, k5];
+        let Self {
+            matrix,
+            support,
+            derivatives,
+            sum,
+        } = self;
+        for (i, (row, c)) in STAGE_WEIGHTS.iter().zip(STAGE_TIMES).enumerate() {
+            let terms: [(f64, &[f64; N]); 5] = std::array::from_fn(|l| (row[l], ks[l]));
+            let state = super::combine(y, h, &terms[..i]);
+            let j = jacobian(t + c * h, &state, rates[i]);
+            support.take(&j);
+            // Φ + h Σ a_il D_l, summed term by term.
+            *sum = *matrix;
+            for (a, d) in row.iter().zip(derivatives.iter()).take(i) {
+                add_scaled(sum, h * a, d);
+            }
+            support.multiply_into(&j, sum, &mut derivatives[i]);
+        }
+        for (b, d) in SOLUTION_WEIGHTS.iter().zip(derivatives.iter()) {
+            if *b != 0.0 {
+                add_scaled(matrix, h * b, d);
             }
         }
     }
-    out
+}
+
+/// One step of [`Tangent::advance`] as a task for [`pulp::Arch::dispatch`].
+struct Advance<'a, 'b, const N: usize, J> {
+    tangent: &'a mut Tangent<N>,
+    step: &'a AcceptedStep<'b, N>,
+    jacobian: J,
+}
+
+impl<const N: usize, J: FnMut(f64, &[f64; N], &[f64; N]) -> Matrix<N>> pulp::WithSimd
+    for Advance<'_, '_, N, J>
+{
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) {
+        self.tangent.advance_inline(self.step, self.jacobian);
+    }
+}
+
+/// The stages' rows `a_il` of the Butcher tableau.
+const STAGE_WEIGHTS: [[f64; 5]; 6] = [
+    [0.0; 5],
+    [A21, 0.0, 0.0, 0.0, 0.0],
+    [A31, A32, 0.0, 0.0, 0.0],
+    [A41, A42, A43, 0.0, 0.0],
+    [A51, A52, A53, A54, 0.0],
+    [A61, A62, A63, A64, A65],
+];
+
+/// The stages' times `c_i`.
+const STAGE_TIMES: [f64; 6] = [0.0, C2, C3, C4, C5, 1.0];
+
+/// The weights `b_l` of the fifth-order solution (`k2`'s is zero).
+const SOLUTION_WEIGHTS: [f64; 6] = [A71, 0.0, A73, A74, A75, A76];
+
+/// `m += a d`, entry by entry.
+#[inline(always)]
+fn add_scaled<const N: usize>(m: &mut Matrix<N>, a: f64, d: &Matrix<N>) {
+    for (o, r) in m.iter_mut().zip(d.iter()) {
+        for (oi, ri) in o.iter_mut().zip(r) {
+            *oi += a * ri;
+        }
+    }
 }
 
 #[cfg(test)]
