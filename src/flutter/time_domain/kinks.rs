@@ -8,7 +8,7 @@
 //! a stage lying on a break is the one of the side the flow moves into
 //! ([`TimeDomainModel::jacobian_along`]).
 
-use super::{TimeDomainModel, STATES};
+use super::{RMode, TimeDomainModel, STATES};
 use crate::numeric::dopri::AcceptedStep;
 
 /// How near a break the stall-station angle must be (radians) for the Jacobian to be taken
@@ -86,8 +86,15 @@ impl TimeDomainModel {
         if !on_break {
             return self.jacobian(y);
         }
-        let side = 2.0 * ON_BREAK_RAD * self.angle_rate(direction).signum();
-        self.jacobian_with_slopes_at(y, alpha + side)
+        let rate = self.angle_rate(direction);
+        if self.r_mode == RMode::Instantaneous && rate != 0.0 {
+            // The dual numbers take the side the angle is on: a state moved along the
+            // direction until the angle is past the break (by twice the tolerance).
+            let s = 2.0 * ON_BREAK_RAD / rate.abs();
+            let moved: [f64; STATES] = std::array::from_fn(|i| y[i] + s * direction[i]);
+            return self.jacobian(&moved);
+        }
+        self.jacobian_with_slopes_at(y, alpha + 2.0 * ON_BREAK_RAD * rate.signum())
     }
 }
 

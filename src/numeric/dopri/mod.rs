@@ -78,8 +78,7 @@ pub struct IntegrationEnd<const N: usize> {
 
 /// One accepted step `[t0, t1]` with its continuous extension (order 4), borrowed from the
 /// integrator: the extension is formed from the step's stages only where it is asked for, so
-/// a system with many states that is never sampled inside its steps (the variational
-/// equations of a monodromy matrix) does not pay for it.
+/// a system that is never sampled inside its steps does not pay for it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AcceptedStep<'a, const N: usize> {
     /// Start of the step.
@@ -463,9 +462,10 @@ pub fn integrate_across_kinks<const N: usize>(
 mod tests {
     use super::*;
 
-    struct Oscillator {
-        omega: f64,
-        zeta: f64,
+    /// `x'' + 2ζω x' + ω² x = 0` as a first-order system.
+    pub(super) struct Oscillator {
+        pub(super) omega: f64,
+        pub(super) zeta: f64,
     }
 
     impl OdeSystem<2> for Oscillator {

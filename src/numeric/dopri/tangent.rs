@@ -230,6 +230,7 @@ fn add_scaled<const N: usize>(m: &mut Matrix<N>, a: f64, d: &Matrix<N>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::numeric::dopri::tests::Oscillator;
     use crate::numeric::dopri::{integrate, DormandPrince, OdeSystem};
     use std::ops::ControlFlow;
 
@@ -239,19 +240,6 @@ mod tests {
     impl OdeSystem<1> for Riccati {
         fn rhs(&self, _t: f64, y: &[f64; 1], d: &mut [f64; 1]) {
             d[0] = -y[0] * y[0];
-        }
-    }
-
-    /// `x'' + 2ζω x' + ω² x = 0` as a first-order system.
-    struct Oscillator {
-        omega: f64,
-        zeta: f64,
-    }
-
-    impl OdeSystem<2> for Oscillator {
-        fn rhs(&self, _t: f64, y: &[f64; 2], d: &mut [f64; 2]) {
-            d[0] = y[1];
-            d[1] = -2.0 * self.zeta * self.omega * y[1] - self.omega * self.omega * y[0];
         }
     }
 
