@@ -170,12 +170,12 @@ pub fn periodic_orbit_from(
         .map(|end| (orbit, end.monodromy.unwrap_or_default())),
     };
     for iteration in 1..=settings.max_iterations {
-        // With no Newton matrix yet, the pass that gives one is the iteration's own: far from
-        // the orbit its residual needs no more than the matrix's tolerance, and it is not
-        // taken as closed.
-        let mut loose = jacobian.is_none();
+        // The first pass runs at the steering tolerance (with the first Newton matrix when
+        // there is none yet): from a start off its orbit the residual needs no more, and it
+        // is not taken as closed.
+        let mut loose = iteration == 1;
         let mut end = if loose {
-            one_period(model, &y0, period, &steering, true)?
+            one_period(model, &y0, period, &steering, jacobian.is_none())?
         } else {
             one_period(model, &y0, period, integrator, with_monodromy)?
         };
@@ -183,7 +183,9 @@ pub fn periodic_orbit_from(
         if loose && gap(&end.state, &y0, active) <= LOOSE_TRUST * steering.rtol * scale {
             // A start as close to its orbit as the loose pass can tell (the balance of a
             // linear cycle is its orbit): the residual of the integrator's own tolerance.
-            jacobian = end.monodromy;
+            if end.monodromy.is_some() {
+                jacobian = end.monodromy;
+            }
             end = one_period(model, &y0, period, integrator, false)?;
             loose = false;
         }
