@@ -21,20 +21,16 @@ const ON_BREAK_RAD: f64 = 1e-8;
 const TURN_SAMPLES: usize = 4;
 
 impl TimeDomainModel {
-    /// The break points of both static curves (radians), stall-free models having none.
+    /// The break points of both static curves ([`crate::aero::StaticCurve::break_angles`],
+    /// radians), stall-free models having none: built once, in [`TimeDomainModel::new`].
     pub(super) fn break_points(&self) -> Vec<f64> {
         let aero = &self.equations.aero;
-        let stall = self.equations.stall;
-        [&aero.lift.static_curve, &aero.moment.static_curve]
-            .into_iter()
-            .filter(move |_| stall)
-            .flat_map(|c| c.hinges().chain(c.negative_hinges()).map(|(a, _)| a))
-            .collect()
-    }
-
-    /// The break points the model keeps ([`Self::break_points`]).
-    fn break_angles(&self) -> impl Iterator<Item = f64> + '_ {
-        self.break_angles_rad.iter().copied()
+        if !self.equations.stall {
+            return Vec::new();
+        }
+        let mut angles = aero.lift.static_curve.break_angles();
+        angles.extend(aero.moment.static_curve.break_angles());
+        angles
     }
 
     /// The rate of the stall-station angle for the state rate `rate`.
@@ -63,9 +59,16 @@ impl TimeDomainModel {
                 (t, angle_at(t))
             };
             let first = self
-                .break_angles()
-                .filter(|&b| (start.1 - b) * (end.1 - b) < 0.0)
-                .map(|b| crossing(|t| angle_at(t) - b, start, end, b))
+                .break_angles_rad
+                .iter()
+                .filter(|&&b| (start.1 - b) * (end.1 - b) < 0.0)
+                .map(|&b| {
+                    crossing(
+                        |t| angle_at(t) - b,
+                        (start.0, start.1 - b),
+                        (end.0, end.1 - b),
+                    )
+                })
                 .min_by(f64::total_cmp);
             if first.is_some() {
                 return first;
@@ -81,7 +84,8 @@ impl TimeDomainModel {
     pub fn jacobian_along(&self, y: &[f64; STATES], direction: &[f64; STATES]) -> super::Jacobian {
         let alpha = self.stall_station_angle(y);
         let on_break = self
-            .break_angles()
+            .break_angles_rad
+            .iter()
             .any(|b| (alpha - b).abs() <= ON_BREAK_RAD);
         if !on_break {
             return self.jacobian(y);
@@ -98,12 +102,13 @@ impl TimeDomainModel {
     }
 }
 
-/// The time in `(a.0, b.0)` at which `g` (zero at the break `level`, of opposite signs at the
-/// two ends, whose values are `a.1 - level` and `b.1 - level`) vanishes, by regula falsi with
-/// the Illinois modification.
-fn crossing(g: impl Fn(f64) -> f64, a: (f64, f64), b: (f64, f64), level: f64) -> f64 {
-    let (mut ta, mut ga) = (a.0, a.1 - level);
-    let (mut tb, mut gb) = (b.0, b.1 - level);
+/// The time in `(a.0, b.0)` at which `g` vanishes, `a` and `b` being `(t, g(t))` at the two
+/// ends, of opposite signs: regula falsi with the Illinois modification (a 20-line root on
+/// the integration's hot path, where argmin's Brent solver would build an executor and its
+/// state two or three times a period).
+fn crossing(g: impl Fn(f64) -> f64, a: (f64, f64), b: (f64, f64)) -> f64 {
+    let (mut ta, mut ga) = a;
+    let (mut tb, mut gb) = b;
     for _ in 0..60 {
         let t = tb - gb * (tb - ta) / (gb - ga);
         let gt = g(t);
