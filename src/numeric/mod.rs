@@ -4,7 +4,10 @@
 pub mod arclength;
 pub mod dopri;
 pub mod newton;
+mod significant;
 pub mod small_lu;
+
+pub use significant::{push_without_float_noise, without_float_noise};
 
 use argmin::core::{CostFunction, Executor, State, TerminationReason, TerminationStatus};
 use argmin::solver::brent::BrentRoot;
@@ -116,16 +119,6 @@ pub fn find_root(f: impl Fn(f64) -> f64, lo: f64, hi: f64, tol: f64) -> Result<f
             residual: state.get_best_cost(),
         }),
     }
-}
-
-/// `x` rounded to 15 significant digits, and `-0` as `0`: the last bits of a computed value
-/// (14.999999999999998 for 15, from degrees to radians and back) are arithmetic noise, not
-/// information, and the reader of a table should not see them.
-pub fn without_float_noise(x: f64) -> f64 {
-    if x == 0.0 || !x.is_finite() {
-        return if x == 0.0 { 0.0 } else { x };
-    }
-    format!("{x:.14e}").parse().unwrap_or(x)
 }
 
 /// The derivative parts of `M` vector dual numbers as the rows of an `M × N` Jacobian (a

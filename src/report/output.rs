@@ -72,18 +72,6 @@ impl<T: Into<Cell>> From<Option<T>> for Cell {
 
 pub use crate::numeric::without_float_noise;
 
-/// Shortest text of `x` rounded to 15 significant digits (see [`without_float_noise`]), in
-/// exponent form for very small or very large magnitudes.
-fn full_precision(x: f64) -> String {
-    let x = without_float_noise(x);
-    let a = x.abs();
-    if a != 0.0 && !(1e-4..1e15).contains(&a) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
-    }
-}
-
 /// A table with named columns: what every data-producing command prints.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
@@ -178,14 +166,17 @@ impl Table {
     }
 }
 
-/// The text of a cell in CSV.
-fn csv_cell(c: &Cell) -> String {
+/// Appends the text of a cell in CSV to `out`.
+fn push_csv_cell(c: &Cell, out: &mut String) {
     match c {
-        Cell::Text(s) => s.clone(),
-        Cell::Number(x) => full_precision(*x),
-        Cell::Integer(i) => i.to_string(),
-        Cell::Bool(b) => b.to_string(),
-        Cell::Empty => String::new(),
+        Cell::Text(s) => out.push_str(s),
+        Cell::Number(x) => crate::numeric::push_without_float_noise(*x, out),
+        Cell::Integer(i) => {
+            use std::fmt::Write as _;
+            let _ = write!(out, "{i}");
+        }
+        Cell::Bool(b) => out.push_str(if *b { "true" } else { "false" }),
+        Cell::Empty => {}
     }
 }
 
@@ -202,6 +193,8 @@ fn io_error(e: csv::Error) -> std::io::Error {
 pub struct CsvRows<W: Write> {
     writer: csv::Writer<W>,
     width: usize,
+    /// Room for one cell's text.
+    cell: String,
 }
 
 impl<W: Write> CsvRows<W> {
@@ -212,15 +205,19 @@ impl<W: Write> CsvRows<W> {
         Ok(Self {
             writer,
             width: columns.len(),
+            cell: String::new(),
         })
     }
 
     /// Writes one row; it must have one cell per column.
     pub fn push(&mut self, row: &[Cell]) -> std::io::Result<()> {
         debug_assert_eq!(row.len(), self.width, "row width");
-        self.writer
-            .write_record(row.iter().map(csv_cell))
-            .map_err(io_error)
+        for c in row {
+            self.cell.clear();
+            push_csv_cell(c, &mut self.cell);
+            self.writer.write_field(&self.cell).map_err(io_error)?;
+        }
+        self.writer.write_record(None::<&[u8]>).map_err(io_error)
     }
 
     /// Flushes and returns the writer.
