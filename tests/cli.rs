@@ -759,3 +759,45 @@ fn fit_static_with_a_polar_past_both_stalls_writes_a_negative_stall_of_its_own()
     );
     assert!(o.status.success(), "{}", stderr(&o));
 }
+
+#[test]
+fn each_command_s_help_shows_its_own_description_and_flags() {
+    // The arguments of a command are defined only when it is parsed (src/cli/deferred.rs);
+    // its help must still open with the command's description from src/cli/args.rs and
+    // src/cli/flutter.rs, not with the doc comment of its arguments' type.
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&[&str], &str, &str); 5] = [
+        (
+            &["flutter", "lco", "--help"],
+            "Limit-cycle branch (harmonic balance + Newton, continuation in amplitude)",
+            "--root-angle-deg",
+        ),
+        (
+            &["help", "flutter", "boundary"],
+            "Flutter boundary against root angle at a small amplitude",
+            "--samples",
+        ),
+        (
+            &["pipeline", "--help"],
+            "From measured loops to a flutter boundary, with a report folder",
+            "--out-dir",
+        ),
+        (
+            &["fit", "-h"],
+            "Fit the ONERA model to harmonics (and a static polar) and write a fit file",
+            "--out",
+        ),
+        (&["flutter", "--help"], "Flutter analyses of a wing", "lco"),
+    ];
+    for (args, description, flag) in cases {
+        let o = stallfit(args, dir.path());
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let text = stdout(&o);
+        assert_eq!(text.lines().next(), Some(description), "{args:?}");
+        assert!(text.contains(flag), "{args:?} lists {flag}: {text}");
+    }
+    // A flag the command does not have is still refused with the command's usage.
+    let o = stallfit(&["flutter", "lco", "--root-angle", "5"], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--root-angle-deg"), "{}", stderr(&o));
+}

@@ -1,5 +1,6 @@
 //! `stallfit flutter linear|statics|lco|boundary`: flutter analyses of a wing.
 
+use super::deferred::Deferred;
 use super::io::*;
 use anyhow::{bail, Result};
 use clap::{Args, Subcommand, ValueEnum};
@@ -12,22 +13,22 @@ use stallfit::report;
 #[derive(Subcommand)]
 pub enum FlutterCommand {
     /// Limit-cycle branch (harmonic balance + Newton, continuation in amplitude).
-    Lco(LcoArgs),
+    Lco(Deferred<LcoArgs>),
     /// Flutter boundary against root angle at a small amplitude.
-    Boundary(BoundaryArgs),
+    Boundary(Deferred<BoundaryArgs>),
     /// Static aeroelastic equilibrium: mean angle at the stall station against speed.
-    Statics(StaticsArgs),
+    Statics(Deferred<StaticsArgs>),
     /// Linear flutter and divergence: Padé state space and U-g (Table 1 layout).
-    Linear(LinearArgs),
+    Linear(Deferred<LinearArgs>),
 }
 
 /// Runs `stallfit flutter ...`.
 pub fn run(command: FlutterCommand) -> Result<()> {
     match command {
-        FlutterCommand::Lco(a) => lco(a),
-        FlutterCommand::Boundary(a) => boundary(a),
-        FlutterCommand::Statics(a) => statics(a),
-        FlutterCommand::Linear(a) => linear(a),
+        FlutterCommand::Lco(a) => lco(a.0),
+        FlutterCommand::Boundary(a) => boundary(a.0),
+        FlutterCommand::Statics(a) => statics(a.0),
+        FlutterCommand::Linear(a) => linear(a.0),
     }
 }
 

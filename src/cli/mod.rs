@@ -10,6 +10,7 @@ macro_rules! outln {
 }
 
 pub mod args;
+pub mod deferred;
 pub mod figures;
 pub mod fit;
 pub mod flutter;
