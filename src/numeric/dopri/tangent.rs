@@ -68,10 +68,8 @@ impl<const N: usize> Support<N> {
     /// and no floating-point sum, whose order would keep it from being vectorised.
     fn take(&mut self, j: &Matrix<N>) {
         let mut outside = 0u64;
-        for (u, r) in self.unseen.iter().zip(j) {
-            for (ui, ri) in u.iter().zip(r) {
-                outside |= (ri.to_bits() << 1) & ui;
-            }
+        for (ui, ri) in self.unseen.as_flattened().iter().zip(j.as_flattened()) {
+            outside |= (ri.to_bits() << 1) & ui;
         }
         if outside == 0 {
             return;
@@ -168,18 +166,38 @@ impl<const N: usize> Tangent<N> {
             let state = super::combine(y, h, &terms[..i]);
             let j = jacobian(t + c * h, &state, rates[i]);
             support.take(&j);
-            // Φ + h Σ a_il D_l, summed term by term.
-            *sum = *matrix;
-            for (a, d) in row.iter().zip(derivatives.iter()).take(i) {
-                add_scaled(sum, h * a, d);
-            }
-            support.multiply_into(&j, sum, &mut derivatives[i]);
+            let (done, rest) = derivatives.split_at_mut(i);
+            let weights: [f64; 5] = std::array::from_fn(|l| h * row[l]);
+            // Φ + h Σ a_il D_l, summed term by term in one pass over the entries.
+            let operand = match i {
+                0 => &*matrix,
+                1 => sum_into::<N, 1>(sum, matrix, [weights[0]], [&done[0]]),
+                2 => sum_into::<N, 2>(sum, matrix, [weights[0], weights[1]], [&done[0], &done[1]]),
+                3 => sum_into::<N, 3>(
+                    sum,
+                    matrix,
+                    [weights[0], weights[1], weights[2]],
+                    [&done[0], &done[1], &done[2]],
+                ),
+                4 => sum_into::<N, 4>(
+                    sum,
+                    matrix,
+                    [weights[0], weights[1], weights[2], weights[3]],
+                    [&done[0], &done[1], &done[2], &done[3]],
+                ),
+                _ => sum_into::<N, 5>(
+                    sum,
+                    matrix,
+                    weights,
+                    [&done[0], &done[1], &done[2], &done[3], &done[4]],
+                ),
+            };
+            support.multiply_into(&j, operand, &mut rest[0]);
         }
-        for (b, d) in SOLUTION_WEIGHTS.iter().zip(derivatives.iter()) {
-            if *b != 0.0 {
-                add_scaled(matrix, h * b, d);
-            }
-        }
+        // The fifth-order solution's weights (`k2`'s is zero).
+        let [b1, _, b3, b4, b5, b6] = SOLUTION_WEIGHTS.map(|b| h * b);
+        let [d1, _, d3, d4, d5, d6] = &*derivatives;
+        add_into(matrix, [b1, b3, b4, b5, b6], [d1, d3, d4, d5, d6]);
     }
 }
 
@@ -217,13 +235,40 @@ const STAGE_TIMES: [f64; 6] = [0.0, C2, C3, C4, C5, 1.0];
 /// The weights `b_l` of the fifth-order solution (`k2`'s is zero).
 const SOLUTION_WEIGHTS: [f64; 6] = [A71, 0.0, A73, A74, A75, A76];
 
-/// `m += a d`, entry by entry.
+/// `out = m + Σ c_l d_l`, entry by entry, the terms added in their order; returns `out`.
 #[inline(always)]
-fn add_scaled<const N: usize>(m: &mut Matrix<N>, a: f64, d: &Matrix<N>) {
-    for (o, r) in m.iter_mut().zip(d.iter()) {
-        for (oi, ri) in o.iter_mut().zip(r) {
-            *oi += a * ri;
+fn sum_into<'a, const N: usize, const K: usize>(
+    out: &'a mut Matrix<N>,
+    m: &Matrix<N>,
+    c: [f64; K],
+    d: [&Matrix<N>; K],
+) -> &'a Matrix<N> {
+    let d = d.map(|d| d.as_flattened());
+    for (e, (o, mi)) in out
+        .as_flattened_mut()
+        .iter_mut()
+        .zip(m.as_flattened())
+        .enumerate()
+    {
+        let mut s = *mi;
+        for l in 0..K {
+            s += c[l] * d[l][e];
         }
+        *o = s;
+    }
+    out
+}
+
+/// `m += Σ c_l d_l`, entry by entry, the terms added in their order.
+#[inline(always)]
+fn add_into<const N: usize, const K: usize>(m: &mut Matrix<N>, c: [f64; K], d: [&Matrix<N>; K]) {
+    let d = d.map(|d| d.as_flattened());
+    for (e, mi) in m.as_flattened_mut().iter_mut().enumerate() {
+        let mut s = *mi;
+        for l in 0..K {
+            s += c[l] * d[l][e];
+        }
+        *mi = s;
     }
 }
 
