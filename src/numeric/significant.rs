@@ -2,9 +2,9 @@
 //! (14.999999999999998 for 15, from degrees to radians and back) are arithmetic noise, not
 //! information, and the reader of a table should not see them.
 //!
-//! The rounding is decimal and exact (the standard library's correctly rounded
-//! `{:.14e}`), done once a number: the text of a table's cell is built from its digits
-//! directly, with no second conversion back to binary and out again.
+//! The rounding is decimal and exact, done once a number from its shortest digits (see
+//! `Significant::of`): the text of a table's cell is built from those digits directly, with
+//! no conversion back to binary and out again.
 
 use std::io::Write;
 
@@ -33,9 +33,11 @@ impl Significant {
             return None;
         }
         let normal = (f64::MIN_POSITIVE..1e308).contains(&x.abs());
-        if normal {
-            let mut buffer = ryu::Buffer::new();
-            let mut s = Self::parse(buffer.format_finite(x).as_bytes())?;
+        let mut buffer = ryu::Buffer::new();
+        if let Some(mut s) = normal
+            .then(|| Self::parse(buffer.format_finite(x).as_bytes()))
+            .flatten()
+        {
             if s.len <= 15 {
                 return Some(s);
             }
@@ -210,14 +212,14 @@ pub fn push_without_float_noise(x: f64, out: &mut String) {
         // decimal need not be the shortest text of the value it parses to; at the top of the
         // range the rounding can overflow. Both print the parsed value (in exponent form).
         Some(s) if !(f64::MIN_POSITIVE..1e308).contains(&x.abs()) => {
-            use std::fmt::Write as _;
-            let _ = write!(out, "{:e}", s.value());
+            let _ = std::fmt::Write::write_fmt(out, format_args!("{:e}", s.value()));
         }
         Some(s) => s.push_text(out),
         None if x == 0.0 => out.push('0'),
-        None if x.is_nan() => out.push_str("NaN"),
-        None if x > 0.0 => out.push_str("inf"),
-        None => out.push_str("-inf"),
+        // `NaN`, `inf`, `-inf`.
+        None => {
+            let _ = std::fmt::Write::write_fmt(out, format_args!("{x}"));
+        }
     }
 }
 
