@@ -171,26 +171,11 @@ impl<const N: usize> Tangent<N> {
             // Φ + h Σ a_il D_l, summed term by term in one pass over the entries.
             let operand = match i {
                 0 => &*matrix,
-                1 => sum_into::<N, 1>(sum, matrix, [weights[0]], [&done[0]]),
-                2 => sum_into::<N, 2>(sum, matrix, [weights[0], weights[1]], [&done[0], &done[1]]),
-                3 => sum_into::<N, 3>(
-                    sum,
-                    matrix,
-                    [weights[0], weights[1], weights[2]],
-                    [&done[0], &done[1], &done[2]],
-                ),
-                4 => sum_into::<N, 4>(
-                    sum,
-                    matrix,
-                    [weights[0], weights[1], weights[2], weights[3]],
-                    [&done[0], &done[1], &done[2], &done[3]],
-                ),
-                _ => sum_into::<N, 5>(
-                    sum,
-                    matrix,
-                    weights,
-                    [&done[0], &done[1], &done[2], &done[3], &done[4]],
-                ),
+                1 => sum_into::<N, 1>(sum, matrix, &weights, done),
+                2 => sum_into::<N, 2>(sum, matrix, &weights, done),
+                3 => sum_into::<N, 3>(sum, matrix, &weights, done),
+                4 => sum_into::<N, 4>(sum, matrix, &weights, done),
+                _ => sum_into::<N, 5>(sum, matrix, &weights, done),
             };
             support.multiply_into(&j, operand, &mut rest[0]);
         }
@@ -235,15 +220,17 @@ const STAGE_TIMES: [f64; 6] = [0.0, C2, C3, C4, C5, 1.0];
 /// The weights `b_l` of the fifth-order solution (`k2`'s is zero).
 const SOLUTION_WEIGHTS: [f64; 6] = [A71, 0.0, A73, A74, A75, A76];
 
-/// `out = m + Σ c_l d_l`, entry by entry, the terms added in their order; returns `out`.
+/// `out = m + Σ c_l d_l` over the first `K` weights and matrices, entry by entry, the terms
+/// added in their order; returns `out`. `K` is a constant so that the sum over the terms
+/// unrolls and the pass over the entries vectorises.
 #[inline(always)]
 fn sum_into<'a, const N: usize, const K: usize>(
     out: &'a mut Matrix<N>,
     m: &Matrix<N>,
-    c: [f64; K],
-    d: [&Matrix<N>; K],
+    c: &[f64; 5],
+    d: &[Matrix<N>],
 ) -> &'a Matrix<N> {
-    let d = d.map(|d| d.as_flattened());
+    let d: [&[f64]; K] = std::array::from_fn(|l| d[l].as_flattened());
     for (e, (o, mi)) in out
         .as_flattened_mut()
         .iter_mut()
