@@ -156,13 +156,21 @@ pub(crate) fn data_error(
     }
 }
 
-/// Reads a text file, naming it in the error.
+/// Reads a text file, naming it in the error. A leading byte-order mark (a spreadsheet's
+/// "CSV UTF-8") is dropped: it is no part of the first line's text.
 pub(crate) fn read_text(path: &std::path::Path) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|source| Error::Io {
+    let mut text = std::fs::read_to_string(path).map_err(|source| Error::Io {
         path: path.to_path_buf(),
         source,
-    })
+    })?;
+    if text.starts_with(BYTE_ORDER_MARK) {
+        text.drain(..BYTE_ORDER_MARK.len_utf8());
+    }
+    Ok(text)
 }
+
+/// The byte-order mark some editors and spreadsheets write at the start of UTF-8 text.
+pub(crate) const BYTE_ORDER_MARK: char = '\u{feff}';
 
 /// Parses TOML text into `T`, naming `origin` in the error (the parser's message carries the
 /// line, column and key).
@@ -183,6 +191,7 @@ pub(crate) fn csv_with_header<'a>(
     text: &'a str,
     path: &std::path::Path,
 ) -> Result<(csv::Reader<&'a [u8]>, Vec<String>)> {
+    let text = text.strip_prefix(BYTE_ORDER_MARK).unwrap_or(text);
     let mut reader = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
         .trim(csv::Trim::All)

@@ -246,6 +246,8 @@ fn an_interrupted_pipeline_leaves_no_staging_folder() {
     } else {
         assert!(!staged(), "a staging folder was left after SIGTERM");
         assert!(!dir.path().join("rep").exists());
+        // The exit status a shell gives a process ended by SIGTERM: 128 + 15.
+        assert_eq!(status.code(), Some(143), "{status:?}");
     }
 
     // SIGKILL cannot be handled: the next run removes what the killed one left.

@@ -322,6 +322,48 @@ impl FitTable {
         Self::from_toml_str(&crate::error::read_text(path)?, path)
     }
 
+    /// The verdicts a fit file records for its sections (`provenance.details.lift.verdict`,
+    /// `moment`, `normal`, as `stallfit fit` writes them): `(section, verdict, reasons)`, in
+    /// that order, for the sections that record one. A published set records none.
+    pub fn recorded_verdicts(&self) -> Vec<(String, String, Vec<String>)> {
+        let Some(details) = self.provenance.details.as_ref() else {
+            return Vec::new();
+        };
+        ["lift", "moment", "normal"]
+            .into_iter()
+            .filter_map(|section| {
+                let d = details.get(section)?.as_table()?;
+                let verdict = d.get("verdict")?.as_str()?.to_string();
+                let reasons = d
+                    .get("verdict_reasons")
+                    .and_then(|r| r.as_array())
+                    .map(|r| {
+                        r.iter()
+                            .filter_map(|x| x.as_str().map(str::to_string))
+                            .collect()
+                    })
+                    .unwrap_or_default();
+                Some((section.to_string(), verdict, reasons))
+            })
+            .collect()
+    }
+
+    /// One line per section whose recorded verdict is not `good` (`fit `NAME`: lift failed:
+    /// REASONS`): what a command that uses the fit must tell its user.
+    pub fn verdict_warnings(&self) -> Vec<String> {
+        self.recorded_verdicts()
+            .into_iter()
+            .filter(|(_, verdict, _)| verdict != "good")
+            .map(|(section, verdict, reasons)| {
+                let mut line = format!("fit `{}`: {section} {verdict}", self.name);
+                if !reasons.is_empty() {
+                    line += &format!(": {}", reasons.join("; "));
+                }
+                line
+            })
+            .collect()
+    }
+
     /// The published Table 5 set (`fits/chen1993-table5.toml`, built into the binary).
     pub fn chen1993_table5() -> Self {
         Self::from_toml_str(CHEN1993_TABLE5, Path::new("fits/chen1993-table5.toml"))

@@ -171,6 +171,20 @@ impl PitchOscillation {
                 "the reduced frequency must be positive (k = 0 is a static polar, not an oscillation)",
             ));
         }
+        if k > crate::signal::plausibility::MAX_REDUCED_FREQUENCY {
+            crate::signal::plausibility::check_reduced_frequency("k", k)?;
+        }
+        if alpha0_deg.abs() + alphav_deg >= crate::signal::plausibility::MAX_ANGLE_DEG {
+            return Err(invalid(
+                "alphav_deg",
+                alphav_deg,
+                &format!(
+                    "the motion {alpha0_deg} +/- {alphav_deg} deg passes {} deg: angles of attack \
+                     must stay within ±90 degrees",
+                    crate::signal::plausibility::MAX_ANGLE_DEG
+                ),
+            ));
+        }
         Ok(Self {
             alpha0_rad: alpha0_deg.to_radians(),
             alphav_rad: alphav_deg.to_radians(),

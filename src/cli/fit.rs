@@ -3,7 +3,6 @@
 use super::io::*;
 use anyhow::{Context, Result};
 use clap::Args;
-use stallfit::fit::cases::parse_fit_cases;
 use stallfit::fit::dynamic::{DynamicFitSettings, FitParameter, HingeCount, PARAMETER_NAMES};
 use stallfit::fit::polar::read_polar;
 use stallfit::fit::refit::{refit, InputFile};
@@ -13,7 +12,8 @@ use std::path::PathBuf;
 /// Arguments of `stallfit fit`.
 #[derive(Args)]
 pub struct FitArgs {
-    /// Harmonics CSV (the output of `stallfit harmonics`, with an optional `case` column).
+    /// Harmonics CSV (the output of `stallfit harmonics`, with an optional `case` column), or
+    /// a manifest of loop files (case,file,alpha0_deg,alphav_deg,k), read as the pipeline does.
     #[arg(long)]
     pub harmonics: PathBuf,
     /// Static polar CSV (alpha_deg with cl and/or cm) for the static curve.
@@ -67,6 +67,10 @@ pub struct FitArgs {
     /// Replace an existing fit file.
     #[arg(long)]
     pub force: bool,
+    /// Write the fit file even when a section's verdict is failed (the verdict is recorded in
+    /// the file, and every command that reads it says so).
+    #[arg(long)]
+    pub accept_poor_fit: bool,
     /// Format of the summary printed on standard output.
     #[arg(long, value_enum, default_value = "csv")]
     pub format: Format,
@@ -147,6 +151,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         name,
         out,
         force,
+        accept_poor_fit,
         format,
     } = args;
     {
@@ -161,8 +166,8 @@ pub fn run(args: FitArgs) -> Result<()> {
         path: harmonics.clone(),
         source,
     })?;
-    let text = String::from_utf8_lossy(&bytes);
-    let cases = parse_fit_cases(&text, &harmonics)?;
+    // A harmonics table, or a manifest whose loops are read here.
+    let cases = stallfit::pipeline::cases_from_file(&harmonics)?;
     // `stallfit harmonics` writes drag and chordwise-force rows beside lift, moment and normal
     // force (a Glasgow run has all five): the fit takes the rows it has sections for and says
     // which it left out; a table with none of them is refused.
@@ -244,6 +249,17 @@ pub fn run(args: FitArgs) -> Result<()> {
     });
     let result =
         refit(&prior, &cases, polar.as_ref(), &settings)?.with_provenance(&name, &inputs)?;
+    let failed = report::fit::failed_sections(&result);
+    if !failed.is_empty() && !accept_poor_fit {
+        for line in report::fit::verdict_lines(&result) {
+            eprintln!("verdict {line}");
+        }
+        anyhow::bail!(
+            "the fit of {} failed: {} not written (--accept-poor-fit writes it all the same, with its verdict recorded)",
+            failed.join(" and "),
+            out.display()
+        );
+    }
     write_atomically(&out, result.table.to_toml_string().as_bytes(), force)?;
     eprintln!("wrote {}", out.display());
     for line in report::fit::verdict_lines(&result) {

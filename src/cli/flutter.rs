@@ -84,6 +84,16 @@ impl Theodorsen {
     }
 }
 
+/// The branch settings with the speed limit given on the command line.
+fn branch_settings(max_speed_mps: f64) -> Result<stallfit::flutter::branches::BranchSettings> {
+    let settings = stallfit::flutter::branches::BranchSettings {
+        max_speed_mps,
+        ..Default::default()
+    };
+    settings.validate()?;
+    Ok(settings)
+}
+
 /// Arguments of `stallfit flutter lco`.
 #[derive(Args)]
 pub struct LcoArgs {
@@ -101,6 +111,9 @@ pub struct LcoArgs {
     /// Solution family to follow: torsion-dominated, or bending-type (near 3 Hz).
     #[arg(long, value_enum, default_value = "torsion")]
     pub family: FamilyArg,
+    /// Highest speed searched for the onset and followed along the branch, m/s.
+    #[arg(long, allow_negative_numbers = true, default_value_t = stallfit::flutter::branches::BranchSettings::default().max_speed_mps)]
+    pub max_speed_mps: f64,
     /// Leave out the cycles' stability (the Floquet multipliers of each cycle's time-domain
     /// orbit): its columns are then empty.
     #[arg(long)]
@@ -131,7 +144,7 @@ fn lco(a: LcoArgs) -> Result<()> {
         a.max_amplitude_deg.to_radians(),
         a.step_deg.to_radians(),
         a.family.family(),
-        &Default::default(),
+        &branch_settings(a.max_speed_mps)?,
     )?;
     if let Some(end) = &branch.end {
         eprintln!("{end}");
@@ -195,6 +208,9 @@ pub struct BoundaryArgs {
     /// Seed of the draws.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Highest speed searched for each root angle's onset, m/s.
+    #[arg(long, allow_negative_numbers = true, default_value_t = stallfit::flutter::branches::BranchSettings::default().max_speed_mps)]
+    pub max_speed_mps: f64,
     /// Leave out the boundary cycles' stability (their columns are then empty).
     #[arg(long)]
     pub no_stability: bool,
@@ -204,6 +220,7 @@ pub struct BoundaryArgs {
 
 fn boundary(a: BoundaryArgs) -> Result<()> {
     let (wing, fit) = a.model.load()?;
+    let settings = branch_settings(a.max_speed_mps)?;
     // Checked once here, not once per root angle.
     stallfit::aero::check_amplitude_deg("amplitude_deg", a.amplitude_deg)?;
     let angles: Vec<f64> = parse_range(&a.root_angles_deg, "--root-angles-deg")?
@@ -229,7 +246,7 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
                     step_rad: step,
                 },
                 family,
-                &Default::default(),
+                &settings,
             )?;
             if let Some(e) = end {
                 eprintln!("{} family: {e}", family.name());
@@ -268,7 +285,7 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
         &angles,
         a.amplitude_deg.to_radians(),
         &families,
-        &Default::default(),
+        &settings,
         &|_, _| bar.tick(),
     );
     for (family, results) in families.into_iter().zip(boundaries) {
@@ -280,7 +297,7 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
                 &angles,
                 a.amplitude_deg.to_radians(),
                 family,
-                &Default::default(),
+                &settings,
             );
             bands.extend(stallfit::flutter::branches::bands_for(&found, &band));
         }

@@ -74,28 +74,33 @@ pub struct StaticCurveArgs {
     /// polar's standard errors, divided by sqrt(--polar-weight), as the prior of its curve's
     /// parameters), hold the polar's curve (held), or refit it from the loops starting there
     /// (refitted).
-    #[arg(long, value_enum, default_value = "joint")]
+    #[arg(long, value_enum, default_value = "joint", requires = "polar")]
     pub static_curve: StaticCurveArg,
-    /// With --static-curve joint: the polar's weight against the loops (1: its own
-    /// statistical weight).
-    #[arg(long, allow_negative_numbers = true, default_value_t = stallfit::fit::dynamic::DEFAULT_POLAR_WEIGHT)]
-    pub polar_weight: f64,
+    /// With --static-curve joint: the polar's weight against the loops (1, the default: its
+    /// own statistical weight).
+    #[arg(long, allow_negative_numbers = true, requires = "polar")]
+    pub polar_weight: Option<f64>,
 }
 
 impl StaticCurveArgs {
     /// The library's rule.
     pub fn rule(self) -> Result<stallfit::fit::dynamic::PolarCurve> {
         use stallfit::fit::dynamic::PolarCurve;
-        if !(self.polar_weight.is_finite() && self.polar_weight > 0.0) {
+        let weight = self
+            .polar_weight
+            .unwrap_or(stallfit::fit::dynamic::DEFAULT_POLAR_WEIGHT);
+        if !(weight.is_finite() && weight > 0.0) {
             bail!(
-                "--polar-weight {}: the polar's weight must be positive (--static-curve refitted gives it none)",
-                self.polar_weight
+                "--polar-weight {weight}: the polar's weight must be positive (--static-curve refitted gives it none)"
+            );
+        }
+        if self.polar_weight.is_some() && !matches!(self.static_curve, StaticCurveArg::Joint) {
+            bail!(
+                "--polar-weight weighs the polar against the loops in the joint fit only; with --static-curve held or refitted it has no effect"
             );
         }
         Ok(match self.static_curve {
-            StaticCurveArg::Joint => PolarCurve::Joint {
-                weight: self.polar_weight,
-            },
+            StaticCurveArg::Joint => PolarCurve::Joint { weight },
             StaticCurveArg::Held => PolarCurve::Held,
             StaticCurveArg::Refitted => PolarCurve::Refitted,
         })
@@ -126,9 +131,17 @@ pub enum StartArg {
     Balance,
 }
 
+/// The fit file at `path` (the published Table 5 set without one); a fit whose recorded
+/// verdict is not good is said so on standard error.
 pub fn load_fit(path: Option<&Path>) -> Result<FitTable> {
     Ok(match path {
-        Some(p) => FitTable::from_path(p)?,
+        Some(p) => {
+            let fit = FitTable::from_path(p)?;
+            for line in fit.verdict_warnings() {
+                eprintln!("warning: {line} (read from {})", p.display());
+            }
+            fit
+        }
         None => FitTable::chen1993_table5(),
     })
 }
@@ -168,12 +181,19 @@ pub fn load_wing(path: Option<&Path>) -> Result<Wing> {
 }
 
 /// Makes SIGINT, SIGTERM and SIGHUP remove the output folders being staged, then end the run
-/// as the signal would (128 + SIGINT). Only the commands that stage a folder install it: the
-/// handler's thread costs start-up time that the others need not pay.
+/// as the signal would (exit status 128 + the signal's number: 130, 143, 129). Only the
+/// commands that stage a folder install it: the handler's thread costs start-up time that the
+/// others need not pay.
 pub fn remove_staging_on_signals() {
-    let _ = ctrlc::set_handler(|| {
-        stallfit::report::folder::remove_active_staging();
-        std::process::exit(130);
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) else {
+        return;
+    };
+    std::thread::spawn(move || {
+        if let Some(signal) = signals.forever().next() {
+            stallfit::report::folder::remove_active_staging();
+            std::process::exit(128 + signal);
+        }
     });
 }
 

@@ -103,6 +103,13 @@ pub struct SynthArgs {
 pub fn run_synth(args: SynthArgs) -> Result<()> {
     let fit = load_fit(args.fit.as_deref())?;
     let osc = PitchOscillation::from_degrees(args.alpha0_deg, args.alphav_deg, args.k)?;
+    if !matches!(args.layout, Layout::Time)
+        && (args.semichord_m.is_some() || args.speed_mps.is_some())
+    {
+        bail!(
+            "--semichord-m and --speed-mps set the time axis of --layout time; a phase history or traced loop has none"
+        );
+    }
     let layout = match args.layout {
         Layout::Phase => SynthLayout::Phase,
         Layout::Traced => SynthLayout::Traced,
@@ -124,6 +131,8 @@ pub fn run_synth(args: SynthArgs) -> Result<()> {
         jitter: args.jitter,
         seed: args.seed,
     };
+    // Every setting is checked before the first row (the header included) is written.
+    settings.validate()?;
     let inputs = paths([&args.fit]);
     if !matches!(args.output.format, Format::Csv) {
         let samples = synthesize(&fit.model(), &osc, &settings)?;

@@ -4,7 +4,7 @@ use super::io::*;
 use anyhow::Result;
 use clap::Args;
 use stallfit::report::{self, check_file_target, write_atomically};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `stallfit simulate`.
 #[derive(Args)]
@@ -29,9 +29,9 @@ pub struct SimulateArgs {
     /// limit cycle at this speed.
     #[arg(long, value_enum, default_value = "rest")]
     pub start: StartArg,
-    /// Disturbance of the stall-station angle for `--start rest`, degrees.
-    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
-    pub disturbance_deg: f64,
+    /// Disturbance of the stall-station angle for `--start rest`, degrees (1 by default).
+    #[arg(long, allow_hyphen_values = true)]
+    pub disturbance_deg: Option<f64>,
     /// Write the time history (CSV) to this file.
     #[arg(long)]
     pub history: Option<PathBuf>,
@@ -59,13 +59,28 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     use stallfit::flutter::simulate::{simulate_wing, SimulationSettings, Start};
     let (wing, fit) = model.load()?;
     let inputs = model.paths();
-    for p in [&history, &figure, &output.out].into_iter().flatten() {
+    let targets: Vec<&PathBuf> = [&history, &figure, &output.out]
+        .into_iter()
+        .flatten()
+        .collect();
+    for (i, p) in targets.iter().enumerate() {
         check_file_target(p, output.force, &inputs)?;
+        if targets[..i].iter().any(|q| same_file(q, p)) {
+            anyhow::bail!(
+                "{} is named for two outputs (--history, --figure, --out): each needs a file of its own",
+                p.display()
+            );
+        }
     }
     let root = root_angle_deg.to_radians();
+    if disturbance_deg.is_some() && matches!(start, StartArg::Balance) {
+        anyhow::bail!(
+            "--disturbance-deg disturbs the static equilibrium of --start rest; --start balance starts on the limit cycle and takes none"
+        );
+    }
     let start = match start {
         StartArg::Rest => Start::Rest {
-            disturbance_rad: disturbance_deg.to_radians(),
+            disturbance_rad: disturbance_deg.unwrap_or(1.0).to_radians(),
         },
         StartArg::Balance => Start::Balance(
             stallfit::flutter::branches::limit_cycle_at_speed(
@@ -115,6 +130,14 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         let svg = report::simulation::simulation_figure(&kept, &result)?;
         write_atomically(path, svg.as_bytes(), output.force)?;
     }
+    if result.settlement == stallfit::flutter::simulate::Settlement::Diverged {
+        eprintln!(
+            "{}: the stall-station angle left the {} deg amplitude limit after {:.3} s, before a cycle could be measured (static divergence, or flutter far past its onset): no amplitude or frequency",
+            result.start,
+            settings.max_amplitude_deg,
+            result.time_end_s
+        );
+    }
     eprintln!(
         "{}: {} after {:.3} s ({} cycles, {} steps)",
         result.start,
@@ -128,4 +151,19 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         &output,
         &inputs,
     )
+}
+
+/// Whether two output paths name the same file: the same file name in the same folder
+/// (`h.csv` and `./h.csv` alike), whether or not it exists yet.
+fn same_file(a: &Path, b: &Path) -> bool {
+    let resolved = |p: &Path| {
+        let folder = p
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        std::fs::canonicalize(folder)
+            .ok()
+            .map(|d| d.join(p.file_name().unwrap_or_default()))
+    };
+    a == b || resolved(a).is_some_and(|x| Some(x) == resolved(b))
 }

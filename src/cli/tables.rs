@@ -20,6 +20,15 @@ pub struct TablesArgs {
 
 /// Runs `stallfit tables`.
 pub fn run(a: TablesArgs) -> Result<()> {
+    let n = a.number.as_str();
+    if a.model.wing.is_some() && n != "1" {
+        anyhow::bail!(
+            "--wing: Table {n} does not depend on the wing (only Table 1 does; Table 3 is the thesis wing's modal integrals)"
+        );
+    }
+    if a.model.fit.is_some() && !matches!(n, "1" | "5" | "7") {
+        anyhow::bail!("--fit: Table {n} does not depend on the fit (Tables 1, 5 and 7 do)");
+    }
     let fit = load_fit(a.model.fit.as_deref())?;
     let table = match a.number.as_str() {
         "1" => {

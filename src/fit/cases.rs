@@ -117,6 +117,14 @@ pub fn parse_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
                 format!("k = {k}: the reduced frequency must be positive"),
             ));
         }
+        if let Some(reason) = crate::signal::plausibility::reduced_frequency_problem(k) {
+            return Err(data_error(
+                path,
+                line,
+                Some("k"),
+                format!("k = {k}: {reason}"),
+            ));
+        }
         if av <= 0.0 {
             return Err(data_error(
                 path,
@@ -125,7 +133,11 @@ pub fn parse_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
                 format!("αv = {av}: the amplitude must be positive"),
             ));
         }
+        let motion = PitchOscillation::from_degrees(a0, av, k)
+            .map_err(|e| data_error(path, line, Some("alphav_deg"), e.to_string()))?;
         let h = HarmonicSet::from_array([cell(4)?, cell(5)?, cell(6)?, cell(7)?, cell(8)?]);
+        let peak = h.c0.abs() + h.s1.hypot(h.c1) + h.s2.hypot(h.c2);
+        crate::signal::plausibility::check_coefficient_peak(path, line, coefficient.name(), peak)?;
         let label = label_col
             .and_then(|c| rec.get(c))
             .filter(|s| !s.is_empty())
@@ -141,11 +153,7 @@ pub fn parse_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
         let case = FitCase {
             label,
             coefficient,
-            motion: PitchOscillation {
-                alpha0_rad: a0.to_radians(),
-                alphav_rad: av.to_radians(),
-                reduced_frequency: k,
-            },
+            motion,
             harmonics: h,
             line,
             loop_floor: number(&c_floor)?,

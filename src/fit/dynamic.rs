@@ -652,7 +652,16 @@ fn fit_dynamic_once(
             let k = settings.free.iter().position(|&f| f == p);
             let deg = if p.is_angle() { 1f64.to_degrees() } else { 1.0 };
             let value = full[i] * deg;
-            let se = k.map_or(f64::NAN, |k| cov[k][k].max(0.0).sqrt() * deg);
+            // An undefined variance (fewer data than free parameters leave no residual
+            // variance to scale it by) stays undefined: `NaN.max(0.0)` would make it 0.
+            let se = k.map_or(f64::NAN, |k| {
+                let var = cov[k][k];
+                if var.is_nan() {
+                    f64::NAN
+                } else {
+                    var.max(0.0).sqrt() * deg
+                }
+            });
             let rel = se / value.abs();
             // On a bound: within a millionth of the range's width.
             let width = (settings.upper[i] - settings.lower[i]).abs().max(1e-12);
@@ -692,6 +701,7 @@ fn fit_dynamic_once(
         correlation,
         free: settings.free.clone(),
         condition_number,
+        data_rows: first_prior_row,
         rms_before: problem.weighted_rms(&before_model),
         rms_after: problem.weighted_rms(&after_model),
         residuals,

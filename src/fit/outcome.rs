@@ -95,6 +95,9 @@ pub struct DynamicFit {
     pub free: Vec<super::settings::FitParameter>,
     /// Condition number of the column-scaled Jacobian at the optimum.
     pub condition_number: f64,
+    /// Residuals the data give (five harmonics a case, and a jointly fitted polar's rows),
+    /// against which the free parameters are counted.
+    pub data_rows: usize,
     /// rms of the (weighted) harmonic residuals at the prior.
     pub rms_before: f64,
     /// rms of the (weighted) harmonic residuals at the optimum.
@@ -151,10 +154,11 @@ impl FitVerdict {
 
 impl DynamicFit {
     /// The verdict: `failed` when the residual is not finite, the fit ended worse than its
-    /// prior, or the data determine none of its free parameters (every one poorly determined
+    /// prior, the data are fewer than the free parameters, or the data determine none of its
+    /// free parameters (every one poorly determined
     /// or on a bound: its values say nothing of the airfoil); `poorly determined` when a free parameter is not identified (relative standard
     /// error above 0.5, or none) or fewer than half of the starts reached the best cost (a
-    /// multimodal cost) or a start failed; else `good`.
+    /// multimodal cost) or a start failed, or the Jacobian is singular; else `good`.
     pub fn verdict(&self) -> FitVerdict {
         if !self.rms_after.is_finite() {
             return FitVerdict::Failed(vec!["the residual is not finite".into()]);
@@ -174,6 +178,9 @@ impl DynamicFit {
                     "{} on a bound of its range ({:.4}): the data push it out of the physical range",
                     p.name, p.value
                 ),
+                _ if p.relative_standard_error.is_nan() => {
+                    format!("{} not identified (no standard error)", p.name)
+                }
                 _ => format!(
                     "{} not identified (relative standard error {:.2})",
                     p.name, p.relative_standard_error
@@ -181,6 +188,20 @@ impl DynamicFit {
             })
             .collect();
         let free: Vec<&FittedParameter> = self.parameters.iter().filter(|p| p.free).collect();
+        if self.data_rows < free.len() {
+            // Then no parameter has a standard error: the one reason says it all.
+            return FitVerdict::Failed(vec![format!(
+                "{} data for {} free parameters: the fit is underdetermined (add cases, or free fewer parameters with --free)",
+                self.data_rows,
+                free.len()
+            )]);
+        }
+        if !self.condition_number.is_finite() {
+            reasons.push(format!(
+                "the Jacobian is singular (condition number {}): some combination of the free parameters has no effect on the data",
+                self.condition_number
+            ));
+        }
         if !free.is_empty() && free.iter().all(|p| !p.identified) {
             reasons.insert(
                 0,

@@ -132,6 +132,11 @@ fn fit_details(f: &DynamicFit) -> toml::Table {
         params.insert(p.name.clone(), e.into());
     }
     t.insert("parameters".into(), params.into());
+    let verdict = f.verdict();
+    t.insert("verdict".into(), verdict.name().into());
+    if !verdict.reasons().is_empty() {
+        t.insert("verdict_reasons".into(), verdict.reasons().to_vec().into());
+    }
     t.insert("condition_number".into(), f.condition_number.into());
     t.insert("rms_residual_before".into(), f.rms_before.into());
     t.insert("rms_residual_after".into(), f.rms_after.into());

@@ -171,11 +171,31 @@ pub fn with_parameter(fit: &FitTable, section: Section, name: &str, value: f64) 
     t
 }
 
+/// Why the covariance a fit file records measures nothing, where it does not: a section
+/// whose recorded verdict is failed, or whose Jacobian was singular. `None` for a fit whose
+/// covariance can be sampled (or that records none).
+pub fn covariance_refusal(fit: &FitTable) -> Option<String> {
+    let (section, verdict, reasons) = fit
+        .recorded_verdicts()
+        .into_iter()
+        .find(|(_, v, r)| v == "failed" || r.iter().any(|r| r.contains("singular")))?;
+    Some(format!(
+        "the fit `{}` records its {section} verdict as {verdict} ({}): its covariance is no \
+         measure of the parameters' uncertainty, so there is nothing to sample (refit with more \
+         cases, or fewer free parameters)",
+        fit.name,
+        reasons.join("; ")
+    ))
+}
+
 /// `n` fit tables drawn from the fit's Gaussians (seeded: the same seed gives the same draws),
 /// without the fit's provenance details.
 /// A draw outside the fit file's physical ranges is drawn again (at most 20 times, then the
 /// mean is kept), so every table is a valid model. Errors when the fit records no covariance.
 pub fn draw_fit_tables(fit: &FitTable, n: usize, seed: u64) -> Result<Vec<FitTable>> {
+    if let Some(reason) = covariance_refusal(fit) {
+        return Err(invalid("samples", n as f64, &reason));
+    }
     let gaussians = parameter_gaussians(fit)?;
     if gaussians.is_empty() {
         return Err(invalid(

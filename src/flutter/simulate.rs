@@ -107,6 +107,9 @@ pub enum Settlement {
     Decaying,
     /// None of these: too few cycles, or amplitude and period wander.
     NotPeriodic,
+    /// The angle left the amplitude limit before a single cycle could be measured (static
+    /// divergence, or flutter far past its onset): there is no amplitude or frequency.
+    Diverged,
 }
 
 impl Settlement {
@@ -117,6 +120,7 @@ impl Settlement {
             Settlement::Growing => "growing",
             Settlement::Decaying => "decaying",
             Settlement::NotPeriodic => "not periodic",
+            Settlement::Diverged => "diverged",
         }
     }
 }
@@ -451,7 +455,9 @@ pub fn simulate(
     // A trend counts only when the cycles are regular (periods within 5 %): an irregular
     // motion whose last few amplitudes happen to fall is not decaying.
     let regular = per_spread < 0.05;
-    let settlement = if blew_up {
+    let settlement = if blew_up && last.is_none() {
+        Settlement::Diverged
+    } else if blew_up {
         Settlement::Growing
     } else if n >= 3
         && amp_spread < settings.settle_tolerance
@@ -604,6 +610,17 @@ pub fn simulate_wing(
         Start::Balance(p) => (model.balance_state(&p)?, StartedFrom::HarmonicBalance),
         Start::Rest { disturbance_rad } => {
             crate::error::finite("disturbance_deg", disturbance_rad)?;
+            if disturbance_rad.to_degrees().abs() >= 0.5 * settings.max_amplitude_deg {
+                return Err(crate::error::invalid(
+                    "disturbance_deg",
+                    disturbance_rad.to_degrees(),
+                    &format!(
+                        "a disturbance must stay below half the amplitude limit ({} deg) that ends \
+                         a run as diverged: it is a small push off the equilibrium",
+                        settings.max_amplitude_deg
+                    ),
+                ));
+            }
             let mut speeds: Vec<f64> = (1..)
                 .map(|i| 0.5 * i as f64)
                 .take_while(|&u| u < speed_mps)

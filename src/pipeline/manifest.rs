@@ -209,6 +209,23 @@ impl LoopSpec {
     }
 }
 
+/// Whether the CSV file at `path` is a manifest (its header names a `file` column and no
+/// coefficient column) rather than a loop file or a harmonics table. An unreadable file is
+/// none: its reader says why.
+pub fn is_manifest(path: &Path) -> bool {
+    let Ok(text) = crate::error::read_text(path) else {
+        return false;
+    };
+    let Ok((_, headers)) = crate::error::csv_with_header(&text, path) else {
+        return false;
+    };
+    headers.iter().any(|h| h == "file")
+        && !headers.iter().any(|h| h == "coefficient")
+        && !headers
+            .iter()
+            .any(|h| crate::signal::ingest::KNOWN_COEFFICIENTS.contains(&h.as_str()))
+}
+
 /// Reads the manifest at `path`.
 ///
 /// ```

@@ -236,17 +236,20 @@ pub const STAGES: u64 = 8;
 /// Folds of the pipeline's prediction error (fewer cases: leave one case out).
 pub const PREDICTION_FOLDS: usize = 5;
 
-/// The C_L and C_M harmonics of one manifest row's loop file as fit cases: extracted with the
-/// row's motion (checked against the file's alpha column), its `k` (checked against a time
-/// history's measured frequency) or the one the time history gives. A missing loop file is
-/// named by the manifest row that lists it.
-pub fn fit_cases_of(spec: &LoopSpec) -> Result<Vec<FitCase>> {
+/// The harmonics of one manifest row's loop file, extracted with `base` and the row's motion
+/// (checked against the file's alpha column) and its `k` (checked against a time history's
+/// measured frequency, and then the record's `k`). A missing loop file is named by the
+/// manifest row that lists it.
+pub fn loop_harmonics_of(
+    spec: &LoopSpec,
+    base: &ExtractionSettings,
+) -> Result<crate::signal::extract::LoopHarmonics> {
     let settings = ExtractionSettings {
         alpha0_rad: Some(spec.alpha0_rad),
         alphav_rad: Some(spec.alphav_rad),
         semichord_m: spec.semichord_m,
         speed_mps: spec.speed_mps,
-        ..ExtractionSettings::default()
+        ..base.clone()
     };
     if let Err(e) = std::fs::metadata(&spec.file) {
         return Err(Error::Data {
@@ -256,10 +259,20 @@ pub fn fit_cases_of(spec: &LoopSpec) -> Result<Vec<FitCase>> {
             message: format!("{}: {e}", spec.file.display()),
         });
     }
-    let h = extract_harmonics(&spec.file, &settings)?;
+    let mut h = extract_harmonics(&spec.file, &settings)?;
     if let Some(k) = spec.reduced_frequency {
         h.check_reduced_frequency(k)?;
+        h.reduced_frequency = Some(k);
     }
+    Ok(h)
+}
+
+/// The C_L and C_M harmonics of one manifest row's loop file as fit cases: extracted with the
+/// row's motion (checked against the file's alpha column), its `k` (checked against a time
+/// history's measured frequency) or the one the time history gives. A missing loop file is
+/// named by the manifest row that lists it.
+pub fn fit_cases_of(spec: &LoopSpec) -> Result<Vec<FitCase>> {
+    let h = loop_harmonics_of(spec, &ExtractionSettings::default())?;
     let osc = spec.motion(h.reduced_frequency)?;
     Ok(h.coefficients
         .iter()
@@ -572,6 +585,7 @@ fn compute_loops(
         .collect();
     // The band: the boundary of parameter sets drawn from the fit's covariance.
     let draws = if settings.band_samples > 0
+        && crate::fit::uncertainty::covariance_refusal(&fitted.table).is_none()
         && !crate::fit::uncertainty::parameter_gaussians(&fitted.table)?.is_empty()
     {
         progress("the boundary's band");

@@ -127,24 +127,24 @@ pub fn scan_runs(inputs: &[PathBuf]) -> Result<ManifestScan> {
     Ok(scan)
 }
 
-/// The file as a manifest in `folder` names it: relative when it lies inside the folder,
-/// else absolute (canonical where it can be resolved).
+/// The file as a manifest in `folder` names it: relative to the folder (with `..` where it
+/// lies outside it), so that the manifest and its runs can be moved together; absolute only
+/// where no relative path exists (an unresolvable folder).
 fn as_named_from(file: &Path, folder: Option<&Path>) -> String {
     let Some(folder) = folder else {
         return file.display().to_string();
     };
     let canon = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
     let (f, d) = (canon(file), canon(folder));
-    match f.strip_prefix(&d) {
-        Ok(rel) => rel.display().to_string(),
-        Err(_) => f.display().to_string(),
+    match pathdiff::diff_paths(&f, &d) {
+        Some(rel) if f.is_absolute() == d.is_absolute() => rel.display().to_string(),
+        _ => f.display().to_string(),
     }
 }
 
 /// The rows as a manifest table: `case,file,alpha0_deg,alphav_deg,k,mach,reynolds`, with
-/// file names relative to `folder` (the manifest's own folder) where they lie inside it,
-/// else absolute; as given when `folder` is `None` (a manifest printed to standard output,
-/// read from the working folder).
+/// file names relative to `folder` (the manifest's own folder); as given when `folder` is
+/// `None` (a manifest printed to standard output, read from the working folder).
 pub fn manifest_table(rows: &[LoopSpec], folder: Option<&Path>) -> Table {
     let mut t = Table::new(&[
         "case",

@@ -107,6 +107,16 @@ pub fn verdict_lines(r: &crate::fit::refit::Refit) -> Vec<String> {
         .collect()
 }
 
+/// The coefficients (`cl`, `cm`, `cn`) whose fit's verdict is failed.
+pub fn failed_sections(r: &crate::fit::refit::Refit) -> Vec<String> {
+    [&r.lift, &r.moment, &r.normal]
+        .into_iter()
+        .flatten()
+        .filter(|f| matches!(f.verdict(), crate::fit::outcome::FitVerdict::Failed(_)))
+        .map(|f| f.coefficient.to_string())
+        .collect()
+}
+
 /// The fit cases as the fit command reads them back (`case,coefficient,alpha0_deg,...`).
 pub fn fit_cases_table(cases: &[crate::fit::cases::FitCase]) -> Table {
     let mut columns = vec!["case"];

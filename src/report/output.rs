@@ -41,8 +41,14 @@ impl From<bool> for Cell {
 }
 
 impl From<f64> for Cell {
+    /// A number; NaN (a quantity not computed or not defined) is an empty cell, never the
+    /// text `NaN` that a reader could take for a result.
     fn from(x: f64) -> Self {
-        Cell::Number(x)
+        if x.is_nan() {
+            Cell::Empty
+        } else {
+            Cell::Number(x)
+        }
     }
 }
 

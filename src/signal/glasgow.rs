@@ -42,7 +42,8 @@ const MIN_FIELDS: usize = 23;
 
 impl RunInfo {
     /// Reads the run record that belongs to a coefficient file `RUN_coeffs.dat`: `RUN.dat`
-    /// in the same folder. `None` when the file is not named so or the record is absent.
+    /// in the same folder. `None` when the file is not named so; an error naming the record
+    /// when it is absent.
     pub fn beside(coefficients: &Path) -> Result<Option<Self>> {
         let Some(name) = coefficients.file_name().and_then(|n| n.to_str()) else {
             return Ok(None);
@@ -52,7 +53,17 @@ impl RunInfo {
         };
         let record = coefficients.with_file_name(format!("{stem}.dat"));
         if !record.is_file() {
-            return Ok(None);
+            return Err(data_error(
+                coefficients,
+                1,
+                None,
+                format!(
+                    "the run record {} is not beside it: a Glasgow run's coefficient file needs \
+                     its record for the oscillation frequency, speed, Mach and Reynolds numbers \
+                     (without them its k is unknown); copy the record beside it",
+                    record.display()
+                ),
+            ));
         }
         Self::read(&record).map(Some)
     }

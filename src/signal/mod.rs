@@ -9,6 +9,7 @@ pub mod fourier;
 pub mod glasgow;
 mod harmonic_set;
 pub mod ingest;
+pub mod plausibility;
 
 pub use coefficient::Coefficient;
 pub use fourier::FourierSeries;

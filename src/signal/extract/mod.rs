@@ -16,7 +16,7 @@
 //! there is one cycle. Memory is one cycle, except for traced loops (one loop).
 
 use super::fourier::{phase_weights, CycleDesign, CycleFit, FourierSeries, UniformCycleFft};
-use super::ingest::{Abscissa, InputFormat, LoopReader, Sample};
+use super::ingest::{Abscissa, AngleUnit, InputFormat, LoopReader, Sample};
 use crate::error::{Error, Result};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::path::{Path, PathBuf};
@@ -414,6 +414,7 @@ impl Accumulator {
 pub fn extract_harmonics(path: &Path, settings: &ExtractionSettings) -> Result<LoopHarmonics> {
     settings.validate()?;
     let reader = LoopReader::open_as(path, &settings.coefficients, settings.input_format)?;
+    let alpha_unit = reader.columns().alpha_unit();
     let h = match reader.columns().abscissa {
         Abscissa::Phase => phase::phase_history(reader, settings),
         Abscissa::CycleAngle => cycle::cycle_angle(reader, settings),
@@ -448,7 +449,45 @@ pub fn extract_harmonics(path: &Path, settings: &ExtractionSettings) -> Result<L
             ));
         }
     }
+    check_plausible(&h, alpha_unit)?;
     Ok(h)
+}
+
+/// Refuses a record whose motion, coefficients or reduced frequency no airfoil test gives
+/// (the table of [`super::plausibility`]); `alpha_unit` is the α column's unit, if it has one.
+fn check_plausible(h: &LoopHarmonics, alpha_unit: Option<AngleUnit>) -> Result<()> {
+    use super::plausibility as p;
+    if let (Some(a0), Some(av)) = (h.alpha0_rad, h.alphav_rad) {
+        p::check_motion_peak(&h.path, a0, av, alpha_unit == Some(AngleUnit::Radians))?;
+    }
+    for c in &h.coefficients {
+        p::check_coefficient_peak(&h.path, 1, &c.name, c.series.mean.abs() + c.range / 2.0)?;
+    }
+    if let Some(av) = h.alphav_rad.filter(|_| alpha_unit.is_some()) {
+        for c in &h.coefficients {
+            p::check_swing_against_motion(
+                &h.path,
+                &c.name,
+                c.range,
+                av,
+                alpha_unit == Some(AngleUnit::Degrees),
+            )?;
+        }
+    }
+    if let Some(k) = h.reduced_frequency {
+        if let Some(reason) = p::reduced_frequency_problem(k) {
+            return Err(crate::error::data_error(
+                &h.path,
+                1,
+                Some("time_s"),
+                format!(
+                    "the time history's {:.4} Hz gives k = {k:.3e} with the semi-chord and speed given: {reason}",
+                    h.frequency_hz.unwrap_or(f64::NAN),
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 impl ExtractionSettings {

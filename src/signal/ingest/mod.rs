@@ -121,6 +121,27 @@ impl LoopColumns {
     pub fn has_alpha(&self) -> bool {
         self.alpha_col.is_some()
     }
+
+    /// The unit of the file's angle-of-attack column, if it has one.
+    pub fn alpha_unit(&self) -> Option<AngleUnit> {
+        // The factor to radians: π/180 for degrees, 1 for radians.
+        self.alpha_col.map(|(_, factor)| {
+            if factor < 0.5 {
+                AngleUnit::Degrees
+            } else {
+                AngleUnit::Radians
+            }
+        })
+    }
+}
+
+/// The unit an angle column is written in (from its name: `alpha_deg`, `alpha_rad`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AngleUnit {
+    /// Degrees.
+    Degrees,
+    /// Radians.
+    Radians,
 }
 
 /// One row of a loop file, in library units.
@@ -230,6 +251,11 @@ impl LoopReader {
         let mut first: Option<String> = None;
         while read_line(lines.as_mut(), &mut buf, path, line + 1)? {
             line += 1;
+            // A spreadsheet's "CSV UTF-8" opens with a byte-order mark, which would otherwise
+            // become part of the first column's name (`\u{feff}phase_deg`, not recognised).
+            if line == 1 && buf.starts_with(crate::error::BYTE_ORDER_MARK) {
+                buf.drain(..crate::error::BYTE_ORDER_MARK.len_utf8());
+            }
             let t = buf.trim();
             if t.is_empty() {
                 continue;

@@ -1,0 +1,484 @@
+//! Regression tests on the real binary for the second round of "nothing silently wrong": a
+//! unit slip, a failed fit or a flag with no effect must stop the run with a message that
+//! names the value and the likely cause, never flow on into a flutter prediction.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn stallfit(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_stallfit"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn bundled(name: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("data/synthetic")
+        .join(name)
+}
+
+/// The bundled Table 6 case 1 phase history (four cycles), its rows as cells.
+fn case1_rows() -> Vec<Vec<String>> {
+    std::fs::read_to_string(bundled("table6_case1.csv"))
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect()
+}
+
+/// Writes `header` and `rows` with column `col` mapped by `f`.
+fn write_mapped(path: &Path, header: &str, col: usize, f: impl Fn(f64) -> f64) {
+    let mut text = format!("{header}\n");
+    for r in case1_rows() {
+        let cells: Vec<String> = r
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                if i == col {
+                    f(c.parse().unwrap()).to_string()
+                } else {
+                    c.clone()
+                }
+            })
+            .collect();
+        text += &(cells.join(",") + "\n");
+    }
+    std::fs::write(path, text).unwrap();
+}
+
+/// The `cl` row's cells of a harmonics table.
+fn cl_row(table: &str) -> Vec<String> {
+    let mut lines = table.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let row = lines
+        .find(|l| l.split(',').nth(1) == Some("cl"))
+        .expect("a cl row");
+    assert_eq!(header[5], "c0");
+    row.split(',').map(str::to_string).collect()
+}
+
+#[test]
+fn a_byte_order_mark_does_not_hide_the_phase_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut bytes = vec![0xef, 0xbb, 0xbf];
+    bytes.extend(std::fs::read(bundled("table6_case1.csv")).unwrap());
+    std::fs::write(dir.path().join("bom.csv"), bytes).unwrap();
+    let o = stallfit(&["harmonics", "bom.csv"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let row = cl_row(&stdout(&o));
+    // Read as the phase history it is: four cycles, and the thesis's analytical C_L of case 1
+    // (Table 7: C0 0.632, C1 0.316) within the loops' noise (0.005 on each sample).
+    assert_eq!(row[10], "4", "{row:?}");
+    let c0: f64 = row[5].parse().unwrap();
+    let c1: f64 = row[7].parse().unwrap();
+    assert!(
+        (c0 - 0.632).abs() < 0.0025 && (c1 - 0.316).abs() < 0.0025,
+        "{row:?}"
+    );
+    // A fit-case table with a byte-order mark reads the same as one without.
+    let table = stdout(&o);
+    let mut marked = "\u{feff}".to_string();
+    marked += &table;
+    std::fs::write(dir.path().join("h.csv"), marked).unwrap();
+    let o = stallfit(
+        &["fit", "--harmonics", "h.csv", "--out", "f.toml"],
+        dir.path(),
+    );
+    assert!(!stderr(&o).contains("missing column"), "{}", stderr(&o));
+}
+
+#[test]
+fn degrees_in_a_radians_column_are_refused_with_both_readings() {
+    let dir = tempfile::tempdir().unwrap();
+    write_mapped(
+        &dir.path().join("a.csv"),
+        "phase_deg,alpha_rad,cl,cm",
+        1,
+        |x| x,
+    );
+    let o = stallfit(&["harmonics", "a.csv"], dir.path());
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    // Case 1's motion is 9.8 +/- 9.9 deg (thesis Table 6).
+    assert!(
+        e.contains("alpha_rad") && e.contains("9.800 +/- 9.900 deg"),
+        "{e}"
+    );
+    assert!(stdout(&o).is_empty());
+}
+
+#[test]
+fn radians_in_a_degrees_column_and_a_constant_alpha_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    write_mapped(
+        &dir.path().join("r.csv"),
+        "phase_deg,alpha_deg,cl,cm",
+        1,
+        f64::to_radians,
+    );
+    let o = stallfit(&["harmonics", "r.csv"], dir.path());
+    assert!(!o.status.success());
+    // Read as radians the amplitude is the 9.9 deg of Table 6 case 1.
+    assert!(
+        stderr(&o).contains("9.900 deg (name it alpha_rad)"),
+        "{}",
+        stderr(&o)
+    );
+    write_mapped(
+        &dir.path().join("c.csv"),
+        "phase_deg,alpha_deg,cl,cm",
+        1,
+        |_| 9.8,
+    );
+    let o = stallfit(&["harmonics", "c.csv"], dir.path());
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("does not describe the motion"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn coefficients_in_percent_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    write_mapped(
+        &dir.path().join("p.csv"),
+        "phase_deg,alpha_deg,cl,cm",
+        2,
+        |x| 100.0 * x,
+    );
+    let o = stallfit(&["harmonics", "p.csv"], dir.path());
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("percent"), "{}", stderr(&o));
+    // A fit-case row in percent: C0 63.2 where Table 7 prints 0.632.
+    std::fs::write(
+        dir.path().join("h.csv"),
+        "coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2\ncl,9.8,9.9,0.104,63.2,68.8,31.6,12.1,1.2\n",
+    )
+    .unwrap();
+    let o = stallfit(
+        &["fit", "--harmonics", "h.csv", "--out", "f.toml"],
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("line 2") && stderr(&o).contains("percent"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!dir.path().join("f.toml").exists());
+}
+
+#[test]
+fn a_time_in_milliseconds_and_a_k_of_fifty_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    // The bundled time history (b = 0.305 m, U = 12 m/s, k = 0.104: data/synthetic/README.md)
+    // with its time column in milliseconds.
+    let text = std::fs::read_to_string(bundled("case6_time_noisy.csv")).unwrap();
+    let mut out = String::new();
+    for (i, l) in text.lines().enumerate() {
+        if i == 0 {
+            out += l;
+        } else {
+            let (t, rest) = l.split_once(',').unwrap();
+            out += &format!("{},{rest}", t.parse::<f64>().unwrap() * 1000.0);
+        }
+        out += "\n";
+    }
+    std::fs::write(dir.path().join("ms.csv"), out).unwrap();
+    let args = ["--semichord-m", "0.305", "--speed-mps", "12"];
+    let o = stallfit(&[&["harmonics", "ms.csv"][..], &args].concat(), dir.path());
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("milliseconds"), "{}", stderr(&o));
+    let o = stallfit(
+        &[
+            "model",
+            "--alpha0-deg",
+            "10",
+            "--alphav-deg",
+            "5",
+            "--k",
+            "50",
+        ],
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("`k` = 50"), "{}", stderr(&o));
+    assert!(stdout(&o).is_empty());
+}
+
+/// Table 6's cases 1 and 4 of the bundled loops as a harmonics table: ten data for each of
+/// lift and moment (five harmonics a case).
+fn one_case_table(dir: &Path) -> std::path::PathBuf {
+    let o = stallfit(
+        &[
+            "harmonics",
+            bundled("table6_case1.csv").to_str().unwrap(),
+            "--k",
+            "0.104",
+        ],
+        dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let path = dir.join("one.csv");
+    std::fs::write(&path, stdout(&o)).unwrap();
+    path
+}
+
+#[test]
+fn a_fit_with_fewer_data_than_parameters_fails_and_is_not_written() {
+    let dir = tempfile::tempdir().unwrap();
+    one_case_table(dir.path());
+    // One case gives five harmonics; the default fit frees nine lift parameters
+    // (alpha1, b1, the six r's and cz0): it cannot be determined, whatever its residual.
+    let o = stallfit(
+        &["fit", "--harmonics", "one.csv", "--out", "f.toml"],
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(
+        e.contains("verdict cl: failed: 5 data for 9 free parameters"),
+        "{e}"
+    );
+    assert!(
+        e.contains("not written") && !dir.path().join("f.toml").exists(),
+        "{e}"
+    );
+    assert!(stdout(&o).is_empty());
+    // Written on request, with its verdict in the file ...
+    let o = stallfit(
+        &[
+            "fit",
+            "--harmonics",
+            "one.csv",
+            "--out",
+            "f.toml",
+            "--accept-poor-fit",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(dir.path().join("f.toml")).unwrap();
+    assert!(text.contains("verdict = \"failed\""), "{text}");
+    // ... and no standard error of 0 for a parameter the data cannot determine.
+    assert!(!text.contains("standard_error = 0.0"), "{text}");
+    // Every command that reads it says so, and its covariance is not sampled.
+    let o = stallfit(&["flutter", "linear", "--fit", "f.toml"], dir.path());
+    assert!(
+        stderr(&o).contains("warning: fit `f`: lift failed"),
+        "{}",
+        stderr(&o)
+    );
+    let o = stallfit(
+        &[
+            "flutter",
+            "boundary",
+            "--fit",
+            "f.toml",
+            "--samples",
+            "10",
+            "--root-angles-deg",
+            "5:5:1",
+        ],
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("nothing to sample"), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("NaN"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_simulation_that_diverges_prints_no_nan_and_outputs_need_files_of_their_own() {
+    let dir = tempfile::tempdir().unwrap();
+    // 1000 m/s is fifty times the thesis wing's divergence speed (Table 1: 20.83 m/s).
+    let o = stallfit(
+        &["simulate", "--root-angle-deg", "5", "--speed-mps", "1000"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stdout(&o).contains("NaN"), "{}", stdout(&o));
+    assert!(stdout(&o).contains("diverged"), "{}", stdout(&o));
+    assert!(
+        stderr(&o).contains("before a cycle could be measured"),
+        "{}",
+        stderr(&o)
+    );
+    let base = ["simulate", "--root-angle-deg", "5", "--speed-mps", "15"];
+    let o = stallfit(
+        &[&base[..], &["--disturbance-deg", "60"]].concat(),
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("disturbance_deg"), "{}", stderr(&o));
+    let o = stallfit(
+        &[&base[..], &["--history", "h.csv", "--figure", "./h.csv"]].concat(),
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("two outputs"), "{}", stderr(&o));
+    assert!(!dir.path().join("h.csv").exists());
+    let o = stallfit(
+        &[&base[..], &["--start", "balance", "--disturbance-deg", "2"]].concat(),
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("--disturbance-deg"), "{}", stderr(&o));
+}
+
+#[test]
+fn flags_that_would_do_nothing_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    one_case_table(dir.path());
+    for flag in [["--static-curve", "held"], ["--polar-weight", "2"]] {
+        let o = stallfit(
+            &[
+                &["fit", "--harmonics", "one.csv", "--out", "f.toml"][..],
+                &flag,
+            ]
+            .concat(),
+            dir.path(),
+        );
+        assert!(!o.status.success(), "{flag:?}");
+        assert!(stderr(&o).contains("--static"), "{flag:?}: {}", stderr(&o));
+    }
+    for table in ["5", "7"] {
+        let wing = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/wings/chen1993.toml");
+        let o = stallfit(
+            &["tables", table, "--wing", wing.to_str().unwrap()],
+            dir.path(),
+        );
+        assert!(!o.status.success(), "table {table}");
+        assert!(stderr(&o).contains("--wing"), "{}", stderr(&o));
+    }
+    let synth = [
+        "synth",
+        "--alpha0-deg",
+        "10",
+        "--alphav-deg",
+        "5",
+        "--k",
+        "0.1",
+    ];
+    let o = stallfit(
+        &[&synth[..], &["--semichord-m", "0.3"]].concat(),
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("--layout time"), "{}", stderr(&o));
+    // A setting the synthesis refuses stops it before its header is printed.
+    let o = stallfit(
+        &[&synth[..], &["--samples-per-cycle", "2"]].concat(),
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    assert!(stdout(&o).is_empty(), "{}", stdout(&o));
+}
+
+#[test]
+fn harmonics_and_fit_read_a_manifest_and_keep_going_names_what_it_left_out() {
+    let dir = tempfile::tempdir().unwrap();
+    let manifest = bundled("cases.csv");
+    let o = stallfit(&["harmonics", manifest.to_str().unwrap()], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = stdout(&o);
+    // Six cases of two coefficients, each at its manifest row's k (Table 6: 0.104 ... 0.104).
+    assert_eq!(table.lines().count(), 1 + 12, "{table}");
+    let row = cl_row(&table);
+    assert_eq!(row[4], "0.104");
+    let c0: f64 = row[5].parse().unwrap();
+    assert!((c0 - 0.632).abs() < 0.0025, "{row:?}");
+    // A manifest's rows give the motion: the flags would do nothing.
+    let o = stallfit(
+        &["harmonics", manifest.to_str().unwrap(), "--k", "0.2"],
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("manifest"), "{}", stderr(&o));
+    // An unreadable file among good ones: stop at it, or leave it out and say so.
+    std::fs::write(
+        dir.path().join("bad.csv"),
+        "phase_deg,alpha_deg,cl\n0,1,x\n",
+    )
+    .unwrap();
+    let good = bundled("table6_case1.csv");
+    let args = ["harmonics", good.to_str().unwrap(), "bad.csv"];
+    let o = stallfit(&args, dir.path());
+    assert!(!o.status.success());
+    let o = stallfit(&[&args[..], &["--keep-going"]].concat(), dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("left out bad.csv") && stderr(&o).contains("line 2"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(stdout(&o).lines().count(), 3);
+    // `fit --harmonics` takes the manifest as the pipeline does.
+    let o = stallfit(
+        &[
+            "fit",
+            "--harmonics",
+            manifest.to_str().unwrap(),
+            "--out",
+            "f.toml",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.path().join("f.toml").exists());
+}
+
+/// The Glasgow runs in ../shared, when this checkout has them beside it.
+fn glasgow_dir() -> Option<std::path::PathBuf> {
+    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/glasgow1991");
+    if d.is_dir() {
+        Some(d)
+    } else {
+        eprintln!("SKIPPED: ../shared/data/glasgow1991 is not here");
+        None
+    }
+}
+
+#[test]
+fn a_manifest_names_its_runs_relative_to_itself_and_a_run_needs_its_record() {
+    let Some(glasgow) = glasgow_dir() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let runs = dir.path().join("data/runs");
+    std::fs::create_dir_all(&runs).unwrap();
+    std::fs::create_dir_all(dir.path().join("data/lists")).unwrap();
+    for name in ["11011962_coeffs.dat", "11011962.dat"] {
+        std::fs::copy(glasgow.join(name), runs.join(name)).unwrap();
+    }
+    let o = stallfit(
+        &["manifest", "data/runs", "--out", "data/lists/m.csv"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(dir.path().join("data/lists/m.csv")).unwrap();
+    assert!(text.contains(",../runs/11011962_coeffs.dat,"), "{text}");
+    // The folder moved elsewhere, manifest and runs together, still reads.
+    std::fs::rename(dir.path().join("data"), dir.path().join("moved")).unwrap();
+    let o = stallfit(&["harmonics", "moved/lists/m.csv"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    // A coefficient file without its run record: named, not an empty k.
+    std::fs::remove_file(dir.path().join("moved/runs/11011962.dat")).unwrap();
+    let o = stallfit(&["harmonics", "moved/runs/11011962_coeffs.dat"], dir.path());
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("11011962.dat is not beside it"),
+        "{}",
+        stderr(&o)
+    );
+}
