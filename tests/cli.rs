@@ -530,7 +530,7 @@ fn boundary_by_search_and_by_continuation_agree_through_the_binary() {
         assert_eq!(
             lines.next().unwrap(),
             "root_angle_deg,branch,speed_mps,frequency_hz,mean_angle_deg,\
-             stable,floquet_max_abs,stability,stability_change,orbit_amplitude_deg"
+             stable,floquet_max_abs,stability,stability_change,orbit_amplitude_deg,note"
         );
         lines
             .map(|l| l.split(',').map(str::to_string).collect())
@@ -577,10 +577,17 @@ fn flutter_boundary_samples_adds_the_band_columns() {
     assert_eq!(
         lines.next().unwrap(),
         "root_angle_deg,branch,speed_mps,frequency_hz,mean_angle_deg,speed_p05_mps,speed_p50_mps,speed_p95_mps,frequency_p05_hz,frequency_p50_hz,frequency_p95_hz,no_onset_share,\
-         stable,floquet_max_abs,stability,stability_change,orbit_amplitude_deg"
+         stable,floquet_max_abs,stability,stability_change,orbit_amplitude_deg,note"
     );
     let mut rows = 0;
     for l in lines {
+        // At 0 deg the refit's small camber (cz0 < 0) takes the static path from wind-off into
+        // negative stall past divergence (20.8 m/s), where no torsion cycle sets in below 40
+        // m/s: that angle's row has no numbers, only its reason in `note`.
+        if l.split(',').nth(2) == Some("") {
+            assert!(l.contains("no boundary point"), "{l}");
+            continue;
+        }
         // The numbers of the contract and band columns (the stability columns follow).
         let v: Vec<f64> = l
             .split(',')
@@ -594,7 +601,7 @@ fn flutter_boundary_samples_adds_the_band_columns() {
         assert!(p05 <= speed && speed <= p95, "{l}");
         rows += 1;
     }
-    assert_eq!(rows, 3);
+    assert!(rows >= 2, "{text}");
     // The same seed gives the same band.
     assert_eq!(stdout(&stallfit(&args, dir.path())), text);
     let o = stallfit(

@@ -435,20 +435,20 @@ fn continuation_in_root_angle_passes_a_turning_point() {
 }
 
 #[test]
-fn a_search_cut_short_by_divergence_says_where_the_static_path_ends() {
-    // At θR = 0.25 deg the static twist runs away near the HBM divergence speed (Table 1:
-    // 20.86 m/s) before the 1-deg cycle appears (near the 21.70 m/s flutter speed): the
-    // search must say that the static equilibrium ends there, at a speed within 0.5 m/s
-    // below the divergence speed.
+fn near_zero_root_angle_the_static_path_passes_divergence_through_stall() {
+    // At θR = 0.25 deg the static twist grows fast near the HBM divergence speed (Table 1:
+    // 20.86 m/s), but stall limits it: an imperfect bifurcation, whose main branch goes on
+    // without a fold. (A 0.5 m/s step used to jump off it and the search reported the path
+    // as ended.) The 1-deg cycle then appears on it, between the 0.5-deg onset and the
+    // symmetric wing's flutter speed (Table 1: 21.70 m/s), as the boundary falls with root
+    // angle (thesis Figure 12).
     let (w, a, s) = setup();
-    let e = flutter_onset(&w, a, 0.25f64.to_radians(), 1f64.to_radians(), &s)
-        .unwrap_err()
-        .to_string();
-    let at = e
-        .split("ends at ")
-        .nth(1)
-        .and_then(|t| t.split(' ').next())
-        .and_then(|v| v.parse::<f64>().ok())
-        .unwrap_or_else(|| panic!("{e}"));
-    assert!(at < 20.86 && at > 20.36, "{e}");
+    let at = |deg: f64| {
+        flutter_onset(&w, a, deg.to_radians(), 1f64.to_radians(), &s)
+            .unwrap_or_else(|e| panic!("{deg} deg: {e}"))
+            .point
+            .speed_mps
+    };
+    let (quarter, half) = (at(0.25), at(0.5));
+    assert!(half < quarter && quarter < 21.70, "{half} {quarter}");
 }

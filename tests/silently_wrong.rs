@@ -482,3 +482,165 @@ fn a_manifest_names_its_runs_relative_to_itself_and_a_run_needs_its_record() {
         stderr(&o)
     );
 }
+
+/// The CSV rows of `text` (header first) as cells.
+fn rows(text: &str) -> Vec<Vec<String>> {
+    let mut r = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_reader(text.as_bytes());
+    r.records()
+        .map(|x| x.unwrap().iter().map(str::to_string).collect())
+        .collect()
+}
+
+#[test]
+fn the_static_path_never_jumps_to_another_branch_and_keeps_its_table() {
+    let dir = tempfile::tempdir().unwrap();
+    for root in ["0.0872", "0.25"] {
+        let o = stallfit(
+            &["flutter", "statics", "--root-angle-deg", root],
+            dir.path(),
+        );
+        assert!(o.status.success(), "{root}: {}", stderr(&o));
+        let table = rows(&stdout(&o));
+        assert_eq!(table[0][..2], ["speed_mps", "mean_angle_deg"]);
+        // A nose-up root angle twists the wing further nose up as the speed grows: the
+        // equilibrium reached from wind-off never turns nose down (it jumped from +3.28 to
+        // -6.17 deg between 20.5 and 21 m/s, past the linear divergence at 20.83 m/s).
+        let angles: Vec<f64> = table[1..].iter().map(|r| r[1].parse().unwrap()).collect();
+        assert!(angles.len() >= 40, "{root}: {angles:?}");
+        assert!(
+            angles.windows(2).all(|w| w[1] >= w[0] && w[1] > 0.0),
+            "{root}: {angles:?}"
+        );
+    }
+}
+
+#[test]
+fn a_root_angle_without_a_boundary_point_is_a_row_with_its_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    // Searched up to 16 m/s: the symmetric wing flutters at 21.70 m/s (Table 1), above the
+    // limit; at 5 and 10 deg the stall cycle sets in near 15 m/s (thesis Figure 12).
+    let o = stallfit(
+        &[
+            "flutter",
+            "boundary",
+            "--root-angles-deg",
+            "0:10:5",
+            "--no-stability",
+            "--max-speed-mps",
+            "16",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = rows(&stdout(&o));
+    assert_eq!(table[0].last().unwrap(), "note");
+    // Three angles asked, three rows, the one without a cycle saying why.
+    assert_eq!(table.len(), 4, "{table:?}");
+    let zero = table.iter().find(|r| r[0] == "0").expect("a row at 0 deg");
+    assert!(zero[2].is_empty(), "{zero:?}");
+    assert!(
+        zero.last().unwrap().contains("no boundary point")
+            && zero.last().unwrap().contains("16 m/s"),
+        "{zero:?}"
+    );
+    for r in table[1..].iter().filter(|r| r[0] != "0") {
+        let speed: f64 = r[2].parse().unwrap();
+        assert!(speed < 16.0, "{r:?}");
+    }
+    let o = stallfit(
+        &[
+            "flutter",
+            "lco",
+            "--root-angle-deg",
+            "5",
+            "--max-speed-mps",
+            "10",
+            "--no-stability",
+        ],
+        dir.path(),
+    );
+    assert!(stderr(&o).contains("10 m/s"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_stability_verdict_belongs_to_the_balance_cycle_s_own_orbit() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(
+        &["flutter", "boundary", "--root-angles-deg", "6:10:1"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = rows(&stdout(&o));
+    let col = |n: &str| table[0].iter().position(|c| c == n).unwrap();
+    let (stable, label, orbit) = (col("stable"), col("stability"), col("orbit_amplitude_deg"));
+    for r in &table[1..] {
+        let amplitude: f64 = r[orbit].parse().unwrap();
+        // The boundary's cycles are of 1 deg; an orbit of 0.41 deg is another cycle, and a
+        // verdict (stable true or false) is given only where the orbit is within 30 % of it,
+        // or the cycle is neutral (one of a family of any amplitude).
+        if (amplitude - 1.0).abs() > 0.3 && r[label] != "neutral" {
+            assert_eq!(r[label], "other orbit", "{r:?}");
+            assert!(r[stable].is_empty(), "{r:?}");
+        } else {
+            assert!(!r[stable].is_empty(), "{r:?}");
+        }
+    }
+}
+
+#[test]
+fn tables_refuse_a_fit_they_do_not_use() {
+    let dir = tempfile::tempdir().unwrap();
+    let fit = Path::new(env!("CARGO_MANIFEST_DIR")).join("fits/chen1993-table5.toml");
+    for table in ["3", "6"] {
+        let o = stallfit(
+            &["tables", table, "--fit", fit.to_str().unwrap()],
+            dir.path(),
+        );
+        assert!(!o.status.success(), "table {table}");
+        assert!(stderr(&o).contains("--fit"), "{}", stderr(&o));
+    }
+    let o = stallfit(&["tables", "5", "--fit", fit.to_str().unwrap()], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn lco_amplitudes_are_printed_as_the_grid_asked_for() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(
+        &[
+            "flutter",
+            "lco",
+            "--root-angle-deg",
+            "5",
+            "--no-stability",
+            "--max-amplitude-deg",
+            "3",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = rows(&stdout(&o));
+    assert_eq!(table[0][1], "amplitude_deg");
+    // The default step is 0.5 deg: 0.5, 1, 1.5, ... (it printed 0.500000000002321).
+    let amplitudes: Vec<&str> = table[1..].iter().map(|r| r[1].as_str()).collect();
+    assert_eq!(amplitudes[..3], ["0.5", "1", "1.5"], "{amplitudes:?}");
+}
+
+#[test]
+fn figures_say_how_they_draw_neutral_and_unknown_cycles() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(&["figures", "--out", "figs"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let fig12 = std::fs::read_dir(dir.path().join("figs"))
+        .unwrap()
+        .flatten()
+        .find(|e| e.file_name().to_string_lossy().contains("12"))
+        .expect("a Figure 12");
+    let svg = std::fs::read_to_string(fig12.path()).unwrap();
+    assert!(
+        svg.contains("dotted: neutral") && svg.contains("thin: not computed"),
+        "the legend says only solid and dashed"
+    );
+}

@@ -256,7 +256,7 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
         }
         let rows: Vec<_> = families.iter().map(|(p, s)| (p.as_slice(), s)).collect();
         return emit(
-            &report::tables::boundary_table(&rows),
+            &report::tables::with_missing_angles(report::tables::boundary_table(&rows), &[]),
             &a.output,
             &a.model.paths(),
         );
@@ -277,6 +277,7 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
     };
     let mut bands = Vec::new();
     let mut found_families = Vec::new();
+    let mut missing = Vec::new();
     let families = a.family.families();
     let bar = super::progress::Progress::new((angles.len() * families.len()) as u64, "root angles");
     let boundaries = stallfit::flutter::branches::flutter_boundaries_observed(
@@ -304,6 +305,7 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
         found_families.push(found);
         for (r, e) in failed {
             bar.println(&format!("root angle {:.2} deg: {e}", r.to_degrees()));
+            missing.push((family.name().to_string(), r, e.to_string()));
         }
     }
     bar.finish();
@@ -332,7 +334,11 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
     } else {
         report::tables::boundary_table(&rows)
     };
-    emit(&table, &a.output, &a.model.paths())
+    emit(
+        &report::tables::with_missing_angles(table, &missing),
+        &a.output,
+        &a.model.paths(),
+    )
 }
 
 /// Arguments of `stallfit flutter statics`.
@@ -353,12 +359,19 @@ pub struct StaticsArgs {
 fn statics(a: StaticsArgs) -> Result<()> {
     let (wing, fit) = a.model.load()?;
     let speeds = parse_range(&a.speeds_mps, "--speeds-mps")?;
-    let points = stallfit::flutter::branches::statics(
+    // The path as far as it goes, and where it ends, if below the last speed asked for.
+    let (points, end) = stallfit::flutter::branches::static_path(
         &wing,
         fit.model(),
         a.root_angle_deg.to_radians(),
         &speeds,
     )?;
+    if let Some(end) = end {
+        if points.is_empty() {
+            return Err(end.into());
+        }
+        eprintln!("{end}: the table stops there");
+    }
     emit(
         &report::tables::statics_table(&points),
         &a.output,

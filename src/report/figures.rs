@@ -17,6 +17,10 @@ pub enum SeriesStyle {
     Line,
     /// A dashed line (unstable cycles).
     Dashed,
+    /// A dotted line (neutral cycles).
+    Dotted,
+    /// A thin line (cycles whose stability was not computed or not found).
+    Thin,
     /// Markers at the points.
     Markers,
 }
@@ -127,6 +131,12 @@ pub fn render_panels(panels: &[Panel], width: u32, panel_height: u32) -> Result<
                         .map_err(plot_err)?,
                     SeriesStyle::Dashed => chart
                         .draw_series(DashedLineSeries::new(pts, 6, 4, color.stroke_width(2)))
+                        .map_err(plot_err)?,
+                    SeriesStyle::Dotted => chart
+                        .draw_series(DashedLineSeries::new(pts, 2, 3, color.stroke_width(2)))
+                        .map_err(plot_err)?,
+                    SeriesStyle::Thin => chart
+                        .draw_series(LineSeries::new(pts, color.stroke_width(1)))
                         .map_err(plot_err)?,
                 };
                 if s.name.is_empty() {
@@ -249,15 +259,48 @@ pub fn figure_ug(
     )
 }
 
-/// A curve split into runs drawn solid where `stable[i]` holds and dashed where it does not
-/// (unstable, neutral or unknown); neighbouring runs share their end point, and the first
-/// carries the name.
-fn by_stability(name: String, points: &[(f64, f64)], stable: &[bool]) -> Vec<Series> {
+/// What a figure says of a cycle's stability: each drawn in its own style.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum CycleState {
+    Stable,
+    Unstable,
+    Neutral,
+    /// Not computed, not found, or an orbit that is another cycle's.
+    Unknown,
+}
+
+impl CycleState {
+    fn of(stability: &crate::flutter::floquet::BranchStability, i: usize) -> Self {
+        match stability.at(i) {
+            Some(s) if !s.is_of_the_balance_cycle() => Self::Unknown,
+            Some(s) if s.neutral() => Self::Neutral,
+            Some(s) if s.stable() => Self::Stable,
+            Some(_) => Self::Unstable,
+            None => Self::Unknown,
+        }
+    }
+
+    fn style(self) -> SeriesStyle {
+        match self {
+            Self::Stable => SeriesStyle::Line,
+            Self::Unstable => SeriesStyle::Dashed,
+            Self::Neutral => SeriesStyle::Dotted,
+            Self::Unknown => SeriesStyle::Thin,
+        }
+    }
+}
+
+/// How the stability styles read, for a figure's title.
+const STABILITY_KEY: &str = "solid: stable, dashed: unstable, dotted: neutral, thin: not computed";
+
+/// A curve split into runs drawn in the style of each point's [`CycleState`]; neighbouring
+/// runs share their end point, and the first carries the name.
+fn by_stability(name: String, points: &[(f64, f64)], states: &[CycleState]) -> Vec<Series> {
     let mut out = Vec::new();
     let mut i = 0;
     while i < points.len() {
         let mut j = i;
-        while j + 1 < points.len() && stable[j + 1] == stable[i] {
+        while j + 1 < points.len() && states[j + 1] == states[i] {
             j += 1;
         }
         let end = (j + 1).min(points.len() - 1);
@@ -268,11 +311,7 @@ fn by_stability(name: String, points: &[(f64, f64)], stable: &[bool]) -> Vec<Ser
                 String::new()
             },
             points: points[i..=end].to_vec(),
-            style: if stable[i] {
-                SeriesStyle::Line
-            } else {
-                SeriesStyle::Dashed
-            },
+            style: states[i].style(),
         });
         i = j + 1;
     }
@@ -281,7 +320,8 @@ fn by_stability(name: String, points: &[(f64, f64)], stable: &[bool]) -> Vec<Ser
 
 /// Figures 10-12 of a stall-flutter study: static position and average angle against speed,
 /// limit-cycle amplitude against speed and frequency, and the flutter boundary per family;
-/// cycles drawn solid where stable, dashed where not. Returns `(file name, SVG)` pairs.
+/// cycles drawn solid where stable, dashed where unstable, dotted where neutral and thin where
+/// their stability is not known. Returns `(file name, SVG)` pairs.
 pub fn figures_10_to_12(
     study: &crate::flutter::study::StallFlutterStudy,
 ) -> Result<Vec<(String, String)>> {
@@ -309,8 +349,8 @@ pub fn figures_10_to_12(
                 .collect(),
             style: SeriesStyle::Markers,
         });
-        let stable: Vec<bool> = (0..b.points.len())
-            .map(|i| b.stability.at(i).is_some_and(|s| s.stable()))
+        let stable: Vec<CycleState> = (0..b.points.len())
+            .map(|i| CycleState::of(&b.stability, i))
             .collect();
         let pick = |f: fn(&LimitCyclePoint) -> f64| -> Vec<(f64, f64)> {
             b.points
@@ -352,9 +392,9 @@ pub fn figures_10_to_12(
                     )
                 })
                 .collect();
-            let stable: Vec<bool> = cycles
+            let stable: Vec<CycleState> = cycles
                 .iter()
-                .map(|&i| b.stability.at(i).is_some_and(|s| s.stable()))
+                .map(|&i| CycleState::of(&b.stability, i))
                 .collect();
             out.extend(by_stability(name.to_string(), &points, &stable));
             let divergence: Vec<(f64, f64)> = b
@@ -387,7 +427,7 @@ pub fn figures_10_to_12(
     let fig11_svg = render_panels(
         &[
             Panel {
-                title: "Figure 11. Limit-cycle amplitude against speed (solid: stable, dashed: unstable)".into(),
+                title: format!("Figure 11. Limit-cycle amplitude against speed ({STABILITY_KEY})"),
                 x_label: "speed U (m/s)".into(),
                 y_label: "amplitude at the stall station (deg)".into(),
                 series: amp_u,
@@ -407,7 +447,9 @@ pub fn figures_10_to_12(
     let fig12_svg = render_panels(
         &[
             Panel {
-                title: "Figure 12. Flutter boundary (1° amplitude), per family (solid: stable, dashed: unstable)".into(),
+                title: format!(
+                    "Figure 12. Flutter boundary (1° amplitude), per family ({STABILITY_KEY})"
+                ),
                 x_label: "root angle of attack (deg)".into(),
                 y_label: "flutter speed (m/s)".into(),
                 series: series_of(|p| p.point.speed_mps),

@@ -5,7 +5,6 @@ use super::figures::{render_panels, Panel, Series, SeriesStyle};
 use crate::aero::{AirfoilModel, PitchOscillation};
 use crate::error::Result;
 use crate::fit::cases::FitCase;
-use crate::numeric::without_float_noise;
 use plotters::prelude::SeriesLabelPosition;
 
 /// The measured points of one case: `(α in degrees, coefficient)` for C_L and C_M.
@@ -46,9 +45,9 @@ pub fn fit_loop_figure(
             title: format!(
                 "case {}: {name}, alpha = {} + {} sin(k tau) deg, k = {}",
                 measured.case,
-                without_float_noise(measured.motion.alpha0_rad.to_degrees()),
-                without_float_noise(measured.motion.alphav_rad.to_degrees()),
-                measured.motion.reduced_frequency
+                rounded(measured.motion.alpha0_rad.to_degrees(), 2),
+                rounded(measured.motion.alphav_rad.to_degrees(), 2),
+                rounded(measured.motion.reduced_frequency, 4)
             ),
             x_label: "angle of attack (deg)".into(),
             y_label: name.into(),
@@ -132,4 +131,15 @@ pub fn fit_residual_figure(cases: &[FitCase], fitted: &AirfoilModel) -> Result<S
         });
     }
     render_panels(&panels, 700, 420)
+}
+
+/// `x` to `decimals` decimals without trailing zeros, for a title (`9.76433` -> `9.76`,
+/// `9.8` -> `9.8`, `0.0097753` to 4 -> `0.0098`).
+fn rounded(x: f64, decimals: usize) -> String {
+    let text = format!("{x:.decimals$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
 }

@@ -99,7 +99,7 @@ pub fn simulation_figure(samples: &[HistorySample], result: &SimulationResult) -
     let tail = &samples[samples.len() - samples.len() / 10..];
     let portrait: Vec<(f64, f64)> = tail.iter().map(|h| (h.q2, h.q2_rate)).collect();
     let title = format!(
-        "{} m/s, root angle {} deg, r {}: {} ({:.2} deg, {:.2} Hz)",
+        "{:.2} m/s, root angle {:.2} deg, r {}: {} ({:.2} deg, {:.2} Hz)",
         result.speed_mps,
         result.root_angle_deg,
         result.r_mode.name(),

@@ -265,6 +265,14 @@ pub const STABILITY_COLUMNS: [&str; 5] = [
 /// Row `i`'s stability cells (empty where it was not found).
 fn stability_cells(stability: &BranchStability, i: usize) -> [Cell; 5] {
     match stability.at(i) {
+        // An orbit that is not the balance cycle's: its label says so, and no verdict.
+        Some(s) if !s.is_of_the_balance_cycle() => [
+            Cell::Empty,
+            Cell::Empty,
+            s.label().into(),
+            Cell::Empty,
+            s.orbit.amplitude_deg.into(),
+        ],
         Some(s) => [
             s.stable().into(),
             s.max_abs().into(),
@@ -365,6 +373,28 @@ pub fn boundary_table_with_bands(
             None => row.extend((0..7).map(|_| Cell::Empty)),
         }
         row.extend(stability);
+        t.push(row);
+    }
+    t
+}
+
+/// A boundary table with a last column `note` and a row for each root angle where a family
+/// has no boundary point (`missing`: family name, root angle in radians, the reason), its
+/// numbers empty and the reason in its note: an angle with no result is never a missing row.
+pub fn with_missing_angles(table: Table, missing: &[(String, f64, String)]) -> Table {
+    let mut names: Vec<&str> = table.columns.iter().map(String::as_str).collect();
+    names.push("note");
+    let width = table.columns.len();
+    let mut t = Table::new(&names);
+    t.digits = table.digits;
+    for mut row in table.rows {
+        row.push(Cell::Empty);
+        t.push(row);
+    }
+    for (family, root_angle_rad, reason) in missing {
+        let mut row: Vec<Cell> = vec![root_angle_rad.to_degrees().into(), family.clone().into()];
+        row.extend((2..width).map(|_| Cell::Empty));
+        row.push(format!("no boundary point: {reason}").into());
         t.push(row);
     }
     t

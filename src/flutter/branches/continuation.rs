@@ -134,10 +134,17 @@ fn next_at_amplitude(
     if cur.iterations > 4 {
         *warm = None;
     }
-    model
+    let mut p = model
         .solve_at_amplitude_warm(guess, q2s_guess, target_rad, settings.newton(30), warm)
         .or_else(|_| model.solve(guess, q2s, settings.newton(60)))
-        .or_else(|_| model.solve(cur.x, q2s, settings.newton(100)))
+        .or_else(|_| model.solve(cur.x, q2s, settings.newton(100)))?;
+    // The amplitude asked for, as asked (not 0.500000000002 for 0.5) where the solve met it
+    // within its tolerance.
+    let target_deg = target_rad.to_degrees();
+    if (p.amplitude_deg - target_deg).abs() <= 1e-6 * target_deg.abs() {
+        p.amplitude_deg = target_deg;
+    }
+    Ok(p)
 }
 
 /// Why a new point ends the branch: above the speed range, or of another family.

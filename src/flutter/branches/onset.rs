@@ -183,6 +183,10 @@ fn onset_on_path(
     if (p.amplitude_deg.to_radians() - amplitude_rad).abs() > 1e-9 * amplitude_rad {
         p = model.solve_at_amplitude(p.x, p.q2s, amplitude_rad, settings.newton(40))?;
     }
+    // The amplitude as asked (not 0.500000000002 for 0.5), the solve having met it.
+    if (p.amplitude_deg.to_radians() - amplitude_rad).abs() <= 1e-6 * amplitude_rad {
+        p.amplitude_deg = amplitude_rad.to_degrees();
+    }
     Ok(LimitCyclePoint {
         point: p,
         family: family(&p),

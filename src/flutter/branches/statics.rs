@@ -85,6 +85,37 @@ fn static_equilibrium(model: &FlutterModel, u: f64, mut q: [f64; 2]) -> Option<[
     None
 }
 
+/// Largest change of the stall-station mean angle accepted in one step of the march, degrees:
+/// a larger one is split into smaller steps, so that the path followed is continuous and a
+/// Newton solve that lands on another branch of equilibria is not taken for the path.
+const MAX_ANGLE_STEP_DEG: f64 = 1.0;
+
+/// The equilibrium at speed `b` continuous with the one `qa` at speed `a < b`: solved in as
+/// many smaller steps as keep each change of the mean angle within [`MAX_ANGLE_STEP_DEG`];
+/// `None` where no such path reaches `b` (steps below a thousandth of
+/// [`STATIC_PATH_STEP_MPS`] would be needed). The static stiffness is not asked to keep its
+/// sign: the symmetric wing's undeflected equilibrium goes on past static divergence (20.83
+/// m/s for the thesis wing), and its flutter onset at 21.4-21.7 m/s (Table 1) lies there.
+fn continue_path(model: &FlutterModel, a: f64, qa: [f64; 2], b: f64) -> Option<[f64; 2]> {
+    let angle = |q: [f64; 2]| (0.5 * model.modes_at_stall.1 * q[1]).to_degrees();
+    let (mut u, mut q, mut h) = (a, qa, b - a);
+    while u < b {
+        let next = (u + h).min(b);
+        let accepted = static_equilibrium(model, next, q)
+            .filter(|&qn| (angle(qn) - angle(q)).abs() <= MAX_ANGLE_STEP_DEG);
+        match accepted {
+            Some(qn) => {
+                u = next;
+                q = qn;
+                h *= 2.0;
+            }
+            None if h > 1e-3 * STATIC_PATH_STEP_MPS => h *= 0.5,
+            None => return None,
+        }
+    }
+    Some(q)
+}
+
 /// The static path as far as it goes: the equilibria at `speeds` (non-decreasing) and, when
 /// the equilibrium is lost below the last of them, the error saying where.
 ///
@@ -124,7 +155,7 @@ pub fn static_path(
     let end_between = |mut a: f64, mut qa: [f64; 2], mut b: f64, asked: f64| {
         while b - a > 1e-3 * STATIC_PATH_STEP_MPS {
             let m = 0.5 * (a + b);
-            match static_equilibrium(&model, m, qa) {
+            match continue_path(&model, a, qa, m) {
                 Some(q) => {
                     a = m;
                     qa = q;
@@ -135,7 +166,7 @@ pub fn static_path(
         Error::NotFound {
             what: format!("static equilibrium at {asked} m/s"),
             range: format!(
-                "on the path from wind-off, which ends between {a:.3} and {b:.3} m/s \
+                "on the path from wind-off, which ends between {a:.4} and {b:.4} m/s \
                  (static divergence or a fold of the static path)"
             ),
         }
@@ -150,7 +181,7 @@ pub fn static_path(
                 n as f64 * STATIC_PATH_STEP_MPS,
                 (n + 1) as f64 * STATIC_PATH_STEP_MPS,
             );
-            match static_equilibrium(&model, b, q) {
+            match continue_path(&model, a, q, b) {
                 Some(next) => {
                     q = next;
                     n += 1;
@@ -166,7 +197,7 @@ pub fn static_path(
             out.push(point(u, q));
             continue;
         }
-        match static_equilibrium(&model, u, q) {
+        match continue_path(&model, at_lattice, q, u) {
             Some(qu) => out.push(point(u, qu)),
             None => {
                 let start = if n == 0 { 0.5 * u } else { at_lattice };

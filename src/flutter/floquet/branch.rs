@@ -38,7 +38,13 @@ impl BranchStability {
                 }
             }
         }
-        let changes = stability_changes(&cycles.iter().map(Option::as_ref).collect::<Vec<_>>());
+        // A cycle whose orbit is another's has no verdict to change from or to.
+        let changes = stability_changes(
+            &cycles
+                .iter()
+                .map(|c| c.as_ref().filter(|s| s.is_of_the_balance_cycle()))
+                .collect::<Vec<_>>(),
+        );
         Self {
             cycles,
             changes,

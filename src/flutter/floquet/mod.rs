@@ -170,7 +170,17 @@ pub struct CycleStability {
     pub trivial_multiplier: Complex64,
     /// The largest nontrivial multiplier (by modulus).
     pub critical_multiplier: Complex64,
+    /// The stall-station amplitude of the harmonic-balance cycle the orbit was shot from,
+    /// degrees: the orbit's verdict is this cycle's only where the two agree
+    /// ([`CycleStability::is_of_the_balance_cycle`]).
+    pub balance_amplitude_deg: f64,
 }
+
+/// Largest relative difference between a shooting orbit's stall-station amplitude and its
+/// harmonic-balance cycle's for the orbit's verdict to be the cycle's (the one-harmonic
+/// truncation puts the orbit 0.06-0.2 deg from a 1-deg balance; an orbit off by more has
+/// converged to another cycle).
+pub const ORBIT_MATCH_SHARE: f64 = 0.3;
 
 /// Distance from 1 within which a second multiplier makes a cycle neutral.
 pub const NEUTRAL_TOLERANCE: f64 = 1e-5;
@@ -209,9 +219,22 @@ impl CycleStability {
             .then(|| StabilityLoss::of(self.critical_multiplier))
     }
 
-    /// `stable`, `unstable` or `neutral`: the `stability` column.
+    /// Whether the orbit is the harmonic-balance cycle's: its amplitude within
+    /// [`ORBIT_MATCH_SHARE`] of the balance's, or the cycle neutral (one of a family of any
+    /// amplitude, where the shooting may land on any member).
+    pub fn is_of_the_balance_cycle(&self) -> bool {
+        self.neutral()
+            || (self.orbit.amplitude_deg - self.balance_amplitude_deg).abs()
+                <= ORBIT_MATCH_SHARE * self.balance_amplitude_deg.abs()
+    }
+
+    /// `stable`, `unstable` or `neutral`: the `stability` column; `other orbit` where the
+    /// shooting converged to an orbit that is not the balance cycle's, whose verdict then
+    /// says nothing of the cycle.
     pub fn label(&self) -> &'static str {
-        if self.unstable() {
+        if !self.is_of_the_balance_cycle() {
+            "other orbit"
+        } else if self.unstable() {
             "unstable"
         } else if self.neutral() {
             "neutral"
@@ -384,6 +407,7 @@ pub(crate) fn cycle_stability_near(
         .copied()
         .unwrap_or(Complex64::new(0.0, 0.0));
     let stability = CycleStability {
+        balance_amplitude_deg: point.amplitude_deg,
         orbit,
         trivial_multiplier: trivial,
         critical_multiplier: critical,
