@@ -644,3 +644,62 @@ fn figures_say_how_they_draw_neutral_and_unknown_cycles() {
         "the legend says only solid and dashed"
     );
 }
+
+#[test]
+fn the_pipeline_boundary_has_a_row_for_every_root_angle() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(&["pipeline", "--out-dir", "rep"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = rows(&std::fs::read_to_string(dir.path().join("rep/boundary.csv")).unwrap());
+    assert_eq!(table[0].last().unwrap(), "note");
+    // The pipeline's boundary runs from 0 to 15 deg by 1 deg (README): sixteen torsion rows,
+    // each with a cycle or with the reason it has none.
+    let torsion: Vec<&Vec<String>> = table[1..].iter().filter(|r| r[1] == "torsion").collect();
+    assert_eq!(torsion.len(), 16, "{table:?}");
+    for r in torsion {
+        assert!(
+            !r[2].is_empty() || r.last().unwrap().contains("no boundary point"),
+            "{r:?}"
+        );
+    }
+}
+
+#[test]
+fn a_motion_far_past_the_data_is_said_to_be_extrapolated() {
+    let dir = tempfile::tempdir().unwrap();
+    // At 65 deg the published set's static lift, extrapolated along its post-stall line, is
+    // negative (C_L = a0 α - b1 (α - α1) with Table 5's a0, b1 and α1 = 10 deg): the model is
+    // no longer an airfoil's there.
+    let o = stallfit(
+        &[
+            "model",
+            "--alpha0-deg",
+            "60",
+            "--alphav-deg",
+            "5",
+            "--k",
+            "0.1",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("warning: the motion reaches 65.0 deg"),
+        "{}",
+        stderr(&o)
+    );
+    // Within the thesis's cases (Table 6, up to 28.7 deg) nothing is said.
+    let o = stallfit(
+        &[
+            "model",
+            "--alpha0-deg",
+            "14.7",
+            "--alphav-deg",
+            "14",
+            "--k",
+            "0.104",
+        ],
+        dir.path(),
+    );
+    assert!(stderr(&o).is_empty(), "{}", stderr(&o));
+}

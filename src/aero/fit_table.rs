@@ -322,6 +322,32 @@ impl FitTable {
         Self::from_toml_str(&crate::error::read_text(path)?, path)
     }
 
+    /// What a motion reaching `alpha_max_rad` asks of the fit beyond its data, for the user
+    /// to be told: past the largest angle its data reached (`data_range.max_angle_deg`, by
+    /// more than 1 deg), or, for a fit that records no data range, past the angle where its
+    /// static lift curve, extrapolated along its last post-stall line, no longer gives lift
+    /// of the angle's sign. `None` within both.
+    pub fn extrapolation_warning(&self, alpha_max_rad: f64) -> Option<String> {
+        let peak_deg = alpha_max_rad.to_degrees();
+        if let Some(range) = &self.provenance.data_range {
+            let top = range.max_angle_deg[1];
+            return (peak_deg > top + 1.0).then(|| {
+                format!(
+                    "the motion reaches {peak_deg:.1} deg, past the {top:.1} deg the fit `{}`'s data reached: its static curve and r-parabolas are extrapolated there",
+                    self.name
+                )
+            });
+        }
+        let curve = self.lift.static_curve();
+        let lift = curve.value(alpha_max_rad);
+        (alpha_max_rad > curve.zero_lift_angle_rad() && lift <= 0.0).then(|| {
+            format!(
+                "the motion reaches {peak_deg:.1} deg, where the fit `{}`'s static lift curve, extrapolated along its post-stall line, gives C_L = {lift:.3}: the model is far past its data there",
+                self.name
+            )
+        })
+    }
+
     /// The verdicts a fit file records for its sections (`provenance.details.lift.verdict`,
     /// `moment`, `normal`, as `stallfit fit` writes them): `(section, verdict, reasons)`, in
     /// that order, for the sections that record one. A published set records none.

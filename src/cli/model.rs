@@ -33,6 +33,9 @@ pub struct ModelArgs {
 pub fn run(args: ModelArgs) -> Result<()> {
     let fit = load_fit(args.fit.as_deref())?;
     let osc = PitchOscillation::from_degrees(args.alpha0_deg, args.alphav_deg, args.k)?;
+    if let Some(w) = fit.extrapolation_warning(osc.alpha0_rad + osc.alphav_rad) {
+        eprintln!("warning: {w}");
+    }
     let table = match args.loop_points {
         Some(0) => bail!("--loop must be at least 1"),
         Some(n) if n > report::model::MAX_LOOP_POINTS => bail!(
@@ -103,6 +106,9 @@ pub struct SynthArgs {
 pub fn run_synth(args: SynthArgs) -> Result<()> {
     let fit = load_fit(args.fit.as_deref())?;
     let osc = PitchOscillation::from_degrees(args.alpha0_deg, args.alphav_deg, args.k)?;
+    if let Some(w) = fit.extrapolation_warning(osc.alpha0_rad + osc.alphav_rad) {
+        eprintln!("warning: {w}");
+    }
     if !matches!(args.layout, Layout::Time)
         && (args.semichord_m.is_some() || args.speed_mps.is_some())
     {

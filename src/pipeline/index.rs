@@ -85,13 +85,26 @@ pub(super) fn index_markdown(
         .iter()
         .map(|b| (b.points.as_slice(), &b.stability))
         .collect();
-    s += &report::tables::boundary_table(&both).render(OutputFormat::Md);
+    let missing: Vec<(String, f64, String)> = r
+        .study
+        .boundaries
+        .iter()
+        .flat_map(|b| {
+            b.failed
+                .iter()
+                .map(|(a, e)| (b.family.name().to_string(), *a, e.to_string()))
+        })
+        .collect();
+    s += &report::tables::with_missing_angles(report::tables::boundary_table(&both), &missing)
+        .render(OutputFormat::Md);
     s += "\n`stable` and `floquet_max_abs`: the Floquet multipliers of the time-domain periodic orbit found by shooting from each harmonic-balance cycle (stable when every nontrivial multiplier lies inside the unit circle; `neutral` when a second multiplier is 1, a cycle inside one straight piece of the static curves).\n";
     if r.band_samples > 0 {
         s += &format!(
             "\nThe torsion boundary's band, from {} parameter sets drawn from the fit's covariance (5th, 50th and 95th percentiles of the onset speed and frequency, and the share of draws with no onset; the bending family's by `stallfit flutter boundary --family bending --samples N`): [boundary.csv](boundary.csv), [figures/boundary_band.svg](figures/boundary_band.svg).\n",
             r.band_samples
         );
+    } else if let Some(reason) = crate::fit::uncertainty::covariance_refusal(&r.refit.table) {
+        s += &format!("\nNo band: {reason}.\n");
     } else {
         s += "\nNo band: the fit records no covariance (a published set), so there is no uncertainty to propagate.\n";
     }
@@ -105,7 +118,7 @@ pub(super) fn index_markdown(
         .join(", ");
     s += " deg: [limit_cycles.csv](limit_cycles.csv). Figures: ";
     s += &figure_links(files, "figures/fig1");
-    s += " (cycles solid where stable, dashed where not).\n\n";
+    s += " (cycles solid where stable, dashed where unstable, dotted where neutral, thin where not known).\n\n";
     for b in &r.study.branches {
         s += &format!(
             "- root angle {} deg, {}.\n",

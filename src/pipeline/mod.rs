@@ -740,8 +740,21 @@ fn write_report(
         (boundary.as_slice(), &torsion.stability),
         (bending_boundary.as_slice(), &bending.stability),
     ];
+    // A root angle where a family found no cycle is a row with the reason.
+    let missing: Vec<(String, f64, String)> = [torsion, bending]
+        .iter()
+        .filter(|b| study.boundary(b.family).is_some())
+        .flat_map(|b| {
+            b.failed
+                .iter()
+                .map(|(r, e)| (b.family.name().to_string(), *r, e.to_string()))
+        })
+        .collect();
     if report.bands.is_empty() {
-        stage.table("boundary", &report::tables::boundary_table(&both))?;
+        stage.table(
+            "boundary",
+            &report::tables::with_missing_angles(report::tables::boundary_table(&both), &missing),
+        )?;
     } else {
         // Each family's rows with its band where it has one.
         let mut band_rows = Vec::new();
@@ -758,7 +771,10 @@ fn write_report(
         }
         stage.table(
             "boundary",
-            &report::tables::boundary_table_with_bands(&both, &band_rows),
+            &report::tables::with_missing_angles(
+                report::tables::boundary_table_with_bands(&both, &band_rows),
+                &missing,
+            ),
         )?;
         let svg = report::figures::boundary_band_figure(boundary, bending_boundary, &report.bands)?;
         stage.write("figures/boundary_band.svg", svg.as_bytes())?;
