@@ -703,3 +703,32 @@ fn a_motion_far_past_the_data_is_said_to_be_extrapolated() {
     );
     assert!(stderr(&o).is_empty(), "{}", stderr(&o));
 }
+
+#[test]
+fn the_report_index_shows_its_figures_and_lists_the_loops_one_a_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(&["pipeline", "--out-dir", "rep"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let index = std::fs::read_to_string(dir.path().join("rep/index.md")).unwrap();
+    // Figures 10-12 and the U-g diagram shown in place, not only linked.
+    for f in [
+        "figures/fig10_static_and_average_angle.svg",
+        "figures/fig11_limit_cycles.svg",
+        "figures/fig12_flutter_boundary.svg",
+        "figures/ug_spanwise.svg",
+    ] {
+        assert!(
+            index.contains(&format!("]({f})")) && index.contains("!["),
+            "{f}"
+        );
+    }
+    // The six bundled cases' loop figures, one line each (they were one paragraph).
+    for case in 1..=6 {
+        assert!(
+            index.contains(&format!(
+                "- [case {case}](figures/fit_loop_case_{case}.svg)"
+            )),
+            "case {case}"
+        );
+    }
+}

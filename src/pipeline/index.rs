@@ -60,11 +60,32 @@ pub(super) fn index_markdown(
         }
         s += "\n";
         s += &report::validation::pooled_table(v).render(OutputFormat::Md);
-        s += "\nBest and worst predicted loops: [prediction_loops.svg](figures/prediction_loops.svg); error against mean angle and k: [prediction_errors.svg](figures/prediction_errors.svg).\n";
+        s += &shown(
+            files,
+            "figures/prediction_loops.svg",
+            "best and worst predicted loops",
+        );
+        s += &shown(
+            files,
+            "figures/prediction_errors.svg",
+            "prediction error against mean angle and k",
+        );
     }
-    s += "\nMeasured and fitted loops: ";
-    s += &figure_links(files, "figures/fit_loop_case_");
-    s += "; harmonics fitted against measured: [fit_residuals.svg](figures/fit_residuals.svg).\n";
+    s += &shown(
+        files,
+        "figures/fit_residuals.svg",
+        "harmonics fitted against measured",
+    );
+    s += "\nMeasured and fitted loops, one figure per case:\n\n";
+    for f in files
+        .iter()
+        .filter(|f| f.starts_with("figures/fit_loop_case_"))
+    {
+        let case = f
+            .trim_start_matches("figures/fit_loop_case_")
+            .trim_end_matches(".svg");
+        s += &format!("- [case {case}]({f})\n");
+    }
     let warning = r.failed_fit.as_ref().map(|why| {
         format!("**These results come from a failed fit** ({why}); they were computed because the run accepted it.\n\n")
     });
@@ -72,7 +93,11 @@ pub(super) fn index_markdown(
     s += warning.as_deref().unwrap_or("");
     s += &report::tables::table1_table(&r.linear, settings.wing.is_chen1993())
         .render(OutputFormat::Md);
-    s += "\nU-g diagram: [ug_spanwise.svg](figures/ug_spanwise.svg).\n";
+    s += &shown(
+        files,
+        "figures/ug_spanwise.svg",
+        "U-g diagram, spanwise modes",
+    );
     s += "\n## Stall flutter with the fitted model\n\n";
     s += warning.as_deref().unwrap_or("");
     s += &format!(
@@ -100,9 +125,10 @@ pub(super) fn index_markdown(
     s += "\n`stable` and `floquet_max_abs`: the Floquet multipliers of the time-domain periodic orbit found by shooting from each harmonic-balance cycle (stable when every nontrivial multiplier lies inside the unit circle; `neutral` when a second multiplier is 1, a cycle inside one straight piece of the static curves).\n";
     if r.band_samples > 0 {
         s += &format!(
-            "\nThe torsion boundary's band, from {} parameter sets drawn from the fit's covariance (5th, 50th and 95th percentiles of the onset speed and frequency, and the share of draws with no onset; the bending family's by `stallfit flutter boundary --family bending --samples N`): [boundary.csv](boundary.csv), [figures/boundary_band.svg](figures/boundary_band.svg).\n",
+            "\nThe torsion boundary's band, from {} parameter sets drawn from the fit's covariance (5th, 50th and 95th percentiles of the onset speed and frequency, and the share of draws with no onset; the bending family's by `stallfit flutter boundary --family bending --samples N`): [boundary.csv](boundary.csv).\n",
             r.band_samples
         );
+        s += &shown(files, "figures/boundary_band.svg", "the boundary's band");
     } else if let Some(reason) = crate::fit::uncertainty::covariance_refusal(&r.refit.table) {
         s += &format!("\nNo band: {reason}.\n");
     } else {
@@ -116,9 +142,7 @@ pub(super) fn index_markdown(
         .map(|d| format!("{d}"))
         .collect::<Vec<_>>()
         .join(", ");
-    s += " deg: [limit_cycles.csv](limit_cycles.csv). Figures: ";
-    s += &figure_links(files, "figures/fig1");
-    s += " (cycles solid where stable, dashed where unstable, dotted where neutral, thin where not known).\n\n";
+    s += " deg: [limit_cycles.csv](limit_cycles.csv); in the figures, cycles are solid where stable, dashed where unstable, dotted where neutral and thin where not known.\n\n";
     for b in &r.study.branches {
         s += &format!(
             "- root angle {} deg, {}.\n",
@@ -126,6 +150,22 @@ pub(super) fn index_markdown(
             (b.root_angle_rad.to_degrees() * 1e9).round() / 1e9,
             b.stability.describe(&b.points)
         );
+    }
+    for (f, caption) in [
+        (
+            "figures/fig10_static_and_average_angle.svg",
+            "Figure 10: static position and average angle at the stall station",
+        ),
+        (
+            "figures/fig11_limit_cycles.svg",
+            "Figure 11: limit-cycle amplitude against speed and frequency",
+        ),
+        (
+            "figures/fig12_flutter_boundary.svg",
+            "Figure 12: flutter boundary against root angle",
+        ),
+    ] {
+        s += &shown(files, f, caption);
     }
     if !r.extrapolation.is_empty() {
         s += "\n## Outside the fitted data\n\n";
@@ -156,12 +196,12 @@ pub(super) fn index_markdown(
     s
 }
 
-/// Markdown links to the report's figures whose paths start with `prefix`, comma-separated.
-fn figure_links(files: &[String], prefix: &str) -> String {
-    files
-        .iter()
-        .filter(|f| f.starts_with(prefix))
-        .map(|f| format!("[{}]({f})", f.trim_start_matches("figures/")))
-        .collect::<Vec<_>>()
-        .join(", ")
+/// The figure at `path` shown in place (a Markdown image with its caption), when the report
+/// has it.
+fn shown(files: &[String], path: &str, caption: &str) -> String {
+    if files.iter().any(|f| f == path) {
+        format!("\n![{caption}]({path})\n")
+    } else {
+        String::new()
+    }
 }
