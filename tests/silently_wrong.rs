@@ -668,8 +668,8 @@ fn the_pipeline_boundary_has_a_row_for_every_root_angle() {
 fn a_motion_far_past_the_data_is_said_to_be_extrapolated() {
     let dir = tempfile::tempdir().unwrap();
     // At 65 deg the published set's static lift, extrapolated along its post-stall line, is
-    // negative (C_L = a0 α - b1 (α - α1) with Table 5's a0, b1 and α1 = 10 deg): the model is
-    // no longer an airfoil's there.
+    // negative: C_L = a0 α - b1 (α - α1) = 6.28 x 1.1345 - 8.30 x (1.1345 - 0.1745) = -0.843
+    // (Tables 2 and 5: a0 = 6.28, b1 = 8.30 per rad, α1 = 10 deg). No airfoil's lift there.
     let o = stallfit(
         &[
             "model",
@@ -684,7 +684,8 @@ fn a_motion_far_past_the_data_is_said_to_be_extrapolated() {
     );
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("warning: the motion reaches 65.0 deg"),
+        stderr(&o).contains("warning: the motion reaches 65.0 deg")
+            && stderr(&o).contains("C_L = -0.843"),
         "{}",
         stderr(&o)
     );
