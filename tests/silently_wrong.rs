@@ -733,3 +733,25 @@ fn the_report_index_shows_its_figures_and_lists_the_loops_one_a_line() {
         );
     }
 }
+
+#[test]
+fn figure_10_gives_each_root_angle_one_colour() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(&["figures", "--out", "figs"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(dir.path().join("figs/fig10_static_and_average_angle.svg"))
+        .unwrap();
+    // One legend entry per root angle (its static path), and the limit cycles' markers in
+    // that root angle's colour: as many colours as root angles, not twice as many.
+    let angles = svg.matches("θR = ").count();
+    let mut colours: Vec<&str> = svg
+        .split("fill=\"#")
+        .skip(1)
+        .map(|t| &t[..6])
+        .filter(|c| *c != "000000" && *c != "FFFFFF")
+        .collect();
+    colours.sort();
+    colours.dedup();
+    assert!(angles >= 2, "{angles} root angles");
+    assert_eq!(colours.len(), angles, "{colours:?}");
+}

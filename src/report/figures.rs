@@ -327,9 +327,18 @@ pub fn figures_10_to_12(
 ) -> Result<Vec<(String, String)>> {
     use crate::flutter::branches::CycleKind;
     let (mut fig10, mut amp_u, mut amp_f) = (Vec::new(), Vec::new(), Vec::new());
+    // Figure 10: one colour per root angle, its static path as a line and its limit cycles'
+    // mean angles as markers of the same colour (an unnamed series continues the one before).
+    let means = |b: &crate::flutter::study::StudiedBranch| -> Vec<(f64, f64)> {
+        b.points
+            .iter()
+            .map(|p| (p.point.speed_mps, p.point.mean_angle_deg))
+            .collect()
+    };
+    let same_angle = |a: f64, b: f64| (a - b).abs() < 1e-9;
     for path in &study.static_paths {
         fig10.push(Series {
-            name: format!("static, θR = {}°", path.root_angle_rad.to_degrees().round()),
+            name: format!("θR = {}°", path.root_angle_rad.to_degrees().round()),
             points: path
                 .points
                 .iter()
@@ -337,18 +346,35 @@ pub fn figures_10_to_12(
                 .collect(),
             style: SeriesStyle::Line,
         });
+        for b in study
+            .branches
+            .iter()
+            .filter(|b| same_angle(b.root_angle_rad, path.root_angle_rad))
+        {
+            fig10.push(Series {
+                name: String::new(),
+                points: means(b),
+                style: SeriesStyle::Markers,
+            });
+        }
+    }
+    for b in study.branches.iter().filter(|b| {
+        !study
+            .static_paths
+            .iter()
+            .any(|p| same_angle(p.root_angle_rad, b.root_angle_rad))
+    }) {
+        fig10.push(Series {
+            name: format!(
+                "limit cycle mean, θR = {}°",
+                b.root_angle_rad.to_degrees().round()
+            ),
+            points: means(b),
+            style: SeriesStyle::Markers,
+        });
     }
     for b in &study.branches {
         let r = b.root_angle_rad.to_degrees().round();
-        fig10.push(Series {
-            name: format!("limit cycle mean, θR = {r}°"),
-            points: b
-                .points
-                .iter()
-                .map(|p| (p.point.speed_mps, p.point.mean_angle_deg))
-                .collect(),
-            style: SeriesStyle::Markers,
-        });
         let stable: Vec<CycleState> = (0..b.points.len())
             .map(|i| CycleState::of(&b.stability, i))
             .collect();
@@ -415,7 +441,7 @@ pub fn figures_10_to_12(
     };
     let fig10_svg = render_panels(
         &[Panel {
-            title: "Figure 10. Static position and average angle at the stall station".into(),
+            title: "Figure 10. Static position (lines) and limit cycles' average angle (markers) at the stall station".into(),
             x_label: "speed U (m/s)".into(),
             y_label: "angle of attack (deg)".into(),
             series: fig10,
