@@ -755,3 +755,23 @@ fn figure_10_gives_each_root_angle_one_colour() {
     assert!(angles >= 2, "{angles} root angles");
     assert_eq!(colours.len(), angles, "{colours:?}");
 }
+
+#[test]
+fn figure_12_is_drawn_against_the_linear_flutter_and_divergence_speeds() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(&["figures", "--out", "figs"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(dir.path().join("figs/fig12_flutter_boundary.svg")).unwrap();
+    let speed_after = |label: &str| -> f64 {
+        let rest = svg
+            .split(label)
+            .nth(1)
+            .unwrap_or_else(|| panic!("no `{label}`"));
+        rest.split(" m/s").next().unwrap().parse().unwrap()
+    };
+    // Table 1 (thesis): HBM flutter 21.70 m/s; divergence 20.82-20.86 m/s by the four methods.
+    let flutter = speed_after("linear flutter, ");
+    let divergence = speed_after("static divergence, ");
+    assert!((flutter - 21.70).abs() < 0.05, "{flutter}");
+    assert!((20.78..20.91).contains(&divergence), "{divergence}");
+}

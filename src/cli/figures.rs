@@ -56,7 +56,8 @@ pub fn run(a: FiguresArgs) -> Result<()> {
         &Default::default(),
         &Default::default(),
     )?;
-    figures.extend(report::figures::figures_10_to_12(&study)?);
+    let linear = stallfit::flutter::table1_rows(&wing, fit.model(), false)?;
+    figures.extend(report::figures::figures_10_to_12(&study, &linear)?);
     for (name, svg) in &figures {
         folder.write(name, svg.as_bytes())?;
     }

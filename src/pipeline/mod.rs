@@ -779,7 +779,7 @@ fn write_report(
         let svg = report::figures::boundary_band_figure(boundary, bending_boundary, &report.bands)?;
         stage.write("figures/boundary_band.svg", svg.as_bytes())?;
     }
-    for (name, svg) in report::figures::figures_10_to_12(study)? {
+    for (name, svg) in report::figures::figures_10_to_12(study, &report.linear)? {
         stage.write(&format!("figures/{name}"), svg.as_bytes())?;
     }
     Ok(())

@@ -21,6 +21,8 @@ pub enum SeriesStyle {
     Dotted,
     /// A thin line (cycles whose stability was not computed or not found).
     Thin,
+    /// A thin grey dashed line: a reference value (linear flutter, divergence).
+    Reference,
     /// Markers at the points.
     Markers,
 }
@@ -138,6 +140,14 @@ pub fn render_panels(panels: &[Panel], width: u32, panel_height: u32) -> Result<
                     SeriesStyle::Thin => chart
                         .draw_series(LineSeries::new(pts, color.stroke_width(1)))
                         .map_err(plot_err)?,
+                    SeriesStyle::Reference => chart
+                        .draw_series(DashedLineSeries::new(
+                            pts,
+                            3,
+                            3,
+                            RGBColor(110, 110, 110).stroke_width(1),
+                        ))
+                        .map_err(plot_err)?,
                 };
                 if s.name.is_empty() {
                     continue;
@@ -149,6 +159,11 @@ pub fn render_panels(panels: &[Panel], width: u32, panel_height: u32) -> Result<
                         SeriesStyle::Markers => {
                             Circle::new((x + 10, y), 3, color.filled()).into_dyn()
                         }
+                        SeriesStyle::Reference => PathElement::new(
+                            vec![(x, y), (x + 20, y)],
+                            RGBColor(110, 110, 110).stroke_width(1),
+                        )
+                        .into_dyn(),
                         _ => PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
                             .into_dyn(),
                     });
@@ -318,12 +333,55 @@ fn by_stability(name: String, points: &[(f64, f64)], states: &[CycleState]) -> V
     out
 }
 
+/// Horizontal reference lines across the boundary's root angles at the linear flutter and
+/// static divergence speeds of `linear`'s harmonic-balance row (its last row without one).
+fn reference_lines(
+    study: &crate::flutter::study::StallFlutterStudy,
+    linear: &[crate::flutter::linear::LinearFlutterResult],
+) -> Vec<Series> {
+    use crate::flutter::linear::LinearMethod;
+    let Some(row) = linear
+        .iter()
+        .find(|l| l.method == LinearMethod::Hbm)
+        .or(linear.last())
+    else {
+        return Vec::new();
+    };
+    let angles = study
+        .boundaries
+        .iter()
+        .flat_map(|b| b.points.iter().map(|p| p.root_angle_rad.to_degrees()));
+    let (lo, hi) = angles.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+        (a.min(x), b.max(x))
+    });
+    if !lo.is_finite() {
+        return Vec::new();
+    }
+    [
+        ("linear flutter", row.flutter.speed_mps),
+        ("static divergence", row.divergence_speed_mps),
+    ]
+    .into_iter()
+    .filter(|(_, u)| u.is_finite())
+    .map(|(what, u)| Series {
+        name: format!("{what}, {u:.2} m/s"),
+        points: vec![(lo, u), (hi, u)],
+        style: SeriesStyle::Reference,
+    })
+    .collect()
+}
+
 /// Figures 10-12 of a stall-flutter study: static position and average angle against speed,
 /// limit-cycle amplitude against speed and frequency, and the flutter boundary per family;
 /// cycles drawn solid where stable, dashed where unstable, dotted where neutral and thin where
 /// their stability is not known. Returns `(file name, SVG)` pairs.
+///
+/// `linear`: the wing's linear flutter rows (Table 1's); the harmonic-balance row's flutter and
+/// divergence speeds are drawn on Figure 12's speed panel as reference lines, the speeds the
+/// stall boundary is read against.
 pub fn figures_10_to_12(
     study: &crate::flutter::study::StallFlutterStudy,
+    linear: &[crate::flutter::linear::LinearFlutterResult],
 ) -> Result<Vec<(String, String)>> {
     use crate::flutter::branches::CycleKind;
     let (mut fig10, mut amp_u, mut amp_f) = (Vec::new(), Vec::new(), Vec::new());
@@ -478,7 +536,11 @@ pub fn figures_10_to_12(
                 ),
                 x_label: "root angle of attack (deg)".into(),
                 y_label: "flutter speed (m/s)".into(),
-                series: series_of(|p| p.point.speed_mps),
+                series: {
+                    let mut series = series_of(|p| p.point.speed_mps);
+                    series.extend(reference_lines(study, linear));
+                    series
+                },
                 legend: SeriesLabelPosition::UpperRight,
             },
             Panel {
