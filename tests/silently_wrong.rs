@@ -775,3 +775,20 @@ fn figure_12_is_drawn_against_the_linear_flutter_and_divergence_speeds() {
     assert!((flutter - 21.70).abs() < 0.05, "{flutter}");
     assert!((20.78..20.91).contains(&divergence), "{divergence}");
 }
+
+#[test]
+fn fitted_loops_say_which_way_they_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(&["pipeline", "--out-dir", "rep"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(dir.path().join("rep/figures/fit_loop_case_1.svg")).unwrap();
+    assert!(
+        svg.contains("fitted ONERA model, "),
+        "no direction in the legend"
+    );
+    assert!(svg.contains("clockwise"), "no direction in the legend");
+    assert!(
+        svg.contains("feeds the pitch motion"),
+        "the moment panel's reading"
+    );
+}

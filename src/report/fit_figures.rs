@@ -40,10 +40,15 @@ pub fn fit_loop_figure(
         pts
     };
     let (fit_loop, prior_loop) = (loop_of(fitted), loop_of(prior));
-    let panel =
-        |name: &str, points: &[(f64, f64)], pick: fn(&crate::aero::LoopPoint) -> f64| Panel {
+    let panel = |name: &str,
+                 note: &str,
+                 points: &[(f64, f64)],
+                 pick: fn(&crate::aero::LoopPoint) -> f64| {
+        let fitted: Vec<(f64, f64)> = fit_loop.iter().map(|p| (p.alpha_deg, pick(p))).collect();
+        let prior: Vec<(f64, f64)> = prior_loop.iter().map(|p| (p.alpha_deg, pick(p))).collect();
+        Panel {
             title: format!(
-                "case {}: {name}, alpha = {} + {} sin(k tau) deg, k = {}",
+                "case {}: {name}, alpha = {} + {} sin(k tau) deg, k = {}{note}",
                 measured.case,
                 rounded(measured.motion.alpha0_rad.to_degrees(), 2),
                 rounded(measured.motion.alphav_rad.to_degrees(), 2),
@@ -58,22 +63,28 @@ pub fn fit_loop_figure(
                     style: SeriesStyle::Markers,
                 },
                 Series {
-                    name: "fitted ONERA model".into(),
-                    points: fit_loop.iter().map(|p| (p.alpha_deg, pick(p))).collect(),
+                    name: format!("fitted ONERA model, {}", loop_direction(&fitted)),
+                    points: fitted,
                     style: SeriesStyle::Line,
                 },
                 Series {
-                    name: format!("prior ({prior_name})"),
-                    points: prior_loop.iter().map(|p| (p.alpha_deg, pick(p))).collect(),
+                    name: format!("prior ({prior_name}), {}", loop_direction(&prior)),
+                    points: prior,
                     style: SeriesStyle::Line,
                 },
             ],
             legend: SeriesLabelPosition::UpperLeft,
-        };
+        }
+    };
     render_panels(
         &[
-            panel("C_L", &measured.cl, |p| p.cl),
-            panel("C_M (quarter chord)", &measured.cm, |p| p.cm),
+            panel("C_L", "", &measured.cl, |p| p.cl),
+            panel(
+                "C_M (quarter chord)",
+                " (a clockwise loop feeds the pitch motion: negative damping)",
+                &measured.cm,
+                |p| p.cm,
+            ),
         ],
         900,
         420,
@@ -141,5 +152,42 @@ fn rounded(x: f64, decimals: usize) -> String {
         text.trim_end_matches('0').trim_end_matches('.').to_string()
     } else {
         text
+    }
+}
+
+/// The way a closed loop `(α, C)` is traversed in time, from its signed area (the shoelace
+/// sum `½ ∮ (α dC - C dα)`): `counter-clockwise` when positive, `clockwise` when negative,
+/// the net sense where the loop crosses itself. For C_M against α the cycle's pitch work is
+/// `∮ C_M dα = -area`: a clockwise moment loop puts energy into the pitch motion.
+pub fn loop_direction(points: &[(f64, f64)]) -> &'static str {
+    let area: f64 = points
+        .windows(2)
+        .map(|w| w[0].0 * w[1].1 - w[1].0 * w[0].1)
+        .sum::<f64>()
+        / 2.0;
+    if area >= 0.0 {
+        "counter-clockwise"
+    } else {
+        "clockwise"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_loop_s_direction_is_the_sign_of_its_area() {
+        // The unit circle (cos t, sin t) for increasing t is counter-clockwise; reversed, it is
+        // clockwise.
+        let circle: Vec<(f64, f64)> = (0..=64)
+            .map(|i| {
+                let t = std::f64::consts::TAU * i as f64 / 64.0;
+                (t.cos(), t.sin())
+            })
+            .collect();
+        assert_eq!(loop_direction(&circle), "counter-clockwise");
+        let reversed: Vec<(f64, f64)> = circle.iter().rev().copied().collect();
+        assert_eq!(loop_direction(&reversed), "clockwise");
     }
 }
