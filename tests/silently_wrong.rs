@@ -792,3 +792,33 @@ fn fitted_loops_say_which_way_they_run() {
         "the moment panel's reading"
     );
 }
+
+#[test]
+fn a_search_that_finds_no_cycle_says_the_static_path_has_stalled() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(&["pipeline", "--out-dir", "rep"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    // The bundled refit has a small camber (cz0 < 0): at 0 deg root angle its static path
+    // passes the linear divergence speed (Table 1: 20.83 m/s) into negative stall.
+    let o = stallfit(
+        &[
+            "flutter",
+            "boundary",
+            "--fit",
+            "rep/fit.toml",
+            "--root-angles-deg",
+            "0:0:1",
+            "--no-stability",
+        ],
+        dir.path(),
+    );
+    let e = stderr(&o);
+    let at: f64 = e
+        .split("stalled from ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("{e}"));
+    assert!((20.8..21.6).contains(&at), "{e}");
+    assert!(e.contains("mean angle -"), "{e}");
+}

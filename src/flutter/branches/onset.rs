@@ -168,8 +168,9 @@ fn onset_on_path(
                 last.speed_mps
             ),
             _ => format!(
-                "below {} m/s on the static equilibrium from low speed",
-                settings.max_speed_mps
+                "below {} m/s on the static equilibrium from low speed{}",
+                settings.max_speed_mps,
+                stalled_from(model, path)
             ),
         },
     })?;
@@ -191,6 +192,20 @@ fn onset_on_path(
         point: p,
         family: family(&p),
     })
+}
+
+/// Where the static path reaches the static stall angle at the stall station, said so (`""`
+/// where it does not): past it the equilibrium is a stalled one, on either side.
+fn stalled_from(model: &FlutterModel, path: &[StaticPoint]) -> String {
+    let stall_deg = model.aero.lift.static_curve.stall_angle_rad.to_degrees();
+    path.iter()
+        .find(|p| p.mean_angle_deg.abs() >= stall_deg)
+        .map_or(String::new(), |p| {
+            format!(
+                ", which is stalled from {:.1} m/s (mean angle {:.1} deg at the stall station)",
+                p.speed_mps, p.mean_angle_deg
+            )
+        })
 }
 
 /// The torsion cycle at the first change of sign of the required damping along the static
