@@ -822,3 +822,21 @@ fn a_search_that_finds_no_cycle_says_the_static_path_has_stalled() {
     assert!((20.8..21.6).contains(&at), "{e}");
     assert!(e.contains("mean angle -"), "{e}");
 }
+
+#[test]
+fn the_band_figure_is_drawn_against_the_linear_speeds_too() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(&["pipeline", "--out-dir", "rep"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(dir.path().join("rep/figures/boundary_band.svg")).unwrap();
+    // The refit's linear loads are near thin-airfoil theory: Table 1's HBM flutter at
+    // 21.70 m/s and divergence at 20.82-20.86 m/s, within 0.1 m/s.
+    for (label, table1) in [("linear flutter, ", 21.70), ("static divergence, ", 20.84)] {
+        let rest = svg
+            .split(label)
+            .nth(1)
+            .unwrap_or_else(|| panic!("no `{label}`"));
+        let u: f64 = rest.split(" m/s").next().unwrap().parse().unwrap();
+        assert!((u - table1).abs() < 0.1, "{label}{u}");
+    }
+}

@@ -776,7 +776,12 @@ fn write_report(
                 &missing,
             ),
         )?;
-        let svg = report::figures::boundary_band_figure(boundary, bending_boundary, &report.bands)?;
+        let svg = report::figures::boundary_band_figure(
+            boundary,
+            bending_boundary,
+            &report.bands,
+            &report.linear,
+        )?;
         stage.write("figures/boundary_band.svg", svg.as_bytes())?;
     }
     for (name, svg) in report::figures::figures_10_to_12(study, &report.linear)? {

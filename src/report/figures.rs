@@ -333,10 +333,10 @@ fn by_stability(name: String, points: &[(f64, f64)], states: &[CycleState]) -> V
     out
 }
 
-/// Horizontal reference lines across the boundary's root angles at the linear flutter and
+/// Horizontal reference lines across the root angles of `points` at the linear flutter and
 /// static divergence speeds of `linear`'s harmonic-balance row (its last row without one).
-fn reference_lines(
-    study: &crate::flutter::study::StallFlutterStudy,
+fn reference_lines<'a>(
+    points: impl Iterator<Item = &'a crate::flutter::branches::RootAnglePoint>,
     linear: &[crate::flutter::linear::LinearFlutterResult],
 ) -> Vec<Series> {
     use crate::flutter::linear::LinearMethod;
@@ -347,13 +347,11 @@ fn reference_lines(
     else {
         return Vec::new();
     };
-    let angles = study
-        .boundaries
-        .iter()
-        .flat_map(|b| b.points.iter().map(|p| p.root_angle_rad.to_degrees()));
-    let (lo, hi) = angles.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
-        (a.min(x), b.max(x))
-    });
+    let (lo, hi) = points
+        .map(|p| p.root_angle_rad.to_degrees())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
     if !lo.is_finite() {
         return Vec::new();
     }
@@ -538,7 +536,10 @@ pub fn figures_10_to_12(
                 y_label: "flutter speed (m/s)".into(),
                 series: {
                     let mut series = series_of(|p| p.point.speed_mps);
-                    series.extend(reference_lines(study, linear));
+                    series.extend(reference_lines(
+                        study.boundaries.iter().flat_map(|b| &b.points),
+                        linear,
+                    ));
                     series
                 },
                 legend: SeriesLabelPosition::UpperRight,
@@ -562,7 +563,8 @@ pub fn figures_10_to_12(
 }
 
 /// The flutter boundary with its band: the onset speed against root angle per family, with
-/// the 5th and 95th percentiles over parameter sets drawn from the fit's covariance.
+/// the 5th and 95th percentiles over parameter sets drawn from the fit's covariance, read
+/// against the linear flutter and divergence speeds of `linear` (reference lines).
 pub fn boundary_band_figure(
     torsion: &[crate::flutter::branches::RootAnglePoint],
     bending: &[crate::flutter::branches::RootAnglePoint],
@@ -570,6 +572,7 @@ pub fn boundary_band_figure(
         crate::flutter::branches::BranchFamily,
         Vec<crate::flutter::branches::BoundaryBand>,
     )],
+    linear: &[crate::flutter::linear::LinearFlutterResult],
 ) -> Result<String> {
     let mut series = Vec::new();
     for (name, points) in [("torsion", torsion), ("bending", bending)] {
@@ -601,6 +604,7 @@ pub fn boundary_band_figure(
             }
         }
     }
+    series.extend(reference_lines(torsion.iter().chain(bending), linear));
     render_panels(
         &[Panel {
             title: "Flutter boundary (1° amplitude) with its band from the fit's covariance".into(),
