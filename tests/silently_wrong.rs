@@ -219,8 +219,8 @@ fn a_time_in_milliseconds_and_a_k_of_fifty_are_refused() {
     assert!(stdout(&o).is_empty());
 }
 
-/// Table 6's cases 1 and 4 of the bundled loops as a harmonics table: ten data for each of
-/// lift and moment (five harmonics a case).
+/// Table 6's case 1 of the bundled loops as a harmonics table (`one.csv`): five data (its
+/// five harmonics) for each of lift and moment.
 fn one_case_table(dir: &Path) -> std::path::PathBuf {
     let o = stallfit(
         &[
