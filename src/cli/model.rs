@@ -109,36 +109,8 @@ pub fn run_synth(args: SynthArgs) -> Result<()> {
     if let Some(w) = fit.extrapolation_warning(osc.alpha0_rad + osc.alphav_rad) {
         eprintln!("warning: {w}");
     }
-    if !matches!(args.layout, Layout::Time)
-        && (args.semichord_m.is_some() || args.speed_mps.is_some())
-    {
-        bail!(
-            "--semichord-m and --speed-mps set the time axis of --layout time; a phase history or traced loop has none"
-        );
-    }
-    let layout = match args.layout {
-        Layout::Phase => SynthLayout::Phase,
-        Layout::Traced => SynthLayout::Traced,
-        Layout::Time => match (args.semichord_m, args.speed_mps) {
-            (Some(semichord_m), Some(speed_mps)) => SynthLayout::Time {
-                semichord_m,
-                speed_mps,
-            },
-            _ => bail!("--layout time needs --semichord-m and --speed-mps"),
-        },
-    };
-    let settings = SynthSettings {
-        layout,
-        cycles: args
-            .cycles
-            .unwrap_or(if layout == SynthLayout::Traced { 1 } else { 3 }),
-        samples_per_cycle: args.samples_per_cycle,
-        noise: args.noise,
-        jitter: args.jitter,
-        seed: args.seed,
-    };
-    // Every setting is checked before the first row (the header included) is written.
-    settings.validate()?;
+    let settings = synth_settings(&args)?;
+    let layout = settings.layout;
     let inputs = paths([&args.fit]);
     if !matches!(args.output.format, Format::Csv) {
         let samples = synthesize(&fit.model(), &osc, &settings)?;
@@ -206,4 +178,40 @@ pub fn run_synth(args: SynthArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The synthesis settings the arguments ask for, checked before anything is written (the
+/// time axis's flags only with the time layout).
+fn synth_settings(args: &SynthArgs) -> Result<SynthSettings> {
+    if !matches!(args.layout, Layout::Time)
+        && (args.semichord_m.is_some() || args.speed_mps.is_some())
+    {
+        bail!(
+            "--semichord-m and --speed-mps set the time axis of --layout time; a phase history or traced loop has none"
+        );
+    }
+    let layout = match args.layout {
+        Layout::Phase => SynthLayout::Phase,
+        Layout::Traced => SynthLayout::Traced,
+        Layout::Time => match (args.semichord_m, args.speed_mps) {
+            (Some(semichord_m), Some(speed_mps)) => SynthLayout::Time {
+                semichord_m,
+                speed_mps,
+            },
+            _ => bail!("--layout time needs --semichord-m and --speed-mps"),
+        },
+    };
+    let settings = SynthSettings {
+        layout,
+        cycles: args
+            .cycles
+            .unwrap_or(if layout == SynthLayout::Traced { 1 } else { 3 }),
+        samples_per_cycle: args.samples_per_cycle,
+        noise: args.noise,
+        jitter: args.jitter,
+        seed: args.seed,
+    };
+    // Every setting is checked before the first row (the header included) is written.
+    settings.validate()?;
+    Ok(settings)
 }
