@@ -577,7 +577,7 @@ fn flutter_boundary_samples_adds_the_band_columns() {
     assert_eq!(
         lines.next().unwrap(),
         "root_angle_deg,branch,speed_mps,frequency_hz,mean_angle_deg,speed_p05_mps,speed_p50_mps,speed_p95_mps,frequency_p05_hz,frequency_p50_hz,frequency_p95_hz,no_onset_share,\
-         stable,floquet_max_abs,stability,stability_change,orbit_amplitude_deg,note"
+         family_share,stable,floquet_max_abs,stability,stability_change,orbit_amplitude_deg,note"
     );
     let mut rows = 0;
     for l in lines {

@@ -549,6 +549,31 @@ fn a_root_angle_without_a_boundary_point_is_a_row_with_its_reason() {
         let speed: f64 = r[2].parse().unwrap();
         assert!(speed < 16.0, "{r:?}");
     }
+    // Up to 10 m/s no angle has a cycle (the onsets of Figure 12 lie at 14-22 m/s): the
+    // table still has a row per angle with its reason (it was "no boundary point was found",
+    // exit 1, and no table).
+    let o = stallfit(
+        &[
+            "flutter",
+            "boundary",
+            "--root-angles-deg",
+            "0:10:5",
+            "--no-stability",
+            "--max-speed-mps",
+            "10",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("no root angle has a boundary point"));
+    let table = rows(&stdout(&o));
+    assert_eq!(table.len(), 4, "{table:?}");
+    for r in &table[1..] {
+        assert!(
+            r[2].is_empty() && r.last().unwrap().contains("10 m/s"),
+            "{r:?}"
+        );
+    }
     let o = stallfit(
         &[
             "flutter",

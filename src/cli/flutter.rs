@@ -256,7 +256,7 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
         }
         let rows: Vec<_> = families.iter().map(|(p, s)| (p.as_slice(), s)).collect();
         return emit(
-            &report::tables::with_missing_angles(report::tables::boundary_table(&rows), &[]),
+            &report::tables::with_missing_angles(report::tables::boundary_table(&rows), &[], &[]),
             &a.output,
             &a.model.paths(),
         );
@@ -276,6 +276,7 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
         None => None,
     };
     let mut bands = Vec::new();
+    let mut notes = Vec::new();
     let mut found_families = Vec::new();
     let mut missing = Vec::new();
     let families = a.family.families();
@@ -301,6 +302,19 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
                 &settings,
             );
             bands.extend(stallfit::flutter::branches::bands_for(&found, &band));
+            for (p, note) in found
+                .iter()
+                .zip(stallfit::flutter::branches::other_families(&found, &band))
+            {
+                if !note.is_empty() {
+                    bar.println(&format!(
+                        "root angle {:.2} deg: the band holds the {} family's draws; {note}",
+                        p.root_angle_rad.to_degrees(),
+                        family.name()
+                    ));
+                }
+                notes.push(note);
+            }
         }
         found_families.push(found);
         for (r, e) in failed {
@@ -310,7 +324,7 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
     }
     bar.finish();
     if found_families.iter().all(Vec::is_empty) {
-        bail!("no boundary point was found");
+        eprintln!("no root angle has a boundary point: each row says why");
     }
     let stabilities: Vec<BranchStability> = found_families
         .iter()
@@ -335,7 +349,7 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
         report::tables::boundary_table(&rows)
     };
     emit(
-        &report::tables::with_missing_angles(table, &missing),
+        &report::tables::with_missing_angles(table, &notes, &missing),
         &a.output,
         &a.model.paths(),
     )

@@ -120,7 +120,7 @@ pub(super) fn index_markdown(
                 .map(|(a, e)| (b.family.name().to_string(), *a, e.to_string()))
         })
         .collect();
-    s += &report::tables::with_missing_angles(report::tables::boundary_table(&both), &missing)
+    s += &report::tables::with_missing_angles(report::tables::boundary_table(&both), &[], &missing)
         .render(OutputFormat::Md);
     s += "\n`stable` and `floquet_max_abs`: the Floquet multipliers of the time-domain periodic orbit found by shooting from each harmonic-balance cycle (stable when every nontrivial multiplier lies inside the unit circle; `neutral` when a second multiplier is 1, a cycle inside one straight piece of the static curves).\n";
     if r.band_samples > 0 {

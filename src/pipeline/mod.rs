@@ -753,26 +753,36 @@ fn write_report(
     if report.bands.is_empty() {
         stage.table(
             "boundary",
-            &report::tables::with_missing_angles(report::tables::boundary_table(&both), &missing),
+            &report::tables::with_missing_angles(
+                report::tables::boundary_table(&both),
+                &[],
+                &missing,
+            ),
         )?;
     } else {
         // Each family's rows with its band where it has one.
         let mut band_rows = Vec::new();
+        let mut notes = Vec::new();
         for (family, points) in [
             (BranchFamily::Torsion, boundary),
             (BranchFamily::Bending, bending_boundary),
         ] {
             match report.bands.iter().find(|(f, _)| *f == family) {
                 Some((_, band)) => {
-                    band_rows.extend(crate::flutter::branches::bands_for(points, band))
+                    band_rows.extend(crate::flutter::branches::bands_for(points, band));
+                    notes.extend(crate::flutter::branches::other_families(points, band));
                 }
-                None => band_rows.extend(points.iter().map(|_| None)),
+                None => {
+                    band_rows.extend(points.iter().map(|_| None));
+                    notes.extend(points.iter().map(|_| String::new()));
+                }
             }
         }
         stage.table(
             "boundary",
             &report::tables::with_missing_angles(
                 report::tables::boundary_table_with_bands(&both, &band_rows),
+                &notes,
                 &missing,
             ),
         )?;

@@ -589,8 +589,17 @@ pub fn boundary_band_figure(
         });
     }
     for (family, band) in bands {
+        let points = match family {
+            crate::flutter::branches::BranchFamily::Torsion => torsion,
+            crate::flutter::branches::BranchFamily::Bending => bending,
+        };
+        // The percentiles of each boundary point's own cycle family of draws.
+        let own: Vec<_> = crate::flutter::branches::bands_for(points, band)
+            .into_iter()
+            .flatten()
+            .collect();
         for (k, label) in [(0, "5th"), (2, "95th")] {
-            let points: Vec<(f64, f64)> = band
+            let points: Vec<(f64, f64)> = own
                 .iter()
                 .filter(|b| b.speed_mps[k].is_finite())
                 .map(|b| (b.root_angle_rad.to_degrees(), b.speed_mps[k]))
@@ -602,6 +611,19 @@ pub fn boundary_band_figure(
                     style: SeriesStyle::Markers,
                 });
             }
+        }
+        // Draws whose onset is another cycle: their median, apart.
+        let others: Vec<(f64, f64)> = band
+            .iter()
+            .filter(|b| b.family_share > 0.0 && !own.contains(b))
+            .map(|b| (b.root_angle_rad.to_degrees(), b.speed_mps[1]))
+            .collect();
+        if !others.is_empty() {
+            series.push(Series {
+                name: format!("{} draws on another cycle (median)", family.name()),
+                points: others,
+                style: SeriesStyle::Markers,
+            });
         }
     }
     series.extend(reference_lines(torsion.iter().chain(bending), linear));

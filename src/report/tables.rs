@@ -339,8 +339,9 @@ pub fn lco_table(
 
 /// The flutter boundary (`root_angle_deg,branch,speed_mps,frequency_hz,mean_angle_deg`).
 /// The boundary table with the band of each row (DESIGN.md: `speed_p05_mps, speed_p50_mps,
-/// speed_p95_mps, frequency_p05_hz, frequency_p50_hz, frequency_p95_hz, no_onset_share`),
-/// `bands[i]` being row `i`'s (empty cells where a row has none).
+/// speed_p95_mps, frequency_p05_hz, frequency_p50_hz, frequency_p95_hz, no_onset_share`, then
+/// `family_share`: the share of the draws whose onset is of the row's own cycle family, which
+/// the percentiles describe), `bands[i]` being row `i`'s (empty cells where a row has none).
 pub fn boundary_table_with_bands(
     families: &[BoundaryRows],
     bands: &[Option<crate::flutter::branches::BoundaryBand>],
@@ -357,6 +358,7 @@ pub fn boundary_table_with_bands(
         "frequency_p50_hz",
         "frequency_p95_hz",
         "no_onset_share",
+        "family_share",
     ]);
     names.extend(base.columns[at..].iter().map(String::as_str));
     let mut t = Table::new(&names);
@@ -369,8 +371,9 @@ pub fn boundary_table_with_bands(
                     row.push((*v).into());
                 }
                 row.push(b.no_onset_share.into());
+                row.push(b.family_share.into());
             }
-            None => row.extend((0..7).map(|_| Cell::Empty)),
+            None => row.extend((0..8).map(|_| Cell::Empty)),
         }
         row.extend(stability);
         t.push(row);
@@ -381,14 +384,22 @@ pub fn boundary_table_with_bands(
 /// A boundary table with a last column `note` and a row for each root angle where a family
 /// has no boundary point (`missing`: family name, root angle in radians, the reason), its
 /// numbers empty and the reason in its note: an angle with no result is never a missing row.
-pub fn with_missing_angles(table: Table, missing: &[(String, f64, String)]) -> Table {
+/// `row_notes[i]` is the note of the table's row `i` (empty cells past its end or where empty).
+pub fn with_missing_angles(
+    table: Table,
+    row_notes: &[String],
+    missing: &[(String, f64, String)],
+) -> Table {
     let mut names: Vec<&str> = table.columns.iter().map(String::as_str).collect();
     names.push("note");
     let width = table.columns.len();
     let mut t = Table::new(&names);
     t.digits = table.digits;
-    for mut row in table.rows {
-        row.push(Cell::Empty);
+    for (i, mut row) in table.rows.into_iter().enumerate() {
+        row.push(match row_notes.get(i) {
+            Some(n) if !n.is_empty() => n.clone().into(),
+            _ => Cell::Empty,
+        });
         t.push(row);
     }
     for (family, root_angle_rad, reason) in missing {

@@ -9,7 +9,10 @@ mod onset;
 mod root_angle;
 mod statics;
 
-pub use band::{bands_for, boundary_band, BoundaryBand};
+pub use band::{
+    bands_for, boundary_band, cycle_families, other_families, BoundaryBand, DrawOnset,
+    FAMILY_FREQUENCY_GAP,
+};
 pub use continuation::{
     arclength_branch, limit_cycle_at_speed, limit_cycle_branch, limit_cycle_branch_ended,
     limit_cycle_branch_of, Branch, BRANCH_START_AMPLITUDE_RAD,
@@ -59,6 +62,16 @@ impl CycleKind {
             CycleKind::Torsion => Some(BranchFamily::Torsion),
             CycleKind::Bending => Some(BranchFamily::Bending),
             CycleKind::Divergence => None,
+        }
+    }
+}
+
+/// The limit-cycle kind of a searched family.
+impl From<BranchFamily> for CycleKind {
+    fn from(family: BranchFamily) -> Self {
+        match family {
+            BranchFamily::Torsion => CycleKind::Torsion,
+            BranchFamily::Bending => CycleKind::Bending,
         }
     }
 }
