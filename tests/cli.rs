@@ -28,7 +28,7 @@ fn tables_7_has_the_contract_columns_and_every_row() {
     assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
     let mut lines = text.lines();
-    // Columns from DESIGN.md, "The command line".
+    // Columns from docs/DESIGN.md, "The command line".
     assert_eq!(
         lines.next().unwrap(),
         "case,coefficient,alpha0_deg,alphav_deg,k,source,c0,s1,c1,s2,c2"
@@ -275,7 +275,7 @@ fn flutter_linear_and_tables_1_3_follow_the_contract() {
     let o = stallfit(&["flutter", "linear"], dir.path());
     assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
-    // DESIGN.md columns first.
+    // docs/DESIGN.md columns first.
     assert!(text.starts_with(
         "method,theodorsen,k,flutter_speed_mps,flutter_frequency_hz,divergence_speed_mps"
     ));
@@ -376,7 +376,7 @@ fn fit_writes_a_fit_file_that_the_other_commands_read() {
 
 #[test]
 fn simulate_follows_the_contract_and_streams_its_history() {
-    // DESIGN.md: `amplitude_deg,frequency_hz,mean_angle_deg,settled` first, plus `r_mode`
+    // docs/DESIGN.md: `amplitude_deg,frequency_hz,mean_angle_deg,settled` first, plus `r_mode`
     // (issue 6). At θR = 10 deg and 15.4 m/s the Table 5 set has a stable torsion cycle of
     // about 9 deg (the harmonic balance gives 8.95 deg near 19.68 Hz at 15.39 m/s), so the
     // run must settle there.
@@ -526,7 +526,7 @@ fn boundary_by_search_and_by_continuation_agree_through_the_binary() {
         assert!(o.status.success(), "{}", stderr(&o));
         let text = stdout(&o);
         let mut lines = text.lines();
-        // The contract's columns, then each cycle's stability (DESIGN.md).
+        // The contract's columns, then each cycle's stability (docs/DESIGN.md).
         assert_eq!(
             lines.next().unwrap(),
             "root_angle_deg,branch,speed_mps,frequency_hz,mean_angle_deg,\
@@ -552,7 +552,7 @@ fn boundary_by_search_and_by_continuation_agree_through_the_binary() {
 
 #[test]
 fn flutter_boundary_samples_adds_the_band_columns() {
-    // DESIGN.md: `--samples N [--seed S]` adds speed_p05_mps ... no_onset_share; the percentiles
+    // docs/DESIGN.md: `--samples N [--seed S]` adds speed_p05_mps ... no_onset_share; the percentiles
     // are ordered and the nominal boundary lies inside its band; the published set (no
     // covariance) is refused with the reason.
     let dir = tempfile::tempdir().unwrap();

@@ -242,7 +242,7 @@ fn the_fit_input_file_is_table6_joined_with_table7() {
 
 #[test]
 fn fitting_table7_reduces_the_residual_and_flags_the_unidentifiable() {
-    // ERRATA.md: from the six cases r12, r22 and r30 are not identifiable, and the stall angle
+    // docs/ERRATA.md: from the six cases r12, r22 and r30 are not identifiable, and the stall angle
     // moves to about 12 deg when fitted with the r's.
     let (m, prior) = table5();
     let cl: Vec<FitCase> = thesis_cases()

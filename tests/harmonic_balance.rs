@@ -9,9 +9,9 @@ use stallfit::structure::Wing;
 
 #[test]
 fn theta_r_zero_reproduces_the_hbm_row_of_table1() {
-    // Table 1 HBM: 21.70 m/s, 12.95 Hz, k 0.263 (ERRATA.md: 0.262 with ω_α = 154.6 rad/s;
+    // Table 1 HBM: 21.70 m/s, 12.95 Hz, k 0.263 (docs/ERRATA.md: 0.262 with ω_α = 154.6 rad/s;
     // ω_α is derived from Table 4 here, 154.7 rad/s). Divergence printed 20.86; careful
-    // implementations give 20.81 (ERRATA.md). Tolerances 0.05 m/s and 0.05 Hz.
+    // implementations give 20.81 (docs/ERRATA.md). Tolerances 0.05 m/s and 0.05 Hz.
     let printed = stallfit::reference::table1()
         .into_iter()
         .find(|p| p.method == stallfit::flutter::LinearMethod::Hbm)

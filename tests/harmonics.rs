@@ -281,7 +281,7 @@ fn the_harmonics_table_has_the_contract_columns() {
     let p = write_record(dir.path(), "a.csv", &osc, &SynthSettings::default());
     let h = extract_harmonics(&p, &ExtractionSettings::default()).unwrap();
     let t = harmonics_table(&[h], Some(0.104));
-    // DESIGN.md: file,coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2 first.
+    // docs/DESIGN.md: file,coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2 first.
     assert_eq!(
         t.columns[..10].join(","),
         "file,coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2"

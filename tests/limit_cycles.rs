@@ -1,5 +1,5 @@
 //! Stall-flutter limit cycles with the Table 5 parameters against the trends of the thesis's
-//! Chapter 4 (Figures 11-12) and ERRATA.md.
+//! Chapter 4 (Figures 11-12) and docs/ERRATA.md.
 
 use stallfit::aero::FitTable;
 use stallfit::flutter::branches::{
@@ -153,7 +153,7 @@ fn every_shipped_fit_file_runs_through_the_flutter_solver() {
     // 5 deg root angle with converged residuals. The HARM7d1 set (with the listing's own
     // wing) gives its linear flutter point and its static path; its limit cycles are not
     // found on the static path at 5 deg, neither by the damping march nor by the seeds
-    // (ERRATA.md: with those constants the boundary does not show the Chapter 4 trends),
+    // (docs/ERRATA.md: with those constants the boundary does not show the Chapter 4 trends),
     // and the search says so instead of guessing.
     let s = BranchSettings::default();
     for fit in [
@@ -301,7 +301,7 @@ fn a_sharp_turn_is_passed_by_arclength_continuation() {
 
 #[test]
 fn the_bending_family_lives_in_deep_stall_near_3_hz() {
-    // ERRATA.md: besides the torsion-dominated cycles, eqs 3.144-3.149 have bending-type
+    // docs/ERRATA.md: besides the torsion-dominated cycles, eqs 3.144-3.149 have bending-type
     // roots near 3 Hz that come from the negative plunge damping of deep stall (b1 = 8.3 >
     // a0L = 6.28 in Table 5). So a bending-type onset must (a) oscillate below the
     // 4.3 Hz bending frequency (Table 4: ω_h = 27.02 rad/s) and near 3 Hz, (b) sit on a

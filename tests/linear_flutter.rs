@@ -22,7 +22,7 @@ fn row(method: &str, theodorsen: TheodorsenModel) -> stallfit::flutter::LinearFl
 }
 
 /// Table 1 (thesis Chapter 4) as printed in data/chen1993/table1.csv: Padé, U-g typical and
-/// U-g spanwise rows. With the ERRATA.md readings careful implementations give Padé 13.545 Hz
+/// U-g spanwise rows. With the docs/ERRATA.md readings careful implementations give Padé 13.545 Hz
 /// (printed 13.56) and V_D 20.82 (printed 20.83 on the Padé row), U-g spanwise 21.69-21.71 m/s
 /// and 12.96-12.98 Hz: within the tolerance of 0.05 m/s and 0.05 Hz (issue 4), k within 0.001.
 #[test]
@@ -63,7 +63,7 @@ fn table1_single_lag_rows() {
 #[test]
 fn pade_and_ug_agree_on_the_typical_section() {
     // At p = ik the single-lag state space and the single-lag U-g method are the same problem
-    // (ERRATA.md): their flutter points coincide to solver precision.
+    // (docs/ERRATA.md): their flutter points coincide to solver precision.
     let wing = Wing::chen1993();
     let s = AeroelasticSection::of_wing(&wing, SectionModel::Typical);
     let set = LinearSettings::default();

@@ -76,7 +76,7 @@ fn bundled_loops_give_back_the_published_fit_and_its_flutter_boundary() {
         recovered.push(PARAMETER_NAMES[i]);
     }
     // The stall angle, post-stall slope and the r2 and r3 levels are identified by these
-    // six cases (ERRATA.md and the refit of issue 3).
+    // six cases (docs/ERRATA.md and the refit of issue 3).
     for name in ["alpha1", "b1", "r20", "r32"] {
         assert!(
             recovered.contains(&name),

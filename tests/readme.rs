@@ -1,12 +1,13 @@
-//! Every command line in README.md runs, on the bundled data, as the README writes it: the
-//! README cannot drift from the tool.
+//! Every command line in README.md and GUIDE.md runs, on the bundled data, as they write it:
+//! the documentation cannot drift from the tool.
 //!
 //! A command line is a line of the README that starts with `stallfit ` or
 //! `cargo run --release -- ` (run as `stallfit`), or `cargo run --release --example NAME`
 //! (run as the example binary `cargo test` builds), without the synopsis's `[...]` or `...`
 //! placeholders; a trailing `# comment` is dropped and a trailing `\` joins the next line.
-//! The lines run in order, each with `sh -c`, in one temporary folder holding copies of `data/`
-//! and `fits/`, so that what one line writes the next can read.
+//! The lines run in order, the README's and then the guide's, each with `sh -c`, in one
+//! temporary folder holding copies of `data/` and `fits/`, so that what one line writes the
+//! next can read.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -54,10 +55,16 @@ fn readme_commands(readme: &str) -> Vec<String> {
 }
 
 #[test]
-fn every_command_line_of_the_readme_runs_on_the_bundled_data() {
+fn every_command_line_of_the_readme_and_the_guide_runs_on_the_bundled_data() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
-    let commands = readme_commands(&readme);
+    let guide = std::fs::read_to_string(root.join("GUIDE.md")).unwrap();
+    let mut commands = readme_commands(&readme);
+    // A README a newcomer reads in five minutes: at most about 150 lines.
+    assert!(
+        readme.lines().count() <= 150,
+        "README.md has grown past 150 lines"
+    );
     // The README shows the main job, the tests' tables and at least one line per command.
     for needed in [
         "pipeline",
@@ -77,6 +84,7 @@ fn every_command_line_of_the_readme_runs_on_the_bundled_data() {
             "the README shows no `{needed}` command line"
         );
     }
+    commands.extend(readme_commands(&guide));
     let dir = tempfile::tempdir().unwrap();
     copy_tree(&root.join("data"), &dir.path().join("data"));
     copy_tree(&root.join("fits"), &dir.path().join("fits"));
@@ -109,7 +117,7 @@ fn every_command_line_of_the_readme_runs_on_the_bundled_data() {
                 .unwrap();
             assert!(
                 o.status.success(),
-                "README command failed: {c}\n{}",
+                "documented command failed: {c}\n{}",
                 String::from_utf8_lossy(&o.stderr)
             );
             continue;
@@ -142,9 +150,9 @@ fn every_command_line_of_the_readme_runs_on_the_bundled_data() {
             .unwrap();
         assert!(
             o.status.success(),
-            "README command failed: {c}\n{}",
+            "documented command failed: {c}\n{}",
             String::from_utf8_lossy(&o.stderr)
         );
     }
-    eprintln!("ran {} README command lines", commands.len());
+    eprintln!("ran {} documented command lines", commands.len());
 }

@@ -1548,7 +1548,7 @@ fn flutter_linear_uses_the_fitted_lift_slope() {
         );
         assert!(u1 > &(u0 + 0.2), "{m}: flutter {u1} m/s against {u0} m/s");
     }
-    // The published set gives Table 1 (21.44 m/s Padé, 0.05 m/s; ERRATA.md).
+    // The published set gives Table 1 (21.44 m/s Padé, 0.05 m/s; docs/ERRATA.md).
     assert!((published[0].1 - 21.44).abs() < 0.05, "{published:?}");
     // The pipeline's report and `tables 1` use the same air loads.
     let tables = rows(&["tables", "1", "--fit", "soft.toml"]);
@@ -1634,7 +1634,7 @@ fn a_loop_without_a_fitted_coefficient_draws_no_fit_figure_at_nan_k() {
 /// `flutter boundary --continuation` with its default angles (from 0 deg) stopped at once with
 /// "did not converge". The reason is physical: the symmetric wing's 1-deg cycle lies at
 /// Table 1's HBM flutter speed (21.70 m/s), above the static divergence speed (20.86 m/s
-/// printed, 20.81-20.83 by careful implementations; ERRATA.md), and off the symmetric angle
+/// printed, 20.81-20.83 by careful implementations; docs/ERRATA.md), and off the symmetric angle
 /// the equilibrium from low speed is lost at divergence. The stop now says so.
 #[test]
 fn root_angle_continuation_from_zero_says_why_it_cannot_leave_the_symmetric_wing() {

@@ -5,7 +5,7 @@ use stallfit::reference::{table6, table7, Coefficient, Table7Source};
 use stallfit::report::tables::model_harmonics;
 
 /// The analytical C_L rows of Table 7 (thesis Appendix B, as printed to three decimals) from
-/// fits/chen1993-table5.toml. ERRATA.md: this reading reproduces every entry within 0.002;
+/// fits/chen1993-table5.toml. docs/ERRATA.md: this reading reproduces every entry within 0.002;
 /// issue 2 asks for 0.0025.
 #[test]
 fn analytical_lift_harmonics_match_table7() {

@@ -25,7 +25,7 @@ def test_table7_case1_from_the_published_set():
 
 
 def test_table1_pade_row():
-    # Thesis Table 1, Pade row with the ERRATA.md reading: 21.44 m/s, 13.55 Hz (printed
+    # Thesis Table 1, Pade row with the docs/ERRATA.md reading: 21.44 m/s, 13.55 Hz (printed
     # 13.56), k 0.278, divergence 20.82 (printed 20.83); tolerance 0.05.
     t = stallfit.flutter_linear()
     i = t["method"].index("pade")

@@ -39,7 +39,7 @@ impl LinearCoefficients<f64> {
 pub enum R3Form {
     /// `r3 = r30 + r32 ΔC0²` (Appendix B eq B.3, Table 5).
     Absolute,
-    /// `r3 = (r30 + r32 ΔC0²) r2`, the form of the HARM7d1 listing (ERRATA.md).
+    /// `r3 = (r30 + r32 ΔC0²) r2`, the form of the HARM7d1 listing (docs/ERRATA.md).
     ScaledByR2,
 }
 

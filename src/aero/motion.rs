@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 ///
 /// `θ = θ0 + θs sin kτ + θc cos kτ` (radians, nose up) and
 /// `h/b = H0 + Hs sin kτ + Hc cos kτ` (plunge over the semi-chord, positive **up**,
-/// ERRATA.md), so that the angle of attack is `α = θ - (dh/dτ)/b` (eq 2.5).
+/// docs/ERRATA.md), so that the angle of attack is `α = θ - (dh/dτ)/b` (eq 2.5).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct HarmonicMotion<T = f64> {
     /// Mean pitch angle `θ0`, radians.
@@ -38,7 +38,7 @@ pub struct AngleOfAttack<T = f64> {
 
 impl<T: Scalar> HarmonicMotion<T> {
     /// Pure pitch about the quarter chord, `α = θ = α0 + αv sin kτ`: the motion of the
-    /// 2-D loop model and of Table 7 (ERRATA.md).
+    /// 2-D loop model and of Table 7 (docs/ERRATA.md).
     pub fn pure_pitch(alpha0_rad: T, alphav_rad: T) -> Self {
         let zero = constant(0.0);
         Self {

@@ -9,7 +9,7 @@
 //!
 //! Both are solved for one-harmonic motion. The linear part is written directly from
 //! `α = θ - ḣ/b` (h up), which reproduces the E coefficients of eqs 3.124-3.127 (the printed
-//! eqs 3.27-3.28 and 3.30 carry sign slips, ERRATA.md). The stall part is eqs 3.47-3.73, kept
+//! eqs 3.27-3.28 and 3.30 carry sign slips, docs/ERRATA.md). The stall part is eqs 3.47-3.73, kept
 //! to the second harmonic.
 
 use super::coefficients::{LinearCoefficients, RParabolas, RValues};
@@ -30,7 +30,7 @@ pub struct ForceModel<T = f64> {
     pub static_curve: StaticCurve<T>,
 }
 
-/// Where the moment takes its r-coefficients from (Appendix B and ERRATA.md). A fit file
+/// Where the moment takes its r-coefficients from (Appendix B and docs/ERRATA.md). A fit file
 /// writes it as `r_parabolas = "lift"` or as a table of the moment's own parabolas.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum MomentR<T = f64> {
@@ -328,7 +328,7 @@ pub fn to_motion_phase<T: Scalar>(set: &HarmonicSet<T>, cos_xi: T, sin_xi: T) ->
 impl<T: Scalar> AirfoilModel<T> {
     /// The stall deviation harmonics and r values of lift and moment for an angle of attack
     /// `α0 + αv sin φ`: the moment takes the lift's r values or its own parabolas at its own
-    /// mean deviation (Appendix B, ERRATA.md).
+    /// mean deviation (Appendix B, docs/ERRATA.md).
     #[allow(clippy::type_complexity)]
     pub fn stall_inputs(
         &self,

@@ -2,7 +2,7 @@
 //!
 //! Every formula of the ONERA harmonic balance is generic over [`Scalar`], so the same code
 //! evaluates with `f64` and with forward-mode dual numbers from `num-dual` (exact Jacobians for
-//! the fit and the flutter solver, DESIGN.md "Numerics").
+//! the fit and the flutter solver, docs/DESIGN.md "Numerics").
 
 use num_dual::DualNum;
 

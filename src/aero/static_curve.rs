@@ -76,7 +76,7 @@ pub struct StallDeviation<T = f64> {
     pub mean: T,
     /// `ΔC_S1`, coefficient of `sin φ` (eq D.7).
     pub s1: T,
-    /// `ΔC_C2`, coefficient of `cos 2φ` (eq D.8, with the `cos 3φ1` correction of ERRATA.md).
+    /// `ΔC_C2`, coefficient of `cos 2φ` (eq D.8, with the `cos 3φ1` correction of docs/ERRATA.md).
     pub c2: T,
 }
 

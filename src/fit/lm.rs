@@ -18,9 +18,8 @@
 //! iterations from a relative cost change of 1e-6 down to `ftol`). As NL2SOL does (Dennis, Gay and Welsch, *ACM
 //! TOMS* 7, 1981), a secant estimate `S` of that term is kept from the gradients seen, and
 //! each step is taken with `JᵀJ + S` or with `JᵀJ`, whichever model predicted the last step's
-//! decrease better; with `S` the convergence is superlinear (the instantaneous fits of a 5-fold
-//! validation on the 72 Glasgow runs took 938 iterations in all instead of 1837; the refit of
-//! all 72 ends at the same minima within 1e-4 of a standard error).
+//! decrease better; with `S` the convergence is superlinear, and the fits end at the same
+//! minima as Gauss-Newton's.
 //!
 //! The problem (residuals and Jacobian) is an argmin `Operator + Jacobian`; this struct holds
 //! the hyper-parameters, the damping and the secant state; argmin's `Executor` owns the loop,

@@ -189,9 +189,12 @@ fn fit_details(f: &DynamicFit) -> toml::Table {
 pub const REFIT_NAME: &str = "refit";
 
 /// Refits `prior` to the cases (and the polar, if given). The lift's free parameters are
-/// `settings.free`; when a polar is given, its static fit fixes `a0, alpha1, b1` unless they
-/// are listed as free. The moment is fitted with its own r-parabolas (the HARM7d1 form of the
-/// fit file) at the lift's stall angle (ERRATA.md), `alpha1` never free for it.
+/// `settings.free`. When a polar is given its static curve is fitted first, then held,
+/// refitted from, or fitted to the polar and the loops together, as `settings.static_curve`
+/// says (joint by default). The moment breaks at the lift's stall angle (docs/ERRATA.md),
+/// `alpha1` never free for it, and takes the lift's r values or its own r-parabolas, with or
+/// without further breaks of its own, whichever form has the lowest BIC; a normal-force
+/// section is fitted like the lift when the cases have `cn` rows.
 ///
 /// The table is named [`REFIT_NAME`] and records no input files; a fit file that is to say
 /// where it came from takes [`Refit::with_provenance`].

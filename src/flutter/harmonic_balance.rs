@@ -4,7 +4,7 @@
 //! Unknowns (Appendix E): `x = (q1o, q2o, q1s, q1c, kα, k)` at a given torsion amplitude
 //! `q2s` with `q2c = 0`; the `q̃i = qi / b` are modal amplitudes over the semi-chord, `kα =
 //! ωα b / U` and `k = ω b / U`. Only the mean and first harmonic of the air loads enter
-//! (ERRATA.md); the stall is evaluated with the mode values at the stall station, and its
+//! (docs/ERRATA.md); the stall is evaluated with the mode values at the stall station, and its
 //! terms are weighted by `I4` (lift) and `I5` (moment transferred to mid-chord,
 //! `C_T = C_M + C_L / 4`). The linear air loads are the ONERA linear part (eqs 3.20-3.31)
 //! of the modal motions, weighted by `I1, I2` (lift) and `I2, I3` (transferred moment).

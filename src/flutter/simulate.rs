@@ -25,7 +25,7 @@ use std::ops::ControlFlow;
 pub struct SimulationSettings {
     /// Where the r-coefficients are evaluated (frozen by default: the verification model).
     pub r_mode: RMode,
-    /// Length of the run at most, in torsion periods `2π / kα` (DESIGN.md `--cycles`).
+    /// Length of the run at most, in torsion periods `2π / kα` (docs/DESIGN.md `--cycles`).
     pub max_cycles: f64,
     /// Stop as soon as the oscillation is judged settled.
     pub stop_when_settled: bool,

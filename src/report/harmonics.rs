@@ -4,7 +4,7 @@ use super::output::{Cell, Table};
 use crate::signal::extract::LoopHarmonics;
 
 /// Harmonics of loop files as a table:
-/// `file,coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2` (DESIGN.md), then `s3,c3,...`
+/// `file,coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2` (docs/DESIGN.md), then `s3,c3,...`
 /// for more harmonics, `cycles`, `rms_residual` (the loop's rms about its series), `range`
 /// (largest minus smallest sample), and the standard error of every coefficient
 /// (`c0_se,s1_se,...`; empty where the scatter is unknown, as for one phase-averaged cycle),

@@ -8,7 +8,7 @@ use crate::flutter::simulate::{HistorySample, SimulationResult};
 use plotters::prelude::SeriesLabelPosition;
 use std::path::Path;
 
-/// The summary row of a simulation (DESIGN.md: `amplitude_deg,frequency_hz,mean_angle_deg,
+/// The summary row of a simulation (docs/DESIGN.md: `amplitude_deg,frequency_hz,mean_angle_deg,
 /// settled`, then `r_mode` and the details of the judgement).
 pub fn simulation_table(results: &[SimulationResult]) -> Table {
     let mut t = Table::new(&[

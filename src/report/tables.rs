@@ -251,7 +251,7 @@ pub fn statics_table(points: &[crate::flutter::branches::StaticPoint]) -> Table 
     t
 }
 
-/// The columns of a cycle's stability (DESIGN.md: `stable`, `floquet_max_abs`; then how it is
+/// The columns of a cycle's stability (docs/DESIGN.md: `stable`, `floquet_max_abs`; then how it is
 /// unstable, where stability changes, and the time-domain orbit's amplitude beside the
 /// harmonic balance's).
 pub const STABILITY_COLUMNS: [&str; 5] = [
@@ -338,7 +338,7 @@ pub fn lco_table(
 }
 
 /// The flutter boundary (`root_angle_deg,branch,speed_mps,frequency_hz,mean_angle_deg`).
-/// The boundary table with the band of each row (DESIGN.md: `speed_p05_mps, speed_p50_mps,
+/// The boundary table with the band of each row (docs/DESIGN.md: `speed_p05_mps, speed_p50_mps,
 /// speed_p95_mps, frequency_p05_hz, frequency_p50_hz, frequency_p95_hz, no_onset_share`, then
 /// `family_share`: the share of the draws whose onset is of the row's own cycle family, which
 /// the percentiles describe), `bands[i]` being row `i`'s (empty cells where a row has none).
@@ -417,7 +417,7 @@ pub type BoundaryRows<'a> = (
     &'a BranchStability,
 );
 
-/// The boundary table (DESIGN.md: `root_angle_deg,branch,speed_mps,frequency_hz,mean_angle_deg`,
+/// The boundary table (docs/DESIGN.md: `root_angle_deg,branch,speed_mps,frequency_hz,mean_angle_deg`,
 /// then the [`STABILITY_COLUMNS`] of each boundary cycle), one family's rows after another.
 pub fn boundary_table(families: &[BoundaryRows]) -> Table {
     let mut names = vec![

@@ -1,6 +1,6 @@
 //! Fourier series of one cycle: least-squares fit for arbitrary phases, FFT for uniform ones.
 //!
-//! Basis and normalisation (DESIGN.md): `x(φ) = a0 + Σ_{m=1..H} (s_m sin mφ + c_m cos mφ)`.
+//! Basis and normalisation (docs/DESIGN.md): `x(φ) = a0 + Σ_{m=1..H} (s_m sin mφ + c_m cos mφ)`.
 //! The least-squares fit weights each sample by its share of the cycle (trapezoid weights in
 //! phase), so unevenly spaced points approximate the Fourier integrals rather than
 //! over-weighting dense stretches; any weights reproduce a signal that lies in the basis exactly.

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 use std::ops::{Add, Sub};
 
-/// A periodic signal truncated to two harmonics (DESIGN.md "Conventions", thesis eq 3.7):
+/// A periodic signal truncated to two harmonics (docs/DESIGN.md "Conventions", thesis eq 3.7):
 ///
 /// `x(τ) = c0 + s1 sin kτ + c1 cos kτ + s2 sin 2kτ + c2 cos 2kτ`,
 ///

@@ -1,7 +1,7 @@
 //! Signals: loop ingest and Fourier harmonic extraction (the first stage of the pipeline).
 //!
 //! Phases are radians; a harmonic set is referenced to the pitch motion
-//! `α = α0 + αv sin φ` (DESIGN.md).
+//! `α = α0 + αv sin φ` (docs/DESIGN.md).
 
 mod coefficient;
 pub mod extract;

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 pub const BENDING_EIGENVALUE: f64 = 1.875_104_068_711_961;
 
 /// `σ1 = (sinh ε1 - sin ε1) / (cosh ε1 + cos ε1)` (eq 3.83). The thesis prints 0.72664;
-/// 0.734096 is the value that gives Table 3 (ERRATA.md).
+/// 0.734096 is the value that gives Table 3 (docs/ERRATA.md).
 pub fn bending_mode_constant() -> f64 {
     let e = BENDING_EIGENVALUE;
     (e.sinh() - e.sin()) / (e.cosh() + e.cos())
@@ -65,7 +65,7 @@ mod tests {
 
     #[test]
     fn table3_is_reproduced() {
-        // Thesis Table 3 (four decimals) with σ1 = 0.734096 (ERRATA.md, eq 3.83).
+        // Thesis Table 3 (four decimals) with σ1 = 0.734096 (docs/ERRATA.md, eq 3.83).
         assert!((bending_mode_constant() - 0.734096).abs() < 5e-7);
         let i = ModalIntegrals::cantilever();
         for (got, table3) in [

@@ -39,7 +39,7 @@ use serde::Serialize;
 pub enum CycleKind {
     /// A torsion-dominated limit cycle (`q̃2s > |q̃1|`).
     Torsion,
-    /// A bending-type limit cycle (the ~3 Hz family of ERRATA.md).
+    /// A bending-type limit cycle (the ~3 Hz family of docs/ERRATA.md).
     Bending,
     /// A solution whose frequency collapsed to zero (below [`DIVERGENCE_FREQUENCY_HZ`]): a
     /// static divergence, not a limit cycle.

@@ -13,7 +13,7 @@ use crate::flutter::harmonic_balance::{
 use crate::numeric::without_float_noise;
 use crate::structure::Wing;
 
-/// The two families of solutions of eqs 3.144-3.149 (ERRATA.md): torsion-dominated limit
+/// The two families of solutions of eqs 3.144-3.149 (docs/ERRATA.md): torsion-dominated limit
 /// cycles (10-25 Hz for the thesis wing) and bending-type ones near 3 Hz, which come from the
 /// negative plunge damping of deep stall (`b1 > a0L`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
