@@ -865,3 +865,31 @@ fn the_band_figure_is_drawn_against_the_linear_speeds_too() {
         assert!((u - table1).abs() < 0.1, "{label}{u}");
     }
 }
+
+#[test]
+fn samples_with_continuation_is_refused_not_ignored() {
+    // The band is drawn by search at each root angle; `--continuation` follows one cycle in
+    // root angle instead. Together, `--samples` was silently dropped (the continuation ran
+    // and printed its table with no band columns, exit 0).
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(
+        &[
+            "flutter",
+            "boundary",
+            "--continuation",
+            "--samples",
+            "5",
+            "--root-angles-deg",
+            "1:3:1",
+            "--no-stability",
+        ],
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    assert!(stdout(&o).is_empty(), "{}", stdout(&o));
+    assert!(
+        stderr(&o).contains("leave out --continuation"),
+        "{}",
+        stderr(&o)
+    );
+}

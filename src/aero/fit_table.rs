@@ -639,6 +639,14 @@ fn validate_section<R>(name: &str, s: &ForceSection<R>) -> Result<()> {
         " /rad",
         "the deviation slope b1 is not negative and of the order of the lift slope",
     )?;
+    validate_further_breaks(name, s)?;
+    validate_negative_breaks(name, s)
+}
+
+/// The further break points above the stall angle: at most `MAX_HINGES - 1`, increasing,
+/// each slope change of the order of the lift slope.
+fn validate_further_breaks<R>(name: &str, s: &ForceSection<R>) -> Result<()> {
+    let r = PARAMETER_RANGES;
     let further = &s.further_break_points;
     if further.len() > crate::aero::MAX_HINGES - 1 {
         return Err(invalid(
@@ -675,6 +683,13 @@ fn validate_section<R>(name: &str, s: &ForceSection<R>) -> Result<()> {
         )?;
         previous = b.angle_deg;
     }
+    Ok(())
+}
+
+/// The negative stall's break points: at most `MAX_HINGES`, below zero and decreasing, the
+/// first slope not negative (like b1).
+fn validate_negative_breaks<R>(name: &str, s: &ForceSection<R>) -> Result<()> {
+    let r = PARAMETER_RANGES;
     let negative = &s.negative_break_points;
     if negative.len() > crate::aero::MAX_HINGES {
         return Err(invalid(

@@ -160,54 +160,12 @@ pub fn run(args: FitArgs) -> Result<()> {
         inputs.extend(prior.as_deref());
         check_file_target(&out, force, &inputs)?;
     }
-    let prior_path = prior;
-    let prior = load_fit(prior_path.as_deref())?;
-    let bytes = std::fs::read(&harmonics).map_err(|source| stallfit::Error::Io {
-        path: harmonics.clone(),
-        source,
-    })?;
-    // A harmonics table, or a manifest whose loops are read here.
-    let cases = stallfit::pipeline::cases_from_file(&harmonics)?;
-    // `stallfit harmonics` writes drag and chordwise-force rows beside lift, moment and normal
-    // force (a Glasgow run has all five): the fit takes the rows it has sections for and says
-    // which it left out; a table with none of them is refused.
-    let (cases, skipped): (Vec<_>, Vec<_>) =
-        cases.into_iter().partition(|c| c.coefficient.is_fitted());
-    if let Some(c) = skipped.first() {
-        if cases.is_empty() {
-            return Err(stallfit::Error::Data {
-                path: harmonics.clone(),
-                line: c.line,
-                column: Some("coefficient".into()),
-                message: format!(
-                    "`{}` rows cannot be fitted: the ONERA fit has lift (cl), moment (cm) and normal-force (cn) sections, and the file has no rows of those",
-                    c.coefficient
-                ),
-            }
-            .into());
-        }
-        let mut names: Vec<String> = skipped
-            .iter()
-            .map(|c| format!("`{}`", c.coefficient))
-            .collect();
-        names.sort();
-        names.dedup();
-        eprintln!(
-            "{}: left out {} row(s) of {} (from line {}): the ONERA fit has lift (cl), moment (cm) and normal-force (cn) sections",
-            harmonics.display(),
-            skipped.len(),
-            names.join(", "),
-            c.line
-        );
-    }
-    let mut inputs = vec![InputFile::new(&harmonics.display().to_string(), &bytes)];
+    let prior = load_fit(prior.as_deref())?;
+    let mut inputs = vec![input_file(&harmonics)?];
+    let cases = fitted_cases(&harmonics)?;
     let polar = match &polar {
         Some(p) => {
-            let b = std::fs::read(p).map_err(|source| stallfit::Error::Io {
-                path: p.clone(),
-                source,
-            })?;
-            inputs.push(InputFile::new(&p.display().to_string(), &b));
+            inputs.push(input_file(p)?);
             Some(read_polar(p)?)
         }
         None => None,
@@ -223,26 +181,9 @@ pub fn run(args: FitArgs) -> Result<()> {
     };
     settings.free = parse_free(&free)?;
     if let Some(w) = weights {
-        if w.len() != 5 {
-            anyhow::bail!(
-                "--weights: {} values given; five are needed, of c0,s1,c1,s2,c2 (e.g. 1,1,1,0.5,0.5)",
-                w.len()
-            );
-        }
-        settings.harmonic_weights = [w[0], w[1], w[2], w[3], w[4]];
+        settings.harmonic_weights = parse_weights(&w)?;
     }
-    for item in &regularize {
-        let (n, l) = item
-            .split_once('=')
-            .with_context(|| format!("--regularize: `{item}` is not NAME=LAMBDA"))?;
-        let i = FitParameter::from_name(n.trim())
-            .with_context(|| format!("--regularize: unknown parameter `{n}`"))?;
-        let l: f64 = l
-            .trim()
-            .parse()
-            .with_context(|| format!("--regularize: `{l}` is not a number"))?;
-        settings.regularization.push((i, l));
-    }
+    settings.regularization = parse_regularization(&regularize)?;
     let name = name.unwrap_or_else(|| {
         out.file_stem()
             .map_or("refit".into(), |s| s.to_string_lossy().into_owned())
@@ -274,4 +215,84 @@ pub fn run(args: FitArgs) -> Result<()> {
         },
         &[],
     )
+}
+
+/// An input file's name and bytes, for the fit file's provenance (its SHA-256).
+fn input_file(path: &std::path::Path) -> Result<InputFile> {
+    let bytes = std::fs::read(path).map_err(|source| stallfit::Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    Ok(InputFile::new(&path.display().to_string(), &bytes))
+}
+
+/// The fit cases of a harmonics table or a manifest (whose loops are read here), with the
+/// rows the fit has no section for left out and said so.
+///
+/// `stallfit harmonics` writes drag and chordwise-force rows beside lift, moment and normal
+/// force (a Glasgow run has all five): the fit takes the rows it has sections for and says
+/// which it left out; a table with none of them is refused.
+fn fitted_cases(harmonics: &std::path::Path) -> Result<Vec<stallfit::fit::cases::FitCase>> {
+    let cases = stallfit::pipeline::cases_from_file(harmonics)?;
+    let (cases, skipped): (Vec<_>, Vec<_>) =
+        cases.into_iter().partition(|c| c.coefficient.is_fitted());
+    let Some(c) = skipped.first() else {
+        return Ok(cases);
+    };
+    if cases.is_empty() {
+        return Err(stallfit::Error::Data {
+            path: harmonics.to_path_buf(),
+            line: c.line,
+            column: Some("coefficient".into()),
+            message: format!(
+                "`{}` rows cannot be fitted: the ONERA fit has lift (cl), moment (cm) and normal-force (cn) sections, and the file has no rows of those",
+                c.coefficient
+            ),
+        }
+        .into());
+    }
+    let mut names: Vec<String> = skipped
+        .iter()
+        .map(|c| format!("`{}`", c.coefficient))
+        .collect();
+    names.sort();
+    names.dedup();
+    eprintln!(
+        "{}: left out {} row(s) of {} (from line {}): the ONERA fit has lift (cl), moment (cm) and normal-force (cn) sections",
+        harmonics.display(),
+        skipped.len(),
+        names.join(", "),
+        c.line
+    );
+    Ok(cases)
+}
+
+/// `--weights W0,W1,W2,W3,W4`: the weights of c0, s1, c1, s2, c2.
+fn parse_weights(w: &[f64]) -> Result<[f64; 5]> {
+    match w {
+        &[w0, w1, w2, w3, w4] => Ok([w0, w1, w2, w3, w4]),
+        _ => anyhow::bail!(
+            "--weights: {} values given; five are needed, of c0,s1,c1,s2,c2 (e.g. 1,1,1,0.5,0.5)",
+            w.len()
+        ),
+    }
+}
+
+/// `--regularize NAME=LAMBDA,...`: each parameter's pull toward the prior.
+fn parse_regularization(items: &[String]) -> Result<Vec<(FitParameter, f64)>> {
+    items
+        .iter()
+        .map(|item| {
+            let (n, l) = item
+                .split_once('=')
+                .with_context(|| format!("--regularize: `{item}` is not NAME=LAMBDA"))?;
+            let i = FitParameter::from_name(n.trim())
+                .with_context(|| format!("--regularize: unknown parameter `{n}`"))?;
+            let l: f64 = l
+                .trim()
+                .parse()
+                .with_context(|| format!("--regularize: `{l}` is not a number"))?;
+            Ok((i, l))
+        })
+        .collect()
 }

@@ -218,6 +218,67 @@ pub struct BoundaryArgs {
     pub output: Output,
 }
 
+/// The parameter sets `--samples N` draws from the fit's covariance (`None` without it).
+fn band_draws(
+    fit: &stallfit::aero::FitTable,
+    samples: Option<usize>,
+    seed: u64,
+) -> Result<Option<Vec<stallfit::aero::AirfoilModel>>> {
+    Ok(match samples {
+        Some(0) => bail!("--samples 0: at least one draw"),
+        Some(n) => Some(
+            stallfit::fit::uncertainty::draw_fit_tables(fit, n, seed)?
+                .iter()
+                .map(|t| t.model())
+                .collect(),
+        ),
+        None => None,
+    })
+}
+
+/// `flutter boundary --continuation`: one cycle of each family followed in root angle over
+/// the grid's span, its step the grid's.
+fn boundary_by_continuation(
+    a: &BoundaryArgs,
+    wing: &stallfit::structure::Wing,
+    fit: &stallfit::aero::FitTable,
+    angles: &[f64],
+    settings: &stallfit::flutter::branches::BranchSettings,
+) -> Result<()> {
+    let (from, to) = (angles[0], angles[angles.len() - 1]);
+    let step = if angles.len() > 1 {
+        angles[1] - angles[0]
+    } else {
+        1f64.to_radians()
+    };
+    let mut families = Vec::new();
+    for family in a.family.families() {
+        let (branch, end) = stallfit::flutter::branches::root_angle_branch(
+            wing,
+            fit.model(),
+            a.amplitude_deg.to_radians(),
+            stallfit::flutter::branches::RootAngleGrid {
+                from_rad: from,
+                to_rad: to,
+                step_rad: step,
+            },
+            family,
+            settings,
+        )?;
+        if let Some(e) = end {
+            eprintln!("{} family: {e}", family.name());
+        }
+        let stability = stability_of(wing, fit.model(), &branch, a.no_stability);
+        families.push((branch, stability));
+    }
+    let rows: Vec<_> = families.iter().map(|(p, s)| (p.as_slice(), s)).collect();
+    emit(
+        &report::tables::with_missing_angles(report::tables::boundary_table(&rows), &[], &[]),
+        &a.output,
+        &a.model.paths(),
+    )
+}
+
 fn boundary(a: BoundaryArgs) -> Result<()> {
     let (wing, fit) = a.model.load()?;
     let settings = branch_settings(a.max_speed_mps)?;
@@ -227,54 +288,14 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
         .into_iter()
         .map(|d| stallfit::aero::check_angle_deg("root_angles_deg", d).map(f64::to_radians))
         .collect::<Result<_, _>>()?;
-    if a.continuation {
-        let (from, to) = (angles[0], angles[angles.len() - 1]);
-        let step = if angles.len() > 1 {
-            angles[1] - angles[0]
-        } else {
-            1f64.to_radians()
-        };
-        let mut families = Vec::new();
-        for family in a.family.families() {
-            let (branch, end) = stallfit::flutter::branches::root_angle_branch(
-                &wing,
-                fit.model(),
-                a.amplitude_deg.to_radians(),
-                stallfit::flutter::branches::RootAngleGrid {
-                    from_rad: from,
-                    to_rad: to,
-                    step_rad: step,
-                },
-                family,
-                &settings,
-            )?;
-            if let Some(e) = end {
-                eprintln!("{} family: {e}", family.name());
-            }
-            let stability = stability_of(&wing, fit.model(), &branch, a.no_stability);
-            families.push((branch, stability));
-        }
-        let rows: Vec<_> = families.iter().map(|(p, s)| (p.as_slice(), s)).collect();
-        return emit(
-            &report::tables::with_missing_angles(report::tables::boundary_table(&rows), &[], &[]),
-            &a.output,
-            &a.model.paths(),
-        );
-    }
     if a.samples.is_some() && a.continuation {
         bail!("--samples draws the boundary by search; leave out --continuation");
     }
+    if a.continuation {
+        return boundary_by_continuation(&a, &wing, &fit, &angles, &settings);
+    }
     // The draws first: a fit with no covariance is refused before any work.
-    let draws = match a.samples {
-        Some(0) => bail!("--samples 0: at least one draw"),
-        Some(n) => Some(
-            stallfit::fit::uncertainty::draw_fit_tables(&fit, n, a.seed)?
-                .iter()
-                .map(|t| t.model())
-                .collect::<Vec<_>>(),
-        ),
-        None => None,
-    };
+    let draws = band_draws(&fit, a.samples, a.seed)?;
     let mut bands = Vec::new();
     let mut notes = Vec::new();
     let mut found_families = Vec::new();

@@ -3,7 +3,6 @@
 use anyhow::Result;
 use clap::Args;
 use stallfit::aero::FitTable;
-use stallfit::flutter::branches::CycleKind;
 use stallfit::structure::Wing;
 use std::path::PathBuf;
 
@@ -53,25 +52,30 @@ pub struct PipelineArgs {
     pub force: bool,
 }
 
-/// Runs `stallfit pipeline`.
-pub fn run(args: PipelineArgs) -> Result<()> {
+/// The pipeline's settings and manifests from the arguments; with no manifest, the loops
+/// built into the binary, unpacked while the returned guard lives.
+fn settings_of(
+    args: PipelineArgs,
+) -> Result<(
+    stallfit::pipeline::PipelineSettings,
+    Vec<PathBuf>,
+    Option<stallfit::pipeline::BundledLoops>,
+)> {
     let PipelineArgs {
         loops,
         polar,
         static_curve,
         wing,
         prior,
-        out_dir,
+        out_dir: _,
         free,
         hinges,
         prior_width,
         r_mode,
         accept_poor_fit,
-        force,
+        force: _,
     } = args;
-    use stallfit::pipeline::{run, BundledLoops, PipelineSettings};
-    super::io::remove_staging_on_signals();
-    let started = std::time::Instant::now();
+    use stallfit::pipeline::{BundledLoops, PipelineSettings};
     let mut settings = PipelineSettings {
         polar,
         ..PipelineSettings::default()
@@ -82,7 +86,6 @@ pub fn run(args: PipelineArgs) -> Result<()> {
     settings.fit.r_mode = r_mode.into();
     settings.accept_failed_fit = accept_poor_fit;
     settings.fit.polar_curve = static_curve.rule()?;
-    // With no manifest, the loops built into the binary (unpacked while the run lasts).
     let bundled = if loops.is_empty() {
         let b = BundledLoops::unpack()?;
         settings.relabel = Some((b.folder().to_path_buf(), "data/synthetic".into()));
@@ -104,128 +107,28 @@ pub fn run(args: PipelineArgs) -> Result<()> {
         settings.prior_source = p.display().to_string();
         settings.other_inputs.push(p.clone());
     }
+    Ok((settings, loops, bundled))
+}
+
+/// Runs `stallfit pipeline`.
+pub fn run(args: PipelineArgs) -> Result<()> {
+    super::io::remove_staging_on_signals();
+    let started = std::time::Instant::now();
+    let out_dir = args.out_dir.clone();
+    let force = args.force;
+    let (settings, loops, _bundled) = settings_of(args)?;
     let bar = super::progress::Progress::new(stallfit::pipeline::STAGES, "pipeline stages");
     let mut progress = |what: &str| bar.stage(what);
-    let report = run(&loops, &settings, &out_dir, force, &mut progress);
+    let report = stallfit::pipeline::run(&loops, &settings, &out_dir, force, &mut progress);
     bar.finish();
     let report = report?;
-    for line in stallfit::report::fit::verdict_lines(&report.refit) {
-        eprintln!("fit verdict {line}");
+    let summary = stallfit::pipeline::summary::summary(&report, &out_dir.join("index.md"));
+    // The warnings on stderr, the results on stdout.
+    for w in &summary.warnings {
+        eprintln!("{w}");
     }
-    for p in &report.stale_staging_removed {
-        eprintln!(
-            "removed {}, the staging folder of an earlier run that was killed",
-            p.display()
-        );
-    }
-    let fit = report.refit.table.model();
-    let cases = {
-        let mut l: Vec<&str> = report.cases.iter().map(|c| c.label.as_str()).collect();
-        l.dedup();
-        l.len()
-    };
-    outln!("report: {}", out_dir.join("index.md").display());
-    outln!(
-        "fit: {} cases; lift stall angle {:.2} deg, post-stall slope {:.3} /rad",
-        cases,
-        fit.lift.static_curve.stall_angle_rad.to_degrees(),
-        fit.lift.static_curve.post_stall_slope_per_rad
-    );
-    let table = &report.refit.table;
-    outln!(
-        "static curves: lift {} hinge(s), zero-lift angle {:.2} deg; moment slope {:.4} /rad, C_M0 {:.4}, {} r values",
-        fit.lift.static_curve.hinge_count(),
-        fit.lift.static_curve.zero_lift_angle_rad().to_degrees(),
-        fit.moment.static_curve.slope_per_rad,
-        fit.moment.static_curve.zero_angle_coefficient,
-        match table.moment.r_parabolas {
-            stallfit::aero::MomentR::SameAsLift => "the lift's",
-            stallfit::aero::MomentR::Own(_) => "its own",
-        }
-    );
-    if let Some(d) = &report.refit.table.provenance.data_range {
-        outln!(
-            "fit data: k {:.4}-{:.4}, largest angles {:.1}-{:.1} deg{}{}",
-            d.reduced_frequency[0],
-            d.reduced_frequency[1],
-            d.max_angle_deg[0],
-            d.max_angle_deg[1],
-            d.mach
-                .map_or(String::new(), |m| format!(", Mach {:.3}-{:.3}", m[0], m[1])),
-            d.reynolds.map_or(String::new(), |r| format!(
-                ", Reynolds {:.3e}-{:.3e}",
-                r[0], r[1]
-            ))
-        );
-    }
-    for f in [
-        &report.refit.lift,
-        &report.refit.moment,
-        &report.refit.normal,
-    ]
-    .into_iter()
-    .flatten()
-    {
-        outln!(
-            "  {}: rms residual {:.4} -> {:.4}",
-            f.coefficient,
-            f.rms_before,
-            f.rms_after
-        );
-    }
-    if let Some(v) = &report.validation {
-        for line in stallfit::report::validation::summary_lines(v) {
-            outln!("  {line}");
-        }
-    }
-    if let Some(why) = &report.failed_fit {
-        eprintln!("warning: every flutter result below comes from a failed fit ({why})");
-    }
-    for n in &report.extrapolation {
-        eprintln!("outside the fitted data: {n}");
-    }
-    for l in &report.linear {
-        outln!(
-            "linear flutter ({}): {:.2} m/s, {:.2} Hz; divergence {:.2} m/s",
-            l.method,
-            l.flutter.speed_mps,
-            l.flutter.frequency_hz,
-            l.divergence_speed_mps
-        );
-    }
-    for (name, boundary) in [
-        ("torsion", report.boundary()),
-        ("bending", report.bending_boundary()),
-    ] {
-        // Solutions whose frequency collapsed to zero are static divergences, said so.
-        for p in boundary
-            .iter()
-            .filter(|p| p.cycle.family == CycleKind::Divergence)
-        {
-            outln!(
-                "static divergence ({name} family's onset): {:.2} m/s at {:.0} deg",
-                p.cycle.point.speed_mps,
-                p.root_angle_rad.to_degrees()
-            );
-        }
-        let cycles: Vec<_> = boundary
-            .iter()
-            .filter(|p| p.cycle.family != CycleKind::Divergence)
-            .collect();
-        if let (Some(first), Some(last)) = (cycles.first(), cycles.last()) {
-            outln!(
-                "stall-flutter boundary ({name}): {:.2} m/s {:.2} Hz at {:.0} deg ... {:.2} m/s {:.2} Hz at {:.0} deg",
-                first.cycle.point.speed_mps,
-                first.cycle.point.frequency_hz,
-                first.root_angle_rad.to_degrees(),
-                last.cycle.point.speed_mps,
-                last.cycle.point.frequency_hz,
-                last.root_angle_rad.to_degrees()
-            );
-        }
-    }
-    for n in &report.notes {
-        outln!("not computed: {n}");
+    for line in &summary.out {
+        outln!("{line}");
     }
     outln!(
         "{} files in {:.2} s",

@@ -42,6 +42,81 @@ pub struct SimulateArgs {
     pub output: Output,
 }
 
+/// Each output file checked as a target: none is an input, none is named twice.
+fn check_targets(
+    targets: &[&Option<PathBuf>],
+    force: bool,
+    inputs: &[&std::path::Path],
+) -> Result<()> {
+    let targets: Vec<&PathBuf> = targets.iter().filter_map(|t| t.as_ref()).collect();
+    for (i, p) in targets.iter().enumerate() {
+        check_file_target(p, force, inputs)?;
+        if targets[..i].iter().any(|q| same_file(q, p)) {
+            anyhow::bail!(
+                "{} is named for two outputs (--history, --figure, --out): each needs a file of its own",
+                p.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// The simulation's start: at rest on the static equilibrium, disturbed, or on the
+/// harmonic-balance cycle at this speed.
+fn start_of(
+    start: StartArg,
+    disturbance_deg: Option<f64>,
+    wing: &stallfit::structure::Wing,
+    fit: &stallfit::aero::FitTable,
+    root_rad: f64,
+    speed_mps: f64,
+) -> Result<stallfit::flutter::simulate::Start> {
+    use stallfit::flutter::simulate::Start;
+    Ok(match start {
+        StartArg::Rest => Start::Rest {
+            disturbance_rad: disturbance_deg.unwrap_or(1.0).to_radians(),
+        },
+        StartArg::Balance if disturbance_deg.is_some() => anyhow::bail!(
+            "--disturbance-deg disturbs the static equilibrium of --start rest; --start balance starts on the limit cycle and takes none"
+        ),
+        StartArg::Balance => Start::Balance(
+            stallfit::flutter::branches::limit_cycle_at_speed(
+                wing,
+                fit.model(),
+                root_rad,
+                speed_mps,
+                20f64.to_radians(),
+                &Default::default(),
+            )?
+            .point,
+        ),
+    })
+}
+
+/// How the run ended, on stderr: the settled state, and why there is no amplitude when the
+/// motion left the amplitude limit.
+fn say_how_it_ended(
+    result: &stallfit::flutter::simulate::SimulationResult,
+    settings: &stallfit::flutter::simulate::SimulationSettings,
+) {
+    if result.settlement == stallfit::flutter::simulate::Settlement::Diverged {
+        eprintln!(
+            "{}: the stall-station angle left the {} deg amplitude limit after {:.3} s, before a cycle could be measured (static divergence, or flutter far past its onset): no amplitude or frequency",
+            result.start,
+            settings.max_amplitude_deg,
+            result.time_end_s
+        );
+    }
+    eprintln!(
+        "{}: {} after {:.3} s ({} cycles, {} steps)",
+        result.start,
+        result.settlement.name(),
+        result.time_end_s,
+        result.cycles,
+        result.stats.accepted
+    );
+}
+
 /// Runs `stallfit simulate`.
 pub fn run(args: SimulateArgs) -> Result<()> {
     let SimulateArgs {
@@ -56,44 +131,12 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         figure,
         output,
     } = args;
-    use stallfit::flutter::simulate::{simulate_wing, SimulationSettings, Start};
+    use stallfit::flutter::simulate::{simulate_wing, SimulationSettings};
     let (wing, fit) = model.load()?;
     let inputs = model.paths();
-    let targets: Vec<&PathBuf> = [&history, &figure, &output.out]
-        .into_iter()
-        .flatten()
-        .collect();
-    for (i, p) in targets.iter().enumerate() {
-        check_file_target(p, output.force, &inputs)?;
-        if targets[..i].iter().any(|q| same_file(q, p)) {
-            anyhow::bail!(
-                "{} is named for two outputs (--history, --figure, --out): each needs a file of its own",
-                p.display()
-            );
-        }
-    }
+    check_targets(&[&history, &figure, &output.out], output.force, &inputs)?;
     let root = root_angle_deg.to_radians();
-    if disturbance_deg.is_some() && matches!(start, StartArg::Balance) {
-        anyhow::bail!(
-            "--disturbance-deg disturbs the static equilibrium of --start rest; --start balance starts on the limit cycle and takes none"
-        );
-    }
-    let start = match start {
-        StartArg::Rest => Start::Rest {
-            disturbance_rad: disturbance_deg.unwrap_or(1.0).to_radians(),
-        },
-        StartArg::Balance => Start::Balance(
-            stallfit::flutter::branches::limit_cycle_at_speed(
-                &wing,
-                fit.model(),
-                root,
-                speed_mps,
-                20f64.to_radians(),
-                &Default::default(),
-            )?
-            .point,
-        ),
-    };
+    let start = start_of(start, disturbance_deg, &wing, &fit, root, speed_mps)?;
     let settings = SimulationSettings {
         r_mode: r_mode.map_or(fit.r_mode, Into::into),
         max_cycles: cycles,
@@ -130,22 +173,7 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         let svg = report::simulation::simulation_figure(&kept, &result)?;
         write_atomically(path, svg.as_bytes(), output.force)?;
     }
-    if result.settlement == stallfit::flutter::simulate::Settlement::Diverged {
-        eprintln!(
-            "{}: the stall-station angle left the {} deg amplitude limit after {:.3} s, before a cycle could be measured (static divergence, or flutter far past its onset): no amplitude or frequency",
-            result.start,
-            settings.max_amplitude_deg,
-            result.time_end_s
-        );
-    }
-    eprintln!(
-        "{}: {} after {:.3} s ({} cycles, {} steps)",
-        result.start,
-        result.settlement.name(),
-        result.time_end_s,
-        result.cycles,
-        result.stats.accepted
-    );
+    say_how_it_ended(&result, &settings);
     emit(
         &report::simulation::simulation_table(&[result]),
         &output,

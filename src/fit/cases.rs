@@ -52,118 +52,12 @@ pub fn read_fit_cases(path: &Path) -> Result<Vec<FitCase>> {
 /// the same coefficient at the same (α0, αv, k) with different harmonics.
 pub fn parse_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
     let (mut reader, headers) = crate::error::csv_with_header(text, path)?;
-    let col = |name: &str| headers.iter().position(|h| h == name);
-    let required = FIT_CASE_COLUMNS;
-    let mut idx = Vec::new();
-    for name in required {
-        idx.push(col(name).ok_or_else(|| {
-            data_error(
-                path,
-                1,
-                Some(name),
-                format!("missing column (the header has: {})", headers.join(", ")),
-            )
-        })?);
-    }
-    let label_col = col("case").or_else(|| col("file"));
-    let optional = |name: &str| col(name).map(|i| (i, name.to_string()));
-    let (c_floor, c_range, c_mach, c_re) = (
-        optional("rms_residual"),
-        optional("range"),
-        optional("mach"),
-        optional("reynolds"),
-    );
+    let columns = CaseColumns::find(&headers, path)?;
     let mut cases: Vec<FitCase> = Vec::new();
     for rec in reader.records() {
         let (line, rec) = crate::error::csv_record(rec, path, headers.len())?;
-        let cell = |i: usize| -> Result<f64> {
-            let name = required[i];
-            let text = rec.get(idx[i]).unwrap_or("");
-            crate::error::csv_number(text, path, line, name)?.ok_or_else(|| {
-                data_error(
-                    path,
-                    line,
-                    Some(name),
-                    "empty cell: every case needs all of α0, αv, k and the five harmonics".into(),
-                )
-            })
-        };
-        let name = rec.get(idx[0]).unwrap_or("");
-        if name.is_empty() {
-            return Err(data_error(
-                path,
-                line,
-                Some("coefficient"),
-                "empty cell".into(),
-            ));
-        }
-        let coefficient = crate::signal::Coefficient::parse(name).ok_or_else(|| {
-            data_error(
-                path,
-                line,
-                Some("coefficient"),
-                format!(
-                    "`{name}` is no coefficient stallfit knows ({})",
-                    crate::signal::ingest::KNOWN_COEFFICIENTS.join(", ")
-                ),
-            )
-        })?;
-        let (a0, av, k) = (cell(1)?, cell(2)?, cell(3)?);
-        if k <= 0.0 {
-            return Err(data_error(
-                path,
-                line,
-                Some("k"),
-                format!("k = {k}: the reduced frequency must be positive"),
-            ));
-        }
-        if let Some(reason) = crate::signal::plausibility::reduced_frequency_problem(k) {
-            return Err(data_error(
-                path,
-                line,
-                Some("k"),
-                format!("k = {k}: {reason}"),
-            ));
-        }
-        if av <= 0.0 {
-            return Err(data_error(
-                path,
-                line,
-                Some("alphav_deg"),
-                format!("αv = {av}: the amplitude must be positive"),
-            ));
-        }
-        let motion = PitchOscillation::from_degrees(a0, av, k)
-            .map_err(|e| data_error(path, line, Some("alphav_deg"), e.to_string()))?;
-        let h = HarmonicSet::from_array([cell(4)?, cell(5)?, cell(6)?, cell(7)?, cell(8)?]);
-        let peak = h.c0.abs() + h.s1.hypot(h.c1) + h.s2.hypot(h.c2);
-        crate::signal::plausibility::check_coefficient_peak(path, line, coefficient.name(), peak)?;
-        let label = label_col
-            .and_then(|c| rec.get(c))
-            .filter(|s| !s.is_empty())
-            .map_or_else(|| format!("line {line}"), str::to_string);
-        let number = |c: &Option<(usize, String)>| -> Result<Option<f64>> {
-            match c {
-                Some((i, name)) => {
-                    crate::error::csv_number(rec.get(*i).unwrap_or(""), path, line, name)
-                }
-                None => Ok(None),
-            }
-        };
-        let case = FitCase {
-            label,
-            coefficient,
-            motion,
-            harmonics: h,
-            line,
-            loop_floor: number(&c_floor)?,
-            loop_range: number(&c_range)?,
-            flow: crate::signal::extract::FlowConditions {
-                mach: number(&c_mach)?,
-                reynolds: number(&c_re)?,
-                speed_mps: None,
-            },
-        };
+        let case = columns.case(&rec, line, path)?;
+        // A row repeated with the same harmonics is one case; with others, an error.
         if let Some(other) = cases.iter().find(|c| {
             c.coefficient == case.coefficient
                 && (c.motion.alpha0_rad - case.motion.alpha0_rad).abs() < 1e-12
@@ -186,4 +80,143 @@ pub fn parse_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
         return Err(data_error(path, 1, None, "no cases".into()));
     }
     Ok(cases)
+}
+
+/// Where a harmonics table holds each column of a fit case.
+struct CaseColumns {
+    /// The [`FIT_CASE_COLUMNS`], in their order.
+    required: Vec<usize>,
+    /// `case`, else `file`: the case's label.
+    label: Option<usize>,
+    rms_residual: Option<usize>,
+    range: Option<usize>,
+    mach: Option<usize>,
+    reynolds: Option<usize>,
+}
+
+impl CaseColumns {
+    /// The columns of `headers`; a missing required column is an error naming it.
+    fn find(headers: &[String], path: &Path) -> Result<Self> {
+        let col = |name: &str| headers.iter().position(|h| h == name);
+        let required = FIT_CASE_COLUMNS
+            .iter()
+            .map(|name| {
+                col(name).ok_or_else(|| {
+                    data_error(
+                        path,
+                        1,
+                        Some(name),
+                        format!("missing column (the header has: {})", headers.join(", ")),
+                    )
+                })
+            })
+            .collect::<Result<_>>()?;
+        Ok(CaseColumns {
+            required,
+            label: col("case").or_else(|| col("file")),
+            rms_residual: col("rms_residual"),
+            range: col("range"),
+            mach: col("mach"),
+            reynolds: col("reynolds"),
+        })
+    }
+
+    /// The fit case of one row, its motion and harmonics checked.
+    fn case(&self, rec: &csv::StringRecord, line: u64, path: &Path) -> Result<FitCase> {
+        let cell = |i: usize| -> Result<f64> {
+            let name = FIT_CASE_COLUMNS[i];
+            let text = rec.get(self.required[i]).unwrap_or("");
+            crate::error::csv_number(text, path, line, name)?.ok_or_else(|| {
+                data_error(
+                    path,
+                    line,
+                    Some(name),
+                    "empty cell: every case needs all of α0, αv, k and the five harmonics".into(),
+                )
+            })
+        };
+        let coefficient = coefficient_of(rec.get(self.required[0]).unwrap_or(""), line, path)?;
+        let motion = motion_of(cell(1)?, cell(2)?, cell(3)?, line, path)?;
+        let h = HarmonicSet::from_array([cell(4)?, cell(5)?, cell(6)?, cell(7)?, cell(8)?]);
+        let peak = h.c0.abs() + h.s1.hypot(h.c1) + h.s2.hypot(h.c2);
+        crate::signal::plausibility::check_coefficient_peak(path, line, coefficient.name(), peak)?;
+        let label = self
+            .label
+            .and_then(|c| rec.get(c))
+            .filter(|s| !s.is_empty())
+            .map_or_else(|| format!("line {line}"), str::to_string);
+        let number = |c: Option<usize>, name: &str| -> Result<Option<f64>> {
+            match c {
+                Some(i) => crate::error::csv_number(rec.get(i).unwrap_or(""), path, line, name),
+                None => Ok(None),
+            }
+        };
+        Ok(FitCase {
+            label,
+            coefficient,
+            motion,
+            harmonics: h,
+            line,
+            loop_floor: number(self.rms_residual, "rms_residual")?,
+            loop_range: number(self.range, "range")?,
+            flow: crate::signal::extract::FlowConditions {
+                mach: number(self.mach, "mach")?,
+                reynolds: number(self.reynolds, "reynolds")?,
+                speed_mps: None,
+            },
+        })
+    }
+}
+
+/// The coefficient a row names.
+fn coefficient_of(name: &str, line: u64, path: &Path) -> Result<crate::signal::Coefficient> {
+    if name.is_empty() {
+        return Err(data_error(
+            path,
+            line,
+            Some("coefficient"),
+            "empty cell".into(),
+        ));
+    }
+    crate::signal::Coefficient::parse(name).ok_or_else(|| {
+        data_error(
+            path,
+            line,
+            Some("coefficient"),
+            format!(
+                "`{name}` is no coefficient stallfit knows ({})",
+                crate::signal::ingest::KNOWN_COEFFICIENTS.join(", ")
+            ),
+        )
+    })
+}
+
+/// A row's pitch oscillation (degrees in), with k and the amplitude checked.
+fn motion_of(a0: f64, av: f64, k: f64, line: u64, path: &Path) -> Result<PitchOscillation> {
+    if k <= 0.0 {
+        return Err(data_error(
+            path,
+            line,
+            Some("k"),
+            format!("k = {k}: the reduced frequency must be positive"),
+        ));
+    }
+    if let Some(reason) = crate::signal::plausibility::reduced_frequency_problem(k) {
+        return Err(data_error(
+            path,
+            line,
+            Some("k"),
+            format!("k = {k}: {reason}"),
+        ));
+    }
+    if av <= 0.0 {
+        return Err(data_error(
+            path,
+            line,
+            Some("alphav_deg"),
+            format!("αv = {av}: the amplitude must be positive"),
+        ));
+    }
+    PitchOscillation::from_degrees(a0, av, k)
+        .map_err(|e| data_error(path, line, Some("alphav_deg"), e.to_string()))
 }

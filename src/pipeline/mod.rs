@@ -9,6 +9,7 @@
 mod index;
 pub mod manifest;
 pub mod scan;
+pub mod summary;
 
 use crate::aero::FitTable;
 use crate::error::{Error, Result};
