@@ -219,386 +219,30 @@ pub fn refit(
     settings: &DynamicFitSettings,
 ) -> Result<Refit> {
     let mut table = prior.clone();
-    let (mut static_lift, mut static_moment) = (None, None);
-    if let Some(polar) = polar {
-        let col = |coefficient: Coefficient| {
-            polar
-                .coefficients
-                .iter()
-                .find(|(c, _)| c == coefficient.name())
-                .map(|(_, v)| v)
-        };
-        if let Some(cl) = col(Coefficient::Cl) {
-            // The polar chooses the lift curve's hinges (the loops then keep its count).
-            let hinges = match settings.hinges {
-                HingeCount::Prior => HingeCount::Fixed(table.lift.static_curve().hinge_count()),
-                h => h,
-            };
-            let f = fit_static_curve_with(
-                &polar.alpha_rad,
-                cl,
-                &StaticFitOptions {
-                    break_angles: None,
-                    hinges,
-                    min_slope: Some(0.01),
-                    negative_side: super::static_fit::NegativeSide::Searched,
-                },
-            )?;
-            super::polar::check_lift_polar(polar, &f)?;
-            table.lift.set_static_curve(&f.curve);
-            static_lift = Some(f);
-        }
-        if let Some(cm) = col(Coefficient::Cm) {
-            // The moment breaks where the lift does, on both sides.
-            let lift_curve = table.lift.static_curve();
-            let angles: Vec<f64> = lift_curve.hinges().map(|h| h.0).collect();
-            let negative_side = if lift_curve.negative_stall.is_some() {
-                super::static_fit::NegativeSide::Held(
-                    lift_curve.negative_hinges().map(|h| h.0).collect(),
-                )
-            } else {
-                super::static_fit::NegativeSide::Mirrored
-            };
-            let f = fit_static_curve_with(
-                &polar.alpha_rad,
-                cm,
-                &StaticFitOptions {
-                    break_angles: Some(angles),
-                    hinges: HingeCount::Prior,
-                    min_slope: None,
-                    negative_side,
-                },
-            )?;
-            table.moment.set_static_curve(&f.curve);
-            static_moment = Some(f);
-        }
-    }
-    let of = |c: Coefficient| -> Vec<FitCase> {
-        cases
-            .iter()
-            .filter(|x| x.coefficient == c)
-            .cloned()
-            .collect()
+    let (static_lift, static_moment) = match polar {
+        Some(polar) => fit_polar(&mut table, polar, settings)?,
+        None => (None, None),
     };
-    let (cl_cases, cm_cases, cn_cases) = (
-        of(Coefficient::Cl),
-        of(Coefficient::Cm),
-        of(Coefficient::Cn),
-    );
-    if let Some(other) = cases.iter().find(|c| !c.coefficient.is_fitted()) {
-        return Err(Error::Data {
-            path: "the fit input".into(),
-            line: other.line,
-            column: Some("coefficient".into()),
-            message: format!(
-                "`{}` rows cannot be fitted: the ONERA fit has lift (cl), moment (cm) and \
-                 normal-force (cn) sections; leave the {} rows out of the fit input",
-                other.coefficient, other.coefficient
-            ),
-        });
-    }
-    let mut lift_settings = settings.clone();
-    // One rule for every caller: a polar's static curve is held unless the settings ask for
-    // it to be refitted.
+    let [cl_cases, cm_cases, cn_cases] = cases_by_section(cases)?;
     let held = settings.polar_curve == super::dynamic::PolarCurve::Held;
-    if static_lift.is_some() && held {
-        lift_settings.free.retain(|p| p.is_r());
-    }
-    // Jointly: the polar's standard errors are the widths of the lift curve's prior (each in
-    // the parameter vector's units), so the polar weighs as its data do. The loops keep the
-    // polar's hinge count.
-    if static_lift.is_some() {
-        lift_settings.hinges = HingeCount::Prior;
-    }
-    if let (Some(f), super::dynamic::PolarCurve::Joint { weight }) =
-        (&static_lift, settings.polar_curve)
-    {
-        if let Some(g) = lift_settings.prior.as_mut() {
-            let scale = 1.0 / weight.max(1e-12).sqrt();
-            for &(i, se) in &f.parameter_errors {
-                g.absolute_widths[i] = Some(se * scale);
-            }
-        }
-    }
-    // A negative stall of its own (from the prior or the polar) is held through the fit.
-    lift_settings.negative_stall = curve_of(&table.lift).negative_stall;
-    let mut lift_hinges = Vec::new();
-    let lift = if cl_cases.is_empty() {
-        None
-    } else {
-        let prior_v = parameter_vector(&curve_of(&table.lift), &table.lift.r_parabolas);
-        let (f, trials) = super::hinges::fit_with_hinges(
-            &cl_cases,
-            prior.model().lift.linear,
-            table.lift.r_parabolas.r3_form,
-            prior_v,
-            &lift_settings,
-        )?;
-        lift_hinges = trials;
-        table
-            .lift
-            .set_static_curve(&super::dynamic::curve_with_negative_stall(
-                &f.vector,
-                lift_settings.negative_stall.as_ref(),
-            ));
-        table.lift.r_parabolas =
-            super::dynamic::parabolas_of_vector(&f.vector, table.lift.r_parabolas.r3_form);
-        Some(f)
+    let lift_settings = lift_settings_of(settings, static_lift.as_ref(), &table);
+    let (lift, lift_hinges) = match fit_lift(&mut table, prior, &cl_cases, &lift_settings)? {
+        Some((f, trials)) => (Some(f), trials),
+        None => (None, Vec::new()),
     };
-    // The normal force: the lift's equations and linear coefficients, its own static curve
-    // and r-parabolas, started from the prior's normal section or else the lift's.
-    let normal = if cn_cases.is_empty() {
-        None
-    } else {
-        let mut section = prior.normal.clone().unwrap_or_else(|| prior.lift.clone());
-        let prior_v = parameter_vector(&section.static_curve(), &section.r_parabolas);
-        let mut ns = settings.clone();
-        ns.negative_stall = section.static_curve().negative_stall;
-        // Its static curve is not the polar's lift curve: refitted whenever the loops can.
-        ns.free.retain(|p| !p.is_further_hinge());
-        let (f, _) = super::hinges::fit_with_hinges(
-            &cn_cases,
-            prior.model().lift.linear,
-            section.r_parabolas.r3_form,
-            prior_v,
-            &ns,
-        )?;
-        section.set_static_curve(&super::dynamic::curve_with_negative_stall(
-            &f.vector,
-            ns.negative_stall.as_ref(),
-        ));
-        section.r_parabolas =
-            super::dynamic::parabolas_of_vector(&f.vector, section.r_parabolas.r3_form);
-        table.normal = Some(section);
-        Some((f, ns))
-    };
+    let normal = fit_normal(&mut table, prior, &cn_cases, settings)?;
     // The moment keeps the lift's stall angle.
     table.moment.stall_angle_deg = table.lift.stall_angle_deg;
-    let moment = if cm_cases.is_empty() {
-        None
-    } else {
-        let r_start = match table.moment.r_parabolas {
-            MomentR::SameAsLift => table.lift.r_parabolas,
-            MomentR::Own(p) => p,
-        };
-        // The moment's curve breaks where the lift's does: its further hinges take the lift's
-        // angles (held) with slopes of their own (fitted with its curve).
-        let mut moment_curve = curve_of(&table.moment);
-        let lift_curve = curve_of(&table.lift);
-        for (m, l) in moment_curve
-            .further_hinges
-            .iter_mut()
-            .zip(&lift_curve.further_hinges)
-        {
-            m.angle_rad = l.angle_rad;
-            if l.slope_per_rad == 0.0 {
-                m.slope_per_rad = 0.0;
-            } else if m.slope_per_rad == 0.0 {
-                m.slope_per_rad = -moment_curve.post_stall_slope_per_rad.abs().max(0.01) / 3.0;
-            }
-        }
-        let prior_v = parameter_vector(&moment_curve, &r_start);
-        let mut ms = settings.clone();
-        ms.negative_stall = moment_curve.negative_stall;
-        ms.free
-            .retain(|&p| p != FitParameter::Alpha1 && !p.is_further_hinge());
-        // The moment's static slope (the aerodynamic centre's offset from the quarter chord)
-        // goes with its camber constant: both free by default where the cases have two mean
-        // angles at least 1 deg apart (at one mean angle a slope and a constant are one
-        // number), held at the prior's by the Gaussian prior where the data do not determine
-        // them.
-        let (lo, hi) = cm_cases
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), c| {
-                (l.min(c.motion.alpha0_rad), h.max(c.motion.alpha0_rad))
-            });
-        let two_angles = (hi - lo).to_degrees() >= 1.0;
-        if two_angles
-            && ms.free.contains(&FitParameter::Cz0)
-            && !ms.free.contains(&FitParameter::A0)
-        {
-            ms.free.insert(0, FitParameter::A0);
-        }
-        ms.lower[ZERO_ANGLE_INDEX] = -crate::aero::ZERO_ANGLE_MOMENT_LIMIT;
-        ms.upper[ZERO_ANGLE_INDEX] = crate::aero::ZERO_ANGLE_MOMENT_LIMIT;
-        if ms.free.contains(&FitParameter::B1) {
-            for j in 1..lift_curve.hinge_count() {
-                ms.free.push(FitParameter::hinge_slope(j));
-            }
-        }
-        if static_moment.is_some() && held {
-            ms.free.retain(|p| p.is_r());
-        }
-        // The moment's slope may be of either sign and small.
-        ms.lower[FitParameter::A0.index()] = -20.0;
-        let linear = prior.model().moment.linear;
-        // Appendix B: the moment takes the lift's r values (at the lift's mean deviation)
-        // unless the data determine its own, and it breaks where the lift does, with a slope
-        // change of its own at each further break unless the data do not call for one: of the
-        // four fits (own or lift's r values, with or without the further breaks' slopes) the
-        // one of lowest BIC is kept.
-        let mut candidates: Vec<(bool, [f64; super::dynamic::PARAMETERS], DynamicFitSettings)> =
-            Vec::new();
-        let further: Vec<FitParameter> = (1..lift_curve.hinge_count())
-            .map(FitParameter::hinge_slope)
-            .collect();
-        for own_r in [true, false] {
-            for breaks in [true, false] {
-                if !breaks && further.is_empty() {
-                    continue;
-                }
-                let mut s = ms.clone();
-                let mut v = prior_v;
-                if !own_r {
-                    s.free.retain(|p| !p.is_r());
-                    s.r_from = Some(super::settings::RSource {
-                        parabolas: table.lift.r_parabolas,
-                        curve: table.lift.static_curve(),
-                    });
-                }
-                if !breaks {
-                    s.free.retain(|i| !further.contains(i));
-                    for p in &further {
-                        v[p.index()] = 0.0;
-                    }
-                }
-                if !s.free.is_empty() {
-                    candidates.push((own_r, v, s));
-                }
-            }
-        }
-        let bic = |f: &DynamicFit, p: usize| {
-            let n = 5.0 * cm_cases.len() as f64;
-            n * (f.rms_after.powi(2).max(1e-300)).ln() + p as f64 * n.ln()
-        };
-        let mut best: Option<(f64, bool, DynamicFit, DynamicFitSettings)> = None;
-        for (own_r, v, s) in candidates {
-            let f = fit_dynamic(&cm_cases, linear, r_start.r3_form, v, &s)?;
-            let b = bic(&f, s.free.len());
-            if best.as_ref().is_none_or(|(bb, ..)| b < *bb) {
-                best = Some((b, own_r, f, s));
-            }
-        }
-        let Some((_, use_own, f, used)) = best else {
-            return Err(crate::error::invalid(
-                "free",
-                0.0,
-                "the moment has no free parameter",
-            ));
-        };
-        table
-            .moment
-            .set_static_curve(&super::dynamic::curve_with_negative_stall(
-                &f.vector,
-                used.negative_stall.as_ref(),
-            ));
-        table.moment.r_parabolas = if use_own {
-            MomentR::Own(super::dynamic::parabolas_of_vector(
-                &f.vector,
-                r_start.r3_form,
-            ))
-        } else {
-            MomentR::SameAsLift
-        };
-        Some((f, used))
-    };
-    let mut details = toml::Table::new();
-    // The input files are recorded by `Refit::with_provenance`.
-    details.insert("inputs".into(), toml::Value::Array(Vec::new()));
-    let mut set = toml::Table::new();
-    set.insert(
-        "free".into(),
-        settings
-            .free
-            .iter()
-            .map(|p| toml::Value::from(p.name()))
-            .collect::<Vec<_>>()
-            .into(),
+    let moment_held = static_moment.is_some() && held;
+    let moment = fit_moment(&mut table, prior, &cm_cases, settings, moment_held)?;
+    let details = refit_details(
+        &table,
+        prior,
+        settings,
+        static_lift.as_ref(),
+        [lift.as_ref(), moment.as_ref(), normal.as_ref()],
+        &lift_hinges,
     );
-    set.insert(
-        "harmonic_weights".into(),
-        settings
-            .harmonic_weights
-            .iter()
-            .map(|w| toml::Value::from(*w))
-            .collect::<Vec<_>>()
-            .into(),
-    );
-    set.insert(
-        "regularization".into(),
-        settings
-            .regularization
-            .iter()
-            .map(|(p, l)| toml::Value::from(format!("{}={l}", p.name())))
-            .collect::<Vec<_>>()
-            .into(),
-    );
-    set.insert("starts".into(), (settings.starts as i64).into());
-    set.insert("seed".into(), (settings.seed as i64).into());
-    set.insert("prior".into(), prior.name.clone().into());
-    details.insert("settings".into(), set.into());
-    if let Some(f) = &static_lift {
-        let mut t = toml::Table::new();
-        t.insert("points".into(), (f.points as i64).into());
-        t.insert("rms_residual".into(), f.rms_residual.into());
-        t.insert(
-            "standard_errors_a0_alpha1deg_b1".into(),
-            f.standard_errors
-                .iter()
-                .map(|x| toml::Value::from(*x))
-                .collect::<Vec<_>>()
-                .into(),
-        );
-        t.insert(
-            "hinge_criterion".into(),
-            "BIC = n ln(SSR/n) + (2 + 2h) ln n on the polar's points, breaks at least 2 deg apart"
-                .into(),
-        );
-        t.insert("hinges".into(), (f.curve.hinge_count() as i64).into());
-        t.insert("hinges_tried".into(), trials_toml(&f.hinge_trials));
-        details.insert("static_lift".into(), t.into());
-    }
-    if let Some(f) = &lift {
-        details.insert("lift".into(), fit_details(f).into());
-    }
-    if !lift_hinges.is_empty() {
-        let mut t = toml::Table::new();
-        t.insert(
-            "criterion".into(),
-            match settings.r_mode {
-                RMode::Frozen => "BIC = n ln(SSR/n) + p ln n on the harmonic residuals",
-                RMode::Instantaneous => {
-                    "BIC = n ln(SSR/n) + p ln n on the harmonic residuals of the frozen model \
-                     (r at the cycle-mean deviation); the chosen count refitted with r at the \
-                     instantaneous deviation"
-                }
-            }
-            .into(),
-        );
-        t.insert(
-            "chosen".into(),
-            (table.lift.further_break_points.len() as i64 + 1).into(),
-        );
-        t.insert("tried".into(), trials_toml(&lift_hinges));
-        details.insert("lift_hinges".into(), t.into());
-    }
-    if let Some((f, _)) = &moment {
-        let mut t = fit_details(f);
-        t.insert(
-            "r_values".into(),
-            match table.moment.r_parabolas {
-                MomentR::SameAsLift => {
-                    "the lift's (Appendix B): the data do not determine the moment's own"
-                }
-                MomentR::Own(_) => "the moment's own: they lower the BIC against the lift's",
-            }
-            .into(),
-        );
-        details.insert("moment".into(), t.into());
-    }
-    if let Some((f, _)) = &normal {
-        details.insert("normal".into(), fit_details(f).into());
-    }
     table.name = REFIT_NAME.to_string();
     table.provenance = Provenance {
         source: String::new(),
@@ -621,10 +265,477 @@ pub fn refit(
         static_lift,
         static_moment,
         lift,
-        moment: moment.map(|(f, _)| f),
-        normal: normal.map(|(f, _)| f),
+        moment,
+        normal,
         lift_hinges,
     })
+}
+
+/// The polar's static curves into `table`: the lift's (its hinge count chosen on the polar,
+/// which the loops then keep) and the moment's, breaking where the lift does on both sides.
+fn fit_polar(
+    table: &mut FitTable,
+    polar: &Polar,
+    settings: &DynamicFitSettings,
+) -> Result<(Option<StaticFit>, Option<StaticFit>)> {
+    let col = |coefficient: Coefficient| {
+        polar
+            .coefficients
+            .iter()
+            .find(|(c, _)| c == coefficient.name())
+            .map(|(_, v)| v)
+    };
+    let mut static_lift = None;
+    if let Some(cl) = col(Coefficient::Cl) {
+        let hinges = match settings.hinges {
+            HingeCount::Prior => HingeCount::Fixed(table.lift.static_curve().hinge_count()),
+            h => h,
+        };
+        let f = fit_static_curve_with(
+            &polar.alpha_rad,
+            cl,
+            &StaticFitOptions {
+                break_angles: None,
+                hinges,
+                min_slope: Some(0.01),
+                negative_side: super::static_fit::NegativeSide::Searched,
+            },
+        )?;
+        super::polar::check_lift_polar(polar, &f)?;
+        table.lift.set_static_curve(&f.curve);
+        static_lift = Some(f);
+    }
+    let mut static_moment = None;
+    if let Some(cm) = col(Coefficient::Cm) {
+        let lift_curve = table.lift.static_curve();
+        let angles: Vec<f64> = lift_curve.hinges().map(|h| h.0).collect();
+        let negative_side = if lift_curve.negative_stall.is_some() {
+            super::static_fit::NegativeSide::Held(
+                lift_curve.negative_hinges().map(|h| h.0).collect(),
+            )
+        } else {
+            super::static_fit::NegativeSide::Mirrored
+        };
+        let f = fit_static_curve_with(
+            &polar.alpha_rad,
+            cm,
+            &StaticFitOptions {
+                break_angles: Some(angles),
+                hinges: HingeCount::Prior,
+                min_slope: None,
+                negative_side,
+            },
+        )?;
+        table.moment.set_static_curve(&f.curve);
+        static_moment = Some(f);
+    }
+    Ok((static_lift, static_moment))
+}
+
+/// The cases of each fitted section: lift, moment, normal force. A row of a coefficient the
+/// fit has no section for is refused.
+fn cases_by_section(cases: &[FitCase]) -> Result<[Vec<FitCase>; 3]> {
+    if let Some(other) = cases.iter().find(|c| !c.coefficient.is_fitted()) {
+        return Err(Error::Data {
+            path: "the fit input".into(),
+            line: other.line,
+            column: Some("coefficient".into()),
+            message: format!(
+                "`{}` rows cannot be fitted: the ONERA fit has lift (cl), moment (cm) and \
+                 normal-force (cn) sections; leave the {} rows out of the fit input",
+                other.coefficient, other.coefficient
+            ),
+        });
+    }
+    let of = |c: Coefficient| -> Vec<FitCase> {
+        cases
+            .iter()
+            .filter(|x| x.coefficient == c)
+            .cloned()
+            .collect()
+    };
+    Ok([
+        of(Coefficient::Cl),
+        of(Coefficient::Cm),
+        of(Coefficient::Cn),
+    ])
+}
+
+/// The lift's fit settings: with a polar, its static curve held (`--static-curve held`) or
+/// weighed jointly by the polar's standard errors, and its hinge count kept; a negative stall
+/// of its own (from the prior or the polar) held through the fit.
+fn lift_settings_of(
+    settings: &DynamicFitSettings,
+    static_lift: Option<&StaticFit>,
+    table: &FitTable,
+) -> DynamicFitSettings {
+    let mut lift_settings = settings.clone();
+    let held = settings.polar_curve == super::dynamic::PolarCurve::Held;
+    if static_lift.is_some() && held {
+        lift_settings.free.retain(|p| p.is_r());
+    }
+    // Jointly: the polar's standard errors are the widths of the lift curve's prior (each in
+    // the parameter vector's units), so the polar weighs as its data do.
+    if static_lift.is_some() {
+        lift_settings.hinges = HingeCount::Prior;
+    }
+    if let (Some(f), super::dynamic::PolarCurve::Joint { weight }) =
+        (static_lift, settings.polar_curve)
+    {
+        if let Some(g) = lift_settings.prior.as_mut() {
+            let scale = 1.0 / weight.max(1e-12).sqrt();
+            for &(i, se) in &f.parameter_errors {
+                g.absolute_widths[i] = Some(se * scale);
+            }
+        }
+    }
+    lift_settings.negative_stall = curve_of(&table.lift).negative_stall;
+    lift_settings
+}
+
+/// The lift's dynamic fit (its hinge count by BIC where the settings choose it) into
+/// `table`, with the hinge counts tried; `None` without lift cases.
+fn fit_lift(
+    table: &mut FitTable,
+    prior: &FitTable,
+    cases: &[FitCase],
+    settings: &DynamicFitSettings,
+) -> Result<Option<(DynamicFit, Vec<super::hinges::HingeTrial>)>> {
+    if cases.is_empty() {
+        return Ok(None);
+    }
+    let prior_v = parameter_vector(&curve_of(&table.lift), &table.lift.r_parabolas);
+    let (f, trials) = super::hinges::fit_with_hinges(
+        cases,
+        prior.model().lift.linear,
+        table.lift.r_parabolas.r3_form,
+        prior_v,
+        settings,
+    )?;
+    table
+        .lift
+        .set_static_curve(&super::dynamic::curve_with_negative_stall(
+            &f.vector,
+            settings.negative_stall.as_ref(),
+        ));
+    table.lift.r_parabolas =
+        super::dynamic::parabolas_of_vector(&f.vector, table.lift.r_parabolas.r3_form);
+    Ok(Some((f, trials)))
+}
+
+/// The normal force's fit into `table`: the lift's equations and linear coefficients, its
+/// own static curve and r-parabolas, started from the prior's normal section or else the
+/// lift's; `None` without normal-force cases.
+fn fit_normal(
+    table: &mut FitTable,
+    prior: &FitTable,
+    cases: &[FitCase],
+    settings: &DynamicFitSettings,
+) -> Result<Option<DynamicFit>> {
+    if cases.is_empty() {
+        return Ok(None);
+    }
+    let mut section = prior.normal.clone().unwrap_or_else(|| prior.lift.clone());
+    let prior_v = parameter_vector(&section.static_curve(), &section.r_parabolas);
+    let mut ns = settings.clone();
+    ns.negative_stall = section.static_curve().negative_stall;
+    // Its static curve is not the polar's lift curve: refitted whenever the loops can.
+    ns.free.retain(|p| !p.is_further_hinge());
+    let (f, _) = super::hinges::fit_with_hinges(
+        cases,
+        prior.model().lift.linear,
+        section.r_parabolas.r3_form,
+        prior_v,
+        &ns,
+    )?;
+    section.set_static_curve(&super::dynamic::curve_with_negative_stall(
+        &f.vector,
+        ns.negative_stall.as_ref(),
+    ));
+    section.r_parabolas =
+        super::dynamic::parabolas_of_vector(&f.vector, section.r_parabolas.r3_form);
+    table.normal = Some(section);
+    Ok(Some(f))
+}
+
+/// The moment's fit into `table`: of its candidate forms ([`moment_candidates`]) the one of
+/// lowest BIC (`n ln(rms²) + p ln n`, n the cases' harmonics); `None` without moment cases.
+/// `held`: a polar's moment curve is held, only the r-parabolas are free.
+fn fit_moment(
+    table: &mut FitTable,
+    prior: &FitTable,
+    cases: &[FitCase],
+    settings: &DynamicFitSettings,
+    held: bool,
+) -> Result<Option<DynamicFit>> {
+    if cases.is_empty() {
+        return Ok(None);
+    }
+    let r_start = match table.moment.r_parabolas {
+        MomentR::SameAsLift => table.lift.r_parabolas,
+        MomentR::Own(p) => p,
+    };
+    let moment_curve = moment_start_curve(table);
+    let prior_v = parameter_vector(&moment_curve, &r_start);
+    let ms = moment_settings(table, &moment_curve, cases, settings, held);
+    let linear = prior.model().moment.linear;
+    let bic = |f: &DynamicFit, p: usize| {
+        let n = 5.0 * cases.len() as f64;
+        n * (f.rms_after.powi(2).max(1e-300)).ln() + p as f64 * n.ln()
+    };
+    let mut best: Option<(f64, bool, DynamicFit, DynamicFitSettings)> = None;
+    for (own_r, v, s) in moment_candidates(table, prior_v, &ms) {
+        let f = fit_dynamic(cases, linear, r_start.r3_form, v, &s)?;
+        let b = bic(&f, s.free.len());
+        if best.as_ref().is_none_or(|(bb, ..)| b < *bb) {
+            best = Some((b, own_r, f, s));
+        }
+    }
+    let Some((_, use_own, f, used)) = best else {
+        return Err(crate::error::invalid(
+            "free",
+            0.0,
+            "the moment has no free parameter",
+        ));
+    };
+    table
+        .moment
+        .set_static_curve(&super::dynamic::curve_with_negative_stall(
+            &f.vector,
+            used.negative_stall.as_ref(),
+        ));
+    table.moment.r_parabolas = if use_own {
+        MomentR::Own(super::dynamic::parabolas_of_vector(
+            &f.vector,
+            r_start.r3_form,
+        ))
+    } else {
+        MomentR::SameAsLift
+    };
+    Ok(Some(f))
+}
+
+/// The moment's curve to start from: it breaks where the lift's does, its further hinges at
+/// the lift's angles (held) with slopes of their own (fitted with its curve).
+fn moment_start_curve(table: &FitTable) -> StaticCurve {
+    let mut moment_curve = curve_of(&table.moment);
+    let lift_curve = curve_of(&table.lift);
+    for (m, l) in moment_curve
+        .further_hinges
+        .iter_mut()
+        .zip(&lift_curve.further_hinges)
+    {
+        m.angle_rad = l.angle_rad;
+        if l.slope_per_rad == 0.0 {
+            m.slope_per_rad = 0.0;
+        } else if m.slope_per_rad == 0.0 {
+            m.slope_per_rad = -moment_curve.post_stall_slope_per_rad.abs().max(0.01) / 3.0;
+        }
+    }
+    moment_curve
+}
+
+/// The moment's fit settings: never its stall angle or the break angles (the lift's); its
+/// static slope free with its camber constant where the cases have two mean angles at least
+/// 1 deg apart; its further breaks' slopes free with b1.
+fn moment_settings(
+    table: &FitTable,
+    moment_curve: &StaticCurve,
+    cases: &[FitCase],
+    settings: &DynamicFitSettings,
+    held: bool,
+) -> DynamicFitSettings {
+    let lift_curve = curve_of(&table.lift);
+    let mut ms = settings.clone();
+    ms.negative_stall = moment_curve.negative_stall;
+    ms.free
+        .retain(|&p| p != FitParameter::Alpha1 && !p.is_further_hinge());
+    // The moment's static slope (the aerodynamic centre's offset from the quarter chord)
+    // goes with its camber constant: at one mean angle a slope and a constant are one number;
+    // where the data do not determine them the Gaussian prior holds them at the prior's.
+    let (lo, hi) = cases
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), c| {
+            (l.min(c.motion.alpha0_rad), h.max(c.motion.alpha0_rad))
+        });
+    let two_angles = (hi - lo).to_degrees() >= 1.0;
+    if two_angles && ms.free.contains(&FitParameter::Cz0) && !ms.free.contains(&FitParameter::A0) {
+        ms.free.insert(0, FitParameter::A0);
+    }
+    ms.lower[ZERO_ANGLE_INDEX] = -crate::aero::ZERO_ANGLE_MOMENT_LIMIT;
+    ms.upper[ZERO_ANGLE_INDEX] = crate::aero::ZERO_ANGLE_MOMENT_LIMIT;
+    if ms.free.contains(&FitParameter::B1) {
+        for j in 1..lift_curve.hinge_count() {
+            ms.free.push(FitParameter::hinge_slope(j));
+        }
+    }
+    if held {
+        ms.free.retain(|p| p.is_r());
+    }
+    // The moment's slope may be of either sign and small.
+    ms.lower[FitParameter::A0.index()] = -20.0;
+    ms
+}
+
+/// The moment's candidate forms (Appendix B: the lift's r values at the lift's mean
+/// deviation unless the data determine its own; a slope change of its own at each further
+/// break unless the data do not call for one): own or lift's r values, with or without the
+/// further breaks' slopes, each with its start and settings; forms with nothing free are
+/// left out.
+fn moment_candidates(
+    table: &FitTable,
+    prior_v: [f64; super::dynamic::PARAMETERS],
+    ms: &DynamicFitSettings,
+) -> Vec<(bool, [f64; super::dynamic::PARAMETERS], DynamicFitSettings)> {
+    let further: Vec<FitParameter> = (1..curve_of(&table.lift).hinge_count())
+        .map(FitParameter::hinge_slope)
+        .collect();
+    let mut candidates = Vec::new();
+    for own_r in [true, false] {
+        for breaks in [true, false] {
+            if !breaks && further.is_empty() {
+                continue;
+            }
+            let mut s = ms.clone();
+            let mut v = prior_v;
+            if !own_r {
+                s.free.retain(|p| !p.is_r());
+                s.r_from = Some(super::settings::RSource {
+                    parabolas: table.lift.r_parabolas,
+                    curve: table.lift.static_curve(),
+                });
+            }
+            if !breaks {
+                s.free.retain(|i| !further.contains(i));
+                for p in &further {
+                    v[p.index()] = 0.0;
+                }
+            }
+            if !s.free.is_empty() {
+                candidates.push((own_r, v, s));
+            }
+        }
+    }
+    candidates
+}
+
+/// The fit file's `provenance.details`: the settings, the polar's static fit, each section's
+/// fit and the lift's hinge counts tried (`fits` are lift, moment and normal force).
+fn refit_details(
+    table: &FitTable,
+    prior: &FitTable,
+    settings: &DynamicFitSettings,
+    static_lift: Option<&StaticFit>,
+    fits: [Option<&DynamicFit>; 3],
+    lift_hinges: &[super::hinges::HingeTrial],
+) -> toml::Table {
+    let [lift, moment, normal] = fits;
+    let mut details = toml::Table::new();
+    // The input files are recorded by `Refit::with_provenance`.
+    details.insert("inputs".into(), toml::Value::Array(Vec::new()));
+    details.insert("settings".into(), settings_details(settings, prior).into());
+    if let Some(f) = static_lift {
+        details.insert("static_lift".into(), static_lift_details(f).into());
+    }
+    if let Some(f) = lift {
+        details.insert("lift".into(), fit_details(f).into());
+    }
+    if !lift_hinges.is_empty() {
+        let mut t = toml::Table::new();
+        t.insert(
+            "criterion".into(),
+            match settings.r_mode {
+                RMode::Frozen => "BIC = n ln(SSR/n) + p ln n on the harmonic residuals",
+                RMode::Instantaneous => {
+                    "BIC = n ln(SSR/n) + p ln n on the harmonic residuals of the frozen model \
+                     (r at the cycle-mean deviation); the chosen count refitted with r at the \
+                     instantaneous deviation"
+                }
+            }
+            .into(),
+        );
+        t.insert(
+            "chosen".into(),
+            (table.lift.further_break_points.len() as i64 + 1).into(),
+        );
+        t.insert("tried".into(), trials_toml(lift_hinges));
+        details.insert("lift_hinges".into(), t.into());
+    }
+    if let Some(f) = moment {
+        let mut t = fit_details(f);
+        t.insert(
+            "r_values".into(),
+            match table.moment.r_parabolas {
+                MomentR::SameAsLift => {
+                    "the lift's (Appendix B): the data do not determine the moment's own"
+                }
+                MomentR::Own(_) => "the moment's own: they lower the BIC against the lift's",
+            }
+            .into(),
+        );
+        details.insert("moment".into(), t.into());
+    }
+    if let Some(f) = normal {
+        details.insert("normal".into(), fit_details(f).into());
+    }
+    details
+}
+
+/// The fit settings as the fit file records them.
+fn settings_details(settings: &DynamicFitSettings, prior: &FitTable) -> toml::Table {
+    let list = |v: Vec<toml::Value>| toml::Value::from(v);
+    let mut set = toml::Table::new();
+    set.insert(
+        "free".into(),
+        list(settings.free.iter().map(|p| p.name().into()).collect()),
+    );
+    set.insert(
+        "harmonic_weights".into(),
+        list(
+            settings
+                .harmonic_weights
+                .iter()
+                .map(|w| (*w).into())
+                .collect(),
+        ),
+    );
+    set.insert(
+        "regularization".into(),
+        list(
+            settings
+                .regularization
+                .iter()
+                .map(|(p, l)| format!("{}={l}", p.name()).into())
+                .collect(),
+        ),
+    );
+    set.insert("starts".into(), (settings.starts as i64).into());
+    set.insert("seed".into(), (settings.seed as i64).into());
+    set.insert("prior".into(), prior.name.clone().into());
+    set
+}
+
+/// The polar's static fit of the lift as the fit file records it.
+fn static_lift_details(f: &StaticFit) -> toml::Table {
+    let mut t = toml::Table::new();
+    t.insert("points".into(), (f.points as i64).into());
+    t.insert("rms_residual".into(), f.rms_residual.into());
+    t.insert(
+        "standard_errors_a0_alpha1deg_b1".into(),
+        f.standard_errors
+            .iter()
+            .map(|x| toml::Value::from(*x))
+            .collect::<Vec<_>>()
+            .into(),
+    );
+    t.insert(
+        "hinge_criterion".into(),
+        "BIC = n ln(SSR/n) + (2 + 2h) ln n on the polar's points, breaks at least 2 deg apart"
+            .into(),
+    );
+    t.insert("hinges".into(), (f.curve.hinge_count() as i64).into());
+    t.insert("hinges_tried".into(), trials_toml(&f.hinge_trials));
+    t
 }
 
 impl Refit {
