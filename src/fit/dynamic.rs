@@ -422,6 +422,9 @@ pub fn data_harmonic_error(
     Ok((misfit.max(1e-6), None))
 }
 
+/// One fit of `cases` from `start`: the input checked, the multi-start search, then the
+/// statistics at the optimum. With r at the instantaneous deviation the frozen model runs the
+/// search and the instantaneous fit continues from its optimum.
 fn fit_dynamic_once(
     cases: &[FitCase],
     linear: LinearCoefficients,
@@ -431,24 +434,10 @@ fn fit_dynamic_once(
     settings: &DynamicFitSettings,
 ) -> Result<DynamicFit> {
     settings.validate()?;
-    let Some(coefficient) = cases.first().map(|c| c.coefficient) else {
-        return Err(invalid(
-            "cases",
-            0.0,
-            "a dynamic fit needs at least one case",
-        ));
-    };
-    if cases.iter().any(|c| c.coefficient != coefficient) {
-        return Err(invalid(
-            "cases",
-            0.0,
-            "a dynamic fit takes the cases of one coefficient",
-        ));
-    }
+    let coefficient = one_coefficient(cases)?;
     // The varying-r model costs a few hundred times the frozen one per evaluation (Hill's
-    // method in dual numbers): its starts are the frozen model's, so the frozen fit runs the
-    // multi-start search and the varying-r fit continues from its optimum. The start count
-    // reported is the frozen search's.
+    // method in dual numbers): its starts are the frozen model's. The start count reported is
+    // the frozen search's.
     if settings.r_mode == RMode::Instantaneous && settings.starts > 1 {
         let frozen_settings = DynamicFitSettings {
             r_mode: RMode::Frozen,
@@ -464,10 +453,70 @@ fn fit_dynamic_once(
         fit.failed_starts = frozen.failed_starts;
         return Ok(fit);
     }
+    check_enough_data(cases, settings)?;
+    let problem = DynamicFitProblem::new(cases, linear, r3_form, prior, settings);
+    let search = search_starts(cases, linear, r3_form, prior, start, settings)?;
+    let p = &search.parameters;
+    let full = problem.full(p);
+    let statistics = FitStatistics::at(&problem, p, settings)?;
+    let parameters = fitted_parameters(settings, &full, &statistics.covariance);
+    let before_model = problem.model_harmonics(&prior);
+    let after_model = problem.model_harmonics(&full);
+    let residuals = cases
+        .iter()
+        .zip(before_model.iter().zip(&after_model))
+        .map(|(c, (b, a))| CaseResidual {
+            label: c.label.clone(),
+            before: *b - c.harmonics,
+            after: *a - c.harmonics,
+        })
+        .collect();
+    Ok(DynamicFit {
+        coefficient,
+        parameters,
+        correlation: statistics.correlation,
+        free: settings.free.clone(),
+        condition_number: statistics.condition_number,
+        data_rows: statistics.data_rows,
+        rms_before: problem.weighted_rms(&before_model),
+        rms_after: problem.weighted_rms(&after_model),
+        residuals,
+        stopping_reason: search.stop,
+        iterations: search.iterations,
+        starts: (search.finite_costs, search.agreeing),
+        failed_starts: settings.starts.saturating_sub(search.finite_costs),
+        prior_harmonic_error: settings
+            .prior
+            .map(|g| g.harmonic_error)
+            .filter(|&e| e > 0.0),
+        vector: full,
+    })
+}
+
+/// The one coefficient of a dynamic fit's cases.
+fn one_coefficient(cases: &[FitCase]) -> Result<crate::signal::Coefficient> {
+    let Some(coefficient) = cases.first().map(|c| c.coefficient) else {
+        return Err(invalid(
+            "cases",
+            0.0,
+            "a dynamic fit needs at least one case",
+        ));
+    };
+    if cases.iter().any(|c| c.coefficient != coefficient) {
+        return Err(invalid(
+            "cases",
+            0.0,
+            "a dynamic fit takes the cases of one coefficient",
+        ));
+    }
+    Ok(coefficient)
+}
+
+/// A Gaussian prior on every free parameter makes the problem well posed whatever the number
+/// of cases; without it the harmonics (and regularisation rows) must outnumber the free
+/// parameters.
+fn check_enough_data(cases: &[FitCase], settings: &DynamicFitSettings) -> Result<()> {
     let nfree = settings.free.len();
-    // A Gaussian prior on every free parameter makes the problem well posed whatever the
-    // number of cases; without it the harmonics (and regularisation rows) must outnumber the
-    // free parameters.
     if settings.prior.is_none() && 5 * cases.len() + settings.regularization.len() < nfree {
         return Err(invalid(
             "free",
@@ -479,47 +528,39 @@ fn fit_dynamic_once(
             ),
         ));
     }
-    let problem = DynamicFitProblem::new(cases, linear, r3_form, prior, settings);
-    let lower: Vec<f64> = settings
-        .free
-        .iter()
-        .map(|p| settings.lower[p.index()])
-        .collect();
-    let upper: Vec<f64> = settings
-        .free
-        .iter()
-        .map(|p| settings.upper[p.index()])
-        .collect();
-    let start0: Vec<f64> = settings.free.iter().map(|p| start[p.index()]).collect();
-    if let Some(k) = (0..nfree).find(|&k| start0[k] < lower[k] || start0[k] > upper[k]) {
-        return Err(invalid(
-            &format!("bounds.{}", settings.free[k].name()),
-            start0[k],
-            &format!(
-                "the start lies outside the bounds [{}, {}]",
-                lower[k], upper[k]
-            ),
-        ));
-    }
-    // The starts: the prior, then seeded perturbations of it; run in parallel (rayon), the
-    // best chosen by cost and then by start index, so the result does not depend on threads.
-    let mut rng = rand::rngs::StdRng::seed_from_u64(settings.seed);
-    let starts: Vec<Vec<f64>> = (0..settings.starts)
-        .map(|s| {
-            if s == 0 {
-                return start0.clone();
-            }
-            start0
-                .iter()
-                .enumerate()
-                .map(|(k, &v)| {
-                    let u: f64 = rng.random_range(-1.0..1.0);
-                    let w: f64 = rng.random_range(-1.0..1.0);
-                    (v * (1.0 + 0.3 * u) + 0.02 * w).clamp(lower[k], upper[k])
-                })
-                .collect()
-        })
-        .collect();
+    Ok(())
+}
+
+/// The best of a multi-start search.
+struct StartSearch {
+    /// The free parameters at the lowest cost.
+    parameters: Vec<f64>,
+    /// Why its run stopped.
+    stop: super::lm::LmStop,
+    /// Its iterations.
+    iterations: u64,
+    /// Starts that reached a finite cost.
+    finite_costs: usize,
+    /// Of those, the ones within 1e-9 of the best cost.
+    agreeing: usize,
+}
+
+/// The multi-start search: the start, then seeded perturbations of it within the bounds, each
+/// run by bounded Levenberg-Marquardt in parallel (rayon); the best chosen by cost and then
+/// by start index, so the result does not depend on threads.
+fn search_starts(
+    cases: &[FitCase],
+    linear: LinearCoefficients,
+    r3_form: R3Form,
+    prior: [f64; PARAMETERS],
+    start: [f64; PARAMETERS],
+    settings: &DynamicFitSettings,
+) -> Result<StartSearch> {
+    let SearchSpace {
+        lower,
+        upper,
+        starts,
+    } = starts_within_bounds(start, settings)?;
     let runs: Vec<Option<StartOutcome>> = starts
         .into_par_iter()
         .map(|start| {
@@ -550,9 +591,9 @@ fn fit_dynamic_once(
             Some(b) if b.0 <= r.0 => Some(b),
             _ => Some(r),
         });
-    let (best_cost, p, reason, iterations) = best.ok_or_else(|| {
+    let (best_cost, parameters, stop, iterations) = best.ok_or_else(|| {
         crate::error::failed(
-            format!("dynamic fit of {coefficient}"),
+            format!("dynamic fit of {}", cases[0].coefficient),
             format_args!(
                 "none of its {} starts reached a finite cost within {} iterations",
                 settings.starts, settings.max_iters
@@ -563,41 +604,139 @@ fn fit_dynamic_once(
         .iter()
         .filter(|c| (*c - best_cost).abs() <= 1e-9 * best_cost.max(1e-300) + 1e-300)
         .count();
-    let full = problem.full(&p);
+    Ok(StartSearch {
+        parameters,
+        stop,
+        iterations,
+        finite_costs: costs.len(),
+        agreeing,
+    })
+}
 
-    // Statistics at the optimum.
-    let rows = problem
-        .jacobian(&p)
-        .map_err(|e| crate::error::failed("the fit's Jacobian", e))?;
-    let r = problem.residuals_of(&p);
-    let m_data = problem.data_rows();
-    let ssr_data: f64 = r[..m_data].iter().map(|x| x * x).sum();
-    let dof = m_data as f64 - nfree as f64;
-    let sigma2 = if dof > 0.0 { ssr_data / dof } else { f64::NAN };
-    // Identifiability from the data (and any explicit regularisation), not from the
-    // Gaussian prior's rows, which come last: a parameter only the prior holds is not
-    // identified.
-    // A polar's rows (absolute widths, jointly fitted) are data and count.
-    let prior_rows = if settings.prior.is_some() { nfree } else { 0 };
-    let first_prior_row = rows.nrows() - prior_rows;
-    let mut kept: Vec<usize> = (0..first_prior_row).collect();
-    if let Some(g) = &settings.prior {
-        for (k, i) in settings.free.iter().map(|p| p.index()).enumerate() {
-            let absolute = g
-                .absolute_widths
-                .get(i)
-                .copied()
-                .flatten()
-                .is_some_and(|w| w.is_finite() && w > 0.0);
-            if absolute {
-                kept.push(first_prior_row + k);
+/// The free parameters' bounds and the search's starts.
+struct SearchSpace {
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    starts: Vec<Vec<f64>>,
+}
+
+/// The free parameters' bounds and the search's starts: `start` itself (refused outside the
+/// bounds), then seeded perturbations of it clamped to them.
+fn starts_within_bounds(
+    start: [f64; PARAMETERS],
+    settings: &DynamicFitSettings,
+) -> Result<SearchSpace> {
+    let free = &settings.free;
+    let lower: Vec<f64> = free.iter().map(|p| settings.lower[p.index()]).collect();
+    let upper: Vec<f64> = free.iter().map(|p| settings.upper[p.index()]).collect();
+    let start0: Vec<f64> = free.iter().map(|p| start[p.index()]).collect();
+    if let Some(k) = (0..free.len()).find(|&k| start0[k] < lower[k] || start0[k] > upper[k]) {
+        return Err(invalid(
+            &format!("bounds.{}", free[k].name()),
+            start0[k],
+            &format!(
+                "the start lies outside the bounds [{}, {}]",
+                lower[k], upper[k]
+            ),
+        ));
+    }
+    let mut rng = rand::rngs::StdRng::seed_from_u64(settings.seed);
+    let starts: Vec<Vec<f64>> = (0..settings.starts)
+        .map(|s| {
+            if s == 0 {
+                return start0.clone();
+            }
+            start0
+                .iter()
+                .enumerate()
+                .map(|(k, &v)| {
+                    let u: f64 = rng.random_range(-1.0..1.0);
+                    let w: f64 = rng.random_range(-1.0..1.0);
+                    (v * (1.0 + 0.3 * u) + 0.02 * w).clamp(lower[k], upper[k])
+                })
+                .collect()
+        })
+        .collect();
+    Ok(SearchSpace {
+        lower,
+        upper,
+        starts,
+    })
+}
+
+/// The statistics of a fit at its optimum, from the data's rows of the Jacobian.
+struct FitStatistics {
+    /// Covariance of the free parameters (in the parameter vector's units).
+    covariance: Vec<Vec<f64>>,
+    /// Their correlation matrix.
+    correlation: Vec<Vec<f64>>,
+    /// Condition number of the column-scaled Jacobian.
+    condition_number: f64,
+    /// Rows of data (harmonics, regularisation, a polar's absolute widths), not the prior's.
+    data_rows: usize,
+}
+
+impl FitStatistics {
+    /// At the free parameters `p`. Identifiability comes from the data (and any explicit
+    /// regularisation), not from the Gaussian prior's rows, which come last: a parameter only
+    /// the prior holds is not identified; a polar's rows (absolute widths, jointly fitted) are
+    /// data and count.
+    fn at(
+        problem: &DynamicFitProblem,
+        p: &Vec<f64>,
+        settings: &DynamicFitSettings,
+    ) -> Result<Self> {
+        let nfree = settings.free.len();
+        let rows = problem
+            .jacobian(p)
+            .map_err(|e| crate::error::failed("the fit's Jacobian", e))?;
+        let r = problem.residuals_of(p);
+        let m_data = problem.data_rows();
+        let ssr_data: f64 = r[..m_data].iter().map(|x| x * x).sum();
+        let dof = m_data as f64 - nfree as f64;
+        let sigma2 = if dof > 0.0 { ssr_data / dof } else { f64::NAN };
+        let prior_rows = if settings.prior.is_some() { nfree } else { 0 };
+        let first_prior_row = rows.nrows() - prior_rows;
+        let mut kept: Vec<usize> = (0..first_prior_row).collect();
+        if let Some(g) = &settings.prior {
+            for (k, i) in settings.free.iter().map(|p| p.index()).enumerate() {
+                let absolute = g
+                    .absolute_widths
+                    .get(i)
+                    .copied()
+                    .flatten()
+                    .is_some_and(|w| w.is_finite() && w > 0.0);
+                if absolute {
+                    kept.push(first_prior_row + k);
+                }
             }
         }
+        // Fewer data rows than free parameters (a prior makes that fit posed): zero rows pad
+        // the Jacobian so that the undetermined directions show as zero singular values.
+        let m = kept.len().max(nfree);
+        let j = Mat::<f64>::from_fn(m, nfree, |i, k| kept.get(i).map_or(0.0, |&r| rows[(r, k)]));
+        let (covariance, condition_number) = scaled_covariance(&j, sigma2)?;
+        let correlation: Vec<Vec<f64>> = (0..nfree)
+            .map(|a| {
+                (0..nfree)
+                    .map(|b| covariance[a][b] / (covariance[a][a] * covariance[b][b]).sqrt())
+                    .collect()
+            })
+            .collect();
+        Ok(FitStatistics {
+            covariance,
+            correlation,
+            condition_number,
+            data_rows: first_prior_row,
+        })
     }
-    // Fewer data rows than free parameters (a prior makes that fit posed): zero rows pad the
-    // Jacobian so that the undetermined directions show as zero singular values.
-    let m = kept.len().max(nfree);
-    let j = Mat::<f64>::from_fn(m, nfree, |i, k| kept.get(i).map_or(0.0, |&r| rows[(r, k)]));
+}
+
+/// `sigma2 (JᵀJ)⁻¹` by the SVD of `J` with its columns scaled to unit norm (the covariance of
+/// the scaled parameters `V Σ⁻² Vᵀ`, unscaled by the column norms), and the scaled
+/// Jacobian's condition number.
+fn scaled_covariance(j: &Mat<f64>, sigma2: f64) -> Result<(Vec<Vec<f64>>, f64)> {
+    let (m, nfree) = (j.nrows(), j.ncols());
     let norms: Vec<f64> = (0..nfree)
         .map(|k| {
             (0..m)
@@ -614,8 +753,6 @@ fn fit_dynamic_once(
     let sv: Vec<f64> = (0..nfree).map(|k| svd.S()[k]).collect();
     let smax = sv.iter().copied().fold(0.0, f64::max);
     let smin = sv.iter().copied().fold(f64::INFINITY, f64::min);
-    let condition_number = smax / smin;
-    // Covariance of the scaled parameters V Σ⁻² Vᵀ, unscaled by the column norms.
     let v = svd.V();
     let mut cov = vec![vec![0.0; nfree]; nfree];
     for a in 0..nfree {
@@ -627,15 +764,17 @@ fn fit_dynamic_once(
             cov[a][b] = sigma2 * s / (norms[a] * norms[b]);
         }
     }
-    let correlation: Vec<Vec<f64>> = (0..nfree)
-        .map(|a| {
-            (0..nfree)
-                .map(|b| cov[a][b] / (cov[a][a] * cov[b][b]).sqrt())
-                .collect()
-        })
-        .collect();
-    // The thesis's nine, then the further hinges in use (free, or of non-zero slope), then
-    // the camber constant when free or not zero.
+    Ok((cov, smax / smin))
+}
+
+/// The fit's parameters as reported: the thesis's nine, then the further hinges in use (free,
+/// or of non-zero slope), then the camber constant when free or not zero; each with its value
+/// (degrees for angles), standard error and status.
+fn fitted_parameters(
+    settings: &DynamicFitSettings,
+    full: &[f64; PARAMETERS],
+    cov: &[Vec<f64>],
+) -> Vec<FittedParameter> {
     let in_use = |p: FitParameter| {
         p < FitParameter::Alpha2
             || settings.free.contains(&p)
@@ -644,7 +783,7 @@ fn fit_dynamic_once(
                 None => full[p.index()] != 0.0,
             }
     };
-    let parameters = FitParameter::ALL
+    FitParameter::ALL
         .into_iter()
         .filter(|&p| in_use(p))
         .map(|p| {
@@ -683,36 +822,5 @@ fn fit_dynamic_once(
                 status,
             }
         })
-        .collect();
-    let before_model = problem.model_harmonics(&prior);
-    let after_model = problem.model_harmonics(&full);
-    let residuals = cases
-        .iter()
-        .zip(before_model.iter().zip(&after_model))
-        .map(|(c, (b, a))| CaseResidual {
-            label: c.label.clone(),
-            before: *b - c.harmonics,
-            after: *a - c.harmonics,
-        })
-        .collect();
-    Ok(DynamicFit {
-        coefficient,
-        parameters,
-        correlation,
-        free: settings.free.clone(),
-        condition_number,
-        data_rows: first_prior_row,
-        rms_before: problem.weighted_rms(&before_model),
-        rms_after: problem.weighted_rms(&after_model),
-        residuals,
-        stopping_reason: reason,
-        iterations,
-        starts: (costs.len(), agreeing),
-        failed_starts: settings.starts.saturating_sub(costs.len()),
-        prior_harmonic_error: settings
-            .prior
-            .map(|g| g.harmonic_error)
-            .filter(|&e| e > 0.0),
-        vector: full,
-    })
+        .collect()
 }
