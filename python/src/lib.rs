@@ -615,7 +615,7 @@ fn lco_branch<'py>(
     .map_err(err)?;
     if let Some(end) = &branch.end {
         py.import("warnings")?
-            .call_method1("warn", (end.clone(),))?;
+            .call_method1("warn", (end.to_string(),))?;
     }
     let stability = if stability {
         let equations = stallfit::flutter::harmonic_balance::FlutterModel::new(

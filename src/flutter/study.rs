@@ -94,7 +94,7 @@ pub struct StudiedBranch {
     /// The branch's cycles, smallest amplitude first.
     pub points: Vec<LimitCyclePoint>,
     /// Why the branch stopped before the largest amplitude, if it did.
-    pub end: Option<String>,
+    pub end: Option<super::branches::BranchEnd>,
     /// Each cycle's stability.
     pub stability: BranchStability,
 }

@@ -62,9 +62,74 @@ pub const BRANCH_START_AMPLITUDE_RAD: f64 = 0.5f64.to_radians();
 pub struct Branch {
     /// The cycles, in increasing amplitude (then along the arclength past a fold).
     pub points: Vec<LimitCyclePoint>,
-    /// Why the branch stops short of the grid asked for, if it does: it ends or folds below
-    /// its starting amplitude, leaves the speed range, or turns into another family.
-    pub end: Option<String>,
+    /// Why the branch stops short of the grid asked for, if it does.
+    pub end: Option<BranchEnd>,
+}
+
+/// Why an amplitude branch stops short of the largest amplitude asked for (printed in words).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BranchEnd {
+    /// Below the starting amplitude the branch does not continue: it ends or folds there.
+    EndsBelow {
+        /// The smallest amplitude reached, degrees.
+        amplitude_deg: f64,
+    },
+    /// A cycle lies above the speed range searched.
+    LeftSpeedRange {
+        /// The cycle's amplitude, degrees.
+        amplitude_deg: f64,
+        /// Its speed, m/s.
+        speed_mps: f64,
+        /// The range's top, m/s.
+        max_speed_mps: f64,
+    },
+    /// The branch turns into another solution family.
+    TurnedInto {
+        /// The family followed.
+        wanted: BranchFamily,
+        /// The kind it turned into.
+        kind: CycleKind,
+        /// The first cycle of the other kind.
+        amplitude_deg: f64,
+        /// Its speed, m/s.
+        speed_mps: f64,
+        /// Its frequency, Hz.
+        frequency_hz: f64,
+    },
+}
+
+impl std::fmt::Display for BranchEnd {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            BranchEnd::EndsBelow { amplitude_deg } => write!(
+                f,
+                "below {amplitude_deg:.3} deg amplitude the branch does not continue (it ends or folds there)"
+            ),
+            BranchEnd::LeftSpeedRange {
+                amplitude_deg,
+                speed_mps,
+                max_speed_mps,
+            } => write!(
+                f,
+                "the branch leaves the speed range at {amplitude_deg:.2} deg amplitude ({speed_mps:.2} m/s, above {max_speed_mps} m/s): stopped there"
+            ),
+            BranchEnd::TurnedInto {
+                wanted,
+                kind,
+                amplitude_deg,
+                speed_mps,
+                frequency_hz,
+            } => write!(
+                f,
+                "the {} branch turns {} at {amplitude_deg:.2} deg amplitude ({speed_mps:.2} m/s, {frequency_hz:.2} Hz): stopped there",
+                wanted.name(),
+                match kind {
+                    CycleKind::Divergence => "into a static divergence".to_string(),
+                    other => format!("into the {} family", other.name()),
+                },
+            ),
+        }
+    }
 }
 
 /// The limit-cycle branch of a family at a root angle (see [`limit_cycle_branch_ended`]);
@@ -152,25 +217,22 @@ fn out_of_range(
     p: &LimitCyclePoint,
     family_wanted: BranchFamily,
     settings: &BranchSettings,
-) -> Option<String> {
+) -> Option<BranchEnd> {
     if p.point.speed_mps > settings.max_speed_mps {
-        return Some(format!(
-            "the branch leaves the speed range at {:.2} deg amplitude ({:.2} m/s, above {} m/s): stopped there",
-            p.point.amplitude_deg, p.point.speed_mps, settings.max_speed_mps
-        ));
+        return Some(BranchEnd::LeftSpeedRange {
+            amplitude_deg: p.point.amplitude_deg,
+            speed_mps: p.point.speed_mps,
+            max_speed_mps: settings.max_speed_mps,
+        });
     }
     if p.family.family() != Some(family_wanted) {
-        return Some(format!(
-            "the {} branch turns {} at {:.2} deg amplitude ({:.2} m/s, {:.2} Hz): stopped there",
-            family_wanted.name(),
-            match p.family {
-                CycleKind::Divergence => "into a static divergence".to_string(),
-                other => format!("into the {} family", other.name()),
-            },
-            p.point.amplitude_deg,
-            p.point.speed_mps,
-            p.point.frequency_hz
-        ));
+        return Some(BranchEnd::TurnedInto {
+            wanted: family_wanted,
+            kind: p.family,
+            amplitude_deg: p.point.amplitude_deg,
+            speed_mps: p.point.speed_mps,
+            frequency_hz: p.point.frequency_hz,
+        });
     }
     None
 }
@@ -210,108 +272,173 @@ pub fn limit_cycle_branch_ended(
         family_wanted,
         settings,
     )?;
-    let per_rad = onset.point.q2s / onset.point.amplitude_deg.to_radians();
     let n = (max_amplitude_rad / step_rad + 1e-9).floor() as usize;
-    let grid = |i: usize| i as f64 * step_rad;
+    let grid: Vec<f64> = (1..=n).map(|i| i as f64 * step_rad).collect();
     let tol = 1e-9 * step_rad;
-    let start_on_grid = (1..=n).any(|i| (grid(i) - start_rad).abs() <= tol);
-    let mut end = None;
+    let walk = AmplitudeWalk {
+        model: &model,
+        onset,
+        per_rad: onset.point.q2s / onset.point.amplitude_deg.to_radians(),
+        settings,
+    };
+    // Down the grid below the starting amplitude, from the onset, then up above it.
+    let below: Vec<f64> = grid
+        .iter()
+        .rev()
+        .copied()
+        .filter(|&a| a < start_rad - tol)
+        .collect();
+    let (mut out, mut end) = walk.down(&below);
+    if grid.iter().any(|&a| (a - start_rad).abs() <= tol) {
+        out.push(onset);
+    }
+    let above: Vec<f64> = grid
+        .iter()
+        .copied()
+        .filter(|&a| a > start_rad + tol)
+        .collect();
+    walk.up(&above, &mut out, &mut end, family_wanted, max_amplitude_rad)
+        .map_err(|failed| {
+            let (cur, e) = *failed;
+            let what = format!(
+                "limit-cycle branch at root angle {:.2} deg beyond {:.2} deg amplitude, in amplitude and by arclength (last good point {:.3} m/s, {:.3} Hz)",
+                root_angle_rad.to_degrees(),
+                cur.amplitude_deg,
+                cur.speed_mps,
+                cur.frequency_hz
+            );
+            match e {
+                Error::NotConverged {
+                    iterations,
+                    residual,
+                    ..
+                } => Error::NotConverged {
+                    what,
+                    iterations,
+                    residual,
+                },
+                other => crate::error::failed(what, other),
+            }
+        })?;
+    Ok(Branch { points: out, end })
+}
 
-    // Down the grid below the starting amplitude, from the onset (the onset first).
-    let mut below: Vec<LimitCyclePoint> = vec![onset];
-    {
+/// One branch's walk along the amplitude grid from its onset: the solves, their predictor
+/// (the last cycles' Lagrange polynomial in the amplitude) and a warm factorisation.
+struct AmplitudeWalk<'a> {
+    model: &'a FlutterModel,
+    onset: LimitCyclePoint,
+    /// `q̃2s` per radian of stall-station amplitude at the onset (the first guess's scale).
+    per_rad: f64,
+    settings: &'a BranchSettings,
+}
+
+impl AmplitudeWalk<'_> {
+    /// The cycles at the amplitudes `targets` below the onset (decreasing), returned in
+    /// increasing amplitude; where a solve fails the walk ends there, saying so.
+    fn down(&self, targets: &[f64]) -> (Vec<LimitCyclePoint>, Option<BranchEnd>) {
+        let mut below: Vec<LimitCyclePoint> = vec![self.onset];
         let mut warm = None;
-        let targets = (1..=n).rev().map(grid).filter(|&a| a < start_rad - tol);
-        for target in targets {
+        let mut end = None;
+        for &target in targets {
             let cur = below[below.len() - 1].point;
-            match next_at_amplitude(&model, &below, target, per_rad, settings, &mut warm) {
+            match next_at_amplitude(
+                self.model,
+                &below,
+                target,
+                self.per_rad,
+                self.settings,
+                &mut warm,
+            ) {
                 Ok(p) => below.push(LimitCyclePoint {
                     point: p,
                     family: family(&p),
                 }),
                 Err(_) => {
-                    end = Some(format!(
-                        "below {:.3} deg amplitude the branch does not continue (it ends or folds there)",
-                        cur.amplitude_deg
-                    ));
+                    end = Some(BranchEnd::EndsBelow {
+                        amplitude_deg: cur.amplitude_deg,
+                    });
                     break;
                 }
             }
         }
+        (below.into_iter().skip(1).rev().collect(), end)
     }
-    let mut out: Vec<LimitCyclePoint> = below.into_iter().skip(1).rev().collect();
-    if start_on_grid {
-        out.push(onset);
-    }
-    // Up the grid above the starting amplitude. The factored Jacobian of the previous point
-    // starts the next solve.
-    let mut warm = None;
-    let mut up: Vec<LimitCyclePoint> = vec![onset];
-    let targets: Vec<f64> = (1..=n).map(grid).filter(|&a| a > start_rad + tol).collect();
-    for (k, &target) in targets.iter().enumerate() {
-        let cur = up[up.len() - 1].point;
-        let prev = (up.len() >= 2).then(|| up[up.len() - 2].point);
-        match next_at_amplitude(&model, &up, target, per_rad, settings, &mut warm) {
-            Ok(next) => {
-                let p = LimitCyclePoint {
-                    point: next,
-                    family: family(&next),
-                };
-                if let Some(why) = out_of_range(&p, family_wanted, settings) {
-                    end = Some(why);
-                    break;
-                }
-                up.push(p);
-                out.push(p);
-            }
-            Err(e) => {
-                // The amplitude may turn back at a fold: continue by pseudo-arclength from
-                // the last two points, up to the amplitude asked for.
-                if let Some(prev) = prev {
-                    let (a, b) = (packed(&cur), packed(&prev));
-                    let ds = norm(&std::array::from_fn::<f64, 7, _>(|i| a[i] - b[i]));
-                    if let Ok(arc) = arclength_branch(
-                        &model,
-                        &prev,
-                        &cur,
-                        ds,
-                        4 * (targets.len() - k),
-                        max_amplitude_rad,
-                        settings.tolerance,
-                    ) {
-                        for p in arc.into_iter().skip(2) {
-                            if let Some(why) = out_of_range(&p, family_wanted, settings) {
-                                end = Some(why);
-                                break;
-                            }
-                            out.push(p);
-                        }
-                        return Ok(Branch { points: out, end });
+
+    /// The cycles at the amplitudes `targets` above the onset (increasing), appended to
+    /// `out`; where a solve fails, the branch continued past a fold by pseudo-arclength from
+    /// its last two points. Err: the last good cycle and the error when both fail.
+    fn up(
+        &self,
+        targets: &[f64],
+        out: &mut Vec<LimitCyclePoint>,
+        end: &mut Option<BranchEnd>,
+        family_wanted: BranchFamily,
+        max_amplitude_rad: f64,
+    ) -> std::result::Result<
+        (),
+        Box<(
+            crate::flutter::harmonic_balance::HarmonicBalancePoint,
+            Error,
+        )>,
+    > {
+        // The factored Jacobian of the previous point starts the next solve.
+        let mut warm = None;
+        let mut up: Vec<LimitCyclePoint> = vec![self.onset];
+        for (k, &target) in targets.iter().enumerate() {
+            let cur = up[up.len() - 1].point;
+            let prev = (up.len() >= 2).then(|| up[up.len() - 2].point);
+            let e = match next_at_amplitude(
+                self.model,
+                &up,
+                target,
+                self.per_rad,
+                self.settings,
+                &mut warm,
+            ) {
+                Ok(next) => {
+                    let p = LimitCyclePoint {
+                        point: next,
+                        family: family(&next),
+                    };
+                    if let Some(why) = out_of_range(&p, family_wanted, self.settings) {
+                        *end = Some(why);
+                        return Ok(());
                     }
+                    up.push(p);
+                    out.push(p);
+                    continue;
                 }
-                let what = format!(
-                    "limit-cycle branch at root angle {:.2} deg beyond {:.2} deg amplitude, in amplitude and by arclength (last good point {:.3} m/s, {:.3} Hz)",
-                    root_angle_rad.to_degrees(),
-                    cur.amplitude_deg,
-                    cur.speed_mps,
-                    cur.frequency_hz
-                );
-                return Err(match e {
-                    Error::NotConverged {
-                        iterations,
-                        residual,
-                        ..
-                    } => Error::NotConverged {
-                        what,
-                        iterations,
-                        residual,
-                    },
-                    other => crate::error::failed(what, other),
-                });
+                Err(e) => e,
+            };
+            // The amplitude may turn back at a fold: continue by pseudo-arclength from the
+            // last two points, up to the amplitude asked for.
+            if let Some(prev) = prev {
+                let (a, b) = (packed(&cur), packed(&prev));
+                let ds = norm(&std::array::from_fn::<f64, 7, _>(|i| a[i] - b[i]));
+                if let Ok(arc) = arclength_branch(
+                    self.model,
+                    &prev,
+                    &cur,
+                    ds,
+                    4 * (targets.len() - k),
+                    max_amplitude_rad,
+                    self.settings.tolerance,
+                ) {
+                    for p in arc.into_iter().skip(2) {
+                        if let Some(why) = out_of_range(&p, family_wanted, self.settings) {
+                            *end = Some(why);
+                            break;
+                        }
+                        out.push(p);
+                    }
+                    return Ok(());
+                }
             }
+            return Err(Box::new((cur, e)));
         }
+        Ok(())
     }
-    Ok(Branch { points: out, end })
 }
 
 /// A cycle as the amplitude continuation's unknowns `y = (x, q̃2s)`.

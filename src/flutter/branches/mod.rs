@@ -15,7 +15,7 @@ pub use band::{
 };
 pub use continuation::{
     arclength_branch, limit_cycle_at_speed, limit_cycle_branch, limit_cycle_branch_ended,
-    limit_cycle_branch_of, Branch, BRANCH_START_AMPLITUDE_RAD,
+    limit_cycle_branch_of, Branch, BranchEnd, BRANCH_START_AMPLITUDE_RAD,
 };
 pub use damping::{
     bending_damping_path, bending_unknown, damped_bending_cycle, damped_cycle, damping_path,
