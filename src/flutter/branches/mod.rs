@@ -25,7 +25,9 @@ pub use onset::{
     flutter_boundaries_observed, flutter_boundary, flutter_boundary_observed, flutter_boundary_of,
     flutter_onset, flutter_onset_of, flutter_onsets, split_boundary, BranchFamily,
 };
-pub use root_angle::{root_angle_branch, RootAngleGrid, RootAnglePoint};
+pub use root_angle::{
+    root_angle_branch, RootAngleBranchEnd, RootAngleGrid, RootAnglePoint, RootAngleStop,
+};
 pub use statics::{static_path, statics, StaticPoint};
 
 use crate::flutter::harmonic_balance::unknown;

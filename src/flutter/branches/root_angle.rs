@@ -45,7 +45,7 @@ pub struct RootAngleGrid {
 /// to `settings.max_speed_mps`, or after `64 |to - from| / step` steps. Unlike
 /// [`flutter_boundary_of`], which searches for the lowest-speed cycle at every root angle,
 /// this keeps to one branch: where a lower branch appears, the two part. Returns the points
-/// and, when a step failed, the error that ended the branch (naming the last good point).
+/// and, when the branch stopped short of `to_rad`, why ([`RootAngleBranchEnd`]).
 pub fn root_angle_branch(
     wing: &Wing,
     aero: AirfoilModel,
@@ -53,7 +53,7 @@ pub fn root_angle_branch(
     grid: RootAngleGrid,
     wanted: BranchFamily,
     settings: &BranchSettings,
-) -> Result<(Vec<RootAnglePoint>, Option<Error>)> {
+) -> Result<(Vec<RootAnglePoint>, Option<RootAngleBranchEnd>)> {
     let RootAngleGrid {
         from_rad,
         to_rad,
@@ -63,7 +63,6 @@ pub fn root_angle_branch(
         return Err(invalid("root angle step", step_rad, "must be positive"));
     }
     crate::error::finite("root angle", to_rad)?;
-    let direction = (to_rad - from_rad).signum();
     let onset = flutter_onset_of(wing, aero, from_rad, amplitude_rad, wanted, settings)?;
     let mut out = vec![RootAnglePoint {
         root_angle_rad: from_rad,
@@ -72,137 +71,287 @@ pub fn root_angle_branch(
     if (to_rad - from_rad).abs() < 1e-15 {
         return Ok((out, None));
     }
-    let base = FlutterModel::new(wing, aero, from_rad)?;
-    let at = |theta: f64| {
-        let mut m = base.clone();
+    let walk = RootAngleWalk {
+        base: FlutterModel::new(wing, aero, from_rad)?,
+        onset,
+        amplitude_rad,
+        grid,
+        direction: (to_rad - from_rad).signum(),
+        settings,
+    };
+    let stop = walk.run(&mut out);
+    let end = stop.map(|stop| RootAngleBranchEnd {
+        amplitude_rad,
+        from_rad,
+        stop,
+    });
+    Ok((out, end))
+}
+
+/// Why a branch followed in root angle stopped short of its last angle (printed in words).
+#[derive(Debug)]
+pub struct RootAngleBranchEnd {
+    /// The branch's stall-station amplitude, radians.
+    pub amplitude_rad: f64,
+    /// Its first root angle, radians.
+    pub from_rad: f64,
+    /// What stopped it.
+    pub stop: RootAngleStop,
+}
+
+/// What stops a branch followed in root angle.
+#[derive(Debug)]
+pub enum RootAngleStop {
+    /// It turns back at `farthest_rad` and returns past the first root angle.
+    TurnsBack {
+        /// The largest root angle reached along the direction of travel, radians.
+        farthest_rad: f64,
+    },
+    /// It leaves the speed range searched.
+    LeftSpeedRange {
+        /// Root angle where it does, radians.
+        at_rad: f64,
+        /// The speed there, m/s.
+        speed_mps: f64,
+        /// The range's top, m/s.
+        max_speed_mps: f64,
+    },
+    /// Its last two points coincide (no direction to go on in).
+    PointsCoincide {
+        /// Root angle where they do, radians.
+        at_rad: f64,
+    },
+    /// The step budget ran out.
+    StepBudget {
+        /// Root angle reached, radians.
+        at_rad: f64,
+        /// The budget, steps.
+        steps: usize,
+    },
+    /// A step failed (its error names the last good point), or the branch cannot leave a
+    /// zero root angle.
+    Failed(Error),
+}
+
+impl std::fmt::Display for RootAngleBranchEnd {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let why = match &self.stop {
+            RootAngleStop::Failed(e) => return write!(f, "{e}"),
+            RootAngleStop::TurnsBack { farthest_rad } => format!(
+                "beyond {:.2} deg: the branch turns back there and returns past the first root angle",
+                farthest_rad.to_degrees()
+            ),
+            RootAngleStop::LeftSpeedRange {
+                at_rad,
+                speed_mps,
+                max_speed_mps,
+            } => format!(
+                "beyond {:.2} deg root angle, where the branch leaves the speed range ({speed_mps:.1} m/s, above {max_speed_mps} m/s)",
+                at_rad.to_degrees()
+            ),
+            RootAngleStop::PointsCoincide { at_rad } => format!(
+                "beyond {:.2} deg root angle, where the branch's last two points coincide",
+                at_rad.to_degrees()
+            ),
+            RootAngleStop::StepBudget { at_rad, steps } => format!(
+                "beyond {:.2} deg root angle: the step budget ({steps} steps) ran out",
+                at_rad.to_degrees()
+            ),
+        };
+        write!(
+            f,
+            "the {}-deg cycle followed in root angle from {:.2} deg: nothing found {why}",
+            without_float_noise(self.amplitude_rad.to_degrees()),
+            self.from_rad.to_degrees()
+        )
+    }
+}
+
+/// One branch's continuation in root angle from its onset: the equations at any root angle,
+/// the grid and the direction of travel.
+struct RootAngleWalk<'a> {
+    base: FlutterModel,
+    onset: LimitCyclePoint,
+    amplitude_rad: f64,
+    grid: RootAngleGrid,
+    /// +1 up the root angle, -1 down.
+    direction: f64,
+    settings: &'a BranchSettings,
+}
+
+impl RootAngleWalk<'_> {
+    /// The equations at root angle `theta`.
+    fn at(&self, theta: f64) -> FlutterModel {
+        let mut m = self.base.clone();
         m.root_angle_rad = theta;
         m
-    };
-    let exact_at = |theta: f64, x: [f64; 6], q2s: f64| {
-        at(theta)
-            .solve_at_amplitude(x, q2s, amplitude_rad, settings.newton(40))
+    }
+
+    /// The cycle of the branch's amplitude at exactly `theta`, from the guess `(x, q̃2s)`.
+    fn exact_at(&self, theta: f64, x: [f64; 6], q2s: f64) -> Result<RootAnglePoint> {
+        self.at(theta)
+            .solve_at_amplitude(x, q2s, self.amplitude_rad, self.settings.newton(40))
             .map(|p| RootAnglePoint {
                 root_angle_rad: theta,
                 cycle: labelled(p),
             })
-    };
-    // Why the branch stopped: from a zero root angle past divergence, that; else the step
-    // that failed, after the last good point.
-    let end_of = |out: &[RootAnglePoint], e: Error| {
-        leaving_the_symmetric_wing(&base, &onset, amplitude_rad)
-            .unwrap_or_else(|| continuation_error(out, e))
-    };
-    // The second point: the next grid angle, by a plain step (a shorter one if need be).
-    let mut step = direction * step_rad;
-    let second = loop {
-        let p = onset.point;
-        match exact_at(from_rad + step, p.x, p.q2s) {
-            Ok(q) => break q,
-            Err(e) if step.abs() < step_rad / 32.0 => {
-                let end = end_of(&out, e);
-                return Ok((out, Some(end)));
-            }
-            Err(_) => step *= 0.5,
-        }
-    };
-    let pack = |q: &RootAnglePoint| -> [f64; 8] {
-        let p = q.cycle.point;
-        std::array::from_fn(|i| match i {
-            0..=5 => p.x[i],
-            6 => p.q2s,
-            _ => q.root_angle_rad,
-        })
-    };
-    let grid_angle = |i: i64| from_rad + direction * step_rad * i as f64;
-    let (first, next) = (pack(&out[0]), pack(&second));
-    if (second.root_angle_rad - grid_angle(1)).abs() < 1e-12 {
-        out.push(second);
     }
-    let ds_max = 4.0 * norm(&std::array::from_fn::<f64, 8, _>(|i| next[i] - first[i]));
-    let mut arc = Arclength::new(first, next, ds_max / 4.0, ds_max, 6);
-    let budget = (64.0 * (to_rad - from_rad).abs() / step_rad).ceil() as usize + 8;
-    let speed_of = |z: &[f64; 8]| base.omega_alpha * base.semichord / z[unknown::K_ALPHA];
-    // Where the branch stops short of the last angle, why (never silently).
-    let stopped = |why: String| Error::NotFound {
-        what: format!(
-            "the {}-deg cycle followed in root angle from {:.2} deg",
-            without_float_noise(amplitude_rad.to_degrees()),
-            from_rad.to_degrees()
-        ),
-        range: why,
-    };
-    for _ in 0..budget {
-        let cur = arc.current;
-        let along = (cur[unknown::ROOT_ANGLE] - from_rad) * direction;
-        if along >= (to_rad - from_rad).abs() - 1e-12 {
-            return Ok((out, None));
+
+    /// Why the branch stopped on a failed step: from a zero root angle past divergence, that;
+    /// else the step that failed, after the last good point.
+    fn failed(&self, out: &[RootAnglePoint], e: Error) -> RootAngleStop {
+        RootAngleStop::Failed(
+            leaving_the_symmetric_wing(&self.base, &self.onset, self.amplitude_rad)
+                .unwrap_or_else(|| continuation_error(out, e)),
+        )
+    }
+
+    /// The grid's `i`-th root angle along the direction of travel.
+    fn grid_angle(&self, i: i64) -> f64 {
+        self.grid.from_rad + self.direction * self.grid.step_rad * i as f64
+    }
+
+    /// Follows the branch, pushing its grid points to `out` (which holds the onset); `None`
+    /// when it reaches the last angle.
+    fn run(&self, out: &mut Vec<RootAnglePoint>) -> Option<RootAngleStop> {
+        let (from_rad, to_rad, step_rad) =
+            (self.grid.from_rad, self.grid.to_rad, self.grid.step_rad);
+        let second = match self.second_point() {
+            Ok(q) => q,
+            Err(e) => return Some(self.failed(out, e)),
+        };
+        let (first, next) = (pack(&out[0]), pack(&second));
+        if (second.root_angle_rad - self.grid_angle(1)).abs() < 1e-12 {
+            out.push(second);
         }
-        if along < -step_rad {
+        let ds_max = 4.0 * norm(&std::array::from_fn::<f64, 8, _>(|i| next[i] - first[i]));
+        let mut arc = Arclength::new(first, next, ds_max / 4.0, ds_max, 6);
+        let budget = (64.0 * (to_rad - from_rad).abs() / step_rad).ceil() as usize + 8;
+        for _ in 0..budget {
+            let cur = arc.current;
+            if let Some(end) = self.ended_at(&cur, out) {
+                return end;
+            }
+            let Some(secant) = arc.secant() else {
+                return Some(RootAngleStop::PointsCoincide {
+                    at_rad: cur[unknown::ROOT_ANGLE],
+                });
+            };
+            let z = match self.step(&mut arc, &cur, &secant) {
+                ArclengthStep::Accepted { .. } => arc.current,
+                // A sharp turn: the step is halved, up to six times, before giving up.
+                ArclengthStep::Shortened => continue,
+                ArclengthStep::GaveUp(e) => return Some(self.failed(out, e)),
+            };
+            if let Err(e) = self.grid_points_between(&cur, &z, out) {
+                return Some(self.failed(out, e));
+            }
+        }
+        let cur = arc.current;
+        let along = (cur[unknown::ROOT_ANGLE] - from_rad) * self.direction;
+        if along >= (to_rad - from_rad).abs() - 1e-12 {
+            return None;
+        }
+        Some(RootAngleStop::StepBudget {
+            at_rad: cur[unknown::ROOT_ANGLE],
+            steps: budget,
+        })
+    }
+
+    /// The second point: the next grid angle, by a plain step from the onset (a shorter one
+    /// if need be, down to a 32nd of the grid step).
+    fn second_point(&self) -> Result<RootAnglePoint> {
+        let mut step = self.direction * self.grid.step_rad;
+        let p = self.onset.point;
+        loop {
+            match self.exact_at(self.grid.from_rad + step, p.x, p.q2s) {
+                Ok(q) => return Ok(q),
+                Err(e) if step.abs() < self.grid.step_rad / 32.0 => return Err(e),
+                Err(_) => step *= 0.5,
+            }
+        }
+    }
+
+    /// Whether the branch ends at `cur`: `Some(None)` past the last angle, `Some(Some(why))`
+    /// turned back past the first or out of the speed range, `None` to go on.
+    fn ended_at(&self, cur: &[f64; 8], out: &[RootAnglePoint]) -> Option<Option<RootAngleStop>> {
+        let (from_rad, to_rad) = (self.grid.from_rad, self.grid.to_rad);
+        let along = (cur[unknown::ROOT_ANGLE] - from_rad) * self.direction;
+        if along >= (to_rad - from_rad).abs() - 1e-12 {
+            return Some(None);
+        }
+        if along < -self.grid.step_rad {
             let farthest = out
                 .iter()
-                .map(|p| p.root_angle_rad * direction)
+                .map(|p| p.root_angle_rad * self.direction)
                 .fold(f64::NEG_INFINITY, f64::max)
-                * direction;
-            let why = format!(
-                "beyond {:.2} deg: the branch turns back there and returns past the first root angle",
-                farthest.to_degrees()
-            );
-            return Ok((out, Some(stopped(why))));
+                * self.direction;
+            return Some(Some(RootAngleStop::TurnsBack {
+                farthest_rad: farthest,
+            }));
         }
-        if speed_of(&cur) > settings.max_speed_mps {
-            let why = format!(
-                "beyond {:.2} deg root angle, where the branch leaves the speed range ({:.1} m/s, above {} m/s)",
-                cur[unknown::ROOT_ANGLE].to_degrees(),
-                speed_of(&cur),
-                settings.max_speed_mps
-            );
-            return Ok((out, Some(stopped(why))));
+        let speed = self.base.omega_alpha * self.base.semichord / cur[unknown::K_ALPHA];
+        if speed > self.settings.max_speed_mps {
+            return Some(Some(RootAngleStop::LeftSpeedRange {
+                at_rad: cur[unknown::ROOT_ANGLE],
+                speed_mps: speed,
+                max_speed_mps: self.settings.max_speed_mps,
+            }));
         }
-        let Some(secant) = arc.secant() else {
-            let why = format!(
-                "beyond {:.2} deg root angle, where the branch's last two points coincide",
-                cur[unknown::ROOT_ANGLE].to_degrees()
-            );
-            return Ok((out, Some(stopped(why))));
-        };
-        // The branch's tangent at the current point (the secant only orients it): a secant
-        // over a long step can cut across a nearby fold, and a hyperplane normal to it then
-        // meets the branch only far away.
-        let t = branch_tangent(augmented_jacobian(&at, &cur), &secant).unwrap_or(secant);
-        // At most one grid step in the root angle per step.
-        let limit = step_rad / t[unknown::ROOT_ANGLE].abs().max(1e-300);
-        // The frequency parameters kα and k are small numbers beside the q̃ amplitudes, so
-        // a corrector can land on another sheet of the branch (across a fold, at another
-        // speed) in a step that looks short in the arclength norm; then the secant turns back
-        // and the branch retraces itself. A correct corrector stays within a few percent of
-        // the predictor's kα and k: beyond [`FREQUENCY_JUMP`] the step is taken again shorter.
-        let step = arc.step(&t, limit, |pred, _| {
-            arclength_corrector(&at, *pred, &t, amplitude_rad, settings.tolerance).and_then(|z| {
-                let jump = (unknown::K_ALPHA..=unknown::REDUCED_FREQUENCY)
-                    .map(|i| (z[i] - pred[i]).abs() / pred[i].abs())
-                    .fold(0.0, f64::max);
-                if jump <= FREQUENCY_JUMP {
-                    Ok(z)
-                } else {
-                    Err(crate::error::failed(
-                        "arclength step in root angle",
-                        format_args!(
-                            "the corrector left the branch (kα or k moved by {jump:.3} of the predictor's)"
-                        ),
-                    ))
-                }
-            })
-        });
-        let z = match step {
-            ArclengthStep::Accepted { .. } => arc.current,
-            // A sharp turn: the step is halved, up to six times, before giving up.
-            ArclengthStep::Shortened => continue,
-            ArclengthStep::GaveUp(e) => {
-                let end = end_of(&out, e);
-                return Ok((out, Some(end)));
-            }
-        };
-        // The grid angles this step crossed, in the order met.
+        None
+    }
+
+    /// One pseudo-arclength step from `cur` along the branch's tangent (the secant only
+    /// orients it: a secant over a long step can cut across a nearby fold, and a hyperplane
+    /// normal to it then meets the branch only far away), at most one grid step in the root
+    /// angle.
+    ///
+    /// The frequency parameters kα and k are small numbers beside the q̃ amplitudes, so a
+    /// corrector can land on another sheet of the branch (across a fold, at another speed) in
+    /// a step that looks short in the arclength norm; then the secant turns back and the
+    /// branch retraces itself. A correct corrector stays within a few percent of the
+    /// predictor's kα and k: beyond [`FREQUENCY_JUMP`] the step is taken again shorter.
+    fn step(
+        &self,
+        arc: &mut Arclength<8>,
+        cur: &[f64; 8],
+        secant: &[f64; 8],
+    ) -> ArclengthStep<8, Error> {
+        let at = |theta: f64| self.at(theta);
+        let t = branch_tangent(augmented_jacobian(&at, cur), secant).unwrap_or(*secant);
+        let limit = self.grid.step_rad / t[unknown::ROOT_ANGLE].abs().max(1e-300);
+        arc.step(&t, limit, |pred, _| {
+            arclength_corrector(&at, *pred, &t, self.amplitude_rad, self.settings.tolerance)
+                .and_then(|z| {
+                    let jump = (unknown::K_ALPHA..=unknown::REDUCED_FREQUENCY)
+                        .map(|i| (z[i] - pred[i]).abs() / pred[i].abs())
+                        .fold(0.0, f64::max);
+                    if jump <= FREQUENCY_JUMP {
+                        Ok(z)
+                    } else {
+                        Err(crate::error::failed(
+                            "arclength step in root angle",
+                            format_args!(
+                                "the corrector left the branch (kα or k moved by {jump:.3} of the predictor's)"
+                            ),
+                        ))
+                    }
+                })
+        })
+    }
+
+    /// The grid angles the step from `cur` to `z` crossed, in the order met, each solved
+    /// exactly from the secant between them (not the grid angle the step started on: it was
+    /// reported when reached), pushed to `out`.
+    fn grid_points_between(
+        &self,
+        cur: &[f64; 8],
+        z: &[f64; 8],
+        out: &mut Vec<RootAnglePoint>,
+    ) -> Result<()> {
+        let (from_rad, to_rad, step_rad) =
+            (self.grid.from_rad, self.grid.to_rad, self.grid.step_rad);
+        let direction = self.direction;
         let (a, b) = (
             (cur[unknown::ROOT_ANGLE] - from_rad) * direction,
             (z[unknown::ROOT_ANGLE] - from_rad) * direction,
@@ -215,40 +364,34 @@ pub fn root_angle_branch(
                 .rev()
                 .collect()
         };
-        // (Not the grid angle the step started on: it was reported when reached.)
         crossed.retain(|&i| {
             i >= 0
-                && grid_angle(i) * direction <= to_rad * direction + 1e-12
-                && (grid_angle(i) - cur[unknown::ROOT_ANGLE]).abs() > 1e-12
+                && self.grid_angle(i) * direction <= to_rad * direction + 1e-12
+                && (self.grid_angle(i) - cur[unknown::ROOT_ANGLE]).abs() > 1e-12
         });
         for i in crossed {
-            let theta = grid_angle(i);
+            let theta = self.grid_angle(i);
             let w = (theta - cur[unknown::ROOT_ANGLE])
                 / (z[unknown::ROOT_ANGLE] - cur[unknown::ROOT_ANGLE]);
             let y: [f64; 8] = std::array::from_fn(|j| cur[j] + w * (z[j] - cur[j]));
-            match exact_at(
+            out.push(self.exact_at(
                 theta,
                 std::array::from_fn(|j| y[j]),
                 y[unknown::TORSION_AMPLITUDE],
-            ) {
-                Ok(q) => out.push(q),
-                Err(e) => {
-                    let end = end_of(&out, e);
-                    return Ok((out, Some(end)));
-                }
-            }
+            )?);
         }
+        Ok(())
     }
-    let cur = arc.current;
-    let along = (cur[unknown::ROOT_ANGLE] - from_rad) * direction;
-    if along >= (to_rad - from_rad).abs() - 1e-12 {
-        return Ok((out, None));
-    }
-    let why = format!(
-        "beyond {:.2} deg root angle: the step budget ({budget} steps) ran out",
-        cur[unknown::ROOT_ANGLE].to_degrees()
-    );
-    Ok((out, Some(stopped(why))))
+}
+
+/// A boundary point as the continuation's unknowns `z = (x, q̃2s, θR)`.
+fn pack(q: &RootAnglePoint) -> [f64; 8] {
+    let p = q.cycle.point;
+    std::array::from_fn(|i| match i {
+        0..=5 => p.x[i],
+        6 => p.q2s,
+        _ => q.root_angle_rad,
+    })
 }
 
 /// Largest relative change of kα or k a corrector may make from its predictor (see
