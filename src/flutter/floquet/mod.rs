@@ -28,7 +28,7 @@ mod shooting;
 pub use branch::{
     boundary_stability, branch_stability, onset_criticality, stability_changes, BranchStability,
 };
-pub use shooting::{periodic_orbit, periodic_orbit_from, Monodromy};
+pub use shooting::{periodic_orbit, periodic_orbit_from, Monodromy, OrbitClosure};
 
 use super::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
 use super::time_domain::{TimeDomainModel, STATES};
@@ -156,6 +156,8 @@ pub struct PeriodicOrbit {
     pub residual: f64,
     /// Newton iterations used.
     pub iterations: usize,
+    /// How the shooting closed it.
+    pub closure: shooting::OrbitClosure,
 }
 
 /// A cycle's periodic orbit and Floquet multipliers.

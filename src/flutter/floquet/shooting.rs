@@ -124,6 +124,14 @@ pub fn periodic_orbit(
 /// [`periodic_orbit`] with a first Newton matrix: the monodromy matrix of a nearby orbit (a
 /// neighbour's on a branch), used until an iteration fails to cut the residual five-fold, so
 /// that a start already close to its orbit needs no monodromy matrix of its own but the last.
+///
+/// The chord method: an iteration integrates the orbit alone; the monodromy matrix of the
+/// Newton matrix is taken at the first iterate (unless a neighbour's is given), and again only
+/// when an iteration fails to cut the residual five-fold, from a pass at the Newton matrix's
+/// tolerance (it steers the iterates, it does not decide where they end). The multipliers are
+/// those of the orbit found, at the integrator's own tolerance: the pass the iterations are
+/// expected to close on carries the monodromy matrix with it, and an orbit found otherwise
+/// gets a pass of its own. How the orbit was closed is its [`OrbitClosure`].
 pub fn periodic_orbit_from(
     model: &TimeDomainModel,
     y_start: [f64; STATES],
@@ -134,154 +142,295 @@ pub fn periodic_orbit_from(
     if !(period_guess.is_finite() && period_guess > 0.0) {
         return Err(invalid("period_tau", period_guess, "must be positive"));
     }
-    let active = active_states(model);
-    let mut f_ref = [0.0; STATES];
-    model.rhs(0.0, &y_start, &mut f_ref);
-    let (mut y0, mut period) = (y_start, period_guess);
-    let mut residual = f64::INFINITY;
-    // The chord method: an iteration integrates the orbit alone; the monodromy matrix of
-    // the Newton matrix is taken at the first iterate (unless a neighbour's is given), and
-    // again only when an iteration fails to cut the residual five-fold, from a pass at the
-    // Newton matrix's tolerance (it steers the iterates, it does not decide where they end).
-    // The multipliers are those of the orbit found, at the integrator's own tolerance: the
-    // pass the iterations are expected to close on (the residual cut as much as by the last
-    // iteration) carries the monodromy matrix with it, and an orbit found otherwise gets a
-    // pass of its own.
-    let mut jacobian: Option<Monodromy> = newton_matrix.copied();
-    let mut first_residual = f64::INFINITY;
-    let mut best: Option<(PeriodicOrbit, Option<Monodromy>)> = None;
-    let mut with_monodromy = false;
-    let integrator = &settings.integrator;
-    let steering = DormandPrince {
-        rtol: integrator.rtol.max(NEWTON_MATRIX_RTOL),
-        atol: integrator.atol.max(NEWTON_MATRIX_RTOL * 1e-2),
-        ..*integrator
-    };
-    // The multipliers are those of the orbit found, not of an earlier iterate.
-    let finish = |orbit: PeriodicOrbit, monodromy: Option<Monodromy>| match monodromy {
-        Some(m) => Ok((orbit, m)),
-        None => one_period(
-            model,
-            &orbit.initial_state,
-            orbit.period_tau,
-            integrator,
-            true,
-        )
-        .map(|end| (orbit, end.monodromy.unwrap_or_default())),
-    };
+    let mut shooting = Shooting::new(model, y_start, period_guess, newton_matrix, settings);
     for iteration in 1..=settings.max_iterations {
-        // The first pass runs at the steering tolerance (with the first Newton matrix when
-        // there is none yet): from a start off its orbit the residual needs no more, and it
-        // is not taken as closed.
-        let mut loose = iteration == 1;
-        let mut end = if loose {
-            one_period(model, &y0, period, &steering, jacobian.is_none())?
-        } else {
-            one_period(model, &y0, period, integrator, with_monodromy)?
-        };
-        let scale = y0[..active].iter().fold(1.0, |a: f64, v| a.max(v.abs()));
-        if loose && gap(&end.state, &y0, active) <= LOOSE_TRUST * steering.rtol * scale {
-            // A start as close to its orbit as the loose pass can tell (the balance of a
-            // linear cycle is its orbit): the residual of the integrator's own tolerance.
-            if end.monodromy.is_some() {
-                jacobian = end.monodromy;
-            }
-            end = one_period(model, &y0, period, integrator, false)?;
-            loose = false;
+        if let Some((orbit, monodromy)) = shooting.iterate(iteration)? {
+            return shooting.finish(orbit, monodromy);
         }
+    }
+    if let Some((mut b, m)) = shooting.best.take() {
+        b.closure = OrbitClosure::IterationLimit;
+        return shooting.finish(b, m);
+    }
+    Err(Error::NotConverged {
+        what: format!(
+            "periodic orbit by shooting (period {:.4} in τ, {} m/s)",
+            shooting.period, model.speed_mps
+        ),
+        iterations: settings.max_iterations as u64,
+        residual: shooting.residual,
+    })
+}
+
+/// How a periodic orbit was closed by shooting.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OrbitClosure {
+    /// Closed to the tolerance of the orbit's own size (or the integration's error).
+    Closed,
+    /// Accepted (closed to the tolerance of the states), its iterations contracting too
+    /// slowly to close it further for the cost.
+    ContractionSlowed,
+    /// The best accepted iterate, where the closure beyond acceptance stalled (at the
+    /// integration's error, or on a family of cycles where the iterates slide).
+    Stalled,
+    /// The best accepted iterate when the iterations ran out.
+    IterationLimit,
+}
+
+impl OrbitClosure {
+    /// In words: `closed`, `contraction slowed`, `stalled`, `iteration limit`.
+    pub fn name(self) -> &'static str {
+        match self {
+            OrbitClosure::Closed => "closed",
+            OrbitClosure::ContractionSlowed => "contraction slowed",
+            OrbitClosure::Stalled => "stalled",
+            OrbitClosure::IterationLimit => "iteration limit",
+        }
+    }
+}
+
+/// An orbit found, with the monodromy matrix its last pass carried (if it did).
+type Found = (PeriodicOrbit, Option<Monodromy>);
+
+/// The shooting solver's problem and state: the model, the integrators, the current start and
+/// period with their residual, the Newton matrix and the best accepted iterate.
+struct Shooting<'a> {
+    model: &'a TimeDomainModel,
+    settings: &'a FloquetSettings,
+    /// The integrator of the multipliers' tolerance.
+    integrator: &'a DormandPrince,
+    /// The looser one of the passes that only steer.
+    steering: DormandPrince,
+    /// The states that move (the others keep their values).
+    active: usize,
+    y_start: [f64; STATES],
+    /// The flow at the start: the phase condition's normal.
+    f_ref: [f64; STATES],
+    y0: [f64; STATES],
+    period: f64,
+    residual: f64,
+    first_residual: f64,
+    jacobian: Option<Monodromy>,
+    best: Option<Found>,
+    /// Whether the next pass carries the monodromy matrix (expected to close).
+    with_monodromy: bool,
+}
+
+impl<'a> Shooting<'a> {
+    fn new(
+        model: &'a TimeDomainModel,
+        y_start: [f64; STATES],
+        period_guess: f64,
+        newton_matrix: Option<&Monodromy>,
+        settings: &'a FloquetSettings,
+    ) -> Self {
+        let mut f_ref = [0.0; STATES];
+        model.rhs(0.0, &y_start, &mut f_ref);
+        let integrator = &settings.integrator;
+        Shooting {
+            model,
+            settings,
+            integrator,
+            steering: DormandPrince {
+                rtol: integrator.rtol.max(NEWTON_MATRIX_RTOL),
+                atol: integrator.atol.max(NEWTON_MATRIX_RTOL * 1e-2),
+                ..*integrator
+            },
+            active: active_states(model),
+            y_start,
+            f_ref,
+            y0: y_start,
+            period: period_guess,
+            residual: f64::INFINITY,
+            first_residual: f64::INFINITY,
+            jacobian: newton_matrix.copied(),
+            best: None,
+            with_monodromy: false,
+        }
+    }
+
+    /// The orbit with the multipliers' matrix of the orbit found, not of an earlier iterate.
+    fn finish(
+        &self,
+        orbit: PeriodicOrbit,
+        monodromy: Option<Monodromy>,
+    ) -> Result<(PeriodicOrbit, Monodromy)> {
+        match monodromy {
+            Some(m) => Ok((orbit, m)),
+            None => one_period(
+                self.model,
+                &orbit.initial_state,
+                orbit.period_tau,
+                self.integrator,
+                true,
+            )
+            .map(|end| (orbit, end.monodromy.unwrap_or_default())),
+        }
+    }
+
+    /// One iteration: a pass over the period, the residual judged, the Newton matrix kept
+    /// current and the damped Newton step taken. `Some` when the orbit is found.
+    fn iterate(&mut self, iteration: usize) -> Result<Option<Found>> {
+        let (end, loose) = self.pass(iteration)?;
+        let scale = self.y0[..self.active]
+            .iter()
+            .fold(1.0, |a: f64, v| a.max(v.abs()));
         let y_end = end.state;
-        let r: [f64; STATES] = std::array::from_fn(|i| y_end[i] - y0[i]);
-        let previous = residual;
-        residual = gap(&y_end, &y0, active);
+        let r: [f64; STATES] = std::array::from_fn(|i| y_end[i] - self.y0[i]);
+        let previous = self.residual;
+        let residual = gap(&y_end, &self.y0, self.active);
+        self.residual = residual;
         if iteration == 1 {
-            first_residual = residual;
-        } else if residual > DIVERGED * first_residual {
+            self.first_residual = residual;
+        } else if residual > DIVERGED * self.first_residual {
             // Single shooting cannot follow a strongly unstable orbit from a poor start.
             return Err(Error::NotConverged {
                 what: format!(
                     "periodic orbit by shooting (the iterates diverge from the harmonic-balance \
-                     start, period {period:.4} in τ, {} m/s)",
-                    model.speed_mps
+                     start, period {:.4} in τ, {} m/s)",
+                    self.period, self.model.speed_mps
                 ),
                 iterations: iteration as u64,
                 residual,
             });
         }
         let here = PeriodicOrbit {
-            initial_state: y0,
-            period_tau: period,
-            frequency_hz: 1.0 / (period * model.seconds_per_tau()),
+            initial_state: self.y0,
+            period_tau: self.period,
+            frequency_hz: 1.0 / (self.period * self.model.seconds_per_tau()),
             mean_angle_deg: end.mean_rad.to_degrees(),
             amplitude_deg: end.amplitude_rad.to_degrees(),
             residual,
             iterations: iteration,
+            closure: OrbitClosure::Closed,
         };
-        if let Some((b, m)) = best
+        if let Some((mut b, m)) = self
+            .best
             .filter(|(b, _)| residual.is_nan() || residual > 0.2 * b.residual)
             .filter(|_| !loose)
         {
-            // The closure beyond acceptance stalled (at the integration's error, or on a
-            // family of cycles where the iterates slide): the best accepted iterate.
-            return finish(b, m);
+            b.closure = OrbitClosure::Stalled;
+            return Ok(Some((b, m)));
         }
-        // Accepted when closed to the tolerance of the states (at least 1: their static part
-        // is near 1 on every cycle), and finished when closed to the tolerance of the orbit's
-        // own size too, `max |f(y0)| T / 2π` (the amplitude of a harmonic motion in the
-        // residual's norm): a 0.2-deg cycle closed to 1e-7 of the states alone is open by
-        // 3e-5 of itself, and its trivial multiplier is 2e-6 from 1. Between the two the
-        // iterations go on while each cuts the residual five-fold, down to `CLOSURE_FLOOR`
-        // times the integrator's relative tolerance, its own error.
-        let mut f_start = [0.0; STATES];
-        model.rhs(0.0, &y0, &mut f_start);
-        let size = f_start[..active]
-            .iter()
-            .fold(0.0, |a: f64, v| a.max(v.abs()))
-            * period
-            / TAU;
-        let accepted = settings.tolerance * scale;
-        let closed = (settings.tolerance * size)
-            .max(CLOSURE_FLOOR * integrator.rtol * scale)
-            .min(accepted);
+        let (accepted, closed) = self.tolerances(scale);
         if residual <= closed && !loose {
-            return finish(here, end.monodromy);
+            return Ok(Some((here, end.monodromy)));
         }
         if residual <= accepted && !loose {
             if residual > 0.2 * previous {
-                // The iterations contract too slowly to close it further for the cost.
-                return finish(here, end.monodromy);
+                let slowed = PeriodicOrbit {
+                    closure: OrbitClosure::ContractionSlowed,
+                    ..here
+                };
+                return Ok(Some((slowed, end.monodromy)));
             }
-            best = Some((here, end.monodromy));
+            self.best = Some((here, end.monodromy));
         }
-        if let Some(m) = end.monodromy {
-            // A pass that carried its matrix: the best Newton matrix there is.
-            jacobian = Some(m);
-        } else if jacobian.is_none() || residual > 0.2 * previous {
-            // Near the orbit a matrix of the steering tolerance limits the iterations
-            // (where a second multiplier is near 1, `M - I` is nearly singular and its
-            // error is amplified): there the matrix is of the multipliers' own tolerance.
-            let tolerance = if residual <= FINE_MATRIX_RESIDUAL * accepted {
-                integrator
+        self.update_newton_matrix(end.monodromy, previous, accepted)?;
+        self.with_monodromy = previous.is_finite() && residual * (residual / previous) <= closed;
+        self.newton_step(&y_end, &r, scale, iteration)?;
+        Ok(None)
+    }
+
+    /// One period from the current start: the first at the steering tolerance (with the first
+    /// Newton matrix when there is none yet), not taken as closed, unless the start is as
+    /// close to its orbit as the loose pass can tell (the balance of a linear cycle is its
+    /// orbit): then again at the integrator's own tolerance. Returns the pass and whether it
+    /// is loose.
+    fn pass(&mut self, iteration: usize) -> Result<(PeriodEnd, bool)> {
+        let (model, y0, period) = (self.model, self.y0, self.period);
+        if iteration != 1 {
+            let end = one_period(model, &y0, period, self.integrator, self.with_monodromy)?;
+            return Ok((end, false));
+        }
+        let end = one_period(model, &y0, period, &self.steering, self.jacobian.is_none())?;
+        let scale = y0[..self.active]
+            .iter()
+            .fold(1.0, |a: f64, v| a.max(v.abs()));
+        if gap(&end.state, &y0, self.active) <= LOOSE_TRUST * self.steering.rtol * scale {
+            if end.monodromy.is_some() {
+                self.jacobian = end.monodromy;
+            }
+            let end = one_period(model, &y0, period, self.integrator, false)?;
+            return Ok((end, false));
+        }
+        Ok((end, true))
+    }
+
+    /// The residuals at which an iterate is accepted and at which it is closed.
+    ///
+    /// Accepted when closed to the tolerance of the states (at least 1: their static part is
+    /// near 1 on every cycle), and closed when closed to the tolerance of the orbit's own size
+    /// too, `max |f(y0)| T / 2π` (the amplitude of a harmonic motion in the residual's norm):
+    /// a 0.2-deg cycle closed to 1e-7 of the states alone is open by 3e-5 of itself, and its
+    /// trivial multiplier is 2e-6 from 1. Between the two the iterations go on while each
+    /// cuts the residual five-fold, down to [`CLOSURE_FLOOR`] times the integrator's relative
+    /// tolerance, its own error.
+    fn tolerances(&self, scale: f64) -> (f64, f64) {
+        let mut f_start = [0.0; STATES];
+        self.model.rhs(0.0, &self.y0, &mut f_start);
+        let size = f_start[..self.active]
+            .iter()
+            .fold(0.0, |a: f64, v| a.max(v.abs()))
+            * self.period
+            / TAU;
+        let accepted = self.settings.tolerance * scale;
+        let closed = (self.settings.tolerance * size)
+            .max(CLOSURE_FLOOR * self.integrator.rtol * scale)
+            .min(accepted);
+        (accepted, closed)
+    }
+
+    /// Keeps the Newton matrix current: a pass that carried its matrix gives the best there
+    /// is; without one, or when the last iteration did not cut the residual five-fold, a
+    /// matrix is taken afresh (near the orbit at the multipliers' own tolerance: where a
+    /// second multiplier is near 1, `M - I` is nearly singular and a matrix of the steering
+    /// tolerance's error is amplified).
+    fn update_newton_matrix(
+        &mut self,
+        carried: Option<Monodromy>,
+        previous: f64,
+        accepted: f64,
+    ) -> Result<()> {
+        if let Some(m) = carried {
+            self.jacobian = Some(m);
+        } else if self.jacobian.is_none() || self.residual > 0.2 * previous {
+            let tolerance = if self.residual <= FINE_MATRIX_RESIDUAL * accepted {
+                self.integrator
             } else {
-                &steering
+                &self.steering
             };
-            jacobian = one_period(model, &y0, period, tolerance, true)?.monodromy;
+            self.jacobian =
+                one_period(self.model, &self.y0, self.period, tolerance, true)?.monodromy;
         }
-        // The next pass carries the monodromy matrix when it is expected to close.
-        with_monodromy = previous.is_finite() && residual * (residual / previous) <= closed;
-        // [M - I, f(y(T)); f(y_ref)ᵀ, 0] [Δy; ΔT] = -[r; f(y_ref)·(y0 - y_ref)].
-        let m = jacobian.unwrap_or_default();
+        Ok(())
+    }
+
+    /// The damped Newton step of the start and period:
+    /// `[M - I, f(y(T)); f(y_ref)ᵀ, 0] [Δy; ΔT] = -[r; f(y_ref)·(y0 - y_ref)]`, no state moved
+    /// by more than half the orbit's size and the period by no more than a quarter (a full
+    /// step from a poor start can throw the orbit into a motion so large that the stall lag
+    /// becomes too stiff to integrate).
+    fn newton_step(
+        &mut self,
+        y_end: &[f64; STATES],
+        r: &[f64; STATES],
+        scale: f64,
+        iteration: usize,
+    ) -> Result<()> {
+        let m = self.jacobian.unwrap_or_default();
         let mut f_end = [0.0; STATES];
-        model.rhs(0.0, &y_end, &mut f_end);
+        self.model.rhs(0.0, y_end, &mut f_end);
         let mut a = [[0.0; STATES + 1]; STATES + 1];
         let mut b = [0.0; STATES + 1];
         for i in 0..STATES {
-            if i < active {
+            if i < self.active {
                 a[i][..STATES].copy_from_slice(&m[i]);
                 a[i][i] -= 1.0;
                 a[i][STATES] = f_end[i];
                 b[i] = -r[i];
-                a[STATES][i] = f_ref[i];
-                b[STATES] -= f_ref[i] * (y0[i] - y_start[i]);
+                a[STATES][i] = self.f_ref[i];
+                b[STATES] -= self.f_ref[i] * (self.y0[i] - self.y_start[i]);
             } else {
                 // A state that does not move keeps its value.
                 a[i][i] = 1.0;
@@ -290,31 +439,20 @@ pub fn periodic_orbit_from(
         let step = least_norm_step(&a, &b).ok_or_else(|| Error::NotConverged {
             what: "periodic orbit by shooting (singular Newton matrix)".into(),
             iterations: iteration as u64,
-            residual,
+            residual: self.residual,
         })?;
-        // Damped: no state moves by more than half the orbit's size and the period by no
-        // more than a quarter in one step (a full step from a poor start can throw the orbit
-        // into a motion so large that the stall lag becomes too stiff to integrate).
-        let largest = step[..active].iter().fold(0.0, |a: f64, v| a.max(v.abs()));
+        let largest = step[..self.active]
+            .iter()
+            .fold(0.0, |a: f64, v| a.max(v.abs()));
         let damping = (MAX_STATE_STEP * scale / largest.max(f64::MIN_POSITIVE))
-            .min(MAX_PERIOD_STEP * period / step[STATES].abs().max(f64::MIN_POSITIVE))
+            .min(MAX_PERIOD_STEP * self.period / step[STATES].abs().max(f64::MIN_POSITIVE))
             .min(1.0);
-        for (yi, s) in y0.iter_mut().zip(&step) {
+        for (yi, s) in self.y0.iter_mut().zip(&step) {
             *yi += damping * s;
         }
-        period += damping * step[STATES];
+        self.period += damping * step[STATES];
+        Ok(())
     }
-    if let Some((b, m)) = best {
-        return finish(b, m);
-    }
-    Err(Error::NotConverged {
-        what: format!(
-            "periodic orbit by shooting (period {period:.4} in τ, {} m/s)",
-            model.speed_mps
-        ),
-        iterations: settings.max_iterations as u64,
-        residual,
-    })
 }
 
 /// The closest an accepted orbit is closed further, in units of the integrator's relative
