@@ -5,7 +5,8 @@ use crate::fit::dynamic::DynamicFitSettings;
 use crate::fit::refit::InputFile;
 use crate::report::{self, OutputFormat};
 
-/// The report's `index.md`: provenance, the main numbers, links to every file.
+/// The report's `index.md`: provenance, the main numbers, the figures, links to every file;
+/// in sections by stage.
 pub(super) fn index_markdown(
     r: &PipelineReport,
     settings: &PipelineSettings,
@@ -14,6 +15,21 @@ pub(super) fn index_markdown(
     loop_files: usize,
     files: &[String],
 ) -> String {
+    let mut s = header(r, loop_files);
+    s += &provenance(settings, fit, inputs);
+    s += &fit_section(r, files);
+    let warning = r.failed_fit.as_ref().map(|why| {
+        format!("**These results come from a failed fit** ({why}); they were computed because the run accepted it.\n\n")
+    });
+    s += &linear_section(r, settings, files, warning.as_deref());
+    s += &stall_flutter_section(r, settings, files, warning.as_deref());
+    s += &branches_section(r, settings, files);
+    s += &closing_sections(r, files);
+    s
+}
+
+/// The title, what the report was made from, and the fit's verdicts.
+fn header(r: &PipelineReport, loop_files: usize) -> String {
     let mut s = String::new();
     s += "# stallfit pipeline report\n\n";
     s += &format!(
@@ -31,6 +47,16 @@ pub(super) fn index_markdown(
     for line in report::fit::verdict_lines(&r.refit) {
         s += &format!("- {line}\n");
     }
+    s
+}
+
+/// The prior, the wing, the fit's settings and the inputs with their SHA-256.
+fn provenance(
+    settings: &PipelineSettings,
+    fit: &DynamicFitSettings,
+    inputs: &[InputFile],
+) -> String {
+    let mut s = String::new();
     s += "\n## Provenance\n\n";
     s += &format!("- prior fit file: {}\n", settings.prior_source);
     s += &format!(
@@ -47,6 +73,12 @@ pub(super) fn index_markdown(
     for i in inputs {
         s += &format!("  - `{}` {}\n", i.path, i.sha256);
     }
+    s
+}
+
+/// The fit: its summary, its prediction error and its figures.
+fn fit_section(r: &PipelineReport, files: &[String]) -> String {
+    let mut s = String::new();
     s += "\n## Fit\n\n";
     s += "[fit.toml](fit.toml) is the fitted fit file; every command takes it with `--fit`.\n\n";
     s += &report::fit::fit_summary_table(&r.refit).render(OutputFormat::Md);
@@ -86,11 +118,19 @@ pub(super) fn index_markdown(
             .trim_end_matches(".svg");
         s += &format!("- [case {case}]({f})\n");
     }
-    let warning = r.failed_fit.as_ref().map(|why| {
-        format!("**These results come from a failed fit** ({why}); they were computed because the run accepted it.\n\n")
-    });
+    s
+}
+
+/// Linear flutter and divergence with the fitted model (Table 1's rows).
+fn linear_section(
+    r: &PipelineReport,
+    settings: &PipelineSettings,
+    files: &[String],
+    warning: Option<&str>,
+) -> String {
+    let mut s = String::new();
     s += "\n## Linear flutter\n\n";
-    s += warning.as_deref().unwrap_or("");
+    s += warning.unwrap_or("");
     s += &report::tables::table1_table(&r.linear, settings.wing.is_chen1993())
         .render(OutputFormat::Md);
     s += &shown(
@@ -98,8 +138,19 @@ pub(super) fn index_markdown(
         "figures/ug_spanwise.svg",
         "U-g diagram, spanwise modes",
     );
+    s
+}
+
+/// The flutter boundary of both families with its stability and band.
+fn stall_flutter_section(
+    r: &PipelineReport,
+    settings: &PipelineSettings,
+    files: &[String],
+    warning: Option<&str>,
+) -> String {
+    let mut s = String::new();
     s += "\n## Stall flutter with the fitted model\n\n";
-    s += warning.as_deref().unwrap_or("");
+    s += warning.unwrap_or("");
     s += &format!(
         "Flutter boundary at {} deg amplitude, per solution family (torsion-dominated, and the bending type near 3 Hz that deep stall makes possible; [boundary.csv](boundary.csv)):\n\n",
         settings.grids.boundary_amplitude_deg
@@ -134,6 +185,12 @@ pub(super) fn index_markdown(
     } else {
         s += "\nNo band: the fit records no covariance (a published set), so there is no uncertainty to propagate.\n";
     }
+    s
+}
+
+/// The limit-cycle branches, their stability in words, and Figures 10-12.
+fn branches_section(r: &PipelineReport, settings: &PipelineSettings, files: &[String]) -> String {
+    let mut s = String::new();
     s += "\nLimit-cycle branches at root angles ";
     s += &settings
         .grids
@@ -167,6 +224,12 @@ pub(super) fn index_markdown(
     ] {
         s += &shown(files, f, caption);
     }
+    s
+}
+
+/// What lies outside the fitted data, what was not computed, and every file.
+fn closing_sections(r: &PipelineReport, files: &[String]) -> String {
+    let mut s = String::new();
     if !r.extrapolation.is_empty() {
         s += "\n## Outside the fitted data\n\n";
         if let Some(d) = &r.refit.table.provenance.data_range {
