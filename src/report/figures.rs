@@ -381,10 +381,23 @@ pub fn figures_10_to_12(
     study: &crate::flutter::study::StallFlutterStudy,
     linear: &[crate::flutter::linear::LinearFlutterResult],
 ) -> Result<Vec<(String, String)>> {
-    use crate::flutter::branches::CycleKind;
-    let (mut fig10, mut amp_u, mut amp_f) = (Vec::new(), Vec::new(), Vec::new());
-    // Figure 10: one colour per root angle, its static path as a line and its limit cycles'
-    // mean angles as markers of the same colour (an unnamed series continues the one before).
+    Ok(vec![
+        (
+            "fig10_static_and_average_angle.svg".into(),
+            figure_10(study)?,
+        ),
+        ("fig11_limit_cycles.svg".into(), figure_11(study)?),
+        (
+            "fig12_flutter_boundary.svg".into(),
+            figure_12(study, linear)?,
+        ),
+    ])
+}
+
+/// Figure 10: one colour per root angle, its static path as a line and its limit cycles' mean
+/// angles as markers of the same colour (an unnamed series continues the one before).
+fn figure_10(study: &crate::flutter::study::StallFlutterStudy) -> Result<String> {
+    let mut fig10 = Vec::new();
     let means = |b: &crate::flutter::study::StudiedBranch| -> Vec<(f64, f64)> {
         b.points
             .iter()
@@ -429,6 +442,23 @@ pub fn figures_10_to_12(
             style: SeriesStyle::Markers,
         });
     }
+    render_panels(
+        &[Panel {
+            title: "Figure 10. Static position (lines) and limit cycles' average angle (markers) at the stall station".into(),
+            x_label: "speed U (m/s)".into(),
+            y_label: "angle of attack (deg)".into(),
+            series: fig10,
+            legend: SeriesLabelPosition::UpperLeft,
+        }],
+        900,
+        600,
+    )
+}
+
+/// Figure 11: each branch's limit-cycle amplitude against speed and against frequency, drawn
+/// by stability.
+fn figure_11(study: &crate::flutter::study::StallFlutterStudy) -> Result<String> {
+    let (mut amp_u, mut amp_f) = (Vec::new(), Vec::new());
     for b in &study.branches {
         let r = b.root_angle_rad.to_degrees().round();
         let stable: Vec<CycleState> = (0..b.points.len())
@@ -451,62 +481,7 @@ pub fn figures_10_to_12(
             &stable,
         ));
     }
-    let series_of = |pick: fn(&LimitCyclePoint) -> f64| -> Vec<Series> {
-        // Cycles per family, solid where stable; solutions whose frequency collapsed to zero
-        // are static divergences and get a series of their own.
-        let mut out = Vec::new();
-        for b in &study.boundaries {
-            let name = match b.family {
-                crate::flutter::branches::BranchFamily::Torsion => "torsion-type limit cycles",
-                crate::flutter::branches::BranchFamily::Bending => {
-                    "bending-type limit cycles (~3 Hz)"
-                }
-            };
-            let cycles: Vec<usize> = (0..b.points.len())
-                .filter(|&i| b.points[i].cycle.family != CycleKind::Divergence)
-                .collect();
-            let points: Vec<(f64, f64)> = cycles
-                .iter()
-                .map(|&i| {
-                    (
-                        b.points[i].root_angle_rad.to_degrees(),
-                        pick(&b.points[i].cycle),
-                    )
-                })
-                .collect();
-            let stable: Vec<CycleState> = cycles
-                .iter()
-                .map(|&i| CycleState::of(&b.stability, i))
-                .collect();
-            out.extend(by_stability(name.to_string(), &points, &stable));
-            let divergence: Vec<(f64, f64)> = b
-                .points
-                .iter()
-                .filter(|p| p.cycle.family == CycleKind::Divergence)
-                .map(|p| (p.root_angle_rad.to_degrees(), pick(&p.cycle)))
-                .collect();
-            if !divergence.is_empty() {
-                out.push(Series {
-                    name: "static divergence".into(),
-                    points: divergence,
-                    style: SeriesStyle::Markers,
-                });
-            }
-        }
-        out
-    };
-    let fig10_svg = render_panels(
-        &[Panel {
-            title: "Figure 10. Static position (lines) and limit cycles' average angle (markers) at the stall station".into(),
-            x_label: "speed U (m/s)".into(),
-            y_label: "angle of attack (deg)".into(),
-            series: fig10,
-            legend: SeriesLabelPosition::UpperLeft,
-        }],
-        900,
-        600,
-    )?;
-    let fig11_svg = render_panels(
+    render_panels(
         &[
             Panel {
                 title: format!("Figure 11. Limit-cycle amplitude against speed ({STABILITY_KEY})"),
@@ -525,8 +500,21 @@ pub fn figures_10_to_12(
         ],
         900,
         450,
-    )?;
-    let fig12_svg = render_panels(
+    )
+}
+
+/// Figure 12: the boundary's speed (with the linear flutter and divergence speeds as
+/// reference lines) and frequency against root angle, per family.
+fn figure_12(
+    study: &crate::flutter::study::StallFlutterStudy,
+    linear: &[crate::flutter::linear::LinearFlutterResult],
+) -> Result<String> {
+    let mut speeds = boundary_series(study, |p| p.point.speed_mps);
+    speeds.extend(reference_lines(
+        study.boundaries.iter().flat_map(|b| &b.points),
+        linear,
+    ));
+    render_panels(
         &[
             Panel {
                 title: format!(
@@ -534,32 +522,67 @@ pub fn figures_10_to_12(
                 ),
                 x_label: "root angle of attack (deg)".into(),
                 y_label: "flutter speed (m/s)".into(),
-                series: {
-                    let mut series = series_of(|p| p.point.speed_mps);
-                    series.extend(reference_lines(
-                        study.boundaries.iter().flat_map(|b| &b.points),
-                        linear,
-                    ));
-                    series
-                },
+                series: speeds,
                 legend: SeriesLabelPosition::UpperRight,
             },
             Panel {
                 title: "Figure 12. Flutter frequency".into(),
                 x_label: "root angle of attack (deg)".into(),
                 y_label: "frequency (Hz)".into(),
-                series: series_of(|p| p.point.frequency_hz),
+                series: boundary_series(study, |p| p.point.frequency_hz),
                 legend: SeriesLabelPosition::MiddleRight,
             },
         ],
         900,
         420,
-    )?;
-    Ok(vec![
-        ("fig10_static_and_average_angle.svg".into(), fig10_svg),
-        ("fig11_limit_cycles.svg".into(), fig11_svg),
-        ("fig12_flutter_boundary.svg".into(), fig12_svg),
-    ])
+    )
+}
+
+/// The boundary's cycles per family against root angle, drawn by stability; solutions whose
+/// frequency collapsed to zero are static divergences and get a series of their own.
+fn boundary_series(
+    study: &crate::flutter::study::StallFlutterStudy,
+    pick: fn(&LimitCyclePoint) -> f64,
+) -> Vec<Series> {
+    use crate::flutter::branches::CycleKind;
+    let mut out = Vec::new();
+    for b in &study.boundaries {
+        let name = match b.family {
+            crate::flutter::branches::BranchFamily::Torsion => "torsion-type limit cycles",
+            crate::flutter::branches::BranchFamily::Bending => "bending-type limit cycles (~3 Hz)",
+        };
+        let cycles: Vec<usize> = (0..b.points.len())
+            .filter(|&i| b.points[i].cycle.family != CycleKind::Divergence)
+            .collect();
+        let points: Vec<(f64, f64)> = cycles
+            .iter()
+            .map(|&i| {
+                (
+                    b.points[i].root_angle_rad.to_degrees(),
+                    pick(&b.points[i].cycle),
+                )
+            })
+            .collect();
+        let stable: Vec<CycleState> = cycles
+            .iter()
+            .map(|&i| CycleState::of(&b.stability, i))
+            .collect();
+        out.extend(by_stability(name.to_string(), &points, &stable));
+        let divergence: Vec<(f64, f64)> = b
+            .points
+            .iter()
+            .filter(|p| p.cycle.family == CycleKind::Divergence)
+            .map(|p| (p.root_angle_rad.to_degrees(), pick(&p.cycle)))
+            .collect();
+        if !divergence.is_empty() {
+            out.push(Series {
+                name: "static divergence".into(),
+                points: divergence,
+                style: SeriesStyle::Markers,
+            });
+        }
+    }
+    out
 }
 
 /// The flutter boundary with its band: the onset speed against root angle per family, with
