@@ -87,98 +87,115 @@ pub fn render_panels(panels: &[Panel], width: u32, panel_height: u32) -> Result<
         root.fill(&WHITE).map_err(plot_err)?;
         let areas = root.split_evenly((panels.len(), 1));
         for (area, panel) in areas.iter().zip(panels) {
-            let xr = range(
-                panel
-                    .series
-                    .iter()
-                    .flat_map(|s| s.points.iter().map(|p| p.0)),
-            );
-            let yr = range(
-                panel
-                    .series
-                    .iter()
-                    .flat_map(|s| s.points.iter().map(|p| p.1)),
-            );
-            let mut chart = ChartBuilder::on(area)
-                .caption(&panel.title, ("sans-serif", 18))
-                .margin(12)
-                .x_label_area_size(40)
-                .y_label_area_size(60)
-                .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
-                .map_err(plot_err)?;
-            chart
-                .configure_mesh()
-                .x_desc(panel.x_label.as_str())
-                .y_desc(panel.y_label.as_str())
-                .draw()
-                .map_err(plot_err)?;
-            let mut colour = 0;
-            for (i, s) in panel.series.iter().enumerate() {
-                if i > 0 && !s.name.is_empty() {
-                    colour += 1;
-                }
-                let color = COLORS[colour % COLORS.len()];
-                let pts: Vec<(f64, f64)> = s
-                    .points
-                    .iter()
-                    .copied()
-                    .filter(|p| p.0.is_finite() && p.1.is_finite())
-                    .collect();
-                let drawn = match s.style {
-                    SeriesStyle::Markers => chart
-                        .draw_series(pts.iter().map(|&p| Circle::new(p, 2, color.filled())))
-                        .map_err(plot_err)?,
-                    SeriesStyle::Line => chart
-                        .draw_series(LineSeries::new(pts, color.stroke_width(2)))
-                        .map_err(plot_err)?,
-                    SeriesStyle::Dashed => chart
-                        .draw_series(DashedLineSeries::new(pts, 6, 4, color.stroke_width(2)))
-                        .map_err(plot_err)?,
-                    SeriesStyle::Dotted => chart
-                        .draw_series(DashedLineSeries::new(pts, 2, 3, color.stroke_width(2)))
-                        .map_err(plot_err)?,
-                    SeriesStyle::Thin => chart
-                        .draw_series(LineSeries::new(pts, color.stroke_width(1)))
-                        .map_err(plot_err)?,
-                    SeriesStyle::Reference => chart
-                        .draw_series(DashedLineSeries::new(
-                            pts,
-                            3,
-                            3,
-                            RGBColor(110, 110, 110).stroke_width(1),
-                        ))
-                        .map_err(plot_err)?,
-                };
-                if s.name.is_empty() {
-                    continue;
-                }
-                let style = s.style;
-                drawn
-                    .label(s.name.as_str())
-                    .legend(move |(x, y)| match style {
-                        SeriesStyle::Markers => {
-                            Circle::new((x + 10, y), 3, color.filled()).into_dyn()
-                        }
-                        SeriesStyle::Reference => PathElement::new(
-                            vec![(x, y), (x + 20, y)],
-                            RGBColor(110, 110, 110).stroke_width(1),
-                        )
-                        .into_dyn(),
-                        _ => PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                            .into_dyn(),
-                    });
-            }
-            chart
-                .configure_series_labels()
-                .position(panel.legend.clone())
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()
-                .map_err(plot_err)?;
+            draw_panel(area, panel)?;
         }
         root.present().map_err(plot_err)?;
     }
     Ok(svg)
+}
+
+/// The chart of one panel.
+type PanelChart<'a, 'b> = ChartContext<
+    'a,
+    SVGBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// One panel: its axes over the range of its points, each series in its style and colour (an
+/// unnamed series continues the colour of the one before and has no legend entry), the legend.
+fn draw_panel(
+    area: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+    panel: &Panel,
+) -> Result<()> {
+    let xr = range(
+        panel
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.0)),
+    );
+    let yr = range(
+        panel
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.1)),
+    );
+    let mut chart = ChartBuilder::on(area)
+        .caption(&panel.title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
+        .map_err(plot_err)?;
+    chart
+        .configure_mesh()
+        .x_desc(panel.x_label.as_str())
+        .y_desc(panel.y_label.as_str())
+        .draw()
+        .map_err(plot_err)?;
+    let mut colour = 0;
+    for (i, s) in panel.series.iter().enumerate() {
+        if i > 0 && !s.name.is_empty() {
+            colour += 1;
+        }
+        draw_series(&mut chart, s, COLORS[colour % COLORS.len()])?;
+    }
+    chart
+        .configure_series_labels()
+        .position(panel.legend.clone())
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(plot_err)?;
+    Ok(())
+}
+
+/// One series in its style and colour, with its legend entry when it has a name.
+fn draw_series<'a, 'b: 'a>(
+    chart: &mut PanelChart<'a, 'b>,
+    s: &Series,
+    color: RGBColor,
+) -> Result<()> {
+    let pts: Vec<(f64, f64)> = s
+        .points
+        .iter()
+        .copied()
+        .filter(|p| p.0.is_finite() && p.1.is_finite())
+        .collect();
+    let grey = RGBColor(110, 110, 110);
+    let drawn = match s.style {
+        SeriesStyle::Markers => chart
+            .draw_series(pts.iter().map(|&p| Circle::new(p, 2, color.filled())))
+            .map_err(plot_err)?,
+        SeriesStyle::Line => chart
+            .draw_series(LineSeries::new(pts, color.stroke_width(2)))
+            .map_err(plot_err)?,
+        SeriesStyle::Dashed => chart
+            .draw_series(DashedLineSeries::new(pts, 6, 4, color.stroke_width(2)))
+            .map_err(plot_err)?,
+        SeriesStyle::Dotted => chart
+            .draw_series(DashedLineSeries::new(pts, 2, 3, color.stroke_width(2)))
+            .map_err(plot_err)?,
+        SeriesStyle::Thin => chart
+            .draw_series(LineSeries::new(pts, color.stroke_width(1)))
+            .map_err(plot_err)?,
+        SeriesStyle::Reference => chart
+            .draw_series(DashedLineSeries::new(pts, 3, 3, grey.stroke_width(1)))
+            .map_err(plot_err)?,
+    };
+    if s.name.is_empty() {
+        return Ok(());
+    }
+    let style = s.style;
+    drawn
+        .label(s.name.as_str())
+        .legend(move |(x, y)| match style {
+            SeriesStyle::Markers => Circle::new((x + 10, y), 3, color.filled()).into_dyn(),
+            SeriesStyle::Reference => {
+                PathElement::new(vec![(x, y), (x + 20, y)], grey.stroke_width(1)).into_dyn()
+            }
+            _ => PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)).into_dyn(),
+        });
+    Ok(())
 }
 
 /// Figure 7: root locus of the Padé (single-lag) state space of the typical section, the
