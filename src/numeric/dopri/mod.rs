@@ -288,6 +288,197 @@ pub fn integrate_across_kinks<const N: usize>(
     mut first_kink: impl FnMut(&AcceptedStep<N>) -> Option<f64>,
     mut observer: impl FnMut(&AcceptedStep<N>) -> ControlFlow<()>,
 ) -> Result<IntegrationEnd<N>> {
+    check_span(settings, t0, &y0, t_end)?;
+    let mut stats = IntegrationStats::default();
+    let (mut t, mut y) = (t0, y0);
+    let mut k1 = [0.0; N];
+    system.rhs(t, &y, &mut k1);
+    stats.evaluations += 1;
+    let mut h = settings
+        .initial_step
+        .unwrap_or_else(|| settings.initial_step(system, t, &y, &k1, t_end - t0));
+    stats.evaluations += 1;
+    let mut control = StepControl {
+        fac_old: 1e-4,
+        last_rejected: false,
+        after_kink: None,
+    };
+    // The stages k2 ... k7 of the step being tried (k1 is the last accepted step's k7).
+    let mut k = [[0.0; N]; 6];
+    let stopped = |t: f64, stats: &IntegrationStats, reason: String| {
+        integration_stopped(t_end, t, stats, reason)
+    };
+    loop {
+        if stats.accepted + stats.rejected >= settings.max_steps {
+            let reason = format!("its budget of {} steps spent", settings.max_steps);
+            return Err(stopped(t, &stats, reason));
+        }
+        let last = control.bound(&mut h, t, t_end, settings.max_step);
+        if h.abs() <= 10.0 * f64::EPSILON * t.abs().max(1.0) {
+            return Err(stopped(
+                t,
+                &stats,
+                format!("step size underflow, h = {h:e}"),
+            ));
+        }
+        let y_new = dopri_stages(system, t, &y, h, &k1, &mut k);
+        stats.evaluations += 6;
+        let err_norm = step_error(settings, &y, &y_new, h, &k1, &k);
+        let [k2, k3, k4, k5, k6, k7] = &k;
+        if !err_norm.is_finite() {
+            if y_new.iter().all(|v| v.is_finite()) {
+                // An overflowing error estimate: retry with a much smaller step.
+                h *= FAC_MIN;
+                control.rejected(&mut stats);
+                continue;
+            }
+            return Err(stopped(t, &stats, "the state is not finite".into()));
+        }
+        let fac11 = err_norm.powf(EXPO1);
+        if err_norm <= 1.0 {
+            let fac =
+                (fac11 / control.fac_old.powf(BETA) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+            let t_new = if last { t_end } else { t + h };
+            let step = AcceptedStep {
+                t0: t,
+                t1: t_new,
+                y0: &y,
+                y1: &y_new,
+                h,
+                stages: [&k1, k2, k3, k4, k5, k6, k7],
+            };
+            if control.after_kink.is_none() {
+                if let Some(tk) = kink_inside(&mut first_kink, &step) {
+                    // Taken again to end on the kink; the step after it is the one this
+                    // step's error asks for.
+                    control.after_kink = Some(h / fac);
+                    h = tk - t;
+                    stats.kinks += 1;
+                    continue;
+                }
+            }
+            control.fac_old = err_norm.max(1e-4);
+            let flow = observer(&step);
+            stats.accepted += 1;
+            t = t_new;
+            y = y_new;
+            k1 = *k7;
+            if flow.is_break() || last {
+                return Ok(IntegrationEnd {
+                    t,
+                    y,
+                    stopped_early: flow.is_break() && !last,
+                    stats,
+                });
+            }
+            h = control.next_step(h, fac);
+        } else {
+            h /= (fac11 / SAFETY).min(1.0 / FAC_MIN);
+            control.rejected(&mut stats);
+        }
+    }
+}
+
+/// Safety factor of the step-size control.
+const SAFETY: f64 = 0.9;
+/// Exponent of the previous error in the PI control (Hairer's `beta`).
+const BETA: f64 = 0.04;
+/// Exponent of the current error.
+const EXPO1: f64 = 0.2 - BETA * 0.75;
+/// Largest decrease of the step, 1/5.
+const FAC_MIN: f64 = 0.2;
+/// Largest increase of the step, 10.
+const FAC_MAX: f64 = 10.0;
+
+/// The step-size control's memory between steps.
+struct StepControl {
+    /// The last accepted step's error norm (at least 1e-4).
+    fac_old: f64,
+    /// Whether the last step tried was rejected (the next may not grow).
+    last_rejected: bool,
+    /// The step size to go on with after a step cut short to end on a kink: the one the
+    /// uncut step's error asked for.
+    after_kink: Option<f64>,
+}
+
+impl StepControl {
+    /// Bounds the step `h` from `t` by the largest step and the end time (stretched to end
+    /// exactly there when within 1 % of it); whether it is the last. A step cut to end on a
+    /// kink before the end time is not stretched to it.
+    fn bound(&self, h: &mut f64, t: f64, t_end: f64, max_step: f64) -> bool {
+        if self.after_kink.is_some() {
+            return false;
+        }
+        *h = h.min(max_step);
+        let last = t + 1.01 * *h >= t_end;
+        if last {
+            *h = t_end - t;
+        }
+        last
+    }
+
+    /// A rejected step counted.
+    fn rejected(&mut self, stats: &mut IntegrationStats) {
+        self.after_kink = None;
+        stats.rejected += 1;
+        self.last_rejected = true;
+    }
+
+    /// The step after an accepted one of size `h` whose error asked for `h / fac` (no larger
+    /// than `h` after a rejection; after a kink, the uncut step's).
+    fn next_step(&mut self, h: f64, fac: f64) -> f64 {
+        let mut h_new = h / fac;
+        if self.last_rejected {
+            h_new = h_new.min(h);
+        }
+        self.last_rejected = false;
+        self.after_kink.take().unwrap_or(h_new)
+    }
+}
+
+/// The error norm of a step from its embedded fourth-order estimate.
+fn step_error<const N: usize>(
+    settings: &DormandPrince,
+    y: &[f64; N],
+    y_new: &[f64; N],
+    h: f64,
+    k1: &[f64; N],
+    k: &[[f64; N]; 6],
+) -> f64 {
+    let [_, k3, k4, k5, k6, k7] = k;
+    let err: [f64; N] = std::array::from_fn(|i| {
+        h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i])
+    });
+    settings.error_norm(y, y_new, &err)
+}
+
+/// The first kink strictly inside a step that would be accepted (nearer neither end than
+/// [`KINK_MARGIN`] of it).
+fn kink_inside<const N: usize>(
+    first_kink: &mut impl FnMut(&AcceptedStep<N>) -> Option<f64>,
+    step: &AcceptedStep<N>,
+) -> Option<f64> {
+    let inside = KINK_MARGIN * (step.t1 - step.t0);
+    first_kink(step).filter(|&tk| tk > step.t0 + inside && tk < step.t1 - inside)
+}
+
+/// The error of an integration to `t_end` that stopped at `t`, and why.
+fn integration_stopped(t_end: f64, t: f64, stats: &IntegrationStats, reason: String) -> Error {
+    Error::IntegrationStopped {
+        what: format!("Dormand-Prince integration to t = {t_end}"),
+        time: t,
+        steps: (stats.accepted + stats.rejected) as u64,
+        reason,
+    }
+}
+
+/// The integration span and start checked: finite, forward in time, a finite state.
+fn check_span<const N: usize>(
+    settings: &DormandPrince,
+    t0: f64,
+    y0: &[f64; N],
+    t_end: f64,
+) -> Result<()> {
     settings.validate()?;
     crate::error::finite("t0", t0)?;
     crate::error::finite("t_end", t_end)?;
@@ -305,157 +496,45 @@ pub fn integrate_across_kinks<const N: usize>(
             "must be finite",
         ));
     }
-    const SAFETY: f64 = 0.9;
-    const BETA: f64 = 0.04;
-    const EXPO1: f64 = 0.2 - BETA * 0.75;
-    const FAC_MIN: f64 = 0.2; // largest decrease 1/5
-    const FAC_MAX: f64 = 10.0; // largest increase 10
+    Ok(())
+}
 
-    let mut stats = IntegrationStats::default();
-    let (mut t, mut y) = (t0, y0);
-    let mut k1 = [0.0; N];
-    system.rhs(t, &y, &mut k1);
-    stats.evaluations += 1;
-    let mut h = settings
-        .initial_step
-        .unwrap_or_else(|| settings.initial_step(system, t, &y, &k1, t_end - t0));
-    stats.evaluations += 1;
-    let mut fac_old: f64 = 1e-4;
-    let mut last_rejected = false;
-    // The step size to go on with after a step cut short to end on a kink: the one the
-    // uncut step's error asked for.
-    let mut after_kink: Option<f64> = None;
-    let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) =
-        ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
-    loop {
-        if stats.accepted + stats.rejected >= settings.max_steps {
-            return Err(Error::IntegrationStopped {
-                what: format!("Dormand-Prince integration to t = {t_end}"),
-                time: t,
-                steps: (stats.accepted + stats.rejected) as u64,
-                reason: format!("its budget of {} steps spent", settings.max_steps),
-            });
-        }
-        let last = if after_kink.is_some() {
-            // Cut to end on a kink before the end time: not stretched to it.
-            false
-        } else {
-            h = h.min(settings.max_step);
-            let last = t + 1.01 * h >= t_end;
-            if last {
-                h = t_end - t;
-            }
-            last
-        };
-        if h.abs() <= 10.0 * f64::EPSILON * t.abs().max(1.0) {
-            return Err(Error::IntegrationStopped {
-                what: format!("Dormand-Prince integration to t = {t_end}"),
-                time: t,
-                steps: (stats.accepted + stats.rejected) as u64,
-                reason: format!("step size underflow, h = {h:e}"),
-            });
-        }
-        system.rhs(t + C2 * h, &combine(&y, h, &[(A21, &k1)]), &mut k2);
-        system.rhs(
-            t + C3 * h,
-            &combine(&y, h, &[(A31, &k1), (A32, &k2)]),
-            &mut k3,
-        );
-        system.rhs(
-            t + C4 * h,
-            &combine(&y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]),
-            &mut k4,
-        );
-        system.rhs(
-            t + C5 * h,
-            &combine(&y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
-            &mut k5,
-        );
-        let y6 = combine(
-            &y,
-            h,
-            &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
-        );
-        system.rhs(t + h, &y6, &mut k6);
-        let y_new = combine(
-            &y,
-            h,
-            &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
-        );
-        system.rhs(t + h, &y_new, &mut k7);
-        stats.evaluations += 6;
-        let err: [f64; N] = std::array::from_fn(|i| {
-            h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i])
-        });
-        let err_norm = settings.error_norm(&y, &y_new, &err);
-        if !err_norm.is_finite() {
-            if y_new.iter().all(|v| v.is_finite()) {
-                // An overflowing error estimate: retry with a much smaller step.
-                after_kink = None;
-                h *= FAC_MIN;
-                stats.rejected += 1;
-                last_rejected = true;
-                continue;
-            }
-            return Err(Error::IntegrationStopped {
-                what: format!("Dormand-Prince integration to t = {t_end}"),
-                time: t,
-                steps: (stats.accepted + stats.rejected) as u64,
-                reason: "the state is not finite".into(),
-            });
-        }
-        let fac11 = err_norm.powf(EXPO1);
-        if err_norm <= 1.0 {
-            let fac = (fac11 / fac_old.powf(BETA) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-            let t_new = if last { t_end } else { t + h };
-            let step = AcceptedStep {
-                t0: t,
-                t1: t_new,
-                y0: &y,
-                y1: &y_new,
-                h,
-                stages: [&k1, &k2, &k3, &k4, &k5, &k6, &k7],
-            };
-            if after_kink.is_none() {
-                let inside = KINK_MARGIN * (t_new - t);
-                if let Some(tk) =
-                    first_kink(&step).filter(|&tk| tk > t + inside && tk < t_new - inside)
-                {
-                    // Taken again to end on the kink; the step after it is the one this
-                    // step's error asks for.
-                    after_kink = Some(h / fac);
-                    h = tk - t;
-                    stats.kinks += 1;
-                    continue;
-                }
-            }
-            fac_old = err_norm.max(1e-4);
-            let flow = observer(&step);
-            stats.accepted += 1;
-            t = t_new;
-            y = y_new;
-            k1 = k7;
-            if flow.is_break() || last {
-                return Ok(IntegrationEnd {
-                    t,
-                    y,
-                    stopped_early: flow.is_break() && !last,
-                    stats,
-                });
-            }
-            let mut h_new = h / fac;
-            if last_rejected {
-                h_new = h_new.min(h);
-            }
-            last_rejected = false;
-            h = after_kink.take().unwrap_or(h_new);
-        } else {
-            after_kink = None;
-            h /= (fac11 / SAFETY).min(1.0 / FAC_MIN);
-            stats.rejected += 1;
-            last_rejected = true;
-        }
-    }
+/// The stages `k2 ... k7` of one Dormand-Prince 5(4) step of size `h` from `(t, y)` (`k1` the
+/// right-hand side there) into `k`; returns the fifth-order solution at `t + h`.
+fn dopri_stages<const N: usize>(
+    system: &impl OdeSystem<N>,
+    t: f64,
+    y: &[f64; N],
+    h: f64,
+    k1: &[f64; N],
+    k: &mut [[f64; N]; 6],
+) -> [f64; N] {
+    let [k2, k3, k4, k5, k6, k7] = k;
+    system.rhs(t + C2 * h, &combine(y, h, &[(A21, k1)]), k2);
+    system.rhs(t + C3 * h, &combine(y, h, &[(A31, k1), (A32, k2)]), k3);
+    system.rhs(
+        t + C4 * h,
+        &combine(y, h, &[(A41, k1), (A42, k2), (A43, k3)]),
+        k4,
+    );
+    system.rhs(
+        t + C5 * h,
+        &combine(y, h, &[(A51, k1), (A52, k2), (A53, k3), (A54, k4)]),
+        k5,
+    );
+    let y6 = combine(
+        y,
+        h,
+        &[(A61, k1), (A62, k2), (A63, k3), (A64, k4), (A65, k5)],
+    );
+    system.rhs(t + h, &y6, k6);
+    let y_new = combine(
+        y,
+        h,
+        &[(A71, k1), (A73, k3), (A74, k4), (A75, k5), (A76, k6)],
+    );
+    system.rhs(t + h, &y_new, k7);
+    y_new
 }
 
 #[cfg(test)]
