@@ -106,39 +106,7 @@ pub fn fit_with_hinges(
     prior: [f64; PARAMETERS],
     settings: &DynamicFitSettings,
 ) -> Result<(DynamicFit, Vec<HingeTrial>)> {
-    let curve_free = settings
-        .free
-        .iter()
-        .any(|p| matches!(p, FitParameter::Alpha1 | FitParameter::B1));
-    let counts: Vec<usize> = match settings.hinges {
-        _ if !curve_free => Vec::new(),
-        // The prior's count, its hinges fitted and kept in order like any other count.
-        HingeCount::Prior => vec![
-            1 + (1..MAX_HINGES)
-                .filter(|&j| prior[hinge_slope_index(j)] != 0.0)
-                .count(),
-        ],
-        HingeCount::Fixed(n) => {
-            if !(1..=MAX_HINGES).contains(&n) {
-                return Err(invalid(
-                    "hinges",
-                    n as f64,
-                    &format!("a static curve has 1 to {MAX_HINGES} hinges"),
-                ));
-            }
-            vec![n]
-        }
-        HingeCount::Select { max } => {
-            if !(1..=MAX_HINGES).contains(&max) {
-                return Err(invalid(
-                    "hinges",
-                    max as f64,
-                    &format!("a static curve has 1 to {MAX_HINGES} hinges"),
-                ));
-            }
-            (1..=max).collect()
-        }
-    };
+    let counts = hinge_counts(settings, &prior)?;
     if counts.is_empty() {
         return Ok((
             fit_dynamic(cases, linear, r3_form, prior, settings)?,
@@ -147,9 +115,7 @@ pub fn fit_with_hinges(
     }
     // With r at the instantaneous deviation the count is chosen on the frozen model and only
     // the chosen count is fitted by Hill's method: the count describes the static curve, and
-    // each count tried by Hill's method cost as much as the rest of a refit. On the 72
-    // Glasgow runs (5-fold) this moved the C_L prediction error from 0.0578 to 0.0571, left
-    // C_M at 0.0173 and took a validation from 38 to 11 s of processor time.
+    // each count tried by Hill's method costs as much as the rest of a refit.
     if settings.r_mode == RMode::Instantaneous && counts.len() > 1 {
         let frozen = DynamicFitSettings {
             r_mode: RMode::Frozen,
@@ -168,47 +134,21 @@ pub fn fit_with_hinges(
         let (fit, _) = fit_with_hinges(cases, linear, r3_form, prior, &one)?;
         return Ok((fit, trials));
     }
+    let settings = &with_data_harmonic_error(cases, linear, r3_form, &prior, settings)?;
+    let problem = HingeProblem {
+        cases,
+        linear,
+        r3_form,
+        prior,
+        floor: ROUNDING_RMS * data_rms(cases, settings),
+    };
     let mut trials = Vec::new();
     let mut best: Option<(f64, DynamicFit)> = None;
     let mut last_error = None;
-    // A Gaussian prior that takes its harmonic error from the data takes it once, from the
-    // one-hinge fit without the prior, for every count (so the counts are compared on the
-    // same footing and each is fitted once).
-    let mut settings = settings.clone();
-    if let Some(g) = settings.prior {
-        if g.harmonic_error <= 0.0 {
-            let mut one = settings.clone();
-            one.free.retain(|p| !p.is_further_hinge());
-            let centre = start_with(&prior, 1);
-            let (error, _) = crate::fit::dynamic::data_harmonic_error(
-                cases, linear, r3_form, centre, centre, &one,
-            )?;
-            settings.prior = Some(crate::fit::dynamic::GaussianPrior {
-                harmonic_error: error,
-                ..g
-            });
-        }
-    }
-    let settings = &settings;
-    let floor = ROUNDING_RMS * data_rms(cases, settings);
     let mut previous: Option<[f64; PARAMETERS]> = None;
     for &h in &counts {
-        // The prior: the prior's curve with the added hinges' start values; the start: the
-        // previous count's optimum with the new hinge added (it converges in few steps).
-        let centre = start_with(&prior, h);
-        let start = previous.map_or(centre, |p| start_with(&p, h));
-        let mut s = settings.clone();
-        // Counts above one start from the previous optimum: half the starts suffice.
-        if previous.is_some() {
-            s.starts = (settings.starts / 2).max(1);
-        }
-        s.free.retain(|p| !p.is_further_hinge());
-        for j in 1..h {
-            s.free.push(FitParameter::hinge_angle(j));
-            s.free.push(FitParameter::hinge_slope(j));
-        }
-        let fit = match fit_dynamic_from(cases, linear, r3_form, centre, start, &s) {
-            Ok(f) => f,
+        let (fit, trial) = match problem.fit_count(h, previous, settings)? {
+            Ok(done) => done,
             Err(e) => {
                 trials.push(HingeTrial {
                     hinges: h,
@@ -219,31 +159,8 @@ pub fn fit_with_hinges(
                 continue;
             }
         };
-        let mut v = fit.vector;
-        let ordered = in_order(&mut v, h);
-        // Hinges that crossed over are put in order and the fit restated from there (it
-        // converges at once), so that names, values and standard errors stay together.
-        let moved = v
-            .iter()
-            .zip(&fit.vector)
-            .any(|(a, b)| a.to_bits() != b.to_bits());
-        let fit = if ordered && moved {
-            fit_dynamic_from(cases, linear, r3_form, centre, v, &s)?
-        } else {
-            fit
-        };
-        let fit = measured_from(fit, cases, linear, r3_form, &prior, &s);
-        let n = (5 * cases.len()) as f64;
-        // Residuals below the data's rounding cannot tell two counts apart (noise-free data
-        // fitted exactly): the rms counts at least ROUNDING_RMS of the data's own rms.
-        let ssr = fit.rms_after.max(floor).powi(2) * n;
-        let bic = (ordered && ssr > 0.0).then(|| n * (ssr / n).ln() + s.free.len() as f64 * n.ln());
-        trials.push(HingeTrial {
-            hinges: h,
-            bic,
-            rms: fit.rms_after,
-        });
-        match bic {
+        trials.push(trial);
+        match trial.bic {
             Some(b) if best.as_ref().is_none_or(|(bb, _)| b < *bb) => {
                 previous = Some(fit.vector);
                 best = Some((b, fit));
@@ -263,5 +180,132 @@ pub fn fit_with_hinges(
                 "no hinge count gave an ordered static curve",
             )
         })),
+    }
+}
+
+/// The hinge counts to try: none when the static curve is not free (`alpha1` and `b1` both
+/// held), the prior's, a fixed count, or 1 up to a largest.
+fn hinge_counts(settings: &DynamicFitSettings, prior: &[f64; PARAMETERS]) -> Result<Vec<usize>> {
+    let curve_free = settings
+        .free
+        .iter()
+        .any(|p| matches!(p, FitParameter::Alpha1 | FitParameter::B1));
+    let check = |n: usize| {
+        if (1..=MAX_HINGES).contains(&n) {
+            Ok(n)
+        } else {
+            Err(invalid(
+                "hinges",
+                n as f64,
+                &format!("a static curve has 1 to {MAX_HINGES} hinges"),
+            ))
+        }
+    };
+    Ok(match settings.hinges {
+        _ if !curve_free => Vec::new(),
+        // The prior's count, its hinges fitted and kept in order like any other count.
+        HingeCount::Prior => vec![
+            1 + (1..MAX_HINGES)
+                .filter(|&j| prior[hinge_slope_index(j)] != 0.0)
+                .count(),
+        ],
+        HingeCount::Fixed(n) => vec![check(n)?],
+        HingeCount::Select { max } => (1..=check(max)?).collect(),
+    })
+}
+
+/// A Gaussian prior that takes its harmonic error from the data takes it once, from the
+/// one-hinge fit without the prior, for every count (so the counts are compared on the same
+/// footing and each is fitted once).
+fn with_data_harmonic_error(
+    cases: &[FitCase],
+    linear: LinearCoefficients,
+    r3_form: R3Form,
+    prior: &[f64; PARAMETERS],
+    settings: &DynamicFitSettings,
+) -> Result<DynamicFitSettings> {
+    let mut settings = settings.clone();
+    if let Some(g) = settings.prior {
+        if g.harmonic_error <= 0.0 {
+            let mut one = settings.clone();
+            one.free.retain(|p| !p.is_further_hinge());
+            let centre = start_with(prior, 1);
+            let (error, _) = crate::fit::dynamic::data_harmonic_error(
+                cases, linear, r3_form, centre, centre, &one,
+            )?;
+            settings.prior = Some(crate::fit::dynamic::GaussianPrior {
+                harmonic_error: error,
+                ..g
+            });
+        }
+    }
+    Ok(settings)
+}
+
+/// One coefficient's cases and prior, for fits of one hinge count after another.
+struct HingeProblem<'a> {
+    cases: &'a [FitCase],
+    linear: LinearCoefficients,
+    r3_form: R3Form,
+    prior: [f64; PARAMETERS],
+    /// The rms below which two counts cannot be told apart (the data's rounding).
+    floor: f64,
+}
+
+impl HingeProblem<'_> {
+    /// The fit with `h` hinges and its trial (BIC `n ln(SSR/n) + p ln n`, none when the
+    /// hinges would not stay in order). The prior is the prior's curve with the added hinges'
+    /// start values; the start, the previous count's optimum with the new hinge added (it
+    /// converges in few steps, so half the starts suffice).
+    ///
+    /// The inner error: this count's fit failed (a trial of its own, and the search goes on);
+    /// the outer: restating an ordered fit failed, which ends the search.
+    fn fit_count(
+        &self,
+        h: usize,
+        previous: Option<[f64; PARAMETERS]>,
+        settings: &DynamicFitSettings,
+    ) -> Result<Result<(DynamicFit, HingeTrial)>> {
+        let (cases, linear, r3_form) = (self.cases, self.linear, self.r3_form);
+        let centre = start_with(&self.prior, h);
+        let start = previous.map_or(centre, |p| start_with(&p, h));
+        let mut s = settings.clone();
+        if previous.is_some() {
+            s.starts = (settings.starts / 2).max(1);
+        }
+        s.free.retain(|p| !p.is_further_hinge());
+        for j in 1..h {
+            s.free.push(FitParameter::hinge_angle(j));
+            s.free.push(FitParameter::hinge_slope(j));
+        }
+        let fit = match fit_dynamic_from(cases, linear, r3_form, centre, start, &s) {
+            Ok(f) => f,
+            Err(e) => return Ok(Err(e)),
+        };
+        let mut v = fit.vector;
+        let ordered = in_order(&mut v, h);
+        // Hinges that crossed over are put in order and the fit restated from there (it
+        // converges at once), so that names, values and standard errors stay together.
+        let moved = v
+            .iter()
+            .zip(&fit.vector)
+            .any(|(a, b)| a.to_bits() != b.to_bits());
+        let fit = if ordered && moved {
+            fit_dynamic_from(cases, linear, r3_form, centre, v, &s)?
+        } else {
+            fit
+        };
+        let fit = measured_from(fit, cases, linear, r3_form, &self.prior, &s);
+        let n = (5 * cases.len()) as f64;
+        // Residuals below the data's rounding cannot tell two counts apart (noise-free data
+        // fitted exactly): the rms counts at least ROUNDING_RMS of the data's own rms.
+        let ssr = fit.rms_after.max(self.floor).powi(2) * n;
+        let bic = (ordered && ssr > 0.0).then(|| n * (ssr / n).ln() + s.free.len() as f64 * n.ln());
+        let trial = HingeTrial {
+            hinges: h,
+            bic,
+            rms: fit.rms_after,
+        };
+        Ok(Ok((fit, trial)))
     }
 }
