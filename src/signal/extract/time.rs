@@ -3,10 +3,69 @@
 use super::*;
 
 pub(super) fn time_history(
-    mut reader: LoopReader,
+    reader: LoopReader,
     path: &Path,
     settings: &ExtractionSettings,
 ) -> Result<LoopHarmonics> {
+    let (mid, band) = alpha_mid_and_band(reader, path)?;
+    let cut = cut_and_fit_cycles(path, settings, mid, band)?;
+    let (buf, crossings, dropped_head) = (&cut.rest, cut.crossings, cut.dropped_head);
+    let sample_line = cut.last_line;
+    let CycleFitter {
+        acc,
+        periods,
+        period_sum,
+        ..
+    } = cut.fitter;
+    let dropped_tail = !buf.abscissa.is_empty();
+    if acc.cycles() == 0 && crossings <= 1 {
+        // One phase-averaged cycle, sampled uniformly in time over exactly one period.
+        if let Some(h) = single_period(path, settings)? {
+            return Ok(h);
+        }
+    }
+    if acc.cycles() == 0 {
+        return Err(data_error(
+            path,
+            sample_line.max(1),
+            format!("not periodic: alpha crosses its mid value upward {} time(s); a whole cycle needs two", crossings),
+        ));
+    }
+    if periods.1 > 1.05 * periods.0 {
+        return Err(data_error(
+            path,
+            sample_line.max(1),
+            format!(
+                "not periodic: cycle periods range from {:.6} s to {:.6} s",
+                periods.0, periods.1
+            ),
+        ));
+    }
+    let cycles = acc.cycles();
+    let frequency = cycles as f64 / period_sum;
+    let k = match (settings.semichord_m, settings.speed_mps) {
+        (Some(b), Some(u)) => Some(TAU * frequency * b / u),
+        _ => None,
+    };
+    let (alpha, coefficients) = acc.finish();
+    let (alpha0_rad, alphav_rad) = motion(path, settings, alpha.as_ref())?;
+    Ok(LoopHarmonics {
+        path: path.to_path_buf(),
+        kind: Abscissa::Time,
+        alpha0_rad,
+        alphav_rad,
+        frequency_hz: Some(frequency),
+        reduced_frequency: k,
+        cycles,
+        partial_cycles_dropped: dropped_head as usize + dropped_tail as usize,
+        coefficients,
+        flow: FlowConditions::default(),
+    })
+}
+
+/// Pass 1 over a time history: the mid value of α and a quarter of its range (the band it
+/// must dip below to arm the next upward crossing); time must increase.
+fn alpha_mid_and_band(mut reader: LoopReader, path: &Path) -> Result<(f64, f64)> {
     // Pass 1: the range of α, and time must increase.
     let mut sample = Sample::default();
     let (mut amin, mut amax) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -34,13 +93,34 @@ pub(super) fn time_history(
     if amax - amin < 1e-9 {
         return Err(data_error(path, sample.line.max(1), format!("alpha is constant ({:.6} deg): there is no pitch oscillation to reference the phase to", amin.to_degrees())));
     }
-    let mid = 0.5 * (amax + amin);
-    let band = 0.25 * (amax - amin);
+    Ok((0.5 * (amax + amin), 0.25 * (amax - amin)))
+}
 
-    // Pass 2: cycles between upward crossings of the mid value. Reading a cycle and fitting
-    // the one before are independent: from the first whole cycle on, the fits run on a
-    // thread of their own, fed in order through a channel of two cycles (the results are
-    // those of fitting them in turn; memory stays a few cycles).
+/// The cycles of pass 2 and what was left over.
+struct CutCycles<'a> {
+    /// The fitter, with every whole cycle taken.
+    fitter: CycleFitter<'a>,
+    /// Upward crossings of the mid value.
+    crossings: usize,
+    /// Whether samples before the first crossing were left out.
+    dropped_head: bool,
+    /// The samples after the last crossing (a partial cycle).
+    rest: CycleBuffer,
+    /// The last line read.
+    last_line: u64,
+}
+
+/// Pass 2 over a time history: cycles between upward crossings of the mid value. Reading a
+/// cycle and fitting the one before are independent: from the first whole cycle on, the fits
+/// run on a thread of their own, fed in order through a channel of two cycles (the results
+/// are those of fitting them in turn; memory stays a few cycles).
+fn cut_and_fit_cycles<'a>(
+    path: &'a Path,
+    settings: &ExtractionSettings,
+    mid: f64,
+    band: f64,
+) -> Result<CutCycles<'a>> {
+    let mut sample = Sample::default();
     let mut reader = LoopReader::open_as(path, &settings.coefficients, settings.input_format)?;
     let channels = reader.columns().coefficients.len();
     let mut fitter = Some(CycleFitter {
@@ -113,55 +193,12 @@ pub(super) fn time_history(
             None => Ok(fitter.take().expect("the fitter has not started")),
         }
     })?;
-    let CycleFitter {
-        acc,
-        periods,
-        period_sum,
-        ..
-    } = fitter;
-    let dropped_tail = !buf.abscissa.is_empty();
-    if acc.cycles() == 0 && crossings.len() <= 1 {
-        // One phase-averaged cycle, sampled uniformly in time over exactly one period.
-        if let Some(h) = single_period(path, settings)? {
-            return Ok(h);
-        }
-    }
-    if acc.cycles() == 0 {
-        return Err(data_error(
-            path,
-            sample.line.max(1),
-            format!("not periodic: alpha crosses its mid value upward {} time(s); a whole cycle needs two", crossings.len()),
-        ));
-    }
-    if periods.1 > 1.05 * periods.0 {
-        return Err(data_error(
-            path,
-            sample.line.max(1),
-            format!(
-                "not periodic: cycle periods range from {:.6} s to {:.6} s",
-                periods.0, periods.1
-            ),
-        ));
-    }
-    let cycles = acc.cycles();
-    let frequency = cycles as f64 / period_sum;
-    let k = match (settings.semichord_m, settings.speed_mps) {
-        (Some(b), Some(u)) => Some(TAU * frequency * b / u),
-        _ => None,
-    };
-    let (alpha, coefficients) = acc.finish();
-    let (alpha0_rad, alphav_rad) = motion(path, settings, alpha.as_ref())?;
-    Ok(LoopHarmonics {
-        path: path.to_path_buf(),
-        kind: Abscissa::Time,
-        alpha0_rad,
-        alphav_rad,
-        frequency_hz: Some(frequency),
-        reduced_frequency: k,
-        cycles,
-        partial_cycles_dropped: dropped_head as usize + dropped_tail as usize,
-        coefficients,
-        flow: FlowConditions::default(),
+    Ok(CutCycles {
+        fitter,
+        crossings: crossings.len(),
+        dropped_head,
+        rest: buf,
+        last_line: sample.line,
     })
 }
 
