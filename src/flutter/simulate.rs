@@ -371,17 +371,7 @@ pub fn simulate(
     let period = TAU / ka;
     let dt = period / settings.samples_per_period as f64;
     let tau_end = settings.max_cycles * period;
-    // A cycle may be as long as a few periods of the slowest mode: the bending-type cycles
-    // near the wind-off bending frequency are some 8 torsion periods long. The cycle cutter
-    // gives up on a level (and re-levels) only after three wind-off bending periods, at
-    // least six torsion periods, without a crossing.
-    let slowest_periods = (3.0 / model.equations.omega_ratio).max(6.0);
-    let mut monitor = CycleMonitor::new(
-        model.stall_station_angle(&start),
-        settings.judged_cycles.max(4),
-        (slowest_periods * settings.samples_per_period as f64).ceil() as usize,
-        settings.samples_per_period,
-    );
+    let mut monitor = cycle_monitor(model, &start, settings);
     let max_amp = settings.max_amplitude_deg.to_radians();
     let seconds = model.seconds_per_tau();
     let mut next = 0usize;
@@ -435,6 +425,73 @@ pub fn simulate(
             ControlFlow::Continue(())
         }
     })?;
+    let j = judge(&monitor, settings, blew_up, seconds);
+    let eq = &model.equations;
+    Ok(SimulationResult {
+        r_mode: model.r_mode,
+        speed_mps: model.speed_mps,
+        root_angle_deg: eq.root_angle_rad.to_degrees(),
+        start: start_name,
+        settlement: j.settlement,
+        amplitude_deg: j.last.map_or(f64::NAN, |r| r.amplitude_rad.to_degrees()),
+        frequency_hz: 1.0 / (j.mean_period * seconds),
+        mean_angle_deg: j
+            .last
+            .map_or(model.stall_station_angle(&end.y), |r| r.mean_rad)
+            .to_degrees(),
+        growth_rate_per_s: j.growth,
+        amplitude_spread: j.amp_spread,
+        period_spread: j.per_spread,
+        cycles: monitor.count,
+        tau_end: end.t,
+        time_end_s: end.t * seconds,
+        stats: end.stats,
+        last_cycles: j.judged,
+        final_state: end.y,
+    })
+}
+
+/// The cycle monitor of a run from `start`. A cycle may be as long as a few periods of the
+/// slowest mode: the bending-type cycles near the wind-off bending frequency are some 8
+/// torsion periods long. The cycle cutter gives up on a level (and re-levels) only after three
+/// wind-off bending periods, at least six torsion periods, without a crossing.
+fn cycle_monitor(
+    model: &TimeDomainModel,
+    start: &[f64; STATES],
+    settings: &SimulationSettings,
+) -> CycleMonitor {
+    let slowest_periods = (3.0 / model.equations.omega_ratio).max(6.0);
+    CycleMonitor::new(
+        model.stall_station_angle(start),
+        settings.judged_cycles.max(4),
+        (slowest_periods * settings.samples_per_period as f64).ceil() as usize,
+        settings.samples_per_period,
+    )
+}
+
+/// What the cycles of a run say.
+struct Judgement {
+    settlement: Settlement,
+    /// The last cycle, when there is one.
+    last: Option<CycleRecord>,
+    /// The cycles judged (the last `judged_cycles`).
+    judged: Vec<CycleRecord>,
+    /// Their mean period, in τ.
+    mean_period: f64,
+    /// The growth rate of the last two cycles' amplitude, 1/s.
+    growth: f64,
+    amp_spread: f64,
+    per_spread: f64,
+}
+
+/// Judges where a run settled from its cycles (`blew_up`: the angle left the amplitude
+/// limit; `seconds`: seconds per τ).
+fn judge(
+    monitor: &CycleMonitor,
+    settings: &SimulationSettings,
+    blew_up: bool,
+    seconds: f64,
+) -> Judgement {
     let n = settings.judged_cycles.min(monitor.records.len());
     let records: Vec<CycleRecord> = monitor.records.iter().copied().collect();
     let last = records.last().copied();
@@ -490,28 +547,15 @@ pub fn simulate(
     } else {
         f64::NAN
     };
-    let eq = &model.equations;
-    Ok(SimulationResult {
-        r_mode: model.r_mode,
-        speed_mps: model.speed_mps,
-        root_angle_deg: eq.root_angle_rad.to_degrees(),
-        start: start_name,
+    Judgement {
         settlement,
-        amplitude_deg: last.map_or(f64::NAN, |r| r.amplitude_rad.to_degrees()),
-        frequency_hz: 1.0 / (mean_period * seconds),
-        mean_angle_deg: last
-            .map_or(model.stall_station_angle(&end.y), |r| r.mean_rad)
-            .to_degrees(),
-        growth_rate_per_s: growth,
-        amplitude_spread: amp_spread,
-        period_spread: per_spread,
-        cycles: monitor.count,
-        tau_end: end.t,
-        time_end_s: end.t * seconds,
-        stats: end.stats,
-        last_cycles: judged.to_vec(),
-        final_state: end.y,
-    })
+        last,
+        judged: judged.to_vec(),
+        mean_period,
+        growth,
+        amp_spread,
+        per_spread,
+    }
 }
 
 /// Where a wing simulation starts.

@@ -484,38 +484,8 @@ pub fn arclength_branch(
                 "its two starting points coincide",
             ));
         };
-        // Corrector: F(y) = 0 with t · (y - pred) = 0, by the project's Newton.
-        let equations = |y: &[f64; 7]| -> [f64; 7] {
-            let x: [f64; 6] = std::array::from_fn(|i| y[i]);
-            let f = model.residual(&x, y[unknown::TORSION_AMPLITUDE]);
-            std::array::from_fn(|i| if i < 6 { f[i] } else { 0.0 })
-        };
-        let jacobian = |y: &[f64; 7]| -> [[f64; 7]; 7] {
-            let x: [f64; 6] = std::array::from_fn(|i| y[i]);
-            let jx = model.jacobian(&x, y[unknown::TORSION_AMPLITUDE]);
-            let jq = model.q2s_derivative(&x, y[unknown::TORSION_AMPLITUDE]);
-            std::array::from_fn(|r| {
-                std::array::from_fn(|c| match (r, c) {
-                    (6, _) => 0.0,
-                    (r, 6) => jq[r],
-                    (r, c) => jx[r][c],
-                })
-            })
-        };
-        let admissible =
-            |y: &[f64; 7]| y[unknown::K_ALPHA] > 0.0 && y[unknown::REDUCED_FREQUENCY] > 0.0;
         let step = arc.step(&t, f64::INFINITY, |pred, _| {
-            match bordered_newton(
-                *pred,
-                &t,
-                equations,
-                jacobian,
-                admissible,
-                NewtonSettings::new(tolerance, 30),
-            ) {
-                Ok(end) if admissible(&end.y) => Ok(end.y),
-                Ok(end) | Err((_, end)) => Err(end.norm),
-            }
+            amplitude_corrector(model, pred, &t, tolerance)
         });
         let y = match step {
             ArclengthStep::Accepted { .. } => arc.current,
@@ -556,6 +526,47 @@ pub fn arclength_branch(
         }
     }
     Ok(out)
+}
+
+/// The corrector of an amplitude-continuation step: `F(y) = 0` with `t · (y - pred) = 0`,
+/// by the bordered Newton; its residual norm when it fails or leaves the admissible region
+/// (kα and k positive).
+fn amplitude_corrector(
+    model: &FlutterModel,
+    pred: &[f64; 7],
+    t: &[f64; 7],
+    tolerance: f64,
+) -> std::result::Result<[f64; 7], f64> {
+    let equations = |y: &[f64; 7]| -> [f64; 7] {
+        let x: [f64; 6] = std::array::from_fn(|i| y[i]);
+        let f = model.residual(&x, y[unknown::TORSION_AMPLITUDE]);
+        std::array::from_fn(|i| if i < 6 { f[i] } else { 0.0 })
+    };
+    let jacobian = |y: &[f64; 7]| -> [[f64; 7]; 7] {
+        let x: [f64; 6] = std::array::from_fn(|i| y[i]);
+        let jx = model.jacobian(&x, y[unknown::TORSION_AMPLITUDE]);
+        let jq = model.q2s_derivative(&x, y[unknown::TORSION_AMPLITUDE]);
+        std::array::from_fn(|r| {
+            std::array::from_fn(|c| match (r, c) {
+                (6, _) => 0.0,
+                (r, 6) => jq[r],
+                (r, c) => jx[r][c],
+            })
+        })
+    };
+    let admissible =
+        |y: &[f64; 7]| y[unknown::K_ALPHA] > 0.0 && y[unknown::REDUCED_FREQUENCY] > 0.0;
+    match bordered_newton(
+        *pred,
+        t,
+        equations,
+        jacobian,
+        admissible,
+        NewtonSettings::new(tolerance, 30),
+    ) {
+        Ok(end) if admissible(&end.y) => Ok(end.y),
+        Ok(end) | Err((_, end)) => Err(end.norm),
+    }
 }
 
 /// The torsion-type limit cycle at exactly `speed_mps`: the first stretch of the branch
