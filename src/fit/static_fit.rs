@@ -201,25 +201,7 @@ pub fn fit_static_curve_with(
     options: &StaticFitOptions,
 ) -> Result<StaticFit> {
     let n = alpha.len();
-    if n < 4 || c.len() != n {
-        return Err(invalid(
-            "polar",
-            n as f64,
-            "a static fit needs at least 4 points",
-        ));
-    }
-    let held_lower = match &options.negative_side {
-        NegativeSide::Held(l) => l.len(),
-        _ => 0,
-    };
-    let held_upper = options.break_angles.as_ref().map_or(0, Vec::len);
-    if held_upper.max(held_lower) > MAX_HINGES {
-        return Err(invalid(
-            "break angles",
-            held_upper.max(held_lower) as f64,
-            &format!("a static curve has at most {MAX_HINGES} hinges on each side"),
-        ));
-    }
+    check_polar(alpha, c, options)?;
     let profile = Profile::new(alpha, c, options.min_slope);
     // `h` hinges in all (both sides), each with an angle and a slope. The SSR floored at the
     // searches' resolution: below it a count's SSR is where the search's rounding left its
@@ -278,28 +260,7 @@ pub fn fit_static_curve_with(
     };
     let fit = linear_at(alpha, c, &breaks, options.min_slope)?;
     let angles = &breaks.upper;
-    let mut curve = StaticCurve::single_break(fit.x[0], angles[0], fit.x[2]);
-    curve.zero_angle_coefficient = fit.x[1];
-    for (j, h) in curve.further_hinges.iter_mut().enumerate() {
-        if let Some(&a) = angles.get(j + 1) {
-            h.angle_rad = a;
-            h.slope_per_rad = fit.x[3 + j];
-        }
-    }
-    if let Some(lower) = &breaks.lower {
-        let mut side = [crate::aero::Hinge {
-            angle_rad: 0.0,
-            slope_per_rad: 0.0,
-        }; MAX_HINGES];
-        // Fit files list them outward from zero (decreasing angle).
-        for (k, (j, &a)) in lower.iter().enumerate().rev().enumerate() {
-            side[k] = crate::aero::Hinge {
-                angle_rad: a,
-                slope_per_rad: fit.x[2 + angles.len() + j],
-            };
-        }
-        curve.negative_stall = Some(side);
-    }
+    let curve = curve_of_fit(&fit.x, &breaks);
     let errors = parameter_errors(
         alpha,
         &breaks,
@@ -332,6 +293,61 @@ pub fn fit_static_curve_with(
         hinge_trials: trials,
         negative_hinge_trials,
     })
+}
+
+/// A polar's points enough for a static fit, and the break angles held no more than a curve
+/// has.
+fn check_polar(alpha: &[f64], c: &[f64], options: &StaticFitOptions) -> Result<()> {
+    let n = alpha.len();
+    if n < 4 || c.len() != n {
+        return Err(invalid(
+            "polar",
+            n as f64,
+            "a static fit needs at least 4 points",
+        ));
+    }
+    let held_lower = match &options.negative_side {
+        NegativeSide::Held(l) => l.len(),
+        _ => 0,
+    };
+    let held_upper = options.break_angles.as_ref().map_or(0, Vec::len);
+    if held_upper.max(held_lower) > MAX_HINGES {
+        return Err(invalid(
+            "break angles",
+            held_upper.max(held_lower) as f64,
+            &format!("a static curve has at most {MAX_HINGES} hinges on each side"),
+        ));
+    }
+    Ok(())
+}
+
+/// The static curve of a linear fit's coefficients `x` (slope, value at zero, b1, the
+/// further hinges' slopes, the negative side's) at the break angles `breaks`.
+fn curve_of_fit(x: &[f64], breaks: &Breaks) -> StaticCurve {
+    let angles = &breaks.upper;
+    let mut curve = StaticCurve::single_break(x[0], angles[0], x[2]);
+    curve.zero_angle_coefficient = x[1];
+    for (j, h) in curve.further_hinges.iter_mut().enumerate() {
+        if let Some(&a) = angles.get(j + 1) {
+            h.angle_rad = a;
+            h.slope_per_rad = x[3 + j];
+        }
+    }
+    if let Some(lower) = &breaks.lower {
+        let mut side = [crate::aero::Hinge {
+            angle_rad: 0.0,
+            slope_per_rad: 0.0,
+        }; MAX_HINGES];
+        // Fit files list them outward from zero (decreasing angle).
+        for (k, (j, &a)) in lower.iter().enumerate().rev().enumerate() {
+            side[k] = crate::aero::Hinge {
+                angle_rad: a,
+                slope_per_rad: x[2 + angles.len() + j],
+            };
+        }
+        curve.negative_stall = Some(side);
+    }
+    curve
 }
 
 /// The counts of hinges a search tries, `(first, last)`.

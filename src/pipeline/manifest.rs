@@ -123,73 +123,86 @@ pub fn parse_manifest(text: &str, path: &Path) -> Result<Vec<LoopSpec>> {
             manifest: path.to_path_buf(),
             line,
         };
-        if let Some(m) = spec.mach {
-            if !(0.0..1.0).contains(&m) {
-                return Err(data_error(
-                    path,
-                    line,
-                    Some("mach"),
-                    format!("{m}: the Mach number must be in [0, 1)"),
-                ));
-            }
-        }
-        if let Some(re) = spec.reynolds {
-            if re <= 0.0 {
-                return Err(data_error(
-                    path,
-                    line,
-                    Some("reynolds"),
-                    format!("{re}: the Reynolds number must be positive"),
-                ));
-            }
-        }
-        match spec.reduced_frequency {
-            Some(k) if k <= 0.0 => {
-                return Err(data_error(
-                    path,
-                    line,
-                    Some("k"),
-                    format!("{k}: the reduced frequency must be positive"),
-                ))
-            }
-            None if spec.semichord_m.is_none() || spec.speed_mps.is_none() => {
-                return Err(data_error(
-                    path,
-                    line,
-                    Some("k"),
-                    "empty: give k, or semichord_m and speed_mps for a time history".into(),
-                ))
-            }
-            _ => {}
-        }
-        let differs = |a: f64, b: f64| (a - b).abs() > 1e-9 * a.abs().max(1.0);
-        let k_differs = |a: Option<f64>, b: Option<f64>| match (a, b) {
-            (Some(a), Some(b)) => differs(a, b),
-            (None, None) => false,
-            _ => true,
-        };
-        if let Some(other) = out.iter().find(|o| {
-            o.case == spec.case
-                && (differs(o.alpha0_rad.to_degrees(), spec.alpha0_rad.to_degrees())
-                    || differs(o.alphav_rad.to_degrees(), spec.alphav_rad.to_degrees())
-                    || k_differs(o.reduced_frequency, spec.reduced_frequency))
-        }) {
-            return Err(data_error(
-                path,
-                line,
-                Some("case"),
-                format!(
-                    "case `{}` has another motion on line {} (rows of one case must agree)",
-                    spec.case, other.line
-                ),
-            ));
-        }
+        check_flow_and_k(&spec, path, line)?;
+        check_same_motion(&out, &spec, path, line)?;
         out.push(spec);
     }
     if out.is_empty() {
         return Err(data_error(path, 1, None, "no loops listed".into()));
     }
     Ok(out)
+}
+
+/// A row's Mach and Reynolds numbers in range, and its k positive (or, for a time history,
+/// its semi-chord and speed given instead).
+fn check_flow_and_k(spec: &LoopSpec, path: &Path, line: u64) -> Result<()> {
+    if let Some(m) = spec.mach {
+        if !(0.0..1.0).contains(&m) {
+            return Err(data_error(
+                path,
+                line,
+                Some("mach"),
+                format!("{m}: the Mach number must be in [0, 1)"),
+            ));
+        }
+    }
+    if let Some(re) = spec.reynolds {
+        if re <= 0.0 {
+            return Err(data_error(
+                path,
+                line,
+                Some("reynolds"),
+                format!("{re}: the Reynolds number must be positive"),
+            ));
+        }
+    }
+    match spec.reduced_frequency {
+        Some(k) if k <= 0.0 => {
+            return Err(data_error(
+                path,
+                line,
+                Some("k"),
+                format!("{k}: the reduced frequency must be positive"),
+            ))
+        }
+        None if spec.semichord_m.is_none() || spec.speed_mps.is_none() => {
+            return Err(data_error(
+                path,
+                line,
+                Some("k"),
+                "empty: give k, or semichord_m and speed_mps for a time history".into(),
+            ))
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// The rows of one case agree on its motion.
+fn check_same_motion(out: &[LoopSpec], spec: &LoopSpec, path: &Path, line: u64) -> Result<()> {
+    let differs = |a: f64, b: f64| (a - b).abs() > 1e-9 * a.abs().max(1.0);
+    let k_differs = |a: Option<f64>, b: Option<f64>| match (a, b) {
+        (Some(a), Some(b)) => differs(a, b),
+        (None, None) => false,
+        _ => true,
+    };
+    if let Some(other) = out.iter().find(|o| {
+        o.case == spec.case
+            && (differs(o.alpha0_rad.to_degrees(), spec.alpha0_rad.to_degrees())
+                || differs(o.alphav_rad.to_degrees(), spec.alphav_rad.to_degrees())
+                || k_differs(o.reduced_frequency, spec.reduced_frequency))
+    }) {
+        return Err(data_error(
+            path,
+            line,
+            Some("case"),
+            format!(
+                "case `{}` has another motion on line {} (rows of one case must agree)",
+                spec.case, other.line
+            ),
+        ));
+    }
+    Ok(())
 }
 
 impl LoopSpec {
