@@ -218,6 +218,47 @@ impl LevenbergMarquardt {
         s
     }
 
+    /// The active set's complement: the parameters not held on a bound (a parameter on a
+    /// bound whose descent direction points out of the box is held there).
+    fn free_set(&self, p: &[f64], g: &Mat<f64>) -> Vec<usize> {
+        (0..p.len())
+            .filter(|&i| {
+                let at_lower = p[i] <= self.lower[i] && g[(i, 0)] > 0.0;
+                let at_upper = p[i] >= self.upper[i] && g[(i, 0)] < 0.0;
+                !(at_lower || at_upper)
+            })
+            .collect()
+    }
+
+    /// The damped step of the free parameters, `(A [+ S] + μ diag A)⁻¹ g` on them (zero for
+    /// the held ones); `None` when the damped matrix is not positive definite.
+    fn damped_step(
+        &self,
+        a: &Mat<f64>,
+        s_mat: &Mat<f64>,
+        g: &Mat<f64>,
+        free: &[usize],
+        dmax: f64,
+    ) -> Option<Mat<f64>> {
+        let nf = free.len();
+        let augmented = self.augmented;
+        let mut damped = Mat::<f64>::from_fn(nf, nf, |i, k| {
+            let (fi, fk) = (free[i], free[k]);
+            a[(fi, fk)] + if augmented { s_mat[(fi, fk)] } else { 0.0 }
+        });
+        for i in 0..nf {
+            let d = a[(free[i], free[i])];
+            damped[(i, i)] += self.damping * d.max(1e-12 * dmax);
+        }
+        let gf = Mat::<f64>::from_fn(nf, 1, |i, _| g[(free[i], 0)]);
+        let reduced = damped.llt(faer::Side::Lower).ok()?.solve(&gf);
+        let mut step = Mat::<f64>::zeros(a.nrows(), 1);
+        for (i, &fi) in free.iter().enumerate() {
+            step[(fi, 0)] = reduced[(i, 0)];
+        }
+        Some(step)
+    }
+
     fn project(&self, p: &mut [f64]) {
         for ((x, l), u) in p.iter_mut().zip(&self.lower).zip(&self.upper) {
             *x = x.clamp(*l, *u);
@@ -301,47 +342,23 @@ where
         let s_mat = self.update_secant(&p, &j, &rv, &g);
         // Active set: parameters on a bound whose descent direction points out of the box are
         // held there; the damped system is solved for the others.
-        let free: Vec<usize> = (0..n)
-            .filter(|&i| {
-                let at_lower = p[i] <= self.lower[i] && g[(i, 0)] > 0.0;
-                let at_upper = p[i] >= self.upper[i] && g[(i, 0)] < 0.0;
-                !(at_lower || at_upper)
-            })
-            .collect();
-        let nf = free.len();
-        if nf == 0 {
+        let free = self.free_set(&p, &g);
+        if free.is_empty() {
             return Ok((
                 state.terminate_with(LmStop::EveryParameterAtBound.exit()),
                 None,
             ));
         }
         for _ in 0..40 {
-            let augmented = self.augmented;
-            let mut damped = Mat::<f64>::from_fn(nf, nf, |i, k| {
-                let (fi, fk) = (free[i], free[k]);
-                a[(fi, fk)] + if augmented { s_mat[(fi, fk)] } else { 0.0 }
-            });
-            for i in 0..nf {
-                let d = a[(free[i], free[i])];
-                damped[(i, i)] += self.damping * d.max(1e-12 * dmax);
-            }
-            let gf = Mat::<f64>::from_fn(nf, 1, |i, _| g[(free[i], 0)]);
-            let reduced = match damped.llt(faer::Side::Lower) {
-                Ok(llt) => llt.solve(&gf),
+            let Some(step) = self.damped_step(&a, &s_mat, &g, &free, dmax) else {
                 // An augmented matrix that is not positive definite: the Gauss-Newton one.
-                Err(_) => {
-                    if self.augmented {
-                        self.augmented = false;
-                    } else {
-                        self.damping *= 10.0;
-                    }
-                    continue;
+                if self.augmented {
+                    self.augmented = false;
+                } else {
+                    self.damping *= 10.0;
                 }
+                continue;
             };
-            let mut step = Mat::<f64>::zeros(n, 1);
-            for (i, &fi) in free.iter().enumerate() {
-                step[(fi, 0)] = reduced[(i, 0)];
-            }
             let mut trial: Vec<f64> = (0..n).map(|i| p[i] - step[(i, 0)]).collect();
             self.project(&mut trial);
             let rt = problem.apply(&trial)?;
