@@ -54,8 +54,35 @@ pub(super) fn traced_loop(
     check_motion(&path, (settings.alpha0_rad, settings.alphav_rad), measured)?;
     let alpha0 = settings.alpha0_rad.unwrap_or(measured.0);
     let alphav = settings.alphav_rad.unwrap_or(measured.1);
+    check_closed(&path, &buf, amax - amin, sample.line.max(1))?;
+    let mut sorted = by_phase(&buf, (imin, imax), (alpha0, alphav));
+    sorted.first_line = buf.first_line;
+    let mut acc = Accumulator::new(names(&reader), settings.harmonics);
+    let phases = sorted.abscissa.clone();
+    // α is traced, not measured in time: its series is the assumed sine by construction.
+    sorted.alpha.iter_mut().for_each(|a| *a = f64::NAN);
+    let r = acc.fit(&path, sorted.first_line, &phases, &sorted, false)?;
+    acc.add(r);
+    let (_, coefficients) = acc.finish();
+    Ok(LoopHarmonics {
+        path,
+        kind: Abscissa::Traced,
+        alpha0_rad: Some(alpha0),
+        alphav_rad: Some(alphav),
+        frequency_hz: None,
+        reduced_frequency: None,
+        cycles: 1,
+        partial_cycles_dropped: 0,
+        coefficients,
+        flow: FlowConditions::default(),
+    })
+}
+
+/// A traced loop must close: its last point returns near its first (within 15 % of the alpha
+/// range and 25 % of each coefficient's).
+fn check_closed(path: &Path, buf: &CycleBuffer, span_alpha: f64, line: u64) -> Result<()> {
+    let n = buf.len();
     // The loop must close: its last point returns near its first.
-    let span_alpha = amax - amin;
     let gap_alpha = (buf.alpha[n - 1] - buf.alpha[0]).abs() / span_alpha;
     let mut gap_value: f64 = 0.0;
     for v in &buf.values {
@@ -68,8 +95,8 @@ pub(super) fn traced_loop(
     }
     if gap_alpha > 0.15 || gap_value > 0.25 {
         return Err(data_error(
-            &path,
-            sample.line.max(1),
+            path,
+            line,
             format!(
                 "the traced loop does not close: its last point is {:.0} % of the alpha range and {:.0} % of the coefficient range from its first",
                 100.0 * gap_alpha,
@@ -77,7 +104,16 @@ pub(super) fn traced_loop(
             ),
         ));
     }
-    // Upstroke: the points from the minimum forward to the maximum (cyclically).
+    Ok(())
+}
+
+/// The traced points ordered by the pitch phase recovered from α (`asin` on the upstroke,
+/// from the minimum forward to the maximum, cyclically; `π - asin` on the downstroke), in
+/// `[-π/2, 3π/2)`, the data carried along; `extremes`: the indices of α's minimum and
+/// maximum; `motion`: α0 and αv.
+fn by_phase(buf: &CycleBuffer, extremes: (usize, usize), motion: (f64, f64)) -> CycleBuffer {
+    let (n, channels) = (buf.len(), buf.values.len());
+    let ((imin, imax), (alpha0, alphav)) = (extremes, motion);
     let rising = |i: usize| -> bool {
         let from_min = (i + n - imin) % n;
         let max_from_min = (imax + n - imin) % n;
@@ -110,24 +146,5 @@ pub(super) fn traced_loop(
             dst.push(src[i]);
         }
     }
-    sorted.first_line = buf.first_line;
-    let mut acc = Accumulator::new(names(&reader), settings.harmonics);
-    let phases = sorted.abscissa.clone();
-    // α is traced, not measured in time: its series is the assumed sine by construction.
-    sorted.alpha.iter_mut().for_each(|a| *a = f64::NAN);
-    let r = acc.fit(&path, sorted.first_line, &phases, &sorted, false)?;
-    acc.add(r);
-    let (_, coefficients) = acc.finish();
-    Ok(LoopHarmonics {
-        path,
-        kind: Abscissa::Traced,
-        alpha0_rad: Some(alpha0),
-        alphav_rad: Some(alphav),
-        frequency_hz: None,
-        reduced_frequency: None,
-        cycles: 1,
-        partial_cycles_dropped: 0,
-        coefficients,
-        flow: FlowConditions::default(),
-    })
+    sorted
 }
