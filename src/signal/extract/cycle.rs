@@ -116,30 +116,7 @@ pub(super) fn one_cycle(
             )
         })
     };
-    // α must be one sinusoid: its rms about its own first harmonic, against its amplitude.
-    let first = design(1)?.fit(&buf.alpha);
-    let amplitude = first.series.sin[0].hypot(first.series.cos[0]);
-    if amplitude.is_nan() || amplitude <= 0.0 {
-        return Err(data_error(
-            path,
-            buf.first_line,
-            "alpha does not oscillate: there is no pitch motion to reference the phase to".into(),
-        ));
-    }
-    let share = first.rms_residual / amplitude;
-    if share > SINGLE_CYCLE_RESIDUAL_SHARE {
-        return Err(data_error(
-            path,
-            buf.first_line,
-            format!(
-                "the incidence is not one sinusoidal cycle: its rms about its first harmonic is {:.3} deg, {:.1} % of its amplitude {:.3} deg (at most {:.0} % is accepted); the record looks corrupt",
-                first.rms_residual.to_degrees(),
-                100.0 * share,
-                amplitude.to_degrees(),
-                100.0 * SINGLE_CYCLE_RESIDUAL_SHARE
-            ),
-        ));
-    }
+    check_one_sinusoid(path, buf, &design(1)?)?;
     let design = design(h)?;
     let alpha = design.fit(&buf.alpha).series;
     // Re-reference to α = α0 + αv sin φ: φ = θ + ξ.
@@ -175,4 +152,33 @@ pub(super) fn one_cycle(
         coefficients,
         flow: FlowConditions::default(),
     })
+}
+
+/// α must be one sinusoid: its rms about its own first harmonic (`first`: the one-harmonic
+/// design), against its amplitude, at most [`SINGLE_CYCLE_RESIDUAL_SHARE`].
+fn check_one_sinusoid(path: &Path, buf: &CycleBuffer, first: &CycleDesign) -> Result<()> {
+    let first = first.fit(&buf.alpha);
+    let amplitude = first.series.sin[0].hypot(first.series.cos[0]);
+    if amplitude.is_nan() || amplitude <= 0.0 {
+        return Err(data_error(
+            path,
+            buf.first_line,
+            "alpha does not oscillate: there is no pitch motion to reference the phase to".into(),
+        ));
+    }
+    let share = first.rms_residual / amplitude;
+    if share > SINGLE_CYCLE_RESIDUAL_SHARE {
+        return Err(data_error(
+            path,
+            buf.first_line,
+            format!(
+                "the incidence is not one sinusoidal cycle: its rms about its first harmonic is {:.3} deg, {:.1} % of its amplitude {:.3} deg (at most {:.0} % is accepted); the record looks corrupt",
+                first.rms_residual.to_degrees(),
+                100.0 * share,
+                amplitude.to_degrees(),
+                100.0 * SINGLE_CYCLE_RESIDUAL_SHARE
+            ),
+        ));
+    }
+    Ok(())
 }

@@ -243,45 +243,13 @@ impl LoopReader {
     ) -> Result<Self> {
         let mut lines: Box<dyn BufRead> =
             Box::new(std::io::BufReader::with_capacity(1 << 16, source));
-        // The header: the first line that is not a comment, or the last comment before a
-        // first line of numbers.
-        let mut buf = String::new();
-        let mut line = 0u64;
-        let mut last_comment: Option<String> = None;
-        let mut first: Option<String> = None;
-        while read_line(lines.as_mut(), &mut buf, path, line + 1)? {
-            line += 1;
-            // A spreadsheet's "CSV UTF-8" opens with a byte-order mark, which would otherwise
-            // become part of the first column's name (`\u{feff}phase_deg`, not recognised).
-            if line == 1 && buf.starts_with(crate::error::BYTE_ORDER_MARK) {
-                buf.drain(..crate::error::BYTE_ORDER_MARK.len_utf8());
-            }
-            let t = buf.trim();
-            if t.is_empty() {
-                continue;
-            }
-            if is_comment(t) {
-                last_comment = Some(t.to_string());
-                continue;
-            }
-            first = Some(buf.trim_end_matches(['\n', '\r']).to_string());
-            break;
-        }
-        let (header_line, pending) = match first {
-            Some(f) if starts_with_number(&f) => match last_comment.clone() {
-                Some(c) => (c, Some(f)),
-                None => {
-                    return Err(data_error(
-                        path,
-                        line,
-                        None,
-                        "no header row: the first line is already numbers (name the columns, e.g. `phase_deg,alpha_deg,cl,cm`)".into(),
-                    ))
-                }
-            },
-            Some(f) => (f, None),
-            None => (last_comment.clone().unwrap_or_default(), None),
-        };
+        let HeaderLine {
+            header_line,
+            pending,
+            last_comment,
+            line,
+            buf,
+        } = header_line(lines.as_mut(), path)?;
         let delimiter = Delimiter::of_line(pending.as_deref().unwrap_or(&header_line));
         let raw = split_header(&header_line, delimiter);
         let mut headers: Vec<String> = raw.iter().map(|h| canonical_name(h)).collect();
@@ -308,36 +276,7 @@ impl LoopReader {
             headers[0] = "cycle_angle_rad".into();
         }
         crate::error::unique_columns(&headers, path)?;
-        let data_start = if pending.is_some() { line } else { line + 1 };
-        let records = match delimiter {
-            Delimiter::Whitespace => Records::Whitespace {
-                reader: lines,
-                pending,
-                line,
-                buf,
-            },
-            Delimiter::Comma | Delimiter::Semicolon => {
-                let rest: Box<dyn Read> = match pending {
-                    Some(p) => Box::new(std::io::Cursor::new(p + "\n").chain(lines)),
-                    None => Box::new(lines),
-                };
-                let reader = csv::ReaderBuilder::new()
-                    .comment(Some(b'#'))
-                    .flexible(true)
-                    .has_headers(false)
-                    .delimiter(if delimiter == Delimiter::Comma {
-                        b','
-                    } else {
-                        b';'
-                    })
-                    .from_reader(rest);
-                Records::Csv {
-                    reader,
-                    line_offset: data_start - 1,
-                    decimal_comma: delimiter == Delimiter::Semicolon,
-                }
-            }
-        };
+        let records = records_after_header(lines, delimiter, pending, line, buf);
         let columns = find_columns(&headers, wanted, path)?;
         Ok(Self {
             path: path.to_path_buf(),
@@ -614,6 +553,107 @@ fn find_columns(headers: &[String], wanted: &[String], path: &Path) -> Result<Lo
         alpha_col,
         coefficients,
     })
+}
+
+/// What precedes a file's data: its header (the first line that is not a comment, or the last
+/// comment before a first line of numbers), the first data line when it was read to tell,
+/// the last comment, the lines read and the reader's line buffer.
+struct HeaderLine {
+    header_line: String,
+    pending: Option<String>,
+    last_comment: Option<String>,
+    line: u64,
+    buf: String,
+}
+
+/// Reads up to the header of a loop file (a byte-order mark dropped); no header before a
+/// first line of numbers is an error.
+fn header_line(lines: &mut dyn BufRead, path: &Path) -> Result<HeaderLine> {
+    let mut buf = String::new();
+    let mut line = 0u64;
+    let mut last_comment: Option<String> = None;
+    let mut first: Option<String> = None;
+    while read_line(lines, &mut buf, path, line + 1)? {
+        line += 1;
+        // A spreadsheet's "CSV UTF-8" opens with a byte-order mark, which would otherwise
+        // become part of the first column's name (`\u{feff}phase_deg`, not recognised).
+        if line == 1 && buf.starts_with(crate::error::BYTE_ORDER_MARK) {
+            buf.drain(..crate::error::BYTE_ORDER_MARK.len_utf8());
+        }
+        let t = buf.trim();
+        if t.is_empty() {
+            continue;
+        }
+        if is_comment(t) {
+            last_comment = Some(t.to_string());
+            continue;
+        }
+        first = Some(buf.trim_end_matches(['\n', '\r']).to_string());
+        break;
+    }
+    let (header_line, pending) = match first {
+            Some(f) if starts_with_number(&f) => match last_comment.clone() {
+                Some(c) => (c, Some(f)),
+                None => {
+                    return Err(data_error(
+                        path,
+                        line,
+                        None,
+                        "no header row: the first line is already numbers (name the columns, e.g. `phase_deg,alpha_deg,cl,cm`)".into(),
+                    ))
+                }
+            },
+            Some(f) => (f, None),
+            None => (last_comment.clone().unwrap_or_default(), None),
+        };
+    Ok(HeaderLine {
+        header_line,
+        pending,
+        last_comment,
+        line,
+        buf,
+    })
+}
+
+/// The data records after the header at `line` (`pending`: a first data line already read),
+/// split at whitespace or by the csv crate at commas or semicolons (then with decimal commas).
+fn records_after_header(
+    lines: Box<dyn BufRead>,
+    delimiter: Delimiter,
+    pending: Option<String>,
+    line: u64,
+    buf: String,
+) -> Records {
+    let data_start = if pending.is_some() { line } else { line + 1 };
+    match delimiter {
+        Delimiter::Whitespace => Records::Whitespace {
+            reader: lines,
+            pending,
+            line,
+            buf,
+        },
+        Delimiter::Comma | Delimiter::Semicolon => {
+            let rest: Box<dyn Read> = match pending {
+                Some(p) => Box::new(std::io::Cursor::new(p + "\n").chain(lines)),
+                None => Box::new(lines),
+            };
+            let reader = csv::ReaderBuilder::new()
+                .comment(Some(b'#'))
+                .flexible(true)
+                .has_headers(false)
+                .delimiter(if delimiter == Delimiter::Comma {
+                    b','
+                } else {
+                    b';'
+                })
+                .from_reader(rest);
+            Records::Csv {
+                reader,
+                line_offset: data_start - 1,
+                decimal_comma: delimiter == Delimiter::Semicolon,
+            }
+        }
+    }
 }
 
 #[cfg(test)]
