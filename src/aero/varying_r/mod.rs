@@ -363,6 +363,62 @@ const LANES_AT: usize = REPORTED + 3;
 /// The most forcings one Hill matrix is solved for (lift and moment).
 const MAX_FORCINGS: usize = 2;
 
+/// The Fourier coefficients of Hill's system from the integrands at the quadrature nodes:
+/// `ρ1_m, ρ2_m` (m = 0..2N) and each forcing's `f̂_m` (m = 0..N), `(1/2π) ∫ g e^{-imφ}`.
+/// The nodes go in groups of `LANES`, each lane with its own sums: the recurrences of a group
+/// are independent, so they run side by side instead of one node's waiting on its own
+/// previous term.
+#[allow(clippy::type_complexity)]
+fn fourier_sums<const F: usize>(
+    nodes: &[Node],
+    integrands: &Integrands<F>,
+    n_max: usize,
+) -> (Vec<Cx<f64>>, Vec<Cx<f64>>, Vec<Vec<Cx<f64>>>) {
+    const LANES: usize = 4;
+    let terms = 2 * n_max + 1;
+    // Per term m: Re and Im of ρ1, ρ2 and each f̂ (f̂ for m <= N only), lane by lane.
+    let mut sums = vec![[[0.0; LANES]; 2 * (2 + MAX_FORCINGS)]; terms];
+    for group in nodes.chunks(LANES) {
+        let mut g = [[0.0; LANES]; 2 + MAX_FORCINGS];
+        let (mut cos, mut sin) = ([1.0; LANES], [0.0; LANES]);
+        for (q, &((s, c), w)) in group.iter().enumerate() {
+            let ((r1, r2, r3), e) = integrands.r_at(s);
+            (g[0][q], g[1][q]) = (r1 * w, r2 * w);
+            for i in 0..F {
+                g[2 + i][q] = integrands.forcing(i, (s, c), (r2, r3), e) * w;
+            }
+            (cos[q], sin[q]) = (c, s);
+        }
+        // e^{-imφ} by recurrence from e^{-iφ} = (c, -s); a lane past the group's end
+        // has no weight.
+        let (mut em_re, mut em_im) = ([1.0; LANES], [0.0; LANES]);
+        for (m, sum) in sums.iter_mut().enumerate() {
+            let parts = if m <= n_max { 2 + F } else { 2 };
+            for (j, gj) in g.iter().enumerate().take(parts) {
+                for q in 0..LANES {
+                    sum[2 * j][q] += gj[q] * em_re[q];
+                    sum[2 * j + 1][q] += gj[q] * em_im[q];
+                }
+            }
+            for q in 0..LANES {
+                let next_re = em_re[q] * cos[q] + em_im[q] * sin[q];
+                em_im[q] = em_im[q] * cos[q] - em_re[q] * sin[q];
+                em_re[q] = next_re;
+            }
+        }
+    }
+    let total = |m: usize, j: usize| Cx {
+        re: sums[m][2 * j].iter().sum::<f64>(),
+        im: sums[m][2 * j + 1].iter().sum::<f64>(),
+    };
+    let rho1: Vec<Cx<f64>> = (0..terms).map(|m| total(m, 0)).collect();
+    let rho2: Vec<Cx<f64>> = (0..terms).map(|m| total(m, 1)).collect();
+    let forcings: Vec<Vec<Cx<f64>>> = (0..F)
+        .map(|i| (0..=n_max).map(|m| total(m, 2 + i)).collect())
+        .collect();
+    (rho1, rho2, forcings)
+}
+
 impl HillSystem {
     /// Builds and solves Hill's system from the integrands at the quadrature nodes (each the
     /// sine and cosine of its phase and its weight over 2π), once for each forcing. `None`
@@ -375,52 +431,7 @@ impl HillSystem {
         adjoint: bool,
     ) -> Option<Self> {
         const { assert!(F >= 1 && F <= MAX_FORCINGS) };
-        // Fourier coefficients ρ1_m, ρ2_m (m = 0..2N) and each forcing's f̂_m (m = 0..N),
-        // (1/2π) ∫ g e^{-imφ}. The nodes go in groups of `LANES`, each lane with its own
-        // sums: the recurrences of a group are independent, so they run side by side instead
-        // of one node's waiting on its own previous term.
-        const LANES: usize = 4;
-        let terms = 2 * n_max + 1;
-        // Per term m: Re and Im of ρ1, ρ2 and each f̂ (f̂ for m <= N only), lane by lane.
-        let mut sums = vec![[[0.0; LANES]; 2 * (2 + MAX_FORCINGS)]; terms];
-        for group in nodes.chunks(LANES) {
-            let mut g = [[0.0; LANES]; 2 + MAX_FORCINGS];
-            let (mut cos, mut sin) = ([1.0; LANES], [0.0; LANES]);
-            for (q, &((s, c), w)) in group.iter().enumerate() {
-                let ((r1, r2, r3), e) = integrands.r_at(s);
-                (g[0][q], g[1][q]) = (r1 * w, r2 * w);
-                for i in 0..F {
-                    g[2 + i][q] = integrands.forcing(i, (s, c), (r2, r3), e) * w;
-                }
-                (cos[q], sin[q]) = (c, s);
-            }
-            // e^{-imφ} by recurrence from e^{-iφ} = (c, -s); a lane past the group's end
-            // has no weight.
-            let (mut em_re, mut em_im) = ([1.0; LANES], [0.0; LANES]);
-            for (m, sum) in sums.iter_mut().enumerate() {
-                let parts = if m <= n_max { 2 + F } else { 2 };
-                for (j, gj) in g.iter().enumerate().take(parts) {
-                    for q in 0..LANES {
-                        sum[2 * j][q] += gj[q] * em_re[q];
-                        sum[2 * j + 1][q] += gj[q] * em_im[q];
-                    }
-                }
-                for q in 0..LANES {
-                    let next_re = em_re[q] * cos[q] + em_im[q] * sin[q];
-                    em_im[q] = em_im[q] * cos[q] - em_re[q] * sin[q];
-                    em_re[q] = next_re;
-                }
-            }
-        }
-        let total = |m: usize, j: usize| Cx {
-            re: sums[m][2 * j].iter().sum::<f64>(),
-            im: sums[m][2 * j + 1].iter().sum::<f64>(),
-        };
-        let rho1: Vec<Cx<f64>> = (0..terms).map(|m| total(m, 0)).collect();
-        let rho2: Vec<Cx<f64>> = (0..terms).map(|m| total(m, 1)).collect();
-        let forcings: Vec<Vec<Cx<f64>>> = (0..F)
-            .map(|i| (0..=n_max).map(|m| total(m, 2 + i)).collect())
-            .collect();
+        let (rho1, rho2, forcings) = fourier_sums(nodes, integrands, n_max);
         let (a, rhs) = hill_matrix(&rho1, &rho2, &forcings, integrands.k, n_max);
         let size = 2 * n_max + 1;
         let lu = DenseLu::new(a, size)?;
