@@ -8,6 +8,7 @@ pub mod hinges;
 pub mod lm;
 pub mod outcome;
 pub mod polar;
+mod provenance;
 pub mod refit;
 pub mod settings;
 pub mod static_fit;
