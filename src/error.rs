@@ -141,6 +141,24 @@ pub(crate) fn failed(what: impl Into<String>, reason: impl std::fmt::Display) ->
     }
 }
 
+/// The error of a step named `what` that failed with `e`: a non-convergence keeps its
+/// iterations and residual under the new name, anything else becomes [`Error::Failed`] with
+/// `e` as its reason.
+pub(crate) fn failed_as(what: String, e: Error) -> Error {
+    match e {
+        Error::NotConverged {
+            iterations,
+            residual,
+            ..
+        } => Error::NotConverged {
+            what,
+            iterations,
+            residual,
+        },
+        other => failed(what, other),
+    }
+}
+
 /// Builds an [`Error::Data`] for `path`, `line` and an optional column.
 pub(crate) fn data_error(
     path: &std::path::Path,

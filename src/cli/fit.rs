@@ -161,11 +161,14 @@ pub fn run(args: FitArgs) -> Result<()> {
         check_file_target(&out, force, &inputs)?;
     }
     let prior = load_fit(prior.as_deref())?;
-    let mut inputs = vec![input_file(&harmonics)?];
+    let mut inputs = vec![InputFile::read(
+        &harmonics,
+        &harmonics.display().to_string(),
+    )?];
     let cases = fitted_cases(&harmonics)?;
     let polar = match &polar {
         Some(p) => {
-            inputs.push(input_file(p)?);
+            inputs.push(InputFile::read(p, &p.display().to_string())?);
             Some(read_polar(p)?)
         }
         None => None,
@@ -215,15 +218,6 @@ pub fn run(args: FitArgs) -> Result<()> {
         },
         &[],
     )
-}
-
-/// An input file's name and bytes, for the fit file's provenance (its SHA-256).
-fn input_file(path: &std::path::Path) -> Result<InputFile> {
-    let bytes = std::fs::read(path).map_err(|source| stallfit::Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    Ok(InputFile::new(&path.display().to_string(), &bytes))
 }
 
 /// The fit cases of a harmonics table or a manifest (whose loops are read here), with the

@@ -322,11 +322,10 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
                 family,
                 &settings,
             );
-            bands.extend(stallfit::flutter::branches::bands_for(&found, &band));
-            for (p, note) in found
-                .iter()
-                .zip(stallfit::flutter::branches::other_families(&found, &band))
-            {
+            let own = stallfit::flutter::branches::bands_for(&found, &band);
+            let others = stallfit::flutter::branches::other_families(&found, &band, &own);
+            bands.extend(own);
+            for (p, note) in found.iter().zip(others) {
                 if !note.is_empty() {
                     bar.println(&format!(
                         "root angle {:.2} deg: the band holds the {} family's draws; {note}",

@@ -29,6 +29,15 @@ impl InputFile {
         }
     }
 
+    /// Reads the file at `path` and hashes it, naming it `label`.
+    pub fn read(path: &std::path::Path, label: &str) -> Result<Self> {
+        let bytes = std::fs::read(path).map_err(|source| crate::error::Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Ok(Self::new(label, &bytes))
+    }
+
     /// The fit file's record of it (`path`, `sha256`).
     fn to_toml(&self) -> toml::Value {
         let mut t = toml::Table::new();

@@ -107,11 +107,7 @@ pub(super) fn compute_loops(
     progress("fitting the ONERA model");
     let polar = match &settings.polar {
         Some(p) => {
-            let bytes = std::fs::read(p).map_err(|source| Error::Io {
-                path: p.clone(),
-                source,
-            })?;
-            inputs.push(InputFile::new(&label(p), &bytes));
+            inputs.push(InputFile::read(p, &label(p))?);
             Some(read_polar(p)?)
         }
         None => None,

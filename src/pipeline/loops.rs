@@ -1,6 +1,6 @@
 //! The loops the manifests list, read and turned into fit cases and measured loops.
 
-use super::{parse_manifest, read_manifest, LoopSpec, PipelineSettings};
+use super::{parse_manifest, LoopSpec, PipelineSettings};
 use crate::error::{Error, Result};
 use crate::fit::cases::FitCase;
 use crate::fit::refit::InputFile;
@@ -109,12 +109,9 @@ pub(super) fn harmonics_of(
     let mut inputs: Vec<InputFile> = Vec::new();
     for spec in specs {
         cases.extend(fit_cases_of(spec)?);
-        let bytes = std::fs::read(&spec.file).map_err(|source| Error::Io {
-            path: spec.file.clone(),
-            source,
-        })?;
-        if !inputs.iter().any(|i| i.path == label(&spec.file)) {
-            inputs.push(InputFile::new(&label(&spec.file), &bytes));
+        let name = label(&spec.file);
+        if !inputs.iter().any(|i| i.path == name) {
+            inputs.push(InputFile::read(&spec.file, &name)?);
         }
     }
     Ok((cases, inputs))
@@ -190,11 +187,10 @@ pub(super) fn read_manifests(
             continue;
         }
         seen.push(id);
-        specs.extend(read_manifest(m)?);
-        inputs.push(InputFile::new(
-            &settings.label(m),
-            crate::error::read_text(m)?.as_bytes(),
-        ));
+        // Read once: parsed, and hashed for the provenance.
+        let text = crate::error::read_text(m)?;
+        specs.extend(parse_manifest(&text, m)?);
+        inputs.push(InputFile::new(&settings.label(m), text.as_bytes()));
     }
     Ok((specs, inputs))
 }

@@ -151,8 +151,9 @@ fn write_boundary(report: &PipelineReport, stage: &mut Staging) -> Result<()> {
     ] {
         match report.bands.iter().find(|(f, _)| *f == family) {
             Some((_, band)) => {
-                band_rows.extend(crate::flutter::branches::bands_for(points, band));
-                notes.extend(crate::flutter::branches::other_families(points, band));
+                let own = crate::flutter::branches::bands_for(points, band);
+                notes.extend(crate::flutter::branches::other_families(points, band, &own));
+                band_rows.extend(own);
             }
             None => {
                 band_rows.extend(points.iter().map(|_| None));

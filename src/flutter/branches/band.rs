@@ -194,13 +194,17 @@ fn distance(b: &BoundaryBand, f: f64) -> f64 {
 }
 
 /// The other cycle families of the draws at each boundary point's angle, in words ("0.33 of
-/// the draws: torsion cycles at 12.6-13.1 Hz, 20.1-20.9 m/s"), empty where there are none.
-pub fn other_families(points: &[RootAnglePoint], band: &[BoundaryBand]) -> Vec<String> {
-    let own = bands_for(points, band);
+/// the draws: torsion cycles at 12.6-13.1 Hz, 20.1-20.9 m/s"), empty where there are none;
+/// `own`: each point's own band, as [`bands_for`] gives it.
+pub fn other_families(
+    points: &[RootAnglePoint],
+    band: &[BoundaryBand],
+    own: &[Option<BoundaryBand>],
+) -> Vec<String> {
     points
         .iter()
         .zip(own)
-        .map(|(p, own)| {
+        .map(|(p, &own)| {
             band.iter()
                 .filter(|b| (b.root_angle_rad - p.root_angle_rad).abs() < 1e-12)
                 .filter(|b| b.family_share > 0.0 && Some(**b) != own)

@@ -307,18 +307,7 @@ pub fn limit_cycle_branch_ended(
                 cur.speed_mps,
                 cur.frequency_hz
             );
-            match e {
-                Error::NotConverged {
-                    iterations,
-                    residual,
-                    ..
-                } => Error::NotConverged {
-                    what,
-                    iterations,
-                    residual,
-                },
-                other => crate::error::failed(what, other),
-            }
+            crate::error::failed_as(what, e)
         })?;
     Ok(Branch { points: out, end })
 }

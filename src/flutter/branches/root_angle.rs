@@ -494,16 +494,5 @@ fn continuation_error(out: &[RootAnglePoint], e: Error) -> Error {
         last.cycle.point.speed_mps,
         last.cycle.point.frequency_hz
     );
-    match e {
-        Error::NotConverged {
-            iterations,
-            residual,
-            ..
-        } => Error::NotConverged {
-            what,
-            iterations,
-            residual,
-        },
-        other => crate::error::failed(what, other),
-    }
+    crate::error::failed_as(what, e)
 }
