@@ -1,6 +1,7 @@
 //! Pseudo-arclength continuation of a solution branch `F(y) = 0`, `F: R^N -> R^(N-1)`: the
-//! predictor along a direction, the bordered corrector and the step-length control that both
-//! flutter continuations (in amplitude and in root angle) use.
+//! predictor along a direction, the bordered corrector, the step-length control and the
+//! driver [`follow`] that both flutter continuations (in amplitude and in root angle) run, each
+//! a [`Continuation`] that supplies its direction, corrector and ends.
 //!
 //! The method is Keller's (H. B. Keller, "Numerical solution of bifurcation and nonlinear
 //! eigenvalue problems", in *Applications of Bifurcation Theory*, 1977): from the current point
@@ -150,6 +151,95 @@ impl<const N: usize> Arclength<N> {
     }
 }
 
+/// A branch that [`follow`] continues: how it chooses its direction, corrects a predictor and
+/// takes a step, and when it ends. The driver owns the loop and the step-length control; the
+/// branch owns its equations and its points.
+pub trait Continuation<const N: usize> {
+    /// Why the branch ended, in the branch's own terms.
+    type Stop;
+    /// A failed corrector or a failed step.
+    type Error;
+
+    /// Whether the branch ends at `current`: asked before every attempt and once more when
+    /// the step budget is spent. Never, by default.
+    fn ended(&mut self, _current: &[f64; N]) -> Option<Self::Stop> {
+        None
+    }
+
+    /// The unit direction of the next step from the current point of `arc` (`secant` orients
+    /// it) and the longest step allowed along it. The secant, unlimited, by default.
+    fn direction(&self, _arc: &Arclength<N>, secant: &[f64; N]) -> ([f64; N], f64) {
+        (*secant, f64::INFINITY)
+    }
+
+    /// The point of the branch from `predictor`, on the hyperplane through it normal to
+    /// `direction`, for a step of length `step`; its error when the corrector fails.
+    fn correct(
+        &self,
+        predictor: &[f64; N],
+        direction: &[f64; N],
+        step: f64,
+    ) -> Result<[f64; N], Self::Error>;
+
+    /// Takes the accepted step from `from` to `to` (records its points): `Ok(Some(stop))`
+    /// ends the branch there, `Err` ends it with the error.
+    fn accepted(
+        &mut self,
+        from: &[f64; N],
+        to: &[f64; N],
+    ) -> Result<Option<Self::Stop>, Self::Error>;
+}
+
+/// How [`follow`] ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ContinuationEnd<S, E> {
+    /// The branch said it ends ([`Continuation::ended`] or [`Continuation::accepted`]).
+    Stopped(S),
+    /// The budget of accepted steps ran out.
+    StepBudget,
+    /// The last two points coincide: there is no secant to go on along.
+    PointsCoincide,
+    /// The corrector failed at the shortest step allowed, or a step could not be taken.
+    Failed(E),
+}
+
+/// Pseudo-arclength continuation of `branch` from the last two points of `arc`, for at most
+/// `steps` accepted steps: before each attempt the branch may end; a failed corrector halves
+/// the step (up to the halvings `arc` allows), an accepted step is handed to the branch.
+pub fn follow<const N: usize, C: Continuation<N>>(
+    arc: &mut Arclength<N>,
+    steps: usize,
+    branch: &mut C,
+) -> ContinuationEnd<C::Stop, C::Error> {
+    let mut taken = 0;
+    loop {
+        if let Some(stop) = branch.ended(&arc.current) {
+            return ContinuationEnd::Stopped(stop);
+        }
+        if taken >= steps {
+            return ContinuationEnd::StepBudget;
+        }
+        let Some(secant) = arc.secant() else {
+            return ContinuationEnd::PointsCoincide;
+        };
+        let (direction, limit) = branch.direction(arc, &secant);
+        let step = arc.step(&direction, limit, |predictor, h| {
+            branch.correct(predictor, &direction, h)
+        });
+        let from = match step {
+            ArclengthStep::Accepted { from } => from,
+            ArclengthStep::Shortened => continue,
+            ArclengthStep::GaveUp(e) => return ContinuationEnd::Failed(e),
+        };
+        taken += 1;
+        match branch.accepted(&from, &arc.current) {
+            Ok(None) => {}
+            Ok(Some(stop)) => return ContinuationEnd::Stopped(stop),
+            Err(e) => return ContinuationEnd::Failed(e),
+        }
+    }
+}
+
 /// Euclidean norm.
 pub fn norm<const N: usize>(v: &[f64; N]) -> f64 {
     v.iter().map(|a| a * a).sum::<f64>().sqrt()
@@ -194,6 +284,93 @@ mod tests {
         }
         // Past the fold at angle 0 (x = 1), up to about 1.9 rad.
         assert!(angle > 1.8, "{angle}");
+    }
+
+    /// The unit circle as a [`Continuation`]: it ends once `x` turns negative; it counts the
+    /// correctors it ran; `fail` makes every corrector fail.
+    struct Circle {
+        steps_taken: usize,
+        correctors: std::cell::Cell<usize>,
+        fail: bool,
+    }
+
+    impl Continuation<2> for Circle {
+        type Stop = [f64; 2];
+        type Error = &'static str;
+
+        fn ended(&mut self, current: &[f64; 2]) -> Option<[f64; 2]> {
+            (current[0] < 0.0).then_some(*current)
+        }
+
+        fn correct(
+            &self,
+            pred: &[f64; 2],
+            t: &[f64; 2],
+            _step: f64,
+        ) -> Result<[f64; 2], &'static str> {
+            self.correctors.set(self.correctors.get() + 1);
+            if self.fail {
+                return Err("no");
+            }
+            bordered_newton(
+                *pred,
+                t,
+                |y| [y[0] * y[0] + y[1] * y[1] - 1.0, 0.0],
+                |y| [[2.0 * y[0], 2.0 * y[1]], [0.0, 0.0]],
+                |_| true,
+                NewtonSettings::new(1e-12, 20),
+            )
+            .map(|end| end.y)
+            .map_err(|_| "newton")
+        }
+
+        fn accepted(
+            &mut self,
+            _: &[f64; 2],
+            _: &[f64; 2],
+        ) -> Result<Option<[f64; 2]>, &'static str> {
+            self.steps_taken += 1;
+            Ok(None)
+        }
+    }
+
+    /// The driver on the circle from angle -0.1 rad in steps of 0.1 rad of arc: `x` turns
+    /// negative past angle π/2, after (π/2 + 0.1) / 0.1 ≈ 16.7, so 17, steps (each moves the
+    /// angle by 0.1 to first order); with a budget of 5 it stops after 5; a corrector that
+    /// always fails is tried once and then once per allowed halving (here 3) before the
+    /// driver gives its error back.
+    #[test]
+    fn follow_ends_where_the_branch_says_or_at_the_budget() {
+        let at = |a: f64| [a.cos(), a.sin()];
+        let circle = |fail| Circle {
+            steps_taken: 0,
+            correctors: std::cell::Cell::new(0),
+            fail,
+        };
+        let mut arc = Arclength::new(at(-0.2), at(-0.1), 0.1, 0.1, 3);
+        let mut c = circle(false);
+        let end = follow(&mut arc, 100, &mut c);
+        let ContinuationEnd::Stopped([x, y]) = end else {
+            panic!("{end:?}")
+        };
+        assert!(x < 0.0 && (x * x + y * y - 1.0).abs() < 1e-12);
+        assert!((16..=18).contains(&c.steps_taken), "{}", c.steps_taken);
+
+        let mut arc = Arclength::new(at(-0.2), at(-0.1), 0.1, 0.1, 3);
+        let mut c = circle(false);
+        assert_eq!(follow(&mut arc, 5, &mut c), ContinuationEnd::StepBudget);
+        assert_eq!(c.steps_taken, 5);
+
+        let mut arc = Arclength::new(at(-0.2), at(-0.1), 0.1, 0.1, 3);
+        let mut c = circle(true);
+        assert_eq!(follow(&mut arc, 5, &mut c), ContinuationEnd::Failed("no"));
+        assert_eq!((c.steps_taken, c.correctors.get()), (0, 4));
+
+        let mut arc = Arclength::new(at(0.1), at(0.1), 0.1, 0.1, 3);
+        assert_eq!(
+            follow(&mut arc, 5, &mut circle(false)),
+            ContinuationEnd::PointsCoincide
+        );
     }
 
     /// The tangent of the circle at angle `a` is `(-sin a, cos a)`, oriented by the secant.

@@ -6,7 +6,9 @@ use crate::aero::AirfoilModel;
 use crate::error::{invalid, Error, Result};
 use crate::flutter::harmonic_balance::unknown;
 use crate::flutter::harmonic_balance::FlutterModel;
-use crate::numeric::arclength::{bordered_newton, norm, Arclength, ArclengthStep};
+use crate::numeric::arclength::{
+    bordered_newton, follow, norm, Arclength, Continuation, ContinuationEnd,
+};
 use crate::numeric::without_float_noise;
 use crate::structure::Wing;
 
@@ -339,10 +341,7 @@ impl AmplitudeWalk<'_> {
                 self.settings,
                 &mut warm,
             ) {
-                Ok(p) => below.push(LimitCyclePoint {
-                    point: p,
-                    family: family(&p),
-                }),
+                Ok(p) => below.push(LimitCyclePoint::of(p)),
                 Err(_) => {
                     end = Some(BranchEnd::EndsBelow {
                         amplitude_deg: cur.amplitude_deg,
@@ -386,10 +385,7 @@ impl AmplitudeWalk<'_> {
                 &mut warm,
             ) {
                 Ok(next) => {
-                    let p = LimitCyclePoint {
-                        point: next,
-                        family: family(&next),
-                    };
+                    let p = LimitCyclePoint::of(next);
                     if let Some(why) = out_of_range(&p, family_wanted, self.settings) {
                         *end = Some(why);
                         return Ok(());
@@ -440,11 +436,11 @@ fn packed(p: &crate::flutter::harmonic_balance::HarmonicBalancePoint) -> [f64; 7
 
 /// Pseudo-arclength continuation of a branch in `y = (x, q̃2s)` from two converged points:
 /// secant predictor of length `ds` in `y`, corrector Newton on `F(y) = 0` together with
-/// `t · (y - y_pred) = 0` (`t` the unit secant), by [`crate::numeric::arclength`]. Unlike continuation in the amplitude, it
-/// passes folds where the amplitude turns back. Runs `steps` steps or until the stall-station
-/// amplitude exceeds `max_amplitude_rad` or the branch returns to zero amplitude (the static
-/// equilibrium); shortens its step up to six times at sharp turns, then stops with an error
-/// naming the last good point.
+/// `t · (y - y_pred) = 0` (`t` the unit secant), by [`crate::numeric::arclength::follow`].
+/// Unlike continuation in the amplitude, it passes folds where the amplitude turns back. Runs
+/// `steps` steps or until the stall-station amplitude exceeds `max_amplitude_rad` or the
+/// branch returns to zero amplitude (the static equilibrium); shortens its step up to six
+/// times at sharp turns, then stops with an error naming the last good point.
 pub fn arclength_branch(
     model: &FlutterModel,
     first: &crate::flutter::harmonic_balance::HarmonicBalancePoint,
@@ -454,67 +450,66 @@ pub fn arclength_branch(
     max_amplitude_rad: f64,
     tolerance: f64,
 ) -> Result<Vec<LimitCyclePoint>> {
-    let mut out = vec![
-        LimitCyclePoint {
-            point: *first,
-            family: family(first),
-        },
-        LimitCyclePoint {
-            point: *second,
-            family: family(second),
-        },
-    ];
+    let mut branch = AmplitudeArclength {
+        model,
+        points: vec![LimitCyclePoint::of(*first), LimitCyclePoint::of(*second)],
+        max_amplitude_rad,
+        tolerance,
+    };
     let mut arc = Arclength::new(packed(first), packed(second), ds, ds, 6);
-    let mut taken = 0;
-    while taken < steps {
-        let Some(t) = arc.secant() else {
-            return Err(crate::error::failed(
-                "arclength continuation",
-                "its two starting points coincide",
-            ));
-        };
-        let step = arc.step(&t, f64::INFINITY, |pred, _| {
-            amplitude_corrector(model, pred, &t, tolerance)
-        });
-        let y = match step {
-            ArclengthStep::Accepted { .. } => arc.current,
-            // A sharp turn: the step is shortened, up to six times, before giving up.
-            ArclengthStep::Shortened => continue,
-            ArclengthStep::GaveUp(res) => {
-                let last = out[out.len() - 1].point;
-                return Err(Error::NotConverged {
-                    what: format!(
-                        "arclength continuation beyond {:.3} deg amplitude at {:.3} m/s (step {:.2e})",
-                        last.amplitude_deg,
-                        last.speed_mps,
-                        arc.step_length()
-                    ),
-                    iterations: 30,
-                    residual: res,
-                });
+    match follow(&mut arc, steps, &mut branch) {
+        ContinuationEnd::Stopped(()) | ContinuationEnd::StepBudget => Ok(branch.points),
+        ContinuationEnd::PointsCoincide => Err(crate::error::failed(
+            "arclength continuation",
+            "its two starting points coincide",
+        )),
+        ContinuationEnd::Failed(e) => Err(e),
+    }
+}
+
+/// A limit-cycle branch followed by pseudo-arclength in `y = (x, q̃2s)`: its points so far
+/// (the two it started from first) and where it stops.
+struct AmplitudeArclength<'a> {
+    model: &'a FlutterModel,
+    points: Vec<LimitCyclePoint>,
+    max_amplitude_rad: f64,
+    tolerance: f64,
+}
+
+impl Continuation<7> for AmplitudeArclength<'_> {
+    /// The branch returned to the static equilibrium or passed the largest amplitude.
+    type Stop = ();
+    type Error = Error;
+
+    fn correct(&self, pred: &[f64; 7], t: &[f64; 7], step: f64) -> Result<[f64; 7]> {
+        amplitude_corrector(self.model, pred, t, self.tolerance).map_err(|residual| {
+            let last = self.points[self.points.len() - 1].point;
+            Error::NotConverged {
+                what: format!(
+                    "arclength continuation beyond {:.3} deg amplitude at {:.3} m/s (step {step:.2e})",
+                    last.amplitude_deg, last.speed_mps
+                ),
+                iterations: 30,
+                residual,
             }
-        };
-        taken += 1;
-        if y[unknown::TORSION_AMPLITUDE] <= 1e-6 * out[0].point.q2s.abs() {
+        })
+    }
+
+    fn accepted(&mut self, _from: &[f64; 7], y: &[f64; 7]) -> Result<Option<()>> {
+        if y[unknown::TORSION_AMPLITUDE] <= 1e-6 * self.points[0].point.q2s.abs() {
             // The branch has come back to the static equilibrium (zero amplitude): beyond
             // it lies the trivial solution, on which k is arbitrary.
-            break;
+            return Ok(Some(()));
         }
         let x: [f64; 6] = std::array::from_fn(|i| y[i]);
-        let p = model.solve(
+        let p = self.model.solve(
             x,
             y[unknown::TORSION_AMPLITUDE],
-            NewtonSettings::new(tolerance, 5),
+            NewtonSettings::new(self.tolerance, 5),
         )?;
-        out.push(LimitCyclePoint {
-            point: p,
-            family: family(&p),
-        });
-        if p.amplitude_deg.to_radians() > max_amplitude_rad {
-            break;
-        }
+        self.points.push(LimitCyclePoint::of(p));
+        Ok((p.amplitude_deg.to_radians() > self.max_amplitude_rad).then_some(()))
     }
-    Ok(out)
 }
 
 /// The corrector of an amplitude-continuation step: `F(y) = 0` with `t · (y - pred) = 0`,
@@ -609,8 +604,5 @@ pub fn limit_cycle_at_speed(
     let q2s = crate::numeric::find_root(gap, a.q2s, b.q2s, 1e-12 * a.q2s.abs().max(1e-12))
         .map_err(|_| not_found())?;
     let p = model.solve(guess(q2s), q2s, settings.newton(60))?;
-    Ok(LimitCyclePoint {
-        point: p,
-        family: family(&p),
-    })
+    Ok(LimitCyclePoint::of(p))
 }

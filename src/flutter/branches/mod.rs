@@ -100,6 +100,16 @@ pub struct LimitCyclePoint {
     pub family: CycleKind,
 }
 
+impl LimitCyclePoint {
+    /// A converged cycle with its family's label (see [`CycleKind`]).
+    pub fn of(point: crate::flutter::harmonic_balance::HarmonicBalancePoint) -> Self {
+        Self {
+            point,
+            family: family(&point),
+        }
+    }
+}
+
 /// Below this frequency a harmonic-balance solution is not an oscillation but a static
 /// divergence (its frequency collapsed to zero), Hz. The wing's slowest mode is near 3 Hz.
 pub const DIVERGENCE_FREQUENCY_HZ: f64 = 1e-3;

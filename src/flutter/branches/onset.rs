@@ -188,10 +188,7 @@ fn onset_on_path(
     if (p.amplitude_deg.to_radians() - amplitude_rad).abs() <= 1e-6 * amplitude_rad {
         p.amplitude_deg = amplitude_rad.to_degrees();
     }
-    Ok(LimitCyclePoint {
-        point: p,
-        family: family(&p),
-    })
+    Ok(LimitCyclePoint::of(p))
 }
 
 /// Where the static path reaches the static stall angle at the stall station, said so (`""`

@@ -5,8 +5,10 @@ use super::*;
 use crate::aero::AirfoilModel;
 use crate::error::{invalid, Error, Result};
 use crate::flutter::harmonic_balance::unknown;
-use crate::flutter::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
-use crate::numeric::arclength::{bordered_newton, branch_tangent, norm, Arclength, ArclengthStep};
+use crate::flutter::harmonic_balance::FlutterModel;
+use crate::numeric::arclength::{
+    bordered_newton, branch_tangent, follow, norm, Arclength, Continuation, ContinuationEnd,
+};
 use crate::numeric::without_float_noise;
 use crate::structure::Wing;
 
@@ -64,22 +66,24 @@ pub fn root_angle_branch(
     }
     crate::error::finite("root angle", to_rad)?;
     let onset = flutter_onset_of(wing, aero, from_rad, amplitude_rad, wanted, settings)?;
-    let mut out = vec![RootAnglePoint {
+    let first = RootAnglePoint {
         root_angle_rad: from_rad,
         cycle: onset,
-    }];
+    };
     if (to_rad - from_rad).abs() < 1e-15 {
-        return Ok((out, None));
+        return Ok((vec![first], None));
     }
-    let walk = RootAngleWalk {
+    let mut walk = RootAngleWalk {
         base: FlutterModel::new(wing, aero, from_rad)?,
         onset,
         amplitude_rad,
         grid,
         direction: (to_rad - from_rad).signum(),
         settings,
+        points: vec![first],
     };
-    let stop = walk.run(&mut out);
+    let stop = walk.run();
+    let out = walk.points;
     let end = stop.map(|stop| RootAngleBranchEnd {
         amplitude_rad,
         from_rad,
@@ -177,6 +181,8 @@ struct RootAngleWalk<'a> {
     /// +1 up the root angle, -1 down.
     direction: f64,
     settings: &'a BranchSettings,
+    /// The branch's points so far, the onset first.
+    points: Vec<RootAnglePoint>,
 }
 
 impl RootAngleWalk<'_> {
@@ -193,16 +199,16 @@ impl RootAngleWalk<'_> {
             .solve_at_amplitude(x, q2s, self.amplitude_rad, self.settings.newton(40))
             .map(|p| RootAnglePoint {
                 root_angle_rad: theta,
-                cycle: labelled(p),
+                cycle: LimitCyclePoint::of(p),
             })
     }
 
     /// Why the branch stopped on a failed step: from a zero root angle past divergence, that;
     /// else the step that failed, after the last good point.
-    fn failed(&self, out: &[RootAnglePoint], e: Error) -> RootAngleStop {
+    fn failed(&self, e: Error) -> RootAngleStop {
         RootAngleStop::Failed(
             leaving_the_symmetric_wing(&self.base, &self.onset, self.amplitude_rad)
-                .unwrap_or_else(|| continuation_error(out, e)),
+                .unwrap_or_else(|| continuation_error(&self.points, e)),
         )
     }
 
@@ -211,51 +217,34 @@ impl RootAngleWalk<'_> {
         self.grid.from_rad + self.direction * self.grid.step_rad * i as f64
     }
 
-    /// Follows the branch, pushing its grid points to `out` (which holds the onset); `None`
-    /// when it reaches the last angle.
-    fn run(&self, out: &mut Vec<RootAnglePoint>) -> Option<RootAngleStop> {
+    /// Follows the branch, pushing its grid points to `points`; `None` when it reaches the
+    /// last angle.
+    fn run(&mut self) -> Option<RootAngleStop> {
         let (from_rad, to_rad, step_rad) =
             (self.grid.from_rad, self.grid.to_rad, self.grid.step_rad);
         let second = match self.second_point() {
             Ok(q) => q,
-            Err(e) => return Some(self.failed(out, e)),
+            Err(e) => return Some(self.failed(e)),
         };
-        let (first, next) = (pack(&out[0]), pack(&second));
+        let (first, next) = (pack(&self.points[0]), pack(&second));
         if (second.root_angle_rad - self.grid_angle(1)).abs() < 1e-12 {
-            out.push(second);
+            self.points.push(second);
         }
         let ds_max = 4.0 * norm(&std::array::from_fn::<f64, 8, _>(|i| next[i] - first[i]));
         let mut arc = Arclength::new(first, next, ds_max / 4.0, ds_max, 6);
         let budget = (64.0 * (to_rad - from_rad).abs() / step_rad).ceil() as usize + 8;
-        for _ in 0..budget {
-            let cur = arc.current;
-            if let Some(end) = self.ended_at(&cur, out) {
-                return end;
-            }
-            let Some(secant) = arc.secant() else {
-                return Some(RootAngleStop::PointsCoincide {
-                    at_rad: cur[unknown::ROOT_ANGLE],
-                });
-            };
-            let z = match self.step(&mut arc, &cur, &secant) {
-                ArclengthStep::Accepted { .. } => arc.current,
-                // A sharp turn: the step is halved, up to six times, before giving up.
-                ArclengthStep::Shortened => continue,
-                ArclengthStep::GaveUp(e) => return Some(self.failed(out, e)),
-            };
-            if let Err(e) = self.grid_points_between(&cur, &z, out) {
-                return Some(self.failed(out, e));
-            }
+        let at_rad = |arc: &Arclength<8>| arc.current[unknown::ROOT_ANGLE];
+        match follow(&mut arc, budget, self) {
+            ContinuationEnd::Stopped(stop) => stop,
+            ContinuationEnd::Failed(e) => Some(self.failed(e)),
+            ContinuationEnd::PointsCoincide => Some(RootAngleStop::PointsCoincide {
+                at_rad: at_rad(&arc),
+            }),
+            ContinuationEnd::StepBudget => Some(RootAngleStop::StepBudget {
+                at_rad: at_rad(&arc),
+                steps: budget,
+            }),
         }
-        let cur = arc.current;
-        let along = (cur[unknown::ROOT_ANGLE] - from_rad) * self.direction;
-        if along >= (to_rad - from_rad).abs() - 1e-12 {
-            return None;
-        }
-        Some(RootAngleStop::StepBudget {
-            at_rad: cur[unknown::ROOT_ANGLE],
-            steps: budget,
-        })
     }
 
     /// The second point: the next grid angle, by a plain step from the onset (a shorter one
@@ -272,83 +261,10 @@ impl RootAngleWalk<'_> {
         }
     }
 
-    /// Whether the branch ends at `cur`: `Some(None)` past the last angle, `Some(Some(why))`
-    /// turned back past the first or out of the speed range, `None` to go on.
-    fn ended_at(&self, cur: &[f64; 8], out: &[RootAnglePoint]) -> Option<Option<RootAngleStop>> {
-        let (from_rad, to_rad) = (self.grid.from_rad, self.grid.to_rad);
-        let along = (cur[unknown::ROOT_ANGLE] - from_rad) * self.direction;
-        if along >= (to_rad - from_rad).abs() - 1e-12 {
-            return Some(None);
-        }
-        if along < -self.grid.step_rad {
-            let farthest = out
-                .iter()
-                .map(|p| p.root_angle_rad * self.direction)
-                .fold(f64::NEG_INFINITY, f64::max)
-                * self.direction;
-            return Some(Some(RootAngleStop::TurnsBack {
-                farthest_rad: farthest,
-            }));
-        }
-        let speed = self.base.omega_alpha * self.base.semichord / cur[unknown::K_ALPHA];
-        if speed > self.settings.max_speed_mps {
-            return Some(Some(RootAngleStop::LeftSpeedRange {
-                at_rad: cur[unknown::ROOT_ANGLE],
-                speed_mps: speed,
-                max_speed_mps: self.settings.max_speed_mps,
-            }));
-        }
-        None
-    }
-
-    /// One pseudo-arclength step from `cur` along the branch's tangent (the secant only
-    /// orients it: a secant over a long step can cut across a nearby fold, and a hyperplane
-    /// normal to it then meets the branch only far away), at most one grid step in the root
-    /// angle.
-    ///
-    /// The frequency parameters kα and k are small numbers beside the q̃ amplitudes, so a
-    /// corrector can land on another sheet of the branch (across a fold, at another speed) in
-    /// a step that looks short in the arclength norm; then the secant turns back and the
-    /// branch retraces itself. A correct corrector stays within a few percent of the
-    /// predictor's kα and k: beyond [`FREQUENCY_JUMP`] the step is taken again shorter.
-    fn step(
-        &self,
-        arc: &mut Arclength<8>,
-        cur: &[f64; 8],
-        secant: &[f64; 8],
-    ) -> ArclengthStep<8, Error> {
-        let at = |theta: f64| self.at(theta);
-        let t = branch_tangent(augmented_jacobian(&at, cur), secant).unwrap_or(*secant);
-        let limit = self.grid.step_rad / t[unknown::ROOT_ANGLE].abs().max(1e-300);
-        arc.step(&t, limit, |pred, _| {
-            arclength_corrector(&at, *pred, &t, self.amplitude_rad, self.settings.tolerance)
-                .and_then(|z| {
-                    let jump = (unknown::K_ALPHA..=unknown::REDUCED_FREQUENCY)
-                        .map(|i| (z[i] - pred[i]).abs() / pred[i].abs())
-                        .fold(0.0, f64::max);
-                    if jump <= FREQUENCY_JUMP {
-                        Ok(z)
-                    } else {
-                        Err(crate::error::failed(
-                            "arclength step in root angle",
-                            format_args!(
-                                "the corrector left the branch (kα or k moved by {jump:.3} of the predictor's)"
-                            ),
-                        ))
-                    }
-                })
-        })
-    }
-
     /// The grid angles the step from `cur` to `z` crossed, in the order met, each solved
     /// exactly from the secant between them (not the grid angle the step started on: it was
-    /// reported when reached), pushed to `out`.
-    fn grid_points_between(
-        &self,
-        cur: &[f64; 8],
-        z: &[f64; 8],
-        out: &mut Vec<RootAnglePoint>,
-    ) -> Result<()> {
+    /// reported when reached), pushed to the branch's points.
+    fn grid_points_between(&mut self, cur: &[f64; 8], z: &[f64; 8]) -> Result<()> {
         let (from_rad, to_rad, step_rad) =
             (self.grid.from_rad, self.grid.to_rad, self.grid.step_rad);
         let direction = self.direction;
@@ -374,13 +290,89 @@ impl RootAngleWalk<'_> {
             let w = (theta - cur[unknown::ROOT_ANGLE])
                 / (z[unknown::ROOT_ANGLE] - cur[unknown::ROOT_ANGLE]);
             let y: [f64; 8] = std::array::from_fn(|j| cur[j] + w * (z[j] - cur[j]));
-            out.push(self.exact_at(
+            let point = self.exact_at(
                 theta,
                 std::array::from_fn(|j| y[j]),
                 y[unknown::TORSION_AMPLITUDE],
-            )?);
+            )?;
+            self.points.push(point);
         }
         Ok(())
+    }
+}
+
+impl Continuation<8> for RootAngleWalk<'_> {
+    /// Why it stopped short of the last angle; `None` when it reached it.
+    type Stop = Option<RootAngleStop>;
+    type Error = Error;
+
+    /// `Some(None)` past the last angle, `Some(Some(why))` turned back past the first or out
+    /// of the speed range.
+    fn ended(&mut self, cur: &[f64; 8]) -> Option<Option<RootAngleStop>> {
+        let (from_rad, to_rad) = (self.grid.from_rad, self.grid.to_rad);
+        let along = (cur[unknown::ROOT_ANGLE] - from_rad) * self.direction;
+        if along >= (to_rad - from_rad).abs() - 1e-12 {
+            return Some(None);
+        }
+        if along < -self.grid.step_rad {
+            let farthest = self
+                .points
+                .iter()
+                .map(|p| p.root_angle_rad * self.direction)
+                .fold(f64::NEG_INFINITY, f64::max)
+                * self.direction;
+            return Some(Some(RootAngleStop::TurnsBack {
+                farthest_rad: farthest,
+            }));
+        }
+        let speed = self.base.omega_alpha * self.base.semichord / cur[unknown::K_ALPHA];
+        if speed > self.settings.max_speed_mps {
+            return Some(Some(RootAngleStop::LeftSpeedRange {
+                at_rad: cur[unknown::ROOT_ANGLE],
+                speed_mps: speed,
+                max_speed_mps: self.settings.max_speed_mps,
+            }));
+        }
+        None
+    }
+
+    /// The branch's tangent at the current point (the secant only orients it: a secant over
+    /// a long step can cut across a nearby fold, and a hyperplane normal to it then meets the
+    /// branch only far away), at most one grid step in the root angle.
+    fn direction(&self, arc: &Arclength<8>, secant: &[f64; 8]) -> ([f64; 8], f64) {
+        let at = |theta: f64| self.at(theta);
+        let t = branch_tangent(augmented_jacobian(&at, &arc.current), secant).unwrap_or(*secant);
+        (
+            t,
+            self.grid.step_rad / t[unknown::ROOT_ANGLE].abs().max(1e-300),
+        )
+    }
+
+    /// The frequency parameters kα and k are small numbers beside the q̃ amplitudes, so a
+    /// corrector can land on another sheet of the branch (across a fold, at another speed) in
+    /// a step that looks short in the arclength norm; then the secant turns back and the
+    /// branch retraces itself. A correct corrector stays within a few percent of the
+    /// predictor's kα and k: beyond [`FREQUENCY_JUMP`] the step is taken again shorter.
+    fn correct(&self, pred: &[f64; 8], t: &[f64; 8], _step: f64) -> Result<[f64; 8]> {
+        let at = |theta: f64| self.at(theta);
+        let z = arclength_corrector(&at, *pred, t, self.amplitude_rad, self.settings.tolerance)?;
+        let jump = (unknown::K_ALPHA..=unknown::REDUCED_FREQUENCY)
+            .map(|i| (z[i] - pred[i]).abs() / pred[i].abs())
+            .fold(0.0, f64::max);
+        if jump <= FREQUENCY_JUMP {
+            Ok(z)
+        } else {
+            Err(crate::error::failed(
+                "arclength step in root angle",
+                format_args!(
+                    "the corrector left the branch (kα or k moved by {jump:.3} of the predictor's)"
+                ),
+            ))
+        }
+    }
+
+    fn accepted(&mut self, from: &[f64; 8], to: &[f64; 8]) -> Result<Option<Self::Stop>> {
+        self.grid_points_between(from, to).map(|()| None)
     }
 }
 
@@ -398,13 +390,6 @@ fn pack(q: &RootAnglePoint) -> [f64; 8] {
 /// [`root_angle_branch`]): a step that lands on the other sheet of a fold changes the speed by
 /// tens of percent.
 const FREQUENCY_JUMP: f64 = 0.05;
-
-fn labelled(point: HarmonicBalancePoint) -> LimitCyclePoint {
-    LimitCyclePoint {
-        point,
-        family: family(&point),
-    }
-}
 
 /// The Jacobian at `z` of the amplitude system's seven equations in `(x, q̃2s, θR)`: its rows
 /// with their root-angle column (the amplitude equation does not depend on θR); the eighth row,
