@@ -79,21 +79,7 @@ pub struct Provenance {
     pub data_range: Option<DataRange>,
 }
 
-/// The span of the conditions a fit's data were measured at: what it may be trusted within.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DataRange {
-    /// Smallest and largest reduced frequency `k`.
-    pub reduced_frequency: [f64; 2],
-    /// Smallest and largest largest angle of the motions `α0 + αv`, degrees.
-    pub max_angle_deg: [f64; 2],
-    /// Smallest and largest Mach number, where every case's is known.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mach: Option<[f64; 2]>,
-    /// Smallest and largest Reynolds number, where every case's is known.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub reynolds: Option<[f64; 2]>,
-}
+pub use super::data_range::DataRange;
 
 /// One force section of a fit file (`[lift]` or `[moment]`). `R` is the r-parabola
 /// specification: always a table for the lift, a table or `"lift"` for the moment.
@@ -346,6 +332,41 @@ impl FitTable {
                 self.name
             )
         })
+    }
+
+    /// Everything a prediction of the pitch motion `motion` asks of the fit beyond its data:
+    /// [`FitTable::extrapolation_warning`], then each of its mean angle, amplitude and reduced
+    /// frequency (and Mach number, where given) outside the span the fit file records
+    /// ([`DataRange::outside_motion`]). Empty within them, and for a published set past
+    /// nothing but its static curve's reach.
+    pub fn extrapolation_warnings(
+        &self,
+        motion: &super::PitchOscillation,
+        mach: Option<f64>,
+    ) -> Vec<String> {
+        let mut out: Vec<String> = self
+            .extrapolation_warning(motion.alpha0_rad + motion.alphav_rad)
+            .into_iter()
+            .collect();
+        if let Some(range) = &self.provenance.data_range {
+            out.extend(
+                range
+                    .outside_motion(
+                        motion.alpha0_rad.to_degrees(),
+                        motion.alphav_rad.to_degrees(),
+                        motion.reduced_frequency,
+                        mach,
+                    )
+                    .into_iter()
+                    .map(|o| {
+                        format!(
+                            "the motion's {o}: the fit `{}` is extrapolated there",
+                            self.name
+                        )
+                    }),
+            );
+        }
+        out
     }
 
     /// The verdicts a fit file records for its sections (`provenance.details.lift.verdict`,

@@ -3,6 +3,7 @@
 //! Radians inside; reduced frequency `k = ω b / U`; time `τ = U t / b`.
 
 mod coefficients;
+mod data_range;
 mod fit_table;
 mod loops;
 mod motion;
@@ -14,6 +15,7 @@ pub mod theodorsen;
 mod varying_r;
 
 pub use coefficients::{LinearCoefficients, R3Form, RParabolas, RValues};
+pub use data_range::{Condition, OutsideSpan};
 pub use fit_table::{
     BreakPoint, DataRange, FitTable, ForceSection, Provenance, CHEN1993_HARM7D1, CHEN1993_TABLE5,
     MOMENT_SLOPE_LIMIT_PER_RAD, PARAMETER_RANGES, SCHEMA_VERSION, ZERO_ANGLE_LIFT_LIMIT,

@@ -7,6 +7,7 @@ use clap::{Args, Subcommand, ValueEnum};
 use stallfit::aero::theodorsen::TheodorsenModel;
 use stallfit::flutter::branches::BranchFamily;
 use stallfit::flutter::floquet::{boundary_stability, BranchStability};
+use stallfit::flutter::SolutionConditions;
 use stallfit::report;
 
 /// The analyses of `stallfit flutter`.
@@ -149,11 +150,8 @@ fn lco(a: LcoArgs) -> Result<()> {
     if let Some(end) = &branch.end {
         eprintln!("{end}");
     }
-    let solutions: Vec<(f64, f64)> = branch
-        .points
-        .iter()
-        .map(|p| (p.point.speed_mps, p.point.frequency_hz))
-        .collect();
+    let solutions: Vec<SolutionConditions> =
+        branch.points.iter().map(|p| (&p.point).into()).collect();
     for n in stallfit::flutter::outside_fitted_range(&fit, &wing, "limit-cycle branch", &solutions)
     {
         eprintln!("{n}");
@@ -355,10 +353,10 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
         .zip(&stabilities)
         .map(|(p, s)| (p.as_slice(), s))
         .collect();
-    let solutions: Vec<(f64, f64)> = found_families
+    let solutions: Vec<SolutionConditions> = found_families
         .iter()
         .flatten()
-        .map(|p| (p.cycle.point.speed_mps, p.cycle.point.frequency_hz))
+        .map(|p| (&p.cycle.point).into())
         .collect();
     for n in stallfit::flutter::outside_fitted_range(&fit, &wing, "flutter boundary", &solutions) {
         eprintln!("{n}");

@@ -33,7 +33,7 @@ pub struct ModelArgs {
 pub fn run(args: ModelArgs) -> Result<()> {
     let fit = load_fit(args.fit.as_deref())?;
     let osc = PitchOscillation::from_degrees(args.alpha0_deg, args.alphav_deg, args.k)?;
-    if let Some(w) = fit.extrapolation_warning(osc.alpha0_rad + osc.alphav_rad) {
+    for w in fit.extrapolation_warnings(&osc, None) {
         eprintln!("warning: {w}");
     }
     let table = match args.loop_points {
@@ -106,7 +106,7 @@ pub struct SynthArgs {
 pub fn run_synth(args: SynthArgs) -> Result<()> {
     let fit = load_fit(args.fit.as_deref())?;
     let osc = PitchOscillation::from_degrees(args.alpha0_deg, args.alphav_deg, args.k)?;
-    if let Some(w) = fit.extrapolation_warning(osc.alpha0_rad + osc.alphav_rad) {
+    for w in fit.extrapolation_warnings(&osc, None) {
         eprintln!("warning: {w}");
     }
     let settings = synth_settings(&args)?;

@@ -73,6 +73,18 @@ pub fn data_range(cases: &[FitCase]) -> Option<crate::aero::DataRange> {
         ),
         mach: all(&|c| c.flow.mach),
         reynolds: all(&|c| c.flow.reynolds),
+        mean_angle_deg: Some(span(
+            cases
+                .iter()
+                .map(|c| c.motion.alpha0_rad.to_degrees())
+                .collect(),
+        )),
+        amplitude_deg: Some(span(
+            cases
+                .iter()
+                .map(|c| c.motion.alphav_rad.to_degrees())
+                .collect(),
+        )),
     })
 }
 

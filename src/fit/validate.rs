@@ -90,6 +90,9 @@ pub struct CasePrediction {
     pub predicted: HarmonicSet,
     /// Its regime.
     pub regime: Regime,
+    /// Its conditions outside the span of the data the predicting fit was fitted on (the
+    /// model is extrapolated there).
+    pub outside_data: Vec<crate::aero::OutsideSpan>,
 }
 
 impl CasePrediction {
@@ -285,11 +288,18 @@ fn predict(fit: &Refit, cases: &[FitCase], fold: usize, stall_rad: f64) -> Vec<C
                 (Coefficient::Cl, _) => model.pitch_response(a0, av, k).lift.total,
                 _ => model.pitch_response(a0, av, k).moment.total,
             };
+            let outside_data = fit
+                .table
+                .provenance
+                .data_range
+                .map(|r| r.outside_motion(a0.to_degrees(), av.to_degrees(), k, c.flow.mach))
+                .unwrap_or_default();
             CasePrediction {
                 fold,
                 case: c.clone(),
                 predicted,
                 regime: Regime::of(c.motion.alpha0_rad + c.motion.alphav_rad, stall_rad),
+                outside_data,
             }
         })
         .collect()
@@ -440,6 +450,7 @@ mod tests {
             case,
             predicted: p,
             regime: Regime::Attached,
+            outside_data: Vec::new(),
         };
         assert!(
             (pred.loop_rms().unwrap() - direct).abs() < 1e-12,

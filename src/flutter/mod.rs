@@ -47,32 +47,82 @@ pub fn table1_rows(
     Ok(rows)
 }
 
-/// Where flutter solutions `(speed m/s, frequency Hz)` of `wing` lie outside the conditions
-/// `fit` was fitted to: their Mach numbers (by the wing's speed of sound) and reduced
-/// frequencies `k = ω b / U` against the fit file's data range. One sentence per condition
-/// that some solutions leave, naming `what`, how many and their span; empty when all lie
-/// inside or the fit file records no range (the published sets).
+/// The conditions of one flutter solution that a fit's data range judges: its speed and
+/// frequency (hence Mach number and `k`) and, for a limit cycle, the stall station's mean
+/// angle and amplitude.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolutionConditions {
+    /// Flow speed, m/s.
+    pub speed_mps: f64,
+    /// Frequency, Hz.
+    pub frequency_hz: f64,
+    /// The stall station's mean angle and amplitude, degrees (`None`: an infinitesimal
+    /// motion, as in linear flutter).
+    pub stall_motion_deg: Option<[f64; 2]>,
+}
+
+impl SolutionConditions {
+    /// A linear flutter solution (an infinitesimal motion).
+    pub fn linear(speed_mps: f64, frequency_hz: f64) -> Self {
+        Self {
+            speed_mps,
+            frequency_hz,
+            stall_motion_deg: None,
+        }
+    }
+}
+
+impl From<&harmonic_balance::HarmonicBalancePoint> for SolutionConditions {
+    fn from(p: &harmonic_balance::HarmonicBalancePoint) -> Self {
+        Self {
+            speed_mps: p.speed_mps,
+            frequency_hz: p.frequency_hz,
+            stall_motion_deg: Some([p.mean_angle_deg, p.amplitude_deg]),
+        }
+    }
+}
+
+/// Where flutter solutions of `wing` lie outside the conditions `fit` was fitted to: their
+/// Mach numbers (by the wing's speed of sound), reduced frequencies `k = ω b / U` and, for
+/// limit cycles, the stall station's mean angle and amplitude, against the fit file's data
+/// range. One sentence per condition that some solutions leave, naming `what`, how many and
+/// their span; empty when all lie inside or the fit file records no range (the published
+/// sets).
 pub fn outside_fitted_range(
     fit: &crate::aero::FitTable,
     wing: &crate::structure::Wing,
     what: &str,
-    solutions: &[(f64, f64)],
+    solutions: &[SolutionConditions],
 ) -> Vec<String> {
+    use crate::aero::Condition;
     let Some(range) = &fit.provenance.data_range else {
         return Vec::new();
     };
-    let conditions = solutions.iter().map(|&(u, f)| {
-        (
-            u / wing.speed_of_sound(),
-            std::f64::consts::TAU * f * wing.semichord_m() / u,
-        )
-    });
+    let value = |c: Condition, s: &SolutionConditions| match c {
+        Condition::Mach => Some(s.speed_mps / wing.speed_of_sound()),
+        Condition::ReducedFrequency => {
+            Some(std::f64::consts::TAU * s.frequency_hz * wing.semichord_m() / s.speed_mps)
+        }
+        Condition::MeanAngle => s.stall_motion_deg.map(|m| m[0]),
+        Condition::Amplitude => s.stall_motion_deg.map(|m| m[1]),
+    };
     let mut out = Vec::new();
-    let mut report = |name: &str, values: Vec<f64>, span: Option<[f64; 2]>| {
-        let Some([lo, hi]) = span else { return };
-        let outside: Vec<f64> = values.into_iter().filter(|v| *v < lo || *v > hi).collect();
+    for condition in [
+        Condition::Mach,
+        Condition::ReducedFrequency,
+        Condition::MeanAngle,
+        Condition::Amplitude,
+    ] {
+        let Some([lo, hi]) = range.span(condition) else {
+            continue;
+        };
+        let outside: Vec<f64> = solutions
+            .iter()
+            .filter_map(|s| value(condition, s))
+            .filter(|v| *v < lo || *v > hi)
+            .collect();
         if outside.is_empty() {
-            return;
+            continue;
         }
         let (a, b) = outside
             .iter()
@@ -84,21 +134,12 @@ pub fn outside_fitted_range(
         } else {
             format!("{a:.3}-{b:.3}")
         };
+        let name = condition.name();
         out.push(format!(
             "{what}: {} of {} solution(s) at {name} {at}, outside the fit's data ({name} {lo:.3}-{hi:.3}): the model is extrapolated there",
             outside.len(),
             solutions.len()
         ));
-    };
-    report(
-        "Mach",
-        conditions.clone().map(|c| c.0).collect(),
-        range.mach,
-    );
-    report(
-        "k",
-        conditions.map(|c| c.1).collect(),
-        Some(range.reduced_frequency),
-    );
+    }
     out
 }

@@ -300,18 +300,21 @@ fn extrapolation_notes(
             &fitted.table,
             wing,
             "linear flutter (hbm, the fitted model)",
-            &[(l.flutter.speed_mps, l.flutter.frequency_hz)],
+            &[crate::flutter::SolutionConditions::linear(
+                l.flutter.speed_mps,
+                l.flutter.frequency_hz,
+            )],
         ));
     }
     for (name, family) in [
         ("torsion boundary", BranchFamily::Torsion),
         ("bending boundary", BranchFamily::Bending),
     ] {
-        let solutions: Vec<(f64, f64)> = study
+        let solutions: Vec<crate::flutter::SolutionConditions> = study
             .boundary(family)
             .map_or(&[][..], |b| b.points.as_slice())
             .iter()
-            .map(|p| (p.cycle.point.speed_mps, p.cycle.point.frequency_hz))
+            .map(|p| (&p.cycle.point).into())
             .collect();
         extrapolation.extend(crate::flutter::outside_fitted_range(
             &fitted.table,

@@ -234,12 +234,13 @@ fn closing_sections(r: &PipelineReport, files: &[String]) -> String {
         s += "\n## Outside the fitted data\n\n";
         if let Some(d) = &r.refit.table.provenance.data_range {
             s += &format!(
-                "The fit's data span k {:.3}-{:.3}{} (largest angles {:.1}-{:.1} deg). Flutter results beyond them use the model where no measurement supports it:\n\n",
+                "The fit's data span k {:.3}-{:.3}{} (largest angles {:.1}-{:.1} deg{}). Flutter results beyond them use the model where no measurement supports it:\n\n",
                 d.reduced_frequency[0],
                 d.reduced_frequency[1],
                 d.mach.map_or(String::new(), |m| format!(", M {:.3}-{:.3}", m[0], m[1])),
                 d.max_angle_deg[0],
-                d.max_angle_deg[1]
+                d.max_angle_deg[1],
+                d.motion_spans_text()
             );
         }
         for n in &r.extrapolation {

@@ -90,11 +90,12 @@ fn fit_lines(report: &PipelineReport) -> Vec<String> {
     ];
     if let Some(d) = &table.provenance.data_range {
         out.push(format!(
-            "fit data: k {:.4}-{:.4}, largest angles {:.1}-{:.1} deg{}{}",
+            "fit data: k {:.4}-{:.4}, largest angles {:.1}-{:.1} deg{}{}{}",
             d.reduced_frequency[0],
             d.reduced_frequency[1],
             d.max_angle_deg[0],
             d.max_angle_deg[1],
+            d.motion_spans_text(),
             d.mach
                 .map_or(String::new(), |m| format!(", Mach {:.3}-{:.3}", m[0], m[1])),
             d.reynolds.map_or(String::new(), |r| format!(

@@ -6,9 +6,11 @@ use crate::fit::validate::{PooledError, Validation};
 
 /// One row per held-out case and coefficient:
 /// `fold,case,coefficient,regime,alpha0_deg,alphav_deg,k,c0_err,s1_err,c1_err,s2_err,c2_err,
-/// harmonic_rms,loop_rms,loop_range,loop_rms_norm,floor_norm,loop_rms_norm_without_mean` (the
-/// loop columns empty where the measured loop's floor or range is unknown; the last is the
-/// normalised loop error with the mean's error left out).
+/// harmonic_rms,loop_rms,loop_range,loop_rms_norm,floor_norm,loop_rms_norm_without_mean,
+/// outside_data` (the loop columns empty where the measured loop's floor or range is unknown;
+/// `loop_rms_norm_without_mean` is the normalised loop error with the mean's error left out;
+/// `outside_data` names the case's conditions outside the span the predicting fit's data
+/// cover, separated by `;`, empty when it lies inside).
 pub fn predictions_table(v: &Validation) -> Table {
     let mut t = Table::new(&[
         "fold",
@@ -29,6 +31,7 @@ pub fn predictions_table(v: &Validation) -> Table {
         "loop_rms_norm",
         "floor_norm",
         "loop_rms_norm_without_mean",
+        "outside_data",
     ]);
     t.digits = 5;
     for p in &v.predictions {
@@ -49,6 +52,8 @@ pub fn predictions_table(v: &Validation) -> Table {
         row.push(p.normalized_loop_rms().into());
         row.push(p.normalized_floor().into());
         row.push(p.normalized_loop_rms_without_mean().into());
+        let outside: Vec<&str> = p.outside_data.iter().map(|o| o.condition.name()).collect();
+        row.push(outside.join(";").into());
         t.push(row);
     }
     t
@@ -130,7 +135,39 @@ pub fn summary_lines(v: &Validation) -> Vec<String> {
             }
             line
         })
+        .chain(outside_data_line(v))
         .collect()
+}
+
+/// How many predictions lie outside the span of their fit's data, by condition: the line
+/// that says the model was extrapolated for them; `None` when every one lies inside.
+fn outside_data_line(v: &Validation) -> Option<String> {
+    use crate::aero::Condition;
+    let outside = v.predictions.iter().filter(|p| !p.outside_data.is_empty());
+    let n = outside.clone().count();
+    if n == 0 {
+        return None;
+    }
+    let by: Vec<String> = [
+        Condition::MeanAngle,
+        Condition::Amplitude,
+        Condition::ReducedFrequency,
+        Condition::Mach,
+    ]
+    .into_iter()
+    .filter_map(|c| {
+        let m = outside
+            .clone()
+            .filter(|p| p.outside_data.iter().any(|o| o.condition == c))
+            .count();
+        (m > 0).then(|| format!("{} {m}", c.name()))
+    })
+    .collect();
+    Some(format!(
+        "outside the fitted data: {n} of {} predictions lie outside the span their fit was fitted on, where the model is extrapolated (by condition: {}; column `outside_data`)",
+        v.predictions.len(),
+        by.join(", ")
+    ))
 }
 
 /// The measured (two-harmonic series) and predicted loops against α of the best and the worst
