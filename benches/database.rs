@@ -87,6 +87,21 @@ fn glasgow(c: &mut Criterion) {
     group.bench_function("glasgow_validate_5_folds_72_runs_instantaneous", |b| {
         b.iter(|| validate(&prior, &cases, None, &instantaneous, &Split::Folds(5), None).unwrap())
     });
+    // `validate --r-mode auto`: both modes' 5-fold validations, the lower kept (issue 40's
+    // 5 s target).
+    group.bench_function("glasgow_validate_5_folds_72_runs_auto", |b| {
+        b.iter(|| {
+            stallfit::fit::r_mode_choice::validate_choosing_r_mode(
+                &prior,
+                &cases,
+                None,
+                &DynamicFitSettings::default(),
+                &Split::Folds(5),
+                None,
+            )
+            .unwrap()
+        })
+    });
     group.finish();
 }
 

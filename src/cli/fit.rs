@@ -48,10 +48,12 @@ pub struct FitArgs {
     #[arg(long, default_value = "1", value_parser = parse_prior_width)]
     pub prior_width: PriorWidth,
     /// Where the fitted model evaluates its r-coefficients over a cycle: frozen at the
-    /// cycle-mean deviation (the thesis's harmonic balance) or at the instantaneous deviation
-    /// (mean loads that depend on k; written into the fit file as schema 3).
+    /// cycle-mean deviation (the thesis's harmonic balance), at the instantaneous deviation
+    /// (mean loads that depend on k; written into the fit file as schema 3), or auto: both
+    /// fitted and the one of the lower K-fold prediction error (up to 5 folds) kept, the
+    /// choice printed and recorded in the fit file (`r_mode_choice`).
     #[arg(long, value_enum, default_value = "frozen")]
-    pub r_mode: super::io::RModeArg,
+    pub r_mode: super::io::FitRModeArg,
     /// Number of starts.
     #[arg(long, default_value_t = 8)]
     pub starts: usize,
@@ -179,7 +181,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         hinges,
         prior: prior_width.0,
         polar_curve: static_curve.rule()?,
-        r_mode: r_mode.into(),
+        r_mode: r_mode.mode().unwrap_or_default(),
         ..Default::default()
     };
     settings.free = parse_free(&free)?;
@@ -191,8 +193,20 @@ pub fn run(args: FitArgs) -> Result<()> {
         out.file_stem()
             .map_or("refit".into(), |s| s.to_string_lossy().into_owned())
     });
-    let result =
-        refit(&prior, &cases, polar.as_ref(), &settings)?.with_provenance(&name, &inputs)?;
+    let result = match r_mode.mode() {
+        Some(_) => refit(&prior, &cases, polar.as_ref(), &settings)?,
+        None => {
+            let (fit, choice) = stallfit::fit::r_mode_choice::refit_choosing_r_mode(
+                &prior,
+                &cases,
+                polar.as_ref(),
+                &settings,
+            )?;
+            eprintln!("{choice}");
+            fit
+        }
+    }
+    .with_provenance(&name, &inputs)?;
     let failed = report::fit::failed_sections(&result);
     if !failed.is_empty() && !accept_poor_fit {
         for line in report::fit::verdict_lines(&result) {

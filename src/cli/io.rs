@@ -125,6 +125,29 @@ impl From<RModeArg> for stallfit::aero::RMode {
     }
 }
 
+/// Where the fitted model evaluates its r-coefficients (`fit` and `validate`'s `--r-mode`):
+/// a mode, or the one that predicts held-out cases better.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FitRModeArg {
+    /// At the cycle-mean deviation (the thesis's harmonic balance).
+    Frozen,
+    /// At the instantaneous deviation (Tran & Petot; Hill's method in the harmonics).
+    Instantaneous,
+    /// Both fitted, the one of the lower K-fold prediction error kept (and said so).
+    Auto,
+}
+
+impl FitRModeArg {
+    /// The mode itself, `None` for auto.
+    pub fn mode(self) -> Option<stallfit::aero::RMode> {
+        match self {
+            FitRModeArg::Frozen => Some(stallfit::aero::RMode::Frozen),
+            FitRModeArg::Instantaneous => Some(stallfit::aero::RMode::Instantaneous),
+            FitRModeArg::Auto => None,
+        }
+    }
+}
+
 #[derive(Clone, Copy, ValueEnum)]
 pub enum StartArg {
     Rest,

@@ -49,7 +49,7 @@ pub struct ValidateArgs {
     /// cycle-mean deviation (the thesis's harmonic balance) or at the instantaneous deviation
     /// (mean loads that depend on k; written into the fit file as schema 3).
     #[arg(long, value_enum, default_value = "frozen")]
-    pub r_mode: super::io::RModeArg,
+    pub r_mode: super::io::FitRModeArg,
     /// Static stall angle the regimes are judged by, degrees (the prior's lift stall angle
     /// when omitted).
     #[arg(long)]
@@ -102,17 +102,25 @@ pub fn run(args: ValidateArgs) -> Result<()> {
         hinges: args.hinges,
         prior: args.prior_width.0,
         polar_curve: args.static_curve.rule()?,
-        r_mode: args.r_mode.into(),
+        r_mode: args.r_mode.mode().unwrap_or_default(),
         ..Default::default()
     };
-    let v = validate(
-        &prior,
-        &cases,
-        polar.as_ref(),
-        &settings,
-        &split,
-        args.stall_angle_deg.map(f64::to_radians),
-    )?;
+    let stall = args.stall_angle_deg.map(f64::to_radians);
+    let v = match args.r_mode.mode() {
+        Some(_) => validate(&prior, &cases, polar.as_ref(), &settings, &split, stall)?,
+        None => {
+            let (v, choice) = stallfit::fit::r_mode_choice::validate_choosing_r_mode(
+                &prior,
+                &cases,
+                polar.as_ref(),
+                &settings,
+                &split,
+                stall,
+            )?;
+            eprintln!("{choice}");
+            v
+        }
+    };
     for line in report::validation::summary_lines(&v) {
         eprintln!("{line}");
     }

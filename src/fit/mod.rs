@@ -9,6 +9,7 @@ pub mod lm;
 pub mod outcome;
 pub mod polar;
 mod provenance;
+pub mod r_mode_choice;
 pub mod refit;
 pub mod settings;
 pub mod static_fit;
