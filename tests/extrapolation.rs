@@ -126,6 +126,37 @@ fn model_and_flutter_say_when_they_leave_the_fitted_span() {
     // At a training case's own motion nothing is outside.
     assert!(!model("9.8", "9.9", "0.151").contains("outside"));
 
+    // The thesis wing's linear flutter lies above the fitted k: Table 1's rows, 12.95 Hz at
+    // 21.7 m/s and the like, are at k = ω b / U near 0.27, past the data's 0.253.
+    let o = stallfit(&["flutter", "linear", "--fit", "low.toml"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("linear flutter: ")
+            && stderr(&o).contains("outside the fit's data (k 0.104-0.253)"),
+        "{}",
+        stderr(&o)
+    );
+    // The static path from wind-off at 5 deg root angle starts at a 5-deg stall-station
+    // angle, outside the one mean angle (9.8 deg) the fit saw; a steady state has no k.
+    let o = stallfit(
+        &[
+            "flutter",
+            "statics",
+            "--fit",
+            "low.toml",
+            "--root-angle-deg",
+            "5",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("static path: ") && e.contains("(mean_angle_deg 9.800-9.800)"),
+        "{e}"
+    );
+    assert!(!e.contains("static path: ") || !e.contains("at k "), "{e}");
+
     // A limit-cycle branch starts at 0.5 deg stall-station amplitude, far below the 9.9 deg
     // the fit saw.
     let o = stallfit(

@@ -404,6 +404,13 @@ fn statics(a: StaticsArgs) -> Result<()> {
         }
         eprintln!("{end}: the table stops there");
     }
+    let solutions: Vec<SolutionConditions> = points
+        .iter()
+        .map(|p| SolutionConditions::steady(p.speed_mps, p.mean_angle_deg))
+        .collect();
+    for n in stallfit::flutter::outside_fitted_range(&fit, &wing, "static path", &solutions) {
+        eprintln!("{n}");
+    }
     emit(
         &report::tables::statics_table(&points),
         &a.output,
@@ -448,6 +455,14 @@ fn linear(a: LinearArgs) -> Result<()> {
         exact => exact,
     };
     let rows = stallfit::flutter::linear_flutter_table(&wing, &aero, theodorsen, &settings)?;
+    let solutions: Vec<SolutionConditions> = rows
+        .iter()
+        .filter(|r| r.flutter.speed_mps.is_finite())
+        .map(|r| SolutionConditions::linear(r.flutter.speed_mps, r.flutter.frequency_hz))
+        .collect();
+    for n in stallfit::flutter::outside_fitted_range(&fit, &wing, "linear flutter", &solutions) {
+        eprintln!("{n}");
+    }
     emit(
         &report::tables::table1_table(&rows, wing.is_chen1993()),
         &a.output,

@@ -47,18 +47,19 @@ pub fn table1_rows(
     Ok(rows)
 }
 
-/// The conditions of one flutter solution that a fit's data range judges: its speed and
-/// frequency (hence Mach number and `k`) and, for a limit cycle, the stall station's mean
-/// angle and amplitude.
+/// The conditions of one flutter solution that a fit's data range judges: its speed (hence
+/// Mach number) and, where it has them, its frequency (hence `k`) and the stall station's
+/// mean angle and amplitude.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolutionConditions {
     /// Flow speed, m/s.
     pub speed_mps: f64,
-    /// Frequency, Hz.
-    pub frequency_hz: f64,
-    /// The stall station's mean angle and amplitude, degrees (`None`: an infinitesimal
-    /// motion, as in linear flutter).
-    pub stall_motion_deg: Option<[f64; 2]>,
+    /// Frequency, Hz (`None`: a static equilibrium).
+    pub frequency_hz: Option<f64>,
+    /// The stall station's mean angle, degrees (`None`: not judged, as in linear flutter).
+    pub mean_angle_deg: Option<f64>,
+    /// The stall station's amplitude, degrees (`None`: an infinitesimal or no motion).
+    pub amplitude_deg: Option<f64>,
 }
 
 impl SolutionConditions {
@@ -66,8 +67,19 @@ impl SolutionConditions {
     pub fn linear(speed_mps: f64, frequency_hz: f64) -> Self {
         Self {
             speed_mps,
-            frequency_hz,
-            stall_motion_deg: None,
+            frequency_hz: Some(frequency_hz),
+            mean_angle_deg: None,
+            amplitude_deg: None,
+        }
+    }
+
+    /// A static equilibrium at the stall station's mean angle (no frequency, no amplitude).
+    pub fn steady(speed_mps: f64, mean_angle_deg: f64) -> Self {
+        Self {
+            speed_mps,
+            frequency_hz: None,
+            mean_angle_deg: Some(mean_angle_deg),
+            amplitude_deg: None,
         }
     }
 }
@@ -76,8 +88,9 @@ impl From<&harmonic_balance::HarmonicBalancePoint> for SolutionConditions {
     fn from(p: &harmonic_balance::HarmonicBalancePoint) -> Self {
         Self {
             speed_mps: p.speed_mps,
-            frequency_hz: p.frequency_hz,
-            stall_motion_deg: Some([p.mean_angle_deg, p.amplitude_deg]),
+            frequency_hz: Some(p.frequency_hz),
+            mean_angle_deg: Some(p.mean_angle_deg),
+            amplitude_deg: Some(p.amplitude_deg),
         }
     }
 }
@@ -100,11 +113,11 @@ pub fn outside_fitted_range(
     };
     let value = |c: Condition, s: &SolutionConditions| match c {
         Condition::Mach => Some(s.speed_mps / wing.speed_of_sound()),
-        Condition::ReducedFrequency => {
-            Some(std::f64::consts::TAU * s.frequency_hz * wing.semichord_m() / s.speed_mps)
-        }
-        Condition::MeanAngle => s.stall_motion_deg.map(|m| m[0]),
-        Condition::Amplitude => s.stall_motion_deg.map(|m| m[1]),
+        Condition::ReducedFrequency => s
+            .frequency_hz
+            .map(|f| std::f64::consts::TAU * f * wing.semichord_m() / s.speed_mps),
+        Condition::MeanAngle => s.mean_angle_deg,
+        Condition::Amplitude => s.amplitude_deg,
     };
     let mut out = Vec::new();
     for condition in [
