@@ -54,6 +54,11 @@ pub struct FitArgs {
     /// choice printed and recorded in the fit file (`r_mode_choice`).
     #[arg(long, value_enum, default_value = "frozen")]
     pub r_mode: super::io::FitRModeArg,
+    /// Where the moment breaks: at the lift's stall angle, or auto: at its own where that
+    /// lowers the moment's K-fold prediction error (the choice printed in the fit file's
+    /// `details.moment.stall_angle`).
+    #[arg(long, value_enum, default_value = "lift")]
+    pub moment_stall: super::io::MomentStallArg,
     /// Number of starts.
     #[arg(long, default_value_t = 8)]
     pub starts: usize,
@@ -148,6 +153,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         hinges,
         prior_width,
         r_mode,
+        moment_stall,
         starts,
         seed,
         name,
@@ -182,6 +188,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         prior: prior_width.0,
         polar_curve: static_curve.rule()?,
         r_mode: r_mode.mode().unwrap_or_default(),
+        moment_stall: moment_stall.into(),
         ..Default::default()
     };
     settings.free = parse_free(&free)?;

@@ -148,6 +148,24 @@ impl FitRModeArg {
     }
 }
 
+/// Where the moment breaks (`--moment-stall`).
+#[derive(Clone, Copy, ValueEnum)]
+pub enum MomentStallArg {
+    /// At the lift's stall angle (Appendix B).
+    Lift,
+    /// At its own where that lowers the moment's K-fold prediction error (up to 5 folds).
+    Auto,
+}
+
+impl From<MomentStallArg> for stallfit::fit::moment_form::MomentStall {
+    fn from(a: MomentStallArg) -> Self {
+        match a {
+            MomentStallArg::Lift => Self::Lift,
+            MomentStallArg::Auto => Self::CrossValidated,
+        }
+    }
+}
+
 #[derive(Clone, Copy, ValueEnum)]
 pub enum StartArg {
     Rest,

@@ -50,6 +50,11 @@ pub struct ValidateArgs {
     /// (mean loads that depend on k; written into the fit file as schema 3).
     #[arg(long, value_enum, default_value = "frozen")]
     pub r_mode: super::io::FitRModeArg,
+    /// Where the moment breaks: at the lift's stall angle, or auto: at its own where that
+    /// lowers the moment's K-fold prediction error (the choice printed in the fit file's
+    /// `details.moment.stall_angle`).
+    #[arg(long, value_enum, default_value = "lift")]
+    pub moment_stall: super::io::MomentStallArg,
     /// Static stall angle the regimes are judged by, degrees (the prior's lift stall angle
     /// when omitted).
     #[arg(long)]
@@ -103,6 +108,7 @@ pub fn run(args: ValidateArgs) -> Result<()> {
         prior: args.prior_width.0,
         polar_curve: args.static_curve.rule()?,
         r_mode: args.r_mode.mode().unwrap_or_default(),
+        moment_stall: args.moment_stall.into(),
         ..Default::default()
     };
     let stall = args.stall_angle_deg.map(f64::to_radians);

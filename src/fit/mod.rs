@@ -6,6 +6,7 @@ pub mod cases;
 pub mod dynamic;
 pub mod hinges;
 pub mod lm;
+pub mod moment_form;
 pub mod outcome;
 pub mod polar;
 mod provenance;

@@ -32,6 +32,9 @@ pub struct Refit {
     /// The hinge counts tried for the lift's static curve, with their BIC (empty when the
     /// count was not chosen: the prior's, or a static curve held).
     pub lift_hinges: Vec<super::hinges::HingeTrial>,
+    /// The K-fold choice of the moment's stall angle, where the settings ask for it
+    /// ([`super::moment_form`]).
+    pub moment_stall: Option<super::moment_form::MomentStallChoice>,
 }
 
 fn curve_of<R>(s: &crate::aero::ForceSection<R>) -> StaticCurve {
@@ -44,10 +47,12 @@ pub const REFIT_NAME: &str = "refit";
 /// Refits `prior` to the cases (and the polar, if given). The lift's free parameters are
 /// `settings.free`. When a polar is given its static curve is fitted first, then held,
 /// refitted from, or fitted to the polar and the loops together, as `settings.static_curve`
-/// says (joint by default). The moment breaks at the lift's stall angle (docs/ERRATA.md),
-/// `alpha1` never free for it, and takes the lift's r values or its own r-parabolas, with or
-/// without further breaks of its own, whichever form has the lowest BIC; a normal-force
-/// section is fitted like the lift when the cases have `cn` rows.
+/// says (joint by default). The moment breaks at the lift's stall angle (docs/ERRATA.md) and
+/// takes the lift's r values or its own r-parabolas, with or without further breaks of its
+/// own, whichever form has the lowest BIC; with `settings.moment_stall` cross-validated, a
+/// stall angle of its own is kept where it lowers the moment's K-fold prediction error
+/// ([`super::moment_form`]). A normal-force section is fitted like the lift when the cases
+/// have `cn` rows.
 ///
 /// The table is named [`REFIT_NAME`] and records no input files; a fit file that is to say
 /// where it came from takes [`Refit::with_provenance`].
@@ -87,8 +92,12 @@ pub fn refit(
     // The moment keeps the lift's stall angle.
     table.moment.stall_angle_deg = table.lift.stall_angle_deg;
     let moment_held = static_moment.is_some() && held;
-    let moment = fit_moment(&mut table, prior, &cm_cases, settings, moment_held)?;
-    let details = refit_details(
+    let (moment, moment_stall) =
+        match fit_moment(&mut table, prior, &cm_cases, settings, moment_held)? {
+            Some((f, choice)) => (Some(f), choice),
+            None => (None, None),
+        };
+    let mut details = refit_details(
         &table,
         prior,
         settings,
@@ -96,6 +105,11 @@ pub fn refit(
         [lift.as_ref(), moment.as_ref(), normal.as_ref()],
         &lift_hinges,
     );
+    if let Some(c) = &moment_stall {
+        if let Some(toml::Value::Table(m)) = details.get_mut("moment") {
+            m.insert("stall_angle".into(), c.to_string().into());
+        }
+    }
     table.name = REFIT_NAME.to_string();
     table.provenance = Provenance {
         source: String::new(),
@@ -121,6 +135,7 @@ pub fn refit(
         moment,
         normal,
         lift_hinges,
+        moment_stall,
     })
 }
 
@@ -312,15 +327,17 @@ fn fit_normal(
 }
 
 /// The moment's fit into `table`: of its candidate forms ([`moment_candidates`]) the one of
-/// lowest BIC (`n ln(rms²) + p ln n`, n the cases' harmonics); `None` without moment cases.
-/// `held`: a polar's moment curve is held, only the r-parabolas are free.
+/// lowest BIC (`n ln(rms²) + p ln n`, n the cases' harmonics), with, where the settings ask
+/// for it, the K-fold choice of a stall angle of its own ([`super::moment_form`]); `None`
+/// without moment cases. `held`: a polar's moment curve is held, only the r-parabolas are
+/// free.
 fn fit_moment(
     table: &mut FitTable,
     prior: &FitTable,
     cases: &[FitCase],
     settings: &DynamicFitSettings,
     held: bool,
-) -> Result<Option<DynamicFit>> {
+) -> Result<Option<(DynamicFit, Option<super::moment_form::MomentStallChoice>)>> {
     if cases.is_empty() {
         return Ok(None);
     }
@@ -332,25 +349,44 @@ fn fit_moment(
     let prior_v = parameter_vector(&moment_curve, &r_start);
     let ms = moment_settings(table, &moment_curve, cases, settings, held);
     let linear = prior.model().moment.linear;
-    let bic = |f: &DynamicFit, p: usize| {
+    let lowest_bic = |candidates: Vec<MomentCandidate>| -> Result<Option<FittedMoment>> {
         let n = 5.0 * cases.len() as f64;
-        n * (f.rms_after.powi(2).max(1e-300)).ln() + p as f64 * n.ln()
-    };
-    let mut best: Option<(f64, bool, DynamicFit, DynamicFitSettings)> = None;
-    for (own_r, v, s) in moment_candidates(table, prior_v, &ms) {
-        let f = fit_dynamic(cases, linear, r_start.r3_form, v, &s)?;
-        let b = bic(&f, s.free.len());
-        if best.as_ref().is_none_or(|(bb, ..)| b < *bb) {
-            best = Some((b, own_r, f, s));
+        let mut best: Option<(f64, FittedMoment)> = None;
+        for (own_r, v, s) in candidates {
+            let f = fit_dynamic(cases, linear, r_start.r3_form, v, &s)?;
+            let b = n * (f.rms_after.powi(2).max(1e-300)).ln() + s.free.len() as f64 * n.ln();
+            if best.as_ref().is_none_or(|(bb, _)| b < *bb) {
+                best = Some((b, (own_r, v, f, s)));
+            }
         }
-    }
-    let Some((_, use_own, f, used)) = best else {
+        Ok(best.map(|(_, m)| m))
+    };
+    let Some(mut chosen) = lowest_bic(moment_candidates(table, prior_v, &ms, false))? else {
         return Err(crate::error::invalid(
             "free",
             0.0,
             "the moment has no free parameter",
         ));
     };
+    let mut choice = None;
+    let own_stall_wanted = settings.moment_stall == super::moment_form::MomentStall::CrossValidated
+        && settings.free.contains(&FitParameter::Alpha1)
+        && !held;
+    if own_stall_wanted {
+        if let Some(own) = lowest_bic(moment_candidates(table, prior_v, &ms, true))? {
+            choice = super::moment_form::choose_moment_stall(
+                cases,
+                linear,
+                r_start.r3_form,
+                &(chosen.1, chosen.3.clone()),
+                &(own.1, own.3.clone()),
+            )?;
+            if choice.is_some_and(|c| c.own) {
+                chosen = own;
+            }
+        }
+    }
+    let (use_own, _, f, used) = chosen;
     table
         .moment
         .set_static_curve(&super::dynamic::curve_with_negative_stall(
@@ -365,8 +401,19 @@ fn fit_moment(
     } else {
         MomentR::SameAsLift
     };
-    Ok(Some(f))
+    Ok(Some((f, choice)))
 }
+
+/// A candidate form of the moment: own r-parabolas or not, its start and its settings.
+type MomentCandidate = (bool, [f64; super::dynamic::PARAMETERS], DynamicFitSettings);
+
+/// A fitted candidate: own r-parabolas or not, its start, its fit and its settings.
+type FittedMoment = (
+    bool,
+    [f64; super::dynamic::PARAMETERS],
+    DynamicFit,
+    DynamicFitSettings,
+);
 
 /// The moment's curve to start from: it breaks where the lift's does, its further hinges at
 /// the lift's angles (held) with slopes of their own (fitted with its curve).
@@ -439,18 +486,26 @@ fn moment_candidates(
     table: &FitTable,
     prior_v: [f64; super::dynamic::PARAMETERS],
     ms: &DynamicFitSettings,
-) -> Vec<(bool, [f64; super::dynamic::PARAMETERS], DynamicFitSettings)> {
+    own_stall: bool,
+) -> Vec<MomentCandidate> {
     let further: Vec<FitParameter> = (1..curve_of(&table.lift).hinge_count())
         .map(FitParameter::hinge_slope)
         .collect();
     let mut candidates = Vec::new();
     for own_r in [true, false] {
         for breaks in [true, false] {
-            if !breaks && further.is_empty() {
+            // A stall angle of its own goes without the lift's further breaks (they lie above
+            // the lift's stall angle, which its own may pass).
+            let skipped =
+                (!breaks && further.is_empty()) || (own_stall && breaks && !further.is_empty());
+            if skipped {
                 continue;
             }
             let mut s = ms.clone();
             let mut v = prior_v;
+            if own_stall {
+                s.free.insert(0, FitParameter::Alpha1);
+            }
             if !own_r {
                 s.free.retain(|p| !p.is_r());
                 s.r_from = Some(super::settings::RSource {

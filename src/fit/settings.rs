@@ -208,6 +208,9 @@ pub struct DynamicFitSettings {
     /// they come from the prior fit file or the polar). `None` (the default): the fitted
     /// curve's negative side mirrors its positive side, as in the thesis.
     pub negative_stall: Option<[crate::aero::Hinge; crate::aero::MAX_HINGES]>,
+    /// Whether the moment breaks at the lift's stall angle (the default) or, where that
+    /// predicts held-out cases better, at its own ([`super::moment_form`]).
+    pub moment_stall: super::moment_form::MomentStall,
 }
 
 /// The r values of another coefficient (Appendix B: the moment takes the lift's): its
@@ -331,6 +334,7 @@ impl Default for DynamicFitSettings {
             r_from: None,
             r_mode: crate::aero::RMode::Frozen,
             negative_stall: None,
+            moment_stall: super::moment_form::MomentStall::Lift,
         }
     }
 }

@@ -165,10 +165,18 @@ fn set_in_table(t: &mut FitTable, section: Section, name: &str, v: f64) {
 pub fn with_parameter(fit: &FitTable, section: Section, name: &str, value: f64) -> FitTable {
     let mut t = fit.clone();
     set_in_table(&mut t, section, name, value);
-    if section == Section::Lift {
+    if section == Section::Lift && moment_breaks_with_lift(fit) {
         t.moment.stall_angle_deg = t.lift.stall_angle_deg;
     }
     t
+}
+
+/// Whether the fit's moment breaks at the lift's stall angle (Appendix B), so that a change
+/// of the lift's stall angle moves the moment's: not where the moment has one of its own
+/// (`fit --moment-stall auto`).
+fn moment_breaks_with_lift(fit: &FitTable) -> bool {
+    // To rounding: a refit carries the lift's angle to the moment through radians and back.
+    (fit.moment.stall_angle_deg - fit.lift.stall_angle_deg).abs() < 1e-9
 }
 
 /// Why the covariance a fit file records measures nothing, where it does not: a section
@@ -227,6 +235,7 @@ pub fn draw_fit_tables(fit: &FitTable, n: usize, seed: u64) -> Result<Vec<FitTab
                 })
         })
         .collect::<Result<_>>()?;
+    let tied = moment_breaks_with_lift(fit);
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
     // The draws carry the parameters, not the fit's provenance details (the memory of a
     // thousand draws is then a thousand parameter tables).
@@ -247,8 +256,10 @@ pub fn draw_fit_tables(fit: &FitTable, n: usize, seed: u64) -> Result<Vec<FitTab
                     set_in_table(&mut t, g.section, name, v);
                 }
             }
-            // The moment breaks where the lift does.
-            t.moment.stall_angle_deg = t.lift.stall_angle_deg;
+            // The moment breaks where the lift does, unless it has a stall angle of its own.
+            if tied {
+                t.moment.stall_angle_deg = t.lift.stall_angle_deg;
+            }
             for (m, l) in t
                 .moment
                 .further_break_points
