@@ -200,20 +200,8 @@ pub fn run(args: FitArgs) -> Result<()> {
         out.file_stem()
             .map_or("refit".into(), |s| s.to_string_lossy().into_owned())
     });
-    let result = match r_mode.mode() {
-        Some(_) => refit(&prior, &cases, polar.as_ref(), &settings)?,
-        None => {
-            let (fit, choice) = stallfit::fit::r_mode_choice::refit_choosing_r_mode(
-                &prior,
-                &cases,
-                polar.as_ref(),
-                &settings,
-            )?;
-            eprintln!("{choice}");
-            fit
-        }
-    }
-    .with_provenance(&name, &inputs)?;
+    let result = refit_in_mode(&prior, &cases, polar.as_ref(), &settings, r_mode)?
+        .with_provenance(&name, &inputs)?;
     let failed = report::fit::failed_sections(&result);
     if !failed.is_empty() && !accept_poor_fit {
         for line in report::fit::verdict_lines(&result) {
@@ -239,6 +227,24 @@ pub fn run(args: FitArgs) -> Result<()> {
         },
         &[],
     )
+}
+
+/// The refit in the r mode asked for; with auto, the mode of the lower K-fold prediction
+/// error, the choice printed on stderr.
+fn refit_in_mode(
+    prior: &stallfit::aero::FitTable,
+    cases: &[stallfit::fit::cases::FitCase],
+    polar: Option<&stallfit::fit::polar::Polar>,
+    settings: &DynamicFitSettings,
+    r_mode: super::io::FitRModeArg,
+) -> Result<stallfit::fit::refit::Refit> {
+    if r_mode.mode().is_some() {
+        return Ok(refit(prior, cases, polar, settings)?);
+    }
+    let (fit, choice) =
+        stallfit::fit::r_mode_choice::refit_choosing_r_mode(prior, cases, polar, settings)?;
+    eprintln!("{choice}");
+    Ok(fit)
 }
 
 /// The fit cases of a harmonics table or a manifest (whose loops are read here), with the

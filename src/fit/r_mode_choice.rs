@@ -77,6 +77,29 @@ impl std::fmt::Display for RModeChoice {
     }
 }
 
+impl RModeChoice {
+    /// The choice by `folds`-fold `criterion` values: instantaneous where its error is lower,
+    /// frozen otherwise (on a tie too).
+    fn of(
+        folds: usize,
+        criterion: ChoiceCriterion,
+        frozen_error: f64,
+        instantaneous_error: f64,
+    ) -> Self {
+        Self {
+            kept: if instantaneous_error < frozen_error {
+                RMode::Instantaneous
+            } else {
+                RMode::Frozen
+            },
+            folds: Some(folds),
+            criterion,
+            frozen_error,
+            instantaneous_error,
+        }
+    }
+}
+
 fn mode_name(m: RMode) -> &'static str {
     match m {
         RMode::Frozen => "frozen",
@@ -141,22 +164,15 @@ pub fn refit_choosing_r_mode(
     let instantaneous_settings = in_mode(RMode::Instantaneous);
     let instantaneous = refit(prior, cases, polar, &instantaneous_settings)?;
     let (instantaneous_error, _) = cross(&instantaneous, &instantaneous_settings)?;
-    let keep_instantaneous = instantaneous_error < frozen_error;
-    let choice = RModeChoice {
-        kept: if keep_instantaneous {
-            RMode::Instantaneous
-        } else {
-            RMode::Frozen
-        },
-        folds: Some(AUTO_FOLDS.min(labels.len())),
+    let choice = RModeChoice::of(
+        AUTO_FOLDS.min(labels.len()),
         criterion,
         frozen_error,
         instantaneous_error,
-    };
-    let kept = if keep_instantaneous {
-        instantaneous
-    } else {
-        frozen
+    );
+    let kept = match choice.kept {
+        RMode::Instantaneous => instantaneous,
+        RMode::Frozen => frozen,
     };
     Ok((recorded(kept, &choice), choice))
 }
@@ -203,24 +219,10 @@ pub fn validate_choosing_r_mode(
     let instantaneous = run(RMode::Instantaneous)?;
     let (frozen_error, criterion) = choice_criterion(&frozen);
     let (instantaneous_error, _) = choice_criterion(&instantaneous);
-    let keep_instantaneous = instantaneous_error < frozen_error;
-    let choice = RModeChoice {
-        kept: if keep_instantaneous {
-            RMode::Instantaneous
-        } else {
-            RMode::Frozen
-        },
-        folds: Some(frozen.folds),
-        criterion,
-        frozen_error,
-        instantaneous_error,
+    let choice = RModeChoice::of(frozen.folds, criterion, frozen_error, instantaneous_error);
+    let kept = match choice.kept {
+        RMode::Instantaneous => instantaneous,
+        RMode::Frozen => frozen,
     };
-    Ok((
-        if keep_instantaneous {
-            instantaneous
-        } else {
-            frozen
-        },
-        choice,
-    ))
+    Ok((kept, choice))
 }
