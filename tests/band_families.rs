@@ -1,17 +1,11 @@
 //! The boundary's band per cycle family: draws of one fit whose onsets fall on different
 //! cycles are summarised apart, and a row's percentiles describe its own cycle's draws.
 
+mod common;
+use common::stallfit;
+
 use stallfit::flutter::branches::{cycle_families, CycleKind, DrawOnset, FAMILY_FREQUENCY_GAP};
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn stallfit(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_stallfit"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the binary runs")
-}
 
 fn onset(kind: CycleKind, speed_mps: f64, frequency_hz: f64) -> DrawOnset {
     DrawOnset {

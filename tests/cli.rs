@@ -1,23 +1,9 @@
 //! The `stallfit` binary run for real, in a temporary folder.
 
+mod common;
+use common::{stallfit, stderr, stdout};
+
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn stallfit(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_stallfit"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 const TABLE5: &str = include_str!("../fits/chen1993-table5.toml");
 

@@ -1,25 +1,11 @@
 //! Regression tests on the real binary, one per fixed defect (issue "Never destroy a user's
 //! files, never print a wrong number silently"). Each test is named after what it guards.
 
+mod common;
+use common::{stallfit, stderr, stdout};
+
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
-
-fn stallfit(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_stallfit"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-#[allow(dead_code)]
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
+use std::process::{Command, Stdio};
 
 /// Copies the bundled synthetic loops into `dir` (manifest and loop files).
 fn copy_bundled_loops(dir: &Path) {

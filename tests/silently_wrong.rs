@@ -2,30 +2,10 @@
 //! unit slip, a failed fit or a flag with no effect must stop the run with a message that
 //! names the value and the likely cause, never flow on into a flutter prediction.
 
+mod common;
+use common::{bundled, stallfit, stderr, stdout};
+
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn stallfit(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_stallfit"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn bundled(name: &str) -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("data/synthetic")
-        .join(name)
-}
 
 /// The bundled Table 6 case 1 phase history (four cycles), its rows as cells.
 fn case1_rows() -> Vec<Vec<String>> {

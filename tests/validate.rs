@@ -1,16 +1,11 @@
 //! `stallfit manifest` and `stallfit validate` on the real binary: the bundled synthetic loops
 //! (always), and the Glasgow runs in ../shared/data/glasgow1991 (skipped, visibly, when absent).
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+use common::stallfit;
 
-fn stallfit(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_stallfit"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the binary runs")
-}
+use std::path::{Path, PathBuf};
+use std::process::Output;
 
 /// The rows of a CSV output as maps from column name to cell.
 fn rows(o: &Output) -> Vec<std::collections::HashMap<String, String>> {
