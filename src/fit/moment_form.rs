@@ -68,9 +68,8 @@ pub(super) fn choose_moment_stall(
     lift: &MomentForm,
     own: &MomentForm,
 ) -> Result<Option<MomentStallChoice>> {
-    let mut labels: Vec<&str> = cases.iter().map(|c| c.label.as_str()).collect();
-    labels.sort_unstable();
-    labels.dedup();
+    // The folds as `validate` makes them: sorted labels (numbers by value), round-robin.
+    let labels = super::validate::sorted_labels(cases);
     if labels.len() < MOMENT_FORM_MIN_CASES {
         return Ok(None);
     }

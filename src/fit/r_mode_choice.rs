@@ -143,9 +143,7 @@ pub fn refit_choosing_r_mode(
     };
     let frozen_settings = in_mode(RMode::Frozen);
     let frozen = refit(prior, cases, polar, &frozen_settings)?;
-    let mut labels: Vec<&str> = cases.iter().map(|c| c.label.as_str()).collect();
-    labels.sort_unstable();
-    labels.dedup();
+    let labels = super::validate::sorted_labels(cases);
     if labels.len() < AUTO_MIN_CASES {
         let choice = RModeChoice {
             kept: RMode::Frozen,

@@ -245,7 +245,7 @@ fn pooled_of(p: &[CasePrediction]) -> Vec<PooledError> {
 }
 
 /// Sorted case labels: numbers by value, then the rest by text.
-fn sorted_labels(cases: &[FitCase]) -> Vec<String> {
+pub(super) fn sorted_labels(cases: &[FitCase]) -> Vec<String> {
     let mut labels: Vec<String> = Vec::new();
     for c in cases {
         if !labels.contains(&c.label) {

@@ -132,7 +132,7 @@ pub fn outside_fitted_range(
         let outside: Vec<f64> = solutions
             .iter()
             .filter_map(|s| value(condition, s))
-            .filter(|v| *v < lo || *v > hi)
+            .filter(|v| !range.outside(&[(condition, *v)]).is_empty())
             .collect();
         if outside.is_empty() {
             continue;
