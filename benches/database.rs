@@ -41,12 +41,15 @@ fn glasgow(c: &mut Criterion) {
         .cloned()
         .collect();
     let model = prior.model();
-    let start = stallfit::fit::dynamic::parameter_vector(&model.lift.static_curve, &model.lift_r);
+    let start = stallfit::fit::dynamic::parameter_vector(
+        &model.lift.static_curve,
+        &model.lift_r,
+        &model.lift.linear,
+    );
     group.bench_function("glasgow_dynamic_fit_cl_72_runs", |b| {
         b.iter(|| {
             stallfit::fit::hinges::fit_with_hinges(
                 &cl,
-                model.lift.linear,
                 model.lift_r.r3_form,
                 start,
                 &DynamicFitSettings::default(),

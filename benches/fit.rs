@@ -44,17 +44,17 @@ fn fits(c: &mut Criterion) {
         .filter(|c| c.coefficient == "cl")
         .collect();
     let m = FitTable::chen1993_table5().model();
-    let prior = parameter_vector(&m.lift.static_curve, &m.lift_r);
+    let prior = parameter_vector(&m.lift.static_curve, &m.lift_r, &m.lift.linear);
     let settings = DynamicFitSettings::default();
     c.bench_function("dynamic_fit_8_parameters_6_cases_8_starts", |b| {
-        b.iter(|| fit_dynamic(&cases, m.lift.linear, R3Form::Absolute, prior, &settings).unwrap())
+        b.iter(|| fit_dynamic(&cases, R3Form::Absolute, prior, &settings).unwrap())
     });
     let one = DynamicFitSettings {
         starts: 1,
         ..Default::default()
     };
     c.bench_function("dynamic_fit_8_parameters_6_cases_1_start", |b| {
-        b.iter(|| fit_dynamic(&cases, m.lift.linear, R3Form::Absolute, prior, &one).unwrap())
+        b.iter(|| fit_dynamic(&cases, R3Form::Absolute, prior, &one).unwrap())
     });
     // A 101-point polar from the Table 5 lift curve (-5 to 20 deg).
     let (alpha, cl) = polar(&m.lift.static_curve, -5.0, 101, 0.01);

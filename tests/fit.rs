@@ -16,7 +16,7 @@ fn table5() -> (
     [f64; stallfit::fit::dynamic::PARAMETERS],
 ) {
     let m = FitTable::chen1993_table5().model();
-    let p = parameter_vector(&m.lift.static_curve, &m.lift_r);
+    let p = parameter_vector(&m.lift.static_curve, &m.lift_r, &m.lift.linear);
     (m, p)
 }
 
@@ -84,7 +84,7 @@ fn design20() -> Vec<(f64, f64, f64)> {
 fn noise_free_round_trips_recover_the_parameters() {
     // Harmonics made by the Table 5 model come back with its parameters to 1e-8 from a start
     // 15-25 % away (issue 3), for the six Table 6 cases and for a 20-case design.
-    let (m, truth) = table5();
+    let (_, truth) = table5();
     for design in [TABLE6.to_vec(), design20()] {
         let cases = synthetic_cases(&design);
         let mut start = truth;
@@ -105,7 +105,7 @@ fn noise_free_round_trips_recover_the_parameters() {
             prior: None,
             ..Default::default()
         };
-        let fit = fit_dynamic(&cases, m.lift.linear, R3Form::Absolute, start, &settings).unwrap();
+        let fit = fit_dynamic(&cases, R3Form::Absolute, start, &settings).unwrap();
         for i in 1..9 {
             assert!(
                 (fit.vector[i] - truth[i]).abs() < 1e-8 * (1.0 + truth[i].abs()),
@@ -126,7 +126,7 @@ fn standard_errors_match_the_monte_carlo_scatter() {
     // (ratio within 0.6-1.6 for 40 samples) for every free parameter.
     use rand::SeedableRng;
     use rand_distr::{Distribution, Normal};
-    let (m, truth) = table5();
+    let (_, truth) = table5();
     let clean = synthetic_cases(&design20());
     let mut rng = rand::rngs::StdRng::seed_from_u64(11);
     let noise = Normal::new(0.0, 0.01).unwrap();
@@ -154,7 +154,7 @@ fn standard_errors_match_the_monte_carlo_scatter() {
                 c
             })
             .collect();
-        let fit = fit_dynamic(&cases, m.lift.linear, R3Form::Absolute, truth, &settings).unwrap();
+        let fit = fit_dynamic(&cases, R3Form::Absolute, truth, &settings).unwrap();
         for i in settings.free.iter().map(|p| p.index()) {
             values[i].push(fit.vector[i]);
             let deg = if i == 1 { 1f64.to_radians() } else { 1.0 };
@@ -180,10 +180,10 @@ fn exact_jacobian_matches_central_differences() {
     // central differences (h = 1e-6) to 1e-6 relative.
     use argmin::core::Operator;
     use rand::{RngExt, SeedableRng};
-    let (m, truth) = table5();
+    let (_, truth) = table5();
     let cases = synthetic_cases(&TABLE6);
     let settings = DynamicFitSettings::default();
-    let problem = DynamicFitProblem::new(&cases, m.lift.linear, R3Form::Absolute, truth, &settings);
+    let problem = DynamicFitProblem::new(&cases, R3Form::Absolute, truth, &settings);
     let mut rng = rand::rngs::StdRng::seed_from_u64(3);
     for _ in 0..20 {
         let p: Vec<f64> = settings
@@ -244,7 +244,7 @@ fn the_fit_input_file_is_table6_joined_with_table7() {
 fn fitting_table7_reduces_the_residual_and_flags_the_unidentifiable() {
     // docs/ERRATA.md: from the six cases r12, r22 and r30 are not identifiable, and the stall angle
     // moves to about 12 deg when fitted with the r's.
-    let (m, prior) = table5();
+    let (_, prior) = table5();
     let cl: Vec<FitCase> = thesis_cases()
         .into_iter()
         .filter(|c| c.coefficient == "cl")
@@ -253,7 +253,6 @@ fn fitting_table7_reduces_the_residual_and_flags_the_unidentifiable() {
     // parameters (alpha1, b1, the r's; no camber constant) and no Gaussian prior.
     let fit = fit_dynamic(
         &cl,
-        m.lift.linear,
         R3Form::Absolute,
         prior,
         &DynamicFitSettings {
@@ -317,8 +316,8 @@ fn the_shipped_refit_is_what_the_command_makes() {
     .and_then(|r| r.with_provenance("naca0012-chen1993-refit", &inputs))
     .unwrap();
     let (a, b) = (again.table.model(), shipped.model());
-    let pa = parameter_vector(&a.lift.static_curve, &a.lift_r);
-    let pb = parameter_vector(&b.lift.static_curve, &b.lift_r);
+    let pa = parameter_vector(&a.lift.static_curve, &a.lift_r, &a.lift.linear);
+    let pb = parameter_vector(&b.lift.static_curve, &b.lift_r, &b.lift.linear);
     for i in 0..9 {
         assert!(
             (pa[i] - pb[i]).abs() < 1e-9 * (1.0 + pb[i].abs()),
@@ -336,14 +335,13 @@ fn the_shipped_refit_is_what_the_command_makes() {
 
 #[test]
 fn bad_fit_input_is_refused() {
-    let (m, prior) = table5();
+    let (_, prior) = table5();
     let one = synthetic_cases(&TABLE6[..1]);
     // One case has 5 harmonics: too few for the 9 free parameters of the default set by plain
     // least squares (with the Gaussian prior every parameter has a prior row and the
     // problem is posed).
     let e = fit_dynamic(
         &one,
-        m.lift.linear,
         R3Form::Absolute,
         prior,
         &DynamicFitSettings {
@@ -364,7 +362,7 @@ fn bad_fit_input_is_refused() {
         ..Default::default()
     };
     let six = synthetic_cases(&TABLE6);
-    let e = fit_dynamic(&six, m.lift.linear, R3Form::Absolute, prior, &settings)
+    let e = fit_dynamic(&six, R3Form::Absolute, prior, &settings)
         .unwrap_err()
         .to_string();
     assert!(e.contains("bounds.alpha1"), "{e}");
@@ -439,8 +437,7 @@ fn a_three_hinge_static_curve_is_found_and_recovered() {
         prior: None,
         ..Default::default()
     };
-    let (fit, trials) =
-        fit_with_hinges(&cases, m.lift.linear, R3Form::Absolute, prior, &settings).unwrap();
+    let (fit, trials) = fit_with_hinges(&cases, R3Form::Absolute, prior, &settings).unwrap();
     let found = stallfit::fit::dynamic::curve_of_vector(&fit.vector);
     assert_eq!(found.hinge_count(), 3, "{trials:?}");
     let want = [(10.0, 12.0), (15.0, -7.0), (19.0, -3.0)];
@@ -537,8 +534,8 @@ fn a_negative_stall_of_its_own_is_held_through_a_refit_and_fits_what_the_mirror_
     );
     assert_eq!(out.table.minimum_schema_version(), 4);
     let (a, b) = (out.table.model(), m);
-    let pa = parameter_vector(&a.lift.static_curve, &a.lift_r);
-    let pb = parameter_vector(&b.lift.static_curve, &b.lift_r);
+    let pa = parameter_vector(&a.lift.static_curve, &a.lift_r, &a.lift.linear);
+    let pb = parameter_vector(&b.lift.static_curve, &b.lift_r, &b.lift.linear);
     for i in 1..9 {
         assert!(
             (pa[i] - pb[i]).abs() < 1e-4 * (pb[i].abs() + 0.01),
@@ -565,13 +562,13 @@ fn failed_starts_are_counted_and_named_in_the_verdict() {
     // the noise-free Table 6 harmonics every one of the 8 starts ends with a finite cost (the
     // model is finite everywhere inside the parameter ranges the starts are clamped to); a fit
     // that lost starts says how many in its verdict.
-    let (m, truth) = table5();
+    let (_, truth) = table5();
     let cases = synthetic_cases(TABLE6.as_ref());
     let settings = DynamicFitSettings {
         prior: None,
         ..Default::default()
     };
-    let mut fit = fit_dynamic(&cases, m.lift.linear, R3Form::Absolute, truth, &settings).unwrap();
+    let mut fit = fit_dynamic(&cases, R3Form::Absolute, truth, &settings).unwrap();
     assert_eq!(fit.failed_starts, 0);
     assert_eq!(fit.starts.0, settings.starts);
     fit.failed_starts = 3;

@@ -50,7 +50,7 @@ fn bundled_loops_give_back_the_published_fit_and_its_flutter_boundary() {
     )
     .unwrap();
     let truth = FitTable::chen1993_table5().model();
-    let t = parameter_vector(&truth.lift.static_curve, &truth.lift_r);
+    let t = parameter_vector(&truth.lift.static_curve, &truth.lift_r, &truth.lift.linear);
     let lift = report.refit.lift.as_ref().unwrap();
     let mut recovered = Vec::new();
     for (i, p) in lift.parameters.iter().enumerate() {

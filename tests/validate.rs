@@ -560,7 +560,11 @@ fn the_prior_weighs_by_the_data_best_fit_without_it() {
     let lift = stallfit::fit::refit::refit(&table5, &lift_cases, None, &settings).unwrap();
     let mut curve = table5.moment.static_curve();
     curve.stall_angle_rad = lift.table.lift.stall_angle_deg.to_radians();
-    let prior = parameter_vector(&curve, &lift.table.lift.r_parabolas);
+    let prior = parameter_vector(
+        &curve,
+        &lift.table.lift.r_parabolas,
+        &table5.moment.linear(),
+    );
     settings.free = vec![
         P::A0,
         P::B1,
@@ -576,14 +580,7 @@ fn the_prior_weighs_by_the_data_best_fit_without_it() {
     settings.lower[P::Cz0.index()] = -stallfit::aero::ZERO_ANGLE_MOMENT_LIMIT;
     settings.upper[P::Cz0.index()] = stallfit::aero::ZERO_ANGLE_MOMENT_LIMIT;
     let model = table5.model();
-    let fit = fit_dynamic(
-        &cases,
-        model.moment.linear,
-        model.lift_r.r3_form,
-        prior,
-        &settings,
-    )
-    .unwrap();
+    let fit = fit_dynamic(&cases, model.lift_r.r3_form, prior, &settings).unwrap();
     let error = fit.prior_harmonic_error.expect("a prior from the data");
     let plain = DynamicFitSettings {
         prior: None,
@@ -592,7 +589,6 @@ fn the_prior_weighs_by_the_data_best_fit_without_it() {
     };
     let again = stallfit::fit::dynamic::fit_dynamic_from(
         &cases,
-        model.moment.linear,
         model.lift_r.r3_form,
         prior,
         fit.vector,

@@ -136,6 +136,26 @@ pub struct BreakPoint {
 }
 
 impl<R> ForceSection<R> {
+    /// The section's linear coefficients `s1, s2, s3, λ1, λ2`.
+    pub fn linear(&self) -> LinearCoefficients {
+        LinearCoefficients {
+            s1: self.s1,
+            s2: self.s2,
+            s3: self.s3,
+            lambda1: self.lambda1,
+            lambda2: self.lambda2,
+        }
+    }
+
+    /// Sets the section's linear coefficients.
+    pub fn set_linear(&mut self, l: &LinearCoefficients) {
+        self.s1 = l.s1;
+        self.s2 = l.s2;
+        self.s3 = l.s3;
+        self.lambda1 = l.lambda1;
+        self.lambda2 = l.lambda2;
+    }
+
     /// The section's static curve.
     pub fn static_curve(&self) -> StaticCurve {
         let mut curve = StaticCurve::single_break(
@@ -520,27 +540,21 @@ impl FitTable {
 
 fn force_model<R>(s: &ForceSection<R>) -> ForceModel {
     ForceModel {
-        linear: LinearCoefficients {
-            s1: s.s1,
-            s2: s.s2,
-            s3: s.s3,
-            lambda1: s.lambda1,
-            lambda2: s.lambda2,
-        },
+        linear: s.linear(),
         static_curve: s.static_curve(),
     }
 }
 
 /// The physical range of each ONERA parameter, in the order `a0` (/rad), `alpha1` (rad), `b1`
 /// (/rad), `r10, r12, r20, r22, r30, r32`, then `alpha2, b2, alpha3, b3, alpha4, b4` of the
-/// further hinges and the value at zero angle `cz0` (a lift within ±1, the zero-lift angle
-/// of a strongly cambered airfoil; a moment within ±0.3): what a fit file may hold and the bounds of the
-/// dynamic fit. A lift slope above 20 /rad (three times thin-airfoil theory's 2π) or a
+/// further hinges, the value at zero angle `cz0` (a lift within ±1, the zero-lift angle
+/// of a strongly cambered airfoil; a moment within ±0.3) and the linear coefficients `s1, s2,
+/// s3, lambda1, lambda2`: what a fit file may hold and the bounds of the dynamic fit. A lift slope above 20 /rad (three times thin-airfoil theory's 2π) or a
 /// post-stall deviation slope above 100 /rad is no airfoil's; `r20` must be positive (eq 3.4
 /// loses its stiffness at zero); the stall angle lies within 0.5-40 deg. The moment's static
 /// slope (the aerodynamic centre's offset from the quarter chord) may be of either sign and
 /// is bounded by [`MOMENT_SLOPE_LIMIT_PER_RAD`] instead of the first range.
-pub const PARAMETER_RANGES: [(f64, f64); 16] = [
+pub const PARAMETER_RANGES: [(f64, f64); 21] = [
     (0.01, 20.0),
     (
         0.5 * std::f64::consts::PI / 180.0,
@@ -570,6 +584,14 @@ pub const PARAMETER_RANGES: [(f64, f64); 16] = [
     ),
     (-100.0, 100.0),
     (-ZERO_ANGLE_LIFT_LIMIT, ZERO_ANGLE_LIFT_LIMIT),
+    // Linear coefficients: s1, s2, s3 within a few times thin-airfoil theory's (at most π);
+    // the lag's pole positive (theory 0.15, Jones's 0.09-0.3) and its high-frequency value
+    // C(∞) within 0-1 (theory 0.5-0.55).
+    (-20.0, 20.0),
+    (-20.0, 20.0),
+    (-20.0, 20.0),
+    (0.01, 2.0),
+    (0.0, 1.0),
 ];
 
 /// Largest magnitude of the lift's value at zero angle `C_L0` (a zero-lift angle of about

@@ -22,7 +22,9 @@ pub struct FitArgs {
     #[command(flatten)]
     pub static_curve: super::io::StaticCurveArgs,
     /// Free parameters, comma-separated subset of a0,alpha1,b1,r10,...,r32,cz0 (the camber
-    /// constant: C_L0 = -a0 alpha_L0, C_M0); the moment frees its static slope with its cz0.
+    /// constant: C_L0 = -a0 alpha_L0, C_M0) and the linear coefficients s1,s2,s3,lambda1,
+    /// lambda2 (identified from the attached cases first, where there are any); the moment
+    /// frees its static slope with its cz0.
     #[arg(
         long,
         value_delimiter = ',',

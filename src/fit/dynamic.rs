@@ -30,7 +30,11 @@ pub use super::settings::{
 };
 
 /// The parameters of one coefficient as a vector in the order of [`PARAMETER_NAMES`].
-pub fn parameter_vector(curve: &StaticCurve, r: &RParabolas) -> [f64; PARAMETERS] {
+pub fn parameter_vector(
+    curve: &StaticCurve,
+    r: &RParabolas,
+    linear: &LinearCoefficients,
+) -> [f64; PARAMETERS] {
     use FitParameter as P;
     let mut v = [0.0; PARAMETERS];
     for (p, value) in [
@@ -43,6 +47,11 @@ pub fn parameter_vector(curve: &StaticCurve, r: &RParabolas) -> [f64; PARAMETERS
         (P::R22, r.r22),
         (P::R30, r.r30),
         (P::R32, r.r32),
+        (P::S1, linear.s1),
+        (P::S2, linear.s2),
+        (P::S3, linear.s3),
+        (P::Lambda1, linear.lambda1),
+        (P::Lambda2, linear.lambda2),
     ] {
         v[p.index()] = value;
     }
@@ -65,6 +74,18 @@ pub fn parabolas_of_vector<T: Scalar>(p: &[T; PARAMETERS], r3_form: R3Form) -> R
         r22: p[P::R22.index()],
         r30: p[P::R30.index()],
         r32: p[P::R32.index()],
+    }
+}
+
+/// The linear coefficients of a parameter vector (entries `s1 ... lambda2`).
+pub fn linear_of_vector<T: Scalar>(p: &[T; PARAMETERS]) -> LinearCoefficients<T> {
+    use FitParameter as P;
+    LinearCoefficients {
+        s1: p[P::S1.index()],
+        s2: p[P::S2.index()],
+        s3: p[P::S3.index()],
+        lambda1: p[P::Lambda1.index()],
+        lambda2: p[P::Lambda2.index()],
     }
 }
 
@@ -99,10 +120,9 @@ pub fn curve_of_vector<T: Scalar>(p: &[T; PARAMETERS]) -> StaticCurve<T> {
     }
 }
 
-/// The least-squares problem: cases, fixed linear coefficients and the parameter layout.
+/// The least-squares problem: cases, the prior's parameters and the parameter layout.
 pub struct DynamicFitProblem<'a> {
     cases: &'a [FitCase],
-    linear: LinearCoefficients,
     r3_form: R3Form,
     prior: [f64; PARAMETERS],
     settings: &'a DynamicFitSettings,
@@ -112,14 +132,12 @@ impl<'a> DynamicFitProblem<'a> {
     /// A problem for `cases` (all of one coefficient) around the prior parameters.
     pub fn new(
         cases: &'a [FitCase],
-        linear: LinearCoefficients,
         r3_form: R3Form,
         prior: [f64; PARAMETERS],
         settings: &'a DynamicFitSettings,
     ) -> Self {
         Self {
             cases,
-            linear,
             r3_form,
             prior,
             settings,
@@ -141,15 +159,8 @@ impl<'a> DynamicFitProblem<'a> {
 
     /// The force model and r-parabolas of the full parameter vector `p`.
     fn model_of<T: Scalar>(&self, p: &[T; PARAMETERS]) -> (ForceModel<T>, RParabolas<T>) {
-        let linear = LinearCoefficients {
-            s1: T::from(self.linear.s1),
-            s2: T::from(self.linear.s2),
-            s3: T::from(self.linear.s3),
-            lambda1: T::from(self.linear.lambda1),
-            lambda2: T::from(self.linear.lambda2),
-        };
         let model = ForceModel {
-            linear,
+            linear: linear_of_vector(p),
             static_curve: curve_with_negative_stall(p, self.settings.negative_stall.as_ref()),
         };
         let r = parabolas_of_vector(p, self.r3_form);
@@ -292,6 +303,7 @@ impl Jacobian for DynamicFitProblem<'_> {
             9..=10 => self.jacobian_of_width::<10>(p),
             11..=12 => self.jacobian_of_width::<12>(p),
             13..=14 => self.jacobian_of_width::<14>(p),
+            15..=16 => self.jacobian_of_width::<16>(p),
             _ => self.jacobian_of_width::<PARAMETERS>(p),
         })
     }
@@ -327,19 +339,17 @@ type StartOutcome = (f64, Vec<f64>, super::lm::LmStop, u64);
 /// 0.038, the fit with the prior reached 0.020, continued 0.016).
 pub fn fit_dynamic(
     cases: &[FitCase],
-    linear: LinearCoefficients,
     r3_form: R3Form,
     prior: [f64; PARAMETERS],
     settings: &DynamicFitSettings,
 ) -> Result<DynamicFit> {
-    fit_dynamic_from(cases, linear, r3_form, prior, prior, settings)
+    fit_dynamic_from(cases, r3_form, prior, prior, settings)
 }
 
 /// [`fit_dynamic`] with its first start at `start` (the perturbed starts around it) instead of
 /// the prior, which still fills the fixed parameters and centres the Gaussian prior.
 pub fn fit_dynamic_from(
     cases: &[FitCase],
-    linear: LinearCoefficients,
     r3_form: R3Form,
     prior: [f64; PARAMETERS],
     start: [f64; PARAMETERS],
@@ -347,8 +357,7 @@ pub fn fit_dynamic_from(
 ) -> Result<DynamicFit> {
     if let Some(g) = settings.prior {
         if g.harmonic_error <= 0.0 {
-            let (error, first) =
-                data_harmonic_error(cases, linear, r3_form, prior, start, settings)?;
+            let (error, first) = data_harmonic_error(cases, r3_form, prior, start, settings)?;
             let with_error = |error: f64, starts: usize| {
                 let mut s = settings.clone();
                 s.starts = starts;
@@ -360,7 +369,6 @@ pub fn fit_dynamic_from(
             // The second fit starts where the first ended.
             let fit = fit_dynamic_once(
                 cases,
-                linear,
                 r3_form,
                 prior,
                 first.unwrap_or(start),
@@ -378,10 +386,9 @@ pub fn fit_dynamic_from(
                     starts: 1,
                     ..settings.clone()
                 };
-                let again = fit_dynamic_once(cases, linear, r3_form, prior, fit.vector, &plain)?;
+                let again = fit_dynamic_once(cases, r3_form, prior, fit.vector, &plain)?;
                 let mut refit = fit_dynamic_once(
                     cases,
-                    linear,
                     r3_form,
                     prior,
                     fit.vector,
@@ -394,7 +401,7 @@ pub fn fit_dynamic_from(
             return Ok(fit);
         }
     }
-    fit_dynamic_once(cases, linear, r3_form, prior, start, settings)
+    fit_dynamic_once(cases, r3_form, prior, start, settings)
 }
 
 /// The data's own error of one harmonic, for a Gaussian prior that takes it from the data:
@@ -403,7 +410,6 @@ pub fn fit_dynamic_from(
 /// prior itself (an upper bound: the data cannot measure their own noise then).
 pub fn data_harmonic_error(
     cases: &[FitCase],
-    linear: LinearCoefficients,
     r3_form: R3Form,
     prior: [f64; PARAMETERS],
     start: [f64; PARAMETERS],
@@ -414,10 +420,10 @@ pub fn data_harmonic_error(
         ..settings.clone()
     };
     if 5 * cases.len() + plain.regularization.len() >= plain.free.len() {
-        let first = fit_dynamic_once(cases, linear, r3_form, prior, start, &plain)?;
+        let first = fit_dynamic_once(cases, r3_form, prior, start, &plain)?;
         return Ok((first.rms_after.max(1e-6), Some(first.vector)));
     }
-    let problem = DynamicFitProblem::new(cases, linear, r3_form, prior, &plain);
+    let problem = DynamicFitProblem::new(cases, r3_form, prior, &plain);
     let misfit = problem.weighted_rms(&problem.model_harmonics(&prior));
     Ok((misfit.max(1e-6), None))
 }
@@ -427,7 +433,6 @@ pub fn data_harmonic_error(
 /// search and the instantaneous fit continues from its optimum.
 fn fit_dynamic_once(
     cases: &[FitCase],
-    linear: LinearCoefficients,
     r3_form: R3Form,
     prior: [f64; PARAMETERS],
     start: [f64; PARAMETERS],
@@ -443,19 +448,19 @@ fn fit_dynamic_once(
             r_mode: RMode::Frozen,
             ..settings.clone()
         };
-        let frozen = fit_dynamic_once(cases, linear, r3_form, prior, start, &frozen_settings)?;
+        let frozen = fit_dynamic_once(cases, r3_form, prior, start, &frozen_settings)?;
         let warm = DynamicFitSettings {
             starts: 1,
             ..settings.clone()
         };
-        let mut fit = fit_dynamic_once(cases, linear, r3_form, prior, frozen.vector, &warm)?;
+        let mut fit = fit_dynamic_once(cases, r3_form, prior, frozen.vector, &warm)?;
         fit.starts = frozen.starts;
         fit.failed_starts = frozen.failed_starts;
         return Ok(fit);
     }
     check_enough_data(cases, settings)?;
-    let problem = DynamicFitProblem::new(cases, linear, r3_form, prior, settings);
-    let search = search_starts(cases, linear, r3_form, prior, start, settings)?;
+    let problem = DynamicFitProblem::new(cases, r3_form, prior, settings);
+    let search = search_starts(cases, r3_form, prior, start, settings)?;
     let p = &search.parameters;
     let full = problem.full(p);
     let statistics = FitStatistics::at(&problem, p, settings)?;
@@ -550,7 +555,6 @@ struct StartSearch {
 /// by start index, so the result does not depend on threads.
 fn search_starts(
     cases: &[FitCase],
-    linear: LinearCoefficients,
     r3_form: R3Form,
     prior: [f64; PARAMETERS],
     start: [f64; PARAMETERS],
@@ -565,7 +569,7 @@ fn search_starts(
         .into_par_iter()
         .map(|start| {
             let solver = LevenbergMarquardt::new(lower.clone(), upper.clone()).ok()?;
-            let problem = DynamicFitProblem::new(cases, linear, r3_form, prior, settings);
+            let problem = DynamicFitProblem::new(cases, r3_form, prior, settings);
             let result = Executor::new(problem, solver)
                 .configure(|st| st.param(start).max_iters(settings.max_iters))
                 .run()
@@ -735,7 +739,7 @@ impl FitStatistics {
 /// `sigma2 (JᵀJ)⁻¹` by the SVD of `J` with its columns scaled to unit norm (the covariance of
 /// the scaled parameters `V Σ⁻² Vᵀ`, unscaled by the column norms), and the scaled
 /// Jacobian's condition number.
-fn scaled_covariance(j: &Mat<f64>, sigma2: f64) -> Result<(Vec<Vec<f64>>, f64)> {
+pub(super) fn scaled_covariance(j: &Mat<f64>, sigma2: f64) -> Result<(Vec<Vec<f64>>, f64)> {
     let (m, nfree) = (j.nrows(), j.ncols());
     let norms: Vec<f64> = (0..nfree)
         .map(|k| {
@@ -754,11 +758,21 @@ fn scaled_covariance(j: &Mat<f64>, sigma2: f64) -> Result<(Vec<Vec<f64>>, f64)> 
     let smax = sv.iter().copied().fold(0.0, f64::max);
     let smin = sv.iter().copied().fold(f64::INFINITY, f64::min);
     let v = svd.V();
+    // A direction of no information (a singular value at rounding, below 1e-13 of the
+    // largest: a parameter that does not touch the data) has infinite variance, and so has
+    // every parameter with a part in it; a parameter whose part in it is rounding (below
+    // 1e-6) is not made infinite by that rounding.
+    let null = |k: usize| sv[k] <= NULL_SINGULAR_VALUE * smax;
+    let in_null = |a: usize| (0..nfree).any(|k| null(k) && v[(a, k)].abs() > NULL_COMPONENT);
     let mut cov = vec![vec![0.0; nfree]; nfree];
     for a in 0..nfree {
         for b in 0..nfree {
+            if in_null(a) || in_null(b) {
+                cov[a][b] = if a == b { f64::INFINITY } else { f64::NAN };
+                continue;
+            }
             let mut s = 0.0;
-            for k in 0..nfree {
+            for k in (0..nfree).filter(|&k| !null(k)) {
                 s += v[(a, k)] * v[(b, k)] / (sv[k] * sv[k]).max(1e-300);
             }
             cov[a][b] = sigma2 * s / (norms[a] * norms[b]);
@@ -767,8 +781,17 @@ fn scaled_covariance(j: &Mat<f64>, sigma2: f64) -> Result<(Vec<Vec<f64>>, f64)> 
     Ok((cov, smax / smin))
 }
 
+/// Singular values of the column-scaled Jacobian at or below this fraction of the largest are
+/// directions of no information ([`scaled_covariance`]).
+const NULL_SINGULAR_VALUE: f64 = 1e-13;
+
+/// A parameter's component in a direction of no information above this is its own lack of
+/// information, not rounding ([`scaled_covariance`]).
+const NULL_COMPONENT: f64 = 1e-6;
+
 /// The fit's parameters as reported: the thesis's nine, then the further hinges in use (free,
-/// or of non-zero slope), then the camber constant when free or not zero; each with its value
+/// or of non-zero slope), then the camber constant when free or not zero, then the linear
+/// coefficients that are free; each with its value
 /// (degrees for angles), standard error and status.
 fn fitted_parameters(
     settings: &DynamicFitSettings,
@@ -780,7 +803,8 @@ fn fitted_parameters(
             || settings.free.contains(&p)
             || match p.hinge() {
                 Some(j) => full[FitParameter::hinge_slope(j).index()] != 0.0,
-                None => full[p.index()] != 0.0,
+                // Fixed linear coefficients are the section's, not the fit's.
+                None => !p.is_linear() && full[p.index()] != 0.0,
             }
     };
     FitParameter::ALL

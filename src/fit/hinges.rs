@@ -10,7 +10,7 @@ use super::dynamic::{
     fit_dynamic, fit_dynamic_from, hinge_angle_index, hinge_slope_index, DynamicFit,
     DynamicFitProblem, DynamicFitSettings, FitParameter, HingeCount, PARAMETERS,
 };
-use crate::aero::{LinearCoefficients, R3Form, RMode, MAX_HINGES};
+use crate::aero::{R3Form, RMode, MAX_HINGES};
 use crate::error::{invalid, Result};
 
 /// Spacing of the start angles of added hinges above the previous one, degrees.
@@ -81,12 +81,11 @@ fn in_order(v: &mut [f64; PARAMETERS], hinges: usize) -> bool {
 fn measured_from(
     mut fit: DynamicFit,
     cases: &[FitCase],
-    linear: LinearCoefficients,
     r3_form: R3Form,
     prior: &[f64; PARAMETERS],
     settings: &DynamicFitSettings,
 ) -> DynamicFit {
-    let problem = DynamicFitProblem::new(cases, linear, r3_form, *prior, settings);
+    let problem = DynamicFitProblem::new(cases, r3_form, *prior, settings);
     let before = problem.model_harmonics(prior);
     for ((c, m), r) in cases.iter().zip(&before).zip(&mut fit.residuals) {
         r.before = *m - c.harmonics;
@@ -101,17 +100,13 @@ fn measured_from(
 /// deviation, the counts are tried on the frozen model and the chosen one is refitted).
 pub fn fit_with_hinges(
     cases: &[FitCase],
-    linear: LinearCoefficients,
     r3_form: R3Form,
     prior: [f64; PARAMETERS],
     settings: &DynamicFitSettings,
 ) -> Result<(DynamicFit, Vec<HingeTrial>)> {
     let counts = hinge_counts(settings, &prior)?;
     if counts.is_empty() {
-        return Ok((
-            fit_dynamic(cases, linear, r3_form, prior, settings)?,
-            Vec::new(),
-        ));
+        return Ok((fit_dynamic(cases, r3_form, prior, settings)?, Vec::new()));
     }
     // With r at the instantaneous deviation the count is chosen on the frozen model and only
     // the chosen count is fitted by Hill's method: the count describes the static curve, and
@@ -121,7 +116,7 @@ pub fn fit_with_hinges(
             r_mode: RMode::Frozen,
             ..settings.clone()
         };
-        let (_, trials) = fit_with_hinges(cases, linear, r3_form, prior, &frozen)?;
+        let (_, trials) = fit_with_hinges(cases, r3_form, prior, &frozen)?;
         let chosen = trials
             .iter()
             .filter_map(|t| t.bic.map(|b| (b, t.hinges)))
@@ -131,13 +126,12 @@ pub fn fit_with_hinges(
             hinges: HingeCount::Fixed(chosen),
             ..settings.clone()
         };
-        let (fit, _) = fit_with_hinges(cases, linear, r3_form, prior, &one)?;
+        let (fit, _) = fit_with_hinges(cases, r3_form, prior, &one)?;
         return Ok((fit, trials));
     }
-    let settings = &with_data_harmonic_error(cases, linear, r3_form, &prior, settings)?;
+    let settings = &with_data_harmonic_error(cases, r3_form, &prior, settings)?;
     let problem = HingeProblem {
         cases,
-        linear,
         r3_form,
         prior,
         floor: ROUNDING_RMS * data_rms(cases, settings),
@@ -219,7 +213,6 @@ fn hinge_counts(settings: &DynamicFitSettings, prior: &[f64; PARAMETERS]) -> Res
 /// footing and each is fitted once).
 fn with_data_harmonic_error(
     cases: &[FitCase],
-    linear: LinearCoefficients,
     r3_form: R3Form,
     prior: &[f64; PARAMETERS],
     settings: &DynamicFitSettings,
@@ -230,9 +223,8 @@ fn with_data_harmonic_error(
             let mut one = settings.clone();
             one.free.retain(|p| !p.is_further_hinge());
             let centre = start_with(prior, 1);
-            let (error, _) = crate::fit::dynamic::data_harmonic_error(
-                cases, linear, r3_form, centre, centre, &one,
-            )?;
+            let (error, _) =
+                crate::fit::dynamic::data_harmonic_error(cases, r3_form, centre, centre, &one)?;
             settings.prior = Some(crate::fit::dynamic::GaussianPrior {
                 harmonic_error: error,
                 ..g
@@ -245,7 +237,6 @@ fn with_data_harmonic_error(
 /// One coefficient's cases and prior, for fits of one hinge count after another.
 struct HingeProblem<'a> {
     cases: &'a [FitCase],
-    linear: LinearCoefficients,
     r3_form: R3Form,
     prior: [f64; PARAMETERS],
     /// The rms below which two counts cannot be told apart (the data's rounding).
@@ -266,7 +257,7 @@ impl HingeProblem<'_> {
         previous: Option<[f64; PARAMETERS]>,
         settings: &DynamicFitSettings,
     ) -> Result<Result<(DynamicFit, HingeTrial)>> {
-        let (cases, linear, r3_form) = (self.cases, self.linear, self.r3_form);
+        let (cases, r3_form) = (self.cases, self.r3_form);
         let centre = start_with(&self.prior, h);
         let start = previous.map_or(centre, |p| start_with(&p, h));
         let mut s = settings.clone();
@@ -278,7 +269,7 @@ impl HingeProblem<'_> {
             s.free.push(FitParameter::hinge_angle(j));
             s.free.push(FitParameter::hinge_slope(j));
         }
-        let fit = match fit_dynamic_from(cases, linear, r3_form, centre, start, &s) {
+        let fit = match fit_dynamic_from(cases, r3_form, centre, start, &s) {
             Ok(f) => f,
             Err(e) => return Ok(Err(e)),
         };
@@ -291,11 +282,11 @@ impl HingeProblem<'_> {
             .zip(&fit.vector)
             .any(|(a, b)| a.to_bits() != b.to_bits());
         let fit = if ordered && moved {
-            fit_dynamic_from(cases, linear, r3_form, centre, v, &s)?
+            fit_dynamic_from(cases, r3_form, centre, v, &s)?
         } else {
             fit
         };
-        let fit = measured_from(fit, cases, linear, r3_form, &self.prior, &s);
+        let fit = measured_from(fit, cases, r3_form, &self.prior, &s);
         let n = (5 * cases.len()) as f64;
         // Residuals below the data's rounding cannot tell two counts apart (noise-free data
         // fitted exactly): the rms counts at least ROUNDING_RMS of the data's own rms.

@@ -1,6 +1,7 @@
 //! Fitting the ONERA model: static curve (convex QP per break point, clarabel) and the
 //! r-parabolas (bounded nonlinear least squares, Levenberg-Marquardt on argmin).
 
+pub mod attached;
 mod break_search;
 pub mod cases;
 pub mod dynamic;

@@ -10,7 +10,7 @@
 
 use super::cases::FitCase;
 use super::dynamic::{fit_dynamic, DynamicFitProblem, DynamicFitSettings, PARAMETERS};
-use crate::aero::{LinearCoefficients, R3Form};
+use crate::aero::R3Form;
 use crate::error::Result;
 
 /// Most folds of the choice (fewer where the moment cases are fewer).
@@ -63,7 +63,6 @@ pub(super) type MomentForm = ([f64; PARAMETERS], DynamicFitSettings);
 /// its own (`own`); `None` with fewer than [`MOMENT_FORM_MIN_CASES`] distinct cases.
 pub(super) fn choose_moment_stall(
     cases: &[FitCase],
-    linear: LinearCoefficients,
     r3_form: R3Form,
     lift: &MomentForm,
     own: &MomentForm,
@@ -87,9 +86,9 @@ pub(super) fn choose_moment_stall(
         for fold in 0..folds {
             let (test, train): (Vec<FitCase>, Vec<FitCase>) =
                 cases.iter().cloned().partition(|c| fold_of(c) == fold);
-            let fit = fit_dynamic(&train, linear, r3_form, *v, s)?;
+            let fit = fit_dynamic(&train, r3_form, *v, s)?;
             let predicted =
-                DynamicFitProblem::new(&test, linear, r3_form, *v, s).model_harmonics(&fit.vector);
+                DynamicFitProblem::new(&test, r3_form, *v, s).model_harmonics(&fit.vector);
             for (c, p) in test.iter().zip(predicted) {
                 let (p, m) = (p.to_array(), c.harmonics.to_array());
                 sum += (0..3).map(|j| (p[j] - m[j]).powi(2)).sum::<f64>() / 3.0;

@@ -35,6 +35,9 @@ pub struct Refit {
     /// The K-fold choice of the moment's stall angle, where the settings ask for it
     /// ([`super::moment_form`]).
     pub moment_stall: Option<super::moment_form::MomentStallChoice>,
+    /// The linear coefficients each section's attached cases identified, where the free
+    /// parameters name any and the section has attached cases ([`super::attached`]).
+    pub attached: Vec<(Coefficient, super::attached::AttachedIdentification)>,
 }
 
 fn curve_of<R>(s: &crate::aero::ForceSection<R>) -> StaticCurve {
@@ -84,16 +87,18 @@ pub fn refit(
     let [cl_cases, cm_cases, cn_cases] = cases_by_section(cases)?;
     let held = settings.polar_curve == super::dynamic::PolarCurve::Held;
     let lift_settings = lift_settings_of(settings, static_lift.as_ref(), &table);
-    let (lift, lift_hinges) = match fit_lift(&mut table, prior, &cl_cases, &lift_settings)? {
+    let mut attached = Vec::new();
+    let (lift, lift_hinges) = match fit_lift(&mut table, &cl_cases, &lift_settings, &mut attached)?
+    {
         Some((f, trials)) => (Some(f), trials),
         None => (None, Vec::new()),
     };
-    let normal = fit_normal(&mut table, prior, &cn_cases, settings)?;
+    let normal = fit_normal(&mut table, prior, &cn_cases, settings, &mut attached)?;
     // The moment keeps the lift's stall angle.
     table.moment.stall_angle_deg = table.lift.stall_angle_deg;
     let moment_held = static_moment.is_some() && held;
     let (moment, moment_stall) =
-        match fit_moment(&mut table, prior, &cm_cases, settings, moment_held)? {
+        match fit_moment(&mut table, &cm_cases, settings, moment_held, &mut attached)? {
             Some((f, choice)) => (Some(f), choice),
             None => (None, None),
         };
@@ -108,6 +113,16 @@ pub fn refit(
     if let Some(c) = &moment_stall {
         if let Some(toml::Value::Table(m)) = details.get_mut("moment") {
             m.insert("stall_angle".into(), c.to_string().into());
+        }
+    }
+    for (c, found) in &attached {
+        let section = match c {
+            Coefficient::Cm => "moment",
+            Coefficient::Cn => "normal",
+            _ => "lift",
+        };
+        if let Some(toml::Value::Table(m)) = details.get_mut(section) {
+            m.insert("linear_coefficients".into(), found.to_string().into());
         }
     }
     table.name = REFIT_NAME.to_string();
@@ -136,6 +151,7 @@ pub fn refit(
         normal,
         lift_hinges,
         moment_stall,
+        attached,
     })
 }
 
@@ -265,21 +281,22 @@ fn lift_settings_of(
 /// `table`, with the hinge counts tried; `None` without lift cases.
 fn fit_lift(
     table: &mut FitTable,
-    prior: &FitTable,
     cases: &[FitCase],
     settings: &DynamicFitSettings,
+    attached: &mut Vec<(Coefficient, super::attached::AttachedIdentification)>,
 ) -> Result<Option<(DynamicFit, Vec<super::hinges::HingeTrial>)>> {
     if cases.is_empty() {
         return Ok(None);
     }
-    let prior_v = parameter_vector(&curve_of(&table.lift), &table.lift.r_parabolas);
-    let (f, trials) = super::hinges::fit_with_hinges(
-        cases,
-        prior.model().lift.linear,
-        table.lift.r_parabolas.r3_form,
-        prior_v,
-        settings,
-    )?;
+    let prior_v = parameter_vector(
+        &curve_of(&table.lift),
+        &table.lift.r_parabolas,
+        &table.lift.linear(),
+    );
+    let (prior_v, settings) = attached_first(Coefficient::Cl, cases, prior_v, settings, attached)?;
+    let settings = &settings;
+    let (f, trials) =
+        super::hinges::fit_with_hinges(cases, table.lift.r_parabolas.r3_form, prior_v, settings)?;
     table
         .lift
         .set_static_curve(&super::dynamic::curve_with_negative_stall(
@@ -288,7 +305,30 @@ fn fit_lift(
         ));
     table.lift.r_parabolas =
         super::dynamic::parabolas_of_vector(&f.vector, table.lift.r_parabolas.r3_form);
+    table
+        .lift
+        .set_linear(&super::dynamic::linear_of_vector(&f.vector));
     Ok(Some((f, trials)))
+}
+
+/// The section's linear coefficients identified from its attached cases first, where the
+/// settings free any and there are attached cases ([`super::attached`]): the prior vector
+/// and settings the fit of every case then takes, the identification recorded in `attached`.
+fn attached_first(
+    coefficient: Coefficient,
+    cases: &[FitCase],
+    prior_v: [f64; super::dynamic::PARAMETERS],
+    settings: &DynamicFitSettings,
+    attached: &mut Vec<(Coefficient, super::attached::AttachedIdentification)>,
+) -> Result<([f64; super::dynamic::PARAMETERS], DynamicFitSettings)> {
+    match super::attached::identify_linear(cases, &prior_v, settings)? {
+        Some(found) => {
+            let (v, s) = super::attached::with_identification(prior_v, settings, &found);
+            attached.push((coefficient, found));
+            Ok((v, s))
+        }
+        None => Ok((prior_v, settings.clone())),
+    }
 }
 
 /// The normal force's fit into `table`: the lift's equations and linear coefficients, its
@@ -299,29 +339,30 @@ fn fit_normal(
     prior: &FitTable,
     cases: &[FitCase],
     settings: &DynamicFitSettings,
+    attached: &mut Vec<(Coefficient, super::attached::AttachedIdentification)>,
 ) -> Result<Option<DynamicFit>> {
     if cases.is_empty() {
         return Ok(None);
     }
     let mut section = prior.normal.clone().unwrap_or_else(|| prior.lift.clone());
-    let prior_v = parameter_vector(&section.static_curve(), &section.r_parabolas);
+    let prior_v = parameter_vector(
+        &section.static_curve(),
+        &section.r_parabolas,
+        &section.linear(),
+    );
     let mut ns = settings.clone();
     ns.negative_stall = section.static_curve().negative_stall;
     // Its static curve is not the polar's lift curve: refitted whenever the loops can.
     ns.free.retain(|p| !p.is_further_hinge());
-    let (f, _) = super::hinges::fit_with_hinges(
-        cases,
-        prior.model().lift.linear,
-        section.r_parabolas.r3_form,
-        prior_v,
-        &ns,
-    )?;
+    let (prior_v, ns) = attached_first(Coefficient::Cn, cases, prior_v, &ns, attached)?;
+    let (f, _) = super::hinges::fit_with_hinges(cases, section.r_parabolas.r3_form, prior_v, &ns)?;
     section.set_static_curve(&super::dynamic::curve_with_negative_stall(
         &f.vector,
         ns.negative_stall.as_ref(),
     ));
     section.r_parabolas =
         super::dynamic::parabolas_of_vector(&f.vector, section.r_parabolas.r3_form);
+    section.set_linear(&super::dynamic::linear_of_vector(&f.vector));
     table.normal = Some(section);
     Ok(Some(f))
 }
@@ -333,10 +374,10 @@ fn fit_normal(
 /// free.
 fn fit_moment(
     table: &mut FitTable,
-    prior: &FitTable,
     cases: &[FitCase],
     settings: &DynamicFitSettings,
     held: bool,
+    attached: &mut Vec<(Coefficient, super::attached::AttachedIdentification)>,
 ) -> Result<Option<(DynamicFit, Option<super::moment_form::MomentStallChoice>)>> {
     if cases.is_empty() {
         return Ok(None);
@@ -346,14 +387,14 @@ fn fit_moment(
         MomentR::Own(p) => p,
     };
     let moment_curve = moment_start_curve(table);
-    let prior_v = parameter_vector(&moment_curve, &r_start);
+    let prior_v = parameter_vector(&moment_curve, &r_start, &table.moment.linear());
     let ms = moment_settings(table, &moment_curve, cases, settings, held);
-    let linear = prior.model().moment.linear;
+    let (prior_v, ms) = attached_first(Coefficient::Cm, cases, prior_v, &ms, attached)?;
     let lowest_bic = |candidates: Vec<MomentCandidate>| -> Result<Option<FittedMoment>> {
         let n = 5.0 * cases.len() as f64;
         let mut best: Option<(f64, FittedMoment)> = None;
         for (own_r, v, s) in candidates {
-            let f = fit_dynamic(cases, linear, r_start.r3_form, v, &s)?;
+            let f = fit_dynamic(cases, r_start.r3_form, v, &s)?;
             let b = n * (f.rms_after.powi(2).max(1e-300)).ln() + s.free.len() as f64 * n.ln();
             if best.as_ref().is_none_or(|(bb, _)| b < *bb) {
                 best = Some((b, (own_r, v, f, s)));
@@ -376,7 +417,6 @@ fn fit_moment(
         if let Some(own) = lowest_bic(moment_candidates(table, prior_v, &ms, true))? {
             choice = super::moment_form::choose_moment_stall(
                 cases,
-                linear,
                 r_start.r3_form,
                 &(chosen.1, chosen.3.clone()),
                 &(own.1, own.3.clone()),
@@ -387,6 +427,9 @@ fn fit_moment(
         }
     }
     let (use_own, _, f, used) = chosen;
+    table
+        .moment
+        .set_linear(&super::dynamic::linear_of_vector(&f.vector));
     table
         .moment
         .set_static_curve(&super::dynamic::curve_with_negative_stall(

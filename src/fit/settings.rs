@@ -5,13 +5,14 @@
 use crate::error::{invalid, Result};
 use crate::signal::HarmonicSet;
 
-/// Number of fit parameters: the thesis's nine, two per further hinge, and the curve's value
-/// at zero angle `cz0`.
-pub const PARAMETERS: usize = 9 + 2 * (crate::aero::MAX_HINGES - 1) + 1;
+/// Number of fit parameters: the thesis's nine, two per further hinge, the curve's value
+/// at zero angle `cz0` and the five linear coefficients `s1, s2, s3, lambda1, lambda2`.
+pub const PARAMETERS: usize = 9 + 2 * (crate::aero::MAX_HINGES - 1) + 1 + 5;
 
 /// One parameter of the dynamic fit. Its discriminant is its place in the parameter vector
 /// (`[f64; PARAMETERS]`, in the order of [`PARAMETER_NAMES`]): the lift slope, the first hinge,
-/// the six r's, the further hinges and the value at zero angle.
+/// the six r's, the further hinges, the value at zero angle and the linear coefficients of
+/// eqs 3.2-3.3 (thesis Table 2: thin-airfoil theory's values unless a fit frees them).
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
 )]
@@ -49,6 +50,16 @@ pub enum FitParameter {
     B4,
     /// `cz0`: the static curve's value at zero angle (`C_L0 = -a0 α_L0`, or `C_M0`).
     Cz0,
+    /// `s1`: the apparent-mass coefficient of `dα/dτ` (eq 3.2).
+    S1,
+    /// `s2`: the coefficient of `d²θ/dτ²` (eq 3.2).
+    S2,
+    /// `s3`: the coefficient of `dθ/dτ` (eq 3.2; in pure pitch only `s1 + s3` is seen).
+    S3,
+    /// `lambda1`: the pole of the circulatory lag (eq 3.3).
+    Lambda1,
+    /// `lambda2`: the lag's high-frequency value (eq 3.3).
+    Lambda2,
 }
 
 impl FitParameter {
@@ -70,7 +81,16 @@ impl FitParameter {
         Self::Alpha4,
         Self::B4,
         Self::Cz0,
+        Self::S1,
+        Self::S2,
+        Self::S3,
+        Self::Lambda1,
+        Self::Lambda2,
     ];
+
+    /// The five linear coefficients of eqs 3.2-3.3, in the parameter vector's order.
+    pub const LINEAR: [FitParameter; 5] =
+        [Self::S1, Self::S2, Self::S3, Self::Lambda1, Self::Lambda2];
 
     /// Its place in the parameter vector.
     pub const fn index(self) -> usize {
@@ -111,6 +131,11 @@ impl FitParameter {
         )
     }
 
+    /// Whether it is one of the linear coefficients `s1, s2, s3, lambda1, lambda2`.
+    pub fn is_linear(self) -> bool {
+        Self::LINEAR.contains(&self)
+    }
+
     /// Whether it belongs to a further hinge (`alpha2, b2, ... alpha4, b4`).
     pub fn is_further_hinge(self) -> bool {
         self.hinge().is_some_and(|j| j > 0)
@@ -139,7 +164,7 @@ pub const ZERO_ANGLE_INDEX: usize = FitParameter::Cz0.index();
 /// Names of the fit parameters, in the order of the parameter vector.
 pub const PARAMETER_NAMES: [&str; PARAMETERS] = [
     "a0", "alpha1", "b1", "r10", "r12", "r20", "r22", "r30", "r32", "alpha2", "b2", "alpha3", "b3",
-    "alpha4", "b4", "cz0",
+    "alpha4", "b4", "cz0", "s1", "s2", "s3", "lambda1", "lambda2",
 ];
 
 /// Index of the angle parameter of hinge `j` (0: the stall angle `alpha1`).

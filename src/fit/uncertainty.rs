@@ -9,7 +9,8 @@
 //! have no uncertainty to propagate.
 
 use super::dynamic::{
-    curve_with_negative_stall, parabolas_of_vector, parameter_vector, FitParameter,
+    curve_with_negative_stall, linear_of_vector, parabolas_of_vector, parameter_vector,
+    FitParameter,
 };
 use crate::aero::{FitTable, MomentR};
 use crate::error::{invalid, Result};
@@ -136,11 +137,16 @@ fn set_in_table(t: &mut FitTable, section: Section, name: &str, v: f64) {
     };
     match section {
         Section::Lift => {
-            let mut p = parameter_vector(&t.lift.static_curve(), &t.lift.r_parabolas);
+            let mut p = parameter_vector(
+                &t.lift.static_curve(),
+                &t.lift.r_parabolas,
+                &t.lift.linear(),
+            );
             p[i] = value;
             let side = t.lift.static_curve().negative_stall;
             t.lift
                 .set_static_curve(&curve_with_negative_stall(&p, side.as_ref()));
+            t.lift.set_linear(&linear_of_vector(&p));
             t.lift.r_parabolas = parabolas_of_vector(&p, t.lift.r_parabolas.r3_form);
         }
         Section::Moment => {
@@ -148,11 +154,12 @@ fn set_in_table(t: &mut FitTable, section: Section, name: &str, v: f64) {
                 MomentR::Own(r) => r,
                 MomentR::SameAsLift => t.lift.r_parabolas,
             };
-            let mut p = parameter_vector(&t.moment.static_curve(), &r);
+            let mut p = parameter_vector(&t.moment.static_curve(), &r, &t.moment.linear());
             p[i] = value;
             let side = t.moment.static_curve().negative_stall;
             t.moment
                 .set_static_curve(&curve_with_negative_stall(&p, side.as_ref()));
+            t.moment.set_linear(&linear_of_vector(&p));
             if let MomentR::Own(_) = t.moment.r_parabolas {
                 t.moment.r_parabolas = MomentR::Own(parabolas_of_vector(&p, r.r3_form));
             }
