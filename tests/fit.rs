@@ -282,7 +282,7 @@ fn the_shipped_refit_is_what_the_command_makes() {
     // fits/naca0012-chen1993-refit.toml was written by
     //   stallfit fit --harmonics data/chen1993/table7_experimental.csv \
     //     --regularize r12=0.01,r22=0.01,r30=0.01 --prior-width none --hinges prior \
-    //     --free alpha1,b1,r10,r12,r20,r22,r30,r32 --out fits/naca0012-chen1993-refit.toml
+    //     --free alpha1,b1,r10,r12,r20,r22,r30,r32 --r-mode frozen --out fits/naca0012-chen1993-refit.toml
     // (plain regularised least squares with the thesis's one-hinge curve and free set, as it
     // was made before the Gaussian prior, the hinge choice and the camber constant became the
     // defaults).

@@ -54,7 +54,7 @@ pub struct FitArgs {
     /// (mean loads that depend on k; written into the fit file as schema 3), or auto: both
     /// fitted and the one of the lower K-fold prediction error (up to 5 folds) kept, the
     /// choice printed and recorded in the fit file (`r_mode_choice`).
-    #[arg(long, value_enum, default_value = "frozen")]
+    #[arg(long, value_enum, default_value = "auto")]
     pub r_mode: super::io::FitRModeArg,
     /// Where the moment breaks: at the lift's stall angle, or auto: at its own where that
     /// lowers the moment's K-fold prediction error (the choice printed in the fit file's

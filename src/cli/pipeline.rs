@@ -39,10 +39,11 @@ pub struct PipelineArgs {
     #[arg(long, default_value = "1", value_parser = super::fit::parse_prior_width)]
     pub prior_width: super::fit::PriorWidth,
     /// Where the fitted model evaluates its r-coefficients over a cycle: frozen at the
-    /// cycle-mean deviation (the thesis's harmonic balance) or at the instantaneous deviation
-    /// (mean loads that depend on k; written into the fit file as schema 3).
-    #[arg(long, value_enum, default_value = "frozen")]
-    pub r_mode: super::io::RModeArg,
+    /// cycle-mean deviation (the thesis's harmonic balance), at the instantaneous deviation
+    /// (mean loads that depend on k; written into the fit file as schema 3), or auto: both
+    /// fitted, the one of the lower K-fold prediction error kept and said so.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub r_mode: super::io::FitRModeArg,
     /// Run the flutter analyses even on a fit whose verdict is failed (every flutter result
     /// then says it comes from a failed fit).
     #[arg(long)]
@@ -83,7 +84,8 @@ fn settings_of(
     settings.fit.free = super::fit::parse_free(&free)?;
     settings.fit.hinges = hinges;
     settings.fit.prior = prior_width.0;
-    settings.fit.r_mode = r_mode.into();
+    settings.fit.r_mode = r_mode.mode().unwrap_or_default();
+    settings.choose_r_mode = r_mode.mode().is_none();
     settings.accept_failed_fit = accept_poor_fit;
     settings.fit.polar_curve = static_curve.rule()?;
     let bundled = if loops.is_empty() {

@@ -45,10 +45,11 @@ pub struct ValidateArgs {
     /// Gaussian prior's relative width, or none (as `fit --prior-width`).
     #[arg(long, default_value = "1", value_parser = super::fit::parse_prior_width)]
     pub prior_width: super::fit::PriorWidth,
-    /// Where the fitted models evaluates its r-coefficients over a cycle: frozen at the
-    /// cycle-mean deviation (the thesis's harmonic balance) or at the instantaneous deviation
-    /// (mean loads that depend on k; written into the fit file as schema 3).
-    #[arg(long, value_enum, default_value = "frozen")]
+    /// Where the fitted models evaluate their r-coefficients over a cycle: frozen at the
+    /// cycle-mean deviation (the thesis's harmonic balance), at the instantaneous deviation
+    /// (mean loads that depend on k), or auto (the default): both validated, the one of the
+    /// lower prediction error kept and said so.
+    #[arg(long, value_enum, default_value = "auto")]
     pub r_mode: super::io::FitRModeArg,
     /// Where the moment breaks: at the lift's stall angle, or auto: at its own where that
     /// lowers the moment's K-fold prediction error (the choice printed in the fit file's

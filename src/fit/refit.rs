@@ -50,7 +50,9 @@ pub const REFIT_NAME: &str = "refit";
 /// Refits `prior` to the cases (and the polar, if given). The lift's free parameters are
 /// `settings.free`. When a polar is given its static curve is fitted first, then held,
 /// refitted from, or fitted to the polar and the loops together, as `settings.static_curve`
-/// says (joint by default). The moment breaks at the lift's stall angle (docs/ERRATA.md) and
+/// says (joint by default). Each section frees its static slope with its camber constant
+/// where the cases span mean angles and no polar gives the lift's curve. The moment breaks at
+/// the lift's stall angle (docs/ERRATA.md) and
 /// takes the lift's r values or its own r-parabolas, with or without further breaks of its
 /// own, whichever form has the lowest BIC; with `settings.moment_stall` cross-validated, a
 /// stall angle of its own is kept where it lowers the moment's K-fold prediction error
@@ -86,7 +88,7 @@ pub fn refit(
     };
     let [cl_cases, cm_cases, cn_cases] = cases_by_section(cases)?;
     let held = settings.polar_curve == super::dynamic::PolarCurve::Held;
-    let lift_settings = lift_settings_of(settings, static_lift.as_ref(), &table);
+    let lift_settings = lift_settings_of(settings, static_lift.as_ref(), &table, &cl_cases);
     let mut attached = Vec::new();
     let (lift, lift_hinges) = match fit_lift(&mut table, &cl_cases, &lift_settings, &mut attached)?
     {
@@ -246,14 +248,20 @@ fn cases_by_section(cases: &[FitCase]) -> Result<[Vec<FitCase>; 3]> {
 }
 
 /// The lift's fit settings: with a polar, its static curve held (`--static-curve held`) or
-/// weighed jointly by the polar's standard errors, and its hinge count kept; a negative stall
-/// of its own (from the prior or the polar) held through the fit.
+/// weighed jointly by the polar's standard errors, and its hinge count kept; without one, its
+/// slope free with its camber constant where the cases span mean angles
+/// ([`free_slope_with_camber`]); a negative stall of its own (from the prior or the polar)
+/// held through the fit.
 fn lift_settings_of(
     settings: &DynamicFitSettings,
     static_lift: Option<&StaticFit>,
     table: &FitTable,
+    cases: &[FitCase],
 ) -> DynamicFitSettings {
     let mut lift_settings = settings.clone();
+    if static_lift.is_none() {
+        free_slope_with_camber(&mut lift_settings, cases);
+    }
     let held = settings.polar_curve == super::dynamic::PolarCurve::Held;
     if static_lift.is_some() && held {
         lift_settings.free.retain(|p| p.is_r());
@@ -354,6 +362,7 @@ fn fit_normal(
     ns.negative_stall = section.static_curve().negative_stall;
     // Its static curve is not the polar's lift curve: refitted whenever the loops can.
     ns.free.retain(|p| !p.is_further_hinge());
+    free_slope_with_camber(&mut ns, cases);
     let (prior_v, ns) = attached_first(Coefficient::Cn, cases, prior_v, &ns, attached)?;
     let (f, _) = super::hinges::fit_with_hinges(cases, section.r_parabolas.r3_form, prior_v, &ns)?;
     section.set_static_curve(&super::dynamic::curve_with_negative_stall(
@@ -496,15 +505,7 @@ fn moment_settings(
     // The moment's static slope (the aerodynamic centre's offset from the quarter chord)
     // goes with its camber constant: at one mean angle a slope and a constant are one number;
     // where the data do not determine them the Gaussian prior holds them at the prior's.
-    let (lo, hi) = cases
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), c| {
-            (l.min(c.motion.alpha0_rad), h.max(c.motion.alpha0_rad))
-        });
-    let two_angles = (hi - lo).to_degrees() >= 1.0;
-    if two_angles && ms.free.contains(&FitParameter::Cz0) && !ms.free.contains(&FitParameter::A0) {
-        ms.free.insert(0, FitParameter::A0);
-    }
+    free_slope_with_camber(&mut ms, cases);
     ms.lower[ZERO_ANGLE_INDEX] = -crate::aero::ZERO_ANGLE_MOMENT_LIMIT;
     ms.upper[ZERO_ANGLE_INDEX] = crate::aero::ZERO_ANGLE_MOMENT_LIMIT;
     if ms.free.contains(&FitParameter::B1) {
@@ -518,6 +519,32 @@ fn moment_settings(
     // The moment's slope may be of either sign and small.
     ms.lower[FitParameter::A0.index()] = -20.0;
     ms
+}
+
+/// Whether the cases have two mean angles at least 1 deg apart: then a static slope and a
+/// value at zero angle are two numbers the loops can tell apart (at one mean angle they are
+/// one).
+fn spans_mean_angles(cases: &[FitCase]) -> bool {
+    let (lo, hi) = cases
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), c| {
+            (l.min(c.motion.alpha0_rad), h.max(c.motion.alpha0_rad))
+        });
+    (hi - lo).to_degrees() >= 1.0
+}
+
+/// Frees the static slope `a0` with the camber constant `cz0` where the cases span mean
+/// angles ([`spans_mean_angles`]) and `cz0` is free: a slope held at the prior's while the
+/// data's differs would otherwise go into `cz0` (on the 72 Glasgow runs of the symmetric NACA
+/// 0012, a held 2π put the zero-lift angle at 0.69 deg; freed, the slope is 5.79 /rad and the
+/// zero-lift angle 0.34 deg, and every coefficient predicts held-out runs better).
+fn free_slope_with_camber(s: &mut DynamicFitSettings, cases: &[FitCase]) {
+    if spans_mean_angles(cases)
+        && s.free.contains(&FitParameter::Cz0)
+        && !s.free.contains(&FitParameter::A0)
+    {
+        s.free.insert(0, FitParameter::A0);
+    }
 }
 
 /// The moment's candidate forms (Appendix B: the lift's r values at the lift's mean

@@ -178,9 +178,9 @@ pub fn hinge_slope_index(j: usize) -> usize {
 }
 
 /// The parameters a fit frees by default (the command line's `--free` default): the stall
-/// curve's `alpha1, b1`, the six r's and the camber constant `cz0`. The lift slope `a0` stays
-/// the prior's (a polar, not the loops, is what determines it); the moment frees its static
-/// slope with its `cz0`.
+/// curve's `alpha1, b1`, the six r's and the camber constant `cz0`. A refit adds each
+/// section's static slope `a0` where the cases span mean angles and no polar gives the lift's
+/// curve (see [`super::refit::refit`]).
 pub const DEFAULT_FREE: &str = "alpha1,b1,r10,r12,r20,r22,r30,r32,cz0";
 
 /// Index of a parameter by name.

@@ -20,6 +20,8 @@ pub struct PipelineReport {
     pub cases: Vec<FitCase>,
     /// The fit.
     pub refit: Refit,
+    /// Which r mode the fit kept and why, where the settings let it choose.
+    pub r_mode_choice: Option<crate::fit::r_mode_choice::RModeChoice>,
     /// Linear flutter and divergence (Padé, U-g typical and spanwise, HBM with the fit).
     pub linear: Vec<LinearFlutterResult>,
     /// The limit-cycle branches and the boundary of both families, with every cycle's
@@ -114,8 +116,21 @@ pub(super) fn compute_loops(
     };
     // With a polar the static curve is the polar's unless the settings ask for it refitted
     // (the rule lives in `refit`, the same for `stallfit fit`).
-    let fitted = refit(&settings.prior, &cases, polar.as_ref(), &settings.fit)?
-        .with_provenance(&settings.fit_name, &inputs)?;
+    let (fitted, r_mode_choice) = if settings.choose_r_mode {
+        let (f, choice) = crate::fit::r_mode_choice::refit_choosing_r_mode(
+            &settings.prior,
+            &cases,
+            polar.as_ref(),
+            &settings.fit,
+        )?;
+        (f, Some(choice))
+    } else {
+        (
+            refit(&settings.prior, &cases, polar.as_ref(), &settings.fit)?,
+            None,
+        )
+    };
+    let fitted = fitted.with_provenance(&settings.fit_name, &inputs)?;
     let failed = failed_sections(&fitted);
     // A failed fit goes no further unless accepted: flutter numbers from it would be numbers
     // nobody should believe.
@@ -150,6 +165,7 @@ pub(super) fn compute_loops(
     Ok(PipelineReport {
         cases,
         refit: fitted,
+        r_mode_choice,
         linear,
         study,
         band_samples,
@@ -201,12 +217,18 @@ fn prediction_error(
         ));
         return Ok(None);
     }
+    // In the mode the fit kept (chosen on these cases, so a little optimistic where it was
+    // chosen: the choice line gives both modes' errors).
+    let fit_settings = crate::fit::dynamic::DynamicFitSettings {
+        r_mode: fitted.table.r_mode,
+        ..settings.fit.clone()
+    };
     Ok(Some(crate::fit::validate::validate_with(
         fitted,
         &settings.prior,
         cases,
         polar,
-        &settings.fit,
+        &fit_settings,
         &crate::fit::validate::Split::Folds(PREDICTION_FOLDS.min(labels)),
         None,
     )?))

@@ -82,6 +82,9 @@ fn fit_section(r: &PipelineReport, files: &[String]) -> String {
     s += "\n## Fit\n\n";
     s += "[fit.toml](fit.toml) is the fitted fit file; every command takes it with `--fit`.\n\n";
     s += &report::fit::fit_summary_table(&r.refit).render(OutputFormat::Md);
+    if let Some(choice) = &r.r_mode_choice {
+        s += &format!("\nWhere the r-coefficients are evaluated: {choice}.\n");
+    }
     if let Some(v) = &r.validation {
         s += &format!(
             "\n### Prediction of cases the fit never saw\n\nEach case predicted by a fit on the others ({}-fold; [prediction.csv](prediction.csv) per case, [prediction_pooled.csv](prediction_pooled.csv) pooled), beside the training residual:\n\n",

@@ -25,6 +25,10 @@ pub struct PipelineSettings {
     pub polar: Option<PathBuf>,
     /// Settings of the dynamic fit.
     pub fit: DynamicFitSettings,
+    /// Both r modes fitted and the one of the lower K-fold prediction error kept, as `fit
+    /// --r-mode auto` ([`crate::fit::r_mode_choice`]; `fit.r_mode` then unused): the default.
+    /// `false`: the fit in `fit.r_mode`.
+    pub choose_r_mode: bool,
     /// Name of the fitted fit file.
     pub fit_name: String,
     /// The grids of the stall-flutter study: branches at root angles 1, 5, 10 and 15 deg to
@@ -67,6 +71,7 @@ impl Default for PipelineSettings {
             wing_source: "data/wings/chen1993.toml (built in)".into(),
             polar: None,
             fit: DynamicFitSettings::default(),
+            choose_r_mode: true,
             fit_name: "pipeline-fit".into(),
             grids: StudyGrids {
                 boundary_root_angles_deg: (0..=15).map(f64::from).collect(),

@@ -29,6 +29,9 @@ pub fn summary(report: &PipelineReport, index: &std::path::Path) -> Summary {
     }
     s.out.push(format!("report: {}", index.display()));
     s.out.extend(fit_lines(report));
+    if let Some(choice) = &report.r_mode_choice {
+        s.out.push(format!("  {choice}"));
+    }
     if let Some(v) = &report.validation {
         for line in crate::report::validation::summary_lines(v) {
             s.out.push(format!("  {line}"));
