@@ -248,9 +248,9 @@ fn cases_by_section(cases: &[FitCase]) -> Result<[Vec<FitCase>; 3]> {
 }
 
 /// The lift's fit settings: with a polar, its static curve held (`--static-curve held`) or
-/// weighed jointly by the polar's standard errors, and its hinge count kept; without one, its
-/// slope free with its camber constant where the cases span mean angles
-/// ([`free_slope_with_camber`]); a negative stall of its own (from the prior or the polar)
+/// weighed jointly by the polar's standard errors, and its hinge count kept; its slope free
+/// with its camber constant where the cases span mean angles ([`free_slope_with_camber`]);
+/// a negative stall of its own (from the prior or the polar)
 /// held through the fit.
 fn lift_settings_of(
     settings: &DynamicFitSettings,
@@ -259,9 +259,10 @@ fn lift_settings_of(
     cases: &[FitCase],
 ) -> DynamicFitSettings {
     let mut lift_settings = settings.clone();
-    if static_lift.is_none() {
-        free_slope_with_camber(&mut lift_settings, cases);
-    }
+    // With a polar fitted jointly its slope is the centre of the loops' prior (the polar's
+    // standard error its width), as the polar's other parameters are; held, nothing of the
+    // curve is free.
+    free_slope_with_camber(&mut lift_settings, cases);
     let held = settings.polar_curve == super::dynamic::PolarCurve::Held;
     if static_lift.is_some() && held {
         lift_settings.free.retain(|p| p.is_r());

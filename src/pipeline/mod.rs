@@ -14,6 +14,7 @@ pub mod manifest;
 pub mod scan;
 mod settings;
 pub mod summary;
+pub mod traced;
 mod write;
 
 pub use bundled::{bundled_manifest, BundledLoops};

@@ -66,21 +66,25 @@ pub fn case_label(path: &Path) -> String {
 
 /// Reads every run of `inputs` (folders are searched with [`loop_files_in`]) and measures its
 /// motion from its α column, its reduced frequency and flow from its record (a Glasgow run's
-/// `RUN.dat`). A file without an α column or a reduced frequency, or one the readers refuse
+/// `RUN.dat`); a folder of traced frames (with a `frames.csv`) gives its frames' phase files
+/// with the motion, k and Mach number of its frame table ([`super::traced`]). A file without an α column or a reduced frequency, or one the readers refuse
 /// (a corrupt record), is listed in [`ManifestScan::refused`] with the reason.
 pub fn scan_runs(inputs: &[PathBuf]) -> Result<ManifestScan> {
-    let mut files = Vec::new();
-    for input in inputs {
-        if input.is_dir() {
-            files.extend(loop_files_in(input)?);
-        } else {
-            files.push(input.clone());
-        }
-    }
     let mut scan = ManifestScan {
         rows: Vec::new(),
         refused: Vec::new(),
     };
+    let mut files = Vec::new();
+    for input in inputs {
+        if input.is_dir() {
+            match super::traced::traced_rows(input)? {
+                Some(rows) => scan.rows.extend(rows),
+                None => files.extend(loop_files_in(input)?),
+            }
+        } else {
+            files.push(input.clone());
+        }
+    }
     let settings = ExtractionSettings::default();
     for file in files {
         let h = match extract_harmonics(&file, &settings) {
