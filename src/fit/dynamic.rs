@@ -225,6 +225,13 @@ impl<'a> DynamicFitProblem<'a> {
             .collect()
     }
 
+    /// The least-squares objective (the sum of squared residuals, prior and regularisation
+    /// rows included) at the full parameter vector `p`.
+    pub fn objective(&self, p: &[f64; PARAMETERS]) -> f64 {
+        let free: Vec<f64> = self.settings.free.iter().map(|q| p[q.index()]).collect();
+        self.residuals_of(&free).iter().map(|r| r * r).sum()
+    }
+
     /// rms of the weighted harmonic residuals of `models` (one per case) against the data.
     pub fn weighted_rms(&self, models: &[HarmonicSet]) -> f64 {
         let w = self.settings.harmonic_weights;
@@ -444,19 +451,7 @@ fn fit_dynamic_once(
     // method in dual numbers): its starts are the frozen model's. The start count reported is
     // the frozen search's.
     if settings.r_mode == RMode::Instantaneous && settings.starts > 1 {
-        let frozen_settings = DynamicFitSettings {
-            r_mode: RMode::Frozen,
-            ..settings.clone()
-        };
-        let frozen = fit_dynamic_once(cases, r3_form, prior, start, &frozen_settings)?;
-        let warm = DynamicFitSettings {
-            starts: 1,
-            ..settings.clone()
-        };
-        let mut fit = fit_dynamic_once(cases, r3_form, prior, frozen.vector, &warm)?;
-        fit.starts = frozen.starts;
-        fit.failed_starts = frozen.failed_starts;
-        return Ok(fit);
+        return fit_instantaneous_from_frozen_minima(cases, r3_form, prior, start, settings);
     }
     check_enough_data(cases, settings)?;
     let problem = DynamicFitProblem::new(cases, r3_form, prior, settings);
@@ -496,6 +491,77 @@ fn fit_dynamic_once(
             .filter(|&e| e > 0.0),
         vector: full,
     })
+}
+
+/// Distinct minima of the frozen search the instantaneous fit is continued from.
+pub const INSTANTANEOUS_CONTINUATIONS: usize = 3;
+
+/// The instantaneous-r fit: the frozen model's multi-start search, then the instantaneous
+/// fit continued from each of its best [`INSTANTANEOUS_CONTINUATIONS`] distinct minima (costs
+/// more than 1e-6 apart, relatively), the lowest objective kept (the best frozen minimum's on
+/// a tie). Continued from the best frozen minimum alone, which instantaneous minimum the fit
+/// ends in can turn on rounding where two frozen minima lie close in cost.
+fn fit_instantaneous_from_frozen_minima(
+    cases: &[FitCase],
+    r3_form: R3Form,
+    prior: [f64; PARAMETERS],
+    start: [f64; PARAMETERS],
+    settings: &DynamicFitSettings,
+) -> Result<DynamicFit> {
+    check_enough_data(cases, settings)?;
+    let frozen_settings = DynamicFitSettings {
+        r_mode: RMode::Frozen,
+        ..settings.clone()
+    };
+    let search = search_starts(cases, r3_form, prior, start, &frozen_settings)?;
+    let frozen = DynamicFitProblem::new(cases, r3_form, prior, &frozen_settings);
+    let warm = DynamicFitSettings {
+        starts: 1,
+        ..settings.clone()
+    };
+    let problem = DynamicFitProblem::new(cases, r3_form, prior, &warm);
+    let mut best: Option<(f64, DynamicFit)> = None;
+    let mut last_error = None;
+    for minimum in &search.minima {
+        match fit_dynamic_once(cases, r3_form, prior, frozen.full(minimum), &warm) {
+            Ok(fit) => {
+                let cost = problem.objective(&fit.vector);
+                if best.as_ref().is_none_or(|(b, _)| cost < *b) {
+                    best = Some((cost, fit));
+                }
+            }
+            Err(e) => last_error = Some(e),
+        }
+    }
+    let Some((_, mut fit)) = best else {
+        return Err(last_error.unwrap_or_else(|| {
+            crate::error::failed("instantaneous fit", "the frozen search found no minimum")
+        }));
+    };
+    fit.starts = (search.finite_costs, search.agreeing);
+    fit.failed_starts = settings.starts.saturating_sub(search.finite_costs);
+    Ok(fit)
+}
+
+/// The parameters of the lowest-cost runs whose costs lie more than 1e-6 apart (relatively),
+/// lowest first, at most [`INSTANTANEOUS_CONTINUATIONS`]; among runs of one cost the earliest
+/// start's.
+fn distinct_minima(runs: &[Option<StartOutcome>]) -> Vec<Vec<f64>> {
+    let mut sorted: Vec<&StartOutcome> = runs.iter().flatten().collect();
+    sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut kept: Vec<&StartOutcome> = Vec::new();
+    for r in sorted {
+        if kept.len() == INSTANTANEOUS_CONTINUATIONS {
+            break;
+        }
+        if kept
+            .iter()
+            .all(|k| (r.0 - k.0).abs() > 1e-6 * k.0.abs().max(1e-300))
+        {
+            kept.push(r);
+        }
+    }
+    kept.into_iter().map(|r| r.1.clone()).collect()
 }
 
 /// The one coefficient of a dynamic fit's cases.
@@ -548,6 +614,9 @@ struct StartSearch {
     finite_costs: usize,
     /// Of those, the ones within 1e-9 of the best cost.
     agreeing: usize,
+    /// The free parameters of the best distinct minima, lowest cost first (the first is
+    /// `parameters`'s cost; at most [`INSTANTANEOUS_CONTINUATIONS`]).
+    minima: Vec<Vec<f64>>,
 }
 
 /// The multi-start search: the start, then seeded perturbations of it within the bounds, each
@@ -588,6 +657,7 @@ fn search_starts(
         })
         .collect();
     let costs: Vec<f64> = runs.iter().flatten().map(|r| r.0).collect();
+    let minima = distinct_minima(&runs);
     let best = runs
         .into_iter()
         .flatten()
@@ -614,6 +684,7 @@ fn search_starts(
         iterations,
         finite_costs: costs.len(),
         agreeing,
+        minima,
     })
 }
 
