@@ -54,7 +54,7 @@ use std::path::Path;
 /// it; a file without the key is still written as version 1 or 2. Version 4 adds a negative
 /// stall of its own (`negative_break_points`): read by an older build, a curve that no longer
 /// mirrors would be taken for the mirror, so only a file with the key is written as version 4.
-pub const SCHEMA_VERSION: u32 = 4;
+pub const SCHEMA_VERSION: u32 = 5;
 
 /// Where a parameter table came from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -291,6 +291,11 @@ pub struct FitTable {
     /// the same airfoil in the other.
     #[serde(default, skip_serializing_if = "is_frozen")]
     pub r_mode: RMode,
+    /// The sections at several Mach numbers (schema version 5), in increasing Mach number;
+    /// empty for a single-Mach table. The sections above are then the fit of all the cases
+    /// together; [`FitTable::at_mach`] gives the table at one Mach number.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub mach_nodes: Vec<super::mach_nodes::MachNode>,
 }
 
 fn is_frozen(mode: &RMode) -> bool {
@@ -488,7 +493,14 @@ impl FitTable {
             validate_section("normal", n)?;
             validate_r("normal.r_parabolas", &n.r_parabolas)?;
         }
-        Ok(())
+        if !self.mach_nodes.is_empty() && self.schema_version < 5 {
+            return Err(invalid(
+                "schema_version",
+                self.schema_version as f64,
+                "mach_nodes (a Mach-dependent fit) need schema version 5",
+            ));
+        }
+        super::mach_nodes::validate_nodes(self)
     }
 
     /// Whether the table needs schema version 2: further break points, a camber constant or
@@ -504,10 +516,12 @@ impl FitTable {
             || self.normal.as_ref().is_some_and(|n| n.needs_version_4())
     }
 
-    /// The oldest schema version that holds the table: 4 with a negative stall of its own,
+    /// The oldest schema version that holds the table: 5 with Mach nodes, 4 with a negative stall of its own,
     /// 3 with `r_mode = "instantaneous"`, 2 with what [`Self::needs_version_2`] lists, else 1.
     pub fn minimum_schema_version(&self) -> u32 {
-        if self.needs_version_4() {
+        if !self.mach_nodes.is_empty() {
+            5
+        } else if self.needs_version_4() {
             4
         } else if self.r_mode == RMode::Instantaneous {
             3
@@ -616,7 +630,7 @@ fn in_range(name: &str, v: f64, (lo, hi): (f64, f64), unit: &str, why: &str) -> 
     Ok(())
 }
 
-fn validate_section<R>(name: &str, s: &ForceSection<R>) -> Result<()> {
+pub(super) fn validate_section<R>(name: &str, s: &ForceSection<R>) -> Result<()> {
     for (key, v) in [
         ("s1", s.s1),
         ("s2", s.s2),
@@ -630,7 +644,7 @@ fn validate_section<R>(name: &str, s: &ForceSection<R>) -> Result<()> {
     ] {
         finite(&format!("{name}.{key}"), v)?;
     }
-    let limit = if name == "moment" {
+    let limit = if name.ends_with("moment") {
         ZERO_ANGLE_MOMENT_LIMIT
     } else {
         ZERO_ANGLE_LIFT_LIMIT
@@ -650,7 +664,7 @@ fn validate_section<R>(name: &str, s: &ForceSection<R>) -> Result<()> {
         ));
     }
     let r = PARAMETER_RANGES;
-    if name == "moment" {
+    if name.ends_with("moment") {
         let l = MOMENT_SLOPE_LIMIT_PER_RAD;
         in_range(
             &format!("{name}.slope_per_rad"),
@@ -777,7 +791,7 @@ fn validate_negative_breaks<R>(name: &str, s: &ForceSection<R>) -> Result<()> {
     Ok(())
 }
 
-fn validate_r(name: &str, p: &RParabolas) -> Result<()> {
+pub(super) fn validate_r(name: &str, p: &RParabolas) -> Result<()> {
     for (key, v) in [
         ("r10", p.r10),
         ("r12", p.r12),

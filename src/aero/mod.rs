@@ -6,6 +6,7 @@ mod coefficients;
 mod data_range;
 mod fit_table;
 mod loops;
+mod mach_nodes;
 mod motion;
 mod onera;
 mod scalar;
@@ -22,6 +23,7 @@ pub use fit_table::{
     ZERO_ANGLE_MOMENT_LIMIT,
 };
 pub use loops::LoopPoint;
+pub use mach_nodes::MachNode;
 pub use motion::{
     check_amplitude_deg, check_amplitude_rad, check_angle_deg, AngleOfAttack, HarmonicMotion,
     PitchOscillation,

@@ -13,9 +13,10 @@ use std::path::PathBuf;
 #[derive(Args)]
 pub struct FitArgs {
     /// Harmonics CSV (the output of `stallfit harmonics`, with an optional `case` column), or
-    /// a manifest of loop files (case,file,alpha0_deg,alphav_deg,k), read as the pipeline does.
-    #[arg(long)]
-    pub harmonics: PathBuf,
+    /// a manifest of loop files (case,file,alpha0_deg,alphav_deg,k), read as the pipeline does;
+    /// several (`--harmonics A B` or repeated) are fitted together.
+    #[arg(long, required = true, num_args = 1..)]
+    pub harmonics: Vec<PathBuf>,
     /// Static polar CSV (alpha_deg with cl and/or cm) for the static curve.
     #[arg(long = "static")]
     pub polar: Option<PathBuf>,
@@ -61,6 +62,11 @@ pub struct FitArgs {
     /// `details.moment.stall_angle`).
     #[arg(long, value_enum, default_value = "lift")]
     pub moment_stall: super::io::MomentStallArg,
+    /// Mach numbers of the nodes of a Mach-dependent fit, comma-separated: each node fitted
+    /// to the cases nearest it, with the fit of all of them (the file's top-level sections)
+    /// as its prior. Every case needs a Mach number.
+    #[arg(long, value_delimiter = ',')]
+    pub mach_nodes: Vec<f64>,
     /// Number of starts.
     #[arg(long, default_value_t = 8)]
     pub starts: usize,
@@ -156,6 +162,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         prior_width,
         r_mode,
         moment_stall,
+        mach_nodes,
         starts,
         seed,
         name,
@@ -165,17 +172,18 @@ pub fn run(args: FitArgs) -> Result<()> {
         format,
     } = args;
     {
-        let mut inputs = vec![harmonics.as_path()];
+        let mut inputs: Vec<&std::path::Path> = harmonics.iter().map(PathBuf::as_path).collect();
         inputs.extend(polar.as_deref());
         inputs.extend(prior.as_deref());
         check_file_target(&out, force, &inputs)?;
     }
     let prior = load_fit(prior.as_deref())?;
-    let mut inputs = vec![InputFile::read(
-        &harmonics,
-        &harmonics.display().to_string(),
-    )?];
-    let cases = fitted_cases(&harmonics)?;
+    let mut inputs = Vec::new();
+    let mut cases = Vec::new();
+    for h in &harmonics {
+        inputs.push(InputFile::read(h, &h.display().to_string())?);
+        cases.extend(fitted_cases(h)?);
+    }
     let polar = match &polar {
         Some(p) => {
             inputs.push(InputFile::read(p, &p.display().to_string())?);
@@ -191,6 +199,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         polar_curve: static_curve.rule()?,
         r_mode: r_mode.mode().unwrap_or_default(),
         moment_stall: moment_stall.into(),
+        mach_nodes,
         ..Default::default()
     };
     settings.free = parse_free(&free)?;

@@ -446,6 +446,7 @@ fn linear(a: LinearArgs) -> Result<()> {
         ..Default::default()
     };
     let fit = load_fit(a.fit.as_deref())?;
+    note_mach_nodes(&fit);
     let aero = fit.model();
     let theodorsen = match a.theodorsen.model() {
         TheodorsenModel::SingleLag { .. } => TheodorsenModel::SingleLag {

@@ -47,11 +47,12 @@ impl WingAndFit {
             .collect()
     }
 
+    /// Reads the wing and the fit (saying so where the fit has Mach nodes, see
+    /// [`note_mach_nodes`]).
     pub fn load(&self) -> Result<(Wing, FitTable)> {
-        Ok((
-            load_wing(self.wing.as_deref())?,
-            load_fit(self.fit.as_deref())?,
-        ))
+        let fit = load_fit(self.fit.as_deref())?;
+        note_mach_nodes(&fit);
+        Ok((load_wing(self.wing.as_deref())?, fit))
     }
 }
 
@@ -185,6 +186,17 @@ pub fn load_fit(path: Option<&Path>) -> Result<FitTable> {
         }
         None => FitTable::chen1993_table5(),
     })
+}
+
+/// Says on stderr that the wing analyses use a Mach-dependent fit's sections of all Mach
+/// numbers together: they do not yet evaluate it at each speed's Mach number.
+pub fn note_mach_nodes(fit: &FitTable) {
+    if let Some([lo, hi]) = fit.mach_node_span() {
+        eprintln!(
+            "note: the fit `{}` has Mach nodes from M {lo:.3} to {hi:.3}; the wing analyses use its fit of all Mach numbers together (they do not yet evaluate it at each speed's Mach number)",
+            fit.name
+        );
+    }
 }
 
 /// Parses `A:B:STEP` into the values A, A + STEP, ... up to B.

@@ -22,6 +22,10 @@ pub struct ModelArgs {
     /// Reduced frequency k = ω b / U (> 0).
     #[arg(long, allow_hyphen_values = true)]
     pub k: f64,
+    /// Mach number: a fit with Mach nodes is evaluated there (without it, its fit of all
+    /// Mach numbers together); any fit warns when it lies outside the fitted Mach span.
+    #[arg(long, allow_hyphen_values = true)]
+    pub mach: Option<f64>,
     /// Print N reconstructed loop points (phase, alpha, cl, cm) instead of harmonics.
     #[arg(long = "loop", value_name = "N")]
     pub loop_points: Option<usize>,
@@ -31,9 +35,9 @@ pub struct ModelArgs {
 
 /// Runs `stallfit model`.
 pub fn run(args: ModelArgs) -> Result<()> {
-    let fit = load_fit(args.fit.as_deref())?;
+    let fit = at_mach(load_fit(args.fit.as_deref())?, args.mach)?;
     let osc = PitchOscillation::from_degrees(args.alpha0_deg, args.alphav_deg, args.k)?;
-    for w in fit.extrapolation_warnings(&osc, None) {
+    for w in fit.extrapolation_warnings(&osc, args.mach) {
         eprintln!("warning: {w}");
     }
     let table = match args.loop_points {
@@ -74,6 +78,10 @@ pub struct SynthArgs {
     /// Reduced frequency.
     #[arg(long, allow_hyphen_values = true)]
     pub k: f64,
+    /// Mach number: a fit with Mach nodes is evaluated there (without it, its fit of all
+    /// Mach numbers together); any fit warns when it lies outside the fitted Mach span.
+    #[arg(long, allow_hyphen_values = true)]
+    pub mach: Option<f64>,
     /// Number of cycles (3; a traced loop is one).
     #[arg(long)]
     pub cycles: Option<usize>,
@@ -104,9 +112,9 @@ pub struct SynthArgs {
 
 /// Runs `stallfit synth`.
 pub fn run_synth(args: SynthArgs) -> Result<()> {
-    let fit = load_fit(args.fit.as_deref())?;
+    let fit = at_mach(load_fit(args.fit.as_deref())?, args.mach)?;
     let osc = PitchOscillation::from_degrees(args.alpha0_deg, args.alphav_deg, args.k)?;
-    for w in fit.extrapolation_warnings(&osc, None) {
+    for w in fit.extrapolation_warnings(&osc, args.mach) {
         eprintln!("warning: {w}");
     }
     let settings = synth_settings(&args)?;
@@ -214,4 +222,24 @@ fn synth_settings(args: &SynthArgs) -> Result<SynthSettings> {
     // Every setting is checked before the first row (the header included) is written.
     settings.validate()?;
     Ok(settings)
+}
+
+/// The fit at `mach` (a fit with Mach nodes interpolated there; see
+/// [`stallfit::aero::FitTable::at_mach`]); without a Mach number, a fit with nodes is used
+/// as its fit of all Mach numbers together, and said so.
+fn at_mach(fit: stallfit::aero::FitTable, mach: Option<f64>) -> Result<stallfit::aero::FitTable> {
+    match (mach, fit.mach_node_span()) {
+        (Some(m), _) if !(m.is_finite() && (0.0..1.0).contains(&m)) => {
+            bail!("--mach {m}: a Mach number in [0, 1)")
+        }
+        (Some(m), _) => Ok(fit.at_mach(m)),
+        (None, Some([lo, hi])) => {
+            eprintln!(
+                "note: the fit `{}` has Mach nodes from M {lo:.3} to {hi:.3}; without --mach its fit of all Mach numbers together is used",
+                fit.name
+            );
+            Ok(fit)
+        }
+        (None, None) => Ok(fit),
+    }
 }

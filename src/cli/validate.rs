@@ -3,9 +3,10 @@
 use super::io::*;
 use anyhow::Result;
 use clap::Args;
+use stallfit::fit::cases::FitCase;
 use stallfit::fit::dynamic::DynamicFitSettings;
 use stallfit::fit::polar::read_polar;
-use stallfit::fit::validate::{validate, Split};
+use stallfit::fit::validate::{validate, Split, Validation};
 use stallfit::pipeline::cases_from_file;
 use stallfit::report;
 use std::path::{Path, PathBuf};
@@ -56,6 +57,15 @@ pub struct ValidateArgs {
     /// `details.moment.stall_angle`).
     #[arg(long, value_enum, default_value = "lift")]
     pub moment_stall: super::io::MomentStallArg,
+    /// Mach numbers of the nodes of a Mach-dependent fit (as `fit --mach-nodes`): every fit
+    /// made with them, each case predicted at its own Mach number.
+    #[arg(long, value_delimiter = ',')]
+    pub mach_nodes: Vec<f64>,
+    /// Leave one Mach group out: the cases grouped by the nearest of these Mach numbers, each
+    /// group predicted by fits on the others, both single-Mach and with a node at each
+    /// training group; a table of both, group by group.
+    #[arg(long, value_delimiter = ',', conflicts_with_all = ["folds", "train", "test", "mach_nodes"])]
+    pub mach_groups: Vec<f64>,
     /// Static stall angle the regimes are judged by, degrees (the prior's lift stall angle
     /// when omitted).
     #[arg(long)]
@@ -74,33 +84,7 @@ pub struct ValidateArgs {
 /// Runs `stallfit validate`: the per-case (or pooled) table on stdout or `--out`, the pooled
 /// prediction error beside the training residual on stderr.
 pub fn run(args: ValidateArgs) -> Result<()> {
-    let read_all = |files: &[PathBuf]| -> Result<Vec<_>> {
-        let mut cases = Vec::new();
-        for f in files {
-            cases.extend(cases_from_file(f)?);
-        }
-        Ok(cases)
-    };
-    let (cases, split) = match (&args.train, &args.test, args.folds) {
-        (Some(train), Some(test), None) => {
-            if !args.cases.is_empty() {
-                anyhow::bail!("--train and --test take the cases; give no other case files");
-            }
-            (
-                read_all(std::slice::from_ref(train))?,
-                Split::TrainTest {
-                    test: read_all(std::slice::from_ref(test))?,
-                },
-            )
-        }
-        (None, None, Some(k)) => {
-            if args.cases.is_empty() {
-                anyhow::bail!("--folds needs the case files (manifests or harmonics tables)");
-            }
-            (read_all(&args.cases)?, Split::Folds(k))
-        }
-        _ => anyhow::bail!("give either case files with --folds K, or --train A --test B"),
-    };
+    let (cases, split) = cases_and_split(&args)?;
     let prior = load_fit(args.prior.as_deref())?;
     let polar = args.polar.as_deref().map(read_polar).transpose()?;
     let settings = DynamicFitSettings {
@@ -110,24 +94,31 @@ pub fn run(args: ValidateArgs) -> Result<()> {
         polar_curve: args.static_curve.rule()?,
         r_mode: args.r_mode.mode().unwrap_or_default(),
         moment_stall: args.moment_stall.into(),
+        mach_nodes: args.mach_nodes.clone(),
         ..Default::default()
     };
     let stall = args.stall_angle_deg.map(f64::to_radians);
-    let v = match args.r_mode.mode() {
-        Some(_) => validate(&prior, &cases, polar.as_ref(), &settings, &split, stall)?,
-        None => {
-            let (v, choice) = stallfit::fit::r_mode_choice::validate_choosing_r_mode(
-                &prior,
-                &cases,
-                polar.as_ref(),
-                &settings,
-                &split,
-                stall,
-            )?;
-            eprintln!("{choice}");
-            v
-        }
+    let run_with = |settings: &DynamicFitSettings| -> Result<_> {
+        Ok(match args.r_mode.mode() {
+            Some(_) => validate(&prior, &cases, polar.as_ref(), settings, &split, stall)?,
+            None => {
+                let (v, choice) = stallfit::fit::r_mode_choice::validate_choosing_r_mode(
+                    &prior,
+                    &cases,
+                    polar.as_ref(),
+                    settings,
+                    &split,
+                    stall,
+                )?;
+                eprintln!("{choice}");
+                v
+            }
+        })
     };
+    if !args.mach_groups.is_empty() {
+        return compare_mach_groups(&args, &settings, run_with);
+    }
+    let v = run_with(&settings)?;
     for line in report::validation::summary_lines(&v) {
         eprintln!("{line}");
     }
@@ -156,5 +147,68 @@ pub fn run(args: ValidateArgs) -> Result<()> {
         folder.finish(dir, args.output.force, &owned)?;
         eprintln!("wrote the figures to {}", dir.display());
     }
+    emit(&table, &args.output, &inputs)
+}
+
+/// The cases and how to split them, from `--folds`, `--train`/`--test` or `--mach-groups`.
+fn cases_and_split(args: &ValidateArgs) -> Result<(Vec<FitCase>, Split)> {
+    let read_all = |files: &[PathBuf]| -> Result<Vec<_>> {
+        let mut cases = Vec::new();
+        for f in files {
+            cases.extend(cases_from_file(f)?);
+        }
+        Ok(cases)
+    };
+    Ok(match (&args.train, &args.test, args.folds) {
+        (Some(train), Some(test), None) => {
+            if !args.cases.is_empty() {
+                anyhow::bail!("--train and --test take the cases; give no other case files");
+            }
+            (
+                read_all(std::slice::from_ref(train))?,
+                Split::TrainTest {
+                    test: read_all(std::slice::from_ref(test))?,
+                },
+            )
+        }
+        (None, None, folds) if folds.is_some() || !args.mach_groups.is_empty() => {
+            if args.cases.is_empty() {
+                anyhow::bail!(
+                    "--folds and --mach-groups need the case files (manifests or harmonics tables)"
+                );
+            }
+            let split = match folds {
+                Some(k) => Split::Folds(k),
+                None => Split::MachGroups(args.mach_groups.clone()),
+            };
+            (read_all(&args.cases)?, split)
+        }
+        _ => anyhow::bail!(
+            "give either case files with --folds K or --mach-groups M,M,..., or --train A --test B"
+        ),
+    })
+}
+
+/// `--mach-groups`: each group predicted by a single-Mach fit and by a Mach-node fit (a node
+/// at every training group) of the other groups; both on stderr and in the table.
+fn compare_mach_groups(
+    args: &ValidateArgs,
+    settings: &DynamicFitSettings,
+    run_with: impl Fn(&DynamicFitSettings) -> Result<Validation>,
+) -> Result<()> {
+    let single = run_with(&DynamicFitSettings {
+        mach_nodes: Vec::new(),
+        ..settings.clone()
+    })?;
+    let nodes = run_with(&DynamicFitSettings {
+        mach_nodes: args.mach_groups.clone(),
+        ..settings.clone()
+    })?;
+    let fits = [("single-mach", &single), ("mach-nodes", &nodes)];
+    let table = report::validation::mach_group_table(&args.mach_groups, fits);
+    for line in report::validation::mach_group_lines(&args.mach_groups, fits) {
+        eprintln!("{line}");
+    }
+    let inputs: Vec<&Path> = args.cases.iter().map(PathBuf::as_path).collect();
     emit(&table, &args.output, &inputs)
 }

@@ -49,7 +49,7 @@ pub fn read_fit_cases(path: &Path) -> Result<Vec<FitCase>> {
 /// (`coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2`, plus optional `case` and `file`,
 /// and `rms_residual`, `range`, `mach`, `reynolds` where the table has them).
 /// Refuses missing cells, non-finite numbers, `k <= 0`, amplitudes `<= 0`, and two rows of
-/// the same coefficient at the same (α0, αv, k) with different harmonics.
+/// the same coefficient at the same (α0, αv, k) and Mach number with different harmonics.
 pub fn parse_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
     let (mut reader, headers) = crate::error::csv_with_header(text, path)?;
     let columns = CaseColumns::find(&headers, path)?;
@@ -63,13 +63,14 @@ pub fn parse_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
                 && (c.motion.alpha0_rad - case.motion.alpha0_rad).abs() < 1e-12
                 && (c.motion.alphav_rad - case.motion.alphav_rad).abs() < 1e-12
                 && (c.motion.reduced_frequency - case.motion.reduced_frequency).abs() < 1e-12
+                && c.flow.mach == case.flow.mach
         }) {
             if other.harmonics.max_abs_diff(&case.harmonics) > 1e-12 {
                 return Err(data_error(
                     path,
                     line,
                     None,
-                    format!("inconsistent cases: line {} has the same coefficient, α0, αv and k with different harmonics", other.line),
+                    format!("inconsistent cases: line {} has the same coefficient, α0, αv, k and Mach number with different harmonics", other.line),
                 ));
             }
             continue;

@@ -7,6 +7,7 @@ pub mod cases;
 pub mod dynamic;
 pub mod hinges;
 pub mod lm;
+pub mod mach_nodes;
 pub mod moment_form;
 pub mod outcome;
 pub mod polar;

@@ -130,8 +130,30 @@ pub fn choice_criterion(v: &Validation) -> (f64, ChoiceCriterion) {
 /// Refits `prior` to the cases with the r mode that predicts better (module doc): both
 /// modes fitted on all the cases and cross-validated in `min(AUTO_FOLDS, cases)` folds, the
 /// kept mode's fit returned with the choice, which is also recorded in its provenance details
-/// (`r_mode_choice`). `settings.r_mode` is ignored.
+/// (`r_mode_choice`). `settings.r_mode` is ignored. With Mach nodes, the mode is chosen on
+/// the fit of all the cases and the nodes are fitted once, in the kept mode.
 pub fn refit_choosing_r_mode(
+    prior: &FitTable,
+    cases: &[FitCase],
+    polar: Option<&Polar>,
+    settings: &DynamicFitSettings,
+) -> Result<(Refit, RModeChoice)> {
+    let (fit, choice) = refit_choosing_pooled_r_mode(prior, cases, polar, settings)?;
+    if settings.mach_nodes.is_empty() {
+        return Ok((fit, choice));
+    }
+    let kept = DynamicFitSettings {
+        r_mode: choice.kept,
+        ..settings.clone()
+    };
+    Ok((
+        super::mach_nodes::with_mach_nodes(fit, cases, &kept)?,
+        choice,
+    ))
+}
+
+/// [`refit_choosing_r_mode`] without Mach nodes.
+fn refit_choosing_pooled_r_mode(
     prior: &FitTable,
     cases: &[FitCase],
     polar: Option<&Polar>,
@@ -139,6 +161,7 @@ pub fn refit_choosing_r_mode(
 ) -> Result<(Refit, RModeChoice)> {
     let in_mode = |r_mode| DynamicFitSettings {
         r_mode,
+        mach_nodes: Vec::new(),
         ..settings.clone()
     };
     let frozen_settings = in_mode(RMode::Frozen);

@@ -57,7 +57,8 @@ pub const REFIT_NAME: &str = "refit";
 /// own, whichever form has the lowest BIC; with `settings.moment_stall` cross-validated, a
 /// stall angle of its own is kept where it lowers the moment's K-fold prediction error
 /// ([`super::moment_form`]). A normal-force section is fitted like the lift when the cases
-/// have `cn` rows.
+/// have `cn` rows. With `settings.mach_nodes`, that fit of all the cases is the table's
+/// single-Mach sections and the prior of its Mach nodes ([`super::mach_nodes`]).
 ///
 /// The table is named [`REFIT_NAME`] and records no input files; a fit file that is to say
 /// where it came from takes [`Refit::with_provenance`].
@@ -82,6 +83,9 @@ pub fn refit(
     settings: &DynamicFitSettings,
 ) -> Result<Refit> {
     let mut table = prior.clone();
+    // A Mach-dependent prior lends its sections of all Mach numbers; its nodes are not this
+    // fit's.
+    table.mach_nodes.clear();
     let (static_lift, static_moment) = match polar {
         Some(polar) => fit_polar(&mut table, polar, settings)?,
         None => (None, None),
@@ -144,7 +148,7 @@ pub fn refit(
     table.r_mode = settings.r_mode;
     table.schema_version = table.minimum_schema_version();
     table.validate()?;
-    Ok(Refit {
+    let pooled = Refit {
         table,
         static_lift,
         static_moment,
@@ -154,7 +158,12 @@ pub fn refit(
         lift_hinges,
         moment_stall,
         attached,
-    })
+    };
+    if settings.mach_nodes.is_empty() {
+        Ok(pooled)
+    } else {
+        super::mach_nodes::with_mach_nodes(pooled, cases, settings)
+    }
 }
 
 /// The polar's static curves into `table`: the lift's (its hinge count chosen on the polar,

@@ -236,6 +236,10 @@ pub struct DynamicFitSettings {
     /// Whether the moment breaks at the lift's stall angle (the default) or, where that
     /// predicts held-out cases better, at its own ([`super::moment_form`]).
     pub moment_stall: super::moment_form::MomentStall,
+    /// The Mach numbers of a Mach-dependent fit's nodes, increasing (empty, the default: one
+    /// fit for every Mach number). [`super::refit::refit`] fits each node to the cases
+    /// nearest it ([`super::mach_nodes`]).
+    pub mach_nodes: Vec<f64>,
 }
 
 /// The r values of another coefficient (Appendix B: the moment takes the lift's): its
@@ -360,6 +364,7 @@ impl Default for DynamicFitSettings {
             r_mode: crate::aero::RMode::Frozen,
             negative_stall: None,
             moment_stall: super::moment_form::MomentStall::Lift,
+            mach_nodes: Vec::new(),
         }
     }
 }

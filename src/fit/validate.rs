@@ -39,6 +39,10 @@ pub enum Split {
         /// The cases predicted (the function's `cases` are the training set).
         test: Vec<FitCase>,
     },
+    /// Leave one Mach group out: the cases grouped by the nearest of these Mach numbers
+    /// ([`super::mach_nodes::mach_groups`]), each group (its index the fold) predicted by a
+    /// fit on the others.
+    MachGroups(Vec<f64>),
 }
 
 /// The dynamic-stall regime of a case.
@@ -261,32 +265,37 @@ pub(super) fn sorted_labels(cases: &[FitCase]) -> Vec<String> {
     labels
 }
 
-/// Predicts `cases` with a refit's table (the model the flutter solver uses).
+/// Predicts `cases` with a refit's table (the model the flutter solver uses), each at its
+/// own Mach number where the table has Mach nodes.
 fn predict(fit: &Refit, cases: &[FitCase], fold: usize, stall_rad: f64) -> Vec<CasePrediction> {
-    let model = fit.table.model();
-    let normal = fit.table.normal_model();
     cases
         .iter()
         .filter(|c| match c.coefficient {
             Coefficient::Cl => fit.lift.is_some(),
             Coefficient::Cm => fit.moment.is_some(),
-            Coefficient::Cn => fit.normal.is_some() && normal.is_some(),
+            Coefficient::Cn => fit.normal.is_some() && fit.table.normal.is_some(),
             _ => false,
         })
         .map(|c| {
+            let table = match c.flow.mach {
+                Some(m) if !fit.table.mach_nodes.is_empty() => {
+                    std::borrow::Cow::Owned(fit.table.at_mach(m))
+                }
+                _ => std::borrow::Cow::Borrowed(&fit.table),
+            };
             let (a0, av, k) = (
                 c.motion.alpha0_rad,
                 c.motion.alphav_rad,
                 c.motion.reduced_frequency,
             );
-            let predicted = match (c.coefficient, &normal) {
+            let predicted = match (c.coefficient, table.normal_model()) {
                 (Coefficient::Cn, Some((force, r))) => {
                     force
-                        .pitch_response_in_mode(r, fit.table.r_mode, a0, av, k)
+                        .pitch_response_in_mode(&r, table.r_mode, a0, av, k)
                         .total
                 }
-                (Coefficient::Cl, _) => model.pitch_response(a0, av, k).lift.total,
-                _ => model.pitch_response(a0, av, k).moment.total,
+                (Coefficient::Cl, _) => table.model().pitch_response(a0, av, k).lift.total,
+                _ => table.model().pitch_response(a0, av, k).moment.total,
             };
             let outside_data = fit
                 .table
@@ -352,6 +361,31 @@ pub fn validate_with(
                 predict(full, &cases, 0, stall),
                 1,
             )
+        }
+        Split::MachGroups(nodes) => {
+            super::mach_nodes::check_nodes(nodes)?;
+            let groups = super::mach_nodes::mach_groups(&cases, nodes)?;
+            if groups.iter().filter(|g| !g.is_empty()).count() < 2 {
+                return Err(invalid(
+                    "mach_groups",
+                    nodes.len() as f64,
+                    "the cases must fall into two Mach groups at least",
+                ));
+            }
+            let mut predictions = Vec::new();
+            for (g, test) in groups.iter().enumerate() {
+                if test.is_empty() {
+                    continue;
+                }
+                let train: Vec<FitCase> = groups
+                    .iter()
+                    .enumerate()
+                    .filter(|(h, _)| *h != g)
+                    .flat_map(|(_, v)| v.iter().cloned())
+                    .collect();
+                predictions.extend(predict(&fit_on(&train)?, test, g, stall));
+            }
+            (predictions, predict(full, &cases, 0, stall), nodes.len())
         }
         Split::Folds(k) => {
             let labels = sorted_labels(&cases);

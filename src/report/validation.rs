@@ -3,6 +3,7 @@
 
 use super::output::{Cell, Table};
 use crate::fit::validate::{PooledError, Validation};
+use crate::signal::Coefficient;
 
 /// One row per held-out case and coefficient:
 /// `fold,case,coefficient,regime,alpha0_deg,alphav_deg,k,c0_err,s1_err,c1_err,s2_err,c2_err,
@@ -288,4 +289,101 @@ pub fn prediction_errors_figure(v: &Validation) -> crate::error::Result<String> 
         900,
         380,
     )
+}
+
+/// `validate --mach-groups`: one row per held-out Mach group, coefficient and fit
+/// (`single-mach`, then `mach-nodes`): `held_out_mach,mach_min,mach_max,fit,coefficient,
+/// cases,prediction_harmonic_rms,prediction_loop_rms_norm,floor_norm`. A group's Mach span is
+/// that of its cases.
+pub fn mach_group_table(groups: &[f64], fits: [(&str, &Validation); 2]) -> Table {
+    let mut t = Table::new(&[
+        "held_out_mach",
+        "mach_min",
+        "mach_max",
+        "fit",
+        "coefficient",
+        "cases",
+        "prediction_harmonic_rms",
+        "prediction_loop_rms_norm",
+        "floor_norm",
+    ]);
+    t.digits = 5;
+    for (g, name, lo, hi, p) in mach_group_errors(groups, fits) {
+        t.push(vec![
+            groups[g].into(),
+            lo.into(),
+            hi.into(),
+            name.to_string().into(),
+            p.coefficient.name().to_string().into(),
+            p.cases.into(),
+            p.harmonic_rms.into(),
+            p.mean_normalized_loop_rms.into(),
+            p.mean_normalized_floor.into(),
+        ]);
+    }
+    t
+}
+
+/// One line per held-out Mach group and coefficient: both fits' errors side by side.
+pub fn mach_group_lines(groups: &[f64], fits: [(&str, &Validation); 2]) -> Vec<String> {
+    let rows = mach_group_errors(groups, fits);
+    let mut out = Vec::new();
+    for (g, name, lo, hi, p) in &rows {
+        if *name != fits[0].0 {
+            continue;
+        }
+        let other = rows
+            .iter()
+            .find(|r| r.0 == *g && r.1 == fits[1].0 && r.4.coefficient == p.coefficient);
+        let loops = |e: &PooledError| {
+            e.mean_normalized_loop_rms
+                .map_or("-".into(), |x| format!("{x:.3}"))
+        };
+        out.push(format!(
+            "held-out Mach group {} (M {lo:.3}-{hi:.3}), {}: {} cases; harmonic error {} {:.4}, {} {}; loop error / range {} {}, {} {}",
+            groups[*g],
+            p.coefficient.name(),
+            p.cases,
+            name,
+            p.harmonic_rms,
+            fits[1].0,
+            other.map_or("-".into(), |o| format!("{:.4}", o.4.harmonic_rms)),
+            name,
+            loops(p),
+            fits[1].0,
+            other.map_or("-".into(), |o| loops(&o.4)),
+        ));
+    }
+    out
+}
+
+/// The pooled prediction errors of each held-out group (its index the fold), fit and
+/// coefficient, with the group's Mach span.
+fn mach_group_errors<'a>(
+    groups: &[f64],
+    fits: [(&'a str, &Validation); 2],
+) -> Vec<(usize, &'a str, f64, f64, PooledError)> {
+    let mut out = Vec::new();
+    for g in 0..groups.len() {
+        for (name, v) in fits {
+            let held: Vec<_> = v
+                .predictions
+                .iter()
+                .filter(|p| p.fold == g)
+                .cloned()
+                .collect();
+            let (lo, hi) = held
+                .iter()
+                .filter_map(|p| p.case.flow.mach)
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), m| {
+                    (lo.min(m), hi.max(m))
+                });
+            for c in [Coefficient::Cl, Coefficient::Cm, Coefficient::Cn] {
+                if let Some(p) = crate::fit::validate::pool(&held, c, None) {
+                    out.push((g, name, lo, hi, p));
+                }
+            }
+        }
+    }
+    out
 }

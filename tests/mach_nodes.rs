@@ -1,0 +1,252 @@
+//! Mach-dependent fit files (issue 41, item 2): nodes fitted to the cases nearest each, the
+//! table evaluated between them, and the cases' own Mach numbers carried through `validate`.
+
+mod common;
+use common::{stallfit, stderr, stdout};
+use std::path::Path;
+
+/// The pitch motions of each Mach number: mean angle, amplitude (deg) and k, from attached
+/// to deep stall.
+const MOTIONS: [(f64, f64, f64); 8] = [
+    (4.0, 5.0, 0.1),
+    (8.0, 4.0, 0.05),
+    (9.0, 6.0, 0.1),
+    (10.0, 5.0, 0.15),
+    (11.0, 6.0, 0.05),
+    (12.0, 6.0, 0.1),
+    (13.0, 4.0, 0.2),
+    (14.0, 8.0, 0.1),
+];
+
+fn table5() -> String {
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("fits/chen1993-table5.toml"))
+        .unwrap()
+}
+
+/// Table 5's set with the stall angle of both sections at `stall_deg` (the published 10 deg
+/// at M 0.1; a stall 1.5 deg earlier at M 0.3, as the NACA 0012's static stall falls with
+/// Mach number).
+fn truth(stall_deg: f64) -> String {
+    table5().replace(
+        "stall_angle_deg = 10.0",
+        &format!("stall_angle_deg = {stall_deg}"),
+    )
+}
+
+/// The harmonics of the fit file `fit` for every motion at `mach`, as fit-case rows (by
+/// `stallfit model`), cases numbered from `first`.
+fn rows(dir: &Path, fit: &str, mach: f64, first: usize) -> String {
+    let mut out = String::new();
+    for (i, (a0, av, k)) in MOTIONS.iter().enumerate() {
+        let (a0, av, k) = (a0.to_string(), av.to_string(), k.to_string());
+        let o = stallfit(
+            &[
+                "model",
+                "--fit",
+                fit,
+                "--alpha0-deg",
+                &a0,
+                "--alphav-deg",
+                &av,
+                "--k",
+                &k,
+            ],
+            dir,
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        for row in stdout(&o).lines().skip(1) {
+            out.push_str(&format!(
+                "{},{},{a0},{av},{k},{mach},{}\n",
+                first + i,
+                &row[..2],
+                &row[3..]
+            ));
+        }
+    }
+    out
+}
+
+const HEADER: &str = "case,coefficient,alpha0_deg,alphav_deg,k,mach,c0,s1,c1,s2,c2\n";
+
+fn node_stall_angles(fit: &toml::Table) -> Vec<(f64, f64)> {
+    fit["mach_nodes"]
+        .as_array()
+        .expect("the fit has Mach nodes")
+        .iter()
+        .map(|n| {
+            (
+                n["mach"].as_float().unwrap(),
+                n["lift"]["stall_angle_deg"].as_float().unwrap(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn each_node_recovers_the_stall_angle_of_its_own_mach_number() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("low.toml"), truth(10.0)).unwrap();
+    std::fs::write(dir.path().join("high.toml"), truth(8.5)).unwrap();
+    let cases = format!(
+        "{HEADER}{}{}",
+        rows(dir.path(), "low.toml", 0.1, 1),
+        rows(dir.path(), "high.toml", 0.3, 101)
+    );
+    std::fs::write(dir.path().join("cases.csv"), cases).unwrap();
+    let o = stallfit(
+        &[
+            "fit",
+            "--harmonics",
+            "cases.csv",
+            "--mach-nodes",
+            "0.1,0.3",
+            "--r-mode",
+            "frozen",
+            "--hinges",
+            "1",
+            "--out",
+            "fit.toml",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(dir.path().join("fit.toml")).unwrap();
+    let fit: toml::Table = toml::from_str(&text).unwrap();
+    assert_eq!(fit["schema_version"].as_integer(), Some(5));
+    let nodes = node_stall_angles(&fit);
+    // The truths written into low.toml and high.toml, noise-free: to 0.05 deg.
+    assert_eq!(nodes.len(), 2);
+    assert!((nodes[0].0 - 0.1).abs() < 1e-12 && (nodes[1].0 - 0.3).abs() < 1e-12);
+    assert!((nodes[0].1 - 10.0).abs() < 0.05, "{nodes:?}");
+    assert!((nodes[1].1 - 8.5).abs() < 0.05, "{nodes:?}");
+    // The pooled fit of both lies between them: neither truth.
+    let pooled = fit["lift"]["stall_angle_deg"].as_float().unwrap();
+    assert!(pooled > 8.6 && pooled < 9.9, "{pooled}");
+
+    // Predicted at each case's own Mach number, the nodes leave no error; the pooled fit
+    // alone (the same cases without their Mach numbers) does.
+    let o = stallfit(
+        &[
+            "validate",
+            "--train",
+            "cases.csv",
+            "--test",
+            "cases.csv",
+            "--mach-nodes",
+            "0.1,0.3",
+            "--r-mode",
+            "frozen",
+            "--hinges",
+            "1",
+            "--pooled",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    let line = err.lines().find(|l| l.starts_with("cl:")).expect(&err);
+    let rms: f64 = line
+        .split("(c0, s1, c1 rms) ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .and_then(|s| s.parse().ok())
+        .expect(line);
+    assert!(rms < 2e-3, "{line}");
+}
+
+#[test]
+fn model_between_nodes_is_the_model_of_the_interpolated_set() {
+    let dir = tempfile::tempdir().unwrap();
+    // Two nodes written by hand: stall at 10 deg (M 0.1) and 8 deg (M 0.3); at M 0.15 the
+    // set is that of a 9.5 deg stall, written as a single-Mach file.
+    let base = table5().replace("schema_version = 1", "schema_version = 5");
+    let (_, lift_on) = base.split_at(base.find("[lift]").unwrap());
+    let node = |stall: f64, mach: f64| {
+        let sections = lift_on
+            .replace(
+                "stall_angle_deg = 10.0",
+                &format!("stall_angle_deg = {stall}"),
+            )
+            .replace("[lift", "[mach_nodes.lift")
+            .replace("[moment", "[mach_nodes.moment");
+        format!("[[mach_nodes]]\nmach = {mach}\n{sections}")
+    };
+    let file = format!("{base}\n{}\n{}", node(10.0, 0.1), node(8.0, 0.3));
+    std::fs::write(dir.path().join("nodes.toml"), file).unwrap();
+    std::fs::write(dir.path().join("mid.toml"), truth(9.5)).unwrap();
+    let model = |fit: &str, mach: Option<&str>| {
+        let mut args = vec![
+            "model",
+            "--fit",
+            fit,
+            "--alpha0-deg",
+            "12",
+            "--alphav-deg",
+            "6",
+            "--k",
+            "0.1",
+        ];
+        if let Some(m) = mach {
+            args.extend(["--mach", m]);
+        }
+        let o = stallfit(&args, dir.path());
+        assert!(o.status.success(), "{}", stderr(&o));
+        stdout(&o)
+    };
+    assert_eq!(model("nodes.toml", Some("0.15")), model("mid.toml", None));
+    // Beyond the nodes the end node holds.
+    assert_eq!(
+        model("nodes.toml", Some("0.5")),
+        model("nodes.toml", Some("0.3"))
+    );
+    assert_ne!(
+        model("nodes.toml", Some("0.3")),
+        model("nodes.toml", Some("0.1"))
+    );
+    // Without --mach, the pooled sections, said so.
+    let o = stallfit(
+        &[
+            "model",
+            "--fit",
+            "nodes.toml",
+            "--alpha0-deg",
+            "12",
+            "--alphav-deg",
+            "6",
+            "--k",
+            "0.1",
+        ],
+        dir.path(),
+    );
+    assert!(
+        stderr(&o).contains("has Mach nodes from M 0.100 to 0.300"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn a_mach_node_fit_refuses_a_case_without_a_mach_number() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = stallfit(
+        &[
+            "fit",
+            "--harmonics",
+            common::bundled("../chen1993/table7_experimental.csv")
+                .to_str()
+                .unwrap(),
+            "--mach-nodes",
+            "0.1,0.3",
+            "--out",
+            "fit.toml",
+        ],
+        dir.path(),
+    );
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("needs every case's Mach number"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!dir.path().join("fit.toml").exists());
+}
