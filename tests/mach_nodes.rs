@@ -154,11 +154,9 @@ fn each_node_recovers_the_stall_angle_of_its_own_mach_number() {
     assert!(rms < 2e-3, "{line}");
 }
 
-#[test]
-fn model_between_nodes_is_the_model_of_the_interpolated_set() {
-    let dir = tempfile::tempdir().unwrap();
-    // Two nodes written by hand: stall at 10 deg (M 0.1) and 8 deg (M 0.3); at M 0.15 the
-    // set is that of a 9.5 deg stall, written as a single-Mach file.
+/// Table 5's set with two nodes written by hand: its sections with the stall angle at 10 deg
+/// (M 0.1) and at 8 deg (M 0.3).
+fn two_node_file() -> String {
     let base = table5().replace("schema_version = 1", "schema_version = 5");
     let (_, lift_on) = base.split_at(base.find("[lift]").unwrap());
     let node = |stall: f64, mach: f64| {
@@ -171,8 +169,43 @@ fn model_between_nodes_is_the_model_of_the_interpolated_set() {
             .replace("[moment", "[mach_nodes.moment");
         format!("[[mach_nodes]]\nmach = {mach}\n{sections}")
     };
-    let file = format!("{base}\n{}\n{}", node(10.0, 0.1), node(8.0, 0.3));
-    std::fs::write(dir.path().join("nodes.toml"), file).unwrap();
+    format!("{base}\n{}\n{}", node(10.0, 0.1), node(8.0, 0.3))
+}
+
+#[test]
+fn a_mach_dependent_prior_lends_its_sections_not_its_nodes() {
+    // Before the fix the refit kept the prior's nodes: a single-Mach fit file with the
+    // prior's Mach nodes, which `model --mach` would then have used instead of the fit.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("nodes.toml"), two_node_file()).unwrap();
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/chen1993/table7_experimental.csv");
+    let o = stallfit(
+        &[
+            "fit",
+            "--harmonics",
+            data.to_str().unwrap(),
+            "--prior",
+            "nodes.toml",
+            "--r-mode",
+            "frozen",
+            "--out",
+            "fit.toml",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let fit: toml::Table =
+        toml::from_str(&std::fs::read_to_string(dir.path().join("fit.toml")).unwrap()).unwrap();
+    assert!(fit.get("mach_nodes").is_none());
+    assert!(fit["schema_version"].as_integer().unwrap() < 5);
+}
+
+#[test]
+fn model_between_nodes_is_the_model_of_the_interpolated_set() {
+    let dir = tempfile::tempdir().unwrap();
+    // Two nodes written by hand: stall at 10 deg (M 0.1) and 8 deg (M 0.3); at M 0.15 the
+    // set is that of a 9.5 deg stall, written as a single-Mach file.
+    std::fs::write(dir.path().join("nodes.toml"), two_node_file()).unwrap();
     std::fs::write(dir.path().join("mid.toml"), truth(9.5)).unwrap();
     let model = |fit: &str, mach: Option<&str>| {
         let mut args = vec![
@@ -249,4 +282,117 @@ fn a_mach_node_fit_refuses_a_case_without_a_mach_number() {
         stderr(&o)
     );
     assert!(!dir.path().join("fit.toml").exists());
+}
+
+#[test]
+fn a_held_out_mach_number_between_nodes_is_predicted_by_interpolation() {
+    // Truths whose stall angle is linear in Mach number: 10 deg at M 0.1, 9.625 at 0.15,
+    // 8.5 at 0.3. Held out, M 0.15 lies a quarter of the way between the other two nodes,
+    // where their interpolation is its truth; a single fit of M 0.1 and 0.3 together is
+    // neither.
+    let dir = tempfile::tempdir().unwrap();
+    let mut cases = String::from(HEADER);
+    for (i, (mach, stall)) in [(0.1, 10.0), (0.15, 9.625), (0.3, 8.5)].iter().enumerate() {
+        let name = format!("truth{i}.toml");
+        std::fs::write(dir.path().join(&name), truth(*stall)).unwrap();
+        cases.push_str(&rows(dir.path(), &name, *mach, 100 * (i + 1)));
+    }
+    std::fs::write(dir.path().join("cases.csv"), cases).unwrap();
+    let o = stallfit(
+        &[
+            "validate",
+            "cases.csv",
+            "--mach-groups",
+            "0.1,0.15,0.3",
+            "--r-mode",
+            "frozen",
+            "--hinges",
+            "1",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = stdout(&o);
+    let error = |fit: &str| -> f64 {
+        table
+            .lines()
+            .find(|l| l.starts_with("0.15,") && l.contains(&format!(",{fit},cl,")))
+            .expect(&table)
+            .split(',')
+            .nth(6)
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    let (single, nodes) = (error("single-mach"), error("mach-nodes"));
+    assert!(nodes < 2e-3, "{table}");
+    assert!(single > 5.0 * nodes, "{table}");
+    assert!(
+        stderr(&o).contains("held-out Mach group 0.15"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// The three NACA 0012 folders of ../shared/data (M 0.035, 0.117, 0.18-0.30), or `None`
+/// (said on stderr) when any is absent.
+fn naca0012_folders() -> Option<Vec<std::path::PathBuf>> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data");
+    let folders: Vec<_> = ["mcalister1982", "glasgow1991", "mcalister1982_naca0012_m03"]
+        .iter()
+        .map(|d| root.join(d))
+        .collect();
+    if let Some(missing) = folders.iter().find(|d| !d.is_dir()) {
+        eprintln!("SKIPPED: {} is absent", missing.display());
+        return None;
+    }
+    Some(folders)
+}
+
+#[test]
+fn the_naca0012_fit_across_three_databases_is_the_shipped_one() {
+    let Some(folders) = naca0012_folders() else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let mut manifests = Vec::new();
+    for d in &folders {
+        let rel = pathdiff::diff_paths(d, dir.path()).unwrap();
+        let name = format!("{}.csv", d.file_name().unwrap().to_str().unwrap());
+        let o = stallfit(
+            &["manifest", rel.to_str().unwrap(), "--out", &name],
+            dir.path(),
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        manifests.push(name);
+    }
+    // The command of docs/validation.md.
+    let mut args = vec!["fit", "--harmonics"];
+    args.extend(manifests.iter().map(String::as_str));
+    args.extend([
+        "--mach-nodes",
+        "0.035,0.09,0.27",
+        "--out",
+        "naca0012-mach.toml",
+    ]);
+    let o = stallfit(&args, dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let made = stallfit::aero::FitTable::from_path(&dir.path().join("naca0012-mach.toml")).unwrap();
+    let shipped = stallfit::aero::FitTable::from_path(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("fits/naca0012-mach.toml"),
+    )
+    .unwrap();
+    assert_eq!(made.mach_nodes, shipped.mach_nodes);
+    assert_eq!((made.lift, made.moment), (shipped.lift, shipped.moment));
+    // One node per database, at its frames' mean Mach number (frames.csv and the Glasgow
+    // headers: 0.035-0.036; 0.115-0.119; 0.184-0.302).
+    let machs: Vec<f64> = made.mach_nodes.iter().map(|n| n.mach).collect();
+    assert!((machs[0] - 0.035).abs() < 0.001, "{machs:?}");
+    assert!(machs[1] > 0.115 && machs[1] < 0.119, "{machs:?}");
+    assert!(machs[2] > 0.184 && machs[2] < 0.302, "{machs:?}");
+    // The NACA 0012's static stall comes earlier at M 0.3 than at M 0.12 (McCroskey, "The
+    // phenomenon of dynamic stall", NASA TM-81264, 1981: the maximum lift falls with Mach
+    // number from about M 0.2).
+    let stall = |i: usize| made.mach_nodes[i].lift.stall_angle_deg;
+    assert!(stall(2) < stall(1) - 0.5, "{} {}", stall(1), stall(2));
 }
