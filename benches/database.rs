@@ -1,6 +1,7 @@
 //! The Glasgow dynamic-stall runs in ../shared/data/glasgow1991 (skipped, with a note, when
 //! absent): reading and extracting all 73 runs (issue "Refit from the public dynamic-stall
-//! databases": under 100 ms), and the 5-fold validation of the 72 good ones (under 2 s).
+//! databases": under 100 ms), and the 5-fold validation of the 72 good ones (under 2 s); the
+//! NACA 0012 across Mach numbers ([`naca0012_mach`]).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use stallfit::fit::dynamic::DynamicFitSettings;
@@ -108,5 +109,64 @@ fn glasgow(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, glasgow);
+/// The NACA 0012 across Mach numbers (issue 41): the manifest and harmonics of the 64 traced
+/// frames of the AMES-01 and the NACA 0012 at M 0.18-0.30 (target under 100 ms), and the
+/// Mach-node fit of all NACA 0012 cases of the three databases, defaults with `--r-mode auto`
+/// (target under 5 s). Skipped, with a note, without ../shared/data.
+fn naca0012_mach(c: &mut Criterion) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data");
+    let folder = |d: &str| root.join(d);
+    let needed = [
+        "mcalister1982",
+        "glasgow1991",
+        "mcalister1982_naca0012_m03",
+        "mcalister1982_ames01",
+    ];
+    if needed.iter().any(|d| !folder(d).is_dir()) {
+        eprintln!("SKIPPED: ../shared/data lacks a NACA 0012 or AMES-01 folder; no Mach benches");
+        return;
+    }
+    let mut group = c.benchmark_group("mach");
+    group.sample_size(10);
+    let new_frames = [
+        folder("mcalister1982_ames01"),
+        folder("mcalister1982_naca0012_m03"),
+    ];
+    let cases_of = |dirs: &[std::path::PathBuf]| -> Vec<stallfit::fit::cases::FitCase> {
+        dirs.iter()
+            .flat_map(|d| {
+                let rows = match stallfit::pipeline::traced::traced_rows(d).unwrap() {
+                    Some(rows) => rows,
+                    None => scan_runs(std::slice::from_ref(d)).unwrap().rows,
+                };
+                rows.into_iter()
+                    .flat_map(|spec| stallfit::pipeline::fit_cases_of(&spec).unwrap())
+                    .collect::<Vec<_>>()
+            })
+            .filter(|c| c.coefficient.is_fitted())
+            .collect()
+    };
+    group.bench_function("manifest_and_harmonics_64_traced_frames", |b| {
+        b.iter(|| cases_of(&new_frames).len())
+    });
+    let cases = cases_of(&[
+        folder("mcalister1982"),
+        folder("glasgow1991"),
+        folder("mcalister1982_naca0012_m03"),
+    ]);
+    let prior = stallfit::aero::FitTable::chen1993_table5();
+    let settings = DynamicFitSettings {
+        mach_nodes: vec![0.035, 0.09, 0.27],
+        ..DynamicFitSettings::default()
+    };
+    group.bench_function("naca0012_mach_node_fit_three_databases_auto", |b| {
+        b.iter(|| {
+            stallfit::fit::r_mode_choice::refit_choosing_r_mode(&prior, &cases, None, &settings)
+                .unwrap()
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, glasgow, naca0012_mach);
 criterion_main!(benches);
