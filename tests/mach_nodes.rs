@@ -157,6 +157,11 @@ fn each_node_recovers_the_stall_angle_of_its_own_mach_number() {
 /// Table 5's set with two nodes written by hand: its sections with the stall angle at 10 deg
 /// (M 0.1) and at 8 deg (M 0.3).
 fn two_node_file() -> String {
+    node_file([(0.1, 10.0), (0.3, 8.0)])
+}
+
+/// Table 5's set with a node at each `(mach, stall angle deg)`.
+fn node_file(nodes: [(f64, f64); 2]) -> String {
     let base = table5().replace("schema_version = 1", "schema_version = 5");
     let (_, lift_on) = base.split_at(base.find("[lift]").unwrap());
     let node = |stall: f64, mach: f64| {
@@ -169,7 +174,11 @@ fn two_node_file() -> String {
             .replace("[moment", "[mach_nodes.moment");
         format!("[[mach_nodes]]\nmach = {mach}\n{sections}")
     };
-    format!("{base}\n{}\n{}", node(10.0, 0.1), node(8.0, 0.3))
+    format!(
+        "{base}\n{}\n{}",
+        node(nodes[0].1, nodes[0].0),
+        node(nodes[1].1, nodes[1].0)
+    )
 }
 
 #[test]
@@ -395,4 +404,55 @@ fn the_naca0012_fit_across_three_databases_is_the_shipped_one() {
     // number from about M 0.2).
     let stall = |i: usize| made.mach_nodes[i].lift.stall_angle_deg;
     assert!(stall(2) < stall(1) - 0.5, "{} {}", stall(1), stall(2));
+}
+
+#[test]
+fn a_boundary_point_is_flown_at_the_mach_number_of_its_own_speed() {
+    // Nodes at M 0 (stall 10 deg) and M 0.1 (stall 8 deg) around the thesis wing's onset
+    // speeds (M 0.03-0.06 at the default 340.3 m/s speed of sound). The matched onset at
+    // speed U must be the onset of the single-Mach set interpolated at M = U / 340.3, and lie
+    // between the onsets of the two end sets.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("nodes.toml"),
+        node_file([(0.0, 10.0), (0.1, 8.0)]),
+    )
+    .unwrap();
+    let onset = |fit: &str| -> f64 {
+        let o = stallfit(
+            &[
+                "flutter",
+                "boundary",
+                "--fit",
+                fit,
+                "--root-angles-deg",
+                "6:6:1",
+                "--no-stability",
+            ],
+            dir.path(),
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        stdout(&o)
+            .lines()
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .nth(2)
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    let u = onset("nodes.toml");
+    let mach = u / 340.3;
+    let stall = 10.0 - 2.0 * mach / 0.1;
+    std::fs::write(dir.path().join("matched.toml"), truth(stall)).unwrap();
+    std::fs::write(dir.path().join("low.toml"), truth(10.0)).unwrap();
+    std::fs::write(dir.path().join("high.toml"), truth(8.0)).unwrap();
+    let single = onset("matched.toml");
+    assert!(
+        (single - u).abs() < 0.01,
+        "matched {u} m/s, set at M {mach}: {single} m/s"
+    );
+    let (low, high) = (onset("low.toml"), onset("high.toml"));
+    assert!(u > low.min(high) && u < low.max(high), "{low} {u} {high}");
 }

@@ -25,7 +25,7 @@ pub struct FiguresArgs {
 /// Runs `stallfit figures`.
 pub fn run(a: FiguresArgs) -> Result<()> {
     remove_staging_on_signals();
-    let (wing, fit) = a.model.load()?;
+    let (wing, fit) = a.model.load(POOLED_MACH)?;
     let inputs: Vec<PathBuf> = a.model.paths().into_iter().map(PathBuf::from).collect();
     let mut folder = report::folder::Staging::begin(&a.out, a.force, &inputs)?;
     for p in folder.stale_removed() {

@@ -136,17 +136,48 @@ fn stability_of(
     boundary_stability(wing, aero, points, &Default::default())
 }
 
+/// Each boundary cycle's stability with the air loads at its speed's Mach number, unless
+/// left out.
+fn matched_stability_of(
+    wing: &stallfit::structure::Wing,
+    fit: &stallfit::aero::FitTable,
+    points: &[stallfit::flutter::branches::RootAnglePoint],
+    skip: bool,
+) -> BranchStability {
+    if skip {
+        return BranchStability::default();
+    }
+    stallfit::flutter::floquet::boundary_stability_by(
+        wing,
+        &|p| stallfit::flutter::matched_mach::model_at_speed(fit, wing, p.cycle.point.speed_mps),
+        points,
+        &Default::default(),
+    )
+}
+
 fn lco(a: LcoArgs) -> Result<()> {
-    let (wing, fit) = a.model.load()?;
-    let branch = stallfit::flutter::branches::limit_cycle_branch_ended(
-        &wing,
-        fit.model(),
-        a.root_angle_deg.to_radians(),
-        a.max_amplitude_deg.to_radians(),
-        a.step_deg.to_radians(),
-        a.family.family(),
-        &branch_settings(a.max_speed_mps)?,
+    let (wing, fit) = a.model.load(
+        "the branch's air loads are those at the Mach number of its onset's speed (matched), held along the branch",
     )?;
+    let settings = branch_settings(a.max_speed_mps)?;
+    let (branch, matched) =
+        stallfit::flutter::matched_mach::matched_mach(&fit, &wing, "limit-cycle branch", |t| {
+            let branch = stallfit::flutter::branches::limit_cycle_branch_ended(
+                &wing,
+                t.model(),
+                a.root_angle_deg.to_radians(),
+                a.max_amplitude_deg.to_radians(),
+                a.step_deg.to_radians(),
+                a.family.family(),
+                &settings,
+            )?;
+            let onset = branch.points.first().map(|p| p.point.speed_mps);
+            Ok((branch, onset))
+        })?;
+    if let Some(m) = matched {
+        eprintln!("onset {m}");
+    }
+    let fit = matched.map_or(fit.clone(), |m| fit.at_mach(m.mach));
     if let Some(end) = &branch.end {
         eprintln!("{end}");
     }
@@ -278,7 +309,12 @@ fn boundary_by_continuation(
 }
 
 fn boundary(a: BoundaryArgs) -> Result<()> {
-    let (wing, fit) = a.model.load()?;
+    let how = if a.continuation {
+        POOLED_MACH
+    } else {
+        "each onset's air loads are those at the Mach number of its speed (matched point)"
+    };
+    let (wing, fit) = a.model.load(how)?;
     let settings = branch_settings(a.max_speed_mps)?;
     // Checked once here, not once per root angle.
     stallfit::aero::check_amplitude_deg("amplitude_deg", a.amplitude_deg)?;
@@ -300,9 +336,9 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
     let mut missing = Vec::new();
     let families = a.family.families();
     let bar = super::progress::Progress::new((angles.len() * families.len()) as u64, "root angles");
-    let boundaries = stallfit::flutter::branches::flutter_boundaries_observed(
+    let boundaries = stallfit::flutter::matched_mach::flutter_boundaries_matched(
         &wing,
-        fit.model(),
+        &fit,
         &angles,
         a.amplitude_deg.to_radians(),
         &families,
@@ -346,7 +382,7 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
     }
     let stabilities: Vec<BranchStability> = found_families
         .iter()
-        .map(|p| stability_of(&wing, fit.model(), p, a.no_stability))
+        .map(|p| matched_stability_of(&wing, &fit, p, a.no_stability))
         .collect();
     let rows: Vec<_> = found_families
         .iter()
@@ -389,12 +425,14 @@ pub struct StaticsArgs {
 }
 
 fn statics(a: StaticsArgs) -> Result<()> {
-    let (wing, fit) = a.model.load()?;
+    let (wing, fit) = a
+        .model
+        .load("each speed's air loads are those at its Mach number")?;
     let speeds = parse_range(&a.speeds_mps, "--speeds-mps")?;
     // The path as far as it goes, and where it ends, if below the last speed asked for.
-    let (points, end) = stallfit::flutter::branches::static_path(
+    let (points, end) = stallfit::flutter::matched_mach::static_path_matched(
         &wing,
-        fit.model(),
+        &fit,
         a.root_angle_deg.to_radians(),
         &speeds,
     )?;
@@ -446,7 +484,7 @@ fn linear(a: LinearArgs) -> Result<()> {
         ..Default::default()
     };
     let fit = load_fit(a.fit.as_deref())?;
-    note_mach_nodes(&fit);
+    note_mach_nodes(&fit, POOLED_MACH);
     let aero = fit.model();
     let theodorsen = match a.theodorsen.model() {
         TheodorsenModel::SingleLag { .. } => TheodorsenModel::SingleLag {

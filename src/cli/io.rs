@@ -47,11 +47,11 @@ impl WingAndFit {
             .collect()
     }
 
-    /// Reads the wing and the fit (saying so where the fit has Mach nodes, see
-    /// [`note_mach_nodes`]).
-    pub fn load(&self) -> Result<(Wing, FitTable)> {
+    /// Reads the wing and the fit; where the fit has Mach nodes, says how the command
+    /// evaluates them (`how`, see [`note_mach_nodes`]).
+    pub fn load(&self, how: &str) -> Result<(Wing, FitTable)> {
         let fit = load_fit(self.fit.as_deref())?;
-        note_mach_nodes(&fit);
+        note_mach_nodes(&fit, how);
         Ok((load_wing(self.wing.as_deref())?, fit))
     }
 }
@@ -188,16 +188,19 @@ pub fn load_fit(path: Option<&Path>) -> Result<FitTable> {
     })
 }
 
-/// Says on stderr that the wing analyses use a Mach-dependent fit's sections of all Mach
-/// numbers together: they do not yet evaluate it at each speed's Mach number.
-pub fn note_mach_nodes(fit: &FitTable) {
+/// Says on stderr, for a fit with Mach nodes, how the command evaluates it (`how`: at each
+/// speed's Mach number by the wing's speed of sound, or its fit of all Mach numbers).
+pub fn note_mach_nodes(fit: &FitTable, how: &str) {
     if let Some([lo, hi]) = fit.mach_node_span() {
         eprintln!(
-            "note: the fit `{}` has Mach nodes from M {lo:.3} to {hi:.3}; the wing analyses use its fit of all Mach numbers together (they do not yet evaluate it at each speed's Mach number)",
+            "note: the fit `{}` has Mach nodes from M {lo:.3} to {hi:.3}; {how}",
             fit.name
         );
     }
 }
+
+/// What a wing command without a Mach-number evaluation does with Mach nodes.
+pub const POOLED_MACH: &str = "this command uses its fit of all Mach numbers together (it does not evaluate the nodes at each speed's Mach number)";
 
 /// Parses `A:B:STEP` into the values A, A + STEP, ... up to B.
 pub fn parse_range(text: &str, flag: &str) -> Result<Vec<f64>> {

@@ -44,6 +44,11 @@ pub struct PipelineArgs {
     /// fitted, the one of the lower K-fold prediction error kept and said so.
     #[arg(long, value_enum, default_value = "auto")]
     pub r_mode: super::io::FitRModeArg,
+    /// Mach numbers of the nodes of a Mach-dependent fit (as `fit --mach-nodes`); the report
+    /// then draws each parameter against Mach number, and its flutter analyses use the fit of
+    /// all Mach numbers together (and say so).
+    #[arg(long, value_delimiter = ',')]
+    pub mach_nodes: Vec<f64>,
     /// Run the flutter analyses even on a fit whose verdict is failed (every flutter result
     /// then says it comes from a failed fit).
     #[arg(long)]
@@ -73,6 +78,7 @@ fn settings_of(
         hinges,
         prior_width,
         r_mode,
+        mach_nodes,
         accept_poor_fit,
         force: _,
     } = args;
@@ -85,6 +91,7 @@ fn settings_of(
     settings.fit.hinges = hinges;
     settings.fit.prior = prior_width.0;
     settings.fit.r_mode = r_mode.mode().unwrap_or_default();
+    settings.fit.mach_nodes = mach_nodes;
     settings.choose_r_mode = r_mode.mode().is_none();
     settings.accept_failed_fit = accept_poor_fit;
     settings.fit.polar_curve = static_curve.rule()?;

@@ -132,7 +132,9 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         output,
     } = args;
     use stallfit::flutter::simulate::{simulate_wing, SimulationSettings};
-    let (wing, fit) = model.load()?;
+    let (wing, fit) =
+        model.load("the run's air loads are those at the Mach number of --speed-mps")?;
+    let fit = fit.at_mach(speed_mps / wing.speed_of_sound());
     let inputs = model.paths();
     check_targets(&[&history, &figure, &output.out], output.force, &inputs)?;
     let root = root_angle_deg.to_radians();

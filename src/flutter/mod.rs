@@ -7,6 +7,7 @@ pub mod branches;
 pub mod floquet;
 pub mod harmonic_balance;
 pub mod linear;
+pub mod matched_mach;
 pub mod section;
 pub mod simulate;
 pub mod study;

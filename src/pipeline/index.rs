@@ -85,6 +85,9 @@ fn fit_section(r: &PipelineReport, files: &[String]) -> String {
     if let Some(choice) = &r.r_mode_choice {
         s += &format!("\nWhere the r-coefficients are evaluated: {choice}.\n");
     }
+    if let Some(note) = super::summary::mach_node_note(&r.refit.table) {
+        s += &format!("\nMach numbers: {note}.\n");
+    }
     if let Some(v) = &r.validation {
         s += &format!(
             "\n### Prediction of cases the fit never saw\n\nEach case predicted by a fit on the others ({}-fold; [prediction.csv](prediction.csv) per case, [prediction_pooled.csv](prediction_pooled.csv) pooled), beside the training residual:\n\n",

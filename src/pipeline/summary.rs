@@ -45,6 +45,9 @@ pub fn summary(report: &PipelineReport, index: &std::path::Path) -> Summary {
     for n in &report.extrapolation {
         s.warnings.push(format!("outside the fitted data: {n}"));
     }
+    if let Some(note) = mach_node_note(&report.refit.table) {
+        s.warnings.push(format!("note: {note}"));
+    }
     for l in &report.linear {
         s.out.push(format!(
             "linear flutter ({}): {:.2} m/s, {:.2} Hz; divergence {:.2} m/s",
@@ -153,4 +156,13 @@ fn boundary_lines(name: &str, boundary: &[RootAnglePoint]) -> Vec<String> {
         ));
     }
     out
+}
+
+/// For a fit with Mach nodes: the report's flutter analyses use its fit of all Mach numbers
+/// together (`stallfit flutter boundary --fit fit.toml` evaluates each onset at its own).
+pub fn mach_node_note(table: &crate::aero::FitTable) -> Option<String> {
+    let [lo, hi] = table.mach_node_span()?;
+    Some(format!(
+        "the fit has Mach nodes from M {lo:.3} to {hi:.3} (figures/mach_parameters_*.svg); the report's flutter analyses use its fit of all Mach numbers together, while `stallfit flutter boundary --fit fit.toml` evaluates each onset at the Mach number of its speed"
+    ))
 }

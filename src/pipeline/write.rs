@@ -102,6 +102,9 @@ fn write_fit(
         "figures/fit_residuals.svg",
         fit_residual_figure(&report.cases, &model)?.as_bytes(),
     )?;
+    for (name, svg) in report::mach_figures::mach_parameter_figures(&fitted.table)? {
+        stage.write(&format!("figures/{name}"), svg.as_bytes())?;
+    }
     Ok(())
 }
 

@@ -5,6 +5,7 @@ pub mod fit;
 pub mod fit_figures;
 pub mod folder;
 pub mod harmonics;
+pub mod mach_figures;
 pub mod model;
 pub mod output;
 pub mod simulation;

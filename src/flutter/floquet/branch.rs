@@ -180,8 +180,19 @@ pub fn boundary_stability(
     points: &[RootAnglePoint],
     settings: &FloquetSettings,
 ) -> BranchStability {
+    boundary_stability_by(wing, &|_| aero, points, settings)
+}
+
+/// [`boundary_stability`] with each point's own air loads, `aero_of(point)` (a Mach-dependent
+/// fit at the point's Mach number).
+pub fn boundary_stability_by(
+    wing: &Wing,
+    aero_of: &(dyn Fn(&RootAnglePoint) -> AirfoilModel + Sync),
+    points: &[RootAnglePoint],
+    settings: &FloquetSettings,
+) -> BranchStability {
     stability_in_runs(points, |p, hint| {
-        let equations = FlutterModel::new(wing, aero, p.root_angle_rad)?;
+        let equations = FlutterModel::new(wing, aero_of(p), p.root_angle_rad)?;
         cycle_stability_near(&equations, &p.cycle.point, settings, hint)
     })
 }

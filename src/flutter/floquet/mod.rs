@@ -26,7 +26,8 @@ mod branch;
 mod shooting;
 
 pub use branch::{
-    boundary_stability, branch_stability, onset_criticality, stability_changes, BranchStability,
+    boundary_stability, boundary_stability_by, branch_stability, onset_criticality,
+    stability_changes, BranchStability,
 };
 pub use shooting::{periodic_orbit, periodic_orbit_from, Monodromy, OrbitClosure};
 
