@@ -66,6 +66,29 @@ fn rows(dir: &Path, fit: &str, mach: f64, first: usize) -> String {
     out
 }
 
+/// Table 5's set whose static curves are the interpolation, a fraction `t` of the way, of
+/// Table 5's curves with stall angles `stall_a` and `stall_b` (deg; b1 8.30 lift, 0.40
+/// moment): the break at each stall angle with its slope weighted, `1 - t` and `t`
+/// (docs of `FitTable::at_mach`).
+fn blended(stall_a: f64, stall_b: f64, t: f64) -> String {
+    let mut hinges = [(stall_a, 1.0 - t), (stall_b, t)];
+    hinges.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let [(lo, w_lo), (hi, w_hi)] = hinges;
+    let mut text = table5().replace("schema_version = 1", "schema_version = 2");
+    for b1 in ["8.30", "0.40"] {
+        let slope: f64 = b1.parse().unwrap();
+        text = text.replace(
+            &format!("stall_angle_deg = 10.0\npost_stall_slope_per_rad = {b1}"),
+            &format!(
+                "stall_angle_deg = {lo}\npost_stall_slope_per_rad = {}\nfurther_break_points = [{{ angle_deg = {hi}, slope_per_rad = {} }}]",
+                w_lo * slope,
+                w_hi * slope
+            ),
+        );
+    }
+    text
+}
+
 const HEADER: &str = "case,coefficient,alpha0_deg,alphav_deg,k,mach,c0,s1,c1,s2,c2\n";
 
 fn node_stall_angles(fit: &toml::Table) -> Vec<(f64, f64)> {
@@ -213,9 +236,10 @@ fn a_mach_dependent_prior_lends_its_sections_not_its_nodes() {
 fn model_between_nodes_is_the_model_of_the_interpolated_set() {
     let dir = tempfile::tempdir().unwrap();
     // Two nodes written by hand: stall at 10 deg (M 0.1) and 8 deg (M 0.3); at M 0.15 the
-    // set is that of a 9.5 deg stall, written as a single-Mach file.
+    // set is a quarter of the way from the first curve to the second, written as a
+    // single-Mach file.
     std::fs::write(dir.path().join("nodes.toml"), two_node_file()).unwrap();
-    std::fs::write(dir.path().join("mid.toml"), truth(9.5)).unwrap();
+    std::fs::write(dir.path().join("mid.toml"), blended(10.0, 8.0, 0.25)).unwrap();
     let model = |fit: &str, mach: Option<&str>| {
         let mut args = vec![
             "model",
@@ -235,7 +259,24 @@ fn model_between_nodes_is_the_model_of_the_interpolated_set() {
         assert!(o.status.success(), "{}", stderr(&o));
         stdout(&o)
     };
-    assert_eq!(model("nodes.toml", Some("0.15")), model("mid.toml", None));
+    let numbers = |text: String| -> Vec<f64> {
+        text.lines()
+            .skip(1)
+            .flat_map(|l| {
+                l.split(',')
+                    .skip(1)
+                    .map(|v| v.parse::<f64>().unwrap())
+                    .collect::<Vec<_>>()
+            })
+            .collect()
+    };
+    let (between, by_hand) = (
+        numbers(model("nodes.toml", Some("0.15"))),
+        numbers(model("mid.toml", None)),
+    );
+    for (x, y) in between.iter().zip(&by_hand) {
+        assert!((x - y).abs() < 1e-12, "{between:?} {by_hand:?}");
+    }
     // Beyond the nodes the end node holds.
     assert_eq!(
         model("nodes.toml", Some("0.5")),
@@ -410,8 +451,8 @@ fn the_naca0012_fit_across_three_databases_is_the_shipped_one() {
 fn a_boundary_point_is_flown_at_the_mach_number_of_its_own_speed() {
     // Nodes at M 0 (stall 10 deg) and M 0.1 (stall 8 deg) around the thesis wing's onset
     // speeds (M 0.03-0.06 at the default 340.3 m/s speed of sound). The matched onset at
-    // speed U must be the onset of the single-Mach set interpolated at M = U / 340.3, and lie
-    // between the onsets of the two end sets.
+    // speed U must be the onset of the single-Mach set interpolated by hand at M = U / 340.3,
+    // and differ from the onsets of the two end sets.
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(
         dir.path().join("nodes.toml"),
@@ -444,8 +485,11 @@ fn a_boundary_point_is_flown_at_the_mach_number_of_its_own_speed() {
     };
     let u = onset("nodes.toml");
     let mach = u / 340.3;
-    let stall = 10.0 - 2.0 * mach / 0.1;
-    std::fs::write(dir.path().join("matched.toml"), truth(stall)).unwrap();
+    std::fs::write(
+        dir.path().join("matched.toml"),
+        blended(10.0, 8.0, mach / 0.1),
+    )
+    .unwrap();
     std::fs::write(dir.path().join("low.toml"), truth(10.0)).unwrap();
     std::fs::write(dir.path().join("high.toml"), truth(8.0)).unwrap();
     let single = onset("matched.toml");
@@ -453,6 +497,10 @@ fn a_boundary_point_is_flown_at_the_mach_number_of_its_own_speed() {
         (single - u).abs() < 0.01,
         "matched {u} m/s, set at M {mach}: {single} m/s"
     );
-    let (low, high) = (onset("low.toml"), onset("high.toml"));
-    assert!(u > low.min(high) && u < low.max(high), "{low} {u} {high}");
+    // Between the nodes, where the two sets are interpolated (not an end node held), and
+    // neither end set's onset.
+    assert!(mach > 0.0 && mach < 0.1, "{mach}");
+    for end in ["low.toml", "high.toml"] {
+        assert!((onset(end) - u).abs() > 0.02, "{end}");
+    }
 }

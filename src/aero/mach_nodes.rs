@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::fit_table::{BreakPoint, FitTable, ForceSection};
 use super::onera::MomentR;
-use super::RParabolas;
+use super::{Hinge, RParabolas, StaticCurve, MAX_HINGES};
 use crate::error::{invalid, Result};
 
 /// One Mach node of a Mach-dependent fit file.
@@ -35,7 +35,8 @@ pub struct MachNode {
 impl FitTable {
     /// The single-Mach table this file describes at `mach`: itself when it has no Mach
     /// nodes; otherwise its sections interpolated linearly in Mach number between the two
-    /// nodes that bracket `mach` (held at the end node's beyond the nodes), without nodes.
+    /// nodes that bracket `mach` (held at the end node's beyond the nodes; the static curve as
+    /// in the module doc), without nodes.
     ///
     /// ```
     /// use stallfit::prelude::*;
@@ -195,7 +196,7 @@ fn lerp_section<R>(
     t: f64,
     r: impl Fn(&R, &R, f64) -> R,
 ) -> ForceSection<R> {
-    ForceSection {
+    let mut out = ForceSection {
         s1: lerp(a.s1, b.s1, t),
         s2: lerp(a.s2, b.s2, t),
         s3: lerp(a.s3, b.s3, t),
@@ -214,7 +215,66 @@ fn lerp_section<R>(
             lerp_breaks(&a.negative_break_points, &b.negative_break_points, t),
             -1.0,
         ),
+    };
+    // The curve as a curve where its hinges fit; parameter by parameter otherwise.
+    if let Some(curve) = blend_curves(&a.static_curve(), &b.static_curve(), t) {
+        out.set_static_curve(&curve);
     }
+    out
+}
+
+/// The curve whose value at every angle is `(1 - t)` times `a`'s plus `t` times `b`'s: the
+/// linear parts interpolated, and every hinge of both with its slope change weighted. `None`
+/// when one side would need more than [`MAX_HINGES`] hinges.
+fn blend_curves(a: &StaticCurve, b: &StaticCurve, t: f64) -> Option<StaticCurve> {
+    let union = |x: Vec<(f64, f64)>, y: Vec<(f64, f64)>, sign: f64| -> Option<Vec<Hinge>> {
+        let mut all: Vec<(f64, f64)> = x
+            .into_iter()
+            .map(|(angle, slope)| (angle, slope * (1.0 - t)))
+            .chain(y.into_iter().map(|(angle, slope)| (angle, slope * t)))
+            .collect();
+        all.sort_by(|p, q| (sign * p.0).total_cmp(&(sign * q.0)));
+        let mut merged: Vec<Hinge> = Vec::new();
+        for (angle_rad, slope_per_rad) in all {
+            match merged.last_mut() {
+                Some(last) if (last.angle_rad - angle_rad).abs() < 1e-12 => {
+                    last.slope_per_rad += slope_per_rad;
+                }
+                _ => merged.push(Hinge {
+                    angle_rad,
+                    slope_per_rad,
+                }),
+            }
+        }
+        merged.retain(|h| h.slope_per_rad != 0.0);
+        (!merged.is_empty() && merged.len() <= MAX_HINGES).then_some(merged)
+    };
+    let positive = union(a.hinges().collect(), b.hinges().collect(), 1.0)?;
+    let mut curve = StaticCurve::single_break(
+        lerp(a.slope_per_rad, b.slope_per_rad, t),
+        positive[0].angle_rad,
+        positive[0].slope_per_rad,
+    );
+    for (h, p) in curve.further_hinges.iter_mut().zip(&positive[1..]) {
+        *h = *p;
+    }
+    curve.zero_angle_coefficient = lerp(a.zero_angle_coefficient, b.zero_angle_coefficient, t);
+    if a.negative_stall.is_some() || b.negative_stall.is_some() {
+        let negative = union(
+            a.negative_hinges().collect(),
+            b.negative_hinges().collect(),
+            -1.0,
+        )?;
+        let mut side = [Hinge {
+            angle_rad: 0.0,
+            slope_per_rad: 0.0,
+        }; MAX_HINGES];
+        for (h, n) in side.iter_mut().zip(&negative) {
+            *h = *n;
+        }
+        curve.negative_stall = Some(side);
+    }
+    Some(curve)
 }
 
 /// Break points in increasing (`sign` 1) or decreasing (`sign` -1) angle.
@@ -260,17 +320,26 @@ mod tests {
     }
 
     #[test]
-    fn parameters_are_linear_in_mach_between_nodes_and_held_beyond() {
+    fn the_curve_between_nodes_is_the_interpolation_of_theirs_and_held_beyond() {
         let t = two_nodes();
-        let base = FitTable::chen1993_table5().lift;
-        // A quarter of the way: a quarter of each difference (hand-derived from the nodes).
-        let q = t.at_mach(0.15).lift;
-        assert!((q.slope_per_rad - (base.slope_per_rad + 0.15)).abs() < 1e-12);
-        assert!((q.stall_angle_deg - (base.stall_angle_deg - 0.5)).abs() < 1e-12);
-        assert_eq!(q.further_break_points.len(), 1);
-        assert!((q.further_break_points[0].slope_per_rad + 0.75).abs() < 1e-12);
-        assert!((q.further_break_points[0].angle_deg - 20.0).abs() < 1e-12);
-        // At and beyond the nodes: the nodes themselves.
+        let (lo, hi) = (
+            t.mach_nodes[0].lift.static_curve(),
+            t.mach_nodes[1].lift.static_curve(),
+        );
+        // A quarter of the way: at every angle from -30 to 30 deg, the curve's value is the
+        // quarter-way interpolation of the nodes' (hand-derived from the nodes' curves).
+        let q = t.at_mach(0.15);
+        let mid = q.lift.static_curve();
+        for i in -60..=60 {
+            let alpha = (0.5 * i as f64).to_radians();
+            let want = 0.75 * lo.value(alpha) + 0.25 * hi.value(alpha);
+            assert!((mid.value(alpha) - want).abs() < 1e-12, "{alpha}");
+        }
+        assert!((q.lift.slope_per_rad - (lo.slope_per_rad + 0.15)).abs() < 1e-12);
+        // Its break points are both nodes' stall angles and the second node's further break.
+        assert_eq!(mid.hinge_count(), 3);
+        assert!((q.lift.stall_angle_deg - 8.0).abs() < 1e-12);
+        // The linear coefficients, parameter by parameter; at and beyond the nodes, the nodes.
         assert_eq!(t.at_mach(0.1).lift, t.mach_nodes[0].lift);
         assert_eq!(t.at_mach(0.0).lift, t.mach_nodes[0].lift);
         assert_eq!(t.at_mach(0.3).lift, t.mach_nodes[1].lift);

@@ -92,9 +92,11 @@ fn panel(section: &str, name: &str, nodes: &[NodeValue], pooled: f64) -> Panel {
         });
     }
     if pooled.is_finite() {
-        let (lo, hi) = nodes.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), n| {
-            (a.min(n.0), b.max(n.0))
-        });
+        let (lo, hi) = nodes
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), n| {
+                (a.min(n.0), b.max(n.0))
+            });
         series.push(Series {
             name: "fit of all Mach numbers".into(),
             points: vec![(lo, pooled), (hi, pooled)],
@@ -148,7 +150,7 @@ free = true
         let params = section_parameters(&table, "lift");
         assert_eq!(params.len(), 1, "only the free alpha1");
         assert_eq!(params[0].1, vec![(0.1, 12.0, 0.5), (0.3, 11.0, 0.25)]);
-        assert_eq!(params[0].2, 11.5);
+        assert!((params[0].2 - 11.5).abs() < 1e-12);
         let figures = mach_parameter_figures(&table).unwrap();
         assert_eq!(figures.len(), 1);
         assert_eq!(figures[0].0, "mach_parameters_lift.svg");
