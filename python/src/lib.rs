@@ -181,6 +181,22 @@ impl Fit {
         })
     }
 
+    /// A fit from a fit file's text (TOML), validated as every command validates it.
+    #[staticmethod]
+    fn from_toml(text: &str) -> PyResult<Self> {
+        Ok(Self {
+            table: FitTable::from_toml_str(text, std::path::Path::new("<toml>")).map_err(err)?,
+            refit: None,
+        })
+    }
+
+    /// Pickling: the fit file's text, read back by `Fit.from_toml` (the model and every
+    /// parameter exactly; a refit's report travels in the text's provenance).
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        let from_toml = slf.get_type().getattr("from_toml")?;
+        Ok((from_toml, (slf.borrow().table.to_toml_string(),)))
+    }
+
     /// The published set (thesis Tables 2 and 5).
     #[staticmethod]
     fn published() -> Self {
@@ -196,7 +212,9 @@ impl Fit {
     /// static polar CSV; `free` names the free parameters.
     #[staticmethod]
     #[pyo3(signature = (cases, prior=None, polar=None, free=None, starts=8, seed=1, name="refit"))]
+    #[allow(clippy::too_many_arguments)]
     fn refit(
+        py: Python<'_>,
         cases: &Bound<'_, PyAny>,
         prior: Option<&Bound<'_, PyAny>>,
         polar: Option<PathBuf>,
@@ -235,8 +253,11 @@ impl Fit {
                 })
                 .collect::<PyResult<_>>()?;
         }
-        let r = stallfit::fit::refit::refit(&prior, &cases, polar.as_ref(), &settings)
-            .and_then(|r| r.with_provenance(name, &[]))
+        let r = py
+            .detach(|| {
+                stallfit::fit::refit::refit(&prior, &cases, polar.as_ref(), &settings)
+                    .and_then(|r| r.with_provenance(name, &[]))
+            })
             .map_err(err)?;
         Ok(Self {
             table: r.table.clone(),
@@ -365,9 +386,11 @@ fn model<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let table = fit_of(fit)?;
     let osc = PitchOscillation::from_degrees(alpha0_deg, alphav_deg, k).map_err(err)?;
-    let r = table
-        .model()
-        .pitch_response(osc.alpha0_rad, osc.alphav_rad, osc.reduced_frequency);
+    let r = py.detach(|| {
+        table
+            .model()
+            .pitch_response(osc.alpha0_rad, osc.alphav_rad, osc.reduced_frequency)
+    });
     let d = PyDict::new(py);
     d.set_item("cl", r.lift.total.to_array().to_vec().into_pyarray(py))?;
     d.set_item("cm", r.moment.total.to_array().to_vec().into_pyarray(py))?;
@@ -438,7 +461,9 @@ fn harmonics<'py>(
         coefficients: names,
         ..Default::default()
     };
-    let h = stallfit::signal::extract::extract_harmonics(file.path(), &settings).map_err(err)?;
+    let h = py
+        .detach(|| stallfit::signal::extract::extract_harmonics(file.path(), &settings))
+        .map_err(err)?;
     let d = PyDict::new(py);
     for c in &h.coefficients {
         let mut v = vec![c.series.mean];
@@ -507,10 +532,13 @@ fn harmonics_of_files<'py>(
         harmonics,
         ..Default::default()
     };
-    let results = paths
-        .iter()
-        .map(|p| stallfit::signal::extract::extract_harmonics(p, &settings))
-        .collect::<Result<Vec<_>, _>>()
+    let results = py
+        .detach(|| {
+            paths
+                .iter()
+                .map(|p| stallfit::signal::extract::extract_harmonics(p, &settings))
+                .collect::<Result<Vec<_>, _>>()
+        })
         .map_err(err)?;
     if let Some(k) = k {
         for r in &results {
@@ -553,8 +581,9 @@ fn flutter_linear<'py>(
         max_speed_mps,
         ..Default::default()
     };
-    let rows =
-        stallfit::flutter::linear_flutter_table(&wing, &aero, model, &settings).map_err(err)?;
+    let rows = py
+        .detach(|| stallfit::flutter::linear_flutter_table(&wing, &aero, model, &settings))
+        .map_err(err)?;
     table_dict(
         py,
         &stallfit::report::tables::table1_table(&rows, wing.is_chen1993()),
@@ -573,13 +602,16 @@ fn statics<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let wing = wing_of(wing)?;
     let fit = fit_of(fit)?;
-    let points = stallfit::flutter::branches::statics(
-        &wing,
-        fit.model(),
-        root_angle_deg.to_radians(),
-        &speeds_mps,
-    )
-    .map_err(err)?;
+    let points = py
+        .detach(|| {
+            stallfit::flutter::branches::statics(
+                &wing,
+                fit.model(),
+                root_angle_deg.to_radians(),
+                &speeds_mps,
+            )
+        })
+        .map_err(err)?;
     table_dict(py, &stallfit::report::tables::statics_table(&points))
 }
 
@@ -603,35 +635,39 @@ fn lco_branch<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let wing = wing_of(wing)?;
     let fit = fit_of(fit)?;
-    let branch = stallfit::flutter::branches::limit_cycle_branch_ended(
-        &wing,
-        fit.model(),
-        root_angle_deg.to_radians(),
-        max_amplitude_deg.to_radians(),
-        step_deg.to_radians(),
-        family_of(family)?,
-        &BranchSettings::default(),
-    )
-    .map_err(err)?;
+    let family = family_of(family)?;
+    let (branch, stability) = py
+        .detach(|| -> stallfit::Result<_> {
+            let branch = stallfit::flutter::branches::limit_cycle_branch_ended(
+                &wing,
+                fit.model(),
+                root_angle_deg.to_radians(),
+                max_amplitude_deg.to_radians(),
+                step_deg.to_radians(),
+                family,
+                &BranchSettings::default(),
+            )?;
+            let stability = if stability {
+                let equations = stallfit::flutter::harmonic_balance::FlutterModel::new(
+                    &wing,
+                    fit.model(),
+                    root_angle_deg.to_radians(),
+                )?;
+                stallfit::flutter::floquet::branch_stability(
+                    &equations,
+                    &branch.points,
+                    &Default::default(),
+                )
+            } else {
+                Default::default()
+            };
+            Ok((branch, stability))
+        })
+        .map_err(err)?;
     if let Some(end) = &branch.end {
         py.import("warnings")?
             .call_method1("warn", (end.to_string(),))?;
     }
-    let stability = if stability {
-        let equations = stallfit::flutter::harmonic_balance::FlutterModel::new(
-            &wing,
-            fit.model(),
-            root_angle_deg.to_radians(),
-        )
-        .map_err(err)?;
-        stallfit::flutter::floquet::branch_stability(
-            &equations,
-            &branch.points,
-            &Default::default(),
-        )
-    } else {
-        Default::default()
-    };
     table_dict(
         py,
         &stallfit::report::tables::lco_table(&branch.points, &stability),
@@ -662,32 +698,35 @@ fn flutter_boundary<'py>(
         .collect::<Result<_, _>>()
         .map_err(err)?;
     let family = family_of(family)?;
-    let found = stallfit::flutter::branches::flutter_boundary_of(
-        &wing,
-        fit.model(),
-        &angles,
-        amplitude_deg.to_radians(),
-        family,
-        &BranchSettings::default(),
-    );
+    let (points, failed, stability) = py.detach(|| {
+        let found = stallfit::flutter::branches::flutter_boundary_of(
+            &wing,
+            fit.model(),
+            &angles,
+            amplitude_deg.to_radians(),
+            family,
+            &BranchSettings::default(),
+        );
+        let (points, failed) = stallfit::flutter::branches::split_boundary(found);
+        let stability = if stability {
+            stallfit::flutter::floquet::boundary_stability(
+                &wing,
+                fit.model(),
+                &points,
+                &Default::default(),
+            )
+        } else {
+            Default::default()
+        };
+        (points, failed, stability)
+    });
     let warnings = py.import("warnings")?;
-    let (points, failed) = stallfit::flutter::branches::split_boundary(found);
     for (r, e) in failed {
         warnings.call_method1(
             "warn",
             (format!("root angle {:.2} deg: {e}", r.to_degrees()),),
         )?;
     }
-    let stability = if stability {
-        stallfit::flutter::floquet::boundary_stability(
-            &wing,
-            fit.model(),
-            &points,
-            &Default::default(),
-        )
-    } else {
-        Default::default()
-    };
     table_dict(
         py,
         &stallfit::report::tables::boundary_table(&[(points.as_slice(), &stability)]),
@@ -722,14 +761,16 @@ fn simulate<'py>(
             disturbance_rad: disturbance_deg.to_radians(),
         },
         "balance" => Start::Balance(
-            stallfit::flutter::branches::limit_cycle_at_speed(
-                &wing,
-                fit.model(),
-                root,
-                speed_mps,
-                20f64.to_radians(),
-                &BranchSettings::default(),
-            )
+            py.detach(|| {
+                stallfit::flutter::branches::limit_cycle_at_speed(
+                    &wing,
+                    fit.model(),
+                    root,
+                    speed_mps,
+                    20f64.to_radians(),
+                    &BranchSettings::default(),
+                )
+            })
             .map_err(err)?
             .point,
         ),
@@ -753,17 +794,20 @@ fn simulate<'py>(
         ..SimulationSettings::default()
     };
     let mut kept: Vec<HistorySample> = Vec::new();
-    let mut sink = |h: &HistorySample| kept.push(*h);
-    let result = simulate_wing(
-        &wing,
-        fit.model(),
-        root,
-        speed_mps,
-        start,
-        &settings,
-        if history { Some(&mut sink) } else { None },
-    )
-    .map_err(err)?;
+    let result = py
+        .detach(|| {
+            let mut sink = |h: &HistorySample| kept.push(*h);
+            simulate_wing(
+                &wing,
+                fit.model(),
+                root,
+                speed_mps,
+                start,
+                &settings,
+                if history { Some(&mut sink) } else { None },
+            )
+        })
+        .map_err(err)?;
     let d = table_dict(
         py,
         &stallfit::report::simulation::simulation_table(&[result]),

@@ -25,6 +25,28 @@ from ._stallfit import (  # noqa: F401
     statics,
 )
 
+
+
+def to_dataframe(table):
+    """A result table (a dict of columns, as every function returns) as a ``pandas.DataFrame``.
+
+    Columns of arrays and lists become the frame's columns, in order; a nested dict (the
+    ``history`` of :func:`simulate`) is left out, and is a table of its own. Needs pandas
+    (``pip install pandas``); without it, ``ImportError`` says so.
+
+    >>> import stallfit
+    >>> frame = stallfit.to_dataframe(stallfit.flutter_linear())  # doctest: +SKIP
+    >>> list(frame["method"])[:2]  # doctest: +SKIP
+    ['pade', 'ug-typical']
+    """
+    try:
+        import pandas
+    except ImportError as e:
+        raise ImportError("stallfit.to_dataframe needs pandas: pip install pandas") from e
+    columns = {k: v for k, v in table.items() if not isinstance(v, dict)}
+    return pandas.DataFrame(columns)
+
+
 __all__ = [
     "Fit",
     "StallfitError",
@@ -38,4 +60,5 @@ __all__ = [
     "read_loop",
     "simulate",
     "statics",
+    "to_dataframe",
 ]

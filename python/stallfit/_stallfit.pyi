@@ -23,6 +23,9 @@ class Fit:
     @staticmethod
     def published() -> "Fit": ...
     @staticmethod
+    def from_toml(text: str) -> "Fit": ...
+    def __reduce__(self) -> Tuple[Any, Tuple[str]]: ...
+    @staticmethod
     def refit(
         cases: Union[PathArg, Dict[str, Sequence[Any]]],
         prior: FitArg = None,

@@ -1,0 +1,73 @@
+"""Python at scale (issue 43): fits that pickle exactly, calls that run in parallel threads."""
+
+import pathlib
+import pickle
+import threading
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+
+import stallfit
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+TABLE7 = ROOT / "data" / "chen1993" / "table7_experimental.csv"
+# The six Table 6 motions (alpha0, alphav deg, k).
+MOTIONS = [(9.8, 9.9, 0.104), (9.8, 9.8, 0.151), (9.7, 9.9, 0.253),
+           (14.9, 9.9, 0.1), (14.9, 9.9, 0.151), (15.0, 9.9, 0.25)]
+
+
+def test_a_refitted_fit_pickles_to_the_same_model_exactly():
+    fit = stallfit.Fit.refit(str(TABLE7), starts=2)
+    back = pickle.loads(pickle.dumps(fit))
+    assert back.to_toml() == fit.to_toml()
+    for a0, av, k in MOTIONS:
+        ours, theirs = stallfit.model(a0, av, k, fit=fit), stallfit.model(a0, av, k, fit=back)
+        for c in ("cl", "cm"):
+            # Bit for bit: the fit file's text holds every float exactly.
+            assert np.array_equal(ours[c], theirs[c]), (a0, av, k, c)
+
+
+def test_from_toml_refuses_a_bad_text_by_name():
+    text = stallfit.Fit.published().to_toml().replace("r20 = 0.246", "r20 = -1.0")
+    with pytest.raises(stallfit.StallfitError, match="r20"):
+        stallfit.Fit.from_toml(text)
+
+
+def test_threads_give_the_serial_results():
+    chunks = [[1.0, 3.0], [5.0, 7.0], [9.0, 11.0], [13.0, 15.0]]
+    serial = [stallfit.flutter_boundary(c, stability=False) for c in chunks]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        threaded = list(pool.map(lambda c: stallfit.flutter_boundary(c, stability=False), chunks))
+    for s, t in zip(serial, threaded):
+        assert s["root_angle_deg"].tolist() == t["root_angle_deg"].tolist()
+        assert np.array_equal(s["speed_mps"], t["speed_mps"])
+
+
+def test_the_gil_is_released_while_the_crate_computes():
+    # While one thread is inside a boundary with the stability of every cycle (tenths of a
+    # second), the main thread keeps running Python: with the GIL held it could not.
+    done = threading.Event()
+    result = {}
+
+    def work():
+        result["b"] = stallfit.flutter_boundary(list(np.arange(0.0, 15.25, 0.25)))
+        done.set()
+
+    t = threading.Thread(target=work)
+    spins = 0
+    t.start()
+    while not done.is_set():
+        spins += 1
+    t.join()
+    assert len(result["b"]["root_angle_deg"]) > 50
+    assert spins > 10_000, spins
+
+
+def test_to_dataframe_takes_a_result_table():
+    pandas = pytest.importorskip("pandas")
+    t = stallfit.flutter_linear()
+    frame = stallfit.to_dataframe(t)
+    assert isinstance(frame, pandas.DataFrame)
+    assert list(frame.columns) == list(t.keys())
+    assert list(frame["method"]) == list(t["method"])
