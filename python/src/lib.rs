@@ -109,11 +109,56 @@ fn fit_of(fit: Option<&Bound<'_, PyAny>>) -> PyResult<FitTable> {
     }
 }
 
-fn wing_of(wing: Option<PathBuf>) -> PyResult<Wing> {
-    match wing {
-        None => Ok(Wing::chen1993()),
-        Some(p) => Wing::from_path(&p).map_err(err),
+/// A wing: the thesis's (None), a wing file's path, or a dict of a wing file's keys (as
+/// `wing_parameters` gives them), validated as every command validates a wing file.
+fn wing_of(wing: Option<&Bound<'_, PyAny>>) -> PyResult<Wing> {
+    let Some(w) = wing.filter(|w| !w.is_none()) else {
+        return Ok(Wing::chen1993());
+    };
+    if let Ok(d) = w.cast::<PyDict>() {
+        let mut t = toml::Table::new();
+        for (k, v) in d.iter() {
+            let key: String = k.extract()?;
+            let value = if let Ok(b) = v.cast::<pyo3::types::PyBool>() {
+                toml::Value::Boolean(b.is_true())
+            } else if let Ok(i) = v.cast::<pyo3::types::PyInt>() {
+                toml::Value::Integer(i.extract()?)
+            } else if let Ok(x) = v.extract::<f64>() {
+                toml::Value::Float(x)
+            } else {
+                toml::Value::String(v.str()?.to_string())
+            };
+            t.insert(key, value);
+        }
+        let text = toml::to_string(&t).map_err(err)?;
+        return Wing::from_toml_str(&text, std::path::Path::new("<wing>")).map_err(err);
     }
+    let p: PathBuf = w.extract()?;
+    Wing::from_path(&p).map_err(err)
+}
+
+/// The keys of a wing file (the thesis wing's by default) as a dict: change one and pass the
+/// dict as `wing` to any analysis.
+#[pyfunction]
+#[pyo3(signature = (wing=None))]
+fn wing_parameters<'py>(
+    py: Python<'py>,
+    wing: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let wing = wing_of(wing)?;
+    let d = PyDict::new(py);
+    if let toml::Value::Table(t) = toml::Value::try_from(&wing).map_err(err)? {
+        for (k, v) in t {
+            match v {
+                toml::Value::Float(x) => d.set_item(k, x)?,
+                toml::Value::Integer(i) => d.set_item(k, i)?,
+                toml::Value::Boolean(b) => d.set_item(k, b)?,
+                toml::Value::String(s) => d.set_item(k, s)?,
+                other => d.set_item(k, other.to_string())?,
+            }
+        }
+    }
+    Ok(d)
 }
 
 fn family_of(name: &str) -> PyResult<BranchFamily> {
@@ -126,48 +171,106 @@ fn family_of(name: &str) -> PyResult<BranchFamily> {
     }
 }
 
-/// The columns of a harmonics table (the `harmonics` command's output, or a dict with the
-/// fit-input columns `coefficient, alpha0_deg, alphav_deg, k, c0, s1, c1, s2, c2` and an
-/// optional `case`) as CSV text, for the crate's one reader of fit cases.
-fn cases_csv(cases: &Bound<'_, PyDict>) -> PyResult<String> {
-    let mut columns: Vec<(String, Vec<String>)> = Vec::new();
-    for (k, v) in cases.iter() {
-        let name: String = k.extract()?;
-        let values: Vec<Bound<'_, PyAny>> = v.try_iter()?.collect::<PyResult<_>>()?;
-        let text: Vec<String> = values
-            .iter()
-            .map(|x| {
-                if x.is_none() {
-                    Ok(String::new())
-                } else if let Ok(f) = x.extract::<f64>() {
-                    Ok(format!("{f:?}"))
-                } else {
-                    Ok(x.str()?.to_string())
-                }
-            })
-            .collect::<PyResult<_>>()?;
-        columns.push((name, text));
+/// The fit cases of a dict of columns (the fit-input columns `coefficient, alpha0_deg,
+/// alphav_deg, k, c0, s1, c1, s2, c2`, optional `case`, `rms_residual`, `range`, `mach`,
+/// `reynolds`), as values: each row checked and the set collected as the crate's reader does
+/// ([`FitCaseRow::to_case`], [`collect_fit_cases`]), with no text between.
+fn cases_of_dict(cases: &Bound<'_, PyDict>) -> PyResult<Vec<stallfit::fit::cases::FitCase>> {
+    use stallfit::fit::cases::{collect_fit_cases, FitCaseRow};
+    let origin = std::path::Path::new("<cases>");
+    let column = |name: &str| -> PyResult<Option<Vec<Bound<'_, PyAny>>>> {
+        match cases.get_item(name)? {
+            Some(v) => Ok(Some(v.try_iter()?.collect::<PyResult<_>>()?)),
+            None => Ok(None),
+        }
+    };
+    let required = |name: &str| -> PyResult<Vec<Bound<'_, PyAny>>> {
+        column(name)?.ok_or_else(|| err(format!("cases: missing column `{name}`")))
+    };
+    let coefficient = required("coefficient")?;
+    let rows = coefficient.len();
+    let numbers =
+        |name: &str, values: Option<Vec<Bound<'_, PyAny>>>| -> PyResult<Option<Vec<Option<f64>>>> {
+            let Some(values) = values else {
+                return Ok(None);
+            };
+            if values.len() != rows {
+                return Err(err(format!(
+                    "cases: column `{name}` has {} values where `coefficient` has {rows}",
+                    values.len()
+                )));
+            }
+            values
+                .iter()
+                .map(|x| {
+                    if x.is_none() {
+                        Ok(None)
+                    } else {
+                        x.extract::<f64>().map(Some)
+                    }
+                })
+                .collect::<PyResult<Vec<_>>>()
+                .map(Some)
+        };
+    let mut fields = Vec::new();
+    for name in [
+        "alpha0_deg",
+        "alphav_deg",
+        "k",
+        "c0",
+        "s1",
+        "c1",
+        "s2",
+        "c2",
+    ] {
+        fields.push(numbers(name, Some(required(name)?))?.expect("given"));
     }
-    let rows = columns.first().map_or(0, |c| c.1.len());
-    if let Some((name, _)) = columns.iter().find(|c| c.1.len() != rows) {
-        return Err(err(format!("cases: column `{name}` has another length")));
-    }
-    let mut w = String::new();
-    w += &columns
+    let optional: Vec<Option<Vec<Option<f64>>>> = ["rms_residual", "range", "mach", "reynolds"]
         .iter()
-        .map(|c| c.0.as_str())
-        .collect::<Vec<_>>()
-        .join(",");
-    w.push('\n');
+        .map(|n| numbers(n, column(n)?))
+        .collect::<PyResult<_>>()?;
+    let labels = match column("case")? {
+        Some(v) => Some(
+            v.iter()
+                .map(|x| {
+                    if x.is_none() {
+                        Ok(String::new())
+                    } else {
+                        Ok(x.str()?.to_string())
+                    }
+                })
+                .collect::<PyResult<Vec<String>>>()?,
+        ),
+        None => None,
+    };
+    let mut out = Vec::with_capacity(rows);
     for i in 0..rows {
-        w += &columns
-            .iter()
-            .map(|c| c.1[i].replace(',', ";"))
-            .collect::<Vec<_>>()
-            .join(",");
-        w.push('\n');
+        let line = i as u64 + 2;
+        let value = |j: usize| -> PyResult<f64> {
+            fields[j][i].ok_or_else(|| {
+                err(format!(
+                    "<cases>, row {}: an empty value in `{}`: every case needs all of alpha0, alphav, k and the five harmonics",
+                    i + 1,
+                    ["alpha0_deg", "alphav_deg", "k", "c0", "s1", "c1", "s2", "c2"][j]
+                ))
+            })
+        };
+        let opt = |j: usize| optional[j].as_ref().and_then(|v| v[i]);
+        let row = FitCaseRow {
+            label: labels.as_ref().map(|l| l[i].clone()),
+            coefficient: coefficient[i].str()?.to_string(),
+            alpha0_deg: value(0)?,
+            alphav_deg: value(1)?,
+            k: value(2)?,
+            harmonics: [value(3)?, value(4)?, value(5)?, value(6)?, value(7)?],
+            loop_floor: opt(0),
+            loop_range: opt(1),
+            mach: opt(2),
+            reynolds: opt(3),
+        };
+        out.push(row.to_case(line, origin).map_err(err)?);
     }
-    Ok(w)
+    collect_fit_cases(out, origin).map_err(err)
 }
 
 #[pymethods]
@@ -197,6 +300,19 @@ impl Fit {
         Ok((from_toml, (slf.borrow().table.to_toml_string(),)))
     }
 
+    /// `n` parameter sets drawn from the fit's Gaussian (its recorded standard errors and
+    /// correlations, as `flutter boundary --samples` draws them), with `seed`; each a Fit.
+    #[pyo3(signature = (n, seed=1))]
+    fn draws(&self, py: Python<'_>, n: usize, seed: u64) -> PyResult<Vec<Fit>> {
+        let tables = py
+            .detach(|| stallfit::fit::uncertainty::draw_fit_tables(&self.table, n, seed))
+            .map_err(err)?;
+        Ok(tables
+            .into_iter()
+            .map(|table| Fit { table, refit: None })
+            .collect())
+    }
+
     /// The published set (thesis Tables 2 and 5).
     #[staticmethod]
     fn published() -> Self {
@@ -224,16 +340,12 @@ impl Fit {
         name: &str,
     ) -> PyResult<Self> {
         use stallfit::fit::dynamic::{DynamicFitSettings, FitParameter};
-        let (text, origin) = if let Ok(d) = cases.cast::<PyDict>() {
-            (cases_csv(d)?, PathBuf::from("<cases>"))
+        let cases = if let Ok(d) = cases.cast::<PyDict>() {
+            cases_of_dict(d)?
         } else {
             let p: PathBuf = cases.extract()?;
-            (
-                std::fs::read_to_string(&p).map_err(|e| err(format!("{}: {e}", p.display())))?,
-                p,
-            )
+            stallfit::fit::cases::read_fit_cases(&p).map_err(err)?
         };
-        let cases = stallfit::fit::cases::parse_fit_cases(&text, &origin).map_err(err)?;
         let prior = fit_of(prior)?;
         let polar = polar
             .map(|p| stallfit::fit::polar::read_polar(&p))
@@ -397,36 +509,6 @@ fn model<'py>(
     Ok(d)
 }
 
-/// Writes columns to a temporary CSV file for the crate's one loop reader.
-fn loop_file(columns: &[(String, Vec<f64>)]) -> PyResult<tempfile::NamedTempFile> {
-    use std::io::Write;
-    let n = columns.first().map_or(0, |c| c.1.len());
-    if let Some((name, _)) = columns.iter().find(|c| c.1.len() != n) {
-        return Err(err(format!("`{name}` has another length than the phase")));
-    }
-    let mut f = tempfile::Builder::new()
-        .suffix(".csv")
-        .tempfile()
-        .map_err(err)?;
-    let mut text = columns
-        .iter()
-        .map(|c| c.0.as_str())
-        .collect::<Vec<_>>()
-        .join(",");
-    text.push('\n');
-    for i in 0..n {
-        text += &columns
-            .iter()
-            .map(|c| format!("{:?}", c.1[i]))
-            .collect::<Vec<_>>()
-            .join(",");
-        text.push('\n');
-    }
-    f.write_all(text.as_bytes()).map_err(err)?;
-    f.flush().map_err(err)?;
-    Ok(f)
-}
-
 /// Fourier harmonics `[c0, s1, c1, s2, c2, ...]` of loop data referenced to the pitch phase
 /// `phase_deg` (`α = α0 + αv sin phase`): `values` is one array or a dict of name to array
 /// (e.g. `{"cl": ..., "cm": ...}`); `alpha_deg`, when given, is checked against the phase.
@@ -455,14 +537,14 @@ fn harmonics<'py>(
         names.push("value".to_string());
         columns.push(("value".to_string(), values.extract()?));
     }
-    let file = loop_file(&columns)?;
+    let table = stallfit::signal::ingest::LoopTable::new("<arrays>", columns);
     let settings = stallfit::signal::extract::ExtractionSettings {
         harmonics,
         coefficients: names,
         ..Default::default()
     };
     let h = py
-        .detach(|| stallfit::signal::extract::extract_harmonics(file.path(), &settings))
+        .detach(|| stallfit::signal::extract::extract_harmonics_of_table(table, &settings))
         .map_err(err)?;
     let d = PyDict::new(py);
     for c in &h.coefficients {
@@ -558,7 +640,7 @@ fn harmonics_of_files<'py>(
 #[pyo3(signature = (wing=None, theodorsen="single-lag", max_speed_mps=60.0, fit=None))]
 fn flutter_linear<'py>(
     py: Python<'py>,
-    wing: Option<PathBuf>,
+    wing: Option<&Bound<'py, PyAny>>,
     theodorsen: &str,
     max_speed_mps: f64,
     fit: Option<&Bound<'py, PyAny>>,
@@ -597,7 +679,7 @@ fn statics<'py>(
     py: Python<'py>,
     root_angle_deg: f64,
     speeds_mps: Vec<f64>,
-    wing: Option<PathBuf>,
+    wing: Option<&Bound<'py, PyAny>>,
     fit: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let wing = wing_of(wing)?;
@@ -626,7 +708,7 @@ fn statics<'py>(
 fn lco_branch<'py>(
     py: Python<'py>,
     root_angle_deg: f64,
-    wing: Option<PathBuf>,
+    wing: Option<&Bound<'py, PyAny>>,
     fit: Option<&Bound<'py, PyAny>>,
     max_amplitude_deg: f64,
     step_deg: f64,
@@ -683,7 +765,7 @@ fn lco_branch<'py>(
 fn flutter_boundary<'py>(
     py: Python<'py>,
     root_angles_deg: Vec<f64>,
-    wing: Option<PathBuf>,
+    wing: Option<&Bound<'py, PyAny>>,
     fit: Option<&Bound<'py, PyAny>>,
     amplitude_deg: f64,
     family: &str,
@@ -743,7 +825,7 @@ fn simulate<'py>(
     py: Python<'py>,
     root_angle_deg: f64,
     speed_mps: f64,
-    wing: Option<PathBuf>,
+    wing: Option<&Bound<'py, PyAny>>,
     fit: Option<&Bound<'py, PyAny>>,
     cycles: f64,
     start: &str,
@@ -852,5 +934,6 @@ fn _stallfit(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(lco_branch, m)?)?;
     m.add_function(wrap_pyfunction!(flutter_boundary, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(wing_parameters, m)?)?;
     Ok(())
 }

@@ -23,6 +23,7 @@ from ._stallfit import (  # noqa: F401
     read_loop,
     simulate,
     statics,
+    wing_parameters,
 )
 
 
@@ -61,4 +62,5 @@ __all__ = [
     "simulate",
     "statics",
     "to_dataframe",
+    "wing_parameters",
 ]

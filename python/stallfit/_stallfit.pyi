@@ -10,6 +10,7 @@ __version__: str
 
 PathArg = Union[str, "PathLike[str]"]
 FitArg = Union[None, PathArg, "Fit"]
+WingArg = Union[None, PathArg, Dict[str, Any]]
 Columns = Dict[str, Union[npt.NDArray[np.float64], npt.NDArray[np.int64], List[Optional[str]]]]
 
 class StallfitError(Exception):
@@ -24,6 +25,7 @@ class Fit:
     def published() -> "Fit": ...
     @staticmethod
     def from_toml(text: str) -> "Fit": ...
+    def draws(self, n: int, seed: int = 1) -> List["Fit"]: ...
     def __reduce__(self) -> Tuple[Any, Tuple[str]]: ...
     @staticmethod
     def refit(
@@ -63,17 +65,17 @@ def harmonics_of_files(
     paths: Sequence[PathArg], k: Optional[float] = None, harmonics: int = 2
 ) -> Columns: ...
 def flutter_linear(
-    wing: Optional[PathArg] = None, theodorsen: str = "single-lag", max_speed_mps: float = 60.0
+    wing: WingArg = None, theodorsen: str = "single-lag", max_speed_mps: float = 60.0
 ) -> Columns: ...
 def statics(
     root_angle_deg: float,
     speeds_mps: Sequence[float],
-    wing: Optional[PathArg] = None,
+    wing: WingArg = None,
     fit: FitArg = None,
 ) -> Columns: ...
 def lco_branch(
     root_angle_deg: float,
-    wing: Optional[PathArg] = None,
+    wing: WingArg = None,
     fit: FitArg = None,
     max_amplitude_deg: float = 16.0,
     step_deg: float = 0.5,
@@ -82,7 +84,7 @@ def lco_branch(
 ) -> Columns: ...
 def flutter_boundary(
     root_angles_deg: Sequence[float],
-    wing: Optional[PathArg] = None,
+    wing: WingArg = None,
     fit: FitArg = None,
     amplitude_deg: float = 1.0,
     family: str = "torsion",
@@ -91,7 +93,7 @@ def flutter_boundary(
 def simulate(
     root_angle_deg: float,
     speed_mps: float,
-    wing: Optional[PathArg] = None,
+    wing: WingArg = None,
     fit: FitArg = None,
     cycles: float = 400.0,
     start: str = "rest",
@@ -99,3 +101,5 @@ def simulate(
     r_mode: str = "frozen",
     history: bool = False,
 ) -> Dict[str, Any]: ...
+
+def wing_parameters(wing: WingArg = None) -> Dict[str, Any]: ...

@@ -71,3 +71,43 @@ def test_to_dataframe_takes_a_result_table():
     assert isinstance(frame, pandas.DataFrame)
     assert list(frame.columns) == list(t.keys())
     assert list(frame["method"]) == list(t["method"])
+
+
+def _table7_columns():
+    import csv
+
+    rows = [r for r in csv.DictReader(l for l in open(TABLE7) if not l.startswith("#"))]
+    columns = {k: [r[k] for r in rows] for k in rows[0]}
+    for k in columns:
+        if k not in ("case", "coefficient", "file"):
+            columns[k] = np.array([float(v) for v in columns[k]])
+    return columns
+
+
+def test_arrays_reach_the_crate_without_a_file(monkeypatch, tmp_path):
+    # With the temporary folder gone, anything that writes a temporary file fails (the
+    # bindings wrote one for every `harmonics` call, and CSV text for `Fit.refit` of a dict).
+    gone = tmp_path / "gone"
+    monkeypatch.setenv("TMPDIR", str(gone))
+    monkeypatch.setenv("TMP", str(gone))
+    monkeypatch.setenv("TEMP", str(gone))
+    phase = np.arange(0.0, 360.0, 5.0)
+    cl = 0.5 + 0.3 * np.sin(np.radians(phase)) + 0.1 * np.cos(np.radians(phase))
+    h = stallfit.harmonics(phase, {"cl": cl})
+    # The series the loop was built from (exact arithmetic on a uniform grid).
+    assert np.allclose(h["cl"], [0.5, 0.3, 0.1, 0.0, 0.0], atol=1e-12)
+    columns = _table7_columns()
+    from_dict = stallfit.Fit.refit(columns, starts=2)
+    assert not gone.exists()
+    # The same cases read from the file give the same fit.
+    monkeypatch.undo()
+    from_file = stallfit.Fit.refit(str(TABLE7), starts=2)
+    assert from_dict.parameters == from_file.parameters
+
+
+def test_a_bad_value_in_a_dict_is_named():
+    columns = _table7_columns()
+    columns["k"] = columns["k"].copy()
+    columns["k"][3] = -0.1
+    with pytest.raises(stallfit.StallfitError, match="k = -0.1"):
+        stallfit.Fit.refit(columns)

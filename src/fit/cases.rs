@@ -56,8 +56,96 @@ pub fn parse_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
     let mut cases: Vec<FitCase> = Vec::new();
     for rec in reader.records() {
         let (line, rec) = crate::error::csv_record(rec, path, headers.len())?;
-        let case = columns.case(&rec, line, path)?;
-        // A row repeated with the same harmonics is one case; with others, an error.
+        cases.push(columns.row(&rec, line, path)?.to_case(line, path)?);
+    }
+    collect_fit_cases(cases, path)
+}
+
+/// One fit case as values, before its checks: a row of a harmonics table, or the same
+/// numbers held in memory. [`FitCaseRow::to_case`] checks it as [`parse_fit_cases`] checks
+/// every row it reads.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct FitCaseRow {
+    /// The case's label (`line N` when `None`).
+    pub label: Option<String>,
+    /// The coefficient's name (`cl`, `cm`, `cn`, ...).
+    pub coefficient: String,
+    /// Mean angle α0, degrees.
+    pub alpha0_deg: f64,
+    /// Amplitude αv, degrees (positive).
+    pub alphav_deg: f64,
+    /// Reduced frequency k (positive).
+    pub k: f64,
+    /// The harmonics `c0, s1, c1, s2, c2`.
+    pub harmonics: [f64; 5],
+    /// The loop's rms about its two-harmonic series, where known.
+    pub loop_floor: Option<f64>,
+    /// The measured loop's range, where known.
+    pub loop_range: Option<f64>,
+    /// Mach number, where known.
+    pub mach: Option<f64>,
+    /// Reynolds number, where known.
+    pub reynolds: Option<f64>,
+}
+
+impl FitCaseRow {
+    /// The fit case, its coefficient, motion and harmonics checked; `line` and `origin` name it
+    /// in errors.
+    pub fn to_case(&self, line: u64, origin: &Path) -> Result<FitCase> {
+        let coefficient = coefficient_of(&self.coefficient, line, origin)?;
+        for (name, v) in [
+            ("alpha0_deg", self.alpha0_deg),
+            ("alphav_deg", self.alphav_deg),
+            ("k", self.k),
+        ]
+        .into_iter()
+        .chain(FIT_CASE_COLUMNS[4..].iter().copied().zip(self.harmonics))
+        {
+            if !v.is_finite() {
+                return Err(data_error(
+                    origin,
+                    line,
+                    Some(name),
+                    format!("`{v}` is not a finite number"),
+                ));
+            }
+        }
+        let motion = motion_of(self.alpha0_deg, self.alphav_deg, self.k, line, origin)?;
+        let h = HarmonicSet::from_array(self.harmonics);
+        let peak = h.c0.abs() + h.s1.hypot(h.c1) + h.s2.hypot(h.c2);
+        crate::signal::plausibility::check_coefficient_peak(
+            origin,
+            line,
+            coefficient.name(),
+            peak,
+        )?;
+        Ok(FitCase {
+            label: self
+                .label
+                .clone()
+                .filter(|s| !s.is_empty())
+                .unwrap_or_else(|| format!("line {line}")),
+            coefficient,
+            motion,
+            harmonics: h,
+            line,
+            loop_floor: self.loop_floor,
+            loop_range: self.loop_range,
+            flow: crate::signal::extract::FlowConditions {
+                mach: self.mach,
+                reynolds: self.reynolds,
+                speed_mps: None,
+            },
+        })
+    }
+}
+
+/// The cases of a set, as [`parse_fit_cases`] keeps them: a case repeated with the same
+/// harmonics is one case; the same coefficient at the same motion and Mach number with other
+/// harmonics is an error naming both lines. `origin` names the set in errors.
+pub fn collect_fit_cases(rows: Vec<FitCase>, origin: &Path) -> Result<Vec<FitCase>> {
+    let mut cases: Vec<FitCase> = Vec::new();
+    for case in rows {
         if let Some(other) = cases.iter().find(|c| {
             c.coefficient == case.coefficient
                 && (c.motion.alpha0_rad - case.motion.alpha0_rad).abs() < 1e-12
@@ -67,8 +155,8 @@ pub fn parse_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
         }) {
             if other.harmonics.max_abs_diff(&case.harmonics) > 1e-12 {
                 return Err(data_error(
-                    path,
-                    line,
+                    origin,
+                    case.line,
                     None,
                     format!("inconsistent cases: line {} has the same coefficient, α0, αv, k and Mach number with different harmonics", other.line),
                 ));
@@ -78,7 +166,7 @@ pub fn parse_fit_cases(text: &str, path: &Path) -> Result<Vec<FitCase>> {
         cases.push(case);
     }
     if cases.is_empty() {
-        return Err(data_error(path, 1, None, "no cases".into()));
+        return Err(data_error(origin, 1, None, "no cases".into()));
     }
     Ok(cases)
 }
@@ -122,8 +210,8 @@ impl CaseColumns {
         })
     }
 
-    /// The fit case of one row, its motion and harmonics checked.
-    fn case(&self, rec: &csv::StringRecord, line: u64, path: &Path) -> Result<FitCase> {
+    /// The values of one row (numbers parsed; an empty required cell is an error naming it).
+    fn row(&self, rec: &csv::StringRecord, line: u64, path: &Path) -> Result<FitCaseRow> {
         let cell = |i: usize| -> Result<f64> {
             let name = FIT_CASE_COLUMNS[i];
             let text = rec.get(self.required[i]).unwrap_or("");
@@ -136,35 +224,26 @@ impl CaseColumns {
                 )
             })
         };
-        let coefficient = coefficient_of(rec.get(self.required[0]).unwrap_or(""), line, path)?;
-        let motion = motion_of(cell(1)?, cell(2)?, cell(3)?, line, path)?;
-        let h = HarmonicSet::from_array([cell(4)?, cell(5)?, cell(6)?, cell(7)?, cell(8)?]);
-        let peak = h.c0.abs() + h.s1.hypot(h.c1) + h.s2.hypot(h.c2);
-        crate::signal::plausibility::check_coefficient_peak(path, line, coefficient.name(), peak)?;
-        let label = self
-            .label
-            .and_then(|c| rec.get(c))
-            .filter(|s| !s.is_empty())
-            .map_or_else(|| format!("line {line}"), str::to_string);
         let number = |c: Option<usize>, name: &str| -> Result<Option<f64>> {
             match c {
                 Some(i) => crate::error::csv_number(rec.get(i).unwrap_or(""), path, line, name),
                 None => Ok(None),
             }
         };
-        Ok(FitCase {
-            label,
+        let coefficient = rec.get(self.required[0]).unwrap_or("").to_string();
+        // The coefficient is checked first, as a row is read left to right.
+        coefficient_of(&coefficient, line, path)?;
+        Ok(FitCaseRow {
+            label: self.label.and_then(|c| rec.get(c)).map(str::to_string),
             coefficient,
-            motion,
-            harmonics: h,
-            line,
+            alpha0_deg: cell(1)?,
+            alphav_deg: cell(2)?,
+            k: cell(3)?,
+            harmonics: [cell(4)?, cell(5)?, cell(6)?, cell(7)?, cell(8)?],
             loop_floor: number(self.rms_residual, "rms_residual")?,
             loop_range: number(self.range, "range")?,
-            flow: crate::signal::extract::FlowConditions {
-                mach: number(self.mach, "mach")?,
-                reynolds: number(self.reynolds, "reynolds")?,
-                speed_mps: None,
-            },
+            mach: number(self.mach, "mach")?,
+            reynolds: number(self.reynolds, "reynolds")?,
         })
     }
 }

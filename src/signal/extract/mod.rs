@@ -414,11 +414,50 @@ impl Accumulator {
 pub fn extract_harmonics(path: &Path, settings: &ExtractionSettings) -> Result<LoopHarmonics> {
     settings.validate()?;
     let reader = LoopReader::open_as(path, &settings.coefficients, settings.input_format)?;
+    extract_from(reader, settings)
+}
+
+/// Extracts the harmonics of a record held in memory, by the same path as a file's
+/// ([`extract_harmonics`]): the table is read as the file with its column names for a header
+/// would be ([`crate::signal::ingest::LoopReader::from_table`]).
+///
+/// ```
+/// use stallfit::prelude::*;
+/// use stallfit::signal::extract::extract_harmonics_of_table;
+/// use stallfit::signal::ingest::LoopTable;
+///
+/// // C_L = 0.5 + 0.3 sin φ + 0.1 cos φ on a uniform phase grid.
+/// let phase: Vec<f64> = (0..72).map(|i| 5.0 * i as f64).collect();
+/// let cl = phase.iter().map(|p| {
+///     let r = p.to_radians();
+///     0.5 + 0.3 * r.sin() + 0.1 * r.cos()
+/// }).collect();
+/// let table = LoopTable::new("<arrays>", vec![("phase_deg".into(), phase), ("cl".into(), cl)]);
+/// let h = extract_harmonics_of_table(table, &ExtractionSettings::default())?;
+/// let got = h.coefficients[0].series.to_harmonic_set().to_array();
+/// for (g, want) in got.iter().zip([0.5, 0.3, 0.1, 0.0, 0.0]) {
+///     assert!((g - want).abs() < 1e-12);
+/// }
+/// # Ok::<(), stallfit::Error>(())
+/// ```
+pub fn extract_harmonics_of_table(
+    table: crate::signal::ingest::LoopTable,
+    settings: &ExtractionSettings,
+) -> Result<LoopHarmonics> {
+    settings.validate()?;
+    let reader = LoopReader::from_table(table, &settings.coefficients)?;
+    extract_from(reader, settings)
+}
+
+/// The extraction of [`extract_harmonics`] from an open reader.
+fn extract_from(reader: LoopReader, settings: &ExtractionSettings) -> Result<LoopHarmonics> {
+    let path = reader.path().to_path_buf();
+    let path = path.as_path();
     let alpha_unit = reader.columns().alpha_unit();
     let h = match reader.columns().abscissa {
         Abscissa::Phase => phase::phase_history(reader, settings),
         Abscissa::CycleAngle => cycle::cycle_angle(reader, settings),
-        Abscissa::Time => time::time_history(reader, path, settings),
+        Abscissa::Time => time::time_history(reader, settings),
         Abscissa::Traced => traced::traced_loop(reader, settings),
     }?;
     // Finite cells can still sum past the largest double (values near 1e308): say so rather

@@ -4,11 +4,14 @@ use super::*;
 
 pub(super) fn time_history(
     reader: LoopReader,
-    path: &Path,
     settings: &ExtractionSettings,
 ) -> Result<LoopHarmonics> {
+    let path = reader.path().to_path_buf();
+    let path = path.as_path();
+    // The record is read again for the second pass (and a single period's fit).
+    let template = reader.reopen()?;
     let (mid, band) = alpha_mid_and_band(reader, path)?;
-    let cut = cut_and_fit_cycles(path, settings, mid, band)?;
+    let cut = cut_and_fit_cycles(template.reopen()?, path, settings, mid, band)?;
     let (buf, crossings, dropped_head) = (&cut.rest, cut.crossings, cut.dropped_head);
     let sample_line = cut.last_line;
     let CycleFitter {
@@ -20,7 +23,7 @@ pub(super) fn time_history(
     let dropped_tail = !buf.abscissa.is_empty();
     if acc.cycles() == 0 && crossings <= 1 {
         // One phase-averaged cycle, sampled uniformly in time over exactly one period.
-        if let Some(h) = single_period(path, settings)? {
+        if let Some(h) = single_period(template, path, settings)? {
             return Ok(h);
         }
     }
@@ -115,13 +118,13 @@ struct CutCycles<'a> {
 /// run on a thread of their own, fed in order through a channel of two cycles (the results
 /// are those of fitting them in turn; memory stays a few cycles).
 fn cut_and_fit_cycles<'a>(
+    mut reader: LoopReader,
     path: &'a Path,
     settings: &ExtractionSettings,
     mid: f64,
     band: f64,
 ) -> Result<CutCycles<'a>> {
     let mut sample = Sample::default();
-    let mut reader = LoopReader::open_as(path, &settings.coefficients, settings.input_format)?;
     let channels = reader.columns().coefficients.len();
     let mut fitter = Some(CycleFitter {
         acc: Accumulator::new(names(&reader), settings.harmonics),
@@ -255,8 +258,11 @@ impl CycleFitter<'_> {
 /// one sample before it closes), the cycle angle `2π (t - t0) / T`. `None` when the sampling
 /// is not uniform (within 1 % of the step), so that the caller reports the record as not
 /// periodic.
-fn single_period(path: &Path, settings: &ExtractionSettings) -> Result<Option<LoopHarmonics>> {
-    let mut reader = LoopReader::open_as(path, &settings.coefficients, settings.input_format)?;
+fn single_period(
+    mut reader: LoopReader,
+    path: &Path,
+    settings: &ExtractionSettings,
+) -> Result<Option<LoopHarmonics>> {
     let mut buf = CycleBuffer::new(reader.columns().coefficients.len());
     let mut sample = Sample::default();
     while reader.next_sample(&mut sample)? {

@@ -22,9 +22,14 @@
 //!   `C_L = C_N cos α + C_T sin α`, `C_D = C_N sin α - C_T cos α` (`ct` positive forward, the
 //!   chord force's suction convention).
 //!
-//! Records are streamed: nothing here holds more than one row.
+//! Records are streamed: nothing here holds more than one row. A record already in memory
+//! ([`LoopTable`]: named columns of numbers) is read through the same reader, as a file with
+//! that header and those rows would be ([`LoopReader::from_table`]).
 
 pub mod header;
+mod table;
+
+pub use table::LoopTable;
 
 use crate::error::{data_error, Error, Result};
 use header::{canonical_name, is_comment, split_header, starts_with_number, Delimiter};
@@ -157,8 +162,14 @@ pub struct Sample {
     pub values: Vec<f64>,
 }
 
-/// The source of records: a CSV reader, or lines split at runs of whitespace.
+/// The source of records: a CSV reader, lines split at runs of whitespace, or a table in
+/// memory.
 enum Records {
+    Table {
+        data: std::sync::Arc<LoopTable>,
+        /// Rows read so far.
+        row: usize,
+    },
     Csv {
         reader: csv::Reader<Box<dyn Read>>,
         /// Lines before the first one the CSV reader sees.
@@ -186,6 +197,10 @@ pub struct LoopReader {
     line: u64,
     format: InputFormat,
     run: Option<super::glasgow::RunInfo>,
+    /// The coefficients asked for, and the format asked for: what [`LoopReader::reopen`]
+    /// opens the record with again.
+    wanted: Vec<String>,
+    requested: InputFormat,
 }
 
 /// Reads one line into `buf` (cleared first); `false` at the end. Non-UTF-8 is an error
@@ -222,6 +237,7 @@ impl LoopReader {
             source,
         })?;
         let mut reader = Self::from_reader_as(Box::new(file), path, wanted, format)?;
+        reader.requested = format;
         if reader.format == InputFormat::Glasgow {
             reader.run = super::glasgow::RunInfo::beside(path)?;
         }
@@ -291,7 +307,42 @@ impl LoopReader {
                 InputFormat::Delimited
             },
             run: None,
+            wanted: wanted.to_vec(),
+            requested: format,
         })
+    }
+
+    /// Reads a record held in memory as a file with its column names for a header and its
+    /// rows (line 2 on) would be read: the same columns found, the same units, the same
+    /// checks. `wanted` as for [`LoopReader::open`].
+    pub fn from_table(table: LoopTable, wanted: &[String]) -> Result<Self> {
+        Self::from_shared_table(std::sync::Arc::new(table), wanted)
+    }
+
+    fn from_shared_table(data: std::sync::Arc<LoopTable>, wanted: &[String]) -> Result<Self> {
+        let path = data.name.clone();
+        let headers = data.check()?;
+        let columns = find_columns(&headers, wanted, &path)?;
+        Ok(Self {
+            path,
+            records: Records::Table { data, row: 0 },
+            columns,
+            headers,
+            record: csv::ByteRecord::new(),
+            line: 0,
+            format: InputFormat::Delimited,
+            run: None,
+            wanted: wanted.to_vec(),
+            requested: InputFormat::Delimited,
+        })
+    }
+
+    /// The same record from its start: the file opened again, or the table read again.
+    pub fn reopen(&self) -> Result<Self> {
+        match &self.records {
+            Records::Table { data, .. } => Self::from_shared_table(data.clone(), &self.wanted),
+            _ => Self::open_as(&self.path, &self.wanted, self.requested),
+        }
     }
 
     /// The columns found.
@@ -316,6 +367,18 @@ impl LoopReader {
 
     fn cell(&self, index: usize, line: u64) -> Result<f64> {
         let name = &self.headers[index];
+        if let Records::Table { data, row } = &self.records {
+            let x = data.columns[index].1[row - 1];
+            if !x.is_finite() {
+                return Err(data_error(
+                    &self.path,
+                    line,
+                    Some(name),
+                    format!("`{x}` is not a finite number"),
+                ));
+            }
+            return Ok(x);
+        }
         let raw = self.record.get(index).ok_or_else(|| {
             data_error(
                 &self.path,
@@ -376,6 +439,15 @@ impl LoopReader {
     /// Reads the next record into `self.record` and `self.line`; `false` at the end.
     fn next_record(&mut self) -> Result<bool> {
         match &mut self.records {
+            Records::Table { data, row } => {
+                if *row >= data.rows() {
+                    return Ok(false);
+                }
+                *row += 1;
+                // Line 1 is the header's.
+                self.line = *row as u64 + 1;
+                Ok(true)
+            }
             Records::Csv {
                 reader,
                 line_offset,
@@ -428,7 +500,9 @@ impl LoopReader {
             return Ok(false);
         }
         let line = self.line;
-        crate::error::row_width(self.record.len(), self.headers.len(), &self.path, line)?;
+        if !matches!(self.records, Records::Table { .. }) {
+            crate::error::row_width(self.record.len(), self.headers.len(), &self.path, line)?;
+        }
         out.line = line;
         out.abscissa = match self.columns.abscissa_col {
             Some((i, f)) => self.cell(i, line)? * f,
