@@ -504,3 +504,51 @@ fn a_boundary_point_is_flown_at_the_mach_number_of_its_own_speed() {
         assert!((onset(end) - u).abs() > 0.02, "{end}");
     }
 }
+
+#[test]
+fn a_linear_flutter_row_is_solved_at_the_mach_number_of_its_speed() {
+    // Nodes with the lift slope 6.28 /rad at M 0 and 5.0 at M 0.2: each row's speed U must
+    // be that of the single set with the slope interpolated by hand at M = U / 340.3.
+    let dir = tempfile::tempdir().unwrap();
+    let base = table5().replace("schema_version = 1", "schema_version = 5");
+    let (_, lift_on) = base.split_at(base.find("[lift]").unwrap());
+    let node = |slope: f64, mach: f64| {
+        let sections = lift_on
+            .replacen(
+                "slope_per_rad = 6.28",
+                &format!("slope_per_rad = {slope}"),
+                1,
+            )
+            .replace("[lift", "[mach_nodes.lift")
+            .replace("[moment", "[mach_nodes.moment");
+        format!("[[mach_nodes]]\nmach = {mach}\n{sections}")
+    };
+    let file = format!("{base}\n{}\n{}", node(6.28, 0.0), node(5.0, 0.2));
+    std::fs::write(dir.path().join("nodes.toml"), file).unwrap();
+    let speeds = |fit: &str| -> Vec<f64> {
+        let o = stallfit(&["flutter", "linear", "--fit", fit], dir.path());
+        assert!(o.status.success(), "{}", stderr(&o));
+        stdout(&o)
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(3).unwrap().parse().unwrap())
+            .collect()
+    };
+    let matched = speeds("nodes.toml");
+    for (row, u) in matched.iter().enumerate() {
+        let slope = 6.28 + (5.0 - 6.28) * (u / 340.3) / 0.2;
+        let single = table5().replacen(
+            "slope_per_rad = 6.28",
+            &format!("slope_per_rad = {slope}"),
+            1,
+        );
+        std::fs::write(dir.path().join("single.toml"), single).unwrap();
+        let at = speeds("single.toml")[row];
+        assert!(
+            (at - u).abs() < 0.01,
+            "row {row}: matched {u} m/s, set at its Mach {at} m/s"
+        );
+    }
+    // Not the published set's speeds (21.44 m/s for the Pade row, Table 1).
+    assert!((matched[0] - 21.44).abs() > 0.05, "{matched:?}");
+}

@@ -484,16 +484,24 @@ fn linear(a: LinearArgs) -> Result<()> {
         ..Default::default()
     };
     let fit = load_fit(a.fit.as_deref())?;
-    note_mach_nodes(&fit, POOLED_MACH);
-    let aero = fit.model();
-    let theodorsen = match a.theodorsen.model() {
+    note_mach_nodes(
+        &fit,
+        "each row is solved at the Mach number of its own flutter speed (matched point)",
+    );
+    let asked = a.theodorsen.model();
+    let theodorsen = |aero: &stallfit::aero::AirfoilModel| match asked {
         TheodorsenModel::SingleLag { .. } => TheodorsenModel::SingleLag {
             lambda1: aero.lift.linear.lambda1,
             lambda2: aero.lift.linear.lambda2,
         },
         exact => exact,
     };
-    let rows = stallfit::flutter::linear_flutter_table(&wing, &aero, theodorsen, &settings)?;
+    let rows = stallfit::flutter::matched_mach::linear_flutter_table_matched(
+        &wing,
+        &fit,
+        &theodorsen,
+        &settings,
+    )?;
     let solutions: Vec<SolutionConditions> = rows
         .iter()
         .filter(|r| r.flutter.speed_mps.is_finite())

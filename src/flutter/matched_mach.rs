@@ -173,6 +173,38 @@ pub fn static_path_matched(
     Ok((points, None))
 }
 
+/// The rows of [`linear_flutter_table`](super::linear_flutter_table), each solved at the
+/// Mach number of its own flutter speed (matched; its divergence speed at the same Mach
+/// number); `theodorsen_of` gives each solve's Theodorsen function from its air loads. For a
+/// fit without Mach nodes, that function itself.
+pub fn linear_flutter_table_matched(
+    wing: &Wing,
+    fit: &FitTable,
+    theodorsen_of: &dyn Fn(&AirfoilModel) -> crate::aero::theodorsen::TheodorsenModel,
+    settings: &super::LinearSettings,
+) -> Result<Vec<super::LinearFlutterResult>> {
+    let rows_of = |t: &FitTable| {
+        let aero = t.model();
+        super::linear_flutter_table(wing, &aero, theodorsen_of(&aero), settings)
+    };
+    if fit.mach_nodes.is_empty() {
+        return rows_of(fit);
+    }
+    let mut pooled = fit.clone();
+    pooled.mach_nodes.clear();
+    let methods = rows_of(&pooled)?.len();
+    (0..methods)
+        .map(|j| {
+            matched_mach(fit, wing, "linear flutter", |t| {
+                let row = rows_of(t)?.swap_remove(j);
+                let u = row.flutter.speed_mps;
+                Ok((row, u.is_finite().then_some(u)))
+            })
+            .map(|(row, _)| row)
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
