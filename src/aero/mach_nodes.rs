@@ -119,16 +119,16 @@ pub(super) fn validate_nodes(table: &FitTable) -> Result<()> {
             ));
         }
         previous = node.mach;
-        super::fit_table::validate_section(&at("lift"), &node.lift)?;
-        super::fit_table::validate_r(&at("lift.r_parabolas"), &node.lift.r_parabolas)?;
-        super::fit_table::validate_section(&at("moment"), &node.moment)?;
+        super::parameter_ranges::validate_section(&at("lift"), &node.lift)?;
+        super::parameter_ranges::validate_r(&at("lift.r_parabolas"), &node.lift.r_parabolas)?;
+        super::parameter_ranges::validate_section(&at("moment"), &node.moment)?;
         if let MomentR::Own(p) = &node.moment.r_parabolas {
-            super::fit_table::validate_r(&at("moment.r_parabolas"), p)?;
+            super::parameter_ranges::validate_r(&at("moment.r_parabolas"), p)?;
         }
         match (&node.normal, &table.normal) {
             (Some(n), Some(_)) => {
-                super::fit_table::validate_section(&at("normal"), n)?;
-                super::fit_table::validate_r(&at("normal.r_parabolas"), &n.r_parabolas)?;
+                super::parameter_ranges::validate_section(&at("normal"), n)?;
+                super::parameter_ranges::validate_r(&at("normal.r_parabolas"), &n.r_parabolas)?;
             }
             (None, None) => {}
             (Some(_), None) | (None, Some(_)) => {

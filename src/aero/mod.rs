@@ -9,6 +9,7 @@ mod loops;
 mod mach_nodes;
 mod motion;
 mod onera;
+mod parameter_ranges;
 mod scalar;
 mod static_curve;
 mod synth;
