@@ -3,7 +3,7 @@
 //! below the prior's stall angle (10 deg), come back through `stallfit fit`.
 
 mod common;
-use common::{stallfit, stderr, stdout};
+use common::{stallfit, stderr};
 use std::path::Path;
 
 /// The pitch motions: mean angle, amplitude (deg) and k, every cycle within ±9 deg.
@@ -47,34 +47,11 @@ fn truth() -> String {
 /// `stallfit model`).
 fn cases(dir: &Path, truth: &str) -> String {
     std::fs::write(dir.join("truth.toml"), truth).unwrap();
-    let mut out = String::from("case,coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2\n");
-    for (i, (a0, av, k)) in MOTIONS.iter().enumerate() {
-        let (a0, av, k) = (a0.to_string(), av.to_string(), k.to_string());
-        let o = stallfit(
-            &[
-                "model",
-                "--fit",
-                "truth.toml",
-                "--alpha0-deg",
-                &a0,
-                "--alphav-deg",
-                &av,
-                "--k",
-                &k,
-            ],
-            dir,
-        );
-        assert!(o.status.success(), "{}", stderr(&o));
-        for row in stdout(&o).lines().skip(1) {
-            out.push_str(&format!(
-                "{},{},{a0},{av},{k},{}\n",
-                i + 1,
-                &row[..2],
-                &row[3..]
-            ));
-        }
-    }
-    out
+    let header = "case,coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2\n";
+    format!(
+        "{header}{}",
+        common::model_case_rows(dir, "truth.toml", &MOTIONS, 1, "")
+    )
 }
 
 fn section(fit: &toml::Table, name: &str) -> toml::Table {

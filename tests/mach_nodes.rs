@@ -36,34 +36,7 @@ fn truth(stall_deg: f64) -> String {
 /// The harmonics of the fit file `fit` for every motion at `mach`, as fit-case rows (by
 /// `stallfit model`), cases numbered from `first`.
 fn rows(dir: &Path, fit: &str, mach: f64, first: usize) -> String {
-    let mut out = String::new();
-    for (i, (a0, av, k)) in MOTIONS.iter().enumerate() {
-        let (a0, av, k) = (a0.to_string(), av.to_string(), k.to_string());
-        let o = stallfit(
-            &[
-                "model",
-                "--fit",
-                fit,
-                "--alpha0-deg",
-                &a0,
-                "--alphav-deg",
-                &av,
-                "--k",
-                &k,
-            ],
-            dir,
-        );
-        assert!(o.status.success(), "{}", stderr(&o));
-        for row in stdout(&o).lines().skip(1) {
-            out.push_str(&format!(
-                "{},{},{a0},{av},{k},{mach},{}\n",
-                first + i,
-                &row[..2],
-                &row[3..]
-            ));
-        }
-    }
-    out
+    common::model_case_rows(dir, fit, &MOTIONS, first, &format!("{mach},"))
 }
 
 /// Table 5's set whose static curves are the interpolation, a fraction `t` of the way, of

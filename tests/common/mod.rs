@@ -29,3 +29,44 @@ pub fn bundled(name: &str) -> PathBuf {
         .join("data/synthetic")
         .join(name)
 }
+
+/// Fit-case rows of the harmonics `stallfit model` gives with the fit file `fit` (in `dir`)
+/// for every motion `(alpha0_deg, alphav_deg, k)`: `case,coefficient,alpha0_deg,alphav_deg,k,`
+/// then `extra` (a cell of a column of the caller's, e.g. the Mach number, with its comma),
+/// then `c0,s1,c1,s2,c2`; cases numbered from `first`.
+pub fn model_case_rows(
+    dir: &Path,
+    fit: &str,
+    motions: &[(f64, f64, f64)],
+    first: usize,
+    extra: &str,
+) -> String {
+    let mut out = String::new();
+    for (i, (a0, av, k)) in motions.iter().enumerate() {
+        let (a0, av, k) = (a0.to_string(), av.to_string(), k.to_string());
+        let o = stallfit(
+            &[
+                "model",
+                "--fit",
+                fit,
+                "--alpha0-deg",
+                &a0,
+                "--alphav-deg",
+                &av,
+                "--k",
+                &k,
+            ],
+            dir,
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        for row in stdout(&o).lines().skip(1) {
+            out.push_str(&format!(
+                "{},{},{a0},{av},{k},{extra}{}\n",
+                first + i,
+                &row[..2],
+                &row[3..]
+            ));
+        }
+    }
+    out
+}
