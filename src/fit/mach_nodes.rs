@@ -81,32 +81,7 @@ pub fn with_mach_nodes(
         moment_stall: super::moment_form::MomentStall::Lift,
         ..settings.clone()
     };
-    use rayon::prelude::*;
-    let fits: Vec<Result<(f64, Refit)>> = groups
-        .par_iter()
-        .map(|g| {
-            let mach = g.iter().filter_map(|c| c.flow.mach).sum::<f64>() / g.len() as f64;
-            // The pooled hinge count first; where the node's cases give no ordered curve with
-            // it, the count of the lowest BIC.
-            let node = refit(&pooled.table, g, None, &node_settings).or_else(|_| {
-                let selected = DynamicFitSettings {
-                    hinges: HingeCount::Select {
-                        max: crate::aero::MAX_HINGES,
-                    },
-                    ..node_settings.clone()
-                };
-                refit(&pooled.table, g, None, &selected)
-            });
-            match node {
-                Ok(node) => Ok((mach, node)),
-                Err(e) => Err(invalid(
-                    "mach_nodes",
-                    mach,
-                    &format!("the node's fit to its {} cases failed: {e}", g.len()),
-                )),
-            }
-        })
-        .collect();
+    let fits = fit_nodes(&groups, &pooled.table, &node_settings);
     let mut details = Vec::new();
     let mut nodes = Vec::new();
     for (g, f) in groups.iter().zip(fits) {
@@ -130,6 +105,39 @@ pub fn with_mach_nodes(
         .insert("mach_nodes".into(), toml::Value::Array(details));
     pooled.table.validate()?;
     Ok(pooled)
+}
+
+/// Each group's node: its mean Mach number and the refit of `pooled` to it, the pooled hinge
+/// count first and the count of the lowest BIC where that gives the group no ordered curve.
+fn fit_nodes(
+    groups: &[Vec<FitCase>],
+    pooled: &crate::aero::FitTable,
+    node_settings: &DynamicFitSettings,
+) -> Vec<Result<(f64, Refit)>> {
+    use rayon::prelude::*;
+    groups
+        .par_iter()
+        .map(|g| {
+            let mach = g.iter().filter_map(|c| c.flow.mach).sum::<f64>() / g.len() as f64;
+            let node = refit(pooled, g, None, node_settings).or_else(|_| {
+                let selected = DynamicFitSettings {
+                    hinges: HingeCount::Select {
+                        max: crate::aero::MAX_HINGES,
+                    },
+                    ..node_settings.clone()
+                };
+                refit(pooled, g, None, &selected)
+            });
+            match node {
+                Ok(node) => Ok((mach, node)),
+                Err(e) => Err(invalid(
+                    "mach_nodes",
+                    mach,
+                    &format!("the node's fit to its {} cases failed: {e}", g.len()),
+                )),
+            }
+        })
+        .collect()
 }
 
 /// A node's record: its Mach number, case count, and each section's parameters (value,

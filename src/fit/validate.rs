@@ -362,71 +362,16 @@ pub fn validate_with(
                 1,
             )
         }
-        Split::MachGroups(nodes) => {
-            super::mach_nodes::check_nodes(nodes)?;
-            let groups = super::mach_nodes::mach_groups(&cases, nodes)?;
-            if groups.iter().filter(|g| !g.is_empty()).count() < 2 {
-                return Err(invalid(
-                    "mach_groups",
-                    nodes.len() as f64,
-                    "the cases must fall into two Mach groups at least",
-                ));
-            }
-            let mut predictions = Vec::new();
-            for (g, test) in groups.iter().enumerate() {
-                if test.is_empty() {
-                    continue;
-                }
-                let train: Vec<FitCase> = groups
-                    .iter()
-                    .enumerate()
-                    .filter(|(h, _)| *h != g)
-                    .flat_map(|(_, v)| v.iter().cloned())
-                    .collect();
-                predictions.extend(predict(&fit_on(&train)?, test, g, stall));
-            }
-            (predictions, predict(full, &cases, 0, stall), nodes.len())
-        }
-        Split::Folds(k) => {
-            let labels = sorted_labels(&cases);
-            let k = *k;
-            if k < 2 || k > labels.len() {
-                return Err(invalid(
-                    "folds",
-                    k as f64,
-                    &format!(
-                        "must be between 2 and the number of cases ({})",
-                        labels.len()
-                    ),
-                ));
-            }
-            let fold_of = |label: &str| {
-                labels
-                    .iter()
-                    .position(|l| l == label)
-                    .expect("a label of the set")
-                    % k
-            };
-            // The folds' fits are independent: in parallel (rayon), gathered in fold order
-            // so the table does not depend on threads.
-            use rayon::prelude::*;
-            let per_fold: Vec<Result<Vec<CasePrediction>>> = (0..k)
-                .into_par_iter()
-                .map(|fold| {
-                    let (test, train): (Vec<FitCase>, Vec<FitCase>) = cases
-                        .iter()
-                        .cloned()
-                        .partition(|c| fold_of(&c.label) == fold);
-                    let fit = fit_on(&train)?;
-                    Ok(predict(&fit, &test, fold, stall))
-                })
-                .collect();
-            let mut predictions = Vec::new();
-            for p in per_fold {
-                predictions.extend(p?);
-            }
-            (predictions, predict(full, &cases, 0, stall), k)
-        }
+        Split::MachGroups(nodes) => (
+            predict_mach_groups(&cases, nodes, &fit_on, stall)?,
+            predict(full, &cases, 0, stall),
+            nodes.len(),
+        ),
+        Split::Folds(k) => (
+            predict_folds(&cases, *k, &(|t: &[FitCase]| fit_on(t)), stall)?,
+            predict(full, &cases, 0, stall),
+            *k,
+        ),
     };
     Ok(Validation {
         predictions,
@@ -434,6 +379,83 @@ pub fn validate_with(
         folds,
         stall_angle_rad: stall,
     })
+}
+
+/// [`Split::Folds`]: cases held out whole, folds assigned round-robin in sorted label order,
+/// each fold predicted by `fit_on` the others. The folds' fits are independent: in parallel
+/// (rayon), gathered in fold order so that the table does not depend on threads.
+fn predict_folds(
+    cases: &[FitCase],
+    k: usize,
+    fit_on: &(dyn Fn(&[FitCase]) -> Result<Refit> + Sync),
+    stall: f64,
+) -> Result<Vec<CasePrediction>> {
+    let labels = sorted_labels(cases);
+    if k < 2 || k > labels.len() {
+        return Err(invalid(
+            "folds",
+            k as f64,
+            &format!(
+                "must be between 2 and the number of cases ({})",
+                labels.len()
+            ),
+        ));
+    }
+    let fold_of = |label: &str| {
+        labels
+            .iter()
+            .position(|l| l == label)
+            .expect("a label of the set")
+            % k
+    };
+    use rayon::prelude::*;
+    let per_fold: Vec<Result<Vec<CasePrediction>>> = (0..k)
+        .into_par_iter()
+        .map(|fold| {
+            let (test, train): (Vec<FitCase>, Vec<FitCase>) = cases
+                .iter()
+                .cloned()
+                .partition(|c| fold_of(&c.label) == fold);
+            Ok(predict(&fit_on(&train)?, &test, fold, stall))
+        })
+        .collect();
+    let mut predictions = Vec::new();
+    for p in per_fold {
+        predictions.extend(p?);
+    }
+    Ok(predictions)
+}
+
+/// [`Split::MachGroups`]: each group (its index the fold) predicted by `fit_on` the others.
+fn predict_mach_groups(
+    cases: &[FitCase],
+    nodes: &[f64],
+    fit_on: &dyn Fn(&[FitCase]) -> Result<Refit>,
+    stall: f64,
+) -> Result<Vec<CasePrediction>> {
+    super::mach_nodes::check_nodes(nodes)?;
+    let groups = super::mach_nodes::mach_groups(cases, nodes)?;
+    if groups.iter().filter(|g| !g.is_empty()).count() < 2 {
+        return Err(invalid(
+            "mach_groups",
+            nodes.len() as f64,
+            "the cases must fall into two Mach groups at least",
+        ));
+    }
+    let mut predictions = Vec::new();
+    for (g, test) in groups.iter().enumerate() {
+        if test.is_empty() {
+            continue;
+        }
+        let train: Vec<FitCase> = groups
+            .iter()
+            .enumerate()
+            .filter(|(h, _)| *h != g)
+            .flat_map(|(_, v)| v.iter().cloned())
+            .collect();
+        predictions.extend(predict(&fit_on(&train)?, test, g, stall));
+    }
+    Ok(predictions)
 }
 
 #[cfg(test)]
