@@ -171,27 +171,55 @@ fn family_of(name: &str) -> PyResult<BranchFamily> {
     }
 }
 
-/// The fit cases of a dict of columns (the fit-input columns `coefficient, alpha0_deg,
+/// The numeric columns of a fit-case dict, by name: `None` where a value is None.
+type NumberColumn = Vec<Option<f64>>;
+
+/// The columns of a fit-case dict (the fit-input columns `coefficient, alpha0_deg,
 /// alphav_deg, k, c0, s1, c1, s2, c2`, optional `case`, `rms_residual`, `range`, `mach`,
-/// `reynolds`), as values: each row checked and the set collected as the crate's reader does
-/// ([`FitCaseRow::to_case`], [`collect_fit_cases`]), with no text between.
-fn cases_of_dict(cases: &Bound<'_, PyDict>) -> PyResult<Vec<stallfit::fit::cases::FitCase>> {
-    use stallfit::fit::cases::{collect_fit_cases, FitCaseRow};
-    let origin = std::path::Path::new("<cases>");
-    let column = |name: &str| -> PyResult<Option<Vec<Bound<'_, PyAny>>>> {
-        match cases.get_item(name)? {
-            Some(v) => Ok(Some(v.try_iter()?.collect::<PyResult<_>>()?)),
-            None => Ok(None),
-        }
-    };
-    let required = |name: &str| -> PyResult<Vec<Bound<'_, PyAny>>> {
-        column(name)?.ok_or_else(|| err(format!("cases: missing column `{name}`")))
-    };
-    let coefficient = required("coefficient")?;
-    let rows = coefficient.len();
-    let numbers =
-        |name: &str, values: Option<Vec<Bound<'_, PyAny>>>| -> PyResult<Option<Vec<Option<f64>>>> {
-            let Some(values) = values else {
+/// `reynolds`), each as long as `coefficient`.
+struct CaseColumns {
+    coefficient: Vec<String>,
+    labels: Option<Vec<String>>,
+    /// `alpha0_deg, alphav_deg, k, c0, s1, c1, s2, c2`.
+    required: Vec<NumberColumn>,
+    /// `rms_residual, range, mach, reynolds`, where given.
+    optional: Vec<Option<NumberColumn>>,
+}
+
+const REQUIRED_CASE_COLUMNS: [&str; 8] = [
+    "alpha0_deg",
+    "alphav_deg",
+    "k",
+    "c0",
+    "s1",
+    "c1",
+    "s2",
+    "c2",
+];
+
+impl CaseColumns {
+    fn of(cases: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let column = |name: &str| -> PyResult<Option<Vec<Bound<'_, PyAny>>>> {
+            match cases.get_item(name)? {
+                Some(v) => Ok(Some(v.try_iter()?.collect::<PyResult<_>>()?)),
+                None => Ok(None),
+            }
+        };
+        let text = |v: &Bound<'_, PyAny>| -> PyResult<String> {
+            if v.is_none() {
+                Ok(String::new())
+            } else {
+                Ok(v.str()?.to_string())
+            }
+        };
+        let coefficient: Vec<String> = column("coefficient")?
+            .ok_or_else(|| err("cases: missing column `coefficient`"))?
+            .iter()
+            .map(text)
+            .collect::<PyResult<_>>()?;
+        let rows = coefficient.len();
+        let numbers = |name: &str| -> PyResult<Option<NumberColumn>> {
+            let Some(values) = column(name)? else {
                 return Ok(None);
             };
             if values.len() != rows {
@@ -200,65 +228,50 @@ fn cases_of_dict(cases: &Bound<'_, PyDict>) -> PyResult<Vec<stallfit::fit::cases
                     values.len()
                 )));
             }
-            values
-                .iter()
-                .map(|x| {
-                    if x.is_none() {
-                        Ok(None)
-                    } else {
-                        x.extract::<f64>().map(Some)
-                    }
-                })
-                .collect::<PyResult<Vec<_>>>()
-                .map(Some)
+            let v = values.iter().map(|x| {
+                if x.is_none() {
+                    Ok(None)
+                } else {
+                    x.extract::<f64>().map(Some)
+                }
+            });
+            Ok(Some(v.collect::<PyResult<_>>()?))
         };
-    let mut fields = Vec::new();
-    for name in [
-        "alpha0_deg",
-        "alphav_deg",
-        "k",
-        "c0",
-        "s1",
-        "c1",
-        "s2",
-        "c2",
-    ] {
-        fields.push(numbers(name, Some(required(name)?))?.expect("given"));
+        let required = REQUIRED_CASE_COLUMNS
+            .iter()
+            .map(|n| numbers(n)?.ok_or_else(|| err(format!("cases: missing column `{n}`"))))
+            .collect::<PyResult<_>>()?;
+        let optional = ["rms_residual", "range", "mach", "reynolds"]
+            .iter()
+            .map(|n| numbers(n))
+            .collect::<PyResult<_>>()?;
+        let labels = match column("case")? {
+            Some(v) => Some(v.iter().map(text).collect::<PyResult<_>>()?),
+            None => None,
+        };
+        Ok(Self {
+            coefficient,
+            labels,
+            required,
+            optional,
+        })
     }
-    let optional: Vec<Option<Vec<Option<f64>>>> = ["rms_residual", "range", "mach", "reynolds"]
-        .iter()
-        .map(|n| numbers(n, column(n)?))
-        .collect::<PyResult<_>>()?;
-    let labels = match column("case")? {
-        Some(v) => Some(
-            v.iter()
-                .map(|x| {
-                    if x.is_none() {
-                        Ok(String::new())
-                    } else {
-                        Ok(x.str()?.to_string())
-                    }
-                })
-                .collect::<PyResult<Vec<String>>>()?,
-        ),
-        None => None,
-    };
-    let mut out = Vec::with_capacity(rows);
-    for i in 0..rows {
-        let line = i as u64 + 2;
+
+    /// Row `i` as values, for the crate's checks.
+    fn row(&self, i: usize) -> PyResult<stallfit::fit::cases::FitCaseRow> {
         let value = |j: usize| -> PyResult<f64> {
-            fields[j][i].ok_or_else(|| {
+            self.required[j][i].ok_or_else(|| {
                 err(format!(
                     "<cases>, row {}: an empty value in `{}`: every case needs all of alpha0, alphav, k and the five harmonics",
                     i + 1,
-                    ["alpha0_deg", "alphav_deg", "k", "c0", "s1", "c1", "s2", "c2"][j]
+                    REQUIRED_CASE_COLUMNS[j]
                 ))
             })
         };
-        let opt = |j: usize| optional[j].as_ref().and_then(|v| v[i]);
-        let row = FitCaseRow {
-            label: labels.as_ref().map(|l| l[i].clone()),
-            coefficient: coefficient[i].str()?.to_string(),
+        let opt = |j: usize| self.optional[j].as_ref().and_then(|v| v[i]);
+        Ok(stallfit::fit::cases::FitCaseRow {
+            label: self.labels.as_ref().map(|l| l[i].clone()),
+            coefficient: self.coefficient[i].clone(),
             alpha0_deg: value(0)?,
             alphav_deg: value(1)?,
             k: value(2)?,
@@ -267,10 +280,19 @@ fn cases_of_dict(cases: &Bound<'_, PyDict>) -> PyResult<Vec<stallfit::fit::cases
             loop_range: opt(1),
             mach: opt(2),
             reynolds: opt(3),
-        };
-        out.push(row.to_case(line, origin).map_err(err)?);
+        })
     }
-    collect_fit_cases(out, origin).map_err(err)
+}
+
+/// The fit cases of a dict of columns, as values: each row checked and the set collected as
+/// the crate's reader does (`FitCaseRow::to_case`, `collect_fit_cases`), with no text between.
+fn cases_of_dict(cases: &Bound<'_, PyDict>) -> PyResult<Vec<stallfit::fit::cases::FitCase>> {
+    let origin = std::path::Path::new("<cases>");
+    let columns = CaseColumns::of(cases)?;
+    let out = (0..columns.coefficient.len())
+        .map(|i| columns.row(i)?.to_case(i as u64 + 2, origin).map_err(err))
+        .collect::<PyResult<Vec<_>>>()?;
+    stallfit::fit::cases::collect_fit_cases(out, origin).map_err(err)
 }
 
 #[pymethods]
