@@ -158,23 +158,35 @@ fn two_node_file() -> String {
 
 /// Table 5's set with a node at each `(mach, stall angle deg)`.
 fn node_file(nodes: [(f64, f64); 2]) -> String {
-    let base = table5().replace("schema_version = 1", "schema_version = 5");
-    let (_, lift_on) = base.split_at(base.find("[lift]").unwrap());
-    let node = |stall: f64, mach: f64| {
-        let sections = lift_on
-            .replace(
+    let at = |stall: f64| {
+        move |sections: &str| {
+            sections.replace(
                 "stall_angle_deg = 10.0",
                 &format!("stall_angle_deg = {stall}"),
             )
+        }
+    };
+    nodes_file([
+        (nodes[0].0, Box::new(at(nodes[0].1))),
+        (nodes[1].0, Box::new(at(nodes[1].1))),
+    ])
+}
+
+/// An edit of Table 5's sections' text.
+type SectionEdit = Box<dyn Fn(&str) -> String>;
+
+/// Table 5's set (schema 5) with a node at each Mach number, its sections Table 5's with
+/// the node's edit.
+fn nodes_file(nodes: [(f64, SectionEdit); 2]) -> String {
+    let base = table5().replace("schema_version = 1", "schema_version = 5");
+    let (_, lift_on) = base.split_at(base.find("[lift]").unwrap());
+    let node = |(mach, edit): &(f64, SectionEdit)| {
+        let sections = edit(lift_on)
             .replace("[lift", "[mach_nodes.lift")
             .replace("[moment", "[mach_nodes.moment");
         format!("[[mach_nodes]]\nmach = {mach}\n{sections}")
     };
-    format!(
-        "{base}\n{}\n{}",
-        node(nodes[0].1, nodes[0].0),
-        node(nodes[1].1, nodes[1].0)
-    )
+    format!("{base}\n{}\n{}", node(&nodes[0]), node(&nodes[1]))
 }
 
 #[test]
@@ -483,20 +495,16 @@ fn a_linear_flutter_row_is_solved_at_the_mach_number_of_its_speed() {
     // Nodes with the lift slope 6.28 /rad at M 0 and 5.0 at M 0.2: each row's speed U must
     // be that of the single set with the slope interpolated by hand at M = U / 340.3.
     let dir = tempfile::tempdir().unwrap();
-    let base = table5().replace("schema_version = 1", "schema_version = 5");
-    let (_, lift_on) = base.split_at(base.find("[lift]").unwrap());
-    let node = |slope: f64, mach: f64| {
-        let sections = lift_on
-            .replacen(
+    let slope = |value: f64| -> SectionEdit {
+        Box::new(move |sections: &str| {
+            sections.replacen(
                 "slope_per_rad = 6.28",
-                &format!("slope_per_rad = {slope}"),
+                &format!("slope_per_rad = {value}"),
                 1,
             )
-            .replace("[lift", "[mach_nodes.lift")
-            .replace("[moment", "[mach_nodes.moment");
-        format!("[[mach_nodes]]\nmach = {mach}\n{sections}")
+        })
     };
-    let file = format!("{base}\n{}\n{}", node(6.28, 0.0), node(5.0, 0.2));
+    let file = nodes_file([(0.0, slope(6.28)), (0.2, slope(5.0))]);
     std::fs::write(dir.path().join("nodes.toml"), file).unwrap();
     let speeds = |fit: &str| -> Vec<f64> {
         let o = stallfit(&["flutter", "linear", "--fit", fit], dir.path());

@@ -186,16 +186,11 @@ struct CaseColumns {
     optional: Vec<Option<NumberColumn>>,
 }
 
-const REQUIRED_CASE_COLUMNS: [&str; 8] = [
-    "alpha0_deg",
-    "alphav_deg",
-    "k",
-    "c0",
-    "s1",
-    "c1",
-    "s2",
-    "c2",
-];
+/// `alpha0_deg, alphav_deg, k, c0, s1, c1, s2, c2`: the crate's fit-case columns after
+/// `coefficient`.
+fn required_case_columns() -> &'static [&'static str] {
+    &stallfit::fit::cases::FIT_CASE_COLUMNS[1..]
+}
 
 impl CaseColumns {
     fn of(cases: &Bound<'_, PyDict>) -> PyResult<Self> {
@@ -237,7 +232,7 @@ impl CaseColumns {
             });
             Ok(Some(v.collect::<PyResult<_>>()?))
         };
-        let required = REQUIRED_CASE_COLUMNS
+        let required = required_case_columns()
             .iter()
             .map(|n| numbers(n)?.ok_or_else(|| err(format!("cases: missing column `{n}`"))))
             .collect::<PyResult<_>>()?;
@@ -264,7 +259,7 @@ impl CaseColumns {
                 err(format!(
                     "<cases>, row {}: an empty value in `{}`: every case needs all of alpha0, alphav, k and the five harmonics",
                     i + 1,
-                    REQUIRED_CASE_COLUMNS[j]
+                    required_case_columns()[j]
                 ))
             })
         };

@@ -57,8 +57,17 @@ impl FitTable {
     /// # Ok::<(), stallfit::Error>(())
     /// ```
     pub fn at_mach(&self, mach: f64) -> FitTable {
-        let mut out = self.clone();
-        out.mach_nodes.clear();
+        // Every field but the nodes, which the result has none of.
+        let mut out = FitTable {
+            schema_version: self.schema_version,
+            name: self.name.clone(),
+            provenance: self.provenance.clone(),
+            lift: self.lift.clone(),
+            moment: self.moment.clone(),
+            normal: self.normal.clone(),
+            r_mode: self.r_mode,
+            mach_nodes: Vec::new(),
+        };
         let nodes = &self.mach_nodes;
         let Some(first) = nodes.first() else {
             return out;
