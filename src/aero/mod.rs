@@ -2,6 +2,7 @@
 //!
 //! Radians inside; reduced frequency `k = ω b / U`; time `τ = U t / b`.
 
+pub mod beddoes_leishman;
 mod coefficients;
 mod data_range;
 mod fit_table;

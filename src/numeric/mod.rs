@@ -1,11 +1,13 @@
 //! Small numerical building blocks shared by the modules: quadrature, bracketed roots, an
-//! adaptive Runge-Kutta integrator, Newton and pseudo-arclength continuation.
+//! adaptive Runge-Kutta integrator, Newton and pseudo-arclength continuation, the
+//! not-a-knot cubic spline.
 
 pub mod arclength;
 pub mod dopri;
 pub mod newton;
 mod significant;
 pub mod small_lu;
+pub mod spline;
 
 pub use significant::{push_without_float_noise, without_float_noise};
 

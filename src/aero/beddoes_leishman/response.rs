@@ -1,0 +1,148 @@
+//! Time marching of the model under a prescribed motion, and the periodic response to a
+//! pitch oscillation.
+
+use super::equations::{BeddoesLeishman, BlInput, BlLoads, BlState, STATES};
+use super::memory::{Level, StallMemory};
+use crate::error::{invalid, Result};
+
+/// One output sample of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BlSample {
+    /// Time, semichords from the start of the run.
+    pub tau: f64,
+    /// Incidence, radians.
+    pub alpha: f64,
+    /// The loads.
+    pub loads: BlLoads,
+}
+
+/// A run of the model: its state, memory and time.
+#[derive(Debug, Clone)]
+pub struct BlRun<'a> {
+    model: &'a BeddoesLeishman,
+    /// The continuous state.
+    pub state: BlState,
+    /// The discrete memory.
+    pub memory: StallMemory,
+    /// Time, semichords.
+    pub tau: f64,
+    /// The stall ratio at the previous step's start (the extremes need three levels).
+    previous_theta: f64,
+}
+
+impl<'a> BlRun<'a> {
+    /// A run from `state` at `tau` with no stall remembered.
+    pub fn new(model: &'a BeddoesLeishman, state: BlState, tau: f64) -> Self {
+        Self {
+            model,
+            state,
+            memory: StallMemory::default(),
+            tau,
+            previous_theta: 0.0,
+        }
+    }
+
+    /// One step of length `h` (semichords) by the classical fourth-order Runge-Kutta
+    /// formula with the memory held over the step, then the memory's updates from the
+    /// step's two ends (as dos Santos and Marques's integrator makes them, once a step).
+    /// Returns the sample at the step's start, with the updated memory (as theirs does).
+    pub fn step(&mut self, h: f64, motion: &impl Fn(f64) -> BlInput) -> BlSample {
+        let m = self.model;
+        let (x0, t0) = (self.state, self.tau);
+        let in0 = motion(t0);
+        let rate_at = |x: &BlState, input: &BlInput| {
+            let inst = m.instant(x, input, &self.memory);
+            m.rate(x, input, &inst)
+        };
+        let in_mid = motion(t0 + h / 2.0);
+        let in1 = motion(t0 + h);
+        let k1 = rate_at(&x0, &in0);
+        let k2 = rate_at(&axpy(&x0, h / 2.0, &k1), &in_mid);
+        let k3 = rate_at(&axpy(&x0, h / 2.0, &k2), &in_mid);
+        let k4 = rate_at(&axpy(&x0, h, &k3), &in1);
+        let mut x1 = x0;
+        for j in 0..STATES {
+            x1[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+        }
+        let inst1 = m.instant(&x1, &in1, &self.memory);
+        let before = Level::of(m, &x0, t0, 2.0 * in0.alpha_rate);
+        let after = Level::of(m, &x1, t0 + h, inst1.q);
+        self.memory.detect_onset(m, &before, &after, &x1, &inst1);
+        self.memory
+            .track_extremes(self.previous_theta, &before, after.theta(), x0[12]);
+        self.memory.at_crossings(&before, &after);
+        let inst0 = m.instant(&x0, &in0, &self.memory);
+        let sample = BlSample {
+            tau: t0,
+            alpha: in0.alpha,
+            loads: m.loads(&x0, &in0, &inst0, &self.memory, t0),
+        };
+        self.previous_theta = before.theta();
+        self.state = x1;
+        self.tau = t0 + h;
+        sample
+    }
+}
+
+fn axpy(x: &BlState, a: f64, y: &BlState) -> BlState {
+    std::array::from_fn(|j| x[j] + a * y[j])
+}
+
+/// How a pitch oscillation is run to its periodic response.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PitchRunSettings {
+    /// The largest time step, semichords (smaller where the model's fastest lag needs it).
+    pub max_step: f64,
+    /// Cycles run before the cycle returned, after the cycle that starts from rest.
+    pub settling_cycles: usize,
+}
+
+impl Default for PitchRunSettings {
+    /// Steps of at most 0.01 semichord; one cycle from rest, two more discarded, as dos
+    /// Santos and Marques run theirs.
+    fn default() -> Self {
+        Self {
+            max_step: 0.01,
+            settling_cycles: 2,
+        }
+    }
+}
+
+impl BeddoesLeishman {
+    /// The response to `α = α0 + αv sin(k τ)` once periodic: one cycle from rest (state zero,
+    /// no memory), then from that state and a fresh memory `settings.settling_cycles`
+    /// cycles and the cycle returned, its samples at `τ` from the second run's start (dos
+    /// Santos and Marques's procedure: the same phase at the same `τ`).
+    pub fn pitch_response(
+        &self,
+        alpha0_rad: f64,
+        alphav_rad: f64,
+        k: f64,
+        settings: &PitchRunSettings,
+    ) -> Result<Vec<BlSample>> {
+        if !(k > 0.0 && k.is_finite()) {
+            return Err(invalid("k", k, "the reduced frequency must be positive"));
+        }
+        if settings.max_step.is_nan() || settings.max_step <= 0.0 {
+            return Err(invalid("max_step", settings.max_step, "must be positive"));
+        }
+        let period = 2.0 * std::f64::consts::PI / k;
+        let h_max = settings.max_step.min(0.5 / self.fastest_rate());
+        let steps = (period / h_max).ceil() as usize;
+        let h = period / steps as f64;
+        let motion = |tau: f64| BlInput::pitch(alpha0_rad, alphav_rad, k, tau);
+        let mut rest = BlRun::new(self, [0.0; STATES], 0.0);
+        for _ in 0..steps {
+            rest.step(h, &motion);
+        }
+        let mut run = BlRun::new(self, rest.state, 0.0);
+        for _ in 0..steps * settings.settling_cycles {
+            run.step(h, &motion);
+        }
+        let mut cycle = Vec::with_capacity(steps);
+        for _ in 0..steps {
+            cycle.push(run.step(h, &motion));
+        }
+        Ok(cycle)
+    }
+}
