@@ -3,7 +3,7 @@
 //! frame (../shared/reference/bl-dsm2021; skipped visibly when absent).
 
 use stallfit::aero::beddoes_leishman::{
-    BeddoesLeishman, BlParameters, IndicialConstants, PitchRunSettings,
+    BeddoesLeishman, BlFit, BlParameters, IndicialConstants, PitchRunSettings,
 };
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -136,18 +136,33 @@ fn indicial_constants_are_the_reference_codes() {
     }
 }
 
-/// rms of (ours - theirs) over their samples, over the range of theirs, for C_N, C_M, C_C.
-fn loop_errors(dir: &Path, case: &str) -> [f64; 3] {
+#[test]
+fn the_shipped_fit_file_interpolates_in_mach_as_the_authors_code() {
+    let Some(dir) = reference() else { return };
+    let fit = BlFit::dsm2021_naca0012();
+    for case in CASES {
+        let r = reference_parameters(&dir, case);
+        let (ours, theirs) = (fit.parameters_at(r["M"]), as_ours(&r));
+        for &(name, _) in BlParameters::NAMES {
+            let (a, b) = (ours.get(name).unwrap(), theirs.get(name).unwrap());
+            // Their file prints 10 significant digits.
+            assert!(
+                (a - b).abs() <= 1e-9 * b.abs().max(1e-3),
+                "{case} {name}: {a} {b}"
+            );
+        }
+    }
+}
+
+/// rms of (ours - theirs) over their samples, over the range of theirs, for C_N, C_M, C_C,
+/// with `model` the model of the case (at its Mach number).
+fn loop_errors(dir: &Path, case: &str, model: &BeddoesLeishman) -> [f64; 3] {
     let r = reference_parameters(dir, case);
-    let model = BeddoesLeishman::new(as_ours(&r), r["M"]).unwrap();
     let semichords = r["U"] / r["b"];
-    // Their integrator's step limit, 1e-4 s.
-    let settings = PitchRunSettings {
-        max_step: 1e-4 * semichords,
-        ..Default::default()
-    };
+    // Our default steps (0.01 semichord, less where the fastest lag needs it); theirs are
+    // at most 1e-4 s, 0.004-0.015 semichord.
     let ours = model
-        .pitch_response(r["a_0"], r["a_1"], r["k"], &settings)
+        .pitch_response(r["a_0"], r["a_1"], r["k"], &PitchRunSettings::default())
         .unwrap();
     let theirs = reference_loop(dir, case);
     let period = 2.0 * std::f64::consts::PI / r["k"];
@@ -184,8 +199,11 @@ fn loop_errors(dir: &Path, case: &str) -> [f64; 3] {
 fn the_reference_loops_are_reproduced_within_two_percent_of_their_range() {
     let Some(dir) = reference() else { return };
     let mut worst = 0.0f64;
+    let fit = BlFit::dsm2021_naca0012();
     for case in CASES {
-        let e = loop_errors(&dir, case);
+        let mach = reference_parameters(&dir, case)["M"];
+        // The shipped fit file at the case's Mach number: the published set end to end.
+        let e = loop_errors(&dir, case, &fit.model_at(mach).unwrap());
         eprintln!("{case}: C_N {:.4} C_M {:.4} C_C {:.4}", e[0], e[1], e[2]);
         worst = worst.max(e.into_iter().fold(0.0, f64::max));
     }

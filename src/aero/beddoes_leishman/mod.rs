@@ -20,11 +20,13 @@
 //! (`shared/reference/bl-dsm2021`).
 
 pub mod equations;
+pub mod fit_file;
 pub mod memory;
 pub mod parameters;
 pub mod response;
 
 pub use equations::{BeddoesLeishman, BlInput, BlLoads, BlState};
+pub use fit_file::{BlFit, BL_SCHEMA_VERSION, DSM2021_NACA0012, MODEL_TAG};
 pub use memory::StallMemory;
 pub use parameters::{BlParameters, IndicialConstants};
 pub use response::{BlRun, BlSample, PitchRunSettings};

@@ -12,6 +12,8 @@ use crate::error::{invalid, Result};
 pub enum Unit {
     /// An angle: radians inside, degrees (`<name>_deg`) in the file.
     Angle,
+    /// A slope per angle: per radian inside, per degree (`<name>_per_deg`) in the file.
+    PerAngle,
     /// A number with no unit (or the unit in its doc): the same inside and in the file.
     Plain,
 }
@@ -45,7 +47,7 @@ macro_rules! bl_parameters {
 
 bl_parameters! {
     /// Normal-force slope of the attached flow, per radian (`c_n_alpha`).
-    c_n_alpha: Plain,
+    c_n_alpha: PerAngle,
     /// Zero-lift angle (`alpha_0L`).
     alpha_zero_lift: Angle,
     /// Static stall angle: where the static separation point reaches `fb` (`alpha_ss`).
