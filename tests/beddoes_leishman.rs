@@ -5,6 +5,7 @@
 use stallfit::aero::beddoes_leishman::{
     BeddoesLeishman, BlFit, BlParameters, IndicialConstants, PitchRunSettings,
 };
+use stallfit::numeric::spline::NotAKnotSpline;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -163,7 +164,8 @@ fn loop_errors(dir: &Path, case: &str, model: &BeddoesLeishman) -> [f64; 3] {
     // at most 1e-4 s, 0.004-0.015 semichord.
     let ours = model
         .pitch_response(r["a_0"], r["a_1"], r["k"], &PitchRunSettings::default())
-        .unwrap();
+        .unwrap()
+        .samples;
     let theirs = reference_loop(dir, case);
     let period = 2.0 * std::f64::consts::PI / r["k"];
     let t0 = ours[0].tau;
@@ -209,4 +211,252 @@ fn the_reference_loops_are_reproduced_within_two_percent_of_their_range() {
     }
     // Issue 42, item 3: within 2 % of each loop's range, rms.
     assert!(worst < 0.02, "worst {worst:.4}");
+}
+
+/// The measured Glasgow loop of `run`: (cycle angle rad, alpha deg, cn, ct, cm) rows.
+fn glasgow_loop(run: &str) -> Option<Vec<[f64; 5]>> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(format!("../shared/data/glasgow1991/{run}_coeffs.dat"));
+    let text = std::fs::read_to_string(path).ok()?;
+    Some(
+        text.lines()
+            .filter(|l| !l.starts_with('%') && !l.trim().is_empty())
+            .map(|l| {
+                let v: Vec<f64> = l.split_whitespace().map(|c| c.parse().unwrap()).collect();
+                [v[0], v[1], v[2], v[3], v[4]]
+            })
+            .collect(),
+    )
+}
+
+#[test]
+fn the_published_set_misses_the_measured_glasgow_loops_by_what_its_authors_printed() {
+    let Some(dir) = reference() else { return };
+    // Their code's normalised errors against the measurements (bl-dsm2021/README.md), C_N
+    // then C_M, and their procedure (interp_data.m, interp_coefs_GUD.m): the measured cycle
+    // splined (not-a-knot) onto N uniform points of its cycle angle from 0 to 2π, the model
+    // over one cycle from the phase asin((α(0) - α0) / αv) on, rms of the difference over
+    // the splined data's range.
+    let printed = [
+        ("11013401", 0.050, 0.080),
+        ("11012232", 0.088, 0.261),
+        ("11013621", 0.059, 0.080),
+        ("11012662", 0.103, 0.099),
+    ];
+    let cases = std::fs::read_to_string(dir.join("cases.csv")).unwrap();
+    let fit = BlFit::dsm2021_naca0012();
+    for (run, cn_printed, cm_printed) in printed {
+        let Some(measured) = glasgow_loop(run) else {
+            eprintln!("SKIPPED: ../shared/data/glasgow1991/{run}_coeffs.dat is absent");
+            continue;
+        };
+        // The motion they drove the model with: mid value and half range of the measured
+        // incidence, the run's k and Mach number (cases.csv); N their window's samples.
+        let row: Vec<f64> = cases
+            .lines()
+            .find(|l| l.starts_with(run))
+            .unwrap()
+            .split(',')
+            .skip(2)
+            .map(|c| c.parse().unwrap())
+            .collect();
+        let (mach, k, a0, av, n) = (row[0], row[1], row[4], row[5], row[6] as usize);
+        let cycle = fit
+            .model_at(mach)
+            .unwrap()
+            .pitch_response(
+                a0.to_radians(),
+                av.to_radians(),
+                k,
+                &PitchRunSettings::default(),
+            )
+            .unwrap();
+        // Their window: N steps of their integrator from the phase asin((α(0) - α0) / αv) on,
+        // at the phases its loop file records.
+        let phases: Vec<f64> = reference_loop(&dir, run)
+            .iter()
+            .map(|r| (r[0] * row[2] / row[3] * k).rem_euclid(std::f64::consts::TAU))
+            .collect();
+        assert_eq!(phases.len(), n);
+        let theta: Vec<f64> = measured.iter().map(|m| m[0]).collect();
+        let error = |col: usize, load: fn(&stallfit::aero::beddoes_leishman::BlLoads) -> f64| {
+            let values: Vec<f64> = measured.iter().map(|m| m[col]).collect();
+            let spline = NotAKnotSpline::new(&theta, &values).unwrap();
+            let (mut sum, mut lo, mut hi) = (0.0, f64::MAX, f64::MIN);
+            for (i, &phase) in phases.iter().enumerate() {
+                let u = std::f64::consts::TAU * i as f64 / (n - 1) as f64;
+                let m = spline.value(u);
+                sum += (load(&cycle.at_phase(phase).loads) - m).powi(2);
+                lo = lo.min(m);
+                hi = hi.max(m);
+            }
+            (sum / n as f64).sqrt() / (hi - lo)
+        };
+        let (cn, cm) = (error(2, |l| l.c_n), error(4, |l| l.c_m));
+        eprintln!("{run}: C_N {cn:.4} (printed {cn_printed}), C_M {cm:.4} (printed {cm_printed})");
+        // Printed to three decimals. (Their range is the splined data's: past the last
+        // sample, at 357 deg, the spline extrapolates, and for 11013401 its C_M range is 0.085
+        // against the samples' 0.048; the rms over the samples' range is 0.131, not 0.080.)
+        assert!((cn - cn_printed).abs() < 0.001, "{run} C_N {cn}");
+        assert!((cm - cm_printed).abs() < 0.001, "{run} C_M {cm}");
+    }
+}
+
+mod cli {
+    use super::*;
+
+    fn stallfit(args: &[&str]) -> std::process::Output {
+        std::process::Command::new(env!("CARGO_BIN_EXE_stallfit"))
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap()
+    }
+
+    const FIT: &str = "fits/naca0012-bl-dsm2021.toml";
+
+    #[test]
+    fn model_gives_the_reference_loop_of_frame_8021() {
+        let Some(dir) = reference() else { return };
+        let o = stallfit(&[
+            "model",
+            "--fit",
+            FIT,
+            "--mach",
+            "0.035",
+            "--alpha0-deg",
+            "10",
+            "--alphav-deg",
+            "10",
+            "--k",
+            "0.151",
+            "--loop",
+            "4",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = String::from_utf8(o.stdout).unwrap();
+        assert_eq!(
+            text.lines().next().unwrap(),
+            "phase_deg,alpha_deg,cl,cm,cn,cc"
+        );
+        // Phase 270 deg (the motion's minimum): their code's loop at phase -90 deg.
+        let ours: Vec<f64> = text
+            .lines()
+            .nth(4)
+            .unwrap()
+            .split(',')
+            .map(|c| c.parse().unwrap())
+            .collect();
+        let theirs = reference_loop(&dir, "8021")[0];
+        for (o, t) in [
+            (ours[4], theirs[2]),
+            (ours[3], theirs[3]),
+            (ours[5], theirs[4]),
+        ] {
+            assert!((o - t).abs() < 1e-4, "{ours:?} {theirs:?}");
+        }
+    }
+
+    #[test]
+    fn a_beddoes_leishman_fit_without_a_mach_number_or_in_an_onera_command_is_refused() {
+        let motion = ["--alpha0-deg", "10", "--alphav-deg", "10", "--k", "0.1"];
+        let o = stallfit(&[&["model", "--fit", FIT][..], &motion].concat());
+        assert!(!o.status.success());
+        assert!(String::from_utf8_lossy(&o.stderr).contains("--mach is needed"));
+        let o = stallfit(&["flutter", "lco", "--fit", FIT, "--root-angle-deg", "5"]);
+        assert!(!o.status.success());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains("is a Beddoes-Leishman fit"), "{err}");
+        // A Mach number outside the table is held at its end, and said so.
+        let o = stallfit(&[&["model", "--fit", FIT, "--mach", "0.5"][..], &motion].concat());
+        assert!(o.status.success());
+        assert!(String::from_utf8_lossy(&o.stderr).contains("outside the fit"));
+    }
+
+    #[test]
+    fn a_bad_beddoes_leishman_file_names_its_key() {
+        let dir = tempfile::tempdir().unwrap();
+        let text =
+            std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(FIT)).unwrap();
+        for (from, to, says) in [
+            ("vm = [", "vortex_m = [", "parameters.vortex_m"),
+            ("tvl = [3.3, ", "tvl = [", "parameters.tvl"),
+            ("fb = 0.7", "fb = 0.001", "fb"),
+            (
+                "model = \"beddoes-leishman\"",
+                "model = \"indicial\"",
+                "model",
+            ),
+        ] {
+            let path = dir.path().join("bad.toml");
+            std::fs::write(&path, text.replace(from, to)).unwrap();
+            let o = stallfit(&[
+                "model",
+                "--fit",
+                path.to_str().unwrap(),
+                "--mach",
+                "0.1",
+                "--alpha0-deg",
+                "5",
+                "--alphav-deg",
+                "5",
+                "--k",
+                "0.1",
+            ]);
+            assert!(!o.status.success(), "{to}");
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert!(
+                err.contains(says) && err.contains("bad.toml"),
+                "{to}: {err}"
+            );
+        }
+    }
+
+    #[test]
+    fn validate_adds_the_published_rows_beside_the_refit() {
+        let glasgow = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/glasgow1991");
+        if !glasgow.is_dir() {
+            eprintln!("SKIPPED: {} is absent", glasgow.display());
+            return;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let manifest = dir.path().join("g.csv");
+        let o = stallfit(&[
+            "manifest",
+            glasgow.to_str().unwrap(),
+            "--out",
+            manifest.to_str().unwrap(),
+        ]);
+        assert!(o.status.success());
+        let o = stallfit(&[
+            "validate",
+            manifest.to_str().unwrap(),
+            "--folds",
+            "3",
+            "--pooled",
+            "--r-mode",
+            "frozen",
+            "--published",
+            FIT,
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = String::from_utf8(o.stdout).unwrap();
+        let rows: Vec<&str> = text.lines().filter(|l| l.starts_with("cm,all,")).collect();
+        assert_eq!(rows.len(), 2, "{text}");
+        assert!(
+            rows[0].ends_with(",refit") && rows[1].ends_with(",published"),
+            "{rows:?}"
+        );
+        // The synthetic cases have no Mach number: refused by name.
+        let o = stallfit(&[
+            "validate",
+            "data/synthetic/cases.csv",
+            "--folds",
+            "3",
+            "--published",
+            FIT,
+        ]);
+        assert!(!o.status.success());
+        assert!(String::from_utf8_lossy(&o.stderr).contains("has no Mach number"));
+    }
 }

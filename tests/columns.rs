@@ -54,10 +54,13 @@ fn every_output_column_is_defined_in_the_docs() {
     let cases = data.join("cases.csv");
     let (case1, cases) = (case1.to_str().unwrap(), cases.to_str().unwrap());
     let motion = ["--alpha0-deg", "10", "--alphav-deg", "5", "--k", "0.1"];
+    let bl_fit = Path::new(env!("CARGO_MANIFEST_DIR")).join("fits/naca0012-bl-dsm2021.toml");
+    let bl = ["--fit", bl_fit.to_str().unwrap(), "--mach", "0.1"];
     let runs: Vec<Vec<&str>> = vec![
         vec!["harmonics", case1],
         [&["model"][..], &motion].concat(),
         [&["model"][..], &motion, &["--loop", "8"]].concat(),
+        [&["model"][..], &motion, &bl, &["--loop", "8"]].concat(),
         [&["synth"][..], &motion].concat(),
         [
             &["synth"][..],

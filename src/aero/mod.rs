@@ -12,6 +12,7 @@ mod motion;
 mod onera;
 mod parameter_ranges;
 mod scalar;
+mod stall_model;
 mod static_curve;
 mod synth;
 pub mod theodorsen;
@@ -35,8 +36,12 @@ pub use onera::{
     ForceResponse, MomentR,
 };
 pub use scalar::{constant, Scalar};
+pub use stall_model::StallModelFit;
 pub use static_curve::{Hinge, StallDeviation, StaticCurve, MAX_HINGES, NO_FURTHER_HINGES};
-pub use synth::{synthesize, synthesize_into, SynthLayout, SynthSample, SynthSettings};
+pub use synth::{
+    synthesize, synthesize_into, synthesize_loop, synthesize_loop_into, PitchLoop, SynthLayout,
+    SynthSample, SynthSettings,
+};
 pub use varying_r::{
     stall_response_varying_r, stall_responses_varying_r_shared, RMode,
     HARMONICS as VARYING_R_HARMONICS,

@@ -1,7 +1,8 @@
 //! Synthetic loops from a model: the bundled examples and the round-trip tests' data.
 
+use super::beddoes_leishman::PitchCycle;
 use super::motion::PitchOscillation;
-use super::onera::AirfoilModel;
+use super::onera::{AirfoilModel, AirfoilResponse};
 use crate::error::{invalid, Result};
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal, Uniform};
@@ -125,18 +126,63 @@ pub fn synthesize(
     osc: &PitchOscillation,
     settings: &SynthSettings,
 ) -> Result<Vec<SynthSample>> {
+    let r = model.pitch_response(osc.alpha0_rad, osc.alphav_rad, osc.reduced_frequency);
+    synthesize_loop(&r, osc, settings)
+}
+
+/// Samples the periodic loop `r` of the motion `osc` as `settings` asks.
+pub fn synthesize_loop(
+    r: &dyn PitchLoop,
+    osc: &PitchOscillation,
+    settings: &SynthSettings,
+) -> Result<Vec<SynthSample>> {
     let mut out = Vec::with_capacity(settings.cycles.saturating_mul(settings.samples_per_cycle));
-    synthesize_into(model, osc, settings, &mut |s| {
+    synthesize_loop_into(r, osc, settings, &mut |s| {
         out.push(s);
         Ok(())
     })?;
     Ok(out)
 }
 
+/// A periodic pitch loop that a record can be sampled from, of either model family.
+pub trait PitchLoop {
+    /// Incidence (radians), lift and moment at phase `phase_rad` of the motion.
+    fn at_phase(&self, phase_rad: f64) -> [f64; 3];
+}
+
+impl PitchLoop for AirfoilResponse<f64> {
+    fn at_phase(&self, phase_rad: f64) -> [f64; 3] {
+        [
+            self.alpha.at_phase(phase_rad),
+            self.lift.total.evaluate(phase_rad),
+            self.moment.total.evaluate(phase_rad),
+        ]
+    }
+}
+
+impl PitchLoop for PitchCycle {
+    fn at_phase(&self, phase_rad: f64) -> [f64; 3] {
+        let s = PitchCycle::at_phase(self, phase_rad);
+        [s.alpha, s.loads.c_l, s.loads.c_m]
+    }
+}
+
 /// Samples the model's loop for `osc` as `settings` asks, handing each sample to `sink` as it
 /// is made (memory flat in the number of samples); a `sink` error stops the run.
 pub fn synthesize_into(
     model: &AirfoilModel,
+    osc: &PitchOscillation,
+    settings: &SynthSettings,
+    sink: &mut dyn FnMut(SynthSample) -> Result<()>,
+) -> Result<()> {
+    let r = model.pitch_response(osc.alpha0_rad, osc.alphav_rad, osc.reduced_frequency);
+    synthesize_loop_into(&r, osc, settings, sink)
+}
+
+/// Samples the periodic loop `r` of the motion `osc` as `settings` asks, handing each
+/// sample to `sink` as it is made; a `sink` error stops the run.
+pub fn synthesize_loop_into(
+    r: &dyn PitchLoop,
     osc: &PitchOscillation,
     settings: &SynthSettings,
     sink: &mut dyn FnMut(SynthSample) -> Result<()>,
@@ -150,7 +196,6 @@ pub fn synthesize_into(
         _ => None,
     };
     let cycles = settings.cycles;
-    let r = model.pitch_response(osc.alpha0_rad, osc.alphav_rad, osc.reduced_frequency);
     let mut rng = rand::rngs::StdRng::seed_from_u64(settings.seed);
     let noise = Normal::new(0.0, settings.noise.max(f64::MIN_POSITIVE)).expect("valid normal");
     let jitter = Uniform::new(-0.5, 0.5).expect("valid range");
@@ -171,12 +216,13 @@ pub fn synthesize_into(
         } else {
             (0.0, 0.0)
         };
+        let [alpha, cl, cm] = r.at_phase(phase);
         sink(SynthSample {
             phase_rad: phase,
             time_s: omega.map(|w| (phase + FRAC_PI_2) / w),
-            alpha_rad: r.alpha.at_phase(phase),
-            cl: r.lift.total.evaluate(phase) + e1,
-            cm: r.moment.total.evaluate(phase) + e2,
+            alpha_rad: alpha,
+            cl: cl + e1,
+            cm: cm + e2,
         })?;
     }
     Ok(())

@@ -2,7 +2,7 @@
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
-use stallfit::aero::FitTable;
+use stallfit::aero::{FitTable, StallModelFit};
 use stallfit::report::{check_file_target, write_atomically, OutputFormat, Table};
 use stallfit::structure::Wing;
 use std::path::{Path, PathBuf};
@@ -173,19 +173,25 @@ pub enum StartArg {
     Balance,
 }
 
-/// The fit file at `path` (the published Table 5 set without one); a fit whose recorded
-/// verdict is not good is said so on standard error.
+/// Reads an ONERA fit file (the published Table 5 set when `path` is `None`), with its
+/// verdict warnings on stderr; a Beddoes-Leishman file is refused by name.
 pub fn load_fit(path: Option<&Path>) -> Result<FitTable> {
-    Ok(match path {
-        Some(p) => {
-            let fit = FitTable::from_path(p)?;
-            for line in fit.verdict_warnings() {
-                eprintln!("warning: {line} (read from {})", p.display());
-            }
-            fit
+    Ok(load_any_fit(path)?.into_onera()?)
+}
+
+/// A fit file of either model family (the published Table 5 set when `path` is `None`),
+/// with an ONERA file's verdict warnings on stderr.
+pub fn load_any_fit(path: Option<&Path>) -> Result<StallModelFit> {
+    let Some(p) = path else {
+        return Ok(StallModelFit::Onera(Box::new(FitTable::chen1993_table5())));
+    };
+    let fit = StallModelFit::from_path(p)?;
+    if let StallModelFit::Onera(f) = &fit {
+        for line in f.verdict_warnings() {
+            eprintln!("warning: {line} (read from {})", p.display());
         }
-        None => FitTable::chen1993_table5(),
-    })
+    }
+    Ok(fit)
 }
 
 /// Says on stderr, for a fit with Mach nodes, how the command evaluates it (`how`: at each

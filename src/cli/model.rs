@@ -3,7 +3,11 @@
 use super::io::*;
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
-use stallfit::aero::{synthesize, synthesize_into, PitchOscillation, SynthLayout, SynthSettings};
+use stallfit::aero::beddoes_leishman::{BlFit, PitchCycle, PitchRunSettings};
+use stallfit::aero::{
+    synthesize_loop, synthesize_loop_into, PitchLoop, PitchOscillation, StallModelFit, SynthLayout,
+    SynthSettings,
+};
 use stallfit::report::{self, check_file_target};
 use std::path::PathBuf;
 
@@ -35,21 +39,72 @@ pub struct ModelArgs {
 
 /// Runs `stallfit model`.
 pub fn run(args: ModelArgs) -> Result<()> {
-    let fit = at_mach(load_fit(args.fit.as_deref())?, args.mach)?;
     let osc = PitchOscillation::from_degrees(args.alpha0_deg, args.alphav_deg, args.k)?;
-    for w in fit.extrapolation_warnings(&osc, args.mach) {
-        eprintln!("warning: {w}");
-    }
-    let table = match args.loop_points {
+    let loop_points = match args.loop_points {
         Some(0) => bail!("--loop must be at least 1"),
         Some(n) if n > report::model::MAX_LOOP_POINTS => bail!(
             "--loop {n}: at most {} points",
             report::model::MAX_LOOP_POINTS
         ),
-        Some(n) => report::model::model_loop_table(&fit, &osc, n),
-        None => report::model::model_harmonics_table(&fit, &osc),
+        n => n,
+    };
+    let table = match load_any_fit(args.fit.as_deref())? {
+        StallModelFit::Onera(fit) => {
+            let fit = at_mach(*fit, args.mach)?;
+            for w in fit.extrapolation_warnings(&osc, args.mach) {
+                eprintln!("warning: {w}");
+            }
+            match loop_points {
+                Some(n) => report::model::model_loop_table(&fit, &osc, n),
+                None => report::model::model_harmonics_table(&fit, &osc),
+            }
+        }
+        StallModelFit::BeddoesLeishman(fit) => {
+            let cycle = bl_cycle(&fit, &osc, args.mach)?;
+            match loop_points {
+                Some(n) => report::model::bl_loop_table(&cycle, n),
+                None => report::model::bl_harmonics_table(&cycle),
+            }
+        }
     };
     emit(&table, &args.output, &paths([&args.fit]))
+}
+
+/// The periodic cycle of a Beddoes-Leishman fit at `mach` (which it needs: its parameters
+/// and indicial constants depend on it), warning outside the fit's Mach span.
+fn bl_cycle(fit: &BlFit, osc: &PitchOscillation, mach: Option<f64>) -> Result<PitchCycle> {
+    let [lo, hi] = fit.mach_span();
+    let Some(mach) = mach else {
+        bail!(
+            "--mach is needed for the Beddoes-Leishman fit `{}` (its parameters and indicial constants depend on the Mach number; it spans M {lo} to {hi})",
+            fit.name
+        );
+    };
+    if let Some(w) = fit.mach_warning(mach) {
+        eprintln!("warning: {w}");
+    }
+    let model = fit.model_at(mach)?;
+    Ok(model.pitch_response(
+        osc.alpha0_rad,
+        osc.alphav_rad,
+        osc.reduced_frequency,
+        &PitchRunSettings::default(),
+    )?)
+}
+
+/// The periodic loop a record is sampled from, of either model family.
+fn pitch_loop(args: &SynthArgs, osc: &PitchOscillation) -> Result<Box<dyn PitchLoop>> {
+    Ok(match load_any_fit(args.fit.as_deref())? {
+        StallModelFit::Onera(fit) => {
+            let fit = at_mach(*fit, args.mach)?;
+            for w in fit.extrapolation_warnings(osc, args.mach) {
+                eprintln!("warning: {w}");
+            }
+            let model = fit.model();
+            Box::new(model.pitch_response(osc.alpha0_rad, osc.alphav_rad, osc.reduced_frequency))
+        }
+        StallModelFit::BeddoesLeishman(fit) => Box::new(bl_cycle(&fit, osc, args.mach)?),
+    })
 }
 
 /// Layout of a synthetic record.
@@ -112,16 +167,13 @@ pub struct SynthArgs {
 
 /// Runs `stallfit synth`.
 pub fn run_synth(args: SynthArgs) -> Result<()> {
-    let fit = at_mach(load_fit(args.fit.as_deref())?, args.mach)?;
     let osc = PitchOscillation::from_degrees(args.alpha0_deg, args.alphav_deg, args.k)?;
-    for w in fit.extrapolation_warnings(&osc, args.mach) {
-        eprintln!("warning: {w}");
-    }
     let settings = synth_settings(&args)?;
+    let source = pitch_loop(&args, &osc)?;
     let layout = settings.layout;
     let inputs = paths([&args.fit]);
     if !matches!(args.output.format, Format::Csv) {
-        let samples = synthesize(&fit.model(), &osc, &settings)?;
+        let samples = synthesize_loop(source.as_ref(), &osc, &settings)?;
         return emit(
             &report::model::synth_table(&samples, layout),
             &args.output,
@@ -141,7 +193,7 @@ pub fn run_synth(args: SynthArgs) -> Result<()> {
                 return Ok(());
             }
         };
-        synthesize_into(&fit.model(), &osc, &settings, &mut |s| {
+        synthesize_loop_into(source.as_ref(), &osc, &settings, &mut |s| {
             rows.push(&report::model::synth_row(&s, layout))
                 .map_err(|e| {
                     *failure = Some(e);

@@ -70,6 +70,12 @@ pub struct ValidateArgs {
     /// when omitted).
     #[arg(long)]
     pub stall_angle_deg: Option<f64>,
+    /// A fit file (ONERA or Beddoes-Leishman, e.g. fits/naca0012-bl-dsm2021.toml) that also
+    /// predicts the same held-out cases as it stands, without a refit: its rows have `fit`
+    /// = `published` beside the refit's, on stderr too. A Beddoes-Leishman fit needs each
+    /// case's Mach number.
+    #[arg(long, conflicts_with = "mach_groups")]
+    pub published: Option<PathBuf>,
     /// Print the pooled errors (per coefficient and regime) instead of each case's.
     #[arg(long)]
     pub pooled: bool,
@@ -119,6 +125,10 @@ pub fn run(args: ValidateArgs) -> Result<()> {
         return compare_mach_groups(&args, &settings, run_with);
     }
     let v = run_with(&settings)?;
+    let v = match args.published.as_deref() {
+        Some(p) => v.with_published(&load_any_fit(Some(p))?)?,
+        None => v,
+    };
     for line in report::validation::summary_lines(&v) {
         eprintln!("{line}");
     }
@@ -132,6 +142,7 @@ pub fn run(args: ValidateArgs) -> Result<()> {
     inputs.extend(args.test.as_deref());
     inputs.extend(args.polar.as_deref());
     inputs.extend(args.prior.as_deref());
+    inputs.extend(args.published.as_deref());
     if let Some(dir) = &args.figures {
         remove_staging_on_signals();
         let owned: Vec<PathBuf> = inputs.iter().map(|p| p.to_path_buf()).collect();

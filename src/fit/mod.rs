@@ -12,6 +12,7 @@ pub mod moment_form;
 pub mod outcome;
 pub mod polar;
 mod provenance;
+pub mod published;
 pub mod r_mode_choice;
 pub mod refit;
 pub mod settings;

@@ -218,6 +218,9 @@ pub struct Validation {
     pub folds: usize,
     /// The static stall angle the regimes are judged by, radians.
     pub stall_angle_rad: f64,
+    /// A fit file's predictions of the same held-out cases as it stands, without a refit
+    /// (`validate --published`), with its name: the published set's row beside the refit's.
+    pub published: Option<(String, Vec<CasePrediction>)>,
 }
 
 impl Validation {
@@ -230,6 +233,28 @@ impl Validation {
     /// Pooled training errors (the fit on all the cases, on those cases).
     pub fn pooled_training(&self) -> Vec<PooledError> {
         pooled_of(&self.training)
+    }
+
+    /// Pooled errors of the published fit's predictions, when there are any.
+    pub fn pooled_published(&self) -> Vec<PooledError> {
+        self.published
+            .as_ref()
+            .map(|(_, p)| pooled_of(p))
+            .unwrap_or_default()
+    }
+
+    /// Adds the predictions of `fit` as it stands on the same held-out cases (see
+    /// [`super::published::predict_as_published`]).
+    pub fn with_published(mut self, fit: &crate::aero::StallModelFit) -> Result<Self> {
+        let mut cases: Vec<FitCase> = Vec::new();
+        for p in &self.predictions {
+            if !cases.contains(&p.case) {
+                cases.push(p.case.clone());
+            }
+        }
+        let predicted = super::published::predict_as_published(fit, &cases, self.stall_angle_rad)?;
+        self.published = Some((fit.name().to_string(), predicted));
+        Ok(self)
     }
 }
 
@@ -378,6 +403,7 @@ pub fn validate_with(
         training,
         folds,
         stall_angle_rad: stall,
+        published: None,
     })
 }
 

@@ -1,6 +1,7 @@
-//! The `model` command's output: harmonics or reconstructed loops of the 2-D ONERA model.
+//! The `model` command's output: harmonics or loops of the 2-D ONERA or Beddoes-Leishman model.
 
 use super::output::{Cell, Table};
+use crate::aero::beddoes_leishman::{BlLoads, PitchCycle};
 use crate::aero::{FitTable, PitchOscillation};
 use crate::signal::Coefficient;
 
@@ -74,6 +75,43 @@ pub fn synth_table(
     t.digits = 6;
     for s in samples {
         t.push(synth_row(s, layout));
+    }
+    t
+}
+
+/// Which load of a Beddoes-Leishman sample a row holds.
+type LoadOf = fn(&BlLoads) -> f64;
+
+/// The rows of a Beddoes-Leishman cycle's tables: lift, moment, normal and chord force.
+const BL_LOADS: [(Coefficient, LoadOf); 4] = [
+    (Coefficient::Cl, |l| l.c_l),
+    (Coefficient::Cm, |l| l.c_m),
+    (Coefficient::Cn, |l| l.c_n),
+    (Coefficient::Cc, |l| l.c_c),
+];
+
+/// The harmonics of a Beddoes-Leishman periodic cycle (`coefficient,c0,s1,c1,s2,c2`, rows
+/// `cl`, `cm`, then `cn`, `cc`).
+pub fn bl_harmonics_table(cycle: &PitchCycle) -> Table {
+    let mut t = Table::new(&["coefficient", "c0", "s1", "c1", "s2", "c2"]);
+    for (coefficient, load) in BL_LOADS {
+        let mut row = vec![Cell::from(coefficient.name())];
+        row.extend(cycle.harmonics(load).to_array().map(Cell::from));
+        t.push(row);
+    }
+    t
+}
+
+/// `n` points of a Beddoes-Leishman periodic cycle at the uniform phases `360 j / n`
+/// (`phase_deg,alpha_deg,cl,cm,cn,cc`): the model's own loop, every harmonic in it.
+pub fn bl_loop_table(cycle: &PitchCycle, n: usize) -> Table {
+    let mut t = Table::new(&["phase_deg", "alpha_deg", "cl", "cm", "cn", "cc"]);
+    for j in 0..n {
+        let phase = std::f64::consts::TAU * j as f64 / n as f64;
+        let s = cycle.at_phase(phase);
+        let mut row = vec![phase.to_degrees().into(), s.alpha.to_degrees().into()];
+        row.extend(BL_LOADS.map(|(_, load)| Cell::from(load(&s.loads))));
+        t.push(row);
     }
     t
 }

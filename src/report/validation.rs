@@ -11,7 +11,9 @@ use crate::signal::Coefficient;
 /// outside_data` (the loop columns empty where the measured loop's floor or range is unknown;
 /// `loop_rms_norm_without_mean` is the normalised loop error with the mean's error left out;
 /// `outside_data` names the case's conditions outside the span the predicting fit's data
-/// cover, separated by `;`, empty when it lies inside).
+/// cover, separated by `;`, empty when it lies inside), then `fit`: `refit` for the
+/// validation's own predictions, `published` for the rows of `validate --published` (the fit
+/// file as it stands on the same cases).
 pub fn predictions_table(v: &Validation) -> Table {
     let mut t = Table::new(&[
         "fold",
@@ -33,9 +35,14 @@ pub fn predictions_table(v: &Validation) -> Table {
         "floor_norm",
         "loop_rms_norm_without_mean",
         "outside_data",
+        "fit",
     ]);
     t.digits = 5;
-    for p in &v.predictions {
+    let published = v
+        .published
+        .iter()
+        .flat_map(|(_, p)| p.iter().map(|p| (p, "published")));
+    for (p, fit) in v.predictions.iter().map(|p| (p, "refit")).chain(published) {
         let c = &p.case;
         let mut row: Vec<Cell> = vec![
             p.fold.into(),
@@ -55,6 +62,7 @@ pub fn predictions_table(v: &Validation) -> Table {
         row.push(p.normalized_loop_rms_without_mean().into());
         let outside: Vec<&str> = p.outside_data.iter().map(|o| o.condition.name()).collect();
         row.push(outside.join(";").into());
+        row.push(fit.to_string().into());
         t.push(row);
     }
     t
@@ -63,7 +71,8 @@ pub fn predictions_table(v: &Validation) -> Table {
 /// One row per coefficient and regime (`all` first):
 /// `coefficient,regime,cases,prediction_harmonic_rms,training_harmonic_rms,
 /// prediction_loop_rms_norm,training_loop_rms_norm,floor_norm,folds,
-/// prediction_loop_rms_norm_without_mean`.
+/// prediction_loop_rms_norm_without_mean,fit` (`fit`: `refit`, or `published` for the rows
+/// of `validate --published`, whose training columns are empty).
 pub fn pooled_table(v: &Validation) -> Table {
     let mut t = Table::new(&[
         "coefficient",
@@ -76,6 +85,7 @@ pub fn pooled_table(v: &Validation) -> Table {
         "floor_norm",
         "folds",
         "prediction_loop_rms_norm_without_mean",
+        "fit",
     ]);
     t.digits = 5;
     let training = v.pooled_training();
@@ -94,6 +104,22 @@ pub fn pooled_table(v: &Validation) -> Table {
             p.mean_normalized_floor.into(),
             v.folds.into(),
             p.mean_normalized_loop_rms_without_mean.into(),
+            "refit".to_string().into(),
+        ]);
+    }
+    for p in v.pooled_published() {
+        t.push(vec![
+            p.coefficient.name().to_string().into(),
+            p.regime.map_or("all", |r| r.name()).to_string().into(),
+            p.cases.into(),
+            p.harmonic_rms.into(),
+            None::<f64>.into(),
+            p.mean_normalized_loop_rms.into(),
+            None::<f64>.into(),
+            p.mean_normalized_floor.into(),
+            None::<f64>.into(),
+            p.mean_normalized_loop_rms_without_mean.into(),
+            "published".to_string().into(),
         ]);
     }
     t
@@ -137,6 +163,28 @@ pub fn summary_lines(v: &Validation) -> Vec<String> {
             line
         })
         .chain(outside_data_line(v))
+        .chain(published_lines(v))
+        .collect()
+}
+
+/// One line per coefficient for the published fit's predictions of the same cases.
+fn published_lines(v: &Validation) -> Vec<String> {
+    let Some((name, _)) = &v.published else {
+        return Vec::new();
+    };
+    v.pooled_published()
+        .iter()
+        .filter(|p| p.regime.is_none())
+        .map(|p| {
+            format!(
+                "{}: published `{name}` (no refit) on the same cases: error (c0, s1, c1 rms) {:.4} over {} cases; loop error / loop range {}",
+                p.coefficient,
+                p.harmonic_rms,
+                p.cases,
+                p.mean_normalized_loop_rms
+                    .map_or("-".into(), |x| format!("{x:.3}"))
+            )
+        })
         .collect()
 }
 

@@ -29,4 +29,4 @@ pub use equations::{BeddoesLeishman, BlInput, BlLoads, BlState};
 pub use fit_file::{BlFit, BL_SCHEMA_VERSION, DSM2021_NACA0012, MODEL_TAG};
 pub use memory::StallMemory;
 pub use parameters::{BlParameters, IndicialConstants};
-pub use response::{BlRun, BlSample, PitchRunSettings};
+pub use response::{BlRun, BlSample, PitchCycle, PitchRunSettings};

@@ -4,6 +4,8 @@
 use super::equations::{BeddoesLeishman, BlInput, BlLoads, BlState, STATES};
 use super::memory::{Level, StallMemory};
 use crate::error::{invalid, Result};
+use crate::signal::HarmonicSet;
+use std::f64::consts::TAU;
 
 /// One output sample of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -108,6 +110,51 @@ impl Default for PitchRunSettings {
     }
 }
 
+/// One cycle of the periodic response to `α = α0 + αv sin(k τ)`: samples at the uniform
+/// phases `2π j / n` of the motion, `j = 0..n`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PitchCycle {
+    /// Mean incidence, radians.
+    pub alpha0_rad: f64,
+    /// Pitch amplitude, radians.
+    pub alphav_rad: f64,
+    /// Reduced frequency.
+    pub reduced_frequency: f64,
+    /// The samples (their `tau` from the run's start, a whole number of periods before the
+    /// first).
+    pub samples: Vec<BlSample>,
+}
+
+impl PitchCycle {
+    /// The loads at phase `phase_rad` of the motion, linear between the two samples beside
+    /// it (the incidence exact).
+    pub fn at_phase(&self, phase_rad: f64) -> BlSample {
+        let n = self.samples.len();
+        let x = phase_rad.rem_euclid(TAU) / TAU * n as f64;
+        let i = (x.floor() as usize).min(n - 1);
+        let w = x - i as f64;
+        let (a, b) = (&self.samples[i], &self.samples[(i + 1) % n]);
+        let mix = |u: f64, v: f64| (1.0 - w) * u + w * v;
+        BlSample {
+            tau: self.samples[0].tau + phase_rad.rem_euclid(TAU) / self.reduced_frequency,
+            alpha: self.alpha0_rad + self.alphav_rad * phase_rad.sin(),
+            loads: BlLoads {
+                c_n: mix(a.loads.c_n, b.loads.c_n),
+                c_m: mix(a.loads.c_m, b.loads.c_m),
+                c_c: mix(a.loads.c_c, b.loads.c_c),
+                c_l: mix(a.loads.c_l, b.loads.c_l),
+            },
+        }
+    }
+
+    /// The harmonics (mean, first and second) of one load over the cycle, referred to the
+    /// pitch phase as every harmonic set of the crate is.
+    pub fn harmonics(&self, load: impl Fn(&BlLoads) -> f64) -> HarmonicSet {
+        let values: Vec<f64> = self.samples.iter().map(|s| load(&s.loads)).collect();
+        HarmonicSet::from_uniform_period(&values).expect("a cycle has thousands of samples")
+    }
+}
+
 impl BeddoesLeishman {
     /// The response to `α = α0 + αv sin(k τ)` once periodic: one cycle from rest (state zero,
     /// no memory), then from that state and a fresh memory `settings.settling_cycles`
@@ -119,7 +166,7 @@ impl BeddoesLeishman {
         alphav_rad: f64,
         k: f64,
         settings: &PitchRunSettings,
-    ) -> Result<Vec<BlSample>> {
+    ) -> Result<PitchCycle> {
         if !(k > 0.0 && k.is_finite()) {
             return Err(invalid("k", k, "the reduced frequency must be positive"));
         }
@@ -128,7 +175,7 @@ impl BeddoesLeishman {
         }
         let period = 2.0 * std::f64::consts::PI / k;
         let h_max = settings.max_step.min(0.5 / self.fastest_rate());
-        let steps = (period / h_max).ceil() as usize;
+        let steps = ((period / h_max).ceil() as usize).max(8);
         let h = period / steps as f64;
         let motion = |tau: f64| BlInput::pitch(alpha0_rad, alphav_rad, k, tau);
         let mut rest = BlRun::new(self, [0.0; STATES], 0.0);
@@ -143,6 +190,11 @@ impl BeddoesLeishman {
         for _ in 0..steps {
             cycle.push(run.step(h, &motion));
         }
-        Ok(cycle)
+        Ok(PitchCycle {
+            alpha0_rad,
+            alphav_rad,
+            reduced_frequency: k,
+            samples: cycle,
+        })
     }
 }
