@@ -125,15 +125,21 @@ impl BeddoesLeishman {
         })
     }
 
-    /// The fastest linear decay rate, per semichord: what bounds an explicit step.
-    pub fn fastest_rate(&self) -> f64 {
+    /// The fastest rate of the nonlinear lags, per semichord: `4 / Ta` (the rate lag's
+    /// shortest `Ta / 4`) or `8 / Tf0` (the moment's separation lag on a downstroke, at
+    /// least `Tf0 / 8`), whichever is larger.
+    pub fn fastest_lag_rate(&self) -> f64 {
         let p = &self.parameters;
-        let lags = [p.ta, p.tf0 / 2.0, p.ta / 4.0];
+        (4.0 / p.ta).max(8.0 / p.tf0)
+    }
+
+    /// The fastest rate of all the states, per semichord (the linear states' decay
+    /// included): what bounds an explicit step of the whole system.
+    pub fn fastest_rate(&self) -> f64 {
         self.decay
             .iter()
             .map(|d| d.abs())
-            .chain(lags.iter().map(|t| 1.0 / t))
-            .fold(0.0, f64::max)
+            .fold(self.fastest_lag_rate(), f64::max)
     }
 
     /// The stall ratio `θ = α' / α_cr`, `α_cr = α_ss + (α_ds0 - α_ss) R_Dθ` (D&M eq. 13).

@@ -30,6 +30,61 @@ pub struct BlRun<'a> {
     pub tau: f64,
     /// The stall ratio at the previous step's start (the extremes need three levels).
     previous_theta: f64,
+    /// For a prescribed pitch oscillation, the linear states' periodic solution: they are
+    /// then not integrated (nothing else depends on them) but evaluated where the loads are.
+    periodic_linear: Option<PeriodicLinear>,
+}
+
+/// The periodic solution of the 8 linear indicial states under `α = α0 + αv sin(k τ)`:
+/// `x_j = m_j + a_j sin(k τ) + b_j cos(k τ)`. Their transients decay as `exp(d_j τ)`, the
+/// slowest `d = -β² b1` (0.35 a semichord for the NACA 0012): gone within a cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeriodicLinear {
+    k: f64,
+    mean: [f64; 8],
+    sine: [f64; 8],
+    cosine: [f64; 8],
+}
+
+impl PeriodicLinear {
+    /// The periodic solution for `model` under the oscillation.
+    pub fn new(model: &BeddoesLeishman, alpha0_rad: f64, alphav_rad: f64, k: f64) -> Self {
+        // Each state's input `g_α α + g_q q`, with q = 2 αv k cos(k τ).
+        const GAINS: [(f64, f64); 8] = [
+            (1.0, 0.5),
+            (1.0, 0.5),
+            (1.0, 0.0),
+            (0.0, 1.0),
+            (1.0, 0.0),
+            (1.0, 0.0),
+            (0.0, 1.0),
+            (0.0, 1.0),
+        ];
+        let mut out = Self {
+            k,
+            mean: [0.0; 8],
+            sine: [0.0; 8],
+            cosine: [0.0; 8],
+        };
+        for (j, &(ga, gq)) in GAINS.iter().enumerate() {
+            let d = model.decay[j];
+            let (u0, us, uc) = (ga * alpha0_rad, ga * alphav_rad, 2.0 * gq * alphav_rad * k);
+            // x' = d x + u0 + us sin + uc cos, matched term by term.
+            let a = (k * uc - d * us) / (k * k + d * d);
+            out.mean[j] = -u0 / d;
+            out.sine[j] = a;
+            out.cosine[j] = -(d * a + us) / k;
+        }
+        out
+    }
+
+    /// Writes the states at `tau` into `x[0..8]`.
+    pub fn fill(&self, x: &mut BlState, tau: f64) {
+        let (s, c) = (self.k * tau).sin_cos();
+        for (j, x) in x[..8].iter_mut().enumerate() {
+            *x = self.mean[j] + self.sine[j] * s + self.cosine[j] * c;
+        }
+    }
 }
 
 impl<'a> BlRun<'a> {
@@ -41,7 +96,16 @@ impl<'a> BlRun<'a> {
             memory: StallMemory::default(),
             tau,
             previous_theta: 0.0,
+            periodic_linear: None,
         }
+    }
+
+    /// A run whose linear states follow `periodic` (see [`PeriodicLinear`]) instead of
+    /// being integrated: the step is then bounded by the nonlinear lags alone.
+    pub fn with_periodic_linear(mut self, periodic: PeriodicLinear) -> Self {
+        periodic.fill(&mut self.state, self.tau);
+        self.periodic_linear = Some(periodic);
+        self
     }
 
     /// One step of length `h` (semichords) by the classical fourth-order Runge-Kutta
@@ -49,12 +113,31 @@ impl<'a> BlRun<'a> {
     /// step's two ends (as dos Santos and Marques's integrator makes them, once a step).
     /// Returns the sample at the step's start, with the updated memory (as theirs does).
     pub fn step(&mut self, h: f64, motion: &impl Fn(f64) -> BlInput) -> BlSample {
+        let (x0, t0) = (self.state, self.tau);
+        self.advance(h, motion);
+        let m = self.model;
+        let in0 = motion(t0);
+        let inst0 = m.instant(&x0, &in0, &self.memory);
+        BlSample {
+            tau: t0,
+            alpha: in0.alpha,
+            loads: m.loads(&x0, &in0, &inst0, &self.memory, t0),
+        }
+    }
+
+    /// One step as [`Self::step`], without the sample.
+    pub fn advance(&mut self, h: f64, motion: &impl Fn(f64) -> BlInput) {
         let m = self.model;
         let (x0, t0) = (self.state, self.tau);
         let in0 = motion(t0);
+        let linear = self.periodic_linear.is_some();
         let rate_at = |x: &BlState, input: &BlInput| {
             let inst = m.instant(x, input, &self.memory);
-            m.rate(x, input, &inst)
+            let mut dx = m.rate(x, input, &inst);
+            if linear {
+                dx[..8].fill(0.0);
+            }
+            dx
         };
         let in_mid = motion(t0 + h / 2.0);
         let in1 = motion(t0 + h);
@@ -73,16 +156,12 @@ impl<'a> BlRun<'a> {
         self.memory
             .track_extremes(self.previous_theta, &before, after.theta(), x0[12]);
         self.memory.at_crossings(&before, &after);
-        let inst0 = m.instant(&x0, &in0, &self.memory);
-        let sample = BlSample {
-            tau: t0,
-            alpha: in0.alpha,
-            loads: m.loads(&x0, &in0, &inst0, &self.memory, t0),
-        };
+        if let Some(p) = &self.periodic_linear {
+            p.fill(&mut x1, t0 + h);
+        }
         self.previous_theta = before.theta();
         self.state = x1;
         self.tau = t0 + h;
-        sample
     }
 }
 
@@ -100,15 +179,20 @@ pub struct PitchRunSettings {
 }
 
 impl Default for PitchRunSettings {
-    /// Steps of at most 0.01 semichord; one cycle from rest, two more discarded, as dos
-    /// Santos and Marques run theirs.
+    /// Steps of at most 0.05 semichord (less where a lag needs it); one cycle from rest,
+    /// two more discarded, as dos Santos and Marques run theirs. Against their code's loops
+    /// (steps of 1e-4 s, 0.004-0.015 semichord) this is within 0.0015 of the loop range.
     fn default() -> Self {
         Self {
-            max_step: 0.01,
+            max_step: 0.05,
             settling_cycles: 2,
         }
     }
 }
+
+/// The step is at most this fraction of the fastest nonlinear lag (0.4 still keeps the
+/// reference loops within 0.004 of their range; 0.2 within 0.0015).
+const LAG_STEP_FRACTION: f64 = 0.2;
 
 /// One cycle of the periodic response to `α = α0 + αv sin(k τ)`: samples at the uniform
 /// phases `2π j / n` of the motion, `j = 0..n`.
@@ -174,17 +258,20 @@ impl BeddoesLeishman {
             return Err(invalid("max_step", settings.max_step, "must be positive"));
         }
         let period = 2.0 * std::f64::consts::PI / k;
-        let h_max = settings.max_step.min(0.5 / self.fastest_rate());
+        let h_max = settings
+            .max_step
+            .min(LAG_STEP_FRACTION / self.fastest_lag_rate());
         let steps = ((period / h_max).ceil() as usize).max(8);
         let h = period / steps as f64;
         let motion = |tau: f64| BlInput::pitch(alpha0_rad, alphav_rad, k, tau);
-        let mut rest = BlRun::new(self, [0.0; STATES], 0.0);
+        let periodic = PeriodicLinear::new(self, alpha0_rad, alphav_rad, k);
+        let mut rest = BlRun::new(self, [0.0; STATES], 0.0).with_periodic_linear(periodic);
         for _ in 0..steps {
-            rest.step(h, &motion);
+            rest.advance(h, &motion);
         }
-        let mut run = BlRun::new(self, rest.state, 0.0);
+        let mut run = BlRun::new(self, rest.state, 0.0).with_periodic_linear(periodic);
         for _ in 0..steps * settings.settling_cycles {
-            run.step(h, &motion);
+            run.advance(h, &motion);
         }
         let mut cycle = Vec::with_capacity(steps);
         for _ in 0..steps {
