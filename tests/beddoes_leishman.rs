@@ -460,3 +460,142 @@ mod cli {
         assert!(String::from_utf8_lossy(&o.stderr).contains("has no Mach number"));
     }
 }
+
+/// A Beddoes-Leishman fit recovers parameters it did not start from: harmonics made by the
+/// published set with the centre-of-pressure shift `K1` and the vortex's `Vm` changed, fitted
+/// from the published set with those two free.
+#[test]
+fn a_fit_recovers_the_parameters_that_made_its_cases() {
+    use stallfit::fit::beddoes_leishman::{fit_beddoes_leishman, BlFitSettings};
+    use stallfit::fit::cases::parse_fit_cases;
+    let published = BlFit::dsm2021_naca0012();
+    let mut truth = published.clone();
+    for (key, value) in [("k1", -0.09), ("vm", 0.30)] {
+        truth.parameters.columns.insert(
+            key.into(),
+            stallfit::aero::beddoes_leishman::Column::Constant(value),
+        );
+    }
+    let settings = BlFitSettings {
+        free: vec!["k1".into(), "vm".into()],
+        prior_width: None,
+        starts: 1,
+        ..Default::default()
+    };
+    let mut csv =
+        String::from("case,coefficient,alpha0_deg,alphav_deg,k,c0,s1,c1,s2,c2,mach,range\n");
+    for (i, (a0, av, k)) in [
+        (8.0, 8.0, 0.05),
+        (12.0, 8.0, 0.1),
+        (15.0, 10.0, 0.08),
+        (10.0, 10.0, 0.15),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let cycle = truth
+            .model_at(0.12)
+            .unwrap()
+            .pitch_response(f64::to_radians(a0), f64::to_radians(av), k, &settings.cycle)
+            .unwrap();
+        for (name, load) in [
+            (
+                "cn",
+                (|l| l.c_n) as fn(&stallfit::aero::beddoes_leishman::BlLoads) -> f64,
+            ),
+            ("cm", |l| l.c_m),
+        ] {
+            let h = cycle.harmonics(load).to_array();
+            csv += &format!(
+                "{i},{name},{a0},{av},{k},{},{},{},{},{},0.12,0.1\n",
+                h[0], h[1], h[2], h[3], h[4]
+            );
+        }
+    }
+    let cases = parse_fit_cases(&csv, Path::new("made.csv")).unwrap();
+    let outcome = fit_beddoes_leishman(&published, &cases, &settings).unwrap();
+    let value = |n: &str| {
+        outcome
+            .parameters
+            .iter()
+            .find(|p| p.name == n)
+            .unwrap()
+            .value
+    };
+    // Exact data from the same cycle settings: the minimum is the truth.
+    assert!((value("k1") + 0.09).abs() < 2e-3, "k1 {}", value("k1"));
+    assert!((value("vm") - 0.30).abs() < 1e-2, "vm {}", value("vm"));
+    assert!(outcome.rms_after < 0.05 * outcome.rms_before, "{outcome:?}");
+}
+
+#[test]
+fn fit_model_beddoes_leishman_converges_from_the_published_set_on_glasgow_runs() {
+    let glasgow = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/glasgow1991");
+    if !glasgow.is_dir() {
+        eprintln!("SKIPPED: {} is absent", glasgow.display());
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let manifest = dir.path().join("g.csv");
+    let o = cli_run(&[
+        "manifest",
+        glasgow.to_str().unwrap(),
+        "--out",
+        manifest.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    // Eight runs from light to deep stall: every ninth of the manifest.
+    let text = std::fs::read_to_string(&manifest).unwrap();
+    let few: Vec<&str> = text
+        .lines()
+        .take(1)
+        .chain(text.lines().skip(1).step_by(9))
+        .collect();
+    std::fs::write(&manifest, few.join("\n") + "\n").unwrap();
+    let out = dir.path().join("bl.toml");
+    let o = cli_run(&[
+        "fit",
+        "--model",
+        "beddoes-leishman",
+        "--harmonics",
+        manifest.to_str().unwrap(),
+        "--free",
+        "c_m0,k1,k2,vm",
+        "--starts",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    let summary = String::from_utf8_lossy(&o.stdout);
+    let rms = |name: &str| -> f64 {
+        let row = summary.lines().find(|l| l.starts_with(name)).unwrap();
+        row.split(',').nth(1).unwrap().parse().unwrap()
+    };
+    assert!(rms("rms_after") < rms("rms_before"), "{summary}");
+    // Both starts end at the same minimum, and the written file is a Beddoes-Leishman fit.
+    assert!(err.contains("2 of 2 starts at the best"), "{err}");
+    let o = cli_run(&[
+        "model",
+        "--fit",
+        out.to_str().unwrap(),
+        "--mach",
+        "0.117",
+        "--alpha0-deg",
+        "10",
+        "--alphav-deg",
+        "8",
+        "--k",
+        "0.1",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+fn cli_run(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_stallfit"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap()
+}

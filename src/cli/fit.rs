@@ -26,14 +26,16 @@ pub struct FitArgs {
     /// constant: C_L0 = -a0 alpha_L0, C_M0) and the linear coefficients s1,s2,s3,lambda1,
     /// lambda2 (identified from the attached cases first, where there are any); the moment
     /// frees its static slope with its cz0.
-    #[arg(
-        long,
-        value_delimiter = ',',
-        default_value = stallfit::fit::dynamic::DEFAULT_FREE
-    )]
+    /// With --model beddoes-leishman: fields of its parameters (default
+    /// c_m0,k0,k1,k2,k3,vm,vn1,tvl,ta,tf0,alpha_ds0).
+    #[arg(long, value_delimiter = ',')]
     pub free: Vec<String>,
+    /// The model family fitted: onera, or beddoes-leishman (the variant of dos Santos and
+    /// Marques 2021; every case needs its Mach number).
+    #[arg(long, value_enum, default_value = "onera")]
+    pub model: super::io::ModelFamily,
     /// Prior fit file: linear coefficients, start and regularisation target (Table 5 set
-    /// when omitted).
+    /// when omitted; with --model beddoes-leishman, the published dos Santos-Marques set).
     #[arg(long)]
     pub prior: Option<PathBuf>,
     /// Weights of the harmonics c0,s1,c1,s2,c2.
@@ -67,9 +69,9 @@ pub struct FitArgs {
     /// as its prior. Every case needs a Mach number.
     #[arg(long, value_delimiter = ',')]
     pub mach_nodes: Vec<f64>,
-    /// Number of starts.
-    #[arg(long, default_value_t = 8)]
-    pub starts: usize,
+    /// Number of starts (8; with --model beddoes-leishman, 3).
+    #[arg(long)]
+    pub starts: Option<usize>,
     /// Seed of the perturbed starts.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -155,6 +157,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         polar,
         static_curve,
         free,
+        model,
         prior,
         weights,
         regularize,
@@ -177,13 +180,34 @@ pub fn run(args: FitArgs) -> Result<()> {
         inputs.extend(prior.as_deref());
         check_file_target(&out, force, &inputs)?;
     }
-    let prior = load_fit(prior.as_deref())?;
     let mut inputs = Vec::new();
     let mut cases = Vec::new();
     for h in &harmonics {
         inputs.push(InputFile::read(h, &h.display().to_string())?);
         cases.extend(fitted_cases(h)?);
     }
+    let name = name.unwrap_or_else(|| {
+        out.file_stem()
+            .map_or("refit".into(), |s| s.to_string_lossy().into_owned())
+    });
+    if model == super::io::ModelFamily::BeddoesLeishman {
+        let settings = stallfit::fit::beddoes_leishman::BlFitSettings {
+            free: if free.is_empty() {
+                stallfit::fit::beddoes_leishman::BlFitSettings::default().free
+            } else {
+                free
+            },
+            prior_width: prior_width.0.map(|p| p.relative_width),
+            starts: starts.unwrap_or(3),
+            seed,
+            ..Default::default()
+        };
+        let prior = load_bl_prior(prior.as_deref())?;
+        return fit_beddoes_leishman(
+            &prior, &cases, &settings, &name, &inputs, &out, force, format,
+        );
+    }
+    let prior = load_fit(prior.as_deref())?;
     let polar = match &polar {
         Some(p) => {
             inputs.push(InputFile::read(p, &p.display().to_string())?);
@@ -192,7 +216,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         None => None,
     };
     let mut settings = DynamicFitSettings {
-        starts,
+        starts: starts.unwrap_or(8),
         seed,
         hinges,
         prior: prior_width.0,
@@ -202,15 +226,15 @@ pub fn run(args: FitArgs) -> Result<()> {
         mach_nodes,
         ..Default::default()
     };
-    settings.free = parse_free(&free)?;
+    settings.free = if free.is_empty() {
+        DynamicFitSettings::default().free
+    } else {
+        parse_free(&free)?
+    };
     if let Some(w) = weights {
         settings.harmonic_weights = parse_weights(&w)?;
     }
     settings.regularization = parse_regularization(&regularize)?;
-    let name = name.unwrap_or_else(|| {
-        out.file_stem()
-            .map_or("refit".into(), |s| s.to_string_lossy().into_owned())
-    });
     let result = refit_in_mode(&prior, &cases, polar.as_ref(), &settings, r_mode)?
         .with_provenance(&name, &inputs)?;
     let failed = report::fit::failed_sections(&result);
@@ -231,6 +255,57 @@ pub fn run(args: FitArgs) -> Result<()> {
     }
     emit(
         &report::fit::fit_summary_table(&result),
+        &Output {
+            format,
+            out: None,
+            force: false,
+        },
+        &[],
+    )
+}
+
+/// The prior of a Beddoes-Leishman fit: the file given (which must be one), or the
+/// published dos Santos-Marques set.
+pub fn load_bl_prior(
+    path: Option<&std::path::Path>,
+) -> Result<stallfit::aero::beddoes_leishman::BlFit> {
+    match load_any_fit(path)? {
+        stallfit::aero::StallModelFit::BeddoesLeishman(f) if path.is_some() => Ok(*f),
+        _ if path.is_none() => Ok(stallfit::aero::beddoes_leishman::BlFit::dsm2021_naca0012()),
+        other => anyhow::bail!(
+            "--model beddoes-leishman: the prior `{}` is an ONERA fit; give a Beddoes-Leishman fit file (or none: the published set)",
+            other.name()
+        ),
+    }
+}
+
+/// `fit --model beddoes-leishman`: the fit, its file written, its parameters printed.
+#[allow(clippy::too_many_arguments)]
+fn fit_beddoes_leishman(
+    prior: &stallfit::aero::beddoes_leishman::BlFit,
+    cases: &[stallfit::fit::cases::FitCase],
+    settings: &stallfit::fit::beddoes_leishman::BlFitSettings,
+    name: &str,
+    inputs: &[InputFile],
+    out: &std::path::Path,
+    force: bool,
+    format: Format,
+) -> Result<()> {
+    let outcome = stallfit::fit::beddoes_leishman::fit_beddoes_leishman(prior, cases, settings)?;
+    let file = outcome.to_fit_file(name, inputs);
+    write_atomically(out, file.to_toml_string().as_bytes(), force)?;
+    eprintln!("wrote {}", out.display());
+    eprintln!(
+        "beddoes-leishman fit: weighted rms {:.5} -> {:.5} ({} iterations, {}; {} of {} starts at the best)",
+        outcome.rms_before,
+        outcome.rms_after,
+        outcome.iterations,
+        outcome.stop,
+        outcome.starts_at_best,
+        outcome.starts_finite
+    );
+    emit(
+        &report::fit::bl_fit_summary_table(&outcome),
         &Output {
             format,
             out: None,

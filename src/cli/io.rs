@@ -126,6 +126,15 @@ impl From<RModeArg> for stallfit::aero::RMode {
     }
 }
 
+/// The model family of `fit` and `validate` (`--model`).
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModelFamily {
+    /// The ONERA equations (the thesis's).
+    Onera,
+    /// The Beddoes-Leishman equations of dos Santos and Marques (2021).
+    BeddoesLeishman,
+}
+
 /// Where the fitted model evaluates its r-coefficients (`fit` and `validate`'s `--r-mode`):
 /// a mode, or the one that predicts held-out cases better.
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]

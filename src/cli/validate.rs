@@ -33,13 +33,16 @@ pub struct ValidateArgs {
     /// Prior fit file (Table 5 set when omitted).
     #[arg(long)]
     pub prior: Option<PathBuf>,
-    /// Free parameters (as `fit --free`).
-    #[arg(
-        long,
-        value_delimiter = ',',
-        default_value = stallfit::fit::dynamic::DEFAULT_FREE
-    )]
+    /// Free parameters (as `fit --free`; each family's default when omitted).
+    #[arg(long, value_delimiter = ',')]
     pub free: Vec<String>,
+    /// The model family refitted in each fold (as `fit --model`); with beddoes-leishman, only
+    /// --folds, the prior a Beddoes-Leishman fit file (the published set when omitted).
+    #[arg(long, value_enum, default_value = "onera")]
+    pub model: super::io::ModelFamily,
+    /// Starts of each Beddoes-Leishman fit (3).
+    #[arg(long)]
+    pub starts: Option<usize>,
     /// Hinges of the lift's static curve (as `fit --hinges`).
     #[arg(long, default_value = "auto", value_parser = super::fit::parse_hinges)]
     pub hinges: stallfit::fit::dynamic::HingeCount,
@@ -91,10 +94,17 @@ pub struct ValidateArgs {
 /// prediction error beside the training residual on stderr.
 pub fn run(args: ValidateArgs) -> Result<()> {
     let (cases, split) = cases_and_split(&args)?;
+    if args.model == super::io::ModelFamily::BeddoesLeishman {
+        return validate_beddoes_leishman(&args, &cases, &split);
+    }
     let prior = load_fit(args.prior.as_deref())?;
     let polar = args.polar.as_deref().map(read_polar).transpose()?;
     let settings = DynamicFitSettings {
-        free: super::fit::parse_free(&args.free)?,
+        free: if args.free.is_empty() {
+            DynamicFitSettings::default().free
+        } else {
+            super::fit::parse_free(&args.free)?
+        },
         hinges: args.hinges,
         prior: args.prior_width.0,
         polar_curve: args.static_curve.rule()?,
@@ -125,6 +135,42 @@ pub fn run(args: ValidateArgs) -> Result<()> {
         return compare_mach_groups(&args, &settings, run_with);
     }
     let v = run_with(&settings)?;
+    finish(&args, v)
+}
+
+/// `validate --model beddoes-leishman`: K-fold refits of a Beddoes-Leishman prior.
+fn validate_beddoes_leishman(args: &ValidateArgs, cases: &[FitCase], split: &Split) -> Result<()> {
+    let Split::Folds(k) = split else {
+        anyhow::bail!("--model beddoes-leishman validates by --folds K only");
+    };
+    let prior = super::fit::load_bl_prior(args.prior.as_deref())?;
+    let defaults = stallfit::fit::beddoes_leishman::BlFitSettings::default();
+    let settings = stallfit::fit::beddoes_leishman::BlFitSettings {
+        free: if args.free.is_empty() {
+            defaults.free.clone()
+        } else {
+            args.free.clone()
+        },
+        prior_width: args.prior_width.0.map(|p| p.relative_width),
+        starts: args.starts.unwrap_or(defaults.starts),
+        ..defaults
+    };
+    // The regimes as the ONERA validation judges them by default (the Table 5 lift stall
+    // angle), so that both families' rows split the same cases.
+    let stall = args.stall_angle_deg.unwrap_or(
+        stallfit::aero::FitTable::chen1993_table5()
+            .lift
+            .stall_angle_deg,
+    );
+    let stall = stall.to_radians();
+    let v = stallfit::fit::beddoes_leishman::validate_beddoes_leishman(
+        &prior, cases, *k, &settings, stall,
+    )?;
+    finish(args, v)
+}
+
+/// The published rows, the summary on stderr, the table and the figures of a validation.
+fn finish(args: &ValidateArgs, v: Validation) -> Result<()> {
     let v = match args.published.as_deref() {
         Some(p) => v.with_published(&load_any_fit(Some(p))?)?,
         None => v,

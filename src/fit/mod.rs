@@ -2,6 +2,7 @@
 //! r-parabolas (bounded nonlinear least squares, Levenberg-Marquardt on argmin).
 
 pub mod attached;
+pub mod beddoes_leishman;
 mod break_search;
 pub mod cases;
 pub mod dynamic;

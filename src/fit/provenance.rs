@@ -39,7 +39,7 @@ impl InputFile {
     }
 
     /// The fit file's record of it (`path`, `sha256`).
-    fn to_toml(&self) -> toml::Value {
+    pub(crate) fn to_toml(&self) -> toml::Value {
         let mut t = toml::Table::new();
         t.insert("path".into(), self.path.clone().into());
         t.insert("sha256".into(), self.sha256.clone().into());

@@ -3,7 +3,7 @@
 
 use super::cases::FitCase;
 use super::validate::{CasePrediction, Regime};
-use crate::aero::beddoes_leishman::{BlFit, BlLoads, PitchCycle, PitchRunSettings};
+use crate::aero::beddoes_leishman::{BlFit, PitchCycle, PitchRunSettings};
 use crate::aero::StallModelFit;
 use crate::error::{Error, Result};
 use crate::signal::{Coefficient, HarmonicSet};
@@ -58,17 +58,6 @@ fn onera(table: &crate::aero::FitTable, c: &FitCase) -> Option<HarmonicSet> {
     }
 }
 
-/// The load of a Beddoes-Leishman cycle that a coefficient names, if the model has it.
-fn bl_load(c: Coefficient) -> Option<fn(&BlLoads) -> f64> {
-    match c {
-        Coefficient::Cl => Some(|l| l.c_l),
-        Coefficient::Cm => Some(|l| l.c_m),
-        Coefficient::Cn => Some(|l| l.c_n),
-        Coefficient::Cc => Some(|l| l.c_c),
-        _ => None,
-    }
-}
-
 /// One periodic cycle per distinct motion and Mach number (the coefficients of a case share
 /// it), in parallel; each case's harmonics from its cycle.
 fn beddoes_leishman(fit: &BlFit, cases: &[FitCase]) -> Result<Vec<Option<HarmonicSet>>> {
@@ -104,7 +93,7 @@ fn beddoes_leishman(fit: &BlFit, cases: &[FitCase]) -> Result<Vec<Option<Harmoni
         .zip(&keys)
         .map(|(c, k)| {
             let cycle = &cycles[distinct.binary_search(k).expect("every key is there")];
-            bl_load(c.coefficient).map(|load| cycle.harmonics(load))
+            super::beddoes_leishman::load_of(c.coefficient).map(|load| cycle.harmonics(load))
         })
         .collect())
 }

@@ -416,6 +416,22 @@ fn predict_folds(
     fit_on: &(dyn Fn(&[FitCase]) -> Result<Refit> + Sync),
     stall: f64,
 ) -> Result<Vec<CasePrediction>> {
+    use rayon::prelude::*;
+    let per_fold: Vec<Result<Vec<CasePrediction>>> = folds_of(cases, k)?
+        .into_par_iter()
+        .enumerate()
+        .map(|(fold, (test, train))| Ok(predict(&fit_on(&train)?, &test, fold, stall)))
+        .collect();
+    let mut predictions = Vec::new();
+    for p in per_fold {
+        predictions.extend(p?);
+    }
+    Ok(predictions)
+}
+
+/// The `k` folds of `cases` as (held-out, training) pairs, in fold order: cases held out
+/// whole, labels assigned round-robin in sorted order.
+pub(super) fn folds_of(cases: &[FitCase], k: usize) -> Result<Vec<(Vec<FitCase>, Vec<FitCase>)>> {
     let labels = sorted_labels(cases);
     if k < 2 || k > labels.len() {
         return Err(invalid(
@@ -434,22 +450,14 @@ fn predict_folds(
             .expect("a label of the set")
             % k
     };
-    use rayon::prelude::*;
-    let per_fold: Vec<Result<Vec<CasePrediction>>> = (0..k)
-        .into_par_iter()
+    Ok((0..k)
         .map(|fold| {
-            let (test, train): (Vec<FitCase>, Vec<FitCase>) = cases
+            cases
                 .iter()
                 .cloned()
-                .partition(|c| fold_of(&c.label) == fold);
-            Ok(predict(&fit_on(&train)?, &test, fold, stall))
+                .partition(|c| fold_of(&c.label) == fold)
         })
-        .collect();
-    let mut predictions = Vec::new();
-    for p in per_fold {
-        predictions.extend(p?);
-    }
-    Ok(predictions)
+        .collect())
 }
 
 /// [`Split::MachGroups`]: each group (its index the fold) predicted by `fit_on` the others.

@@ -135,3 +135,48 @@ pub fn fit_cases_table(cases: &[crate::fit::cases::FitCase]) -> Table {
     }
     t
 }
+
+/// A Beddoes-Leishman fit's free parameters
+/// (`parameter,value,standard_error,relative_standard_error,prior`, angles in degrees), then
+/// the rows `rms_before` and `rms_after` of the weighted residuals.
+pub fn bl_fit_summary_table(o: &crate::fit::beddoes_leishman::BlFitOutcome) -> Table {
+    use crate::aero::beddoes_leishman::{fit_file::file_key, BlParameters, Unit};
+    let mut t = Table::new(&[
+        "parameter",
+        "value",
+        "standard_error",
+        "relative_standard_error",
+        "prior",
+    ]);
+    for p in &o.parameters {
+        let unit = BlParameters::NAMES
+            .iter()
+            .find(|(n, _)| *n == p.name)
+            .map_or(Unit::Plain, |(_, u)| *u);
+        let show = |v: f64| match unit {
+            Unit::Angle => v.to_degrees(),
+            Unit::PerAngle => v.to_radians(),
+            Unit::Plain => v,
+        };
+        t.push(vec![
+            file_key(&p.name, unit).into(),
+            show(p.value).into(),
+            p.standard_error.map(|e| show(e).abs()).into(),
+            p.standard_error
+                .map(|e| (e / p.value).abs())
+                .filter(|r| r.is_finite())
+                .into(),
+            show(p.prior).into(),
+        ]);
+    }
+    for (name, v) in [("rms_before", o.rms_before), ("rms_after", o.rms_after)] {
+        t.push(vec![
+            name.to_string().into(),
+            v.into(),
+            None::<f64>.into(),
+            None::<f64>.into(),
+            None::<f64>.into(),
+        ]);
+    }
+    t
+}

@@ -26,7 +26,7 @@ pub mod parameters;
 pub mod response;
 
 pub use equations::{BeddoesLeishman, BlInput, BlLoads, BlState};
-pub use fit_file::{BlFit, BL_SCHEMA_VERSION, DSM2021_NACA0012, MODEL_TAG};
+pub use fit_file::{BlFit, Column, BL_SCHEMA_VERSION, DSM2021_NACA0012, MODEL_TAG};
 pub use memory::StallMemory;
-pub use parameters::{BlParameters, IndicialConstants};
+pub use parameters::{BlParameters, IndicialConstants, Unit};
 pub use response::{BlRun, BlSample, PitchCycle, PitchRunSettings};

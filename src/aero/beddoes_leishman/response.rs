@@ -176,6 +176,9 @@ pub struct PitchRunSettings {
     pub max_step: f64,
     /// Cycles run before the cycle returned, after the cycle that starts from rest.
     pub settling_cycles: usize,
+    /// The step is at most this fraction of the fastest nonlinear lag (0.4 still keeps the
+    /// reference loops within 0.004 of their range; 0.2 within 0.0015).
+    pub lag_step_fraction: f64,
 }
 
 impl Default for PitchRunSettings {
@@ -186,13 +189,10 @@ impl Default for PitchRunSettings {
         Self {
             max_step: 0.05,
             settling_cycles: 2,
+            lag_step_fraction: 0.2,
         }
     }
 }
-
-/// The step is at most this fraction of the fastest nonlinear lag (0.4 still keeps the
-/// reference loops within 0.004 of their range; 0.2 within 0.0015).
-const LAG_STEP_FRACTION: f64 = 0.2;
 
 /// One cycle of the periodic response to `α = α0 + αv sin(k τ)`: samples at the uniform
 /// phases `2π j / n` of the motion, `j = 0..n`.
@@ -258,9 +258,11 @@ impl BeddoesLeishman {
             return Err(invalid("max_step", settings.max_step, "must be positive"));
         }
         let period = 2.0 * std::f64::consts::PI / k;
-        let h_max = settings
-            .max_step
-            .min(LAG_STEP_FRACTION / self.fastest_lag_rate());
+        let fraction = settings.lag_step_fraction;
+        if fraction.is_nan() || fraction <= 0.0 || fraction > 1.0 {
+            return Err(invalid("lag_step_fraction", fraction, "must lie in (0, 1]"));
+        }
+        let h_max = settings.max_step.min(fraction / self.fastest_lag_rate());
         let steps = ((period / h_max).ceil() as usize).max(8);
         let h = period / steps as f64;
         let motion = |tau: f64| BlInput::pitch(alpha0_rad, alphav_rad, k, tau);
