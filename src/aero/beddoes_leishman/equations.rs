@@ -88,6 +88,56 @@ pub struct Instant {
     pub t_f: [f64; 3],
 }
 
+/// The parts of the equations that depend on the memory alone: constant over a time step
+/// (the memory changes only between steps), computed once a step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MemoryTerms {
+    /// `T = exp(-50 R_Dm)`: near 1 in quasi-static motion.
+    static_condition: f64,
+    /// `P` and `S` of a downstroke (0 on the upstroke).
+    light_stall_down: f64,
+    stalled_down: f64,
+    /// `Σ1` of a downstroke.
+    sigma1_down: f64,
+    /// `min(|θ_min|^2.5, 0.5)` (0 when `θ` or `θ_min` is 0).
+    sigma2: f64,
+    /// The downstroke's continuation of `fb`.
+    fb_ext: f64,
+    /// `(1 - cos(2π R_D,tv0)) / 2`, `1 - R_D,tv0²` and `(1 - R_D,tv0)^(1/4)`.
+    onset_cos: f64,
+    onset_square: f64,
+    onset_root: f64,
+}
+
+impl MemoryTerms {
+    /// The terms of `memory` for the parameters `p`.
+    pub fn of(memory: &StallMemory, p: &BlParameters) -> Self {
+        let static_condition = (-50.0 * memory.rd_m).exp();
+        let stalled = memory.theta_max.abs() > 1.0;
+        let light = if stalled {
+            (-p.gamma_ls * (memory.theta_max.abs().powi(4) - 1.0)).exp()
+        } else {
+            0.0
+        };
+        let rd_v = memory.rd_tv0;
+        Self {
+            static_condition,
+            light_stall_down: light,
+            stalled_down: if stalled { 1.0 } else { 0.0 },
+            sigma1_down: if stalled {
+                light.powi(3) * (1.0 - static_condition)
+            } else {
+                0.0
+            },
+            sigma2: memory.theta_min.abs().powf(2.5).min(0.5),
+            fb_ext: if stalled { p.fb } else { p.f0 },
+            onset_cos: (1.0 - (2.0 * PI * rd_v).cos()) / 2.0,
+            onset_square: 1.0 - rd_v * rd_v,
+            onset_root: (1.0 - rd_v).max(0.0).powf(0.25),
+        }
+    }
+}
+
 /// The loads at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BlLoads {
@@ -167,39 +217,44 @@ impl BeddoesLeishman {
 
     /// The quantities of one instant.
     pub fn instant(&self, x: &BlState, input: &BlInput, memory: &StallMemory) -> Instant {
+        self.instant_with(x, input, memory, &MemoryTerms::of(memory, &self.parameters))
+    }
+
+    /// The quantities of one instant, with the memory's terms already computed.
+    pub fn instant_with(
+        &self,
+        x: &BlState,
+        input: &BlInput,
+        memory: &StallMemory,
+        terms: &MemoryTerms,
+    ) -> Instant {
         let p = &self.parameters;
         let q = 2.0 * input.alpha_rate;
         let rate_ratio = (q / 2.0).abs() / p.r0;
         let r = rate_ratio.min(1.0);
         let rd = x[LAGGED_RATE];
         let theta = self.stall_ratio(x);
-        let breaks = self.break_angles(x, rate_ratio, r, q * theta, memory);
+        let breaks = self.break_angles(x, rate_ratio, r, q * theta, terms);
         let f_static = self.static_separation(input.alpha);
         let sigma2 = if memory.theta_min * theta != 0.0 {
-            memory.theta_min.abs().powf(2.5).min(0.5)
+            terms.sigma2
         } else {
             0.0
         };
         let rate_change = input.alpha_acceleration / (input.reduced_frequency * p.r0);
+        let upstroke = theta * q > 0.0;
         let sep = Separation {
             so: x[LAGGED_ALPHA].abs(),
             rd,
             r,
-            upstroke: theta * q > 0.0,
-            sigma1: if memory.theta_max.abs() > 1.0 {
-                breaks.light_stall.powi(3) * (1.0 - breaks.static_condition)
-            } else {
-                0.0
-            },
+            upstroke,
+            // Σ1 is P³ (1 - T) with the instant's P: 0 on the upstroke, where it is not used.
+            sigma1: terms.sigma1_down,
             sigma2,
-            fb_ext: if memory.theta_max.abs() > 1.0 {
-                p.fb
-            } else {
-                p.f0
-            },
-            d_s2n: (-20.0 * rd).exp() * (-30.0 * rate_change.clamp(-1.0, 1.0).abs()).exp(),
-            d_s2mc: breaks.static_condition.powi(2) / 2.0,
-            rd_tv0: memory.rd_tv0,
+            fb_ext: terms.fb_ext,
+            rate_change: rate_change.clamp(-1.0, 1.0),
+            d_s2mc: terms.static_condition.powi(2) / 2.0,
+            onset: [terms.onset_cos, terms.onset_square, terms.onset_root],
         };
         let f_prime = [
             self.normal_separation(&sep, breaks.alpha1[0]),
@@ -318,8 +373,6 @@ struct Breaks {
     alpha1: [f64; 3],
     light_stall: f64,
     stalled: f64,
-    /// `T = exp(-50 R_Dm)`: near 1 in quasi-static motion.
-    static_condition: f64,
 }
 
 /// The inputs of the separation points' equations.
@@ -331,9 +384,11 @@ struct Separation {
     sigma1: f64,
     sigma2: f64,
     fb_ext: f64,
-    d_s2n: f64,
+    /// `Ṙ`, the pitch acceleration's ratio, within ±1.
+    rate_change: f64,
     d_s2mc: f64,
-    rd_tv0: f64,
+    /// `(1 - cos(2π R_D,tv0)) / 2`, `1 - R_D,tv0²`, `(1 - R_D,tv0)^(1/4)`.
+    onset: [f64; 3],
 }
 
 /// `1 - (1 - fb) exp((|α'| - α1) / S)`: the attached branch of a separation point.
@@ -351,11 +406,11 @@ impl BeddoesLeishman {
         rate_ratio: f64,
         r: f64,
         tq: f64,
-        m: &StallMemory,
+        m: &MemoryTerms,
     ) -> Breaks {
         let p = &self.parameters;
         let (rd, rdt) = (x[LAGGED_RATE], x[13]);
-        let static_condition = (-50.0 * m.rd_m).exp();
+        let static_condition = m.static_condition;
         let (dn, dm, dc, light_stall, stalled) = if tq >= 0.0 {
             let dn = (p.alpha_ds0 - p.alpha_ss) * rdt;
             (
@@ -366,11 +421,7 @@ impl BeddoesLeishman {
                 0.0,
             )
         } else {
-            let (pl, s) = if m.theta_max.abs() > 1.0 {
-                ((-p.gamma_ls * (m.theta_max.abs().powi(4) - 1.0)).exp(), 1.0)
-            } else {
-                (0.0, 0.0)
-            };
+            let (pl, s) = (m.light_stall_down, m.stalled_down);
             let dn = -s
                 * (p.delta_alpha_0 + p.delta_alpha_1 * rate_ratio * (1.0 + pl * 2.0 * rd.sqrt()));
             let cont = s * p.delta_alpha_0 * (1.0 - rdt) * (1.0 - static_condition);
@@ -382,7 +433,6 @@ impl BeddoesLeishman {
             alpha1: [p.alpha_ss + dn, p.alpha_ss + dm, p.alpha_ss + dc],
             light_stall,
             stalled,
-            static_condition,
         }
     }
 
@@ -398,12 +448,12 @@ impl BeddoesLeishman {
             };
             return attached(p.fb, s.so, alpha1, s1);
         }
-        let rd_v = s.rd_tv0;
-        let f0 = p.f0
-            + s.sigma2 / 4.0 * (1.0 - (2.0 * PI * rd_v).cos()) / 2.0
-            + s.sigma2 / 20.0 * (1.0 - rd_v * rd_v);
+        let [cos_v, square_v, _] = s.onset;
+        let f0 = p.f0 + s.sigma2 / 4.0 * cos_v + s.sigma2 / 20.0 * square_v;
         let mid = p.fsig2_n * s.sigma2 * s.rd * (1.0 - s.rd);
-        let slow = p.fs2_n * (1.0 - s.rd.sqrt()) - s.d_s2n;
+        // D&M's quasi-static modifier: only where the motion is slow and not turning.
+        let d_s2n = (-20.0 * s.rd - 30.0 * s.rate_change.abs()).exp();
+        let slow = p.fs2_n * (1.0 - s.rd.sqrt()) - d_s2n;
         if s.upstroke {
             let s2 = p.s2 * (1.0 + slow + mid);
             return f0 + (p.fb - f0) * ((alpha1 - s.so) / s2).exp();
@@ -431,10 +481,8 @@ impl BeddoesLeishman {
         if s.so <= alpha1 {
             return attached(p.fb, s.so, alpha1, p.s1 * (1.0 - s.rd * s.rd / 2.0));
         }
-        let rd_v = s.rd_tv0;
-        let f0 = p.f0
-            + s.sigma2 / 4.0 * (1.0 - (2.0 * PI * rd_v).cos()) / 2.0
-            + s.sigma2 / 4.0 * (1.0 - rd_v * rd_v);
+        let [cos_v, square_v, _] = s.onset;
+        let f0 = p.f0 + s.sigma2 / 4.0 * cos_v + s.sigma2 / 4.0 * square_v;
         if s.upstroke {
             let s2 = p.s2 * (1.0 + s.rd);
             return f0 + (p.fb - f0) * ((alpha1 - s.so) / s2).exp();
@@ -454,12 +502,9 @@ impl BeddoesLeishman {
             };
             return attached(p.fb, s.so, alpha1, s1);
         }
-        let rd_v = s.rd_tv0;
-        let f0 = (p.f0
-            + s.sigma2 / 2.0 * (1.0 - (2.0 * PI * rd_v).cos()) / 2.0
-            + s.sigma2 / 4.0 * (1.0 - rd_v * rd_v)
-            + p.df0_c * (1.0 - rd_v).max(0.0).powf(0.25))
-        .min(0.2);
+        let [cos_v, square_v, root_v] = s.onset;
+        let f0 =
+            (p.f0 + s.sigma2 / 2.0 * cos_v + s.sigma2 / 4.0 * square_v + p.df0_c * root_v).min(0.2);
         if s.upstroke {
             let s2 = p.s2 * (1.0 + p.fs2_c_up * s.r * s.r - s.d_s2mc);
             return f0 + (p.fb - f0) * ((alpha1 - s.so) / s2).exp();

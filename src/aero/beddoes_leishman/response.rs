@@ -1,7 +1,7 @@
 //! Time marching of the model under a prescribed motion, and the periodic response to a
 //! pitch oscillation.
 
-use super::equations::{BeddoesLeishman, BlInput, BlLoads, BlState, STATES};
+use super::equations::{BeddoesLeishman, BlInput, BlLoads, BlState, Instant, MemoryTerms, STATES};
 use super::memory::{Level, StallMemory};
 use crate::error::{invalid, Result};
 use crate::signal::HarmonicSet;
@@ -33,6 +33,9 @@ pub struct BlRun<'a> {
     /// For a prescribed pitch oscillation, the linear states' periodic solution: they are
     /// then not integrated (nothing else depends on them) but evaluated where the loads are.
     periodic_linear: Option<PeriodicLinear>,
+    /// The instant of the current state, when the last step's memory update changed
+    /// nothing (it is then the next step's first stage).
+    current: Option<Instant>,
 }
 
 /// The periodic solution of the 8 linear indicial states under `α = α0 + αv sin(k τ)`:
@@ -97,6 +100,7 @@ impl<'a> BlRun<'a> {
             tau,
             previous_theta: 0.0,
             periodic_linear: None,
+            current: None,
         }
     }
 
@@ -131,17 +135,24 @@ impl<'a> BlRun<'a> {
         let (x0, t0) = (self.state, self.tau);
         let in0 = motion(t0);
         let linear = self.periodic_linear.is_some();
-        let rate_at = |x: &BlState, input: &BlInput| {
-            let inst = m.instant(x, input, &self.memory);
-            let mut dx = m.rate(x, input, &inst);
+        let terms = MemoryTerms::of(&self.memory, &m.parameters);
+        let memory = self.memory;
+        let rate_of = |x: &BlState, input: &BlInput, inst: &Instant| {
+            let mut dx = m.rate(x, input, inst);
             if linear {
                 dx[..8].fill(0.0);
             }
             dx
         };
+        let rate_at = |x: &BlState, input: &BlInput| {
+            rate_of(x, input, &m.instant_with(x, input, &memory, &terms))
+        };
         let in_mid = motion(t0 + h / 2.0);
         let in1 = motion(t0 + h);
-        let k1 = rate_at(&x0, &in0);
+        let k1 = match self.current.take() {
+            Some(inst) => rate_of(&x0, &in0, &inst),
+            None => rate_at(&x0, &in0),
+        };
         let k2 = rate_at(&axpy(&x0, h / 2.0, &k1), &in_mid);
         let k3 = rate_at(&axpy(&x0, h / 2.0, &k2), &in_mid);
         let k4 = rate_at(&axpy(&x0, h, &k3), &in1);
@@ -149,7 +160,7 @@ impl<'a> BlRun<'a> {
         for j in 0..STATES {
             x1[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
         }
-        let inst1 = m.instant(&x1, &in1, &self.memory);
+        let inst1 = m.instant_with(&x1, &in1, &memory, &terms);
         let before = Level::of(m, &x0, t0, 2.0 * in0.alpha_rate);
         let after = Level::of(m, &x1, t0 + h, inst1.q);
         self.memory.detect_onset(m, &before, &after, &x1, &inst1);
@@ -162,6 +173,9 @@ impl<'a> BlRun<'a> {
         self.previous_theta = before.theta();
         self.state = x1;
         self.tau = t0 + h;
+        if self.memory == memory {
+            self.current = Some(inst1);
+        }
     }
 }
 
@@ -182,13 +196,14 @@ pub struct PitchRunSettings {
 }
 
 impl Default for PitchRunSettings {
-    /// Steps of at most 0.05 semichord (less where a lag needs it); one cycle from rest,
-    /// two more discarded, as dos Santos and Marques run theirs. Against their code's loops
-    /// (steps of 1e-4 s, 0.004-0.015 semichord) this is within 0.0015 of the loop range.
+    /// Steps of at most 0.05 semichord (less where a lag needs it); one cycle from rest and
+    /// one more discarded (dos Santos and Marques discard two: on their five reference cases
+    /// the third cycle is the second's to 1e-4 of the loop range). Against their code's
+    /// loops (steps of 1e-4 s, 0.004-0.015 semichord) this is within 0.0015 of the range.
     fn default() -> Self {
         Self {
             max_step: 0.05,
-            settling_cycles: 2,
+            settling_cycles: 1,
             lag_step_fraction: 0.2,
         }
     }
