@@ -313,7 +313,7 @@ mod cli {
             .unwrap()
     }
 
-    const FIT: &str = "fits/naca0012-bl-dsm2021.toml";
+    pub const FIT: &str = "fits/naca0012-bl-dsm2021.toml";
 
     #[test]
     fn model_gives_the_reference_loop_of_frame_8021() {
@@ -444,7 +444,7 @@ mod cli {
         let rows: Vec<&str> = text.lines().filter(|l| l.starts_with("cm,all,")).collect();
         assert_eq!(rows.len(), 2, "{text}");
         assert!(
-            rows[0].ends_with(",refit") && rows[1].ends_with(",published"),
+            rows[0].ends_with(",refit,onera") && rows[1].ends_with(",published,beddoes-leishman"),
             "{rows:?}"
         );
         // The synthetic cases have no Mach number: refused by name.
@@ -590,7 +590,62 @@ fn fit_model_beddoes_leishman_converges_from_the_published_set_on_glasgow_runs()
         "0.1",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // Both families on the same folds, with the published set beside them.
+    let o = cli_run(&[
+        "validate",
+        manifest.to_str().unwrap(),
+        "--folds",
+        "2",
+        "--model",
+        "onera,beddoes-leishman",
+        "--r-mode",
+        "frozen",
+        "--free",
+        "c_m0,k1",
+        "--starts",
+        "1",
+        "--published",
+        FIT,
+        "--pooled",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success(),
+        "--free names one family's parameters: {err}"
+    );
+    let o = cli_run(&[
+        "validate",
+        manifest.to_str().unwrap(),
+        "--folds",
+        "2",
+        "--model",
+        "onera,beddoes-leishman",
+        "--r-mode",
+        "frozen",
+        "--starts",
+        "1",
+        "--published",
+        FIT,
+        "--pooled",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    let text = String::from_utf8(o.stdout).unwrap();
+    for tail in [
+        ",refit,onera",
+        ",refit,beddoes-leishman",
+        ",published,beddoes-leishman",
+    ] {
+        assert!(
+            text.lines()
+                .any(|l| l.starts_with("cm,all,") && l.ends_with(tail)),
+            "{tail}: {text}"
+        );
+    }
+    assert!(err.contains("cm (beddoes-leishman): 2-fold"), "{err}");
 }
+
+use cli::FIT;
 
 fn cli_run(args: &[&str]) -> std::process::Output {
     std::process::Command::new(env!("CARGO_BIN_EXE_stallfit"))

@@ -36,10 +36,13 @@ pub struct ValidateArgs {
     /// Free parameters (as `fit --free`; each family's default when omitted).
     #[arg(long, value_delimiter = ',')]
     pub free: Vec<String>,
-    /// The model family refitted in each fold (as `fit --model`); with beddoes-leishman, only
-    /// --folds, the prior a Beddoes-Leishman fit file (the published set when omitted).
-    #[arg(long, value_enum, default_value = "onera")]
-    pub model: super::io::ModelFamily,
+    /// The model families refitted in each fold (as `fit --model`), comma-separated:
+    /// `onera,beddoes-leishman` validates both on the same folds, rows told apart by the
+    /// `model` column. Beddoes-Leishman validates by --folds only; its prior is a
+    /// Beddoes-Leishman --prior, else the published set (ONERA's: an ONERA --prior, else
+    /// Table 5).
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "onera")]
+    pub model: Vec<super::io::ModelFamily>,
     /// Starts of each Beddoes-Leishman fit (3).
     #[arg(long)]
     pub starts: Option<usize>,
@@ -93,11 +96,79 @@ pub struct ValidateArgs {
 /// Runs `stallfit validate`: the per-case (or pooled) table on stdout or `--out`, the pooled
 /// prediction error beside the training residual on stderr.
 pub fn run(args: ValidateArgs) -> Result<()> {
+    use super::io::ModelFamily;
     let (cases, split) = cases_and_split(&args)?;
-    if args.model == super::io::ModelFamily::BeddoesLeishman {
-        return validate_beddoes_leishman(&args, &cases, &split);
+    let mut families = args.model.clone();
+    families.dedup();
+    if families == [ModelFamily::Onera] {
+        return validate_onera(&args, &cases, &split, args.prior.as_deref());
     }
-    let prior = load_fit(args.prior.as_deref())?;
+    // One family takes --prior as given (refused when of the other family); both take it
+    // for its own family and the other its default.
+    let prior_family = args
+        .prior
+        .as_deref()
+        .map(|p| load_any_fit(Some(p)).map(|f| f.family()))
+        .transpose()?;
+    let single = families.len() == 1;
+    let prior_for = |family: &str| {
+        args.prior
+            .as_deref()
+            .filter(|_| single || prior_family == Some(family))
+    };
+    let mut validations = Vec::new();
+    for family in families {
+        validations.push(match family {
+            ModelFamily::Onera => onera_validation(&args, &cases, &split, prior_for("onera"))?,
+            ModelFamily::BeddoesLeishman => bl_validation(
+                &args,
+                &cases,
+                &split,
+                prior_for(stallfit::aero::beddoes_leishman::MODEL_TAG),
+            )?,
+        });
+    }
+    finish(&args, validations)
+}
+
+/// The ONERA validation alone, with `--mach-groups` where asked.
+fn validate_onera(
+    args: &ValidateArgs,
+    cases: &[FitCase],
+    split: &Split,
+    prior: Option<&Path>,
+) -> Result<()> {
+    if !args.mach_groups.is_empty() {
+        let (settings, run_with) = onera_runner(args, cases, split, prior)?;
+        return compare_mach_groups(args, &settings, run_with);
+    }
+    let v = onera_validation(args, cases, split, prior)?;
+    finish(args, vec![v])
+}
+
+/// The ONERA validation of `cases`.
+fn onera_validation(
+    args: &ValidateArgs,
+    cases: &[FitCase],
+    split: &Split,
+    prior: Option<&Path>,
+) -> Result<Validation> {
+    let (settings, run_with) = onera_runner(args, cases, split, prior)?;
+    run_with(&settings)
+}
+
+/// The ONERA fit settings of the arguments and the validation they run.
+#[allow(clippy::type_complexity)]
+fn onera_runner<'a>(
+    args: &'a ValidateArgs,
+    cases: &'a [FitCase],
+    split: &'a Split,
+    prior: Option<&Path>,
+) -> Result<(
+    DynamicFitSettings,
+    Box<dyn Fn(&DynamicFitSettings) -> Result<Validation> + 'a>,
+)> {
+    let prior = load_fit(prior)?;
     let polar = args.polar.as_deref().map(read_polar).transpose()?;
     let settings = DynamicFitSettings {
         free: if args.free.is_empty() {
@@ -114,16 +185,16 @@ pub fn run(args: ValidateArgs) -> Result<()> {
         ..Default::default()
     };
     let stall = args.stall_angle_deg.map(f64::to_radians);
-    let run_with = |settings: &DynamicFitSettings| -> Result<_> {
+    let run_with = move |settings: &DynamicFitSettings| -> Result<_> {
         Ok(match args.r_mode.mode() {
-            Some(_) => validate(&prior, &cases, polar.as_ref(), settings, &split, stall)?,
+            Some(_) => validate(&prior, cases, polar.as_ref(), settings, split, stall)?,
             None => {
                 let (v, choice) = stallfit::fit::r_mode_choice::validate_choosing_r_mode(
                     &prior,
-                    &cases,
+                    cases,
                     polar.as_ref(),
                     settings,
-                    &split,
+                    split,
                     stall,
                 )?;
                 eprintln!("{choice}");
@@ -131,19 +202,20 @@ pub fn run(args: ValidateArgs) -> Result<()> {
             }
         })
     };
-    if !args.mach_groups.is_empty() {
-        return compare_mach_groups(&args, &settings, run_with);
-    }
-    let v = run_with(&settings)?;
-    finish(&args, v)
+    Ok((settings, Box::new(run_with)))
 }
 
 /// `validate --model beddoes-leishman`: K-fold refits of a Beddoes-Leishman prior.
-fn validate_beddoes_leishman(args: &ValidateArgs, cases: &[FitCase], split: &Split) -> Result<()> {
+fn bl_validation(
+    args: &ValidateArgs,
+    cases: &[FitCase],
+    split: &Split,
+    prior: Option<&Path>,
+) -> Result<Validation> {
     let Split::Folds(k) = split else {
         anyhow::bail!("--model beddoes-leishman validates by --folds K only");
     };
-    let prior = super::fit::load_bl_prior(args.prior.as_deref())?;
+    let prior = super::fit::load_bl_prior(prior)?;
     let defaults = stallfit::fit::beddoes_leishman::BlFitSettings::default();
     let settings = stallfit::fit::beddoes_leishman::BlFitSettings {
         free: if args.free.is_empty() {
@@ -163,25 +235,36 @@ fn validate_beddoes_leishman(args: &ValidateArgs, cases: &[FitCase], split: &Spl
             .stall_angle_deg,
     );
     let stall = stall.to_radians();
-    let v = stallfit::fit::beddoes_leishman::validate_beddoes_leishman(
+    Ok(stallfit::fit::beddoes_leishman::validate_beddoes_leishman(
         &prior, cases, *k, &settings, stall,
-    )?;
-    finish(args, v)
+    )?)
 }
 
-/// The published rows, the summary on stderr, the table and the figures of a validation.
-fn finish(args: &ValidateArgs, v: Validation) -> Result<()> {
-    let v = match args.published.as_deref() {
-        Some(p) => v.with_published(&load_any_fit(Some(p))?)?,
-        None => v,
-    };
-    for line in report::validation::summary_lines(&v) {
-        eprintln!("{line}");
+/// The published rows (beside the last family's), the summary on stderr, the table (every
+/// family's rows) and the figures (the first family's) of the validations.
+fn finish(args: &ValidateArgs, mut validations: Vec<Validation>) -> Result<()> {
+    if let Some(p) = args.published.as_deref() {
+        if let Some(last) = validations.pop() {
+            validations.push(last.with_published(&load_any_fit(Some(p))?)?);
+        }
     }
-    let table = if args.pooled {
-        report::validation::pooled_table(&v)
-    } else {
-        report::validation::predictions_table(&v)
+    let mut table: Option<report::Table> = None;
+    for v in &validations {
+        for line in report::validation::summary_lines(v) {
+            eprintln!("{line}");
+        }
+        let t = if args.pooled {
+            report::validation::pooled_table(v)
+        } else {
+            report::validation::predictions_table(v)
+        };
+        match &mut table {
+            Some(all) => all.rows.extend(t.rows),
+            None => table = Some(t),
+        }
+    }
+    let (Some(table), Some(v)) = (table, validations.first()) else {
+        anyhow::bail!("no model family to validate");
     };
     let mut inputs: Vec<&Path> = args.cases.iter().map(PathBuf::as_path).collect();
     inputs.extend(args.train.as_deref());
@@ -195,11 +278,11 @@ fn finish(args: &ValidateArgs, v: Validation) -> Result<()> {
         let mut folder = report::folder::Staging::begin(dir, args.output.force, &owned)?;
         folder.write(
             "prediction_loops.svg",
-            report::validation::prediction_loops_figure(&v)?.as_bytes(),
+            report::validation::prediction_loops_figure(v)?.as_bytes(),
         )?;
         folder.write(
             "prediction_errors.svg",
-            report::validation::prediction_errors_figure(&v)?.as_bytes(),
+            report::validation::prediction_errors_figure(v)?.as_bytes(),
         )?;
         folder.finish(dir, args.output.force, &owned)?;
         eprintln!("wrote the figures to {}", dir.display());

@@ -628,5 +628,6 @@ pub fn validate_beddoes_leishman(
         folds,
         stall_angle_rad: stall_rad,
         published: None,
+        family: crate::aero::beddoes_leishman::MODEL_TAG,
     })
 }

@@ -219,8 +219,21 @@ pub struct Validation {
     /// The static stall angle the regimes are judged by, radians.
     pub stall_angle_rad: f64,
     /// A fit file's predictions of the same held-out cases as it stands, without a refit
-    /// (`validate --published`), with its name: the published set's row beside the refit's.
-    pub published: Option<(String, Vec<CasePrediction>)>,
+    /// (`validate --published`): the published set's row beside the refit's.
+    pub published: Option<Published>,
+    /// The model family refitted: `onera` or `beddoes-leishman`.
+    pub family: &'static str,
+}
+
+/// A fit file's predictions as it stands (no refit) of a validation's held-out cases.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Published {
+    /// The fit's name.
+    pub name: String,
+    /// Its model family (`onera`, `beddoes-leishman`).
+    pub family: &'static str,
+    /// Its predictions.
+    pub predictions: Vec<CasePrediction>,
 }
 
 impl Validation {
@@ -239,7 +252,7 @@ impl Validation {
     pub fn pooled_published(&self) -> Vec<PooledError> {
         self.published
             .as_ref()
-            .map(|(_, p)| pooled_of(p))
+            .map(|p| pooled_of(&p.predictions))
             .unwrap_or_default()
     }
 
@@ -253,7 +266,11 @@ impl Validation {
             }
         }
         let predicted = super::published::predict_as_published(fit, &cases, self.stall_angle_rad)?;
-        self.published = Some((fit.name().to_string(), predicted));
+        self.published = Some(Published {
+            name: fit.name().to_string(),
+            family: fit.family(),
+            predictions: predicted,
+        });
         Ok(self)
     }
 }
@@ -404,6 +421,7 @@ pub fn validate_with(
         folds,
         stall_angle_rad: stall,
         published: None,
+        family: "onera",
     })
 }
 

@@ -13,7 +13,7 @@ use crate::signal::Coefficient;
 /// `outside_data` names the case's conditions outside the span the predicting fit's data
 /// cover, separated by `;`, empty when it lies inside), then `fit`: `refit` for the
 /// validation's own predictions, `published` for the rows of `validate --published` (the fit
-/// file as it stands on the same cases).
+/// file as it stands on the same cases), and `model`, the rows' model family.
 pub fn predictions_table(v: &Validation) -> Table {
     let mut t = Table::new(&[
         "fold",
@@ -36,13 +36,16 @@ pub fn predictions_table(v: &Validation) -> Table {
         "loop_rms_norm_without_mean",
         "outside_data",
         "fit",
+        "model",
     ]);
     t.digits = 5;
-    let published = v
-        .published
-        .iter()
-        .flat_map(|(_, p)| p.iter().map(|p| (p, "published")));
-    for (p, fit) in v.predictions.iter().map(|p| (p, "refit")).chain(published) {
+    let published = v.published.iter().flat_map(|p| {
+        p.predictions
+            .iter()
+            .map(move |q| (q, "published", p.family))
+    });
+    let refit = v.predictions.iter().map(|p| (p, "refit", v.family));
+    for (p, fit, family) in refit.chain(published) {
         let c = &p.case;
         let mut row: Vec<Cell> = vec![
             p.fold.into(),
@@ -63,6 +66,7 @@ pub fn predictions_table(v: &Validation) -> Table {
         let outside: Vec<&str> = p.outside_data.iter().map(|o| o.condition.name()).collect();
         row.push(outside.join(";").into());
         row.push(fit.to_string().into());
+        row.push(family.to_string().into());
         t.push(row);
     }
     t
@@ -71,8 +75,8 @@ pub fn predictions_table(v: &Validation) -> Table {
 /// One row per coefficient and regime (`all` first):
 /// `coefficient,regime,cases,prediction_harmonic_rms,training_harmonic_rms,
 /// prediction_loop_rms_norm,training_loop_rms_norm,floor_norm,folds,
-/// prediction_loop_rms_norm_without_mean,fit` (`fit`: `refit`, or `published` for the rows
-/// of `validate --published`, whose training columns are empty).
+/// prediction_loop_rms_norm_without_mean,fit,model` (`fit`: `refit`, or `published` for the
+/// rows of `validate --published`, whose training columns are empty; `model` the family).
 pub fn pooled_table(v: &Validation) -> Table {
     let mut t = Table::new(&[
         "coefficient",
@@ -86,6 +90,7 @@ pub fn pooled_table(v: &Validation) -> Table {
         "folds",
         "prediction_loop_rms_norm_without_mean",
         "fit",
+        "model",
     ]);
     t.digits = 5;
     let training = v.pooled_training();
@@ -105,6 +110,7 @@ pub fn pooled_table(v: &Validation) -> Table {
             v.folds.into(),
             p.mean_normalized_loop_rms_without_mean.into(),
             "refit".to_string().into(),
+            v.family.to_string().into(),
         ]);
     }
     for p in v.pooled_published() {
@@ -120,6 +126,11 @@ pub fn pooled_table(v: &Validation) -> Table {
             None::<f64>.into(),
             p.mean_normalized_loop_rms_without_mean.into(),
             "published".to_string().into(),
+            v.published
+                .as_ref()
+                .map_or("", |p| p.family)
+                .to_string()
+                .into(),
         ]);
     }
     t
@@ -141,8 +152,9 @@ pub fn summary_lines(v: &Validation) -> Vec<String> {
                 .iter()
                 .find(|q| q.coefficient == p.coefficient && q.regime.is_none());
             let mut line = format!(
-                "{}: {split} prediction error (c0, s1, c1 rms) {:.4} over {} cases (training residual {})",
+                "{}{}: {split} prediction error (c0, s1, c1 rms) {:.4} over {} cases (training residual {})",
                 p.coefficient,
+                if v.family == "onera" { String::new() } else { format!(" ({})", v.family) },
                 p.harmonic_rms,
                 p.cases,
                 train.map_or("-".into(), |q| format!("{:.4}", q.harmonic_rms))
@@ -169,7 +181,7 @@ pub fn summary_lines(v: &Validation) -> Vec<String> {
 
 /// One line per coefficient for the published fit's predictions of the same cases.
 fn published_lines(v: &Validation) -> Vec<String> {
-    let Some((name, _)) = &v.published else {
+    let Some(name) = v.published.as_ref().map(|p| &p.name) else {
         return Vec::new();
     };
     v.pooled_published()
