@@ -374,6 +374,45 @@ mod cli {
     }
 
     #[test]
+    fn tables_7_of_a_beddoes_leishman_fit_is_its_model_at_the_frames_mach_number() {
+        let o = stallfit(&["tables", "7", "--fit", FIT]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = String::from_utf8(o.stdout).unwrap();
+        // Six cases: experimental, thesis and model C_L rows, experimental and model C_M.
+        assert_eq!(text.lines().count(), 1 + 6 * 5, "{text}");
+        let row = text
+            .lines()
+            .find(|l| l.starts_with("2,cm,") && l.contains(",model,"))
+            .unwrap();
+        let o = stallfit(&[
+            "model",
+            "--fit",
+            FIT,
+            "--mach",
+            "0.035",
+            "--alpha0-deg",
+            "9.8",
+            "--alphav-deg",
+            "9.9",
+            "--k",
+            "0.151",
+        ]);
+        let model = String::from_utf8(o.stdout).unwrap();
+        let cm: Vec<f64> = model
+            .lines()
+            .nth(2)
+            .unwrap()
+            .split(',')
+            .skip(1)
+            .map(|c| c.parse().unwrap())
+            .collect();
+        let table: Vec<f64> = row.split(',').skip(6).map(|c| c.parse().unwrap()).collect();
+        for (a, b) in cm.iter().zip(&table) {
+            assert!((a - b).abs() < 1e-9, "{cm:?} {table:?}");
+        }
+    }
+
+    #[test]
     fn a_bad_beddoes_leishman_file_names_its_key() {
         let dir = tempfile::tempdir().unwrap();
         let text =

@@ -63,7 +63,7 @@ impl StallModelFit {
                 name: "fit".into(),
                 value: None,
                 reason: format!(
-                    "`{}` is a Beddoes-Leishman fit; this command takes ONERA fits only so far (Beddoes-Leishman fits go to `model`, `synth` and `validate --published`)",
+                    "`{}` is a Beddoes-Leishman fit; this command takes ONERA fits only so far (Beddoes-Leishman fits go to `model`, `synth`, `tables 7` and `validate`)",
                     f.name
                 ),
             }),

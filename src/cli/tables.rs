@@ -29,6 +29,19 @@ pub fn run(a: TablesArgs) -> Result<()> {
     if a.model.fit.is_some() && !matches!(n, "1" | "5" | "7") {
         anyhow::bail!("--fit: Table {n} does not depend on the fit (Tables 1, 5 and 7 do)");
     }
+    if n == "7" {
+        if let stallfit::aero::StallModelFit::BeddoesLeishman(bl) =
+            load_any_fit(a.model.fit.as_deref())?
+        {
+            eprintln!(
+                "note: the Beddoes-Leishman fit `{}` is evaluated at M {}, the Mach number of the thesis's McAlister frames",
+                bl.name,
+                report::tables::THESIS_FRAMES_MACH
+            );
+            let table = report::tables::table7_table_beddoes_leishman(&bl)?;
+            return emit(&table, &a.output, &a.model.paths());
+        }
+    }
     let fit = load_fit(a.model.fit.as_deref())?;
     let table = match a.number.as_str() {
         "1" => {

@@ -120,6 +120,41 @@ pub fn model_harmonics(fit: &FitTable, case: &PitchCase) -> (HarmonicSet, Harmon
 /// analytical C_L row and this model's C_L and C_M rows
 /// (`case,coefficient,alpha0_deg,alphav_deg,k,source,c0,s1,c1,s2,c2`).
 pub fn table7_table(fit: &FitTable) -> Table {
+    table7_table_of(&|case| model_harmonics(fit, case))
+}
+
+/// The Mach number of the thesis's McAlister frames (8019-8023, `shared/data/mcalister1982`
+/// `frames.csv`): where a Beddoes-Leishman fit's Table 7 is evaluated.
+pub const THESIS_FRAMES_MACH: f64 = 0.035;
+
+/// Table 7 for a Beddoes-Leishman fit, at [`THESIS_FRAMES_MACH`].
+pub fn table7_table_beddoes_leishman(
+    fit: &crate::aero::beddoes_leishman::BlFit,
+) -> crate::error::Result<Table> {
+    use crate::aero::beddoes_leishman::PitchRunSettings;
+    let model = fit.model_at(THESIS_FRAMES_MACH)?;
+    let mut cycles = Vec::new();
+    for case in table6() {
+        let m = &case.motion;
+        let cycle = model.pitch_response(
+            m.alpha0_rad,
+            m.alphav_rad,
+            m.reduced_frequency,
+            &PitchRunSettings::default(),
+        )?;
+        cycles.push((case.case, cycle));
+    }
+    Ok(table7_table_of(&|case| {
+        let (_, c) = cycles
+            .iter()
+            .find(|(n, _)| *n == case.case)
+            .expect("every Table 6 case has its cycle");
+        (c.harmonics(|l| l.c_l), c.harmonics(|l| l.c_m))
+    }))
+}
+
+/// Table 7 with the model rows of `model_harmonics` (C_L, C_M of a case).
+fn table7_table_of(model_harmonics: &dyn Fn(&PitchCase) -> (HarmonicSet, HarmonicSet)) -> Table {
     let mut t = Table::new(&[
         "case",
         "coefficient",
@@ -136,7 +171,7 @@ pub fn table7_table(fit: &FitTable) -> Table {
     t.digits = 3;
     let printed = table7();
     for case in table6() {
-        let (cl, cm) = model_harmonics(fit, &case);
+        let (cl, cm) = model_harmonics(&case);
         for (coefficient, model) in [(Coefficient::Cl, cl), (Coefficient::Cm, cm)] {
             let mut rows: Vec<(&str, HarmonicSet)> = printed
                 .iter()
