@@ -133,6 +133,25 @@ pub(crate) fn invalid(name: &str, value: f64, reason: &str) -> Error {
     }
 }
 
+/// A fit file's validation error as an error of the file `origin`: a parameter at fault
+/// becomes [`Error::Toml`] naming the file and the parameter; anything else is kept.
+pub(crate) fn in_fit_file(e: Error, origin: &std::path::Path) -> Error {
+    match e {
+        Error::InvalidParameter {
+            name,
+            value,
+            reason,
+        } => Error::Toml {
+            path: origin.to_path_buf(),
+            message: format!(
+                "parameter `{name}`{}: {reason}",
+                value.map(|v| format!(" = {v}")).unwrap_or_default()
+            ),
+        },
+        other => other,
+    }
+}
+
 /// Builds an [`Error::Failed`].
 pub(crate) fn failed(what: impl Into<String>, reason: impl std::fmt::Display) -> Error {
     Error::Failed {

@@ -453,20 +453,10 @@ mod cli {
 
     #[test]
     fn validate_adds_the_published_rows_beside_the_refit() {
-        let glasgow = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/glasgow1991");
-        if !glasgow.is_dir() {
-            eprintln!("SKIPPED: {} is absent", glasgow.display());
-            return;
-        }
         let dir = tempfile::tempdir().unwrap();
-        let manifest = dir.path().join("g.csv");
-        let o = stallfit(&[
-            "manifest",
-            glasgow.to_str().unwrap(),
-            "--out",
-            manifest.to_str().unwrap(),
-        ]);
-        assert!(o.status.success());
+        let Some(manifest) = glasgow_manifest(dir.path()) else {
+            return;
+        };
         let o = stallfit(&[
             "validate",
             manifest.to_str().unwrap(),
@@ -569,20 +559,10 @@ fn a_fit_recovers_the_parameters_that_made_its_cases() {
 
 #[test]
 fn fit_model_beddoes_leishman_converges_from_the_published_set_on_glasgow_runs() {
-    let glasgow = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/glasgow1991");
-    if !glasgow.is_dir() {
-        eprintln!("SKIPPED: {} is absent", glasgow.display());
-        return;
-    }
     let dir = tempfile::tempdir().unwrap();
-    let manifest = dir.path().join("g.csv");
-    let o = cli_run(&[
-        "manifest",
-        glasgow.to_str().unwrap(),
-        "--out",
-        manifest.to_str().unwrap(),
-    ]);
-    assert!(o.status.success());
+    let Some(manifest) = glasgow_manifest(dir.path()) else {
+        return;
+    };
     // Eight runs from light to deep stall: every ninth of the manifest.
     let text = std::fs::read_to_string(&manifest).unwrap();
     let few: Vec<&str> = text
@@ -685,6 +665,25 @@ fn fit_model_beddoes_leishman_converges_from_the_published_set_on_glasgow_runs()
 }
 
 use cli::FIT;
+
+/// The manifest of the shared Glasgow runs, written into `dir` by `stallfit manifest`
+/// (`None`, said so, when the runs are absent).
+fn glasgow_manifest(dir: &Path) -> Option<PathBuf> {
+    let glasgow = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/glasgow1991");
+    if !glasgow.is_dir() {
+        eprintln!("SKIPPED: {} is absent", glasgow.display());
+        return None;
+    }
+    let manifest = dir.join("g.csv");
+    let o = cli_run(&[
+        "manifest",
+        glasgow.to_str().unwrap(),
+        "--out",
+        manifest.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    Some(manifest)
+}
 
 fn cli_run(args: &[&str]) -> std::process::Output {
     std::process::Command::new(env!("CARGO_BIN_EXE_stallfit"))

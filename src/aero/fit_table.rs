@@ -41,7 +41,7 @@ use super::coefficients::{LinearCoefficients, RParabolas};
 use super::onera::{AirfoilModel, ForceModel, MomentR};
 use super::static_curve::StaticCurve;
 use super::varying_r::RMode;
-use crate::error::{invalid, Error, Result};
+use crate::error::{invalid, Result};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::path::Path;
 
@@ -315,20 +315,9 @@ impl FitTable {
     /// Parses and validates a fit file's text; `origin` names it in errors.
     pub fn from_toml_str(text: &str, origin: &Path) -> Result<Self> {
         let table: FitTable = crate::error::parse_toml(text, origin)?;
-        table.validate().map_err(|e| match e {
-            Error::InvalidParameter {
-                name,
-                value,
-                reason,
-            } => Error::Toml {
-                path: origin.to_path_buf(),
-                message: format!(
-                    "parameter `{name}`{}: {reason}",
-                    value.map(|v| format!(" = {v}")).unwrap_or_default()
-                ),
-            },
-            other => other,
-        })?;
+        table
+            .validate()
+            .map_err(|e| crate::error::in_fit_file(e, origin))?;
         Ok(table)
     }
 

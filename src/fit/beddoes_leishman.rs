@@ -147,11 +147,7 @@ impl Problem<'_> {
         let mut fit = self.prior.clone();
         for (((name, unit), s), &u) in self.free.iter().zip(&self.scales).zip(u) {
             let key = crate::aero::beddoes_leishman::fit_file::file_key(name, *unit);
-            let delta = match unit {
-                Unit::Angle => (u * s).to_degrees(),
-                Unit::PerAngle => (u * s).to_radians(),
-                Unit::Plain => u * s,
-            };
+            let delta = unit.to_file(u * s);
             if let Some(column) = fit.parameters.columns.get_mut(&key) {
                 match column {
                     Column::Constant(v) => *v += delta,
@@ -533,15 +529,8 @@ impl BlFitOutcome {
         details.insert("inputs".into(), files.into());
         let mut parameters = toml::Table::new();
         for p in &self.parameters {
-            let unit = BlParameters::NAMES
-                .iter()
-                .find(|(n, _)| *n == p.name)
-                .map_or(Unit::Plain, |(_, u)| *u);
-            let show = |v: f64| match unit {
-                Unit::Angle => v.to_degrees(),
-                Unit::PerAngle => v.to_radians(),
-                Unit::Plain => v,
-            };
+            let unit = BlParameters::unit_of(&p.name).unwrap_or(Unit::Plain);
+            let show = |v: f64| unit.to_file(v);
             let mut row = toml::Table::new();
             row.insert("value".into(), show(p.value).into());
             row.insert("prior".into(), show(p.prior).into());

@@ -149,15 +149,8 @@ pub fn bl_fit_summary_table(o: &crate::fit::beddoes_leishman::BlFitOutcome) -> T
         "prior",
     ]);
     for p in &o.parameters {
-        let unit = BlParameters::NAMES
-            .iter()
-            .find(|(n, _)| *n == p.name)
-            .map_or(Unit::Plain, |(_, u)| *u);
-        let show = |v: f64| match unit {
-            Unit::Angle => v.to_degrees(),
-            Unit::PerAngle => v.to_radians(),
-            Unit::Plain => v,
-        };
+        let unit = BlParameters::unit_of(&p.name).unwrap_or(Unit::Plain);
+        let show = |v: f64| unit.to_file(v);
         t.push(vec![
             file_key(&p.name, unit).into(),
             show(p.value).into(),

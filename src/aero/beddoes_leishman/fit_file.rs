@@ -94,20 +94,8 @@ impl BlFit {
     /// Parses and validates a fit file's text; `origin` names it in errors.
     pub fn from_toml_str(text: &str, origin: &Path) -> Result<Self> {
         let fit: BlFit = crate::error::parse_toml(text, origin)?;
-        fit.validate().map_err(|e| match e {
-            Error::InvalidParameter {
-                name,
-                value,
-                reason,
-            } => Error::Toml {
-                path: origin.to_path_buf(),
-                message: format!(
-                    "parameter `{name}`{}: {reason}",
-                    value.map(|v| format!(" = {v}")).unwrap_or_default()
-                ),
-            },
-            other => other,
-        })?;
+        fit.validate()
+            .map_err(|e| crate::error::in_fit_file(e, origin))?;
         Ok(fit)
     }
 
@@ -213,14 +201,7 @@ impl BlFit {
                     .map(|s| s.value(at))
                     .unwrap_or(f64::NAN),
             };
-            p.set(
-                name,
-                match unit {
-                    Unit::Angle => value.to_radians(),
-                    Unit::PerAngle => value.to_degrees(),
-                    Unit::Plain => value,
-                },
-            );
+            p.set(name, unit.from_file(value));
         }
         p
     }

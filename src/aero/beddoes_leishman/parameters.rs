@@ -18,6 +18,26 @@ pub enum Unit {
     Plain,
 }
 
+impl Unit {
+    /// A value in internal units written in the file's (degrees, per degree).
+    pub fn to_file(self, internal: f64) -> f64 {
+        match self {
+            Unit::Angle => internal.to_degrees(),
+            Unit::PerAngle => internal.to_radians(),
+            Unit::Plain => internal,
+        }
+    }
+
+    /// A value in the file's units in internal ones (radians, per radian).
+    pub fn from_file(self, file: f64) -> f64 {
+        match self {
+            Unit::Angle => file.to_radians(),
+            Unit::PerAngle => file.to_degrees(),
+            Unit::Plain => file,
+        }
+    }
+}
+
 macro_rules! bl_parameters {
     ($( $(#[doc = $doc:literal])* $field:ident : $unit:ident ),* $(,)?) => {
         /// The Beddoes-Leishman parameters at one Mach number (dos Santos and Marques 2021's
@@ -31,6 +51,11 @@ macro_rules! bl_parameters {
             /// Every parameter's name (the field's; the fit file adds `_deg` to angles) and unit,
             /// in the order of the struct.
             pub const NAMES: &'static [(&'static str, Unit)] = &[ $( (stringify!($field), Unit::$unit), )* ];
+
+            /// The unit of the parameter called `name`, if there is one.
+            pub fn unit_of(name: &str) -> Option<Unit> {
+                Self::NAMES.iter().find(|(n, _)| *n == name).map(|&(_, u)| u)
+            }
 
             /// The parameter called `name` (a field name), in internal units.
             pub fn get(&self, name: &str) -> Option<f64> {
