@@ -160,7 +160,7 @@ fn the_shipped_fit_file_interpolates_in_mach_as_the_authors_code() {
 fn loop_errors(dir: &Path, case: &str, model: &BeddoesLeishman) -> [f64; 3] {
     let r = reference_parameters(dir, case);
     let semichords = r["U"] / r["b"];
-    // Our default steps (0.01 semichord, less where the fastest lag needs it); theirs are
+    // Our default steps (0.1 semichord, less where the fastest lag needs it); theirs are
     // at most 1e-4 s, 0.004-0.015 semichord.
     let ours = model
         .pitch_response(r["a_0"], r["a_1"], r["k"], &PitchRunSettings::default())

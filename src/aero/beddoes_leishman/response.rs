@@ -191,20 +191,22 @@ pub struct PitchRunSettings {
     /// Cycles run before the cycle returned, after the cycle that starts from rest.
     pub settling_cycles: usize,
     /// The step is at most this fraction of the fastest nonlinear lag (0.4 still keeps the
-    /// reference loops within 0.004 of their range; 0.2 within 0.0015).
+    /// reference loops within 0.004 of their range; 0.3 with steps of at most 0.1 semichord
+    /// within 0.0023).
     pub lag_step_fraction: f64,
 }
 
 impl Default for PitchRunSettings {
-    /// Steps of at most 0.05 semichord (less where a lag needs it); one cycle from rest and
+    /// Steps of at most 0.1 semichord and 0.3 of the fastest lag; one cycle from rest and
     /// one more discarded (dos Santos and Marques discard two: on their five reference cases
     /// the third cycle is the second's to 1e-4 of the loop range). Against their code's
-    /// loops (steps of 1e-4 s, 0.004-0.015 semichord) this is within 0.0015 of the range.
+    /// loops (steps of 1e-4 s, 0.004-0.015 semichord) this is within 0.0023 of the range
+    /// (0.0009 at half the step).
     fn default() -> Self {
         Self {
-            max_step: 0.05,
+            max_step: 0.1,
             settling_cycles: 1,
-            lag_step_fraction: 0.2,
+            lag_step_fraction: 0.3,
         }
     }
 }
