@@ -150,111 +150,103 @@ pub fn parse_free(free: &[String]) -> Result<Vec<FitParameter>> {
         .collect()
 }
 
-/// Runs `stallfit fit`.
+/// Runs `stallfit fit`: the cases read, then the family's fit written and summarised.
 pub fn run(args: FitArgs) -> Result<()> {
-    let FitArgs {
-        harmonics,
-        polar,
-        static_curve,
-        free,
-        model,
-        prior,
-        weights,
-        regularize,
-        hinges,
-        prior_width,
-        r_mode,
-        moment_stall,
-        mach_nodes,
-        starts,
-        seed,
-        name,
-        out,
-        force,
-        accept_poor_fit,
-        format,
-    } = args;
     {
-        let mut inputs: Vec<&std::path::Path> = harmonics.iter().map(PathBuf::as_path).collect();
-        inputs.extend(polar.as_deref());
-        inputs.extend(prior.as_deref());
-        check_file_target(&out, force, &inputs)?;
+        let mut inputs: Vec<&std::path::Path> =
+            args.harmonics.iter().map(PathBuf::as_path).collect();
+        inputs.extend(args.polar.as_deref());
+        inputs.extend(args.prior.as_deref());
+        check_file_target(&args.out, args.force, &inputs)?;
     }
     let mut inputs = Vec::new();
     let mut cases = Vec::new();
-    for h in &harmonics {
+    for h in &args.harmonics {
         inputs.push(InputFile::read(h, &h.display().to_string())?);
         cases.extend(fitted_cases(h)?);
     }
-    let name = name.unwrap_or_else(|| {
-        out.file_stem()
+    let name = args.name.clone().unwrap_or_else(|| {
+        args.out
+            .file_stem()
             .map_or("refit".into(), |s| s.to_string_lossy().into_owned())
     });
-    if model == super::io::ModelFamily::BeddoesLeishman {
-        let settings = stallfit::fit::beddoes_leishman::BlFitSettings {
-            free: if free.is_empty() {
-                stallfit::fit::beddoes_leishman::BlFitSettings::default().free
-            } else {
-                free
-            },
-            prior_width: prior_width.0.map(|p| p.relative_width),
-            starts: starts.unwrap_or(3),
-            seed,
-            ..Default::default()
-        };
-        let prior = load_bl_prior(prior.as_deref())?;
-        return fit_beddoes_leishman(
-            &prior, &cases, &settings, &name, &inputs, &out, force, format,
-        );
+    match args.model {
+        super::io::ModelFamily::BeddoesLeishman => {
+            fit_beddoes_leishman(&args, &cases, &name, &inputs)
+        }
+        super::io::ModelFamily::Onera => fit_onera(&args, &cases, &name, inputs),
     }
-    let prior = load_fit(prior.as_deref())?;
-    let polar = match &polar {
+}
+
+/// The ONERA fit's settings from the arguments.
+fn onera_settings(args: &FitArgs) -> Result<DynamicFitSettings> {
+    let mut settings = DynamicFitSettings {
+        starts: args.starts.unwrap_or(8),
+        seed: args.seed,
+        hinges: args.hinges,
+        prior: args.prior_width.0,
+        polar_curve: args.static_curve.rule()?,
+        r_mode: args.r_mode.mode().unwrap_or_default(),
+        moment_stall: args.moment_stall.into(),
+        mach_nodes: args.mach_nodes.clone(),
+        ..Default::default()
+    };
+    if !args.free.is_empty() {
+        settings.free = parse_free(&args.free)?;
+    }
+    if let Some(w) = &args.weights {
+        settings.harmonic_weights = parse_weights(w)?;
+    }
+    settings.regularization = parse_regularization(&args.regularize)?;
+    Ok(settings)
+}
+
+/// The ONERA refit: its file written unless a section failed (and not accepted), its
+/// verdicts on stderr, its summary on stdout.
+fn fit_onera(
+    args: &FitArgs,
+    cases: &[stallfit::fit::cases::FitCase],
+    name: &str,
+    mut inputs: Vec<InputFile>,
+) -> Result<()> {
+    let prior = load_fit(args.prior.as_deref())?;
+    let polar = match &args.polar {
         Some(p) => {
             inputs.push(InputFile::read(p, &p.display().to_string())?);
             Some(read_polar(p)?)
         }
         None => None,
     };
-    let mut settings = DynamicFitSettings {
-        starts: starts.unwrap_or(8),
-        seed,
-        hinges,
-        prior: prior_width.0,
-        polar_curve: static_curve.rule()?,
-        r_mode: r_mode.mode().unwrap_or_default(),
-        moment_stall: moment_stall.into(),
-        mach_nodes,
-        ..Default::default()
-    };
-    settings.free = if free.is_empty() {
-        DynamicFitSettings::default().free
-    } else {
-        parse_free(&free)?
-    };
-    if let Some(w) = weights {
-        settings.harmonic_weights = parse_weights(&w)?;
-    }
-    settings.regularization = parse_regularization(&regularize)?;
-    let result = refit_in_mode(&prior, &cases, polar.as_ref(), &settings, r_mode)?
-        .with_provenance(&name, &inputs)?;
+    let settings = onera_settings(args)?;
+    let result = refit_in_mode(&prior, cases, polar.as_ref(), &settings, args.r_mode)?
+        .with_provenance(name, &inputs)?;
     let failed = report::fit::failed_sections(&result);
-    if !failed.is_empty() && !accept_poor_fit {
+    if !failed.is_empty() && !args.accept_poor_fit {
         for line in report::fit::verdict_lines(&result) {
             eprintln!("verdict {line}");
         }
         anyhow::bail!(
             "the fit of {} failed: {} not written (--accept-poor-fit writes it all the same, with its verdict recorded)",
             failed.join(" and "),
-            out.display()
+            args.out.display()
         );
     }
-    write_atomically(&out, result.table.to_toml_string().as_bytes(), force)?;
-    eprintln!("wrote {}", out.display());
+    write_atomically(
+        &args.out,
+        result.table.to_toml_string().as_bytes(),
+        args.force,
+    )?;
+    eprintln!("wrote {}", args.out.display());
     for line in report::fit::verdict_lines(&result) {
         eprintln!("verdict {line}");
     }
+    summary(&report::fit::fit_summary_table(&result), args.format)
+}
+
+/// A fit's summary table on stdout in `format`.
+fn summary(table: &report::Table, format: Format) -> Result<()> {
     emit(
-        &report::fit::fit_summary_table(&result),
+        table,
         &Output {
             format,
             out: None,
@@ -279,22 +271,42 @@ pub fn load_bl_prior(
     }
 }
 
+/// A Beddoes-Leishman fit's settings from `--free` (its default when empty),
+/// `--prior-width`, `--starts` (3 when omitted) and `--seed`, as `fit` and `validate` take
+/// them.
+pub fn bl_settings(
+    free: &[String],
+    prior_width: PriorWidth,
+    starts: Option<usize>,
+    seed: u64,
+) -> stallfit::fit::beddoes_leishman::BlFitSettings {
+    let defaults = stallfit::fit::beddoes_leishman::BlFitSettings::default();
+    stallfit::fit::beddoes_leishman::BlFitSettings {
+        free: if free.is_empty() {
+            defaults.free.clone()
+        } else {
+            free.to_vec()
+        },
+        prior_width: prior_width.0.map(|p| p.relative_width),
+        starts: starts.unwrap_or(defaults.starts),
+        seed,
+        ..defaults
+    }
+}
+
 /// `fit --model beddoes-leishman`: the fit, its file written, its parameters printed.
-#[allow(clippy::too_many_arguments)]
 fn fit_beddoes_leishman(
-    prior: &stallfit::aero::beddoes_leishman::BlFit,
+    args: &FitArgs,
     cases: &[stallfit::fit::cases::FitCase],
-    settings: &stallfit::fit::beddoes_leishman::BlFitSettings,
     name: &str,
     inputs: &[InputFile],
-    out: &std::path::Path,
-    force: bool,
-    format: Format,
 ) -> Result<()> {
-    let outcome = stallfit::fit::beddoes_leishman::fit_beddoes_leishman(prior, cases, settings)?;
+    let settings = bl_settings(&args.free, args.prior_width, args.starts, args.seed);
+    let prior = load_bl_prior(args.prior.as_deref())?;
+    let outcome = stallfit::fit::beddoes_leishman::fit_beddoes_leishman(&prior, cases, &settings)?;
     let file = outcome.to_fit_file(name, inputs);
-    write_atomically(out, file.to_toml_string().as_bytes(), force)?;
-    eprintln!("wrote {}", out.display());
+    write_atomically(&args.out, file.to_toml_string().as_bytes(), args.force)?;
+    eprintln!("wrote {}", args.out.display());
     eprintln!(
         "beddoes-leishman fit: weighted rms {:.5} -> {:.5} ({} iterations, {}; {} of {} starts at the best)",
         outcome.rms_before,
@@ -304,15 +316,7 @@ fn fit_beddoes_leishman(
         outcome.starts_at_best,
         outcome.starts_finite
     );
-    emit(
-        &report::fit::bl_fit_summary_table(&outcome),
-        &Output {
-            format,
-            out: None,
-            force: false,
-        },
-        &[],
-    )
+    summary(&report::fit::bl_fit_summary_table(&outcome), args.format)
 }
 
 /// The refit in the r mode asked for; with auto, the mode of the lower K-fold prediction

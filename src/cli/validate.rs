@@ -216,17 +216,7 @@ fn bl_validation(
         anyhow::bail!("--model beddoes-leishman validates by --folds K only");
     };
     let prior = super::fit::load_bl_prior(prior)?;
-    let defaults = stallfit::fit::beddoes_leishman::BlFitSettings::default();
-    let settings = stallfit::fit::beddoes_leishman::BlFitSettings {
-        free: if args.free.is_empty() {
-            defaults.free.clone()
-        } else {
-            args.free.clone()
-        },
-        prior_width: args.prior_width.0.map(|p| p.relative_width),
-        starts: args.starts.unwrap_or(defaults.starts),
-        ..defaults
-    };
+    let settings = super::fit::bl_settings(&args.free, args.prior_width, args.starts, 1);
     // The regimes as the ONERA validation judges them by default (the Table 5 lift stall
     // angle), so that both families' rows split the same cases.
     let stall = args.stall_angle_deg.unwrap_or(

@@ -26,7 +26,7 @@ use crate::aero::beddoes_leishman::{
     BlFit, BlLoads, BlParameters, Column, PitchCycle, PitchRunSettings, Unit,
 };
 use crate::error::{failed, invalid, Result};
-use crate::signal::{Coefficient, HarmonicSet};
+use crate::signal::Coefficient;
 use argmin::core::{Error as ArgminError, Executor, Jacobian, Operator, State};
 use faer::prelude::*;
 use faer::Mat;
@@ -162,15 +162,9 @@ impl Problem<'_> {
     /// be built (parameters out of range).
     fn case_residuals(&self, u: &[f64]) -> Option<Vec<f64>> {
         let fit = self.fit_at(u);
-        let cycles: Vec<Option<PitchCycle>> = self
-            .motions
-            .par_iter()
-            .map(|&[a0, av, k, mach]| {
-                fit.model_at(mach)
-                    .ok()?
-                    .pitch_response(a0, av, k, &self.cycle)
-                    .ok()
-            })
+        let cycles: Vec<Option<PitchCycle>> = cycles_of(&fit, &self.motions, &self.cycle)
+            .into_iter()
+            .map(Result::ok)
             .collect();
         let blocks: Vec<Option<[f64; 5]>> = self
             .cases
@@ -241,28 +235,17 @@ pub fn load_of(c: Coefficient) -> Option<fn(&BlLoads) -> f64> {
     }
 }
 
-/// The harmonics of case `c`'s coefficient predicted by `fit` at Mach number `mach`.
-pub fn predict(
+/// The periodic cycle of `fit` for each motion `[α0, αv, k, M]` (radians, Mach number), in
+/// parallel.
+pub(super) fn cycles_of(
     fit: &BlFit,
-    c: &FitCase,
-    mach: f64,
-    cycle: &PitchRunSettings,
-) -> Result<HarmonicSet> {
-    let m = &c.motion;
-    let load = load_of(c.coefficient).ok_or_else(|| {
-        invalid(
-            c.coefficient.name(),
-            f64::NAN,
-            "the Beddoes-Leishman model has no such load",
-        )
-    })?;
-    let response = fit.model_at(mach)?.pitch_response(
-        m.alpha0_rad,
-        m.alphav_rad,
-        m.reduced_frequency,
-        cycle,
-    )?;
-    Ok(response.harmonics(load))
+    motions: &[[f64; 4]],
+    settings: &PitchRunSettings,
+) -> Vec<Result<PitchCycle>> {
+    motions
+        .par_iter()
+        .map(|&[a0, av, k, mach]| fit.model_at(mach)?.pitch_response(a0, av, k, settings))
+        .collect()
 }
 
 /// The scale of a parameter of prior value `v` (module doc).
@@ -328,7 +311,7 @@ fn fitted_cases(cases: &[FitCase]) -> Result<Vec<(&FitCase, f64)>> {
 }
 
 /// The distinct motions and Mach numbers of the cases (exact bits), and each case's index.
-fn distinct_motions(fitted: &[(&FitCase, f64)]) -> (Vec<[f64; 4]>, Vec<usize>) {
+pub(super) fn distinct_motions(fitted: &[(&FitCase, f64)]) -> (Vec<[f64; 4]>, Vec<usize>) {
     let mut keys: Vec<[u64; 4]> = Vec::new();
     let motion_of = fitted
         .iter()

@@ -1,6 +1,7 @@
 //! Predictions of a fit file as it stands, without a refit: the published set's row beside
 //! a refit's in `validate --published`, of either model family.
 
+use super::beddoes_leishman::{cycles_of, distinct_motions, load_of};
 use super::cases::FitCase;
 use super::validate::{CasePrediction, Regime};
 use crate::aero::beddoes_leishman::{BlFit, PitchCycle, PitchRunSettings};
@@ -61,39 +62,29 @@ fn onera(table: &crate::aero::FitTable, c: &FitCase) -> Option<HarmonicSet> {
 /// One periodic cycle per distinct motion and Mach number (the coefficients of a case share
 /// it), in parallel; each case's harmonics from its cycle.
 fn beddoes_leishman(fit: &BlFit, cases: &[FitCase]) -> Result<Vec<Option<HarmonicSet>>> {
-    let key = |c: &FitCase| -> Result<[u64; 4]> {
-        let mach = c.flow.mach.ok_or_else(|| Error::InvalidParameter {
-            name: "mach".into(),
-            value: None,
-            reason: format!(
-                "case `{}` ({}, line {}) has no Mach number; the Beddoes-Leishman fit `{}` needs one",
-                c.label,
-                c.coefficient.name(),
-                c.line,
-                fit.name
-            ),
-        })?;
-        let m = &c.motion;
-        Ok([m.alpha0_rad, m.alphav_rad, m.reduced_frequency, mach].map(f64::to_bits))
-    };
-    let keys: Vec<[u64; 4]> = cases.iter().map(key).collect::<Result<_>>()?;
-    let mut distinct = keys.clone();
-    distinct.sort_unstable();
-    distinct.dedup();
-    let cycles: Vec<PitchCycle> = distinct
-        .par_iter()
-        .map(|k| {
-            let [a0, av, rk, mach] = k.map(f64::from_bits);
-            fit.model_at(mach)?
-                .pitch_response(a0, av, rk, &PitchRunSettings::default())
+    let with_mach: Vec<(&FitCase, f64)> = cases
+        .iter()
+        .map(|c| {
+            c.flow.mach.map(|m| (c, m)).ok_or_else(|| Error::InvalidParameter {
+                name: "mach".into(),
+                value: None,
+                reason: format!(
+                    "case `{}` ({}, line {}) has no Mach number; the Beddoes-Leishman fit `{}` needs one",
+                    c.label,
+                    c.coefficient.name(),
+                    c.line,
+                    fit.name
+                ),
+            })
         })
+        .collect::<Result<_>>()?;
+    let (motions, motion_of) = distinct_motions(&with_mach);
+    let cycles: Vec<PitchCycle> = cycles_of(fit, &motions, &PitchRunSettings::default())
+        .into_iter()
         .collect::<Result<_>>()?;
     Ok(cases
         .iter()
-        .zip(&keys)
-        .map(|(c, k)| {
-            let cycle = &cycles[distinct.binary_search(k).expect("every key is there")];
-            super::beddoes_leishman::load_of(c.coefficient).map(|load| cycle.harmonics(load))
-        })
+        .zip(motion_of)
+        .map(|(c, i)| load_of(c.coefficient).map(|load| cycles[i].harmonics(load)))
         .collect())
 }
