@@ -8,6 +8,7 @@ pub mod floquet;
 pub mod harmonic_balance;
 pub mod linear;
 pub mod matched_mach;
+pub mod multi_harmonic;
 pub mod section;
 pub mod simulate;
 pub mod study;

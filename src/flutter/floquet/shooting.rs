@@ -175,16 +175,20 @@ pub enum OrbitClosure {
     Stalled,
     /// The best accepted iterate when the iterations ran out.
     IterationLimit,
+    /// Not shot: the cycle of a multi-harmonic balance, converged to its tolerance
+    /// ([`crate::flutter::multi_harmonic`]).
+    Balanced,
 }
 
 impl OrbitClosure {
-    /// In words: `closed`, `contraction slowed`, `stalled`, `iteration limit`.
+    /// In words: `closed`, `contraction slowed`, `stalled`, `iteration limit`, `balanced`.
     pub fn name(self) -> &'static str {
         match self {
             OrbitClosure::Closed => "closed",
             OrbitClosure::ContractionSlowed => "contraction slowed",
             OrbitClosure::Stalled => "stalled",
             OrbitClosure::IterationLimit => "iteration limit",
+            OrbitClosure::Balanced => "balanced",
         }
     }
 }

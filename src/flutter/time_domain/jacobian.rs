@@ -82,7 +82,7 @@ impl TimeDomainModel {
 
     /// [`TimeDomainModel::jacobian`] with the slopes of the static curves' deviations taken
     /// at the angle `slope_angle_rad` (the side of a break point to take them on).
-    pub(super) fn jacobian_with_slopes_at(
+    pub(crate) fn jacobian_with_slopes_at(
         &self,
         y: &[f64; STATES],
         slope_angle_rad: f64,

@@ -33,6 +33,11 @@ impl TimeDomainModel {
         angles
     }
 
+    /// The stall-station angles at which the right-hand side kinks (radians).
+    pub(crate) fn break_angles(&self) -> &[f64] {
+        &self.break_angles_rad
+    }
+
     /// The rate of the stall-station angle for the state rate `rate`.
     fn angle_rate(&self, rate: &[f64; STATES]) -> f64 {
         self.stall_station_angle(rate) - self.equations.root_angle_rad

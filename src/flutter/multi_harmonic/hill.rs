@@ -1,0 +1,141 @@
+//! Floquet multipliers from Hill's matrix of the balance.
+//!
+//! A disturbance `p(τ) = e^{στ} u(θ)` of the cycle, `u` periodic, obeys
+//! `σ u + k du/dθ = J(θ) u`: in the coefficients of `u`, `σ` is an eigenvalue of Hill's matrix
+//! `Ĵ - k D`, the negative of the balance's Jacobian in the coefficients. Each Floquet
+//! exponent appears `2H + 1` times in its spectrum, shifted by `i h k` with an eigenvector
+//! shifted by `h` harmonics; the truncation spoils the outer copies. Of each set the copy
+//! whose eigenvector's harmonic content is centred on the mean (the smallest centroid of its
+//! harmonic energies, Lazarus and Thomas 2010) is kept: `n` exponents for `n` states, whose
+//! multipliers `e^{σT}` (`T = 2π/k`) are those of the monodromy matrix. The trivial one (the
+//! cycle's own direction, `σ = 0`) is the kept exponent whose eigenvector lies closest to
+//! `dy/dθ`.
+
+use super::{BalanceCycle, BalanceSettings};
+use crate::error::{failed, Result};
+use crate::flutter::floquet::{CycleStability, OrbitClosure, PeriodicOrbit};
+use crate::flutter::harmonic_balance::FlutterModel;
+use faer::Mat;
+use num_complex::Complex64;
+
+/// The Floquet exponents of a cycle kept from Hill's matrix.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HillSpectrum {
+    /// The kept exponents `σ` (per unit `τ`), one per moving state.
+    pub exponents: Vec<Complex64>,
+    /// Index in `exponents` of the trivial one.
+    pub trivial: usize,
+    /// Period `T` in `τ`.
+    pub period_tau: f64,
+}
+
+impl HillSpectrum {
+    /// The multiplier `e^{σT}` of exponent `i`.
+    pub fn multiplier(&self, i: usize) -> Complex64 {
+        (self.exponents[i] * self.period_tau).exp()
+    }
+
+    /// The nontrivial multipliers, largest modulus first.
+    pub fn nontrivial_multipliers(&self) -> Vec<Complex64> {
+        let mut m: Vec<Complex64> = (0..self.exponents.len())
+            .filter(|&i| i != self.trivial)
+            .map(|i| self.multiplier(i))
+            .collect();
+        m.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
+        m
+    }
+}
+
+/// The kept exponents of Hill's matrix `hill` of `cycle`.
+pub fn hill_spectrum(hill: &Mat<f64>, cycle: &BalanceCycle) -> Result<HillSpectrum> {
+    let (n, w, hh) = (cycle.states, cycle.width(), cycle.harmonics);
+    let eigen = hill
+        .eigen()
+        .map_err(|e| failed("eigenvalues of Hill's matrix", format_args!("{e:?}")))?;
+    let (values, vectors) = (eigen.S(), eigen.U());
+    let size = n * w;
+    // Each eigenvector's centroid of harmonic energy, and its alignment with dy/dθ.
+    let mut tangent = vec![0.0; size];
+    for (c, out) in cycle
+        .coefficients
+        .chunks_exact(w)
+        .zip(tangent.chunks_exact_mut(w))
+    {
+        super::aft::add_phase_derivative(c, 1.0, out);
+    }
+    let tangent_norm = tangent.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let mut candidates: Vec<(f64, f64, Complex64)> = (0..size)
+        .map(|col| {
+            let v = |r: usize| {
+                let x = vectors[(r, col)];
+                Complex64::new(x.re, x.im)
+            };
+            let (mut energy, mut moment, mut along) = (0.0, 0.0, Complex64::new(0.0, 0.0));
+            for s in 0..n {
+                energy += v(s * w).norm_sqr();
+                for h in 1..=hh {
+                    let (a, b) = (v(s * w + 2 * h - 1), v(s * w + 2 * h));
+                    let i = Complex64::new(0.0, 1.0);
+                    let plus = (0.5 * (a - i * b)).norm_sqr();
+                    let minus = (0.5 * (a + i * b)).norm_sqr();
+                    energy += plus + minus;
+                    moment += h as f64 * (plus - minus);
+                }
+            }
+            for (r, t) in tangent.iter().enumerate() {
+                along += v(r).conj() * *t;
+            }
+            let norm = (0..size).map(|r| v(r).norm_sqr()).sum::<f64>().sqrt();
+            let value = values[col];
+            (
+                (moment / energy).abs(),
+                along.norm() / (norm * tangent_norm).max(f64::MIN_POSITIVE),
+                Complex64::new(value.re, value.im),
+            )
+        })
+        .collect();
+    candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
+    candidates.truncate(n);
+    let trivial = (0..n)
+        .max_by(|&a, &b| candidates[a].1.total_cmp(&candidates[b].1))
+        .unwrap_or(0);
+    Ok(HillSpectrum {
+        exponents: candidates.iter().map(|c| c.2).collect(),
+        trivial,
+        period_tau: cycle.period_tau(),
+    })
+}
+
+/// The stability of `cycle` (a balance of `equations`) from its Hill's matrix, as the
+/// shooting's [`CycleStability`]: the orbit is the balance's cycle, the multipliers Hill's,
+/// `balance_amplitude_deg` the stall-station amplitude of the thesis cycle it came from.
+pub fn hill_stability(
+    equations: &FlutterModel,
+    cycle: &BalanceCycle,
+    balance_amplitude_deg: f64,
+    settings: &BalanceSettings,
+) -> Result<CycleStability> {
+    let mut balance = super::Balance::new(equations, cycle.speed_mps, settings)?;
+    let hill = balance.hill_matrix(cycle)?;
+    let spectrum = hill_spectrum(&hill, cycle)?;
+    let multipliers = spectrum.nontrivial_multipliers();
+    Ok(CycleStability {
+        orbit: PeriodicOrbit {
+            initial_state: cycle.state_at(0.0),
+            period_tau: cycle.period_tau(),
+            frequency_hz: cycle.frequency_hz,
+            mean_angle_deg: cycle.mean_angle_deg,
+            amplitude_deg: cycle.amplitude_deg,
+            residual: cycle.residual,
+            iterations: cycle.iterations,
+            closure: OrbitClosure::Balanced,
+        },
+        critical_multiplier: multipliers
+            .first()
+            .copied()
+            .unwrap_or(Complex64::new(0.0, 0.0)),
+        multipliers,
+        trivial_multiplier: spectrum.multiplier(spectrum.trivial),
+        balance_amplitude_deg,
+    })
+}

@@ -1,0 +1,342 @@
+//! Limit cycles of the whole time-domain system to any harmonic order, and their stability
+//! from Hill's matrix of the same balance.
+//!
+//! The thesis's balance ([`crate::flutter::harmonic_balance`]) keeps one harmonic of the
+//! structure and two of the stall equation, in six unknowns. Here every state of
+//! [`TimeDomainModel`] (modal coordinates and rates, the three lag states, the stall parts
+//! and their cycle-mean filters: the model `simulate` integrates and the shooting closes) is a
+//! real Fourier series of `H` harmonics in the phase `θ = k τ`, and the equations
+//! `k dy/dθ = f(y)` are balanced harmonic by harmonic. The right-hand side is evaluated on a
+//! grid of the phase and transformed by FFT (the alternating frequency-time scheme of Cameron
+//! and Griffin 1989, as NLvib does it, Krack and Gross 2019, ch. 3), and the Jacobian is the
+//! exact derivative of that discrete scheme: the closed-form Jacobian of the right-hand side
+//! sampled on the same grid, its harmonic blocks taken by FFT ([`aft`]). The static curves are
+//! piecewise linear, so their sampled derivative is exact; where the grid is too coarse for a
+//! break it is the discrete scheme that is solved, and the grid is refined by the settings.
+//!
+//! Unknowns: the `(2H + 1) n` coefficients of the `n` states that move, the reduced frequency
+//! `k` and the speed parameter `kα = ωα b / U`. The phase is fixed by the torsion coordinate's
+//! first cosine coefficient being zero (the thesis's `q̃2c = 0`), and one more condition
+//! fixes the member of the family ([`CycleConstraint`]): the speed, or the stall-station
+//! angle's first-harmonic amplitude. Newton's method with a backtracking line search solves
+//! them; a cycle is started from a thesis balance point, whose modal motion is taken as it
+//! is and the other states solved for as driven by it.
+//!
+//! Stability ([`hill`]): the Floquet exponents are the eigenvalues of Hill's matrix, the
+//! Jacobian of the balance in the coefficients (Lazarus and Thomas, C. R. Mécanique 338,
+//! 2010), sorted by the symmetry of their eigenvectors.
+
+mod aft;
+pub mod hill;
+
+pub use aft::FourierGrid;
+pub use hill::{hill_stability, HillSpectrum};
+
+use super::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
+use super::time_domain::{index, STATES};
+use crate::error::{invalid, Error, Result};
+use faer::Mat;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::TAU;
+
+/// States the stall-free equations move (as [`crate::flutter::floquet`] counts them).
+const STALL_FREE_STATES: usize = 7;
+
+/// Settings of the multi-harmonic balance.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BalanceSettings {
+    /// Harmonics `H` of every state.
+    pub harmonics: usize,
+    /// Samples of the phase per period for the right-hand side; 0 chooses
+    /// [`BalanceSettings::samples`].
+    pub time_samples: usize,
+    /// Largest residual (max norm over the balance equations) of a converged cycle, relative
+    /// to its largest coefficient (at least 1).
+    pub tolerance: f64,
+    /// Newton iterations at most.
+    pub max_iterations: usize,
+    /// Time constant of the cycle-mean filters, torsion periods (2, as `simulate`).
+    pub mean_filter_periods: f64,
+}
+
+impl Default for BalanceSettings {
+    fn default() -> Self {
+        Self {
+            harmonics: DEFAULT_HARMONICS,
+            time_samples: 0,
+            tolerance: 1e-10,
+            max_iterations: 30,
+            mean_filter_periods: crate::flutter::simulate::SimulationSettings::default()
+                .mean_filter_periods,
+        }
+    }
+}
+
+/// The default harmonic order of the balance.
+pub const DEFAULT_HARMONICS: usize = 3;
+
+impl BalanceSettings {
+    /// The settings with `harmonics` harmonics and the rest default.
+    pub fn with_harmonics(harmonics: usize) -> Self {
+        Self {
+            harmonics,
+            ..Self::default()
+        }
+    }
+
+    /// Samples per period: `time_samples` when given, else the power of two at or above
+    /// `32 H`, at least 128. The breaks of the static curves need the finer grid more than
+    /// the harmonics do: the sampled deviation's kinks put an error of the order of the
+    /// step's square in the cycle. On the Table 5 branch at 1 deg root angle, at H = 4,
+    /// against the shooting orbit: 0.0083 deg in amplitude and 1e-4 in frequency on 64
+    /// samples, 0.0009 deg and 3e-5 on 128, 0.0004 deg and 1e-5 on 256.
+    pub fn samples(&self) -> usize {
+        if self.time_samples > 0 {
+            self.time_samples
+        } else {
+            (32 * self.harmonics).next_power_of_two().max(128)
+        }
+    }
+
+    /// Refuses no harmonics, too few samples for them, a tolerance that is not positive, no
+    /// iterations and a negative filter time constant.
+    pub fn validate(&self) -> Result<()> {
+        if self.harmonics == 0 {
+            return Err(invalid("harmonics", 0.0, "at least one harmonic"));
+        }
+        if self.samples() <= 4 * self.harmonics {
+            return Err(invalid(
+                "time_samples",
+                self.time_samples as f64,
+                &format!(
+                    "more than 4 × harmonics ({}) are needed",
+                    4 * self.harmonics
+                ),
+            ));
+        }
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
+            return Err(invalid("tolerance", self.tolerance, "must be positive"));
+        }
+        if self.max_iterations == 0 {
+            return Err(invalid("max_iterations", 0.0, "at least one iteration"));
+        }
+        if !(self.mean_filter_periods.is_finite() && self.mean_filter_periods > 0.0) {
+            return Err(invalid(
+                "mean_filter_periods",
+                self.mean_filter_periods,
+                "must be positive",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Which member of a family of cycles is sought, beside the phase condition.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CycleConstraint {
+    /// The cycle at the start's speed.
+    Speed,
+    /// The cycle whose stall-station angle has this first-harmonic amplitude, radians (its
+    /// speed an unknown).
+    StallAmplitude(f64),
+}
+
+/// A limit cycle of the multi-harmonic balance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BalanceCycle {
+    /// Harmonics `H`.
+    pub harmonics: usize,
+    /// States that move (15 with stall, 7 without), the others being zero.
+    pub states: usize,
+    /// The real Fourier coefficients of each moving state in the phase `θ = kτ`
+    /// (`[a0, a1, b1, ...]`, `2H + 1` a state, state after state in the order of
+    /// [`crate::flutter::time_domain::index`]).
+    pub coefficients: Vec<f64>,
+    /// `k = ω b / U`.
+    pub reduced_frequency: f64,
+    /// `kα = ωα b / U`.
+    pub k_alpha: f64,
+    /// Flow speed, m/s.
+    pub speed_mps: f64,
+    /// Frequency, Hz.
+    pub frequency_hz: f64,
+    /// Mean stall-station angle, degrees.
+    pub mean_angle_deg: f64,
+    /// First-harmonic amplitude of the stall-station angle, degrees (the shooting orbit's
+    /// and `simulate`'s measure).
+    pub amplitude_deg: f64,
+    /// Residual of the balance (max norm) at the cycle.
+    pub residual: f64,
+    /// Newton iterations used.
+    pub iterations: usize,
+}
+
+impl BalanceCycle {
+    /// Real coefficients per state, `2H + 1`.
+    pub fn width(&self) -> usize {
+        2 * self.harmonics + 1
+    }
+
+    /// The coefficients of state `i` (zero for a state that does not move).
+    pub fn state(&self, i: usize) -> Vec<f64> {
+        let w = self.width();
+        if i < self.states {
+            self.coefficients[i * w..(i + 1) * w].to_vec()
+        } else {
+            vec![0.0; w]
+        }
+    }
+
+    /// The state at the phase `θ` (radians).
+    pub fn state_at(&self, theta: f64) -> [f64; STATES] {
+        let w = self.width();
+        std::array::from_fn(|i| {
+            if i >= self.states {
+                return 0.0;
+            }
+            let c = &self.coefficients[i * w..(i + 1) * w];
+            (1..=self.harmonics).fold(c[0], |s, h| {
+                let a = h as f64 * theta;
+                s + c[2 * h - 1] * a.cos() + c[2 * h] * a.sin()
+            })
+        })
+    }
+
+    /// Period in `τ`.
+    pub fn period_tau(&self) -> f64 {
+        TAU / self.reduced_frequency
+    }
+
+    /// Each harmonic's amplitude `(a_h² + b_h²)^½` of state `i`, `h = 1..H`: how fast the
+    /// series converges.
+    pub fn harmonic_amplitudes(&self, i: usize) -> Vec<f64> {
+        let c = self.state(i);
+        (1..=self.harmonics)
+            .map(|h| c[2 * h - 1].hypot(c[2 * h]))
+            .collect()
+    }
+
+    /// The cycle as a thesis balance point: the modal coordinates' mean and first harmonic
+    /// (`q̃2c` is zero by the phase condition), its speed, frequency and stall-station angle.
+    pub fn to_point(&self) -> HarmonicBalancePoint {
+        use super::harmonic_balance::unknown as u;
+        let (q1, q2) = (self.state(index::Q1), self.state(index::Q2));
+        let mut x = [0.0; 6];
+        x[u::BENDING_MEAN] = q1[0];
+        x[u::TORSION_MEAN] = q2[0];
+        x[u::BENDING_SINE] = q1[2];
+        x[u::BENDING_COSINE] = q1[1];
+        x[u::K_ALPHA] = self.k_alpha;
+        x[u::REDUCED_FREQUENCY] = self.reduced_frequency;
+        HarmonicBalancePoint {
+            x,
+            q2s: q2[2],
+            speed_mps: self.speed_mps,
+            frequency_hz: self.frequency_hz,
+            mean_angle_deg: self.mean_angle_deg,
+            amplitude_deg: self.amplitude_deg,
+            residual: self.residual,
+            iterations: self.iterations,
+        }
+    }
+}
+
+/// The cycle of `settings.harmonics` harmonics near the thesis balance point `point` of
+/// `equations`, with `constraint` fixing its member (the point's speed, or an amplitude).
+///
+/// Errors: a static divergence (no cycle), bad settings, Newton not converging (with its
+/// residual and iterations).
+pub fn balance_cycle(
+    equations: &FlutterModel,
+    point: &HarmonicBalancePoint,
+    constraint: CycleConstraint,
+    settings: &BalanceSettings,
+) -> Result<BalanceCycle> {
+    settings.validate()?;
+    let k = point.x[super::harmonic_balance::unknown::REDUCED_FREQUENCY];
+    if !(k.is_finite() && k > 0.0)
+        || point.frequency_hz.abs() < super::branches::DIVERGENCE_FREQUENCY_HZ
+    {
+        return Err(invalid(
+            "frequency_hz",
+            point.frequency_hz,
+            "a static divergence is not a cycle",
+        ));
+    }
+    let mut balance = Balance::new(equations, point.speed_mps, settings)?;
+    let mut z = balance.start_from_point(point);
+    balance.solve(&mut z, Unknowns::Driven, settings)?;
+    let iterations = balance.solve(&mut z, Unknowns::from(constraint), settings)?;
+    balance.cycle(&z, iterations)
+}
+
+/// The cycle near `start` (a cycle of the same harmonic order) with `constraint` fixing its
+/// member: the step of a continuation.
+pub fn balance_cycle_from(
+    equations: &FlutterModel,
+    start: &BalanceCycle,
+    constraint: CycleConstraint,
+    settings: &BalanceSettings,
+) -> Result<BalanceCycle> {
+    settings.validate()?;
+    if start.harmonics != settings.harmonics {
+        return Err(invalid(
+            "harmonics",
+            settings.harmonics as f64,
+            &format!("the start cycle has {} harmonics", start.harmonics),
+        ));
+    }
+    let mut balance = Balance::new(equations, start.speed_mps, settings)?;
+    let mut z = start.coefficients.clone();
+    z.extend([start.reduced_frequency, start.k_alpha]);
+    let iterations = balance.solve(&mut z, Unknowns::from(constraint), settings)?;
+    balance.cycle(&z, iterations)
+}
+
+/// Which unknowns a Newton solve moves, and which equations it solves.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Unknowns {
+    /// The states other than the modal ones, with the modal motion, frequency and speed held:
+    /// the equations of the lag, stall and filter states driven by the motion.
+    Driven,
+    /// All coefficients and the frequency at the speed held.
+    AtSpeed,
+    /// All coefficients, the frequency and the speed, the amplitude held at this (radians).
+    AtAmplitude(f64),
+}
+
+impl From<CycleConstraint> for Unknowns {
+    fn from(c: CycleConstraint) -> Self {
+        match c {
+            CycleConstraint::Speed => Unknowns::AtSpeed,
+            CycleConstraint::StallAmplitude(a) => Unknowns::AtAmplitude(a),
+        }
+    }
+}
+
+mod solve;
+use solve::Balance;
+
+/// The error of a balance that did not converge.
+fn not_converged(speed_mps: f64, iterations: usize, residual: f64) -> Error {
+    Error::NotConverged {
+        what: format!("multi-harmonic balance at {speed_mps:.4} m/s"),
+        iterations: iterations as u64,
+        residual,
+    }
+}
+
+/// Moving states of a model: all with stall, the stall-free ones without.
+fn moving_states(equations: &FlutterModel) -> usize {
+    if equations.stall {
+        STATES
+    } else {
+        STALL_FREE_STATES
+    }
+}
+
+/// A dense matrix from rows of a flat buffer.
+fn dense(rows: usize, cols: usize, at: impl Fn(usize, usize) -> f64) -> Mat<f64> {
+    Mat::from_fn(rows, cols, at)
+}

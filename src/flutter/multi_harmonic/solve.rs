@@ -1,0 +1,427 @@
+//! The balance equations, their Jacobian and the Newton solve.
+
+use super::aft::{add_phase_derivative, FourierGrid};
+use super::{dense, moving_states, not_converged, BalanceCycle, BalanceSettings, Unknowns};
+use crate::error::{invalid, Result};
+use crate::flutter::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
+use crate::flutter::time_domain::{index::*, TimeDomainModel, STATES};
+use faer::linalg::solvers::Solve;
+use faer::Mat;
+
+/// Relative step of the speed parameter in the Jacobian's speed column (forward difference:
+/// the model's dependence on the speed is smooth, through `kα²` and the filters' constant).
+const K_ALPHA_STEP: f64 = 1e-7;
+
+/// Modal states: the motion a driven solve holds.
+const MODAL_STATES: usize = 4;
+
+/// The balance of one model at a variable speed, with its grid and work buffers.
+pub(crate) struct Balance {
+    model: TimeDomainModel,
+    grid: FourierGrid,
+    states: usize,
+    samples: Vec<f64>,
+    rates: Vec<f64>,
+    mean_filter_periods: f64,
+}
+
+impl Balance {
+    /// The balance of `equations` at `speed_mps` with the harmonics and grid of `settings`.
+    pub(crate) fn new(
+        equations: &FlutterModel,
+        speed_mps: f64,
+        settings: &BalanceSettings,
+    ) -> Result<Self> {
+        let model = TimeDomainModel::new(
+            equations.clone(),
+            speed_mps,
+            equations.aero.r_mode,
+            settings.mean_filter_periods,
+        )?;
+        let states = moving_states(equations);
+        let grid = FourierGrid::new(settings.harmonics, settings.samples());
+        let n = grid.samples() * states;
+        Ok(Self {
+            model,
+            grid,
+            states,
+            samples: vec![0.0; n],
+            rates: vec![0.0; n],
+            mean_filter_periods: settings.mean_filter_periods,
+        })
+    }
+
+    fn width(&self) -> usize {
+        self.grid.width()
+    }
+
+    /// Length of the coefficient part of the unknowns.
+    fn coefficient_count(&self) -> usize {
+        self.states * self.width()
+    }
+
+    /// The model at the speed parameter `k_alpha`, rebuilt when it has moved.
+    fn set_k_alpha(&mut self, k_alpha: f64) -> Result<()> {
+        if k_alpha.to_bits() == self.model.torsion_reduced_frequency().to_bits() {
+            return Ok(());
+        }
+        if !(k_alpha.is_finite() && k_alpha > 0.0) {
+            return Err(invalid(
+                "k_alpha",
+                k_alpha,
+                "the speed left the positive range",
+            ));
+        }
+        let eq = &self.model.equations;
+        let speed = eq.omega_alpha * eq.semichord / k_alpha;
+        self.model = TimeDomainModel::new(
+            eq.clone(),
+            speed,
+            self.model.r_mode,
+            self.mean_filter_periods,
+        )?;
+        Ok(())
+    }
+
+    /// The unknowns `[coefficients, k, kα]` of the thesis point's modal motion, the other
+    /// states zero (a driven solve finds them).
+    pub(crate) fn start_from_point(&self, point: &HarmonicBalancePoint) -> Vec<f64> {
+        let w = self.width();
+        let mut z = vec![0.0; self.coefficient_count() + 2];
+        let [q1o, q2o, q1s, q1c, ka, k] = point.x;
+        let q2s = point.q2s;
+        let mut set = |state: usize, c: [f64; 3]| z[state * w..state * w + 3].copy_from_slice(&c);
+        set(Q1, [q1o, q1c, q1s]);
+        set(Q2, [q2o, 0.0, q2s]);
+        set(Q1_RATE, [0.0, k * q1s, -k * q1c]);
+        set(Q2_RATE, [0.0, k * q2s, 0.0]);
+        let m = self.coefficient_count();
+        z[m] = k;
+        z[m + 1] = ka;
+        z
+    }
+
+    /// The state at sample `j` of the sampled states.
+    fn sample_state(&self, j: usize) -> [f64; STATES] {
+        let nt = self.grid.samples();
+        std::array::from_fn(|i| {
+            if i < self.states {
+                self.samples[i * nt + j]
+            } else {
+                0.0
+            }
+        })
+    }
+
+    /// `k dY/dθ - F(Y)`: the balance of every moving state's harmonics.
+    fn balance_residual(&mut self, y: &[f64], k: f64) -> Vec<f64> {
+        let (n, nt, w) = (self.states, self.grid.samples(), self.width());
+        self.grid.to_samples(y, &mut self.samples);
+        for j in 0..nt {
+            let d = self.model.derivatives(&self.sample_state(j));
+            for (i, v) in d.iter().take(n).enumerate() {
+                self.rates[i * nt + j] = *v;
+            }
+        }
+        let mut r = vec![0.0; n * w];
+        self.grid.to_coefficients(&self.rates, &mut r);
+        for v in &mut r {
+            *v = -*v;
+        }
+        for (c, out) in y.chunks_exact(w).zip(r.chunks_exact_mut(w)) {
+            add_phase_derivative(c, k, out);
+        }
+        r
+    }
+
+    /// `∂(k dY/dθ - F)/∂Y`: the negative of Hill's matrix. With `cell_averages`, the
+    /// Jacobian at a sample whose cell a break of the static curves crosses is its average
+    /// over the cell ([`Balance::cell_average_jacobian`]), not its value at the sample.
+    pub(crate) fn balance_jacobian(&mut self, y: &[f64], k: f64, cell_averages: bool) -> Mat<f64> {
+        let (n, nt, w) = (self.states, self.grid.samples(), self.width());
+        self.grid.to_samples(y, &mut self.samples);
+        let angles: Vec<f64> = (0..nt)
+            .map(|j| self.model.stall_station_angle(&self.sample_state(j)))
+            .collect();
+        let mut series = vec![0.0; n * n * nt];
+        for j in 0..nt {
+            let state = self.sample_state(j);
+            let jac = if cell_averages {
+                self.cell_average_jacobian(&state, &angles, j)
+            } else {
+                self.model.jacobian(&state)
+            };
+            for r in 0..n {
+                for c in 0..n {
+                    series[(r * n + c) * nt + j] = jac[r][c];
+                }
+            }
+        }
+        let mut m = Mat::<f64>::zeros(n * w, n * w);
+        let mut varying = Vec::new();
+        for e in 0..n * n {
+            let s = &series[e * nt..(e + 1) * nt];
+            let (r, c) = (e / n, e % n);
+            if s.iter().all(|v| v.to_bits() == s[0].to_bits()) {
+                for a in 0..w {
+                    m[(r * w + a, c * w + a)] = -s[0];
+                }
+            } else {
+                varying.push(e);
+            }
+        }
+        let mut packed = Vec::with_capacity(varying.len() * nt);
+        for e in &varying {
+            packed.extend_from_slice(&series[e * nt..(e + 1) * nt]);
+        }
+        let mut blocks = vec![0.0; varying.len() * w * w];
+        self.grid.operator_blocks(&packed, &mut blocks);
+        for (e, b) in varying.iter().zip(blocks.chunks_exact(w * w)) {
+            let (r, c) = (e / n, e % n);
+            for a in 0..w {
+                for d in 0..w {
+                    m[(r * w + a, c * w + d)] = -b[a * w + d];
+                }
+            }
+        }
+        for r in 0..n {
+            for h in 1..=self.grid.harmonics() {
+                let kh = k * h as f64;
+                m[(r * w + 2 * h - 1, r * w + 2 * h)] += kh;
+                m[(r * w + 2 * h, r * w + 2 * h - 1)] -= kh;
+            }
+        }
+        m
+    }
+
+    /// The Jacobian at sample `j` (state `state`) averaged over its cell
+    /// `[θ_j - Δ/2, θ_j + Δ/2]`: the slopes of the static curves jump where the angle crosses
+    /// a break, and a sample stands for its whole cell in the transform, so the value at the
+    /// sample puts the jump anywhere in the cell (an error of the order of the grid's step in
+    /// the Floquet exponents); the average puts it where the angle, linear between the
+    /// cell's edges and its sample, crosses the break (an error of the step's square). The
+    /// Jacobian is affine in the slopes, so the average is the sum of the Jacobians at the
+    /// sample with each piece's slopes, weighted by the share of the cell on that piece.
+    fn cell_average_jacobian(
+        &self,
+        state: &[f64; STATES],
+        angles: &[f64],
+        j: usize,
+    ) -> crate::flutter::time_domain::Jacobian {
+        let nt = angles.len();
+        let here = angles[j];
+        let before = 0.5 * (angles[(j + nt - 1) % nt] + here);
+        let after = 0.5 * (angles[(j + 1) % nt] + here);
+        // The angle along the cell, s in [0, 1]: linear from `before` to `here` to `after`.
+        let angle_at = |s: f64| {
+            if s <= 0.5 {
+                before + (here - before) * 2.0 * s
+            } else {
+                here + (after - here) * (2.0 * s - 1.0)
+            }
+        };
+        let mut cuts = vec![0.0, 1.0];
+        for &b in self.model.break_angles() {
+            for (a0, a1, s0) in [(before, here, 0.0), (here, after, 0.5)] {
+                if (a0 - b) * (a1 - b) < 0.0 {
+                    cuts.push(s0 + 0.5 * (b - a0) / (a1 - a0));
+                }
+            }
+        }
+        if cuts.len() == 2 {
+            return self.model.jacobian(state);
+        }
+        cuts.sort_by(f64::total_cmp);
+        let mut sum = [[0.0; STATES]; STATES];
+        for pair in cuts.windows(2) {
+            let share = pair[1] - pair[0];
+            if share <= 0.0 {
+                continue;
+            }
+            let piece = self
+                .model
+                .jacobian_with_slopes_at(state, angle_at(0.5 * (pair[0] + pair[1])));
+            for (row, p) in sum.iter_mut().zip(&piece) {
+                for (v, x) in row.iter_mut().zip(p) {
+                    *v += share * x;
+                }
+            }
+        }
+        sum
+    }
+
+    /// The stall-station angle's first cosine and sine coefficients, with their gradients
+    /// in the coefficients (as `(state, coefficient, weight)`).
+    fn first_harmonic_angle(&self, y: &[f64]) -> ([f64; 2], [[(usize, f64); 3]; 2]) {
+        let w = self.width();
+        let (ph, pa) = self.model.equations.modes_at_stall;
+        let weights = [(Q2, 0.5 * pa), (Q1_RATE, -ph), (Q2_RATE, -0.25 * pa)];
+        let grad = |c: usize| weights.map(|(s, wt)| (s * w + c, wt));
+        let value = |c: usize| weights.iter().map(|(s, wt)| wt * y[s * w + c]).sum();
+        ([value(1), value(2)], [grad(1), grad(2)])
+    }
+
+    /// The stall-station angle's mean and first-harmonic amplitude, radians.
+    pub(crate) fn mean_and_amplitude(&self, y: &[f64]) -> (f64, f64) {
+        let w = self.width();
+        let (ph, pa) = self.model.equations.modes_at_stall;
+        let mean = self.model.equations.root_angle_rad + 0.5 * pa * y[Q2 * w]
+            - ph * y[Q1_RATE * w]
+            - 0.25 * pa * y[Q2_RATE * w];
+        let ([c, s], _) = self.first_harmonic_angle(y);
+        (mean, c.hypot(s))
+    }
+
+    /// The equations at `z`: the balance, the phase condition, and the member's condition.
+    fn equations(&mut self, z: &[f64], unknowns: Unknowns) -> Result<Vec<f64>> {
+        let m = self.coefficient_count();
+        self.set_k_alpha(z[m + 1])?;
+        let (y, k) = (&z[..m], z[m]);
+        let mut e = self.balance_residual(y, k);
+        e.push(y[Q2 * self.width() + 1]);
+        e.push(match unknowns {
+            Unknowns::AtAmplitude(a) => self.mean_and_amplitude(y).1 - a,
+            _ => 0.0,
+        });
+        Ok(e)
+    }
+
+    /// The Jacobian of [`Balance::equations`] at `z` (full: every row and column).
+    fn equations_jacobian(&mut self, z: &[f64], unknowns: Unknowns) -> Result<Mat<f64>> {
+        let (m, w) = (self.coefficient_count(), self.width());
+        let (y, k) = (&z[..m], z[m]);
+        let mut j = Mat::<f64>::zeros(m + 2, m + 2);
+        let b = self.balance_jacobian(y, k, false);
+        j.as_mut().submatrix_mut(0, 0, m, m).copy_from(&b);
+        // ∂/∂k: dY/dθ.
+        let mut dy = vec![0.0; m];
+        for (c, out) in y.chunks_exact(w).zip(dy.chunks_exact_mut(w)) {
+            add_phase_derivative(c, 1.0, out);
+        }
+        for (i, v) in dy.iter().enumerate() {
+            j[(i, m)] = *v;
+        }
+        j[(m, Q2 * w + 1)] = 1.0;
+        if let Unknowns::AtAmplitude(_) = unknowns {
+            let ka = z[m + 1];
+            let step = K_ALPHA_STEP * ka;
+            let base = self.balance_residual(y, k);
+            self.set_k_alpha(ka + step)?;
+            let moved = self.balance_residual(y, k);
+            self.set_k_alpha(ka)?;
+            for i in 0..m {
+                j[(i, m + 1)] = (moved[i] - base[i]) / step;
+            }
+            let ([c, s], [gc, gs]) = self.first_harmonic_angle(y);
+            let amp = c.hypot(s).max(f64::MIN_POSITIVE);
+            for ((ic, wc), (is, ws)) in gc.iter().zip(&gs) {
+                j[(m + 1, *ic)] += wc * c / amp;
+                j[(m + 1, *is)] += ws * s / amp;
+            }
+        }
+        Ok(j)
+    }
+
+    /// The indices of the unknowns moved (and equations solved) by `unknowns`.
+    fn selection(&self, unknowns: Unknowns) -> Vec<usize> {
+        let m = self.coefficient_count();
+        match unknowns {
+            Unknowns::Driven => (MODAL_STATES * self.width()..m).collect(),
+            Unknowns::AtSpeed => (0..=m).collect(),
+            Unknowns::AtAmplitude(_) => (0..m + 2).collect(),
+        }
+    }
+
+    /// Newton's method with backtracking on `z` for `unknowns`: the iterations used.
+    pub(crate) fn solve(
+        &mut self,
+        z: &mut [f64],
+        unknowns: Unknowns,
+        settings: &BalanceSettings,
+    ) -> Result<usize> {
+        let sel = self.selection(unknowns);
+        let m = self.coefficient_count();
+        let norm = |e: &[f64]| sel.iter().map(|&i| e[i] * e[i]).sum::<f64>().sqrt();
+        let mut e = self.equations(z, unknowns)?;
+        let mut residual = f64::INFINITY;
+        for iteration in 0..=settings.max_iterations {
+            let scale = z[..m].iter().fold(1.0_f64, |a, v| a.max(v.abs()));
+            residual = sel.iter().fold(0.0_f64, |a, &i| a.max(e[i].abs()));
+            if residual <= settings.tolerance * scale {
+                return Ok(iteration);
+            }
+            if iteration == settings.max_iterations || !residual.is_finite() {
+                break;
+            }
+            let full = self.equations_jacobian(z, unknowns)?;
+            let a = dense(sel.len(), sel.len(), |r, c| full[(sel[r], sel[c])]);
+            let rhs = dense(sel.len(), 1, |r, _| -e[sel[r]]);
+            let step = a.partial_piv_lu().solve(&rhs);
+            if (0..sel.len()).any(|r| !step[(r, 0)].is_finite()) {
+                break;
+            }
+            let before = norm(&e);
+            let mut t = 1.0;
+            loop {
+                let mut trial = z.to_vec();
+                for (r, &i) in sel.iter().enumerate() {
+                    trial[i] += t * step[(r, 0)];
+                }
+                let tried = self.equations(&trial, unknowns);
+                let accept = match &tried {
+                    Ok(et) => norm(et) < before || t < 1.0 / 64.0,
+                    Err(_) => false,
+                };
+                if accept {
+                    z.copy_from_slice(&trial);
+                    e = tried?;
+                    break;
+                }
+                t *= 0.5;
+                if t < 1.0 / 128.0 {
+                    return Err(not_converged(self.model.speed_mps, iteration + 1, residual));
+                }
+            }
+        }
+        Err(not_converged(
+            self.model.speed_mps,
+            settings.max_iterations,
+            residual,
+        ))
+    }
+
+    /// The cycle at the converged unknowns `z`.
+    pub(crate) fn cycle(&mut self, z: &[f64], iterations: usize) -> Result<BalanceCycle> {
+        let m = self.coefficient_count();
+        let (k, ka) = (z[m], z[m + 1]);
+        self.set_k_alpha(ka)?;
+        let r = self.balance_residual(&z[..m], k);
+        let (mean, amplitude) = self.mean_and_amplitude(&z[..m]);
+        let speed = self.model.speed_mps;
+        Ok(BalanceCycle {
+            harmonics: self.grid.harmonics(),
+            states: self.states,
+            coefficients: z[..m].to_vec(),
+            reduced_frequency: k,
+            k_alpha: ka,
+            speed_mps: speed,
+            frequency_hz: k / self.model.seconds_per_tau() / std::f64::consts::TAU,
+            mean_angle_deg: mean.to_degrees(),
+            amplitude_deg: amplitude.to_degrees(),
+            residual: r.iter().fold(0.0, |a: f64, v| a.max(v.abs())),
+            iterations,
+        })
+    }
+
+    /// Hill's matrix at the converged cycle `cycle` (at this balance's speed).
+    pub(crate) fn hill_matrix(&mut self, cycle: &BalanceCycle) -> Result<Mat<f64>> {
+        self.set_k_alpha(cycle.k_alpha)?;
+        let mut m = self.balance_jacobian(&cycle.coefficients, cycle.reduced_frequency, true);
+        for v in m.as_mut().col_iter_mut() {
+            for x in v.iter_mut() {
+                *x = -*x;
+            }
+        }
+        Ok(m)
+    }
+}
