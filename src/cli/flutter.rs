@@ -7,6 +7,7 @@ use clap::{Args, Subcommand, ValueEnum};
 use stallfit::aero::theodorsen::TheodorsenModel;
 use stallfit::flutter::branches::BranchFamily;
 use stallfit::flutter::floquet::{boundary_stability, BranchStability};
+use stallfit::flutter::multi_harmonic::BalanceSettings;
 use stallfit::flutter::SolutionConditions;
 use stallfit::report;
 
@@ -120,7 +121,54 @@ pub struct LcoArgs {
     #[arg(long)]
     pub no_stability: bool,
     #[command(flatten)]
+    pub balance: BalanceArgs,
+    #[command(flatten)]
     pub output: Output,
+}
+
+/// How a branch's cycles and their stability are found.
+#[derive(Args)]
+pub struct BalanceArgs {
+    /// Harmonics of the balance: 1 is the thesis's (one harmonic of the structure, two of the
+    /// stall equation); 2 or more balance every state of the time-domain system to that order,
+    /// each row the cycle at the thesis row's stall-station amplitude.
+    #[arg(long, default_value_t = 1)]
+    pub harmonics: usize,
+    /// How each cycle's Floquet multipliers are found: shooting the time-domain orbit, or
+    /// Hill's matrix of a multi-harmonic balance (of `--harmonics` harmonics, or 3 with the
+    /// thesis's balance). Default: shooting with the thesis's balance, hill above it.
+    #[arg(long, value_enum)]
+    pub stability: Option<StabilityMethod>,
+}
+
+/// How Floquet multipliers are found.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum StabilityMethod {
+    /// The periodic orbit by shooting, the monodromy matrix's eigenvalues.
+    Shooting,
+    /// Hill's matrix of the multi-harmonic balance.
+    Hill,
+}
+
+impl BalanceArgs {
+    /// The multi-harmonic settings (`None` for the thesis's balance), refused when zero.
+    fn rows(&self) -> Result<Option<BalanceSettings>> {
+        if self.harmonics == 0 {
+            bail!("--harmonics must be at least 1");
+        }
+        Ok((self.harmonics > 1).then(|| BalanceSettings::with_harmonics(self.harmonics)))
+    }
+
+    /// The method of the stability columns and, for Hill's, the balance's settings.
+    fn stability(&self) -> Result<Option<BalanceSettings>> {
+        let rows = self.rows()?;
+        let method = self.stability.unwrap_or(if rows.is_some() {
+            StabilityMethod::Hill
+        } else {
+            StabilityMethod::Shooting
+        });
+        Ok((method == StabilityMethod::Hill).then(|| rows.unwrap_or_default()))
+    }
 }
 
 /// Each cycle's stability, unless left out.
@@ -187,27 +235,57 @@ fn lco(a: LcoArgs) -> Result<()> {
     {
         eprintln!("{n}");
     }
-    let stability = if a.no_stability {
-        BranchStability::default()
-    } else {
-        let equations = stallfit::flutter::harmonic_balance::FlutterModel::new(
-            &wing,
-            fit.model(),
-            a.root_angle_deg.to_radians(),
-        )?;
-        let s = stallfit::flutter::floquet::branch_stability(
-            &equations,
-            &branch.points,
-            &Default::default(),
-        );
-        eprintln!("{}", s.describe(&branch.points));
-        s
-    };
+    let equations = stallfit::flutter::harmonic_balance::FlutterModel::new(
+        &wing,
+        fit.model(),
+        a.root_angle_deg.to_radians(),
+    )?;
+    let (points, stability) = lco_rows_and_stability(&equations, branch.points, &a)?;
     emit(
-        &report::tables::lco_table(&branch.points, &stability),
+        &report::tables::lco_table(&points, &stability),
         &a.output,
         &a.model.paths(),
     )
+}
+
+/// The branch's rows (the thesis's, or each taken to `--harmonics` harmonics) and their
+/// stability by the method asked, with what a person should know printed.
+fn lco_rows_and_stability(
+    equations: &stallfit::flutter::harmonic_balance::FlutterModel,
+    thesis: Vec<stallfit::flutter::branches::LimitCyclePoint>,
+    a: &LcoArgs,
+) -> Result<(
+    Vec<stallfit::flutter::branches::LimitCyclePoint>,
+    BranchStability,
+)> {
+    use stallfit::flutter::multi_harmonic as mh;
+    let hill = a.balance.stability()?;
+    let (points, cycles) = match a.balance.rows()? {
+        None => (thesis, None),
+        Some(settings) => {
+            let cycles = mh::balance_branch(equations, &thesis, &settings);
+            eprintln!(
+                "{}",
+                mh::describe_convergence(equations, &cycles, &settings)
+            );
+            let (points, cycles) = mh::rows_of(&thesis, cycles);
+            (points, Some(cycles))
+        }
+    };
+    if a.no_stability {
+        return Ok((points, BranchStability::default()));
+    }
+    let stability = match (&hill, &cycles) {
+        (Some(settings), Some(cycles)) => {
+            mh::balanced_branch_stability(equations, &points, cycles, settings)
+        }
+        (Some(settings), None) => mh::branch_stability_by_hill(equations, &points, settings),
+        (None, _) => {
+            stallfit::flutter::floquet::branch_stability(equations, &points, &Default::default())
+        }
+    };
+    eprintln!("{}", stability.describe(&points));
+    Ok((points, stability))
 }
 
 /// Arguments of `stallfit flutter boundary`.

@@ -73,7 +73,16 @@ impl BranchStability {
     /// (amplitudes and speeds of `points`, the branch the results are of) and the points
     /// without a result.
     pub fn describe(&self, points: &[LimitCyclePoint]) -> String {
-        let mut s = String::from("stability (Floquet multipliers of the time-domain orbit):");
+        let by_hill = self
+            .cycles
+            .iter()
+            .flatten()
+            .any(|c| c.orbit.closure == super::OrbitClosure::Balanced);
+        let mut s = String::from(if by_hill {
+            "stability (Floquet multipliers from Hill's matrix of the multi-harmonic balance):"
+        } else {
+            "stability (Floquet multipliers of the time-domain orbit):"
+        });
         if let (Some(kind), Some(i)) = (self.onset(), self.first_decided()) {
             let p = &points[i].point;
             s += &format!(

@@ -18,6 +18,14 @@ use crate::flutter::harmonic_balance::FlutterModel;
 use faer::Mat;
 use num_complex::Complex64;
 
+/// Largest share of a kept exponent's eigenvector energy in the highest harmonic for the
+/// truncation to resolve it. An exponent of a mode several times faster than the cycle (the
+/// torsion mode, near 16 Hz, beside the bending family's 3-Hz cycles) has its centred copy
+/// several harmonics out; below that order its kept copy is a spurious one of the truncated
+/// matrix, whose energy piles up at the edge. On the torsion family's cycles of Table 5 the
+/// kept vectors have well under 1 % there.
+const UNRESOLVED_EDGE_SHARE: f64 = 0.05;
+
 /// The Floquet exponents of a cycle kept from Hill's matrix.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HillSpectrum {
@@ -64,13 +72,14 @@ pub fn hill_spectrum(hill: &Mat<f64>, cycle: &BalanceCycle) -> Result<HillSpectr
         super::aft::add_phase_derivative(c, 1.0, out);
     }
     let tangent_norm = tangent.iter().map(|v| v * v).sum::<f64>().sqrt();
-    let mut candidates: Vec<(f64, f64, Complex64)> = (0..size)
+    let mut candidates: Vec<(f64, f64, Complex64, f64)> = (0..size)
         .map(|col| {
             let v = |r: usize| {
                 let x = vectors[(r, col)];
                 Complex64::new(x.re, x.im)
             };
             let (mut energy, mut moment, mut along) = (0.0, 0.0, Complex64::new(0.0, 0.0));
+            let mut edge = 0.0;
             for s in 0..n {
                 energy += v(s * w).norm_sqr();
                 for h in 1..=hh {
@@ -80,6 +89,9 @@ pub fn hill_spectrum(hill: &Mat<f64>, cycle: &BalanceCycle) -> Result<HillSpectr
                     let minus = (0.5 * (a + i * b)).norm_sqr();
                     energy += plus + minus;
                     moment += h as f64 * (plus - minus);
+                    if h == hh {
+                        edge += plus + minus;
+                    }
                 }
             }
             for (r, t) in tangent.iter().enumerate() {
@@ -91,11 +103,25 @@ pub fn hill_spectrum(hill: &Mat<f64>, cycle: &BalanceCycle) -> Result<HillSpectr
                 (moment / energy).abs(),
                 along.norm() / (norm * tangent_norm).max(f64::MIN_POSITIVE),
                 Complex64::new(value.re, value.im),
+                edge / energy,
             )
         })
         .collect();
     candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
     candidates.truncate(n);
+    if let Some(worst) = candidates.iter().map(|c| c.3).max_by(f64::total_cmp) {
+        if worst > UNRESOLVED_EDGE_SHARE {
+            return Err(failed(
+                "Floquet multipliers from Hill's matrix",
+                format_args!(
+                    "an exponent's eigenvector has {:.0} % of its energy in the highest of {hh} \
+                     harmonics (a mode far faster than the cycle): the truncation does not \
+                     resolve it; more harmonics, or shooting",
+                    100.0 * worst
+                ),
+            ));
+        }
+    }
     let trivial = (0..n)
         .max_by(|&a, &b| candidates[a].1.total_cmp(&candidates[b].1))
         .unwrap_or(0);

@@ -27,9 +27,14 @@
 //! 2010), sorted by the symmetry of their eigenvectors.
 
 mod aft;
+mod branch;
 pub mod hill;
 
 pub use aft::FourierGrid;
+pub use branch::{
+    balance_branch, balanced_branch_stability, branch_stability_by_hill, cycle_stability_by_hill,
+    describe_convergence, rows_of,
+};
 pub use hill::{hill_stability, HillSpectrum};
 
 use super::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
@@ -74,7 +79,7 @@ impl Default for BalanceSettings {
 }
 
 /// The default harmonic order of the balance.
-pub const DEFAULT_HARMONICS: usize = 3;
+pub const DEFAULT_HARMONICS: usize = 4;
 
 impl BalanceSettings {
     /// The settings with `harmonics` harmonics and the rest default.
@@ -215,6 +220,25 @@ impl BalanceCycle {
         (1..=self.harmonics)
             .map(|h| c[2 * h - 1].hypot(c[2 * h]))
             .collect()
+    }
+
+    /// The same cycle written to `harmonics` harmonics: the higher ones zero, or cut off.
+    pub fn padded(&self, harmonics: usize) -> BalanceCycle {
+        let (w, w2) = (self.width(), 2 * harmonics + 1);
+        let mut coefficients = vec![0.0; self.states * w2];
+        for (from, to) in self
+            .coefficients
+            .chunks_exact(w)
+            .zip(coefficients.chunks_exact_mut(w2))
+        {
+            let n = w.min(w2);
+            to[..n].copy_from_slice(&from[..n]);
+        }
+        BalanceCycle {
+            harmonics,
+            coefficients,
+            ..self.clone()
+        }
     }
 
     /// The cycle as a thesis balance point: the modal coordinates' mean and first harmonic

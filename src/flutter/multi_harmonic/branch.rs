@@ -1,0 +1,174 @@
+//! A branch of the thesis balance taken to `H` harmonics, and its stability from Hill's
+//! matrix: the same rows, each the cycle of the whole system at the row's amplitude.
+
+use super::{
+    balance_cycle, balance_cycle_from, hill_stability, BalanceCycle, BalanceSettings,
+    CycleConstraint,
+};
+use crate::error::Result;
+use crate::flutter::branches::LimitCyclePoint;
+use crate::flutter::floquet::{BranchStability, CycleStability};
+use crate::flutter::harmonic_balance::FlutterModel;
+use rayon::prelude::*;
+
+/// Cycles solved in turn, each from its neighbour; the runs go in parallel, each from its
+/// first point's thesis balance. A fixed length, so that results do not depend on the number
+/// of threads.
+const RUN_LENGTH: usize = 12;
+
+/// The cycle of `settings.harmonics` harmonics for each thesis branch point of `points`,
+/// at the point's stall-station amplitude (its speed found): started from the neighbour's
+/// cycle where there is one, else (or when that fails) from the point's own balance.
+pub fn balance_branch(
+    equations: &FlutterModel,
+    points: &[LimitCyclePoint],
+    settings: &BalanceSettings,
+) -> Vec<Result<BalanceCycle>> {
+    points
+        .par_chunks(RUN_LENGTH)
+        .flat_map_iter(|run| {
+            let mut previous: Option<BalanceCycle> = None;
+            run.iter().map(move |p| {
+                let constraint =
+                    CycleConstraint::StallAmplitude(p.point.amplitude_deg.to_radians());
+                let from_neighbour = previous
+                    .as_ref()
+                    .and_then(|c| balance_cycle_from(equations, c, constraint, settings).ok());
+                let cycle = match from_neighbour {
+                    Some(c) => Ok(c),
+                    None => balance_cycle(equations, &p.point, constraint, settings),
+                };
+                previous = cycle.as_ref().ok().cloned();
+                cycle
+            })
+        })
+        .collect()
+}
+
+/// The cycle of `settings.harmonics` harmonics at each thesis point's own speed (the cycle
+/// the shooting closes), with its stability from Hill's matrix; where the balance at the
+/// speed does not converge (a family of cycles at one speed, or a start too far from the
+/// cycle), the cycle at the point's amplitude.
+pub fn cycle_stability_by_hill(
+    equations: &FlutterModel,
+    point: &LimitCyclePoint,
+    settings: &BalanceSettings,
+) -> Result<CycleStability> {
+    let p = &point.point;
+    let cycle = balance_cycle(equations, p, CycleConstraint::Speed, settings).or_else(|_| {
+        balance_cycle(
+            equations,
+            p,
+            CycleConstraint::StallAmplitude(p.amplitude_deg.to_radians()),
+            settings,
+        )
+    })?;
+    hill_stability(equations, &cycle, p.amplitude_deg, settings)
+}
+
+/// [`cycle_stability_by_hill`] of every point of a branch, in parallel.
+pub fn branch_stability_by_hill(
+    equations: &FlutterModel,
+    points: &[LimitCyclePoint],
+    settings: &BalanceSettings,
+) -> BranchStability {
+    BranchStability::of(
+        points
+            .par_iter()
+            .map(|p| cycle_stability_by_hill(equations, p, settings))
+            .collect(),
+    )
+}
+
+/// The stability of cycles already balanced (`cycles[i]` of the thesis point `points[i]`),
+/// from their Hill's matrices, in parallel.
+pub fn balanced_branch_stability(
+    equations: &FlutterModel,
+    points: &[LimitCyclePoint],
+    cycles: &[Result<BalanceCycle>],
+    settings: &BalanceSettings,
+) -> BranchStability {
+    BranchStability::of(
+        points
+            .par_iter()
+            .zip(cycles)
+            .map(|(p, c)| match c {
+                Ok(c) => hill_stability(equations, c, p.point.amplitude_deg, settings),
+                Err(e) => Err(crate::error::failed(
+                    "multi-harmonic cycle",
+                    format_args!("{e}"),
+                )),
+            })
+            .collect(),
+    )
+}
+
+/// The rows of a branch taken to `H` harmonics: each converged cycle as a thesis point (with
+/// its family), up to the first that did not converge, and the cycles themselves.
+pub fn rows_of(
+    thesis: &[LimitCyclePoint],
+    cycles: Vec<Result<BalanceCycle>>,
+) -> (Vec<LimitCyclePoint>, Vec<Result<BalanceCycle>>) {
+    let found = cycles.iter().take_while(|c| c.is_ok()).count();
+    let cycles: Vec<_> = cycles.into_iter().take(found).collect();
+    let rows = thesis
+        .iter()
+        .zip(&cycles)
+        .filter_map(|(t, c)| {
+            c.as_ref().ok().map(|c| LimitCyclePoint {
+                point: c.to_point(),
+                family: t.family,
+            })
+        })
+        .collect();
+    (rows, cycles)
+}
+
+/// One paragraph on the truncation of a branch taken to `H` harmonics: its first, middle
+/// and last cycle solved again at `2H` (at the same amplitude), how far speed and frequency
+/// move, and the branch's end where a cycle did not converge.
+pub fn describe_convergence(
+    equations: &FlutterModel,
+    cycles: &[Result<BalanceCycle>],
+    settings: &BalanceSettings,
+) -> String {
+    let h = settings.harmonics;
+    let mut s = format!(
+        "multi-harmonic balance of {h} harmonics on {} samples a period:",
+        settings.samples()
+    );
+    let found: Vec<&BalanceCycle> = cycles.iter().map_while(|c| c.as_ref().ok()).collect();
+    if let Some(Err(e)) = cycles.get(found.len()) {
+        s += &format!(
+            " the branch ends at cycle {} of {} ({e});",
+            found.len() + 1,
+            cycles.len()
+        );
+    }
+    let doubled = BalanceSettings {
+        harmonics: 2 * h,
+        time_samples: 0,
+        ..*settings
+    };
+    let picks = [0, found.len() / 2, found.len().saturating_sub(1)];
+    let (mut speed, mut frequency, mut checked) = (0.0_f64, 0.0_f64, 0);
+    for &i in picks.iter().take(if found.is_empty() { 0 } else { 3 }) {
+        let c = found[i];
+        let constraint = CycleConstraint::StallAmplitude(c.amplitude_deg.to_radians());
+        if let Ok(d) = balance_cycle_from(equations, &c.padded(2 * h), constraint, &doubled) {
+            speed = speed.max((d.speed_mps - c.speed_mps).abs());
+            frequency = frequency.max((d.frequency_hz / c.frequency_hz - 1.0).abs());
+            checked += 1;
+        }
+    }
+    if checked > 0 {
+        s += &format!(
+            " at {} harmonics the first, middle and last cycles move by at most {speed:.2e} m/s \
+             in speed and {frequency:.2e} (relative) in frequency",
+            2 * h
+        );
+    } else {
+        s += &format!(" no cycle could be checked at {} harmonics", 2 * h);
+    }
+    s
+}
