@@ -152,6 +152,26 @@ fn stability(c: &mut Criterion) {
     group.bench_function("branch_120_points_with_stability_theta_r_5deg", |b| {
         b.iter(|| branch_stability(&model, &branch, &settings))
     });
+    // The same cycle and branch by the multi-harmonic balance at its default order (issue
+    // "Limit cycles to any harmonic order": one cycle with its stability under 300 µs, a
+    // 120-point branch under 40 ms): the balance at the cycle's speed, then Hill's matrix or
+    // the monodromy matrix along the balance.
+    use stallfit::flutter::multi_harmonic::{
+        balance_cycle, branch_stability_by_balance, hill_stability, monodromy_stability,
+        BalanceSettings, BalancedStability, CycleConstraint,
+    };
+    let mh = BalanceSettings::default();
+    let at_speed = || balance_cycle(&model, &cycle.point, CycleConstraint::Speed, &mh).unwrap();
+    group.bench_function("balance_one_cycle_theta_r_5deg_6deg", |b| b.iter(at_speed));
+    group.bench_function("balance_and_monodromy_one_cycle_theta_r_5deg_6deg", |b| {
+        b.iter(|| monodromy_stability(&model, &at_speed(), 6.0, &mh).unwrap())
+    });
+    group.bench_function("balance_and_hill_one_cycle_theta_r_5deg_6deg", |b| {
+        b.iter(|| hill_stability(&model, &at_speed(), 6.0, &mh).unwrap())
+    });
+    group.bench_function("branch_120_points_balance_monodromy_theta_r_5deg", |b| {
+        b.iter(|| branch_stability_by_balance(&model, &branch, BalancedStability::Monodromy, &mh))
+    });
     group.finish();
 }
 

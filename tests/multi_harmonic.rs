@@ -5,11 +5,15 @@
 
 use stallfit::aero::FitTable;
 use stallfit::flutter::branches::{limit_cycle_branch_ended, BranchFamily, LimitCyclePoint};
-use stallfit::flutter::floquet::{cycle_stability, FloquetSettings};
+use stallfit::flutter::floquet::{
+    cycle_stability, periodic_orbit_from, poincare_multipliers, FloquetSettings,
+};
 use stallfit::flutter::harmonic_balance::FlutterModel;
 use stallfit::flutter::multi_harmonic::{
-    balance_cycle, hill_stability, BalanceSettings, CycleConstraint, DEFAULT_HARMONICS,
+    balance_cycle, hill_stability, monodromy_stability, BalanceSettings, CycleConstraint,
+    DEFAULT_HARMONICS,
 };
+use stallfit::flutter::time_domain::{RMode, TimeDomainModel, STATES};
 use stallfit::structure::Wing;
 
 /// The Table 5 branch at `root_deg` (0.5 to 16 deg by 0.5) of `family`, with its model.
@@ -62,15 +66,23 @@ fn balance_against_shooting(stride: usize, samples: usize) {
             assert!(da <= 0.005, "{at}: amplitude {da:.4} deg from shooting's");
             let df = (cycle.frequency_hz / shot.orbit.frequency_hz - 1.0).abs();
             assert!(df <= 1e-4, "{at}: frequency {df:.2e} from shooting's");
-            let dm = (hill.max_abs() - shot.max_abs()).abs();
-            assert!(
-                dm <= 1e-3 * shot.max_abs().max(1.0),
-                "{at}: largest multiplier {} against shooting's {}",
-                hill.max_abs(),
-                shot.max_abs()
-            );
-            if (shot.max_abs() - 1.0).abs() > 0.02 {
-                assert_eq!(hill.stable(), shot.stable(), "{at}: verdicts differ");
+            let mono =
+                monodromy_stability(&equations, &cycle, p.point.amplitude_deg, &settings).unwrap();
+            for (method, s) in [("Hill", &hill), ("monodromy", &mono)] {
+                let dm = (s.max_abs() - shot.max_abs()).abs();
+                assert!(
+                    dm <= 1e-3 * shot.max_abs().max(1.0),
+                    "{at}: {method}'s largest multiplier {} against shooting's {}",
+                    s.max_abs(),
+                    shot.max_abs()
+                );
+                if (shot.max_abs() - 1.0).abs() > 0.02 {
+                    assert_eq!(
+                        s.stable(),
+                        shot.stable(),
+                        "{at}: {method}'s verdict differs"
+                    );
+                }
             }
             checked += 1;
         }
@@ -144,7 +156,7 @@ fn hill_fills_the_stability_columns_and_says_so() {
     // Every cycle of this branch is unstable by shooting (|μ| 1.19-1.24, tests/stability.rs's
     // method); Hill's verdicts are the same, and the report names the method.
     let (csv, err) = lco(&["--stability", "hill"]);
-    assert!(err.contains("Hill's matrix"), "{err}");
+    assert!(err.contains("multipliers: Hill's matrix"), "{err}");
     let rows: Vec<&str> = csv.lines().skip(1).collect();
     assert_eq!(rows.len(), 8);
     assert!(
@@ -177,4 +189,102 @@ fn harmonics_above_one_rebalance_the_rows_and_report_the_truncation() {
         let amp = |l: &str| l.split(',').nth(1).unwrap().parse::<f64>().unwrap();
         assert!((amp(a) - amp(b)).abs() < 1e-9, "{a} / {b}");
     }
+}
+
+/// The largest multiplier's modulus of the time domain's own monodromy matrix over one
+/// period from `y0`: the flow and its variational equations `Φ' = J Φ` integrated together by
+/// the classical Runge-Kutta method on fixed steps (independent of the balance's series and
+/// of the crate's adaptive integrator), reduced to the Poincaré map.
+fn flow_multiplier(model: &TimeDomainModel, y0: [f64; STATES], period: f64) -> f64 {
+    type M = [[f64; STATES]; STATES];
+    let steps = 20_000;
+    let h = period / steps as f64;
+    let f = |y: &[f64; STATES], phi: &M| -> ([f64; STATES], M) {
+        let j = model.jacobian(y);
+        let dphi = std::array::from_fn(|r| {
+            std::array::from_fn(|c| (0..STATES).map(|k| j[r][k] * phi[k][c]).sum())
+        });
+        (model.derivatives(y), dphi)
+    };
+    let step = |y: &[f64; STATES], phi: &M, s: f64, dy: &[f64; STATES], dphi: &M| {
+        let y2: [f64; STATES] = std::array::from_fn(|i| y[i] + s * dy[i]);
+        let p2: M = std::array::from_fn(|r| std::array::from_fn(|c| phi[r][c] + s * dphi[r][c]));
+        (y2, p2)
+    };
+    let mut y = y0;
+    let mut phi: M = std::array::from_fn(|r| std::array::from_fn(|c| f64::from(u8::from(r == c))));
+    for _ in 0..steps {
+        let (k1, l1) = f(&y, &phi);
+        let (y2, p2) = step(&y, &phi, 0.5 * h, &k1, &l1);
+        let (k2, l2) = f(&y2, &p2);
+        let (y3, p3) = step(&y, &phi, 0.5 * h, &k2, &l2);
+        let (k3, l3) = f(&y3, &p3);
+        let (y4, p4) = step(&y, &phi, h, &k3, &l3);
+        let (k4, l4) = f(&y4, &p4);
+        y = std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+        phi = std::array::from_fn(|r| {
+            std::array::from_fn(|c| {
+                phi[r][c] + h / 6.0 * (l1[r][c] + 2.0 * l2[r][c] + 2.0 * l3[r][c] + l4[r][c])
+            })
+        });
+    }
+    let flow = model.derivatives(&y0);
+    let (_, multipliers) = poincare_multipliers(&phi, &flow, STATES).unwrap();
+    multipliers[0].norm()
+}
+
+#[test]
+fn bending_cycles_get_verdicts_that_the_time_domain_confirms() {
+    // The bending family at 1 deg root angle, whose orbits single shooting does not close
+    // (their multipliers run from 1e2 to 1e5: one period amplifies the start's error past
+    // the orbit's size). Every cycle up to 6.5 deg gets a verdict from the monodromy matrix
+    // along its balance; Hill's matrix of the same balance (10 harmonics: the torsion mode
+    // runs five times faster than these 3-Hz cycles) gives the same critical multiplier's
+    // modulus within 10 %. On the three smallest (|μ| 80-1000) the time domain confirms it:
+    // started from the balance's state (not the thesis's), the crate's shooting closes the
+    // orbit, and that orbit's own monodromy matrix (the flow and its variational equations
+    // by fixed-step Runge-Kutta, [`flow_multiplier`]) gives |μ| within 1 % (0.17 % at 0.5
+    // deg, 84.03 against 83.89; at 4 harmonics the balance is 30 % off, 59.4, and shooting
+    // from it diverges).
+    let settings = BalanceSettings::with_harmonics(10);
+    let (equations, points) = table5_branch(1.0, BranchFamily::Bending);
+    let mut verdicts = 0;
+    for p in points.iter().filter(|p| p.point.amplitude_deg <= 6.5) {
+        let a = CycleConstraint::StallAmplitude(p.point.amplitude_deg.to_radians());
+        let cycle = balance_cycle(&equations, &p.point, a, &settings).unwrap();
+        let at = format!("{:.2}-deg bending cycle", cycle.amplitude_deg);
+        let mono = monodromy_stability(&equations, &cycle, p.point.amplitude_deg, &settings)
+            .unwrap_or_else(|e| panic!("{at}: {e}"));
+        let hill = hill_stability(&equations, &cycle, p.point.amplitude_deg, &settings)
+            .unwrap_or_else(|e| panic!("{at}: {e}"));
+        assert!(mono.unstable() && hill.unstable(), "{at}: not unstable");
+        let ratio = hill.max_abs() / mono.max_abs();
+        assert!(
+            (ratio - 1.0).abs() < 0.1,
+            "{at}: Hill {} against monodromy {}",
+            hill.max_abs(),
+            mono.max_abs()
+        );
+        verdicts += 1;
+        if verdicts <= 3 {
+            let model =
+                TimeDomainModel::new(equations.clone(), cycle.speed_mps, RMode::Frozen, 2.0)
+                    .unwrap();
+            let (orbit, _) = periodic_orbit_from(
+                &model,
+                cycle.state_at(0.0),
+                cycle.period_tau(),
+                None,
+                &FloquetSettings::default(),
+            )
+            .unwrap_or_else(|e| panic!("{at}: {e}"));
+            let flow = flow_multiplier(&model, orbit.initial_state, orbit.period_tau);
+            assert!(
+                (flow / mono.max_abs() - 1.0).abs() < 0.01,
+                "{at}: the flow's |μ| {flow} against the balance's {}",
+                mono.max_abs()
+            );
+        }
+    }
+    assert_eq!(verdicts, 13);
 }

@@ -7,7 +7,7 @@ use clap::{Args, Subcommand, ValueEnum};
 use stallfit::aero::theodorsen::TheodorsenModel;
 use stallfit::flutter::branches::BranchFamily;
 use stallfit::flutter::floquet::{boundary_stability, BranchStability};
-use stallfit::flutter::multi_harmonic::BalanceSettings;
+use stallfit::flutter::multi_harmonic::{BalanceSettings, BalancedStability};
 use stallfit::flutter::SolutionConditions;
 use stallfit::report;
 
@@ -135,8 +135,9 @@ pub struct BalanceArgs {
     #[arg(long, default_value_t = 1)]
     pub harmonics: usize,
     /// How each cycle's Floquet multipliers are found: shooting the time-domain orbit, or
-    /// Hill's matrix of a multi-harmonic balance (of `--harmonics` harmonics, or 3 with the
-    /// thesis's balance). Default: shooting with the thesis's balance, hill above it.
+    /// from a multi-harmonic balance of the cycle (of `--harmonics` harmonics, or 4 with the
+    /// thesis's balance), by Hill's matrix or by the monodromy matrix along the balanced
+    /// cycle. Default: shooting with the thesis's balance, monodromy above it.
     #[arg(long, value_enum)]
     pub stability: Option<StabilityMethod>,
 }
@@ -148,6 +149,8 @@ pub enum StabilityMethod {
     Shooting,
     /// Hill's matrix of the multi-harmonic balance.
     Hill,
+    /// The monodromy matrix of the variational equations along the balanced cycle.
+    Monodromy,
 }
 
 impl BalanceArgs {
@@ -159,15 +162,20 @@ impl BalanceArgs {
         Ok((self.harmonics > 1).then(|| BalanceSettings::with_harmonics(self.harmonics)))
     }
 
-    /// The method of the stability columns and, for Hill's, the balance's settings.
-    fn stability(&self) -> Result<Option<BalanceSettings>> {
+    /// The method of the stability columns and, unless shooting, the balance's settings.
+    fn stability(&self) -> Result<Option<(BalancedStability, BalanceSettings)>> {
         let rows = self.rows()?;
         let method = self.stability.unwrap_or(if rows.is_some() {
-            StabilityMethod::Hill
+            StabilityMethod::Monodromy
         } else {
             StabilityMethod::Shooting
         });
-        Ok((method == StabilityMethod::Hill).then(|| rows.unwrap_or_default()))
+        let settings = rows.unwrap_or_default();
+        Ok(match method {
+            StabilityMethod::Shooting => None,
+            StabilityMethod::Hill => Some((BalancedStability::Hill, settings)),
+            StabilityMethod::Monodromy => Some((BalancedStability::Monodromy, settings)),
+        })
     }
 }
 
@@ -276,14 +284,32 @@ fn lco_rows_and_stability(
         return Ok((points, BranchStability::default()));
     }
     let stability = match (&hill, &cycles) {
-        (Some(settings), Some(cycles)) => {
-            mh::balanced_branch_stability(equations, &points, cycles, settings)
+        (Some((method, settings)), Some(cycles)) => {
+            mh::balanced_branch_stability(equations, &points, cycles, *method, settings)
         }
-        (Some(settings), None) => mh::branch_stability_by_hill(equations, &points, settings),
+        (Some((method, settings)), None) => {
+            mh::branch_stability_by_balance(equations, &points, *method, settings)
+        }
         (None, _) => {
             stallfit::flutter::floquet::branch_stability(equations, &points, &Default::default())
         }
     };
+    if let Some((method, settings)) = &hill {
+        eprintln!(
+            "multipliers: {} the cycle balanced to {} harmonics on {} samples a period{}",
+            match method {
+                BalancedStability::Hill => "Hill's matrix of",
+                BalancedStability::Monodromy => "the monodromy matrix along",
+            },
+            settings.harmonics,
+            settings.samples(),
+            if a.balance.harmonics == 1 {
+                " (more for a cycle slower than the torsion mode: 2 f_alpha / f)"
+            } else {
+                ""
+            }
+        );
+    }
     eprintln!("{}", stability.describe(&points));
     Ok((points, stability))
 }

@@ -73,13 +73,13 @@ impl BranchStability {
     /// (amplitudes and speeds of `points`, the branch the results are of) and the points
     /// without a result.
     pub fn describe(&self, points: &[LimitCyclePoint]) -> String {
-        let by_hill = self
+        let balanced = self
             .cycles
             .iter()
             .flatten()
             .any(|c| c.orbit.closure == super::OrbitClosure::Balanced);
-        let mut s = String::from(if by_hill {
-            "stability (Floquet multipliers from Hill's matrix of the multi-harmonic balance):"
+        let mut s = String::from(if balanced {
+            "stability (Floquet multipliers of the multi-harmonic balance's cycle):"
         } else {
             "stability (Floquet multipliers of the time-domain orbit):"
         });

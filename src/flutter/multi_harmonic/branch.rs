@@ -2,8 +2,8 @@
 //! matrix: the same rows, each the cycle of the whole system at the row's amplitude.
 
 use super::{
-    balance_cycle, balance_cycle_from, hill_stability, BalanceCycle, BalanceSettings,
-    CycleConstraint,
+    balance_cycle, balance_cycle_from, hill_stability, monodromy_stability, BalanceCycle,
+    BalanceSettings, CycleConstraint,
 };
 use crate::error::Result;
 use crate::flutter::branches::LimitCyclePoint;
@@ -45,16 +45,48 @@ pub fn balance_branch(
         .collect()
 }
 
-/// The cycle of `settings.harmonics` harmonics at each thesis point's own speed (the cycle
-/// the shooting closes), with its stability from Hill's matrix; where the balance at the
-/// speed does not converge (a family of cycles at one speed, or a start too far from the
-/// cycle), the cycle at the point's amplitude.
-pub fn cycle_stability_by_hill(
+/// How a balanced cycle's Floquet multipliers are found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BalancedStability {
+    /// Hill's matrix ([`hill_stability`]).
+    Hill,
+    /// The monodromy matrix along the balanced cycle ([`monodromy_stability`]).
+    Monodromy,
+}
+
+impl BalancedStability {
+    /// The stability of `cycle` by this method.
+    pub fn of(
+        self,
+        equations: &FlutterModel,
+        cycle: &BalanceCycle,
+        balance_amplitude_deg: f64,
+        settings: &BalanceSettings,
+    ) -> Result<CycleStability> {
+        match self {
+            BalancedStability::Hill => {
+                hill_stability(equations, cycle, balance_amplitude_deg, settings)
+            }
+            BalancedStability::Monodromy => {
+                monodromy_stability(equations, cycle, balance_amplitude_deg, settings)
+            }
+        }
+    }
+}
+
+/// The cycle of `settings.harmonics` harmonics (more where the cycle needs them:
+/// [`BalanceSettings::resolving`]) at each thesis point's own speed (the cycle the shooting
+/// closes), with its stability by `method`; where the balance at the speed does not converge
+/// (a family of cycles at one speed, or a start too far from the cycle), the cycle at the
+/// point's amplitude.
+pub fn cycle_stability_by_balance(
     equations: &FlutterModel,
     point: &LimitCyclePoint,
+    method: BalancedStability,
     settings: &BalanceSettings,
 ) -> Result<CycleStability> {
     let p = &point.point;
+    let settings = &settings.resolving(p);
     let cycle = balance_cycle(equations, p, CycleConstraint::Speed, settings).or_else(|_| {
         balance_cycle(
             equations,
@@ -63,29 +95,31 @@ pub fn cycle_stability_by_hill(
             settings,
         )
     })?;
-    hill_stability(equations, &cycle, p.amplitude_deg, settings)
+    method.of(equations, &cycle, p.amplitude_deg, settings)
 }
 
-/// [`cycle_stability_by_hill`] of every point of a branch, in parallel.
-pub fn branch_stability_by_hill(
+/// [`cycle_stability_by_balance`] of every point of a branch, in parallel.
+pub fn branch_stability_by_balance(
     equations: &FlutterModel,
     points: &[LimitCyclePoint],
+    method: BalancedStability,
     settings: &BalanceSettings,
 ) -> BranchStability {
     BranchStability::of(
         points
             .par_iter()
-            .map(|p| cycle_stability_by_hill(equations, p, settings))
+            .map(|p| cycle_stability_by_balance(equations, p, method, settings))
             .collect(),
     )
 }
 
-/// The stability of cycles already balanced (`cycles[i]` of the thesis point `points[i]`),
-/// from their Hill's matrices, in parallel.
+/// The stability of cycles already balanced (`cycles[i]` of the thesis point `points[i]`)
+/// by `method`, in parallel.
 pub fn balanced_branch_stability(
     equations: &FlutterModel,
     points: &[LimitCyclePoint],
     cycles: &[Result<BalanceCycle>],
+    method: BalancedStability,
     settings: &BalanceSettings,
 ) -> BranchStability {
     BranchStability::of(
@@ -93,7 +127,7 @@ pub fn balanced_branch_stability(
             .par_iter()
             .zip(cycles)
             .map(|(p, c)| match c {
-                Ok(c) => hill_stability(equations, c, p.point.amplitude_deg, settings),
+                Ok(c) => method.of(equations, c, p.point.amplitude_deg, settings),
                 Err(e) => Err(crate::error::failed(
                     "multi-harmonic cycle",
                     format_args!("{e}"),
@@ -138,6 +172,15 @@ pub fn describe_convergence(
         settings.samples()
     );
     let found: Vec<&BalanceCycle> = cycles.iter().map_while(|c| c.as_ref().ok()).collect();
+    if let Some(c) = found.first() {
+        let needed = BalanceSettings::resolving_harmonics(c.reduced_frequency, c.k_alpha);
+        if needed > h {
+            s += &format!(
+                " too few for these cycles, slower than the torsion mode (they need {needed}: \
+                 `--harmonics {needed}`);"
+            );
+        }
+    }
     if let Some(Err(e)) = cycles.get(found.len()) {
         s += &format!(
             " the branch ends at cycle {} of {} ({e});",

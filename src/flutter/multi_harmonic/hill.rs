@@ -145,7 +145,23 @@ pub fn hill_stability(
     let hill = balance.hill_matrix(cycle)?;
     let spectrum = hill_spectrum(&hill, cycle)?;
     let multipliers = spectrum.nontrivial_multipliers();
-    Ok(CycleStability {
+    Ok(balanced_stability(
+        cycle,
+        balance_amplitude_deg,
+        spectrum.multiplier(spectrum.trivial),
+        multipliers,
+    ))
+}
+
+/// A balanced cycle's [`CycleStability`]: its orbit the cycle itself, with the trivial
+/// multiplier and the others (largest modulus first) however found.
+pub(crate) fn balanced_stability(
+    cycle: &BalanceCycle,
+    balance_amplitude_deg: f64,
+    trivial: Complex64,
+    multipliers: Vec<Complex64>,
+) -> CycleStability {
+    CycleStability {
         orbit: PeriodicOrbit {
             initial_state: cycle.state_at(0.0),
             period_tau: cycle.period_tau(),
@@ -161,7 +177,7 @@ pub fn hill_stability(
             .copied()
             .unwrap_or(Complex64::new(0.0, 0.0)),
         multipliers,
-        trivial_multiplier: spectrum.multiplier(spectrum.trivial),
+        trivial_multiplier: trivial,
         balance_amplitude_deg,
-    })
+    }
 }

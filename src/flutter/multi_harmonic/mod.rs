@@ -3,14 +3,14 @@
 //!
 //! The thesis's balance ([`crate::flutter::harmonic_balance`]) keeps one harmonic of the
 //! structure and two of the stall equation, in six unknowns. Here every state of
-//! [`TimeDomainModel`] (modal coordinates and rates, the three lag states, the stall parts
+//! [`TimeDomainModel`](crate::flutter::time_domain::TimeDomainModel) (modal coordinates and rates, the three lag states, the stall parts
 //! and their cycle-mean filters: the model `simulate` integrates and the shooting closes) is a
 //! real Fourier series of `H` harmonics in the phase `θ = k τ`, and the equations
 //! `k dy/dθ = f(y)` are balanced harmonic by harmonic. The right-hand side is evaluated on a
 //! grid of the phase and transformed by FFT (the alternating frequency-time scheme of Cameron
 //! and Griffin 1989, as NLvib does it, Krack and Gross 2019, ch. 3), and the Jacobian is the
 //! exact derivative of that discrete scheme: the closed-form Jacobian of the right-hand side
-//! sampled on the same grid, its harmonic blocks taken by FFT ([`aft`]). The static curves are
+//! sampled on the same grid, its harmonic blocks taken by FFT ([`FourierGrid`]). The static curves are
 //! piecewise linear, so their sampled derivative is exact; where the grid is too coarse for a
 //! break it is the discrete scheme that is solved, and the grid is refined by the settings.
 //!
@@ -29,13 +29,15 @@
 mod aft;
 mod branch;
 pub mod hill;
+pub mod monodromy;
 
 pub use aft::FourierGrid;
 pub use branch::{
-    balance_branch, balanced_branch_stability, branch_stability_by_hill, cycle_stability_by_hill,
-    describe_convergence, rows_of,
+    balance_branch, balanced_branch_stability, branch_stability_by_balance,
+    cycle_stability_by_balance, describe_convergence, rows_of, BalancedStability,
 };
 pub use hill::{hill_stability, HillSpectrum};
+pub use monodromy::{monodromy_along, monodromy_stability};
 
 use super::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
 use super::time_domain::{index, STATES};
@@ -101,6 +103,30 @@ impl BalanceSettings {
             self.time_samples
         } else {
             (32 * self.harmonics).next_power_of_two().max(128)
+        }
+    }
+
+    /// The harmonics a cycle of reduced frequency `k` needs at the speed parameter `kα` for
+    /// the torsion mode's motion to lie well inside them: `2 kα / k` rounded up. The bending
+    /// family's 3-Hz cycles beside the 16-Hz torsion mode need 11: at 4 their largest
+    /// multiplier is 30 % off (59 against the orbit's 84 at 0.5 deg, 1 deg root angle),
+    /// at 8 0.8 %, at 10 0.2 %.
+    pub fn resolving_harmonics(k: f64, k_alpha: f64) -> usize {
+        (2.0 * k_alpha / k).ceil().max(1.0) as usize
+    }
+
+    /// These settings with the harmonics raised to [`BalanceSettings::resolving_harmonics`]
+    /// of the thesis point `point` where they are fewer (the grid then chosen anew).
+    pub fn resolving(&self, point: &HarmonicBalancePoint) -> BalanceSettings {
+        use super::harmonic_balance::unknown as u;
+        let needed = Self::resolving_harmonics(point.x[u::REDUCED_FREQUENCY], point.x[u::K_ALPHA]);
+        if needed <= self.harmonics {
+            return *self;
+        }
+        BalanceSettings {
+            harmonics: needed,
+            time_samples: 0,
+            ..*self
         }
     }
 
@@ -292,8 +318,24 @@ pub fn balance_cycle(
     let mut z = balance.start_from_point(point);
     balance.solve(&mut z, Unknowns::Driven, settings)?;
     let iterations = balance.solve(&mut z, Unknowns::from(constraint), settings)?;
-    balance.cycle(&z, iterations)
+    let cycle = balance.cycle(&z, iterations)?;
+    if cycle.amplitude_deg < COLLAPSED_SHARE * point.amplitude_deg {
+        // The steady state (every harmonic zero) solves the balance at any speed.
+        return Err(invalid(
+            "amplitude_deg",
+            cycle.amplitude_deg,
+            &format!(
+                "the balance started from the {:.3}-deg cycle collapsed to the steady state",
+                point.amplitude_deg
+            ),
+        ));
+    }
+    Ok(cycle)
 }
+
+/// A cycle found at a speed whose amplitude is below this share of its start's has
+/// collapsed onto the steady state.
+const COLLAPSED_SHARE: f64 = 0.1;
 
 /// The cycle near `start` (a cycle of the same harmonic order) with `constraint` fixing its
 /// member: the step of a continuation.

@@ -23,6 +23,12 @@ pub(crate) struct Balance {
     samples: Vec<f64>,
     rates: Vec<f64>,
     mean_filter_periods: f64,
+    /// Work buffers of the Jacobian: every sample's, the samples of the entries that change
+    /// packed, their harmonic blocks, and the equations' Jacobian (row-major).
+    sampled: Vec<crate::flutter::time_domain::Jacobian>,
+    packed: Vec<f64>,
+    blocks: Vec<f64>,
+    jacobian: Vec<f64>,
 }
 
 impl Balance {
@@ -48,6 +54,10 @@ impl Balance {
             samples: vec![0.0; n],
             rates: vec![0.0; n],
             mean_filter_periods: settings.mean_filter_periods,
+            sampled: Vec::new(),
+            packed: Vec::new(),
+            blocks: Vec::new(),
+            jacobian: Vec::new(),
         })
     }
 
@@ -134,16 +144,32 @@ impl Balance {
         r
     }
 
-    /// `∂(k dY/dθ - F)/∂Y`: the negative of Hill's matrix. With `cell_averages`, the
-    /// Jacobian at a sample whose cell a break of the static curves crosses is its average
-    /// over the cell ([`Balance::cell_average_jacobian`]), not its value at the sample.
-    pub(crate) fn balance_jacobian(&mut self, y: &[f64], k: f64, cell_averages: bool) -> Mat<f64> {
+    /// `∂(k dY/dθ - F)/∂Y`: the negative of Hill's matrix, into `out` (row-major, `stride`
+    /// columns, rows and columns `0..n (2H + 1)`; the caller has zeroed them). With
+    /// `cell_averages`, the Jacobian at a sample whose cell a break of the static curves
+    /// crosses is its average over the cell ([`Balance::cell_average_jacobian`]), not its value
+    /// at the sample.
+    fn fill_balance_jacobian(
+        &mut self,
+        y: &[f64],
+        k: f64,
+        cell_averages: bool,
+        out: &mut [f64],
+        stride: usize,
+    ) {
         let (n, nt, w) = (self.states, self.grid.samples(), self.width());
         self.grid.to_samples(y, &mut self.samples);
-        let angles: Vec<f64> = (0..nt)
-            .map(|j| self.model.stall_station_angle(&self.sample_state(j)))
-            .collect();
-        let mut series = vec![0.0; n * n * nt];
+        let angles: Vec<f64> = if cell_averages {
+            (0..nt)
+                .map(|j| self.model.stall_station_angle(&self.sample_state(j)))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        // Every sample's Jacobian, and which entries change along the cycle.
+        let mut varying = [[false; STATES]; STATES];
+        let mut jacobians = std::mem::take(&mut self.sampled);
+        jacobians.clear();
         for j in 0..nt {
             let state = self.sample_state(j);
             let jac = if cell_averages {
@@ -151,47 +177,55 @@ impl Balance {
             } else {
                 self.model.jacobian(&state)
             };
-            for r in 0..n {
-                for c in 0..n {
-                    series[(r * n + c) * nt + j] = jac[r][c];
+            if let Some(first) = jacobians.first() {
+                for ((v, a), b) in varying.iter_mut().zip(&jac).zip(first) {
+                    for ((v, x), y) in v.iter_mut().zip(a).zip(b) {
+                        *v |= x.to_bits() != y.to_bits();
+                    }
+                }
+            }
+            jacobians.push(jac);
+        }
+        let first = jacobians[0];
+        let mut moving = Vec::new();
+        for r in 0..n {
+            for c in 0..n {
+                if varying[r][c] {
+                    moving.push((r, c));
+                } else if first[r][c] != 0.0 {
+                    for a in 0..w {
+                        out[(r * w + a) * stride + c * w + a] = -first[r][c];
+                    }
                 }
             }
         }
-        let mut m = Mat::<f64>::zeros(n * w, n * w);
-        let mut varying = Vec::new();
-        for e in 0..n * n {
-            let s = &series[e * nt..(e + 1) * nt];
-            let (r, c) = (e / n, e % n);
-            if s.iter().all(|v| v.to_bits() == s[0].to_bits()) {
-                for a in 0..w {
-                    m[(r * w + a, c * w + a)] = -s[0];
-                }
-            } else {
-                varying.push(e);
-            }
+        let mut packed = std::mem::take(&mut self.packed);
+        packed.clear();
+        for &(r, c) in &moving {
+            packed.extend(jacobians.iter().map(|jac| jac[r][c]));
         }
-        let mut packed = Vec::with_capacity(varying.len() * nt);
-        for e in &varying {
-            packed.extend_from_slice(&series[e * nt..(e + 1) * nt]);
-        }
-        let mut blocks = vec![0.0; varying.len() * w * w];
+        let mut blocks = std::mem::take(&mut self.blocks);
+        blocks.resize(moving.len() * w * w, 0.0);
         self.grid.operator_blocks(&packed, &mut blocks);
-        for (e, b) in varying.iter().zip(blocks.chunks_exact(w * w)) {
-            let (r, c) = (e / n, e % n);
+        for ((r, c), b) in moving.iter().zip(blocks.chunks_exact(w * w)) {
             for a in 0..w {
-                for d in 0..w {
-                    m[(r * w + a, c * w + d)] = -b[a * w + d];
+                let row = &mut out[(r * w + a) * stride + c * w..][..w];
+                for (o, v) in row.iter_mut().zip(&b[a * w..(a + 1) * w]) {
+                    *o = -v;
                 }
             }
         }
         for r in 0..n {
             for h in 1..=self.grid.harmonics() {
+                let (ic, is) = (r * w + 2 * h - 1, r * w + 2 * h);
                 let kh = k * h as f64;
-                m[(r * w + 2 * h - 1, r * w + 2 * h)] += kh;
-                m[(r * w + 2 * h, r * w + 2 * h - 1)] -= kh;
+                out[ic * stride + is] += kh;
+                out[is * stride + ic] -= kh;
             }
         }
-        m
+        self.sampled = jacobians;
+        self.packed = packed;
+        self.blocks = blocks;
     }
 
     /// The Jacobian at sample `j` (state `state`) averaged over its cell
@@ -286,22 +320,25 @@ impl Balance {
         Ok(e)
     }
 
-    /// The Jacobian of [`Balance::equations`] at `z` (full: every row and column).
-    fn equations_jacobian(&mut self, z: &[f64], unknowns: Unknowns) -> Result<Mat<f64>> {
+    /// The Jacobian of [`Balance::equations`] at `z` (full: every row and column) into the
+    /// work buffer `jacobian` (row-major, `m + 2` columns).
+    fn equations_jacobian(&mut self, z: &[f64], unknowns: Unknowns) -> Result<()> {
         let (m, w) = (self.coefficient_count(), self.width());
+        let stride = m + 2;
         let (y, k) = (&z[..m], z[m]);
-        let mut j = Mat::<f64>::zeros(m + 2, m + 2);
-        let b = self.balance_jacobian(y, k, false);
-        j.as_mut().submatrix_mut(0, 0, m, m).copy_from(&b);
+        let mut j = std::mem::take(&mut self.jacobian);
+        j.clear();
+        j.resize(stride * stride, 0.0);
+        self.fill_balance_jacobian(y, k, false, &mut j, stride);
         // ∂/∂k: dY/dθ.
         let mut dy = vec![0.0; m];
         for (c, out) in y.chunks_exact(w).zip(dy.chunks_exact_mut(w)) {
             add_phase_derivative(c, 1.0, out);
         }
         for (i, v) in dy.iter().enumerate() {
-            j[(i, m)] = *v;
+            j[i * stride + m] = *v;
         }
-        j[(m, Q2 * w + 1)] = 1.0;
+        j[m * stride + Q2 * w + 1] = 1.0;
         if let Unknowns::AtAmplitude(_) = unknowns {
             let ka = z[m + 1];
             let step = K_ALPHA_STEP * ka;
@@ -310,16 +347,17 @@ impl Balance {
             let moved = self.balance_residual(y, k);
             self.set_k_alpha(ka)?;
             for i in 0..m {
-                j[(i, m + 1)] = (moved[i] - base[i]) / step;
+                j[i * stride + m + 1] = (moved[i] - base[i]) / step;
             }
             let ([c, s], [gc, gs]) = self.first_harmonic_angle(y);
             let amp = c.hypot(s).max(f64::MIN_POSITIVE);
             for ((ic, wc), (is, ws)) in gc.iter().zip(&gs) {
-                j[(m + 1, *ic)] += wc * c / amp;
-                j[(m + 1, *is)] += ws * s / amp;
+                j[(m + 1) * stride + *ic] += wc * c / amp;
+                j[(m + 1) * stride + *is] += ws * s / amp;
             }
         }
-        Ok(j)
+        self.jacobian = j;
+        Ok(())
     }
 
     /// The indices of the unknowns moved (and equations solved) by `unknowns`.
@@ -353,8 +391,9 @@ impl Balance {
             if iteration == settings.max_iterations || !residual.is_finite() {
                 break;
             }
-            let full = self.equations_jacobian(z, unknowns)?;
-            let a = dense(sel.len(), sel.len(), |r, c| full[(sel[r], sel[c])]);
+            self.equations_jacobian(z, unknowns)?;
+            let (full, stride) = (&self.jacobian, m + 2);
+            let a = dense(sel.len(), sel.len(), |r, c| full[sel[r] * stride + sel[c]]);
             let rhs = dense(sel.len(), 1, |r, _| -e[sel[r]]);
             let step = a.partial_piv_lu().solve(&rhs);
             if (0..sel.len()).any(|r| !step[(r, 0)].is_finite()) {
@@ -416,12 +455,15 @@ impl Balance {
     /// Hill's matrix at the converged cycle `cycle` (at this balance's speed).
     pub(crate) fn hill_matrix(&mut self, cycle: &BalanceCycle) -> Result<Mat<f64>> {
         self.set_k_alpha(cycle.k_alpha)?;
-        let mut m = self.balance_jacobian(&cycle.coefficients, cycle.reduced_frequency, true);
-        for v in m.as_mut().col_iter_mut() {
-            for x in v.iter_mut() {
-                *x = -*x;
-            }
-        }
-        Ok(m)
+        let size = self.coefficient_count();
+        let mut flat = vec![0.0; size * size];
+        self.fill_balance_jacobian(
+            &cycle.coefficients,
+            cycle.reduced_frequency,
+            true,
+            &mut flat,
+            size,
+        );
+        Ok(dense(size, size, |r, c| -flat[r * size + c]))
     }
 }
