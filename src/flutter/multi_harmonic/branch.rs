@@ -2,8 +2,8 @@
 //! matrix: the same rows, each the cycle of the whole system at the row's amplitude.
 
 use super::{
-    balance_cycle, balance_cycle_from, hill_stability, monodromy_stability, BalanceCycle,
-    BalanceSettings, CycleConstraint,
+    balance_cycle, balance_cycle_from, balance_cycle_near, hill_stability, monodromy_stability,
+    BalanceCycle, BalanceSettings, CycleConstraint,
 };
 use crate::error::Result;
 use crate::flutter::branches::LimitCyclePoint;
@@ -15,6 +15,10 @@ use rayon::prelude::*;
 /// first point's thesis balance. A fixed length, so that results do not depend on the number
 /// of threads.
 const RUN_LENGTH: usize = 12;
+
+/// How much farther from its thesis cycle than its neighbour's a cycle started from the
+/// neighbour may lie (relative amplitude) before it is solved again from its own point.
+const NEIGHBOUR_SLACK: f64 = 0.01;
 
 /// The cycle of `settings.harmonics` harmonics for each thesis branch point of `points`,
 /// at the point's stall-station amplitude (its speed found): started from the neighbour's
@@ -75,30 +79,55 @@ impl BalancedStability {
 }
 
 /// The cycle of `settings.harmonics` harmonics (more where the cycle needs them:
-/// [`BalanceSettings::resolving`]) at each thesis point's own speed (the cycle the shooting
-/// closes), with its stability by `method`; where the balance at the speed does not converge
-/// (a family of cycles at one speed, or a start too far from the cycle), the cycle at the
-/// point's amplitude.
+/// [`BalanceSettings::resolving`]) at the thesis point's own speed (the cycle the shooting
+/// closes), with its stability by `method`, started from `neighbour` (a cycle of the same
+/// order and the thesis point it came from) when given; where the balance at the speed does
+/// not converge (a family of cycles at one speed, or a start too far from the cycle), the
+/// cycle at the point's amplitude. Returns the cycle too, for the next point.
 pub fn cycle_stability_by_balance(
     equations: &FlutterModel,
     point: &LimitCyclePoint,
+    neighbour: Option<(&BalanceCycle, &LimitCyclePoint)>,
     method: BalancedStability,
     settings: &BalanceSettings,
-) -> Result<CycleStability> {
+) -> Result<(CycleStability, BalanceCycle)> {
     let p = &point.point;
     let settings = &settings.resolving(p);
-    let cycle = balance_cycle(equations, p, CycleConstraint::Speed, settings).or_else(|_| {
-        balance_cycle(
-            equations,
-            p,
-            CycleConstraint::StallAmplitude(p.amplitude_deg.to_radians()),
-            settings,
-        )
-    })?;
-    method.of(equations, &cycle, p.amplitude_deg, settings)
+    let near = neighbour
+        .filter(|(c, _)| c.harmonics == settings.harmonics)
+        .and_then(|(c, from)| {
+            let found = balance_cycle_near(
+                equations,
+                p,
+                (c, &from.point),
+                CycleConstraint::Speed,
+                settings,
+            )
+            .ok()?;
+            // A start from the neighbour may slide to another cycle at the same speed: keep
+            // it only while it lies as near its thesis cycle as the neighbour did its own.
+            let off = |c: &BalanceCycle, q: &LimitCyclePoint| {
+                (c.amplitude_deg / q.point.amplitude_deg - 1.0).abs()
+            };
+            (off(&found, point) <= off(c, from) + NEIGHBOUR_SLACK).then_some(found)
+        });
+    let cycle = match near {
+        Some(c) => c,
+        None => balance_cycle(equations, p, CycleConstraint::Speed, settings).or_else(|_| {
+            balance_cycle(
+                equations,
+                p,
+                CycleConstraint::StallAmplitude(p.amplitude_deg.to_radians()),
+                settings,
+            )
+        })?,
+    };
+    let stability = method.of(equations, &cycle, p.amplitude_deg, settings)?;
+    Ok((stability, cycle))
 }
 
-/// [`cycle_stability_by_balance`] of every point of a branch, in parallel.
+/// [`cycle_stability_by_balance`] of every point of a branch: in runs of 12 points in
+/// parallel, each point after a run's first started from its neighbour's cycle.
 pub fn branch_stability_by_balance(
     equations: &FlutterModel,
     points: &[LimitCyclePoint],
@@ -107,8 +136,23 @@ pub fn branch_stability_by_balance(
 ) -> BranchStability {
     BranchStability::of(
         points
-            .par_iter()
-            .map(|p| cycle_stability_by_balance(equations, p, method, settings))
+            .par_chunks(RUN_LENGTH)
+            .flat_map_iter(|run| {
+                let mut previous: Option<(BalanceCycle, &LimitCyclePoint)> = None;
+                run.iter().map(move |p| {
+                    let neighbour = previous.as_ref().map(|(c, q)| (c, *q));
+                    match cycle_stability_by_balance(equations, p, neighbour, method, settings) {
+                        Ok((s, c)) => {
+                            previous = Some((c, p));
+                            Ok(s)
+                        }
+                        Err(e) => {
+                            previous = None;
+                            Err(e)
+                        }
+                    }
+                })
+            })
             .collect(),
     )
 }

@@ -360,6 +360,51 @@ pub fn balance_cycle_from(
     balance.cycle(&z, iterations)
 }
 
+/// [`balance_cycle`] started from a neighbour's cycle instead of the point alone: the
+/// neighbour's coefficients (all states) moved by the difference between the two thesis
+/// points' modal motions, frequency and speed parameter, so that no driven solve is needed.
+/// `neighbour` is the neighbour's cycle and the thesis point it was balanced from; the
+/// cycle must have `settings.harmonics`.
+pub fn balance_cycle_near(
+    equations: &FlutterModel,
+    point: &HarmonicBalancePoint,
+    neighbour: (&BalanceCycle, &HarmonicBalancePoint),
+    constraint: CycleConstraint,
+    settings: &BalanceSettings,
+) -> Result<BalanceCycle> {
+    settings.validate()?;
+    let (cycle, from) = neighbour;
+    if cycle.harmonics != settings.harmonics {
+        return Err(invalid(
+            "harmonics",
+            settings.harmonics as f64,
+            &format!("the neighbour cycle has {} harmonics", cycle.harmonics),
+        ));
+    }
+    let mut balance = Balance::new(equations, point.speed_mps, settings)?;
+    let (here, there) = (
+        balance.start_from_point(point),
+        balance.start_from_point(from),
+    );
+    let mut z = cycle.coefficients.clone();
+    z.extend([cycle.reduced_frequency, cycle.k_alpha]);
+    for (v, (a, b)) in z.iter_mut().zip(here.iter().zip(&there)) {
+        *v += a - b;
+    }
+    let m = cycle.coefficients.len();
+    z[m + 1] = here[m + 1];
+    let iterations = balance.solve(&mut z, Unknowns::from(constraint), settings)?;
+    let found = balance.cycle(&z, iterations)?;
+    if found.amplitude_deg < COLLAPSED_SHARE * point.amplitude_deg {
+        return Err(invalid(
+            "amplitude_deg",
+            found.amplitude_deg,
+            "the balance started from the neighbour's cycle collapsed to the steady state",
+        ));
+    }
+    Ok(found)
+}
+
 /// Which unknowns a Newton solve moves, and which equations it solves.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Unknowns {

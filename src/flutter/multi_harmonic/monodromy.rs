@@ -8,7 +8,8 @@
 //! integration of the flow: a cycle whose multipliers are large (the bending family's run to
 //! 1e5) is then as easy as a stable one, where single shooting loses the orbit within a
 //! period. The equations are integrated by the classical fourth-order Runge-Kutta method on
-//! steps no longer than a 64th of a torsion period, each step cut where the stall-station
+//! steps no longer than a 32nd of a torsion period (64 change no multiplier of the Table 5
+//! branches at 1 and 10 deg in its fourth decimal), each step cut where the stall-station
 //! angle crosses a break of the static curves, the Jacobian on each piece taken with the
 //! slopes of the side the piece lies on (so no step straddles a jump of `J`). The multipliers
 //! are then the shooting's: the trivial one along the flow, the others those of the Poincaré
@@ -22,7 +23,7 @@ use crate::flutter::time_domain::{Jacobian, TimeDomainModel, STATES};
 use std::f64::consts::TAU;
 
 /// Steps per torsion period at most (the modal states' fastest motion).
-pub const STEPS_PER_TORSION_PERIOD: f64 = 64.0;
+pub const STEPS_PER_TORSION_PERIOD: f64 = 32.0;
 
 /// `a b` for `STATES × STATES` matrices.
 fn product(a: &Jacobian, b: &Monodromy) -> Monodromy {
@@ -59,20 +60,16 @@ fn rk4_step(phi: &Monodromy, h: f64, j0: &Jacobian, jm: &Jacobian, j1: &Jacobian
 }
 
 /// The phase `θ` in `(a, b)` where the stall-station angle of `cycle` crosses `angle`, the
-/// angle minus `angle` changing sign between the ends (bisection to 1e-13 rad of phase).
-fn crossing(model: &TimeDomainModel, cycle: &BalanceCycle, angle: f64, a: f64, b: f64) -> f64 {
+/// angle minus `angle` being `ga` and `gb` (of opposite signs) at the ends.
+fn crossing(
+    model: &TimeDomainModel,
+    cycle: &BalanceCycle,
+    angle: f64,
+    (a, ga): (f64, f64),
+    (b, gb): (f64, f64),
+) -> f64 {
     let g = |t: f64| model.stall_station_angle(&cycle.state_at(t)) - angle;
-    let (mut lo, mut hi) = (a, b);
-    let g_lo = g(lo);
-    while hi - lo > 1e-13 {
-        let mid = 0.5 * (lo + hi);
-        if (g(mid) > 0.0) == (g_lo > 0.0) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
+    crate::flutter::time_domain::crossing(g, (a, ga), (b, gb))
 }
 
 /// The monodromy matrix of `model` (the cycle's own, at its speed) along `cycle`.
@@ -110,7 +107,7 @@ pub fn monodromy_along(model: &TimeDomainModel, cycle: &BalanceCycle) -> Result<
         let mut cuts: Vec<f64> = breaks
             .iter()
             .filter(|&&b| (a0 - b) * (a1 - b) < 0.0)
-            .map(|&b| crossing(model, cycle, b, t0, t1))
+            .map(|&b| crossing(model, cycle, b, (t0, a0 - b), (t1, a1 - b)))
             .collect();
         if cuts.is_empty() {
             let side = model.stall_station_angle(&ym);

@@ -111,7 +111,7 @@ impl TimeDomainModel {
 /// ends, of opposite signs: regula falsi with the Illinois modification (a 20-line root on
 /// the integration's hot path, where argmin's Brent solver would build an executor and its
 /// state two or three times a period).
-fn crossing(g: impl Fn(f64) -> f64, a: (f64, f64), b: (f64, f64)) -> f64 {
+pub(crate) fn crossing(g: impl Fn(f64) -> f64, a: (f64, f64), b: (f64, f64)) -> f64 {
     let (mut ta, mut ga) = a;
     let (mut tb, mut gb) = b;
     for _ in 0..60 {

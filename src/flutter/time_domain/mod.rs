@@ -43,6 +43,7 @@ use std::f64::consts::{PI, TAU};
 mod jacobian;
 mod kinks;
 pub use jacobian::Jacobian;
+pub(crate) use kinks::crossing;
 
 /// Number of states of the coupled system.
 pub const STATES: usize = 15;
