@@ -179,36 +179,55 @@ impl BalanceArgs {
     }
 }
 
-/// Each cycle's stability, unless left out.
+/// Each boundary cycle's stability by `method` (shooting when `None`), unless left out.
 fn stability_of(
     wing: &stallfit::structure::Wing,
     aero: stallfit::aero::AirfoilModel,
     points: &[stallfit::flutter::branches::RootAnglePoint],
     skip: bool,
+    method: Option<(BalancedStability, BalanceSettings)>,
 ) -> BranchStability {
     if skip {
         return BranchStability::default();
     }
-    boundary_stability(wing, aero, points, &Default::default())
+    match method {
+        None => boundary_stability(wing, aero, points, &Default::default()),
+        Some((m, s)) => stallfit::flutter::multi_harmonic::boundary_stability_by_balance(
+            wing,
+            &|_| aero,
+            points,
+            m,
+            &s,
+        ),
+    }
 }
 
-/// Each boundary cycle's stability with the air loads at its speed's Mach number, unless
-/// left out.
+/// Each boundary cycle's stability with the air loads at its speed's Mach number, by
+/// `method` (shooting when `None`), unless left out.
 fn matched_stability_of(
     wing: &stallfit::structure::Wing,
     fit: &stallfit::aero::FitTable,
     points: &[stallfit::flutter::branches::RootAnglePoint],
     skip: bool,
+    method: Option<(BalancedStability, BalanceSettings)>,
 ) -> BranchStability {
     if skip {
         return BranchStability::default();
     }
-    stallfit::flutter::floquet::boundary_stability_by(
-        wing,
-        &|p| stallfit::flutter::matched_mach::model_at_speed(fit, wing, p.cycle.point.speed_mps),
-        points,
-        &Default::default(),
-    )
+    let aero_of = |p: &stallfit::flutter::branches::RootAnglePoint| {
+        stallfit::flutter::matched_mach::model_at_speed(fit, wing, p.cycle.point.speed_mps)
+    };
+    match method {
+        None => stallfit::flutter::floquet::boundary_stability_by(
+            wing,
+            &aero_of,
+            points,
+            &Default::default(),
+        ),
+        Some((m, s)) => stallfit::flutter::multi_harmonic::boundary_stability_by_balance(
+            wing, &aero_of, points, m, &s,
+        ),
+    }
 }
 
 fn lco(a: LcoArgs) -> Result<()> {
@@ -304,7 +323,7 @@ fn lco_rows_and_stability(
             settings.harmonics,
             settings.samples(),
             if a.balance.harmonics == 1 {
-                " (more for a cycle slower than the torsion mode: 2 f_alpha / f)"
+                " (more for a cycle slower than the torsion mode: 1.3 f_alpha / f)"
             } else {
                 ""
             }
@@ -347,8 +366,24 @@ pub struct BoundaryArgs {
     /// Leave out the boundary cycles' stability (their columns are then empty).
     #[arg(long)]
     pub no_stability: bool,
+    /// How each boundary cycle's Floquet multipliers are found: shooting the time-domain
+    /// orbit, or from the cycle balanced to 4 harmonics (more for a cycle slower than the
+    /// torsion mode) by Hill's matrix or by the monodromy matrix along it.
+    #[arg(long, value_enum, default_value = "shooting")]
+    pub stability: StabilityMethod,
     #[command(flatten)]
     pub output: Output,
+}
+
+impl BoundaryArgs {
+    /// The balanced method of the stability columns (`None`: shooting).
+    fn stability_method(&self) -> Result<Option<(BalancedStability, BalanceSettings)>> {
+        BalanceArgs {
+            harmonics: 1,
+            stability: Some(self.stability),
+        }
+        .stability()
+    }
 }
 
 /// The parameter sets `--samples N` draws from the fit's covariance (`None` without it).
@@ -401,7 +436,13 @@ fn boundary_by_continuation(
         if let Some(e) = end {
             eprintln!("{} family: {e}", family.name());
         }
-        let stability = stability_of(wing, fit.model(), &branch, a.no_stability);
+        let stability = stability_of(
+            wing,
+            fit.model(),
+            &branch,
+            a.no_stability,
+            a.stability_method()?,
+        );
         families.push((branch, stability));
     }
     let rows: Vec<_> = families.iter().map(|(p, s)| (p.as_slice(), s)).collect();
@@ -484,9 +525,10 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
     if found_families.iter().all(Vec::is_empty) {
         eprintln!("no root angle has a boundary point: each row says why");
     }
+    let method = a.stability_method()?;
     let stabilities: Vec<BranchStability> = found_families
         .iter()
-        .map(|p| matched_stability_of(&wing, &fit, p, a.no_stability))
+        .map(|p| matched_stability_of(&wing, &fit, p, a.no_stability, method))
         .collect();
     let rows: Vec<_> = found_families
         .iter()

@@ -6,7 +6,7 @@ use super::{
     BalanceCycle, BalanceSettings, CycleConstraint,
 };
 use crate::error::Result;
-use crate::flutter::branches::LimitCyclePoint;
+use crate::flutter::branches::{LimitCyclePoint, RootAnglePoint};
 use crate::flutter::floquet::{BranchStability, CycleStability};
 use crate::flutter::harmonic_balance::FlutterModel;
 use rayon::prelude::*;
@@ -152,6 +152,27 @@ pub fn branch_stability_by_balance(
                         }
                     }
                 })
+            })
+            .collect(),
+    )
+}
+
+/// [`cycle_stability_by_balance`] of every point of a flutter boundary (each at its own root
+/// angle, with its own air loads `aero_of(point)`), in parallel, each from its own point.
+pub fn boundary_stability_by_balance(
+    wing: &crate::structure::Wing,
+    aero_of: &(dyn Fn(&RootAnglePoint) -> crate::aero::AirfoilModel + Sync),
+    points: &[RootAnglePoint],
+    method: BalancedStability,
+    settings: &BalanceSettings,
+) -> BranchStability {
+    BranchStability::of(
+        points
+            .par_iter()
+            .map(|p| {
+                let equations = FlutterModel::new(wing, aero_of(p), p.root_angle_rad)?;
+                cycle_stability_by_balance(&equations, &p.cycle, None, method, settings)
+                    .map(|(s, _)| s)
             })
             .collect(),
     )

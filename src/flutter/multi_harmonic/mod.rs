@@ -33,8 +33,9 @@ pub mod monodromy;
 
 pub use aft::FourierGrid;
 pub use branch::{
-    balance_branch, balanced_branch_stability, branch_stability_by_balance,
-    cycle_stability_by_balance, describe_convergence, rows_of, BalancedStability,
+    balance_branch, balanced_branch_stability, boundary_stability_by_balance,
+    branch_stability_by_balance, cycle_stability_by_balance, describe_convergence, rows_of,
+    BalancedStability,
 };
 pub use hill::{hill_stability, HillSpectrum};
 pub use monodromy::{monodromy_along, monodromy_stability};
@@ -93,26 +94,28 @@ impl BalanceSettings {
     }
 
     /// Samples per period: `time_samples` when given, else the power of two at or above
-    /// `32 H`, at least 128. The breaks of the static curves need the finer grid more than
+    /// `64 H`, at least 256. The breaks of the static curves need the finer grid more than
     /// the harmonics do: the sampled deviation's kinks put an error of the order of the
-    /// step's square in the cycle. On the Table 5 branch at 1 deg root angle, at H = 4,
-    /// against the shooting orbit: 0.0083 deg in amplitude and 1e-4 in frequency on 64
-    /// samples, 0.0009 deg and 3e-5 on 128, 0.0004 deg and 1e-5 on 256.
+    /// step's square in the cycle. Against the shooting orbits of all 100 torsion cycles of
+    /// the Table 5 branches at 1, 5, 10 and 15 deg root angle, at H = 4: on 128 samples the
+    /// worst amplitude is 0.0042 deg off, the worst largest multiplier 2.0e-3 (the 16-deg
+    /// cycle at 5 deg); on 256, 0.0012 deg, 1.1e-5 in frequency and 4.3e-4 in the multiplier.
     pub fn samples(&self) -> usize {
         if self.time_samples > 0 {
             self.time_samples
         } else {
-            (32 * self.harmonics).next_power_of_two().max(128)
+            (64 * self.harmonics).next_power_of_two().max(256)
         }
     }
 
     /// The harmonics a cycle of reduced frequency `k` needs at the speed parameter `kα` for
-    /// the torsion mode's motion to lie well inside them: `2 kα / k` rounded up. The bending
-    /// family's 3-Hz cycles beside the 16-Hz torsion mode need 11: at 4 their largest
-    /// multiplier is 30 % off (59 against the orbit's 84 at 0.5 deg, 1 deg root angle),
-    /// at 8 0.8 %, at 10 0.2 %.
+    /// the torsion mode's motion to lie well inside them: `1.3 kα / k` rounded up. The
+    /// bending family's 3-Hz cycles need 11 at 1 deg root angle (the coupled torsion mode
+    /// near 16 Hz, five times the cycle's frequency, and `kα / k` near 8): there, at 0.5 deg
+    /// amplitude, the largest multiplier is 59 at 4 harmonics, 83.4 at 8, 83.9 at 10 and 12,
+    /// against the orbit's 84.0.
     pub fn resolving_harmonics(k: f64, k_alpha: f64) -> usize {
-        (2.0 * k_alpha / k).ceil().max(1.0) as usize
+        (1.3 * k_alpha / k).ceil().max(1.0) as usize
     }
 
     /// These settings with the harmonics raised to [`BalanceSettings::resolving_harmonics`]
