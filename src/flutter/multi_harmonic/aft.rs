@@ -21,6 +21,8 @@ pub struct FourierGrid {
     inverse: Arc<dyn Fft<f64>>,
     buffer: Vec<Complex64>,
     scratch: Vec<Complex64>,
+    /// The spectra's bins `0..=2H`, signal after signal.
+    half: Vec<Complex64>,
 }
 
 impl std::fmt::Debug for FourierGrid {
@@ -50,6 +52,7 @@ impl FourierGrid {
             inverse,
             buffer: Vec::new(),
             scratch: vec![Complex64::new(0.0, 0.0); scratch_len],
+            half: Vec::new(),
         }
     }
 
@@ -69,35 +72,50 @@ impl FourierGrid {
     }
 
     /// The samples of the signals whose coefficients are `coefficients` (signal after signal,
-    /// [`FourierGrid::width`] each) into `samples` (signal after signal, `N` each).
+    /// [`FourierGrid::width`] each) into `samples` (signal after signal, `N` each). Two real
+    /// signals share one complex transform: the first the real part, the second the
+    /// imaginary.
     pub fn to_samples(&mut self, coefficients: &[f64], samples: &mut [f64]) {
         let (w, n) = (self.width(), self.samples);
         let signals = coefficients.len() / w;
         self.buffer.clear();
-        self.buffer.resize(signals * n, Complex64::new(0.0, 0.0));
+        self.buffer
+            .resize(signals.div_ceil(2) * n, Complex64::new(0.0, 0.0));
         for (s, c) in coefficients.chunks_exact(w).enumerate() {
-            let spectrum = &mut self.buffer[s * n..(s + 1) * n];
-            spectrum[0] = Complex64::new(c[0], 0.0);
+            let spectrum = &mut self.buffer[(s / 2) * n..(s / 2 + 1) * n];
+            // The second of a pair enters times i.
+            let turn = |x: Complex64| {
+                if s % 2 == 0 {
+                    x
+                } else {
+                    Complex64::new(-x.im, x.re)
+                }
+            };
+            spectrum[0] += turn(Complex64::new(c[0], 0.0));
             for h in 1..=self.harmonics {
                 let x = Complex64::new(0.5 * c[2 * h - 1], -0.5 * c[2 * h]);
-                spectrum[h] = x;
-                spectrum[n - h] = x.conj();
+                spectrum[h] += turn(x);
+                spectrum[n - h] += turn(x.conj());
             }
         }
         self.inverse
             .process_with_scratch(&mut self.buffer, &mut self.scratch);
-        for (out, v) in samples.iter_mut().zip(&self.buffer) {
-            *out = v.re;
+        for (s, out) in samples.chunks_exact_mut(n).take(signals).enumerate() {
+            let z = &self.buffer[(s / 2) * n..(s / 2 + 1) * n];
+            for (o, v) in out.iter_mut().zip(z) {
+                *o = if s % 2 == 0 { v.re } else { v.im };
+            }
         }
     }
 
     /// The coefficients of the first `H` harmonics of the sampled signals `samples` (signal
     /// after signal, `N` each) into `coefficients`.
     pub fn to_coefficients(&mut self, samples: &[f64], coefficients: &mut [f64]) {
-        let (w, n) = (self.width(), self.samples);
+        let w = self.width();
+        let bins = 2 * self.harmonics + 1;
         self.spectra(samples);
         for (s, c) in coefficients.chunks_exact_mut(w).enumerate() {
-            let spectrum = &self.buffer[s * n..(s + 1) * n];
+            let spectrum = &self.half[s * bins..(s + 1) * bins];
             c[0] = spectrum[0].re;
             for h in 1..=self.harmonics {
                 c[2 * h - 1] = 2.0 * spectrum[h].re;
@@ -106,15 +124,44 @@ impl FourierGrid {
         }
     }
 
-    /// The discrete spectra `Ĵ_m = (1/N) Σ_j J(θ_j) e^{-i m θ_j}` of the sampled signals, in
-    /// the work buffer.
+    /// The discrete spectra `Ĵ_m = (1/N) Σ_j J(θ_j) e^{-i m θ_j}`, `m = 0..=2H`, of the
+    /// sampled real signals, into `half` (signal after signal, `2H + 1` each; the negative
+    /// bins are their conjugates). Two signals share one complex transform `x + i y`, split
+    /// by `X_m = (Z_m + conj Z_{N-m}) / 2` and `Y_m = (Z_m - conj Z_{N-m}) / 2i`.
     fn spectra(&mut self, samples: &[f64]) {
-        let scale = 1.0 / self.samples as f64;
+        let n = self.samples;
+        let scale = 1.0 / n as f64;
+        let signals = samples.len() / n;
+        let bins = 2 * self.harmonics + 1;
         self.buffer.clear();
         self.buffer
-            .extend(samples.iter().map(|&v| Complex64::new(v * scale, 0.0)));
+            .resize(signals.div_ceil(2) * n, Complex64::new(0.0, 0.0));
+        for (s, x) in samples.chunks_exact(n).enumerate() {
+            let z = &mut self.buffer[(s / 2) * n..(s / 2 + 1) * n];
+            for (v, x) in z.iter_mut().zip(x) {
+                if s % 2 == 0 {
+                    v.re = x * scale;
+                } else {
+                    v.im = x * scale;
+                }
+            }
+        }
         self.forward
             .process_with_scratch(&mut self.buffer, &mut self.scratch);
+        self.half.clear();
+        self.half.resize(signals * bins, Complex64::new(0.0, 0.0));
+        for s in 0..signals {
+            let z = &self.buffer[(s / 2) * n..(s / 2 + 1) * n];
+            for m in 0..bins {
+                let (zm, zc) = (z[m], z[(n - m) % n].conj());
+                self.half[s * bins + m] = if s % 2 == 0 {
+                    0.5 * (zm + zc)
+                } else {
+                    let d = 0.5 * (zm - zc);
+                    Complex64::new(d.im, -d.re)
+                };
+            }
+        }
     }
 
     /// The harmonic blocks of the sampled operators `series` (operator after operator, `N`
@@ -122,11 +169,19 @@ impl FourierGrid {
     /// coefficient by input coefficient) mapping the coefficients of `x` to those of
     /// `J_s(θ) x(θ)`.
     pub fn operator_blocks(&mut self, series: &[f64], blocks: &mut [f64]) {
-        let (w, n, hh) = (self.width(), self.samples, self.harmonics as isize);
+        let (w, hh) = (self.width(), self.harmonics as isize);
+        let bins = 2 * self.harmonics + 1;
         self.spectra(series);
         for (s, block) in blocks.chunks_exact_mut(w * w).enumerate() {
-            let spectrum = &self.buffer[s * n..(s + 1) * n];
-            let c = |h: isize, m: isize| spectrum[(h - m).rem_euclid(n as isize) as usize];
+            let spectrum = &self.half[s * bins..(s + 1) * bins];
+            let c = |h: isize, m: isize| {
+                let d = h - m;
+                if d >= 0 {
+                    spectrum[d as usize]
+                } else {
+                    spectrum[(-d) as usize].conj()
+                }
+            };
             let i = Complex64::new(0.0, 1.0);
             for h in 0..=hh {
                 // Derivatives of the complex output coefficient Y_h by each real input.
@@ -180,6 +235,41 @@ mod tests {
         g.to_coefficients(&s, &mut back);
         for (a, b) in back.iter().zip(&c) {
             assert!((a - b).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn paired_signals_transform_as_single_ones() {
+        // Three signals (a pair sharing one complex transform, and one alone) against each
+        // transformed by itself.
+        let mut g = FourierGrid::new(2, 16);
+        let c = [
+            0.3, 0.5, -0.2, 0.1, 0.0, //
+            -1.0, 0.0, 0.7, -0.3, 0.2, //
+            0.05, -0.4, 0.0, 0.0, 0.9,
+        ];
+        let mut all = vec![0.0; 48];
+        g.to_samples(&c, &mut all);
+        let mut back = [0.0; 15];
+        g.to_coefficients(&all, &mut back);
+        for s in 0..3 {
+            let mut one = vec![0.0; 16];
+            g.to_samples(&c[5 * s..5 * s + 5], &mut one);
+            for (a, b) in one.iter().zip(&all[16 * s..16 * s + 16]) {
+                assert!((a - b).abs() < 1e-14);
+            }
+        }
+        for (a, b) in back.iter().zip(&c) {
+            assert!((a - b).abs() < 1e-14);
+        }
+        let mut blocks = vec![0.0; 75];
+        g.operator_blocks(&all, &mut blocks);
+        for s in 0..3 {
+            let mut one = vec![0.0; 25];
+            g.operator_blocks(&all[16 * s..16 * s + 16], &mut one);
+            for (a, b) in one.iter().zip(&blocks[25 * s..25 * s + 25]) {
+                assert!((a - b).abs() < 1e-14);
+            }
         }
     }
 

@@ -12,6 +12,10 @@ use faer::Mat;
 /// the model's dependence on the speed is smooth, through `kα²` and the filters' constant).
 const K_ALPHA_STEP: f64 = 1e-7;
 
+/// How many times a full Newton step must cut the residual for its factored Jacobian to be
+/// kept for the next step.
+const CHORD_CONTRACTION: f64 = 8.0;
+
 /// Modal states: the motion a driven solve holds.
 const MODAL_STATES: usize = 4;
 
@@ -370,7 +374,10 @@ impl Balance {
         }
     }
 
-    /// Newton's method with backtracking on `z` for `unknowns`: the iterations used.
+    /// Newton's method with backtracking on `z` for `unknowns`: the iterations used. The
+    /// factored Jacobian is kept for the next iteration while a full step cut the residual
+    /// at least [`CHORD_CONTRACTION`]-fold (the chord method: a residual and a solve, not a
+    /// Jacobian and a factorisation), and taken anew at the iterate otherwise.
     pub(crate) fn solve(
         &mut self,
         z: &mut [f64],
@@ -382,6 +389,7 @@ impl Balance {
         let norm = |e: &[f64]| sel.iter().map(|&i| e[i] * e[i]).sum::<f64>().sqrt();
         let mut e = self.equations(z, unknowns)?;
         let mut residual = f64::INFINITY;
+        let mut factored: Option<faer::linalg::solvers::PartialPivLu<f64>> = None;
         for iteration in 0..=settings.max_iterations {
             let scale = z[..m].iter().fold(1.0_f64, |a, v| a.max(v.abs()));
             residual = sel.iter().fold(0.0_f64, |a, &i| a.max(e[i].abs()));
@@ -391,16 +399,22 @@ impl Balance {
             if iteration == settings.max_iterations || !residual.is_finite() {
                 break;
             }
-            self.equations_jacobian(z, unknowns)?;
-            let (full, stride) = (&self.jacobian, m + 2);
-            let a = dense(sel.len(), sel.len(), |r, c| full[sel[r] * stride + sel[c]]);
+            let lu = match factored.take() {
+                Some(lu) => lu,
+                None => {
+                    self.equations_jacobian(z, unknowns)?;
+                    let (full, stride) = (&self.jacobian, m + 2);
+                    dense(sel.len(), sel.len(), |r, c| full[sel[r] * stride + sel[c]])
+                        .partial_piv_lu()
+                }
+            };
             let rhs = dense(sel.len(), 1, |r, _| -e[sel[r]]);
-            let step = a.partial_piv_lu().solve(&rhs);
+            let step = lu.solve(&rhs);
             if (0..sel.len()).any(|r| !step[(r, 0)].is_finite()) {
                 break;
             }
             let before = norm(&e);
-            let mut t = 1.0;
+            let (mut t, mut halvings) = (1.0, 0);
             loop {
                 let mut trial = z.to_vec();
                 for (r, &i) in sel.iter().enumerate() {
@@ -414,9 +428,13 @@ impl Balance {
                 if accept {
                     z.copy_from_slice(&trial);
                     e = tried?;
+                    if halvings == 0 && norm(&e) * CHORD_CONTRACTION <= before {
+                        factored = Some(lu);
+                    }
                     break;
                 }
                 t *= 0.5;
+                halvings += 1;
                 if t < 1.0 / 128.0 {
                     return Err(not_converged(self.model.speed_mps, iteration + 1, residual));
                 }
