@@ -351,3 +351,57 @@ fn the_boundary_s_bending_cycles_get_verdicts_from_the_balance() {
         "{shot}"
     );
 }
+
+#[test]
+fn the_pipeline_takes_the_balance_for_its_stability() {
+    // The report's boundary.csv: by shooting, some bending rows have no verdict ("other
+    // orbit" or empty); from the balance, every bending row has one, and where shooting
+    // gave one the two agree (neutral, stable or unstable).
+    let dir = std::env::temp_dir().join(format!("stallfit-mh-pipeline-{}", std::process::id()));
+    let run = |method: &str| {
+        let out_dir = dir.join(method);
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_stallfit"))
+            .args(["pipeline", "--force", "--stability", method, "--out-dir"])
+            .arg(&out_dir)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let csv = std::fs::read_to_string(out_dir.join("boundary.csv")).unwrap();
+        let header: Vec<String> = csv
+            .lines()
+            .next()
+            .unwrap()
+            .split(',')
+            .map(String::from)
+            .collect();
+        let at = |name: &str| header.iter().position(|c| c == name).unwrap();
+        let (branch, stability) = (at("branch"), at("stability"));
+        csv.lines()
+            .skip(1)
+            .map(|l| {
+                let cells: Vec<&str> = l.split(',').collect();
+                (cells[branch].to_string(), cells[stability].to_string())
+            })
+            .collect::<Vec<_>>()
+    };
+    let (shot, balanced) = (run("shooting"), run("monodromy"));
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(shot.len(), balanced.len());
+    let verdict = |v: &str| matches!(v, "stable" | "unstable" | "neutral");
+    let mut bending = 0;
+    for ((family, s), (_, b)) in shot.iter().zip(&balanced) {
+        if family == "bending" {
+            bending += 1;
+            assert!(verdict(b), "a bending row without a verdict: {b:?}");
+        }
+        if verdict(s) {
+            assert_eq!(s, b, "{family}: shooting {s}, balance {b}");
+        }
+    }
+    assert!(bending >= 10);
+    assert!(shot.iter().any(|(f, s)| f == "bending" && !verdict(s)));
+}

@@ -153,6 +153,25 @@ pub enum StabilityMethod {
     Monodromy,
 }
 
+impl StabilityMethod {
+    /// The study's stability setting for this method (the balance at its default order).
+    pub fn for_study(self) -> stallfit::flutter::study::StudyStability {
+        use stallfit::flutter::study::StudyStability;
+        let settings = BalanceSettings::default();
+        match self {
+            StabilityMethod::Shooting => StudyStability::default(),
+            StabilityMethod::Hill => StudyStability::Balanced {
+                method: BalancedStability::Hill,
+                settings,
+            },
+            StabilityMethod::Monodromy => StudyStability::Balanced {
+                method: BalancedStability::Monodromy,
+                settings,
+            },
+        }
+    }
+}
+
 impl BalanceArgs {
     /// The multi-harmonic settings (`None` for the thesis's balance), refused when zero.
     fn rows(&self) -> Result<Option<BalanceSettings>> {

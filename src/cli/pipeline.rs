@@ -53,6 +53,11 @@ pub struct PipelineArgs {
     /// then says it comes from a failed fit).
     #[arg(long)]
     pub accept_poor_fit: bool,
+    /// How each branch and boundary cycle's Floquet multipliers are found (as `flutter lco
+    /// --stability`): shooting, or from the cycle balanced to 4 harmonics (more for a cycle
+    /// slower than the torsion mode) by Hill's matrix or the monodromy along it.
+    #[arg(long, value_enum, default_value = "shooting")]
+    pub stability: super::flutter::StabilityMethod,
     /// Replace an existing report folder.
     #[arg(long)]
     pub force: bool,
@@ -80,6 +85,7 @@ fn settings_of(
         r_mode,
         mach_nodes,
         accept_poor_fit,
+        stability,
         force: _,
     } = args;
     use stallfit::pipeline::{BundledLoops, PipelineSettings};
@@ -94,6 +100,7 @@ fn settings_of(
     settings.fit.mach_nodes = mach_nodes;
     settings.choose_r_mode = r_mode.mode().is_none();
     settings.accept_failed_fit = accept_poor_fit;
+    settings.stability = stability.for_study();
     settings.fit.polar_curve = static_curve.rule()?;
     let bundled = if loops.is_empty() {
         let b = BundledLoops::unpack()?;

@@ -9,6 +9,9 @@ use super::branches::{
 };
 use super::floquet::{boundary_stability, branch_stability, BranchStability, FloquetSettings};
 use super::harmonic_balance::FlutterModel;
+use super::multi_harmonic::{
+    boundary_stability_by_balance, branch_stability_by_balance, BalanceSettings, BalancedStability,
+};
 use crate::aero::AirfoilModel;
 use crate::error::{Error, Result};
 use crate::structure::Wing;
@@ -75,6 +78,58 @@ impl Default for StudyGrids {
     }
 }
 
+/// How a study finds each cycle's stability.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StudyStability {
+    /// Shooting the time-domain orbit from each cycle ([`crate::flutter::floquet`]).
+    Shooting(FloquetSettings),
+    /// From each cycle balanced to several harmonics ([`crate::flutter::multi_harmonic`]).
+    Balanced {
+        /// Hill's matrix or the monodromy along the cycle.
+        method: BalancedStability,
+        /// The balance's settings (raised per cycle where a slow cycle needs more).
+        settings: BalanceSettings,
+    },
+}
+
+impl Default for StudyStability {
+    fn default() -> Self {
+        StudyStability::Shooting(FloquetSettings::default())
+    }
+}
+
+impl StudyStability {
+    /// The stability of every cycle of a branch of `equations`.
+    pub fn of_branch(
+        &self,
+        equations: &FlutterModel,
+        points: &[LimitCyclePoint],
+    ) -> BranchStability {
+        match self {
+            StudyStability::Shooting(f) => branch_stability(equations, points, f),
+            StudyStability::Balanced { method, settings } => {
+                branch_stability_by_balance(equations, points, *method, settings)
+            }
+        }
+    }
+
+    /// The stability of every cycle of a boundary of `wing` with air loads `aero`.
+    pub fn of_boundary(
+        &self,
+        wing: &Wing,
+        aero: AirfoilModel,
+        points: &[RootAnglePoint],
+    ) -> BranchStability {
+        match self {
+            StudyStability::Shooting(f) => boundary_stability(wing, aero, points, f),
+            StudyStability::Balanced { method, settings } => {
+                boundary_stability_by_balance(wing, &|_| aero, points, *method, settings)
+            }
+        }
+    }
+}
+
 /// The static path at one root angle.
 #[derive(Debug)]
 pub struct StudiedPath {
@@ -133,13 +188,14 @@ impl StallFlutterStudy {
     }
 }
 
-/// Runs the study of `wing` with airfoil `aero` on `grids` (branches in parallel).
+/// Runs the study of `wing` with airfoil `aero` on `grids` (branches in parallel), each
+/// cycle's stability found as `stability` says.
 pub fn study(
     wing: &Wing,
     aero: AirfoilModel,
     grids: &StudyGrids,
     settings: &BranchSettings,
-    floquet: &FloquetSettings,
+    stability: &StudyStability,
 ) -> Result<StallFlutterStudy> {
     crate::aero::check_amplitude_deg("max_amplitude_deg", grids.max_amplitude_deg)?;
     crate::aero::check_amplitude_deg("amplitude_deg", grids.boundary_amplitude_deg)?;
@@ -169,7 +225,7 @@ pub fn study(
             )
             .and_then(|b| {
                 let equations = FlutterModel::new(wing, aero, r)?;
-                let stability = branch_stability(&equations, &b.points, floquet);
+                let stability = stability.of_branch(&equations, &b.points);
                 Ok(StudiedBranch {
                     root_angle_rad: r,
                     points: b.points,
@@ -210,7 +266,7 @@ pub fn study(
     );
     for (&family, results) in grids.boundary_families.iter().zip(boundaries) {
         let (points, failed) = split_boundary(results);
-        let stability = boundary_stability(wing, aero, &points, floquet);
+        let stability = stability.of_boundary(wing, aero, &points);
         out.boundaries.push(StudiedBoundary {
             family,
             points,

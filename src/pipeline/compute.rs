@@ -7,7 +7,6 @@ use crate::fit::cases::FitCase;
 use crate::fit::polar::read_polar;
 use crate::fit::refit::{refit, InputFile, Refit};
 use crate::flutter::branches::{BranchFamily, BranchSettings, RootAnglePoint};
-use crate::flutter::floquet::FloquetSettings;
 use crate::flutter::study::{study, StallFlutterStudy};
 use crate::flutter::LinearFlutterResult;
 use crate::report::fit_figures::MeasuredLoop;
@@ -157,7 +156,7 @@ pub(super) fn compute_loops(
         model,
         &settings.grids,
         &branch_settings,
-        &FloquetSettings::default(),
+        &settings.stability,
     )?;
     notes.extend(study_notes(&study));
     let (band_samples, bands) = band_of(&fitted, settings, &branch_settings, progress)?;

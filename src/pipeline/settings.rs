@@ -50,6 +50,8 @@ pub struct PipelineSettings {
     /// Run the flutter analyses on a fit whose verdict is `failed` (they then say so);
     /// without it the pipeline stops after the fit.
     pub accept_failed_fit: bool,
+    /// How the study finds each cycle's stability (shooting by default).
+    pub stability: crate::flutter::study::StudyStability,
 }
 
 impl PipelineSettings {
@@ -82,6 +84,7 @@ impl Default for PipelineSettings {
             other_inputs: Vec::new(),
             relabel: None,
             accept_failed_fit: false,
+            stability: Default::default(),
         }
     }
 }

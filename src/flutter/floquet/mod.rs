@@ -188,13 +188,28 @@ pub const ORBIT_MATCH_SHARE: f64 = 0.3;
 /// Distance from 1 within which a second multiplier makes a cycle neutral.
 pub const NEUTRAL_TOLERANCE: f64 = 1e-5;
 
+/// [`NEUTRAL_TOLERANCE`] of a cycle of the multi-harmonic balance, whose multipliers carry
+/// its truncation (4.3e-4 at most against shooting on the Table 5 branches): a neutral
+/// bending cycle that shooting puts 1.2e-6 from 1 the balance puts 1.9e-4 from it.
+pub const BALANCED_NEUTRAL_TOLERANCE: f64 = 1e-3;
+
 impl CycleStability {
     /// The largest modulus of the nontrivial multipliers (`floquet_max_abs`).
     pub fn max_abs(&self) -> f64 {
         self.critical_multiplier.norm()
     }
 
-    /// Whether a second multiplier is 1 (within [`NEUTRAL_TOLERANCE`]): a cycle of a family of
+    /// How near 1 a second multiplier makes the cycle neutral: [`NEUTRAL_TOLERANCE`] for an
+    /// orbit shot, [`BALANCED_NEUTRAL_TOLERANCE`] for a cycle balanced.
+    pub fn neutral_tolerance(&self) -> f64 {
+        if self.orbit.closure == OrbitClosure::Balanced {
+            BALANCED_NEUTRAL_TOLERANCE
+        } else {
+            NEUTRAL_TOLERANCE
+        }
+    }
+
+    /// Whether a second multiplier is 1 (within [`CycleStability::neutral_tolerance`]): a cycle of a family of
     /// any amplitude at one speed, as where the motion stays inside one straight piece of the
     /// static curves. Neither stable nor unstable: a disturbance moves it to a neighbour.
     pub fn neutral(&self) -> bool {
@@ -202,13 +217,13 @@ impl CycleStability {
             && self
                 .multipliers
                 .iter()
-                .any(|m| (m - 1.0).norm() < NEUTRAL_TOLERANCE)
+                .any(|m| (m - 1.0).norm() < self.neutral_tolerance())
     }
 
     /// Whether a nontrivial multiplier lies outside the unit circle (beyond the neutral
     /// tolerance).
     pub fn unstable(&self) -> bool {
-        self.max_abs() >= 1.0 && (self.critical_multiplier - 1.0).norm() >= NEUTRAL_TOLERANCE
+        self.max_abs() >= 1.0 && (self.critical_multiplier - 1.0).norm() >= self.neutral_tolerance()
     }
 
     /// Whether every nontrivial multiplier lies inside the unit circle.

@@ -50,7 +50,8 @@ pub fn balance_branch(
 }
 
 /// How a balanced cycle's Floquet multipliers are found.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum BalancedStability {
     /// Hill's matrix ([`hill_stability`]).
     Hill,
