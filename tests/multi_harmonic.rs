@@ -138,29 +138,40 @@ fn the_balance_converges_to_the_orbit_as_the_harmonics_grow() {
     assert!(e3 < 0.3 * e1, "three harmonics {e3} against one {e1}");
 }
 
-/// `stallfit flutter lco` at 1 deg root angle with `extra` arguments: its CSV and stderr.
-fn lco(extra: &[&str]) -> (String, String) {
+/// The binary run with `args`: its stdout and stderr (it must succeed).
+fn stallfit(args: &[&str]) -> (String, String) {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_stallfit"))
-        .args([
-            "flutter",
-            "lco",
-            "--root-angle-deg",
-            "1",
-            "--max-amplitude-deg",
-            "4",
-        ])
-        .args(extra)
+        .args(args)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    (
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "{err}");
+    (String::from_utf8(out.stdout).unwrap(), err)
+}
+
+/// The cells of the column `name` of a CSV text.
+fn column(csv: &str, name: &str) -> Vec<String> {
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let at = header.iter().position(|c| *c == name).unwrap();
+    csv.lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(at).unwrap().to_string())
+        .collect()
+}
+
+/// `stallfit flutter lco` at 1 deg root angle to 4 deg with `extra` arguments: its CSV and
+/// stderr.
+fn lco(extra: &[&str]) -> (String, String) {
+    let mut args = vec![
+        "flutter",
+        "lco",
+        "--root-angle-deg",
+        "1",
+        "--max-amplitude-deg",
+        "4",
+    ];
+    args.extend(extra);
+    stallfit(&args)
 }
 
 #[test]
@@ -184,11 +195,9 @@ fn hill_fills_the_stability_columns_and_says_so() {
     );
     let (shot, _) = lco(&[]);
     let mu = |csv: &str| -> Vec<f64> {
-        let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-        let at = header.iter().position(|c| *c == "floquet_max_abs").unwrap();
-        csv.lines()
-            .skip(1)
-            .map(|l| l.split(',').nth(at).unwrap().parse().unwrap())
+        column(csv, "floquet_max_abs")
+            .iter()
+            .map(|v| v.parse().unwrap())
             .collect()
     };
     for (h, s) in mu(&csv).iter().zip(mu(&shot)) {
@@ -313,32 +322,15 @@ fn the_boundary_s_bending_cycles_get_verdicts_from_the_balance() {
     // (their multipliers are in the tens); the balance gives each one, unstable, as the
     // branch test above confirms on the 1-deg branch's smallest cycles.
     let run = |method: &str| {
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_stallfit"))
-            .args([
-                "flutter",
-                "boundary",
-                "--family",
-                "bending",
-                "--root-angles-deg",
-                "1:2:0.5",
-            ])
-            .args(["--stability", method])
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        String::from_utf8(out.stdout).unwrap()
-    };
-    let column = |csv: &str, name: &str| -> Vec<String> {
-        let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-        let at = header.iter().position(|c| *c == name).unwrap();
-        csv.lines()
-            .skip(1)
-            .map(|l| l.split(',').nth(at).unwrap().to_string())
-            .collect()
+        let args = [
+            "flutter",
+            "boundary",
+            "--family",
+            "bending",
+            "--root-angles-deg",
+            "1:2:0.5",
+        ];
+        stallfit(&[&args[..], &["--stability", method]].concat()).0
     };
     let shot = run("shooting");
     let balanced = run("monodromy");
@@ -360,33 +352,18 @@ fn the_pipeline_takes_the_balance_for_its_stability() {
     let dir = std::env::temp_dir().join(format!("stallfit-mh-pipeline-{}", std::process::id()));
     let run = |method: &str| {
         let out_dir = dir.join(method);
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_stallfit"))
-            .args(["pipeline", "--force", "--stability", method, "--out-dir"])
-            .arg(&out_dir)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        let path = out_dir.to_str().unwrap();
+        stallfit(&[
+            "pipeline",
+            "--force",
+            "--stability",
+            method,
+            "--out-dir",
+            path,
+        ]);
         let csv = std::fs::read_to_string(out_dir.join("boundary.csv")).unwrap();
-        let header: Vec<String> = csv
-            .lines()
-            .next()
-            .unwrap()
-            .split(',')
-            .map(String::from)
-            .collect();
-        let at = |name: &str| header.iter().position(|c| c == name).unwrap();
-        let (branch, stability) = (at("branch"), at("stability"));
-        csv.lines()
-            .skip(1)
-            .map(|l| {
-                let cells: Vec<&str> = l.split(',').collect();
-                (cells[branch].to_string(), cells[stability].to_string())
-            })
-            .collect::<Vec<_>>()
+        let (families, verdicts) = (column(&csv, "branch"), column(&csv, "stability"));
+        families.into_iter().zip(verdicts).collect::<Vec<_>>()
     };
     let (shot, balanced) = (run("shooting"), run("monodromy"));
     std::fs::remove_dir_all(&dir).ok();
