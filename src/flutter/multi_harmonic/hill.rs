@@ -54,6 +54,58 @@ impl HillSpectrum {
     }
 }
 
+/// One eigenpair of Hill's matrix, judged by its eigenvector.
+struct Candidate {
+    /// `|Σ h E_h / Σ E_h|`: the centroid of the eigenvector's harmonic energies `E_h`.
+    centroid: f64,
+    /// `|vᴴ t| / (|v| |t|)` for the cycle's tangent `t = dy/dθ`.
+    alignment: f64,
+    /// The eigenvalue, an exponent per unit `τ`.
+    exponent: Complex64,
+    /// Share of the eigenvector's energy in the highest harmonic.
+    edge_share: f64,
+}
+
+/// The eigenvector `v` (a closure of its row) of `cycle`'s Hill's matrix judged against the
+/// cycle's tangent `tangent` (of norm `tangent_norm`).
+fn judge(
+    v: impl Fn(usize) -> Complex64,
+    cycle: &BalanceCycle,
+    tangent: &[f64],
+    tangent_norm: f64,
+) -> (f64, f64, f64) {
+    let (n, w, hh) = (cycle.states, cycle.width(), cycle.harmonics);
+    let i = Complex64::new(0.0, 1.0);
+    let (mut energy, mut moment, mut edge) = (0.0, 0.0, 0.0);
+    for s in 0..n {
+        energy += v(s * w).norm_sqr();
+        for h in 1..=hh {
+            let (a, b) = (v(s * w + 2 * h - 1), v(s * w + 2 * h));
+            let plus = (0.5 * (a - i * b)).norm_sqr();
+            let minus = (0.5 * (a + i * b)).norm_sqr();
+            energy += plus + minus;
+            moment += h as f64 * (plus - minus);
+            if h == hh {
+                edge += plus + minus;
+            }
+        }
+    }
+    let along: Complex64 = tangent
+        .iter()
+        .enumerate()
+        .map(|(r, t)| v(r).conj() * *t)
+        .sum();
+    let norm = (0..tangent.len())
+        .map(|r| v(r).norm_sqr())
+        .sum::<f64>()
+        .sqrt();
+    (
+        (moment / energy).abs(),
+        along.norm() / (norm * tangent_norm).max(f64::MIN_POSITIVE),
+        edge / energy,
+    )
+}
+
 /// The kept exponents of Hill's matrix `hill` of `cycle`.
 pub fn hill_spectrum(hill: &Mat<f64>, cycle: &BalanceCycle) -> Result<HillSpectrum> {
     let (n, w, hh) = (cycle.states, cycle.width(), cycle.harmonics);
@@ -61,9 +113,7 @@ pub fn hill_spectrum(hill: &Mat<f64>, cycle: &BalanceCycle) -> Result<HillSpectr
         .eigen()
         .map_err(|e| failed("eigenvalues of Hill's matrix", format_args!("{e:?}")))?;
     let (values, vectors) = (eigen.S(), eigen.U());
-    let size = n * w;
-    // Each eigenvector's centroid of harmonic energy, and its alignment with dy/dθ.
-    let mut tangent = vec![0.0; size];
+    let mut tangent = vec![0.0; n * w];
     for (c, out) in cycle
         .coefficients
         .chunks_exact(w)
@@ -72,44 +122,29 @@ pub fn hill_spectrum(hill: &Mat<f64>, cycle: &BalanceCycle) -> Result<HillSpectr
         super::aft::add_phase_derivative(c, 1.0, out);
     }
     let tangent_norm = tangent.iter().map(|v| v * v).sum::<f64>().sqrt();
-    let mut candidates: Vec<(f64, f64, Complex64, f64)> = (0..size)
+    let mut candidates: Vec<Candidate> = (0..n * w)
         .map(|col| {
             let v = |r: usize| {
                 let x = vectors[(r, col)];
                 Complex64::new(x.re, x.im)
             };
-            let (mut energy, mut moment, mut along) = (0.0, 0.0, Complex64::new(0.0, 0.0));
-            let mut edge = 0.0;
-            for s in 0..n {
-                energy += v(s * w).norm_sqr();
-                for h in 1..=hh {
-                    let (a, b) = (v(s * w + 2 * h - 1), v(s * w + 2 * h));
-                    let i = Complex64::new(0.0, 1.0);
-                    let plus = (0.5 * (a - i * b)).norm_sqr();
-                    let minus = (0.5 * (a + i * b)).norm_sqr();
-                    energy += plus + minus;
-                    moment += h as f64 * (plus - minus);
-                    if h == hh {
-                        edge += plus + minus;
-                    }
-                }
-            }
-            for (r, t) in tangent.iter().enumerate() {
-                along += v(r).conj() * *t;
-            }
-            let norm = (0..size).map(|r| v(r).norm_sqr()).sum::<f64>().sqrt();
+            let (centroid, alignment, edge_share) = judge(v, cycle, &tangent, tangent_norm);
             let value = values[col];
-            (
-                (moment / energy).abs(),
-                along.norm() / (norm * tangent_norm).max(f64::MIN_POSITIVE),
-                Complex64::new(value.re, value.im),
-                edge / energy,
-            )
+            Candidate {
+                centroid,
+                alignment,
+                exponent: Complex64::new(value.re, value.im),
+                edge_share,
+            }
         })
         .collect();
-    candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
+    candidates.sort_by(|a, b| a.centroid.total_cmp(&b.centroid));
     candidates.truncate(n);
-    if let Some(worst) = candidates.iter().map(|c| c.3).max_by(f64::total_cmp) {
+    if let Some(worst) = candidates
+        .iter()
+        .map(|c| c.edge_share)
+        .max_by(f64::total_cmp)
+    {
         if worst > UNRESOLVED_EDGE_SHARE {
             return Err(failed(
                 "Floquet multipliers from Hill's matrix",
@@ -123,10 +158,10 @@ pub fn hill_spectrum(hill: &Mat<f64>, cycle: &BalanceCycle) -> Result<HillSpectr
         }
     }
     let trivial = (0..n)
-        .max_by(|&a, &b| candidates[a].1.total_cmp(&candidates[b].1))
+        .max_by(|&a, &b| candidates[a].alignment.total_cmp(&candidates[b].alignment))
         .unwrap_or(0);
     Ok(HillSpectrum {
-        exponents: candidates.iter().map(|c| c.2).collect(),
+        exponents: candidates.iter().map(|c| c.exponent).collect(),
         trivial,
         period_tau: cycle.period_tau(),
     })

@@ -161,35 +161,9 @@ impl Balance {
         out: &mut [f64],
         stride: usize,
     ) {
-        let (n, nt, w) = (self.states, self.grid.samples(), self.width());
-        self.grid.to_samples(y, &mut self.samples);
-        let angles: Vec<f64> = if cell_averages {
-            (0..nt)
-                .map(|j| self.model.stall_station_angle(&self.sample_state(j)))
-                .collect()
-        } else {
-            Vec::new()
-        };
-        // Every sample's Jacobian, and which entries change along the cycle.
-        let mut varying = [[false; STATES]; STATES];
-        let mut jacobians = std::mem::take(&mut self.sampled);
-        jacobians.clear();
-        for j in 0..nt {
-            let state = self.sample_state(j);
-            let jac = if cell_averages {
-                self.cell_average_jacobian(&state, &angles, j)
-            } else {
-                self.model.jacobian(&state)
-            };
-            if let Some(first) = jacobians.first() {
-                for ((v, a), b) in varying.iter_mut().zip(&jac).zip(first) {
-                    for ((v, x), y) in v.iter_mut().zip(a).zip(b) {
-                        *v |= x.to_bits() != y.to_bits();
-                    }
-                }
-            }
-            jacobians.push(jac);
-        }
+        let (n, w) = (self.states, self.width());
+        let varying = self.sample_jacobians(y, cell_averages);
+        let jacobians = std::mem::take(&mut self.sampled);
         let first = jacobians[0];
         let mut moving = Vec::new();
         for r in 0..n {
@@ -230,6 +204,42 @@ impl Balance {
         self.sampled = jacobians;
         self.packed = packed;
         self.blocks = blocks;
+    }
+
+    /// The Jacobian of the right-hand side at every sample of the cycle `y` (cell averages
+    /// with `cell_averages`) into the work buffer `sampled`, and which entries change along
+    /// the cycle.
+    fn sample_jacobians(&mut self, y: &[f64], cell_averages: bool) -> [[bool; STATES]; STATES] {
+        let nt = self.grid.samples();
+        self.grid.to_samples(y, &mut self.samples);
+        let angles: Vec<f64> = if cell_averages {
+            (0..nt)
+                .map(|j| self.model.stall_station_angle(&self.sample_state(j)))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let mut varying = [[false; STATES]; STATES];
+        let mut jacobians = std::mem::take(&mut self.sampled);
+        jacobians.clear();
+        for j in 0..nt {
+            let state = self.sample_state(j);
+            let jac = if cell_averages {
+                self.cell_average_jacobian(&state, &angles, j)
+            } else {
+                self.model.jacobian(&state)
+            };
+            if let Some(first) = jacobians.first() {
+                for ((v, a), b) in varying.iter_mut().zip(&jac).zip(first) {
+                    for ((v, x), y) in v.iter_mut().zip(a).zip(b) {
+                        *v |= x.to_bits() != y.to_bits();
+                    }
+                }
+            }
+            jacobians.push(jac);
+        }
+        self.sampled = jacobians;
+        varying
     }
 
     /// The Jacobian at sample `j` (state `state`) averaged over its cell
