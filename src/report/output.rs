@@ -123,33 +123,42 @@ impl Table {
         String::from_utf8(w.finish().expect("flush to memory")).expect("CSV of UTF-8 cells")
     }
 
+    /// The rows as serde_json's pretty printer writes an array of objects with sorted keys
+    /// (the layout this output has always had), written straight from the cells: no map of
+    /// values built and dropped per row.
     fn to_json(&self) -> String {
-        let rows: Vec<serde_json::Map<String, serde_json::Value>> = self
-            .rows
-            .iter()
-            .map(|row| {
-                self.columns
-                    .iter()
-                    .zip(row)
-                    .map(|(k, c)| {
-                        let v = match c {
-                            Cell::Text(s) => serde_json::Value::String(s.clone()),
-                            Cell::Number(x) => {
-                                serde_json::Number::from_f64(without_float_noise(*x))
-                                    .map_or(serde_json::Value::Null, serde_json::Value::Number)
-                            }
-                            Cell::Integer(i) => serde_json::Value::Number((*i).into()),
-                            Cell::Bool(b) => serde_json::Value::Bool(*b),
-                            Cell::Empty => serde_json::Value::Null,
-                        };
-                        (k.clone(), v)
-                    })
-                    .collect()
-            })
-            .collect();
-        let mut s = serde_json::to_string_pretty(&rows).expect("JSON of plain values");
-        s.push('\n');
-        s
+        if self.rows.is_empty() {
+            return "[]\n".to_string();
+        }
+        // The keys in order, each once (a repeated name keeps its last column, as a map does).
+        let mut keys: Vec<(usize, String)> = Vec::with_capacity(self.columns.len());
+        for (i, name) in self.columns.iter().enumerate() {
+            let key = serde_json::to_string(name).expect("JSON of a string");
+            match keys.iter_mut().find(|(j, _)| self.columns[*j] == *name) {
+                Some(entry) => *entry = (i, key),
+                None => keys.push((i, key)),
+            }
+        }
+        keys.sort_by(|a, b| self.columns[a.0].cmp(&self.columns[b.0]));
+        let mut out = Vec::with_capacity(self.rows.len() * keys.len() * 24);
+        out.extend_from_slice(b"[\n");
+        for (r, row) in self.rows.iter().enumerate() {
+            out.extend_from_slice(b"  {\n");
+            for (k, (i, key)) in keys.iter().enumerate() {
+                out.extend_from_slice(b"    ");
+                out.extend_from_slice(key.as_bytes());
+                out.extend_from_slice(b": ");
+                push_json_cell(&row[*i], &mut out);
+                out.extend_from_slice(if k + 1 < keys.len() { b",\n" } else { b"\n" });
+            }
+            out.extend_from_slice(if r + 1 < self.rows.len() {
+                b"  },\n"
+            } else {
+                b"  }\n"
+            });
+        }
+        out.extend_from_slice(b"]\n");
+        String::from_utf8(out).expect("JSON of UTF-8 cells")
     }
 
     fn to_markdown(&self) -> String {
@@ -170,6 +179,23 @@ impl Table {
         }
         s
     }
+}
+
+/// Appends the JSON value of a cell to `out`, as serde_json writes it: a number rounded to
+/// 15 significant digits ([`without_float_noise`]), `null` for an empty cell or a number that
+/// is not finite.
+fn push_json_cell(c: &Cell, out: &mut Vec<u8>) {
+    let written = match c {
+        Cell::Text(s) => serde_json::to_writer(&mut *out, s),
+        Cell::Number(x) => match serde_json::Number::from_f64(without_float_noise(*x)) {
+            Some(n) => serde_json::to_writer(&mut *out, &n),
+            None => serde_json::to_writer(&mut *out, &()),
+        },
+        Cell::Integer(i) => serde_json::to_writer(&mut *out, i),
+        Cell::Bool(b) => serde_json::to_writer(&mut *out, b),
+        Cell::Empty => serde_json::to_writer(&mut *out, &()),
+    };
+    written.expect("JSON to memory");
 }
 
 /// Appends the text of a cell in CSV to `out`.
@@ -388,6 +414,60 @@ mod tests {
         t.push(vec!["1".into(), 0.25.into(), Cell::Empty]);
         t.push(vec!["a,b".into(), (-1.5).into(), 0.1.into()]);
         t
+    }
+
+    #[test]
+    fn json_is_serde_json_s_pretty_array_of_sorted_objects() {
+        // The direct writer against serde_json's own rendering of the same rows as maps: keys
+        // sorted, a repeated column keeping its last cell, escapes, integers, booleans, nulls,
+        // numbers rounded to 15 digits, and the empty table.
+        let mut t = Table::new(&["zeta", "alpha", "note", "alpha", "n", "ok"]);
+        t.push(vec![
+            (0.1 + 0.2).into(),
+            1.0.into(),
+            "say \"hi\"\n\tµ".into(),
+            2.5e-7.into(),
+            Cell::Integer(-3),
+            true.into(),
+        ]);
+        t.push(vec![
+            f64::INFINITY.into(),
+            Cell::Empty,
+            "".into(),
+            1500.0.into(),
+            Cell::Integer(7),
+            false.into(),
+        ]);
+        let maps: Vec<serde_json::Map<String, serde_json::Value>> = t
+            .rows
+            .iter()
+            .map(|row| {
+                t.columns
+                    .iter()
+                    .zip(row)
+                    .map(|(k, c)| {
+                        let v = match c {
+                            Cell::Text(s) => serde_json::Value::String(s.clone()),
+                            Cell::Number(x) => {
+                                serde_json::Number::from_f64(without_float_noise(*x))
+                                    .map_or(serde_json::Value::Null, serde_json::Value::Number)
+                            }
+                            Cell::Integer(i) => serde_json::Value::Number((*i).into()),
+                            Cell::Bool(b) => serde_json::Value::Bool(*b),
+                            Cell::Empty => serde_json::Value::Null,
+                        };
+                        (k.clone(), v)
+                    })
+                    .collect()
+            })
+            .collect();
+        let want = serde_json::to_string_pretty(&maps).unwrap() + "\n";
+        assert_eq!(t.render(OutputFormat::Json), want);
+        let empty = Table::new(&["a"]);
+        assert_eq!(
+            empty.render(OutputFormat::Json),
+            serde_json::to_string_pretty(&Vec::<serde_json::Value>::new()).unwrap() + "\n"
+        );
     }
 
     #[test]
