@@ -382,3 +382,39 @@ fn the_pipeline_takes_the_balance_for_its_stability() {
     assert!(bending >= 10);
     assert!(shot.iter().any(|(f, s)| f == "bending" && !verdict(s)));
 }
+
+#[test]
+fn the_boundary_at_h_harmonics_is_the_branch_s_one_degree_cycle() {
+    // Two paths to the same cycle of the whole system: the boundary searched at 1 deg
+    // amplitude and taken to 4 harmonics, and the branch continued in amplitude and taken to
+    // 4 harmonics, at its 1-deg row. Both solve the balance at 1 deg amplitude from different
+    // thesis starts; the same cycle is the same speed and frequency to the Newton tolerance.
+    // At one harmonic the boundary is the thesis's, byte for byte.
+    let boundary = |extra: &[&str]| {
+        let args = ["flutter", "boundary", "--root-angles-deg", "5:5:1"];
+        stallfit(&[&args[..], extra].concat()).0
+    };
+    assert_eq!(boundary(&[]), boundary(&["--harmonics", "1"]));
+    let b = boundary(&["--harmonics", "4"]);
+    let l = stallfit(&[
+        "flutter",
+        "lco",
+        "--root-angle-deg",
+        "5",
+        "--max-amplitude-deg",
+        "1",
+        "--harmonics",
+        "4",
+    ])
+    .0;
+    let value =
+        |csv: &str, name: &str, row: usize| -> f64 { column(csv, name)[row].parse().unwrap() };
+    assert!((value(&l, "amplitude_deg", 1) - 1.0).abs() < 1e-9);
+    for name in ["speed_mps", "frequency_hz", "mean_angle_deg"] {
+        let (x, y) = (value(&b, name, 0), value(&l, name, 1));
+        assert!(
+            (x - y).abs() <= 1e-6 * y.abs().max(1.0),
+            "{name}: boundary {x}, branch {y}"
+        );
+    }
+}

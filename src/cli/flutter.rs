@@ -131,7 +131,7 @@ pub struct LcoArgs {
 pub struct BalanceArgs {
     /// Harmonics of the balance: 1 is the thesis's (one harmonic of the structure, two of the
     /// stall equation); 2 or more balance every state of the time-domain system to that order,
-    /// each row the cycle at the thesis row's stall-station amplitude.
+    /// each row the cycle at the thesis row's stall-station amplitude (its speed found).
     #[arg(long, default_value_t = 1)]
     pub harmonics: usize,
     /// How each cycle's Floquet multipliers are found: shooting the time-domain orbit, or
@@ -385,11 +385,8 @@ pub struct BoundaryArgs {
     /// Leave out the boundary cycles' stability (their columns are then empty).
     #[arg(long)]
     pub no_stability: bool,
-    /// How each boundary cycle's Floquet multipliers are found: shooting the time-domain
-    /// orbit, or from the cycle balanced to 4 harmonics (more for a cycle slower than the
-    /// torsion mode) by Hill's matrix or by the monodromy matrix along it.
-    #[arg(long, value_enum, default_value = "shooting")]
-    pub stability: StabilityMethod,
+    #[command(flatten)]
+    pub balance: BalanceArgs,
     #[command(flatten)]
     pub output: Output,
 }
@@ -397,12 +394,45 @@ pub struct BoundaryArgs {
 impl BoundaryArgs {
     /// The balanced method of the stability columns (`None`: shooting).
     fn stability_method(&self) -> Result<Option<(BalancedStability, BalanceSettings)>> {
-        BalanceArgs {
-            harmonics: 1,
-            stability: Some(self.stability),
-        }
-        .stability()
+        self.balance.stability()
     }
+}
+
+/// A family's boundary points taken to `--harmonics` harmonics (unchanged at 1), with the
+/// root angles whose cycle did not converge added to `failed`.
+fn rebalanced(
+    a: &BoundaryArgs,
+    wing: &stallfit::structure::Wing,
+    fit: &stallfit::aero::FitTable,
+    found: Vec<stallfit::flutter::branches::RootAnglePoint>,
+    failed: &mut Vec<(f64, stallfit::Error)>,
+) -> Result<Vec<stallfit::flutter::branches::RootAnglePoint>> {
+    let Some(settings) = a.balance.rows()? else {
+        return Ok(found);
+    };
+    let aero_of = |p: &stallfit::flutter::branches::RootAnglePoint| {
+        stallfit::flutter::matched_mach::model_at_speed(fit, wing, p.cycle.point.speed_mps)
+    };
+    let needed = found
+        .iter()
+        .map(|p| {
+            use stallfit::flutter::harmonic_balance::unknown as u;
+            let x = &p.cycle.point.x;
+            BalanceSettings::resolving_harmonics(x[u::REDUCED_FREQUENCY], x[u::K_ALPHA])
+        })
+        .max()
+        .unwrap_or(0);
+    if needed > settings.harmonics {
+        eprintln!(
+            "{} harmonics are too few for some of these cycles, slower than the torsion mode \
+             (they need {needed}: `--harmonics {needed}`)",
+            settings.harmonics
+        );
+    }
+    let (rows, lost) =
+        stallfit::flutter::multi_harmonic::balance_boundary(wing, &aero_of, found, &settings);
+    failed.extend(lost);
+    Ok(rows)
 }
 
 /// The parameter sets `--samples N` draws from the fit's covariance (`None` without it).
@@ -489,6 +519,12 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
     if a.samples.is_some() && a.continuation {
         bail!("--samples draws the boundary by search; leave out --continuation");
     }
+    if a.balance.harmonics > 1 && (a.samples.is_some() || a.continuation) {
+        bail!(
+            "--harmonics above 1 takes the searched boundary's rows to that order; the band of \
+             --samples and the --continuation are the thesis balance's: leave them out"
+        );
+    }
     if a.continuation {
         return boundary_by_continuation(&a, &wing, &fit, &angles, &settings);
     }
@@ -510,7 +546,8 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
         &|_, _| bar.tick(),
     );
     for (family, results) in families.into_iter().zip(boundaries) {
-        let (found, failed) = stallfit::flutter::branches::split_boundary(results);
+        let (found, mut failed) = stallfit::flutter::branches::split_boundary(results);
+        let found = rebalanced(&a, &wing, &fit, found, &mut failed)?;
         if let Some(models) = &draws {
             let band = stallfit::flutter::branches::boundary_band(
                 &wing,

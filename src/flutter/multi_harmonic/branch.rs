@@ -179,6 +179,50 @@ pub fn boundary_stability_by_balance(
     )
 }
 
+/// Each boundary point (each at its own root angle, with its own air loads `aero_of(point)`)
+/// taken to `settings.harmonics` harmonics at its stall-station amplitude, its speed found:
+/// the points whose balance converged, rewritten as the balanced cycles (a static divergence,
+/// which is no cycle, kept as it is), and the root angles of the others with why. In
+/// parallel.
+pub fn balance_boundary(
+    wing: &crate::structure::Wing,
+    aero_of: &(dyn Fn(&RootAnglePoint) -> crate::aero::AirfoilModel + Sync),
+    points: Vec<RootAnglePoint>,
+    settings: &BalanceSettings,
+) -> (Vec<RootAnglePoint>, Vec<(f64, crate::Error)>) {
+    let results: Vec<Option<Result<BalanceCycle>>> = points
+        .par_iter()
+        .map(|p| {
+            if p.cycle.family == crate::flutter::branches::CycleKind::Divergence {
+                return None;
+            }
+            Some(
+                FlutterModel::new(wing, aero_of(p), p.root_angle_rad).and_then(|equations| {
+                    let point = &p.cycle.point;
+                    let amplitude =
+                        CycleConstraint::StallAmplitude(point.amplitude_deg.to_radians());
+                    balance_cycle(&equations, point, amplitude, settings)
+                }),
+            )
+        })
+        .collect();
+    let (mut rows, mut failed) = (Vec::new(), Vec::new());
+    for (p, r) in points.into_iter().zip(results) {
+        match r {
+            None => rows.push(p),
+            Some(Ok(c)) => rows.push(RootAnglePoint {
+                root_angle_rad: p.root_angle_rad,
+                cycle: LimitCyclePoint {
+                    point: c.to_point(),
+                    family: p.cycle.family,
+                },
+            }),
+            Some(Err(e)) => failed.push((p.root_angle_rad, e)),
+        }
+    }
+    (rows, failed)
+}
+
 /// The stability of cycles already balanced (`cycles[i]` of the thesis point `points[i]`)
 /// by `method`, in parallel.
 pub fn balanced_branch_stability(

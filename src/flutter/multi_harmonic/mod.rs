@@ -33,7 +33,7 @@ pub mod monodromy;
 
 pub use aft::FourierGrid;
 pub use branch::{
-    balance_branch, balanced_branch_stability, boundary_stability_by_balance,
+    balance_boundary, balance_branch, balanced_branch_stability, boundary_stability_by_balance,
     branch_stability_by_balance, cycle_stability_by_balance, describe_convergence, rows_of,
     BalancedStability,
 };
