@@ -3,38 +3,19 @@
 //! shooting with its monodromy matrix (`flutter::floquet`, integrated by Dormand-Prince at
 //! rtol 1e-9).
 
-use stallfit::aero::FitTable;
-use stallfit::flutter::branches::{limit_cycle_branch_ended, BranchFamily, LimitCyclePoint};
+mod common;
+
+use stallfit::flutter::branches::BranchFamily;
 use stallfit::flutter::floquet::{
     cycle_stability, periodic_orbit_from, poincare_multipliers, CycleStability, FloquetSettings,
 };
-use stallfit::flutter::harmonic_balance::FlutterModel;
 use stallfit::flutter::multi_harmonic::{
     balance_cycle, hill_stability, monodromy_stability, BalanceSettings, CycleConstraint,
     DEFAULT_HARMONICS,
 };
 use stallfit::flutter::time_domain::{RMode, TimeDomainModel, STATES};
-use stallfit::structure::Wing;
 
-/// The Table 5 branch at `root_deg` (0.5 to 16 deg by 0.5) of `family`, with its model.
-fn table5_branch(root_deg: f64, family: BranchFamily) -> (FlutterModel, Vec<LimitCyclePoint>) {
-    let wing = Wing::chen1993();
-    let aero = FitTable::chen1993_table5().model();
-    let branch = limit_cycle_branch_ended(
-        &wing,
-        aero,
-        root_deg.to_radians(),
-        16f64.to_radians(),
-        0.5f64.to_radians(),
-        family,
-        &Default::default(),
-    )
-    .unwrap();
-    (
-        FlutterModel::new(&wing, aero, root_deg.to_radians()).unwrap(),
-        branch.points,
-    )
-}
+use common::table5_branch;
 
 /// Every `stride`-th torsion cycle of the Table 5 branches at 1, 5, 10 and 15 deg, at the
 /// default order on `samples` samples a period (0: the default): the balance at the cycle's
@@ -138,15 +119,12 @@ fn the_balance_converges_to_the_orbit_as_the_harmonics_grow() {
     assert!(e3 < 0.3 * e1, "three harmonics {e3} against one {e1}");
 }
 
-/// The binary run with `args`: its stdout and stderr (it must succeed).
+/// The binary run with `args` (in the crate's folder): its stdout and stderr (it must
+/// succeed).
 fn stallfit(args: &[&str]) -> (String, String) {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_stallfit"))
-        .args(args)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(out.status.success(), "{err}");
-    (String::from_utf8(out.stdout).unwrap(), err)
+    let out = common::stallfit(args, std::path::Path::new(env!("CARGO_MANIFEST_DIR")));
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    (common::stdout(&out), common::stderr(&out))
 }
 
 /// The cells of the column `name` of a CSV text.
@@ -313,6 +291,7 @@ fn bending_cycles_get_verdicts_that_the_time_domain_confirms() {
             );
         }
     }
+    // 0.5 to 6.5 deg by 0.5: the branch's 13 cycles in that range, every one with a verdict.
     assert_eq!(verdicts, 13);
 }
 

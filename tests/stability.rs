@@ -3,6 +3,8 @@
 //! system, against a monodromy matrix by finite differences of the flow, and against the
 //! time domain started on the orbit with a small disturbance.
 
+mod common;
+
 use num_complex::Complex64;
 use stallfit::aero::FitTable;
 use stallfit::flutter::branches::{limit_cycle_branch_ended, BranchFamily, LimitCyclePoint};
@@ -18,22 +20,7 @@ use std::ops::ControlFlow;
 
 /// The Table 5 branch at `root_deg` (torsion family, 0.5 to 16 deg by 0.5) with its model.
 fn table5_branch(root_deg: f64) -> (FlutterModel, Vec<LimitCyclePoint>) {
-    let wing = Wing::chen1993();
-    let aero = FitTable::chen1993_table5().model();
-    let branch = limit_cycle_branch_ended(
-        &wing,
-        aero,
-        root_deg.to_radians(),
-        16f64.to_radians(),
-        0.5f64.to_radians(),
-        BranchFamily::Torsion,
-        &Default::default(),
-    )
-    .unwrap();
-    (
-        FlutterModel::new(&wing, aero, root_deg.to_radians()).unwrap(),
-        branch.points,
-    )
+    common::table5_branch(root_deg, BranchFamily::Torsion)
 }
 
 /// The time-domain model of a cycle (frozen r, the filters of `simulate`).

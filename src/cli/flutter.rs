@@ -305,7 +305,7 @@ fn lco_rows_and_stability(
     BranchStability,
 )> {
     use stallfit::flutter::multi_harmonic as mh;
-    let hill = a.balance.stability()?;
+    let balanced = a.balance.stability()?;
     let (points, cycles) = match a.balance.rows()? {
         None => (thesis, None),
         Some(settings) => {
@@ -321,7 +321,7 @@ fn lco_rows_and_stability(
     if a.no_stability {
         return Ok((points, BranchStability::default()));
     }
-    let stability = match (&hill, &cycles) {
+    let stability = match (&balanced, &cycles) {
         (Some((method, settings)), Some(cycles)) => {
             mh::balanced_branch_stability(equations, &points, cycles, *method, settings)
         }
@@ -332,7 +332,7 @@ fn lco_rows_and_stability(
             stallfit::flutter::floquet::branch_stability(equations, &points, &Default::default())
         }
     };
-    if let Some((method, settings)) = &hill {
+    if let Some((method, settings)) = &balanced {
         eprintln!(
             "multipliers: {} the cycle balanced to {} harmonics on {} samples a period{}",
             match method {
@@ -502,14 +502,22 @@ fn boundary_by_continuation(
     )
 }
 
-fn boundary(a: BoundaryArgs) -> Result<()> {
-    let how = if a.continuation {
-        POOLED_MACH
-    } else {
-        "each onset's air loads are those at the Mach number of its speed (matched point)"
-    };
-    let (wing, fit) = a.model.load(how)?;
-    let settings = branch_settings(a.max_speed_mps)?;
+/// The boundary rows a search found, every family's, with what the table says beside them.
+#[derive(Default)]
+struct SearchedBoundary {
+    /// Per family, its boundary points.
+    found_families: Vec<Vec<stallfit::flutter::branches::RootAnglePoint>>,
+    /// The band of each found point, in order (with `--samples`).
+    bands: Vec<Option<stallfit::flutter::branches::BoundaryBand>>,
+    /// A note per found point where the band holds another family's draws.
+    notes: Vec<String>,
+    /// Root angles without a point: family, angle (radians), why.
+    missing: Vec<(String, f64, String)>,
+}
+
+/// The root angles of `--root-angles-deg` (radians), with the arguments that cannot go
+/// together refused.
+fn boundary_angles(a: &BoundaryArgs) -> Result<Vec<f64>> {
     // Checked once here, not once per root angle.
     stallfit::aero::check_amplitude_deg("amplitude_deg", a.amplitude_deg)?;
     let angles: Vec<f64> = parse_range(&a.root_angles_deg, "--root-angles-deg")?
@@ -525,41 +533,46 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
              --samples and the --continuation are the thesis balance's: leave them out"
         );
     }
-    if a.continuation {
-        return boundary_by_continuation(&a, &wing, &fit, &angles, &settings);
-    }
-    // The draws first: a fit with no covariance is refused before any work.
-    let draws = band_draws(&fit, a.samples, a.seed)?;
-    let mut bands = Vec::new();
-    let mut notes = Vec::new();
-    let mut found_families = Vec::new();
-    let mut missing = Vec::new();
+    Ok(angles)
+}
+
+/// Every family's boundary by search at `angles` (matched Mach), taken to `--harmonics`,
+/// with the band of `draws` when given.
+fn searched_boundary(
+    a: &BoundaryArgs,
+    wing: &stallfit::structure::Wing,
+    fit: &stallfit::aero::FitTable,
+    angles: &[f64],
+    settings: &stallfit::flutter::branches::BranchSettings,
+    draws: Option<&[stallfit::aero::AirfoilModel]>,
+) -> Result<SearchedBoundary> {
+    let mut out = SearchedBoundary::default();
     let families = a.family.families();
     let bar = super::progress::Progress::new((angles.len() * families.len()) as u64, "root angles");
     let boundaries = stallfit::flutter::matched_mach::flutter_boundaries_matched(
-        &wing,
-        &fit,
-        &angles,
+        wing,
+        fit,
+        angles,
         a.amplitude_deg.to_radians(),
         &families,
-        &settings,
+        settings,
         &|_, _| bar.tick(),
     );
     for (family, results) in families.into_iter().zip(boundaries) {
         let (found, mut failed) = stallfit::flutter::branches::split_boundary(results);
-        let found = rebalanced(&a, &wing, &fit, found, &mut failed)?;
-        if let Some(models) = &draws {
+        let found = rebalanced(a, wing, fit, found, &mut failed)?;
+        if let Some(models) = draws {
             let band = stallfit::flutter::branches::boundary_band(
-                &wing,
+                wing,
                 models,
-                &angles,
+                angles,
                 a.amplitude_deg.to_radians(),
                 family,
-                &settings,
+                settings,
             );
             let own = stallfit::flutter::branches::bands_for(&found, &band);
             let others = stallfit::flutter::branches::other_families(&found, &band, &own);
-            bands.extend(own);
+            out.bands.extend(own);
             for (p, note) in found.iter().zip(others) {
                 if !note.is_empty() {
                     bar.println(&format!(
@@ -568,16 +581,36 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
                         family.name()
                     ));
                 }
-                notes.push(note);
+                out.notes.push(note);
             }
         }
-        found_families.push(found);
+        out.found_families.push(found);
         for (r, e) in failed {
             bar.println(&format!("root angle {:.2} deg: {e}", r.to_degrees()));
-            missing.push((family.name().to_string(), r, e.to_string()));
+            out.missing
+                .push((family.name().to_string(), r, e.to_string()));
         }
     }
     bar.finish();
+    Ok(out)
+}
+
+fn boundary(a: BoundaryArgs) -> Result<()> {
+    let how = if a.continuation {
+        POOLED_MACH
+    } else {
+        "each onset's air loads are those at the Mach number of its speed (matched point)"
+    };
+    let (wing, fit) = a.model.load(how)?;
+    let settings = branch_settings(a.max_speed_mps)?;
+    let angles = boundary_angles(&a)?;
+    if a.continuation {
+        return boundary_by_continuation(&a, &wing, &fit, &angles, &settings);
+    }
+    // The draws first: a fit with no covariance is refused before any work.
+    let draws = band_draws(&fit, a.samples, a.seed)?;
+    let searched = searched_boundary(&a, &wing, &fit, &angles, &settings, draws.as_deref())?;
+    let found_families = &searched.found_families;
     if found_families.iter().all(Vec::is_empty) {
         eprintln!("no root angle has a boundary point: each row says why");
     }
@@ -600,12 +633,12 @@ fn boundary(a: BoundaryArgs) -> Result<()> {
         eprintln!("{n}");
     }
     let table = if draws.is_some() {
-        report::tables::boundary_table_with_bands(&rows, &bands)
+        report::tables::boundary_table_with_bands(&rows, &searched.bands)
     } else {
         report::tables::boundary_table(&rows)
     };
     emit(
-        &report::tables::with_missing_angles(table, &notes, &missing),
+        &report::tables::with_missing_angles(table, &searched.notes, &searched.missing),
         &a.output,
         &a.model.paths(),
     )

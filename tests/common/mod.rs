@@ -13,6 +13,33 @@ pub fn stallfit(args: &[&str], dir: &Path) -> Output {
         .expect("the binary runs")
 }
 
+/// The Table 5 branch at `root_deg` of `family` (0.5 to 16 deg by 0.5), with its model.
+pub fn table5_branch(
+    root_deg: f64,
+    family: stallfit::flutter::branches::BranchFamily,
+) -> (
+    stallfit::flutter::harmonic_balance::FlutterModel,
+    Vec<stallfit::flutter::branches::LimitCyclePoint>,
+) {
+    let wing = stallfit::structure::Wing::chen1993();
+    let aero = stallfit::aero::FitTable::chen1993_table5().model();
+    let branch = stallfit::flutter::branches::limit_cycle_branch_ended(
+        &wing,
+        aero,
+        root_deg.to_radians(),
+        16f64.to_radians(),
+        0.5f64.to_radians(),
+        family,
+        &Default::default(),
+    )
+    .unwrap();
+    (
+        stallfit::flutter::harmonic_balance::FlutterModel::new(&wing, aero, root_deg.to_radians())
+            .unwrap(),
+        branch.points,
+    )
+}
+
 /// What a run printed on standard error.
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()

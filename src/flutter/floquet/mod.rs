@@ -40,10 +40,6 @@ use num_complex::Complex64;
 use serde::Serialize;
 use std::f64::consts::TAU;
 
-/// States the stall-free equations move (modal coordinates, rates and lag states); the stall
-/// and filter states stand still without stall and have no multiplier of their own.
-const STALL_FREE_STATES: usize = 7;
-
 /// Settings of the shooting and of the multipliers.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -284,15 +280,6 @@ impl OnsetCriticality {
     }
 }
 
-/// The states that move: all of them with stall, the stall-free ones without.
-fn active_states(model: &TimeDomainModel) -> usize {
-    if model.equations.stall {
-        STATES
-    } else {
-        STALL_FREE_STATES
-    }
-}
-
 /// The Floquet multipliers of a monodromy matrix (its active block), largest modulus first.
 pub fn multipliers(monodromy: &Monodromy, active: usize) -> Result<Vec<Complex64>> {
     let m = faer::Mat::<f64>::from_fn(active, active, |i, j| monodromy[i][j]);
@@ -419,7 +406,7 @@ pub(crate) fn cycle_stability_near(
     let mut flow = [0.0; STATES];
     model.rhs(0.0, &orbit.initial_state, &mut flow);
     let (trivial, nontrivial) =
-        poincare_multipliers(&handed_on.monodromy, &flow, active_states(&model))?;
+        poincare_multipliers(&handed_on.monodromy, &flow, model.moving_states())?;
     let critical = nontrivial
         .first()
         .copied()

@@ -1,7 +1,7 @@
 //! Shooting: the periodic orbit of the time-domain equations from a start near it, with the
 //! monodromy matrix as the derivative of the integration's own map.
 
-use super::{active_states, FloquetSettings, PeriodicOrbit};
+use super::{FloquetSettings, PeriodicOrbit};
 use crate::error::{invalid, Error, Result};
 use crate::flutter::time_domain::{TimeDomainModel, STATES};
 use crate::numeric::dopri::{
@@ -240,7 +240,7 @@ impl<'a> Shooting<'a> {
                 atol: integrator.atol.max(NEWTON_MATRIX_RTOL * 1e-2),
                 ..*integrator
             },
-            active: active_states(model),
+            active: model.moving_states(),
             y_start,
             f_ref,
             y0: y_start,

@@ -303,9 +303,10 @@ pub fn describe_convergence(
         time_samples: 0,
         ..*settings
     };
-    let picks = [0, found.len() / 2, found.len().saturating_sub(1)];
+    let mut picks = vec![0, found.len() / 2, found.len().saturating_sub(1)];
+    picks.dedup();
     let (mut speed, mut frequency, mut checked) = (0.0_f64, 0.0_f64, 0);
-    for &i in picks.iter().take(if found.is_empty() { 0 } else { 3 }) {
+    for &i in picks.iter().filter(|_| !found.is_empty()) {
         let c = found[i];
         let constraint = CycleConstraint::StallAmplitude(c.amplitude_deg.to_radians());
         if let Ok(d) = balance_cycle_from(equations, &c.padded(2 * h), constraint, &doubled) {

@@ -43,12 +43,8 @@ pub use monodromy::{monodromy_along, monodromy_stability};
 use super::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
 use super::time_domain::{index, STATES};
 use crate::error::{invalid, Error, Result};
-use faer::Mat;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
-
-/// States the stall-free equations move (as [`crate::flutter::floquet`] counts them).
-const STALL_FREE_STATES: usize = 7;
 
 /// Settings of the multi-harmonic balance.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -242,15 +238,6 @@ impl BalanceCycle {
         TAU / self.reduced_frequency
     }
 
-    /// Each harmonic's amplitude `(a_h² + b_h²)^½` of state `i`, `h = 1..H`: how fast the
-    /// series converges.
-    pub fn harmonic_amplitudes(&self, i: usize) -> Vec<f64> {
-        let c = self.state(i);
-        (1..=self.harmonics)
-            .map(|h| c[2 * h - 1].hypot(c[2 * h]))
-            .collect()
-    }
-
     /// The same cycle written to `harmonics` harmonics: the higher ones zero, or cut off.
     pub fn padded(&self, harmonics: usize) -> BalanceCycle {
         let (w, w2) = (self.width(), 2 * harmonics + 1);
@@ -439,18 +426,4 @@ fn not_converged(speed_mps: f64, iterations: usize, residual: f64) -> Error {
         iterations: iterations as u64,
         residual,
     }
-}
-
-/// Moving states of a model: all with stall, the stall-free ones without.
-fn moving_states(equations: &FlutterModel) -> usize {
-    if equations.stall {
-        STATES
-    } else {
-        STALL_FREE_STATES
-    }
-}
-
-/// A dense matrix from rows of a flat buffer.
-fn dense(rows: usize, cols: usize, at: impl Fn(usize, usize) -> f64) -> Mat<f64> {
-    Mat::from_fn(rows, cols, at)
 }

@@ -1,7 +1,7 @@
 //! The balance equations, their Jacobian and the Newton solve.
 
 use super::aft::{add_phase_derivative, FourierGrid};
-use super::{dense, moving_states, not_converged, BalanceCycle, BalanceSettings, Unknowns};
+use super::{not_converged, BalanceCycle, BalanceSettings, Unknowns};
 use crate::error::{invalid, Result};
 use crate::flutter::harmonic_balance::{FlutterModel, HarmonicBalancePoint};
 use crate::flutter::time_domain::{index::*, TimeDomainModel, STATES};
@@ -48,7 +48,7 @@ impl Balance {
             equations.aero.r_mode,
             settings.mean_filter_periods,
         )?;
-        let states = moving_states(equations);
+        let states = model.moving_states();
         let grid = FourierGrid::new(settings.harmonics, settings.samples());
         let n = grid.samples() * states;
         Ok(Self {
@@ -357,9 +357,12 @@ impl Balance {
             let ka = z[m + 1];
             let step = K_ALPHA_STEP * ka;
             let base = self.balance_residual(y, k);
+            // The model at the moved speed, then the model at the iterate's back (kept, not
+            // built again).
+            let at_iterate = self.model.clone();
             self.set_k_alpha(ka + step)?;
             let moved = self.balance_residual(y, k);
-            self.set_k_alpha(ka)?;
+            self.model = at_iterate;
             for i in 0..m {
                 j[i * stride + m + 1] = (moved[i] - base[i]) / step;
             }
@@ -414,11 +417,11 @@ impl Balance {
                 None => {
                     self.equations_jacobian(z, unknowns)?;
                     let (full, stride) = (&self.jacobian, m + 2);
-                    dense(sel.len(), sel.len(), |r, c| full[sel[r] * stride + sel[c]])
+                    Mat::from_fn(sel.len(), sel.len(), |r, c| full[sel[r] * stride + sel[c]])
                         .partial_piv_lu()
                 }
             };
-            let rhs = dense(sel.len(), 1, |r, _| -e[sel[r]]);
+            let rhs = Mat::from_fn(sel.len(), 1, |r, _| -e[sel[r]]);
             let step = lu.solve(&rhs);
             if (0..sel.len()).any(|r| !step[(r, 0)].is_finite()) {
                 break;
@@ -492,6 +495,6 @@ impl Balance {
             &mut flat,
             size,
         );
-        Ok(dense(size, size, |r, c| -flat[r * size + c]))
+        Ok(Mat::from_fn(size, size, |r, c| -flat[r * size + c]))
     }
 }

@@ -48,6 +48,10 @@ pub(crate) use kinks::crossing;
 /// Number of states of the coupled system.
 pub const STATES: usize = 15;
 
+/// States the stall-free equations move (modal coordinates, rates and lag states, the first
+/// of [`index`]); the stall and filter states stand still without stall.
+pub const STALL_FREE_STATES: usize = 7;
+
 /// Index of each state in the state vector.
 pub mod index {
     /// Bending coordinate `q̃1`.
@@ -247,6 +251,16 @@ impl TimeDomainModel {
         model.constant_jacobian = model.state_free_jacobian();
         model.break_angles_rad = model.break_points();
         Ok(model)
+    }
+
+    /// The states that move: all of them with stall, the first [`STALL_FREE_STATES`]
+    /// without (the others then have no multiplier and no harmonics of their own).
+    pub fn moving_states(&self) -> usize {
+        if self.equations.stall {
+            STATES
+        } else {
+            STALL_FREE_STATES
+        }
     }
 
     /// Torsional reduced frequency `kα = ωα b / U`.
